@@ -1,0 +1,77 @@
+# scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch.
+cmake_minimum_required(VERSION 3.25)
+project(scaffold VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(SCAFFOLD_TESTS "Build the tests" ON)
+option(SCAFFOLD_BENCH "Build the benchmarks" ON)
+
+# OpenMesh and Eigen before CGAL: CGAL prepends its own Find modules, which shadow theirs
+# (../shared/BUILD-NOTES.md).
+find_package(Threads REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(zstd REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OpenImageIO's own CMake config is broken on Debian 12; pkg-config works.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# The graph engine: no geometry here.
+add_library(scaffold_graph STATIC
+  graph/atomic_file.cpp
+  graph/cache.cpp
+  graph/describe.cpp
+  graph/diagnostics.cpp
+  graph/edit.cpp
+  graph/evaluator.cpp
+  graph/checker.cpp
+  graph/parser.cpp
+  graph/schema.cpp
+  graph/serialize.cpp
+)
+target_include_directories(scaffold_graph PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(scaffold_graph PUBLIC SCAFFOLD_VERSION="${PROJECT_VERSION}")
+target_link_libraries(scaffold_graph PUBLIC Threads::Threads PRIVATE PkgConfig::XXHASH zstd::libzstd_shared)
+
+# Geometry shared by the nodes. Heavy headers (tinygltf, Assimp, OpenMesh) each stay behind one .cpp.
+add_library(scaffold_geometry STATIC
+  nodes/mesh/mesh.cpp
+  nodes/mesh/gltf_io.cpp
+  nodes/mesh/assimp_io.cpp
+  nodes/mesh/openmesh_io.cpp
+  nodes/mesh/mesh_io.cpp
+)
+target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
+target_link_libraries(scaffold_geometry
+  PUBLIC scaffold_graph glm::glm
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore nlohmann_json::nlohmann_json)
+
+# One node type per file. An OBJECT library so that every node's static registration is linked in.
+add_library(scaffold_nodes OBJECT
+  nodes/load_mesh.cpp
+  nodes/save_mesh.cpp
+)
+target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
+
+add_executable(scaffold editor_cli/main.cpp)
+target_link_libraries(scaffold PRIVATE scaffold_nodes CLI11::CLI11)
+
+if(SCAFFOLD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
