@@ -1,0 +1,20 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+// Atomic file output: write to a temporary file beside the target, then rename over it, so a
+// reader (or a crash) never sees half a file. An unchanged file is left alone so that its mtime
+// stays and build systems do not rebuild what depends on it.
+#pragma once
+
+#include <string>
+
+namespace scaffold::graph {
+
+enum class WriteResult { Written, Unchanged };
+
+// Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
+// holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
+WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Reads a whole file; throws std::runtime_error naming the path if it cannot.
+std::string read_file(const std::string& path);
+
+}  // namespace scaffold::graph

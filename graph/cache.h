@@ -1,0 +1,91 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+// The result cache. In memory for one run, and on disk across runs: one file per entry, holding
+// a magic and cache version, the key's preimage (compared on every hit, so a hash collision or a
+// foreign entry is never trusted), the node's warnings, and the zstd-compressed payload with its
+// checksum. Entries are written by temp file + rename, so processes sharing one cache (make -j2)
+// never see half an entry; a corrupt, truncated or foreign-version entry is dropped and its
+// node recomputed. Least-recently-used entries are evicted past a size limit.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/value.h"
+
+namespace scaffold::graph {
+
+struct CachedOutput {
+  std::string port;
+  ValuePtr value;
+};
+
+struct ProbeResult {
+  bool hit = false;
+  std::vector<std::string> warnings;  // the warnings the node gave when it computed
+  std::string problem;                // why an entry present on disk was dropped, if it was
+};
+
+struct CacheStats {
+  std::string dir;
+  uint64_t entries = 0, bytes = 0, limit = 0;
+};
+
+class Cache {
+ public:
+  static constexpr uint32_t kVersion = 1;
+
+  // `dir` empty: memory only (--no-cache). `limit_bytes`: the on-disk size past which the least
+  // recently used entries are evicted at the end of a run.
+  Cache(std::string dir, uint64_t limit_bytes);
+
+  // The default folder: $SCAFFOLD_CACHE, else $XDG_CACHE_HOME/scaffold, else ~/.cache/scaffold.
+  static std::string default_dir();
+
+  bool on_disk() const { return !dir_.empty(); }
+  const std::string& dir() const { return dir_; }
+
+  // Cheap check: an entry with this key exists, is of this cache version, is as long as its
+  // header says, and holds exactly this preimage. Marks it recently used.
+  ProbeResult probe(const std::string& key, const std::string& preimage);
+  // Full read: verifies the checksum and deserialises. On any problem the entry is deleted and
+  // nullopt returned with the reason in `problem`.
+  std::optional<std::vector<CachedOutput>> load(const std::string& key, const std::string& preimage,
+                                                std::string* problem);
+  // Stores a successful result. Failures to write are reported, never fatal.
+  void store(const std::string& key, const std::string& preimage, const std::vector<CachedOutput>& outputs,
+             const std::vector<std::string>& warnings, std::string* problem = nullptr);
+
+  // The preimage a node (named by `slot`: graph file + node name) had on its last run, so that
+  // --explain can say what changed.
+  std::optional<std::string> previous_preimage(const std::string& slot);
+  void remember_preimage(const std::string& slot, const std::string& preimage);
+
+  // Content hash of a file, with a size+mtime fast path over a small on-disk index so that an
+  // unchanged file is not reread on every run. Throws std::runtime_error if it cannot be read.
+  std::string file_hash(const std::string& path);
+
+  // Evicts least-recently-used entries until the cache is under its limit.
+  void trim();
+  CacheStats stats();
+  void clean();
+
+ private:
+  std::string entry_path(const std::string& key) const;
+  std::string dir_;
+  uint64_t limit_;
+  std::mutex mu_;
+  // Memory-only mode keeps entries here.
+  struct MemEntry {
+    std::string preimage;
+    std::vector<CachedOutput> outputs;
+    std::vector<std::string> warnings;
+  };
+  std::map<std::string, MemEntry> mem_;
+  std::map<std::string, std::string> file_hashes_;  // this run's
+};
+
+}  // namespace scaffold::graph

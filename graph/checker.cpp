@@ -1,0 +1,340 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+#include "graph/checker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <set>
+
+#include "graph/atomic_file.h"
+
+namespace scaffold::graph {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string n = nearest(word, candidates);
+  return n.empty() ? "" : "did you mean '" + n + "'?";
+}
+
+std::string node_label(const ResolvedNode& n) {
+  return n.schema ? n.schema->name() + " '" + n.name + "'" : "'" + n.name + "'";
+}
+
+// Checks one literal against a parameter declaration; returns the error message, or "".
+std::string check_literal(const ParamDecl& p, const Literal& v) {
+  auto in_range = [&](double x) -> std::string {
+    if (p.range && (x < p.range->lo || x > p.range->hi)) {
+      Literal lo = Literal::of_number(p.range->lo, p.kind == ParamKind::Integer || std::floor(p.range->lo) == p.range->lo);
+      Literal hi = Literal::of_number(p.range->hi, p.kind == ParamKind::Integer || std::floor(p.range->hi) == p.range->hi);
+      return "value " + Literal::of_number(x, std::floor(x) == x).canonical() + " is out of range [" + lo.canonical() + ", " +
+             hi.canonical() + "]";
+    }
+    return "";
+  };
+  switch (p.kind) {
+    case ParamKind::Number:
+      if (v.kind != Literal::Kind::Number) return "type mismatch: expected number, found " + v.describe();
+      return in_range(v.number);
+    case ParamKind::Integer:
+      if (v.kind != Literal::Kind::Number || std::floor(v.number) != v.number)
+        return "type mismatch: expected integer, found " + v.describe();
+      return in_range(v.number);
+    case ParamKind::Bool:
+      if (v.kind != Literal::Kind::Bool) return "type mismatch: expected boolean, found " + v.describe();
+      return "";
+    case ParamKind::String:
+    case ParamKind::InputFile:
+    case ParamKind::OutputFile:
+      if (v.kind != Literal::Kind::String) return "type mismatch: expected " + describe(p.kind) + ", found " + v.describe();
+      if (!p.choices.empty() && std::find(p.choices.begin(), p.choices.end(), v.text) == p.choices.end()) {
+        std::string all;
+        for (const auto& c : p.choices) all += (all.empty() ? "" : ", ") + c;
+        std::string msg = "value \"" + v.text + "\" is not one of " + all;
+        const std::string hint = nearest(v.text, p.choices);
+        return hint.empty() ? msg : msg + "; did you mean '" + hint + "'?";
+      }
+      if (p.kind == ParamKind::OutputFile && v.text.empty()) return "an output path cannot be empty";
+      if (p.kind == ParamKind::InputFile && !p.optional_file && v.text.empty()) return "a file path cannot be empty";
+      return "";
+    case ParamKind::NumberList:
+      if (v.kind != Literal::Kind::List) return "type mismatch: expected list of numbers, found " + v.describe();
+      for (const auto& item : v.items) {
+        if (item.kind != Literal::Kind::Number) return "type mismatch: expected list of numbers, found " + item.describe() + " in the list";
+        if (std::string r = in_range(item.number); !r.empty()) return r;
+      }
+      return "";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::optional<Override> parse_override(const std::string& text, Diagnostics& diags) {
+  SourceFile src{"--set", text};
+  const size_t eq = text.find('=');
+  const size_t dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
+    diags.error(src, Loc{1, 1, static_cast<int>(text.size()), 0}, "expected name.param=value, found '" + text + "'");
+    return std::nullopt;
+  }
+  // The value is parsed on its own, with positions shifted so errors point into the whole text.
+  SourceFile value_src{"--set", std::string(eq + 1, ' ') + text.substr(eq + 1)};
+  if (eq + 1 == text.size()) {
+    diags.error(src, Loc{1, static_cast<int>(eq) + 1, 1, eq}, "no value after '=' in '" + text + "'");
+    return std::nullopt;
+  }
+  auto value = parse_value(value_src, diags);
+  if (!value) return std::nullopt;
+  Override o;
+  o.node = text.substr(0, dot);
+  o.param = text.substr(dot + 1, eq - dot - 1);
+  o.value = *value;
+  o.src = SourceFile{"--set", text};
+  return o;
+}
+
+std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<Override>& overrides,
+                                         Diagnostics& diags) {
+  const SourceFile& src = ast.src;
+  ResolvedGraph g;
+  g.path = src.path;
+  std::error_code ec;
+  g.dir = fs::absolute(fs::path(src.path).parent_path(), ec).lexically_normal().string();
+  g.src = src;
+
+  if (!ast.format) {
+    diags.error(src, Loc{1, 1, 1, 0}, "the graph file must start with the version line 'format = 1'");
+  } else if (*ast.format != 1) {
+    diags.error(src, ast.format_loc, "unsupported graph format " + Literal::of_number(*ast.format, true).canonical(),
+                "this scaffold reads format 1");
+  }
+
+  const auto& registry = Registry::global();
+  std::vector<std::string> type_names;
+  for (const auto* s : registry.all()) type_names.push_back(s->name());
+
+  // Pass 1: names and types, so that references can be resolved in any statement order.
+  std::vector<const Statement*> stmts;
+  for (const auto& st : ast.statements) {
+    ResolvedNode n;
+    n.bound = !st.name.empty();
+    n.name = n.bound ? st.name : st.call.type + "@" + std::to_string(st.call.type_loc.line);
+    n.loc = n.bound ? st.name_loc : st.call.type_loc;
+    n.schema = registry.find(st.call.type);
+    if (!n.schema)
+      diags.error(src, st.call.type_loc, "unknown node type '" + st.call.type + "'", did_you_mean(st.call.type, type_names));
+    if (g.by_name.count(n.name)) {
+      const auto& first = g.nodes[g.by_name[n.name]];
+      diags.error(src, n.loc, "duplicate name '" + n.name + "'",
+                  "it is first defined on line " + std::to_string(first.loc.line));
+      continue;
+    }
+    g.by_name[n.name] = static_cast<int>(g.nodes.size());
+    g.nodes.push_back(std::move(n));
+    stmts.push_back(&st);
+  }
+  std::vector<std::string> node_names;
+  for (const auto& n : g.nodes)
+    if (n.bound) node_names.push_back(n.name);
+
+  // Overrides replace (or add) one argument of a bound node.
+  struct Given {
+    std::string key;
+    Loc key_loc;
+    Expr value;
+    const SourceFile* src;
+  };
+  std::vector<std::vector<Given>> given(g.nodes.size());
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    for (const auto& a : stmts[i]->call.args) {
+      bool dup = false;
+      for (const auto& prev : given[i])
+        if (prev.key == a.key) dup = true;
+      if (dup) {
+        diags.error(src, a.key_loc, "argument '" + a.key + "' is given twice");
+        continue;
+      }
+      given[i].push_back({a.key, a.key_loc, a.value, &src});
+    }
+  for (const auto& o : overrides) {
+    const int idx = g.find(o.node);
+    if (idx < 0) {
+      diags.error(o.src, Loc{1, 1, static_cast<int>(o.node.size()), 0}, "--set names no node '" + o.node + "'",
+                  did_you_mean(o.node, node_names));
+      continue;
+    }
+    bool replaced = false;
+    for (auto& gv : given[idx])
+      if (gv.key == o.param) gv.value = o.value, gv.src = &o.src, replaced = true;
+    if (!replaced) given[idx].push_back({o.param, Loc{1, static_cast<int>(o.node.size()) + 2, static_cast<int>(o.param.size()), 0}, o.value, &o.src});
+  }
+
+  // Pass 2: arguments.
+  for (size_t i = 0; i < g.nodes.size(); ++i) {
+    ResolvedNode& n = g.nodes[i];
+    if (!n.schema) continue;
+    const NodeSchema& s = *n.schema;
+    n.sink = !n.bound || s.is_sink();
+    std::vector<std::string> arg_names;
+    for (const auto& p : s.inputs()) arg_names.push_back(p.name);
+    for (const auto& p : s.params()) arg_names.push_back(p.name);
+    std::set<std::string> seen;
+
+    for (const auto& a : given[i]) {
+      const SourceFile& asrc = *a.src;
+      seen.insert(a.key);
+      if (const PortDecl* in = s.find_input(a.key)) {
+        if (a.value.kind != Expr::Kind::Ref) {
+          diags.error(asrc, a.value.loc,
+                      node_label(n) + ": input '" + a.key + "': type mismatch: expected " + in->type +
+                          " (a reference to a node), found " + a.value.literal.describe());
+          continue;
+        }
+        const int up = g.find(a.value.ref_name);
+        if (up < 0 || !g.nodes[up].bound) {
+          diags.error(asrc, a.value.loc, node_label(n) + ": input '" + a.key + "' refers to unknown name '" + a.value.ref_name + "'",
+                      did_you_mean(a.value.ref_name, node_names));
+          continue;
+        }
+        const ResolvedNode& u = g.nodes[up];
+        if (!u.schema) continue;  // already reported
+        const auto& outs = u.schema->outputs();
+        const PortDecl* port = nullptr;
+        if (a.value.ref_port.empty()) {
+          if (outs.empty()) {
+            diags.error(asrc, a.value.loc, node_label(n) + ": input '" + a.key + "': '" + u.name + "' (" + u.schema->name() + ") has no outputs");
+            continue;
+          }
+          if (outs.size() > 1) {
+            std::string list;
+            for (const auto& o : outs) list += (list.empty() ? "" : ", ") + u.name + "." + o.name;
+            diags.error(asrc, a.value.loc, node_label(n) + ": input '" + a.key + "': '" + u.name + "' has several outputs",
+                        "name one: " + list);
+            continue;
+          }
+          port = &outs[0];
+        } else {
+          port = u.schema->find_output(a.value.ref_port);
+          if (!port) {
+            std::vector<std::string> names;
+            for (const auto& o : outs) names.push_back(o.name);
+            diags.error(asrc, a.value.loc, node_label(n) + ": '" + u.name + "' (" + u.schema->name() + ") has no output '" + a.value.ref_port + "'",
+                        did_you_mean(a.value.ref_port, names));
+            continue;
+          }
+        }
+        if (port->type != in->type) {
+          diags.error(asrc, a.value.loc,
+                      node_label(n) + ": input '" + a.key + "': type mismatch: expected " + in->type + ", found " + port->type +
+                          " (from '" + u.name + (a.value.ref_port.empty() ? "" : "." + a.value.ref_port) + "')");
+          continue;
+        }
+        n.inputs[a.key] = InputBinding{up, port->name};
+        n.arg_locs[a.key] = a.value.loc;
+      } else if (const ParamDecl* p = s.find_param(a.key)) {
+        if (a.value.kind == Expr::Kind::Ref) {
+          const int up = g.find(a.value.ref_name);
+          std::string found = up >= 0 && g.nodes[up].schema ? "a reference to '" + a.value.ref_name + "' (" + g.nodes[up].schema->name() + ")"
+                                                            : "the bare word '" + a.value.ref_name + "'";
+          std::string hint = p->kind == ParamKind::String || p->kind == ParamKind::InputFile || p->kind == ParamKind::OutputFile
+                                 ? "write it in quotes: \"" + a.value.ref_name + "\""
+                                 : "";
+          diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': type mismatch: expected " + describe(p->kind) + ", found " + found, hint);
+          continue;
+        }
+        if (std::string err = check_literal(*p, a.value.literal); !err.empty()) {
+          diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
+          continue;
+        }
+        Literal v = a.value.literal;
+        if (p->kind == ParamKind::Integer) v.is_integer = true;
+        if (p->kind == ParamKind::Number) v.is_integer = false;
+        if ((p->kind == ParamKind::InputFile || p->kind == ParamKind::OutputFile) && !v.text.empty()) {
+          fs::path path(v.text);
+          if (path.is_relative()) path = fs::path(g.dir) / path;
+          v.text = path.lexically_normal().string();
+        }
+        n.params[a.key] = v;
+        n.arg_locs[a.key] = a.value.loc;
+      } else {
+        diags.error(asrc, a.key_loc, node_label(n) + ": parameter '" + a.key + "' does not exist", did_you_mean(a.key, arg_names));
+      }
+    }
+    for (const auto& in : s.inputs())
+      if (!in.optional && !seen.count(in.name))
+        diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": missing required input '" + in.name + "' (" + in.type + ")");
+    for (const auto& p : s.params()) {
+      if (seen.count(p.name)) continue;
+      if (!p.default_value) {
+        diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": missing required parameter '" + p.name + "' (" + describe(p.kind) + ")");
+        continue;
+      }
+      n.params[p.name] = *p.default_value;
+    }
+  }
+
+  // Cycles: a depth-first walk over input edges; a back edge closes a cycle.
+  std::vector<int> color(g.nodes.size(), 0);
+  std::vector<int> stack;
+  std::set<std::set<int>> reported;
+  std::function<void(int)> visit = [&](int v) {
+    color[v] = 1;
+    stack.push_back(v);
+    for (const auto& [_, b] : g.nodes[v].inputs) {
+      if (color[b.node] == 1) {
+        auto it = std::find(stack.begin(), stack.end(), b.node);
+        std::vector<int> cyc(it, stack.end());
+        std::set<int> key(cyc.begin(), cyc.end());
+        if (reported.insert(key).second) {
+          // Printed in data-flow direction: each node feeds the next.
+          std::string path = g.nodes[b.node].name;
+          for (auto r = cyc.rbegin(); r != cyc.rend(); ++r) path += " -> " + g.nodes[*r].name;
+          diags.error(src, g.nodes[b.node].loc, "cycle: " + path, "a node cannot depend on its own output");
+        }
+      } else if (color[b.node] == 0) {
+        visit(b.node);
+      }
+    }
+    stack.pop_back();
+    color[v] = 2;
+  };
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    if (color[i] == 0) visit(static_cast<int>(i));
+
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    if (g.nodes[i].sink) g.sinks.push_back(static_cast<int>(i));
+  if (diags.has_errors()) return std::nullopt;
+  return g;
+}
+
+std::optional<ResolvedGraph> load_graph(const std::string& path, const std::vector<Override>& overrides,
+                                        Diagnostics& diags) {
+  SourceFile src{path, ""};
+  try {
+    src.text = read_file(path);
+  } catch (const std::exception& e) {
+    diags.error(src, Loc{}, e.what());
+    return std::nullopt;
+  }
+  GraphAst ast = parse_graph(src, diags);
+  auto g = check_graph(ast, overrides, diags);
+  if (diags.has_errors()) return std::nullopt;
+  return g;
+}
+
+std::vector<int> topological_order(const ResolvedGraph& g) {
+  std::vector<int> order, state(g.nodes.size(), 0);
+  std::function<void(int)> visit = [&](int v) {
+    if (state[v]) return;
+    state[v] = 1;
+    for (const auto& [_, b] : g.nodes[v].inputs) visit(b.node);
+    order.push_back(v);
+  };
+  for (size_t i = 0; i < g.nodes.size(); ++i) visit(static_cast<int>(i));
+  return order;
+}
+
+}  // namespace scaffold::graph

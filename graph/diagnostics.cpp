@@ -1,0 +1,85 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+#include "graph/diagnostics.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace scaffold::graph {
+
+std::string SourceFile::line(int n) const {
+  int cur = 1;
+  size_t start = 0;
+  while (cur < n) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) return "";
+    start = nl + 1;
+    ++cur;
+  }
+  size_t end = text.find('\n', start);
+  return text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+std::string Diagnostic::format() const {
+  std::string s = file;
+  if (loc.line > 0) s += ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col);
+  s += severity == Severity::Error ? ": error: " : ": warning: ";
+  s += message;
+  if (!hint.empty()) s += "; " + hint;
+  s += "\n";
+  if (loc.line > 0 && !quoted.empty()) {
+    s += "    " + quoted + "\n    ";
+    // Keep tabs so the caret lines up under tab-indented text.
+    for (int i = 1; i < loc.col && i - 1 < static_cast<int>(quoted.size()); ++i)
+      s += quoted[i - 1] == '\t' ? '\t' : ' ';
+    s += "^";
+    for (int i = 1; i < loc.length; ++i) s += "~";
+    s += "\n";
+  }
+  return s;
+}
+
+void Diagnostics::error(const SourceFile& src, Loc loc, std::string message, std::string hint) {
+  items_.push_back({Diagnostic::Severity::Error, src.path, loc, std::move(message),
+                    loc.line > 0 ? src.line(loc.line) : "", std::move(hint)});
+}
+void Diagnostics::warning(const SourceFile& src, Loc loc, std::string message, std::string hint) {
+  items_.push_back({Diagnostic::Severity::Warning, src.path, loc, std::move(message),
+                    loc.line > 0 ? src.line(loc.line) : "", std::move(hint)});
+}
+bool Diagnostics::has_errors() const {
+  return std::any_of(items_.begin(), items_.end(),
+                     [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::Error; });
+}
+std::string Diagnostics::format() const {
+  std::string s;
+  for (const auto& d : items_) s += d.format();
+  return s;
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int sub = std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1;
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& c : candidates) {
+    const int d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  // A typo changes a few characters: allow up to a third of the word, at least 2.
+  const int limit = std::max(2, static_cast<int>(word.size()) / 3);
+  return best_d <= limit ? best : "";
+}
+
+}  // namespace scaffold::graph

@@ -1,0 +1,52 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+// Diagnostics that point into the user's file: `file:line:col: error: message`, the line quoted
+// with a caret under the culprit, and a hint when there is one (ninja's lexer, Bazel's BUILD).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace scaffold::graph {
+
+struct SourceFile {
+  std::string path;  // as shown to the user
+  std::string text;
+  std::string line(int n) const;  // 1-based, without the newline
+};
+
+struct Loc {
+  int line = 0, col = 0;  // 1-based; 0 = no position
+  int length = 1;         // characters to underline
+  size_t offset = 0;      // byte offset into the text
+};
+
+struct Diagnostic {
+  enum class Severity { Error, Warning };
+  Severity severity = Severity::Error;
+  std::string file;
+  Loc loc;
+  std::string message;
+  std::string quoted;  // the source line, if known
+  std::string hint;    // "did you mean 'depth'?", shown after the message
+  std::string format() const;
+};
+
+class Diagnostics {
+ public:
+  void error(const SourceFile& src, Loc loc, std::string message, std::string hint = "");
+  void warning(const SourceFile& src, Loc loc, std::string message, std::string hint = "");
+  void add(Diagnostic d) { items_.push_back(std::move(d)); }
+  bool has_errors() const;
+  const std::vector<Diagnostic>& items() const { return items_; }
+  std::string format() const;
+
+ private:
+  std::vector<Diagnostic> items_;
+};
+
+// Levenshtein distance, for did-you-mean hints.
+int edit_distance(const std::string& a, const std::string& b);
+// The candidate nearest to `word`, or "" if none is close enough to be a plausible typo.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace scaffold::graph

@@ -1,0 +1,467 @@
+// scaffold — graph engine. SPDX-License-Identifier: MIT
+#include "graph/evaluator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace scaffold::graph {
+
+namespace {
+
+// What a sink's cache entry holds: the files it wrote and their content hashes, so that a rerun
+// can tell whether the outputs on disk are still the ones it produced.
+struct WrittenFiles : Value {
+  static constexpr std::string_view kTypeName = "WrittenFiles";
+  std::vector<std::pair<std::string, std::string>> files;  // path, content hash
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(Writer& w) const override {
+    w.u64(files.size());
+    for (const auto& [p, h] : files) w.str(p), w.str(h);
+  }
+  static std::shared_ptr<const WrittenFiles> deserialize(Reader& r) {
+    auto v = std::make_shared<WrittenFiles>();
+    const uint64_t n = r.u64();
+    for (uint64_t i = 0; i < n; ++i) {
+      std::string p = r.str();
+      v->files.emplace_back(std::move(p), r.str());
+    }
+    return v;
+  }
+};
+const bool kWrittenFilesRegistered = register_value_type_of<WrittenFiles>("files a sink wrote (engine-internal)");
+constexpr const char* kFilesPort = "_files";
+
+class EvalContext : public NodeContext {
+ public:
+  EvalContext(const ResolvedNode& node, std::map<std::string, ValuePtr> inputs)
+      : node_(node), inputs_(std::move(inputs)) {}
+  void warn(const std::string& message) override { warnings.push_back(message); }
+  std::map<std::string, ValuePtr> outputs;
+  std::vector<std::pair<std::string, std::string>> written;
+  std::vector<std::string> warnings;
+
+ protected:
+  ValuePtr input_value(const std::string& name) const override {
+    if (!node_.schema->find_input(name)) throw std::logic_error(node_.schema->name() + " reads undeclared input '" + name + "'");
+    auto it = inputs_.find(name);
+    return it == inputs_.end() ? nullptr : it->second;
+  }
+  const Literal& param_value(const std::string& name) const override {
+    auto it = node_.params.find(name);
+    if (it == node_.params.end()) throw std::logic_error(node_.schema->name() + " reads undeclared parameter '" + name + "'");
+    return it->second;
+  }
+  void put_output(const std::string& name, ValuePtr value) override {
+    const PortDecl* port = node_.schema->find_output(name);
+    if (!port) throw std::logic_error(node_.schema->name() + " sets undeclared output '" + name + "'");
+    if (!value || value->type_name() != port->type)
+      throw std::logic_error(node_.schema->name() + " output '" + name + "' is not a " + port->type);
+    outputs[name] = std::move(value);
+  }
+  void record_written(const std::string& path, const std::string& hash) override { written.emplace_back(path, hash); }
+
+ private:
+  const ResolvedNode& node_;
+  std::map<std::string, ValuePtr> inputs_;
+};
+
+// One preimage line per fact, sorted within each kind so that argument order does not matter.
+std::string make_preimage(const ResolvedGraph& g, int n, const std::vector<std::string>& keys, Cache& cache,
+                          std::string& file_problem) {
+  const ResolvedNode& node = g.nodes[n];
+  std::ostringstream p;
+  p << "scaffold-key 1\n";
+  p << "tool " << tool_version() << "\n";
+  p << "format 1\n";
+  p << "node " << node.schema->name() << " v" << node.schema->version() << "\n";
+  for (const auto& [name, value] : node.params) p << "param " << name << " = " << value.canonical() << "\n";
+  for (const auto& decl : node.schema->params()) {
+    if (decl.kind != ParamKind::InputFile) continue;
+    const std::string& path = node.params.at(decl.name).text;
+    if (path.empty()) continue;
+    std::string hash;
+    try {
+      hash = cache.file_hash(path);
+    } catch (const std::exception& e) {
+      hash = "unreadable";
+      file_problem = e.what();
+    }
+    p << "file " << decl.name << " " << hash << "\n";
+  }
+  for (const auto& [name, b] : node.inputs) p << "input " << name << " <- " << b.port << " " << keys[b.node] << "\n";
+  return p.str();
+}
+
+// Says what differs between the last run's preimage and this one, as --explain prints it.
+std::string explain_change(const std::optional<std::string>& before, const std::string& now) {
+  if (!before) return "no earlier run recorded";
+  auto split = [](const std::string& s) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(s);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string kind, name;
+      ls >> kind;
+      if (kind == "param" || kind == "file" || kind == "input") ls >> name;
+      std::string rest;
+      std::getline(ls, rest);
+      m[kind + " " + name] = rest;
+    }
+    return m;
+  };
+  const auto a = split(*before), b = split(now);
+  std::vector<std::string> reasons;
+  auto trim = [](std::string s) {
+    s.erase(0, s.find_first_not_of(" ="));
+    return s;
+  };
+  for (const auto& [k, v] : b) {
+    auto it = a.find(k);
+    const std::string kind = k.substr(0, k.find(' '));
+    const std::string name = k.substr(k.find(' ') + 1);
+    if (it == a.end()) {
+      if (kind == "param" || kind == "file" || kind == "input") reasons.push_back(kind + " " + name + " added");
+      continue;
+    }
+    if (it->second == v) continue;
+    if (kind == "node") reasons.push_back(trim(it->second) + " -> " + trim(v));
+    else if (kind == "tool") reasons.push_back("tool version" + it->second + " ->" + v);
+    else if (kind == "param") reasons.push_back("param " + name + " changed (" + trim(it->second) + " -> " + trim(v) + ")");
+    else if (kind == "file") reasons.push_back("file " + name + " content changed");
+    else if (kind == "input") reasons.push_back("input " + name + " changed");
+    else reasons.push_back(kind + " changed");
+  }
+  for (const auto& [k, v] : a)
+    if (!b.count(k)) reasons.push_back(k + " removed");
+  if (reasons.empty()) return "no cached result";
+  std::string s;
+  for (const auto& r : reasons) s += (s.empty() ? "" : ", ") + r;
+  return s;
+}
+
+std::string where(const ResolvedGraph& g, const ResolvedNode& n) {
+  return g.path + ":" + std::to_string(n.loc.line) + ":" + std::to_string(n.loc.col);
+}
+
+}  // namespace
+
+std::string tool_version() { return SCAFFOLD_VERSION; }
+
+const NodeReport* RunResult::report(const std::string& name) const {
+  for (const auto& r : reports)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+ValuePtr RunResult::value(const std::string& node, const std::string& port) const {
+  auto it = values.find(node);
+  if (it == values.end() || it->second.empty()) return nullptr;
+  if (port.empty()) return it->second.begin()->second;
+  auto p = it->second.find(port);
+  return p == it->second.end() ? nullptr : p->second;
+}
+
+std::vector<int> needed_nodes(const ResolvedGraph& g, const std::vector<std::string>& targets) {
+  std::vector<int> roots;
+  if (targets.empty()) {
+    roots = g.sinks;
+  } else {
+    for (const auto& t : targets) {
+      const int i = g.find(t);
+      if (i < 0) throw std::invalid_argument("no node named '" + t + "' in " + g.path);
+      roots.push_back(i);
+    }
+  }
+  std::vector<bool> need(g.nodes.size(), false);
+  std::vector<int> stack = roots;
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    if (need[v]) continue;
+    need[v] = true;
+    for (const auto& [_, b] : g.nodes[v].inputs) stack.push_back(b.node);
+  }
+  std::vector<int> order;
+  for (int v : topological_order(g))
+    if (need[v]) order.push_back(v);
+  return order;
+}
+
+RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  RunResult result;
+  const std::vector<int> order = needed_nodes(g, opt.targets);
+  const size_t N = g.nodes.size();
+  std::set<int> targets;
+  if (opt.targets.empty()) targets.insert(g.sinks.begin(), g.sinks.end());
+  else
+    for (const auto& t : opt.targets) targets.insert(g.find(t));
+
+  // Phase 1: keys, upstream first.
+  std::vector<std::string> keys(N), preimages(N), file_problems(N);
+  for (int v : order) {
+    preimages[v] = make_preimage(g, v, keys, cache, file_problems[v]);
+    keys[v] = hash_hex(preimages[v]);
+    result.keys[g.nodes[v].name] = keys[v];
+  }
+
+  // Phase 2: what is already cached. A sink is cached only if the files it wrote are still there
+  // with the content it wrote.
+  enum class State { Waiting, Hit, Loading, Computing, Ready, Failed, Skipped };
+  std::vector<State> state(N, State::Waiting);
+  std::vector<NodeReport> reports(N);
+  std::vector<std::map<std::string, ValuePtr>> values(N);
+  std::vector<bool> hit(N, false), wanted(N, false), value_needed(N, false);
+  std::vector<std::string> reason(N);
+  for (int v : order) {
+    const ResolvedNode& node = g.nodes[v];
+    reports[v].name = node.name;
+    ProbeResult pr = file_problems[v].empty() ? cache.probe(keys[v], preimages[v]) : ProbeResult{};
+    if (pr.hit && node.schema->is_sink()) {
+      std::string problem;
+      auto outs = cache.load(keys[v], preimages[v], &problem);
+      bool intact = outs.has_value();
+      if (outs)
+        for (const auto& o : *outs)
+          if (auto wf = std::dynamic_pointer_cast<const WrittenFiles>(o.value))
+            for (const auto& [path, h] : wf->files) {
+              std::string now;
+              try {
+                now = cache.file_hash(path);
+              } catch (const std::exception&) {
+              }
+              if (now != h) {
+                intact = false;
+                reason[v] = "output " + path + (now.empty() ? " is missing" : " was changed by someone else");
+              }
+            }
+      if (!outs) reason[v] = problem;
+      pr.hit = intact;
+    }
+    hit[v] = pr.hit;
+    reports[v].warnings = pr.warnings;
+    if (!pr.hit && reason[v].empty())
+      reason[v] = !pr.problem.empty() ? pr.problem : explain_change(cache.previous_preimage(g.path + "\n" + node.name), preimages[v]);
+  }
+
+  // Phase 3: schedule. The coordinator (this thread) owns all state; workers only run tasks.
+  std::mutex mu;
+  std::condition_variable cv_task, cv_done;
+  std::deque<std::function<void()>> tasks;
+  std::deque<std::function<void()>> completions;  // run by the coordinator
+  int running = 0;
+  bool stop = false;
+  std::vector<std::thread> workers;
+  const int jobs = std::max(1, opt.jobs);
+  for (int i = 0; i < jobs; ++i)
+    workers.emplace_back([&] {
+      for (;;) {
+        std::function<void()> task;
+        {
+          std::unique_lock lock(mu);
+          cv_task.wait(lock, [&] { return stop || !tasks.empty(); });
+          if (stop && tasks.empty()) return;
+          task = std::move(tasks.front());
+          tasks.pop_front();
+        }
+        task();
+      }
+    });
+  auto post = [&](std::function<void()> work, std::function<void()> done) {
+    std::lock_guard lock(mu);
+    ++running;
+    tasks.push_back([&, work = std::move(work), done = std::move(done)]() mutable {
+      work();
+      std::lock_guard l(mu);
+      completions.push_back(std::move(done));
+      cv_done.notify_one();
+    });
+    cv_task.notify_one();
+  };
+
+  size_t total_compute = 0, done_compute = 0;
+  auto show_progress = [&](const std::string& what) {
+    if (opt.progress && opt.log)
+      *opt.log << "\r\033[K[" << done_compute << "/" << total_compute << "] " << what << std::flush;
+  };
+
+  std::function<void(int)> need_value, need_compute, try_start;
+  std::vector<bool> compute_requested(N, false);
+  std::vector<std::vector<int>> consumers(N);  // nodes waiting on this one's value
+
+  auto start_compute = [&](int v) {
+    state[v] = State::Computing;
+    const ResolvedNode& node = g.nodes[v];
+    std::map<std::string, ValuePtr> ins;
+    for (const auto& [name, b] : node.inputs) ins[name] = values[b.node].at(b.port);
+    show_progress("running " + node.name + " (" + node.schema->name() + ")");
+    auto ctx = std::make_shared<EvalContext>(node, std::move(ins));
+    auto error = std::make_shared<std::string>();
+    auto ms = std::make_shared<double>(0);
+    post(
+        [&, ctx, error, ms, v] {
+          const auto t0 = Clock::now();
+          try {
+            if (!file_problems[v].empty()) throw std::runtime_error(file_problems[v]);
+            g.nodes[v].schema->fn()(*ctx);
+            for (const auto& out : g.nodes[v].schema->outputs())
+              if (!ctx->outputs.count(out.name)) throw std::logic_error("produced no '" + out.name + "' output");
+          } catch (const std::exception& e) {
+            *error = e.what();
+          }
+          *ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+          if (error->empty()) {  // only successful results are cached
+            std::vector<CachedOutput> outs;
+            for (const auto& [port, val] : ctx->outputs) outs.push_back({port, val});
+            if (g.nodes[v].schema->is_sink()) {
+              auto wf = std::make_shared<WrittenFiles>();
+              wf->files = ctx->written;
+              outs.push_back({kFilesPort, wf});
+            }
+            cache.store(keys[v], preimages[v], outs, ctx->warnings);
+            cache.remember_preimage(g.path + "\n" + g.nodes[v].name, preimages[v]);
+          }
+        },
+        [&, ctx, error, ms, v] {
+          ++done_compute;
+          reports[v].ms = *ms;
+          reports[v].warnings = ctx->warnings;
+          if (error->empty()) {
+            state[v] = State::Ready;
+            values[v] = ctx->outputs;
+            reports[v].status = NodeReport::Status::Computed;
+            reports[v].reason = reason[v];
+          } else {
+            state[v] = State::Failed;
+            reports[v].status = NodeReport::Status::Failed;
+            reports[v].reason = *error;
+          }
+          for (int c : consumers[v]) try_start(c);
+        });
+  };
+
+  try_start = [&](int v) {
+    if (state[v] != State::Waiting || !compute_requested[v]) return;
+    for (const auto& [_, b] : g.nodes[v].inputs) {
+      if (state[b.node] == State::Failed || state[b.node] == State::Skipped) {
+        state[v] = State::Skipped;
+        reports[v].status = NodeReport::Status::Skipped;
+        reports[v].reason = "upstream '" + g.nodes[b.node].name + "' " + (state[b.node] == State::Failed ? "failed" : "was skipped");
+        for (int c : consumers[v]) try_start(c);
+        return;
+      }
+      if (state[b.node] != State::Ready) return;
+    }
+    start_compute(v);
+  };
+
+  need_compute = [&](int v) {
+    if (compute_requested[v]) return;
+    compute_requested[v] = true;
+    ++total_compute;
+    for (const auto& [_, b] : g.nodes[v].inputs) {
+      consumers[b.node].push_back(v);
+      need_value(b.node);
+    }
+    try_start(v);
+  };
+
+  need_value = [&](int v) {
+    if (value_needed[v]) return;
+    value_needed[v] = true;
+    if (!hit[v]) return need_compute(v);
+    state[v] = State::Loading;
+    auto outs = std::make_shared<std::optional<std::vector<CachedOutput>>>();
+    auto problem = std::make_shared<std::string>();
+    post([&, outs, problem, v] { *outs = cache.load(keys[v], preimages[v], problem.get()); },
+         [&, outs, problem, v] {
+           if (*outs) {
+             for (auto& o : **outs) values[v][o.port] = o.value;
+             state[v] = State::Ready;
+             for (int c : consumers[v]) try_start(c);
+           } else {  // corrupt or vanished: recompute, never trust it
+             hit[v] = false;
+             state[v] = State::Waiting;
+             reason[v] = *problem;
+             need_compute(v);
+           }
+         });
+  };
+
+  for (int v : order)
+    if (targets.count(v)) {
+      wanted[v] = true;
+      if (!hit[v]) need_compute(v);
+    }
+
+  // Drain: run completions until no task is in flight.
+  for (;;) {
+    std::function<void()> done;
+    {
+      std::unique_lock lock(mu);
+      if (running == 0 && completions.empty()) break;
+      cv_done.wait(lock, [&] { return !completions.empty(); });
+      done = std::move(completions.front());
+      completions.pop_front();
+      --running;
+    }
+    done();
+  }
+  {
+    std::lock_guard lock(mu);
+    stop = true;
+  }
+  cv_task.notify_all();
+  for (auto& w : workers) w.join();
+  if (opt.progress && opt.log) *opt.log << "\r\033[K" << std::flush;
+  cache.trim();
+
+  // Report, in topological order.
+  for (int v : order) {
+    NodeReport& r = reports[v];
+    const ResolvedNode& node = g.nodes[v];
+    if (state[v] == State::Waiting && compute_requested[v]) {  // never started: an input never came
+      r.status = NodeReport::Status::Skipped;
+      if (r.reason.empty()) r.reason = "an input was not available";
+    }
+    if (r.status == NodeReport::Status::Failed) result.ok = false;
+    if (r.status == NodeReport::Status::Skipped) result.ok = false;
+    if (!r.warnings.empty()) result.warned = true;
+    if (opt.log) {
+      for (const auto& w : r.warnings)
+        *opt.log << where(g, node) << ": warning: " << node.schema->name() << " '" << node.name << "': " << w << "\n";
+      if (r.status == NodeReport::Status::Failed)
+        *opt.log << where(g, node) << ": error: " << node.schema->name() << " '" << node.name << "' failed: " << r.reason << "\n"
+                 << "    " << g.src.line(node.loc.line) << "\n";
+    }
+    if (state[v] == State::Ready) result.values[node.name] = values[v];
+  }
+  if (opt.strict && result.warned) result.ok = false;
+  if (opt.explain && opt.log) {
+    for (int v : order) {
+      const NodeReport& r = reports[v];
+      char ms[32];
+      std::snprintf(ms, sizeof ms, "%.1f ms", r.ms);
+      switch (r.status) {
+        case NodeReport::Status::Cached:
+          *opt.log << r.name << ": cached" << (state[v] == State::Ready ? " (loaded)" : "") << "\n";
+          break;
+        case NodeReport::Status::Computed: *opt.log << r.name << ": " << r.reason << " (" << ms << ")\n"; break;
+        case NodeReport::Status::Failed: *opt.log << r.name << ": failed (" << ms << ")\n"; break;
+        case NodeReport::Status::Skipped: *opt.log << r.name << ": skipped: " << r.reason << "\n"; break;
+      }
+    }
+  }
+  for (int v : order) result.reports.push_back(reports[v]);
+  return result;
+}
+
+}  // namespace scaffold::graph
