@@ -1,0 +1,32 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// LoadMesh: a mesh file into canonical space (+Y up, facing +Z).
+#include "graph/schema.h"
+#include "nodes/mesh/mesh_io.h"
+
+namespace scaffold {
+namespace {
+
+const graph::NodeSchema& load_mesh_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("LoadMesh", 1,
+                        "Load a mesh (glTF, OBJ, PLY, OFF, STL, FBX, Collada, .X, .blend, IQM, MD2, ...) "
+                        "into +Y-up, +Z-facing space, skinned meshes at their rest pose")
+          .input_file("path", "the mesh file")
+          .choice("up", "+y", {"+x", "-x", "+y", "-y", "+z", "-z"}, "the file's up axis")
+          .choice("forward", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}, "the way the character faces in the file")
+          .output("mesh", "Mesh", "the mesh, several meshes in the file merged into one")
+          .compute([](graph::NodeContext& ctx) {
+            LoadOptions opt{ctx.string("up"), ctx.string("forward")};
+            try {
+              axis_conversion(opt.up, opt.forward);
+            } catch (const std::invalid_argument& e) {
+              throw graph::NodeError(e.what());
+            }
+            ctx.set_output("mesh", load_mesh(ctx.input_file("path"), opt));
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(load_mesh_schema);
+
+}  // namespace
+}  // namespace scaffold

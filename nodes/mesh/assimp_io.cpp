@@ -1,0 +1,177 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// Everything Assimp reads (FBX, Collada .dae/.zae, .X, .blend, IQM, MD2, 3DS, ...), keeping the
+// skeleton and its weights. The one translation unit that includes Assimp.
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include "nodes/mesh/mesh_io.h"
+
+namespace scaffold::detail {
+namespace {
+
+glm::mat4 to_glm(const aiMatrix4x4& m) {
+  // Assimp's matrices are row-major; glm's are column-major.
+  return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
+}
+
+}  // namespace
+
+Mesh load_assimp(const std::string& path) {
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
+  const aiScene* scene = importer.ReadFile(path, flags);
+  if (!scene || !scene->mRootNode) throw std::runtime_error(path + ": cannot read: " + importer.GetErrorString());
+
+  // Node world transforms, and every node by name (bones refer to nodes by name).
+  std::map<const aiNode*, glm::mat4> world;
+  std::map<std::string, const aiNode*> by_name;
+  std::vector<std::pair<const aiNode*, glm::mat4>> mesh_nodes;
+  std::function<void(const aiNode*, const glm::mat4&)> walk = [&](const aiNode* n, const glm::mat4& up) {
+    const glm::mat4 w = up * to_glm(n->mTransformation);
+    world[n] = w;
+    by_name.emplace(n->mName.C_Str(), n);
+    if (n->mNumMeshes) mesh_nodes.emplace_back(n, w);
+    for (unsigned c = 0; c < n->mNumChildren; ++c) walk(n->mChildren[c], w);
+  };
+  walk(scene->mRootNode, glm::mat4(1));
+
+  Mesh out;
+  out.source = path;
+  Skin skin;
+  std::map<const aiNode*, int> joint_of;
+  uint32_t component = 0;
+  bool any_bones = false;
+
+  for (const auto& [node, node_world] : mesh_nodes) {
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+      if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+      const size_t base = out.positions.size();
+      // Per vertex: the rest-pose matrix (a weighted sum of bone world x offset) and its weights.
+      std::vector<glm::mat4> mats(m->mNumVertices, glm::mat4(0));
+      std::vector<float> total(m->mNumVertices, 0);
+      std::vector<std::vector<std::pair<int, float>>> bind(m->mNumVertices);
+      for (unsigned b = 0; b < m->mNumBones; ++b) {
+        const aiBone* bone = m->mBones[b];
+        auto it = by_name.find(bone->mName.C_Str());
+        if (it == by_name.end()) throw std::runtime_error(path + ": bone '" + std::string(bone->mName.C_Str()) + "' has no node");
+        any_bones = true;
+        auto [jt, fresh] = joint_of.emplace(it->second, static_cast<int>(skin.joint_names.size()));
+        if (fresh) {
+          skin.joint_names.push_back(bone->mName.C_Str());
+          skin.rest_world.push_back(world[it->second]);
+          skin.parents.push_back(-1);
+        }
+        const glm::mat4 skin_mat = world[it->second] * to_glm(bone->mOffsetMatrix);
+        for (unsigned w = 0; w < bone->mNumWeights; ++w) {
+          const aiVertexWeight& vw = bone->mWeights[w];
+          if (vw.mVertexId >= m->mNumVertices || !(vw.mWeight > 0)) continue;
+          mats[vw.mVertexId] += vw.mWeight * skin_mat;
+          total[vw.mVertexId] += vw.mWeight;
+          bind[vw.mVertexId].emplace_back(jt->second, vw.mWeight);
+        }
+      }
+      for (unsigned v = 0; v < m->mNumVertices; ++v) {
+        const glm::mat4 mat = total[v] > 0 ? mats[v] / total[v] : node_world;
+        const aiVector3D& p = m->mVertices[v];
+        out.positions.push_back(glm::vec3(mat * glm::vec4(p.x, p.y, p.z, 1)));
+        if (m->mNormals) {
+          const aiVector3D& n = m->mNormals[v];
+          out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(mat)) * glm::vec4(n.x, n.y, n.z, 0)));
+        } else {
+          out.normals.push_back(glm::vec3(0));
+        }
+        out.uvs.push_back(m->mTextureCoords[0] ? glm::vec2(m->mTextureCoords[0][v].x, m->mTextureCoords[0][v].y) : glm::vec2(0));
+        out.components.push_back(component);
+        glm::u16vec4 j(0);
+        glm::vec4 w(0);
+        // LimitBoneWeights has kept at most four; renormalise them.
+        for (size_t i = 0; i < bind[v].size() && i < 4; ++i) j[i] = static_cast<uint16_t>(bind[v][i].first), w[i] = bind[v][i].second;
+        const float sum = w.x + w.y + w.z + w.w;
+        if (sum > 0) w /= sum;
+        skin.joints.push_back(j);
+        skin.weights.push_back(w);
+      }
+      for (unsigned f = 0; f < m->mNumFaces; ++f) {
+        const aiFace& face = m->mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        glm::uvec3 t(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+        if (t.x >= m->mNumVertices || t.y >= m->mNumVertices || t.z >= m->mNumVertices)
+          throw std::runtime_error(path + ": index out of range in mesh '" + std::string(m->mName.C_Str()) + "'");
+        out.triangles.push_back(t + glm::uvec3(base));
+      }
+      ++component;
+    }
+  }
+  if (any_bones) {
+    for (auto [node, joint] : joint_of)
+      for (const aiNode* p = node->mParent; p; p = p->mParent)
+        if (auto it = joint_of.find(p); it != joint_of.end()) {
+          skin.parents[joint] = it->second;
+          break;
+        }
+    out.skin = std::move(skin);
+  }
+  bool any_normal = false;
+  for (const auto& n : out.normals) any_normal |= glm::dot(n, n) > 0;
+  if (!any_normal) out.normals.clear();
+  if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
+  return out;
+}
+
+}  // namespace scaffold::detail
+
+#include <assimp/Exporter.hpp>
+
+namespace scaffold::detail {
+
+// OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
+// non-manifold meshes artists make. The skin is not written to these formats; glTF keeps it.
+std::string write_assimp(const Mesh& mesh, const std::string& format_id) {
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode("root");
+  scene->mRootNode->mNumMeshes = 1;
+  scene->mRootNode->mMeshes = new unsigned[1]{0};
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene->mNumMeshes = 1;
+  scene->mMeshes = new aiMesh*[1]{new aiMesh()};
+  aiMesh* m = scene->mMeshes[0];
+  m->mName = "mesh";
+  m->mMaterialIndex = 0;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  const unsigned n = static_cast<unsigned>(mesh.positions.size());
+  m->mNumVertices = n;
+  m->mVertices = new aiVector3D[n];
+  for (unsigned i = 0; i < n; ++i) m->mVertices[i] = aiVector3D(mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z);
+  if (mesh.normals.size() == n) {
+    m->mNormals = new aiVector3D[n];
+    for (unsigned i = 0; i < n; ++i) m->mNormals[i] = aiVector3D(mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z);
+  }
+  if (mesh.uvs.size() == n) {
+    m->mTextureCoords[0] = new aiVector3D[n];
+    m->mNumUVComponents[0] = 2;
+    // Files in these formats put the v origin at the bottom.
+    for (unsigned i = 0; i < n; ++i) m->mTextureCoords[0][i] = aiVector3D(mesh.uvs[i].x, 1.0f - mesh.uvs[i].y, 0);
+  }
+  m->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
+  m->mFaces = new aiFace[m->mNumFaces];
+  for (unsigned f = 0; f < m->mNumFaces; ++f) {
+    m->mFaces[f].mNumIndices = 3;
+    m->mFaces[f].mIndices = new unsigned[3]{mesh.triangles[f].x, mesh.triangles[f].y, mesh.triangles[f].z};
+  }
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), format_id);
+  if (!blob) throw std::runtime_error("cannot encode " + format_id + ": " + exporter.GetErrorString());
+  return std::string(static_cast<const char*>(blob->data), blob->size);
+}
+
+}  // namespace scaffold::detail

@@ -1,0 +1,423 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// glTF 2.0 in and out through tinygltf (its implementation is compiled into Debian's
+// libtinygltf; this is the one translation unit that includes its header).
+#include <tiny_gltf.h>
+
+#include <cstring>
+#include <functional>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/gtx/matrix_decompose.hpp>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "nodes/mesh/mesh_io.h"
+
+namespace scaffold::detail {
+namespace {
+
+glm::mat4 node_local(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::dmat4 m;
+    std::memcpy(glm::value_ptr(m), n.matrix.data(), sizeof(double) * 16);
+    return glm::mat4(m);
+  }
+  glm::mat4 t(1);
+  if (n.translation.size() == 3) t = glm::translate(t, glm::vec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    t *= glm::mat4_cast(glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
+  if (n.scale.size() == 3) t = glm::scale(t, glm::vec3(n.scale[0], n.scale[1], n.scale[2]));
+  return t;
+}
+
+// Reads an accessor as floats (normalised integers scaled) or as unsigned integers.
+class AccessorReader {
+ public:
+  AccessorReader(const tinygltf::Model& m, int index, const std::string& path, const char* what) : m_(m) {
+    if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw std::runtime_error(path + ": " + what + " accessor out of range");
+    a_ = &m.accessors[index];
+    if (a_->sparse.isSparse) throw std::runtime_error(path + ": sparse accessors are not supported (" + what + ")");
+    comps_ = tinygltf::GetNumComponentsInType(a_->type);
+    csize_ = tinygltf::GetComponentSizeInBytes(a_->componentType);
+    if (a_->bufferView < 0) {  // all zeros, per the spec
+      zeros_ = true;
+      return;
+    }
+    if (a_->bufferView >= static_cast<int>(m.bufferViews.size())) throw std::runtime_error(path + ": " + what + " buffer view out of range");
+    const auto& view = m.bufferViews[a_->bufferView];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) throw std::runtime_error(path + ": " + what + " buffer out of range");
+    const auto& buf = m.buffers[view.buffer].data;
+    stride_ = view.byteStride ? view.byteStride : comps_ * csize_;
+    base_ = view.byteOffset + a_->byteOffset;
+    const size_t need = a_->count == 0 ? 0 : base_ + stride_ * (a_->count - 1) + comps_ * csize_;
+    if (need > buf.size() || need > view.byteOffset + view.byteLength)
+      throw std::runtime_error(path + ": " + what + " accessor reaches past its buffer");
+    data_ = buf.data();
+  }
+  size_t count() const { return a_->count; }
+  int components() const { return comps_; }
+  double get(size_t i, int c) const {
+    if (zeros_) return 0;
+    const unsigned char* p = data_ + base_ + stride_ * i + c * csize_;
+    switch (a_->componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a_->normalized ? *p / 255.0 : *p;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v; std::memcpy(&v, p, 1); return a_->normalized ? std::max(v / 127.0, -1.0) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return a_->normalized ? v / 65535.0 : v; }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; std::memcpy(&v, p, 2); return a_->normalized ? std::max(v / 32767.0, -1.0) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+      default: return 0;
+    }
+  }
+
+ private:
+  const tinygltf::Model& m_;
+  const tinygltf::Accessor* a_ = nullptr;
+  const unsigned char* data_ = nullptr;
+  size_t stride_ = 0, base_ = 0;
+  int comps_ = 0, csize_ = 0;
+  bool zeros_ = false;
+};
+
+}  // namespace
+
+Mesh load_gltf(const std::string& path) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
+
+  // World transforms of every node, from each scene root (all scenes' roots if none is default).
+  std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));
+  std::vector<int> parent(model.nodes.size(), -1);
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    for (int c : model.nodes[i].children)
+      if (c >= 0 && c < static_cast<int>(model.nodes.size())) parent[c] = static_cast<int>(i);
+  std::vector<int> order;  // parents before children
+  std::vector<bool> placed(model.nodes.size(), false);
+  std::function<void(int, const glm::mat4&, int)> walk = [&](int n, const glm::mat4& up, int depth) {
+    if (depth > 256 || placed[n]) throw std::runtime_error(path + ": node hierarchy has a cycle");
+    placed[n] = true;
+    world[n] = up * node_local(model.nodes[n]);
+    order.push_back(n);
+    for (int c : model.nodes[n].children) walk(c, world[n], depth + 1);
+  };
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    if (parent[i] < 0) walk(static_cast<int>(i), glm::mat4(1), 0);
+
+  Mesh out;
+  out.source = path;
+  std::map<int, int> joint_of_node;  // glTF node -> our joint
+  Skin skin;
+  bool any_skin = false;
+  uint32_t component = 0;
+
+  for (int n : order) {
+    const auto& node = model.nodes[n];
+    if (node.mesh < 0) continue;
+    if (node.mesh >= static_cast<int>(model.meshes.size())) throw std::runtime_error(path + ": node refers to a missing mesh");
+    const tinygltf::Skin* gskin = node.skin >= 0 && node.skin < static_cast<int>(model.skins.size()) ? &model.skins[node.skin] : nullptr;
+    std::vector<glm::mat4> skin_mats;  // joint world * inverse bind
+    std::vector<int> local_to_joint;
+    if (gskin) {
+      any_skin = true;
+      std::vector<glm::mat4> ibm(gskin->joints.size(), glm::mat4(1));
+      if (gskin->inverseBindMatrices >= 0) {
+        AccessorReader r(model, gskin->inverseBindMatrices, path, "inverseBindMatrices");
+        for (size_t j = 0; j < ibm.size() && j < r.count(); ++j)
+          for (int k = 0; k < 16; ++k) ibm[j][k / 4][k % 4] = static_cast<float>(r.get(j, k));
+      }
+      for (size_t j = 0; j < gskin->joints.size(); ++j) {
+        const int jn = gskin->joints[j];
+        if (jn < 0 || jn >= static_cast<int>(model.nodes.size())) throw std::runtime_error(path + ": skin joint out of range");
+        skin_mats.push_back(world[jn] * ibm[j]);
+        auto [it, fresh] = joint_of_node.emplace(jn, static_cast<int>(skin.joint_names.size()));
+        if (fresh) {
+          skin.joint_names.push_back(model.nodes[jn].name.empty() ? "joint_" + std::to_string(jn) : model.nodes[jn].name);
+          skin.rest_world.push_back(world[jn]);
+          skin.parents.push_back(-1);
+        }
+        local_to_joint.push_back(it->second);
+      }
+    }
+    for (const auto& prim : model.meshes[node.mesh].primitives) {
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines carry no surface
+      auto pos_it = prim.attributes.find("POSITION");
+      if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
+      AccessorReader pos(model, pos_it->second, path, "POSITION");
+      const size_t base = out.positions.size(), count = pos.count();
+      std::unique_ptr<AccessorReader> nrm, uv, jts, wts;
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL");
+      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0");
+      if (gskin) {
+        if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0");
+        if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0");
+      }
+      for (auto* r : {nrm.get(), uv.get(), jts.get(), wts.get()})
+        if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
+      for (size_t i = 0; i < count; ++i) {
+        glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
+        glm::vec4 nv = nrm ? glm::vec4(nrm->get(i, 0), nrm->get(i, 1), nrm->get(i, 2), 0) : glm::vec4(0);
+        glm::mat4 m = world[n];
+        glm::u16vec4 jv(0);
+        glm::vec4 wv(0);
+        if (jts && wts) {
+          m = glm::mat4(0);
+          float total = 0;
+          for (int k = 0; k < 4; ++k) {
+            const float w = static_cast<float>(wts->get(i, k));
+            const auto lj = static_cast<size_t>(jts->get(i, k));
+            if (w <= 0) continue;
+            if (lj >= skin_mats.size()) throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
+            m += w * skin_mats[lj];
+            total += w;
+            jv[k] = static_cast<uint16_t>(local_to_joint[lj]);
+            wv[k] = w;
+          }
+          if (total <= 0) m = world[n], wv = glm::vec4(0);
+          else m /= total, wv /= total;
+        }
+        out.positions.push_back(glm::vec3(m * p));
+        out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(m)) * nv));
+        out.uvs.push_back(uv ? glm::vec2(uv->get(i, 0), uv->get(i, 1)) : glm::vec2(0));
+        out.components.push_back(component);
+        skin.joints.push_back(jv);
+        skin.weights.push_back(wv);
+      }
+      if (prim.indices >= 0) {
+        AccessorReader idx(model, prim.indices, path, "indices");
+        for (size_t i = 0; i + 2 < idx.count(); i += 3) {
+          glm::uvec3 t(idx.get(i, 0), idx.get(i + 1, 0), idx.get(i + 2, 0));
+          if (t.x >= count || t.y >= count || t.z >= count)
+            throw std::runtime_error(path + ": index out of range in mesh '" + model.meshes[node.mesh].name + "'");
+          out.triangles.push_back(t + glm::uvec3(base));
+        }
+      } else {
+        for (size_t i = 0; i + 2 < count; i += 3) out.triangles.push_back(glm::uvec3(base + i, base + i + 1, base + i + 2));
+      }
+      ++component;
+    }
+  }
+  if (any_skin) {
+    for (auto [node, joint] : joint_of_node)
+      for (int p = parent[node]; p >= 0; p = parent[p])
+        if (auto it = joint_of_node.find(p); it != joint_of_node.end()) {
+          skin.parents[joint] = it->second;
+          break;
+        }
+    out.skin = std::move(skin);
+  }
+  bool any_normal = false;
+  for (const auto& nv : out.normals) any_normal |= glm::dot(nv, nv) > 0;
+  if (!any_normal) out.normals.clear();
+  return out;
+}
+
+namespace {
+
+// Builds the binary buffer and its views and accessors as it goes.
+class GltfBuilder {
+ public:
+  explicit GltfBuilder(tinygltf::Model& m) : m_(m) {
+    m_.buffers.emplace_back();
+  }
+  // `stride` > sizeof(T) pads each element: glTF wants every vertex attribute element aligned
+  // to 4 bytes, so a scalar unsigned short (`_PART`) takes 4.
+  template <class T>
+  int add(const std::vector<T>& data, int component_type, int type, int target, bool minmax = false, size_t stride = sizeof(T)) {
+    auto& buf = m_.buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.size();
+    view.byteLength = data.size() * stride;
+    if (target) view.target = target;
+    if (stride != sizeof(T)) view.byteStride = stride;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+    if (stride == sizeof(T)) {
+      buf.insert(buf.end(), bytes, bytes + view.byteLength);
+    } else {
+      for (size_t i = 0; i < data.size(); ++i) {
+        buf.insert(buf.end(), bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
+        buf.insert(buf.end(), stride - sizeof(T), 0);
+      }
+    }
+    m_.bufferViews.push_back(view);
+    tinygltf::Accessor acc;
+    acc.bufferView = static_cast<int>(m_.bufferViews.size()) - 1;
+    acc.componentType = component_type;
+    acc.type = type;
+    acc.count = data.size();
+    if (minmax && !data.empty()) {
+      const int n = tinygltf::GetNumComponentsInType(type);
+      acc.minValues.assign(n, 1e300);
+      acc.maxValues.assign(n, -1e300);
+      for (const auto& v : data)
+        for (int k = 0; k < n; ++k) {
+          const double x = reinterpret_cast<const float*>(&v)[k];
+          acc.minValues[k] = std::min(acc.minValues[k], x);
+          acc.maxValues[k] = std::max(acc.maxValues[k], x);
+        }
+    }
+    m_.accessors.push_back(acc);
+    return static_cast<int>(m_.accessors.size()) - 1;
+  }
+
+ private:
+  tinygltf::Model& m_;
+};
+
+void set_trs(tinygltf::Node& node, const glm::mat4& local) {
+  glm::vec3 scale, translation, skew;
+  glm::vec4 perspective;
+  glm::quat rotation;
+  if (glm::decompose(local, scale, rotation, translation, skew, perspective)) {
+    const glm::mat4 back = glm::translate(glm::mat4(1), translation) * glm::mat4_cast(rotation) * glm::scale(glm::mat4(1), scale);
+    float err = 0;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) err = std::max(err, std::abs(back[c][r] - local[c][r]));
+    if (err < 1e-4f * std::max(1.0f, glm::length(translation))) {
+      rotation = glm::normalize(rotation);
+      if (glm::distance(translation, glm::vec3(0)) > 0) node.translation = {translation.x, translation.y, translation.z};
+      if (std::abs(rotation.w - 1) > 1e-7f) node.rotation = {rotation.x, rotation.y, rotation.z, rotation.w};
+      if (glm::distance(scale, glm::vec3(1)) > 1e-6f) node.scale = {scale.x, scale.y, scale.z};
+      return;
+    }
+  }
+  // Sheared: glTF allows a matrix only if it decomposes, so keep the closest TRS.
+  node.translation = {local[3][0], local[3][1], local[3][2]};
+}
+
+}  // namespace
+
+std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "scaffold " SCAFFOLD_VERSION;
+  GltfBuilder b(model);
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+
+  prim.attributes["POSITION"] = b.add(mesh.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  std::vector<glm::vec3> normals = mesh.normals;
+  if (normals.size() != mesh.positions.size()) {
+    Mesh tmp;
+    tmp.positions = mesh.positions;
+    tmp.triangles = mesh.triangles;
+    compute_normals(tmp);
+    normals = tmp.normals;
+  }
+  for (auto& n : normals) {  // the validator wants unit normals
+    const float l = glm::length(n);
+    n = l > 1e-12f && std::isfinite(l) ? n / l : glm::vec3(0, 1, 0);
+  }
+  prim.attributes["NORMAL"] = b.add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+  if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(mesh.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+
+  tinygltf::Value::Object mesh_extras;
+  if (parts) {
+    if (parts->labels.size() != mesh.positions.size())
+      throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " +
+                               std::to_string(mesh.positions.size()) + " vertices");
+    prim.attributes["_PART"] =
+        b.add(parts->labels, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ARRAY_BUFFER, false, 4);
+    tinygltf::Value::Array names;
+    for (const auto& n : parts->names) names.emplace_back(n);
+    mesh_extras["parts"] = tinygltf::Value(names);
+  }
+
+  tinygltf::Node mesh_node;
+  mesh_node.mesh = 0;
+  mesh_node.name = "mesh";
+  if (mesh.skin && mesh.skin->joint_count() > 0) {
+    const Skin& s = *mesh.skin;
+    // glTF requires weights that sum to 1 and no joint named twice with a weight; a vertex the
+    // skin left unbound goes to the first root joint, which at rest is the identity.
+    int first_root = 0;
+    for (size_t j = 0; j < s.joint_count(); ++j)
+      if (s.parents[j] < 0) { first_root = static_cast<int>(j); break; }
+    std::vector<glm::u16vec4> joints(s.joints.size());
+    std::vector<glm::vec4> weights(s.weights.size());
+    for (size_t v = 0; v < s.joints.size(); ++v) {
+      glm::u16vec4 j(0);
+      glm::vec4 w(0);
+      int k = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (s.weights[v][i] <= 0) continue;
+        int found = -1;
+        for (int q = 0; q < k; ++q) if (j[q] == s.joints[v][i]) found = q;
+        if (found >= 0) w[found] += s.weights[v][i];
+        else j[k] = s.joints[v][i], w[k] = s.weights[v][i], ++k;
+      }
+      const float total = w.x + w.y + w.z + w.w;
+      if (total <= 0) j = glm::u16vec4(first_root, 0, 0, 0), w = glm::vec4(1, 0, 0, 0);
+      else w /= total;
+      // Renormalise in float so the sum is as close to 1 as float allows.
+      w.x = 1.0f - (w.y + w.z + w.w);
+      joints[v] = j;
+      weights[v] = w;
+    }
+    prim.attributes["JOINTS_0"] = b.add(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+    prim.attributes["WEIGHTS_0"] = b.add(weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+
+    std::vector<glm::mat4> ibm;
+    for (const auto& m : s.rest_world) ibm.push_back(glm::inverse(m));
+    for (auto& m : ibm) m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;  // exactly affine, as the validator checks
+    tinygltf::Skin gskin;
+    gskin.inverseBindMatrices = b.add(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 0);
+    // Nodes: 0 the mesh, 1 a common skeleton root (glTF wants one), then the joints.
+    const int joint_base = 2;
+    tinygltf::Node root;
+    root.name = "skeleton";
+    for (size_t j = 0; j < s.joint_count(); ++j) {
+      tinygltf::Node jn;
+      jn.name = s.joint_names[j];
+      const glm::mat4 parent_world = s.parents[j] >= 0 ? s.rest_world[s.parents[j]] : glm::mat4(1);
+      set_trs(jn, glm::inverse(parent_world) * s.rest_world[j]);
+      gskin.joints.push_back(joint_base + static_cast<int>(j));
+      if (s.parents[j] < 0) root.children.push_back(joint_base + static_cast<int>(j));
+      model.nodes.push_back(jn);
+    }
+    for (size_t j = 0; j < s.joint_count(); ++j)
+      if (s.parents[j] >= 0) model.nodes[s.parents[j]].children.push_back(joint_base + static_cast<int>(j));
+    gskin.skeleton = 1;
+    gskin.name = "skin";
+    model.skins.push_back(gskin);
+    mesh_node.skin = 0;
+    model.nodes.insert(model.nodes.begin(), root);
+    model.nodes.insert(model.nodes.begin(), mesh_node);
+  } else {
+    model.nodes.push_back(mesh_node);
+  }
+
+  std::vector<uint32_t> indices;
+  indices.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) indices.insert(indices.end(), {t.x, t.y, t.z});
+  prim.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+
+  tinygltf::Mesh gmesh;
+  gmesh.name = "mesh";
+  gmesh.primitives.push_back(prim);
+  if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
+  model.meshes.push_back(gmesh);
+
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  if (mesh.skin && mesh.skin->joint_count() > 0) scene.nodes.push_back(1);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  model.buffers[0].name = "buffer";
+
+  tinygltf::TinyGLTF writer;
+  std::ostringstream out;
+  // (prettyPrint, writeBinary). The stream form embeds the buffer (a data URI in a .gltf)
+  // so that it is one file, written atomically.
+  if (!writer.WriteGltfSceneToStream(&model, out, !binary, binary)) throw std::runtime_error("glTF encoding failed");
+  return out.str();
+}
+
+}  // namespace scaffold::detail

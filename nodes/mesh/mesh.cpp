@@ -1,0 +1,139 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+#include "nodes/mesh/mesh.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace scaffold {
+
+namespace {
+const bool kMeshRegistered =
+    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, optional skin");
+const bool kPartsRegistered =
+    graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
+}  // namespace
+
+void Mesh::serialize(graph::Writer& w) const {
+  w.vec(positions);
+  w.vec(normals);
+  w.vec(uvs);
+  w.vec(triangles);
+  w.vec(components);
+  w.str(source);
+  w.u32(skin ? 1 : 0);
+  if (skin) {
+    w.strings(skin->joint_names);
+    w.vec(skin->parents);
+    w.vec(skin->rest_world);
+    w.vec(skin->joints);
+    w.vec(skin->weights);
+  }
+}
+
+std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
+  auto m = std::make_shared<Mesh>();
+  m->positions = r.vec<glm::vec3>();
+  m->normals = r.vec<glm::vec3>();
+  m->uvs = r.vec<glm::vec2>();
+  m->triangles = r.vec<glm::uvec3>();
+  m->components = r.vec<uint32_t>();
+  m->source = r.str();
+  if (r.u32()) {
+    Skin s;
+    s.joint_names = r.strings();
+    s.parents = r.vec<int>();
+    s.rest_world = r.vec<glm::mat4>();
+    s.joints = r.vec<glm::u16vec4>();
+    s.weights = r.vec<glm::vec4>();
+    m->skin = std::move(s);
+  }
+  validate_mesh(*m);  // a payload that decodes but breaks the invariants is corrupt
+  return m;
+}
+
+void Parts::serialize(graph::Writer& w) const {
+  w.strings(names);
+  w.vec(labels);
+  w.vec(weights);
+  w.vec(joint_positions);
+  w.strings(joint_names);
+  w.vec(bones);
+  w.vec(bone_parts);
+}
+
+std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
+  auto p = std::make_shared<Parts>();
+  p->names = r.strings();
+  p->labels = r.vec<uint16_t>();
+  p->weights = r.vec<float>();
+  p->joint_positions = r.vec<glm::vec3>();
+  p->joint_names = r.strings();
+  p->bones = r.vec<glm::ivec2>();
+  p->bone_parts = r.vec<int>();
+  return p;
+}
+
+void validate_mesh(const Mesh& m) {
+  const size_t n = m.positions.size();
+  auto fail = [&](const std::string& what) { throw std::runtime_error(m.source + ": " + what); };
+  if (n == 0) fail("the file holds no vertices");
+  if (m.triangles.empty()) fail("the file holds no triangles");
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(m.positions[i].x) || !std::isfinite(m.positions[i].y) || !std::isfinite(m.positions[i].z))
+      fail("vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
+  for (size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (m.triangles[t][k] >= n)
+        fail("triangle " + std::to_string(t) + " refers to vertex " + std::to_string(m.triangles[t][k]) + ", but there are only " +
+             std::to_string(n));
+  if (!m.normals.empty() && m.normals.size() != n) fail("normals do not match the vertices");
+  if (!m.uvs.empty() && m.uvs.size() != n) fail("UVs do not match the vertices");
+  if (!m.components.empty() && m.components.size() != n) fail("component ids do not match the vertices");
+  if (m.skin) {
+    const Skin& s = *m.skin;
+    const size_t j = s.joint_names.size();
+    if (s.parents.size() != j || s.rest_world.size() != j) fail("skin joint arrays disagree");
+    if (s.joints.size() != n || s.weights.size() != n) fail("skin weights do not match the vertices");
+    for (size_t i = 0; i < j; ++i)
+      if (s.parents[i] >= static_cast<int>(j) || s.parents[i] == static_cast<int>(i)) fail("skin joint " + s.joint_names[i] + " has a bad parent");
+    for (size_t v = 0; v < n; ++v)
+      for (int k = 0; k < 4; ++k)
+        if (s.weights[v][k] > 0 && s.joints[v][k] >= j) fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
+  }
+}
+
+void compute_normals(Mesh& m) {
+  m.normals.assign(m.positions.size(), glm::vec3(0));
+  for (const auto& t : m.triangles) {
+    const glm::vec3 a = m.positions[t.x], b = m.positions[t.y], c = m.positions[t.z];
+    const glm::vec3 n = glm::cross(b - a, c - a);  // length = twice the area: area weighting
+    m.normals[t.x] += n;
+    m.normals[t.y] += n;
+    m.normals[t.z] += n;
+  }
+  for (auto& n : m.normals) {
+    const float len = glm::length(n);
+    n = len > 0 && std::isfinite(len) ? n / len : glm::vec3(0, 1, 0);
+  }
+}
+
+void append_geometry(Mesh& a, const Mesh& b) {
+  const uint32_t base = static_cast<uint32_t>(a.positions.size());
+  uint32_t comp_base = 0;
+  for (uint32_t c : a.components) comp_base = std::max(comp_base, c + 1);
+  const bool a_uv = !a.uvs.empty() || base == 0, b_uv = !b.uvs.empty();
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  if (!b.normals.empty() && (base == 0 || !a.normals.empty())) a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());
+  else a.normals.clear();
+  if (a_uv && b_uv) a.uvs.insert(a.uvs.end(), b.uvs.begin(), b.uvs.end());
+  else if (b_uv || !a.uvs.empty()) {  // one side has UVs: pad the other with zeros
+    a.uvs.resize(base, glm::vec2(0));
+    if (b_uv) a.uvs.insert(a.uvs.end(), b.uvs.begin(), b.uvs.end());
+    else a.uvs.resize(a.positions.size(), glm::vec2(0));
+  }
+  for (const auto& t : b.triangles) a.triangles.push_back(t + glm::uvec3(base));
+  a.components.resize(base, 0);
+  for (size_t i = 0; i < b.positions.size(); ++i) a.components.push_back(comp_base + (b.components.empty() ? 0 : b.components[i]));
+}
+
+}  // namespace scaffold

@@ -1,0 +1,73 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// The Mesh and Parts values that flow between nodes, in scaffold's canonical space: +Y up, the
+// character facing +Z, so its left is +X. UVs follow glTF (origin top-left).
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/type_precision.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graph/value.h"
+
+namespace scaffold {
+
+// A skeleton and its per-vertex binding. Joint matrices are the rest pose in mesh space; the
+// mesh's positions are the skin at that rest pose, so inverse bind matrices are their inverses.
+struct Skin {
+  std::vector<std::string> joint_names;
+  std::vector<int> parents;          // -1 for a root
+  std::vector<glm::mat4> rest_world; // joint-to-mesh-space at rest
+  // Per vertex: up to four joints and weights summing to 1 (glTF's JOINTS_0/WEIGHTS_0).
+  std::vector<glm::u16vec4> joints;
+  std::vector<glm::vec4> weights;
+  size_t joint_count() const { return joint_names.size(); }
+};
+
+struct Mesh : graph::Value {
+  static constexpr std::string_view kTypeName = "Mesh";
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;     // per vertex, unit length (empty: not computed yet)
+  std::vector<glm::vec2> uvs;         // per vertex, or empty
+  std::vector<glm::uvec3> triangles;
+  std::vector<uint32_t> components;   // per vertex: which source mesh / connected piece it came from
+  std::optional<Skin> skin;
+  std::string source;                 // the file it was loaded from, for messages
+
+  size_t vertex_count() const { return positions.size(); }
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(graph::Writer& out) const override;
+  static std::shared_ptr<const Mesh> deserialize(graph::Reader& in);
+};
+
+// Body parts on a mesh: per vertex a label and smooth per-part weights (sum 1), and the skeleton
+// that produced them. Segment makes it; SaveMesh writes the labels as `_PART`.
+struct Parts : graph::Value {
+  static constexpr std::string_view kTypeName = "Parts";
+  std::vector<std::string> names;          // the anatomy's part names
+  std::vector<uint16_t> labels;            // per vertex, index into names
+  // Per vertex, per part weights, dense (vertex-major: weights[v * names.size() + p]).
+  std::vector<float> weights;
+  // The skeleton used: joint positions and bones (joint pairs) with the part each drives.
+  std::vector<glm::vec3> joint_positions;
+  std::vector<std::string> joint_names;
+  std::vector<glm::ivec2> bones;
+  std::vector<int> bone_parts;
+
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(graph::Writer& out) const override;
+  static std::shared_ptr<const Parts> deserialize(graph::Reader& in);
+};
+
+// Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
+// to the vertices, skin weights summing to 1); throws std::runtime_error naming `source`.
+void validate_mesh(const Mesh& mesh);
+
+// Recomputes area-weighted vertex normals; a vertex on no face gets +Y.
+void compute_normals(Mesh& mesh);
+
+// Appends `b` to `a`, offsetting indices and component ids. Skins are not merged here.
+void append_geometry(Mesh& a, const Mesh& b);
+
+}  // namespace scaffold

@@ -1,0 +1,88 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// Format dispatch, the axis conversion into canonical space, and the checks every loaded mesh
+// passes before any node sees it.
+#include "nodes/mesh/mesh_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+namespace scaffold {
+namespace fs = std::filesystem;
+
+namespace {
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+glm::vec3 axis(const std::string& name, const char* which) {
+  static const std::pair<const char*, glm::vec3> table[] = {{"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"+y", {0, 1, 0}},
+                                                            {"-y", {0, -1, 0}}, {"+z", {0, 0, 1}}, {"-z", {0, 0, -1}}};
+  for (const auto& [n, v] : table)
+    if (name == n) return v;
+  throw std::invalid_argument(std::string(which) + " must be one of +x -x +y -y +z -z, not '" + name + "'");
+}
+}  // namespace
+
+glm::mat3 axis_conversion(const std::string& up, const std::string& forward) {
+  const glm::vec3 u = axis(up, "up"), f = axis(forward, "forward");
+  if (std::abs(glm::dot(u, f)) > 0.5f) throw std::invalid_argument("up '" + up + "' and forward '" + forward + "' are parallel");
+  // The character's left is up x forward; it maps to +X, up to +Y and forward to +Z. Rows of the
+  // matrix are those three file-space directions (glm is column-major, hence the transpose).
+  const glm::vec3 l = glm::cross(u, f);
+  return glm::transpose(glm::mat3(l, u, f));
+}
+
+std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options) {
+  const glm::mat3 c = axis_conversion(options.up, options.forward);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such file");
+  if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a folder, not a mesh file");
+  if (fs::file_size(path, ec) == 0) throw std::runtime_error(path + ": the file is empty");
+
+  const std::string ext = lower_extension(path);
+  Mesh m;
+  if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path);
+  else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path);
+  else m = detail::load_assimp(path);
+  m.source = path;
+
+  if (c != glm::mat3(1)) {
+    for (auto& p : m.positions) p = c * p;
+    for (auto& n : m.normals) n = c * n;
+    if (m.skin)
+      for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
+  }
+  validate_mesh(m);
+  for (auto& n : m.normals) {
+    const float l = glm::length(n);
+    n = l > 0 && std::isfinite(l) ? n / l : glm::vec3(0);
+  }
+  if (m.normals.empty() || std::any_of(m.normals.begin(), m.normals.end(), [](const glm::vec3& n) { return n == glm::vec3(0); }))
+    compute_normals(m);
+  return std::make_shared<Mesh>(std::move(m));
+}
+
+bool can_write_mesh(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".glb" || ext == ".gltf" || ext == ".obj" || ext == ".ply" || ext == ".fbx" || ext == ".stl";
+}
+
+std::string encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".glb") return detail::write_gltf(mesh, parts, true);
+  if (ext == ".gltf") return detail::write_gltf(mesh, parts, false);
+  if (ext == ".obj") return detail::write_assimp(mesh, "objnomtl");
+  if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
+  // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
+  // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.
+  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa");
+  if (ext == ".stl") return detail::write_assimp(mesh, "stlb");
+  throw std::runtime_error(path + ": cannot write '" + ext + "' files; use .glb, .gltf, .obj, .ply, .fbx or .stl");
+}
+
+}  // namespace scaffold

@@ -1,0 +1,45 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// Reading and writing meshes. glTF 2.0 through tinygltf; OBJ/PLY/OFF/STL through OpenMesh; FBX,
+// Collada (.dae/.zae), .X, .blend, IQM, MD2 and the rest through Assimp, keeping bones and weights.
+// Every loader returns the mesh in scaffold's canonical space (+Y up, facing +Z) after the
+// up/forward conversion, with several meshes in one file merged into one, their world
+// transforms applied, and a skinned mesh placed where its skeleton puts it at rest.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "nodes/mesh/mesh.h"
+
+namespace scaffold {
+
+struct LoadOptions {
+  std::string up = "+y";       // the file's up axis: +x -x +y -y +z -z
+  std::string forward = "+z";  // the way the character faces in the file
+};
+
+// Loads any supported file. Throws std::runtime_error whose message starts with the path.
+std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {});
+
+// Encodes a mesh for `path`'s extension (.glb, .gltf, .obj, .ply, .fbx, .stl). `parts`, if given, is written
+// as glTF's `_PART` attribute and `extras.parts`. Throws std::runtime_error for an unsupported
+// extension or a Parts value that does not fit the mesh.
+std::string encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
+
+// True for the extensions encode_mesh writes.
+bool can_write_mesh(const std::string& path);
+
+// The axis change from a file's convention to scaffold's; throws std::invalid_argument for a
+// bad or parallel pair. Exposed for tests.
+glm::mat3 axis_conversion(const std::string& up, const std::string& forward);
+
+namespace detail {
+Mesh load_gltf(const std::string& path);
+std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary);
+Mesh load_assimp(const std::string& path);
+Mesh load_openmesh(const std::string& path);
+// Assimp exporter format ids: "objnomtl", "plyb", "fbxa", "stlb".
+std::string write_assimp(const Mesh& mesh, const std::string& format_id);
+}  // namespace detail
+
+}  // namespace scaffold

@@ -1,0 +1,95 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// OBJ, PLY, OFF and STL through OpenMesh; the one translation unit that includes it.
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "nodes/mesh/mesh_io.h"
+
+namespace scaffold::detail {
+namespace {
+
+struct Traits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3f;
+  using Normal = OpenMesh::Vec3f;
+  using TexCoord2D = OpenMesh::Vec2f;
+  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::TexCoord2D);
+  HalfedgeAttributes(OpenMesh::Attributes::TexCoord2D | OpenMesh::Attributes::PrevHalfedge);
+};
+using OMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
+
+// OpenMesh reports to its own streams (the OBJ writer even announces every file it writes); keep
+// that out of the user's output and turn what its reader complains about into our error text.
+struct QuietOpenMesh {
+  std::ostringstream errors;
+  QuietOpenMesh() {
+    omlog().disable();
+    omout().disable();
+    omerr().disconnect(std::cerr);
+    omerr().connect(errors);
+  }
+  ~QuietOpenMesh() {
+    omerr().disconnect(errors);
+    omerr().connect(std::cerr);
+  }
+};
+
+}  // namespace
+
+Mesh load_openmesh(const std::string& path) {
+  QuietOpenMesh quiet;
+  OMesh om;
+  om.request_vertex_normals();
+  om.request_vertex_texcoords2D();
+  om.request_halfedge_texcoords2D();
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexTexCoord |
+                              OpenMesh::IO::Options::FaceTexCoord;
+  if (!OpenMesh::IO::read_mesh(om, path, opt)) {
+    std::string why = quiet.errors.str();
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+    throw std::runtime_error(path + ": cannot read" + (why.empty() ? "" : ": " + why));
+  }
+  Mesh out;
+  out.source = path;
+  const bool face_uv = opt.check(OpenMesh::IO::Options::FaceTexCoord);
+  const bool vertex_uv = opt.check(OpenMesh::IO::Options::VertexTexCoord);
+  const bool has_normals = opt.check(OpenMesh::IO::Options::VertexNormal);
+  // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs.
+  std::map<std::pair<int, std::pair<float, float>>, uint32_t> split;
+  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv) -> uint32_t {
+    auto key = std::make_pair(v.idx(), std::make_pair(uv[0], uv[1]));
+    auto [it, fresh] = split.emplace(key, static_cast<uint32_t>(out.positions.size()));
+    if (fresh) {
+      const auto& p = om.point(v);
+      out.positions.emplace_back(p[0], p[1], p[2]);
+      const auto& n = om.normal(v);
+      out.normals.emplace_back(has_normals ? glm::vec3(n[0], n[1], n[2]) : glm::vec3(0));
+      // OBJ's v axis points up; glTF's (and scaffold's) points down.
+      out.uvs.emplace_back(uv[0], 1.0f - uv[1]);
+      out.components.push_back(0);
+    }
+    return it->second;
+  };
+  for (auto f : om.faces()) {
+    std::vector<uint32_t> ids;
+    for (auto h : om.fh_range(f)) {
+      const auto v = om.to_vertex_handle(h);
+      OpenMesh::Vec2f uv(0, 0);
+      if (face_uv) uv = om.texcoord2D(h);
+      else if (vertex_uv) uv = om.texcoord2D(v);
+      ids.push_back(emit(v, uv));
+    }
+    if (ids.size() == 3) out.triangles.emplace_back(ids[0], ids[1], ids[2]);
+  }
+  if (!face_uv && !vertex_uv) out.uvs.clear();
+  if (!has_normals) out.normals.clear();
+  if (out.triangles.empty()) throw std::runtime_error(path + ": the file holds no faces");
+  const std::string complaints = quiet.errors.str();
+  (void)complaints;  // OpenMesh skips faces it cannot add (non-manifold); the mesh is still usable
+  return out;
+}
+
+}  // namespace scaffold::detail
