@@ -1,0 +1,244 @@
+// scaffold — command line. SPDX-License-Identifier: MIT
+// The `scaffold` executable: a thin main over graph/ (the engine) and nodes/ (the node types).
+// Exit status: 0 success, 1 a node failed, 2 a usage or graph error.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "graph/atomic_file.h"
+#include "graph/cache.h"
+#include "graph/checker.h"
+#include "graph/describe.h"
+#include "graph/edit.h"
+#include "graph/evaluator.h"
+
+namespace g = scaffold::graph;
+
+namespace {
+
+constexpr int kOk = 0, kNodeFailed = 1, kUsage = 2;
+
+// Parses --set arguments; returns false (diagnostics printed) on a malformed one.
+bool parse_sets(const std::vector<std::string>& sets, std::vector<g::Override>& out) {
+  g::Diagnostics diags;
+  for (const auto& s : sets)
+    if (auto o = g::parse_override(s, diags)) out.push_back(*o);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return false;
+  }
+  return true;
+}
+
+std::optional<g::ResolvedGraph> load(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<g::Override> overrides;
+  if (!parse_sets(sets, overrides)) return std::nullopt;
+  g::Diagnostics diags;
+  auto graph = g::load_graph(path, overrides, diags);
+  std::cerr << diags.format();  // warnings too
+  if (!graph) {
+    size_t errors = 0;
+    for (const auto& d : diags.items()) errors += d.severity == g::Diagnostic::Severity::Error;
+    std::cerr << path << ": " << errors << (errors == 1 ? " error" : " errors") << "; nothing was run\n";
+  }
+  return graph;
+}
+
+uint64_t cache_limit_bytes(double mib) { return static_cast<uint64_t>(mib * 1024 * 1024); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch, through text graph files"};
+  app.set_version_flag("--version", std::string("scaffold ") + SCAFFOLD_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough();
+
+  std::string graph_path, cache_dir, depfile_out;
+  std::vector<std::string> sets, targets, edits;
+  bool explain = false, no_cache = false, strict = false, markdown = false, quiet = false;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double cache_mib = 4096;
+  if (const char* l = std::getenv("SCAFFOLD_CACHE_LIMIT_MB")) cache_mib = std::atof(l);
+
+  auto add_cache_opts = [&](CLI::App* sub) {
+    sub->add_option("--cache", cache_dir, "cache folder (default: $SCAFFOLD_CACHE, else ~/.cache/scaffold)");
+    sub->add_option("--cache-limit", cache_mib, "cache size limit in MiB; least recently used entries go first")->capture_default_str();
+  };
+
+  auto* run = app.add_subcommand("run", "evaluate a graph: its sinks, or the named nodes, and what they need");
+  run->add_option("graph", graph_path, "the graph file")->required();
+  run->add_option("targets", targets, "nodes to evaluate (default: every sink)");
+  run->add_option("-j,--jobs", jobs, "nodes to run in parallel")->capture_default_str()->check(CLI::Range(1, 256));
+  run->add_option("--set", sets, "override a parameter for this run: name.param=value (repeatable)");
+  run->add_flag("--explain", explain, "print one line per node: cached, or why it recomputed");
+  run->add_flag("--no-cache", no_cache, "neither read nor write the disk cache");
+  run->add_flag("--strict", strict, "warnings fail the run");
+  run->add_flag("-q,--quiet", quiet, "no progress line on a terminal");
+  add_cache_opts(run);
+
+  auto* check = app.add_subcommand("check", "parse and type-check a graph; run nothing");
+  check->add_option("graph", graph_path, "the graph file")->required();
+  check->add_option("--set", sets, "check with these overrides: name.param=value");
+
+  auto* nodes = app.add_subcommand("nodes", "list node types, or describe one");
+  std::string node_type;
+  nodes->add_option("type", node_type, "a node type");
+  nodes->add_flag("--markdown", markdown, "the whole reference as Markdown (docs/nodes.md)");
+
+  auto* show = app.add_subcommand("show", "print the graph resolved: defaults filled in, paths absolute");
+  show->add_option("graph", graph_path, "the graph file")->required();
+  show->add_option("--set", sets, "show with these overrides");
+
+  auto* dot = app.add_subcommand("dot", "print the graph for Graphviz");
+  dot->add_option("graph", graph_path, "the graph file")->required();
+
+  auto* set = app.add_subcommand("set", "change parameters in a graph file in place, keeping comments and layout");
+  set->add_option("graph", graph_path, "the graph file")->required();
+  set->add_option("edits", edits, "name.param=value ...")->required();
+
+  auto* deps = app.add_subcommand("deps", "list the files a graph reads and writes");
+  deps->add_option("graph", graph_path, "the graph file")->required();
+  deps->add_option("targets", targets, "nodes (default: every sink)");
+  deps->add_option("-M", depfile_out, "write a make/ninja depfile here instead");
+
+  auto* cache = app.add_subcommand("cache", "inspect or empty the cache");
+  auto* stats = cache->add_subcommand("stats", "entries and size");
+  auto* clean = cache->add_subcommand("clean", "delete every entry");
+  cache->require_subcommand(1);
+  add_cache_opts(cache);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+
+  try {
+    if (*run) {
+      auto graph = load(graph_path, sets);
+      if (!graph) return kUsage;
+      for (const auto& t : targets)
+        if (graph->find(t) < 0) {
+          std::cerr << "scaffold: no node named '" << t << "' in " << graph_path << "\n";
+          return kUsage;
+        }
+      g::Cache c(no_cache ? "" : (cache_dir.empty() ? g::Cache::default_dir() : cache_dir), cache_limit_bytes(cache_mib));
+      g::RunOptions opt;
+      opt.jobs = jobs;
+      opt.explain = explain;
+      opt.strict = strict;
+      opt.targets = targets;
+      opt.log = &std::cerr;
+      opt.progress = !quiet && ::isatty(2) && !std::getenv("CI");
+      const g::RunResult r = g::run_graph(*graph, c, opt);
+      if (!r.ok) {
+        size_t failed = 0, skipped = 0;
+        for (const auto& rep : r.reports) {
+          failed += rep.status == g::NodeReport::Status::Failed;
+          skipped += rep.status == g::NodeReport::Status::Skipped;
+        }
+        if (failed || skipped)
+          std::cerr << graph_path << ": " << failed << " node" << (failed == 1 ? "" : "s") << " failed, " << skipped << " skipped\n";
+        else
+          std::cerr << graph_path << ": warnings with --strict\n";
+      }
+      return r.ok ? kOk : kNodeFailed;
+    }
+    if (*check) {
+      auto graph = load(graph_path, sets);
+      if (!graph) return kUsage;
+      std::cout << graph_path << ": ok (" << graph->nodes.size() << " nodes, " << graph->sinks.size() << " sinks)\n";
+      return kOk;
+    }
+    if (*nodes) {
+      if (markdown) {
+        std::cout << g::nodes_markdown();
+        return kOk;
+      }
+      if (node_type.empty()) {
+        std::cout << g::list_nodes();
+        return kOk;
+      }
+      const g::NodeSchema* s = g::Registry::global().find(node_type);
+      if (!s) {
+        std::vector<std::string> names;
+        for (const auto* n : g::Registry::global().all()) names.push_back(n->name());
+        const std::string near = g::nearest(node_type, names);
+        std::cerr << "scaffold: unknown node type '" << node_type << "'" << (near.empty() ? "" : "; did you mean '" + near + "'?") << "\n";
+        return kUsage;
+      }
+      std::cout << g::describe_node(*s);
+      return kOk;
+    }
+    if (*show || *dot) {
+      auto graph = load(graph_path, sets);
+      if (!graph) return kUsage;
+      std::cout << (*show ? g::show_graph(*graph) : g::dot_graph(*graph));
+      return kOk;
+    }
+    if (*set) {
+      std::vector<g::Override> overrides;
+      if (!parse_sets(edits, overrides)) return kUsage;
+      g::Diagnostics diags;
+      g::SourceFile src{graph_path, ""};
+      try {
+        src.text = g::read_file(graph_path);
+      } catch (const std::exception& e) {
+        std::cerr << "scaffold: " << e.what() << "\n";
+        return kUsage;
+      }
+      g::GraphAst ast = g::parse_graph(src, diags);
+      if (diags.has_errors()) {
+        std::cerr << diags.format() << graph_path << ": not edited, it does not parse\n";
+        return kUsage;
+      }
+      const std::string text = g::apply_edits(ast, overrides, diags);
+      // The edited file must still check before it replaces the old one.
+      g::SourceFile edited{graph_path, text};
+      if (!diags.has_errors()) g::check_graph(g::parse_graph(edited, diags), {}, diags);
+      if (diags.has_errors()) {
+        std::cerr << diags.format() << graph_path << ": not edited\n";
+        return kUsage;
+      }
+      g::write_file_atomically(graph_path, text);
+      return kOk;
+    }
+    if (*deps) {
+      auto graph = load(graph_path, {});
+      if (!graph) return kUsage;
+      const g::GraphFiles files = g::graph_files(*graph, targets);
+      if (!depfile_out.empty()) {
+        g::write_file_atomically(depfile_out, g::depfile(*graph, files));
+        return kOk;
+      }
+      for (const auto& r : files.reads) std::cout << "read  " << r << "\n";
+      for (const auto& w : files.writes) std::cout << "write " << w << "\n";
+      return kOk;
+    }
+    if (*cache) {
+      g::Cache c(cache_dir.empty() ? g::Cache::default_dir() : cache_dir, cache_limit_bytes(cache_mib));
+      if (*stats) {
+        const g::CacheStats s = c.stats();
+        std::cout << "cache: " << s.dir << "\nentries: " << s.entries << "\nsize: " << s.bytes / (1024.0 * 1024.0)
+                  << " MiB of " << s.limit / (1024.0 * 1024.0) << " MiB\n";
+      } else if (*clean) {
+        c.clean();
+        std::cout << "cache: " << c.dir() << " emptied\n";
+      }
+      return kOk;
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "scaffold: " << e.what() << "\n";
+    return kUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "scaffold: " << e.what() << "\n";
+    return kNodeFailed;
+  }
+  return kUsage;
+}
