@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(scaffold_tests
+  graph/parser_test.cpp
+  graph/checker_test.cpp
+  graph/cache_test.cpp
+  graph/evaluator_test.cpp
+  graph/edit_test.cpp
+  graph/test_nodes.cpp
+  nodes/mesh_io_test.cpp
+  e2e/cli_test.cpp
+  test_util.cpp
+)
+target_include_directories(scaffold_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scaffold_tests PRIVATE scaffold_nodes GTest::gtest GTest::gmock GTest::gtest_main)
+target_compile_definitions(scaffold_tests PRIVATE
+  SCAFFOLD_BIN="$<TARGET_FILE:scaffold>"
+  SCAFFOLD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SCAFFOLD_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator/validate.js")
+add_dependencies(scaffold_tests scaffold)
+gtest_discover_tests(scaffold_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+if(SCAFFOLD_BENCH)
+  add_subdirectory(bench)
+endif()

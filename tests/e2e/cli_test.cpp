@@ -1,0 +1,165 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// The `scaffold` binary end to end: exit codes, messages, the example graphs, concurrent runs on
+// one cache, `set`, `deps`, and docs/nodes.md kept true to the schemas.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "test_util.h"
+
+namespace scaffold::test {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kHuman = "/usr/share/assimp/models/Collada/human.zae";
+
+class Cli : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string cache() const { return "--cache " + quote(dir.file("cache")); }
+  std::string graph(const std::string& text, const std::string& name = "g.graph") { return dir.write(name, text); }
+  std::string convert_graph(const std::string& out = "out/human.glb") {
+    return graph("format = 1\n# convert\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"" + out + "\")\n");
+  }
+};
+
+TEST_F(Cli, RunsTheConvertGraphAndRerunsFromTheCache) {
+  const std::string g = convert_graph();
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string out = dir.file("out/human.glb");
+  ASSERT_TRUE(fs::exists(out));
+  auto v = run_command("node " + quote(SCAFFOLD_VALIDATOR) + " " + quote(out));
+  EXPECT_EQ(v.exit_code, 0) << v.out;
+  const auto before = mtime_ns(out);
+  auto again = scaffold("run " + quote(g) + " " + cache() + " --explain");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("mesh: cached"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("SaveMesh@4: cached"), std::string::npos) << again.err;
+  EXPECT_EQ(mtime_ns(out), before);
+  // Progress lines are for terminals only: none in a log.
+  EXPECT_EQ(again.err.find('\r'), std::string::npos);
+}
+
+TEST_F(Cli, GraphErrorsExitTwoAndWriteNothing) {
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\", upp = \"+y\")\nSaveMesh(mesh = mesh, path = \"x.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(g + ":2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("parameter 'upp' does not exist; did you mean 'up'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing was run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("x.glb")));
+  EXPECT_EQ(scaffold("check " + quote(g)).exit_code, 2);
+}
+
+TEST_F(Cli, NodeFailureExitsOneAndNamesTheNodeAndLine) {
+  const std::string g = graph("format = 1\n\nmesh = LoadMesh(path = \"nope.obj\")\nSaveMesh(mesh = mesh, path = \"x.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(g + ":3:1: error: LoadMesh 'mesh' failed: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nope.obj: cannot open"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(scaffold("frobnicate").exit_code, 2);
+  EXPECT_EQ(scaffold("run").exit_code, 2);
+  EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " --bogus").exit_code, 2);
+  EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " nosuchnode").exit_code, 2);
+  EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " --set mesh.up").exit_code, 2);
+  EXPECT_EQ(scaffold("nodes LoadMsh").exit_code, 2);
+}
+
+TEST_F(Cli, TwoConcurrentRunsShareOneCacheSafely) {
+  const std::string g = convert_graph("a.glb");
+  // Two processes compute and store the same entries at the same moment.
+  const std::string g2 = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nout = SaveMesh(mesh = mesh, path = \"b.glb\")\n", "g2.graph");
+  auto p = run_command("cd " + quote(dir.path().string()) + " && (env -u CI " + SCAFFOLD_BIN + " run g.graph " + cache() +
+                       " > r1.txt 2>&1 & env -u CI " + SCAFFOLD_BIN + " run g2.graph " + cache() + " > r2.txt 2>&1 & wait)");
+  EXPECT_EQ(p.exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir.file("a.glb")));
+  EXPECT_TRUE(fs::exists(dir.file("b.glb")));
+  // No temporary files left behind, and every entry is sound: a third run that must load the
+  // mesh from the cache finds it intact.
+  for (auto& e : fs::recursive_directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  const std::string g3 = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"c.glb\")\n", "g3.graph");
+  auto third = scaffold("run " + quote(g3) + " " + cache() + " --explain");
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  EXPECT_NE(third.err.find("mesh: cached (loaded)"), std::string::npos) << third.err;
+  EXPECT_EQ(test::read(dir.file("c.glb")), test::read(dir.file("a.glb")));
+}
+
+TEST_F(Cli, SetEditsTheFileKeepingComments) {
+  const std::string g = graph("format = 1\n# keep this\nmesh = LoadMesh(path = \"a.obj\")  # and this\nout = SaveMesh(mesh = mesh, path = \"x.glb\")\n");
+  auto r = scaffold("set " + quote(g) + " mesh.up=+z out.path=y.glb");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read(g), "format = 1\n# keep this\nmesh = LoadMesh(path = \"a.obj\", up = \"+z\")  # and this\nout = SaveMesh(mesh = mesh, path = \"y.glb\")\n");
+  // An edit that would break the graph is refused and the file is left as it was.
+  const std::string before = read(g);
+  auto bad = scaffold("set " + quote(g) + " mesh.up=+w");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("is not one of"), std::string::npos) << bad.err;
+  EXPECT_EQ(read(g), before);
+}
+
+TEST_F(Cli, RunSetOverridesOneParameter) {
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nout = SaveMesh(mesh = mesh, path = \"x.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache() + " --set out.path=variant.glb");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("variant.glb")));
+  EXPECT_FALSE(fs::exists(dir.file("x.glb")));
+}
+
+TEST_F(Cli, DepsListsReadsAndWritesAndWritesADepfile) {
+  const std::string g = convert_graph();
+  auto r = scaffold("deps " + quote(g));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("read  " + kHuman), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("write " + dir.file("out/human.glb")), std::string::npos) << r.out;
+  ASSERT_EQ(scaffold("deps " + quote(g) + " -M " + quote(dir.file("g.d"))).exit_code, 0);
+  const std::string d = read(dir.file("g.d"));
+  EXPECT_EQ(d.rfind(dir.file("out/human.glb") + ":", 0), 0u) << d;
+  EXPECT_NE(d.find(kHuman), std::string::npos) << d;
+  EXPECT_NE(d.find(g), std::string::npos) << d;
+}
+
+TEST_F(Cli, ShowPrintsAGraphThatChecksAgain) {
+  const std::string g = convert_graph();
+  auto r = scaffold("show " + quote(g));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("up = \"+y\""), std::string::npos) << r.out;  // defaults filled in
+  const std::string shown = graph(r.out, "shown.graph");
+  EXPECT_EQ(scaffold("check " + quote(shown)).exit_code, 0);
+  auto dot = scaffold("dot " + quote(g));
+  EXPECT_NE(dot.out.find("digraph scaffold"), std::string::npos);
+  EXPECT_NE(dot.out.find("mesh -> mesh"), std::string::npos) << dot.out;
+}
+
+TEST_F(Cli, CacheStatsAndClean) {
+  scaffold("run " + quote(convert_graph()) + " " + cache());
+  auto s = scaffold("cache stats " + cache());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(s.out.find("entries: 2"), std::string::npos) << s.out;
+  ASSERT_EQ(scaffold("cache clean " + cache()).exit_code, 0);
+  EXPECT_NE(scaffold("cache stats " + cache()).out.find("entries: 0"), std::string::npos);
+}
+
+TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {
+  auto r = scaffold("nodes --markdown");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_EQ(read(std::string(SCAFFOLD_SOURCE_DIR) + "/docs/nodes.md"), r.out)
+      << "docs/nodes.md is stale: run `scaffold nodes --markdown > docs/nodes.md`";
+}
+
+TEST(Examples, EveryGraphInGraphsChecks) {
+  for (auto& e : fs::directory_iterator(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs")) {
+    if (e.path().extension() != ".graph") continue;
+    auto r = scaffold("check " + quote(e.path().string()));
+    EXPECT_EQ(r.exit_code, 0) << e.path() << "\n" << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace scaffold::test

@@ -1,0 +1,166 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Each class of graph error: its file, line, column, message and hint; all reported at once.
+#include <gtest/gtest.h>
+
+#include "graph/checker.h"
+
+namespace scaffold::graph {
+namespace {
+
+struct Checked {
+  std::optional<ResolvedGraph> graph;
+  Diagnostics diags;
+};
+
+Checked check(const std::string& text, const std::vector<std::string>& sets = {}) {
+  Checked c;
+  std::vector<Override> overrides;
+  for (const auto& s : sets)
+    if (auto o = parse_override(s, c.diags)) overrides.push_back(*o);
+  c.graph = check_graph(parse_graph(SourceFile{"dir/g.graph", text}, c.diags), overrides, c.diags);
+  return c;
+}
+
+// Finds the one diagnostic containing `text`, and checks where it points.
+void expect_error(const Checked& c, const std::string& text, int line, int col, const std::string& hint = "") {
+  int found = 0;
+  for (const auto& d : c.diags.items()) {
+    if (d.message.find(text) == std::string::npos) continue;
+    ++found;
+    EXPECT_EQ(d.file, "dir/g.graph");
+    EXPECT_EQ(d.loc.line, line) << d.format();
+    EXPECT_EQ(d.loc.col, col) << d.format();
+    if (!hint.empty()) {
+      EXPECT_NE(d.hint.find(hint), std::string::npos) << d.format();
+    }
+    EXPECT_NE(d.format().find("^"), std::string::npos);
+  }
+  EXPECT_EQ(found, 1) << "looking for '" << text << "' in:\n" << c.diags.format();
+}
+
+TEST(Checker, AcceptsAGoodGraphInAnyOrderAndFillsDefaults) {
+  auto c = check(
+      "format = 1\n"
+      "TestWrite(x = sum, path = \"out/x.txt\")\n"
+      "sum = TestAdd(a = one, b = two.twice)\n"
+      "two = TestSplit(x = one)\n"
+      "one = TestNum(value = 2)\n");
+  ASSERT_TRUE(c.graph) << c.diags.format();
+  const ResolvedGraph& g = *c.graph;
+  const ResolvedNode& sum = g.nodes[g.find("sum")];
+  EXPECT_EQ(sum.params.at("scale").canonical(), "1.0");
+  EXPECT_EQ(sum.params.at("divisions").canonical(), "[5, 5, 2]");
+  EXPECT_EQ(sum.inputs.at("b").port, "twice");
+  ASSERT_EQ(g.sinks.size(), 1u);
+  // Relative paths resolve against the graph file's folder.
+  const std::string out = g.nodes[g.sinks[0]].params.at("path").text;
+  EXPECT_EQ(out.substr(out.size() - std::string("dir/out/x.txt").size()), "dir/out/x.txt");
+  EXPECT_EQ(out[0], '/');
+}
+
+TEST(Checker, UnknownNodeTypeSuggestsTheNearest) {
+  auto c = check("format = 1\na = TestNun(value = 1)\n");
+  EXPECT_FALSE(c.graph);
+  expect_error(c, "unknown node type 'TestNun'", 2, 5, "did you mean 'TestNum'?");
+}
+
+TEST(Checker, UnknownParameterSuggestsTheNearest) {
+  auto c = check("format = 1\na = TestNum(valeu = 1)\n");
+  expect_error(c, "parameter 'valeu' does not exist", 2, 13, "did you mean 'value'?");
+}
+
+TEST(Checker, TypeMismatchSaysExpectedAndFound) {
+  auto c = check(
+      "format = 1\n"
+      "a = TestNum(value = \"three\")\n"
+      "b = TestAdd(a = a, count = 2.5)\n"
+      "c = TestAdd(a = 4)\n"
+      "d = TestRead(path = a)\n"
+      "e = TestAdd(a = a, divisions = [1, \"x\"])\n");
+  expect_error(c, "expected number, found string \"three\"", 2, 21);
+  expect_error(c, "expected integer, found number 2.5", 3, 28);
+  expect_error(c, "expected Number (a reference to a node), found integer 4", 4, 17);
+  expect_error(c, "expected input file path (string), found a reference to 'a' (TestNum)", 5, 21);
+  expect_error(c, "found string \"x\" in the list", 6, 32);
+}
+
+TEST(Checker, WrongUpstreamTypeAndPorts) {
+  auto c = check(
+      "format = 1\n"
+      "n = TestNum()\n"
+      "s = TestSplit(x = n)\n"
+      "a = TestAdd(a = s)\n"
+      "b = TestAdd(a = s.hafl)\n"
+      "c = TestAdd(a = nn)\n");
+  expect_error(c, "'s' has several outputs", 4, 17, "s.half, s.twice");
+  expect_error(c, "has no output 'hafl'", 5, 17, "did you mean 'half'?");
+  expect_error(c, "unknown name 'nn'", 6, 17, "did you mean 'n'?");
+}
+
+TEST(Checker, CycleIsReportedWithItsPath) {
+  auto c = check(
+      "format = 1\n"
+      "a = TestAdd(a = c)\n"
+      "b = TestAdd(a = a)\n"
+      "c = TestAdd(a = b)\n");
+  EXPECT_FALSE(c.graph);
+  ASSERT_EQ(c.diags.items().size(), 1u) << c.diags.format();
+  const auto& d = c.diags.items()[0];
+  EXPECT_NE(d.message.find("cycle: "), std::string::npos);
+  // Whichever node the walk starts at, the path is closed and follows the data flow.
+  const std::string path = d.message.substr(d.message.find("cycle: ") + 7);
+  EXPECT_TRUE(path == "a -> b -> c -> a" || path == "b -> c -> a -> b" || path == "c -> a -> b -> c") << path;
+}
+
+TEST(Checker, MissingRequiredInputAndParameter) {
+  auto c = check("format = 1\na = TestAdd(scale = 2)\nTestWrite(x = a)\n");
+  expect_error(c, "missing required input 'a' (Number)", 2, 5);
+  expect_error(c, "missing required parameter 'path'", 3, 1);
+}
+
+TEST(Checker, ValueOutOfRangeAndBadChoice) {
+  auto c = check("format = 1\nn = TestNum()\na = TestAdd(a = n, scale = 1000, count = 0, mode = \"summ\", divisions = [5, 100])\n");
+  expect_error(c, "value 1000 is out of range [0, 100]", 3, 28);
+  expect_error(c, "value 0 is out of range [1, 10]", 3, 42);
+  expect_error(c, "did you mean 'sum'?", 3, 52);
+  expect_error(c, "value 100 is out of range [1, 64]", 3, 72);
+}
+
+TEST(Checker, DuplicateNameNamesTheFirstDefinition) {
+  auto c = check("format = 1\nn = TestNum()\n\nn = TestNum(value = 2)\n");
+  expect_error(c, "duplicate name 'n'", 4, 1, "first defined on line 2");
+}
+
+TEST(Checker, ArgumentGivenTwice) {
+  auto c = check("format = 1\nn = TestNum(value = 1, value = 2)\n");
+  expect_error(c, "argument 'value' is given twice", 2, 24);
+}
+
+TEST(Checker, VersionLine) {
+  auto missing = check("n = TestNum()\n");
+  expect_error(missing, "must start with the version line", 1, 1);
+  auto future = check("format = 2\nn = TestNum()\n");
+  expect_error(future, "unsupported graph format 2", 1, 10, "reads format 1");
+}
+
+TEST(Checker, EveryProblemIsReportedAtOnce) {
+  auto c = check("format = 1\na = TestNun()\nb = TestNum(valeu = 1)\nc = TestAdd(a = zz)\n");
+  EXPECT_EQ(c.diags.items().size(), 3u) << c.diags.format();
+}
+
+TEST(Checker, OverridesReplaceParametersAndAreChecked) {
+  auto ok = check("format = 1\nn = TestNum(value = 1)\n", {"n.value=7"});
+  ASSERT_TRUE(ok.graph) << ok.diags.format();
+  EXPECT_EQ(ok.graph->nodes[0].params.at("value").number, 7);
+  auto bad = check("format = 1\nn = TestNum(value = 1)\n", {"m.value=7", "n.value=\"x\""});
+  EXPECT_FALSE(bad.graph);
+  bool named = false, typed = false;
+  for (const auto& d : bad.diags.items()) {
+    named |= d.file == "--set" && d.message.find("no node 'm'") != std::string::npos && d.hint.find("'n'") != std::string::npos;
+    typed |= d.file == "--set" && d.message.find("expected number, found string") != std::string::npos;
+  }
+  EXPECT_TRUE(named && typed) << bad.diags.format();
+}
+
+}  // namespace
+}  // namespace scaffold::graph

@@ -1,0 +1,133 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Pull evaluation: only what is needed runs, independent nodes run in parallel, a failure stops
+// its downstream only, and sinks leave unchanged outputs untouched.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval_fixture.h"
+
+namespace scaffold::test {
+void reset_rendezvous();
+namespace {
+namespace fs = std::filesystem;
+using Status = graph::NodeReport::Status;
+
+class EvaluatorTest : public GraphFixture {};
+
+TEST_F(EvaluatorTest, EvaluatesOnlyWhatTheTargetNeeds) {
+  write_graph(
+      "format = 1\n"
+      "a = TestNum(value = 1)\n"
+      "b = TestNum(value = 2)\n"
+      "s = TestSplit(x = b)\n"
+      "TestWrite(x = a, path = \"a.txt\")\n");
+  auto r = run({"s"});
+  ASSERT_TRUE(r.result.ok) << r.log;
+  EXPECT_EQ(computed("TestNum"), 1);
+  EXPECT_FALSE(fs::exists(dir.file("a.txt")));
+  EXPECT_DOUBLE_EQ(r.number("s", "twice"), 4);
+  EXPECT_DOUBLE_EQ(r.number("s", "half"), 1);
+}
+
+TEST_F(EvaluatorTest, DefaultTargetsAreTheSinks) {
+  write_graph("format = 1\na = TestNum(value = 1)\nunused = TestNum(value = 5)\nTestWrite(x = a, path = \"a.txt\")\n");
+  auto r = run();
+  ASSERT_TRUE(r.result.ok) << r.log;
+  EXPECT_EQ(computed("TestNum"), 1);
+  EXPECT_EQ(read(dir.file("a.txt")), "1.000000\n");
+}
+
+TEST_F(EvaluatorTest, IndependentNodesRunInParallel) {
+  reset_rendezvous();
+  write_graph(
+      "format = 1\n"
+      "n = TestNum()\n"
+      "p = TestRendezvous(x = n)\n"
+      "q = TestRendezvous(x = n)\n"
+      "s = TestAdd(a = p, b = q)\n");
+  auto r = run({"s"}, 2, false);
+  ASSERT_TRUE(r.result.ok) << r.log;
+  EXPECT_DOUBLE_EQ(r.number("s"), 2);  // both met their partner
+}
+
+TEST_F(EvaluatorTest, AFailureStopsItsDownstreamAndUnrelatedBranchesFinish) {
+  write_graph(
+      "format = 1\n"
+      "n = TestNum()\n"
+      "bad = TestFail(x = n, message = \"part 'head' has no vertices\")\n"
+      "after = TestAdd(a = bad)\n"
+      "TestWrite(x = after, path = \"after.txt\")\n"
+      "TestWrite(x = n, path = \"ok.txt\")\n");
+  auto r = run({}, 2);
+  EXPECT_FALSE(r.result.ok);
+  EXPECT_EQ(r.report("bad").status, Status::Failed);
+  EXPECT_EQ(r.report("after").status, Status::Skipped);
+  EXPECT_EQ(computed("TestAdd"), 0);
+  EXPECT_TRUE(fs::exists(dir.file("ok.txt")));
+  EXPECT_FALSE(fs::exists(dir.file("after.txt")));
+  // The message names the node, its type and the graph line that defined it.
+  EXPECT_NE(r.log.find("g.graph:3:1: error: TestFail 'bad' failed: part 'head' has no vertices"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("after: skipped: upstream 'bad' failed"), std::string::npos) << r.log;
+}
+
+TEST_F(EvaluatorTest, UnchangedSinkOutputKeepsItsMtime) {
+  write_graph("format = 1\na = TestNum(value = 1)\nTestWrite(x = a, path = \"a.txt\")\n");
+  run();
+  const std::string out = dir.file("a.txt");
+  fs::last_write_time(out, fs::last_write_time(out) - std::chrono::hours(1));
+  const auto before = mtime_ns(out);
+  // Another value that writes the same bytes: the sink runs, but the file is not replaced.
+  reset_computed();
+  run({}, 1, true, {"a.value=1.0000001"});  // prints the same "%f" bytes
+  run({}, 1, false);
+  EXPECT_GE(computed("TestWrite"), 1);
+  EXPECT_EQ(mtime_ns(out), before);
+}
+
+TEST_F(EvaluatorTest, SinkRewritesAMissingOrAlteredOutput) {
+  write_graph("format = 1\na = TestNum(value = 1)\nTestWrite(x = a, path = \"a.txt\")\n");
+  run();
+  fs::remove(dir.file("a.txt"));
+  reset_computed();
+  auto r = run();
+  EXPECT_EQ(computed("TestWrite"), 1);
+  EXPECT_EQ(read(dir.file("a.txt")), "1.000000\n");
+  EXPECT_NE(r.log.find("is missing"), std::string::npos) << r.log;
+  dir.write("a.txt", "edited by hand\n");
+  r = run();
+  EXPECT_EQ(read(dir.file("a.txt")), "1.000000\n");
+  EXPECT_NE(r.log.find("was changed by someone else"), std::string::npos) << r.log;
+}
+
+TEST_F(EvaluatorTest, ValuesAreSharedNotCopied) {
+  write_graph("format = 1\nn = TestNum()\nw = TestWarn(x = n)\n");
+  auto r = run({"w"}, 1, false);
+  EXPECT_EQ(r.result.value("w").get(), r.result.value("n").get());
+}
+
+TEST_F(EvaluatorTest, WarningsAreReportedAndStrictFails) {
+  write_graph("format = 1\nn = TestNum()\nw = TestWarn(x = n)\n");
+  auto r = run({"w"});
+  EXPECT_TRUE(r.result.ok);
+  EXPECT_TRUE(r.result.warned);
+  EXPECT_NE(r.log.find("g.graph:3:1: warning: TestWarn 'w': a degenerate thing"), std::string::npos) << r.log;
+  // A cached node still reports its warnings, so --strict gives the same answer on a rerun.
+  auto again = run({"w"});
+  EXPECT_TRUE(again.result.warned);
+  EXPECT_EQ(computed("TestWarn"), 1);
+}
+
+TEST_F(EvaluatorTest, KeyIgnoresArgumentOrderButNotValues) {
+  write_graph("format = 1\nn = TestNum()\ns = TestAdd(a = n, scale = 2, mode = \"max\")\n");
+  auto a = run({"s"});
+  write_graph("format = 1\nn = TestNum()\ns = TestAdd(mode = \"max\", scale = 2, a = n)\n");
+  auto b = run({"s"});
+  EXPECT_EQ(a.result.keys.at("s"), b.result.keys.at("s"));
+  write_graph("format = 1\nn = TestNum()\ns = TestAdd(mode = \"max\", scale = 3, a = n)\n");
+  auto c = run({"s"});
+  EXPECT_NE(a.result.keys.at("s"), c.result.keys.at("s"));
+}
+
+}  // namespace
+}  // namespace scaffold::test

@@ -1,0 +1,97 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// The graph file's syntax: what parses, and where syntax errors point.
+#include <gtest/gtest.h>
+
+#include "graph/parser.h"
+
+namespace scaffold::graph {
+namespace {
+
+GraphAst parse(const std::string& text, Diagnostics& d) { return parse_graph(SourceFile{"g.graph", text}, d); }
+
+TEST(Parser, StatementsValuesAndComments) {
+  Diagnostics d;
+  GraphAst ast = parse(
+      "format = 1  # version\n"
+      "# a comment line\n"
+      "m = LoadMesh(path = \"a b.obj\", up = \"+z\")\n"
+      "f = Fit(outlines = h.vectors, step = 0.05, n = -3, ok = true, div = [5, 5, 2],\n"
+      "        # a comment inside a call\n"
+      "        name = \"q\\\"uote\")\n"
+      "SaveMesh(mesh = m, path = \"out.glb\",)\n",
+      d);
+  ASSERT_FALSE(d.has_errors()) << d.format();
+  ASSERT_TRUE(ast.format);
+  EXPECT_EQ(*ast.format, 1);
+  ASSERT_EQ(ast.statements.size(), 3u);
+  EXPECT_EQ(ast.statements[0].name, "m");
+  EXPECT_EQ(ast.statements[0].call.type, "LoadMesh");
+  EXPECT_EQ(ast.statements[0].call.args[0].value.literal.text, "a b.obj");
+  const auto& f = ast.statements[1].call.args;
+  EXPECT_EQ(f[0].value.kind, Expr::Kind::Ref);
+  EXPECT_EQ(f[0].value.ref_name, "h");
+  EXPECT_EQ(f[0].value.ref_port, "vectors");
+  EXPECT_DOUBLE_EQ(f[1].value.literal.number, 0.05);
+  EXPECT_FALSE(f[1].value.literal.is_integer);
+  EXPECT_TRUE(f[2].value.literal.is_integer);
+  EXPECT_EQ(f[2].value.literal.number, -3);
+  EXPECT_TRUE(f[3].value.literal.boolean);
+  EXPECT_EQ(f[4].value.literal.canonical(), "[5, 5, 2]");
+  EXPECT_EQ(f[5].value.literal.text, "q\"uote");
+  EXPECT_TRUE(ast.statements[2].name.empty());  // a sink
+  // Spans cover the value's text, so `set` can replace it.
+  const Expr& step = f[1].value;
+  EXPECT_EQ(ast.src.text.substr(step.loc.offset, step.loc.length), "0.05");
+  EXPECT_EQ(step.loc.line, 4);
+  EXPECT_EQ(step.loc.col, 38);
+}
+
+TEST(Parser, SyntaxErrorsPointAtTheCulpritAndAllAreReported) {
+  Diagnostics d;
+  parse(
+      "format = 1\n"
+      "a = Foo(x = )\n"
+      "b = Bar(y 3)\n"
+      "c = Baz(s = \"open)\n",
+      d);
+  ASSERT_EQ(d.items().size(), 3u) << d.format();
+  EXPECT_EQ(d.items()[0].loc.line, 2);
+  EXPECT_EQ(d.items()[0].loc.col, 13);
+  EXPECT_NE(d.items()[0].message.find("expected a value"), std::string::npos);
+  EXPECT_EQ(d.items()[1].loc.line, 3);
+  EXPECT_EQ(d.items()[1].loc.col, 11);
+  EXPECT_NE(d.items()[1].message.find("expected '=' after 'y'"), std::string::npos);
+  EXPECT_EQ(d.items()[2].loc.line, 4);
+  EXPECT_NE(d.items()[2].message.find("unterminated string"), std::string::npos);
+  // The formatted message quotes the line and puts a caret under the column.
+  const std::string text = d.items()[1].format();
+  EXPECT_NE(text.find("g.graph:3:11: error: "), std::string::npos) << text;
+  EXPECT_NE(text.find("    b = Bar(y 3)\n              ^"), std::string::npos) << text;
+}
+
+TEST(Parser, VersionLineMustComeFirstAndOnce) {
+  Diagnostics d;
+  parse("a = Foo()\nformat = 1\n", d);
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_NE(d.format().find("must come first"), std::string::npos);
+}
+
+TEST(Parser, ReferencesCannotGoInLists) {
+  Diagnostics d;
+  parse("format = 1\na = Foo(x = [1, m])\n", d);
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_NE(d.format().find("not a reference to 'm'"), std::string::npos) << d.format();
+}
+
+TEST(Parser, ParseValueTakesBareWordsAsStrings) {
+  Diagnostics d;
+  auto v = parse_value(SourceFile{"--set", "out/a.glb"}, d);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->literal.text, "out/a.glb");
+  auto n = parse_value(SourceFile{"--set", "0.25"}, d);
+  ASSERT_TRUE(n);
+  EXPECT_DOUBLE_EQ(n->literal.number, 0.25);
+}
+
+}  // namespace
+}  // namespace scaffold::graph

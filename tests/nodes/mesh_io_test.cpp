@@ -1,0 +1,217 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Mesh I/O over real files: round trips (a skinned one included), every written .glb through the
+// Khronos validator, the axis conversion, and clear errors for bad files.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "nodes/mesh/mesh_io.h"
+#include "test_util.h"
+
+namespace scaffold {
+namespace {
+namespace fs = std::filesystem;
+using test::TempDir;
+
+const std::string kModels = "/usr/share/assimp/models/";
+
+// Runs the Khronos glTF validator; returns its error count (and prints its messages on failure).
+int validator_errors(const std::string& path) {
+  auto r = test::run_command("node " + test::quote(SCAFFOLD_VALIDATOR) + " " + test::quote(path));
+  if (r.out.empty()) {
+    ADD_FAILURE() << "validator did not run: " << r.err;
+    return -1;
+  }
+  auto j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  if (j["errors"].get<int>() != 0 || j["warnings"].get<int>() != 0) ADD_FAILURE() << r.out;
+  return j["errors"].get<int>();
+}
+
+// The JSON chunk of a .glb.
+nlohmann::json glb_json(const std::string& path) {
+  const std::string b = test::read(path);
+  uint32_t len = 0;
+  std::memcpy(&len, b.data() + 12, 4);
+  return nlohmann::json::parse(b.substr(20, len));
+}
+
+void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr) {
+  const std::string bytes = encode_mesh(m, parts, path);
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  ASSERT_TRUE(m->skin);
+  EXPECT_EQ(m->skin->joint_count(), 54u);
+  EXPECT_EQ(m->vertex_count(), 3014u);
+  // At rest it stands: +Y up, about 1.8 tall, wider (X) than deep (Z).
+  glm::vec3 lo(1e9), hi(-1e9);
+  for (const auto& p : m->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  EXPECT_GT(hi.y - lo.y, 2.5f * (hi.z - lo.z));
+  EXPECT_GT(hi.y - lo.y, hi.x - lo.x);
+
+  const std::string glb = dir.file("bcn.glb");
+  save(*m, glb);
+  EXPECT_EQ(validator_errors(glb), 0);
+  auto back = load_mesh(glb);
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->skin->joint_count(), 54u);
+  EXPECT_EQ(back->skin->joint_names, m->skin->joint_names);
+  EXPECT_EQ(back->skin->parents, m->skin->parents);
+  ASSERT_EQ(back->vertex_count(), m->vertex_count());
+  ASSERT_EQ(back->triangles.size(), m->triangles.size());
+  double worst_pos = 0, worst_w = 0;
+  for (size_t v = 0; v < m->vertex_count(); ++v) {
+    worst_pos = std::max<double>(worst_pos, glm::length(back->positions[v] - m->positions[v]));
+    // Compare weights per joint, whatever slot order they come in.
+    for (int k = 0; k < 4; ++k) {
+      const float w = m->skin->weights[v][k];
+      if (w <= 0) continue;
+      float got = 0;
+      for (int q = 0; q < 4; ++q)
+        if (back->skin->joints[v][q] == m->skin->joints[v][k]) got += back->skin->weights[v][q];
+      worst_w = std::max<double>(worst_w, std::abs(got - w));
+    }
+  }
+  EXPECT_LT(worst_pos, 1e-4);
+  EXPECT_LT(worst_w, 1e-5);
+  for (size_t j = 0; j < 54; ++j)
+    EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[j][3])), 1e-4) << m->skin->joint_names[j];
+}
+
+TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "Collada/human.zae");
+  EXPECT_EQ(m->vertex_count(), 15593u);
+  EXPECT_EQ(m->triangles.size(), 28796u);
+  uint32_t comps = 0;
+  for (auto c : m->components) comps = std::max(comps, c + 1);
+  EXPECT_GE(comps, 2u);  // body plus the eyes
+  for (const auto& n : m->normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f);
+  for (const char* ext : {".glb", ".gltf"}) {
+    const std::string out = dir.file(std::string("human") + ext);
+    save(*m, out);
+    if (std::string(ext) == ".glb") {
+      EXPECT_EQ(validator_errors(out), 0);
+    }
+    auto back = load_mesh(out);
+    EXPECT_EQ(back->vertex_count(), m->vertex_count()) << ext;
+    EXPECT_EQ(back->triangles, m->triangles) << ext;
+    EXPECT_EQ(back->uvs.size(), m->uvs.size()) << ext;
+  }
+}
+
+TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  Parts parts;
+  parts.names = {"head", "chest"};
+  for (const auto& p : m->positions) parts.labels.push_back(p.y > 0.5f ? 0 : 1);
+  const std::string out = dir.file("parts.glb");
+  save(*m, out, &parts);
+  EXPECT_EQ(validator_errors(out), 0);
+  const auto j = glb_json(out);
+  const auto& mesh = j["meshes"][0];
+  EXPECT_EQ(mesh["extras"]["parts"], nlohmann::json({"head", "chest"}));
+  const int acc = mesh["primitives"][0]["attributes"]["_PART"];
+  EXPECT_EQ(j["accessors"][acc]["componentType"], 5123);  // UNSIGNED_SHORT
+  EXPECT_EQ(j["accessors"][acc]["count"], m->vertex_count());
+  Parts wrong;
+  wrong.names = {"a"};
+  wrong.labels = {0};
+  EXPECT_THROW(encode_mesh(*m, &wrong, out), std::runtime_error);
+}
+
+TEST(MeshIO, ObjPlyFbxRoundTripsKeepGeometry) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "Collada/human.zae");
+  for (const char* ext : {".obj", ".ply", ".fbx", ".stl"}) {
+    const std::string out = dir.file(std::string("h") + ext);
+    save(*m, out);
+    auto back = load_mesh(out);
+    EXPECT_EQ(back->triangles.size(), m->triangles.size()) << ext;
+    glm::vec3 lo(1e9), hi(-1e9), lo2(1e9), hi2(-1e9);
+    for (const auto& p : m->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    for (const auto& p : back->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
+    EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-3f * glm::length(hi - lo)) << ext;
+  }
+}
+
+TEST(MeshIO, ObjSeamsAreSplitAndUVsFollowGltf) {
+  TempDir dir;
+  // One quad, two triangles; vertex 1 has two UVs (a seam).
+  const std::string obj = dir.write("q.obj",
+                                    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                    "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                                    "f 1/1 2/2 3/3\nf 1/1 3/5 4/4\n");
+  auto m = load_mesh(obj);
+  EXPECT_EQ(m->triangles.size(), 2u);
+  EXPECT_EQ(m->vertex_count(), 5u);  // vertex 3 split in two
+  ASSERT_EQ(m->uvs.size(), 5u);
+  EXPECT_FLOAT_EQ(m->uvs[0].y, 1.0f);  // OBJ v=0 is glTF v=1
+}
+
+TEST(MeshIO, AxisConversionMapsUpAndForward) {
+  const glm::mat3 c = axis_conversion("+z", "-y");
+  EXPECT_LT(glm::length(c * glm::vec3(0, 0, 1) - glm::vec3(0, 1, 0)), 1e-6f);
+  EXPECT_LT(glm::length(c * glm::vec3(0, -1, 0) - glm::vec3(0, 0, 1)), 1e-6f);
+  EXPECT_NEAR(glm::determinant(c), 1.0f, 1e-6f);  // a rotation: no mirror
+  EXPECT_THROW(axis_conversion("+y", "-y"), std::invalid_argument);
+  EXPECT_THROW(axis_conversion("up", "+z"), std::invalid_argument);
+
+  TempDir dir;
+  const std::string obj = dir.write("z.obj", "v 0 0 0\nv 1 0 0\nv 0 0 2\nf 1 2 3\n");
+  auto m = load_mesh(obj, LoadOptions{"+z", "-y"});
+  EXPECT_LT(glm::length(m->positions[2] - glm::vec3(0, 2, 0)), 1e-6f);
+}
+
+TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
+  TempDir dir;
+  auto expect_error = [](const std::string& path, const std::string& text) {
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;  // starts with the path
+      EXPECT_NE(msg.find(text), std::string::npos) << msg;
+    }
+  };
+  expect_error(dir.write("empty.obj", ""), "empty");
+  expect_error(dir.file("missing.glb"), "no such file");
+  expect_error(dir.write("junk.glb", "this is not a glb file at all"), "not a readable glTF");
+  // A tiny glTF: three vertices and one triangle, in a side buffer.
+  auto tiny_gltf = [&](const std::string& name, float x0, uint16_t i2) {
+    const float pos[9] = {x0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const uint16_t idx[3] = {0, 1, i2};
+    std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
+    bin += std::string(reinterpret_cast<const char*>(idx), sizeof idx) + std::string(2, '\0');
+    std::ofstream(dir.file(name + ".bin"), std::ios::binary) << bin;
+    return dir.write(name + ".gltf", R"({"asset":{"version":"2.0"},"buffers":[{"uri":")" + name + R"(.bin","byteLength":44}],
+      "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+                   {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}],
+      "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})");
+  };
+  EXPECT_NO_THROW(load_mesh(tiny_gltf("good", 0, 2)));
+  expect_error(tiny_gltf("nan", std::nanf(""), 2), "non-finite");
+  const std::string gltf = tiny_gltf("bad", 0, 7);
+  expect_error(gltf, "index out of range");
+}
+
+TEST(MeshIO, SeveralAssimpFormatsLoad) {
+  for (const char* f : {"BLEND/HUMAN.blend", "IQM/mrfixit.iqm", "MD2/sydney.md2", "OBJ/spider.obj"}) {
+    auto m = load_mesh(kModels + f);
+    EXPECT_GT(m->vertex_count(), 100u) << f;
+    EXPECT_EQ(m->normals.size(), m->vertex_count()) << f;
+  }
+}
+
+}  // namespace
+}  // namespace scaffold

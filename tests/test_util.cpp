@@ -1,0 +1,86 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+#include "test_util.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace scaffold::test {
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  std::random_device rd;
+  path_ = fs::temp_directory_path() / ("scaffold-test-" + std::to_string(rd()) + std::to_string(rd()));
+  fs::create_directories(path_);
+}
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+std::string TempDir::write(const std::string& name, const std::string& text) const {
+  const fs::path p = path_ / name;
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+CommandResult run_command(const std::string& command) {
+  TempDir tmp;
+  const std::string out = tmp.file("out"), err = tmp.file("err");
+  const int status = std::system((command + " >" + quote(out) + " 2>" + quote(err) + " </dev/null").c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read(out);
+  r.err = read(err);
+  return r;
+}
+
+CommandResult scaffold(const std::string& args) { return run_command(std::string("env -u CI ") + SCAFFOLD_BIN + " " + args); }
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int64_t mtime_ns(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return -1;
+  return static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+}
+
+namespace {
+std::mutex mu;
+std::map<std::string, int>& counts() {
+  static std::map<std::string, int> m;
+  return m;
+}
+const bool kNumberRegistered = graph::register_value_type_of<Number>("a number (tests only)");
+}  // namespace
+
+int computed(const std::string& type) {
+  std::lock_guard lock(mu);
+  return counts()[type];
+}
+void reset_computed() {
+  std::lock_guard lock(mu);
+  counts().clear();
+}
+void count_computed(const std::string& type) {
+  std::lock_guard lock(mu);
+  ++counts()[type];
+}
+
+}  // namespace scaffold::test

@@ -1,0 +1,57 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Shared helpers: temporary folders, running the scaffold binary, and test-only value types.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "graph/value.h"
+
+namespace scaffold::test {
+
+// A fresh folder under the system temp dir, removed when the object goes.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  // Writes a file (creating folders) and returns its path.
+  std::string write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+// Runs a shell command; captures stdout and stderr.
+CommandResult run_command(const std::string& command);
+// Runs the scaffold binary with these arguments (a shell-quoted string).
+CommandResult scaffold(const std::string& args);
+
+std::string read(const std::string& path);
+int64_t mtime_ns(const std::string& path);
+std::string quote(const std::string& s);
+
+// A number, the value type of the test nodes.
+struct Number : graph::Value {
+  static constexpr std::string_view kTypeName = "Number";
+  double v = 0;
+  explicit Number(double x = 0) : v(x) {}
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(graph::Writer& w) const override { w.f64(v); }
+  static std::shared_ptr<const Number> deserialize(graph::Reader& r) { return std::make_shared<Number>(r.f64()); }
+};
+
+// How often each test node type computed, to tell cache hits from misses.
+int computed(const std::string& type);
+void reset_computed();
+void count_computed(const std::string& type);
+
+}  // namespace scaffold::test
