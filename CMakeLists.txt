@@ -54,17 +54,25 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/assimp_io.cpp
   nodes/mesh/openmesh_io.cpp
   nodes/mesh/mesh_io.cpp
+  nodes/shape/shape_vector.cpp
+  nodes/shape/st_space.cpp
+  nodes/shape/fit.cpp
+  nodes/shape/values.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore nlohmann_json::nlohmann_json)
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore
+  PUBLIC nlohmann_json::nlohmann_json)
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.
 add_library(scaffold_nodes OBJECT
+  nodes/fit_vector.cpp
   nodes/load_mesh.cpp
+  nodes/load_vectors.cpp
   nodes/save_mesh.cpp
+  nodes/save_vectors.cpp
 )
 target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 

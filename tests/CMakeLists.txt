@@ -9,6 +9,7 @@ add_executable(scaffold_tests
   graph/edit_test.cpp
   graph/test_nodes.cpp
   nodes/mesh_io_test.cpp
+  nodes/shape_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
 )

@@ -1,0 +1,39 @@
+// scaffold — shape library. SPDX-License-Identifier: MIT
+// {s,t} space of a cage (paper 3.3): t in [0, 8) names the boundary point where the ray from the
+// cage centre through a point meets the outline (integer part the segment, fraction the curve
+// parameter); s is the point's distance from the centre over that boundary point's. s <= 1 is
+// inside. A shape vector is the cage.
+#pragma once
+
+#include <array>
+
+#include "nodes/shape/shape_vector.h"
+
+namespace scaffold::shape {
+
+struct St {
+  double s = 0, t = 0;
+};
+
+class Cage {
+ public:
+  explicit Cage(const ShapeVector& v);
+  // Exact to floating-point precision: the table only picks the segment, and the ray is then
+  // intersected with that segment's quadratic in closed form.
+  St to_st(Vec2 world) const;
+  Vec2 from_st(St st) const;
+  const ShapeVector& vector() const { return v_; }
+  const Outline8& unit_outline() const { return o_; }
+  bool inside(Vec2 world) const { return to_st(world).s <= 1; }
+
+ private:
+  // Where the ray from the centre along unit-frame direction d meets segment j; -1 if it does not.
+  double hit(int j, Vec2 d) const;
+  ShapeVector v_;
+  Outline8 o_;
+  // The paper's cache: t and the centre-to-boundary distance r at each whole degree, measured in
+  // the unit frame clockwise from the axis.
+  std::array<float, 360> table_t_{}, table_r_{};
+};
+
+}  // namespace scaffold::shape

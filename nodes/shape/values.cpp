@@ -1,0 +1,140 @@
+// scaffold — shape library. SPDX-License-Identifier: MIT
+#include "nodes/shape/values.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace scaffold::shape {
+namespace {
+const bool kOutlines = graph::register_value_type_of<Outlines>("named closed 2D outlines, front view");
+const bool kVectors = graph::register_value_type_of<ShapeVectors>("one shape vector per part");
+}  // namespace
+
+const Outline* Outlines::find(const std::string& name) const {
+  for (const auto& o : items)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+void Outlines::serialize(graph::Writer& w) const {
+  w.str(space);
+  w.u64(items.size());
+  for (const auto& o : items) {
+    w.str(o.name);
+    w.vec(o.points);
+    w.u32(o.direction ? 1 : 0);
+    w.pod(o.direction.value_or(Vec2{0, 0}));
+    w.str(o.origin);
+  }
+}
+
+std::shared_ptr<const Outlines> Outlines::deserialize(graph::Reader& r) {
+  auto v = std::make_shared<Outlines>();
+  v->space = r.str();
+  const uint64_t n = r.u64();
+  for (uint64_t i = 0; i < n; ++i) {
+    Outline o;
+    o.name = r.str();
+    o.points = r.vec<Vec2>();
+    const bool has = r.u32();
+    const Vec2 d = r.pod<Vec2>();
+    if (has) o.direction = d;
+    o.origin = r.str();
+    v->items.push_back(std::move(o));
+  }
+  return v;
+}
+
+const ShapeVector* ShapeVectors::find(const std::string& name) const {
+  for (const auto& v : items)
+    if (v.name == name) return &v.vector;
+  return nullptr;
+}
+
+void ShapeVectors::serialize(graph::Writer& w) const {
+  w.u64(items.size());
+  for (const auto& v : items) {
+    w.str(v.name);
+    w.pod(v.vector);
+  }
+}
+
+std::shared_ptr<const ShapeVectors> ShapeVectors::deserialize(graph::Reader& r) {
+  auto v = std::make_shared<ShapeVectors>();
+  const uint64_t n = r.u64();
+  for (uint64_t i = 0; i < n; ++i) {
+    NamedVector nv;
+    nv.name = r.str();
+    nv.vector = r.pod<ShapeVector>();
+    v->items.push_back(std::move(nv));
+  }
+  return v;
+}
+
+std::string vectors_to_json(const ShapeVectors& v) {
+  // ordered_json keeps the parts in their order, so diffs stay small.
+  nlohmann::ordered_json parts = nlohmann::ordered_json::object();
+  for (const auto& [name, s] : v.items) {
+    parts[name] = {{"center", {s.center.x, s.center.y}},
+                   {"width", s.width},
+                   {"height", s.height},
+                   {"rotation", s.rotation},
+                   {"weights", {{"square", s.weights.square}, {"triangle", s.weights.triangle}, {"circle", s.weights.circle}}},
+                   {"error", s.error}};
+  }
+  nlohmann::ordered_json doc = {{"format", 1}, {"parts", parts}};
+  return doc.dump(2) + "\n";
+}
+
+std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const std::string& path) {
+  nlohmann::ordered_json doc;
+  try {
+    doc = nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann reports a byte offset; turn it into a line and column.
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') ++line, col = 1;
+      else ++col;
+    }
+    throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": not valid JSON");
+  }
+  auto fail = [&](const std::string& what) -> void { throw std::runtime_error(path + ": " + what); };
+  if (!doc.is_object()) fail("expected an object {\"format\": 1, \"parts\": {...}}");
+  if (!doc.contains("format") || doc["format"] != 1) fail("expected \"format\": 1");
+  if (!doc.contains("parts") || !doc["parts"].is_object()) fail("expected \"parts\": {...}");
+  auto out = std::make_shared<ShapeVectors>();
+  for (const auto& [name, p] : doc["parts"].items()) {
+    auto bad = [&](const std::string& what) { fail("part '" + name + "': " + what); };
+    auto number = [&](const nlohmann::ordered_json& j, const char* key) -> double {
+      if (!j.contains(key) || !j[key].is_number()) bad(std::string("'") + key + "' must be a number");
+      const double v = j[key].get<double>();
+      if (!std::isfinite(v)) bad(std::string("'") + key + "' is not finite");
+      return v;
+    };
+    if (!p.is_object()) bad("expected an object");
+    ShapeVector s;
+    if (!p.contains("center") || !p["center"].is_array() || p["center"].size() != 2 || !p["center"][0].is_number() ||
+        !p["center"][1].is_number())
+      bad("'center' must be [x, y]");
+    s.center = {p["center"][0].get<double>(), p["center"][1].get<double>()};
+    s.width = number(p, "width");
+    s.height = number(p, "height");
+    if (!(s.width > 0) || !(s.height > 0)) bad("width and height must be positive");
+    s.rotation = p.contains("rotation") ? number(p, "rotation") : 0;
+    if (!p.contains("weights") || !p["weights"].is_object()) bad("'weights' must be {\"square\": a, \"triangle\": b, \"circle\": c}");
+    const auto& w = p["weights"];
+    s.weights = {number(w, "square"), number(w, "triangle"), number(w, "circle")};
+    if (s.weights.square < 0 || s.weights.triangle < 0 || s.weights.circle < 0) bad("weights cannot be negative");
+    const double sum = s.weights.sum();
+    if (!(sum > 0)) bad("weights sum to zero");
+    // Hand-edited weights rarely sum to exactly 1: scale them, as a user would mean.
+    s.weights = {s.weights.square / sum, s.weights.triangle / sum, s.weights.circle / sum};
+    s.error = p.contains("error") ? number(p, "error") : 0;
+    out->items.push_back({name, s});
+  }
+  return out;
+}
+
+}  // namespace scaffold::shape

@@ -1,0 +1,46 @@
+// scaffold — benchmarks. SPDX-License-Identifier: MIT
+// FitVector's speed: outlines of 200 points fitted per second on one core at step 0.05.
+// Target: at least 2,000 per second (issue: shape vectors).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "nodes/shape/fit.h"
+
+namespace {
+using scaffold::shape::Vec2;
+
+std::vector<std::vector<Vec2>> outlines() {
+  // Hand-drawn-like closed strokes: wobbly ellipses, rounded boxes and tapered limbs.
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::vector<Vec2>> all;
+  for (int s = 0; s < 64; ++s) {
+    std::vector<Vec2> p;
+    const double w = 0.5 + u(rng), h = 0.5 + 2 * u(rng), taper = u(rng) * 0.6, rot = u(rng) * 6.28, sq = u(rng);
+    for (int i = 0; i < 200; ++i) {
+      const double a = 2 * M_PI * i / 200;
+      double x = std::cos(a), y = std::sin(a);
+      const double n = std::pow(std::pow(std::abs(x), 2 + 6 * sq) + std::pow(std::abs(y), 2 + 6 * sq), 1 / (2 + 6 * sq));
+      x /= n, y /= n;
+      x *= w * (1 - taper * (y + 1) / 2) * (1 + 0.02 * std::sin(7 * a));
+      y *= h;
+      p.push_back({x * std::cos(rot) - y * std::sin(rot), x * std::sin(rot) + y * std::cos(rot)});
+    }
+    all.push_back(std::move(p));
+  }
+  return all;
+}
+
+void BM_FitVector_200Points(benchmark::State& state) {
+  const auto all = outlines();
+  scaffold::shape::FitOptions opt;  // step 0.05, 40 slices
+  scaffold::shape::fit_shape_vector(all[0], opt);  // build the template table once, outside the timing
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(scaffold::shape::fit_shape_vector(all[i++ % all.size()], opt));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FitVector_200Points);
+
+}  // namespace
