@@ -9,6 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s std::string (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 option(SCAFFOLD_TESTS "Build the tests" ON)
 option(SCAFFOLD_BENCH "Build the benchmarks" ON)
@@ -29,6 +33,11 @@ find_package(PkgConfig REQUIRED)
 # OpenImageIO's own CMake config is broken on Debian 12; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# potrace ships neither a CMake file nor a .pc.
+find_path(POTRACE_INCLUDE_DIR potracelib.h REQUIRED)
+find_library(POTRACE_LIBRARY potrace REQUIRED)
+add_library(potrace UNKNOWN IMPORTED)
+set_target_properties(potrace PROPERTIES IMPORTED_LOCATION ${POTRACE_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${POTRACE_INCLUDE_DIR})
 
 # The graph engine: no geometry here.
 add_library(scaffold_graph STATIC
@@ -44,7 +53,8 @@ add_library(scaffold_graph STATIC
   graph/serialize.cpp
 )
 target_include_directories(scaffold_graph PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(scaffold_graph PUBLIC SCAFFOLD_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(scaffold_graph PUBLIC SCAFFOLD_VERSION="${PROJECT_VERSION}"
+  PRIVATE SCAFFOLD_DATA_DIR="${CMAKE_SOURCE_DIR}/nodes/anatomy")
 target_link_libraries(scaffold_graph PUBLIC Threads::Threads PRIVATE PkgConfig::XXHASH zstd::libzstd_shared)
 
 # Geometry shared by the nodes. Heavy headers (tinygltf, Assimp, OpenMesh) each stay behind one .cpp.
@@ -58,19 +68,26 @@ add_library(scaffold_geometry STATIC
   nodes/shape/st_space.cpp
   nodes/shape/fit.cpp
   nodes/shape/values.cpp
+  nodes/anatomy/anatomy.cpp
+  nodes/sketch/svg.cpp
+  nodes/sketch/sketch.cpp
+  nodes/sketch/raster.cpp
+  nodes/render/canvas.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace
   PUBLIC nlohmann_json::nlohmann_json)
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.
 add_library(scaffold_nodes OBJECT
   nodes/fit_vector.cpp
   nodes/load_mesh.cpp
+  nodes/load_sketch.cpp
   nodes/load_vectors.cpp
+  nodes/render_sketch.cpp
   nodes/save_mesh.cpp
   nodes/save_vectors.cpp
 )

@@ -70,6 +70,37 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
   return "";
 }
 
+// Makes a file parameter absolute: relative paths against the graph's folder, bare names of
+// shipped data files against the data folder. Returns an error message, or "".
+std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir) {
+  if ((p.kind != ParamKind::InputFile && p.kind != ParamKind::OutputFile) || v.text.empty()) return "";
+  if (!p.resource_ext.empty()) {
+    if (p.allow_none && v.text == "none") return "";
+    const bool bare = v.text.find('/') == std::string::npos && v.text.find('.') == std::string::npos;
+    if (bare) {
+      const fs::path shipped = fs::path(data_dir()) / (v.text + p.resource_ext);
+      std::error_code ec;
+      if (!fs::exists(shipped, ec)) {
+        std::vector<std::string> names;
+        for (auto it = fs::directory_iterator(data_dir(), ec); !ec && it != fs::directory_iterator(); it.increment(ec))
+          if (it->path().extension() == p.resource_ext) names.push_back(it->path().stem().string());
+        std::sort(names.begin(), names.end());
+        std::string list;
+        for (const auto& nm : names) list += (list.empty() ? "" : ", ") + nm;
+        const std::string near = nearest(v.text, names);
+        return "no shipped " + p.resource_ext.substr(1) + " named '" + v.text + "' (shipped: " + list + ")" +
+               (near.empty() ? "" : "; did you mean '" + near + "'?");
+      }
+      v.text = shipped.lexically_normal().string();
+      return "";
+    }
+  }
+  fs::path path(v.text);
+  if (path.is_relative()) path = fs::path(graph_dir) / path;
+  v.text = path.lexically_normal().string();
+  return "";
+}
+
 }  // namespace
 
 std::optional<Override> parse_override(const std::string& text, Diagnostics& diags) {
@@ -252,10 +283,9 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
         Literal v = a.value.literal;
         if (p->kind == ParamKind::Integer) v.is_integer = true;
         if (p->kind == ParamKind::Number) v.is_integer = false;
-        if ((p->kind == ParamKind::InputFile || p->kind == ParamKind::OutputFile) && !v.text.empty()) {
-          fs::path path(v.text);
-          if (path.is_relative()) path = fs::path(g.dir) / path;
-          v.text = path.lexically_normal().string();
+        if (std::string err = resolve_path(*p, v, g.dir); !err.empty()) {
+          diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
+          continue;
         }
         n.params[a.key] = v;
         n.arg_locs[a.key] = a.value.loc;
@@ -272,7 +302,10 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
         diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": missing required parameter '" + p.name + "' (" + describe(p.kind) + ")");
         continue;
       }
-      n.params[p.name] = *p.default_value;
+      Literal v = *p.default_value;
+      if (std::string err = resolve_path(p, v, g.dir); !err.empty())
+        diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": parameter '" + p.name + "' (default): " + err);
+      n.params[p.name] = v;
     }
   }
 

@@ -84,7 +84,7 @@ GraphFiles graph_files(const ResolvedGraph& g, const std::vector<std::string>& t
     const ResolvedNode& n = g.nodes[v];
     for (const auto& p : n.schema->params()) {
       const std::string& path = n.params.at(p.name).text;
-      if (path.empty()) continue;
+      if (path.empty() || (p.allow_none && path == "none")) continue;
       if (p.kind == ParamKind::InputFile && r.insert(path).second) f.reads.push_back(path);
       if (p.kind == ParamKind::OutputFile && w.insert(path).second) f.writes.push_back(path);
     }

@@ -85,7 +85,7 @@ std::string make_preimage(const ResolvedGraph& g, int n, const std::vector<std::
   for (const auto& decl : node.schema->params()) {
     if (decl.kind != ParamKind::InputFile) continue;
     const std::string& path = node.params.at(decl.name).text;
-    if (path.empty()) continue;
+    if (path.empty() || (decl.allow_none && path == "none")) continue;
     std::string hash;
     try {
       hash = cache.file_hash(path);

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 
 #include "graph/atomic_file.h"
@@ -87,45 +88,69 @@ NodeSchema& NodeSchema::output(std::string name, std::string type, std::string d
   outputs_.push_back({std::move(name), std::move(type), std::move(doc), false});
   return *this;
 }
+static ParamDecl make_param(std::string name, ParamKind kind, std::optional<Literal> def, std::optional<Range> range,
+                            std::vector<std::string> choices, std::string doc) {
+  ParamDecl p;
+  p.name = std::move(name);
+  p.kind = kind;
+  p.default_value = std::move(def);
+  p.range = range;
+  p.choices = std::move(choices);
+  p.doc = std::move(doc);
+  return p;
+}
+
 NodeSchema& NodeSchema::add_param(ParamDecl p) {
   params_.push_back(std::move(p));
   return *this;
 }
 NodeSchema& NodeSchema::number(std::string name, double def, Range range, std::string doc) {
-  return add_param({std::move(name), ParamKind::Number, Literal::of_number(def, false), range, {}, std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::Number, Literal::of_number(def, false), range, {}, std::move(doc)));
 }
 NodeSchema& NodeSchema::integer(std::string name, long long def, Range range, std::string doc) {
-  return add_param({std::move(name), ParamKind::Integer, Literal::of_number(static_cast<double>(def), true), range, {},
-                    std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::Integer, Literal::of_number(static_cast<double>(def), true), range, {},
+                    std::move(doc)));
 }
 NodeSchema& NodeSchema::string(std::string name, std::string def, std::string doc) {
-  return add_param({std::move(name), ParamKind::String, Literal::of_string(std::move(def)), std::nullopt, {},
-                    std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::String, Literal::of_string(std::move(def)), std::nullopt, {},
+                    std::move(doc)));
 }
 NodeSchema& NodeSchema::choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
-  return add_param({std::move(name), ParamKind::String, Literal::of_string(std::move(def)), std::nullopt,
-                    std::move(choices), std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::String, Literal::of_string(std::move(def)), std::nullopt,
+                    std::move(choices), std::move(doc)));
 }
 NodeSchema& NodeSchema::boolean(std::string name, bool def, std::string doc) {
-  return add_param({std::move(name), ParamKind::Bool, Literal::of_bool(def), std::nullopt, {}, std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::Bool, Literal::of_bool(def), std::nullopt, {}, std::move(doc)));
 }
 NodeSchema& NodeSchema::number_list(std::string name, std::vector<double> def, Range item_range, std::string doc) {
   std::vector<Literal> items;
   for (double d : def) items.push_back(Literal::of_number(d, std::floor(d) == d));
-  return add_param({std::move(name), ParamKind::NumberList, Literal::of_list(std::move(items)), item_range, {},
-                    std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::NumberList, Literal::of_list(std::move(items)), item_range, {},
+                    std::move(doc)));
 }
 NodeSchema& NodeSchema::input_file(std::string name, std::string doc) {
-  return add_param({std::move(name), ParamKind::InputFile, std::nullopt, std::nullopt, {}, std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::InputFile, std::nullopt, std::nullopt, {}, std::move(doc)));
 }
 NodeSchema& NodeSchema::optional_input_file(std::string name, std::string doc) {
-  ParamDecl p{std::move(name), ParamKind::InputFile, Literal::of_string(""), std::nullopt, {}, std::move(doc)};
+  ParamDecl p = make_param(std::move(name), ParamKind::InputFile, Literal::of_string(""), std::nullopt, {}, std::move(doc));
   p.optional_file = true;
   return add_param(std::move(p));
 }
 NodeSchema& NodeSchema::output_file(std::string name, std::string doc) {
-  return add_param({std::move(name), ParamKind::OutputFile, std::nullopt, std::nullopt, {}, std::move(doc)});
+  return add_param(make_param(std::move(name), ParamKind::OutputFile, std::nullopt, std::nullopt, {}, std::move(doc)));
 }
+NodeSchema& NodeSchema::resource_file(std::string name, std::string def, std::string ext, bool allow_none, std::string doc) {
+  ParamDecl p = make_param(std::move(name), ParamKind::InputFile, Literal::of_string(std::move(def)), std::nullopt, {}, std::move(doc));
+  p.resource_ext = std::move(ext);
+  p.allow_none = allow_none;
+  return add_param(std::move(p));
+}
+
+std::string data_dir() {
+  if (const char* d = std::getenv("SCAFFOLD_DATA"); d && *d) return d;
+  return SCAFFOLD_DATA_DIR;
+}
+
 NodeSchema& NodeSchema::compute(ComputeFn fn) {
   fn_ = std::move(fn);
   return *this;

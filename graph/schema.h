@@ -39,13 +39,20 @@ struct PortDecl {
 
 struct ParamDecl {
   std::string name;
-  ParamKind kind;
+  ParamKind kind = ParamKind::Number;
   std::optional<Literal> default_value;  // none: the parameter is required
   std::optional<Range> range;            // numbers, integers and each list item
   std::vector<std::string> choices;      // strings: the allowed values, if limited
   std::string doc;
   bool optional_file = false;            // InputFile that may be left empty ("")
+  // InputFile naming a shipped data file: a bare name ("humanoid16") resolves to
+  // <data dir>/<name><resource_ext>; "none" stays "none" when allow_none.
+  std::string resource_ext;
+  bool allow_none = false;
 };
+
+// Where shipped data files live: $SCAFFOLD_DATA, else the folder compiled in.
+std::string data_dir();
 
 class NodeContext;
 using ComputeFn = std::function<void(NodeContext&)>;
@@ -67,6 +74,8 @@ class NodeSchema {
   NodeSchema& input_file(std::string name, std::string doc);            // required
   NodeSchema& optional_input_file(std::string name, std::string doc);   // may be ""
   NodeSchema& output_file(std::string name, std::string doc);           // required
+  // A file that may be named by a bare name of a shipped one (see ParamDecl::resource_ext).
+  NodeSchema& resource_file(std::string name, std::string def, std::string ext, bool allow_none, std::string doc);
   NodeSchema& compute(ComputeFn fn);
 
   const std::string& name() const { return name_; }

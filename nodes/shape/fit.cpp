@@ -196,7 +196,10 @@ void fit_along(std::span<const Vec2> p, Vec2 a, const Templates& tpl, int slices
   const bool toward = !prefer || glm::dot(a, *prefer) >= 0;
   const int pref = toward ? 0 : 1, other = 1 - pref;
   if (prefer) {
-    sign = best_err[other] < 0.9 * best_err[pref] - 1e-9 ? other : pref;
+    // Turning a part end over end only says something when it is a taper: keep the body's
+    // direction unless the other way fits clearly better and is clearly triangular.
+    const bool taper = tpl.weights[best_idx[other]].triangle >= 0.2;
+    sign = taper && best_err[other] < 0.9 * best_err[pref] - 1e-9 ? other : pref;
   } else if (std::abs(best_err[1] - best_err[0]) > 1e-9 * std::max(best_err[0], 1e-12)) {
     sign = best_err[1] < best_err[0] ? 1 : 0;
   } else {
@@ -279,13 +282,23 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
   if (dir) {
     Vec2 a;
     if (isotropic) {
-      a = *dir;
+      // The direction itself; but a drawn square leaned a little off the chain (a torso in a
+      // lean) keeps its own sides when they fit clearly better. Either way the axis runs along
+      // the body: the box side taken is the one nearer the direction.
+      fit_along(p, *dir, tpl, opt.slices, dir, best);
+      const Vec2 b = min_box_axis(p);
+      Vec2 side = std::abs(glm::dot(b, *dir)) >= std::abs(glm::dot(Vec2{-b.y, b.x}, *dir)) ? b : Vec2{-b.y, b.x};
+      if (glm::dot(side, *dir) < 0) side = -side;
+      Candidate boxed;
+      fit_along(p, side, tpl, opt.slices, dir, boxed);
+      if (boxed.error < 0.8 * best.error - 1e-4) best = boxed;
+      a = Vec2{0, 0};
     } else {
       const Vec2 minor{-major.y, major.x};
       a = std::abs(glm::dot(major, *dir)) >= std::abs(glm::dot(minor, *dir)) ? major : minor;
       if (glm::dot(a, *dir) < 0) a = -a;
     }
-    fit_along(p, a, tpl, opt.slices, dir, best);
+    if (!isotropic) fit_along(p, a, tpl, opt.slices, dir, best);
   } else {
     // The paper's rule; an axis pointing up-ish when nothing else decides.
     auto upward = [](Vec2 a) { return a.y > 1e-12 || (std::abs(a.y) <= 1e-12 && a.x < 0) ? a : -a; };

@@ -203,10 +203,15 @@ TEST(Fit, AnatomicalDirectionKeepsTheAxisAlongTheBody) {
   // With no direction the paper's rule stands: the long side is the axis.
   const ShapeVector free = fit_shape_vector(foot);
   EXPECT_NEAR(free.height, 3, 0.05);
-  // A shape about as wide as long takes the direction itself.
+  // A round shape takes the direction itself.
   opt.direction = glm::normalize(Vec2{1, -3});
-  const ShapeVector round = fit_shape_vector(place(ideal(Primitive::Circle, 1, 1.05), 0.3, {0, 0}), opt);
+  const ShapeVector round = fit_shape_vector(place(ideal(Primitive::Circle, 1, 1), 0.3, {0, 0}), opt);
   EXPECT_LT(angle_diff(round.rotation, std::atan2(-opt.direction->x, opt.direction->y), 2 * M_PI), 1e-6);
+  // A square leaned 8 degrees off its chain keeps its own sides, still along the body.
+  opt.direction = Vec2{0, 1};
+  const ShapeVector leaned = fit_shape_vector(place(ideal(Primitive::Square, 2, 2.1), 8 * kDeg, {0, 0}), opt);
+  EXPECT_GE(leaned.weights.square, 0.9);
+  EXPECT_LT(angle_diff(leaned.rotation, 8 * kDeg, 2 * M_PI), 1 * kDeg);
   // A triangle drawn tapering against the direction still fits as a triangle, axis flipped.
   opt.direction = Vec2{0, 1};
   const ShapeVector tri = fit_shape_vector(place(ideal(Primitive::Triangle, 1, 3), M_PI, {0, 0}), opt);

@@ -1,0 +1,98 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// LoadSketch: a front-view scaffold sketch (SVG, or a PNG/JPEG scan) into named part outlines,
+// in mesh space when fitted onto a target mesh.
+#include <algorithm>
+#include <filesystem>
+
+#include "graph/atomic_file.h"
+#include "graph/schema.h"
+#include "nodes/shape/fit.h"
+#include "nodes/sketch/raster.h"
+#include "nodes/sketch/sketch.h"
+#include "nodes/sketch/svg.h"
+
+namespace scaffold {
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+// One outline per SVG element: its closed subpath (the largest, if it has several).
+std::vector<sketch::Drawn> drawn_from_svg(const std::string& path, std::vector<std::string>& warnings) {
+  const sketch::SvgDocument doc = sketch::parse_svg(graph::read_file(path), path);
+  std::vector<sketch::Drawn> out;
+  for (const auto& s : doc.shapes) {
+    const std::string origin = path + ":" + std::to_string(s.line) + " " + s.describe().substr(0, s.describe().find(" on line"));
+    if (s.subpaths.empty()) {
+      warnings.push_back(origin + ": empty shape ignored");
+      continue;
+    }
+    const sketch::Polyline* best = nullptr;
+    double best_area = -1;
+    for (const auto& sp : s.subpaths) {
+      const double a = sp.points.size() >= 3 ? std::abs(shape::polygon_area(sp.points)) : 0;
+      if (!best || (sp.closed && !best->closed) || (sp.closed == best->closed && a > best_area)) best = &sp, best_area = a;
+    }
+    if (s.subpaths.size() > 1)
+      warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths; only the largest is used");
+    sketch::Drawn d;
+    d.points = best->points;
+    d.closed = best->closed;
+    d.labels = {s.data_part, s.label, s.id};
+    d.id = s.id;
+    d.origin = origin;
+    out.push_back(std::move(d));
+  }
+  if (out.empty()) throw graph::NodeError(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
+  return out;
+}
+
+const graph::NodeSchema& load_sketch_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("LoadSketch", 1,
+                        "Load a scaffold sketch (SVG, or a PNG/JPEG of dark strokes on a light background) as one outline per "
+                        "body part, named by label or identified from the layout")
+          .input_file("path", "the .svg, .png or .jpg file")
+          .resource_file("anatomy", "humanoid16", ".anatomy", true,
+                         "the anatomy whose parts the outlines are (a shipped name or a file); \"none\": outlines as they are")
+          .choice("fit", "height", {"height", "none"},
+                  "height: scale and place onto target_mesh by body height; none: sketch units, y up")
+          .optional_input("target_mesh", "Mesh", "the mesh to fit the sketch onto")
+          .optional_input("target_parts", "Parts", "the mesh's parts (Segment), for the top, bottom and centre parts")
+          .output("outlines", "Outlines", "one closed outline per part, with its anatomical direction")
+          .compute([](graph::NodeContext& ctx) {
+            const std::string path = ctx.input_file("path");
+            const std::string anatomy_path = ctx.input_file("anatomy");
+            std::optional<anatomy::Anatomy> an;
+            if (anatomy_path != "none") an = anatomy::load_anatomy(anatomy_path);
+            std::vector<std::string> warnings;
+            const std::string ext = lower_ext(path);
+            std::vector<sketch::Drawn> drawn;
+            sketch::SketchOptions opt;
+            if (ext == ".svg") {
+              drawn = drawn_from_svg(path, warnings);
+            } else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+              drawn = sketch::trace_raster(path);
+              opt.units = "pixels";
+            } else {
+              throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .png or .jpg");
+            }
+            opt.anatomy = an ? &*an : nullptr;
+            opt.fit = ctx.string("fit");
+            auto mesh = ctx.input<Mesh>("target_mesh");
+            auto parts = ctx.input<Parts>("target_parts");
+            opt.target_mesh = mesh.get();
+            opt.target_parts = parts.get();
+            auto outlines = sketch::build_outlines(std::move(drawn), opt, warnings);
+            for (const auto& w : warnings) ctx.warn(w);
+            ctx.set_output("outlines", outlines);
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(load_sketch_schema);
+
+}  // namespace
+}  // namespace scaffold

@@ -1,0 +1,106 @@
+// scaffold — render library. SPDX-License-Identifier: MIT
+#include "nodes/render/canvas.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/filesystem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace scaffold::render {
+
+Color palette(size_t i) {
+  // Hues spaced by the golden angle; saturated and dark enough for thin lines on white.
+  const double h = std::fmod(i * 137.508, 360.0) / 60.0, s = 0.75, v = 0.8;
+  const double c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0: r = c, g = x; break;
+    case 1: r = x, g = c; break;
+    case 2: g = c, b = x; break;
+    case 3: g = x, b = c; break;
+    case 4: r = x, b = c; break;
+    default: r = c, b = x; break;
+  }
+  return {float(r + m), float(g + m), float(b + m)};
+}
+
+std::string font_path() {
+  if (const char* f = std::getenv("SCAFFOLD_FONT"); f && *f) return f;
+  return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
+
+struct Canvas::Impl {
+  OIIO::ImageBuf buf;
+};
+
+Canvas::Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi) : impl_(std::make_unique<Impl>()), w_(width), h_(height) {
+  impl_->buf = OIIO::ImageBuf(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
+  const float white[3] = {1, 1, 1};
+  OIIO::ImageBufAlgo::fill(impl_->buf, white);
+  const glm::dvec2 size = glm::max(hi - lo, glm::dvec2(1e-12));
+  const double margin = 0.06;
+  scale_ = std::min(width * (1 - 2 * margin) / size.x, height * (1 - 2 * margin) / size.y);
+  const glm::dvec2 mid = (lo + hi) / 2.0;
+  origin_ = {width / 2.0 - mid.x * scale_, height / 2.0 + mid.y * scale_};
+}
+Canvas::~Canvas() = default;
+
+glm::dvec2 Canvas::to_pixel(glm::dvec2 p) const { return {origin_.x + p.x * scale_, origin_.y - p.y * scale_}; }
+
+void Canvas::line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness) {
+  const glm::dvec2 pa = to_pixel(a), pb = to_pixel(b);
+  const glm::dvec2 d = pb - pa;
+  const double len = glm::length(d);
+  const glm::dvec2 n = len > 0 ? glm::dvec2(-d.y, d.x) / len : glm::dvec2(0, 1);
+  for (int k = 0; k < thickness; ++k) {
+    const double o = k - (thickness - 1) / 2.0;
+    OIIO::ImageBufAlgo::render_line(impl_->buf, int(std::lround(pa.x + o * n.x)), int(std::lround(pa.y + o * n.y)),
+                                    int(std::lround(pb.x + o * n.x)), int(std::lround(pb.y + o * n.y)), OIIO::cspan<float>(c.data(), 3), true);
+  }
+}
+
+void Canvas::polyline(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness) {
+  for (size_t i = 0; i + 1 < pts.size(); ++i) line(pts[i], pts[i + 1], c, thickness);
+  if (closed && pts.size() > 2) line(pts.back(), pts.front(), c, thickness);
+}
+
+void Canvas::dashed(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness) {
+  const size_t n = pts.size() - (closed ? 0 : 1);
+  for (size_t i = 0; i < n; ++i)
+    if (i % 2 == 0) line(pts[i], pts[(i + 1) % pts.size()], c, thickness);
+}
+
+void Canvas::text(glm::dvec2 at, const std::string& s, Color c, int size) {
+  const glm::dvec2 p = to_pixel(at);
+  if (!OIIO::ImageBufAlgo::render_text(impl_->buf, int(p.x), int(p.y + size / 3), s, size, font_path(), OIIO::cspan<float>(c.data(), 3),
+                                       OIIO::ImageBufAlgo::TextAlignX::Center))
+    throw std::runtime_error("cannot draw text with the font " + font_path() + ": " + impl_->buf.geterror());
+}
+
+void Canvas::fill_rect(int x0, int y0, int x1, int y1, Color c) {
+  OIIO::ImageBufAlgo::fill(impl_->buf, c.data(), OIIO::ROI(x0, x1, y0, y1));
+}
+
+float* Canvas::pixels() { return static_cast<float*>(impl_->buf.localpixels()); }
+
+std::string Canvas::png() const {
+  // PNG through OpenImageIO into memory: the bytes go to the sink's atomic write.
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput vec(bytes);
+  OIIO::ImageBuf out = OIIO::ImageBufAlgo::copy(impl_->buf, OIIO::TypeDesc::UINT8);
+  auto io = OIIO::ImageOutput::create("out.png");
+  if (!io) throw std::runtime_error("OpenImageIO has no PNG writer");
+  OIIO::ImageSpec spec = out.spec();
+  if (!io->supports("ioproxy") || !io->set_ioproxy(&vec)) throw std::runtime_error("OpenImageIO's PNG writer cannot write to memory");
+  // No timestamp or software tag: the same picture gives the same bytes, so reruns leave it alone.
+  if (!io->open("out.png", spec) || !io->write_image(OIIO::TypeDesc::UINT8, out.localpixels()) || !io->close())
+    throw std::runtime_error("PNG encoding failed: " + io->geterror());
+  return std::string(bytes.begin(), bytes.end());
+}
+
+}  // namespace scaffold::render

@@ -1,0 +1,17 @@
+// scaffold — sketch library. SPDX-License-Identifier: MIT
+// Raster sketches: a scan or photo of a doodle, dark strokes on a light background, read with
+// OpenImageIO and traced with potrace.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nodes/sketch/sketch.h"
+
+namespace scaffold::sketch {
+
+// One closed outline per closed stroke, in pixels (y down). Throws std::runtime_error naming the
+// file for an unreadable or empty image, or one with no closed strokes.
+std::vector<Drawn> trace_raster(const std::string& path);
+
+}  // namespace scaffold::sketch

@@ -1,0 +1,364 @@
+// scaffold — sketch library. SPDX-License-Identifier: MIT
+#include "nodes/sketch/sketch.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "nodes/shape/fit.h"
+
+namespace scaffold::sketch {
+namespace {
+
+// A gap at a stroke's end is closed when it is under this fraction of the outline's diagonal.
+constexpr double kMaxGap = 0.2;
+// The ends of a stroke, where an overshoot or gap is looked for: this fraction of its length.
+constexpr double kEndWindow = 0.25;
+
+Vec2 area_centroid(const std::vector<Vec2>& p) {
+  double a = 0;
+  Vec2 c{0, 0};
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2 u = p[i], v = p[(i + 1) % p.size()];
+    const double k = u.x * v.y - u.y * v.x;
+    a += k, c += (u + v) * k;
+  }
+  return std::abs(a) > 0 ? c / (3 * a) : p.front();
+}
+
+double diagonal(const std::vector<Vec2>& p) {
+  Vec2 lo(1e300), hi(-1e300);
+  for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  return glm::length(hi - lo);
+}
+
+double seg_dist(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double l = glm::dot(ab, ab);
+  const double t = l > 0 ? std::clamp(glm::dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+bool inside(Vec2 p, const std::vector<Vec2>& poly) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+// Distance between two outlines; 0 when they touch or overlap.
+double gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  if (inside(a[0], b) || inside(b[0], a)) return 0;
+  double best = 1e300;
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto& p = pass ? b : a;
+    const auto& q = pass ? a : b;
+    for (const auto& v : p)
+      for (size_t i = 0; i < q.size(); ++i) best = std::min(best, seg_dist(v, q[i], q[(i + 1) % q.size()]));
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
+  const size_t n = pts.size();
+  if (n < 3) throw std::invalid_argument("the stroke has fewer than three points");
+  std::vector<double> len(n, 0);
+  for (size_t i = 1; i < n; ++i) len[i] = len[i - 1] + glm::length(pts[i] - pts[i - 1]);
+  const double total = len.back();
+  size_t head = 0, tail = n - 1;
+  while (head + 1 < n && len[head + 1] <= kEndWindow * total) ++head;
+  while (tail > 0 && len[tail - 1] >= (1 - kEndWindow) * total) --tail;
+  // The closest pair between the stroke's two ends: the ends themselves across a gap, or the
+  // crossing of an overshoot, which is then trimmed away.
+  double best = 1e300;
+  size_t bi = 0, bj = n - 1;
+  for (size_t i = 0; i <= head; ++i)
+    for (size_t j = tail; j < n; ++j) {
+      if (j <= i + 2) continue;
+      const double d = glm::length(pts[i] - pts[j]);
+      if (d < best - 1e-12 * total) best = d, bi = i, bj = j;
+    }
+  const double diag = diagonal(pts);
+  if (best > kMaxGap * diag) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the stroke is open and its ends are %.3g apart, too wide a gap to close (at most %.3g, %g%% of its size)",
+                  best, kMaxGap * diag, kMaxGap * 100);
+    throw std::invalid_argument(buf);
+  }
+  std::vector<Vec2> out(pts.begin() + static_cast<ptrdiff_t>(bi), pts.begin() + static_cast<ptrdiff_t>(bj) + 1);
+  if (glm::length(out.front() - out.back()) < 1e-12 * diag) out.pop_back();
+  return out;
+}
+
+std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std::vector<Vec2>>& outlines,
+                                const std::vector<int>& fixed, const std::vector<std::string>& origins) {
+  const size_t P = a.parts.size(), O = outlines.size();
+  std::vector<std::string> missing;
+  size_t free_parts = 0, free_outlines = O;
+  for (size_t p = 0; p < P; ++p) {
+    if (fixed[p] >= 0) --free_outlines;
+    else ++free_parts;
+  }
+  if (free_outlines < free_parts) {
+    std::string names;
+    for (size_t p = 0; p < P; ++p)
+      if (fixed[p] < 0) names += (names.empty() ? "" : ", ") + a.parts[p].name;
+    if (free_outlines == 0) throw std::runtime_error("the sketch has no outline for part(s) " + names);
+    throw std::runtime_error("the sketch has " + std::to_string(free_outlines) + " unlabelled outline(s) for the " +
+                             std::to_string(free_parts) + " parts still unnamed (" + names + "); label them or draw the missing ones");
+  }
+  if (free_outlines > free_parts) {
+    std::vector<bool> used(O, false);
+    for (int f : fixed)
+      if (f >= 0) used[f] = true;
+    std::string extra;
+    for (size_t o = 0; o < O; ++o)
+      if (!used[o]) extra += (extra.empty() ? "" : ", ") + origins[o];
+    throw std::runtime_error("the sketch has more outlines than the anatomy '" + a.name + "' has parts: " + std::to_string(free_outlines) +
+                             " unlabelled for " + std::to_string(free_parts) + " unnamed parts (" + extra + ")");
+  }
+
+  std::vector<Vec2> c(O);
+  std::vector<double> size(O);
+  for (size_t o = 0; o < O; ++o) c[o] = area_centroid(outlines[o]), size[o] = std::sqrt(std::abs(shape::polygon_area(outlines[o])));
+  std::vector<std::vector<double>> join(O, std::vector<double>(O, 0));
+  for (size_t i = 0; i < O; ++i)
+    for (size_t j = i + 1; j < O; ++j) join[i][j] = join[j][i] = gap(outlines[i], outlines[j]) / std::min(size[i], size[j]);
+
+  // Parts in breadth-first order from the root, so that each part's parent (and the spine part
+  // its side is judged against) is placed before it.
+  std::vector<int> order{a.root()};
+  for (size_t k = 0; k < order.size(); ++k)
+    for (int ch : a.parts[order[k]].children) order.push_back(ch);
+  auto spine_of = [&](int p) {
+    int q = a.parts[p].parent;
+    while (q >= 0 && a.parts[q].side != anatomy::Side::Center) q = a.parts[q].parent;
+    return q;
+  };
+
+  // Cost of putting part p on outline o, given the parts placed so far.
+  auto cost = [&](const std::vector<int>& at, int p, int o) {
+    double k = 0;
+    const auto& part = a.parts[p];
+    if (part.parent >= 0) {
+      const int po = at[part.parent];
+      k += join[o][po];  // parts that hang together touch
+      if (part.stand == anatomy::Stand::Above && c[o].y > c[po].y) k += 1;  // SVG y points down
+      if (part.stand == anatomy::Stand::Below && c[o].y < c[po].y) k += 1;
+    }
+    if (part.side != anatomy::Side::Center) {
+      const int s = spine_of(p);
+      if (s >= 0) {
+        // A front view shows the character's left on the viewer's right: larger x.
+        const double dx = (c[o].x - c[at[s]].x) / size[at[s]];
+        if (part.side == anatomy::Side::Left && dx < 0) k += 2 + std::min(-dx, 2.0);
+        if (part.side == anatomy::Side::Right && dx > 0) k += 2 + std::min(dx, 2.0);
+      }
+    }
+    return k;
+  };
+
+  struct State {
+    std::vector<int> at;
+    std::vector<bool> used;
+    double cost = 0;
+  };
+  constexpr size_t kBeam = 400;  // partial assignments kept per step; 16 parts x 400 x 16 is instant
+  std::vector<State> beam(1);
+  beam[0].at.assign(P, -1);
+  beam[0].used.assign(O, false);
+  for (size_t p = 0; p < P; ++p)
+    if (fixed[p] >= 0) beam[0].used[fixed[p]] = true;
+  for (int p : order) {
+    std::vector<State> next;
+    for (const State& s : beam) {
+      if (fixed[p] >= 0) {
+        State t = s;
+        t.at[p] = fixed[p];
+        t.cost += cost(t.at, p, fixed[p]);
+        next.push_back(std::move(t));
+        continue;
+      }
+      for (size_t o = 0; o < O; ++o) {
+        if (s.used[o]) continue;
+        State t = s;
+        t.at[p] = static_cast<int>(o);
+        t.used[o] = true;
+        t.cost += cost(t.at, p, static_cast<int>(o));
+        next.push_back(std::move(t));
+      }
+    }
+    std::sort(next.begin(), next.end(), [](const State& x, const State& y) { return x.cost < y.cost; });
+    if (next.size() > kBeam) next.resize(kBeam);
+    beam = std::move(next);
+  }
+  return beam.front().at;
+}
+
+std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const SketchOptions& opt, std::vector<std::string>& warnings) {
+  if (drawn.empty()) throw std::runtime_error("the sketch has no shapes");
+  const anatomy::Anatomy* an = opt.anatomy;
+  // Close, check and name every stroke.
+  std::vector<std::vector<Vec2>> polys;
+  std::vector<int> part_of;  // per outline: the labelled part, or -1
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    Drawn& d = drawn[i];
+    int part = -1;
+    std::string label_used;
+    if (an)
+      for (const auto& l : d.labels)
+        if (!l.empty() && (part = anatomy::match_part(*an, l)) >= 0) {
+          label_used = l;
+          break;
+        }
+    const std::string who = d.origin + (part >= 0 ? " (part '" + an->parts[part].name + "')" : "");
+    std::vector<Vec2> pts;
+    try {
+      pts = d.closed ? d.points : close_stroke(d.points);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(who + ": " + e.what());
+    }
+    std::vector<Vec2> clean;
+    for (const auto& q : pts)
+      if (clean.empty() || glm::length(q - clean.back()) > 0) clean.push_back(q);
+    while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
+    const double diag = clean.size() >= 2 ? diagonal(clean) : 0;
+    if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
+      throw std::runtime_error(who + ": the outline encloses no area");
+    if (shape::self_intersects(clean)) throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape");
+    polys.push_back(std::move(clean));
+    part_of.push_back(part);
+  }
+
+  auto out = std::make_shared<shape::Outlines>();
+  std::vector<int> outline_of_part;
+  if (an) {
+    std::vector<int> fixed(an->parts.size(), -1);
+    for (size_t i = 0; i < polys.size(); ++i) {
+      const int p = part_of[i];
+      if (p < 0) continue;
+      if (fixed[p] >= 0)
+        throw std::runtime_error(drawn[i].origin + ": part '" + an->parts[p].name + "' is already drawn by " + drawn[fixed[p]].origin +
+                                 "; each part takes one outline");
+      fixed[p] = static_cast<int>(i);
+    }
+    std::vector<std::string> origins;
+    for (const auto& d : drawn) origins.push_back(d.origin);
+    outline_of_part = identify_parts(*an, polys, fixed, origins);
+  }
+
+  // Sketch space to mesh space.
+  double scale = 1, sx = 0, sy = 0, mx = 0, my = 0;  // X = mx + (x - sx) s, Y = my + (sy - y) s
+  std::string fit = opt.fit;
+  if (fit == "height" && !opt.target_mesh) {
+    warnings.push_back("fit = \"height\" needs a target_mesh; the sketch is left in its own units, y up (as fit = \"none\")");
+    fit = "none";
+  }
+  if (fit == "height") {
+    auto extent = [&](const std::vector<int>& parts, bool sketch_side, double& top, double& bottom, double& cx) -> bool {
+      Vec2 lo(1e300), hi(-1e300);
+      double xlo = 1e300, xhi = -1e300;
+      bool any_top = false, any_bottom = false, any_center = false;
+      (void)parts;
+      auto visit = [&](const std::vector<int>& list, int which) {
+        for (int p : list) {
+          if (sketch_side) {
+            for (const auto& q : polys[outline_of_part[p]]) {
+              if (which == 0) lo.y = std::min(lo.y, q.y), any_top = true;
+              if (which == 1) hi.y = std::max(hi.y, q.y), any_bottom = true;
+              if (which == 2) xlo = std::min(xlo, q.x), xhi = std::max(xhi, q.x), any_center = true;
+            }
+          } else if (opt.target_parts) {
+            const auto& tp = *opt.target_parts;
+            auto it = std::find(tp.names.begin(), tp.names.end(), an->parts[p].name);
+            if (it == tp.names.end()) continue;
+            const auto label = static_cast<uint16_t>(it - tp.names.begin());
+            for (size_t v = 0; v < tp.labels.size() && v < opt.target_mesh->positions.size(); ++v) {
+              if (tp.labels[v] != label) continue;
+              const auto& q = opt.target_mesh->positions[v];
+              if (which == 0) hi.y = std::max(hi.y, double(q.y)), any_top = true;
+              if (which == 1) lo.y = std::min(lo.y, double(q.y)), any_bottom = true;
+              if (which == 2) xlo = std::min(xlo, double(q.x)), xhi = std::max(xhi, double(q.x)), any_center = true;
+            }
+          }
+        }
+      };
+      if (an) {
+        visit(an->fit_top, 0);
+        visit(an->fit_bottom, 1);
+        visit(an->fit_center, 2);
+      }
+      if (!(any_top && any_bottom && any_center)) return false;
+      if (sketch_side) top = lo.y, bottom = hi.y;
+      else top = hi.y, bottom = lo.y;
+      cx = (xlo + xhi) / 2;
+      return true;
+    };
+    double s_top, s_bottom, s_cx, m_top, m_bottom, m_cx;
+    if (!extent({}, true, s_top, s_bottom, s_cx)) {  // no anatomy, or it names no fit parts: the bounding box
+      Vec2 lo(1e300), hi(-1e300);
+      for (const auto& p : polys)
+        for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      s_top = lo.y, s_bottom = hi.y, s_cx = (lo.x + hi.x) / 2;
+    }
+    if (!(opt.target_parts && an && extent({}, false, m_top, m_bottom, m_cx))) {
+      if (opt.target_parts && an) warnings.push_back("target_parts has none of the anatomy's fit parts; using the mesh's bounding box");
+      glm::vec3 lo(1e30f), hi(-1e30f);
+      for (const auto& q : opt.target_mesh->positions) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      m_top = hi.y, m_bottom = lo.y, m_cx = (lo.x + hi.x) / 2;
+    }
+    if (!(s_bottom - s_top > 0)) throw std::runtime_error("the sketch has no height to fit to the mesh");
+    scale = (m_top - m_bottom) / (s_bottom - s_top);
+    sx = s_cx, sy = s_bottom, mx = m_cx, my = m_bottom;
+    out->space = "mesh";
+  } else {
+    out->space = opt.units;
+  }
+  auto map = [&](Vec2 q) { return Vec2{mx + (q.x - sx) * scale, my + (sy - q.y) * scale}; };
+
+  auto emit = [&](size_t i, const std::string& name, std::optional<Vec2> dir) {
+    shape::Outline o;
+    o.name = name;
+    o.origin = drawn[i].origin;
+    for (const auto& q : polys[i]) o.points.push_back(map(q));
+    if (dir) o.direction = Vec2{dir->x, -dir->y};  // y flips; the scale is positive
+    out->items.push_back(std::move(o));
+  };
+  if (!an) {
+    std::set<std::string> names;
+    for (size_t i = 0; i < polys.size(); ++i) {
+      std::string name = drawn[i].id.empty() ? "outline_" + std::to_string(i + 1) : drawn[i].id;
+      if (!names.insert(name).second) throw std::runtime_error(drawn[i].origin + ": a second outline with the id '" + name + "'");
+      emit(i, name, std::nullopt);
+    }
+    return out;
+  }
+  // Anatomical directions, in sketch space: from the centre of the part a part hangs from
+  // toward the part(s) hanging from it (a leaf: toward itself); the root as its axis line says.
+  std::vector<Vec2> centre(an->parts.size());
+  for (size_t p = 0; p < an->parts.size(); ++p) centre[p] = area_centroid(polys[outline_of_part[p]]);
+  auto mean = [&](const std::vector<int>& list) {
+    Vec2 m{0, 0};
+    for (int q : list) m += centre[q];
+    return m / double(list.size());
+  };
+  for (size_t p = 0; p < an->parts.size(); ++p) {
+    const auto& part = an->parts[p];
+    Vec2 from, to;
+    if (!part.axis_from.empty()) from = mean(part.axis_from), to = mean(part.axis_to);
+    else if (part.parent >= 0) from = centre[part.parent], to = part.children.empty() ? centre[p] : mean(part.children);
+    else from = centre[p], to = part.children.empty() ? centre[p] : mean(part.children);
+    std::optional<Vec2> dir;
+    if (glm::length(to - from) > 0) dir = glm::normalize(to - from);
+    emit(static_cast<size_t>(outline_of_part[p]), part.name, dir);
+  }
+  return out;
+}
+
+}  // namespace scaffold::sketch

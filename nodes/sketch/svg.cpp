@@ -1,0 +1,417 @@
+// scaffold — sketch library. SPDX-License-Identifier: MIT
+// The XML is pugixml's. The path-data grammar (SVG 1.1 section 8.3) and the transform list are
+// small and no Debian library parses them on their own, so they are written here, with tests.
+#include "nodes/sketch/svg.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <glm/gtc/matrix_transform.hpp>
+#include <pugixml.hpp>
+
+namespace scaffold::sketch {
+namespace {
+
+// Points per flattened curve: hand-drawn strokes are many short curves; 12 keeps the fit's
+// slice widths within a fraction of a percent of the true curve.
+constexpr int kCurveSteps = 12;
+constexpr int kEllipseSteps = 96;
+
+class PathLexer {
+ public:
+  explicit PathLexer(const std::string& d) : d_(d) {}
+  void skip() {
+    while (pos_ < d_.size() && (std::isspace(static_cast<unsigned char>(d_[pos_])) || d_[pos_] == ',')) ++pos_;
+  }
+  bool at_end() {
+    skip();
+    return pos_ >= d_.size();
+  }
+  bool at_command() {
+    skip();
+    return pos_ < d_.size() && std::isalpha(static_cast<unsigned char>(d_[pos_])) && d_[pos_] != 'e' && d_[pos_] != 'E';
+  }
+  bool at_number() {
+    skip();
+    if (pos_ >= d_.size()) return false;
+    const char c = d_[pos_];
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.';
+  }
+  char command() {
+    skip();
+    return d_[pos_++];
+  }
+  double number() {
+    skip();
+    const char* start = d_.c_str() + pos_;
+    char* end = nullptr;
+    const double v = std::strtod(start, &end);
+    if (end == start) fail("expected a number");
+    pos_ += static_cast<size_t>(end - start);
+    return v;
+  }
+  // Arc flags are single digits and may be written without separators ("a5 5 0 01 10 10").
+  bool flag() {
+    skip();
+    if (pos_ < d_.size() && (d_[pos_] == '0' || d_[pos_] == '1')) return d_[pos_++] == '1';
+    fail("expected an arc flag (0 or 1)");
+    return false;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::invalid_argument(what + " at character " + std::to_string(pos_ + 1) + " of the path data");
+  }
+
+ private:
+  const std::string& d_;
+  size_t pos_ = 0;
+};
+
+// SVG arc, endpoint parameterisation -> points (SVG 1.1 appendix F.6.5).
+void arc_to(std::vector<Vec2>& out, Vec2 p0, double rx, double ry, double phi_deg, bool large, bool sweep, Vec2 p1) {
+  if (p0 == p1) return;
+  rx = std::abs(rx), ry = std::abs(ry);
+  if (rx == 0 || ry == 0) {
+    out.push_back(p1);
+    return;
+  }
+  const double phi = phi_deg * M_PI / 180, c = std::cos(phi), s = std::sin(phi);
+  const Vec2 h = (p0 - p1) / 2.0;
+  const Vec2 q{c * h.x + s * h.y, -s * h.x + c * h.y};
+  const double lambda = q.x * q.x / (rx * rx) + q.y * q.y / (ry * ry);
+  if (lambda > 1) rx *= std::sqrt(lambda), ry *= std::sqrt(lambda);
+  const double num = rx * rx * ry * ry - rx * rx * q.y * q.y - ry * ry * q.x * q.x;
+  const double den = rx * rx * q.y * q.y + ry * ry * q.x * q.x;
+  double k = std::sqrt(std::max(0.0, num / den));
+  if (large == sweep) k = -k;
+  const Vec2 cq{k * rx * q.y / ry, -k * ry * q.x / rx};
+  const Vec2 center = Vec2{c * cq.x - s * cq.y, s * cq.x + c * cq.y} + (p0 + p1) / 2.0;
+  auto angle = [](Vec2 u, Vec2 v) { return std::atan2(u.x * v.y - u.y * v.x, u.x * v.x + u.y * v.y); };
+  const Vec2 u{(q.x - cq.x) / rx, (q.y - cq.y) / ry}, v{(-q.x - cq.x) / rx, (-q.y - cq.y) / ry};
+  const double t1 = angle({1, 0}, u);
+  double dt = angle(u, v);
+  if (!sweep && dt > 0) dt -= 2 * M_PI;
+  if (sweep && dt < 0) dt += 2 * M_PI;
+  const int steps = std::max(4, static_cast<int>(std::ceil(std::abs(dt) / (M_PI / 16))));
+  for (int i = 1; i <= steps; ++i) {
+    const double t = t1 + dt * i / steps;
+    const Vec2 e{rx * std::cos(t), ry * std::sin(t)};
+    out.push_back(i == steps ? p1 : center + Vec2{c * e.x - s * e.y, s * e.x + c * e.y});
+  }
+}
+
+using Affine = glm::dmat3;  // column-major 2D affine: (a c e; b d f; 0 0 1)
+
+Vec2 apply(const Affine& m, Vec2 p) {
+  const glm::dvec3 r = m * glm::dvec3(p, 1);
+  return {r.x, r.y};
+}
+
+// The transform attribute: a list of matrix/translate/scale/rotate/skewX/skewY, applied right to left.
+Affine parse_transform(const std::string& t) {
+  Affine m(1);
+  size_t pos = 0;
+  while (true) {
+    while (pos < t.size() && (std::isspace(static_cast<unsigned char>(t[pos])) || t[pos] == ',')) ++pos;
+    if (pos >= t.size()) break;
+    const size_t open = t.find('(', pos), close = t.find(')', pos);
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      throw std::invalid_argument("malformed transform '" + t + "'");
+    std::string name = t.substr(pos, open - pos);
+    while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+    std::vector<double> a;
+    const std::string args = t.substr(open + 1, close - open - 1);
+    const char* p = args.c_str();
+    while (*p) {
+      while (*p && (std::isspace(static_cast<unsigned char>(*p)) || *p == ',')) ++p;
+      if (!*p) break;
+      char* end = nullptr;
+      const double v = std::strtod(p, &end);
+      if (end == p) throw std::invalid_argument("malformed transform '" + t + "'");
+      a.push_back(v);
+      p = end;
+    }
+    Affine x(1);
+    auto need = [&](size_t lo, size_t hi) {
+      if (a.size() < lo || a.size() > hi) throw std::invalid_argument("transform " + name + "() takes " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) + " numbers");
+    };
+    const double deg = M_PI / 180;
+    if (name == "matrix") {
+      need(6, 6);
+      x = Affine(a[0], a[1], 0, a[2], a[3], 0, a[4], a[5], 1);
+    } else if (name == "translate") {
+      need(1, 2);
+      x[2] = {a[0], a.size() > 1 ? a[1] : 0, 1};
+    } else if (name == "scale") {
+      need(1, 2);
+      x[0][0] = a[0];
+      x[1][1] = a.size() > 1 ? a[1] : a[0];
+    } else if (name == "rotate") {
+      if (a.size() != 1 && a.size() != 3) throw std::invalid_argument("transform rotate() takes 1 or 3 numbers");
+      const double c = std::cos(a[0] * deg), s = std::sin(a[0] * deg);
+      const Affine r(c, s, 0, -s, c, 0, 0, 0, 1);
+      if (a.size() == 3) {
+        Affine to(1), back(1);
+        to[2] = {a[1], a[2], 1};
+        back[2] = {-a[1], -a[2], 1};
+        x = to * r * back;
+      } else {
+        x = r;
+      }
+    } else if (name == "skewX") {
+      need(1, 1);
+      x[1][0] = std::tan(a[0] * deg);
+    } else if (name == "skewY") {
+      need(1, 1);
+      x[0][1] = std::tan(a[0] * deg);
+    } else {
+      throw std::invalid_argument("unknown transform '" + name + "'");
+    }
+    m = m * x;
+    pos = close + 1;
+  }
+  return m;
+}
+
+double attr_number(const pugi::xml_node& n, const char* name, double def = 0) {
+  const pugi::xml_attribute a = n.attribute(name);
+  if (!a) return def;
+  // Lengths may carry units ("12px"); in user space a bare number and "px" are the same.
+  return std::strtod(a.value(), nullptr);
+}
+
+std::vector<Vec2> number_pairs(const std::string& s) {
+  std::vector<double> v;
+  const char* p = s.c_str();
+  while (*p) {
+    while (*p && (std::isspace(static_cast<unsigned char>(*p)) || *p == ',')) ++p;
+    if (!*p) break;
+    char* end = nullptr;
+    const double x = std::strtod(p, &end);
+    if (end == p) throw std::invalid_argument("malformed points list");
+    v.push_back(x);
+    p = end;
+  }
+  if (v.size() % 2) throw std::invalid_argument("points list has an odd count of numbers");
+  std::vector<Vec2> out;
+  for (size_t i = 0; i + 1 < v.size(); i += 2) out.push_back({v[i], v[i + 1]});
+  return out;
+}
+
+std::vector<Vec2> ellipse(double cx, double cy, double rx, double ry) {
+  std::vector<Vec2> out;
+  for (int i = 0; i < kEllipseSteps; ++i) {
+    const double a = 2 * M_PI * i / kEllipseSteps;
+    out.push_back({cx + rx * std::cos(a), cy + ry * std::sin(a)});
+  }
+  return out;
+}
+
+int line_of(const std::string& text, ptrdiff_t offset) {
+  int line = 1;
+  for (ptrdiff_t i = 0; i < offset && i < static_cast<ptrdiff_t>(text.size()); ++i) line += text[i] == '\n';
+  return line;
+}
+
+bool hidden(const pugi::xml_node& n) {
+  const std::string display = n.attribute("display").value();
+  const std::string style = n.attribute("style").value();
+  return display == "none" || style.find("display:none") != std::string::npos || style.find("display: none") != std::string::npos;
+}
+
+}  // namespace
+
+std::string SvgShape::describe() const {
+  std::string s = "<" + tag;
+  if (!id.empty()) s += " id=\"" + id + "\"";
+  return s + "> on line " + std::to_string(line);
+}
+
+std::vector<Polyline> parse_path_data(const std::string& d) {
+  PathLexer lx(d);
+  std::vector<Polyline> out;
+  Polyline cur;
+  Vec2 pos{0, 0}, start{0, 0}, last_ctrl{0, 0};
+  char prev = 0;
+  auto flush = [&] {
+    if (cur.points.size() > 1) out.push_back(cur);
+    cur = Polyline{};
+  };
+  char cmd = 0;
+  while (!lx.at_end()) {
+    if (lx.at_command()) cmd = lx.command();
+    else if (!cmd) lx.fail("path data must start with a command");
+    const bool rel = std::islower(static_cast<unsigned char>(cmd));
+    const char c = static_cast<char>(std::toupper(static_cast<unsigned char>(cmd)));
+    const Vec2 base = rel ? pos : Vec2{0, 0};
+    auto pt = [&] {
+      const double x = lx.number();
+      const double y = lx.number();
+      return base + Vec2{x, y};
+    };
+    switch (c) {
+      case 'M': {
+        flush();
+        pos = start = pt();
+        cur.points.push_back(pos);
+        cmd = rel ? 'l' : 'L';  // further pairs are implicit line-tos
+        break;
+      }
+      case 'L': pos = pt(); cur.points.push_back(pos); break;
+      case 'H': pos.x = (rel ? pos.x : 0) + lx.number(); cur.points.push_back(pos); break;
+      case 'V': pos.y = (rel ? pos.y : 0) + lx.number(); cur.points.push_back(pos); break;
+      case 'C':
+      case 'S': {
+        Vec2 c1;
+        if (c == 'C') c1 = pt();
+        else c1 = (prev == 'C' || prev == 'S') ? 2.0 * pos - last_ctrl : pos;
+        const Vec2 c2 = pt(), p1 = pt();
+        for (int i = 1; i <= kCurveSteps; ++i) {
+          const double u = double(i) / kCurveSteps, a = 1 - u;
+          cur.points.push_back(a * a * a * pos + 3 * a * a * u * c1 + 3 * a * u * u * c2 + u * u * u * p1);
+        }
+        last_ctrl = c2;
+        pos = p1;
+        break;
+      }
+      case 'Q':
+      case 'T': {
+        Vec2 c1;
+        if (c == 'Q') c1 = pt();
+        else c1 = (prev == 'Q' || prev == 'T') ? 2.0 * pos - last_ctrl : pos;
+        const Vec2 p1 = pt();
+        for (int i = 1; i <= kCurveSteps; ++i) {
+          const double u = double(i) / kCurveSteps, a = 1 - u;
+          cur.points.push_back(a * a * pos + 2 * a * u * c1 + u * u * p1);
+        }
+        last_ctrl = c1;
+        pos = p1;
+        break;
+      }
+      case 'A': {
+        const double rx = lx.number(), ry = lx.number(), rot = lx.number();
+        const bool large = lx.flag(), sweep = lx.flag();
+        const Vec2 p1 = pt();
+        arc_to(cur.points, pos, rx, ry, rot, large, sweep, p1);
+        pos = p1;
+        break;
+      }
+      case 'Z': {
+        cur.closed = true;
+        if (!cur.points.empty() && glm::length(cur.points.back() - start) < 1e-12) cur.points.pop_back();
+        flush();
+        pos = start;
+        cur.points.push_back(pos);  // a new subpath may continue from here without M
+        break;
+      }
+      default: lx.fail(std::string("unknown path command '") + cmd + "'");
+    }
+    prev = c;
+    if (c == 'Z') {
+      // After Z, numbers without a command are an error; a command must follow.
+      if (!lx.at_end() && !lx.at_command()) lx.fail("expected a command after Z");
+      cmd = 0;
+      if (!lx.at_end()) continue;
+    }
+    if (!lx.at_end() && !lx.at_command() && !lx.at_number()) lx.fail("unexpected character");
+  }
+  if (cur.points.size() > 1) out.push_back(cur);
+  return out;
+}
+
+SvgDocument parse_svg(const std::string& text, const std::string& path) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result r = doc.load_buffer(text.data(), text.size(), pugi::parse_default);
+  if (!r) throw std::runtime_error(path + ":" + std::to_string(line_of(text, r.offset)) + ": not valid XML: " + r.description());
+  pugi::xml_node root = doc.child("svg");
+  if (!root) throw std::runtime_error(path + ": not an SVG file (no <svg> root element)");
+  SvgDocument out;
+  if (const auto vb = root.attribute("viewBox")) {
+    auto nums = number_pairs(vb.value());
+    if (nums.size() == 2) out.width = nums[1].x, out.height = nums[1].y;
+  } else {
+    out.width = attr_number(root, "width");
+    out.height = attr_number(root, "height");
+  }
+
+  // Walk the tree carrying the composed transform. Definitions, clips, masks and patterns are not
+  // drawn, so their shapes are not outlines.
+  struct Walker {
+    const std::string& text;
+    const std::string& path;
+    SvgDocument& out;
+    void walk(const pugi::xml_node& n, const Affine& up) {
+      for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
+        if (c.type() != pugi::node_element) continue;
+        std::string tag = c.name();
+        if (const size_t colon = tag.find(':'); colon != std::string::npos) tag = tag.substr(colon + 1);
+        if (tag == "defs" || tag == "clipPath" || tag == "mask" || tag == "pattern" || tag == "symbol" || tag == "marker" ||
+            tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text" || hidden(c))
+          continue;
+        const int line = line_of(text, c.offset_debug());
+        Affine m = up;
+        if (const auto t = c.attribute("transform")) {
+          try {
+            m = up * parse_transform(t.value());
+          } catch (const std::invalid_argument& e) {
+            throw std::runtime_error(path + ":" + std::to_string(line) + ": <" + tag + ">: " + e.what());
+          }
+        }
+        if (tag == "g" || tag == "a" || tag == "switch") {
+          walk(c, m);
+          continue;
+        }
+        SvgShape s;
+        s.tag = tag;
+        s.id = c.attribute("id").value();
+        s.label = c.attribute("inkscape:label").value();
+        s.data_part = c.attribute("data-part").value();
+        s.line = line;
+        try {
+          if (tag == "path") {
+            s.subpaths = parse_path_data(c.attribute("d").value());
+          } else if (tag == "polygon" || tag == "polyline") {
+            s.subpaths.push_back({number_pairs(c.attribute("points").value()), tag == "polygon"});
+          } else if (tag == "line") {
+            s.subpaths.push_back({{{attr_number(c, "x1"), attr_number(c, "y1")}, {attr_number(c, "x2"), attr_number(c, "y2")}}, false});
+          } else if (tag == "circle") {
+            const double r = attr_number(c, "r");
+            s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), r, r), true});
+          } else if (tag == "ellipse") {
+            s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), attr_number(c, "rx"), attr_number(c, "ry")), true});
+          } else if (tag == "rect") {
+            const double x = attr_number(c, "x"), y = attr_number(c, "y"), w = attr_number(c, "width"), h = attr_number(c, "height");
+            double rx = attr_number(c, "rx", -1), ry = attr_number(c, "ry", -1);
+            if (rx < 0) rx = ry;
+            if (ry < 0) ry = rx;
+            rx = std::clamp(rx, 0.0, w / 2), ry = std::clamp(ry, 0.0, h / 2);
+            Polyline p;
+            p.closed = true;
+            if (rx <= 0 || ry <= 0) {
+              p.points = {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}};
+            } else {  // rounded corners: quarter ellipses
+              const Vec2 centers[4] = {{x + w - rx, y + ry}, {x + w - rx, y + h - ry}, {x + rx, y + h - ry}, {x + rx, y + ry}};
+              for (int k = 0; k < 4; ++k)
+                for (int i = 0; i <= 8; ++i) {
+                  const double a = -M_PI / 2 + (k + i / 8.0) * M_PI / 2;
+                  p.points.push_back(centers[k] + Vec2{rx * std::cos(a), ry * std::sin(a)});
+                }
+            }
+            s.subpaths.push_back(p);
+          } else {
+            continue;  // image, use, foreignObject...: not outlines
+          }
+        } catch (const std::invalid_argument& e) {
+          throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.describe().substr(0, s.describe().find(" on line")) + ": " + e.what());
+        }
+        for (auto& sp : s.subpaths)
+          for (auto& q : sp.points) q = apply(m, q);
+        out.shapes.push_back(std::move(s));
+      }
+    }
+  };
+  Walker{text, path, out}.walk(root, Affine(1));
+  return out;
+}
+
+}  // namespace scaffold::sketch

@@ -1,0 +1,42 @@
+// scaffold — sketch library. SPDX-License-Identifier: MIT
+// SVG shapes as drawing tools write them (Inkscape, Illustrator, Krita, a browser canvas), in the
+// document's user units with every `transform` on the element and its groups applied.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nodes/shape/shape_vector.h"
+
+namespace scaffold::sketch {
+
+using shape::Vec2;
+
+struct Polyline {
+  std::vector<Vec2> points;
+  bool closed = false;  // ended with Z, or a closed element (polygon, rect, circle, ellipse)
+};
+
+struct SvgShape {
+  std::string tag;                      // path, polygon, polyline, rect, circle, ellipse, line
+  std::string id, label, data_part;     // id, inkscape:label, data-part
+  int line = 0;                         // where the element starts in the file
+  std::vector<Polyline> subpaths;
+  std::string describe() const;         // "<path id="head"> on line 12"
+};
+
+struct SvgDocument {
+  std::vector<SvgShape> shapes;
+  double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
+};
+
+// Parses an SVG file's text. Throws std::runtime_error "path:line: message" for XML errors, bad
+// path data or transforms (naming the element), and a file with no <svg> root.
+SvgDocument parse_svg(const std::string& text, const std::string& path);
+
+// Path data ("M 10 10 c 5 0 ..."): every command, absolute and relative, curves flattened.
+// Throws std::invalid_argument with the offending position.
+std::vector<Polyline> parse_path_data(const std::string& d);
+
+}  // namespace scaffold::sketch
