@@ -73,6 +73,7 @@ add_library(scaffold_geometry STATIC
   nodes/sketch/sketch.cpp
   nodes/sketch/raster.cpp
   nodes/render/canvas.cpp
+  nodes/sketch/stroke_graph.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)

@@ -10,6 +10,8 @@ add_executable(scaffold_tests
   graph/test_nodes.cpp
   nodes/mesh_io_test.cpp
   nodes/shape_test.cpp
+  nodes/sketch_test.cpp
+  nodes/anatomy_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
 )

@@ -54,14 +54,12 @@ glm::dvec2 Canvas::to_pixel(glm::dvec2 p) const { return {origin_.x + p.x * scal
 
 void Canvas::line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness) {
   const glm::dvec2 pa = to_pixel(a), pb = to_pixel(b);
-  const glm::dvec2 d = pb - pa;
-  const double len = glm::length(d);
-  const glm::dvec2 n = len > 0 ? glm::dvec2(-d.y, d.x) / len : glm::dvec2(0, 1);
-  for (int k = 0; k < thickness; ++k) {
-    const double o = k - (thickness - 1) / 2.0;
-    OIIO::ImageBufAlgo::render_line(impl_->buf, int(std::lround(pa.x + o * n.x)), int(std::lround(pa.y + o * n.y)),
-                                    int(std::lround(pb.x + o * n.x)), int(std::lround(pb.y + o * n.y)), OIIO::cspan<float>(c.data(), 3), true);
-  }
+  // A square brush: every offset within the thickness, so diagonals come out solid.
+  const int lo = -(thickness - 1) / 2, hi = thickness / 2;
+  for (int ox = lo; ox <= hi; ++ox)
+    for (int oy = lo; oy <= hi; ++oy)
+      OIIO::ImageBufAlgo::render_line(impl_->buf, int(std::lround(pa.x)) + ox, int(std::lround(pa.y)) + oy, int(std::lround(pb.x)) + ox,
+                                      int(std::lround(pb.y)) + oy, OIIO::cspan<float>(c.data(), 3), true);
 }
 
 void Canvas::polyline(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness) {

@@ -1,20 +1,22 @@
 // scaffold — sketch library. SPDX-License-Identifier: MIT
 // Raster sketches. OpenImageIO reads the image; an Otsu threshold on luminance separates strokes
-// from paper (robust to the grey paper and uneven light of a scan or photo); a small closing
-// bridges the gaps a hand leaves at a stroke's end; potrace traces the strokes. The inside of
-// every closed stroke is a hole of the traced stroke region; pushed out by half the stroke's
-// width, it is the stroke's centreline: the outline the artist drew.
+// from paper (robust to the grey paper and uneven light of a scan or photo). The strokes are
+// thinned to their centrelines and followed through crossings by good continuation
+// (stroke_graph.h), as vectorisers do, so an arm drawn over the chest stays an arm and a chest;
+// potrace turns each followed stroke's pixel staircase into smooth curves.
 #include "nodes/sketch/raster.h"
 
 #include <OpenImageIO/imageio.h>
 #include <potracelib.h>
 
 #include <algorithm>
+#include <map>
 #include <climits>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
+#include "nodes/sketch/stroke_graph.h"
 #include "nodes/shape/fit.h"
 
 namespace scaffold::sketch {
@@ -39,28 +41,6 @@ double otsu(const std::vector<float>& lum) {
   return (thr + 0.5) / 255.0;
 }
 
-// Dilation by a square of radius r (separable: rows, then columns).
-std::vector<uint8_t> dilate(const std::vector<uint8_t>& in, int w, int h, int r) {
-  std::vector<uint8_t> tmp(in.size(), 0), out(in.size(), 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (in[y * w + x])
-        for (int dx = std::max(0, x - r); dx <= std::min(w - 1, x + r); ++dx) tmp[y * w + dx] = 1;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (tmp[y * w + x])
-        for (int dy = std::max(0, y - r); dy <= std::min(h - 1, y + r); ++dy) out[dy * w + x] = 1;
-  return out;
-}
-
-std::vector<uint8_t> erode(const std::vector<uint8_t>& in, int w, int h, int r) {
-  std::vector<uint8_t> inv(in.size());
-  for (size_t i = 0; i < in.size(); ++i) inv[i] = !in[i];
-  auto d = dilate(inv, w, h, r);
-  for (auto& v : d) v = !v;
-  return d;
-}
-
 std::vector<Vec2> flatten(const potrace_curve_t& c) {
   std::vector<Vec2> out;
   potrace_dpoint_t cur = c.c[c.n - 1][2];
@@ -81,17 +61,42 @@ std::vector<Vec2> flatten(const potrace_curve_t& c) {
   return out;
 }
 
-// Moves every vertex outward (away from the polygon's inside) by d.
-std::vector<Vec2> offset(const std::vector<Vec2>& p, double d) {
-  const double orient = shape::polygon_area(p) > 0 ? 1 : -1;  // counter-clockwise: outward is to the right
-  std::vector<Vec2> out(p.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Vec2 a = p[(i + p.size() - 1) % p.size()], b = p[i], c = p[(i + 1) % p.size()];
-    Vec2 t = glm::length(c - a) > 0 ? glm::normalize(c - a) : Vec2{1, 0};
-    const Vec2 n = orient * Vec2{t.y, -t.x};
-    out[i] = b + d * n;
+// Fills the closed pixel path and traces the filled shape's boundary with potrace.
+std::vector<Vec2> smooth_outline(const std::vector<Vec2>& cycle, const potrace_param_t* param) {
+  Vec2 lo(1e300), hi(-1e300);
+  for (const auto& q : cycle) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const int x0 = static_cast<int>(std::floor(lo.x)) - 2, y0 = static_cast<int>(std::floor(lo.y)) - 2;
+  const int bw = static_cast<int>(std::ceil(hi.x)) - x0 + 3, bh = static_cast<int>(std::ceil(hi.y)) - y0 + 3;
+  constexpr int kBits = static_cast<int>(sizeof(potrace_word) * CHAR_BIT);
+  const int dy = (bw + kBits - 1) / kBits;
+  std::vector<potrace_word> map(static_cast<size_t>(dy) * bh, 0);
+  // Even-odd scanline fill at pixel centres.
+  std::vector<double> xs;
+  for (int y = 0; y < bh; ++y) {
+    const double sy = y0 + y + 0.5;
+    xs.clear();
+    for (size_t i = 0; i < cycle.size(); ++i) {
+      const Vec2 a = cycle[i], b = cycle[(i + 1) % cycle.size()];
+      if ((a.y > sy) != (b.y > sy)) xs.push_back(a.x + (sy - a.y) / (b.y - a.y) * (b.x - a.x));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (size_t k = 0; k + 1 < xs.size(); k += 2)
+      for (int x = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5 - x0))); x < bw && x0 + x + 0.5 < xs[k + 1]; ++x)
+        map[static_cast<size_t>(y) * dy + x / kBits] |= potrace_word(1) << (kBits - 1 - x % kBits);
   }
-  return out;
+  potrace_bitmap_t bm{bw, bh, dy, map.data()};
+  std::unique_ptr<potrace_state_t, decltype(&potrace_state_free)> st(potrace_trace(param, &bm), potrace_state_free);
+  if (!st || st->status != POTRACE_STATUS_OK) return {};
+  std::vector<Vec2> best;
+  double best_area = 0;
+  for (potrace_path_t* p = st->plist; p; p = p->next) {
+    if (p->sign != '+') continue;
+    std::vector<Vec2> poly = flatten(p->curve);
+    const double a = std::abs(shape::polygon_area(poly));
+    if (a > best_area) best_area = a, best = std::move(poly);
+  }
+  for (auto& q : best) q += Vec2{x0, y0};
+  return best;
 }
 
 }  // namespace
@@ -121,48 +126,45 @@ std::vector<Drawn> trace_raster(const std::string& path) {
   for (size_t i = 0; i < lum.size(); ++i) dark += (ink[i] = lum[i] < thr);
   if (dark == 0 || dark == lum.size()) throw std::runtime_error(path + ": the image has no strokes (it is one flat tone)");
 
-  // A closing of radius r bridges gaps up to about 2r at a stroke's end without merging strokes
-  // drawn apart: r is 0.6% of the image's diagonal, at least one pixel.
-  const int r = std::max(1, static_cast<int>(std::lround(0.006 * std::hypot(w, h))));
-  ink = erode(dilate(ink, w, h, r), w, h, r);
+  // No morphological closing: it would fill the sliver of paper beside a point where two strokes
+  // touch and merge them. Gaps at a stroke's end are bridged later, on the followed stroke.
 
-  // Into potrace's bitmap: rows of machine words, leftmost pixel in the most significant bit.
-  constexpr int kBits = static_cast<int>(sizeof(potrace_word) * CHAR_BIT);
-  const int dy = (w + kBits - 1) / kBits;
-  std::vector<potrace_word> map(static_cast<size_t>(dy) * h, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (ink[static_cast<size_t>(y) * w + x]) map[static_cast<size_t>(y) * dy + x / kBits] |= potrace_word(1) << (kBits - 1 - x % kBits);
-  potrace_bitmap_t bm{w, h, dy, map.data()};
-  std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
-  param->turdsize = 4;  // specks of dust
-  std::unique_ptr<potrace_state_t, decltype(&potrace_state_free)> st(potrace_trace(param.get(), &bm), potrace_state_free);
-  if (!st || st->status != POTRACE_STATUS_OK) throw std::runtime_error(path + ": potrace could not trace the image");
-
-  // Stroke width from the ink's area over its traced boundary length (two boundaries per stroke).
-  std::vector<std::vector<Vec2>> holes;
-  double boundary = 0;
-  for (potrace_path_t* p = st->plist; p; p = p->next) {
-    std::vector<Vec2> poly = flatten(p->curve);
-    for (size_t i = 0; i < poly.size(); ++i) boundary += glm::length(poly[(i + 1) % poly.size()] - poly[i]);
-    if (p->sign == '-') holes.push_back(std::move(poly));
+  const size_t N = ink.size();
+  // Stroke width: ink area over half its boundary (a stroke has two sides).
+  size_t ink_px = 0, ink_edge = 0;
+  for (size_t i = 0; i < N; ++i) {
+    if (!ink[i]) continue;
+    ++ink_px;
+    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+    if ((x > 0 && !ink[i - 1]) || (x + 1 < w && !ink[i + 1]) || (y > 0 && !ink[i - w]) || (y + 1 < h && !ink[i + w])) ++ink_edge;
   }
-  size_t ink_px = 0;
-  for (auto v : ink) ink_px += v;
-  const double stroke = boundary > 0 ? 2.0 * static_cast<double>(ink_px) / boundary : 1.0;
+  const double stroke = ink_edge ? 2.0 * static_cast<double>(ink_px) / static_cast<double>(ink_edge) : 1.0;
 
-  double largest = 0;
-  for (const auto& hole : holes) largest = std::max(largest, std::abs(shape::polygon_area(hole)));
+  StrokeGraph graph(thin(ink, w, h), w, h, stroke);
   std::vector<Drawn> out;
-  for (const auto& hole : holes) {
-    // Holes far smaller than the parts (a loop in a thick stroke, ink spatter) are not parts.
-    if (std::abs(shape::polygon_area(hole)) < 0.005 * largest) continue;
+  std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
+  param->turdsize = 4;
+  for (const auto& cycle : graph.strokes()) {
+    // The walked centreline is a staircase of pixels: fill it and let potrace fit smooth curves.
+    std::vector<Vec2> smooth = smooth_outline(cycle, param.get());
+    if (smooth.size() < 3) continue;
+    Vec2 lo(1e300), hi(-1e300);
+    for (const auto& q : smooth) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    if (glm::length(hi - lo) < 4 * stroke) continue;  // a dot, a speck: not a part
     Drawn d;
-    d.points = offset(hole, stroke / 2);
+    d.points = std::move(smooth);
     d.closed = true;
+    d.origin = path + ": stroke around pixel (" + std::to_string(static_cast<int>((lo.x + hi.x) / 2)) + ", " +
+               std::to_string(static_cast<int>((lo.y + hi.y) / 2)) + ")";
+    out.push_back(std::move(d));
+  }
+  for (const auto& open : graph.open_strokes()) {
+    Drawn d;
+    d.points = open;
+    d.closed = false;  // build_outlines closes a small gap, or names the stroke that stays open
     Vec2 lo(1e300);
-    for (const auto& q : d.points) lo = glm::min(lo, q);
-    d.origin = path + ": stroke near pixel (" + std::to_string(static_cast<int>(lo.x)) + ", " + std::to_string(static_cast<int>(lo.y)) + ")";
+    for (const auto& q : open) lo = glm::min(lo, q);
+    d.origin = path + ": open stroke near pixel (" + std::to_string(static_cast<int>(lo.x)) + ", " + std::to_string(static_cast<int>(lo.y)) + ")";
     out.push_back(std::move(d));
   }
   if (out.empty()) throw std::runtime_error(path + ": no closed strokes found");

@@ -1,0 +1,31 @@
+// scaffold — sketch library. SPDX-License-Identifier: MIT
+// Strokes of a raster drawing, followed through crossings. The ink is thinned to one-pixel
+// centrelines; the centrelines form a graph of pieces between junctions; at every junction the
+// pieces are paired by good continuation (a stroke goes straight on through a crossing, and keeps
+// to its own side where two strokes only touch), and the pairs are walked into whole strokes.
+// This is how vectorisers separate strokes that cross; no Debian library does it for a bitmap.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "nodes/shape/shape_vector.h"
+
+namespace scaffold::sketch {
+
+// Zhang-Suen thinning of a binary image (1 = ink) to one-pixel-wide centrelines.
+std::vector<uint8_t> thin(std::vector<uint8_t> ink, int w, int h);
+
+class StrokeGraph {
+ public:
+  // `stroke`: the drawn line's width in pixels, which sets what counts as a spur or a junction.
+  StrokeGraph(const std::vector<uint8_t>& skeleton, int w, int h, double stroke);
+  // Closed strokes as pixel-centre polylines (y down); and the strokes that stay open.
+  const std::vector<std::vector<shape::Vec2>>& strokes() const { return closed_; }
+  const std::vector<std::vector<shape::Vec2>>& open_strokes() const { return open_; }
+
+ private:
+  std::vector<std::vector<shape::Vec2>> closed_, open_;
+};
+
+}  // namespace scaffold::sketch

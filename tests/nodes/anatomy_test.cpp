@@ -1,0 +1,45 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Anatomy files: the shipped humanoid16, and errors that cite file:line.
+#include <gtest/gtest.h>
+
+#include "nodes/anatomy/anatomy.h"
+
+namespace scaffold::anatomy {
+namespace {
+
+TEST(Anatomy, ShippedHumanoid16HasTheSixteenParts) {
+  const Anatomy a = load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  const std::vector<std::string> expect = {"head", "neck", "chest", "abdomen", "upper_arm_l", "forearm_l", "hand_l", "upper_arm_r",
+                                           "forearm_r", "hand_r", "thigh_l", "shin_l", "foot_l", "thigh_r", "shin_r", "foot_r"};
+  ASSERT_EQ(a.parts.size(), 16u);
+  for (const auto& n : expect) EXPECT_GE(a.find(n), 0) << n;
+  EXPECT_EQ(a.parts[a.root()].name, "abdomen");
+  EXPECT_EQ(a.parts[a.parts[a.find("hand_l")].parent].name, "forearm_l");
+  EXPECT_EQ(a.parts[a.find("foot_l")].side, Side::Left);
+  EXPECT_EQ(match_part(a, "Upper Arm L"), a.find("upper_arm_l"));
+  EXPECT_EQ(match_part(a, "upper-arm-l"), a.find("upper_arm_l"));
+  EXPECT_EQ(match_part(a, "tail"), -1);
+}
+
+std::string error(const std::string& text) {
+  try {
+    parse_anatomy(text, "c.anatomy");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Anatomy, ErrorsCiteFileAndLine) {
+  EXPECT_EQ(error("format 1\npart body\npart tail parent bdy\n"), "c.anatomy:3: unknown part 'bdy'; did you mean 'body'?");
+  EXPECT_EQ(error("format 1\npart body\n\npart body\n"), "c.anatomy:4: duplicate part 'body' (first on line 2)");
+  EXPECT_EQ(error("format 1\npart a parent b\npart b parent a\n"), "c.anatomy:2: part 'a' is its own ancestor");
+  EXPECT_EQ(error("format 1\npart a\nprat b\n"), "c.anatomy:3: unknown keyword 'prat'; did you mean 'part'?");
+  EXPECT_EQ(error("part a\n"), "c.anatomy:1: an anatomy file starts with 'format 1'");
+  EXPECT_EQ(error("format 1\npart a side up\n"), "c.anatomy:2: side must be left, right or center, not 'up'");
+  EXPECT_EQ(error("format 1\npart a\nfit top b\n"), "c.anatomy:3: unknown part 'b'; did you mean 'a'?");
+  EXPECT_EQ(error("format 1\npart a\npart b\n"), "c.anatomy:3: the parts must form one tree (one part without a parent); found 2");
+}
+
+}  // namespace
+}  // namespace scaffold::anatomy

@@ -1,0 +1,374 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Sketch input: each SVG construct as editors write it, labels, the identification of
+// unlabelled parts on a standing and a posed figure, the anatomical axis of parts drawn wider than
+// tall, the raster path, fitting onto a mesh, and a clear error for each bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "graph/atomic_file.h"
+#include "graph/evaluator.h"
+#include "nodes/render/canvas.h"
+#include "nodes/shape/fit.h"
+#include "nodes/shape/values.h"
+#include "nodes/sketch/svg.h"
+#include "test_util.h"
+
+namespace scaffold::sketch {
+namespace {
+using shape::Outlines;
+using shape::ShapeVector;
+using shape::ShapeVectors;
+using test::TempDir;
+
+const std::string kData = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/";
+
+Vec2 centroid(const std::vector<Vec2>& p) {
+  Vec2 c{0, 0};
+  for (const auto& q : p) c += q;
+  return c / double(p.size());
+}
+
+// Runs LoadSketch (and FitVector) through the engine, as a graph would.
+struct SketchRun {
+  std::shared_ptr<const Outlines> outlines;
+  std::shared_ptr<const ShapeVectors> vectors;
+  std::string log;
+  bool ok = false;
+};
+SketchRun load(const std::string& sketch, const std::string& args = "fit = \"none\"", const std::string& extra = "") {
+  TempDir dir;
+  const std::string g = dir.write("g.graph", "format = 1\n" + extra + "o = LoadSketch(path = \"" + sketch + "\", " + args +
+                                                 ")\nv = FitVector(outlines = o)\n");
+  graph::Diagnostics d;
+  auto graph = graph::load_graph(g, {}, d);
+  SketchRun r;
+  if (!graph) {
+    r.log = d.format();
+    return r;
+  }
+  graph::Cache cache("", 1 << 20);
+  std::ostringstream log;
+  graph::RunOptions opt;
+  opt.targets = {"v"};
+  opt.log = &log;
+  auto res = graph::run_graph(*graph, cache, opt);
+  r.ok = res.ok;
+  r.log = log.str();
+  r.outlines = std::dynamic_pointer_cast<const Outlines>(res.value("o"));
+  r.vectors = std::dynamic_pointer_cast<const ShapeVectors>(res.value("v"));
+  return r;
+}
+
+std::map<std::string, Vec2> centres(const Outlines& o) {
+  std::map<std::string, Vec2> m;
+  for (const auto& item : o.items) m[item.name] = centroid(item.points);
+  return m;
+}
+
+TEST(PathData, EveryCommandAbsoluteAndRelative) {
+  // Lines, H/V, cubic and smooth cubic, quadratic and smooth quadratic, arcs, Z, implicit
+  // repetition, and arc flags written without separators, as Illustrator writes them.
+  auto p = parse_path_data("M10,10 L20,10 l0,10 H10 v-10 Z m30,0 h10 10 v10 z");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_TRUE(p[0].closed);
+  EXPECT_EQ(p[0].points.size(), 4u);
+  EXPECT_EQ(p[0].points[2], Vec2(20, 20));
+  EXPECT_EQ(p[1].points[0], Vec2(40, 10));  // m is relative to the closed subpath's start
+  EXPECT_EQ(p[1].points[2], Vec2(60, 10));
+  auto c = parse_path_data("M0 0C0 10 10 10 10 0S20-10 20 0Q25 5 30 0T40 0");
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_LT(glm::length(c[0].points.back() - Vec2(40, 0)), 1e-12);
+  EXPECT_FALSE(c[0].closed);
+  // A half circle of radius 5 by an arc: its middle point lies 5 below the chord.
+  auto a = parse_path_data("M0,0 a5,5 0 01 10,0");
+  double lowest = 0;
+  for (const auto& q : a[0].points) lowest = std::min(lowest, q.y);
+  EXPECT_NEAR(lowest, -5, 1e-6);
+  EXPECT_LT(glm::length(a[0].points.back() - Vec2(10, 0)), 1e-9);
+  EXPECT_THROW(parse_path_data("M 0 0 L 5"), std::invalid_argument);
+  EXPECT_THROW(parse_path_data("10 10"), std::invalid_argument);
+  EXPECT_THROW(parse_path_data("M0 0 X 3 3"), std::invalid_argument);
+}
+
+TEST(Svg, TransformsOnElementsAndGroupsAndEveryShape) {
+  const std::string svg = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" width="20cm" height="10cm" viewBox="0 0 200 100">
+  <defs><rect id="not-drawn" width="5" height="5"/></defs>
+  <g transform="translate(10,20)">
+    <g transform="scale(2)">
+      <rect id="r" x="1" y="1" width="4" height="3"/>
+    </g>
+    <circle id="c" cx="50" cy="0" r="5" transform="rotate(90 50 0)"/>
+  </g>
+  <ellipse id="e" cx="100" cy="50" rx="10" ry="5" transform="matrix(1 0 0 1 5 0)"/>
+  <polygon id="pg" points="0,0 10,0 5,8"/>
+  <polyline id="pl" points="0,0 10,0 10,10"/>
+  <path id="sk" d="M0,0 H10 V10 H0 Z" transform="skewX(45)"/>
+  <rect id="hidden" style="display:none" width="3" height="3"/>
+</svg>)SVG";
+  const SvgDocument doc = parse_svg(svg, "t.svg");
+  EXPECT_DOUBLE_EQ(doc.width, 200);
+  ASSERT_EQ(doc.shapes.size(), 6u);
+  const auto& r = doc.shapes[0];
+  EXPECT_EQ(r.id, "r");
+  EXPECT_EQ(r.line, 5);
+  EXPECT_EQ(r.subpaths[0].points[0], Vec2(12, 22));  // translate(10,20) scale(2) of (1,1)
+  EXPECT_EQ(r.subpaths[0].points[2], Vec2(20, 28));
+  const Vec2 cc = centroid(doc.shapes[1].subpaths[0].points);
+  EXPECT_LT(glm::length(cc - Vec2(60, 20)), 1e-9);  // rotated about its own centre: stays
+  EXPECT_LT(glm::length(centroid(doc.shapes[2].subpaths[0].points) - Vec2(105, 50)), 1e-9);
+  EXPECT_TRUE(doc.shapes[3].subpaths[0].closed);
+  EXPECT_FALSE(doc.shapes[4].subpaths[0].closed);
+  EXPECT_LT(glm::length(doc.shapes[5].subpaths[0].points[2] - Vec2(20, 10)), 1e-9);  // skewX(45): x += y
+  EXPECT_THROW(parse_svg("<svg><path d='M 0 0 Q'/></svg>", "bad.svg"), std::runtime_error);
+  try {
+    parse_svg("<svg>\n<g transform='translate(1,2'>\n<rect width='1' height='1'/></g></svg>", "bad.svg");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.svg:2: <g>: malformed transform"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadSketch, LabelsFromIdInkscapeLabelAndDataPartThroughAnInkscapeLayer) {
+  auto r = load(kData + "standing_labelled.svg");
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.outlines->items.size(), 16u);
+  const auto c = centres(*r.outlines);
+  // The layer's translate is undone: the head stands where it was drawn, y flipped.
+  EXPECT_LT(glm::length(c.at("head") - Vec2(100, -42)), 0.5);
+  EXPECT_GT(c.at("hand_l").x, c.at("hand_r").x);  // `_l` on the viewer's right
+  EXPECT_EQ(r.outlines->space, "user units");
+}
+
+TEST(LoadSketch, IdentifiesUnlabelledPartsOnAStandingFigure) {
+  auto labelled = load(kData + "standing_labelled.svg");
+  auto unlabelled = load(kData + "standing_unlabelled.svg");
+  ASSERT_TRUE(unlabelled.ok) << unlabelled.log;
+  const auto a = centres(*labelled.outlines), b = centres(*unlabelled.outlines);
+  ASSERT_EQ(b.size(), 16u);
+  for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1.0) << name;
+}
+
+TEST(LoadSketch, IdentifiesUnlabelledPartsOnAPosedFigure) {
+  // The left arm raised above the head, the upper body leaning.
+  auto r = load(kData + "posed_unlabelled.svg");
+  ASSERT_TRUE(r.ok) << r.log;
+  const auto c = centres(*r.outlines);
+  ASSERT_EQ(c.size(), 16u);
+  EXPECT_GT(c.at("hand_l").y, c.at("head").y);       // the hand is top-most, and still a hand
+  EXPECT_GT(c.at("forearm_l").y, c.at("upper_arm_l").y);
+  EXPECT_GT(c.at("head").y, c.at("neck").y);
+  EXPECT_GT(c.at("neck").y, c.at("chest").y);
+  EXPECT_GT(c.at("chest").y, c.at("abdomen").y);
+  EXPECT_LT(c.at("hand_r").y, c.at("chest").y);      // the other arm hangs
+  for (const char* side : {"upper_arm", "forearm", "hand", "thigh", "shin", "foot"})
+    EXPECT_GT(c.at(std::string(side) + "_l").x, c.at(std::string(side) + "_r").x) << side;
+  EXPECT_LT(c.at("foot_l").y, c.at("shin_l").y);
+}
+
+TEST(LoadSketch, PartsDrawnWiderThanTallKeepTheirAxisAlongTheBody) {
+  auto r = load(kData + "wide_parts.svg");
+  ASSERT_TRUE(r.ok) << r.log;
+  for (const char* part : {"abdomen", "chest", "foot_l", "foot_r"}) {
+    const auto* v = r.vectors->find(part);
+    ASSERT_TRUE(v) << part;
+    // Along the body: up or down, not across; width is the breadth across the chain.
+    EXPECT_GT(std::abs(std::cos(v->rotation)), 0.95) << part << " rotation " << v->rotation;
+    EXPECT_GT(v->width, v->height) << part;
+  }
+  // Symmetric parts point the way the chain runs: the feet down it. (A tapered torso may point
+  // either way along the body: its apex decides, and the warp pairs its ends.)
+  EXPECT_LT(std::cos(r.vectors->find("foot_l")->rotation), -0.95);
+  for (const auto& o : r.outlines->items) ASSERT_TRUE(o.direction) << o.name;
+}
+
+TEST(LoadSketch, FitsOntoTheTargetMeshByBodyHeight) {
+  TempDir dir;
+  // A target "mesh": a tall box from y = 0 to y = 1.8, centred at x = 0.3.
+  const std::string obj = dir.write("box.obj",
+                                    "v 0.1 0 -0.1\nv 0.5 0 -0.1\nv 0.5 1.8 -0.1\nv 0.1 1.8 -0.1\nv 0.1 0 0.1\nv 0.5 0 0.1\nv 0.5 1.8 0.1\nv 0.1 1.8 0.1\n"
+                                    "f 1 2 3\nf 1 3 4\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 3 7\nf 4 7 8\n");
+  auto r = load(kData + "posed_unlabelled.svg", "target_mesh = m", "m = LoadMesh(path = \"" + obj + "\")\n");
+  ASSERT_TRUE(r.ok) << r.log;
+  EXPECT_EQ(r.outlines->space, "mesh");
+  double top = -1e9, bottom = 1e9, lo = 1e9, hi = -1e9;
+  for (const auto& o : r.outlines->items)
+    for (const auto& p : o.points) {
+      if (o.name == "head") top = std::max(top, p.y);
+      if (o.name.rfind("foot", 0) == 0) bottom = std::min(bottom, p.y);
+      if (o.name == "chest" || o.name == "abdomen") lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    }
+  // Head top to lowest foot is the mesh's height, whatever the raised hand does.
+  EXPECT_NEAR(top, 1.8, 1e-6);  // mesh positions are floats
+  EXPECT_NEAR(bottom, 0.0, 1e-6);
+  EXPECT_NEAR((lo + hi) / 2, 0.3, 1e-6);
+}
+
+TEST(LoadSketch, AnatomyNoneKeepsOutlinesAsTheyAre) {
+  TempDir dir;
+  const std::string svg = dir.write("s.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg">
+  <rect id="box" x="0" y="0" width="10" height="20"/>
+  <circle cx="40" cy="5" r="5"/>
+</svg>)SVG");
+  auto r = load(svg, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.outlines->items.size(), 2u);
+  EXPECT_EQ(r.outlines->items[0].name, "box");
+  EXPECT_EQ(r.outlines->items[1].name, "outline_2");
+  EXPECT_FALSE(r.outlines->items[0].direction);
+  EXPECT_NEAR(r.outlines->items[0].points[2].y, -20, 1e-12);  // y flips, units stay
+}
+
+TEST(LoadSketch, HandDrawnStrokesWithGapsAndOvershootsAreClosed) {
+  TempDir dir;
+  // A circle-ish stroke that stops short of its start, and one that runs past it.
+  std::string gap = "M 100 50", over = "M 300 50";
+  for (int i = 1; i <= 34; ++i) {
+    const double a = 2 * M_PI * i / 36;
+    gap += " L " + std::to_string(50 + 50 * std::cos(a)) + " " + std::to_string(50 + 50 * std::sin(a));
+  }
+  for (int i = 1; i <= 40; ++i) {
+    const double a = 2 * M_PI * i / 36;
+    over += " L " + std::to_string(250 + 50 * std::cos(a)) + " " + std::to_string(50 + 50 * std::sin(a));
+  }
+  const std::string svg = dir.write("s.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path id=\"gap\" d=\"" + gap + "\"/><path id=\"over\" d=\"" + over + "\"/></svg>");
+  auto r = load(svg, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  for (const auto* v : {r.vectors->find("gap"), r.vectors->find("over")}) {
+    ASSERT_TRUE(v);
+    EXPECT_GE(v->weights.circle, 0.9);
+    EXPECT_NEAR(v->width, 100, 3);
+    EXPECT_NEAR(v->height, 100, 3);
+  }
+}
+
+std::vector<glm::dvec2> ellipse(double cx, double cy, double rx, double ry, double rot) {
+  std::vector<glm::dvec2> p;
+  for (int i = 0; i < 72; ++i) {
+    const double a = 2 * M_PI * i / 72, x = rx * std::cos(a), y = ry * std::sin(a);
+    p.push_back({cx + x * std::cos(rot) - y * std::sin(rot), cy + x * std::sin(rot) + y * std::cos(rot)});
+  }
+  return p;
+}
+
+TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
+  // A scan: dark strokes on grey paper. A chest, an arm drawn across it (the strokes cross
+  // twice), a head apart, and a hand whose stroke was not quite closed.
+  render::Canvas canvas(500, 500, {0, 0}, {100, 100});
+  canvas.fill_rect(0, 0, 500, 500, {0.86f, 0.85f, 0.8f});
+  const render::Color pen{0.12f, 0.1f, 0.1f};
+  const auto chest = ellipse(40, 45, 22, 30, 0), arm = ellipse(66, 52, 8, 28, 0.5), head = ellipse(40, 88, 9, 9, 0);
+  auto hand = ellipse(88, 14, 7, 9, 0);
+  hand.resize(hand.size() - 3);  // a gap of about a twentieth of its outline
+  canvas.polyline(chest, true, pen, 3);
+  canvas.polyline(arm, true, pen, 3);
+  canvas.polyline(head, true, pen, 3);
+  canvas.polyline(hand, false, pen, 3);
+  TempDir dir;
+  const std::string png = dir.file("scan.png");
+  graph::write_file_atomically(png, canvas.png());
+  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  EXPECT_EQ(r.outlines->space, "pixels");
+  ASSERT_EQ(r.vectors->items.size(), 4u);
+  // Each drawn shape comes back whole, where it was drawn (pixels, y flipped), its own size.
+  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
+  struct Want {
+    std::vector<glm::dvec2> pts;
+    const char* what;
+  };
+  for (const Want& want : {Want{chest, "chest"}, Want{arm, "arm"}, Want{head, "head"}, Want{hand, "hand"}}) {
+    const ShapeVector truth = shape::fit_shape_vector(want.pts);
+    const glm::dvec2 px = canvas.to_pixel(truth.center);
+    const Vec2 expect{px.x, -px.y};
+    const shape::ShapeVector* found = nullptr;
+    for (const auto& v : r.vectors->items)
+      if (glm::length(v.vector.center - expect) < 0.1 * truth.height * scale) found = &v.vector;
+    ASSERT_TRUE(found) << want.what << " not found near " << expect.x << ", " << expect.y;
+    EXPECT_NEAR(found->height, truth.height * scale, 0.06 * truth.height * scale) << want.what;
+    EXPECT_NEAR(found->width, truth.width * scale, 0.08 * truth.height * scale) << want.what;
+    EXPECT_GE(found->weights.circle, 0.8) << want.what;
+  }
+}
+
+TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
+  // A head resting on a neck, a neck on a chest: strokes that touch without crossing.
+  render::Canvas canvas(400, 600, {0, 0}, {60, 90});
+  canvas.fill_rect(0, 0, 400, 600, {1, 1, 1});
+  const render::Color pen{0, 0, 0};
+  canvas.polyline(ellipse(30, 75, 10, 12, 0), true, pen, 3);
+  canvas.polyline({{26, 63}, {34, 63}, {34, 53}, {26, 53}}, true, pen, 3);
+  canvas.polyline(ellipse(30, 33, 18, 20, 0), true, pen, 3);
+  TempDir dir;
+  const std::string png = dir.file("touch.png");
+  graph::write_file_atomically(png, canvas.png());
+  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.vectors->items.size(), 3u);
+  // With no anatomy a near-round part may take either axis: compare its larger extent.
+  std::vector<double> heights;
+  for (const auto& v : r.vectors->items) heights.push_back(std::max(v.vector.height, v.vector.width));
+  std::sort(heights.begin(), heights.end());
+  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
+  EXPECT_NEAR(heights[0], 10 * scale, 0.1 * 10 * scale);   // the neck (10 tall, 8 wide)
+  EXPECT_NEAR(heights[1], 24 * scale, 0.08 * 24 * scale);  // the head
+  EXPECT_NEAR(heights[2], 40 * scale, 0.08 * 40 * scale);  // the chest
+}
+
+// The error for a bad sketch: the run fails and the log names the element and the part.
+std::string failure(const std::string& svg_body, const std::string& args = "fit = \"none\"") {
+  TempDir dir;
+  const std::string svg = dir.write("bad.svg", svg_body);
+  auto r = load(svg, args);
+  EXPECT_FALSE(r.ok);
+  return r.log;
+}
+
+TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
+  const std::string full = test::read(kData + "standing_labelled.svg");
+  // A missing part: drop the element labelled "Neck".
+  std::string missing = full;
+  const size_t at = missing.find("inkscape:label=\"Neck\"");
+  ASSERT_NE(at, std::string::npos);
+  const size_t s = missing.rfind("<path", at), e = missing.find("/>", at) + 2;
+  missing.erase(s, e - s);
+  EXPECT_NE(failure(missing).find("no outline for part(s) neck"), std::string::npos) << failure(missing);
+
+  // Two outlines claiming one part.
+  std::string twice = full;
+  twice.replace(twice.find("inkscape:label=\"Neck\""), 21, "inkscape:label=\"Head\"");
+  const std::string t = failure(twice);
+  EXPECT_NE(t.find("part 'head' is already drawn by"), std::string::npos) << t;
+  EXPECT_NE(t.find("bad.svg:"), std::string::npos) << t;
+
+  const std::string zero = failure("<svg><polygon id=\"flat\" points=\"0,0 10,0 20,0\"/></svg>", "anatomy = \"none\", fit = \"none\"");
+  EXPECT_NE(zero.find("<polygon id=\"flat\">: the outline encloses no area"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("bad.svg:1"), std::string::npos) << zero;
+
+  const std::string bow = failure("<svg>\n<polygon id=\"head\" points=\"0,0 10,10 10,0 0,20\"/></svg>", "fit = \"none\"");
+  EXPECT_NE(bow.find("bad.svg:2 <polygon id=\"head\"> (part 'head'): the outline crosses itself"), std::string::npos) << bow;
+
+  const std::string wide = failure("<svg><path id=\"c\" d=\"M 0 0 L 100 0 L 100 100 L 60 100\"/></svg>", "anatomy = \"none\", fit = \"none\"");
+  EXPECT_NE(wide.find("<path id=\"c\">: the stroke is open and its ends are"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("too wide a gap to close"), std::string::npos) << wide;
+
+  EXPECT_NE(failure("<svg><text>hello</text></svg>").find("the SVG has no shapes"), std::string::npos);
+  EXPECT_NE(failure("").find("not valid XML"), std::string::npos);
+  EXPECT_NE(failure("<html/>").find("not an SVG file"), std::string::npos);
+  // More outlines than parts, each named.
+  std::string extra = full;
+  extra.insert(extra.find("</g>"), "<circle id=\"stray\" cx=\"400\" cy=\"10\" r=\"3\"/>");
+  const std::string x = failure(extra);
+  EXPECT_NE(x.find("more outlines than the anatomy 'humanoid16' has parts"), std::string::npos) << x;
+  EXPECT_NE(x.find("<circle id=\"stray\">"), std::string::npos) << x;
+}
+
+TEST(LoadSketch, UnknownAnatomyIsAGraphError) {
+  auto r = load(kData + "standing_labelled.svg", "anatomy = \"humanoid61\"");
+  EXPECT_NE(r.log.find("no shipped anatomy named 'humanoid61'"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("did you mean 'humanoid16'?"), std::string::npos) << r.log;
+}
+
+}  // namespace
+}  // namespace scaffold::sketch
