@@ -101,7 +101,7 @@ std::string make_preimage(const ResolvedGraph& g, int n, const std::vector<std::
 
 // Says what differs between the last run's preimage and this one, as --explain prints it.
 std::string explain_change(const std::optional<std::string>& before, const std::string& now) {
-  if (!before) return "no earlier run recorded";
+  if (!before) return "first run: nothing cached yet";
   auto split = [](const std::string& s) {
     std::map<std::string, std::string> m;
     std::istringstream in(s);

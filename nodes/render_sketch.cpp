@@ -26,6 +26,9 @@ const graph::NodeSchema& render_sketch_schema() {
               for (const auto& v : vectors->items)
                 for (const auto& p : v.vector.outline(8)) lo = glm::min(lo, p), hi = glm::max(hi, p);
             if (!(hi.x >= lo.x)) throw graph::NodeError("nothing to draw: no outlines");
+            // Room for the part names, which stand centred on their parts and may overhang.
+            const double pad = 0.12 * std::max(hi.x - lo.x, hi.y - lo.y);
+            lo -= glm::dvec2(pad, pad * 0.25), hi += glm::dvec2(pad, pad * 0.25);
             const int h = static_cast<int>(ctx.integer("size"));
             const double aspect = (hi.x - lo.x) / std::max(hi.y - lo.y, 1e-12);
             const int w = std::clamp(static_cast<int>(h * aspect), 64, 8192);
