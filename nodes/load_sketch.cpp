@@ -65,6 +65,8 @@ const graph::NodeSchema& load_sketch_schema() {
           .output("outlines", "Outlines", "one closed outline per part, with its anatomical direction")
           .compute([](graph::NodeContext& ctx) {
             const std::string path = ctx.input_file("path");
+            std::error_code ec;
+            if (std::filesystem::file_size(path, ec) == 0 && !ec) throw graph::NodeError(path + ": the file is empty");
             const std::string anatomy_path = ctx.input_file("anatomy");
             std::optional<anatomy::Anatomy> an;
             if (anatomy_path != "none") an = anatomy::load_anatomy(anatomy_path);

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <gtest/gtest.h>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -47,6 +48,12 @@ CommandResult run_command(const std::string& command) {
 }
 
 CommandResult scaffold(const std::string& args) { return run_command(std::string("env -u CI ") + SCAFFOLD_BIN + " " + args); }
+
+void expect_valid_gltf(const std::string& path) {
+  auto r = run_command("node " + quote(SCAFFOLD_VALIDATOR) + " " + quote(path));
+  EXPECT_EQ(r.exit_code, 0) << path << ": " << r.out << r.err;
+  EXPECT_NE(r.out.find("\"errors\":0,\"warnings\":0"), std::string::npos) << path << ": " << r.out << r.err;
+}
 
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

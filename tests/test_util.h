@@ -36,6 +36,9 @@ CommandResult run_command(const std::string& command);
 CommandResult scaffold(const std::string& args);
 
 std::string read(const std::string& path);
+// Runs the Khronos glTF validator on a .glb; fails the test (with its messages) on any error or
+// warning. Every .glb the tests write goes through it.
+void expect_valid_gltf(const std::string& path);
 int64_t mtime_ns(const std::string& path);
 std::string quote(const std::string& s);
 

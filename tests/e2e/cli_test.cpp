@@ -31,8 +31,7 @@ TEST_F(Cli, RunsTheConvertGraphAndRerunsFromTheCache) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string out = dir.file("out/human.glb");
   ASSERT_TRUE(fs::exists(out));
-  auto v = run_command("node " + quote(SCAFFOLD_VALIDATOR) + " " + quote(out));
-  EXPECT_EQ(v.exit_code, 0) << v.out;
+  expect_valid_gltf(out);
   const auto before = mtime_ns(out);
   auto again = scaffold("run " + quote(g) + " " + cache() + " --explain");
   ASSERT_EQ(again.exit_code, 0) << again.err;
@@ -89,6 +88,7 @@ TEST_F(Cli, TwoConcurrentRunsShareOneCacheSafely) {
   ASSERT_EQ(third.exit_code, 0) << third.err;
   EXPECT_NE(third.err.find("mesh: cached (loaded)"), std::string::npos) << third.err;
   EXPECT_EQ(test::read(dir.file("c.glb")), test::read(dir.file("a.glb")));
+  for (const char* f : {"a.glb", "b.glb", "c.glb"}) expect_valid_gltf(dir.file(f));
 }
 
 TEST_F(Cli, SetEditsTheFileKeepingComments) {
@@ -109,6 +109,7 @@ TEST_F(Cli, RunSetOverridesOneParameter) {
   auto r = scaffold("run " + quote(g) + " " + cache() + " --set out.path=variant.glb");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir.file("variant.glb")));
+  expect_valid_gltf(dir.file("variant.glb"));
   EXPECT_FALSE(fs::exists(dir.file("x.glb")));
 }
 

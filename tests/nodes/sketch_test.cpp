@@ -10,6 +10,7 @@
 #include "graph/atomic_file.h"
 #include "graph/evaluator.h"
 #include "nodes/render/canvas.h"
+#include "nodes/sketch/sketch.h"
 #include "nodes/shape/fit.h"
 #include "nodes/shape/values.h"
 #include "nodes/sketch/svg.h"
@@ -148,6 +149,72 @@ TEST(LoadSketch, IdentifiesUnlabelledPartsOnAStandingFigure) {
   const auto a = centres(*labelled.outlines), b = centres(*unlabelled.outlines);
   ASSERT_EQ(b.size(), 16u);
   for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1.0) << name;
+}
+
+TEST(LoadSketch, LabelledAndUnlabelledOutlinesMix) {
+  // Strip the labels from every other element: the labelled ones keep their names, the rest are
+  // identified around them.
+  std::string text = test::read(kData + "standing_labelled.svg");
+  int stripped = 0;
+  for (const char* part : {"chest", "Forearm L", "thigh_r", "hand_r", "Foot L"}) {
+    for (const char* attr : {"data-part=\"", "inkscape:label=\"", "id=\""}) {
+      const std::string needle = std::string(attr) + part + "\"";
+      if (const size_t at = text.find(needle); at != std::string::npos)
+        text.replace(at, needle.size(), std::string(attr) + "x" + std::to_string(at) + "\""), ++stripped;
+    }
+  }
+  ASSERT_EQ(stripped, 5);
+  TempDir dir;
+  auto mixed = load(dir.write("mixed.svg", text));
+  auto labelled = load(kData + "standing_labelled.svg");
+  ASSERT_TRUE(mixed.ok) << mixed.log;
+  const auto a = centres(*labelled.outlines), b = centres(*mixed.outlines);
+  for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1.0) << name;
+}
+
+TEST(LoadSketch, FitsOntoTheMeshPartsWhenGiven) {
+  // With target parts, body height runs from the head's top to the feet's bottom on the mesh too:
+  // a raised arm on the mesh (here, a vertex high above the head) changes nothing.
+  Mesh mesh;
+  Parts parts;
+  parts.names = {"head", "foot_l", "chest", "abdomen", "hand_l"};
+  auto add = [&](glm::vec3 p, uint16_t label) {
+    mesh.positions.push_back(p);
+    parts.labels.push_back(label);
+  };
+  add({0, 1.7f, 0}, 0);      // top of the head
+  add({0.1f, 0.05f, 0}, 1);  // bottom of a foot
+  add({-0.2f, 1.2f, 0}, 2);  // chest left
+  add({0.3f, 1.0f, 0}, 3);   // abdomen right: the centre is x = 0.05
+  add({0.5f, 2.4f, 0}, 4);   // a hand raised above the head
+  std::vector<Drawn> drawn;
+  const SvgDocument doc = parse_svg(test::read(kData + "standing_labelled.svg"), "s.svg");
+  for (const auto& s : doc.shapes) {
+    Drawn d;
+    d.points = s.subpaths[0].points;
+    d.closed = s.subpaths[0].closed;
+    d.labels = {s.data_part, s.label, s.id};
+    d.origin = s.describe();
+    drawn.push_back(d);
+  }
+  const anatomy::Anatomy an = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  SketchOptions opt;
+  opt.anatomy = &an;
+  opt.target_mesh = &mesh;
+  opt.target_parts = &parts;
+  std::vector<std::string> warnings;
+  auto out = build_outlines(drawn, opt, warnings);
+  EXPECT_TRUE(warnings.empty());
+  double top = -1e9, bottom = 1e9, lo = 1e9, hi = -1e9;
+  for (const auto& o : out->items)
+    for (const auto& p : o.points) {
+      if (o.name == "head") top = std::max(top, p.y);
+      if (o.name.rfind("foot", 0) == 0) bottom = std::min(bottom, p.y);
+      if (o.name == "chest" || o.name == "abdomen") lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    }
+  EXPECT_NEAR(top, 1.7, 1e-6);
+  EXPECT_NEAR(bottom, 0.05, 1e-6);
+  EXPECT_NEAR((lo + hi) / 2, 0.05, 1e-6);
 }
 
 TEST(LoadSketch, IdentifiesUnlabelledPartsOnAPosedFigure) {
@@ -354,7 +421,12 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   EXPECT_NE(wide.find("too wide a gap to close"), std::string::npos) << wide;
 
   EXPECT_NE(failure("<svg><text>hello</text></svg>").find("the SVG has no shapes"), std::string::npos);
-  EXPECT_NE(failure("").find("not valid XML"), std::string::npos);
+  EXPECT_NE(failure("").find("bad.svg: the file is empty"), std::string::npos) << failure("");
+  EXPECT_NE(failure("<svg><path d=").find("not valid XML"), std::string::npos);
+  // An unreadable file: the run fails naming it.
+  auto missing_file = load("/nonexistent/sketch.svg");
+  EXPECT_FALSE(missing_file.ok);
+  EXPECT_NE(missing_file.log.find("/nonexistent/sketch.svg: cannot open"), std::string::npos) << missing_file.log;
   EXPECT_NE(failure("<html/>").find("not an SVG file"), std::string::npos);
   // More outlines than parts, each named.
   std::string extra = full;
