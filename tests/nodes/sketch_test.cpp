@@ -156,7 +156,7 @@ TEST(LoadSketch, LabelledAndUnlabelledOutlinesMix) {
   // identified around them.
   std::string text = test::read(kData + "standing_labelled.svg");
   int stripped = 0;
-  for (const char* part : {"chest", "Forearm L", "thigh_r", "hand_r", "Foot L"}) {
+  for (const char* part : {"chest", "forearm_l", "Thigh R", "hand_r", "foot_l"}) {
     for (const char* attr : {"data-part=\"", "inkscape:label=\"", "id=\""}) {
       const std::string needle = std::string(attr) + part + "\"";
       if (const size_t at = text.find(needle); at != std::string::npos)
