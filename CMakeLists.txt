@@ -29,6 +29,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(zstd REQUIRED)
+find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OpenImageIO's own CMake config is broken on Debian 12; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -74,23 +75,29 @@ add_library(scaffold_geometry STATIC
   nodes/sketch/raster.cpp
   nodes/render/canvas.cpp
   nodes/sketch/stroke_graph.cpp
+  nodes/render/mesh_raster.cpp
+  nodes/geometry/hull.cpp
+  nodes/mesh/segment.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace CGAL::CGAL
   PUBLIC nlohmann_json::nlohmann_json)
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.
 add_library(scaffold_nodes OBJECT
   nodes/fit_vector.cpp
+  nodes/hull.cpp
   nodes/load_mesh.cpp
   nodes/load_sketch.cpp
   nodes/load_vectors.cpp
+  nodes/render.cpp
   nodes/render_sketch.cpp
   nodes/save_mesh.cpp
   nodes/save_vectors.cpp
+  nodes/segment.cpp
 )
 target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 

@@ -12,6 +12,7 @@ add_executable(scaffold_tests
   nodes/shape_test.cpp
   nodes/sketch_test.cpp
   nodes/anatomy_test.cpp
+  nodes/segment_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
 )

@@ -4,6 +4,7 @@
 #include "nodes/anatomy/anatomy.h"
 
 #include <algorithm>
+#include <regex>
 #include <cctype>
 #include <set>
 #include <sstream>
@@ -45,7 +46,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
   };
   std::vector<PendingList> later;
   auto fail = [&](int at, const std::string& msg) -> void { throw std::runtime_error(path + ":" + std::to_string(at) + ": " + msg); };
-  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit"};
+  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit", "bones"};
 
   while (std::getline(in, raw)) {
     ++line;
@@ -82,7 +83,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
         else fail(line, "unexpected '" + w[i] + "' in a part line");
       }
       a.parts.push_back(p);
-    } else if (kw == "axis" || kw == "fit") {
+    } else if (kw == "axis" || kw == "fit" || kw == "bones") {
       later.push_back({line, kw, std::vector<std::string>(w.begin() + 1, w.end())});
     } else {
       const std::string near = graph::nearest(kw, keywords);
@@ -130,6 +131,17 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
         (to ? p.axis_to : p.axis_from).push_back(part_index(l.words[i], l.line));
       }
       if (p.axis_from.empty() || p.axis_to.empty()) fail(l.line, "expected: axis PART from PART... to PART...");
+    } else if (l.keyword == "bones") {
+      if (l.words.size() < 2) fail(l.line, "expected: bones PART REGEX...");
+      const int part = part_index(l.words[0], l.line);
+      for (size_t i = 1; i < l.words.size(); ++i) {
+        try {
+          std::regex test(l.words[i], std::regex::icase);
+        } catch (const std::regex_error& e) {
+          fail(l.line, "bad bone-name pattern '" + l.words[i] + "': " + e.what());
+        }
+        a.bones.push_back({part, l.words[i], l.line});
+      }
     } else {
       if (l.words.size() < 2) fail(l.line, "expected: fit top|bottom|center PART...");
       std::vector<int>* list = l.words[0] == "top" ? &a.fit_top : l.words[0] == "bottom" ? &a.fit_bottom : l.words[0] == "center" ? &a.fit_center : nullptr;
@@ -138,6 +150,14 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
     }
   }
   return a;
+}
+
+int Anatomy::part_of_bone(const std::string& bone) const {
+  std::string name = bone;
+  if (const size_t cut = name.find_last_of(":|"); cut != std::string::npos) name = name.substr(cut + 1);
+  for (const auto& b : bones)
+    if (std::regex_match(name, std::regex(b.regex, std::regex::icase))) return b.part;
+  return -1;
 }
 
 Anatomy load_anatomy(const std::string& path) { return parse_anatomy(graph::read_file(path), path); }

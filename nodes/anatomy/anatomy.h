@@ -24,18 +24,52 @@ struct Part {
   std::vector<int> axis_from, axis_to;
 };
 
+// A rig's bone names that drive a part: case-insensitive regular expressions matched against
+// the whole name, after any namespace prefix ("mixamorig:", "Armature|") is dropped.
+struct BonePattern {
+  int part;
+  std::string regex;
+  int line;
+};
+
 struct Anatomy {
   std::string name, path;
   std::vector<Part> parts;
   std::vector<int> fit_top, fit_bottom, fit_center;
+  std::vector<BonePattern> bones;
   int find(const std::string& part) const;
   int root() const;
+  // The part a rig's bone drives, by the first pattern that matches it; -1 if none does.
+  int part_of_bone(const std::string& bone_name) const;
 };
 
 // Parses an anatomy file. Throws std::runtime_error "path:line: message" (an unknown part, a
 // duplicate name, a part that is its own ancestor, an unknown keyword...).
 Anatomy parse_anatomy(const std::string& text, const std::string& path);
 Anatomy load_anatomy(const std::string& path);
+
+// Each part's anatomical direction from the parts' centres (any dimension): from the centre of
+// the part it hangs from toward the part(s) hanging from it (a leaf: toward itself), or as the
+// part's `axis` line says (the root). The same rule on the mesh and on the sketch keeps a
+// part's axis meaning the same on both. A zero vector where the centres coincide.
+template <class V>
+std::vector<V> anatomical_directions(const Anatomy& a, const std::vector<V>& centre) {
+  auto mean = [&](const std::vector<int>& list) {
+    V m(0);
+    for (int q : list) m += centre[q];
+    return m / double(list.size());
+  };
+  std::vector<V> out(a.parts.size(), V(0));
+  for (size_t p = 0; p < a.parts.size(); ++p) {
+    const Part& part = a.parts[p];
+    V from, to;
+    if (!part.axis_from.empty()) from = mean(part.axis_from), to = mean(part.axis_to);
+    else if (part.parent >= 0) from = centre[part.parent], to = part.children.empty() ? centre[p] : mean(part.children);
+    else from = centre[p], to = part.children.empty() ? centre[p] : mean(part.children);
+    out[p] = to - from;
+  }
+  return out;
+}
 
 // The part named by a label as users write it ("Upper Arm L", "upper-arm_l"), or -1.
 int match_part(const Anatomy& a, const std::string& label);

@@ -59,6 +59,7 @@ void Parts::serialize(graph::Writer& w) const {
   w.strings(joint_names);
   w.vec(bones);
   w.vec(bone_parts);
+  w.vec(directions);
 }
 
 std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
@@ -70,6 +71,7 @@ std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
   p->joint_names = r.strings();
   p->bones = r.vec<glm::ivec2>();
   p->bone_parts = r.vec<int>();
+  p->directions = r.vec<glm::vec3>();
   return p;
 }
 

@@ -54,6 +54,9 @@ struct Parts : graph::Value {
   std::vector<std::string> joint_names;
   std::vector<glm::ivec2> bones;
   std::vector<int> bone_parts;
+  // Per part, its anatomical direction (the anatomy's rule on the parts' centres), which Hull
+  // gives its outline so that FitVector keeps the part's axis along the body, as on the sketch.
+  std::vector<glm::vec3> directions;
 
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;

@@ -14,7 +14,13 @@
 namespace scaffold::render {
 
 Color palette(size_t i) {
-  // Hues spaced by the golden angle; saturated and dark enough for thin lines on white.
+  // Sixteen well-separated colours (Kelly's and Tableau's, dark enough for lines on white), then
+  // hues spaced by the golden angle.
+  static const Color fixed[16] = {{0.84f, 0.15f, 0.16f}, {0.12f, 0.47f, 0.71f}, {0.17f, 0.63f, 0.17f}, {1.0f, 0.5f, 0.05f},
+                                  {0.58f, 0.4f, 0.74f},  {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.5f, 0.5f, 0.5f},
+                                  {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}, {0.0f, 0.3f, 0.3f},   {0.9f, 0.75f, 0.1f},
+                                  {0.4f, 0.1f, 0.5f},    {0.1f, 0.2f, 0.55f},   {0.6f, 0.85f, 0.35f}, {0.95f, 0.55f, 0.55f}};
+  if (i < 16) return fixed[i];
   const double h = std::fmod(i * 137.508, 360.0) / 60.0, s = 0.75, v = 0.8;
   const double c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;

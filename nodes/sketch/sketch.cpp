@@ -339,24 +339,14 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     }
     return out;
   }
-  // Anatomical directions, in sketch space: from the centre of the part a part hangs from
-  // toward the part(s) hanging from it (a leaf: toward itself); the root as its axis line says.
+  // Anatomical directions, in sketch space (y flips when they are emitted).
   std::vector<Vec2> centre(an->parts.size());
   for (size_t p = 0; p < an->parts.size(); ++p) centre[p] = area_centroid(polys[outline_of_part[p]]);
-  auto mean = [&](const std::vector<int>& list) {
-    Vec2 m{0, 0};
-    for (int q : list) m += centre[q];
-    return m / double(list.size());
-  };
+  const std::vector<Vec2> dirs = anatomy::anatomical_directions(*an, centre);
   for (size_t p = 0; p < an->parts.size(); ++p) {
-    const auto& part = an->parts[p];
-    Vec2 from, to;
-    if (!part.axis_from.empty()) from = mean(part.axis_from), to = mean(part.axis_to);
-    else if (part.parent >= 0) from = centre[part.parent], to = part.children.empty() ? centre[p] : mean(part.children);
-    else from = centre[p], to = part.children.empty() ? centre[p] : mean(part.children);
     std::optional<Vec2> dir;
-    if (glm::length(to - from) > 0) dir = glm::normalize(to - from);
-    emit(static_cast<size_t>(outline_of_part[p]), part.name, dir);
+    if (glm::length(dirs[p]) > 0) dir = glm::normalize(dirs[p]);
+    emit(static_cast<size_t>(outline_of_part[p]), an->parts[p].name, dir);
   }
   return out;
 }

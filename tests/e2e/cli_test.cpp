@@ -147,6 +147,31 @@ TEST_F(Cli, CacheStatsAndClean) {
   EXPECT_NE(scaffold("cache stats " + cache()).out.find("entries: 0"), std::string::npos);
 }
 
+TEST_F(Cli, ExampleGraphsRunEndToEnd) {
+  // Copies of the shipped examples, run where they write nothing into the source tree.
+  const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
+  fs::copy(src + "sketches", dir.file("sketches"), fs::copy_options::recursive);
+  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph"}) fs::copy_file(src + g, dir.file(g));
+  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph"}) {
+    auto r = scaffold("run " + quote(dir.file(g)) + " " + cache());
+    ASSERT_EQ(r.exit_code, 0) << g << "\n" << r.err;
+  }
+  expect_valid_gltf(dir.file("out/bcn.parts.glb"));
+  expect_valid_gltf(dir.file("out/human.glb"));
+  for (const char* png : {"out/bcn.segment.png", "out/posed.fit.png"}) {
+    const std::string bytes = read(dir.file(png));
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+  const auto vectors = nlohmann::json::parse(read(dir.file("out/bcn.vectors.json")));
+  EXPECT_EQ(vectors["parts"].size(), 16u);
+  // A rerun with everything cached writes nothing.
+  const auto before = mtime_ns(dir.file("out/bcn.segment.png"));
+  auto again = scaffold("run " + quote(dir.file("segment.graph")) + " " + cache() + " --explain");
+  EXPECT_EQ(again.err.find("first run"), std::string::npos) << again.err;
+  EXPECT_EQ(mtime_ns(dir.file("out/bcn.segment.png")), before);
+}
+
 TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {
   auto r = scaffold("nodes --markdown");
   ASSERT_EQ(r.exit_code, 0);

@@ -1,0 +1,77 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// Render: a mesh's front and side views, coloured by part, with hulls, vectors and the skeleton
+// overlaid, to PNG, so a segmentation or a deformation is judged by looking at it.
+#include "graph/schema.h"
+#include "nodes/mesh/mesh.h"
+#include "nodes/render/mesh_raster.h"
+#include "nodes/shape/values.h"
+
+namespace scaffold {
+namespace {
+
+const graph::NodeSchema& render_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("Render", 1,
+                        "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
+                        "overlaid on the front view, to PNG")
+          .input("mesh", "Mesh", "the mesh")
+          .optional_input("parts", "Parts", "colour by part, and draw the skeleton")
+          .optional_input("hulls", "Outlines", "outlines to overlay on the front view (Hull)")
+          .optional_input("vectors", "ShapeVectors", "shape vectors to overlay on the front view (FitVector)")
+          .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
+          .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
+          .output_file("path", "the .png to write")
+          .compute([](graph::NodeContext& ctx) {
+            auto mesh = ctx.input<Mesh>("mesh");
+            auto parts = ctx.input<Parts>("parts");
+            auto hulls = ctx.input<shape::Outlines>("hulls");
+            auto vectors = ctx.input<shape::ShapeVectors>("vectors");
+            if (parts && parts->labels.size() != mesh->vertex_count()) throw graph::NodeError("parts do not fit the mesh");
+            const std::string view = ctx.string("view");
+            const bool front = view != "side", side = view != "front";
+            glm::vec3 lo(1e30f), hi(-1e30f);
+            for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+            const double gap = 0.15 * (hi.y - lo.y);
+            const double side_offset = front ? hi.x + gap - lo.z : -lo.z + lo.x;
+            glm::dvec2 wlo(front ? lo.x : lo.x, lo.y), whi(front ? hi.x : hi.x + (hi.z - lo.z), hi.y);
+            if (front && side) whi.x = side_offset + hi.z;
+            if (!front) wlo.x = side_offset + lo.z, whi.x = side_offset + hi.z;
+            const double pad = 0.05 * (whi.y - wlo.y);
+            wlo -= glm::dvec2(pad), whi += glm::dvec2(pad);
+            const int h = static_cast<int>(ctx.integer("size"));
+            const int w = std::clamp(static_cast<int>(h * (whi.x - wlo.x) / (whi.y - wlo.y)), 64, 8192);
+            render::Canvas canvas(w, h, wlo, whi);
+            std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
+            if (parts)
+              for (size_t v = 0; v < colours.size(); ++v) colours[v] = render::palette(parts->labels[v]);
+            if (front) render::draw_mesh(canvas, *mesh, colours, render::View::Front, side_offset);
+            if (side) render::draw_mesh(canvas, *mesh, colours, render::View::Side, side_offset);
+            const int thick = std::max(1, h / 500);
+            const render::Color ink{0.05f, 0.05f, 0.05f};
+            if (front && hulls)
+              for (const auto& o : hulls->items) canvas.polyline(o.points, true, ink, thick);
+            if (front && vectors)
+              for (const auto& [name, v] : vectors->items) {
+                canvas.dashed(v.outline(12), true, {0.9f, 0.1f, 0.1f}, thick);
+                canvas.line(v.center, v.center + 0.5 * v.height * v.axis(), {0.9f, 0.1f, 0.1f}, thick);
+              }
+            if (front && parts) {
+              for (size_t b = 0; b < parts->bones.size(); ++b)
+                canvas.line(render::project(render::View::Front, parts->joint_positions[parts->bones[b].x], 0),
+                            render::project(render::View::Front, parts->joint_positions[parts->bones[b].y], 0), {1, 1, 1}, thick);
+              // Part names at their vertices' centres.
+              std::vector<glm::dvec2> centre(parts->names.size(), glm::dvec2(0));
+              std::vector<size_t> count(parts->names.size(), 0);
+              for (size_t v = 0; v < mesh->vertex_count(); ++v)
+                centre[parts->labels[v]] += glm::dvec2(mesh->positions[v].x, mesh->positions[v].y), ++count[parts->labels[v]];
+              for (size_t p = 0; p < centre.size(); ++p)
+                if (count[p]) canvas.text(centre[p] / double(count[p]), parts->names[p], ink, std::max(9, h / 70));
+            }
+            ctx.write_output("path", canvas.png());
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(render_schema);
+
+}  // namespace
+}  // namespace scaffold

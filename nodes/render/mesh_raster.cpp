@@ -1,0 +1,54 @@
+// scaffold — render library. SPDX-License-Identifier: MIT
+#include "nodes/render/mesh_raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace scaffold::render {
+
+glm::dvec2 project(View v, glm::vec3 p, double side_offset) {
+  return v == View::Front ? glm::dvec2(p.x, p.y) : glm::dvec2(side_offset + p.z, p.y);
+}
+
+void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset) {
+  const int w = canvas.width(), h = canvas.height();
+  // The z-buffer is per view, so that the two views never hide each other.
+  std::vector<float> zbuf(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
+  float* px = canvas.pixels();
+  for (const auto& t : mesh.triangles) {
+    const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+    const glm::vec3 n3 = glm::cross(b - a, c - a);
+    const float len = glm::length(n3);
+    if (!(len > 0)) continue;
+    // Toward the viewer: +Z for the front view, -X for the side view.
+    const float facing = std::abs(view == View::Front ? n3.z : n3.x) / len;
+    const float shade = 0.35f + 0.65f * facing;
+    const Color col = colours[t.x];
+    const glm::dvec2 p0 = canvas.to_pixel(project(view, a, side_offset)), p1 = canvas.to_pixel(project(view, b, side_offset)),
+                     p2 = canvas.to_pixel(project(view, c, side_offset));
+    const float d0 = view == View::Front ? a.z : -a.x, d1 = view == View::Front ? b.z : -b.x, d2 = view == View::Front ? c.z : -c.x;
+    const double area = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
+    if (std::abs(area) < 1e-12) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({p0.x, p1.x, p2.x}))));
+    const int x1 = std::min(w - 1, static_cast<int>(std::ceil(std::max({p0.x, p1.x, p2.x}))));
+    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({p0.y, p1.y, p2.y}))));
+    const int y1 = std::min(h - 1, static_cast<int>(std::ceil(std::max({p0.y, p1.y, p2.y}))));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double sx = x + 0.5, sy = y + 0.5;
+        const double l0 = ((p1.x - sx) * (p2.y - sy) - (p2.x - sx) * (p1.y - sy)) / area;
+        const double l1 = ((p2.x - sx) * (p0.y - sy) - (p0.x - sx) * (p2.y - sy)) / area;
+        const double l2 = 1 - l0 - l1;
+        if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+        const float depth = static_cast<float>(l0 * d0 + l1 * d1 + l2 * d2);
+        float& z = zbuf[static_cast<size_t>(y) * w + x];
+        if (depth <= z) continue;
+        z = depth;
+        float* q = &px[(static_cast<size_t>(y) * w + x) * 3];
+        for (int k = 0; k < 3; ++k) q[k] = col[k] * shade;
+      }
+  }
+}
+
+}  // namespace scaffold::render

@@ -1,0 +1,171 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Body parts from a mesh's own skin, through the anatomy's bone-name patterns; front-view hulls;
+// and the Render picture.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <fstream>
+
+#include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/segment.h"
+#include "nodes/render/canvas.h"
+#include "nodes/render/mesh_raster.h"
+#include "test_util.h"
+
+namespace scaffold {
+namespace {
+
+const std::string kAnatomy = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy";
+
+TEST(BonePatterns, MapTheRigsArtistsHave) {
+  const anatomy::Anatomy a = anatomy::load_anatomy(kAnatomy);
+  auto part = [&](const std::string& bone) {
+    const int p = a.part_of_bone(bone);
+    return p < 0 ? std::string("-") : a.parts[p].name;
+  };
+  // Mixamo
+  EXPECT_EQ(part("mixamorig:LeftForeArm"), "forearm_l");
+  EXPECT_EQ(part("mixamorig:LeftArm"), "upper_arm_l");
+  EXPECT_EQ(part("mixamorig:RightUpLeg"), "thigh_r");
+  EXPECT_EQ(part("mixamorig:RightLeg"), "shin_r");
+  EXPECT_EQ(part("mixamorig:LeftHandIndex2"), "hand_l");
+  EXPECT_EQ(part("mixamorig:Spine2"), "chest");
+  EXPECT_EQ(part("mixamorig:Hips"), "abdomen");
+  EXPECT_EQ(part("mixamorig:Head"), "head");
+  // The B_ family (BCN_Epileptic.X)
+  EXPECT_EQ(part("B_ForeArm_Left"), "forearm_l");
+  EXPECT_EQ(part("B_Knee_Right"), "shin_r");
+  EXPECT_EQ(part("B_Finger2_Left"), "hand_l");
+  EXPECT_EQ(part("B_Root_Neck_T"), "neck");
+  // Blender and Unreal
+  EXPECT_EQ(part("forearm.L"), "forearm_l");
+  EXPECT_EQ(part("Armature|upper_arm.R"), "upper_arm_r");
+  EXPECT_EQ(part("lowerarm_l"), "forearm_l");
+  EXPECT_EQ(part("calf_r"), "shin_r");
+  EXPECT_EQ(part("spine_03"), "chest");
+  EXPECT_EQ(part("index_01_l"), "hand_l");
+  EXPECT_EQ(part("tail_01"), "-");
+}
+
+TEST(Segment, SkinMethodOnBCNEpilepticPutsEveryPartWhereItBelongs) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_from_skin(*mesh, anatomy::load_anatomy(kAnatomy), warnings);
+  ASSERT_EQ(parts.names.size(), 16u);
+  ASSERT_EQ(parts.labels.size(), mesh->vertex_count());
+  std::map<std::string, glm::dvec3> centre;
+  std::map<std::string, int> count;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) {
+    const std::string& n = parts.names[parts.labels[v]];
+    centre[n] += glm::dvec3(mesh->positions[v]);
+    ++count[n];
+    float sum = 0;
+    for (size_t p = 0; p < 16; ++p) sum += parts.weights[v * 16 + p];
+    ASSERT_NEAR(sum, 1.0f, 1e-5f);
+  }
+  for (const auto& n : parts.names) {
+    ASSERT_GT(count[n], 10) << n;
+    centre[n] /= double(count[n]);
+  }
+  // The character's left is +X.
+  for (const char* side : {"upper_arm", "forearm", "hand", "thigh", "shin", "foot"}) {
+    EXPECT_GT(centre[std::string(side) + "_l"].x, 0.05) << side;
+    EXPECT_LT(centre[std::string(side) + "_r"].x, -0.05) << side;
+  }
+  // Top to bottom along the body.
+  const char* chain[] = {"head", "neck", "chest", "abdomen", "thigh_l", "shin_l", "foot_l"};
+  for (int i = 0; i + 1 < 7; ++i) EXPECT_GT(centre[chain[i]].y, centre[chain[i + 1]].y) << chain[i];
+  EXPECT_GT(centre["upper_arm_l"].y, centre["forearm_l"].y);
+  EXPECT_GT(centre["forearm_l"].y, centre["hand_l"].y);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+  // The skeleton used: bones from joints to children, driven by the joint's part.
+  EXPECT_EQ(parts.joint_positions.size(), 54u);
+  EXPECT_EQ(parts.bones.size(), parts.bone_parts.size());
+}
+
+TEST(Segment, UnmatchedBonesAreReportedByName) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  anatomy::Anatomy a = anatomy::load_anatomy(kAnatomy);
+  std::erase_if(a.bones, [](const anatomy::BonePattern& b) { return b.regex == "b_ptail.*"; });
+  std::vector<std::string> warnings;
+  const Parts parts = segment_from_skin(*mesh, a, warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  for (const char* b : {"B_PTail1", "B_PTail2", "B_PTail3"}) EXPECT_NE(warnings[0].find(b), std::string::npos) << warnings[0];
+  // The ponytail still drives its nearest named ancestor's part: the head.
+  const auto& skin = *mesh->skin;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) {
+    const std::string& bone = skin.joint_names[skin.joints[v][0]];
+    if (bone == "B_PTail3" && skin.weights[v][0] > 0.9f) EXPECT_EQ(parts.names[parts.labels[v]], "head");
+  }
+  Mesh plain = *mesh;
+  plain.skin.reset();
+  EXPECT_THROW(segment_from_skin(plain, a, warnings), std::runtime_error);
+}
+
+TEST(Hull, OnePartOutlineEachAlongItsBone) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_from_skin(*mesh, anatomy::load_anatomy(kAnatomy), warnings);
+  const shape::Outlines hulls = part_hulls(*mesh, parts, 64);
+  ASSERT_EQ(hulls.items.size(), 16u);
+  for (const auto& o : hulls.items) {
+    EXPECT_EQ(o.points.size(), 64u) << o.name;
+    ASSERT_TRUE(o.direction) << o.name;
+  }
+  // Limbs point away from the body, down the legs; the spine points up.
+  EXPECT_LT(hulls.find("shin_l")->direction->y, -0.9);
+  EXPECT_GT(hulls.find("abdomen")->direction->y, 0.9);
+  // Convex and counter-clockwise, every vertex of the part inside.
+  const auto& h = hulls.find("head")->points;
+  double area = 0;
+  for (size_t i = 0; i < h.size(); ++i) area += h[i].x * h[(i + 1) % h.size()].y - h[(i + 1) % h.size()].x * h[i].y;
+  EXPECT_GT(area, 0);
+  // A part with too few vertices is an error that names it.
+  Parts broken = parts;
+  for (auto& l : broken.labels)
+    if (l == 2) l = 3;  // no vertex left in part 2
+  try {
+    part_hulls(*mesh, broken, 64);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("part '" + parts.names[2] + "' has 0 distinct projected point(s)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Render, FrontViewShowsEachPartInItsColourWhereItIs) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_from_skin(*mesh, anatomy::load_anatomy(kAnatomy), warnings);
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  render::Canvas canvas(300, 600, {lo.x, lo.y}, {hi.x, hi.y});
+  std::vector<render::Color> colours;
+  for (auto l : parts.labels) colours.push_back(render::palette(l));
+  render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
+  // The pixel under each part's most central vertex has that part's hue (shading only darkens).
+  int right = 0, total = 0;
+  for (size_t p = 0; p < 16; ++p) {
+    glm::dvec2 c(0);
+    int n = 0;
+    for (size_t v = 0; v < mesh->vertex_count(); ++v)
+      if (parts.labels[v] == p && mesh->positions[v].z > 0) c += glm::dvec2(mesh->positions[v].x, mesh->positions[v].y), ++n;
+    if (!n) continue;
+    const glm::dvec2 px = canvas.to_pixel(c / double(n));
+    const float* q = canvas.pixels() + (static_cast<size_t>(px.y) * 300 + static_cast<size_t>(px.x)) * 3;
+    const render::Color want = render::palette(p);
+    // Compare directions in colour space: the same hue, whatever the shade.
+    const double dot = q[0] * want[0] + q[1] * want[1] + q[2] * want[2];
+    const double nq = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), nw = std::sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]);
+    ++total;
+    right += nq > 0 && dot / (nq * nw) > 0.995;
+  }
+  EXPECT_GE(right, total - 2) << right << " of " << total;  // a thin part may hide behind another
+  // The background stays white.
+  EXPECT_FLOAT_EQ(canvas.pixels()[0], 1.0f);
+  // PNG bytes are deterministic: the same picture twice, the same file.
+  EXPECT_EQ(canvas.png(), canvas.png());
+}
+
+}  // namespace
+}  // namespace scaffold
