@@ -78,6 +78,8 @@ add_library(scaffold_geometry STATIC
   nodes/render/mesh_raster.cpp
   nodes/geometry/hull.cpp
   nodes/mesh/segment.cpp
+  nodes/deform/zones.cpp
+  nodes/deform/st_warp.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
@@ -98,6 +100,8 @@ add_library(scaffold_nodes OBJECT
   nodes/save_mesh.cpp
   nodes/save_vectors.cpp
   nodes/segment.cpp
+  nodes/st_warp.cpp
+  nodes/zone_rules.cpp
 )
 target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 

@@ -20,6 +20,7 @@ const graph::NodeSchema& render_schema() {
           .optional_input("vectors", "ShapeVectors", "shape vectors to overlay on the front view (FitVector)")
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
+          .boolean("skeleton", true, "draw the parts' skeleton (off for a deformed mesh, whose skeleton was not moved)")
           .output_file("path", "the .png to write")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
@@ -56,9 +57,10 @@ const graph::NodeSchema& render_schema() {
                 canvas.line(v.center, v.center + 0.5 * v.height * v.axis(), {0.9f, 0.1f, 0.1f}, thick);
               }
             if (front && parts) {
-              for (size_t b = 0; b < parts->bones.size(); ++b)
-                canvas.line(render::project(render::View::Front, parts->joint_positions[parts->bones[b].x], 0),
-                            render::project(render::View::Front, parts->joint_positions[parts->bones[b].y], 0), {1, 1, 1}, thick);
+              if (ctx.boolean("skeleton"))
+                for (size_t b = 0; b < parts->bones.size(); ++b)
+                  canvas.line(render::project(render::View::Front, parts->joint_positions[parts->bones[b].x], 0),
+                              render::project(render::View::Front, parts->joint_positions[parts->bones[b].y], 0), {1, 1, 1}, thick);
               // Part names at their vertices' centres.
               std::vector<glm::dvec2> centre(parts->names.size(), glm::dvec2(0));
               std::vector<size_t> count(parts->names.size(), 0);

@@ -13,6 +13,7 @@ add_executable(scaffold_tests
   nodes/sketch_test.cpp
   nodes/anatomy_test.cpp
   nodes/segment_test.cpp
+  nodes/st_warp_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
 )

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <thread>
 
 #include "test_util.h"
@@ -151,13 +152,14 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   // Copies of the shipped examples, run where they write nothing into the source tree.
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
   fs::copy(src + "sketches", dir.file("sketches"), fs::copy_options::recursive);
-  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph"}) fs::copy_file(src + g, dir.file(g));
-  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph"}) {
+  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph", "stwarp.graph"}) fs::copy_file(src + g, dir.file(g));
+  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph", "stwarp.graph"}) {
     auto r = scaffold("run " + quote(dir.file(g)) + " " + cache());
     ASSERT_EQ(r.exit_code, 0) << g << "\n" << r.err;
   }
   expect_valid_gltf(dir.file("out/bcn.parts.glb"));
   expect_valid_gltf(dir.file("out/human.glb"));
+  expect_valid_gltf(dir.file("out/heavy.glb"));
   for (const char* png : {"out/bcn.segment.png", "out/posed.fit.png"}) {
     const std::string bytes = read(dir.file(png));
     ASSERT_GT(bytes.size(), 1000u) << png;
@@ -170,6 +172,17 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   auto again = scaffold("run " + quote(dir.file("segment.graph")) + " " + cache() + " --explain");
   EXPECT_EQ(again.err.find("first run"), std::string::npos) << again.err;
   EXPECT_EQ(mtime_ns(dir.file("out/bcn.segment.png")), before);
+
+  // Editing the sketch reruns its branch and the warp; the segmentation comes from the cache.
+  std::string svg = read(dir.file("sketches/heavy.svg"));
+  svg.replace(svg.find("rx=\"22.00\""), 10, "rx=\"30.00\"");  // a wider head
+  std::ofstream(dir.file("sketches/heavy.svg"), std::ios::binary) << svg;
+  auto edited = scaffold("run " + quote(dir.file("stwarp.graph")) + " " + cache() + " --explain");
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  for (const char* cached : {"parts: cached", "hulls: cached", "source: cached", "zones: cached"})
+    EXPECT_NE(edited.err.find(cached), std::string::npos) << cached << "\n" << edited.err;
+  EXPECT_NE(edited.err.find("sketch: file path content changed"), std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("warped: input target changed"), std::string::npos) << edited.err;
 }
 
 TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {

@@ -1,0 +1,154 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+#include "nodes/deform/st_warp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "nodes/shape/st_space.h"
+
+namespace scaffold::deform {
+namespace {
+using shape::Cage;
+using shape::ShapeVector;
+using shape::Vec2;
+
+double wrap8(double t) {
+  t = std::fmod(t, 8.0);
+  return t < 0 ? t + 8 : t;
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// A zone's t range midpoint (the first range's).
+double mid_t(const TRange& r) { return wrap8(r.lo <= r.hi ? (r.lo + r.hi) / 2 : (r.lo + r.hi + 8) / 2); }
+
+// How much a zone holds a point: 1 well inside, 0 outside, feathered over `feather` at its borders.
+double membership(const Zone& z, double s, double t, double feather) {
+  double dt = -1e30;
+  for (const auto& r : z.t) dt = std::max(dt, r.depth(t));
+  // An extended zone holds what lies outside the cage (s > 1); a zone, its band of s.
+  const double ds = z.extended ? s - 1 : std::min(s - z.s_lo, z.s_hi - s);
+  const double d = std::min(dt, ds);
+  if (feather <= 0) return d >= 0 ? 1 : 0;
+  return smoothstep((d + feather) / (2 * feather));
+}
+
+}  // namespace
+
+int anatomical_turn(const std::string& part, const shape::ShapeVectors& vectors, const Zones& zones) {
+  const ShapeVector* v = vectors.find(part);
+  if (!v) return 0;
+  const Cage cage(*v);
+  int agree = 0, disagree = 0;
+  for (const auto& z : zones.zones) {
+    if (z.part != part || z.extended || z.t.empty()) continue;
+    const ShapeVector* n = vectors.find(z.other);
+    if (!n) continue;
+    const double t = mid_t(z.t[0]);
+    const double near_side = glm::length(cage.from_st({1, t}) - n->center);
+    const double far_side = glm::length(cage.from_st({1, wrap8(t + 4)}) - n->center);
+    if (near_side < far_side) ++agree;
+    else if (far_side < near_side) ++disagree;
+  }
+  return disagree > agree ? 4 : 0;
+}
+
+Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVectors& source, const Zones& zones,
+                     const WarpOptions& opt) {
+  if (parts.labels.size() != mesh.vertex_count()) throw std::runtime_error("parts do not fit the mesh");
+  Binding b;
+  b.parts = parts.names;
+  const size_t P = parts.names.size();
+  std::map<std::string, int> index;
+  for (size_t p = 0; p < P; ++p) index[parts.names[p]] = static_cast<int>(p);
+  for (const auto& z : zones.zones)
+    for (const std::string* n : {&z.part, &z.other})
+      if (!index.count(*n))
+        throw std::runtime_error(zones.path + ":" + std::to_string(z.line) + ": zone '" + z.name + "' names part '" + *n +
+                                 "', which the mesh's parts do not have");
+  std::vector<Cage> cages;
+  for (size_t p = 0; p < P; ++p) {
+    const ShapeVector* v = source.find(parts.names[p]);
+    if (!v) throw std::runtime_error("part '" + parts.names[p] + "' has no source vector");
+    b.source.push_back(*v);
+    cages.emplace_back(*v);
+    b.source_turn.push_back(anatomical_turn(parts.names[p], source, zones));
+  }
+  b.depth_centre.assign(P, 0);
+  std::vector<size_t> count(P, 0);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) b.depth_centre[parts.labels[v]] += mesh.positions[v].z, ++count[parts.labels[v]];
+  for (size_t p = 0; p < P; ++p)
+    if (count[p]) b.depth_centre[p] /= double(count[p]);
+  std::vector<std::vector<const Zone*>> zones_of(P);
+  for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
+
+  b.vertices.resize(mesh.vertex_count());
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    Binding::Vertex& bv = b.vertices[v];
+    const Vec2 p(mesh.positions[v].x, mesh.positions[v].y);
+    bv.own = parts.labels[v];
+    const shape::St st = cages[bv.own].to_st(p);
+    bv.s = static_cast<float>(st.s);
+    bv.t = static_cast<float>(wrap8(st.t - b.source_turn[bv.own]));
+    // Inside the cage, the zones; outside it, the extended zones (paper 6.2). Zones of one cage
+    // do not overlap, so the strongest one is the only one away from its borders.
+    const bool outside = st.s > 1;
+    double best = 0;
+    const Zone* zone = nullptr;
+    for (const Zone* z : zones_of[bv.own]) {
+      if (z->extended != outside && opt.feather <= 0) continue;
+      const double m = membership(*z, st.s, bv.t, opt.feather);
+      if (m > best) best = m, zone = z;
+    }
+    if (!zone) continue;
+    bv.other = static_cast<int16_t>(index[zone->other]);
+    bv.pull = static_cast<float>(best);
+    const shape::St st2 = cages[bv.other].to_st(p);
+    bv.s2 = static_cast<float>(st2.s);
+    bv.t2 = static_cast<float>(wrap8(st2.t - b.source_turn[bv.other]));
+  }
+  return b;
+}
+
+std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const shape::ShapeVectors& target, const Zones& zones,
+                                     const WarpOptions& opt) {
+  const size_t P = b.parts.size();
+  std::vector<Cage> cages;
+  std::vector<int> turn(P);
+  std::vector<double> ratio(P);
+  for (size_t p = 0; p < P; ++p) {
+    const ShapeVector* v = target.find(b.parts[p]);
+    if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
+    cages.emplace_back(*v);
+    turn[p] = anatomical_turn(b.parts[p], target, zones);
+    ratio[p] = v->width / b.source[p].width;
+  }
+  std::vector<glm::vec3> out(mesh.vertex_count());
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Binding::Vertex& bv = b.vertices[v];
+    const glm::vec3 src = mesh.positions[v];
+    // Each influencing cage maps the vertex by its {s,t} into its target cage.
+    const Vec2 p1 = cages[bv.own].from_st({bv.s, wrap8(bv.t + turn[bv.own])});
+    double z1 = opt.follow_depth ? b.depth_centre[bv.own] + (src.z - b.depth_centre[bv.own]) * ratio[bv.own] : src.z;
+    // Eqn 3: weights by 1 / s (a cage's pull fades with distance from its centre).
+    const double w1 = 1.0 / std::max<double>(bv.s, 1e-9);
+    if (bv.other < 0 || bv.pull <= 0) {
+      out[v] = glm::vec3(p1.x, p1.y, z1);
+      continue;
+    }
+    const Vec2 p2 = cages[bv.other].from_st({bv.s2, wrap8(bv.t2 + turn[bv.other])});
+    const double z2 = opt.follow_depth ? b.depth_centre[bv.other] + (src.z - b.depth_centre[bv.other]) * ratio[bv.other] : src.z;
+    const double w2 = bv.pull / std::max<double>(bv.s2, 1e-9);
+    const double k = w2 / (w1 + w2);
+    const Vec2 p = (1 - k) * p1 + k * p2;
+    out[v] = glm::vec3(p.x, p.y, (1 - k) * z1 + k * z2);
+  }
+  return out;
+}
+
+}  // namespace scaffold::deform

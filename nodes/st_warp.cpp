@@ -1,0 +1,44 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// StWarp: the mesh follows the target vectors through each part's {s,t} space (paper 6.1).
+#include "graph/schema.h"
+#include "nodes/deform/st_warp.h"
+
+namespace scaffold {
+namespace {
+
+const graph::NodeSchema& st_warp_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("StWarp", 1,
+                        "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
+                        "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
+          .input("mesh", "Mesh", "the mesh")
+          .input("parts", "Parts", "its parts (Segment)")
+          .input("source", "ShapeVectors", "the mesh's part vectors (Hull + FitVector)")
+          .input("target", "ShapeVectors", "the target vectors (a sketch's, or LoadVectors)")
+          .input("zones", "Zones", "zone rules (ZoneRules)")
+          .choice("depth", "follow", {"follow", "keep"},
+                  "follow: scale z about each part's centre by target/source width; keep: leave z alone, as the paper did")
+          .number("feather", 0.1, graph::Range{0, 1}, "zone borders blend over this much s and t; 0 is the paper's hard rule")
+          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
+          .compute([](graph::NodeContext& ctx) {
+            auto mesh = ctx.input<Mesh>("mesh");
+            deform::WarpOptions opt;
+            opt.follow_depth = ctx.string("depth") == "follow";
+            opt.feather = ctx.number("feather");
+            auto zones = ctx.input<deform::Zones>("zones");
+            try {
+              const deform::Binding b = deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt);
+              auto out = std::make_shared<Mesh>(*mesh);
+              out->positions = deform::apply_st_warp(*mesh, b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
+              compute_normals(*out);
+              ctx.set_output("mesh", out);
+            } catch (const std::runtime_error& e) {
+              throw graph::NodeError(e.what());
+            }
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(st_warp_schema);
+
+}  // namespace
+}  // namespace scaffold

@@ -1,0 +1,179 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// StWarp and zone rules: identity targets leave the mesh where it was, moved or scaled targets
+// move it the same way, zones wrap through t = 0, feathered zone borders are continuous, and the
+// zones file's errors cite file:line.
+#include <gtest/gtest.h>
+
+#include "graph/atomic_file.h"
+#include "nodes/anatomy/anatomy.h"
+#include "nodes/deform/st_warp.h"
+#include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/segment.h"
+#include "nodes/shape/fit.h"
+#include "nodes/shape/st_space.h"
+
+namespace scaffold::deform {
+namespace {
+
+const std::string kData = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/";
+
+struct Rig {
+  std::shared_ptr<Mesh> mesh;
+  Parts parts;
+  shape::ShapeVectors source;
+  Zones zones;
+};
+
+const Rig& bcn() {
+  static const Rig rig = [] {
+    Rig r;
+    r.mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+    const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+    std::vector<std::string> warnings;
+    r.parts = segment_from_skin(*r.mesh, an, warnings);
+    const shape::Outlines hulls = part_hulls(*r.mesh, r.parts, 64);
+    for (const auto& o : hulls.items) {
+      shape::FitOptions opt;
+      opt.direction = o.direction;
+      r.source.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+    }
+    std::vector<std::string> names;
+    for (const auto& p : an.parts) names.push_back(p.name);
+    r.zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+    return r;
+  }();
+  return rig;
+}
+
+double worst(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  double w = 0;
+  for (size_t i = 0; i < a.size(); ++i) w = std::max<double>(w, glm::length(a[i] - b[i]));
+  return w;
+}
+
+TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
+  const Rig& r = bcn();
+  for (double feather : {0.0, 0.1})
+    for (bool follow : {true, false}) {
+      WarpOptions opt{follow, feather};
+      const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+      EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6);
+    }
+}
+
+TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
+  const Rig& r = bcn();
+  WarpOptions opt{false, 0.1};
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  shape::ShapeVectors moved = r.source, scaled = r.source;
+  const glm::dvec2 shift{0.3, -0.2};
+  for (auto& v : moved.items) v.vector.center += shift;
+  for (auto& v : scaled.items) v.vector.center *= 1.5, v.vector.width *= 1.5, v.vector.height *= 1.5;
+  const auto pm = apply_st_warp(*r.mesh, b, moved, r.zones, opt), ps = apply_st_warp(*r.mesh, b, scaled, r.zones, opt);
+  for (size_t v = 0; v < pm.size(); ++v) {
+    const glm::vec3 p = r.mesh->positions[v];
+    ASSERT_LT(glm::length(pm[v] - (p + glm::vec3(shift.x, shift.y, 0))), 1e-5);
+    ASSERT_LT(glm::length(glm::vec2(ps[v]) - 1.5f * glm::vec2(p)), 1e-5);
+    ASSERT_FLOAT_EQ(ps[v].z, p.z);  // depth = "keep"
+  }
+}
+
+TEST(StWarp, APartWhoseTargetIsItsSourceStaysPutAwayFromItsZones) {
+  const Rig& r = bcn();
+  WarpOptions opt{true, 0.1};
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  shape::ShapeVectors target = r.source;
+  for (auto& v : target.items)
+    if (v.name == "head") v.vector.width *= 1.6, v.vector.height *= 1.3;
+  const auto out = apply_st_warp(*r.mesh, b, target, r.zones, opt);
+  int checked = 0;
+  for (size_t v = 0; v < out.size(); ++v) {
+    const auto& bv = b.vertices[v];
+    if (r.parts.names[bv.own] == "head" || bv.other < 0 || bv.pull == 0) {
+      if (r.parts.names[bv.own] == "head") continue;
+      ASSERT_LT(glm::length(out[v] - r.mesh->positions[v]), 1e-6) << r.parts.names[bv.own];
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  // And the head did change.
+  double moved = 0;
+  for (size_t v = 0; v < out.size(); ++v)
+    if (r.parts.names[b.vertices[v].own] == "head") moved = std::max<double>(moved, glm::length(out[v] - r.mesh->positions[v]));
+  EXPECT_GT(moved, 0.02);
+}
+
+TEST(StWarp, FeatheredZoneBordersAreContinuous) {
+  // Walk a point across the chest's neck zone border (t = 0.5, s in the zone): with feathering the
+  // warped point moves smoothly; with the hard rule it jumps.
+  const Rig& r = bcn();
+  shape::ShapeVectors target = r.source;
+  for (auto& v : target.items)
+    if (v.name == "neck") v.vector.center += glm::dvec2(0.05, 0.04), v.vector.width *= 1.5;
+  const shape::Cage chest(*r.source.find("chest"));
+  const int turn = anatomical_turn("chest", r.source, r.zones);
+  auto warp_line = [&](double feather) {
+    Mesh line;
+    Parts parts = r.parts;
+    parts.labels.clear();
+    const auto chest_id = static_cast<uint16_t>(std::find(parts.names.begin(), parts.names.end(), "chest") - parts.names.begin());
+    for (int i = 0; i <= 200; ++i) {
+      const double t = 0.3 + 0.4 * i / 200.0;  // across the border at 0.5
+      const auto p = chest.from_st({0.75, std::fmod(t + turn, 8.0)});
+      line.positions.emplace_back(p.x, p.y, 0);
+      parts.labels.push_back(chest_id);
+    }
+    WarpOptions opt{false, feather};
+    const Binding b = bind_st_warp(line, parts, r.source, r.zones, opt);
+    return apply_st_warp(line, b, target, r.zones, opt);
+  };
+  auto biggest_step = [](const std::vector<glm::vec3>& p) {
+    double s = 0;
+    for (size_t i = 1; i < p.size(); ++i) s = std::max<double>(s, glm::length(p[i] - p[i - 1]));
+    return s;
+  };
+  const double smooth = biggest_step(warp_line(0.1)), hard = biggest_step(warp_line(0.0));
+  EXPECT_GT(hard, 4 * smooth) << "hard " << hard << " feathered " << smooth;
+}
+
+TEST(Zones, LookupWrapsThroughZero) {
+  const TRange wrap{7.5, 0.5}, plain{1, 2.5};
+  EXPECT_TRUE(wrap.contains(7.9));
+  EXPECT_TRUE(wrap.contains(0.2));
+  EXPECT_FALSE(wrap.contains(4));
+  EXPECT_NEAR(wrap.depth(0.0), 0.5, 1e-12);
+  EXPECT_NEAR(wrap.depth(1.0), -0.5, 1e-12);
+  EXPECT_NEAR(plain.depth(1.75), 0.75, 1e-12);
+  const Zones z = parse_zones("format 1\nzone chest neck s 0.5 1 t 7.5 8 t 0 0.5 with neck\n", "z.zones", {"chest", "neck"});
+  EXPECT_TRUE(z.zones[0].contains(0.7, 7.8));
+  EXPECT_TRUE(z.zones[0].contains(0.7, 0.3));
+  EXPECT_FALSE(z.zones[0].contains(0.3, 0.3));  // s below the zone
+}
+
+TEST(Zones, ShippedHumanoidZonesParse) {
+  const Rig& r = bcn();
+  EXPECT_GT(r.zones.zones.size(), 20u);
+}
+
+std::string zone_error(const std::string& text) {
+  try {
+    parse_zones(text, "c.zones", {"chest", "neck", "upper_arm_l"});
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Zones, ErrorsCiteFileAndLine) {
+  EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 0 1 with nek\n"), "c.zones:2: unknown part 'nek'; did you mean 'neck'?");
+  EXPECT_EQ(zone_error("format 1\nzone chest a s 0.5 1 t 0 1 with neck\n\nzone chest b s 0 0.8 t 0.5 2 with upper_arm_l\n"),
+            "c.zones:4: zone 'b' of part 'chest' overlaps zone 'a' (line 2)");
+  EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 0 9 with neck\n"), "c.zones:2: t range must lie in [0, 8]");
+  EXPECT_EQ(zone_error("format 1\nzone chest a s -1 1 t 0 1 with neck\n"), "c.zones:2: s range must lie in [0, inf) with lo <= hi");
+  EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 7.5 0.5 with neck\nzone chest b s 0 1 t 0.2 1 with upper_arm_l\n"),
+            "c.zones:3: zone 'b' of part 'chest' overlaps zone 'a' (line 2)");
+  EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 0 1\n"), "c.zones:2: a zone needs 'with PART': the part that also pulls on it");
+}
+
+}  // namespace
+}  // namespace scaffold::deform
