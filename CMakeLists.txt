@@ -80,12 +80,13 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/segment.cpp
   nodes/deform/zones.cpp
   nodes/deform/st_warp.cpp
+  nodes/mesh/heat.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace CGAL::CGAL
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace CGAL::CGAL Eigen3::Eigen
   PUBLIC nlohmann_json::nlohmann_json)
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.

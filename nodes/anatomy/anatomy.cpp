@@ -46,7 +46,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
   };
   std::vector<PendingList> later;
   auto fail = [&](int at, const std::string& msg) -> void { throw std::runtime_error(path + ":" + std::to_string(at) + ": " + msg); };
-  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit", "bones"};
+  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit", "bones", "bone"};
 
   while (std::getline(in, raw)) {
     ++line;
@@ -83,7 +83,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
         else fail(line, "unexpected '" + w[i] + "' in a part line");
       }
       a.parts.push_back(p);
-    } else if (kw == "axis" || kw == "fit" || kw == "bones") {
+    } else if (kw == "axis" || kw == "fit" || kw == "bones" || kw == "bone") {
       later.push_back({line, kw, std::vector<std::string>(w.begin() + 1, w.end())});
     } else {
       const std::string near = graph::nearest(kw, keywords);
@@ -131,6 +131,10 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
         (to ? p.axis_to : p.axis_from).push_back(part_index(l.words[i], l.line));
       }
       if (p.axis_from.empty() || p.axis_to.empty()) fail(l.line, "expected: axis PART from PART... to PART...");
+    } else if (l.keyword == "bone") {
+      // bone JOINT JOINT part PART
+      if (l.words.size() != 4 || l.words[2] != "part") fail(l.line, "expected: bone JOINT JOINT part PART (a bone without a part drives nothing)");
+      a.skeleton.push_back({l.words[0], l.words[1], part_index(l.words[3], l.line), l.line});
     } else if (l.keyword == "bones") {
       if (l.words.size() < 2) fail(l.line, "expected: bones PART REGEX...");
       const int part = part_index(l.words[0], l.line);

@@ -32,8 +32,16 @@ struct BonePattern {
   int line;
 };
 
+// A bone of the skeleton template: from joint `from` to joint `to`, driving `part`.
+struct TemplateBone {
+  std::string from, to;
+  int part;
+  int line;
+};
+
 struct Anatomy {
   std::string name, path;
+  std::vector<TemplateBone> skeleton;
   std::vector<Part> parts;
   std::vector<int> fit_top, fit_bottom, fit_center;
   std::vector<BonePattern> bones;

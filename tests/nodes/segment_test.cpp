@@ -7,6 +7,8 @@
 
 #include <fstream>
 
+#include "graph/atomic_file.h"
+#include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/render/canvas.h"
@@ -96,7 +98,9 @@ TEST(Segment, UnmatchedBonesAreReportedByName) {
   const auto& skin = *mesh->skin;
   for (size_t v = 0; v < mesh->vertex_count(); ++v) {
     const std::string& bone = skin.joint_names[skin.joints[v][0]];
-    if (bone == "B_PTail3" && skin.weights[v][0] > 0.9f) EXPECT_EQ(parts.names[parts.labels[v]], "head");
+    if (bone == "B_PTail3" && skin.weights[v][0] > 0.9f) {
+      EXPECT_EQ(parts.names[parts.labels[v]], "head");
+    }
   }
   Mesh plain = *mesh;
   plain.skin.reset();
@@ -165,6 +169,110 @@ TEST(Render, FrontViewShowsEachPartInItsColourWhereItIs) {
   EXPECT_FLOAT_EQ(canvas.pixels()[0], 1.0f);
   // PNG bytes are deterministic: the same picture twice, the same file.
   EXPECT_EQ(canvas.png(), canvas.png());
+}
+
+}  // namespace
+}  // namespace scaffold
+
+namespace scaffold {
+namespace {
+
+// humanoid16's template joints at BCN_Epileptic's own rig joints.
+std::map<std::string, glm::vec3> bcn_joints(const Mesh& m) {
+  const std::map<std::string, std::string> from = {
+      {"pelvis", "B_LowerPelvis"},       {"spine", "B_Spine3"},           {"neck", "B_Root_Neck_T"},       {"head", "B_Neck"},
+      {"shoulder_l", "B_UpperArm_Left"}, {"elbow_l", "B_ForeArm_Left"},   {"wrist_l", "B_Hand_Left"},      {"hand_tip_l", "B_Finger3_Left"},
+      {"shoulder_r", "B_UpperArm_Right"}, {"elbow_r", "B_ForeArm_Right"}, {"wrist_r", "B_Hand_Right"},     {"hand_tip_r", "B_Finger3_Right"},
+      {"hip_l", "B_Hip_Left"},           {"knee_l", "B_Knee_Left"},       {"ankle_l", "B_Ankle_Left"},     {"toe_l", "B_Toe_Left"},
+      {"hip_r", "B_Hip_Right"},          {"knee_r", "B_Knee_Right"},      {"ankle_r", "B_Ankle_Right"},    {"toe_r", "B_Toe_Right"}};
+  std::map<std::string, glm::vec3> j;
+  for (const auto& [k, v] : from)
+    for (size_t i = 0; i < m.skin->joint_count(); ++i)
+      if (m.skin->joint_names[i] == v) j[k] = glm::vec3(m.skin->rest_world[i][3]);
+  float top = -1e9f;
+  for (const auto& p : m.positions) top = std::max(top, p.y);
+  j["head_top"] = glm::vec3(j["head"].x, top, j["head"].z);
+  return j;
+}
+
+double agreement(const Parts& a, const Parts& b) {
+  size_t same = 0;
+  for (size_t v = 0; v < a.labels.size(); ++v) same += a.labels[v] == b.labels[v];
+  return double(same) / double(a.labels.size());
+}
+
+TEST(Heat, AgreesWithTheArtistsSkinOnBCNEpileptic) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const Parts heat = segment_by_heat(*mesh, an, bcn_joints(*mesh), warnings);
+  const Parts skin = segment_from_skin(*mesh, an, warnings);
+  // Measured 89.9%: the borders differ where the artist's conventions do (how far the foot runs
+  // up the ankle, how much of the shoulder cap the upper arm takes).
+  EXPECT_GE(agreement(heat, skin), 0.88);
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) {
+    float sum = 0;
+    for (size_t p = 0; p < 16; ++p) sum += heat.weights[v * 16 + p];
+    ASSERT_NEAR(sum, 1.0f, 1e-5f);
+  }
+}
+
+TEST(Heat, ScaleDoesNotMatter) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const auto joints = bcn_joints(*mesh);
+  const Parts ref = segment_by_heat(*mesh, an, joints, warnings);
+  for (float k : {100.0f, 0.001f}) {
+    Mesh scaled = *mesh;
+    for (auto& p : scaled.positions) p *= k;
+    auto js = joints;
+    for (auto& [_, p] : js) p *= k;
+    const Parts got = segment_by_heat(scaled, an, js, warnings);
+    EXPECT_EQ(got.labels, ref.labels) << "scale " << k;
+  }
+}
+
+TEST(Heat, WorksOnTheMeshesArtistsHave) {
+  // human.zae: several components (the eyes) and seams; then a hole, duplicated seam vertices and
+  // degenerate faces on top.
+  auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  const auto joints = load_joints(graph::read_file(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json"), "human.joints.json");
+  std::vector<std::string> warnings;
+  const Parts ref = segment_by_heat(*mesh, an, joints, warnings);
+  // Every vertex of the small components (the eyes) is head.
+  std::map<uint32_t, size_t> comp_size;
+  for (auto c : mesh->components) ++comp_size[c];
+  for (size_t v = 0; v < mesh->vertex_count(); ++v)
+    if (comp_size[mesh->components[v]] < 1000) ASSERT_EQ(ref.names[ref.labels[v]], "head");
+  Mesh rough = *mesh;
+  rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);  // a hole
+  const size_t n = rough.positions.size();
+  for (size_t v = 0; v < 200; ++v) {  // duplicated seam vertices, re-pointing some triangles at them
+    rough.positions.push_back(rough.positions[rough.triangles[v].x]);
+    rough.normals.push_back(rough.normals[rough.triangles[v].x]);
+    rough.uvs.push_back(rough.uvs[rough.triangles[v].x]);
+    rough.components.push_back(rough.components[rough.triangles[v].x]);
+    rough.triangles[v].x = static_cast<uint32_t>(n + v);
+  }
+  for (int k = 0; k < 10; ++k) rough.triangles.push_back({0, 0, 1});  // degenerate faces
+  warnings.clear();
+  const Parts got = segment_by_heat(rough, an, joints, warnings);
+  size_t same = 0;
+  for (size_t v = 0; v < n; ++v) same += got.labels[v] == ref.labels[v];
+  EXPECT_GE(double(same) / n, 0.99);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings[0].find("degenerate triangles skipped"), std::string::npos);
+  // A joint the template needs and the file lacks is named.
+  auto missing = joints;
+  missing.erase("knee_l");
+  try {
+    segment_by_heat(*mesh, an, missing, warnings);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no joint 'knee_l'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
