@@ -151,16 +151,22 @@ TEST_F(Cli, CacheStatsAndClean) {
 TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   // Copies of the shipped examples, run where they write nothing into the source tree.
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
-  fs::copy(src + "sketches", dir.file("sketches"), fs::copy_options::recursive);
-  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph", "stwarp.graph"}) fs::copy_file(src + g, dir.file(g));
-  for (const char* g : {"segment.graph", "sketch.graph", "convert.graph", "stwarp.graph"}) {
+  std::vector<std::string> graphs;
+  for (auto& e : fs::directory_iterator(src)) {
+    if (e.path().filename() == "out") continue;
+    fs::copy(e.path(), dir.file(e.path().filename().string()), fs::copy_options::recursive);
+    if (e.path().extension() == ".graph") graphs.push_back(e.path().filename().string());
+  }
+  ASSERT_GE(graphs.size(), 5u);
+  for (const auto& g : graphs) {
     auto r = scaffold("run " + quote(dir.file(g)) + " " + cache());
     ASSERT_EQ(r.exit_code, 0) << g << "\n" << r.err;
   }
   expect_valid_gltf(dir.file("out/bcn.parts.glb"));
+  expect_valid_gltf(dir.file("out/human.parts.glb"));
   expect_valid_gltf(dir.file("out/human.glb"));
   expect_valid_gltf(dir.file("out/heavy.glb"));
-  for (const char* png : {"out/bcn.segment.png", "out/posed.fit.png"}) {
+  for (const char* png : {"out/bcn.segment.png", "out/human.segment.png", "out/posed.fit.png", "out/heavy.after.png"}) {
     const std::string bytes = read(dir.file(png));
     ASSERT_GT(bytes.size(), 1000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
