@@ -120,9 +120,7 @@ Mesh load_assimp(const std::string& path) {
         }
     out.skin = std::move(skin);
   }
-  bool any_normal = false;
-  for (const auto& n : out.normals) any_normal |= glm::dot(n, n) > 0;
-  if (!any_normal) out.normals.clear();
+  // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
   return out;
 }

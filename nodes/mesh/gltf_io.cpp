@@ -211,9 +211,7 @@ Mesh load_gltf(const std::string& path) {
         }
     out.skin = std::move(skin);
   }
-  bool any_normal = false;
-  for (const auto& nv : out.normals) any_normal |= glm::dot(nv, nv) > 0;
-  if (!any_normal) out.normals.clear();
+  // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   return out;
 }
 

@@ -1,6 +1,7 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 // The one translation unit that solves with Eigen's sparse Cholesky.
 #include "nodes/mesh/heat.h"
+#include "nodes/mesh/segment.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -161,12 +162,7 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
     out.bones.emplace_back(joint_index[bone.from], joint_index[bone.to]);
     out.bone_parts.push_back(bone.part);
   }
-  std::vector<glm::dvec3> centre(P, glm::dvec3(0));
-  std::vector<size_t> count(P, 0);
-  for (size_t v = 0; v < V; ++v) centre[out.labels[v]] += glm::dvec3(mesh.positions[v]), ++count[out.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) centre[p] /= double(count[p]);
-  for (const auto& d : anatomy::anatomical_directions(an, centre)) out.directions.push_back(glm::vec3(d));
+  set_part_directions(out, mesh, an);
   return out;
 }
 

@@ -9,6 +9,17 @@
 
 namespace scaffold {
 
+void set_part_directions(Parts& parts, const Mesh& mesh, const anatomy::Anatomy& an) {
+  const size_t P = parts.names.size();
+  std::vector<glm::dvec3> centre(P, glm::dvec3(0));
+  std::vector<size_t> count(P, 0);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) centre[parts.labels[v]] += glm::dvec3(mesh.positions[v]), ++count[parts.labels[v]];
+  for (size_t p = 0; p < P; ++p)
+    if (count[p]) centre[p] /= double(count[p]);
+  parts.directions.clear();
+  for (const auto& d : anatomy::anatomical_directions(an, centre)) parts.directions.push_back(glm::vec3(d));
+}
+
 Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
   if (!mesh.skin || mesh.skin->joint_count() == 0) throw std::runtime_error(mesh.source + ": the mesh has no skin to segment by");
   const Skin& skin = *mesh.skin;
@@ -60,13 +71,7 @@ Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vecto
     out.joint_names.push_back(skin.joint_names[j]);
     out.joint_positions.push_back(glm::vec3(skin.rest_world[j][3]));
   }
-  // Anatomical directions from the parts' centres, by the rule the sketch uses.
-  std::vector<glm::dvec3> centre(P, glm::dvec3(0));
-  std::vector<size_t> count(P, 0);
-  for (size_t v = 0; v < V; ++v) centre[out.labels[v]] += glm::dvec3(mesh.positions[v]), ++count[out.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) centre[p] /= double(count[p]);
-  for (const auto& d : anatomy::anatomical_directions(an, centre)) out.directions.push_back(glm::vec3(d));
+  set_part_directions(out, mesh, an);
   for (size_t j = 0; j < J; ++j)
     if (skin.parents[j] >= 0 && part[skin.parents[j]] >= 0) {
       out.bones.emplace_back(skin.parents[j], static_cast<int>(j));
