@@ -245,7 +245,9 @@ TEST(Heat, WorksOnTheMeshesArtistsHave) {
   std::map<uint32_t, size_t> comp_size;
   for (auto c : mesh->components) ++comp_size[c];
   for (size_t v = 0; v < mesh->vertex_count(); ++v)
-    if (comp_size[mesh->components[v]] < 1000) ASSERT_EQ(ref.names[ref.labels[v]], "head");
+    if (comp_size[mesh->components[v]] < 1000) {
+      ASSERT_EQ(ref.names[ref.labels[v]], "head");
+    }
   Mesh rough = *mesh;
   rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);  // a hole
   const size_t n = rough.positions.size();
