@@ -1,0 +1,125 @@
+// scaffold — benchmarks. SPDX-License-Identifier: MIT
+// Segmentation by bone heat and the {s,t} warp on Collada/human.zae, subdivided to 4x and 16x its
+// triangles (each triangle split into four at its edge midpoints; the subdivision is not timed).
+// Reported: time per call on one core, and the process's peak resident memory after each case.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "graph/atomic_file.h"
+#include "nodes/deform/st_warp.h"
+#include "nodes/mesh/heat.h"
+#include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/segment.h"
+#include "nodes/shape/fit.h"
+
+namespace {
+using namespace scaffold;
+
+// Midpoint subdivision: every triangle into four, shared edge midpoints shared.
+Mesh subdivide(const Mesh& m) {
+  Mesh out;
+  out.source = m.source;
+  out.positions = m.positions;
+  out.components = m.components;
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+  auto midpoint = [&](uint32_t a, uint32_t b) {
+    auto key = std::minmax(a, b);
+    auto [it, fresh] = mid.emplace(key, static_cast<uint32_t>(out.positions.size()));
+    if (fresh) {
+      out.positions.push_back(0.5f * (m.positions[a] + m.positions[b]));
+      out.components.push_back(m.components.empty() ? 0 : m.components[a]);
+    }
+    return it->second;
+  };
+  for (const auto& t : m.triangles) {
+    const uint32_t ab = midpoint(t.x, t.y), bc = midpoint(t.y, t.z), ca = midpoint(t.z, t.x);
+    out.triangles.insert(out.triangles.end(), {{t.x, ab, ca}, {ab, t.y, bc}, {ca, bc, t.z}, {ab, bc, ca}});
+  }
+  compute_normals(out);
+  return out;
+}
+
+const Mesh& human(int level) {
+  static std::map<int, Mesh> cache;
+  if (!cache.count(level)) cache[level] = level == 0 ? *load_mesh("/usr/share/assimp/models/Collada/human.zae") : subdivide(human(level - 1));
+  return cache.at(level);
+}
+
+const anatomy::Anatomy& humanoid() {
+  static const anatomy::Anatomy a = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  return a;
+}
+const std::map<std::string, glm::vec3>& joints() {
+  static const auto j = load_joints(graph::read_file(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json"), "human.joints.json");
+  return j;
+}
+
+double peak_mib() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+void BM_SegmentHeat_Human(benchmark::State& state) {
+  const Mesh& m = human(static_cast<int>(state.range(0)));
+  std::vector<std::string> warnings;
+  for (auto _ : state) benchmark::DoNotOptimize(segment_by_heat(m, humanoid(), joints(), warnings));
+  state.counters["triangles"] = static_cast<double>(m.triangles.size());
+  state.counters["peak_MiB"] = peak_mib();
+}
+BENCHMARK(BM_SegmentHeat_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+struct Warp {
+  Parts parts;
+  shape::ShapeVectors source, target;
+  deform::Zones zones;
+  deform::Binding binding;
+};
+const Warp& warp(int level) {
+  static std::map<int, Warp> cache;
+  if (cache.count(level)) return cache.at(level);
+  const Mesh& m = human(level);
+  Warp w;
+  std::vector<std::string> warnings;
+  w.parts = segment_by_heat(m, humanoid(), joints(), warnings);
+  for (const auto& o : part_hulls(m, w.parts, 64).items) {
+    shape::FitOptions opt;
+    opt.direction = o.direction;
+    w.source.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+  }
+  w.target = w.source;  // a sketch edit: every part wider, the arms longer
+  for (auto& v : w.target.items) v.vector.width *= 1.2, v.vector.height *= (v.name.find("arm") != std::string::npos ? 1.15 : 1.0);
+  std::vector<std::string> names;
+  for (const auto& p : humanoid().parts) names.push_back(p.name);
+  const std::string zp = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.zones";
+  w.zones = deform::parse_zones(graph::read_file(zp), zp, names);
+  w.binding = deform::bind_st_warp(m, w.parts, w.source, w.zones, {});
+  return cache[level] = std::move(w);
+}
+
+// Per sketch edit: only the target changes; the binding (each vertex's {s,t}) is reused.
+void BM_StWarpApply_Human(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_st_warp(m, w.binding, w.target, w.zones, {}));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+  state.counters["peak_MiB"] = peak_mib();
+}
+BENCHMARK(BM_StWarpApply_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_StWarpBind_Human(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  for (auto _ : state) benchmark::DoNotOptimize(deform::bind_st_warp(m, w.parts, w.source, w.zones, {}));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_StWarpBind_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
