@@ -81,6 +81,7 @@ add_library(scaffold_geometry STATIC
   nodes/deform/zones.cpp
   nodes/deform/st_warp.cpp
   nodes/mesh/heat.cpp
+  nodes/deform/lattice.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
@@ -91,6 +92,8 @@ target_link_libraries(scaffold_geometry
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.
 add_library(scaffold_nodes OBJECT
+  nodes/build_lattice.cpp
+  nodes/ffd.cpp
   nodes/fit_vector.cpp
   nodes/hull.cpp
   nodes/load_mesh.cpp

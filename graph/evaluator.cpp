@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "graph/atomic_file.h"
+
 namespace scaffold::graph {
 
 namespace {
@@ -153,7 +155,20 @@ std::string where(const ResolvedGraph& g, const ResolvedNode& n) {
 
 }  // namespace
 
-std::string tool_version() { return SCAFFOLD_VERSION; }
+// The version, and a hash of the running executable: a rebuilt scaffold whose nodes compute
+// differently must never be served results cached by the old one, whether or not someone
+// remembered to bump a schema version. Hashing the binary once costs well under a millisecond.
+std::string tool_version() {
+  static const std::string v = [] {
+    std::string build = "unknown";
+    try {
+      build = hash_hex(read_file("/proc/self/exe")).substr(0, 16);
+    } catch (const std::exception&) {
+    }
+    return std::string(SCAFFOLD_VERSION) + "+" + build;
+  }();
+  return v;
+}
 
 const NodeReport* RunResult::report(const std::string& name) const {
   for (const auto& r : reports)

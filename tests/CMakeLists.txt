@@ -14,6 +14,7 @@ add_executable(scaffold_tests
   nodes/anatomy_test.cpp
   nodes/segment_test.cpp
   nodes/st_warp_test.cpp
+  nodes/ffd_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
 )

@@ -219,6 +219,7 @@ void fit_along(std::span<const Vec2> p, Vec2 a, const Templates& tpl, int slices
   v.rotation = std::atan2(-axis.x, axis.y);
   v.weights = tpl.weights[best_idx[sign]];
   v.error = err;
+  v.reversed = prefer && glm::dot(axis, *prefer) < 0;
   best = {v, err};
 }
 

@@ -54,6 +54,9 @@ struct ShapeVector {
   double rotation = 0; // angle of the axis from +Y, counter-clockwise, radians
   Weights weights;
   double error = 0;    // the fit's mean slice-width error, in units of the box
+  // The axis points against the part's anatomical direction (a part drawn tapering the other
+  // way, so its apex is at its near end). Deformers pair such a part end to end with its match.
+  bool reversed = false;
 
   Vec2 axis() const { return {-std::sin(rotation), std::cos(rotation)}; }
   // Unit frame <-> the vector's space.

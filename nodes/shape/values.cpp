@@ -82,6 +82,7 @@ std::string vectors_to_json(const ShapeVectors& v) {
                    {"rotation", s.rotation},
                    {"weights", {{"square", s.weights.square}, {"triangle", s.weights.triangle}, {"circle", s.weights.circle}}},
                    {"error", s.error}};
+    if (s.reversed) parts[name]["reversed"] = true;  // only when set, so hand-written files need not say it
   }
   nlohmann::ordered_json doc = {{"format", 1}, {"parts", parts}};
   return doc.dump(2) + "\n";
@@ -132,6 +133,10 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
     // Hand-edited weights rarely sum to exactly 1: scale them, as a user would mean.
     s.weights = {s.weights.square / sum, s.weights.triangle / sum, s.weights.circle / sum};
     s.error = p.contains("error") ? number(p, "error") : 0;
+    if (p.contains("reversed")) {
+      if (!p["reversed"].is_boolean()) bad("'reversed' must be true or false");
+      s.reversed = p["reversed"].get<bool>();
+    }
     out->items.push_back({name, s});
   }
   return out;

@@ -1,0 +1,220 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+#include "nodes/deform/lattice.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "nodes/shape/st_space.h"
+
+namespace scaffold::deform {
+namespace {
+const bool kRegistered = graph::register_value_type_of<Lattices>("FFD lattices, one per part");
+
+// Bernstein basis of degree n and its derivative at t, by the recurrences (no factorials, no pow).
+void bernstein(int n, double t, double* b, double* db) {
+  double lower[64];  // degree n - 1
+  b[0] = 1;
+  for (int k = 1; k <= n; ++k) {
+    if (k == n)
+      for (int i = 0; i < n; ++i) lower[i] = b[i];
+    double prev = 0;
+    for (int i = 0; i < k; ++i) {
+      const double cur = b[i];
+      b[i] = prev * t + cur * (1 - t);
+      prev = cur;
+    }
+    b[k] = prev * t;
+  }
+  if (n == 0) {
+    db[0] = 0;
+    return;
+  }
+  for (int i = 0; i <= n; ++i) db[i] = n * ((i > 0 ? lower[i - 1] : 0) - (i < n ? lower[i] : 0));
+}
+
+glm::dvec2 net(const Lattice& l, double u, double v, glm::dvec2* du, glm::dvec2* dv) {
+  double bu[64], dbu[64], bv[64], dbv[64];
+  bernstein(l.nx - 1, u, bu, dbu);
+  bernstein(l.ny - 1, v, bv, dbv);
+  glm::dvec2 p(0), pu(0), pv(0);
+  for (int j = 0; j < l.ny; ++j)
+    for (int i = 0; i < l.nx; ++i) {
+      const glm::dvec2 c = l.at(i, j);
+      p += bu[i] * bv[j] * c;
+      pu += dbu[i] * bv[j] * c;
+      pv += bu[i] * dbv[j] * c;
+    }
+  if (du) *du = pu;
+  if (dv) *dv = pv;
+  return p;
+}
+}  // namespace
+
+const Lattice* Lattices::find(const std::string& part) const {
+  for (const auto& l : items)
+    if (l.part == part) return &l;
+  return nullptr;
+}
+
+void Lattices::serialize(graph::Writer& w) const {
+  w.u64(items.size());
+  for (const auto& l : items) {
+    w.str(l.part);
+    w.u32(static_cast<uint32_t>(l.nx)), w.u32(static_cast<uint32_t>(l.ny)), w.u32(static_cast<uint32_t>(l.nz));
+    w.vec(l.points);
+    w.f64(l.depth);
+    w.pod(l.frame);
+  }
+}
+
+std::shared_ptr<const Lattices> Lattices::deserialize(graph::Reader& r) {
+  auto out = std::make_shared<Lattices>();
+  const uint64_t n = r.u64();
+  for (uint64_t k = 0; k < n; ++k) {
+    Lattice l;
+    l.part = r.str();
+    l.nx = static_cast<int>(r.u32()), l.ny = static_cast<int>(r.u32()), l.nz = static_cast<int>(r.u32());
+    l.points = r.vec<glm::dvec2>();
+    l.depth = r.f64();
+    l.frame = r.pod<shape::ShapeVector>();
+    if (l.nx < 2 || l.ny < 2 || l.nx > 64 || l.ny > 64 || l.points.size() != static_cast<size_t>(l.nx * l.ny))
+      throw graph::CorruptData("lattice of impossible size");
+    out->items.push_back(std::move(l));
+  }
+  return out;
+}
+
+Lattice build_lattice(const std::string& part, const shape::ShapeVector& v, int nx, int ny, int nz, double depth) {
+  if (nx < 2 || ny < 2 || nz < 2 || nx > 64 || ny > 64) throw std::invalid_argument("lattice divisions must be 2 to 64");
+  Lattice l;
+  l.part = part, l.nx = nx, l.ny = ny, l.nz = nz, l.depth = depth, l.frame = v;
+  l.points.resize(static_cast<size_t>(nx) * ny);
+  const shape::Outline8& o = shape::blend(v.weights);
+  auto boundary = [&](double t) { return shape::point_at(o, t); };  // s = 1, unit frame
+  auto set = [&](int i, int j, glm::dvec2 p) { l.points[static_cast<size_t>(j) * nx + i] = p; };
+  // Corners at the primitives' corners; regular t steps along each side, clockwise from the top.
+  for (int i = 0; i < nx; ++i) {
+    set(i, 0, boundary(std::fmod(7 + 2.0 * i / (nx - 1), 8.0)));  // top: NW (7) through N (0) to NE (1)
+    set(i, ny - 1, boundary(5 - 2.0 * i / (nx - 1)));  // bottom: SW (5) through S (4) to SE (3)
+  }
+  for (int j = 0; j < ny; ++j) {
+    set(nx - 1, j, boundary(1 + 2.0 * j / (ny - 1)));  // right: NE (1) through E (2) to SE (3)
+    set(0, j, boundary(std::fmod(7 - 2.0 * j / (ny - 1) + 8, 8.0)));  // left: NW (7) through W (6) to SW (5)
+  }
+  // Interior points: along each row, between its two boundary points, by distance (paper 5 b).
+  for (int j = 1; j < ny - 1; ++j)
+    for (int i = 1; i < nx - 1; ++i) {
+      const double a = double(i) / (nx - 1);
+      set(i, j, (1 - a) * l.at(0, j) + a * l.at(nx - 1, j));
+    }
+  // A vector whose axis points against its part's anatomical direction gets its lattice turned
+  // half round, so that row 0 is always the part's anatomical far end and a source and a target
+  // lattice pair end to end whichever way each was fitted.
+  if (v.reversed) std::reverse(l.points.begin(), l.points.end());
+  for (auto& p : l.points) p = v.to_world(p);  // scaled, rotated, translated (paper 5 c)
+  return l;
+}
+
+glm::dvec2 evaluate_net(const Lattice& l, double u, double v) { return net(l, u, v, nullptr, nullptr); }
+
+bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
+  // The lattice is the unit square bent into the blend, so the point's place in the vector's unit
+  // frame is a close first guess (row 0 is the top: v grows downward).
+  const glm::dvec2 q = l.frame.to_unit(p);
+  u = q.x + 0.5, v = 0.5 - q.y;
+  if (l.frame.reversed) u = 1 - u, v = 1 - v;  // the lattice is laid out turned half round
+  const double scale = std::max(l.frame.width, l.frame.height);
+  auto newton = [&]() {
+    for (int it = 0; it < 40; ++it) {
+      glm::dvec2 du, dv;
+      const glm::dvec2 r = net(l, u, v, &du, &dv) - p;
+      if (glm::length(r) < 1e-12 * scale) return true;
+      const double det = du.x * dv.y - du.y * dv.x;
+      if (std::abs(det) < 1e-300) return false;
+      double su = (r.x * dv.y - r.y * dv.x) / det, sv = (du.x * r.y - du.y * r.x) / det;
+      // Damped: never jump far in one step.
+      const double step = std::max(std::abs(su), std::abs(sv));
+      if (step > 0.25) su *= 0.25 / step, sv *= 0.25 / step;
+      u -= su, v -= sv;
+    }
+    return glm::length(evaluate_net(l, u, v) - p) < 1e-9 * scale;
+  };
+  if (newton()) return true;
+  // Fallback: the nearest point of a grid over the lattice and a little around it, then Newton.
+  double best = 1e300;
+  double bu = u, bv = v;
+  for (int a = 0; a <= 12; ++a)
+    for (int b = 0; b <= 12; ++b) {
+      const double uu = -0.25 + 1.5 * a / 12, vv = -0.25 + 1.5 * b / 12;
+      const double d = glm::length(evaluate_net(l, uu, vv) - p);
+      if (d < best) best = d, bu = uu, bv = vv;
+    }
+  u = bu, v = bv;
+  return newton();
+}
+
+FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source, double min_weight) {
+  const size_t P = parts.names.size(), V = mesh.vertex_count();
+  if (parts.labels.size() != V || parts.weights.size() != V * P) throw std::runtime_error("parts do not fit the mesh");
+  std::vector<const Lattice*> lat(P);
+  for (size_t p = 0; p < P; ++p)
+    if (!(lat[p] = source.find(parts.names[p]))) throw std::runtime_error("part '" + parts.names[p] + "' has no source lattice");
+  FfdBinding b;
+  // Depth: the part's z extent with a margin, unless the lattice gives one (paper 5 d).
+  b.z0.assign(P, 1e300), b.z1.assign(P, -1e300);
+  for (size_t v = 0; v < V; ++v) {
+    const uint16_t p = parts.labels[v];
+    b.z0[p] = std::min(b.z0[p], double(mesh.positions[v].z)), b.z1[p] = std::max(b.z1[p], double(mesh.positions[v].z));
+  }
+  for (size_t p = 0; p < P; ++p) {
+    double c = b.z0[p] <= b.z1[p] ? (b.z0[p] + b.z1[p]) / 2 : 0, half = b.z0[p] <= b.z1[p] ? (b.z1[p] - b.z0[p]) * 0.6 : 1;
+    if (lat[p]->depth > 0) half = lat[p]->depth / 2;
+    b.z0[p] = c - std::max(half, 1e-9), b.z1[p] = c + std::max(half, 1e-9);
+  }
+  b.vertices.resize(V);
+  for (size_t v = 0; v < V; ++v) {
+    const glm::dvec2 xy(mesh.positions[v].x, mesh.positions[v].y);
+    double total = 0;
+    for (size_t p = 0; p < P; ++p) {
+      const float w = parts.weights[v * P + p];
+      if (w < min_weight && p != parts.labels[v]) continue;
+      double u = 0, vv = 0;
+      const bool own = p == parts.labels[v];
+      const bool converged = invert_net(*lat[p], xy, u, vv);
+      const glm::dvec2 residual = xy - evaluate_net(*lat[p], u, vv);
+      // A neighbour's lattice that does not reach the vertex says nothing about it: its pull fades
+      // out as the inversion's miss grows past 1% of the lattice (continuously, so no seam).
+      const double miss = glm::length(residual) / std::max(lat[p]->frame.width, lat[p]->frame.height);
+      const double fade = own ? 1.0 : std::clamp(2.0 - miss / 0.01, 0.0, 1.0);
+      if (fade <= 0) continue;
+      if (own && !converged && miss > 1e-3) ++b.unconverged;
+      const double w3 = (mesh.positions[v].z - b.z0[p]) / (b.z1[p] - b.z0[p]);
+      b.vertices[v].push_back({static_cast<uint16_t>(p), static_cast<float>(w * fade), {u, vv, w3}, residual});
+      total += w * fade;
+    }
+    for (auto& in : b.vertices[v]) in.weight = static_cast<float>(total > 0 ? in.weight / total : 1.0 / b.vertices[v].size());
+  }
+  return b;
+}
+
+std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const FfdBinding& b, const Lattices& target) {
+  const size_t P = parts.names.size();
+  std::vector<const Lattice*> lat(P);
+  for (size_t p = 0; p < P; ++p)
+    if (!(lat[p] = target.find(parts.names[p]))) throw std::runtime_error("part '" + parts.names[p] + "' has no target lattice");
+  std::vector<glm::vec3> out(mesh.vertex_count());
+  for (size_t v = 0; v < out.size(); ++v) {
+    glm::dvec3 acc(0);
+    for (const auto& in : b.vertices[v]) {
+      const glm::dvec2 xy = evaluate_net(*lat[in.part], in.uvw.x, in.uvw.y) + in.residual;
+      // Depth is the source's: the paper's lattices work in the front profile.
+      const double z = b.z0[in.part] + in.uvw.z * (b.z1[in.part] - b.z0[in.part]);
+      acc += double(in.weight) * glm::dvec3(xy, z);
+    }
+    out[v] = glm::vec3(acc);
+  }
+  return out;
+}
+
+}  // namespace scaffold::deform

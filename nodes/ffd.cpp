@@ -1,0 +1,40 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// FFD: Sederberg-Parry free-form deformation from the source lattices to the target ones, each
+// vertex blending the lattices of its parts by Segment's smooth weights (paper 5).
+#include "graph/schema.h"
+#include "nodes/deform/lattice.h"
+
+namespace scaffold {
+namespace {
+
+const graph::NodeSchema& ffd_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("FFD", 1,
+                        "Deform a mesh from source to target lattices (trivariate Bernstein FFD, each vertex inverted into its "
+                        "parts' source lattices by Newton's method and blended by the smooth part weights)")
+          .input("mesh", "Mesh", "the mesh")
+          .input("parts", "Parts", "its parts (Segment), whose smooth weights blend the lattices")
+          .input("source", "Lattices", "lattices from the mesh's vectors (BuildLattice)")
+          .input("target", "Lattices", "lattices from the target vectors (BuildLattice)")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs and skin kept")
+          .compute([](graph::NodeContext& ctx) {
+            auto mesh = ctx.input<Mesh>("mesh");
+            auto parts = ctx.input<Parts>("parts");
+            try {
+              const deform::FfdBinding b = deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source"));
+              if (b.unconverged)
+                ctx.warn(std::to_string(b.unconverged) + " vertex inversions did not converge and use the nearest grid point");
+              auto out = std::make_shared<Mesh>(*mesh);
+              out->positions = deform::apply_ffd(*mesh, *parts, b, *ctx.input<deform::Lattices>("target"));
+              compute_normals(*out);
+              ctx.set_output("mesh", out);
+            } catch (const std::runtime_error& e) {
+              throw graph::NodeError(e.what());
+            }
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(ffd_schema);
+
+}  // namespace
+}  // namespace scaffold

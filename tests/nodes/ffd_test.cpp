@@ -1,0 +1,114 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// BuildLattice and FFD: the lattice follows its vector, Newton inversion round-trips, identity
+// targets leave the mesh unchanged, and moved targets move it.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "graph/atomic_file.h"
+#include "nodes/deform/lattice.h"
+#include "nodes/mesh/heat.h"
+#include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/segment.h"
+#include "nodes/shape/fit.h"
+#include "nodes/shape/st_space.h"
+
+namespace scaffold::deform {
+namespace {
+
+TEST(BuildLattice, BoundaryPointsLieOnTheVectorsOutline) {
+  shape::ShapeVector v;
+  v.center = {1, 2};
+  v.width = 0.5;
+  v.height = 1.5;
+  v.rotation = 0.4;
+  v.weights = {0.3, 0.3, 0.4};
+  for (auto [nx, ny] : {std::pair{5, 5}, std::pair{3, 7}, std::pair{8, 4}}) {
+    const Lattice l = build_lattice("arm", v, nx, ny, 2, 0);
+    const shape::Cage cage(v);
+    for (int i = 0; i < nx; ++i)
+      for (int j : {0, ny - 1}) EXPECT_NEAR(cage.to_st(l.at(i, j)).s, 1.0, 1e-9) << nx << "x" << ny;
+    for (int j = 0; j < ny; ++j)
+      for (int i : {0, nx - 1}) EXPECT_NEAR(cage.to_st(l.at(i, j)).s, 1.0, 1e-9);
+    // The top row's middle is the axis's end (t = 0) when nx is odd.
+    if (nx % 2) {
+      EXPECT_LT(glm::length(l.at(nx / 2, 0) - cage.from_st({1, 0})), 1e-9);
+    }
+    // Interior points inside the cage.
+    for (int j = 1; j < ny - 1; ++j)
+      for (int i = 1; i < nx - 1; ++i) EXPECT_LT(cage.to_st(l.at(i, j)).s, 1.0);
+  }
+  EXPECT_THROW(build_lattice("x", v, 1, 5, 2, 0), std::invalid_argument);
+}
+
+TEST(FFD, NewtonInversionRoundTrips) {
+  shape::ShapeVector v;
+  v.width = 2, v.height = 3, v.rotation = 0.3, v.weights = {0.2, 0.5, 0.3};
+  const Lattice l = build_lattice("p", v, 5, 5, 2, 0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int k = 0; k < 500; ++k) {
+    const double u = u01(rng), w = u01(rng);
+    const glm::dvec2 p = evaluate_net(l, u, w);
+    double gu = 0, gv = 0;
+    ASSERT_TRUE(invert_net(l, p, gu, gv));
+    ASSERT_LT(glm::length(evaluate_net(l, gu, gv) - p), 1e-9);
+    ASSERT_NEAR(gu, u, 1e-6);
+    ASSERT_NEAR(gv, w, 1e-6);
+  }
+}
+
+struct Human {
+  std::shared_ptr<Mesh> mesh;
+  Parts parts;
+  shape::ShapeVectors vectors;
+};
+const Human& human() {
+  static const Human h = [] {
+    Human r;
+    r.mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+    const auto an = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+    std::vector<std::string> w;
+    r.parts = segment_by_heat(*r.mesh, an,
+                              load_joints(graph::read_file(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json"), "j"), w);
+    for (const auto& o : part_hulls(*r.mesh, r.parts, 64).items) {
+      shape::FitOptions opt;
+      opt.direction = o.direction;
+      r.vectors.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+    }
+    return r;
+  }();
+  return h;
+}
+
+Lattices lattices(const shape::ShapeVectors& vs) {
+  Lattices out;
+  for (const auto& [n, v] : vs.items) out.items.push_back(build_lattice(n, v, 5, 5, 2, 0));
+  return out;
+}
+
+TEST(FFD, IdentityTargetsLeaveTheMeshUnchanged) {
+  const Human& h = human();
+  const Lattices src = lattices(h.vectors);
+  const FfdBinding b = bind_ffd(*h.mesh, h.parts, src);
+  const auto out = apply_ffd(*h.mesh, h.parts, b, src);
+  double worst = 0;
+  for (size_t v = 0; v < out.size(); ++v) worst = std::max<double>(worst, glm::length(out[v] - h.mesh->positions[v]));
+  EXPECT_LT(worst, 1e-6);
+  // Nearly every vertex inverts exactly into its own part's lattice; the few that lie where the
+  // lattice's polynomial does not reach carry their residual (see FfdBinding).
+  EXPECT_LT(b.unconverged, h.mesh->vertex_count() / 50);
+}
+
+TEST(FFD, TranslatedTargetsTranslateTheMesh) {
+  const Human& h = human();
+  shape::ShapeVectors moved = h.vectors;
+  for (auto& v : moved.items) v.vector.center += glm::dvec2(0.1, -0.05);
+  const Lattices src = lattices(h.vectors), dst = lattices(moved);
+  const FfdBinding b = bind_ffd(*h.mesh, h.parts, src);
+  const auto out = apply_ffd(*h.mesh, h.parts, b, dst);
+  for (size_t v = 0; v < out.size(); ++v) ASSERT_LT(glm::length(out[v] - (h.mesh->positions[v] + glm::vec3(0.1f, -0.05f, 0))), 1e-4);
+}
+
+}  // namespace
+}  // namespace scaffold::deform
