@@ -74,6 +74,7 @@ add_library(scaffold_geometry STATIC
   nodes/sketch/sketch.cpp
   nodes/sketch/raster.cpp
   nodes/render/canvas.cpp
+  nodes/render/image_loader.cpp
   nodes/sketch/stroke_graph.cpp
   nodes/render/mesh_raster.cpp
   nodes/geometry/hull.cpp
@@ -87,8 +88,16 @@ target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml PkgConfig::OIIO potrace CGAL::CGAL Eigen3::Eigen
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen ${CMAKE_DL_LIBS}
   PUBLIC nlohmann_json::nlohmann_json)
+
+# OpenImageIO lives in a plugin opened on first use: linked into the executable it would load some
+# 270 libraries at every start (nodes/render/image_plugin.h).
+add_library(scaffold_image MODULE nodes/render/image_plugin.cpp)
+target_include_directories(scaffold_image PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(scaffold_image PRIVATE PkgConfig::OIIO)
+set_target_properties(scaffold_image PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(scaffold_geometry PRIVATE SCAFFOLD_PLUGIN_DIR="${CMAKE_BINARY_DIR}")
 
 # One node type per file. An OBJECT library so that every node's static registration is linked in.
 add_library(scaffold_nodes OBJECT
@@ -111,6 +120,7 @@ target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 
 add_executable(scaffold editor_cli/main.cpp)
 target_link_libraries(scaffold PRIVATE scaffold_nodes CLI11::CLI11)
+add_dependencies(scaffold scaffold_image)
 
 if(SCAFFOLD_TESTS)
   enable_testing()

@@ -1,10 +1,7 @@
 // scaffold — render library. SPDX-License-Identifier: MIT
 #include "nodes/render/canvas.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/filesystem.h>
+#include "nodes/render/image_plugin.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,13 +38,11 @@ std::string font_path() {
 }
 
 struct Canvas::Impl {
-  OIIO::ImageBuf buf;
+  std::vector<float> rgb;  // row-major from the top
 };
 
 Canvas::Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi) : impl_(std::make_unique<Impl>()), w_(width), h_(height) {
-  impl_->buf = OIIO::ImageBuf(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-  const float white[3] = {1, 1, 1};
-  OIIO::ImageBufAlgo::fill(impl_->buf, white);
+  impl_->rgb.assign(static_cast<size_t>(width) * height * 3, 1.0f);
   const glm::dvec2 size = glm::max(hi - lo, glm::dvec2(1e-12));
   const double margin = 0.06;
   scale_ = std::min(width * (1 - 2 * margin) / size.x, height * (1 - 2 * margin) / size.y);
@@ -59,13 +54,29 @@ Canvas::~Canvas() = default;
 glm::dvec2 Canvas::to_pixel(glm::dvec2 p) const { return {origin_.x + p.x * scale_, origin_.y - p.y * scale_}; }
 
 void Canvas::line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness) {
+  // Bresenham with a square brush. Drawn here rather than through OpenImageIO so that a picture
+  // needs the image plugin only to be encoded (see image_plugin.h).
   const glm::dvec2 pa = to_pixel(a), pb = to_pixel(b);
-  // A square brush: every offset within the thickness, so diagonals come out solid.
+  if (!std::isfinite(pa.x) || !std::isfinite(pa.y) || !std::isfinite(pb.x) || !std::isfinite(pb.y)) return;
+  long x0 = std::lround(pa.x), y0 = std::lround(pa.y);
+  const long x1 = std::lround(pb.x), y1 = std::lround(pb.y);
+  const long dx = std::labs(x1 - x0), dy = -std::labs(y1 - y0), sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+  if (dx > 100000 || -dy > 100000) return;  // a point far off the picture
   const int lo = -(thickness - 1) / 2, hi = thickness / 2;
-  for (int ox = lo; ox <= hi; ++ox)
-    for (int oy = lo; oy <= hi; ++oy)
-      OIIO::ImageBufAlgo::render_line(impl_->buf, int(std::lround(pa.x)) + ox, int(std::lround(pa.y)) + oy, int(std::lround(pb.x)) + ox,
-                                      int(std::lround(pb.y)) + oy, OIIO::cspan<float>(c.data(), 3), true);
+  long err = dx + dy;
+  for (;;) {
+    for (int ox = lo; ox <= hi; ++ox)
+      for (int oy = lo; oy <= hi; ++oy) {
+        const long x = x0 + ox, y = y0 + oy;
+        if (x < 0 || y < 0 || x >= w_ || y >= h_) continue;
+        float* q = &impl_->rgb[(static_cast<size_t>(y) * w_ + x) * 3];
+        q[0] = c[0], q[1] = c[1], q[2] = c[2];
+      }
+    if (x0 == x1 && y0 == y1) break;
+    const long e2 = 2 * err;
+    if (e2 >= dy) err += dy, x0 += sx;
+    if (e2 <= dx) err += dx, y0 += sy;
+  }
 }
 
 void Canvas::polyline(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness) {
@@ -81,30 +92,19 @@ void Canvas::dashed(const std::vector<glm::dvec2>& pts, bool closed, Color c, in
 
 void Canvas::text(glm::dvec2 at, const std::string& s, Color c, int size) {
   const glm::dvec2 p = to_pixel(at);
-  if (!OIIO::ImageBufAlgo::render_text(impl_->buf, int(p.x), int(p.y + size / 3), s, size, font_path(), OIIO::cspan<float>(c.data(), 3),
-                                       OIIO::ImageBufAlgo::TextAlignX::Center))
-    throw std::runtime_error("cannot draw text with the font " + font_path() + ": " + impl_->buf.geterror());
+  draw_text(impl_->rgb, w_, h_, int(p.x), int(p.y + size / 3), s, size, font_path(), c.data());
 }
 
 void Canvas::fill_rect(int x0, int y0, int x1, int y1, Color c) {
-  OIIO::ImageBufAlgo::fill(impl_->buf, c.data(), OIIO::ROI(x0, x1, y0, y1));
+  for (int y = std::max(0, y0); y < std::min(h_, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(w_, x1); ++x) {
+      float* q = &impl_->rgb[(static_cast<size_t>(y) * w_ + x) * 3];
+      q[0] = c[0], q[1] = c[1], q[2] = c[2];
+    }
 }
 
-float* Canvas::pixels() { return static_cast<float*>(impl_->buf.localpixels()); }
+float* Canvas::pixels() { return impl_->rgb.data(); }
 
-std::string Canvas::png() const {
-  // PNG through OpenImageIO into memory: the bytes go to the sink's atomic write.
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput vec(bytes);
-  OIIO::ImageBuf out = OIIO::ImageBufAlgo::copy(impl_->buf, OIIO::TypeDesc::UINT8);
-  auto io = OIIO::ImageOutput::create("out.png");
-  if (!io) throw std::runtime_error("OpenImageIO has no PNG writer");
-  OIIO::ImageSpec spec = out.spec();
-  if (!io->supports("ioproxy") || !io->set_ioproxy(&vec)) throw std::runtime_error("OpenImageIO's PNG writer cannot write to memory");
-  // No timestamp or software tag: the same picture gives the same bytes, so reruns leave it alone.
-  if (!io->open("out.png", spec) || !io->write_image(OIIO::TypeDesc::UINT8, out.localpixels()) || !io->close())
-    throw std::runtime_error("PNG encoding failed: " + io->geterror());
-  return std::string(bytes.begin(), bytes.end());
-}
+std::string Canvas::png() const { return encode_png(impl_->rgb, w_, h_); }
 
 }  // namespace scaffold::render

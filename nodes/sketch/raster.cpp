@@ -6,7 +6,6 @@
 // potrace turns each followed stroke's pixel staircase into smooth curves.
 #include "nodes/sketch/raster.h"
 
-#include <OpenImageIO/imageio.h>
 #include <potracelib.h>
 
 #include <algorithm>
@@ -16,6 +15,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "nodes/render/image_plugin.h"
 #include "nodes/sketch/stroke_graph.h"
 #include "nodes/shape/fit.h"
 
@@ -102,18 +102,13 @@ std::vector<Vec2> smooth_outline(const std::vector<Vec2>& cycle, const potrace_p
 }  // namespace
 
 std::vector<Drawn> trace_raster(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error(path + ": cannot read the image: " + OIIO::geterror());
-  const OIIO::ImageSpec spec = in->spec();
-  const int w = spec.width, h = spec.height, ch = spec.nchannels;
-  if (w <= 0 || h <= 0 || ch <= 0) throw std::runtime_error(path + ": the image is empty");
-  std::vector<float> px(static_cast<size_t>(w) * h * ch);
-  if (!in->read_image(0, 0, 0, ch, OIIO::TypeDesc::FLOAT, px.data())) throw std::runtime_error(path + ": cannot read the image: " + in->geterror());
-  in->close();
+  const render::Image image = render::read_image(path);
+  const int w = image.width, h = image.height, ch = image.channels;
+  const std::vector<float>& px = image.pixels;
 
   // Luminance, with transparency read as white paper.
   std::vector<float> lum(static_cast<size_t>(w) * h);
-  const int alpha = spec.alpha_channel;
+  const int alpha = image.alpha;
   for (size_t i = 0; i < lum.size(); ++i) {
     const float* p = &px[i * ch];
     float l = ch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];

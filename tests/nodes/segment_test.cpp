@@ -3,7 +3,6 @@
 // and the Render picture.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imagebuf.h>
 
 #include <fstream>
 

@@ -1,0 +1,88 @@
+// scaffold — render library. SPDX-License-Identifier: MIT
+// Finds and opens the image plugin on first use (see image_plugin.h).
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+#include "nodes/render/image_plugin.h"
+
+namespace scaffold::render {
+namespace {
+
+struct Plugin {
+  decltype(&scaffold_image_read) read = nullptr;
+  decltype(&scaffold_image_png) png = nullptr;
+  decltype(&scaffold_image_text) text = nullptr;
+  decltype(&scaffold_image_free) free = nullptr;
+};
+
+const Plugin& plugin() {
+  static std::once_flag once;
+  static Plugin p;
+  static std::string failure;
+  std::call_once(once, [] {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> places;
+    if (const char* d = std::getenv("SCAFFOLD_PLUGIN_DIR"); d && *d) places.emplace_back(d);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) places.push_back(exe.parent_path()), places.push_back(exe.parent_path().parent_path());
+    places.emplace_back(SCAFFOLD_PLUGIN_DIR);
+    void* h = nullptr;
+    std::string tried;
+    for (const auto& dir : places) {
+      const fs::path lib = dir / "libscaffold_image.so";
+      tried += (tried.empty() ? "" : ", ") + lib.string();
+      if ((h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL))) break;
+    }
+    if (!h) {
+      failure = "cannot load the image plugin (tried " + tried + ")";
+      return;
+    }
+    p.read = reinterpret_cast<decltype(p.read)>(dlsym(h, "scaffold_image_read"));
+    p.png = reinterpret_cast<decltype(p.png)>(dlsym(h, "scaffold_image_png"));
+    p.text = reinterpret_cast<decltype(p.text)>(dlsym(h, "scaffold_image_text"));
+    p.free = reinterpret_cast<decltype(p.free)>(dlsym(h, "scaffold_image_free"));
+    if (!p.read || !p.png || !p.text || !p.free) failure = "the image plugin lacks its entry points", p = Plugin{};
+  });
+  if (!p.read) throw std::runtime_error(failure);
+  return p;
+}
+
+void check(char* err, const std::string& what) {
+  if (!err) return;
+  const std::string msg = what + err;
+  plugin().free(err);
+  throw std::runtime_error(msg);
+}
+
+}  // namespace
+
+Image read_image(const std::string& path) {
+  Image img;
+  float* px = nullptr;
+  check(plugin().read(path.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha), path + ": cannot read the image: ");
+  img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
+  plugin().free(px);
+  return img;
+}
+
+std::string encode_png(const std::vector<float>& rgb, int width, int height) {
+  unsigned char* bytes = nullptr;
+  size_t size = 0;
+  check(plugin().png(rgb.data(), width, height, &bytes, &size), "");
+  std::string out(reinterpret_cast<char*>(bytes), size);
+  plugin().free(bytes);
+  return out;
+}
+
+void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
+               const std::string& font, const float colour[3]) {
+  check(plugin().text(rgb.data(), width, height, x, y, text.c_str(), size, font.c_str(), colour), "");
+}
+
+}  // namespace scaffold::render

@@ -1,0 +1,38 @@
+// scaffold — render library. SPDX-License-Identifier: MIT
+// OpenImageIO behind a plugin loaded on first use. Linked into the executable, OpenImageIO pulls
+// in OpenCV, ffmpeg, GDAL, OpenVDB and DCMTK: some 270 shared libraries, 137 MB and a third of a
+// second at every start of `scaffold`, even for `scaffold check`. Loaded with dlopen only when an
+// image is read or written, it costs nothing elsewhere. The plugin (libscaffold_image.so) is built
+// beside the executable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace scaffold::render {
+
+struct Image {
+  int width = 0, height = 0, channels = 0, alpha = -1;  // alpha: the alpha channel, or -1
+  std::vector<float> pixels;                            // row-major from the top, channels interleaved
+};
+
+// Reads any image OpenImageIO reads. Throws std::runtime_error naming the path.
+Image read_image(const std::string& path);
+// Encodes RGB float pixels (0..1, row 0 at the top) as PNG bytes; no timestamp, so the same pixels
+// give the same bytes.
+std::string encode_png(const std::vector<float>& rgb, int width, int height);
+// Draws text centred at (x, y) (its baseline y) into RGB float pixels.
+void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
+               const std::string& font, const float colour[3]);
+
+}  // namespace scaffold::render
+
+// The plugin's C entry points (stable names for dlsym). Each returns nullptr on success or an
+// error message the caller frees with scaffold_image_free.
+extern "C" {
+char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha);
+char* scaffold_image_png(const float* rgb, int width, int height, unsigned char** bytes, size_t* size);
+char* scaffold_image_text(float* rgb, int width, int height, int x, int y, const char* text, int size, const char* font,
+                          const float* colour);
+void scaffold_image_free(void* p);
+}
