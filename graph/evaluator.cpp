@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "graph/atomic_file.h"
+#include <sys/stat.h>
 
 namespace scaffold::graph {
 
@@ -155,16 +155,19 @@ std::string where(const ResolvedGraph& g, const ResolvedNode& n) {
 
 }  // namespace
 
-// The version, and a hash of the running executable: a rebuilt scaffold whose nodes compute
+// The version, and the identity of the running executable: a rebuilt scaffold whose nodes compute
 // differently must never be served results cached by the old one, whether or not someone
-// remembered to bump a schema version. Hashing the binary once costs well under a millisecond.
+// remembered to bump a schema version. A rebuild always changes the file's size, mtime or inode,
+// so those identify the build at the cost of one stat (hashing the whole binary cost milliseconds
+// on every run).
 std::string tool_version() {
   static const std::string v = [] {
     std::string build = "unknown";
-    try {
-      build = hash_hex(read_file("/proc/self/exe")).substr(0, 16);
-    } catch (const std::exception&) {
-    }
+    struct stat st {};
+    if (::stat("/proc/self/exe", &st) == 0)
+      build = hash_hex(std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) +
+                       " " + std::to_string(st.st_ino))
+                  .substr(0, 16);
     return std::string(SCAFFOLD_VERSION) + "+" + build;
   }();
   return v;
@@ -437,7 +440,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   cv_task.notify_all();
   for (auto& w : workers) w.join();
   if (opt.progress && opt.log) *opt.log << "\r\033[K" << std::flush;
-  cache.trim();
+  if (total_compute > 0) cache.trim();  // only a run that stored something can have grown the cache
 
   // Report, in topological order.
   for (int v : order) {
