@@ -83,6 +83,7 @@ add_library(scaffold_geometry STATIC
   nodes/deform/st_warp.cpp
   nodes/mesh/heat.cpp
   nodes/deform/lattice.cpp
+  nodes/deform/metrics.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
@@ -108,6 +109,7 @@ add_library(scaffold_nodes OBJECT
   nodes/load_mesh.cpp
   nodes/load_sketch.cpp
   nodes/load_vectors.cpp
+  nodes/metrics.cpp
   nodes/render.cpp
   nodes/render_sketch.cpp
   nodes/save_mesh.cpp

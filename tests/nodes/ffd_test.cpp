@@ -112,3 +112,44 @@ TEST(FFD, TranslatedTargetsTranslateTheMesh) {
 
 }  // namespace
 }  // namespace scaffold::deform
+
+#include "nodes/deform/metrics.h"
+
+namespace scaffold::deform {
+namespace {
+
+TEST(Metrics, PolygonIoU) {
+  const std::vector<glm::dvec2> a = {{0, 0}, {2, 0}, {2, 2}, {0, 2}}, b = {{1, 0}, {3, 0}, {3, 2}, {1, 2}};
+  EXPECT_NEAR(polygon_iou(a, a), 1.0, 1e-9);
+  EXPECT_NEAR(polygon_iou(a, b), 1.0 / 3.0, 0.01);  // overlap 2 of a union of 6
+  const std::vector<glm::dvec2> far = {{10, 10}, {11, 10}, {11, 11}};
+  EXPECT_NEAR(polygon_iou(a, far), 0.0, 1e-9);
+}
+
+TEST(Metrics, AnUndeformedMeshScoresPerfectly) {
+  const Human& h = human();
+  const shape::Outlines hulls = part_hulls(*h.mesh, h.parts, 64);
+  const Metrics m = measure(*h.mesh, *h.mesh, h.parts, &hulls, &h.vectors);
+  EXPECT_NEAR(m.mean_iou, 1.0, 0.01);
+  EXPECT_EQ(m.flipped_triangles, 0u);
+  EXPECT_NEAR(m.stretch_max, 1.0, 1e-9);
+  EXPECT_NEAR(m.border_dihedral_max, 0.0, 1e-6);
+  EXPECT_GT(m.border_edges, 100u);
+  for (const auto& p : m.parts) EXPECT_LT(p.center_error, 1e-6) << p.part;
+  // Pushing one vertex through the opposite edge flips its triangle and stretches its edges.
+  Mesh quad;
+  quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Parts two;
+  two.names = {"a", "b"};
+  two.labels = {0, 0, 1, 1};
+  two.weights = {1, 0, 1, 0, 0, 1, 0, 1};
+  Mesh pushed = quad;
+  pushed.positions[1] = {-1, 2, 0};  // across the diagonal 0-2
+  const Metrics q = measure(quad, pushed, two, nullptr, nullptr);
+  EXPECT_EQ(q.flipped_triangles, 1u);
+  EXPECT_GT(q.stretch_max, 2.0);
+}
+
+}  // namespace
+}  // namespace scaffold::deform
