@@ -140,7 +140,8 @@ TEST_F(Cli, ShowPrintsAGraphThatChecksAgain) {
 }
 
 TEST_F(Cli, CacheStatsAndClean) {
-  scaffold("run " + quote(convert_graph()) + " " + cache());
+  ASSERT_EQ(scaffold("run " + quote(convert_graph()) + " " + cache()).exit_code, 0);
+  expect_valid_gltf(dir.file("out/human.glb"));
   auto s = scaffold("cache stats " + cache());
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_NE(s.out.find("entries: 2"), std::string::npos) << s.out;
@@ -166,6 +167,14 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   expect_valid_gltf(dir.file("out/human.parts.glb"));
   expect_valid_gltf(dir.file("out/human.glb"));
   expect_valid_gltf(dir.file("out/heavy.glb"));
+  expect_valid_gltf(dir.file("out/heavy.lattice.glb"));
+  expect_valid_gltf(dir.file("out/raised_arm.glb"));
+  // The metrics reports are JSON with a number for every part.
+  for (const char* report : {"out/heavy.stwarp.metrics.json", "out/heavy.lattice.metrics.json"}) {
+    const auto m = nlohmann::json::parse(read(dir.file(report)));
+    EXPECT_EQ(m["parts"].size(), 16u) << report;
+    EXPECT_GT(m["mean_iou"].get<double>(), 0.5) << report;
+  }
   for (const char* png : {"out/bcn.segment.png", "out/human.segment.png", "out/posed.fit.png", "out/heavy.after.png"}) {
     const std::string bytes = read(dir.file(png));
     ASSERT_GT(bytes.size(), 1000u) << png;
