@@ -93,17 +93,10 @@ class Lexer {
     t.kind = kind;
     t.loc.offset = start;
     t.loc.length = static_cast<int>(std::max<size_t>(1, len));
-    // Column from the token's own line (a token never spans lines, strings included).
-    size_t ls = start == 0 ? std::string::npos : src_.text.rfind('\n', start - 1);
-    ls = ls == std::string::npos ? 0 : ls + 1;
-    t.loc.line = line_of(start);
-    t.loc.col = static_cast<int>(start - ls) + 1;
+    // A token never spans lines (strings stop at one), so the line being read is the token's.
+    t.loc.line = line_;
+    t.loc.col = static_cast<int>(start - line_start_) + 1;
     return t;
-  }
-  int line_of(size_t offset) const {
-    int n = 1;
-    for (size_t i = 0; i < offset && i < src_.text.size(); ++i) n += src_.text[i] == '\n';
-    return n;
   }
   Token string_token() {
     const size_t start = pos_;

@@ -25,7 +25,7 @@ std::vector<sketch::Drawn> drawn_from_svg(const std::string& path, std::vector<s
   const sketch::SvgDocument doc = sketch::parse_svg(graph::read_file(path), path);
   std::vector<sketch::Drawn> out;
   for (const auto& s : doc.shapes) {
-    const std::string origin = path + ":" + std::to_string(s.line) + " " + s.describe().substr(0, s.describe().find(" on line"));
+    const std::string origin = path + ":" + std::to_string(s.line) + " " + s.element();
     if (s.subpaths.empty()) {
       warnings.push_back(origin + ": empty shape ignored");
       continue;

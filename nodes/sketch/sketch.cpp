@@ -261,11 +261,11 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     fit = "none";
   }
   if (fit == "height") {
-    auto extent = [&](const std::vector<int>& parts, bool sketch_side, double& top, double& bottom, double& cx) -> bool {
+    // The body's top, bottom and centre from the anatomy's fit parts, on the sketch or on the mesh.
+    auto extent = [&](bool sketch_side, double& top, double& bottom, double& cx) -> bool {
       Vec2 lo(1e300), hi(-1e300);
       double xlo = 1e300, xhi = -1e300;
       bool any_top = false, any_bottom = false, any_center = false;
-      (void)parts;
       auto visit = [&](const std::vector<int>& list, int which) {
         for (int p : list) {
           if (sketch_side) {
@@ -301,13 +301,13 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
       return true;
     };
     double s_top, s_bottom, s_cx, m_top, m_bottom, m_cx;
-    if (!extent({}, true, s_top, s_bottom, s_cx)) {  // no anatomy, or it names no fit parts: the bounding box
+    if (!extent(true, s_top, s_bottom, s_cx)) {  // no anatomy, or it names no fit parts: the bounding box
       Vec2 lo(1e300), hi(-1e300);
       for (const auto& p : polys)
         for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
       s_top = lo.y, s_bottom = hi.y, s_cx = (lo.x + hi.x) / 2;
     }
-    if (!(opt.target_parts && an && extent({}, false, m_top, m_bottom, m_cx))) {
+    if (!(opt.target_parts && an && extent(false, m_top, m_bottom, m_cx))) {
       if (opt.target_parts && an) warnings.push_back("target_parts has none of the anatomy's fit parts; using the mesh's bounding box");
       glm::vec3 lo(1e30f), hi(-1e30f);
       for (const auto& q : opt.target_mesh->positions) lo = glm::min(lo, q), hi = glm::max(hi, q);

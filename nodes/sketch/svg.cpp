@@ -221,11 +221,9 @@ bool hidden(const pugi::xml_node& n) {
 
 }  // namespace
 
-std::string SvgShape::describe() const {
-  std::string s = "<" + tag;
-  if (!id.empty()) s += " id=\"" + id + "\"";
-  return s + "> on line " + std::to_string(line);
-}
+std::string SvgShape::element() const { return "<" + tag + (id.empty() ? "" : " id=\"" + id + "\"") + ">"; }
+
+std::string SvgShape::describe() const { return element() + " on line " + std::to_string(line); }
 
 std::vector<Polyline> parse_path_data(const std::string& d) {
   PathLexer lx(d);
@@ -402,7 +400,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
             continue;  // image, use, foreignObject...: not outlines
           }
         } catch (const std::invalid_argument& e) {
-          throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.describe().substr(0, s.describe().find(" on line")) + ": " + e.what());
+          throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.element() + ": " + e.what());
         }
         for (auto& sp : s.subpaths)
           for (auto& q : sp.points) q = apply(m, q);

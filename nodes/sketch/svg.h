@@ -23,7 +23,8 @@ struct SvgShape {
   std::string id, label, data_part;     // id, inkscape:label, data-part
   int line = 0;                         // where the element starts in the file
   std::vector<Polyline> subpaths;
-  std::string describe() const;         // "<path id="head"> on line 12"
+  std::string element() const;          // <path id="head">
+  std::string describe() const;         // <path id="head"> on line 12
 };
 
 struct SvgDocument {
