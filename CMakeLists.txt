@@ -84,6 +84,7 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/heat.cpp
   nodes/deform/lattice.cpp
   nodes/deform/metrics.cpp
+  nodes/deform/skin_baseline.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
@@ -115,6 +116,7 @@ add_library(scaffold_nodes OBJECT
   nodes/save_mesh.cpp
   nodes/save_vectors.cpp
   nodes/segment.cpp
+  nodes/skin_baseline.cpp
   nodes/st_warp.cpp
   nodes/zone_rules.cpp
 )

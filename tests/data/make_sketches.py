@@ -75,6 +75,32 @@ def figure(pose="standing"):
             kind, geo = p[part]
             pts = geo if kind == "poly" else ellipse_pts(*geo)
             p[part] = ("poly", turn(pts))
+    if pose == "heroic":
+        # Broad shoulders, a narrow waist, long legs, a small head.
+        p["head"] = ("ellipse", (100, 46, 17, 22))
+        p["chest"] = ("poly", [(40, 80), (160, 80), (135, 168), (65, 168)])
+        p["abdomen"] = ("poly", [(72, 162), (128, 162), (124, 222), (76, 222)])
+        for part in ["upper_arm", "forearm"]:
+            kind, geo = p[part + "_l"]
+            cx = sum(x for x, _ in geo) / 4 + 10
+            p[part + "_l"] = ("poly", [(x + 10 + (x - cx) * 0.4, y) for x, y in geo])
+            p[part + "_r"] = ("poly", mirror(p[part + "_l"][1]))
+    if pose == "cartoon":
+        # A small head on huge limbs and a small torso (the thesis's V2).
+        p["head"] = ("ellipse", (100, 52, 14, 17))
+        p["chest"] = ("poly", [(74, 82), (126, 82), (120, 150), (80, 150)])
+        p["abdomen"] = ("poly", [(80, 146), (120, 146), (118, 200), (82, 200)])
+        p["upper_arm_l"] = ("poly", rotated_box(148, 122, 84, 40, 16, 0.9))
+        p["forearm_l"] = ("poly", rotated_box(164, 196, 72, 36, 6, 0.9))
+        p["hand_l"] = ("ellipse", (168, 246, 18, 20))
+        p["thigh_l"] = ("poly", rotated_box(120, 250, 100, 50, -3, 0.85))
+        p["shin_l"] = ("poly", rotated_box(123, 344, 90, 40, -2, 0.9))
+        p["foot_l"] = ("ellipse", (130, 398, 28, 10))
+        for part in ["upper_arm", "forearm", "thigh", "shin"]:
+            p[part + "_r"] = ("poly", mirror(p[part + "_l"][1]))
+        for part in ["hand", "foot"]:
+            cx, cy, rx, ry = p[part + "_l"][1]
+            p[part + "_r"] = ("ellipse", (200 - cx, cy, rx, ry))
     if pose == "wide":
         # A belly and a chest drawn wider than tall, big flat feet.
         p["abdomen"] = ("poly", [(50, 156), (150, 156), (140, 214), (60, 214)])
@@ -125,3 +151,5 @@ write("standing_labelled.svg", standing, mixed_labels, layer_shift=(-12.5, 30))
 write("standing_unlabelled.svg", standing, lambda part, i: {"id": "path%d" % (2000 + i)}, layer_shift=(5, -7))
 write("posed_unlabelled.svg", figure("posed"), lambda part, i: {"id": "path%d" % (3000 + i)}, view="0 -80 220 500", height=250)
 write("wide_parts.svg", figure("wide"), mixed_labels)
+write("heroic.svg", figure("heroic"), lambda part, i: {"id": part})
+write("cartoon.svg", figure("cartoon"), lambda part, i: {"id": part})

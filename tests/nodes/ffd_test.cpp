@@ -153,3 +153,21 @@ TEST(Metrics, AnUndeformedMeshScoresPerfectly) {
 
 }  // namespace
 }  // namespace scaffold::deform
+
+#include "nodes/deform/skin_baseline.h"
+
+namespace scaffold::deform {
+namespace {
+
+TEST(SkinBaseline, IdentityKeepsAndTranslationMovesTheMesh) {
+  const Human& h = human();
+  const auto same = skin_baseline(*h.mesh, h.parts, h.vectors, h.vectors);
+  for (size_t v = 0; v < same.size(); ++v) ASSERT_LT(glm::length(same[v] - h.mesh->positions[v]), 1e-5);
+  shape::ShapeVectors moved = h.vectors;
+  for (auto& v : moved.items) v.vector.center += glm::dvec2(-0.2, 0.1);
+  const auto out = skin_baseline(*h.mesh, h.parts, h.vectors, moved);
+  for (size_t v = 0; v < out.size(); ++v) ASSERT_LT(glm::length(out[v] - (h.mesh->positions[v] + glm::vec3(-0.2f, 0.1f, 0))), 1e-5);
+}
+
+}  // namespace
+}  // namespace scaffold::deform
