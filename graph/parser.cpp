@@ -29,7 +29,7 @@ struct Token {
 
 class Lexer {
  public:
-  Lexer(const SourceFile& src, Diagnostics& diags) : src_(src), diags_(diags) {}
+  explicit Lexer(const SourceFile& src) : src_(src) {}
 
   Token next() {
     for (;;) {
@@ -154,7 +154,6 @@ class Lexer {
   }
 
   const SourceFile& src_;
-  Diagnostics& diags_;
   size_t pos_ = 0;
   int line_ = 1;
   size_t line_start_ = 0;
@@ -168,7 +167,7 @@ struct SyntaxError {
 
 class Parser {
  public:
-  Parser(const SourceFile& src, Diagnostics& diags) : src_(src), diags_(diags), lex_(src, diags) { tok_ = lex_.next(); }
+  Parser(const SourceFile& src, Diagnostics& diags) : src_(src), diags_(diags), lex_(src) { tok_ = lex_.next(); }
 
   GraphAst file() {
     GraphAst ast;

@@ -20,17 +20,13 @@ const graph::NodeSchema& ffd_schema() {
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
-            try {
-              const deform::FfdBinding b = deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source"));
-              if (b.unconverged)
-                ctx.warn(std::to_string(b.unconverged) + " vertex inversions did not converge and use the nearest grid point");
-              auto out = std::make_shared<Mesh>(*mesh);
-              out->positions = deform::apply_ffd(*mesh, *parts, b, *ctx.input<deform::Lattices>("target"));
-              compute_normals(*out);
-              ctx.set_output("mesh", out);
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
-            }
+            const deform::FfdBinding b = deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source"));
+            if (b.unconverged)
+              ctx.warn(std::to_string(b.unconverged) + " vertex inversions did not converge and use the nearest grid point");
+            auto out = std::make_shared<Mesh>(*mesh);
+            out->positions = deform::apply_ffd(*mesh, *parts, b, *ctx.input<deform::Lattices>("target"));
+            compute_normals(*out);
+            ctx.set_output("mesh", out);
           });
   return s;
 }

@@ -18,11 +18,7 @@ const graph::NodeSchema& hull_schema() {
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
-            try {
-              ctx.set_output("outlines", std::make_shared<shape::Outlines>(part_hulls(*mesh, *parts, static_cast<int>(ctx.integer("samples")))));
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
-            }
+            ctx.set_output("outlines", std::make_shared<shape::Outlines>(part_hulls(*mesh, *parts, static_cast<int>(ctx.integer("samples")))));
           });
   return s;
 }

@@ -16,13 +16,7 @@ const graph::NodeSchema& load_mesh_schema() {
           .choice("forward", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}, "the way the character faces in the file")
           .output("mesh", "Mesh", "the mesh, several meshes in the file merged into one")
           .compute([](graph::NodeContext& ctx) {
-            LoadOptions opt{ctx.string("up"), ctx.string("forward")};
-            try {
-              axis_conversion(opt.up, opt.forward);
-            } catch (const std::invalid_argument& e) {
-              throw graph::NodeError(e.what());
-            }
-            ctx.set_output("mesh", load_mesh(ctx.input_file("path"), opt));
+            ctx.set_output("mesh", load_mesh(ctx.input_file("path"), LoadOptions{ctx.string("up"), ctx.string("forward")}));
           });
   return s;
 }

@@ -18,15 +18,11 @@ const graph::NodeSchema& metrics_schema() {
           .optional_input("target", "ShapeVectors", "the target vectors")
           .output_file("path", "the .json report to write")
           .compute([](graph::NodeContext& ctx) {
-            try {
-              const deform::Metrics m = deform::measure(*ctx.input<Mesh>("original"), *ctx.input<Mesh>("mesh"), *ctx.input<Parts>("parts"),
-                                                        ctx.input<shape::Outlines>("outlines").get(),
-                                                        ctx.input<shape::ShapeVectors>("target").get());
-              if (m.flipped_triangles) ctx.warn(std::to_string(m.flipped_triangles) + " triangles flipped");
-              ctx.write_output("path", deform::metrics_to_json(m));
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
-            }
+            const deform::Metrics m = deform::measure(*ctx.input<Mesh>("original"), *ctx.input<Mesh>("mesh"), *ctx.input<Parts>("parts"),
+                                                      ctx.input<shape::Outlines>("outlines").get(),
+                                                      ctx.input<shape::ShapeVectors>("target").get());
+            if (m.flipped_triangles) ctx.warn(std::to_string(m.flipped_triangles) + " triangles flipped");
+            ctx.write_output("path", deform::metrics_to_json(m));
           });
   return s;
 }

@@ -33,10 +33,9 @@ const graph::NodeSchema& render_schema() {
             glm::vec3 lo(1e30f), hi(-1e30f);
             for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
             const double gap = 0.15 * (hi.y - lo.y);
-            const double side_offset = front ? hi.x + gap - lo.z : -lo.z + lo.x;
-            glm::dvec2 wlo(front ? lo.x : lo.x, lo.y), whi(front ? hi.x : hi.x + (hi.z - lo.z), hi.y);
-            if (front && side) whi.x = side_offset + hi.z;
-            if (!front) wlo.x = side_offset + lo.z, whi.x = side_offset + hi.z;
+            // The front view spans x; the side view spans z, shifted to stand right of the front.
+            const double side_offset = front ? hi.x + gap - lo.z : 0;
+            glm::dvec2 wlo(front ? lo.x : side_offset + lo.z, lo.y), whi(side ? side_offset + hi.z : hi.x, hi.y);
             const double pad = 0.05 * (whi.y - wlo.y);
             wlo -= glm::dvec2(pad), whi += glm::dvec2(pad);
             const int h = static_cast<int>(ctx.integer("size"));
@@ -62,12 +61,10 @@ const graph::NodeSchema& render_schema() {
                   canvas.line(render::project(render::View::Front, parts->joint_positions[parts->bones[b].x], 0),
                               render::project(render::View::Front, parts->joint_positions[parts->bones[b].y], 0), {1, 1, 1}, thick);
               // Part names at their vertices' centres.
-              std::vector<glm::dvec2> centre(parts->names.size(), glm::dvec2(0));
-              std::vector<size_t> count(parts->names.size(), 0);
-              for (size_t v = 0; v < mesh->vertex_count(); ++v)
-                centre[parts->labels[v]] += glm::dvec2(mesh->positions[v].x, mesh->positions[v].y), ++count[parts->labels[v]];
+              std::vector<size_t> count;
+              const auto centre = part_centres(*mesh, *parts, &count);
               for (size_t p = 0; p < centre.size(); ++p)
-                if (count[p]) canvas.text(centre[p] / double(count[p]), parts->names[p], ink, std::max(9, h / 70));
+                if (count[p]) canvas.text(glm::dvec2(centre[p]), parts->names[p], ink, std::max(9, h / 70));
             }
             ctx.write_output("path", canvas.png());
           });

@@ -26,20 +26,14 @@ const graph::NodeSchema& segment_schema() {
             if (method == "auto") method = mesh->skin ? "skin" : "heat";
             std::vector<std::string> warnings;
             std::shared_ptr<Parts> parts;
-            try {
-              if (method == "skin") {
-                if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"heat\" with a joints file");
-                parts = std::make_shared<Parts>(segment_from_skin(*mesh, an, warnings));
-              } else {
-                const std::string joints = ctx.input_file("joints");
-                if (joints.empty())
-                  throw graph::NodeError("method \"heat\" needs a joints file (automatic skeleton embedding is not available yet)");
-                parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, load_joints(graph::read_file(joints), joints), warnings));
-              }
-            } catch (const graph::NodeError&) {
-              throw;
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
+            if (method == "skin") {
+              if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"heat\" with a joints file");
+              parts = std::make_shared<Parts>(segment_from_skin(*mesh, an, warnings));
+            } else {
+              const std::string joints = ctx.input_file("joints");
+              if (joints.empty())
+                throw graph::NodeError("method \"heat\" needs a joints file (automatic skeleton embedding is not available yet)");
+              parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, load_joints(graph::read_file(joints), joints), warnings));
             }
             for (const auto& w : warnings) ctx.warn(w);
             ctx.set_output("parts", parts);

@@ -18,15 +18,11 @@ const graph::NodeSchema& skin_baseline_schema() {
           .output("mesh", "Mesh", "the deformed mesh, normals recomputed")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
-            try {
-              auto out = std::make_shared<Mesh>(*mesh);
-              out->positions = deform::skin_baseline(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"),
-                                                     *ctx.input<shape::ShapeVectors>("target"));
-              compute_normals(*out);
-              ctx.set_output("mesh", out);
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
-            }
+            auto out = std::make_shared<Mesh>(*mesh);
+            out->positions = deform::skin_baseline(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"),
+                                                   *ctx.input<shape::ShapeVectors>("target"));
+            compute_normals(*out);
+            ctx.set_output("mesh", out);
           });
   return s;
 }

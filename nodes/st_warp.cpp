@@ -26,15 +26,11 @@ const graph::NodeSchema& st_warp_schema() {
             opt.follow_depth = ctx.string("depth") == "follow";
             opt.feather = ctx.number("feather");
             auto zones = ctx.input<deform::Zones>("zones");
-            try {
-              const deform::Binding b = deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt);
-              auto out = std::make_shared<Mesh>(*mesh);
-              out->positions = deform::apply_st_warp(*mesh, b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
-              compute_normals(*out);
-              ctx.set_output("mesh", out);
-            } catch (const std::runtime_error& e) {
-              throw graph::NodeError(e.what());
-            }
+            const deform::Binding b = deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt);
+            auto out = std::make_shared<Mesh>(*mesh);
+            out->positions = deform::apply_st_warp(*mesh, b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
+            compute_normals(*out);
+            ctx.set_output("mesh", out);
           });
   return s;
 }

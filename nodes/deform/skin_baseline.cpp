@@ -10,8 +10,6 @@ std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const
   const size_t P = parts.names.size(), V = mesh.vertex_count();
   if (parts.labels.size() != V || parts.weights.size() != V * P) throw std::runtime_error("parts do not fit the mesh");
   std::vector<shape::ShapeVector> src(P), dst(P);
-  std::vector<double> zc(P, 0);
-  std::vector<size_t> count(P, 0);
   for (size_t p = 0; p < P; ++p) {
     const auto* s = source.find(parts.names[p]);
     const auto* t = target.find(parts.names[p]);
@@ -20,9 +18,8 @@ std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const
     // A part fitted the other way round in one of the two is turned end over end to match.
     if (s->reversed != t->reversed) dst[p].rotation += M_PI;
   }
-  for (size_t v = 0; v < V; ++v) zc[parts.labels[v]] += mesh.positions[v].z, ++count[parts.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) zc[p] /= double(count[p]);
+  std::vector<double> zc;
+  for (const auto& c : part_centres(mesh, parts)) zc.push_back(c.z);
   std::vector<glm::vec3> out(V);
   for (size_t v = 0; v < V; ++v) {
     const glm::dvec2 xy(mesh.positions[v].x, mesh.positions[v].y);

@@ -79,11 +79,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     cages.emplace_back(*v);
     b.source_turn.push_back(anatomical_turn(parts.names[p], source, zones));
   }
-  b.depth_centre.assign(P, 0);
-  std::vector<size_t> count(P, 0);
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) b.depth_centre[parts.labels[v]] += mesh.positions[v].z, ++count[parts.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) b.depth_centre[p] /= double(count[p]);
+  for (const auto& c : part_centres(mesh, parts)) b.depth_centre.push_back(c.z);
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 

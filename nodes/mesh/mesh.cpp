@@ -75,6 +75,16 @@ std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
   return p;
 }
 
+std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts) {
+  std::vector<glm::dvec3> centre(parts.names.size(), glm::dvec3(0));
+  std::vector<size_t> n(parts.names.size(), 0);
+  for (size_t v = 0; v < mesh.vertex_count() && v < parts.labels.size(); ++v) centre[parts.labels[v]] += glm::dvec3(mesh.positions[v]), ++n[parts.labels[v]];
+  for (size_t p = 0; p < centre.size(); ++p)
+    if (n[p]) centre[p] /= double(n[p]);
+  if (counts) *counts = std::move(n);
+  return centre;
+}
+
 void validate_mesh(const Mesh& m) {
   const size_t n = m.positions.size();
   auto fail = [&](const std::string& what) { throw std::runtime_error(m.source + ": " + what); };

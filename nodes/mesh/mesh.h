@@ -63,6 +63,10 @@ struct Parts : graph::Value {
   static std::shared_ptr<const Parts> deserialize(graph::Reader& in);
 };
 
+// The mean position of each part's labelled vertices ((0, 0, 0) for a part with none), and how
+// many vertices each part has, if `counts` is given.
+std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts = nullptr);
+
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
 // to the vertices, skin weights summing to 1); throws std::runtime_error naming `source`.
 void validate_mesh(const Mesh& mesh);

@@ -10,14 +10,8 @@
 namespace scaffold {
 
 void set_part_directions(Parts& parts, const Mesh& mesh, const anatomy::Anatomy& an) {
-  const size_t P = parts.names.size();
-  std::vector<glm::dvec3> centre(P, glm::dvec3(0));
-  std::vector<size_t> count(P, 0);
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) centre[parts.labels[v]] += glm::dvec3(mesh.positions[v]), ++count[parts.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) centre[p] /= double(count[p]);
   parts.directions.clear();
-  for (const auto& d : anatomy::anatomical_directions(an, centre)) parts.directions.push_back(glm::vec3(d));
+  for (const auto& d : anatomy::anatomical_directions(an, part_centres(mesh, parts))) parts.directions.push_back(glm::vec3(d));
 }
 
 Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
