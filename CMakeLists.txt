@@ -78,10 +78,12 @@ add_library(scaffold_geometry STATIC
   nodes/sketch/stroke_graph.cpp
   nodes/render/mesh_raster.cpp
   nodes/geometry/hull.cpp
+  nodes/geometry/occlusion.cpp
   nodes/mesh/segment.cpp
   nodes/deform/zones.cpp
   nodes/deform/st_warp.cpp
   nodes/mesh/heat.cpp
+  nodes/mesh/surface.cpp
   nodes/deform/lattice.cpp
   nodes/deform/metrics.cpp
   nodes/deform/skin_baseline.cpp

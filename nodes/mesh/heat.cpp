@@ -2,6 +2,7 @@
 // The one translation unit that solves with Eigen's sparse Cholesky.
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/segment.h"
+#include "nodes/mesh/surface.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -9,7 +10,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
-#include <unordered_map>
+
+#include "nodes/geometry/occlusion.h"
 
 namespace scaffold {
 
@@ -32,24 +34,21 @@ std::map<std::string, glm::vec3> load_joints(const std::string& text, const std:
 }
 
 namespace {
-double segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+glm::dvec3 closest_on_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
   const glm::dvec3 ab = b - a;
   const double l = glm::dot(ab, ab);
   const double t = l > 0 ? std::clamp(glm::dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
-  return glm::length(p - (a + t * ab));
+  return a + t * ab;
 }
+double segment_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) { return glm::length(p - closest_on_segment(p, a, b)); }
 }  // namespace
 
 Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::map<std::string, glm::vec3>& joints,
                       std::vector<std::string>& warnings) {
   if (an.skeleton.empty()) throw std::runtime_error(an.path + ": the anatomy has no skeleton template ('bone' lines) to heat from");
   const size_t B = an.skeleton.size(), P = an.parts.size(), V = mesh.vertex_count();
-  // Work at unit height about the centre, so that nothing below depends on the mesh's units.
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const auto& p : mesh.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
-  const double H = std::max(hi.y - lo.y, 1e-30);
-  const glm::dvec3 mid = (lo + hi) / 2.0;
-  auto norm = [&](glm::vec3 p) { return (glm::dvec3(p) - mid) / H; };
+  const Surface surface = make_surface(mesh);
+  auto norm = [&](glm::vec3 p) { return surface.to_unit(p); };
 
   std::vector<glm::dvec3> ja(B), jb(B);
   for (size_t b = 0; b < B; ++b) {
@@ -60,41 +59,16 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
     jb[b] = norm(joints.at(bone.to));
   }
 
-  // Weld vertices at one position (UV seams), so that heat flows across the seam.
-  std::vector<int> weld(V);
-  std::vector<glm::dvec3> pos;
-  {
-    struct Key {
-      int64_t x, y, z;
-      bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-    };
-    struct KeyHash {
-      size_t operator()(const Key& k) const { return std::hash<int64_t>()(k.x * 73856093 ^ k.y * 19349663 ^ k.z * 83492791); }
-    };
-    std::unordered_map<Key, int, KeyHash> at;
-    const double q = 1e-7;  // of the height
-    for (size_t v = 0; v < V; ++v) {
-      const glm::dvec3 p = norm(mesh.positions[v]);
-      const Key k{std::llround(p.x / q), std::llround(p.y / q), std::llround(p.z / q)};
-      auto [it, fresh] = at.emplace(k, static_cast<int>(pos.size()));
-      if (fresh) pos.push_back(p);
-      weld[v] = it->second;
-    }
-  }
+  const std::vector<int>& weld = surface.weld;
+  const std::vector<glm::dvec3>& pos = surface.pos;
   const size_t N = pos.size();
 
-  // Cotangent Laplacian and lumped areas; degenerate triangles carry no area and are skipped.
+  // Cotangent Laplacian and lumped areas (degenerate triangles are already left out).
   std::vector<Eigen::Triplet<double>> trip;
   std::vector<double> area(N, 0);
-  size_t degenerate = 0;
-  for (const auto& t : mesh.triangles) {
-    const int idx[3] = {weld[t.x], weld[t.y], weld[t.z]};
-    const glm::dvec3 a = pos[idx[0]], b = pos[idx[1]], c = pos[idx[2]];
-    const double dbl = glm::length(glm::cross(b - a, c - a));
-    if (!(dbl > 1e-14) || idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) {
-      ++degenerate;
-      continue;
-    }
+  for (const auto& t : surface.triangles) {
+    const int idx[3] = {static_cast<int>(t.x), static_cast<int>(t.y), static_cast<int>(t.z)};
+    const double dbl = glm::length(glm::cross(pos[idx[1]] - pos[idx[0]], pos[idx[2]] - pos[idx[0]]));
     for (int k = 0; k < 3; ++k) {
       const int i = idx[k], j = idx[(k + 1) % 3], o = idx[(k + 2) % 3];
       const glm::dvec3 u = pos[i] - pos[o], w = pos[j] - pos[o];
@@ -108,16 +82,43 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
       area[i] += dbl / 6;
     }
   }
-  if (degenerate) warnings.push_back(std::to_string(degenerate) + " degenerate triangles skipped");
+  if (surface.degenerate) warnings.push_back(std::to_string(surface.degenerate) + " degenerate triangles skipped");
 
-  // Heat: each vertex is heated by its nearest bone, 1 / d^2 (Baran and Popovic use c = 1).
+  // Heat: each vertex is heated by its nearest visible bone, 1 / d^2 (Baran and Popovic use c = 1):
+  // the nearest bone whose closest point the straight line from the vertex reaches without
+  // crossing the surface, so that the side of the chest is heated by the spine, not by the arm
+  // hanging beside it. A bone behind the vertex's tangent plane is taken as seen without casting
+  // (the line runs into the body, where only a fold could hide it): on human.zae that spares
+  // four casts in five, for the same labels on BCN_Epileptic within 0.1%. A vertex that sees no
+  // bone (a bone outside a thin part, an open mesh) takes the nearest.
+  const geometry::Occluder occluder(pos, surface.triangles);
+  // Vertex normals, turned outward: files wind their triangles either way, so the sign comes from
+  // the enclosed volume (positive when the triangles wind counter-clockwise seen from outside).
+  std::vector<glm::dvec3> normal(N, glm::dvec3(0));
+  double volume = 0;
+  for (const auto& t : surface.triangles) {
+    const glm::dvec3 n = glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]);
+    normal[t.x] += n, normal[t.y] += n, normal[t.z] += n;
+    volume += glm::dot(pos[t.x], glm::cross(pos[t.y], pos[t.z]));
+  }
+  if (volume < 0)
+    for (auto& n : normal) n = -n;
   std::vector<int> nearest(N, 0);
   std::vector<double> heat(N, 0);
+  std::vector<std::pair<double, int>> order(B);
   for (size_t i = 0; i < N; ++i) {
-    double best = 1e300;
-    for (size_t b = 0; b < B; ++b) {
-      const double d = segment_distance(pos[i], ja[b], jb[b]);
-      if (d < best) best = d, nearest[i] = static_cast<int>(b);
+    for (size_t b = 0; b < B; ++b) order[b] = {segment_distance(pos[i], ja[b], jb[b]), static_cast<int>(b)};
+    std::sort(order.begin(), order.end());
+    double best = order[0].first;
+    nearest[i] = order[0].second;
+    for (const auto& [d, b] : order) {
+      const glm::dvec3 q = closest_on_segment(pos[i], ja[b], jb[b]);
+      const bool behind = glm::dot(q - pos[i], normal[i]) < 0;
+      // A cast starts a hair inside, so that the vertex's own triangles do not count.
+      if (behind || !occluder.blocked(pos[i] + 1e-3 * (q - pos[i]), q)) {
+        best = d, nearest[i] = b;
+        break;
+      }
     }
     const double d = std::max(best, 1e-3);
     // A vertex on no triangle has no area: give it a little, so the system stays definite.
@@ -149,6 +150,24 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
     if (!(total > 0)) w[an.skeleton[nearest[weld[v]]].part] = 1, total = 1;
     for (size_t p = 0; p < P; ++p) w[p] = static_cast<float>(w[p] / total);
     out.labels[v] = static_cast<uint16_t>(std::max_element(w, w + P) - w);
+  }
+  // A part whose bone lies deep inside its neighbours (a cartoon's neck under a big jaw) can end
+  // up the strongest nowhere. Every part downstream needs an outline, so it takes the vertices
+  // where its weight is highest, and the user is told.
+  std::vector<size_t> count(P, 0);
+  for (auto l : out.labels) ++count[l];
+  for (size_t p = 0; p < P; ++p) {
+    const bool driven = std::any_of(an.skeleton.begin(), an.skeleton.end(), [&](const auto& b) { return b.part == static_cast<int>(p); });
+    if (count[p] || !driven || V == 0) continue;
+    std::vector<std::pair<float, size_t>> by_weight;
+    for (size_t v = 0; v < V; ++v)
+      if (out.weights[v * P + p] > 0) by_weight.emplace_back(out.weights[v * P + p], v);
+    const size_t take = std::min(by_weight.size(), std::max<size_t>(8, V / 1000));
+    std::partial_sort(by_weight.begin(), by_weight.begin() + take, by_weight.end(), std::greater<>());
+    for (size_t i = 0; i < take; ++i) out.labels[by_weight[i].second] = static_cast<uint16_t>(p);
+    if (take)
+      warnings.push_back("part '" + an.parts[p].name + "' is the strongest at no vertex (its bone lies deep inside its neighbours); it takes the " +
+                         std::to_string(take) + " vertices where its weight is highest: check the picture, or move its joints with a joints file");
   }
   std::map<std::string, int> joint_index;
   for (const auto& bone : an.skeleton)

@@ -1,0 +1,142 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+#include "nodes/mesh/surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+
+namespace scaffold {
+
+namespace {
+void build_edges(Surface& s, std::vector<std::pair<int, int>> edges) {
+  for (auto& e : edges)
+    if (e.first > e.second) std::swap(e.first, e.second);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const size_t N = s.pos.size();
+  s.first.assign(N + 1, 0);
+  for (const auto& [a, b] : edges) ++s.first[a + 1], ++s.first[b + 1];
+  std::partial_sum(s.first.begin(), s.first.end(), s.first.begin());
+  s.adj.assign(s.first[N], 0);
+  s.length.assign(s.first[N], 0);
+  std::vector<int> fill(s.first.begin(), s.first.end() - 1);
+  for (const auto& [a, b] : edges) {
+    const double l = glm::length(s.pos[a] - s.pos[b]);
+    s.adj[fill[a]] = b, s.length[fill[a]++] = l;
+    s.adj[fill[b]] = a, s.length[fill[b]++] = l;
+  }
+}
+
+std::vector<std::pair<int, int>> edge_list(const Surface& s) {
+  std::vector<std::pair<int, int>> edges;
+  for (size_t v = 0; v + 1 < s.first.size(); ++v)
+    for (int k = s.first[v]; k < s.first[v + 1]; ++k)
+      if (static_cast<int>(v) < s.adj[k]) edges.emplace_back(static_cast<int>(v), s.adj[k]);
+  return edges;
+}
+}  // namespace
+
+Surface make_surface(const Mesh& mesh) {
+  Surface s;
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& p : mesh.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  if (mesh.positions.empty()) lo = hi = glm::dvec3(0);
+  s.height = std::max(hi.y - lo.y, 1e-30);
+  s.mid = (lo + hi) / 2.0;
+  struct Key {
+    int64_t x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const { return std::hash<int64_t>()(k.x * 73856093 ^ k.y * 19349663 ^ k.z * 83492791); }
+  };
+  std::unordered_map<Key, int, KeyHash> at;
+  const double q = 1e-7;  // of the height
+  s.weld.resize(mesh.vertex_count());
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const glm::dvec3 p = s.to_unit(mesh.positions[v]);
+    const Key k{std::llround(p.x / q), std::llround(p.y / q), std::llround(p.z / q)};
+    auto [it, fresh] = at.emplace(k, static_cast<int>(s.pos.size()));
+    if (fresh) s.pos.push_back(p);
+    s.weld[v] = it->second;
+  }
+  std::vector<std::pair<int, int>> edges;
+  for (const auto& t : mesh.triangles) {
+    const glm::uvec3 w(s.weld[t.x], s.weld[t.y], s.weld[t.z]);
+    const double dbl = glm::length(glm::cross(s.pos[w.y] - s.pos[w.x], s.pos[w.z] - s.pos[w.x]));
+    if (!(dbl > 1e-14) || w.x == w.y || w.y == w.z || w.x == w.z) {
+      ++s.degenerate;
+      continue;
+    }
+    s.triangles.push_back(w);
+    edges.emplace_back(w.x, w.y), edges.emplace_back(w.y, w.z), edges.emplace_back(w.z, w.x);
+  }
+  build_edges(s, std::move(edges));
+  return s;
+}
+
+size_t bridge_components(Surface& s) {
+  const size_t N = s.pos.size();
+  std::vector<int> comp(N, -1);
+  std::vector<std::vector<int>> members;
+  for (size_t v = 0; v < N; ++v) {
+    if (comp[v] >= 0) continue;
+    const int c = static_cast<int>(members.size());
+    members.emplace_back();
+    std::vector<int> stack{static_cast<int>(v)};
+    comp[v] = c;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      members[c].push_back(u);
+      for (int k = s.first[u]; k < s.first[u + 1]; ++k)
+        if (comp[s.adj[k]] < 0) comp[s.adj[k]] = c, stack.push_back(s.adj[k]);
+    }
+  }
+  if (members.size() < 2) return 0;
+  const size_t main = std::max_element(members.begin(), members.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); }) - members.begin();
+  // Each piece joins the main one at the closest pair among up to 64 of its vertices against
+  // every main vertex: enough to find where a head or an eye sits, in time linear in the mesh.
+  std::vector<std::pair<int, int>> edges = edge_list(s);
+  for (size_t c = 0; c < members.size(); ++c) {
+    if (c == main) continue;
+    const auto& m = members[c];
+    const size_t step = std::max<size_t>(1, m.size() / 64);
+    double best = 1e300;
+    std::pair<int, int> pair{m[0], members[main][0]};
+    for (size_t i = 0; i < m.size(); i += step)
+      for (int u : members[main]) {
+        const glm::dvec3 d = s.pos[m[i]] - s.pos[u];
+        const double dd = glm::dot(d, d);
+        if (dd < best) best = dd, pair = {m[i], u};
+      }
+    edges.push_back(pair);
+  }
+  build_edges(s, std::move(edges));
+  return members.size() - 1;
+}
+
+std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous) {
+  std::vector<double> d(s.pos.size(), std::numeric_limits<double>::infinity());
+  if (previous) previous->assign(s.pos.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (int v : sources) d[v] = 0, queue.emplace(0.0, v);
+  while (!queue.empty()) {
+    const auto [dv, v] = queue.top();
+    queue.pop();
+    if (dv > d[v]) continue;
+    for (int k = s.first[v]; k < s.first[v + 1]; ++k) {
+      const double nd = dv + s.length[k];
+      if (nd < d[s.adj[k]]) {
+        d[s.adj[k]] = nd, queue.emplace(nd, s.adj[k]);
+        if (previous) (*previous)[s.adj[k]] = v;
+      }
+    }
+  }
+  return d;
+}
+
+}  // namespace scaffold
