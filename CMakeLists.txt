@@ -84,6 +84,7 @@ add_library(scaffold_geometry STATIC
   nodes/deform/st_warp.cpp
   nodes/mesh/heat.cpp
   nodes/mesh/surface.cpp
+  nodes/mesh/embed.cpp
   nodes/deform/lattice.cpp
   nodes/deform/metrics.cpp
   nodes/deform/skin_baseline.cpp

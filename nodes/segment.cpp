@@ -2,6 +2,7 @@
 // Segment: one part label per vertex, smooth per-part weights, and the skeleton used.
 #include "graph/schema.h"
 #include "graph/atomic_file.h"
+#include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/segment.h"
 
@@ -10,30 +11,37 @@ namespace {
 
 const graph::NodeSchema& segment_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Segment", 1,
+      graph::NodeSchema("Segment", 2,
                         "Cut a mesh into the anatomy's body parts: per-vertex labels, smooth weights and the skeleton used "
                         "(paper 4 a). Methods: skin (the mesh's own skin weights through the anatomy's bone-name patterns), "
-                        "heat (bone heat from the anatomy's skeleton at the joints file's positions); auto: skin, else heat")
+                        "heat (bone heat from the anatomy's skeleton at the joints file's positions), embed (the skeleton placed "
+                        "automatically, then bone heat); auto: skin, else embed")
           .input("mesh", "Mesh", "the mesh")
           .resource_file("anatomy", "humanoid16", ".anatomy", false, "the anatomy (a shipped name or a file)")
-          .choice("method", "auto", {"auto", "skin", "heat"}, "skin: from the mesh's skin; heat: bone heat; auto: skin when the mesh has one, else heat")
-          .optional_input_file("joints", "joint positions for heat: {\"format\": 1, \"joints\": {\"neck\": [x, y, z], ...}}")
+          .choice("method", "auto", {"auto", "skin", "heat", "embed"},
+                  "skin: from the mesh's skin; heat: bone heat from the joints file; embed: bone heat from the skeleton placed "
+                  "automatically; auto: skin when the mesh has one, else embed")
+          .optional_input_file("joints", "joint positions for heat: {\"format\": 1, \"joints\": {\"neck\": [x, y, z], ...}}; "
+                               "with embed, the joints it names are kept and the rest placed automatically")
           .output("parts", "Parts", "labels, weights summing to 1 per vertex, and the skeleton")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             const anatomy::Anatomy an = anatomy::load_anatomy(ctx.input_file("anatomy"));
             std::string method = ctx.string("method");
-            if (method == "auto") method = mesh->skin ? "skin" : "heat";
+            if (method == "auto") method = mesh->skin ? "skin" : "embed";
             std::vector<std::string> warnings;
             std::shared_ptr<Parts> parts;
             if (method == "skin") {
-              if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"heat\" with a joints file");
+              if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");
               parts = std::make_shared<Parts>(segment_from_skin(*mesh, an, warnings));
             } else {
-              const std::string joints = ctx.input_file("joints");
-              if (joints.empty())
-                throw graph::NodeError("method \"heat\" needs a joints file (automatic skeleton embedding is not available yet)");
-              parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, load_joints(graph::read_file(joints), joints), warnings));
+              const std::string path = ctx.input_file("joints");
+              std::map<std::string, glm::vec3> joints;
+              if (!path.empty()) joints = load_joints(graph::read_file(path), path);
+              if (method == "heat" && path.empty())
+                throw graph::NodeError("method \"heat\" needs a joints file; method \"embed\" places the skeleton automatically");
+              if (method == "embed") joints.merge(embed_skeleton(*mesh, an, warnings));  // the file's joints win
+              parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, joints, warnings));
             }
             for (const auto& w : warnings) ctx.warn(w);
             ctx.set_output("parts", parts);

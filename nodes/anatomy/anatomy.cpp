@@ -46,7 +46,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
   };
   std::vector<PendingList> later;
   auto fail = [&](int at, const std::string& msg) -> void { throw std::runtime_error(path + ":" + std::to_string(at) + ": " + msg); };
-  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit", "bones", "bone"};
+  static const std::vector<std::string> keywords = {"format", "name", "part", "axis", "fit", "bones", "bone", "rest"};
 
   while (std::getline(in, raw)) {
     ++line;
@@ -83,7 +83,7 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
         else fail(line, "unexpected '" + w[i] + "' in a part line");
       }
       a.parts.push_back(p);
-    } else if (kw == "axis" || kw == "fit" || kw == "bones" || kw == "bone") {
+    } else if (kw == "axis" || kw == "fit" || kw == "bones" || kw == "bone" || kw == "rest") {
       later.push_back({line, kw, std::vector<std::string>(w.begin() + 1, w.end())});
     } else {
       const std::string near = graph::nearest(kw, keywords);
@@ -135,6 +135,22 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
       // bone JOINT JOINT part PART
       if (l.words.size() != 4 || l.words[2] != "part") fail(l.line, "expected: bone JOINT JOINT part PART (a bone without a part drives nothing)");
       a.skeleton.push_back({l.words[0], l.words[1], part_index(l.words[3], l.line), l.line});
+    } else if (l.keyword == "rest") {
+      // rest JOINT X Y Z
+      if (l.words.size() != 4) fail(l.line, "expected: rest JOINT X Y Z");
+      double v[3];
+      for (int k = 0; k < 3; ++k) {
+        size_t used = 0;
+        try {
+          v[k] = std::stod(l.words[k + 1], &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != l.words[k + 1].size()) fail(l.line, "'" + l.words[k + 1] + "' is not a number (expected: rest JOINT X Y Z)");
+      }
+      if (const auto it = a.rest.find(l.words[0]); it != a.rest.end())
+        fail(l.line, "duplicate rest position for joint '" + l.words[0] + "' (first on line " + std::to_string(it->second.line) + ")");
+      a.rest[l.words[0]] = {v[0], v[1], v[2], l.line};
     } else if (l.keyword == "bones") {
       if (l.words.size() < 2) fail(l.line, "expected: bones PART REGEX...");
       const int part = part_index(l.words[0], l.line);
@@ -153,6 +169,14 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
       for (size_t i = 1; i < l.words.size(); ++i) list->push_back(part_index(l.words[i], l.line));
     }
   }
+  // Every rest position names a joint of the template.
+  std::set<std::string> joints;
+  for (const auto& b : a.skeleton) joints.insert(b.from), joints.insert(b.to);
+  for (const auto& [name, r] : a.rest)
+    if (!joints.count(name)) {
+      const std::string near = graph::nearest(name, std::vector<std::string>(joints.begin(), joints.end()));
+      fail(r.line, "rest position for '" + name + "', which no bone line names" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
   return a;
 }
 

@@ -39,9 +39,18 @@ struct TemplateBone {
   int line;
 };
 
+// A template joint's rest position, for automatic embedding: in units of the character's size
+// (the template's longest extent, as the mesh's along the same axis), +Y up, facing +Z, the
+// character's left at +X.
+struct RestJoint {
+  double x, y, z;
+  int line;
+};
+
 struct Anatomy {
   std::string name, path;
   std::vector<TemplateBone> skeleton;
+  std::map<std::string, RestJoint> rest;
   std::vector<Part> parts;
   std::vector<int> fit_top, fit_bottom, fit_center;
   std::vector<BonePattern> bones;

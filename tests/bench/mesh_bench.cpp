@@ -10,6 +10,7 @@
 
 #include "graph/atomic_file.h"
 #include "nodes/deform/st_warp.h"
+#include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
@@ -73,6 +74,25 @@ void BM_SegmentHeat_Human(benchmark::State& state) {
   state.counters["peak_MiB"] = peak_mib();
 }
 BENCHMARK(BM_SegmentHeat_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Segment's embed method: the skeleton placed automatically, then bone heat from it.
+void BM_SegmentEmbed_Human(benchmark::State& state) {
+  const Mesh& m = human(static_cast<int>(state.range(0)));
+  std::vector<std::string> warnings;
+  for (auto _ : state) benchmark::DoNotOptimize(segment_by_heat(m, humanoid(), embed_skeleton(m, humanoid(), warnings), warnings));
+  state.counters["triangles"] = static_cast<double>(m.triangles.size());
+  state.counters["peak_MiB"] = peak_mib();
+}
+BENCHMARK(BM_SegmentEmbed_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The embedding alone.
+void BM_Embed_Human(benchmark::State& state) {
+  const Mesh& m = human(static_cast<int>(state.range(0)));
+  std::vector<std::string> warnings;
+  for (auto _ : state) benchmark::DoNotOptimize(embed_skeleton(m, humanoid(), warnings));
+  state.counters["triangles"] = static_cast<double>(m.triangles.size());
+}
+BENCHMARK(BM_Embed_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 struct Warp {
   Parts parts;

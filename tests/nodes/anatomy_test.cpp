@@ -39,6 +39,24 @@ TEST(Anatomy, ErrorsCiteFileAndLine) {
   EXPECT_EQ(error("format 1\npart a side up\n"), "c.anatomy:2: side must be left, right or center, not 'up'");
   EXPECT_EQ(error("format 1\npart a\nfit top b\n"), "c.anatomy:3: unknown part 'b'; did you mean 'a'?");
   EXPECT_EQ(error("format 1\npart a\npart b\n"), "c.anatomy:3: the parts must form one tree (one part without a parent); found 2");
+  // The skeleton template and its rest pose.
+  EXPECT_EQ(error("format 1\npart a\nbone hip knee\n"), "c.anatomy:3: expected: bone JOINT JOINT part PART (a bone without a part drives nothing)");
+  EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest kne 0 0.5 0\n"),
+            "c.anatomy:4: rest position for 'kne', which no bone line names; did you mean 'knee'?");
+  EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 0.5 0\nrest knee 0 0.4 0\n"),
+            "c.anatomy:5: duplicate rest position for joint 'knee' (first on line 4)");
+  EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 half 0\n"), "c.anatomy:4: 'half' is not a number (expected: rest JOINT X Y Z)");
+  EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 0.5\n"), "c.anatomy:4: expected: rest JOINT X Y Z");
+}
+
+TEST(Anatomy, Humanoid16HasARestPoseForEveryJoint) {
+  const Anatomy a = load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  for (const auto& b : a.skeleton)
+    for (const std::string* j : {&b.from, &b.to}) EXPECT_TRUE(a.rest.count(*j)) << *j;
+  // Left at +X, and the top of the head at the top.
+  EXPECT_GT(a.rest.at("hand_tip_l").x, 0);
+  EXPECT_LT(a.rest.at("hand_tip_r").x, 0);
+  for (const auto& [name, r] : a.rest) EXPECT_LE(r.y, a.rest.at("head_top").y) << name;
 }
 
 }  // namespace

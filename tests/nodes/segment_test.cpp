@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "graph/atomic_file.h"
+#include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
@@ -206,9 +207,10 @@ TEST(Heat, AgreesWithTheArtistsSkinOnBCNEpileptic) {
   std::vector<std::string> warnings;
   const Parts heat = segment_by_heat(*mesh, an, bcn_joints(*mesh), warnings);
   const Parts skin = segment_from_skin(*mesh, an, warnings);
-  // Measured 89.9%: the borders differ where the artist's conventions do (how far the foot runs
+  // Measured 92.1% (89.9% before heat looked for the nearest visible bone): the borders differ
+  // where the artist's conventions do (how far the foot runs
   // up the ankle, how much of the shoulder cap the upper arm takes).
-  EXPECT_GE(agreement(heat, skin), 0.88);
+  EXPECT_GE(agreement(heat, skin), 0.91);
   for (size_t v = 0; v < mesh->vertex_count(); ++v) {
     float sum = 0;
     for (size_t p = 0; p < 16; ++p) sum += heat.weights[v * 16 + p];
@@ -273,6 +275,134 @@ TEST(Heat, WorksOnTheMeshesArtistsHave) {
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no joint 'knee_l'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace scaffold
+
+namespace scaffold {
+namespace {
+
+// Where a person would put each part: the trunk stacked head over neck over chest over abdomen
+// over the legs, each leg thigh over shin over foot, every sided part on its side of the body, and
+// along each arm upper arm, forearm, hand ever farther from the chest.
+void expect_parts_where_a_person_puts_them(const Mesh& mesh, const Parts& parts, const std::string& what) {
+  SCOPED_TRACE(what);
+  std::vector<size_t> count;
+  const std::vector<glm::dvec3> c = part_centres(mesh, parts, &count);
+  auto at = [&](const std::string& n) {
+    const auto it = std::find(parts.names.begin(), parts.names.end(), n);
+    return c[it - parts.names.begin()];
+  };
+  for (size_t p = 0; p < parts.names.size(); ++p) EXPECT_GT(count[p], mesh.vertex_count() / 400) << parts.names[p] << " is (nearly) empty";
+  EXPECT_GT(at("head").y, at("neck").y);
+  EXPECT_GT(at("neck").y, at("chest").y);
+  EXPECT_GT(at("chest").y, at("abdomen").y);
+  const double mid = at("chest").x;
+  for (const std::string side : {"_l", "_r"}) {
+    const double sign = side == "_l" ? 1 : -1;
+    EXPECT_GT(at("abdomen").y, at("thigh" + side).y) << side;
+    EXPECT_GT(at("thigh" + side).y, at("shin" + side).y) << side;
+    EXPECT_GT(at("shin" + side).y, at("foot" + side).y) << side;
+    for (const std::string part : {"upper_arm", "forearm", "hand", "thigh", "shin", "foot"})
+      EXPECT_GT(sign * (at(part + side).x - mid), 0) << part + side << " is on the wrong side";
+    const glm::dvec3 chest = at("chest");
+    EXPECT_LT(glm::length(at("upper_arm" + side) - chest), glm::length(at("forearm" + side) - chest)) << side;
+    EXPECT_LT(glm::length(at("forearm" + side) - chest), glm::length(at("hand" + side) - chest)) << side;
+  }
+}
+
+TEST(Embed, AgreesWithTheArtistsSkinOnBCNEpileptic) {
+  auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const Parts skin = segment_from_skin(*mesh, an, warnings);
+  // The embedding never looks at the skin.
+  Mesh bare = *mesh;
+  bare.skin.reset();
+  const Parts embedded = segment_by_heat(bare, an, embed_skeleton(bare, an, warnings), warnings);
+  EXPECT_GE(agreement(embedded, skin), 0.90);  // measured 91.5%
+  expect_parts_where_a_person_puts_them(*mesh, embedded, "BCN_Epileptic");
+}
+
+TEST(Embed, FindsTheJointsAPersonPlacedOnHumanZae) {
+  auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  const auto by_hand = load_joints(graph::read_file(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json"), "human.joints.json");
+  std::vector<std::string> warnings;
+  const auto found = embed_skeleton(*mesh, an, warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+  const double height = 1.66;
+  for (const auto& [name, p] : by_hand) {
+    ASSERT_TRUE(found.count(name)) << name;
+    EXPECT_LT(glm::length(found.at(name) - p) / height, 0.05) << name;  // measured: at most 0.040
+  }
+  const Parts embedded = segment_by_heat(*mesh, an, found, warnings);
+  const Parts reference = segment_by_heat(*mesh, an, by_hand, warnings);
+  EXPECT_GE(agreement(embedded, reference), 0.92);  // measured 94.9%
+  expect_parts_where_a_person_puts_them(*mesh, embedded, "human.zae");
+}
+
+TEST(Embed, PutsThePartsWhereAPersonWouldOnAPoseAndATPose) {
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  // BLEND/HUMAN.blend: Z up, facing -Y, arms down, feet pointed. IQM/mrfixit.iqm: a T-pose
+  // facing +X, with horns and long arms.
+  for (const auto& [path, options] : std::vector<std::pair<std::string, LoadOptions>>{
+           {"/usr/share/assimp/models/BLEND/HUMAN.blend", {"+z", "-y"}}, {"/usr/share/assimp/models/IQM/mrfixit.iqm", {"+y", "+x"}}}) {
+    auto mesh = load_mesh(path, options);
+    const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+    expect_parts_where_a_person_puts_them(*mesh, parts, path);
+  }
+}
+
+TEST(Embed, ScaleDoesNotMatterAndNeitherDoEyesHolesOrSeams) {
+  auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const Parts ref = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+  for (float k : {100.0f, 0.001f}) {
+    Mesh scaled = *mesh;
+    for (auto& p : scaled.positions) p *= k;
+    const Parts got = segment_by_heat(scaled, an, embed_skeleton(scaled, an, warnings), warnings);
+    EXPECT_GE(agreement(got, ref), 0.999) << "scale " << k;
+  }
+  // The eyes are separate components and go with the head.
+  std::map<uint32_t, size_t> comp_size;
+  for (auto c : mesh->components) ++comp_size[c];
+  for (size_t v = 0; v < mesh->vertex_count(); ++v)
+    if (comp_size[mesh->components[v]] < 1000) {
+      ASSERT_EQ(ref.names[ref.labels[v]], "head");
+    }
+  // A hole in the chest, and seam vertices duplicated.
+  Mesh rough = *mesh;
+  rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);
+  const size_t n = rough.positions.size();
+  for (size_t v = 0; v < 200; ++v) {
+    rough.positions.push_back(rough.positions[rough.triangles[v].x]);
+    rough.normals.push_back(rough.normals[rough.triangles[v].x]);
+    rough.uvs.push_back(rough.uvs[rough.triangles[v].x]);
+    rough.components.push_back(rough.components[rough.triangles[v].x]);
+    rough.triangles[v].x = static_cast<uint32_t>(n + v);
+  }
+  const Parts got = segment_by_heat(rough, an, embed_skeleton(rough, an, warnings), warnings);
+  size_t same = 0;
+  for (size_t v = 0; v < n; ++v) same += got.labels[v] == ref.labels[v];
+  EXPECT_GE(double(same) / n, 0.98);
+}
+
+TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
+  auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  std::string text = graph::read_file(kAnatomy);
+  text.erase(text.find("rest knee_l"), text.find('\n', text.find("rest knee_l")) - text.find("rest knee_l"));
+  const anatomy::Anatomy an = anatomy::parse_anatomy(text, "mine.anatomy");
+  std::vector<std::string> warnings;
+  try {
+    embed_skeleton(*mesh, an, warnings);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "mine.anatomy: joint 'knee_l' has no rest position; embedding needs a 'rest knee_l X Y Z' line for every joint");
   }
 }
 

@@ -1,0 +1,375 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// Landmark embedding. Pinocchio's medial-surface search and CGAL's mean-curvature-flow skeleton
+// both need a closed, manifold, single-piece mesh, which the meshes artists have rarely are;
+// geodesic distances over the edge graph need nothing of the kind, and no library offers this
+// matching of a template to them, so it is written here.
+#include "nodes/mesh/embed.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include "nodes/mesh/surface.h"
+
+namespace scaffold {
+
+namespace {
+
+// The maxima of `g` that stand out by at least `min_persistence`: sweeping from the highest
+// value down, a maximum starts a region and dies when its region meets one with a higher
+// maximum; its persistence is how far the sweep went meanwhile (for a limb, its length).
+std::map<int, double> persistent_maxima(const Surface& s, const std::vector<double>& g, double min_persistence) {
+  const size_t N = g.size();
+  std::vector<int> order(N);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return g[a] > g[b]; });
+  std::vector<int> up(N, -1), peak(N, -1);  // union-find over swept vertices; peak of each root
+  auto find = [&](int v) {
+    while (up[v] != v) v = up[v] = up[up[v]];
+    return v;
+  };
+  std::map<int, double> out;  // maximum -> persistence
+  for (int v : order) {
+    if (!std::isfinite(g[v])) continue;
+    up[v] = v, peak[v] = v;
+    for (int k = s.first[v]; k < s.first[v + 1]; ++k) {
+      const int u = s.adj[k];
+      if (up[u] < 0) continue;
+      int a = find(u), b = find(v);
+      if (a == b) continue;
+      if (g[peak[a]] < g[peak[b]]) std::swap(a, b);  // a keeps the higher peak
+      if (peak[b] != v && g[peak[b]] - g[v] >= min_persistence) out[peak[b]] = g[peak[b]] - g[v];
+      up[b] = a;
+    }
+  }
+  for (size_t v = 0; v < N; ++v)
+    if (up[v] == static_cast<int>(v)) out[peak[v]] = g[peak[v]];  // each region's survivor
+  return out;
+}
+
+// The edges of the surface (by the index of their entry in the compressed rows, lower end first)
+// and the triangles on each, so that the pieces of a level set can be told apart.
+struct EdgeTriangles {
+  std::vector<int> head, next, tri;  // per edge its first triangle slot; slots chain on
+  std::vector<std::array<int, 3>> edges_of;  // per triangle
+  explicit EdgeTriangles(const Surface& s) : head(s.adj.size(), -1) {
+    auto id = [&](int a, int b) {
+      if (a > b) std::swap(a, b);
+      for (int k = s.first[a]; k < s.first[a + 1]; ++k)
+        if (s.adj[k] == b) return k;
+      return -1;
+    };
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+      const auto& w = s.triangles[t];
+      edges_of.push_back({id(w.x, w.y), id(w.y, w.z), id(w.z, w.x)});
+      for (int e : edges_of.back()) {
+        tri.push_back(static_cast<int>(t));
+        next.push_back(head[e]);
+        head[e] = static_cast<int>(tri.size()) - 1;
+      }
+    }
+  }
+};
+
+// The level sets of one geodesic distance: the edges sorted by their lower end, so that the edges
+// one level crosses are found by binary search.
+class LevelSets {
+ public:
+  LevelSets(const Surface& s, const EdgeTriangles& et, const std::vector<double>& g) : s_(s), et_(et), mark_(s.adj.size(), -1) {
+    for (size_t v = 0; v + 1 < s.first.size(); ++v)
+      for (int k = s.first[v]; k < s.first[v + 1]; ++k) {
+        const int u = s.adj[k];
+        if (u < static_cast<int>(v) || !std::isfinite(g[v]) || !std::isfinite(g[u]) || g[v] == g[u]) continue;
+        const bool up = g[v] < g[u];
+        edges_.push_back({std::min(g[v], g[u]), std::max(g[v], g[u]), up ? static_cast<int>(v) : u, up ? u : static_cast<int>(v), k});
+        longest_ = std::max(longest_, edges_.back().hi - edges_.back().lo);
+        highest_ = std::max(highest_, edges_.back().hi);
+      }
+    std::sort(edges_.begin(), edges_.end(), [](const Edge& a, const Edge& b) { return a.lo < b.lo; });
+  }
+
+  // The centre of the piece of {g = d} that crosses edge (a, b) (a loop around a limb, where a
+  // level has loops elsewhere too): where it crosses the edges, weighted by edge length. False
+  // if the level crosses nothing.
+  bool centre(double d, int a, int b, glm::dvec3& out, double* perimeter = nullptr) const {
+    auto it = std::lower_bound(edges_.begin(), edges_.end(), d - longest_, [](const Edge& e, double x) { return e.lo < x; });
+    std::vector<const Edge*> crossing;
+    for (; it != edges_.end() && it->lo <= d; ++it)
+      if (it->hi >= d) mark_[it->id] = static_cast<int>(crossing.size()), crossing.push_back(&*it);
+    if (crossing.empty()) return false;
+    // Flood the piece from the edge (a, b) through the triangles its crossings share.
+    int seed = -1;
+    for (size_t i = 0; i < crossing.size() && seed < 0; ++i)
+      if ((crossing[i]->a == a && crossing[i]->b == b) || (crossing[i]->a == b && crossing[i]->b == a)) seed = static_cast<int>(i);
+    glm::dvec3 sum(0);
+    double weight = 0;
+    std::vector<bool> seen(crossing.size(), false);
+    std::vector<int> stack;
+    if (seed >= 0) stack.push_back(seed), seen[seed] = true;
+    auto cross = [&](const Edge& e) { return glm::mix(s_.pos[e.a], s_.pos[e.b], (d - e.lo) / (e.hi - e.lo)); };
+    double length = 0;
+    while (!stack.empty()) {
+      const Edge& e = *crossing[stack.back()];
+      stack.pop_back();
+      const double l = s_.length[e.id];
+      const glm::dvec3 p = cross(e);
+      sum += l * p;
+      weight += l;
+      for (int slot = et_.head[e.id]; slot >= 0; slot = et_.next[slot])
+        for (int f : et_.edges_of[et_.tri[slot]]) {
+          if (f < 0 || f == e.id || mark_[f] < 0) continue;
+          length += glm::length(cross(*crossing[mark_[f]]) - p) / 2;  // each piece of the loop seen from both ends
+          if (!seen[mark_[f]]) seen[mark_[f]] = true, stack.push_back(mark_[f]);
+        }
+    }
+    if (perimeter) *perimeter = length;
+    for (const Edge* e : crossing) mark_[e->id] = -1;
+    if (weight > 0) out = sum / weight;
+    return weight > 0;
+  }
+  double highest() const { return highest_; }
+
+ private:
+  struct Edge {
+    double lo, hi;
+    int a, b;  // the ends at lo and at hi
+    int id;
+  };
+  const Surface& s_;
+  const EdgeTriangles& et_;
+  std::vector<Edge> edges_;
+  mutable std::vector<int> mark_;  // per edge, its place among the current level's crossings
+  double longest_ = 0, highest_ = 0;
+};
+
+}  // namespace
+
+std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+  if (an.skeleton.empty()) throw std::runtime_error(an.path + ": the anatomy has no skeleton template ('bone' lines) to embed");
+  // The template as a tree of joints.
+  std::vector<std::string> names;
+  std::map<std::string, int> index;
+  for (const auto& b : an.skeleton)
+    for (const std::string* j : {&b.from, &b.to})
+      if (!index.count(*j)) index[*j] = static_cast<int>(names.size()), names.push_back(*j);
+  const size_t J = names.size();
+  std::vector<int> parent(J, -1), child_count(J, 0);
+  for (const auto& b : an.skeleton) parent[index[b.to]] = index[b.from], ++child_count[index[b.from]];
+  std::vector<glm::dvec3> rest(J);
+  for (size_t j = 0; j < J; ++j) {
+    const auto it = an.rest.find(names[j]);
+    if (it == an.rest.end())
+      throw std::runtime_error(an.path + ": joint '" + names[j] + "' has no rest position; embedding needs a 'rest " + names[j] + " X Y Z' line for every joint");
+    rest[j] = {it->second.x, it->second.y, it->second.z};
+  }
+  int root = -1;
+  for (size_t j = 0; j < J && root < 0; ++j)
+    if (parent[j] < 0) root = static_cast<int>(j);
+  std::vector<int> tips;
+  for (size_t j = 0; j < J; ++j)
+    if (child_count[j] == 0) tips.push_back(static_cast<int>(j));
+
+  Surface s = make_surface(mesh);
+  if (s.triangles.empty()) throw std::runtime_error(mesh.source + ": the mesh has no triangles to embed a skeleton in");
+  bridge_components(s);
+
+  // The rest pose at the mesh's size: the template's longest extent against the mesh's along the
+  // same axis, the boxes' centres together.
+  glm::dvec3 rlo(1e300), rhi(-1e300), mlo(1e300), mhi(-1e300);
+  for (const auto& r : rest) rlo = glm::min(rlo, r), rhi = glm::max(rhi, r);
+  for (const auto& p : s.pos) mlo = glm::min(mlo, p), mhi = glm::max(mhi, p);
+  const glm::dvec3 rext = rhi - rlo, mext = mhi - mlo;
+  const int axis = rext.x >= rext.y && rext.x >= rext.z ? 0 : rext.y >= rext.z ? 1 : 2;
+  const double scale = mext[axis] / std::max(rext[axis], 1e-12);
+  const glm::dvec3 rmid = (rlo + rhi) / 2.0, mmid = (mlo + mhi) / 2.0;
+  auto placed_rest = [&](int j) { return mmid + scale * (rest[j] - rmid); };
+  auto nearest_vertex = [&](const glm::dvec3& p) {
+    int best = 0;
+    double bd = 1e300;
+    for (size_t v = 0; v < s.pos.size(); ++v)
+      if (const double d = glm::length(s.pos[v] - p); d < bd) bd = d, best = static_cast<int>(v);
+    return best;
+  };
+
+  // 1. Extremities. A tip on the rest pose's midline (the top of the head) is the mesh's farthest
+  // vertex in its direction among those on the midline, so that horns, ears or a ponytail do not
+  // stand in for it. The others are matched greedily, nearest pair first, to the persistent
+  // maxima of geodesic distance from where the root joint sits and to the farthest vertex in each
+  // tip's direction; then each moves to the farthest of the extremities near it (a fingertip, not
+  // the thumb beside it).
+  const std::vector<double> from_root = geodesic(s, {nearest_vertex(placed_rest(root))});
+  std::vector<int> candidates;
+  for (const auto& [v, _] : persistent_maxima(s, from_root, 0.04 * scale)) candidates.push_back(v);
+  std::vector<int> tip_vertex(J, -1);
+  std::vector<int> side_tips;
+  for (int t : tips) {
+    const glm::dvec3 dir = placed_rest(t) - placed_rest(root);
+    const bool central = std::abs(rest[t].x - rmid.x) < 1e-6;
+    int best = -1;
+    double bd = -1e300;
+    for (size_t v = 0; v < s.pos.size(); ++v) {
+      if (central && std::abs(s.pos[v].x - mmid.x) > 0.02 * scale) continue;
+      if (const double d = glm::dot(s.pos[v] - placed_rest(root), dir); d > bd) bd = d, best = static_cast<int>(v);
+    }
+    if (central && best >= 0) tip_vertex[t] = best;
+    else if (!central) candidates.push_back(best), side_tips.push_back(t);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (int t : tips)
+    if (tip_vertex[t] >= 0) candidates.erase(std::remove(candidates.begin(), candidates.end(), tip_vertex[t]), candidates.end());
+  if (candidates.size() < side_tips.size())
+    throw std::runtime_error(mesh.source + ": found " + std::to_string(candidates.size()) + " extremities for the " +
+                             std::to_string(side_tips.size()) + " limbs of anatomy '" + an.name + "'s skeleton; give Segment a joints file");
+  struct Pair {
+    double cost;
+    int tip, candidate;
+  };
+  std::vector<Pair> pairs;
+  for (int t : side_tips)
+    for (int c : candidates) pairs.push_back({glm::length(s.pos[c] - placed_rest(t)), t, c});
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+  std::set<int> used;
+  for (const auto& p : pairs)
+    if (tip_vertex[p.tip] < 0 && !used.count(p.candidate)) tip_vertex[p.tip] = p.candidate, used.insert(p.candidate);
+  for (int t : side_tips) {
+    int& v = tip_vertex[t];
+    for (int c : candidates)
+      if (!used.count(c) && glm::length(s.pos[c] - s.pos[v]) < 0.15 * scale && from_root[c] > from_root[v] + 0.05 * scale) used.erase(v), v = c, used.insert(c);
+    if (glm::length(s.pos[v] - placed_rest(t)) > 0.6 * scale)
+      warnings.push_back("embedding: the extremity taken for joint '" + names[t] + "' is far from where the rest pose puts it; check the picture, or give a joints file");
+  }
+
+  // 2. Along each limb, from its tip up to the joint where it meets other limbs. A limb's joints
+  // come from the level sets of geodesic distance from its tip, each the loop that the tip's
+  // shortest path to the root crosses, so that a loop reaching round onto the body beside the
+  // limb (an arm hanging against the chest) is left out. Distances between joints are the rest
+  // pose's bone lengths, measured straight (geodesic length over a rounded end, such as the
+  // skull, is longer).
+  const EdgeTriangles edge_triangles(s);
+  const int root_vertex = nearest_vertex(placed_rest(root));
+  std::vector<glm::dvec3> at(J);
+  std::vector<bool> placed(J, false);
+  std::vector<int> limb_roots;
+  for (const int t : tips) {
+    at[t] = s.pos[tip_vertex[t]];
+    placed[t] = true;
+    std::vector<int> previous;
+    const std::vector<double> g = geodesic(s, {tip_vertex[t]}, &previous);
+    int target = root_vertex;  // the farthest other tip: its path crosses the body
+    for (const int o : tips)
+      if (o != t && g[tip_vertex[o]] > g[target]) target = tip_vertex[o];
+    std::vector<int> path{target};  // from there back to the tip
+    while (previous[path.back()] >= 0) path.push_back(previous[path.back()]);
+    std::reverse(path.begin(), path.end());
+    const LevelSets levels(s, edge_triangles, g);
+    auto centre = [&](double d, glm::dvec3& out, double* perimeter = nullptr) {
+      const auto it = std::lower_bound(path.begin(), path.end(), d, [&](int v, double x) { return g[v] < x; });
+      if (it == path.begin() || it == path.end()) return false;
+      return levels.centre(d, *(it - 1), *it, out, perimeter);
+    };
+    // The limb's length: the rest pose's, unless the level sets show where the limb meets the
+    // body, where the loop around it suddenly grows (the armpit, the crotch). Only limbs of two
+    // bones or more are measured so: a head's loops grow and shrink over the skull and jaw.
+    double rest_length = 0;
+    int bones = 0;
+    for (int j = t; parent[j] >= 0 && parent[j] != root && child_count[parent[j]] == 1; j = parent[j], ++bones)
+      rest_length += scale * glm::length(rest[j] - rest[parent[j]]);
+    double k = 1;
+    if (bones >= 2) {
+      std::vector<double> seen;
+      for (double d = 0.25 * rest_length; d < 1.8 * rest_length; d += rest_length / 40) {
+        glm::dvec3 c;
+        double per = 0;
+        if (!centre(d, c, &per)) continue;
+        if (d >= 0.5 * rest_length && seen.size() >= 4) {
+          std::vector<double> sorted = seen;
+          std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+          if (per > 1.5 * sorted[sorted.size() / 2]) {
+            // Where the loop jumps says the limb's length to within about a tenth (the crotch
+            // lies below the hip joint, the armpit about level with the shoulder's), so within a
+            // tenth the rest pose is trusted and beyond it the mesh.
+            const double measured = std::clamp(d / rest_length, 0.6, 1.6);
+            k = 1 + std::copysign(std::max(0.0, std::abs(measured - 1) - 0.1), measured - 1);
+            break;
+          }
+        }
+        seen.push_back(per);
+      }
+    }
+    double level = 0;  // about the level of the joint before
+    int j = t;
+    while (parent[j] >= 0 && parent[j] != root && child_count[parent[j]] == 1) {
+      const double bone = k * scale * glm::length(rest[j] - rest[parent[j]]);
+      const glm::dvec3 from = at[j];
+      // The first level whose centre lies 0.6 of the bone from the joint before: a clean ring
+      // around the limb, short of where it meets the body; the joint is on the line from the
+      // joint before through that centre, at the bone's length.
+      const double want = 0.6 * bone, step = bone / 16, last = std::min(level + 3 * bone, levels.highest());
+      double lo = level, hi = -1;
+      glm::dvec3 c = from, m;
+      for (double d = level + step; d <= last; d += step) {
+        if (!centre(d, m)) continue;
+        if (glm::length(m - from) >= want) {
+          hi = d;
+          c = m;
+          break;
+        }
+        lo = d;
+      }
+      if (hi < 0) {  // the limb ends short of the bone: as far as it goes
+        centre(last, c);
+        hi = last;
+      } else {
+        for (int it = 0; it < 12; ++it) {
+          const double mid = (lo + hi) / 2;
+          if (!centre(mid, m)) break;
+          (glm::length(m - from) < want ? lo : hi) = mid;
+          if (glm::length(m - from) >= want) c = m;
+        }
+      }
+      const glm::dvec3 dir = glm::length(c - from) > 1e-12 ? glm::normalize(c - from) : glm::dvec3(0);
+      level = hi + 0.4 * bone;
+      j = parent[j];
+      at[j] = from + bone * dir;
+      placed[j] = true;
+    }
+    limb_roots.push_back(j);
+  }
+
+  // 3. The rest: the rest pose scaled and moved per axis onto the limbs' roots.
+  glm::dvec3 a(0), b(0);
+  std::vector<bool> determined(3, false);
+  for (int k = 0; k < 3; ++k) {
+    double mr = 0, mm = 0;
+    for (int j : limb_roots) mr += rest[j][k], mm += at[j][k];
+    mr /= double(limb_roots.size()), mm /= double(limb_roots.size());
+    double srr = 0, srm = 0;
+    for (int j : limb_roots) srr += (rest[j][k] - mr) * (rest[j][k] - mr), srm += (rest[j][k] - mr) * (at[j][k] - mm);
+    if (srr > 1e-6) a[k] = srm / srr, determined[k] = true;
+    b[k] = mm - a[k] * mr;  // refitted below for an undetermined axis
+  }
+  for (int k = 0; k < 3; ++k)
+    if (!determined[k]) {
+      // The limbs' roots do not spread along this axis (a flat rest pose): scale it as the others.
+      double sum = 0;
+      int n = 0;
+      for (int o = 0; o < 3; ++o)
+        if (determined[o]) sum += a[o], ++n;
+      a[k] = n ? sum / n : scale;
+      double mr = 0, mm = 0;
+      for (int j : limb_roots) mr += rest[j][k], mm += at[j][k];
+      b[k] = (mm - a[k] * mr) / double(limb_roots.size());
+    }
+  for (size_t j = 0; j < J; ++j)
+    if (!placed[j]) at[j] = a * rest[j] + b;
+
+  std::map<std::string, glm::vec3> out;
+  for (size_t j = 0; j < J; ++j) out[names[j]] = s.to_mesh(at[j]);
+  return out;
+}
+
+}  // namespace scaffold

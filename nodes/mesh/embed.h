@@ -1,0 +1,30 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+// Automatic skeleton embedding: the anatomy's skeleton template placed inside a mesh, whatever
+// skin it has, by landmarks on the surface (docs/segmentation.md says why this method).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "nodes/anatomy/anatomy.h"
+#include "nodes/mesh/mesh.h"
+
+namespace scaffold {
+
+// Joint positions for every joint of the anatomy's skeleton template, in mesh space:
+//  1. the joints at the tips of the tree (the top of the head, hand and toe tips) go to the
+//     mesh's extremities: the persistent maxima of geodesic distance from the root joint's
+//     place, and the mesh's farthest points in each tip's direction, matched to the tips by
+//     their rest positions;
+//  2. the joints along each limb go to the centre of the level set of geodesic distance from
+//     its tip at their rest bone length from it;
+//  3. the joints where limbs meet (pelvis, neck) and those between them (spine) go where the
+//     rest pose puts them against the limbs' roots placed in 2 (a per-axis scale and offset,
+//     fitted by least squares).
+// The mesh is taken at unit size and its pieces (eyes, a separate head) joined to the largest,
+// so the result does not depend on units, holes or components. Throws std::runtime_error naming
+// the anatomy file if a joint has no rest position, or the mesh if it has too few extremities.
+std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+
+}  // namespace scaffold
