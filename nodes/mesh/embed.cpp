@@ -186,11 +186,13 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   const double scale = mext[axis] / std::max(rext[axis], 1e-12);
   const glm::dvec3 rmid = (rlo + rhi) / 2.0, mmid = (mlo + mhi) / 2.0;
   auto placed_rest = [&](int j) { return mmid + scale * (rest[j] - rmid); };
+  // Only vertices on the surface's edges take part (a stray vertex on no triangle is unreachable).
+  auto on_surface = [&](size_t v) { return s.first[v + 1] > s.first[v]; };
   auto nearest_vertex = [&](const glm::dvec3& p) {
     int best = 0;
     double bd = 1e300;
     for (size_t v = 0; v < s.pos.size(); ++v)
-      if (const double d = glm::length(s.pos[v] - p); d < bd) bd = d, best = static_cast<int>(v);
+      if (const double d = glm::length(s.pos[v] - p); d < bd && on_surface(v)) bd = d, best = static_cast<int>(v);
     return best;
   };
 
@@ -211,7 +213,7 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
     int best = -1;
     double bd = -1e300;
     for (size_t v = 0; v < s.pos.size(); ++v) {
-      if (central && std::abs(s.pos[v].x - mmid.x) > 0.02 * scale) continue;
+      if (!on_surface(v) || (central && std::abs(s.pos[v].x - mmid.x) > 0.02 * scale)) continue;
       if (const double d = glm::dot(s.pos[v] - placed_rest(root), dir); d > bd) bd = d, best = static_cast<int>(v);
     }
     if (central && best >= 0) tip_vertex[t] = best;

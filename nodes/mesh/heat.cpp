@@ -151,6 +151,53 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
     for (size_t p = 0; p < P; ++p) w[p] = static_cast<float>(w[p] / total);
     out.labels[v] = static_cast<uint16_t>(std::max_element(w, w + P) - w);
   }
+  // A piece of the mesh apart from the body (a spider's leg, an ear) moves with its main part: the
+  // vertices of it that heat gives that part's parent are the piece's root when they are buried
+  // inside another piece (the line out along their normal runs into a surface), and go with the
+  // rest of the piece, or the deformers would tear them from it. Unburied ones stay (a separate
+  // head whose neck shows).
+  {
+    std::vector<int> piece(N, -1);
+    std::vector<std::vector<int>> members;
+    std::vector<std::vector<int>> tris_of(N);
+    for (const auto& t : surface.triangles) tris_of[t.x].push_back(t.y), tris_of[t.x].push_back(t.z), tris_of[t.y].push_back(t.x), tris_of[t.y].push_back(t.z), tris_of[t.z].push_back(t.x), tris_of[t.z].push_back(t.y);
+    for (size_t v = 0; v < N; ++v) {
+      if (piece[v] >= 0 || tris_of[v].empty()) continue;
+      const int c = static_cast<int>(members.size());
+      members.emplace_back();
+      std::vector<int> stack{static_cast<int>(v)};
+      piece[v] = c;
+      while (!stack.empty()) {
+        const int u = stack.back();
+        stack.pop_back();
+        members[c].push_back(u);
+        for (int w : tris_of[u])
+          if (piece[w] < 0) piece[w] = c, stack.push_back(w);
+      }
+    }
+    std::vector<double> piece_area(members.size(), 0);
+    for (const auto& t : surface.triangles) piece_area[piece[t.x]] += glm::length(glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]));
+    const size_t body = members.empty() ? 0 : std::max_element(piece_area.begin(), piece_area.end()) - piece_area.begin();
+    std::vector<std::vector<size_t>> verts_of(members.size());
+    for (size_t v = 0; v < V; ++v)
+      if (piece[weld[v]] >= 0) verts_of[piece[weld[v]]].push_back(v);
+    for (size_t c = 0; c < members.size(); ++c) {
+      if (c == body || verts_of[c].empty()) continue;
+      std::vector<size_t> votes(P, 0);
+      for (size_t v : verts_of[c]) ++votes[out.labels[v]];
+      const int main = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+      const int up = an.parts[main].parent;
+      if (up < 0 || votes[up] == 0) continue;
+      for (size_t v : verts_of[c]) {
+        const glm::dvec3 p = pos[weld[v]], n = glm::length(normal[weld[v]]) > 0 ? glm::normalize(normal[weld[v]]) : glm::dvec3(0);
+        if (out.labels[v] == up && occluder.blocked(p + 1e-4 * n, p + n)) {
+          out.labels[v] = static_cast<uint16_t>(main);
+          std::fill_n(&out.weights[v * P], P, 0.f);
+          out.weights[v * P + main] = 1;
+        }
+      }
+    }
+  }
   // A part whose bone lies deep inside its neighbours (a cartoon's neck under a big jaw) can end
   // up the strongest nowhere. Every part downstream needs an outline, so it takes the vertices
   // where its weight is highest, and the user is told.

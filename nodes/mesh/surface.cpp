@@ -95,27 +95,63 @@ size_t bridge_components(Surface& s) {
         if (comp[s.adj[k]] < 0) comp[s.adj[k]] = c, stack.push_back(s.adj[k]);
     }
   }
+  // Vertices on no triangle are no piece of the surface.
+  members.erase(std::remove_if(members.begin(), members.end(), [&](const auto& m) { return s.first[m[0] + 1] == s.first[m[0]]; }), members.end());
+  for (auto& c : comp) c = -1;
+  for (size_t c = 0; c < members.size(); ++c)
+    for (int v : members[c]) comp[v] = static_cast<int>(c);
   if (members.size() < 2) return 0;
-  const size_t main = std::max_element(members.begin(), members.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); }) - members.begin();
-  // Each piece joins the main one at the closest pair among up to 64 of its vertices against
-  // every main vertex: enough to find where a head or an eye sits, in time linear in the mesh.
-  std::vector<std::pair<int, int>> edges = edge_list(s);
-  for (size_t c = 0; c < members.size(); ++c) {
-    if (c == main) continue;
-    const auto& m = members[c];
-    const size_t step = std::max<size_t>(1, m.size() / 64);
-    double best = 1e300;
-    std::pair<int, int> pair{m[0], members[main][0]};
-    for (size_t i = 0; i < m.size(); i += step)
-      for (int u : members[main]) {
-        const glm::dvec3 d = s.pos[m[i]] - s.pos[u];
-        const double dd = glm::dot(d, d);
-        if (dd < best) best = dd, pair = {m[i], u};
+  // Pieces join like a spanning tree grown from the one with the most surface (the body, not the
+  // piece with the most vertices: a spider's eight legs, or a densely modelled hand): each step
+  // joins the piece nearest to those already joined, at their closest vertices. Distances between
+  // pieces are taken over up to 64 vertices of each (spread through it), and the chosen bridge
+  // is then refined against every vertex of the piece it joins. With more than a thousand pieces
+  // (hair cards) each joins the largest directly, which keeps the cost linear.
+  const size_t P = members.size();
+  std::vector<double> area(P, 0);
+  for (const auto& t : s.triangles) area[comp[t.x]] += glm::length(glm::cross(s.pos[t.y] - s.pos[t.x], s.pos[t.z] - s.pos[t.x]));
+  std::vector<std::vector<int>> sample(P);
+  const size_t samples = P > 1000 ? 1 : std::clamp<size_t>(4096 / P, 4, 64);
+  for (size_t c = 0; c < P; ++c) {
+    const size_t step = std::max<size_t>(1, members[c].size() / samples);
+    for (size_t i = 0; i < members[c].size(); i += step) sample[c].push_back(members[c][i]);
+  }
+  auto closest = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    std::pair<double, std::pair<int, int>> best{1e300, {a[0], b[0]}};
+    for (int u : a)
+      for (int v : b) {
+        const glm::dvec3 d = s.pos[u] - s.pos[v];
+        best = std::min(best, {glm::dot(d, d), {u, v}});
       }
-    edges.push_back(pair);
+    return best;
+  };
+  std::vector<std::pair<int, int>> edges = edge_list(s);
+  const size_t seed = std::max_element(area.begin(), area.end()) - area.begin();
+  if (P > 1000) {
+    for (size_t c = 0; c < P; ++c)
+      if (c != seed) edges.push_back(closest(sample[c], members[seed]).second);
+    build_edges(s, std::move(edges));
+    return P - 1;
+  }
+  std::vector<std::vector<double>> gap(P, std::vector<double>(P, 0));
+  for (size_t a = 0; a < P; ++a)
+    for (size_t b = a + 1; b < P; ++b) gap[a][b] = gap[b][a] = closest(sample[a], sample[b]).first;
+  std::vector<bool> joined(P, false);
+  std::vector<double> reach(P, 1e300);
+  std::vector<int> via(P, -1);
+  joined[seed] = true;
+  for (size_t c = 0; c < P; ++c) reach[c] = gap[seed][c], via[c] = static_cast<int>(seed);
+  for (size_t step = 1; step < P; ++step) {
+    size_t next = P;
+    for (size_t c = 0; c < P; ++c)
+      if (!joined[c] && (next == P || reach[c] < reach[next])) next = c;
+    joined[next] = true;
+    edges.push_back(closest(sample[next], members[via[next]]).second);
+    for (size_t c = 0; c < P; ++c)
+      if (!joined[c] && gap[next][c] < reach[c]) reach[c] = gap[next][c], via[c] = static_cast<int>(next);
   }
   build_edges(s, std::move(edges));
-  return members.size() - 1;
+  return P - 1;
 }
 
 std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <thread>
 
+#include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
 
 namespace scaffold::test {
@@ -169,6 +170,18 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   expect_valid_gltf(dir.file("out/heavy.glb"));
   expect_valid_gltf(dir.file("out/heavy.lattice.glb"));
   expect_valid_gltf(dir.file("out/raised_arm.glb"));
+  expect_valid_gltf(dir.file("out/spider.glb"));
+  {
+    // The creature: spider8's legs drawn 1.3 times as long reach 1.3 times as far from the body.
+    auto before = load_mesh("/usr/share/assimp/models/OBJ/spider.obj", {"+y", "-x"});
+    auto after = load_mesh(dir.file("out/spider.glb"));
+    auto reach = [](const Mesh& m) {
+      float lo = 1e30f, hi = -1e30f;
+      for (const auto& p : m.positions) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+      return hi - lo;
+    };
+    EXPECT_NEAR(reach(*after) / reach(*before), 1.3, 0.08);
+  }
   // The metrics reports are JSON with a number for every part.
   for (const char* report : {"out/heavy.stwarp.metrics.json", "out/heavy.lattice.metrics.json"}) {
     const auto m = nlohmann::json::parse(read(dir.file(report)));

@@ -5,6 +5,9 @@
 
 
 #include <fstream>
+#include <functional>
+#include <numeric>
+#include <set>
 
 #include "graph/atomic_file.h"
 #include "nodes/mesh/embed.h"
@@ -322,7 +325,7 @@ TEST(Embed, AgreesWithTheArtistsSkinOnBCNEpileptic) {
   Mesh bare = *mesh;
   bare.skin.reset();
   const Parts embedded = segment_by_heat(bare, an, embed_skeleton(bare, an, warnings), warnings);
-  EXPECT_GE(agreement(embedded, skin), 0.90);  // measured 91.5%
+  EXPECT_GE(agreement(embedded, skin), 0.90);  // measured 91.8%
   expect_parts_where_a_person_puts_them(*mesh, embedded, "BCN_Epileptic");
 }
 
@@ -404,6 +407,57 @@ TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "mine.anatomy: joint 'knee_l' has no rest position; embedding needs a 'rest knee_l X Y Z' line for every joint");
   }
+}
+
+}  // namespace
+}  // namespace scaffold
+
+namespace scaffold {
+namespace {
+
+// A creature from a text file alone: spider8.anatomy on OBJ/spider.obj, whose eight legs, body
+// halves, fangs and eyes are all separate pieces.
+TEST(Creature, SpiderLegsBodyAndHeadFromTheAnatomyFileAlone) {
+  auto mesh = load_mesh("/usr/share/assimp/models/OBJ/spider.obj", {"+y", "-x"});
+  const anatomy::Anatomy an = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/spider8.anatomy");
+  ASSERT_EQ(an.parts.size(), 11u);
+  std::vector<std::string> warnings;
+  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+  // The mesh's connected pieces; a leg is a piece that reaches the ground well off the body's side.
+  std::vector<size_t> up(mesh->vertex_count());
+  std::iota(up.begin(), up.end(), 0);
+  std::function<size_t(size_t)> find = [&](size_t v) { return up[v] == v ? v : up[v] = find(up[v]); };
+  for (const auto& t : mesh->triangles) up[find(t.x)] = find(t.y), up[find(t.y)] = find(t.z);
+  std::map<size_t, std::vector<size_t>> pieces;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) pieces[find(v)].push_back(v);
+  float lo = 1e30f, hi = -1e30f;
+  for (const auto& p : mesh->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  std::set<std::string> legs_seen;
+  for (const auto& [c, vs] : pieces) {
+    glm::vec3 centre(0);
+    float bottom = 1e30f;
+    for (size_t v : vs) centre += mesh->positions[v], bottom = std::min(bottom, mesh->positions[v].y);
+    centre /= float(vs.size());
+    if (bottom > lo + 0.05f * (hi - lo) || std::abs(centre.x) < 0.3f * (hi - lo)) continue;  // not a leg
+    std::map<std::string, size_t> votes;
+    for (size_t v : vs) ++votes[parts.names[parts.labels[v]]];
+    const auto best = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
+    // The whole leg, the ring of its root buried in the body too (measured: all but two vertices
+    // of two legs, which the body's surface does not cover).
+    EXPECT_GE(double(best->second) / vs.size(), 0.95) << "leg piece " << c << " is split";
+    for (const auto& [part, n] : votes) EXPECT_TRUE(part == best->first || part == "cephalothorax") << part << " on " << best->first;
+    ASSERT_EQ(best->first.substr(0, 3), "leg") << "piece " << c << " at x " << centre.x;
+    EXPECT_EQ(best->first.back() == 'l', centre.x > 0) << best->first << " on the wrong side";
+    legs_seen.insert(best->first);
+  }
+  EXPECT_EQ(legs_seen.size(), 8u);  // each leg its own part
+  // Front to back: leg1 ahead of leg2 ahead of leg3 ahead of leg4, on both sides.
+  const std::vector<glm::dvec3> c = part_centres(*mesh, parts);
+  auto z = [&](const std::string& n) { return c[an.find(n)].z; };
+  for (const std::string side : {"_l", "_r"})
+    for (int i = 1; i < 4; ++i) EXPECT_GT(z("leg" + std::to_string(i) + side), z("leg" + std::to_string(i + 1) + side)) << side << i;
+  EXPECT_LT(z("abdomen"), z("cephalothorax"));
+  EXPECT_GT(z("head"), z("cephalothorax"));
 }
 
 }  // namespace
