@@ -15,6 +15,7 @@
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/render/canvas.h"
+#include "nodes/render/image_plugin.h"
 #include "nodes/render/mesh_raster.h"
 #include "test_util.h"
 
@@ -458,6 +459,43 @@ TEST(Creature, SpiderLegsBodyAndHeadFromTheAnatomyFileAlone) {
     for (int i = 1; i < 4; ++i) EXPECT_GT(z("leg" + std::to_string(i) + side), z("leg" + std::to_string(i + 1) + side)) << side << i;
   EXPECT_LT(z("abdomen"), z("cephalothorax"));
   EXPECT_GT(z("head"), z("cephalothorax"));
+}
+
+}  // namespace
+}  // namespace scaffold
+
+namespace scaffold {
+namespace {
+
+// The picture a user judges a segmentation by, against a golden image with a tolerance: the front
+// view of human.zae coloured by the embedding's parts. A border that moves by more than a few
+// pixels, a part that changes colour or vanishes, fails it. After an intended change, look at
+// the new picture and write it as the golden: SCAFFOLD_UPDATE_GOLDEN=1 ./build/tests/scaffold_tests
+// --gtest_filter=Render.Golden*
+TEST(Render, GoldenFrontViewOfTheEmbeddedHuman) {
+  auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  render::Canvas canvas(200, 320, {lo.x, lo.y}, {hi.x, hi.y});
+  std::vector<render::Color> colours;
+  for (auto l : parts.labels) colours.push_back(render::palette(l));
+  render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
+  const std::string golden = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/golden/segment-human-embed-front.png";
+  if (std::getenv("SCAFFOLD_UPDATE_GOLDEN")) std::ofstream(golden, std::ios::binary) << canvas.png();
+  const render::Image want = render::read_image(golden);
+  ASSERT_EQ(want.width, 200);
+  ASSERT_EQ(want.height, 320);
+  size_t differ = 0;
+  const float* got = canvas.pixels();
+  for (int i = 0; i < 200 * 320; ++i) {
+    float d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(got[i * 3 + c] - want.pixels[i * want.channels + c]));
+    differ += d > 0.1f;
+  }
+  EXPECT_LT(double(differ) / (200 * 320), 0.01) << differ << " pixels differ";
 }
 
 }  // namespace
