@@ -75,11 +75,30 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   }
   if (counted) m.mean_iou = sum / counted;
 
-  // Flipped triangles: the normal turned more than a right angle from the original's.
+  // Flipped triangles: the normal turned more than a right angle from where the turn of its part
+  // puts the original's, so that an arm raised over the head does not count its triangles
+  // flipped. A part's turn is the rotation that best takes its vertices' front-view positions,
+  // about their centre, to the deformed ones (least squares, 2D Procrustes).
+  const size_t P = parts.names.size();
+  std::vector<double> turn(P, 0);
+  {
+    const std::vector<glm::dvec3> c0 = part_centres(original, parts), c1 = part_centres(deformed, parts);
+    std::vector<double> dot(P, 0), cross(P, 0);
+    for (size_t v = 0; v < original.vertex_count(); ++v) {
+      const int p = parts.labels[v];
+      const glm::dvec2 a = glm::dvec2(original.positions[v]) - glm::dvec2(c0[p]), b = glm::dvec2(deformed.positions[v]) - glm::dvec2(c1[p]);
+      dot[p] += a.x * b.x + a.y * b.y;
+      cross[p] += a.x * b.y - a.y * b.x;
+    }
+    for (size_t p = 0; p < P; ++p) turn[p] = std::atan2(cross[p], dot[p]);
+  }
   for (const auto& t : original.triangles) {
     const glm::dvec3 a0 = original.positions[t.x], b0 = original.positions[t.y], c0 = original.positions[t.z];
     const glm::dvec3 a1 = deformed.positions[t.x], b1 = deformed.positions[t.y], c1 = deformed.positions[t.z];
-    const glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0), n1 = glm::cross(b1 - a1, c1 - a1);
+    glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0);
+    const glm::dvec3 n1 = glm::cross(b1 - a1, c1 - a1);
+    const double r = turn[parts.labels[t.x]];
+    n0 = {std::cos(r) * n0.x - std::sin(r) * n0.y, std::sin(r) * n0.x + std::cos(r) * n0.y, n0.z};
     if (glm::length(n0) > 0 && glm::dot(n0, n1) < 0) ++m.flipped_triangles;
   }
   // Edges: stretch, and the change of dihedral angle over part borders.

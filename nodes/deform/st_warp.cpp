@@ -83,33 +83,64 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 
-  b.vertices.resize(mesh.vertex_count());
+  // A part's share of a vertex: Segment's weight sharpened to the power 1 / smooth, less a floor so
+  // that the thin tails heat leaves far from a part drop out continuously; with smooth = 0 or
+  // without weights, the label alone.
+  constexpr double kFloor = 0.02;
+  const bool weighted = opt.smooth > 0 && parts.weights.size() == mesh.vertex_count() * P;
+  const double gamma = weighted ? 1 / opt.smooth : 1;
+  b.first.assign(1, 0);
+  b.first.reserve(mesh.vertex_count() + 1);
+  b.influences.reserve(mesh.vertex_count() * 2);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-    Binding::Vertex& bv = b.vertices[v];
     const Vec2 p(mesh.positions[v].x, mesh.positions[v].y);
-    // Its own cage is its part from Segment, inside or outside that cage. (Taking the nearest cage
-    // by s for a vertex outside every cage, as the thesis does, measured worse on human.zae and
-    // the heavy sketch: mean part IoU 0.816 against 0.841, 758 flipped triangles against 728.)
-    bv.own = parts.labels[v];
-    const shape::St st = cages[bv.own].to_st(p);
-    bv.s = static_cast<float>(st.s);
-    bv.t = static_cast<float>(wrap8(st.t - b.source_turn[bv.own]));
-    // Inside the cage, the zones; outside it, the extended zones (paper 6.2). Zones of one cage
-    // do not overlap, so the strongest one is the only one away from its borders.
-    const bool outside = st.s > 1;
-    double best = 0;
-    const Zone* zone = nullptr;
-    for (const Zone* z : zones_of[bv.own]) {
-      if (z->extended != outside && opt.feather <= 0) continue;
-      const double m = membership(*z, st.s, bv.t, opt.feather);
-      if (m > best) best = m, zone = z;
+    const size_t begin = b.influences.size();
+    double total = 0;
+    double sharp_total = 0;
+    if (weighted)
+      for (size_t q = 0; q < P; ++q) sharp_total += std::pow(std::max(0.0f, parts.weights[v * P + q]), gamma);
+    for (size_t q = 0; q < P; ++q) {
+      const double w = weighted ? std::pow(std::max(0.0f, parts.weights[v * P + q]), gamma) / std::max(sharp_total, 1e-30) - kFloor
+                                : (q == parts.labels[v] ? 1.0 : 0.0);
+      if (w <= 0 && q != parts.labels[v]) continue;
+      Binding::Influence in;
+      in.part = static_cast<uint16_t>(q);
+      in.weight = static_cast<float>(std::max(w, 0.0));
+      total += in.weight;
+      // The part's cage, inside or outside it. (Taking the nearest cage by s for a vertex outside
+      // every cage, as the thesis does, measured worse on human.zae and the heavy sketch: mean
+      // part IoU 0.816 against 0.841, 758 flipped triangles against 728.)
+      const shape::St st = cages[q].to_st(p);
+      in.s = static_cast<float>(st.s);
+      in.t = static_cast<float>(wrap8(st.t - b.source_turn[q]));
+      // Inside the cage, the zones; outside it, the extended zones (paper 6.2). Zones of one cage
+      // do not overlap, so the strongest one is the only one away from its borders.
+      const bool outside = st.s > 1;
+      double best = 0;
+      const Zone* zone = nullptr;
+      for (const Zone* z : zones_of[q]) {
+        if (z->extended != outside && opt.feather <= 0) continue;
+        const double m = membership(*z, st.s, in.t, opt.feather);
+        if (m > best) best = m, zone = z;
+      }
+      if (zone) {
+        in.other = static_cast<int16_t>(index[zone->other]);
+        in.pull = static_cast<float>(best);
+        const shape::St st2 = cages[in.other].to_st(p);
+        in.s2 = static_cast<float>(st2.s);
+        in.t2 = static_cast<float>(wrap8(st2.t - b.source_turn[in.other]));
+      }
+      b.influences.push_back(in);
     }
-    if (!zone) continue;
-    bv.other = static_cast<int16_t>(index[zone->other]);
-    bv.pull = static_cast<float>(best);
-    const shape::St st2 = cages[bv.other].to_st(p);
-    bv.s2 = static_cast<float>(st2.s);
-    bv.t2 = static_cast<float>(wrap8(st2.t - b.source_turn[bv.other]));
+    if (total <= 0)  // only the label, at the floor: it alone
+      for (size_t i = begin; i < b.influences.size(); ++i) b.influences[i].weight = b.influences[i].part == parts.labels[v] ? 1.f : 0.f;
+    else
+      for (size_t i = begin; i < b.influences.size(); ++i) b.influences[i].weight = static_cast<float>(b.influences[i].weight / total);
+    // Drop what carries no weight (the label kept at the floor, when others hold the vertex).
+    b.influences.erase(std::remove_if(b.influences.begin() + static_cast<std::ptrdiff_t>(begin), b.influences.end(),
+                                      [](const Binding::Influence& in) { return in.weight <= 0; }),
+                       b.influences.end());
+    b.first.push_back(static_cast<uint32_t>(b.influences.size()));
   }
   return b;
 }
@@ -129,23 +160,26 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   }
   std::vector<glm::vec3> out(mesh.vertex_count());
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-    const Binding::Vertex& bv = b.vertices[v];
     const glm::vec3 src = mesh.positions[v];
-    // Each influencing cage maps the vertex by its {s,t} into its target cage.
-    const Vec2 p1 = cages[bv.own].from_st({bv.s, wrap8(bv.t + turn[bv.own])});
-    double z1 = opt.follow_depth ? b.depth_centre[bv.own] + (src.z - b.depth_centre[bv.own]) * ratio[bv.own] : src.z;
-    // Eqn 3: weights by 1 / s (a cage's pull fades with distance from its centre).
-    const double w1 = 1.0 / std::max<double>(bv.s, 1e-9);
-    if (bv.other < 0 || bv.pull <= 0) {
-      out[v] = glm::vec3(p1.x, p1.y, z1);
-      continue;
+    glm::dvec3 sum(0);
+    for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i) {
+      const Binding::Influence& in = b.influences[i];
+      // The part's cage maps the vertex by its {s,t} into its target cage...
+      const Vec2 p1 = cages[in.part].from_st({in.s, wrap8(in.t + turn[in.part])});
+      const double z1 = opt.follow_depth ? b.depth_centre[in.part] + (src.z - b.depth_centre[in.part]) * ratio[in.part] : src.z;
+      glm::dvec3 q(p1.x, p1.y, z1);
+      if (in.other >= 0 && in.pull > 0) {
+        // ...and the neighbour its zone names, blended by Eqn 3: weights 1 / s (a cage's pull
+        // fades with distance from its centre).
+        const Vec2 p2 = cages[in.other].from_st({in.s2, wrap8(in.t2 + turn[in.other])});
+        const double z2 = opt.follow_depth ? b.depth_centre[in.other] + (src.z - b.depth_centre[in.other]) * ratio[in.other] : src.z;
+        const double w1 = 1.0 / std::max<double>(in.s, 1e-9), w2 = in.pull / std::max<double>(in.s2, 1e-9);
+        const double k = w2 / (w1 + w2);
+        q = (1 - k) * q + k * glm::dvec3(p2.x, p2.y, z2);
+      }
+      sum += double(in.weight) * q;
     }
-    const Vec2 p2 = cages[bv.other].from_st({bv.s2, wrap8(bv.t2 + turn[bv.other])});
-    const double z2 = opt.follow_depth ? b.depth_centre[bv.other] + (src.z - b.depth_centre[bv.other]) * ratio[bv.other] : src.z;
-    const double w2 = bv.pull / std::max<double>(bv.s2, 1e-9);
-    const double k = w2 / (w1 + w2);
-    const Vec2 p = (1 - k) * p1 + k * p2;
-    out[v] = glm::vec3(p.x, p.y, (1 - k) * z1 + k * z2);
+    out[v] = glm::vec3(sum);
   }
   return out;
 }

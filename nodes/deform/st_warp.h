@@ -16,20 +16,33 @@ namespace scaffold::deform {
 struct WarpOptions {
   bool follow_depth = true;  // scale z about each part's centre by target/source width
   double feather = 0.1;      // zone borders blend over this much s and t; 0: the paper's hard rule
+  // How far Segment's smooth weights blend the warps of neighbouring parts across part borders:
+  // 0 is the paper's rule (each vertex through its own part's cage, and its zone's neighbour);
+  // 1 blends by the weights as Segment gives them. In between, the weights sharpened to the power
+  // 1 / smooth. Smoother borders, less precise parts (docs/deformation.md measures both).
+  double smooth = 0;
 };
 
 // What depends only on the mesh, its parts, the source vectors and the zones: each vertex's
-// {s,t} in its own cage and in the neighbouring cage that pulls on it. Computed once; a sketch
-// edit only changes the target.
+// influences. Computed once; a sketch edit only changes the target.
+//
+// The paper maps a vertex through its own part's cage and the neighbour its zone names, which can
+// jump where the own part changes: the two sides of a part border go through different cages.
+// With `smooth` > 0, every part that holds some of the vertex's (sharpened) weight from Segment,
+// over a small floor, maps it as if it were its own, by the paper's rule (its cage, the neighbour
+// its zone names, Eqn 3), and the results blend by those weights: the paper's rule deep inside a
+// part, continuous across a border. With `smooth` = 0 each vertex has its own part alone.
 struct Binding {
-  struct Vertex {
-    uint16_t own = 0;
-    float s = 0, t = 0;          // in the own source cage, t in the anatomical frame
-    int16_t other = -1;          // the neighbouring part, or -1
-    float s2 = 0, t2 = 0;        // in the other source cage, anatomical frame
+  struct Influence {
+    uint16_t part = 0;
+    float weight = 1;            // the part's share of the vertex (Segment's weights, floored)
+    float s = 0, t = 0;          // in the part's source cage, t in the anatomical frame
+    int16_t other = -1;          // the neighbour the part's zone names, or -1
+    float s2 = 0, t2 = 0;        // in the neighbour's source cage, anatomical frame
     float pull = 0;              // the zone's weight on the neighbour, 0..1 (feathered)
   };
-  std::vector<Vertex> vertices;
+  std::vector<uint32_t> first;         // vertex v's influences: [first[v], first[v + 1])
+  std::vector<Influence> influences;
   std::vector<std::string> parts;      // Parts' names, the cages' order
   std::vector<shape::ShapeVector> source;
   std::vector<int> source_turn;        // 0 or 4: how far the source cage's t is from the anatomical frame

@@ -188,6 +188,13 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     EXPECT_EQ(m["parts"].size(), 16u) << report;
     EXPECT_GT(m["mean_iou"].get<double>(), 0.5) << report;
   }
+  // Feathered zone borders are smoother than the paper's hard rule (graphs/compare.graph).
+  {
+    const auto feathered = nlohmann::json::parse(read(dir.file("out/compare.stwarp.json")));
+    const auto hard = nlohmann::json::parse(read(dir.file("out/compare.stwarp_hard.json")));
+    EXPECT_LT(feathered["border_smoothness"]["mean_dihedral_change_deg"].get<double>(),
+              hard["border_smoothness"]["mean_dihedral_change_deg"].get<double>());
+  }
   for (const char* png : {"out/bcn.segment.png", "out/human.segment.png", "out/posed.fit.png", "out/heavy.after.png"}) {
     const std::string bytes = read(dir.file(png));
     ASSERT_GT(bytes.size(), 1000u) << png;

@@ -54,16 +54,18 @@ double worst(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
 TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
   const Rig& r = bcn();
   for (double feather : {0.0, 0.1})
-    for (bool follow : {true, false}) {
-      WarpOptions opt{follow, feather};
-      const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
-      EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6);
-    }
+    for (bool follow : {true, false})
+      for (double smooth : {0.0, 0.5, 1.0}) {
+        WarpOptions opt{follow, feather, smooth};
+        const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+        EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6) << feather << follow << smooth;
+      }
 }
 
 TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
   const Rig& r = bcn();
-  WarpOptions opt{false, 0.1};
+  for (double smooth : {0.0, 1.0}) {
+  WarpOptions opt{false, 0.1, smooth};
   const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
   shape::ShapeVectors moved = r.source, scaled = r.source;
   const glm::dvec2 shift{0.3, -0.2};
@@ -76,6 +78,7 @@ TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
     ASSERT_LT(glm::length(glm::vec2(ps[v]) - 1.5f * glm::vec2(p)), 1e-5);
     ASSERT_FLOAT_EQ(ps[v].z, p.z);  // depth = "keep"
   }
+  }
 }
 
 TEST(StWarp, APartWhoseTargetIsItsSourceStaysPutAwayFromItsZones) {
@@ -86,20 +89,24 @@ TEST(StWarp, APartWhoseTargetIsItsSourceStaysPutAwayFromItsZones) {
   for (auto& v : target.items)
     if (v.name == "head") v.vector.width *= 1.6, v.vector.height *= 1.3;
   const auto out = apply_st_warp(*r.mesh, b, target, r.zones, opt);
+  // A vertex that neither the head's cage nor a zone naming the head touches stays put.
+  const int head = static_cast<int>(std::find(r.parts.names.begin(), r.parts.names.end(), "head") - r.parts.names.begin());
+  auto touched_by_head = [&](size_t v) {
+    for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i)
+      if (b.influences[i].part == head || (b.influences[i].other == head && b.influences[i].pull > 0)) return true;
+    return false;
+  };
   int checked = 0;
-  for (size_t v = 0; v < out.size(); ++v) {
-    const auto& bv = b.vertices[v];
-    if (r.parts.names[bv.own] == "head" || bv.other < 0 || bv.pull == 0) {
-      if (r.parts.names[bv.own] == "head") continue;
-      ASSERT_LT(glm::length(out[v] - r.mesh->positions[v]), 1e-6) << r.parts.names[bv.own];
+  for (size_t v = 0; v < out.size(); ++v)
+    if (!touched_by_head(v)) {
+      ASSERT_LT(glm::length(out[v] - r.mesh->positions[v]), 1e-6) << r.parts.names[r.parts.labels[v]];
       ++checked;
     }
-  }
   EXPECT_GT(checked, 1000);
   // And the head did change.
   double moved = 0;
   for (size_t v = 0; v < out.size(); ++v)
-    if (r.parts.names[b.vertices[v].own] == "head") moved = std::max<double>(moved, glm::length(out[v] - r.mesh->positions[v]));
+    if (r.parts.labels[v] == head) moved = std::max<double>(moved, glm::length(out[v] - r.mesh->positions[v]));
   EXPECT_GT(moved, 0.02);
 }
 
@@ -134,6 +141,33 @@ TEST(StWarp, FeatheredZoneBordersAreContinuous) {
   };
   const double smooth = biggest_step(warp_line(0.1)), hard = biggest_step(warp_line(0.0));
   EXPECT_GT(hard, 4 * smooth) << "hard " << hard << " feathered " << smooth;
+}
+
+TEST(StWarp, SmoothBlendsTheWarpAcrossPartBorders) {
+  // Parts drawn at different sizes pull the two sides of every border apart; blending by
+  // Segment's weights (smooth = 1) closes the gap the paper's rule leaves.
+  const Rig& r = bcn();
+  shape::ShapeVectors target = r.source;
+  for (size_t i = 0; i < target.items.size(); ++i) {
+    const double k = i % 2 ? 1.4 : 0.8;
+    target.items[i].vector.width *= k, target.items[i].vector.height *= k;
+  }
+  auto border_gap = [&](double smooth) {
+    WarpOptions opt{false, 0.1, smooth};
+    const auto out = apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
+    double gap = 0;
+    int edges = 0;
+    for (const auto& t : r.mesh->triangles)
+      for (auto [a, b] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}})
+        if (r.parts.labels[a] != r.parts.labels[b]) {
+          const glm::vec3 da = out[a] - r.mesh->positions[a], db = out[b] - r.mesh->positions[b];
+          gap += glm::length(da - db) / glm::length(r.mesh->positions[a] - r.mesh->positions[b]);
+          ++edges;
+        }
+    return gap / edges;
+  };
+  const double paper = border_gap(0), smooth = border_gap(1);
+  EXPECT_LT(smooth, 0.6 * paper) << "paper's rule " << paper << ", smooth " << smooth;  // measured 0.53 of it
 }
 
 TEST(Zones, LookupWrapsThroughZero) {
