@@ -30,6 +30,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(zstd REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OpenImageIO's own CMake config is broken on Debian 12; pkg-config works.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -75,6 +77,7 @@ add_library(scaffold_geometry STATIC
   nodes/sketch/raster.cpp
   nodes/render/canvas.cpp
   nodes/render/image_loader.cpp
+  nodes/render/png_text.cpp
   nodes/sketch/stroke_graph.cpp
   nodes/render/mesh_raster.cpp
   nodes/geometry/hull.cpp
@@ -93,7 +96,7 @@ target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen ${CMAKE_DL_LIBS}
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
   PUBLIC nlohmann_json::nlohmann_json)
 
 # OpenImageIO lives in a plugin opened on first use: linked into the executable it would load some

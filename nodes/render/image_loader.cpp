@@ -15,8 +15,6 @@ namespace {
 
 struct Plugin {
   decltype(&scaffold_image_read) read = nullptr;
-  decltype(&scaffold_image_png) png = nullptr;
-  decltype(&scaffold_image_text) text = nullptr;
   decltype(&scaffold_image_free) free = nullptr;
 };
 
@@ -44,10 +42,8 @@ const Plugin& plugin() {
       return;
     }
     p.read = reinterpret_cast<decltype(p.read)>(dlsym(h, "scaffold_image_read"));
-    p.png = reinterpret_cast<decltype(p.png)>(dlsym(h, "scaffold_image_png"));
-    p.text = reinterpret_cast<decltype(p.text)>(dlsym(h, "scaffold_image_text"));
     p.free = reinterpret_cast<decltype(p.free)>(dlsym(h, "scaffold_image_free"));
-    if (!p.read || !p.png || !p.text || !p.free) failure = "the image plugin lacks its entry points", p = Plugin{};
+    if (!p.read || !p.free) failure = "the image plugin lacks its entry points", p = Plugin{};
   });
   if (!p.read) throw std::runtime_error(failure);
   return p;
@@ -69,20 +65,6 @@ Image read_image(const std::string& path) {
   img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
   plugin().free(px);
   return img;
-}
-
-std::string encode_png(const std::vector<float>& rgb, int width, int height) {
-  unsigned char* bytes = nullptr;
-  size_t size = 0;
-  check(plugin().png(rgb.data(), width, height, &bytes, &size), "");
-  std::string out(reinterpret_cast<char*>(bytes), size);
-  plugin().free(bytes);
-  return out;
-}
-
-void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
-               const std::string& font, const float colour[3]) {
-  check(plugin().text(rgb.data(), width, height, x, y, text.c_str(), size, font.c_str(), colour), "");
 }
 
 }  // namespace scaffold::render

@@ -34,27 +34,5 @@ char* scaffold_image_read(const char* path, float** pixels, int* width, int* hei
   return nullptr;
 }
 
-char* scaffold_image_png(const float* rgb, int width, int height, unsigned char** bytes, size_t* size) {
-  std::vector<unsigned char> out;
-  OIIO::Filesystem::IOVecOutput vec(out);
-  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  auto io = OIIO::ImageOutput::create("out.png");
-  if (!io) return error("OpenImageIO has no PNG writer");
-  if (!io->supports("ioproxy") || !io->set_ioproxy(&vec)) return error("OpenImageIO's PNG writer cannot write to memory");
-  if (!io->open("out.png", spec) || !io->write_image(OIIO::TypeDesc::FLOAT, rgb) || !io->close()) return error("PNG encoding failed: " + io->geterror());
-  *size = out.size();
-  *bytes = static_cast<unsigned char*>(std::malloc(out.size()));
-  std::memcpy(*bytes, out.data(), out.size());
-  return nullptr;
-}
-
-char* scaffold_image_text(float* rgb, int width, int height, int x, int y, const char* text, int size, const char* font,
-                          const float* colour) {
-  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb);  // wraps our pixels
-  if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, size, font, OIIO::cspan<float>(colour, 3), OIIO::ImageBufAlgo::TextAlignX::Center))
-    return error("cannot draw text with the font " + std::string(font) + ": " + buf.geterror());
-  return nullptr;
-}
-
 void scaffold_image_free(void* p) { std::free(p); }
 }

@@ -1,9 +1,10 @@
 // scaffold — render library. SPDX-License-Identifier: MIT
-// OpenImageIO behind a plugin loaded on first use. Linked into the executable, OpenImageIO pulls
-// in OpenCV, ffmpeg, GDAL, OpenVDB and DCMTK: some 270 shared libraries, 137 MB and a third of a
-// second at every start of `scaffold`, even for `scaffold check`. Loaded with dlopen only when an
-// image is read or written, it costs nothing elsewhere. The plugin (libscaffold_image.so) is built
-// beside the executable.
+// Images. Reading goes through OpenImageIO (any format a TD's scanned or painted sketch comes in),
+// behind a plugin loaded on first use: linked into the executable, OpenImageIO pulls in OpenCV,
+// ffmpeg, GDAL, OpenVDB and DCMTK, some 260 shared libraries and half a second at every start of
+// `scaffold`. The plugin (libscaffold_image.so) is built beside the executable. Writing PNG and
+// drawing text, which every run that renders a picture does, use libpng and FreeType directly
+// (png_text.cpp), so a rerun that only writes pictures never loads the plugin.
 #pragma once
 
 #include <string>
@@ -16,7 +17,7 @@ struct Image {
   std::vector<float> pixels;                            // row-major from the top, channels interleaved
 };
 
-// Reads any image OpenImageIO reads. Throws std::runtime_error naming the path.
+// Reads any image OpenImageIO reads (through the plugin). Throws std::runtime_error naming the path.
 Image read_image(const std::string& path);
 // Encodes RGB float pixels (0..1, row 0 at the top) as PNG bytes; no timestamp, so the same pixels
 // give the same bytes.
@@ -31,8 +32,5 @@ void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, con
 // error message the caller frees with scaffold_image_free.
 extern "C" {
 char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha);
-char* scaffold_image_png(const float* rgb, int width, int height, unsigned char** bytes, size_t* size);
-char* scaffold_image_text(float* rgb, int width, int height, int x, int y, const char* text, int size, const char* font,
-                          const float* colour);
 void scaffold_image_free(void* p);
 }
