@@ -158,20 +158,21 @@ std::optional<std::vector<CachedOutput>> Cache::load(const std::string& key, con
     r.strings();
     const uint64_t raw_size = r.u64();
     const uint64_t checksum = r.u64();
-    const std::string compressed = r.str();
+    const std::string_view compressed = r.view();
     if (hash64(compressed) != checksum) return fail("checksum mismatch");
     if (raw_size > (uint64_t(1) << 36)) return fail("impossible payload size");
-    std::string raw(raw_size, '\0');
-    const size_t got = ZSTD_decompress(raw.data(), raw.size(), compressed.data(), compressed.size());
+    // Uninitialised: the decompression writes every byte (a big mesh's payload is tens of MB).
+    const std::unique_ptr<char[]> raw(new char[raw_size ? raw_size : 1]);
+    const size_t got = ZSTD_decompress(raw.get(), raw_size, compressed.data(), compressed.size());
     if (ZSTD_isError(got) || got != raw_size) return fail("payload does not decompress");
-    Reader pr(raw);
+    Reader pr(std::string_view(raw.get(), raw_size));
     const uint32_t count = pr.u32();
     std::vector<CachedOutput> outs;
     for (uint32_t i = 0; i < count; ++i) {
       CachedOutput o;
       o.port = pr.str();
       const std::string type = pr.str();
-      const std::string data = pr.str();
+      const std::string_view data = pr.view();
       const ValueType* vt = find_value_type(type);
       if (!vt) return fail("holds a value of unknown type '" + type + "'");
       Reader vr(data);

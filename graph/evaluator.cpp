@@ -42,12 +42,13 @@ constexpr const char* kFilesPort = "_files";
 
 class EvalContext : public NodeContext {
  public:
-  EvalContext(const ResolvedNode& node, std::map<std::string, ValuePtr> inputs)
-      : node_(node), inputs_(std::move(inputs)) {}
+  EvalContext(const ResolvedNode& node, std::map<std::string, ValuePtr> inputs, std::map<std::string, std::string> input_keys, Cache& cache)
+      : node_(node), inputs_(std::move(inputs)), input_keys_(std::move(input_keys)), cache_(cache) {}
   void warn(const std::string& message) override { warnings.push_back(message); }
   std::map<std::string, ValuePtr> outputs;
   std::vector<std::pair<std::string, std::string>> written;
   std::vector<std::string> warnings;
+  std::vector<std::string> memo_notes;  // "binding cached" / "binding computed", for --explain
 
  protected:
   ValuePtr input_value(const std::string& name) const override {
@@ -68,10 +69,36 @@ class EvalContext : public NodeContext {
     outputs[name] = std::move(value);
   }
   void record_written(const std::string& path, const std::string& hash) override { written.emplace_back(path, hash); }
+  ValuePtr memo_value(const std::string& name, const std::vector<std::string>& inputs, const std::vector<std::string>& params,
+                      const std::function<ValuePtr()>& make) override {
+    // Keyed like a node's output, by what the value reads: the named inputs' keys and parameters.
+    std::ostringstream p;
+    p << "scaffold-memo 1\ntool " << tool_version() << "\nnode " << node_.schema->name() << " v" << node_.schema->version() << "\nmemo "
+      << name << "\n";
+    for (const auto& param : params) p << "param " << param << " = " << param_value(param).canonical() << "\n";
+    for (const auto& in : inputs) {
+      if (!node_.schema->find_input(in)) throw std::logic_error(node_.schema->name() + " memo reads undeclared input '" + in + "'");
+      const auto it = input_keys_.find(in);
+      p << "input " << in << " " << (it == input_keys_.end() ? "none" : it->second) << "\n";
+    }
+    const std::string preimage = p.str(), key = hash_hex(preimage);
+    std::string problem;
+    if (cache_.probe(key, preimage).hit)
+      if (auto got = cache_.load(key, preimage, &problem); got && got->size() == 1) {
+        memo_notes.push_back(name + " cached");
+        return got->front().value;
+      }
+    memo_notes.push_back(name + " computed");
+    ValuePtr v = make();
+    cache_.store(key, preimage, {{"memo", v}}, {});
+    return v;
+  }
 
  private:
   const ResolvedNode& node_;
   std::map<std::string, ValuePtr> inputs_;
+  std::map<std::string, std::string> input_keys_;
+  Cache& cache_;
 };
 
 // One preimage line per fact, sorted within each kind so that argument order does not matter.
@@ -319,9 +346,10 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     state[v] = State::Computing;
     const ResolvedNode& node = g.nodes[v];
     std::map<std::string, ValuePtr> ins;
-    for (const auto& [name, b] : node.inputs) ins[name] = values[b.node].at(b.port);
+    std::map<std::string, std::string> in_keys;
+    for (const auto& [name, b] : node.inputs) ins[name] = values[b.node].at(b.port), in_keys[name] = keys[b.node] + " " + b.port;
     show_progress("running " + node.name + " (" + node.schema->name() + ")");
-    auto ctx = std::make_shared<EvalContext>(node, std::move(ins));
+    auto ctx = std::make_shared<EvalContext>(node, std::move(ins), std::move(in_keys), cache);
     auto error = std::make_shared<std::string>();
     auto ms = std::make_shared<double>(0);
     post(
@@ -357,6 +385,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
             values[v] = ctx->outputs;
             reports[v].status = NodeReport::Status::Computed;
             reports[v].reason = reason[v];
+            for (const auto& note : ctx->memo_notes) reports[v].reason += "; " + note;
           } else {
             state[v] = State::Failed;
             reports[v].status = NodeReport::Status::Failed;

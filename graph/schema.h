@@ -158,11 +158,27 @@ class NodeContext {
   // Progress in [0, 1] for long nodes; shown on a terminal only.
   virtual void progress(double fraction) { (void)fraction; }
 
+  // A value the node derives from some of its inputs and parameters only, kept in the cache
+  // across runs like a node's output: `make` runs only when no value is stored for exactly these
+  // inputs' and parameters' values (and this node type and version). A warp's per-vertex binding
+  // is one: a sketch edit changes the target, not what the binding reads. T must be a registered
+  // value type.
+  template <class T>
+  std::shared_ptr<const T> memo(const std::string& name, const std::vector<std::string>& inputs, const std::vector<std::string>& params,
+                                const std::function<std::shared_ptr<const T>()>& make) {
+    ValuePtr v = memo_value(name, inputs, params, [&]() -> ValuePtr { return make(); });
+    auto typed = std::dynamic_pointer_cast<const T>(v);
+    if (!typed) throw std::logic_error("memo '" + name + "' holds a " + std::string(v ? v->type_name() : "null"));
+    return typed;
+  }
+
  protected:
   virtual ValuePtr input_value(const std::string& name) const = 0;
   virtual const Literal& param_value(const std::string& name) const = 0;
   virtual void put_output(const std::string& name, ValuePtr value) = 0;
   virtual void record_written(const std::string& path, const std::string& content_hash) = 0;
+  virtual ValuePtr memo_value(const std::string& name, const std::vector<std::string>& inputs, const std::vector<std::string>& params,
+                              const std::function<ValuePtr()>& make) = 0;
 };
 
 }  // namespace scaffold::graph

@@ -65,10 +65,12 @@ class Reader {
   uint32_t u32() { return pod<uint32_t>(); }
   uint64_t u64() { return pod<uint64_t>(); }
   double f64() { return pod<double>(); }
-  std::string str() {
+  std::string str() { return std::string(view()); }
+  // A string's bytes in place, without copying: valid as long as the reader's bytes are.
+  std::string_view view() {
     const uint64_t n = u64();
     need(n);
-    std::string s(data_.substr(pos_, n));
+    const std::string_view s = data_.substr(pos_, n);
     pos_ += n;
     return s;
   }

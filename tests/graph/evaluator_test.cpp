@@ -131,3 +131,29 @@ TEST_F(EvaluatorTest, KeyIgnoresArgumentOrderButNotValues) {
 
 }  // namespace
 }  // namespace scaffold::test
+
+namespace scaffold::test {
+namespace {
+
+TEST_F(GraphFixture, AMemoIsKeptAcrossRunsAndRedoneOnlyWhenWhatItReadsChanges) {
+  write_graph("format = 1\nn = TestNum(value = 3)\nm = TestMemo(a = n, scale = 2, offset = 1)\n");
+  EXPECT_EQ(run({"m"}).number("m"), 7);
+  EXPECT_EQ(computed("TestMemo.product"), 1);
+  // Another offset: the node reruns, the product comes from the cache, and --explain says so.
+  write_graph("format = 1\nn = TestNum(value = 3)\nm = TestMemo(a = n, scale = 2, offset = 5)\n");
+  const GraphRun second = run({"m"});
+  EXPECT_EQ(second.number("m"), 11);
+  EXPECT_EQ(computed("TestMemo"), 2);
+  EXPECT_EQ(computed("TestMemo.product"), 1);
+  EXPECT_NE(second.report("m").reason.find("product cached"), std::string::npos) << second.report("m").reason;
+  // What it reads changes (the scale, then the input): computed again.
+  write_graph("format = 1\nn = TestNum(value = 3)\nm = TestMemo(a = n, scale = 4, offset = 5)\n");
+  EXPECT_EQ(run({"m"}).number("m"), 17);
+  EXPECT_EQ(computed("TestMemo.product"), 2);
+  write_graph("format = 1\nn = TestNum(value = 1)\nm = TestMemo(a = n, scale = 4, offset = 5)\n");
+  EXPECT_EQ(run({"m"}).number("m"), 9);
+  EXPECT_EQ(computed("TestMemo.product"), 3);
+}
+
+}  // namespace
+}  // namespace scaffold::test

@@ -117,8 +117,27 @@ const NodeSchema& rendezvous_schema() {
   return s;
 }
 
+// a * scale + offset, where "a * scale" is a memo that reads only `a` and `scale`: changing
+// `offset` reruns the node but finds the memo cached.
+const NodeSchema& memo_schema() {
+  static const NodeSchema s = NodeSchema("TestMemo", 1, "a * scale + offset, the product memoised")
+                                  .input("a", "Number", "the number")
+                                  .number("scale", 2.0, Range{-1e9, 1e9}, "factor")
+                                  .number("offset", 0.0, Range{-1e9, 1e9}, "added after")
+                                  .output("out", "Number", "the result")
+                                  .compute([](NodeContext& ctx) {
+                                    count_computed("TestMemo");
+                                    const auto product = ctx.memo<Number>("product", {"a"}, {"scale"}, [&] {
+                                      count_computed("TestMemo.product");
+                                      return std::make_shared<Number>(ctx.input<Number>("a")->v * ctx.number("scale"));
+                                    });
+                                    ctx.set_output("out", std::make_shared<Number>(product->v + ctx.number("offset")));
+                                  });
+  return s;
+}
+
 const graph::NodeRegistration r1(num_schema), r2(add_schema), r3(split_schema), r4(read_schema), r5(write_schema),
-    r6(fail_schema), r7(warn_schema), r8(rendezvous_schema);
+    r6(fail_schema), r7(warn_schema), r8(rendezvous_schema), r9(memo_schema);
 }  // namespace
 
 void reset_rendezvous() {
