@@ -90,6 +90,7 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/embed.cpp
   nodes/deform/lattice.cpp
   nodes/deform/metrics.cpp
+  nodes/deform/folds.cpp
   nodes/deform/skin_baseline.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})

@@ -9,7 +9,7 @@ namespace {
 
 const graph::NodeSchema& ffd_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("FFD", 1,
+      graph::NodeSchema("FFD", 2,
                         "Deform a mesh from source to target lattices (trivariate Bernstein FFD, each vertex inverted into its "
                         "parts' source lattices by Newton's method and blended by the smooth part weights)")
           .input("mesh", "Mesh", "the mesh")
@@ -20,11 +20,14 @@ const graph::NodeSchema& ffd_schema() {
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
-            const deform::FfdBinding b = deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source"));
-            if (b.unconverged)
-              ctx.warn(std::to_string(b.unconverged) + " vertex inversions did not converge and use the nearest grid point");
+            // The inversion reads neither the target nor anything a sketch edit changes: cached.
+            const auto b = ctx.memo<deform::FfdBinding>("binding", {"mesh", "parts", "source"}, {}, [&] {
+              return std::make_shared<deform::FfdBinding>(deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source")));
+            });
+            if (b->unconverged)
+              ctx.warn(std::to_string(b->unconverged) + " vertex inversions did not converge and use the nearest grid point");
             auto out = std::make_shared<Mesh>(*mesh);
-            out->positions = deform::apply_ffd(*mesh, *parts, b, *ctx.input<deform::Lattices>("target"));
+            out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
             compute_normals(*out);
             ctx.set_output("mesh", out);
           });

@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 2,
+      graph::NodeSchema("StWarp", 3,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -17,22 +17,29 @@ const graph::NodeSchema& st_warp_schema() {
           .input("target", "ShapeVectors", "the target vectors (a sketch's, or LoadVectors)")
           .input("zones", "Zones", "zone rules (ZoneRules)")
           .choice("depth", "follow", {"follow", "keep"},
-                  "follow: scale z about each part's centre by target/source width; keep: leave z alone, as the paper did")
+                  "follow: scale z about each part's centre by target/source width (not a foot's length); keep: leave z alone, as the "
+                  "paper did")
           .number("feather", 0.1, graph::Range{0, 1}, "zone borders blend over this much s and t; 0 is the paper's hard rule")
-          .number("smooth", 0, graph::Range{0, 1},
-                  "how far Segment's smooth weights blend neighbouring parts' warps across part borders: 0 is the paper's rule "
-                  "(each vertex through its own part's cage), 1 the weights as they are (smoothest borders, least precise parts)")
+          .number("border", 0, graph::Range{0, 0.5},
+                  "how far on each side of a part border (over the mesh's height) the two parts' warps blend, half and half at "
+                  "the border; 0 is the paper's rule alone")
+          .boolean("unfold", true, "relax the folds the warp makes: where a triangle flips, smooth the displacements around it")
           .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             deform::WarpOptions opt;
             opt.follow_depth = ctx.string("depth") == "follow";
             opt.feather = ctx.number("feather");
-            opt.smooth = ctx.number("smooth");
+            opt.border = ctx.number("border");
+            opt.unfold = ctx.boolean("unfold");
             auto zones = ctx.input<deform::Zones>("zones");
-            const deform::Binding b = deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt);
+            // The binding reads neither the target nor the depth rule: a sketch edit finds it cached.
+            const auto b = ctx.memo<deform::Binding>("binding", {"mesh", "parts", "source", "zones"}, {"feather", "border", "unfold"}, [&] {
+              return std::make_shared<deform::Binding>(
+                  deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt));
+            });
             auto out = std::make_shared<Mesh>(*mesh);
-            out->positions = deform::apply_st_warp(*mesh, b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
+            out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
             compute_normals(*out);
             ctx.set_output("mesh", out);
           });

@@ -1,6 +1,8 @@
 // scaffold — deformation library. SPDX-License-Identifier: MIT
 #include "nodes/deform/lattice.h"
 
+#include "graph/serialize.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -116,7 +118,31 @@ Lattice build_lattice(const std::string& part, const shape::ShapeVector& v, int 
   return l;
 }
 
-glm::dvec2 evaluate_net(const Lattice& l, double u, double v) { return net(l, u, v, nullptr, nullptr); }
+glm::dvec2 evaluate_net(const Lattice& l, double u, double v) {
+  // The per-edit path: no derivatives, the basis by de Casteljau's recurrence.
+  double bu[64], bv[64];
+  auto basis = [](int n, double t, double* b) {
+    b[0] = 1;
+    for (int k = 1; k <= n; ++k) {
+      double prev = 0;
+      for (int i = 0; i < k; ++i) {
+        const double cur = b[i];
+        b[i] = prev * t + cur * (1 - t);
+        prev = cur;
+      }
+      b[k] = prev * t;
+    }
+  };
+  basis(l.nx - 1, u, bu);
+  basis(l.ny - 1, v, bv);
+  glm::dvec2 p(0);
+  for (int j = 0; j < l.ny; ++j) {
+    glm::dvec2 row(0);
+    for (int i = 0; i < l.nx; ++i) row += bu[i] * l.at(i, j);
+    p += bv[j] * row;
+  }
+  return p;
+}
 
 bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
   // The lattice is the unit square bent into the blend, so the point's place in the vector's unit
@@ -152,6 +178,40 @@ bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
     }
   u = bu, v = bv;
   return newton();
+}
+
+namespace {
+const bool kBindingRegistered = graph::register_value_type_of<FfdBinding>("FFD's per-vertex lattice coordinates (cached between sketch edits)");
+}
+
+void FfdBinding::serialize(graph::Writer& w) const {
+  std::vector<uint32_t> count;
+  std::vector<Influence> all;
+  for (const auto& v : vertices) {
+    count.push_back(static_cast<uint32_t>(v.size()));
+    all.insert(all.end(), v.begin(), v.end());
+  }
+  w.vec(count);
+  w.vec(all);
+  w.vec(z0);
+  w.vec(z1);
+  w.u64(unconverged);
+}
+
+std::shared_ptr<const FfdBinding> FfdBinding::deserialize(graph::Reader& r) {
+  auto b = std::make_shared<FfdBinding>();
+  const auto count = r.vec<uint32_t>();
+  const auto all = r.vec<Influence>();
+  size_t at = 0;
+  for (uint32_t n : count) {
+    if (at + n > all.size()) throw graph::CorruptData("FFD binding: influences run short");
+    b->vertices.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + n));
+    at += n;
+  }
+  b->z0 = r.vec<double>();
+  b->z1 = r.vec<double>();
+  b->unconverged = r.u64();
+  return b;
 }
 
 FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source, double min_weight) {
@@ -200,6 +260,11 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
 
 std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const FfdBinding& b, const Lattices& target) {
   const size_t P = parts.names.size();
+  if (b.vertices.size() != mesh.vertex_count() || b.z0.size() != P || b.z1.size() != P)
+    throw std::runtime_error("the FFD binding does not fit the mesh");
+  for (const auto& v : b.vertices)
+    for (const auto& in : v)
+      if (in.part >= P) throw std::runtime_error("the FFD binding does not fit the mesh");
   std::vector<const Lattice*> lat(P);
   for (size_t p = 0; p < P; ++p)
     if (!(lat[p] = target.find(parts.names[p]))) throw std::runtime_error("part '" + parts.names[p] + "' has no target lattice");

@@ -36,7 +36,8 @@ struct Lattices : graph::Value {
 Lattice build_lattice(const std::string& part, const shape::ShapeVector& v, int nx, int ny, int nz, double depth);
 
 // Per vertex: its lattice coordinates in the source lattice of each part it belongs to.
-struct FfdBinding {
+struct FfdBinding : graph::Value {
+  static constexpr std::string_view kTypeName = "FfdBinding";
   struct Influence {
     uint16_t part;
     float weight;
@@ -48,6 +49,10 @@ struct FfdBinding {
   std::vector<std::vector<Influence>> vertices;
   std::vector<double> z0, z1;  // per part, the lattice's depth range (from the mesh for auto depth)
   size_t unconverged = 0;      // vertices whose own part's lattice inversion missed by over 0.1% of it
+
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(graph::Writer& out) const override;
+  static std::shared_ptr<const FfdBinding> deserialize(graph::Reader& in);
 };
 
 // Inverts every vertex into the source lattices of the parts whose smooth weight on it is at least

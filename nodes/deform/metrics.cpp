@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "nodes/deform/folds.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/shape/fit.h"
 
@@ -77,35 +78,31 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
 
   // Flipped triangles: the normal turned more than a right angle from where the turn of its part
   // puts the original's, so that an arm raised over the head does not count its triangles
-  // flipped. A part's turn is the rotation that best takes its vertices' front-view positions,
-  // about their centre, to the deformed ones (least squares, 2D Procrustes).
-  const size_t P = parts.names.size();
-  std::vector<double> turn(P, 0);
-  {
-    const std::vector<glm::dvec3> c0 = part_centres(original, parts), c1 = part_centres(deformed, parts);
-    std::vector<double> dot(P, 0), cross(P, 0);
-    for (size_t v = 0; v < original.vertex_count(); ++v) {
-      const int p = parts.labels[v];
-      const glm::dvec2 a = glm::dvec2(original.positions[v]) - glm::dvec2(c0[p]), b = glm::dvec2(deformed.positions[v]) - glm::dvec2(c1[p]);
-      dot[p] += a.x * b.x + a.y * b.y;
-      cross[p] += a.x * b.y - a.y * b.x;
-    }
-    for (size_t p = 0; p < P; ++p) turn[p] = std::atan2(cross[p], dot[p]);
-  }
-  for (const auto& t : original.triangles) {
-    const glm::dvec3 a0 = original.positions[t.x], b0 = original.positions[t.y], c0 = original.positions[t.z];
-    const glm::dvec3 a1 = deformed.positions[t.x], b1 = deformed.positions[t.y], c1 = deformed.positions[t.z];
-    glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0);
-    const glm::dvec3 n1 = glm::cross(b1 - a1, c1 - a1);
-    const double r = turn[parts.labels[t.x]];
-    n0 = {std::cos(r) * n0.x - std::sin(r) * n0.y, std::sin(r) * n0.x + std::cos(r) * n0.y, n0.z};
-    if (glm::length(n0) > 0 && glm::dot(n0, n1) < 0) ++m.flipped_triangles;
-  }
+  // flipped (folds.h).
+  const std::vector<double> turn = part_turns(original, deformed.positions, parts.labels, parts.names.size());
+  for (const auto& t : original.triangles) m.flipped_triangles += flipped(original, deformed.positions, t, turn[parts.labels[t.x]]);
   // Edges: stretch, and the change of dihedral angle over part borders.
-  std::map<std::pair<uint32_t, uint32_t>, std::vector<size_t>> edges;
+  // Every edge once, with the faces on it: (ends, face) sorted, runs of one edge together.
+  struct Side {
+    uint32_t a, b, face;
+    bool operator<(const Side& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : face < o.face; }
+  };
+  std::vector<Side> sides;
+  sides.reserve(original.triangles.size() * 3);
   for (size_t f = 0; f < original.triangles.size(); ++f) {
     const auto& t = original.triangles[f];
-    for (auto [i, j] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}}) edges[std::minmax(i, j)].push_back(f);
+    for (auto [i, j] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}})
+      sides.push_back({std::min(i, j), std::max(i, j), static_cast<uint32_t>(f)});
+  }
+  std::sort(sides.begin(), sides.end());
+  struct Edge {
+    std::pair<uint32_t, uint32_t> ends;
+    std::vector<size_t> faces;
+  };
+  std::vector<Edge> edges;
+  for (size_t i = 0; i < sides.size(); ++i) {
+    if (i == 0 || sides[i].a != sides[i - 1].a || sides[i].b != sides[i - 1].b) edges.push_back({{sides[i].a, sides[i].b}, {}});
+    edges.back().faces.push_back(sides[i].face);
   }
   auto normal = [](const Mesh& mesh, const glm::uvec3& t) {
     const glm::dvec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
@@ -114,6 +111,7 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
     return l > 0 ? n / l : glm::dvec3(0);
   };
   std::vector<double> stretch;
+  stretch.reserve(edges.size());
   double dsum = 0;
   for (const auto& [e, faces] : edges) {
     const double l0 = glm::length(glm::dvec3(original.positions[e.first]) - glm::dvec3(original.positions[e.second]));
@@ -131,9 +129,10 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   }
   if (m.border_edges) m.border_dihedral_mean = dsum / m.border_edges;
   if (!stretch.empty()) {
-    std::sort(stretch.begin(), stretch.end());
-    m.stretch_max = stretch.back();
-    m.stretch_p99 = stretch[static_cast<size_t>(0.99 * (stretch.size() - 1))];
+    const size_t k = static_cast<size_t>(0.99 * (stretch.size() - 1));
+    m.stretch_max = *std::max_element(stretch.begin(), stretch.end());
+    std::nth_element(stretch.begin(), stretch.begin() + static_cast<std::ptrdiff_t>(k), stretch.end());
+    m.stretch_p99 = stretch[k];
   }
   return m;
 }

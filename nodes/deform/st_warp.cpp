@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <queue>
 #include <stdexcept>
 
+#include "nodes/mesh/surface.h"
 #include "nodes/shape/st_space.h"
 
 namespace scaffold::deform {
@@ -38,7 +41,77 @@ double membership(const Zone& z, double s, double t, double feather) {
   return smoothstep((d + feather) / (2 * feather));
 }
 
+// For every vertex, the other parts within `border` of it and how far (geodesic over the edges,
+// vertices at one position welded, in units of the mesh's height): one Dijkstra per part from all
+// its vertices, stopped at `border`.
+std::vector<std::vector<std::pair<int, double>>> border_distances(const Mesh& mesh, const Parts& parts, double border) {
+  std::vector<std::vector<std::pair<int, double>>> out(mesh.vertex_count());
+  if (border <= 0) return out;
+  const Surface s = make_surface(mesh);
+  const size_t N = s.pos.size(), P = parts.names.size();
+  std::vector<int> label(N, -1);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (label[s.weld[v]] < 0) label[s.weld[v]] = parts.labels[v];
+  std::vector<double> dist(N, std::numeric_limits<double>::infinity());
+  std::vector<int> touched;
+  std::vector<std::vector<std::pair<int, double>>> near(N);
+  for (size_t q = 0; q < P; ++q) {
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (size_t w = 0; w < N; ++w)
+      if (label[w] == static_cast<int>(q)) dist[w] = 0, queue.emplace(0.0, static_cast<int>(w)), touched.push_back(static_cast<int>(w));
+    while (!queue.empty()) {
+      const auto [d, w] = queue.top();
+      queue.pop();
+      if (d > dist[w]) continue;
+      if (label[w] != static_cast<int>(q)) near[w].emplace_back(static_cast<int>(q), d);
+      for (int k = s.first[w]; k < s.first[w + 1]; ++k) {
+        const double nd = d + s.length[k];
+        if (nd < border && nd < dist[s.adj[k]]) {
+          if (!std::isfinite(dist[s.adj[k]])) touched.push_back(s.adj[k]);
+          dist[s.adj[k]] = nd, queue.emplace(nd, s.adj[k]);
+        }
+      }
+    }
+    for (int w : touched) dist[w] = std::numeric_limits<double>::infinity();
+    touched.clear();
+  }
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) out[v] = near[s.weld[v]];
+  return out;
+}
+
 }  // namespace
+
+const bool kRegistered = graph::register_value_type_of<Binding>("StWarp's per-vertex binding to the source cages (cached between sketch edits)");
+
+void Binding::serialize(graph::Writer& w) const {
+  w.vec(first);
+  w.vec(influences);
+  w.strings(parts);
+  w.vec(source);
+  w.vec(source_turn);
+  w.vec(depth_centre);
+  w.vec(depth_is_girth);
+  w.vec(labels);
+  w.vec(folds.weld), w.vec(folds.vertex_of), w.vec(folds.at_first), w.vec(folds.at), w.vec(folds.triangles);
+  w.vec(folds.tri_first), w.vec(folds.tri_of), w.vec(folds.nb_first), w.vec(folds.nb);
+}
+
+std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
+  auto b = std::make_shared<Binding>();
+  b->first = r.vec<uint32_t>();
+  b->influences = r.vec<Influence>();
+  b->parts = r.strings();
+  b->source = r.vec<ShapeVector>();
+  b->source_turn = r.vec<int>();
+  b->depth_centre = r.vec<double>();
+  b->depth_is_girth = r.vec<uint8_t>();
+  b->labels = r.vec<uint16_t>();
+  b->folds.weld = r.vec<int>(), b->folds.vertex_of = r.vec<int>(), b->folds.at_first = r.vec<uint32_t>(), b->folds.at = r.vec<uint32_t>();
+  b->folds.triangles = r.vec<glm::uvec3>();
+  b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<uint32_t>(), b->folds.nb = r.vec<uint32_t>();
+  return b;
+}
 
 int anatomical_turn(const std::string& part, const shape::ShapeVectors& vectors, const Zones& zones) {
   const ShapeVector* v = vectors.find(part);
@@ -80,33 +153,48 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     b.source_turn.push_back(anatomical_turn(parts.names[p], source, zones));
   }
   for (const auto& c : part_centres(mesh, parts)) b.depth_centre.push_back(c.z);
+  {
+    // A part's depth: the spread of its vertices' z between the 5th and 95th percentiles.
+    std::vector<std::vector<float>> zs(P);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) zs[parts.labels[v]].push_back(mesh.positions[v].z);
+    for (size_t p = 0; p < P; ++p) {
+      auto& z = zs[p];
+      double depth = 0;
+      if (!z.empty()) {
+        std::sort(z.begin(), z.end());
+        depth = z[z.size() * 95 / 100] - z[z.size() * 5 / 100];
+      }
+      b.depth_is_girth.push_back(depth <= 1.5 * b.source[p].width ? 1 : 0);
+    }
+  }
+  b.labels = parts.labels;
+  if (opt.unfold) b.folds = fold_topology(mesh);
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 
-  // A part's share of a vertex: Segment's weight sharpened to the power 1 / smooth, less a floor so
-  // that the thin tails heat leaves far from a part drop out continuously; with smooth = 0 or
-  // without weights, the label alone.
-  constexpr double kFloor = 0.02;
-  const bool weighted = opt.smooth > 0 && parts.weights.size() == mesh.vertex_count() * P;
-  const double gamma = weighted ? 1 / opt.smooth : 1;
+  // Each vertex's shares: its own part's, and within `border` (geodesic, over the welded surface)
+  // of another part, that part's, 1/2 at the border itself falling smoothly to 0 at `border`.
+  const std::vector<std::vector<std::pair<int, double>>> near = border_distances(mesh, parts, opt.border);
   b.first.assign(1, 0);
   b.first.reserve(mesh.vertex_count() + 1);
   b.influences.reserve(mesh.vertex_count() * 2);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
     const Vec2 p(mesh.positions[v].x, mesh.positions[v].y);
     const size_t begin = b.influences.size();
+    std::vector<std::pair<int, double>> shares{{parts.labels[v], 1.0}};
+    for (const auto& [q, d] : near[v]) {
+      const double w = 0.5 * (1 - smoothstep(d / opt.border));
+      shares.emplace_back(q, w);
+      shares[0].second -= w;
+    }
+    if (shares[0].second < 0) shares[0].second = 0;  // where three parts meet
     double total = 0;
-    double sharp_total = 0;
-    if (weighted)
-      for (size_t q = 0; q < P; ++q) sharp_total += std::pow(std::max(0.0f, parts.weights[v * P + q]), gamma);
-    for (size_t q = 0; q < P; ++q) {
-      const double w = weighted ? std::pow(std::max(0.0f, parts.weights[v * P + q]), gamma) / std::max(sharp_total, 1e-30) - kFloor
-                                : (q == parts.labels[v] ? 1.0 : 0.0);
-      if (w <= 0 && q != parts.labels[v]) continue;
+    for (const auto& sh : shares) total += sh.second;
+    for (const auto& [q, w] : shares) {
+      if (w <= 0) continue;
       Binding::Influence in;
       in.part = static_cast<uint16_t>(q);
-      in.weight = static_cast<float>(std::max(w, 0.0));
-      total += in.weight;
+      in.weight = static_cast<float>(w / total);
       // The part's cage, inside or outside it. (Taking the nearest cage by s for a vertex outside
       // every cage, as the thesis does, measured worse on human.zae and the heavy sketch: mean
       // part IoU 0.816 against 0.841, 758 flipped triangles against 728.)
@@ -132,14 +220,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
       }
       b.influences.push_back(in);
     }
-    if (total <= 0)  // only the label, at the floor: it alone
-      for (size_t i = begin; i < b.influences.size(); ++i) b.influences[i].weight = b.influences[i].part == parts.labels[v] ? 1.f : 0.f;
-    else
-      for (size_t i = begin; i < b.influences.size(); ++i) b.influences[i].weight = static_cast<float>(b.influences[i].weight / total);
-    // Drop what carries no weight (the label kept at the floor, when others hold the vertex).
-    b.influences.erase(std::remove_if(b.influences.begin() + static_cast<std::ptrdiff_t>(begin), b.influences.end(),
-                                      [](const Binding::Influence& in) { return in.weight <= 0; }),
-                       b.influences.end());
+    (void)begin;
     b.first.push_back(static_cast<uint32_t>(b.influences.size()));
   }
   return b;
@@ -148,6 +229,11 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
 std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const shape::ShapeVectors& target, const Zones& zones,
                                      const WarpOptions& opt) {
   const size_t P = b.parts.size();
+  if (b.first.size() != mesh.vertex_count() + 1 || b.first.back() != b.influences.size() || b.source.size() != P ||
+      b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.labels.size() != mesh.vertex_count())
+    throw std::runtime_error("the warp's binding does not fit the mesh");
+  for (const auto& in : b.influences)
+    if (in.part >= P || in.other >= static_cast<int>(P)) throw std::runtime_error("the warp's binding does not fit the mesh");
   std::vector<Cage> cages;
   std::vector<int> turn(P);
   std::vector<double> ratio(P);
@@ -156,7 +242,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
     cages.emplace_back(*v);
     turn[p] = anatomical_turn(b.parts[p], target, zones);
-    ratio[p] = v->width / b.source[p].width;
+    ratio[p] = b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
   }
   std::vector<glm::vec3> out(mesh.vertex_count());
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -181,6 +267,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     }
     out[v] = glm::vec3(sum);
   }
+  if (opt.unfold && b.folds.weld.size() == mesh.vertex_count()) relax_folds(mesh, b.labels, P, b.folds, out);
   return out;
 }
 

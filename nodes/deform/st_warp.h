@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "graph/serialize.h"
+#include "graph/value.h"
+#include "nodes/deform/folds.h"
 #include "nodes/deform/zones.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/shape/values.h"
@@ -16,11 +19,11 @@ namespace scaffold::deform {
 struct WarpOptions {
   bool follow_depth = true;  // scale z about each part's centre by target/source width
   double feather = 0.1;      // zone borders blend over this much s and t; 0: the paper's hard rule
-  // How far Segment's smooth weights blend the warps of neighbouring parts across part borders:
-  // 0 is the paper's rule (each vertex through its own part's cage, and its zone's neighbour);
-  // 1 blends by the weights as Segment gives them. In between, the weights sharpened to the power
-  // 1 / smooth. Smoother borders, less precise parts (docs/deformation.md measures both).
-  double smooth = 0;
+  // How far on each side of a part border (geodesic, over the mesh's height) the two parts' warps
+  // blend, half and half at the border; 0 is the paper's rule alone (each vertex through its own
+  // part's cage and its zone's neighbour), which can tear where the own part changes.
+  double border = 0;
+  bool unfold = true;        // relax the folds the warp makes (folds.h)
 };
 
 // What depends only on the mesh, its parts, the source vectors and the zones: each vertex's
@@ -28,11 +31,11 @@ struct WarpOptions {
 //
 // The paper maps a vertex through its own part's cage and the neighbour its zone names, which can
 // jump where the own part changes: the two sides of a part border go through different cages.
-// With `smooth` > 0, every part that holds some of the vertex's (sharpened) weight from Segment,
-// over a small floor, maps it as if it were its own, by the paper's rule (its cage, the neighbour
-// its zone names, Eqn 3), and the results blend by those weights: the paper's rule deep inside a
-// part, continuous across a border. With `smooth` = 0 each vertex has its own part alone.
-struct Binding {
+// So within `border` of another part, that part maps the vertex too, as if it were its own, by the
+// paper's rule (its cage, the neighbour its zone names, Eqn 3), and the two results blend, half
+// and half at the border: the paper's rule deep inside a part, continuous across its borders.
+struct Binding : graph::Value {
+  static constexpr std::string_view kTypeName = "StWarpBinding";
   struct Influence {
     uint16_t part = 0;
     float weight = 1;            // the part's share of the vertex (Segment's weights, floored)
@@ -47,6 +50,16 @@ struct Binding {
   std::vector<shape::ShapeVector> source;
   std::vector<int> source_turn;        // 0 or 4: how far the source cage's t is from the anatomical frame
   std::vector<double> depth_centre;    // per part, the mean z of its vertices
+  // Per part, whether its depth is a girth that follows its breadth (an arm, the chest) or a
+  // length the front view does not show (a foot, deeper than broad), which depth = "follow"
+  // leaves alone.
+  std::vector<uint8_t> depth_is_girth;
+  std::vector<uint16_t> labels;        // Segment's, for the folds' repair
+  FoldTopology folds;
+
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(graph::Writer& out) const override;
+  static std::shared_ptr<const Binding> deserialize(graph::Reader& in);
 };
 
 // Throws std::runtime_error naming a part that has no source vector, or a zone naming a part the

@@ -1,5 +1,5 @@
 // scaffold — benchmarks. SPDX-License-Identifier: MIT
-// Segmentation by bone heat and the {s,t} warp on Collada/human.zae, subdivided to 4x and 16x its
+// Segmentation, the {s,t} warp and the lattice FFD on Collada/human.zae, subdivided to 4x and 16x its
 // triangles (each triangle split into four at its edge midpoints; the subdivision is not timed).
 // Reported: time per call on one core, and the process's peak resident memory after each case.
 #include <benchmark/benchmark.h>
@@ -9,45 +9,18 @@
 #include <sstream>
 
 #include "graph/atomic_file.h"
+#include "nodes/deform/lattice.h"
 #include "nodes/deform/st_warp.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/shape/fit.h"
+#include "tests/bench/bench_meshes.h"
 
 namespace {
 using namespace scaffold;
-
-// Midpoint subdivision: every triangle into four, shared edge midpoints shared.
-Mesh subdivide(const Mesh& m) {
-  Mesh out;
-  out.source = m.source;
-  out.positions = m.positions;
-  out.components = m.components;
-  std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
-  auto midpoint = [&](uint32_t a, uint32_t b) {
-    auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.emplace(key, static_cast<uint32_t>(out.positions.size()));
-    if (fresh) {
-      out.positions.push_back(0.5f * (m.positions[a] + m.positions[b]));
-      out.components.push_back(m.components.empty() ? 0 : m.components[a]);
-    }
-    return it->second;
-  };
-  for (const auto& t : m.triangles) {
-    const uint32_t ab = midpoint(t.x, t.y), bc = midpoint(t.y, t.z), ca = midpoint(t.z, t.x);
-    out.triangles.insert(out.triangles.end(), {{t.x, ab, ca}, {ab, t.y, bc}, {ca, bc, t.z}, {ab, bc, ca}});
-  }
-  compute_normals(out);
-  return out;
-}
-
-const Mesh& human(int level) {
-  static std::map<int, Mesh> cache;
-  if (!cache.count(level)) cache[level] = level == 0 ? *load_mesh("/usr/share/assimp/models/Collada/human.zae") : subdivide(human(level - 1));
-  return cache.at(level);
-}
+using bench::human;
 
 const anatomy::Anatomy& humanoid() {
   static const anatomy::Anatomy a = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
@@ -99,6 +72,8 @@ struct Warp {
   shape::ShapeVectors source, target;
   deform::Zones zones;
   deform::Binding binding;
+  deform::Lattices from, to;
+  deform::FfdBinding ffd;
 };
 const Warp& warp(int level) {
   static std::map<int, Warp> cache;
@@ -106,7 +81,7 @@ const Warp& warp(int level) {
   const Mesh& m = human(level);
   Warp w;
   std::vector<std::string> warnings;
-  w.parts = segment_by_heat(m, humanoid(), joints(), warnings);
+  w.parts = segment_by_heat(m, humanoid(), embed_skeleton(m, humanoid(), warnings), warnings);
   for (const auto& o : part_hulls(m, w.parts, 64).items) {
     shape::FitOptions opt;
     opt.direction = o.direction;
@@ -119,6 +94,9 @@ const Warp& warp(int level) {
   const std::string zp = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.zones";
   w.zones = deform::parse_zones(graph::read_file(zp), zp, names);
   w.binding = deform::bind_st_warp(m, w.parts, w.source, w.zones, {});
+  for (const auto& [name, v] : w.source.items) w.from.items.push_back(deform::build_lattice(name, v, 5, 5, 2, 0));
+  for (const auto& [name, v] : w.target.items) w.to.items.push_back(deform::build_lattice(name, v, 5, 5, 2, 0));
+  w.ffd = deform::bind_ffd(m, w.parts, w.from);
   return cache[level] = std::move(w);
 }
 
@@ -141,5 +119,26 @@ void BM_StWarpBind_Human(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
 }
 BENCHMARK(BM_StWarpBind_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// FFD per sketch edit: the target lattices change; each vertex's coordinates in the source
+// lattices (the Newton inversion) are reused.
+void BM_FfdApply_Human(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_ffd(m, w.parts, w.ffd, w.to));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+  state.counters["peak_MiB"] = peak_mib();
+}
+BENCHMARK(BM_FfdApply_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_FfdBind_Human(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  for (auto _ : state) benchmark::DoNotOptimize(deform::bind_ffd(m, w.parts, w.from));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_FfdBind_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

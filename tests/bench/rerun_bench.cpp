@@ -10,9 +10,15 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include "nodes/mesh/mesh_io.h"
+#include "tests/bench/bench_meshes.h"
 
 extern char** environ;
 
@@ -62,5 +68,56 @@ void BM_CachedRerun_HumanZae(benchmark::State& state) {
     if (spawn({SCAFFOLD_BIN, "run", w.graph, "--cache", w.cache}) != 0) state.SkipWithError("run failed");
 }
 BENCHMARK(BM_CachedRerun_HumanZae)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One sketch edit on the shape-based pipeline (graphs/stwarp.graph on a subdivided human.zae):
+// the head drawn wider, then back, alternately; everything else, the segmentation and the warp's
+// binding among it, comes from the cache. Measured per `scaffold run`, process start included.
+// Target: under 300 ms for a 100K-vertex mesh (issue: deformation).
+struct SketchEdit {
+  fs::path dir;
+  std::string graph, cache, svg_path, svg;
+  explicit SketchEdit(int level) : dir(fs::temp_directory_path() / ("scaffold-bench-edit-" + std::to_string(level))) {
+    fs::create_directories(dir / "sketches");
+    const std::string mesh = (dir / "human.glb").string();
+    std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(scaffold::bench::human(level), nullptr, mesh);
+    std::ifstream in(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/stwarp.graph");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string g = text.str();
+    g.replace(g.find("/usr/share/assimp/models/Collada/human.zae"), std::string("/usr/share/assimp/models/Collada/human.zae").size(), mesh);
+    graph = (dir / "stwarp.graph").string();
+    std::ofstream(graph) << g;
+    std::ifstream sin(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg");
+    std::stringstream st;
+    st << sin.rdbuf();
+    svg = st.str();
+    svg_path = (dir / "sketches/heavy.svg").string();
+    std::ofstream(svg_path) << svg;
+    cache = (dir / "cache").string();
+    spawn({SCAFFOLD_BIN, "run", graph, "--cache", cache});  // everything computed once
+  }
+  void edit(bool wide) {
+    std::string s = svg;
+    if (wide) s.replace(s.find("rx=\"22.00\""), 10, "rx=\"26.00\"");
+    std::ofstream(svg_path) << s;
+  }
+};
+
+void BM_SketchEditRerun_StWarp(benchmark::State& state) {
+  static std::map<int, std::unique_ptr<SketchEdit>> spaces;
+  const int level = static_cast<int>(state.range(0));
+  if (!spaces.count(level)) spaces[level] = std::make_unique<SketchEdit>(level);
+  SketchEdit& w = *spaces[level];
+  bool wide = true;
+  for (auto _ : state) {
+    state.PauseTiming();
+    w.edit(wide);
+    wide = !wide;
+    state.ResumeTiming();
+    if (spawn({SCAFFOLD_BIN, "run", w.graph, "--cache", w.cache}) != 0) state.SkipWithError("run failed");
+  }
+  state.counters["vertices"] = static_cast<double>(scaffold::bench::human(level).vertex_count());
+}
+BENCHMARK(BM_SketchEditRerun_StWarp)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
 
 }  // namespace

@@ -217,7 +217,7 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   for (const char* cached : {"parts: cached", "hulls: cached", "source: cached", "zones: cached"})
     EXPECT_NE(edited.err.find(cached), std::string::npos) << cached << "\n" << edited.err;
   EXPECT_NE(edited.err.find("sketch: file path content changed"), std::string::npos) << edited.err;
-  EXPECT_NE(edited.err.find("warped: input target changed"), std::string::npos) << edited.err;
+  EXPECT_NE(edited.err.find("warped: input target changed; binding cached"), std::string::npos) << edited.err;
 }
 
 TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {

@@ -55,17 +55,17 @@ TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
   const Rig& r = bcn();
   for (double feather : {0.0, 0.1})
     for (bool follow : {true, false})
-      for (double smooth : {0.0, 0.5, 1.0}) {
-        WarpOptions opt{follow, feather, smooth};
+      for (double border : {0.0, 0.03}) {
+        WarpOptions opt{follow, feather, border};
         const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
-        EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6) << feather << follow << smooth;
+        EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6) << feather << follow << border;
       }
 }
 
 TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
   const Rig& r = bcn();
-  for (double smooth : {0.0, 1.0}) {
-  WarpOptions opt{false, 0.1, smooth};
+  for (double border : {0.0, 0.03}) {
+  WarpOptions opt{false, 0.1, border};
   const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
   shape::ShapeVectors moved = r.source, scaled = r.source;
   const glm::dvec2 shift{0.3, -0.2};
@@ -143,17 +143,17 @@ TEST(StWarp, FeatheredZoneBordersAreContinuous) {
   EXPECT_GT(hard, 4 * smooth) << "hard " << hard << " feathered " << smooth;
 }
 
-TEST(StWarp, SmoothBlendsTheWarpAcrossPartBorders) {
-  // Parts drawn at different sizes pull the two sides of every border apart; blending by
-  // Segment's weights (smooth = 1) closes the gap the paper's rule leaves.
+TEST(StWarp, ABorderBandBlendsTheWarpAcrossPartBorders) {
+  // Parts drawn at different sizes pull the two sides of every border apart; blending the two
+  // parts' warps over a band at the border closes the gap the paper's rule leaves.
   const Rig& r = bcn();
   shape::ShapeVectors target = r.source;
   for (size_t i = 0; i < target.items.size(); ++i) {
     const double k = i % 2 ? 1.4 : 0.8;
     target.items[i].vector.width *= k, target.items[i].vector.height *= k;
   }
-  auto border_gap = [&](double smooth) {
-    WarpOptions opt{false, 0.1, smooth};
+  auto border_gap = [&](double border) {
+    WarpOptions opt{false, 0.1, border, false};
     const auto out = apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
     double gap = 0;
     int edges = 0;
@@ -166,8 +166,37 @@ TEST(StWarp, SmoothBlendsTheWarpAcrossPartBorders) {
         }
     return gap / edges;
   };
-  const double paper = border_gap(0), smooth = border_gap(1);
-  EXPECT_LT(smooth, 0.6 * paper) << "paper's rule " << paper << ", smooth " << smooth;  // measured 0.53 of it
+  const double paper = border_gap(0), banded = border_gap(0.05);
+  EXPECT_LT(banded, 0.6 * paper) << "paper's rule " << paper << ", with a band " << banded;
+}
+
+TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
+  // Neighbouring parts drawn far apart in size fold the surface between them.
+  const Rig& r = bcn();
+  shape::ShapeVectors target = r.source;
+  for (size_t i = 0; i < target.items.size(); ++i) {
+    const double k = i % 2 ? 1.6 : 0.6;
+    target.items[i].vector.width *= k, target.items[i].vector.height *= k;
+  }
+  auto warp = [&](bool unfold) {
+    WarpOptions opt{true, 0.1, 0, unfold};
+    return apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
+  };
+  const auto folded = warp(false), relaxed = warp(true);
+  auto count = [&](const std::vector<glm::vec3>& p) {
+    const auto turn = part_turns(*r.mesh, p, r.parts.labels, r.parts.names.size());
+    size_t n = 0;
+    for (const auto& t : r.mesh->triangles) n += flipped(*r.mesh, p, t, turn[r.parts.labels[t.x]]);
+    return n;
+  };
+  const size_t before = count(folded), after = count(relaxed);
+  ASSERT_GT(before, 20u);
+  EXPECT_LT(after, before / 3) << before << " -> " << after;
+  // Only vertices near a fold moved.
+  size_t moved = 0;
+  for (size_t v = 0; v < folded.size(); ++v) moved += glm::length(folded[v] - relaxed[v]) > 1e-6f;
+  EXPECT_LT(moved, folded.size() / 4) << moved << " of " << folded.size();
+  EXPECT_GT(moved, 0u);
 }
 
 TEST(Zones, LookupWrapsThroughZero) {

@@ -1,0 +1,181 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+#include "nodes/deform/folds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace scaffold::deform {
+
+std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
+                               size_t P) {
+  std::vector<glm::dvec3> c0(P, glm::dvec3(0)), c1(P, glm::dvec3(0));
+  std::vector<size_t> n(P, 0);
+  for (size_t v = 0; v < original.vertex_count(); ++v)
+    c0[labels[v]] += glm::dvec3(original.positions[v]), c1[labels[v]] += glm::dvec3(deformed[v]), ++n[labels[v]];
+  for (size_t p = 0; p < P; ++p)
+    if (n[p]) c0[p] /= double(n[p]), c1[p] /= double(n[p]);
+  std::vector<double> dot(P, 0), cross(P, 0), turn(P, 0);
+  for (size_t v = 0; v < original.vertex_count(); ++v) {
+    const int p = labels[v];
+    const glm::dvec2 a = glm::dvec2(original.positions[v]) - glm::dvec2(c0[p]), b = glm::dvec2(deformed[v]) - glm::dvec2(c1[p]);
+    dot[p] += a.x * b.x + a.y * b.y;
+    cross[p] += a.x * b.y - a.y * b.x;
+  }
+  for (size_t p = 0; p < P; ++p) turn[p] = std::atan2(cross[p], dot[p]);
+  return turn;
+}
+
+bool flipped(const Mesh& original, const std::vector<glm::vec3>& deformed, const glm::uvec3& t, double turn) {
+  const glm::dvec3 a0 = original.positions[t.x], b0 = original.positions[t.y], c0 = original.positions[t.z];
+  const glm::dvec3 a1 = deformed[t.x], b1 = deformed[t.y], c1 = deformed[t.z];
+  glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0);
+  const glm::dvec3 n1 = glm::cross(b1 - a1, c1 - a1);
+  n0 = {std::cos(turn) * n0.x - std::sin(turn) * n0.y, std::sin(turn) * n0.x + std::cos(turn) * n0.y, n0.z};
+  return glm::dot(n0, n0) > 0 && glm::dot(n0, n1) < 0;
+}
+
+FoldTopology fold_topology(const Mesh& mesh) {
+  FoldTopology f;
+  struct Key {
+    float x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return std::hash<float>()(k.x) * 73856093 ^ std::hash<float>()(k.y) * 19349663 ^ std::hash<float>()(k.z) * 83492791;
+    }
+  };
+  std::unordered_map<Key, int, KeyHash> at;
+  f.weld.resize(mesh.vertex_count());
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const glm::vec3& p = mesh.positions[v];
+    auto [it, fresh] = at.emplace(Key{p.x, p.y, p.z}, static_cast<int>(f.vertex_of.size()));
+    if (fresh) f.vertex_of.push_back(static_cast<int>(v));
+    f.weld[v] = it->second;
+  }
+  const size_t W = f.vertex_of.size();
+  f.triangles = mesh.triangles;
+  f.at_first.assign(W + 1, 0);
+  for (int w : f.weld) ++f.at_first[w + 1];
+  std::partial_sum(f.at_first.begin(), f.at_first.end(), f.at_first.begin());
+  f.at.resize(mesh.vertex_count());
+  {
+    std::vector<uint32_t> fill(f.at_first.begin(), f.at_first.end() - 1);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) f.at[fill[f.weld[v]]++] = static_cast<uint32_t>(v);
+  }
+  // Triangles on each welded vertex, and neighbours (compressed rows).
+  f.tri_first.assign(W + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (uint32_t v : {t.x, t.y, t.z}) ++f.tri_first[f.weld[v] + 1];
+  std::partial_sum(f.tri_first.begin(), f.tri_first.end(), f.tri_first.begin());
+  f.tri_of.resize(f.tri_first[W]);
+  std::vector<uint32_t> fill(f.tri_first.begin(), f.tri_first.end() - 1);
+  for (size_t i = 0; i < mesh.triangles.size(); ++i)
+    for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) f.tri_of[fill[f.weld[v]]++] = static_cast<uint32_t>(i);
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (const auto& t : mesh.triangles) {
+    const uint32_t a = f.weld[t.x], b = f.weld[t.y], c = f.weld[t.z];
+    for (auto [u, v] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+      if (u != v) edges.emplace_back(u, v), edges.emplace_back(v, u);
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  f.nb_first.assign(W + 1, 0);
+  for (const auto& e : edges) ++f.nb_first[e.first + 1];
+  std::partial_sum(f.nb_first.begin(), f.nb_first.end(), f.nb_first.begin());
+  f.nb.reserve(edges.size());
+  for (const auto& e : edges) f.nb.push_back(e.second);
+  return f;
+}
+
+size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+                   std::vector<glm::vec3>& deformed, int rounds) {
+  const std::vector<double> turn = part_turns(original, deformed, labels, part_count);
+  std::vector<double> cs(part_count), sn(part_count);
+  for (size_t p = 0; p < part_count; ++p) cs[p] = std::cos(turn[p]), sn[p] = std::sin(turn[p]);
+  auto is_flipped = [&](uint32_t i) {
+    const glm::uvec3& t = f.triangles[i];
+    const int p = labels[t.x];
+    const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
+    const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
+    const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
+    const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
+    return rx * n1.x + ry * n1.y + double(n0.z) * n1.z < 0;
+  };
+  std::vector<uint32_t> folds;
+  for (uint32_t i = 0; i < f.triangles.size(); ++i)
+    if (is_flipped(i)) folds.push_back(i);
+  const size_t before = folds.size();
+  if (folds.empty()) return 0;
+  // A persisting fold draws in one more ring of neighbours every 10 rounds, up to 2: wider, and
+  // the smoothing starts to move the parts' outlines (measured on the four sketches).
+  constexpr int kGrow = 10, kMaxReach = 2;
+  const std::vector<glm::vec3> warped = deformed;
+  const size_t W = f.vertex_of.size();
+  std::vector<glm::dvec3> d(W);
+  for (size_t w = 0; w < W; ++w) d[w] = glm::dvec3(deformed[f.vertex_of[w]]) - glm::dvec3(original.positions[f.vertex_of[w]]);
+  // What the warp left where it was (a part whose target is its source) stays there.
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  const double still = 1e-6 * glm::length(hi - lo);
+  std::vector<bool> pinned(W);
+  for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
+  // How far around each persisting fold the smoothing reaches, growing every few rounds.
+  std::vector<int> reach(f.triangles.size(), 0);
+  std::vector<uint32_t> region, stamp(W, 0), seen(f.triangles.size(), 0);
+  uint32_t round_id = 0;
+  for (int round = 0; round < rounds && !folds.empty(); ++round) {
+    ++round_id;
+    region.clear();
+    for (uint32_t i : folds) {
+      if (round % kGrow == kGrow - 1 && reach[i] < kMaxReach) ++reach[i];
+      // The fold's vertices, and `reach` rings around them.
+      std::vector<uint32_t> frontier;
+      for (uint32_t v : {f.triangles[i].x, f.triangles[i].y, f.triangles[i].z})
+        if (stamp[f.weld[v]] != round_id) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]), frontier.push_back(f.weld[v]);
+      for (int r = 0; r < reach[i]; ++r) {
+        std::vector<uint32_t> next;
+        for (uint32_t w : frontier)
+          for (uint32_t k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
+            if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next.push_back(f.nb[k]);
+        frontier.swap(next);
+      }
+    }
+    region.erase(std::remove_if(region.begin(), region.end(), [&](uint32_t w) { return pinned[w]; }), region.end());
+    std::vector<glm::dvec3> updated(region.size());
+    for (size_t k = 0; k < region.size(); ++k) {
+      const uint32_t w = region[k];
+      glm::dvec3 mean(0);
+      for (uint32_t j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += d[f.nb[j]];
+      const uint32_t n = f.nb_first[w + 1] - f.nb_first[w];
+      updated[k] = n ? 0.5 * d[w] + 0.5 * mean / double(n) : d[w];
+    }
+    // Write the region back to every mesh vertex at it, and look again at the triangles on it.
+    for (size_t k = 0; k < region.size(); ++k) {
+      d[region[k]] = updated[k];
+      for (uint32_t j = f.at_first[region[k]]; j < f.at_first[region[k] + 1]; ++j)
+        deformed[f.at[j]] = glm::vec3(glm::dvec3(original.positions[f.at[j]]) + updated[k]);
+    }
+    std::vector<uint32_t> next;
+    auto recheck = [&](uint32_t i) {
+      if (seen[i] == round_id) return;
+      seen[i] = round_id;
+      if (is_flipped(i)) next.push_back(i);
+    };
+    for (uint32_t w : region)
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
+    for (uint32_t i : folds) recheck(i);
+    folds.swap(next);
+  }
+  // A repair that made things worse (a fold spread by smoothing a limb that turns a long way) is
+  // undone.
+  if (folds.size() > before) {
+    deformed = warped;
+    return before;
+  }
+  return folds.size();
+}
+
+}  // namespace scaffold::deform
