@@ -17,12 +17,18 @@ namespace scaffold::graph {
 namespace fs = std::filesystem;
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
-  return ss.str();
+  // One read of the whole file into a buffer of its size (a stream copy grows and copies it
+  // several times, which for a cache entry of a big mesh cost more than decompressing it).
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw std::runtime_error(path + ": read failed");
+  std::string bytes(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) throw std::runtime_error(path + ": read failed");
+  // A file that grew meanwhile: take the rest too.
+  for (char buf[65536]; in.read(buf, sizeof buf) || in.gcount() > 0;) bytes.append(buf, static_cast<size_t>(in.gcount()));
+  return bytes;
 }
 
 static bool same_content(const std::string& path, const std::string& bytes) {

@@ -56,7 +56,6 @@ FoldTopology fold_topology(const Mesh& mesh) {
     f.weld[v] = it->second;
   }
   const size_t W = f.vertex_of.size();
-  f.triangles = mesh.triangles;
   f.at_first.assign(W + 1, 0);
   for (int w : f.weld) ++f.at_first[w + 1];
   std::partial_sum(f.at_first.begin(), f.at_first.end(), f.at_first.begin());
@@ -96,7 +95,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   std::vector<double> cs(part_count), sn(part_count);
   for (size_t p = 0; p < part_count; ++p) cs[p] = std::cos(turn[p]), sn[p] = std::sin(turn[p]);
   auto is_flipped = [&](uint32_t i) {
-    const glm::uvec3& t = f.triangles[i];
+    const glm::uvec3& t = original.triangles[i];
     const int p = labels[t.x];
     const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
     const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
@@ -105,7 +104,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     return rx * n1.x + ry * n1.y + double(n0.z) * n1.z < 0;
   };
   std::vector<uint32_t> folds;
-  for (uint32_t i = 0; i < f.triangles.size(); ++i)
+  for (uint32_t i = 0; i < original.triangles.size(); ++i)
     if (is_flipped(i)) folds.push_back(i);
   const size_t before = folds.size();
   if (folds.empty()) return 0;
@@ -123,8 +122,8 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   std::vector<bool> pinned(W);
   for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
   // How far around each persisting fold the smoothing reaches, growing every few rounds.
-  std::vector<int> reach(f.triangles.size(), 0);
-  std::vector<uint32_t> region, stamp(W, 0), seen(f.triangles.size(), 0);
+  std::vector<int> reach(original.triangles.size(), 0);
+  std::vector<uint32_t> region, stamp(W, 0), seen(original.triangles.size(), 0);
   uint32_t round_id = 0;
   for (int round = 0; round < rounds && !folds.empty(); ++round) {
     ++round_id;
@@ -133,7 +132,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       if (round % kGrow == kGrow - 1 && reach[i] < kMaxReach) ++reach[i];
       // The fold's vertices, and `reach` rings around them.
       std::vector<uint32_t> frontier;
-      for (uint32_t v : {f.triangles[i].x, f.triangles[i].y, f.triangles[i].z})
+      for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
         if (stamp[f.weld[v]] != round_id) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]), frontier.push_back(f.weld[v]);
       for (int r = 0; r < reach[i]; ++r) {
         std::vector<uint32_t> next;

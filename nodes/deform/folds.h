@@ -20,13 +20,12 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
 bool flipped(const Mesh& original, const std::vector<glm::vec3>& deformed, const glm::uvec3& t, double turn);
 
 // What repairing folds needs of a mesh, computed once with a warp's binding: vertices at one
-// position welded (so that a seam cannot open), the welded triangles, and each welded vertex's
-// triangles and neighbours.
+// position welded (so that a seam cannot open), and each welded vertex's triangles (the mesh's)
+// and neighbours.
 struct FoldTopology {
   std::vector<int> weld;          // per mesh vertex, its welded vertex
   std::vector<int> vertex_of;     // per welded vertex, one mesh vertex at it
   std::vector<uint32_t> at_first, at;           // welded vertex -> every mesh vertex at it
-  std::vector<glm::uvec3> triangles;            // the mesh's, in mesh vertices (for `flipped`)
   std::vector<uint32_t> tri_first, tri_of;      // welded vertex -> the triangles on it
   std::vector<uint32_t> nb_first, nb;           // welded vertex -> its welded neighbours
 };

@@ -93,7 +93,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(depth_centre);
   w.vec(depth_is_girth);
   w.vec(labels);
-  w.vec(folds.weld), w.vec(folds.vertex_of), w.vec(folds.at_first), w.vec(folds.at), w.vec(folds.triangles);
+  w.vec(folds.weld), w.vec(folds.vertex_of), w.vec(folds.at_first), w.vec(folds.at);
   w.vec(folds.tri_first), w.vec(folds.tri_of), w.vec(folds.nb_first), w.vec(folds.nb);
 }
 
@@ -108,7 +108,6 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->depth_is_girth = r.vec<uint8_t>();
   b->labels = r.vec<uint16_t>();
   b->folds.weld = r.vec<int>(), b->folds.vertex_of = r.vec<int>(), b->folds.at_first = r.vec<uint32_t>(), b->folds.at = r.vec<uint32_t>();
-  b->folds.triangles = r.vec<glm::uvec3>();
   b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<uint32_t>(), b->folds.nb = r.vec<uint32_t>();
   return b;
 }
@@ -267,7 +266,9 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     }
     out[v] = glm::vec3(sum);
   }
-  if (opt.unfold && b.folds.weld.size() == mesh.vertex_count()) relax_folds(mesh, b.labels, P, b.folds, out);
+  if (opt.unfold && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
+      b.folds.tri_of.size() == 3 * mesh.triangles.size())
+    relax_folds(mesh, b.labels, P, b.folds, out);
   return out;
 }
 
