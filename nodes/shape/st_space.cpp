@@ -9,7 +9,7 @@ namespace {
 double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 }  // namespace
 
-Cage::Cage(const ShapeVector& v) : v_(v), o_(blend(v.weights)) {
+Cage::Cage(const ShapeVector& v) : v_(v), o_(blend(v.weights)), cos_(std::cos(v.rotation)), sin_(std::sin(v.rotation)) {
   for (int k = 0; k < 360; ++k) {
     const double a = k * M_PI / 180;
     const Vec2 d{std::sin(a), std::cos(a)};
@@ -59,7 +59,8 @@ double Cage::hit(int j, Vec2 d) const {
 }
 
 St Cage::to_st(Vec2 world) const {
-  const Vec2 u = v_.to_unit(world);
+  const Vec2 w = world - v_.center;  // v_.to_unit, with the rotation's cosine and sine kept
+  const Vec2 u{(cos_ * w.x + sin_ * w.y) / v_.width, (-sin_ * w.x + cos_ * w.y) / v_.height};
   const double len = glm::length(u);
   if (len < 1e-300) return {0, 0};
   const Vec2 d = u / len;
@@ -81,6 +82,11 @@ St Cage::to_st(Vec2 world) const {
   return {len / table_r_[k], table_t_[k]};
 }
 
-Vec2 Cage::from_st(St st) const { return v_.to_world(st.s * point_at(o_, st.t)); }
+Vec2 Cage::from_st(St st) const {
+  // v_.to_world, with the rotation's cosine and sine computed once per cage.
+  const Vec2 u = st.s * point_at(o_, st.t);
+  const Vec2 l{u.x * v_.width, u.y * v_.height};
+  return v_.center + Vec2{cos_ * l.x - sin_ * l.y, sin_ * l.x + cos_ * l.y};
+}
 
 }  // namespace scaffold::shape

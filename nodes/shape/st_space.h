@@ -31,6 +31,7 @@ class Cage {
   double hit(int j, Vec2 d) const;
   ShapeVector v_;
   Outline8 o_;
+  double cos_ = 1, sin_ = 0;  // of the vector's rotation, once: from_st runs per vertex per edit
   // The paper's cache: t and the centre-to-boundary distance r at each whole degree, measured in
   // the unit frame clockwise from the axis.
   std::array<float, 360> table_t_{}, table_r_{};
