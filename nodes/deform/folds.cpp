@@ -1,10 +1,11 @@
 // scaffold — deformation library. SPDX-License-Identifier: MIT
 #include "nodes/deform/folds.h"
 
+#include "nodes/mesh/surface.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <unordered_map>
 
 namespace scaffold::deform {
 
@@ -38,54 +39,31 @@ bool flipped(const Mesh& original, const std::vector<glm::vec3>& deformed, const
 
 FoldTopology fold_topology(const Mesh& mesh) {
   FoldTopology f;
-  struct Key {
-    float x, y, z;
-    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  // The welded surface segmentation works on: its vertices and edges are the repair's.
+  const Surface s = make_surface(mesh);
+  const size_t W = s.pos.size();
+  f.weld = s.weld;
+  f.vertex_of.assign(W, -1);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (f.vertex_of[f.weld[v]] < 0) f.vertex_of[f.weld[v]] = static_cast<int>(v);
+  f.nb_first.assign(s.first.begin(), s.first.end());
+  f.nb.assign(s.adj.begin(), s.adj.end());
+  auto rows = [&](std::vector<uint32_t>& first, std::vector<uint32_t>& items, size_t count, auto&& each) {
+    first.assign(W + 1, 0);
+    each([&](uint32_t w, uint32_t) { ++first[w + 1]; });
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    items.resize(count);
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+    each([&](uint32_t w, uint32_t item) { items[fill[w]++] = item; });
   };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      return std::hash<float>()(k.x) * 73856093 ^ std::hash<float>()(k.y) * 19349663 ^ std::hash<float>()(k.z) * 83492791;
-    }
-  };
-  std::unordered_map<Key, int, KeyHash> at;
-  f.weld.resize(mesh.vertex_count());
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-    const glm::vec3& p = mesh.positions[v];
-    auto [it, fresh] = at.emplace(Key{p.x, p.y, p.z}, static_cast<int>(f.vertex_of.size()));
-    if (fresh) f.vertex_of.push_back(static_cast<int>(v));
-    f.weld[v] = it->second;
-  }
-  const size_t W = f.vertex_of.size();
-  f.at_first.assign(W + 1, 0);
-  for (int w : f.weld) ++f.at_first[w + 1];
-  std::partial_sum(f.at_first.begin(), f.at_first.end(), f.at_first.begin());
-  f.at.resize(mesh.vertex_count());
-  {
-    std::vector<uint32_t> fill(f.at_first.begin(), f.at_first.end() - 1);
-    for (size_t v = 0; v < mesh.vertex_count(); ++v) f.at[fill[f.weld[v]]++] = static_cast<uint32_t>(v);
-  }
-  // Triangles on each welded vertex, and neighbours (compressed rows).
-  f.tri_first.assign(W + 1, 0);
-  for (const auto& t : mesh.triangles)
-    for (uint32_t v : {t.x, t.y, t.z}) ++f.tri_first[f.weld[v] + 1];
-  std::partial_sum(f.tri_first.begin(), f.tri_first.end(), f.tri_first.begin());
-  f.tri_of.resize(f.tri_first[W]);
-  std::vector<uint32_t> fill(f.tri_first.begin(), f.tri_first.end() - 1);
-  for (size_t i = 0; i < mesh.triangles.size(); ++i)
-    for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) f.tri_of[fill[f.weld[v]]++] = static_cast<uint32_t>(i);
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  for (const auto& t : mesh.triangles) {
-    const uint32_t a = f.weld[t.x], b = f.weld[t.y], c = f.weld[t.z];
-    for (auto [u, v] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
-      if (u != v) edges.emplace_back(u, v), edges.emplace_back(v, u);
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  f.nb_first.assign(W + 1, 0);
-  for (const auto& e : edges) ++f.nb_first[e.first + 1];
-  std::partial_sum(f.nb_first.begin(), f.nb_first.end(), f.nb_first.begin());
-  f.nb.reserve(edges.size());
-  for (const auto& e : edges) f.nb.push_back(e.second);
+  // Every mesh vertex at each welded one, and the triangles on it.
+  rows(f.at_first, f.at, mesh.vertex_count(), [&](auto&& put) {
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) put(f.weld[v], static_cast<uint32_t>(v));
+  });
+  rows(f.tri_first, f.tri_of, 3 * mesh.triangles.size(), [&](auto&& put) {
+    for (size_t i = 0; i < mesh.triangles.size(); ++i)
+      for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) put(f.weld[v], static_cast<uint32_t>(i));
+  });
   return f;
 }
 
@@ -137,7 +115,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       for (int r = 0; r < reach[i]; ++r) {
         std::vector<uint32_t> next;
         for (uint32_t w : frontier)
-          for (uint32_t k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
+          for (int k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
             if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next.push_back(f.nb[k]);
         frontier.swap(next);
       }
@@ -147,8 +125,8 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     for (size_t k = 0; k < region.size(); ++k) {
       const uint32_t w = region[k];
       glm::dvec3 mean(0);
-      for (uint32_t j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += d[f.nb[j]];
-      const uint32_t n = f.nb_first[w + 1] - f.nb_first[w];
+      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += d[f.nb[j]];
+      const int n = f.nb_first[w + 1] - f.nb_first[w];
       updated[k] = n ? 0.5 * d[w] + 0.5 * mean / double(n) : d[w];
     }
     // Write the region back to every mesh vertex at it, and look again at the triangles on it.

@@ -27,7 +27,7 @@ struct FoldTopology {
   std::vector<int> vertex_of;     // per welded vertex, one mesh vertex at it
   std::vector<uint32_t> at_first, at;           // welded vertex -> every mesh vertex at it
   std::vector<uint32_t> tri_first, tri_of;      // welded vertex -> the triangles on it
-  std::vector<uint32_t> nb_first, nb;           // welded vertex -> its welded neighbours
+  std::vector<int> nb_first, nb;                // welded vertex -> its welded neighbours
 };
 FoldTopology fold_topology(const Mesh& mesh);
 

@@ -13,7 +13,8 @@ namespace scaffold::deform {
 namespace {
 const bool kRegistered = graph::register_value_type_of<Lattices>("FFD lattices, one per part");
 
-// Bernstein basis of degree n and its derivative at t, by the recurrences (no factorials, no pow).
+// Bernstein basis of degree n at t, and its derivative if `db` is given, by the recurrences (no
+// factorials, no pow).
 void bernstein(int n, double t, double* b, double* db) {
   double lower[64];  // degree n - 1
   b[0] = 1;
@@ -28,6 +29,7 @@ void bernstein(int n, double t, double* b, double* db) {
     }
     b[k] = prev * t;
   }
+  if (!db) return;
   if (n == 0) {
     db[0] = 0;
     return;
@@ -119,22 +121,10 @@ Lattice build_lattice(const std::string& part, const shape::ShapeVector& v, int 
 }
 
 glm::dvec2 evaluate_net(const Lattice& l, double u, double v) {
-  // The per-edit path: no derivatives, the basis by de Casteljau's recurrence.
+  // The per-edit path: no derivatives.
   double bu[64], bv[64];
-  auto basis = [](int n, double t, double* b) {
-    b[0] = 1;
-    for (int k = 1; k <= n; ++k) {
-      double prev = 0;
-      for (int i = 0; i < k; ++i) {
-        const double cur = b[i];
-        b[i] = prev * t + cur * (1 - t);
-        prev = cur;
-      }
-      b[k] = prev * t;
-    }
-  };
-  basis(l.nx - 1, u, bu);
-  basis(l.ny - 1, v, bv);
+  bernstein(l.nx - 1, u, bu, nullptr);
+  bernstein(l.ny - 1, v, bv, nullptr);
   glm::dvec2 p(0);
   for (int j = 0; j < l.ny; ++j) {
     glm::dvec2 row(0);

@@ -108,7 +108,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->depth_is_girth = r.vec<uint8_t>();
   b->labels = r.vec<uint16_t>();
   b->folds.weld = r.vec<int>(), b->folds.vertex_of = r.vec<int>(), b->folds.at_first = r.vec<uint32_t>(), b->folds.at = r.vec<uint32_t>();
-  b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<uint32_t>(), b->folds.nb = r.vec<uint32_t>();
+  b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<int>(), b->folds.nb = r.vec<int>();
   return b;
 }
 

@@ -157,27 +157,10 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
   // rest of the piece, or the deformers would tear them from it. Unburied ones stay (a separate
   // head whose neck shows).
   {
-    std::vector<int> piece(N, -1);
-    std::vector<std::vector<int>> members;
-    std::vector<std::vector<int>> tris_of(N);
-    for (const auto& t : surface.triangles) tris_of[t.x].push_back(t.y), tris_of[t.x].push_back(t.z), tris_of[t.y].push_back(t.x), tris_of[t.y].push_back(t.z), tris_of[t.z].push_back(t.x), tris_of[t.z].push_back(t.y);
-    for (size_t v = 0; v < N; ++v) {
-      if (piece[v] >= 0 || tris_of[v].empty()) continue;
-      const int c = static_cast<int>(members.size());
-      members.emplace_back();
-      std::vector<int> stack{static_cast<int>(v)};
-      piece[v] = c;
-      while (!stack.empty()) {
-        const int u = stack.back();
-        stack.pop_back();
-        members[c].push_back(u);
-        for (int w : tris_of[u])
-          if (piece[w] < 0) piece[w] = c, stack.push_back(w);
-      }
-    }
-    std::vector<double> piece_area(members.size(), 0);
-    for (const auto& t : surface.triangles) piece_area[piece[t.x]] += glm::length(glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]));
-    const size_t body = members.empty() ? 0 : std::max_element(piece_area.begin(), piece_area.end()) - piece_area.begin();
+    const Pieces pieces = find_pieces(surface);
+    const std::vector<int>& piece = pieces.of;
+    const std::vector<std::vector<int>>& members = pieces.members;
+    const size_t body = pieces.largest();
     std::vector<std::vector<size_t>> verts_of(members.size());
     for (size_t v = 0; v < V; ++v)
       if (piece[weld[v]] >= 0) verts_of[piece[weld[v]]].push_back(v);

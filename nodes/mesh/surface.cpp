@@ -77,29 +77,34 @@ Surface make_surface(const Mesh& mesh) {
   return s;
 }
 
-size_t bridge_components(Surface& s) {
+Pieces find_pieces(const Surface& s) {
+  Pieces p;
   const size_t N = s.pos.size();
-  std::vector<int> comp(N, -1);
-  std::vector<std::vector<int>> members;
+  p.of.assign(N, -1);
   for (size_t v = 0; v < N; ++v) {
-    if (comp[v] >= 0) continue;
-    const int c = static_cast<int>(members.size());
-    members.emplace_back();
+    if (p.of[v] >= 0 || s.first[v + 1] == s.first[v]) continue;
+    const int c = static_cast<int>(p.members.size());
+    p.members.emplace_back();
     std::vector<int> stack{static_cast<int>(v)};
-    comp[v] = c;
+    p.of[v] = c;
     while (!stack.empty()) {
       const int u = stack.back();
       stack.pop_back();
-      members[c].push_back(u);
+      p.members[c].push_back(u);
       for (int k = s.first[u]; k < s.first[u + 1]; ++k)
-        if (comp[s.adj[k]] < 0) comp[s.adj[k]] = c, stack.push_back(s.adj[k]);
+        if (p.of[s.adj[k]] < 0) p.of[s.adj[k]] = c, stack.push_back(s.adj[k]);
     }
   }
-  // Vertices on no triangle are no piece of the surface.
-  members.erase(std::remove_if(members.begin(), members.end(), [&](const auto& m) { return s.first[m[0] + 1] == s.first[m[0]]; }), members.end());
-  for (auto& c : comp) c = -1;
-  for (size_t c = 0; c < members.size(); ++c)
-    for (int v : members[c]) comp[v] = static_cast<int>(c);
+  p.area.assign(p.members.size(), 0);
+  for (const auto& t : s.triangles) p.area[p.of[t.x]] += glm::length(glm::cross(s.pos[t.y] - s.pos[t.x], s.pos[t.z] - s.pos[t.x]));
+  return p;
+}
+
+size_t Pieces::largest() const { return area.empty() ? 0 : std::max_element(area.begin(), area.end()) - area.begin(); }
+
+size_t bridge_components(Surface& s) {
+  const Pieces pieces = find_pieces(s);
+  const std::vector<std::vector<int>>& members = pieces.members;
   if (members.size() < 2) return 0;
   // Pieces join like a spanning tree grown from the one with the most surface (the body, not the
   // piece with the most vertices: a spider's eight legs, or a densely modelled hand): each step
@@ -108,8 +113,6 @@ size_t bridge_components(Surface& s) {
   // is then refined against every vertex of the piece it joins. With more than a thousand pieces
   // (hair cards) each joins the largest directly, which keeps the cost linear.
   const size_t P = members.size();
-  std::vector<double> area(P, 0);
-  for (const auto& t : s.triangles) area[comp[t.x]] += glm::length(glm::cross(s.pos[t.y] - s.pos[t.x], s.pos[t.z] - s.pos[t.x]));
   std::vector<std::vector<int>> sample(P);
   const size_t samples = P > 1000 ? 1 : std::clamp<size_t>(4096 / P, 4, 64);
   for (size_t c = 0; c < P; ++c) {
@@ -126,7 +129,7 @@ size_t bridge_components(Surface& s) {
     return best;
   };
   std::vector<std::pair<int, int>> edges = edge_list(s);
-  const size_t seed = std::max_element(area.begin(), area.end()) - area.begin();
+  const size_t seed = pieces.largest();
   if (P > 1000) {
     for (size_t c = 0; c < P; ++c)
       if (c != seed) edges.push_back(closest(sample[c], members[seed]).second);

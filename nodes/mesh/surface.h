@@ -27,6 +27,16 @@ struct Surface {
 
 Surface make_surface(const Mesh& mesh);
 
+// The surface's connected pieces over its edges (vertices on no triangle belong to none): per
+// welded vertex its piece, -1 for none, and each piece's vertices and area.
+struct Pieces {
+  std::vector<int> of;
+  std::vector<std::vector<int>> members;
+  std::vector<double> area;
+  size_t largest() const;  // by area: the body, not the piece with the most vertices
+};
+Pieces find_pieces(const Surface& s);
+
 // Connects every connected piece of the edge graph (eyes, teeth, a separate head) to the largest
 // one by an edge between their closest vertices, so that geodesic distances reach everywhere.
 // Returns how many pieces were joined.

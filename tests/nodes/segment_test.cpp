@@ -24,6 +24,23 @@ namespace {
 
 const std::string kAnatomy = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy";
 
+// human.zae as artists' meshes often are: 40 triangles cut out of the chest (a hole), and 200
+// vertices duplicated along a would-be UV seam, some triangles re-pointed at the copies. The
+// original vertices keep their indices.
+Mesh with_hole_and_seams(const Mesh& mesh) {
+  Mesh rough = mesh;
+  rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);
+  const size_t n = rough.positions.size();
+  for (size_t v = 0; v < 200; ++v) {
+    rough.positions.push_back(rough.positions[rough.triangles[v].x]);
+    rough.normals.push_back(rough.normals[rough.triangles[v].x]);
+    rough.uvs.push_back(rough.uvs[rough.triangles[v].x]);
+    rough.components.push_back(rough.components[rough.triangles[v].x]);
+    rough.triangles[v].x = static_cast<uint32_t>(n + v);
+  }
+  return rough;
+}
+
 TEST(BonePatterns, MapTheRigsArtistsHave) {
   const anatomy::Anatomy a = anatomy::load_anatomy(kAnatomy);
   auto part = [&](const std::string& bone) {
@@ -253,16 +270,8 @@ TEST(Heat, WorksOnTheMeshesArtistsHave) {
     if (comp_size[mesh->components[v]] < 1000) {
       ASSERT_EQ(ref.names[ref.labels[v]], "head");
     }
-  Mesh rough = *mesh;
-  rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);  // a hole
-  const size_t n = rough.positions.size();
-  for (size_t v = 0; v < 200; ++v) {  // duplicated seam vertices, re-pointing some triangles at them
-    rough.positions.push_back(rough.positions[rough.triangles[v].x]);
-    rough.normals.push_back(rough.normals[rough.triangles[v].x]);
-    rough.uvs.push_back(rough.uvs[rough.triangles[v].x]);
-    rough.components.push_back(rough.components[rough.triangles[v].x]);
-    rough.triangles[v].x = static_cast<uint32_t>(n + v);
-  }
+  Mesh rough = with_hole_and_seams(*mesh);
+  const size_t n = mesh->vertex_count();
   for (int k = 0; k < 10; ++k) rough.triangles.push_back({0, 0, 1});  // degenerate faces
   warnings.clear();
   const Parts got = segment_by_heat(rough, an, joints, warnings);
@@ -380,16 +389,8 @@ TEST(Embed, ScaleDoesNotMatterAndNeitherDoEyesHolesOrSeams) {
       ASSERT_EQ(ref.names[ref.labels[v]], "head");
     }
   // A hole in the chest, and seam vertices duplicated.
-  Mesh rough = *mesh;
-  rough.triangles.erase(rough.triangles.begin() + 5000, rough.triangles.begin() + 5040);
-  const size_t n = rough.positions.size();
-  for (size_t v = 0; v < 200; ++v) {
-    rough.positions.push_back(rough.positions[rough.triangles[v].x]);
-    rough.normals.push_back(rough.normals[rough.triangles[v].x]);
-    rough.uvs.push_back(rough.uvs[rough.triangles[v].x]);
-    rough.components.push_back(rough.components[rough.triangles[v].x]);
-    rough.triangles[v].x = static_cast<uint32_t>(n + v);
-  }
+  const Mesh rough = with_hole_and_seams(*mesh);
+  const size_t n = mesh->vertex_count();
   const Parts got = segment_by_heat(rough, an, embed_skeleton(rough, an, warnings), warnings);
   size_t same = 0;
   for (size_t v = 0; v < n; ++v) same += got.labels[v] == ref.labels[v];

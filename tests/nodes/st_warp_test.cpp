@@ -45,6 +45,17 @@ const Rig& bcn() {
   return rig;
 }
 
+// The source with every other part drawn `small` and the rest `big` times its size: neighbours
+// pulled apart at every part border.
+shape::ShapeVectors alternating(const shape::ShapeVectors& source, double small, double big) {
+  shape::ShapeVectors target = source;
+  for (size_t i = 0; i < target.items.size(); ++i) {
+    const double k = i % 2 ? big : small;
+    target.items[i].vector.width *= k, target.items[i].vector.height *= k;
+  }
+  return target;
+}
+
 double worst(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
   double w = 0;
   for (size_t i = 0; i < a.size(); ++i) w = std::max<double>(w, glm::length(a[i] - b[i]));
@@ -147,11 +158,7 @@ TEST(StWarp, ABorderBandBlendsTheWarpAcrossPartBorders) {
   // Parts drawn at different sizes pull the two sides of every border apart; blending the two
   // parts' warps over a band at the border closes the gap the paper's rule leaves.
   const Rig& r = bcn();
-  shape::ShapeVectors target = r.source;
-  for (size_t i = 0; i < target.items.size(); ++i) {
-    const double k = i % 2 ? 1.4 : 0.8;
-    target.items[i].vector.width *= k, target.items[i].vector.height *= k;
-  }
+  const shape::ShapeVectors target = alternating(r.source, 0.8, 1.4);
   auto border_gap = [&](double border) {
     WarpOptions opt{false, 0.1, border, false};
     const auto out = apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
@@ -173,11 +180,7 @@ TEST(StWarp, ABorderBandBlendsTheWarpAcrossPartBorders) {
 TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   // Neighbouring parts drawn far apart in size fold the surface between them.
   const Rig& r = bcn();
-  shape::ShapeVectors target = r.source;
-  for (size_t i = 0; i < target.items.size(); ++i) {
-    const double k = i % 2 ? 1.6 : 0.6;
-    target.items[i].vector.width *= k, target.items[i].vector.height *= k;
-  }
+  const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
   auto warp = [&](bool unfold) {
     WarpOptions opt{true, 0.1, 0, unfold};
     return apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
