@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 5,
+      graph::NodeSchema("StWarp", 6,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -23,7 +23,10 @@ const graph::NodeSchema& st_warp_schema() {
           .number("border", 0, graph::Range{0, 0.5},
                   "how far on each side of a part border (over the mesh's height) the two parts' warps blend, half and half at "
                   "the border; 0 is the paper's rule alone")
-          .boolean("unfold", true, "relax the folds the warp makes: where a triangle flips, smooth the displacements around it")
+          .choice("unfold", "outline", {"outline", "all", "none"},
+                  "relax the folds the warp makes, smoothing the displacements where a triangle flips: outline keeps every part's "
+                  "front-view outline in place (as true to the drawing as none); all also moves it (the fewest folds); none is the "
+                  "paper's method")
           .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
@@ -31,7 +34,8 @@ const graph::NodeSchema& st_warp_schema() {
             opt.follow_depth = ctx.string("depth") == "follow";
             opt.feather = ctx.number("feather");
             opt.border = ctx.number("border");
-            opt.unfold = ctx.boolean("unfold");
+            const std::string unfold = ctx.string("unfold");
+            opt.unfold = unfold == "none" ? deform::Unfold::None : unfold == "all" ? deform::Unfold::All : deform::Unfold::Outline;
             auto zones = ctx.input<deform::Zones>("zones");
             // The binding reads neither the target nor the depth rule: a sketch edit finds it cached.
             const auto b = ctx.memo<deform::Binding>("binding", {"mesh", "parts", "source", "zones"}, {"feather", "border", "unfold"}, [&] {

@@ -1,6 +1,7 @@
 // scaffold — deformation library. SPDX-License-Identifier: MIT
 #include "nodes/deform/folds.h"
 
+#include "nodes/geometry/hull.h"
 #include "nodes/mesh/surface.h"
 
 #include <algorithm>
@@ -68,7 +69,8 @@ FoldTopology fold_topology(const Mesh& mesh) {
 }
 
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
-                   std::vector<glm::vec3>& deformed, int rounds) {
+                   std::vector<glm::vec3>& deformed, Unfold how, int rounds) {
+  if (how == Unfold::None) return 0;
   const std::vector<double> turn = part_turns(original, deformed, labels, part_count);
   std::vector<double> cs(part_count), sn(part_count);
   for (size_t p = 0; p < part_count; ++p) cs[p] = std::cos(turn[p]), sn[p] = std::sin(turn[p]);
@@ -86,9 +88,9 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     if (is_flipped(i)) folds.push_back(i);
   const size_t before = folds.size();
   if (folds.empty()) return 0;
-  // A persisting fold draws in one more ring of neighbours every 10 rounds, up to 2: wider, and
-  // the smoothing starts to move the parts' outlines (measured on the four sketches).
-  constexpr int kGrow = 10, kMaxReach = 2;
+  // With Unfold::All a persisting fold draws in one more ring of neighbours every 10 rounds, up
+  // to 2: wider, and the smoothing starts to move the parts' outlines (measured on four sketches).
+  const int kGrow = 10, kMaxReach = how == Unfold::All ? 2 : 0;
   const std::vector<glm::vec3> warped = deformed;
   const size_t W = f.vertex_of.size();
   std::vector<glm::dvec3> d(W);
@@ -99,6 +101,25 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   const double still = 1e-6 * glm::length(hi - lo);
   std::vector<bool> pinned(W);
   for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
+  if (how == Unfold::Outline) {
+    // The vertices on each part's front-view outline (the convex hull of its warped XY) hold the
+    // part's drawn shape: they stay.
+    std::vector<std::vector<glm::dvec2>> pts(part_count);
+    std::vector<std::vector<int>> who(part_count);
+    for (size_t w = 0; w < W; ++w) {
+      const int v = f.vertex_of[w];
+      pts[labels[v]].emplace_back(deformed[v].x, deformed[v].y);
+      who[labels[v]].push_back(static_cast<int>(w));
+    }
+    for (size_t p = 0; p < part_count; ++p) {
+      const auto hull = geometry::convex_hull(pts[p]);
+      std::vector<std::pair<double, double>> h;
+      for (const auto& q : hull) h.emplace_back(q.x, q.y);
+      std::sort(h.begin(), h.end());
+      for (size_t i = 0; i < pts[p].size(); ++i)
+        if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) pinned[who[p][i]] = true;
+    }
+  }
   // How far around each persisting fold the smoothing reaches, growing every few rounds.
   std::vector<int> reach(original.triangles.size(), 0);
   std::vector<uint32_t> region, stamp(W, 0), seen(original.triangles.size(), 0);

@@ -31,12 +31,22 @@ struct FoldTopology {
 };
 FoldTopology fold_topology(const Mesh& mesh);
 
-// Relaxes the folds a warp made: the vertices of flipped triangles (and, where a fold persists,
-// up to two rings around them) take the mean of their own and their neighbours' displacements,
-// round after round, until no triangle is flipped or `rounds` have passed. Vertices away from
-// folds do not move, nor do vertices the warp left where they were; a repair that ends with more folds than it began with is undone. Returns how
-// many triangles are still flipped.
+// How far a fold repair may go.
+enum class Unfold {
+  None,     // leave the warp as it is
+  Outline,  // keep every part's front-view outline: vertices on it do not move, and only a
+            // fold's own vertices do (the drawing is followed as closely as without repair)
+  All,      // also move outline vertices, and up to two rings around a fold that persists
+            // (the fewest folds, parts a little less true to their drawing)
+};
+
+// Relaxes the folds a warp made: the vertices of flipped triangles (and, with Unfold::All and
+// where a fold persists, rings around them) take the mean of their own and their neighbours'
+// displacements, round after round, until no triangle is flipped or `rounds` have passed.
+// Vertices away from folds do not move, nor do vertices the warp left where they were; a repair
+// that ends with more folds than it began with is undone. Returns how many triangles are still
+// flipped.
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology,
-                   std::vector<glm::vec3>& deformed, int rounds = 60);
+                   std::vector<glm::vec3>& deformed, Unfold how, int rounds = 60);
 
 }  // namespace scaffold::deform

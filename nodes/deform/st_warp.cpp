@@ -167,7 +167,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     }
   }
   b.labels = parts.labels;
-  if (opt.unfold) b.folds = fold_topology(mesh);
+  if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh);
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 
@@ -266,9 +266,9 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     }
     out[v] = glm::vec3(sum);
   }
-  if (opt.unfold && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
+  if (opt.unfold != Unfold::None && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
       b.folds.tri_of.size() == 3 * mesh.triangles.size())
-    relax_folds(mesh, b.labels, P, b.folds, out);
+    relax_folds(mesh, b.labels, P, b.folds, out, opt.unfold);
   return out;
 }
 

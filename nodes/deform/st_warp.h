@@ -23,7 +23,7 @@ struct WarpOptions {
   // blend, half and half at the border; 0 is the paper's rule alone (each vertex through its own
   // part's cage and its zone's neighbour), which can tear where the own part changes.
   double border = 0;
-  bool unfold = true;        // relax the folds the warp makes (folds.h)
+  Unfold unfold = Unfold::Outline;  // relax the folds the warp makes (folds.h)
 };
 
 // What depends only on the mesh, its parts, the source vectors and the zones: each vertex's

@@ -7,6 +7,7 @@
 #include "graph/atomic_file.h"
 #include "nodes/anatomy/anatomy.h"
 #include "nodes/deform/st_warp.h"
+#include "nodes/geometry/hull.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/shape/fit.h"
@@ -160,7 +161,7 @@ TEST(StWarp, ABorderBandBlendsTheWarpAcrossPartBorders) {
   const Rig& r = bcn();
   const shape::ShapeVectors target = alternating(r.source, 0.8, 1.4);
   auto border_gap = [&](double border) {
-    WarpOptions opt{false, 0.1, border, false};
+    WarpOptions opt{false, 0.1, border, Unfold::None};
     const auto out = apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
     double gap = 0;
     int edges = 0;
@@ -181,11 +182,11 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   // Neighbouring parts drawn far apart in size fold the surface between them.
   const Rig& r = bcn();
   const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
-  auto warp = [&](bool unfold) {
+  auto warp = [&](Unfold unfold) {
     WarpOptions opt{true, 0.1, 0, unfold};
     return apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt);
   };
-  const auto folded = warp(false), relaxed = warp(true);
+  const auto folded = warp(Unfold::None), relaxed = warp(Unfold::All), kept = warp(Unfold::Outline);
   auto count = [&](const std::vector<glm::vec3>& p) {
     const auto turn = part_turns(*r.mesh, p, r.parts.labels, r.parts.names.size());
     size_t n = 0;
@@ -200,6 +201,19 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   for (size_t v = 0; v < folded.size(); ++v) moved += glm::length(folded[v] - relaxed[v]) > 1e-6f;
   EXPECT_LT(moved, folded.size() / 4) << moved << " of " << folded.size();
   EXPECT_GT(moved, 0u);
+  // Keeping outlines: fewer folds than none, and no vertex on a part's front-view outline moved.
+  EXPECT_LT(count(kept), before) << before << " -> " << count(kept);
+  for (size_t p = 0; p < r.parts.names.size(); ++p) {
+    std::vector<glm::dvec2> pts;
+    std::vector<size_t> at;
+    for (size_t v = 0; v < folded.size(); ++v)
+      if (r.parts.labels[v] == p) pts.emplace_back(folded[v].x, folded[v].y), at.push_back(v);
+    const auto hull = geometry::convex_hull(pts);
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (std::find(hull.begin(), hull.end(), pts[i]) != hull.end()) {
+        ASSERT_LT(glm::length(kept[at[i]] - folded[at[i]]), 1e-6f) << r.parts.names[p];
+      }
+  }
 }
 
 TEST(Zones, LookupWrapsThroughZero) {
