@@ -104,14 +104,20 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   if (how == Unfold::Outline) {
     // The vertices on each part's front-view outline (the convex hull of its warped XY) hold the
     // part's drawn shape: they stay.
+    // Only the parts a fold touches need it.
+    std::vector<bool> folded(part_count, false);
+    for (uint32_t i : folds)
+      for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z}) folded[labels[v]] = true;
     std::vector<std::vector<glm::dvec2>> pts(part_count);
     std::vector<std::vector<int>> who(part_count);
     for (size_t w = 0; w < W; ++w) {
       const int v = f.vertex_of[w];
+      if (!folded[labels[v]]) continue;
       pts[labels[v]].emplace_back(deformed[v].x, deformed[v].y);
       who[labels[v]].push_back(static_cast<int>(w));
     }
     for (size_t p = 0; p < part_count; ++p) {
+      if (pts[p].empty()) continue;
       const auto hull = geometry::convex_hull(pts[p]);
       std::vector<std::pair<double, double>> h;
       for (const auto& q : hull) h.emplace_back(q.x, q.y);
@@ -121,28 +127,31 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     }
   }
   // How far around each persisting fold the smoothing reaches, growing every few rounds.
-  std::vector<int> reach(original.triangles.size(), 0);
-  std::vector<uint32_t> region, stamp(W, 0), seen(original.triangles.size(), 0);
+  std::vector<uint8_t> reach(kMaxReach > 0 ? original.triangles.size() : 0, 0);
+  std::vector<uint32_t> region, stamp(W, 0), seen(original.triangles.size(), 0), frontier, next_ring, next;
+  std::vector<glm::dvec3> updated;
   uint32_t round_id = 0;
-  for (int round = 0; round < rounds && !folds.empty(); ++round) {
+  size_t fewest = folds.size();
+  int stalled = 0;  // rounds since the count last fell: folds held by pinned outlines stay
+  for (int round = 0; round < rounds && !folds.empty() && stalled < 10; ++round) {
     ++round_id;
     region.clear();
     for (uint32_t i : folds) {
-      if (round % kGrow == kGrow - 1 && reach[i] < kMaxReach) ++reach[i];
+      const int rings = kMaxReach > 0 ? (round % kGrow == kGrow - 1 && reach[i] < kMaxReach ? ++reach[i] : reach[i]) : 0;
       // The fold's vertices, and `reach` rings around them.
-      std::vector<uint32_t> frontier;
+      frontier.clear();
       for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
         if (stamp[f.weld[v]] != round_id) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]), frontier.push_back(f.weld[v]);
-      for (int r = 0; r < reach[i]; ++r) {
-        std::vector<uint32_t> next;
+      for (int r = 0; r < rings; ++r) {
+        next_ring.clear();
         for (uint32_t w : frontier)
           for (int k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
-            if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next.push_back(f.nb[k]);
-        frontier.swap(next);
+            if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next_ring.push_back(f.nb[k]);
+        frontier.swap(next_ring);
       }
     }
     region.erase(std::remove_if(region.begin(), region.end(), [&](uint32_t w) { return pinned[w]; }), region.end());
-    std::vector<glm::dvec3> updated(region.size());
+    updated.resize(region.size());
     for (size_t k = 0; k < region.size(); ++k) {
       const uint32_t w = region[k];
       glm::dvec3 mean(0);
@@ -156,7 +165,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       for (uint32_t j = f.at_first[region[k]]; j < f.at_first[region[k] + 1]; ++j)
         deformed[f.at[j]] = glm::vec3(glm::dvec3(original.positions[f.at[j]]) + updated[k]);
     }
-    std::vector<uint32_t> next;
+    next.clear();
     auto recheck = [&](uint32_t i) {
       if (seen[i] == round_id) return;
       seen[i] = round_id;
@@ -166,6 +175,8 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
     for (uint32_t i : folds) recheck(i);
     folds.swap(next);
+    if (folds.size() < fewest) fewest = folds.size(), stalled = 0;
+    else ++stalled;
   }
   // A repair that made things worse (a fold spread by smoothing a limb that turns a long way) is
   // undone.
