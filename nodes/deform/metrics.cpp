@@ -82,27 +82,41 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   const std::vector<double> turn = part_turns(original, deformed.positions, parts.labels, parts.names.size());
   for (const auto& t : original.triangles) m.flipped_triangles += flipped(original, deformed.positions, t, turn[parts.labels[t.x]]);
   // Edges: stretch, and the change of dihedral angle over part borders.
-  // Every edge once, with the faces on it: (ends, face) sorted, runs of one edge together.
+  // Every edge once, with the faces on it: the triangles' sides bucketed by their lower end
+  // (linear), each small bucket sorted by the other end, so that runs of one edge lie together.
   struct Side {
-    uint32_t a, b, face;
-    bool operator<(const Side& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : face < o.face; }
+    uint32_t b, face;
+    bool operator<(const Side& o) const { return b != o.b ? b < o.b : face < o.face; }
   };
-  std::vector<Side> sides;
-  sides.reserve(original.triangles.size() * 3);
-  for (size_t f = 0; f < original.triangles.size(); ++f) {
-    const auto& t = original.triangles[f];
-    for (auto [i, j] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}})
-      sides.push_back({std::min(i, j), std::max(i, j), static_cast<uint32_t>(f)});
+  const size_t V = original.vertex_count();
+  std::vector<uint32_t> first(V + 1, 0);
+  for (const auto& t : original.triangles)
+    for (auto [i, j] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}}) ++first[std::min(i, j) + 1];
+  for (size_t v = 0; v < V; ++v) first[v + 1] += first[v];
+  std::vector<Side> sides(first[V]);
+  {
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+    for (size_t f = 0; f < original.triangles.size(); ++f) {
+      const auto& t = original.triangles[f];
+      for (auto [i, j] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}})
+        sides[fill[std::min(i, j)]++] = {std::max(i, j), static_cast<uint32_t>(f)};
+    }
   }
-  std::sort(sides.begin(), sides.end());
   struct Edge {
-    std::pair<uint32_t, uint32_t> ends;
-    std::vector<size_t> faces;
+    uint32_t a, b;
+    uint32_t faces, face0, face1;  // how many faces, and the first two
   };
   std::vector<Edge> edges;
-  for (size_t i = 0; i < sides.size(); ++i) {
-    if (i == 0 || sides[i].a != sides[i - 1].a || sides[i].b != sides[i - 1].b) edges.push_back({{sides[i].a, sides[i].b}, {}});
-    edges.back().faces.push_back(sides[i].face);
+  edges.reserve(sides.size() / 2 + 1);
+  for (size_t a = 0; a < V; ++a) {
+    std::sort(sides.begin() + first[a], sides.begin() + first[a + 1]);
+    for (uint32_t i = first[a]; i < first[a + 1]; ++i) {
+      if (i == first[a] || sides[i].b != sides[i - 1].b) edges.push_back({static_cast<uint32_t>(a), sides[i].b, 0, 0, 0});
+      Edge& e = edges.back();
+      if (e.faces == 0) e.face0 = sides[i].face;
+      else if (e.faces == 1) e.face1 = sides[i].face;
+      ++e.faces;
+    }
   }
   auto normal = [](const Mesh& mesh, const glm::uvec3& t) {
     const glm::dvec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
@@ -113,13 +127,13 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   std::vector<double> stretch;
   stretch.reserve(edges.size());
   double dsum = 0;
-  for (const auto& [e, faces] : edges) {
-    const double l0 = glm::length(glm::dvec3(original.positions[e.first]) - glm::dvec3(original.positions[e.second]));
-    const double l1 = glm::length(glm::dvec3(deformed.positions[e.first]) - glm::dvec3(deformed.positions[e.second]));
+  for (const Edge& e : edges) {
+    const double l0 = glm::length(glm::dvec3(original.positions[e.a]) - glm::dvec3(original.positions[e.b]));
+    const double l1 = glm::length(glm::dvec3(deformed.positions[e.a]) - glm::dvec3(deformed.positions[e.b]));
     if (l0 > 0 && l1 > 0) stretch.push_back(std::max(l1 / l0, l0 / l1));
-    if (faces.size() != 2 || parts.labels[e.first] == parts.labels[e.second]) continue;
+    if (e.faces != 2 || parts.labels[e.a] == parts.labels[e.b]) continue;
     auto angle = [&](const Mesh& mesh) {
-      const glm::dvec3 n0 = normal(mesh, mesh.triangles[faces[0]]), n1 = normal(mesh, mesh.triangles[faces[1]]);
+      const glm::dvec3 n0 = normal(mesh, mesh.triangles[e.face0]), n1 = normal(mesh, mesh.triangles[e.face1]);
       return std::acos(std::clamp(glm::dot(n0, n1), -1.0, 1.0)) * 180 / M_PI;
     };
     const double change = std::abs(angle(deformed) - angle(original));

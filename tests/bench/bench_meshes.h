@@ -10,4 +10,9 @@ namespace scaffold::bench {
 // level 0: human.zae (15.6K vertices, 29K triangles); 1: 60K / 115K; 2: 235K / 461K.
 const Mesh& human(int level);
 
+// Level 1 with the quarter of its triangles furthest to the character's left subdivided once
+// more: about 100K vertices, the size the deformation targets are set for. (The subdivided region
+// meets the rest with hanging vertices, a crack the pipeline treats as a hole.)
+const Mesh& human_100k();
+
 }  // namespace scaffold::bench

@@ -20,7 +20,8 @@
 
 namespace {
 using namespace scaffold;
-using bench::human;
+// Levels 0-2 are human.zae and its subdivisions; 3 is the 100K-vertex mesh (bench_meshes.h).
+const Mesh& human(int level) { return level == 3 ? bench::human_100k() : bench::human(level); }
 
 const anatomy::Anatomy& humanoid() {
   static const anatomy::Anatomy a = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
@@ -109,7 +110,7 @@ void BM_StWarpApply_Human(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
   state.counters["peak_MiB"] = peak_mib();
 }
-BENCHMARK(BM_StWarpApply_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StWarpApply_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_StWarpBind_Human(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
@@ -130,7 +131,7 @@ void BM_FfdApply_Human(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
   state.counters["peak_MiB"] = peak_mib();
 }
-BENCHMARK(BM_FfdApply_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FfdApply_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_FfdBind_Human(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));

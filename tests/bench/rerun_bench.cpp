@@ -73,13 +73,16 @@ BENCHMARK(BM_CachedRerun_HumanZae)->Unit(benchmark::kMillisecond)->UseRealTime()
 // the head drawn wider, then back, alternately; everything else, the segmentation and the warp's
 // binding among it, comes from the cache. Measured per `scaffold run`, process start included.
 // Target: under 300 ms for a 100K-vertex mesh (issue: deformation).
+// Level 3 stands for the 100K-vertex mesh (bench_meshes.h).
+const scaffold::Mesh& of(int level) { return level == 3 ? scaffold::bench::human_100k() : scaffold::bench::human(level); }
+
 struct SketchEdit {
   fs::path dir;
   std::string graph, cache, svg_path, svg;
   explicit SketchEdit(int level) : dir(fs::temp_directory_path() / ("scaffold-bench-edit-" + std::to_string(level))) {
     fs::create_directories(dir / "sketches");
     const std::string mesh = (dir / "human.glb").string();
-    std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(scaffold::bench::human(level), nullptr, mesh);
+    std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(of(level), nullptr, mesh);
     std::ifstream in(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/stwarp.graph");
     std::stringstream text;
     text << in.rdbuf();
@@ -116,8 +119,8 @@ void BM_SketchEditRerun_StWarp(benchmark::State& state) {
     state.ResumeTiming();
     if (spawn({SCAFFOLD_BIN, "run", w.graph, "--cache", w.cache}) != 0) state.SkipWithError("run failed");
   }
-  state.counters["vertices"] = static_cast<double>(scaffold::bench::human(level).vertex_count());
+  state.counters["vertices"] = static_cast<double>(of(level).vertex_count());
 }
-BENCHMARK(BM_SketchEditRerun_StWarp)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+BENCHMARK(BM_SketchEditRerun_StWarp)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
 
 }  // namespace
