@@ -91,7 +91,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // With Unfold::All a persisting fold draws in one more ring of neighbours every 10 rounds, up
   // to 2: wider, and the smoothing starts to move the parts' outlines (measured on four sketches).
   const int kGrow = 10, kMaxReach = how == Unfold::All ? 2 : 0;
-  const std::vector<glm::vec3> warped = deformed;
+  std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
   const size_t W = f.vertex_of.size();
   std::vector<glm::dvec3> d(W);
   for (size_t w = 0; w < W; ++w) d[w] = glm::dvec3(deformed[f.vertex_of[w]]) - glm::dvec3(original.positions[f.vertex_of[w]]);
@@ -100,6 +100,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
   const double still = 1e-6 * glm::length(hi - lo);
   std::vector<bool> pinned(W);
+  std::vector<uint8_t> moved(W, 0);
   for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
   if (how == Unfold::Outline) {
     // The vertices on each part's front-view outline (the convex hull of its warped XY) hold the
@@ -161,9 +162,13 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     }
     // Write the region back to every mesh vertex at it, and look again at the triangles on it.
     for (size_t k = 0; k < region.size(); ++k) {
-      d[region[k]] = updated[k];
-      for (uint32_t j = f.at_first[region[k]]; j < f.at_first[region[k] + 1]; ++j)
+      const uint32_t w = region[k];
+      d[w] = updated[k];
+      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
+        if (!moved[w]) saved.emplace_back(f.at[j], deformed[f.at[j]]);
         deformed[f.at[j]] = glm::vec3(glm::dvec3(original.positions[f.at[j]]) + updated[k]);
+      }
+      moved[w] = 1;
     }
     next.clear();
     auto recheck = [&](uint32_t i) {
@@ -181,7 +186,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // A repair that made things worse (a fold spread by smoothing a limb that turns a long way) is
   // undone.
   if (folds.size() > before) {
-    deformed = warped;
+    for (const auto& [v, p] : saved) deformed[v] = p;
     return before;
   }
   return folds.size();

@@ -115,7 +115,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
 int anatomical_turn(const std::string& part, const shape::ShapeVectors& vectors, const Zones& zones) {
   const ShapeVector* v = vectors.find(part);
   if (!v) return 0;
-  const Cage cage(*v);
+  const Cage cage(*v, false);
   int agree = 0, disagree = 0;
   for (const auto& z : zones.zones) {
     if (z.part != part || z.extended || z.t.empty()) continue;
@@ -239,7 +239,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   for (size_t p = 0; p < P; ++p) {
     const ShapeVector* v = target.find(b.parts[p]);
     if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
-    cages.emplace_back(*v);
+    cages.emplace_back(*v, false);
     turn[p] = anatomical_turn(b.parts[p], target, zones);
     ratio[p] = b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
   }

@@ -1,6 +1,8 @@
 // scaffold — shape library. SPDX-License-Identifier: MIT
 #include "nodes/shape/st_space.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,8 +11,9 @@ namespace {
 double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 }  // namespace
 
-Cage::Cage(const ShapeVector& v) : v_(v), o_(blend(v.weights)), cos_(std::cos(v.rotation)), sin_(std::sin(v.rotation)) {
-  for (int k = 0; k < 360; ++k) {
+Cage::Cage(const ShapeVector& v, bool invertible)
+    : v_(v), o_(blend(v.weights)), cos_(std::cos(v.rotation)), sin_(std::sin(v.rotation)), invertible_(invertible) {
+  for (int k = 0; k < 360 && invertible; ++k) {
     const double a = k * M_PI / 180;
     const Vec2 d{std::sin(a), std::cos(a)};
     for (int j = 0; j < 8; ++j) {
@@ -59,6 +62,7 @@ double Cage::hit(int j, Vec2 d) const {
 }
 
 St Cage::to_st(Vec2 world) const {
+  if (!invertible_) throw std::logic_error("Cage::to_st on a cage built without its table");
   const Vec2 w = world - v_.center;  // v_.to_unit, with the rotation's cosine and sine kept
   const Vec2 u{(cos_ * w.x + sin_ * w.y) / v_.width, (-sin_ * w.x + cos_ * w.y) / v_.height};
   const double len = glm::length(u);

@@ -17,7 +17,9 @@ struct St {
 
 class Cage {
  public:
-  explicit Cage(const ShapeVector& v);
+  // `invertible = false` skips the table to_st needs: a cage only mapped from {s,t} (a warp's
+  // target, rebuilt at every sketch edit) does not pay for it.
+  explicit Cage(const ShapeVector& v, bool invertible = true);
   // Exact to floating-point precision: the table only picks the segment, and the ray is then
   // intersected with that segment's quadratic in closed form.
   St to_st(Vec2 world) const;
@@ -35,6 +37,7 @@ class Cage {
   // The paper's cache: t and the centre-to-boundary distance r at each whole degree, measured in
   // the unit frame clockwise from the axis.
   std::array<float, 360> table_t_{}, table_r_{};
+  bool invertible_ = true;
 };
 
 }  // namespace scaffold::shape
