@@ -202,7 +202,8 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   // maxima of geodesic distance from where the root joint sits and to the farthest vertex in each
   // tip's direction; then each moves to the farthest of the extremities near it (a fingertip, not
   // the thumb beside it).
-  const std::vector<double> from_root = geodesic(s, {nearest_vertex(placed_rest(root))});
+  const int root_vertex = nearest_vertex(placed_rest(root));
+  const std::vector<double> from_root = geodesic(s, {root_vertex});
   std::vector<int> candidates;
   for (const auto& [v, _] : persistent_maxima(s, from_root, 0.04 * scale)) candidates.push_back(v);
   std::vector<int> tip_vertex(J, -1);
@@ -252,7 +253,6 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   // pose's bone lengths, measured straight (geodesic length over a rounded end, such as the
   // skull, is longer).
   const EdgeTriangles edge_triangles(s);
-  const int root_vertex = nearest_vertex(placed_rest(root));
   std::vector<glm::dvec3> at(J);
   std::vector<bool> placed(J, false);
   std::vector<int> limb_roots;

@@ -14,11 +14,12 @@ namespace scaffold {
 
 // Joint positions for every joint of the anatomy's skeleton template, in mesh space:
 //  1. the joints at the tips of the tree (the top of the head, hand and toe tips) go to the
-//     mesh's extremities: the persistent maxima of geodesic distance from the root joint's
-//     place, and the mesh's farthest points in each tip's direction, matched to the tips by
-//     their rest positions;
-//  2. the joints along each limb go to the centre of the level set of geodesic distance from
-//     its tip at their rest bone length from it;
+//     mesh's extremities: a tip on the rest pose's midline to the farthest midline vertex in its
+//     direction; the others to the persistent maxima of geodesic distance from the root joint's
+//     place (and the farthest vertex in each tip's direction), matched by their rest positions;
+//  2. the joints along each limb follow the loops of geodesic distance from its tip: each on the
+//     line from the joint before through the centre of the loop 0.6 of the bone further, at the
+//     bone's rest length, the limb's length corrected where the loop jumps (armpit, crotch);
 //  3. the joints where limbs meet (pelvis, neck) and those between them (spine) go where the
 //     rest pose puts them against the limbs' roots placed in 2 (a per-axis scale and offset,
 //     fitted by least squares).
