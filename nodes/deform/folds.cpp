@@ -29,13 +29,36 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
   return turn;
 }
 
-bool flipped(const Mesh& original, const std::vector<glm::vec3>& deformed, const glm::uvec3& t, double turn) {
-  const glm::dvec3 a0 = original.positions[t.x], b0 = original.positions[t.y], c0 = original.positions[t.z];
-  const glm::dvec3 a1 = deformed[t.x], b1 = deformed[t.y], c1 = deformed[t.z];
-  glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0);
-  const glm::dvec3 n1 = glm::cross(b1 - a1, c1 - a1);
-  n0 = {std::cos(turn) * n0.x - std::sin(turn) * n0.y, std::sin(turn) * n0.x + std::cos(turn) * n0.y, n0.z};
-  return glm::dot(n0, n0) > 0 && glm::dot(n0, n1) < 0;
+namespace {
+// The flip test, with each part's turn as its cosine and sine.
+struct FlipTest {
+  const Mesh& original;
+  const std::vector<glm::vec3>& deformed;
+  const std::vector<uint16_t>& labels;
+  std::vector<double> cs, sn;
+  FlipTest(const Mesh& o, const std::vector<glm::vec3>& d, const std::vector<uint16_t>& l, const std::vector<double>& turns)
+      : original(o), deformed(d), labels(l) {
+    for (double t : turns) cs.push_back(std::cos(t)), sn.push_back(std::sin(t));
+  }
+  bool operator()(uint32_t i) const {
+    const glm::uvec3& t = original.triangles[i];
+    const int p = labels[t.x];
+    const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
+    const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
+    const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
+    const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
+    return rx * n1.x + ry * n1.y + double(n0.z) * n1.z < 0;
+  }
+};
+}  // namespace
+
+std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
+                                        const std::vector<double>& turns) {
+  const FlipTest is_flipped(original, deformed, labels, turns);
+  std::vector<uint32_t> out;
+  for (uint32_t i = 0; i < original.triangles.size(); ++i)
+    if (is_flipped(i)) out.push_back(i);
+  return out;
 }
 
 FoldTopology fold_topology(const Mesh& mesh) {
@@ -71,21 +94,9 @@ FoldTopology fold_topology(const Mesh& mesh) {
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
                    std::vector<glm::vec3>& deformed, Unfold how, int rounds) {
   if (how == Unfold::None) return 0;
-  const std::vector<double> turn = part_turns(original, deformed, labels, part_count);
-  std::vector<double> cs(part_count), sn(part_count);
-  for (size_t p = 0; p < part_count; ++p) cs[p] = std::cos(turn[p]), sn[p] = std::sin(turn[p]);
-  auto is_flipped = [&](uint32_t i) {
-    const glm::uvec3& t = original.triangles[i];
-    const int p = labels[t.x];
-    const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
-    const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
-    const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
-    const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
-    return rx * n1.x + ry * n1.y + double(n0.z) * n1.z < 0;
-  };
-  std::vector<uint32_t> folds;
-  for (uint32_t i = 0; i < original.triangles.size(); ++i)
-    if (is_flipped(i)) folds.push_back(i);
+  const std::vector<double> turns = part_turns(original, deformed, labels, part_count);
+  const FlipTest is_flipped(original, deformed, labels, turns);
+  std::vector<uint32_t> folds = flipped_triangles(original, deformed, labels, turns);
   const size_t before = folds.size();
   if (folds.empty()) return 0;
   // With Unfold::All a persisting fold draws in one more ring of neighbours every 10 rounds, up

@@ -15,9 +15,11 @@ namespace scaffold::deform {
 std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
                                size_t part_count);
 
-// A triangle is flipped when its normal turns more than a right angle from where the turn of its
-// part (its first vertex's) puts the original normal: a fold, not a limb turning with its part.
-bool flipped(const Mesh& original, const std::vector<glm::vec3>& deformed, const glm::uvec3& t, double turn);
+// The flipped triangles: those whose normal turned more than a right angle from where the turn of
+// their part (their first vertex's) puts the original normal: a fold, not a limb turning with its
+// part. `turns` as part_turns gives them.
+std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
+                                        const std::vector<double>& turns);
 
 // What repairing folds needs of a mesh, computed once with a warp's binding: vertices at one
 // position welded (so that a seam cannot open), and each welded vertex's triangles (the mesh's)

@@ -79,8 +79,8 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   // Flipped triangles: the normal turned more than a right angle from where the turn of its part
   // puts the original's, so that an arm raised over the head does not count its triangles
   // flipped (folds.h).
-  const std::vector<double> turn = part_turns(original, deformed.positions, parts.labels, parts.names.size());
-  for (const auto& t : original.triangles) m.flipped_triangles += flipped(original, deformed.positions, t, turn[parts.labels[t.x]]);
+  m.flipped_triangles =
+      flipped_triangles(original, deformed.positions, parts.labels, part_turns(original, deformed.positions, parts.labels, parts.names.size())).size();
   // Edges: stretch, and the change of dihedral angle over part borders.
   // Every edge once, with the faces on it: the triangles' sides bucketed by their lower end
   // (linear), each small bucket sorted by the other end, so that runs of one edge lie together.

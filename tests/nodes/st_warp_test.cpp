@@ -188,10 +188,7 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   };
   const auto folded = warp(Unfold::None), relaxed = warp(Unfold::All), kept = warp(Unfold::Outline);
   auto count = [&](const std::vector<glm::vec3>& p) {
-    const auto turn = part_turns(*r.mesh, p, r.parts.labels, r.parts.names.size());
-    size_t n = 0;
-    for (const auto& t : r.mesh->triangles) n += flipped(*r.mesh, p, t, turn[r.parts.labels[t.x]]);
-    return n;
+    return flipped_triangles(*r.mesh, p, r.parts.labels, part_turns(*r.mesh, p, r.parts.labels, r.parts.names.size())).size();
   };
   const size_t before = count(folded), after = count(relaxed);
   ASSERT_GT(before, 20u);
