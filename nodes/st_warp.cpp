@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 6,
+      graph::NodeSchema("StWarp", 7,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -25,8 +25,8 @@ const graph::NodeSchema& st_warp_schema() {
                   "the border; 0 is the paper's rule alone")
           .choice("unfold", "outline", {"outline", "all", "none"},
                   "relax the folds the warp makes, smoothing the displacements where a triangle flips: outline keeps every part's "
-                  "front-view outline in place (as true to the drawing as none); all also moves it (the fewest folds); none is the "
-                  "paper's method")
+                  "front-view outline in place, moving it in depth only (as true to the drawing as none); all also moves it (the "
+                  "fewest folds); none is the paper's method")
           .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");

@@ -111,7 +111,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
   const double still = 1e-6 * glm::length(hi - lo);
   std::vector<bool> pinned(W);
-  std::vector<uint8_t> moved(W, 0);
+  std::vector<uint8_t> moved(W, 0), on_outline(W, 0);
   for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
   if (how == Unfold::Outline) {
     // The vertices on each part's front-view outline (the convex hull of its warped XY) hold the
@@ -135,7 +135,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       for (const auto& q : hull) h.emplace_back(q.x, q.y);
       std::sort(h.begin(), h.end());
       for (size_t i = 0; i < pts[p].size(); ++i)
-        if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) pinned[who[p][i]] = true;
+        if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) on_outline[who[p][i]] = 1;
     }
   }
   // How far around each persisting fold the smoothing reaches, growing every few rounds.
@@ -170,6 +170,8 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += d[f.nb[j]];
       const int n = f.nb_first[w + 1] - f.nb_first[w];
       updated[k] = n ? 0.5 * d[w] + 0.5 * mean / double(n) : d[w];
+      // An outline vertex keeps its place in the front view and moves in depth only.
+      if (on_outline[w]) updated[k].x = d[w].x, updated[k].y = d[w].y;
     }
     // Write the region back to every mesh vertex at it, and look again at the triangles on it.
     for (size_t k = 0; k < region.size(); ++k) {

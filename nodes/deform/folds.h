@@ -36,8 +36,8 @@ FoldTopology fold_topology(const Mesh& mesh);
 // How far a fold repair may go.
 enum class Unfold {
   None,     // leave the warp as it is
-  Outline,  // keep every part's front-view outline: vertices on it do not move, and only a
-            // fold's own vertices do (the drawing is followed as closely as without repair)
+  Outline,  // keep every part's front-view outline: vertices on it move in depth only, and only
+            // a fold's own vertices move (the drawing is followed as closely as without repair)
   All,      // also move outline vertices, and up to two rings around a fold that persists
             // (the fewest folds, parts a little less true to their drawing)
 };

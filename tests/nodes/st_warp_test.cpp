@@ -198,7 +198,8 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   for (size_t v = 0; v < folded.size(); ++v) moved += glm::length(folded[v] - relaxed[v]) > 1e-6f;
   EXPECT_LT(moved, folded.size() / 4) << moved << " of " << folded.size();
   EXPECT_GT(moved, 0u);
-  // Keeping outlines: fewer folds than none, and no vertex on a part's front-view outline moved.
+  // Keeping outlines: fewer folds than none, and no vertex on a part's front-view outline moved
+  // in the front view (it may move in depth).
   EXPECT_LT(count(kept), before) << before << " -> " << count(kept);
   for (size_t p = 0; p < r.parts.names.size(); ++p) {
     std::vector<glm::dvec2> pts;
@@ -208,7 +209,7 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
     const auto hull = geometry::convex_hull(pts);
     for (size_t i = 0; i < pts.size(); ++i)
       if (std::find(hull.begin(), hull.end(), pts[i]) != hull.end()) {
-        ASSERT_LT(glm::length(kept[at[i]] - folded[at[i]]), 1e-6f) << r.parts.names[p];
+        ASSERT_LT(glm::length(glm::vec2(kept[at[i]]) - glm::vec2(folded[at[i]])), 1e-6f) << r.parts.names[p];
       }
   }
 }
