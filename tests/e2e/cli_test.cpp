@@ -181,6 +181,16 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
       return hi - lo;
     };
     EXPECT_NEAR(reach(*after) / reach(*before), 1.3, 0.08);
+    // And every leg stays a leg: no edge stretched far beyond the parts' scaling (a leg whose target
+    // vector no longer matched its source once was pulled across the body).
+    ASSERT_EQ(after->triangles, before->triangles);
+    double worst = 0;
+    for (const auto& t : before->triangles)
+      for (auto [a, b] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}}) {
+        const double l0 = glm::length(before->positions[a] - before->positions[b]), l1 = glm::length(after->positions[a] - after->positions[b]);
+        if (l0 > 1e-6) worst = std::max(worst, l1 / l0);
+      }
+    EXPECT_LT(worst, 5.0);  // measured 3.2 (depth follows the breadth); 8.9 with the mismatched target
   }
   // The metrics reports are JSON with a number for every part.
   for (const char* report : {"out/heavy.stwarp.metrics.json", "out/heavy.lattice.metrics.json"}) {
