@@ -50,6 +50,8 @@ Canvas::Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi) : impl_(std:
   origin_ = {width / 2.0 - mid.x * scale_, height / 2.0 + mid.y * scale_};
 }
 Canvas::~Canvas() = default;
+Canvas::Canvas(Canvas&&) noexcept = default;
+Canvas& Canvas::operator=(Canvas&&) noexcept = default;
 
 glm::dvec2 Canvas::to_pixel(glm::dvec2 p) const { return {origin_.x + p.x * scale_, origin_.y - p.y * scale_}; }
 

@@ -21,6 +21,8 @@ class Canvas {
   // A `width` x `height` canvas showing the world box [lo, hi], fitted with a margin, y up.
   Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi);
   ~Canvas();
+  Canvas(Canvas&&) noexcept;
+  Canvas& operator=(Canvas&&) noexcept;
   glm::dvec2 to_pixel(glm::dvec2 world) const;
   void line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness = 1);
   void polyline(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness = 1);

@@ -24,6 +24,17 @@ namespace {
 
 const std::string kAnatomy = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy";
 
+// The front view of a mesh coloured by part, filling a width x height canvas.
+render::Canvas front_view(const Mesh& mesh, const Parts& parts, int width, int height) {
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  render::Canvas canvas(width, height, {lo.x, lo.y}, {hi.x, hi.y});
+  std::vector<render::Color> colours;
+  for (auto l : parts.labels) colours.push_back(render::palette(l));
+  render::draw_mesh(canvas, mesh, colours, render::View::Front, 0);
+  return canvas;
+}
+
 // human.zae as artists' meshes often are: 40 triangles cut out of the chest (a hole), and 200
 // vertices duplicated along a would-be UV seam, some triangles re-pointed at the copies. The
 // original vertices keep their indices.
@@ -162,12 +173,7 @@ TEST(Render, FrontViewShowsEachPartInItsColourWhereItIs) {
   auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
   std::vector<std::string> warnings;
   const Parts parts = segment_from_skin(*mesh, anatomy::load_anatomy(kAnatomy), warnings);
-  glm::vec3 lo(1e9f), hi(-1e9f);
-  for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  render::Canvas canvas(300, 600, {lo.x, lo.y}, {hi.x, hi.y});
-  std::vector<render::Color> colours;
-  for (auto l : parts.labels) colours.push_back(render::palette(l));
-  render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
+  render::Canvas canvas = front_view(*mesh, parts, 300, 600);
   // The pixel under each part's most central vertex has that part's hue (shading only darkens).
   int right = 0, total = 0;
   for (size_t p = 0; p < 16; ++p) {
@@ -478,12 +484,7 @@ TEST(Render, GoldenFrontViewOfTheEmbeddedHuman) {
   const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
   std::vector<std::string> warnings;
   const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
-  glm::vec3 lo(1e9f), hi(-1e9f);
-  for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  render::Canvas canvas(200, 320, {lo.x, lo.y}, {hi.x, hi.y});
-  std::vector<render::Color> colours;
-  for (auto l : parts.labels) colours.push_back(render::palette(l));
-  render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
+  render::Canvas canvas = front_view(*mesh, parts, 200, 320);
   const std::string golden = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/golden/segment-human-embed-front.png";
   if (std::getenv("SCAFFOLD_UPDATE_GOLDEN")) std::ofstream(golden, std::ios::binary) << canvas.png();
   const render::Image want = render::read_image(golden);
