@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 7,
+      graph::NodeSchema("StWarp", 8,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -16,6 +16,9 @@ const graph::NodeSchema& st_warp_schema() {
           .input("source", "ShapeVectors", "the mesh's part vectors (Hull + FitVector)")
           .input("target", "ShapeVectors", "the target vectors (a sketch's, or LoadVectors)")
           .input("zones", "Zones", "zone rules (ZoneRules)")
+          .optional_input("outlines", "Outlines",
+                          "the outlines the target vectors were fitted to, in mesh space (LoadSketch with a target mesh): each "
+                          "part's own front outline then lands on its drawn one")
           .choice("depth", "follow", {"follow", "keep"},
                   "follow: scale z about each part's centre by target/source width (not a foot's length); keep: leave z alone, as the "
                   "paper did")
@@ -24,9 +27,15 @@ const graph::NodeSchema& st_warp_schema() {
                   "how far on each side of a part border (over the mesh's height) the two parts' warps blend, half and half at "
                   "the border; 0 is the paper's rule alone")
           .choice("unfold", "outline", {"outline", "all", "none"},
-                  "relax the folds the warp makes, smoothing the displacements where a triangle flips: outline keeps every part's "
-                  "front-view outline in place, moving it in depth only (as true to the drawing as none); all also moves it (the "
-                  "fewest folds); none is the paper's method")
+                  "repair the folds the warp makes, reshaping flipped triangles and their neighbourhood: outline holds every part's "
+                  "front-view outline in place (moving it in depth only) unless a fold persists there; all moves it too; none is "
+                  "the paper's method")
+          .choice("measure", "outline", {"outline", "vector"},
+                  "what a vertex's s is measured against: its part's own front outline (the hull of its vertices), so that with "
+                  "`outlines` the part's outline lands on its drawn one; vector: the source vector's shape, as the paper did")
+          .number("turn_fade", 4, graph::Range{0, 64},
+                  "a zone's neighbour that turned by d more than the part pulls with its weight times cos(d/2)^turn_fade, so a "
+                  "raised arm drags less of the chest with it; 0 is the paper's rule")
           .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
@@ -36,14 +45,17 @@ const graph::NodeSchema& st_warp_schema() {
             opt.border = ctx.number("border");
             const std::string unfold = ctx.string("unfold");
             opt.unfold = unfold == "none" ? deform::Unfold::None : unfold == "all" ? deform::Unfold::All : deform::Unfold::Outline;
+            opt.s_from_outline = ctx.string("measure") == "outline";
+            opt.turn_fade = ctx.number("turn_fade");
             auto zones = ctx.input<deform::Zones>("zones");
             // The binding reads neither the target nor the depth rule: a sketch edit finds it cached.
-            const auto b = ctx.memo<deform::Binding>("binding", {"mesh", "parts", "source", "zones"}, {"feather", "border", "unfold"}, [&] {
+            const auto b = ctx.memo<deform::Binding>("binding", {"mesh", "parts", "source", "zones"}, {"feather", "border", "unfold", "measure"}, [&] {
               return std::make_shared<deform::Binding>(
                   deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt));
             });
             auto out = std::make_shared<Mesh>(*mesh);
-            out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt);
+            auto outlines = ctx.input<shape::Outlines>("outlines");
+            out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt, outlines.get());
             compute_normals(*out);
             ctx.set_output("mesh", out);
           });

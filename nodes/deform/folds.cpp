@@ -91,98 +91,175 @@ FoldTopology fold_topology(const Mesh& mesh) {
   return f;
 }
 
+std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f) {
+  const size_t W = f.vertex_of.size();
+  std::vector<uint8_t> on(W, 0);
+  std::vector<std::vector<glm::dvec2>> pts(part_count);
+  std::vector<std::vector<int>> who(part_count);
+  for (size_t w = 0; w < W; ++w) {
+    const int v = f.vertex_of[w];
+    pts[labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
+    who[labels[v]].push_back(static_cast<int>(w));
+  }
+  for (size_t p = 0; p < part_count; ++p) {
+    if (pts[p].empty()) continue;
+    std::vector<std::pair<double, double>> h;
+    for (const auto& q : geometry::convex_hull(pts[p])) h.emplace_back(q.x, q.y);
+    std::sort(h.begin(), h.end());
+    for (size_t i = 0; i < pts[p].size(); ++i)
+      if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) on[who[p][i]] = 1;
+  }
+  return on;
+}
+
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
-                   std::vector<glm::vec3>& deformed, Unfold how, int rounds) {
+                   const std::vector<uint8_t>& outline, std::vector<glm::vec3>& deformed, Unfold how, const SharesOf& shares_of) {
   if (how == Unfold::None) return 0;
   const std::vector<double> turns = part_turns(original, deformed, labels, part_count);
   const FlipTest is_flipped(original, deformed, labels, turns);
   std::vector<uint32_t> folds = flipped_triangles(original, deformed, labels, turns);
   const size_t before = folds.size();
   if (folds.empty()) return 0;
-  // With Unfold::All a persisting fold draws in one more ring of neighbours every 10 rounds, up
-  // to 2: wider, and the smoothing starts to move the parts' outlines (measured on four sketches).
-  const int kGrow = 10, kMaxReach = how == Unfold::All ? 2 : 0;
-  std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
-  const size_t W = f.vertex_of.size();
-  std::vector<glm::dvec3> d(W);
-  for (size_t w = 0; w < W; ++w) d[w] = glm::dvec3(deformed[f.vertex_of[w]]) - glm::dvec3(original.positions[f.vertex_of[w]]);
+  // Measured on four sketches: each round is a few Gauss-Seidel sweeps over the folds and rings
+  // around them, which widen as a fold persists; a fold still there after kRingFrom rounds has its
+  // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
+  // first round frees its outline vertices.
+  const int kRounds = 40, kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
+  const size_t W = f.vertex_of.size(), T = original.triangles.size();
+  const std::vector<glm::vec3> guide = deformed;  // the warp, whose edges the repair keeps where it can
   // What the warp left where it was (a part whose target is its source) stays there.
   glm::dvec3 lo(1e300), hi(-1e300);
   for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
   const double still = 1e-6 * glm::length(hi - lo);
-  std::vector<bool> pinned(W);
-  std::vector<uint8_t> moved(W, 0), on_outline(W, 0);
-  for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(d[w]) < still;
-  if (how == Unfold::Outline) {
-    // The vertices on each part's front-view outline (the convex hull of its warped XY) hold the
-    // part's drawn shape: they stay.
-    // Only the parts a fold touches need it.
-    std::vector<bool> folded(part_count, false);
-    for (uint32_t i : folds)
-      for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z}) folded[labels[v]] = true;
-    std::vector<std::vector<glm::dvec2>> pts(part_count);
-    std::vector<std::vector<int>> who(part_count);
-    for (size_t w = 0; w < W; ++w) {
-      const int v = f.vertex_of[w];
-      if (!folded[labels[v]]) continue;
-      pts[labels[v]].emplace_back(deformed[v].x, deformed[v].y);
-      who[labels[v]].push_back(static_cast<int>(w));
+  std::vector<uint8_t> pinned(W);
+  for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(guide[f.vertex_of[w]] - original.positions[f.vertex_of[w]]) < still;
+  // Vertices whose x and y are held: with Unfold::Outline, the parts' outlines, until a fold
+  // there persists.
+  std::vector<uint8_t> hold = how == Unfold::Outline && outline.size() == W ? outline : std::vector<uint8_t>(W, 0);
+  // The triangles the repair reshapes, each toward its rest shape turned as its vertices' parts
+  // turned (by their shares in the warp) and scaled as the warp scaled around it.
+  std::vector<int> slot(T, -1);
+  std::vector<glm::dvec2> turn_of;  // per slot: cosine and sine
+  std::vector<double> scale_of;
+  std::vector<std::pair<uint16_t, float>> shares;
+  auto vertex_turn = [&](uint32_t v) {
+    if (!shares_of) return glm::dvec2(std::cos(turns[labels[v]]), std::sin(turns[labels[v]]));
+    shares.clear();
+    shares_of(v, shares);
+    glm::dvec2 sum(0);
+    for (const auto& [p, w] : shares) sum += double(w) * glm::dvec2(std::cos(turns[p]), std::sin(turns[p]));
+    return sum;
+  };
+  auto reshape = [&](uint32_t i) {
+    if (slot[i] >= 0) return;
+    const glm::uvec3 t = original.triangles[i];
+    glm::dvec2 r = vertex_turn(t.x) + vertex_turn(t.y) + vertex_turn(t.z);
+    r = glm::length(r) > 0 ? r / glm::length(r) : glm::dvec2(1, 0);
+    double warped = 0, rest = 0;
+    for (uint32_t v : {t.x, t.y, t.z}) {
+      const int w = f.weld[v];
+      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) {
+        const int a = f.vertex_of[w], b = f.vertex_of[f.nb[j]];
+        warped += glm::length(guide[b] - guide[a]);
+        rest += glm::length(original.positions[b] - original.positions[a]);
+      }
     }
-    for (size_t p = 0; p < part_count; ++p) {
-      if (pts[p].empty()) continue;
-      const auto hull = geometry::convex_hull(pts[p]);
-      std::vector<std::pair<double, double>> h;
-      for (const auto& q : hull) h.emplace_back(q.x, q.y);
-      std::sort(h.begin(), h.end());
-      for (size_t i = 0; i < pts[p].size(); ++i)
-        if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) on_outline[who[p][i]] = 1;
+    slot[i] = static_cast<int>(turn_of.size());
+    turn_of.push_back(r);
+    scale_of.push_back(rest > 0 ? warped / rest : 1.0);
+  };
+  // The energy's terms at each region vertex w, for a round's sweeps: for each of its triangles'
+  // edges (u, w), the other end u, the target edge from u to w, and the weight 1 / |rest edge|^2.
+  struct Term {
+    uint32_t u;
+    float weight;
+    glm::vec3 edge;
+  };
+  std::vector<uint32_t> term_first;
+  std::vector<Term> terms;
+  auto gather = [&](const std::vector<uint32_t>& region) {
+    term_first.assign(1, 0);
+    terms.clear();
+    for (uint32_t w : region) {
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) {
+        const uint32_t i = f.tri_of[k];
+        const glm::uvec3 t = original.triangles[i];
+        const uint32_t v3[3] = {t.x, t.y, t.z};
+        uint32_t a = t.x;
+        for (uint32_t v : v3)
+          if (f.weld[v] == static_cast<int>(w)) a = v;
+        for (uint32_t u : v3) {
+          if (f.weld[u] == static_cast<int>(w)) continue;
+          const glm::dvec3 rest = glm::dvec3(original.positions[a]) - glm::dvec3(original.positions[u]);
+          const double l2 = glm::dot(rest, rest);
+          if (l2 <= 0) continue;
+          glm::dvec3 e;
+          if (slot[i] >= 0) {
+            const glm::dvec2 r = turn_of[slot[i]];
+            e = scale_of[slot[i]] * glm::dvec3(r.x * rest.x - r.y * rest.y, r.y * rest.x + r.x * rest.y, rest.z);
+          } else {
+            e = glm::dvec3(guide[a]) - glm::dvec3(guide[u]);
+          }
+          terms.push_back({u, static_cast<float>(1 / l2), glm::vec3(e)});
+        }
+      }
+      term_first.push_back(static_cast<uint32_t>(terms.size()));
     }
-  }
-  // How far around each persisting fold the smoothing reaches, growing every few rounds.
-  std::vector<uint8_t> reach(kMaxReach > 0 ? original.triangles.size() : 0, 0);
-  std::vector<uint32_t> region, stamp(W, 0), seen(original.triangles.size(), 0), frontier, next_ring, next;
-  std::vector<glm::dvec3> updated;
+  };
+  // One Gauss-Seidel step at the k-th region vertex: the weighted mean of its terms' u + edge.
+  auto relax = [&](size_t k, uint32_t w) {
+    glm::vec3 num(0);
+    float den = 0;
+    for (uint32_t j = term_first[k]; j < term_first[k + 1]; ++j) {
+      const Term& e = terms[j];
+      num += e.weight * (deformed[e.u] + e.edge);
+      den += e.weight;
+    }
+    if (den <= 0) return;
+    glm::vec3 x = num / den;
+    const glm::vec3 now = deformed[f.vertex_of[w]];
+    if (hold[w]) x.x = now.x, x.y = now.y;  // an outline vertex keeps its place in the front view
+    for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]] = x;
+  };
+  std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
+  std::vector<uint8_t> moved(W, 0);
+  std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
   uint32_t round_id = 0;
   size_t fewest = folds.size();
-  int stalled = 0;  // rounds since the count last fell: folds held by pinned outlines stay
-  for (int round = 0; round < rounds && !folds.empty() && stalled < 10; ++round) {
+  int stalled = 0;  // rounds since the count last fell
+  for (int round = 0; round < kRounds && !folds.empty() && stalled < kStall; ++round) {
+    for (uint32_t i : folds) {
+      reshape(i);
+      if (round >= kRingFrom)
+        for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
+          for (uint32_t k = f.tri_first[f.weld[v]]; k < f.tri_first[f.weld[v] + 1]; ++k) reshape(f.tri_of[k]);
+      if (how == Unfold::Outline && round >= kUnlockFrom)
+        for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z}) hold[f.weld[v]] = 0;
+    }
+    // The folds' vertices and rings around them, wider as a fold persists.
     ++round_id;
     region.clear();
-    for (uint32_t i : folds) {
-      const int rings = kMaxReach > 0 ? (round % kGrow == kGrow - 1 && reach[i] < kMaxReach ? ++reach[i] : reach[i]) : 0;
-      // The fold's vertices, and `reach` rings around them.
-      frontier.clear();
+    frontier.clear();
+    for (uint32_t i : folds)
       for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
         if (stamp[f.weld[v]] != round_id) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]), frontier.push_back(f.weld[v]);
-      for (int r = 0; r < rings; ++r) {
-        next_ring.clear();
-        for (uint32_t w : frontier)
-          for (int k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
-            if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next_ring.push_back(f.nb[k]);
-        frontier.swap(next_ring);
-      }
+    const int rings = std::min(kMaxRings, 1 + round / kRingEvery);
+    for (int r = 0; r < rings; ++r) {
+      next_ring.clear();
+      for (uint32_t w : frontier)
+        for (int k = f.nb_first[w]; k < f.nb_first[w + 1]; ++k)
+          if (stamp[f.nb[k]] != round_id) stamp[f.nb[k]] = round_id, region.push_back(f.nb[k]), next_ring.push_back(f.nb[k]);
+      frontier.swap(next_ring);
     }
     region.erase(std::remove_if(region.begin(), region.end(), [&](uint32_t w) { return pinned[w]; }), region.end());
-    updated.resize(region.size());
-    for (size_t k = 0; k < region.size(); ++k) {
-      const uint32_t w = region[k];
-      glm::dvec3 mean(0);
-      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += d[f.nb[j]];
-      const int n = f.nb_first[w + 1] - f.nb_first[w];
-      updated[k] = n ? 0.5 * d[w] + 0.5 * mean / double(n) : d[w];
-      // An outline vertex keeps its place in the front view and moves in depth only.
-      if (on_outline[w]) updated[k].x = d[w].x, updated[k].y = d[w].y;
-    }
-    // Write the region back to every mesh vertex at it, and look again at the triangles on it.
-    for (size_t k = 0; k < region.size(); ++k) {
-      const uint32_t w = region[k];
-      d[w] = updated[k];
-      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
-        if (!moved[w]) saved.emplace_back(f.at[j], deformed[f.at[j]]);
-        deformed[f.at[j]] = glm::vec3(glm::dvec3(original.positions[f.at[j]]) + updated[k]);
-      }
+    for (uint32_t w : region) {
+      if (moved[w]) continue;
       moved[w] = 1;
+      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) saved.emplace_back(f.at[j], deformed[f.at[j]]);
     }
+    gather(region);
+    for (int sweep = 0; sweep < kSweeps; ++sweep)
+      for (size_t k = 0; k < region.size(); ++k) relax(k, region[k]);
     next.clear();
     auto recheck = [&](uint32_t i) {
       if (seen[i] == round_id) return;
@@ -196,8 +273,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     if (folds.size() < fewest) fewest = folds.size(), stalled = 0;
     else ++stalled;
   }
-  // A repair that made things worse (a fold spread by smoothing a limb that turns a long way) is
-  // undone.
+  // A repair that made things worse is undone.
   if (folds.size() > before) {
     for (const auto& [v, p] : saved) deformed[v] = p;
     return before;

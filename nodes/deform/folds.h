@@ -2,6 +2,7 @@
 // Flipped triangles, as Metrics counts them, and their repair after a warp.
 #pragma once
 
+#include <functional>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -33,22 +34,37 @@ struct FoldTopology {
 };
 FoldTopology fold_topology(const Mesh& mesh);
 
+// Per welded vertex (FoldTopology), whether it lies on its part's front-view outline: a vertex of
+// the convex hull of the part's vertices' XY. Under StWarp these land on the target's outline.
+std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology);
+
 // How far a fold repair may go.
 enum class Unfold {
   None,     // leave the warp as it is
-  Outline,  // keep every part's front-view outline: vertices on it move in depth only, and only
-            // a fold's own vertices move (the drawing is followed as closely as without repair)
-  All,      // also move outline vertices, and up to two rings around a fold that persists
-            // (the fewest folds, parts a little less true to their drawing)
+  Outline,  // hold every part's front-view outline (its vertices move in depth only) unless a fold
+            // persists there: the drawing is followed as closely as the folds allow
+  All,      // move outline vertices too
 };
 
-// Relaxes the folds a warp made: the vertices of flipped triangles (and, with Unfold::All and
-// where a fold persists, rings around them) take the mean of their own and their neighbours'
-// displacements, round after round, until no triangle is flipped or `rounds` have passed.
-// Vertices away from folds do not move, nor do vertices the warp left where they were; a repair
-// that ends with more folds than it began with is undone. Returns how many triangles are still
-// flipped.
+// A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.
+using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint16_t, float>>& out)>;
+
+// Repairs the folds a warp made. The energy: over the triangles around the folds, each edge's
+// squared difference from a target edge, over the rest edge's length squared, so that a small
+// triangle's shape counts as much as a big one's. A target is the warp's own edge, except on a
+// flipped triangle (and, where a fold persists, the triangles around it), whose target is its
+// rest edge turned as its vertices' parts turned (by their `shares_of` in the warp; else by its
+// part's turn) and scaled as the warp scaled around it. Gauss-Seidel sweeps over the folds' vertices
+// and rings around them lower it, round after round, until no triangle is flipped or the count
+// stops falling. Vertices away from folds do not move, nor do vertices the warp left where they were
+// (a part whose target is its source); with Unfold::Outline the `outline` vertices keep their x
+// and y until a fold on them persists. A repair that ends with more folds than it began with is
+// undone. Returns how many triangles are still flipped.
+//
+// Written by hand: the repair runs at every sketch edit, so it must touch only the folds'
+// neighbourhoods; a sparse solver over the same energy (Eigen's LDLT, tried) took 200-400 ms at
+// 100K vertices.
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology,
-                   std::vector<glm::vec3>& deformed, Unfold how, int rounds = 60);
+                   const std::vector<uint8_t>& outline, std::vector<glm::vec3>& deformed, Unfold how, const SharesOf& shares_of = {});
 
 }  // namespace scaffold::deform

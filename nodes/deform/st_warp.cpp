@@ -6,8 +6,10 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <span>
 #include <stdexcept>
 
+#include "nodes/geometry/hull.h"
 #include "nodes/mesh/surface.h"
 #include "nodes/shape/st_space.h"
 
@@ -80,6 +82,63 @@ std::vector<std::vector<std::pair<int, double>>> border_distances(const Mesh& me
   return out;
 }
 
+// The neighbour's share in a vertex's map through one influence (Eqn 3's weights, 1 / s), its
+// zone pull scaled by `fade`.
+double neighbour_share(const Binding::Influence& in, double fade) {
+  if (in.other < 0 || in.pull <= 0) return 0;
+  const double w1 = 1.0 / std::max<double>(in.s, 1e-9), w2 = fade * in.pull / std::max<double>(in.s2, 1e-9);
+  return w2 / (w1 + w2);
+}
+
+// How far a part's outline reaches along each ray from its cage's centre, over how far the cage
+// does, at `kRays` steps of t: dividing a vertex's s by it measures s against the outline, and
+// multiplying by a drawn outline's lands the part's outline on the drawn one. Where a ray crosses
+// the outline more than once, the farthest crossing counts. Each edge is met only by the rays
+// within its angle from the centre (the rays sorted by angle), so this is cheap enough for every
+// sketch edit.
+constexpr int kRays = 512;
+std::vector<float> outline_reach(const Cage& cage, std::span<const Vec2> outline) {
+  std::vector<float> out(kRays, 1.0f);
+  if (outline.size() < 3) return out;
+  const Vec2 c = cage.vector().center;
+  std::vector<Vec2> dir(kRays);
+  std::vector<std::pair<double, int>> by_angle(kRays);
+  for (int k = 0; k < kRays; ++k) {
+    dir[k] = cage.from_st({1, 8.0 * k / kRays}) - c;
+    by_angle[k] = {std::atan2(dir[k].y, dir[k].x), k};
+  }
+  std::sort(by_angle.begin(), by_angle.end());
+  std::vector<double> best(kRays, -1);
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;
+    double lo = std::atan2(w.y, w.x), span = std::remainder(std::atan2(w.y + e.y, w.x + e.x) - lo, 2 * M_PI);
+    if (span < 0) lo += span, span = -span;
+    lo = std::remainder(lo - 1e-9, 2 * M_PI), span += 2e-9;
+    const size_t first = std::lower_bound(by_angle.begin(), by_angle.end(), std::pair{lo, -1}) - by_angle.begin();
+    for (size_t n = 0; n < static_cast<size_t>(kRays); ++n) {
+      const auto& [angle, k] = by_angle[(first + n) % kRays];
+      double off = angle - lo;
+      if (off < 0) off += 2 * M_PI;
+      if (off > span) break;
+      const Vec2 d = dir[k];
+      const double den = d.x * e.y - d.y * e.x;
+      if (std::abs(den) < 1e-300) continue;
+      const double lambda = (w.x * e.y - w.y * e.x) / den, mu = (w.x * d.y - w.y * d.x) / den;
+      if (mu >= -1e-9 && mu <= 1 + 1e-9 && lambda > 0) best[k] = std::max(best[k], lambda);
+    }
+  }
+  for (int k = 0; k < kRays; ++k)
+    if (best[k] > 0) out[k] = static_cast<float>(best[k]);
+  return out;
+}
+double reach_at(const std::vector<float>& reach, double t) {
+  if (reach.empty()) return 1;
+  const double x = wrap8(t) / 8 * kRays;
+  const int i = static_cast<int>(x) % kRays;
+  const double f = x - std::floor(x);
+  return (1 - f) * reach[i] + f * reach[(i + 1) % kRays];
+}
+
 }  // namespace
 
 const bool kRegistered = graph::register_value_type_of<Binding>("StWarp's per-vertex binding to the source cages (cached between sketch edits)");
@@ -95,6 +154,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(labels);
   w.vec(folds.weld), w.vec(folds.vertex_of), w.vec(folds.at_first), w.vec(folds.at);
   w.vec(folds.tri_first), w.vec(folds.tri_of), w.vec(folds.nb_first), w.vec(folds.nb);
+  w.vec(outline);
 }
 
 std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
@@ -109,6 +169,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->labels = r.vec<uint16_t>();
   b->folds.weld = r.vec<int>(), b->folds.vertex_of = r.vec<int>(), b->folds.at_first = r.vec<uint32_t>(), b->folds.at = r.vec<uint32_t>();
   b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<int>(), b->folds.nb = r.vec<int>();
+  b->outline = r.vec<uint8_t>();
   return b;
 }
 
@@ -168,6 +229,17 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   }
   b.labels = parts.labels;
   if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh);
+  if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, P, b.folds);
+  std::vector<std::vector<float>> reach(P);
+  if (opt.s_from_outline) {
+    // Each part's outline: the convex hull of its vertices' XY.
+    std::vector<std::vector<glm::dvec2>> xy(P);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) xy[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
+    for (size_t p = 0; p < P; ++p) {
+      const std::vector<glm::dvec2> hull = geometry::convex_hull(xy[p]);
+      if (hull.size() >= 3) reach[p] = outline_reach(cages[p], hull);
+    }
+  }
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 
@@ -196,8 +268,11 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
       in.weight = static_cast<float>(w / total);
       // The part's cage, inside or outside it. (Taking the nearest cage by s for a vertex outside
       // every cage, as the thesis does, measured worse on human.zae and the heavy sketch: mean
-      // part IoU 0.816 against 0.841, 758 flipped triangles against 728.)
-      const shape::St st = cages[q].to_st(p);
+      // part IoU 0.816 against 0.841, 758 flipped triangles against 728.) With s measured against
+      // the part's outline, every vertex of the part is inside.
+      shape::St st = cages[q].to_st(p);
+      in.reach = static_cast<float>(reach_at(reach[q], st.t));
+      st.s /= in.reach;
       in.s = static_cast<float>(st.s);
       in.t = static_cast<float>(wrap8(st.t - b.source_turn[q]));
       // Inside the cage, the zones; outside it, the extended zones (paper 6.2). Zones of one cage
@@ -213,7 +288,9 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
       if (zone) {
         in.other = static_cast<int16_t>(index[zone->other]);
         in.pull = static_cast<float>(best);
-        const shape::St st2 = cages[in.other].to_st(p);
+        shape::St st2 = cages[in.other].to_st(p);
+        in.reach2 = static_cast<float>(reach_at(reach[in.other], st2.t));
+        st2.s /= in.reach2;
         in.s2 = static_cast<float>(st2.s);
         in.t2 = static_cast<float>(wrap8(st2.t - b.source_turn[in.other]));
       }
@@ -226,7 +303,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
 }
 
 std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const shape::ShapeVectors& target, const Zones& zones,
-                                     const WarpOptions& opt) {
+                                     const WarpOptions& opt, const shape::Outlines* outlines) {
   const size_t P = b.parts.size();
   if (b.first.size() != mesh.vertex_count() + 1 || b.first.back() != b.influences.size() || b.source.size() != P ||
       b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.labels.size() != mesh.vertex_count())
@@ -243,6 +320,27 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     turn[p] = anatomical_turn(b.parts[p], target, zones);
     ratio[p] = b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
   }
+  // Where the part's drawn outline is known, its own outline lands on it; elsewhere the part keeps
+  // its outline's difference from its vector.
+  std::vector<std::vector<float>> reach(P);
+  if (outlines && opt.s_from_outline) {
+    if (outlines->space != "mesh")
+      throw std::runtime_error("the outlines are in " + outlines->space + ", not mesh space: fit the sketch onto the mesh (LoadSketch fit)");
+    for (size_t p = 0; p < P; ++p)
+      if (const shape::Outline* o = outlines->find(b.parts[p])) reach[p] = outline_reach(cages[p], o->points);
+  }
+  // Each part's turn from source to target, in its anatomical frame, and how much a neighbour
+  // that turned further pulls (turn_fade).
+  std::vector<double> part_turn(P);
+  for (size_t p = 0; p < P; ++p) {
+    const double to = target.find(b.parts[p])->rotation + M_PI * turn[p] / 4, from = b.source[p].rotation + M_PI * b.source_turn[p] / 4;
+    part_turn[p] = std::remainder(to - from, 2 * M_PI);
+  }
+  std::vector<double> fade(P * P, 1.0);
+  if (opt.turn_fade > 0)
+    for (size_t p = 0; p < P; ++p)
+      for (size_t q = 0; q < P; ++q)
+        fade[p * P + q] = std::pow(std::cos(0.5 * std::remainder(part_turn[q] - part_turn[p], 2 * M_PI)), opt.turn_fade);
   std::vector<glm::vec3> out(mesh.vertex_count());
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
     const glm::vec3 src = mesh.positions[v];
@@ -250,16 +348,17 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i) {
       const Binding::Influence& in = b.influences[i];
       // The part's cage maps the vertex by its {s,t} into its target cage...
-      const Vec2 p1 = cages[in.part].from_st({in.s, wrap8(in.t + turn[in.part])});
+      const double t1 = wrap8(in.t + turn[in.part]);
+      const Vec2 p1 = cages[in.part].from_st({in.s * (reach[in.part].empty() ? in.reach : reach_at(reach[in.part], t1)), t1});
       const double z1 = opt.follow_depth ? b.depth_centre[in.part] + (src.z - b.depth_centre[in.part]) * ratio[in.part] : src.z;
       glm::dvec3 q(p1.x, p1.y, z1);
       if (in.other >= 0 && in.pull > 0) {
         // ...and the neighbour its zone names, blended by Eqn 3: weights 1 / s (a cage's pull
         // fades with distance from its centre).
-        const Vec2 p2 = cages[in.other].from_st({in.s2, wrap8(in.t2 + turn[in.other])});
+        const double t2 = wrap8(in.t2 + turn[in.other]);
+        const Vec2 p2 = cages[in.other].from_st({in.s2 * (reach[in.other].empty() ? in.reach2 : reach_at(reach[in.other], t2)), t2});
         const double z2 = opt.follow_depth ? b.depth_centre[in.other] + (src.z - b.depth_centre[in.other]) * ratio[in.other] : src.z;
-        const double w1 = 1.0 / std::max<double>(in.s, 1e-9), w2 = in.pull / std::max<double>(in.s2, 1e-9);
-        const double k = w2 / (w1 + w2);
+        const double k = neighbour_share(in, fade[in.part * P + in.other]);
         q = (1 - k) * q + k * glm::dvec3(p2.x, p2.y, z2);
       }
       sum += double(in.weight) * q;
@@ -268,7 +367,16 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   }
   if (opt.unfold != Unfold::None && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
       b.folds.tri_of.size() == 3 * mesh.triangles.size())
-    relax_folds(mesh, b.labels, P, b.folds, out, opt.unfold);
+    relax_folds(mesh, b.labels, P, b.folds, b.outline, out, opt.unfold, [&](uint32_t v, std::vector<std::pair<uint16_t, float>>& shares) {
+      // The vertex's parts as its warp blended them: each influence's own part and its zone's
+      // neighbour, by Eqn 3's weights.
+      for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i) {
+        const Binding::Influence& in = b.influences[i];
+        const double k = in.other >= 0 ? neighbour_share(in, fade[in.part * P + in.other]) : 0;
+        shares.emplace_back(in.part, static_cast<float>(in.weight * (1 - k)));
+        if (k > 0) shares.emplace_back(static_cast<uint16_t>(in.other), static_cast<float>(in.weight * k));
+      }
+    });
   return out;
 }
 

@@ -24,6 +24,15 @@ struct WarpOptions {
   // part's cage and its zone's neighbour), which can tear where the own part changes.
   double border = 0;
   Unfold unfold = Unfold::Outline;  // relax the folds the warp makes (folds.h)
+  // Measure each vertex's s against its part's own front outline (the convex hull of its
+  // vertices), for the zones, Eqn 3's weights and, given the drawn outlines, for landing the
+  // part's outline on its drawn one; false: against the source vector's shape, as the thesis
+  // does, so that a part misses its drawing by as much as its vector misses its outline.
+  bool s_from_outline = true;
+  // A zone's neighbour that has turned by d more than the part itself pulls with its weight times
+  // cos(d / 2) ^ turn_fade, so that a raised arm drags less of the chest's side with it; 0: the
+  // paper's rule.
+  double turn_fade = 4;
 };
 
 // What depends only on the mesh, its parts, the source vectors and the zones: each vertex's
@@ -43,6 +52,9 @@ struct Binding : graph::Value {
     int16_t other = -1;          // the neighbour the part's zone names, or -1
     float s2 = 0, t2 = 0;        // in the neighbour's source cage, anatomical frame
     float pull = 0;              // the zone's weight on the neighbour, 0..1 (feathered)
+    // s is measured against the part's outline (WarpOptions::s_from_outline): s times reach is s
+    // in the cage, where its outline stands along the vertex's ray; reach2, the neighbour's.
+    float reach = 1, reach2 = 1;
   };
   std::vector<uint32_t> first;         // vertex v's influences: [first[v], first[v + 1])
   std::vector<Influence> influences;
@@ -56,6 +68,7 @@ struct Binding : graph::Value {
   std::vector<uint8_t> depth_is_girth;
   std::vector<uint16_t> labels;        // Segment's, for the folds' repair
   FoldTopology folds;
+  std::vector<uint8_t> outline;        // per welded vertex, on its part's front outline (folds.h)
 
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;
@@ -67,9 +80,11 @@ struct Binding : graph::Value {
 Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVectors& source, const Zones& zones,
                      const WarpOptions& options);
 
-// The warped positions for a target. Throws naming a part without a target vector.
+// The warped positions for a target. With the outlines the target vectors were fitted to (in mesh
+// space), each part's own front outline lands on its drawn one; without, a part keeps its
+// outline's difference from its vector. Throws naming a part without a target vector.
 std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& binding, const shape::ShapeVectors& target,
-                                     const Zones& zones, const WarpOptions& options);
+                                     const Zones& zones, const WarpOptions& options, const shape::Outlines* outlines = nullptr);
 
 // 0 or 4: the half turn that brings a cage's t into the anatomical frame the zones are written in,
 // judged from where each zone's neighbour stands in `vectors`.

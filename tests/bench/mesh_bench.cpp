@@ -11,6 +11,7 @@
 #include "graph/atomic_file.h"
 #include "nodes/deform/lattice.h"
 #include "nodes/deform/st_warp.h"
+#include "nodes/shape/st_space.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
@@ -71,6 +72,7 @@ BENCHMARK(BM_Embed_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
 struct Warp {
   Parts parts;
   shape::ShapeVectors source, target;
+  shape::Outlines drawn;  // the target vectors' own shapes, as a sketch's outlines
   deform::Zones zones;
   deform::Binding binding;
   deform::Lattices from, to;
@@ -90,6 +92,12 @@ const Warp& warp(int level) {
   }
   w.target = w.source;  // a sketch edit: every part wider, the arms longer
   for (auto& v : w.target.items) v.vector.width *= 1.2, v.vector.height *= (v.name.find("arm") != std::string::npos ? 1.15 : 1.0);
+  for (const auto& [name, v] : w.target.items) {
+    const shape::Cage cage(v, false);
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i < 200; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 200}));
+    w.drawn.items.push_back({name, pts, std::nullopt, ""});
+  }
   std::vector<std::string> names;
   for (const auto& p : humanoid().parts) names.push_back(p.name);
   const std::string zp = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.zones";
@@ -106,7 +114,7 @@ void BM_StWarpApply_Human(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   const Mesh& m = human(level);
   const Warp& w = warp(level);
-  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_st_warp(m, w.binding, w.target, w.zones, {}));
+  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_st_warp(m, w.binding, w.target, w.zones, {}, &w.drawn));
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
   state.counters["peak_MiB"] = peak_mib();
 }

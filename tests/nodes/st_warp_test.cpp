@@ -6,6 +6,7 @@
 
 #include "graph/atomic_file.h"
 #include "nodes/anatomy/anatomy.h"
+#include "nodes/deform/metrics.h"
 #include "nodes/deform/st_warp.h"
 #include "nodes/geometry/hull.h"
 #include "nodes/mesh/mesh_io.h"
@@ -72,6 +73,90 @@ TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
         const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
         EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt), r.mesh->positions), 1e-6) << feather << follow << border;
       }
+}
+
+// Each part's front outline: the convex hull of its vertices' XY.
+shape::Outlines true_hulls(const Mesh& mesh, const Parts& parts, const std::vector<glm::vec3>& at) {
+  shape::Outlines out;
+  for (size_t p = 0; p < parts.names.size(); ++p) {
+    std::vector<glm::dvec2> xy;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v)
+      if (parts.labels[v] == p) xy.emplace_back(at[v].x, at[v].y);
+    out.items.push_back({parts.names[p], geometry::convex_hull(xy), std::nullopt, ""});
+  }
+  return out;
+}
+
+TEST(StWarp, IdentityTargetsAndOutlinesLeaveTheMeshUnchanged) {
+  // A sketch that is the mesh itself: its parts' own outlines, fitted to their own vectors.
+  const Rig& r = bcn();
+  const shape::Outlines drawn = true_hulls(*r.mesh, r.parts, r.mesh->positions);
+  for (Unfold unfold : {Unfold::None, Unfold::Outline}) {
+    WarpOptions opt{true, 0.1, 0, unfold};
+    const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+    EXPECT_LT(worst(apply_st_warp(*r.mesh, b, r.source, r.zones, opt, &drawn), r.mesh->positions), 1e-5);
+  }
+}
+
+TEST(StWarp, GivenTheDrawnOutlinesEachPartsOutlineLandsOnItsDrawnOne) {
+  // Drawn outlines that are exactly the target vectors' shapes (here the source's): without them
+  // a part keeps its outline's difference from its vector (and the mesh stays put); with them
+  // its outline takes the drawn shape (measured: mean IoU 0.887 without, 0.938 with).
+  const Rig& r = bcn();
+  shape::Outlines drawn;
+  for (const auto& [name, v] : r.source.items) {
+    const shape::Cage cage(v, false);
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i < 256; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 256}));
+    drawn.items.push_back({name, pts, std::nullopt, ""});
+  }
+  const Zones none;  // each part through its own cage only
+  WarpOptions opt{true, 0.1, 0, Unfold::None};
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, none, opt);
+  const shape::Outlines plain = true_hulls(*r.mesh, r.parts, apply_st_warp(*r.mesh, b, r.source, none, opt));
+  const shape::Outlines landed = true_hulls(*r.mesh, r.parts, apply_st_warp(*r.mesh, b, r.source, none, opt, &drawn));
+  double plain_iou = 0, landed_iou = 0;
+  for (size_t p = 0; p < drawn.items.size(); ++p) {
+    const double a = polygon_iou(plain.find(drawn.items[p].name)->points, drawn.items[p].points);
+    const double c = polygon_iou(landed.find(drawn.items[p].name)->points, drawn.items[p].points);
+    // (A part whose outline already fits its vector may lose a little: its hull's few vertices
+    // land on the drawn curve and the chords between them cut it.)
+    EXPECT_GT(c, a - 0.02) << drawn.items[p].name;
+    plain_iou += a / drawn.items.size(), landed_iou += c / drawn.items.size();
+  }
+  EXPECT_GT(landed_iou, plain_iou + 0.03) << "mean IoU without the outlines " << plain_iou << ", with " << landed_iou;
+}
+
+TEST(StWarp, ANeighbourThatTurnedFarPullsLess) {
+  // The left upper arm turned 120 degrees: the chest vertices its zone reaches follow it less
+  // with turn_fade; with no turn anywhere, turn_fade changes nothing.
+  const Rig& r = bcn();
+  shape::ShapeVectors raised = r.source, wider = r.source;
+  for (auto& [name, v] : raised.items)
+    if (name == "upper_arm_l") v.rotation += 2.1;
+  for (auto& [name, v] : wider.items) v.width *= 1.3;
+  auto warp = [&](const shape::ShapeVectors& target, double fade) {
+    WarpOptions opt{true, 0.1, 0, Unfold::None};
+    opt.turn_fade = fade;
+    const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+    return std::pair{b, apply_st_warp(*r.mesh, b, target, r.zones, opt)};
+  };
+  const auto [b, paper] = warp(raised, 0);
+  const auto faded = warp(raised, 4).second;
+  const int chest = static_cast<int>(std::find(r.parts.names.begin(), r.parts.names.end(), "chest") - r.parts.names.begin());
+  const int arm = static_cast<int>(std::find(r.parts.names.begin(), r.parts.names.end(), "upper_arm_l") - r.parts.names.begin());
+  double moved_paper = 0, moved_faded = 0;
+  int pulled = 0;
+  for (size_t v = 0; v < r.mesh->vertex_count(); ++v)
+    for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i)
+      if (b.influences[i].part == chest && b.influences[i].other == arm && b.influences[i].pull > 0.5f) {
+        moved_paper += glm::length(paper[v] - r.mesh->positions[v]);
+        moved_faded += glm::length(faded[v] - r.mesh->positions[v]);
+        ++pulled;
+      }
+  ASSERT_GT(pulled, 10);
+  EXPECT_LT(moved_faded, 0.7 * moved_paper) << pulled << " chest vertices in the shoulder zone";
+  EXPECT_LT(worst(warp(wider, 0).second, warp(wider, 4).second), 1e-6);
 }
 
 TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
@@ -178,7 +263,7 @@ TEST(StWarp, ABorderBandBlendsTheWarpAcrossPartBorders) {
   EXPECT_LT(banded, 0.6 * paper) << "paper's rule " << paper << ", with a band " << banded;
 }
 
-TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
+TEST(StWarp, UnfoldRepairsTheFoldsTheWarpMakesAndNothingElse) {
   // Neighbouring parts drawn far apart in size fold the surface between them.
   const Rig& r = bcn();
   const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
@@ -192,26 +277,45 @@ TEST(StWarp, UnfoldRelaxesTheFoldsTheWarpMakesAndNothingElse) {
   };
   const size_t before = count(folded), after = count(relaxed);
   ASSERT_GT(before, 20u);
-  EXPECT_LT(after, before / 3) << before << " -> " << after;
-  // Only vertices near a fold moved.
-  size_t moved = 0;
-  for (size_t v = 0; v < folded.size(); ++v) moved += glm::length(folded[v] - relaxed[v]) > 1e-6f;
-  EXPECT_LT(moved, folded.size() / 4) << moved << " of " << folded.size();
+  EXPECT_LT(after, before / 10) << before << " -> " << after;
+  EXPECT_LT(count(kept), before / 10) << before << " -> " << count(kept);
+  // Only vertices near a fold moved: within a few rings of a triangle the warp flipped.
+  const FoldTopology topo = fold_topology(*r.mesh);
+  std::vector<int> rings(topo.vertex_of.size(), -1);
+  std::vector<uint32_t> frontier;
+  for (uint32_t i : flipped_triangles(*r.mesh, folded, r.parts.labels, part_turns(*r.mesh, folded, r.parts.labels, r.parts.names.size())))
+    for (uint32_t v : {r.mesh->triangles[i].x, r.mesh->triangles[i].y, r.mesh->triangles[i].z})
+      if (rings[topo.weld[v]] < 0) rings[topo.weld[v]] = 0, frontier.push_back(topo.weld[v]);
+  for (int ring = 1; !frontier.empty(); ++ring) {
+    std::vector<uint32_t> next;
+    for (uint32_t w : frontier)
+      for (int k = topo.nb_first[w]; k < topo.nb_first[w + 1]; ++k)
+        if (rings[topo.nb[k]] < 0) rings[topo.nb[k]] = ring, next.push_back(topo.nb[k]);
+    frontier.swap(next);
+  }
+  size_t moved = 0, far = 0;
+  for (size_t v = 0; v < folded.size(); ++v)
+    if (glm::length(folded[v] - relaxed[v]) > 1e-6f) ++moved, far += rings[topo.weld[v]] > 12;
   EXPECT_GT(moved, 0u);
-  // Keeping outlines: fewer folds than none, and no vertex on a part's front-view outline moved
-  // in the front view (it may move in depth).
-  EXPECT_LT(count(kept), before) << before << " -> " << count(kept);
+  EXPECT_EQ(far, 0u) << far << " of " << moved << " moved vertices are more than 12 rings from a fold";
+  // Keeping outlines: vertices on a part's front-view outline keep their place in the front view
+  // (they may move in depth) unless a fold on them persists: far fewer move than with "all".
+  size_t on_outline = 0, kept_moved = 0, all_moved = 0;
   for (size_t p = 0; p < r.parts.names.size(); ++p) {
     std::vector<glm::dvec2> pts;
     std::vector<size_t> at;
     for (size_t v = 0; v < folded.size(); ++v)
-      if (r.parts.labels[v] == p) pts.emplace_back(folded[v].x, folded[v].y), at.push_back(v);
+      if (r.parts.labels[v] == p) pts.emplace_back(r.mesh->positions[v].x, r.mesh->positions[v].y), at.push_back(v);
     const auto hull = geometry::convex_hull(pts);
     for (size_t i = 0; i < pts.size(); ++i)
       if (std::find(hull.begin(), hull.end(), pts[i]) != hull.end()) {
-        ASSERT_LT(glm::length(glm::vec2(kept[at[i]]) - glm::vec2(folded[at[i]])), 1e-6f) << r.parts.names[p];
+        ++on_outline;
+        kept_moved += glm::length(glm::vec2(kept[at[i]]) - glm::vec2(folded[at[i]])) > 1e-6f;
+        all_moved += glm::length(glm::vec2(relaxed[at[i]]) - glm::vec2(folded[at[i]])) > 1e-6f;
       }
   }
+  EXPECT_LT(2 * kept_moved, all_moved) << "of " << on_outline << " outline vertices, " << kept_moved << " moved keeping outlines, "
+                                       << all_moved << " with all";
 }
 
 TEST(Zones, LookupWrapsThroughZero) {
