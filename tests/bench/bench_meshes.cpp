@@ -10,7 +10,9 @@
 namespace scaffold::bench {
 namespace {
 
-// Midpoint subdivision: every triangle into four, shared edge midpoints shared.
+// Midpoint subdivision: every triangle (or those `only` marks) into four, shared edge midpoints
+// shared. With `only`, a triangle left whole whose edges a neighbour split is split to match (in
+// two or three), so the mesh stays conforming: no vertex in the middle of another triangle's edge.
 Mesh subdivide(const Mesh& m, const std::vector<bool>* only = nullptr) {
   Mesh out;
   out.source = m.source;
@@ -26,14 +28,35 @@ Mesh subdivide(const Mesh& m, const std::vector<bool>* only = nullptr) {
     }
     return it->second;
   };
-  for (size_t i = 0; i < m.triangles.size(); ++i) {
-    const auto& t = m.triangles[i];
-    if (only && !(*only)[i]) {
-      out.triangles.push_back(t);
-      continue;
+  auto split = [&](const glm::uvec3& t) { return !only || (*only)[&t - m.triangles.data()]; };
+  for (const auto& t : m.triangles)
+    if (split(t)) midpoint(t.x, t.y), midpoint(t.y, t.z), midpoint(t.z, t.x);
+  for (const auto& t : m.triangles) {
+    const uint32_t v[3] = {t.x, t.y, t.z};
+    int at[3];  // the midpoint on edge (v[i], v[i+1]), or -1
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      auto it = mid.find(std::minmax(v[i], v[(i + 1) % 3]));
+      at[i] = it == mid.end() ? -1 : static_cast<int>(it->second);
+      n += at[i] >= 0;
     }
-    const uint32_t ab = midpoint(t.x, t.y), bc = midpoint(t.y, t.z), ca = midpoint(t.z, t.x);
-    out.triangles.insert(out.triangles.end(), {{t.x, ab, ca}, {ab, t.y, bc}, {ca, bc, t.z}, {ab, bc, ca}});
+    if (n == 0) {
+      out.triangles.push_back(t);
+    } else if (n == 3) {
+      const uint32_t ab = at[0], bc = at[1], ca = at[2];
+      out.triangles.insert(out.triangles.end(), {{t.x, ab, ca}, {ab, t.y, bc}, {ca, bc, t.z}, {ab, bc, ca}});
+    } else {
+      // Turned so that edge 0 is split (and, with two, edge 1 too).
+      int r = 0;
+      while (!(at[r] >= 0 && (n == 1 || at[(r + 1) % 3] >= 0))) ++r;
+      const uint32_t a = v[r], b = v[(r + 1) % 3], c = v[(r + 2) % 3], m0 = at[r];
+      if (n == 1) {
+        out.triangles.insert(out.triangles.end(), {{a, m0, c}, {m0, b, c}});
+      } else {
+        const uint32_t m1 = at[(r + 1) % 3];
+        out.triangles.insert(out.triangles.end(), {{m0, b, m1}, {a, m0, m1}, {a, m1, c}});
+      }
+    }
   }
   compute_normals(out);
   return out;

@@ -11,8 +11,9 @@ namespace scaffold::bench {
 const Mesh& human(int level);
 
 // Level 1 with the quarter of its triangles furthest to the character's left subdivided once
-// more: about 100K vertices, the size the deformation targets are set for. (The subdivided region
-// meets the rest with hanging vertices, a crack the pipeline treats as a hole.)
+// more: about 100K vertices, the size the deformation targets are set for. The triangles along the
+// subdivided region's edge are split to match, so the mesh has no hanging vertices (an earlier
+// version's cracks cut the surface there, and the segmentation and the warp fell apart along them).
 const Mesh& human_100k();
 
 }  // namespace scaffold::bench
