@@ -112,8 +112,17 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
   return on;
 }
 
+double DrawnBound::reach_toward(glm::dvec2 p) const {
+  const glm::dvec2 d = p - centre;
+  const double x = (std::atan2(d.y, d.x) + M_PI) / (2 * M_PI) * kAngles;
+  const int i = static_cast<int>(x) % kAngles;
+  const double f = x - std::floor(x);
+  return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
+}
+
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
-                   const std::vector<uint8_t>& outline, std::vector<glm::vec3>& deformed, Unfold how, const SharesOf& shares_of) {
+                   const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
+                   Unfold how, const SharesOf& shares_of) {
   if (how == Unfold::None) return 0;
   const std::vector<double> turns = part_turns(original, deformed, labels, part_count);
   const FlipTest is_flipped(original, deformed, labels, turns);
@@ -218,7 +227,23 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     if (den <= 0) return;
     glm::vec3 x = num / den;
     const glm::vec3 now = deformed[f.vertex_of[w]];
-    if (hold[w]) x.x = now.x, x.y = now.y;  // an outline vertex keeps its place in the front view
+    if (hold[w]) {
+      x.x = now.x, x.y = now.y;  // an outline vertex keeps its place in the front view
+    } else if (!drawn.empty()) {
+      // Within the drawing of each part it belongs to (a vertex where two parts' vertices meet
+      // belongs to both), or no further out than the warp put it.
+      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
+        const int p = labels[f.at[j]];
+        if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
+        const DrawnBound& d = drawn[p];
+        const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
+        const double r = glm::length(to);
+        if (r <= d.inner) continue;
+        const glm::vec3 warped = guide[f.at[j]];
+        const double limit = std::max(d.reach_toward(glm::dvec2(x.x, x.y)), glm::length(glm::dvec2(warped.x, warped.y) - d.centre));
+        if (r > limit) x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
+      }
+    }
     for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]] = x;
   };
   std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo

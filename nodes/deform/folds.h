@@ -46,6 +46,17 @@ enum class Unfold {
   All,      // move outline vertices too
 };
 
+// A part's drawn outline in the front view, as its distance from `centre` at kAngles directions
+// from -pi (empty: no drawing). The fold repair moves no vertex out of its part's drawing.
+struct DrawnBound {
+  static constexpr int kAngles = 720;
+  glm::dvec2 centre{0};
+  std::vector<float> radius;
+  double inner = 0;  // the least radius: nearer the centre than this is inside
+  // How far the drawing reaches from the centre toward `p` (linear between directions).
+  double reach_toward(glm::dvec2 p) const;
+};
+
 // A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.
 using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint16_t, float>>& out)>;
 
@@ -58,13 +69,16 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // and rings around them lower it, round after round, until no triangle is flipped or the count
 // stops falling. Vertices away from folds do not move, nor do vertices the warp left where they were
 // (a part whose target is its source); with Unfold::Outline the `outline` vertices keep their x
-// and y until a fold on them persists. A repair that ends with more folds than it began with is
+// and y until a fold on them persists. No vertex moves out of its part's `drawn` outline (one
+// the warp put outside moves no further out), so that a repair near a wide neighbour's drawing
+// does not widen the part. A repair that ends with more folds than it began with is
 // undone. Returns how many triangles are still flipped.
 //
 // Written by hand: the repair runs at every sketch edit, so it must touch only the folds'
 // neighbourhoods; a sparse solver over the same energy (Eigen's LDLT, tried) took 200-400 ms at
 // 100K vertices.
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology,
-                   const std::vector<uint8_t>& outline, std::vector<glm::vec3>& deformed, Unfold how, const SharesOf& shares_of = {});
+                   const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
+                   Unfold how, const SharesOf& shares_of = {});
 
 }  // namespace scaffold::deform

@@ -90,47 +90,68 @@ double neighbour_share(const Binding::Influence& in, double fade) {
   return w2 / (w1 + w2);
 }
 
-// How far a part's outline reaches along each ray from its cage's centre, over how far the cage
-// does, at `kRays` steps of t: dividing a vertex's s by it measures s against the outline, and
-// multiplying by a drawn outline's lands the part's outline on the drawn one. Where a ray crosses
-// the outline more than once, the farthest crossing counts. Each edge is met only by the rays
-// within its angle from the centre (the rays sorted by angle), so this is cheap enough for every
-// sketch edit.
-constexpr int kRays = 512;
-std::vector<float> outline_reach(const Cage& cage, std::span<const Vec2> outline) {
-  std::vector<float> out(kRays, 1.0f);
-  if (outline.size() < 3) return out;
-  const Vec2 c = cage.vector().center;
-  std::vector<Vec2> dir(kRays);
-  std::vector<std::pair<double, int>> by_angle(kRays);
-  for (int k = 0; k < kRays; ++k) {
-    dir[k] = cage.from_st({1, 8.0 * k / kRays}) - c;
-    by_angle[k] = {std::atan2(dir[k].y, dir[k].x), k};
-  }
+// How far along each of `dirs` from `c` (in lengths of the direction) a closed outline reaches:
+// where a ray crosses it more than once, the farthest crossing; -1 where it misses. Each edge is
+// met only by the rays within its angle from the centre (the rays sorted by angle), so this is
+// cheap enough for every sketch edit.
+std::vector<double> ray_reach(Vec2 c, const std::vector<Vec2>& dirs, std::span<const Vec2> outline) {
+  const size_t R = dirs.size();
+  std::vector<std::pair<double, int>> by_angle(R);
+  for (size_t k = 0; k < R; ++k) by_angle[k] = {std::atan2(dirs[k].y, dirs[k].x), static_cast<int>(k)};
   std::sort(by_angle.begin(), by_angle.end());
-  std::vector<double> best(kRays, -1);
+  std::vector<double> best(R, -1);
   for (size_t i = 0; i < outline.size(); ++i) {
     const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;
     double lo = std::atan2(w.y, w.x), span = std::remainder(std::atan2(w.y + e.y, w.x + e.x) - lo, 2 * M_PI);
     if (span < 0) lo += span, span = -span;
     lo = std::remainder(lo - 1e-9, 2 * M_PI), span += 2e-9;
     const size_t first = std::lower_bound(by_angle.begin(), by_angle.end(), std::pair{lo, -1}) - by_angle.begin();
-    for (size_t n = 0; n < static_cast<size_t>(kRays); ++n) {
-      const auto& [angle, k] = by_angle[(first + n) % kRays];
+    for (size_t n = 0; n < R; ++n) {
+      const auto& [angle, k] = by_angle[(first + n) % R];
       double off = angle - lo;
       if (off < 0) off += 2 * M_PI;
       if (off > span) break;
-      const Vec2 d = dir[k];
+      const Vec2 d = dirs[k];
       const double den = d.x * e.y - d.y * e.x;
       if (std::abs(den) < 1e-300) continue;
       const double lambda = (w.x * e.y - w.y * e.x) / den, mu = (w.x * d.y - w.y * d.x) / den;
       if (mu >= -1e-9 && mu <= 1 + 1e-9 && lambda > 0) best[k] = std::max(best[k], lambda);
     }
   }
+  return best;
+}
+
+// How far a part's outline reaches along each ray from its cage's centre, over how far the cage
+// does, at `kRays` steps of t: dividing a vertex's s by it measures s against the outline, and
+// multiplying by a drawn outline's lands the part's outline on the drawn one.
+constexpr int kRays = 512;
+std::vector<float> outline_reach(const Cage& cage, std::span<const Vec2> outline) {
+  std::vector<float> out(kRays, 1.0f);
+  if (outline.size() < 3) return out;
+  std::vector<Vec2> dirs(kRays);
+  for (int k = 0; k < kRays; ++k) dirs[k] = cage.from_st({1, 8.0 * k / kRays}) - cage.vector().center;
+  const std::vector<double> best = ray_reach(cage.vector().center, dirs, outline);
   for (int k = 0; k < kRays; ++k)
     if (best[k] > 0) out[k] = static_cast<float>(best[k]);
   return out;
 }
+
+// A drawn outline as its distance from a centre by direction, for the fold repair's bound.
+DrawnBound drawn_bound(Vec2 c, std::span<const Vec2> outline) {
+  DrawnBound d;
+  d.centre = c;
+  std::vector<Vec2> dirs(DrawnBound::kAngles);
+  for (int k = 0; k < DrawnBound::kAngles; ++k) {
+    const double a = 2 * M_PI * k / DrawnBound::kAngles - M_PI;
+    dirs[k] = {std::cos(a), std::sin(a)};
+  }
+  const std::vector<double> best = ray_reach(c, dirs, outline);
+  d.radius.resize(DrawnBound::kAngles);
+  for (int k = 0; k < DrawnBound::kAngles; ++k) d.radius[k] = static_cast<float>(best[k] > 0 ? best[k] : 0);
+  d.inner = *std::min_element(d.radius.begin(), d.radius.end());
+  return d;
+}
+
 double reach_at(const std::vector<float>& reach, double t) {
   if (reach.empty()) return 1;
   const double x = wrap8(t) / 8 * kRays;
@@ -323,11 +344,15 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   // Where the part's drawn outline is known, its own outline lands on it; elsewhere the part keeps
   // its outline's difference from its vector.
   std::vector<std::vector<float>> reach(P);
+  std::vector<DrawnBound> bounds(P);  // for the fold repair: a part's drawn outline, where known
   if (outlines && opt.s_from_outline) {
     if (outlines->space != "mesh")
       throw std::runtime_error("the outlines are in " + outlines->space + ", not mesh space: fit the sketch onto the mesh (LoadSketch fit)");
     for (size_t p = 0; p < P; ++p)
-      if (const shape::Outline* o = outlines->find(b.parts[p])) reach[p] = outline_reach(cages[p], o->points);
+      if (const shape::Outline* o = outlines->find(b.parts[p])) {
+        reach[p] = outline_reach(cages[p], o->points);
+        if (opt.unfold != Unfold::None) bounds[p] = drawn_bound(cages[p].vector().center, o->points);
+      }
   }
   // Each part's turn from source to target, in its anatomical frame, and how much a neighbour
   // that turned further pulls (turn_fade).
@@ -367,7 +392,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   }
   if (opt.unfold != Unfold::None && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
       b.folds.tri_of.size() == 3 * mesh.triangles.size())
-    relax_folds(mesh, b.labels, P, b.folds, b.outline, out, opt.unfold, [&](uint32_t v, std::vector<std::pair<uint16_t, float>>& shares) {
+    relax_folds(mesh, b.labels, P, b.folds, b.outline, bounds, out, opt.unfold, [&](uint32_t v, std::vector<std::pair<uint16_t, float>>& shares) {
       // The vertex's parts as its warp blended them: each influence's own part and its zone's
       // neighbour, by Eqn 3's weights.
       for (uint32_t i = b.first[v]; i < b.first[v + 1]; ++i) {

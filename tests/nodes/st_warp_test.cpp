@@ -318,6 +318,45 @@ TEST(StWarp, UnfoldRepairsTheFoldsTheWarpMakesAndNothingElse) {
                                        << all_moved << " with all";
 }
 
+bool inside(const std::vector<glm::dvec2>& poly, glm::dvec2 p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) && p.x < poly[j].x + (p.y - poly[j].y) / (poly[i].y - poly[j].y) * (poly[i].x - poly[j].x))
+      in = !in;
+  return in;
+}
+
+TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
+  // Drawn outlines given: a vertex the repair moves ends inside its part's drawing, or no further
+  // from the drawing's centre than the warp put it.
+  const Rig& r = bcn();
+  const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
+  shape::Outlines drawn;
+  for (const auto& [name, v] : target.items) {
+    const shape::Cage cage(v, false);
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i < 256; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 256}));
+    drawn.items.push_back({name, pts, std::nullopt, ""});
+  }
+  auto warp = [&](Unfold unfold) {
+    WarpOptions opt{true, 0.1, 0, unfold};
+    return apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt, &drawn);
+  };
+  const auto folded = warp(Unfold::None), repaired = warp(Unfold::All);
+  size_t moved = 0, escaped = 0;
+  for (size_t v = 0; v < folded.size(); ++v) {
+    if (glm::length(folded[v] - repaired[v]) < 1e-6f) continue;
+    ++moved;
+    const std::string& part = r.parts.names[r.parts.labels[v]];
+    const shape::Outline& o = *drawn.find(part);
+    const glm::dvec2 c = target.find(part)->center, now(repaired[v].x, repaired[v].y), was(folded[v].x, folded[v].y);
+    // (On the drawing's edge counts as inside: a point 0.5% nearer its centre is inside.)
+    if (!inside(o.points, c + 0.995 * (now - c)) && glm::length(now - c) > glm::length(was - c) + 1e-6) ++escaped;
+  }
+  EXPECT_GT(moved, 100u);
+  EXPECT_EQ(escaped, 0u) << escaped << " of " << moved << " moved vertices left their part's drawing";
+}
+
 TEST(Zones, LookupWrapsThroughZero) {
   const TRange wrap{7.5, 0.5}, plain{1, 2.5};
   EXPECT_TRUE(wrap.contains(7.9));
