@@ -1,6 +1,7 @@
 // scaffold — command line. SPDX-License-Identifier: MIT
 // The `scaffold` executable: a thin main over graph/ (the engine) and nodes/ (the node types).
 // Exit status: 0 success, 1 a node failed, 2 a usage or graph error.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -53,6 +54,11 @@ uint64_t cache_limit_bytes(double mib) { return static_cast<uint64_t>(mib * 1024
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Big blocks (meshes, bindings read back from the cache) come from the heap and stay there when
+  // freed, so that the next one reuses memory already paged in: on the reference machine a fresh
+  // page costs enough that a sketch-edit rerun at 100K vertices spent some 50 ms faulting them in.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch, through text graph files"};
   app.set_version_flag("--version", std::string("scaffold ") + SCAFFOLD_VERSION);
   app.require_subcommand(1);
