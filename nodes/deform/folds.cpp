@@ -40,14 +40,21 @@ struct FlipTest {
       : original(o), deformed(d), labels(l) {
     for (double t : turns) cs.push_back(std::cos(t)), sn.push_back(std::sin(t));
   }
+  // Flipped under the turn of every part its vertices belong to: a triangle between an arm that
+  // turned and a chest that did not may turn with either.
   bool operator()(uint32_t i) const {
     const glm::uvec3& t = original.triangles[i];
-    const int p = labels[t.x];
     const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
     const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
     const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
-    const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
-    return rx * n1.x + ry * n1.y + double(n0.z) * n1.z < 0;
+    const int ps[3] = {labels[t.x], labels[t.y], labels[t.z]};
+    for (int k = 0; k < 3; ++k) {
+      const int p = ps[k];
+      if ((k == 1 && p == ps[0]) || (k == 2 && (p == ps[0] || p == ps[1]))) continue;
+      const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
+      if (rx * n1.x + ry * n1.y + double(n0.z) * n1.z >= 0) return false;
+    }
+    return true;
   }
 };
 }  // namespace
@@ -215,23 +222,14 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       term_first.push_back(static_cast<uint32_t>(terms.size()));
     }
   };
-  // One Gauss-Seidel step at the k-th region vertex: the weighted mean of its terms' u + edge.
-  auto relax = [&](size_t k, uint32_t w) {
-    glm::vec3 num(0);
-    float den = 0;
-    for (uint32_t j = term_first[k]; j < term_first[k + 1]; ++j) {
-      const Term& e = terms[j];
-      num += e.weight * (deformed[e.u] + e.edge);
-      den += e.weight;
-    }
-    if (den <= 0) return;
-    glm::vec3 x = num / den;
+  // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
+  // stays within the drawing of each part it belongs to (a vertex where two parts' vertices meet
+  // belongs to both), or no further out than the warp put it.
+  auto constrain = [&](uint32_t w, glm::vec3 x) {
     const glm::vec3 now = deformed[f.vertex_of[w]];
     if (hold[w]) {
-      x.x = now.x, x.y = now.y;  // an outline vertex keeps its place in the front view
+      x.x = now.x, x.y = now.y;
     } else if (!drawn.empty()) {
-      // Within the drawing of each part it belongs to (a vertex where two parts' vertices meet
-      // belongs to both), or no further out than the warp put it.
       for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
         const int p = labels[f.at[j]];
         if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
@@ -244,6 +242,19 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
         if (r > limit) x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
       }
     }
+    return x;
+  };
+  // One Gauss-Seidel step at the k-th region vertex: the weighted mean of its terms' u + edge.
+  auto relax = [&](size_t k, uint32_t w) {
+    glm::vec3 num(0);
+    float den = 0;
+    for (uint32_t j = term_first[k]; j < term_first[k + 1]; ++j) {
+      const Term& e = terms[j];
+      num += e.weight * (deformed[e.u] + e.edge);
+      den += e.weight;
+    }
+    if (den <= 0) return;
+    const glm::vec3 x = constrain(w, num / den);
     for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]] = x;
   };
   std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
@@ -297,6 +308,61 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     folds.swap(next);
     if (folds.size() < fewest) fewest = folds.size(), stalled = 0;
     else ++stalled;
+  }
+  // Last, a local search at each vertex of a fold that is left: the vertex tries the mean of its
+  // neighbours, halfway there, and where the warp put it, and takes whichever leaves fewest of
+  // its own triangles flipped (the sweeps settle on a compromise a single vertex can leave).
+  auto flipped_around = [&](uint32_t w) {
+    int n = 0;
+    for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) n += is_flipped(f.tri_of[k]);
+    return n;
+  };
+  for (int pass = 0; pass < 8 && !folds.empty(); ++pass) {
+    ++round_id;
+    region.clear();
+    for (uint32_t i : folds)
+      for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
+        if (stamp[f.weld[v]] != round_id && !pinned[f.weld[v]]) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]);
+    bool improved = false;
+    for (uint32_t w : region) {
+      int best = flipped_around(w);
+      if (best == 0) continue;
+      const glm::vec3 now = deformed[f.vertex_of[w]];
+      glm::vec3 mean(0);
+      const int n = f.nb_first[w + 1] - f.nb_first[w];
+      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean += deformed[f.vertex_of[f.nb[j]]];
+      if (n == 0) continue;
+      mean /= float(n);
+      glm::vec3 keep = now;
+      auto put = [&](glm::vec3 x) {
+        for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]] = x;
+      };
+      for (const glm::vec3 c : {mean, 0.5f * (now + mean), guide[f.vertex_of[w]]}) {
+        const glm::vec3 x = constrain(w, c);
+        put(x);
+        const int k = flipped_around(w);
+        if (k < best) best = k, keep = x;
+      }
+      put(keep);
+      if (keep != now) {
+        improved = true;
+        if (!moved[w]) {
+          moved[w] = 1;
+          for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) saved.emplace_back(f.at[j], now);
+        }
+      }
+    }
+    next.clear();
+    for (uint32_t w : region)
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k)
+        if (seen[f.tri_of[k]] != round_id) {
+          seen[f.tri_of[k]] = round_id;
+          if (is_flipped(f.tri_of[k])) next.push_back(f.tri_of[k]);
+        }
+    for (uint32_t i : folds)
+      if (seen[i] != round_id && is_flipped(i)) seen[i] = round_id, next.push_back(i);
+    folds.swap(next);
+    if (!improved) break;
   }
   // A repair that made things worse is undone.
   if (folds.size() > before) {

@@ -17,8 +17,9 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
                                size_t part_count);
 
 // The flipped triangles: those whose normal turned more than a right angle from where the turn of
-// their part (their first vertex's) puts the original normal: a fold, not a limb turning with its
-// part. `turns` as part_turns gives them.
+// their part puts the original normal: a fold, not a limb turning with its part. A triangle whose
+// vertices lie in two or three parts is flipped only if that holds for each of their turns (it may
+// turn with either side). `turns` as part_turns gives them.
 std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
                                         const std::vector<double>& turns);
 

@@ -150,6 +150,22 @@ TEST_F(Cli, CacheStatsAndClean) {
   EXPECT_NE(scaffold("cache stats " + cache()).out.find("entries: 0"), std::string::npos);
 }
 
+TEST_F(Cli, TheShippedPipelineMeetsTheDeformationTargetsOnFourSketches) {
+  // graphs/stwarp.graph as shipped, on each of the four sketches: StWarp's mean part IoU at least
+  // 0.85, no part below 0.7, and no triangle flipped (Metrics' report).
+  const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
+  fs::copy(src + "stwarp.graph", dir.file("stwarp.graph"));
+  fs::copy(src + "sketches", dir.file("sketches"), fs::copy_options::recursive);
+  for (const char* sketch : {"heavy", "heroic", "cartoon", "posed"}) {
+    auto r = scaffold("run " + quote(dir.file("stwarp.graph")) + " " + cache() + " --set sketch.path=sketches/" + sketch + ".svg");
+    ASSERT_EQ(r.exit_code, 0) << sketch << "\n" << r.err;
+    const auto m = nlohmann::json::parse(read(dir.file("out/heavy.stwarp.metrics.json")));
+    EXPECT_GE(m["mean_iou"].get<double>(), 0.85) << sketch;
+    EXPECT_GE(m["min_iou"].get<double>(), 0.7) << sketch;
+    EXPECT_EQ(m["flipped_triangles"].get<int>(), 0) << sketch;
+  }
+}
+
 TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   // Copies of the shipped examples, run where they write nothing into the source tree.
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";

@@ -113,6 +113,7 @@ TEST(FFD, TranslatedTargetsTranslateTheMesh) {
 }  // namespace
 }  // namespace scaffold::deform
 
+#include "nodes/deform/folds.h"
 #include "nodes/deform/metrics.h"
 
 namespace scaffold::deform {
@@ -149,6 +150,22 @@ TEST(Metrics, AnUndeformedMeshScoresPerfectly) {
   const Metrics q = measure(quad, pushed, two, nullptr, nullptr);
   EXPECT_EQ(q.flipped_triangles, 1u);
   EXPECT_GT(q.stretch_max, 2.0);
+}
+
+TEST(Metrics, ATriangleBetweenPartsMayTurnWithEither) {
+  // A triangle facing +x, turned half round about the view axis: flipped for a part that did not
+  // turn, not for one that turned with it. Between two such parts it counts as flipped only if
+  // it is flipped for both.
+  Mesh tri;
+  tri.positions = {{0, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tri.triangles = {{0, 1, 2}};
+  std::vector<glm::vec3> turned = tri.positions;
+  for (auto& p : turned) p = glm::vec3(-p.x, -p.y, p.z);
+  const std::vector<double> still_and_half = {0, M_PI}, both_still = {0, 0};
+  EXPECT_TRUE(flipped_triangles(tri, turned, {0, 0, 1}, still_and_half).empty());
+  EXPECT_EQ(flipped_triangles(tri, turned, {0, 0, 1}, both_still).size(), 1u);
+  EXPECT_EQ(flipped_triangles(tri, turned, {0, 0, 0}, still_and_half).size(), 1u);
+  EXPECT_TRUE(flipped_triangles(tri, turned, {1, 1, 1}, still_and_half).empty());
 }
 
 }  // namespace
