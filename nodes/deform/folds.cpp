@@ -119,9 +119,26 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
   return on;
 }
 
+// A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:
+// monotonic in the angle and free of trigonometry (the repair asks at every step).
+double DrawnBound::around(glm::dvec2 d) {
+  const double s = std::abs(d.x) + std::abs(d.y);
+  if (s <= 0) return 0;
+  const double x = d.x / s, y = d.y / s;
+  if (y >= 0) return x >= 0 ? y : 1 - x;
+  return x < 0 ? 2 - y : 3 + x;
+}
+
+glm::dvec2 DrawnBound::direction(double a) {
+  a = std::fmod(a, 4.0);
+  if (a < 1) return {1 - a, a};
+  if (a < 2) return {1 - a, 2 - a};
+  if (a < 3) return {a - 3, 2 - a};
+  return {a - 3, a - 4};
+}
+
 double DrawnBound::reach_toward(glm::dvec2 p) const {
-  const glm::dvec2 d = p - centre;
-  const double x = (std::atan2(d.y, d.x) + M_PI) / (2 * M_PI) * kAngles;
+  const double x = around(p - centre) / 4 * kAngles;
   const int i = static_cast<int>(x) % kAngles;
   const double f = x - std::floor(x);
   return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
@@ -225,23 +242,24 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
   // stays within the drawing of each part it belongs to (a vertex where two parts' vertices meet
   // belongs to both), or no further out than the warp put it.
+  auto bound = [&](uint32_t w, glm::vec3 x) {
+    for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
+      const int p = labels[f.at[j]];
+      if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
+      const DrawnBound& d = drawn[p];
+      const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
+      const double r = glm::length(to);
+      if (r <= d.inner) continue;
+      const glm::vec3 warped = guide[f.at[j]];
+      const double limit = std::max(d.reach_toward(glm::dvec2(x.x, x.y)), glm::length(glm::dvec2(warped.x, warped.y) - d.centre));
+      if (r > limit) x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
+    }
+    return x;
+  };
   auto constrain = [&](uint32_t w, glm::vec3 x) {
     const glm::vec3 now = deformed[f.vertex_of[w]];
-    if (hold[w]) {
-      x.x = now.x, x.y = now.y;
-    } else if (!drawn.empty()) {
-      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
-        const int p = labels[f.at[j]];
-        if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
-        const DrawnBound& d = drawn[p];
-        const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
-        const double r = glm::length(to);
-        if (r <= d.inner) continue;
-        const glm::vec3 warped = guide[f.at[j]];
-        const double limit = std::max(d.reach_toward(glm::dvec2(x.x, x.y)), glm::length(glm::dvec2(warped.x, warped.y) - d.centre));
-        if (r > limit) x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
-      }
-    }
+    if (hold[w]) x.x = now.x, x.y = now.y;
+    else if (!drawn.empty()) x = bound(w, x);
     return x;
   };
   // One Gauss-Seidel step at the k-th region vertex: the weighted mean of its terms' u + edge.

@@ -47,8 +47,9 @@ enum class Unfold {
   All,      // move outline vertices too
 };
 
-// A part's drawn outline in the front view, as its distance from `centre` at kAngles directions
-// from -pi (empty: no drawing). The fold repair moves no vertex out of its part's drawing.
+// A part's drawn outline in the front view, as its distance from `centre` at kAngles directions,
+// direction(4 k / kAngles) for k = 0.. (empty: no drawing). The fold repair moves no vertex out of
+// its part's drawing.
 struct DrawnBound {
   static constexpr int kAngles = 720;
   glm::dvec2 centre{0};
@@ -56,6 +57,9 @@ struct DrawnBound {
   double inner = 0;  // the least radius: nearer the centre than this is inside
   // How far the drawing reaches from the centre toward `p` (linear between directions).
   double reach_toward(glm::dvec2 p) const;
+  // Directions as places around a square, 0 to 4 (a pseudo-angle), and back.
+  static double around(glm::dvec2 d);
+  static glm::dvec2 direction(double around);
 };
 
 // A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.

@@ -95,21 +95,24 @@ double neighbour_share(const Binding::Influence& in, double fade) {
 // met only by the rays within its angle from the centre (the rays sorted by angle), so this is
 // cheap enough for every sketch edit.
 std::vector<double> ray_reach(Vec2 c, const std::vector<Vec2>& dirs, std::span<const Vec2> outline) {
+  // Directions compared by their place around a square (DrawnBound::around: monotonic in the
+  // angle, period 4), which needs no trigonometry.
   const size_t R = dirs.size();
   std::vector<std::pair<double, int>> by_angle(R);
-  for (size_t k = 0; k < R; ++k) by_angle[k] = {std::atan2(dirs[k].y, dirs[k].x), static_cast<int>(k)};
+  for (size_t k = 0; k < R; ++k) by_angle[k] = {DrawnBound::around(dirs[k]), static_cast<int>(k)};
   std::sort(by_angle.begin(), by_angle.end());
   std::vector<double> best(R, -1);
   for (size_t i = 0; i < outline.size(); ++i) {
     const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;
-    double lo = std::atan2(w.y, w.x), span = std::remainder(std::atan2(w.y + e.y, w.x + e.x) - lo, 2 * M_PI);
+    double lo = DrawnBound::around(w), span = std::remainder(DrawnBound::around(w + e) - lo, 4.0);
     if (span < 0) lo += span, span = -span;
-    lo = std::remainder(lo - 1e-9, 2 * M_PI), span += 2e-9;
+    lo = lo - 1e-9, span += 2e-9;
+    if (lo < 0) lo += 4;
     const size_t first = std::lower_bound(by_angle.begin(), by_angle.end(), std::pair{lo, -1}) - by_angle.begin();
     for (size_t n = 0; n < R; ++n) {
       const auto& [angle, k] = by_angle[(first + n) % R];
       double off = angle - lo;
-      if (off < 0) off += 2 * M_PI;
+      if (off < 0) off += 4;
       if (off > span) break;
       const Vec2 d = dirs[k];
       const double den = d.x * e.y - d.y * e.x;
@@ -141,10 +144,7 @@ DrawnBound drawn_bound(Vec2 c, std::span<const Vec2> outline) {
   DrawnBound d;
   d.centre = c;
   std::vector<Vec2> dirs(DrawnBound::kAngles);
-  for (int k = 0; k < DrawnBound::kAngles; ++k) {
-    const double a = 2 * M_PI * k / DrawnBound::kAngles - M_PI;
-    dirs[k] = {std::cos(a), std::sin(a)};
-  }
+  for (int k = 0; k < DrawnBound::kAngles; ++k) dirs[k] = glm::normalize(DrawnBound::direction(4.0 * k / DrawnBound::kAngles));
   const std::vector<double> best = ray_reach(c, dirs, outline);
   d.radius.resize(DrawnBound::kAngles);
   for (int k = 0; k < DrawnBound::kAngles; ++k) d.radius[k] = static_cast<float>(best[k] > 0 ? best[k] : 0);

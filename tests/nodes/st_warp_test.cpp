@@ -357,6 +357,22 @@ TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
   EXPECT_EQ(escaped, 0u) << escaped << " of " << moved << " moved vertices left their part's drawing";
 }
 
+TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
+  // The pseudo-angle the repair's bound is indexed by goes round with the angle and back.
+  double last = -1;
+  for (int k = 0; k < 360; ++k) {
+    const double a = DrawnBound::around({std::cos(k * M_PI / 180), std::sin(k * M_PI / 180)});
+    EXPECT_GT(a, last) << k;
+    last = a;
+    EXPECT_NEAR(DrawnBound::around(DrawnBound::direction(a)), a, 1e-12) << k;
+  }
+  // A circle of radius 2 reaches 2 in every direction.
+  DrawnBound circle;
+  circle.centre = {1, -1};
+  circle.radius.assign(DrawnBound::kAngles, 2.0f);
+  EXPECT_NEAR(circle.reach_toward({4, 3}), 2.0, 1e-6);
+}
+
 TEST(Zones, LookupWrapsThroughZero) {
   const TRange wrap{7.5, 0.5}, plain{1, 2.5};
   EXPECT_TRUE(wrap.contains(7.9));
