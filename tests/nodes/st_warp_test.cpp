@@ -75,6 +75,18 @@ TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
       }
 }
 
+// Outlines drawn exactly as the vectors' own shapes (256 points each).
+shape::Outlines drawn_as(const shape::ShapeVectors& vectors) {
+  shape::Outlines out;
+  for (const auto& [name, v] : vectors.items) {
+    const shape::Cage cage(v, false);
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i < 256; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 256}));
+    out.items.push_back({name, pts, std::nullopt, ""});
+  }
+  return out;
+}
+
 // Each part's front outline: the convex hull of its vertices' XY.
 shape::Outlines true_hulls(const Mesh& mesh, const Parts& parts, const std::vector<glm::vec3>& at) {
   shape::Outlines out;
@@ -103,13 +115,7 @@ TEST(StWarp, GivenTheDrawnOutlinesEachPartsOutlineLandsOnItsDrawnOne) {
   // a part keeps its outline's difference from its vector (and the mesh stays put); with them
   // its outline takes the drawn shape (measured: mean IoU 0.887 without, 0.938 with).
   const Rig& r = bcn();
-  shape::Outlines drawn;
-  for (const auto& [name, v] : r.source.items) {
-    const shape::Cage cage(v, false);
-    std::vector<glm::dvec2> pts;
-    for (int i = 0; i < 256; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 256}));
-    drawn.items.push_back({name, pts, std::nullopt, ""});
-  }
+  const shape::Outlines drawn = drawn_as(r.source);
   const Zones none;  // each part through its own cage only
   WarpOptions opt{true, 0.1, 0, Unfold::None};
   const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, none, opt);
@@ -331,13 +337,7 @@ TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
   // from the drawing's centre than the warp put it.
   const Rig& r = bcn();
   const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
-  shape::Outlines drawn;
-  for (const auto& [name, v] : target.items) {
-    const shape::Cage cage(v, false);
-    std::vector<glm::dvec2> pts;
-    for (int i = 0; i < 256; ++i) pts.push_back(cage.from_st({1, 8.0 * i / 256}));
-    drawn.items.push_back({name, pts, std::nullopt, ""});
-  }
+  const shape::Outlines drawn = drawn_as(target);
   auto warp = [&](Unfold unfold) {
     WarpOptions opt{true, 0.1, 0, unfold};
     return apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), target, r.zones, opt, &drawn);
