@@ -174,13 +174,15 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   std::vector<int> slot(T, -1);
   std::vector<glm::dvec2> turn_of;  // per slot: cosine and sine
   std::vector<double> scale_of;
+  std::vector<glm::dvec2> turn_cs;  // each part's turn as its cosine and sine
+  for (double t : turns) turn_cs.emplace_back(std::cos(t), std::sin(t));
   std::vector<std::pair<uint16_t, float>> shares;
   auto vertex_turn = [&](uint32_t v) {
-    if (!shares_of) return glm::dvec2(std::cos(turns[labels[v]]), std::sin(turns[labels[v]]));
+    if (!shares_of) return turn_cs[labels[v]];
     shares.clear();
     shares_of(v, shares);
     glm::dvec2 sum(0);
-    for (const auto& [p, w] : shares) sum += double(w) * glm::dvec2(std::cos(turns[p]), std::sin(turns[p]));
+    for (const auto& [p, w] : shares) sum += double(w) * turn_cs[p];
     return sum;
   };
   auto reshape = [&](uint32_t i) {
@@ -279,6 +281,19 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   std::vector<uint8_t> moved(W, 0);
   std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
   uint32_t round_id = 0;
+  // The folds after moving `region`: its triangles and the folds before, looked at again.
+  auto refold = [&] {
+    next.clear();
+    auto recheck = [&](uint32_t i) {
+      if (seen[i] == round_id) return;
+      seen[i] = round_id;
+      if (is_flipped(i)) next.push_back(i);
+    };
+    for (uint32_t w : region)
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
+    for (uint32_t i : folds) recheck(i);
+    folds.swap(next);
+  };
   size_t fewest = folds.size();
   int stalled = 0;  // rounds since the count last fell
   for (int round = 0; round < kRounds && !folds.empty() && stalled < kStall; ++round) {
@@ -314,16 +329,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     gather(region);
     for (int sweep = 0; sweep < kSweeps; ++sweep)
       for (size_t k = 0; k < region.size(); ++k) relax(k, region[k]);
-    next.clear();
-    auto recheck = [&](uint32_t i) {
-      if (seen[i] == round_id) return;
-      seen[i] = round_id;
-      if (is_flipped(i)) next.push_back(i);
-    };
-    for (uint32_t w : region)
-      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
-    for (uint32_t i : folds) recheck(i);
-    folds.swap(next);
+    refold();
     if (folds.size() < fewest) fewest = folds.size(), stalled = 0;
     else ++stalled;
   }
@@ -370,16 +376,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
         }
       }
     }
-    next.clear();
-    for (uint32_t w : region)
-      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k)
-        if (seen[f.tri_of[k]] != round_id) {
-          seen[f.tri_of[k]] = round_id;
-          if (is_flipped(f.tri_of[k])) next.push_back(f.tri_of[k]);
-        }
-    for (uint32_t i : folds)
-      if (seen[i] != round_id && is_flipped(i)) seen[i] = round_id, next.push_back(i);
-    folds.swap(next);
+    refold();
     if (!improved) break;
   }
   // A repair that made things worse is undone.

@@ -70,13 +70,15 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // triangle's shape counts as much as a big one's. A target is the warp's own edge, except on a
 // flipped triangle (and, where a fold persists, the triangles around it), whose target is its
 // rest edge turned as its vertices' parts turned (by their `shares_of` in the warp; else by its
-// part's turn) and scaled as the warp scaled around it. Gauss-Seidel sweeps over the folds' vertices
-// and rings around them lower it, round after round, until no triangle is flipped or the count
-// stops falling. Vertices away from folds do not move, nor do vertices the warp left where they were
-// (a part whose target is its source); with Unfold::Outline the `outline` vertices keep their x
-// and y until a fold on them persists. No vertex moves out of its part's `drawn` outline (one
-// the warp put outside moves no further out), so that a repair near a wide neighbour's drawing
-// does not widen the part. A repair that ends with more folds than it began with is
+// part's turn) and scaled as the warp scaled around it. Gauss-Seidel sweeps over the folds'
+// vertices and rings around them lower it, round after round, until no triangle is flipped or
+// the count stops falling; then each vertex of a fold that is left tries a few places (its
+// neighbours' mean, halfway there, where the warp put it) and keeps the one with fewest of its
+// triangles flipped. Vertices away from folds do not move, nor do vertices the warp left where
+// they were (a part whose target is its source); with Unfold::Outline the `outline` vertices keep
+// their x and y until a fold on them persists. No vertex moves out of its part's `drawn` outline
+// (one the warp put outside moves no further out), so that a repair near a wide neighbour's
+// drawing does not widen the part. A repair that ends with more folds than it began with is
 // undone. Returns how many triangles are still flipped.
 //
 // Written by hand: the repair runs at every sketch edit, so it must touch only the folds'
