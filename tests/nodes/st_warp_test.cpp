@@ -165,6 +165,21 @@ TEST(StWarp, ANeighbourThatTurnedFarPullsLess) {
   EXPECT_LT(worst(warp(wider, 0).second, warp(wider, 4).second), 1e-6);
 }
 
+TEST(StWarp, OutlinesInSketchUnitsAreRefused) {
+  // Outlines not fitted onto the mesh (LoadSketch fit = "none") would land parts anywhere.
+  const Rig& r = bcn();
+  shape::Outlines drawn = drawn_as(r.source);
+  drawn.space = "user units";
+  const WarpOptions opt;
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  try {
+    apply_st_warp(*r.mesh, b, r.source, r.zones, opt, &drawn);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("user units, not mesh space"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
   const Rig& r = bcn();
   for (double border : {0.0, 0.03}) {
