@@ -120,6 +120,19 @@ void BM_StWarpApply_Human(benchmark::State& state) {
 }
 BENCHMARK(BM_StWarpApply_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The same edit without the fold repair (unfold = "none"): the mapping alone, drawn outlines'
+// reach included.
+void BM_StWarpMap_Human(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  deform::WarpOptions opt;
+  opt.unfold = deform::Unfold::None;
+  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_st_warp(m, w.binding, w.target, w.zones, opt, &w.drawn));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_StWarpMap_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
+
 void BM_StWarpBind_Human(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   const Mesh& m = human(level);
