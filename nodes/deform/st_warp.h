@@ -23,7 +23,7 @@ struct WarpOptions {
   // blend, half and half at the border; 0 is the paper's rule alone (each vertex through its own
   // part's cage and its zone's neighbour), which can tear where the own part changes.
   double border = 0;
-  Unfold unfold = Unfold::Outline;  // relax the folds the warp makes (folds.h)
+  Unfold unfold = Unfold::Outline;  // repair the folds the warp makes (folds.h)
   // Measure each vertex's s against its part's own front outline (the convex hull of its
   // vertices), for the zones, Eqn 3's weights and, given the drawn outlines, for landing the
   // part's outline on its drawn one; false: against the source vector's shape, as the thesis
