@@ -98,23 +98,17 @@ FoldTopology fold_topology(const Mesh& mesh) {
   return f;
 }
 
-std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f) {
-  const size_t W = f.vertex_of.size();
-  std::vector<uint8_t> on(W, 0);
-  std::vector<std::vector<glm::dvec2>> pts(part_count);
-  std::vector<std::vector<int>> who(part_count);
-  for (size_t w = 0; w < W; ++w) {
-    const int v = f.vertex_of[w];
-    pts[labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
-    who[labels[v]].push_back(static_cast<int>(w));
+std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f,
+                                      const std::vector<std::vector<glm::dvec2>>& hulls) {
+  std::vector<std::vector<std::pair<double, double>>> sorted(hulls.size());
+  for (size_t p = 0; p < hulls.size(); ++p) {
+    for (const auto& q : hulls[p]) sorted[p].emplace_back(q.x, q.y);
+    std::sort(sorted[p].begin(), sorted[p].end());
   }
-  for (size_t p = 0; p < part_count; ++p) {
-    if (pts[p].empty()) continue;
-    std::vector<std::pair<double, double>> h;
-    for (const auto& q : geometry::convex_hull(pts[p])) h.emplace_back(q.x, q.y);
-    std::sort(h.begin(), h.end());
-    for (size_t i = 0; i < pts[p].size(); ++i)
-      if (std::binary_search(h.begin(), h.end(), std::pair{pts[p][i].x, pts[p][i].y})) on[who[p][i]] = 1;
+  std::vector<uint8_t> on(f.vertex_of.size(), 0);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const auto& h = sorted[labels[v]];
+    if (std::binary_search(h.begin(), h.end(), std::pair{double(mesh.positions[v].x), double(mesh.positions[v].y)})) on[f.weld[v]] = 1;
   }
   return on;
 }

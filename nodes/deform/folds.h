@@ -36,8 +36,10 @@ struct FoldTopology {
 FoldTopology fold_topology(const Mesh& mesh);
 
 // Per welded vertex (FoldTopology), whether it lies on its part's front-view outline: a vertex of
-// the convex hull of the part's vertices' XY. Under StWarp these land on the target's outline.
-std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology);
+// `hulls[part]`, the convex hull of the part's vertices' XY. Under StWarp these land on the
+// target's outline.
+std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
+                                      const std::vector<std::vector<glm::dvec2>>& hulls);
 
 // How far a fold repair may go.
 enum class Unfold {

@@ -250,17 +250,19 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   }
   b.labels = parts.labels;
   if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh);
-  if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, P, b.folds);
-  std::vector<std::vector<float>> reach(P);
-  if (opt.s_from_outline) {
-    // Each part's outline: the convex hull of its vertices' XY.
+  // Each part's front outline, the convex hull of its vertices' XY: what s is measured against,
+  // and the vertices the fold repair holds.
+  std::vector<std::vector<glm::dvec2>> hulls(P);
+  if (opt.s_from_outline || opt.unfold == Unfold::Outline) {
     std::vector<std::vector<glm::dvec2>> xy(P);
     for (size_t v = 0; v < mesh.vertex_count(); ++v) xy[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
-    for (size_t p = 0; p < P; ++p) {
-      const std::vector<glm::dvec2> hull = geometry::convex_hull(xy[p]);
-      if (hull.size() >= 3) reach[p] = outline_reach(cages[p], hull);
-    }
+    for (size_t p = 0; p < P; ++p) hulls[p] = geometry::convex_hull(xy[p]);
   }
+  if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, b.folds, hulls);
+  std::vector<std::vector<float>> reach(P);
+  if (opt.s_from_outline)
+    for (size_t p = 0; p < P; ++p)
+      if (hulls[p].size() >= 3) reach[p] = outline_reach(cages[p], hulls[p]);
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 
@@ -333,13 +335,15 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     if (in.part >= P || in.other >= static_cast<int>(P)) throw std::runtime_error("the warp's binding does not fit the mesh");
   std::vector<Cage> cages;
   std::vector<int> turn(P);
-  std::vector<double> ratio(P);
+  std::vector<double> ratio(P), part_turn(P);
   for (size_t p = 0; p < P; ++p) {
     const ShapeVector* v = target.find(b.parts[p]);
     if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
     cages.emplace_back(*v, false);
     turn[p] = anatomical_turn(b.parts[p], target, zones);
     ratio[p] = b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
+    // The part's turn from source to target, in its anatomical frame.
+    part_turn[p] = std::remainder(v->rotation + M_PI * turn[p] / 4 - (b.source[p].rotation + M_PI * b.source_turn[p] / 4), 2 * M_PI);
   }
   // Where the part's drawn outline is known, its own outline lands on it; elsewhere the part keeps
   // its outline's difference from its vector.
@@ -354,13 +358,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
         if (opt.unfold != Unfold::None) bounds[p] = drawn_bound(cages[p].vector().center, o->points);
       }
   }
-  // Each part's turn from source to target, in its anatomical frame, and how much a neighbour
-  // that turned further pulls (turn_fade).
-  std::vector<double> part_turn(P);
-  for (size_t p = 0; p < P; ++p) {
-    const double to = target.find(b.parts[p])->rotation + M_PI * turn[p] / 4, from = b.source[p].rotation + M_PI * b.source_turn[p] / 4;
-    part_turn[p] = std::remainder(to - from, 2 * M_PI);
-  }
+  // How much a zone's neighbour that turned further than the part pulls (turn_fade).
   std::vector<double> fade(P * P, 1.0);
   if (opt.turn_fade > 0)
     for (size_t p = 0; p < P; ++p)
