@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "nodes/geometry/occlusion.h"
+#include "nodes/geometry/triangle_tree.h"
 
 namespace scaffold {
 
@@ -91,7 +91,7 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
   // (the line runs into the body, where only a fold could hide it): on human.zae that spares
   // four casts in five, for the same labels on BCN_Epileptic within 0.1%. A vertex that sees no
   // bone (a bone outside a thin part, an open mesh) takes the nearest.
-  const geometry::Occluder occluder(pos, surface.triangles);
+  const geometry::TriangleTree occluder(pos, surface.triangles);
   // Vertex normals, turned outward: files wind their triangles either way, so the sign comes from
   // the enclosed volume (positive when the triangles wind counter-clockwise seen from outside).
   std::vector<glm::dvec3> normal(N, glm::dvec3(0));
