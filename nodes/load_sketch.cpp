@@ -20,36 +20,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-// One outline per SVG element: its closed subpath (the largest, if it has several).
-std::vector<sketch::Drawn> drawn_from_svg(const std::string& path, std::vector<std::string>& warnings) {
-  const sketch::SvgDocument doc = sketch::parse_svg(graph::read_file(path), path);
-  std::vector<sketch::Drawn> out;
-  for (const auto& s : doc.shapes) {
-    const std::string origin = path + ":" + std::to_string(s.line) + " " + s.element();
-    if (s.subpaths.empty()) {
-      warnings.push_back(origin + ": empty shape ignored");
-      continue;
-    }
-    const sketch::Polyline* best = nullptr;
-    double best_area = -1;
-    for (const auto& sp : s.subpaths) {
-      const double a = sp.points.size() >= 3 ? std::abs(shape::polygon_area(sp.points)) : 0;
-      if (!best || (sp.closed && !best->closed) || (sp.closed == best->closed && a > best_area)) best = &sp, best_area = a;
-    }
-    if (s.subpaths.size() > 1)
-      warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths; only the largest is used");
-    sketch::Drawn d;
-    d.points = best->points;
-    d.closed = best->closed;
-    d.labels = {s.data_part, s.label, s.id};
-    d.id = s.id;
-    d.origin = origin;
-    out.push_back(std::move(d));
-  }
-  if (out.empty()) throw graph::NodeError(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
-  return out;
-}
-
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("LoadSketch", 1,
@@ -75,7 +45,7 @@ const graph::NodeSchema& load_sketch_schema() {
             std::vector<sketch::Drawn> drawn;
             sketch::SketchOptions opt;
             if (ext == ".svg") {
-              drawn = drawn_from_svg(path, warnings);
+              drawn = sketch::drawn_from_svg(path, warnings);
             } else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
               drawn = sketch::trace_raster(path);
               opt.units = "pixels";

@@ -7,7 +7,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "graph/atomic_file.h"
 #include "nodes/shape/fit.h"
+#include "nodes/sketch/svg.h"
 
 namespace scaffold::sketch {
 namespace {
@@ -348,6 +350,35 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     if (glm::length(dirs[p]) > 0) dir = glm::normalize(dirs[p]);
     emit(static_cast<size_t>(outline_of_part[p]), an->parts[p].name, dir);
   }
+  return out;
+}
+
+std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::string>& warnings) {
+  const SvgDocument doc = parse_svg(graph::read_file(path), path);
+  std::vector<Drawn> out;
+  for (const auto& s : doc.shapes) {
+    const std::string origin = path + ":" + std::to_string(s.line) + " " + s.element();
+    if (s.subpaths.empty()) {
+      warnings.push_back(origin + ": empty shape ignored");
+      continue;
+    }
+    const Polyline* best = nullptr;
+    double best_area = -1;
+    for (const auto& sp : s.subpaths) {
+      const double a = sp.points.size() >= 3 ? std::abs(shape::polygon_area(sp.points)) : 0;
+      if (!best || (sp.closed && !best->closed) || (sp.closed == best->closed && a > best_area)) best = &sp, best_area = a;
+    }
+    if (s.subpaths.size() > 1)
+      warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths; only the largest is used");
+    Drawn d;
+    d.points = best->points;
+    d.closed = best->closed;
+    d.labels = {s.data_part, s.label, s.id};
+    d.id = s.id;
+    d.origin = origin;
+    out.push_back(std::move(d));
+  }
+  if (out.empty()) throw std::runtime_error(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
   return out;
 }
 

@@ -33,6 +33,11 @@ struct SketchOptions {
   std::string units = "user units";
 };
 
+// An SVG file's shapes as drawn outlines: one per element, its closed subpath (the largest, if
+// it has several), labelled by data-part, inkscape:label and id. Throws std::runtime_error for a
+// file with no shapes, and as parse_svg does; `warnings` collects empty shapes and extra subpaths.
+std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::string>& warnings);
+
 // Throws std::runtime_error naming the element and the part for every bad input: a missing part,
 // two outlines claiming one part, a zero-area or self-intersecting outline, a gap too wide to
 // close. `warnings` collects what a user can live with.
