@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 8,
+      graph::NodeSchema("StWarp", 9,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -29,7 +29,7 @@ const graph::NodeSchema& st_warp_schema() {
           .choice("unfold", "outline", {"outline", "all", "none"},
                   "repair the folds the warp makes, reshaping flipped triangles and their neighbourhood: outline holds every part's "
                   "front-view outline in place (moving it in depth only) unless a fold persists there; all moves it too; none is "
-                  "the paper's method")
+                  "the paper's method. A mesh of 24,000 welded vertices or more is repaired on an 8,000-vertex copy of itself first")
           .choice("measure", "outline", {"outline", "vector"},
                   "what a vertex's s is measured against: its part's own front outline (the hull of its vertices), so that with "
                   "`outlines` the part's outline lands on its drawn one; vector: the source vector's shape, as the paper did")

@@ -2,6 +2,8 @@
 #include "nodes/deform/folds.h"
 
 #include "nodes/geometry/hull.h"
+#include "nodes/geometry/triangle_tree.h"
+#include "nodes/mesh/decimate.h"
 #include "nodes/mesh/surface.h"
 
 #include <algorithm>
@@ -30,22 +32,32 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
 }
 
 namespace {
+// A triangle's normal at rest, not normalised: the flip test's.
+glm::vec3 normal(const Mesh& m, uint32_t i) {
+  const glm::uvec3& t = m.triangles[i];
+  const glm::vec3 a = m.positions[t.x];
+  return glm::cross(m.positions[t.y] - a, m.positions[t.z] - a);
+}
+
 // The flip test, with each part's turn as its cosine and sine.
 struct FlipTest {
   const Mesh& original;
   const std::vector<glm::vec3>& deformed;
   const std::vector<uint16_t>& labels;
   std::vector<double> cs, sn;
-  FlipTest(const Mesh& o, const std::vector<glm::vec3>& d, const std::vector<uint16_t>& l, const std::vector<double>& turns)
+  const glm::vec3* rest_normal = nullptr;  // per triangle, if known (FoldTopology)
+  FlipTest(const Mesh& o, const std::vector<glm::vec3>& d, const std::vector<uint16_t>& l, const std::vector<double>& turns,
+           const std::vector<glm::vec3>* normals = nullptr)
       : original(o), deformed(d), labels(l) {
+    if (normals && normals->size() == o.triangles.size()) rest_normal = normals->data();
     for (double t : turns) cs.push_back(std::cos(t)), sn.push_back(std::sin(t));
   }
   // Flipped under the turn of every part its vertices belong to: a triangle between an arm that
   // turned and a chest that did not may turn with either.
   bool operator()(uint32_t i) const {
     const glm::uvec3& t = original.triangles[i];
-    const glm::vec3 a0 = original.positions[t.x], a1 = deformed[t.x];
-    const glm::vec3 n0 = glm::cross(original.positions[t.y] - a0, original.positions[t.z] - a0);
+    const glm::vec3 a1 = deformed[t.x];
+    const glm::vec3 n0 = rest_normal ? rest_normal[i] : normal(original, i);
     const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
     const int ps[3] = {labels[t.x], labels[t.y], labels[t.z]};
     for (int k = 0; k < 3; ++k) {
@@ -91,6 +103,8 @@ FoldTopology fold_topology(const Mesh& mesh) {
   rows(f.at_first, f.at, mesh.vertex_count(), [&](auto&& put) {
     for (size_t v = 0; v < mesh.vertex_count(); ++v) put(f.weld[v], static_cast<uint32_t>(v));
   });
+  f.rest_normal.resize(mesh.triangles.size());
+  for (uint32_t i = 0; i < mesh.triangles.size(); ++i) f.rest_normal[i] = normal(mesh, i);
   rows(f.tri_first, f.tri_of, 3 * mesh.triangles.size(), [&](auto&& put) {
     for (size_t i = 0; i < mesh.triangles.size(); ++i)
       for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) put(f.weld[v], static_cast<uint32_t>(i));
@@ -111,6 +125,61 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
     if (std::binary_search(h.begin(), h.end(), std::pair{double(mesh.positions[v].x), double(mesh.positions[v].y)})) on[f.weld[v]] = 1;
   }
   return on;
+}
+
+CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
+                       size_t vertices) {
+  CoarseCopy c;
+  const Surface s = make_surface(mesh);
+  const size_t W = s.pos.size();
+  if (vertices == 0 || W < 3 * vertices || f.vertex_of.size() != W) return c;
+  return coarse_copy(mesh, labels, f, outline, decimate(s.pos, s.triangles, vertices));
+}
+
+CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
+                       const Decimated& d) {
+  CoarseCopy c;
+  const size_t W = f.vertex_of.size();
+  if (d.triangles.empty()) return c;
+  for (uint32_t w : d.kept) {
+    const uint32_t v = static_cast<uint32_t>(f.vertex_of[w]);
+    c.vertex.push_back(v);
+    c.rest.positions.push_back(mesh.positions[v]);
+    c.labels.push_back(labels[v]);
+    c.outline.push_back(outline.size() == W ? outline[w] : 0);
+  }
+  c.rest.triangles = d.triangles;
+  c.topology = fold_topology(c.rest);
+  // Where each welded vertex lies over the copy: a kept one on itself, any other at the nearest
+  // point of the copy.
+  c.host.assign(W, -1);
+  c.bary.assign(W, glm::vec3(0));
+  for (size_t i = 0; i < d.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t w = d.kept[d.triangles[i][k]];
+      if (c.host[w] < 0) c.host[w] = static_cast<int>(i), c.bary[w] = glm::vec3(0), c.bary[w][k] = 1;
+    }
+  std::vector<glm::dvec3> at(c.rest.positions.begin(), c.rest.positions.end());
+  const geometry::TriangleTree tree(at, c.rest.triangles);
+  for (size_t w = 0; w < W; ++w) {
+    if (c.host[w] >= 0) continue;
+    const auto near = tree.nearest(glm::dvec3(mesh.positions[f.vertex_of[w]]));
+    c.host[w] = near.triangle;
+    c.bary[w] = glm::vec3(near.bary);
+  }
+  c.hosted_first.assign(c.rest.triangles.size() + 1, 0);
+  for (int h : c.host)
+    if (h >= 0) ++c.hosted_first[h + 1];
+  std::partial_sum(c.hosted_first.begin(), c.hosted_first.end(), c.hosted_first.begin());
+  c.hosted.resize(c.hosted_first.back());
+  std::vector<uint32_t> fill(c.hosted_first.begin(), c.hosted_first.end() - 1);
+  for (size_t w = 0; w < W; ++w)
+    if (c.host[w] >= 0) c.hosted[fill[c.host[w]]++] = static_cast<uint32_t>(w);
+  double length = 0;
+  for (const auto& t : c.rest.triangles)
+    for (int k = 0; k < 3; ++k) length += glm::length(c.rest.positions[t[k]] - c.rest.positions[t[(k + 1) % 3]]);
+  c.edge = static_cast<float>(length / (3.0 * double(c.rest.triangles.size())));
+  return c;
 }
 
 // A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:
@@ -138,21 +207,145 @@ double DrawnBound::reach_toward(glm::dvec2 p) const {
   return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
 }
 
-size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
-                   const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
-                   Unfold how, const SharesOf& shares_of) {
+namespace {
+// Rounds on the coarse copy: its last folds are as well left to the rounds on the mesh (measured
+// on four sketches at 60K and 104K vertices: 8 rounds against 15 or 40, fewer folds left and
+// half the time).
+constexpr int kCoarseRounds = 8;
+// Fewer flipped triangles than this are repaired quicker on the mesh alone than through the copy
+// (measured at 60K and 104K vertices: 657 folds took 7.3 ms alone and 11-14 ms through the copy,
+// 1,200 took 16.5 and 13).
+constexpr size_t kCoarseFrom = 1000;
+
+// The coarse copy's repair (`on`, its vertices' positions after it) carried down to the mesh.
+// Where the copy moved by more than a hundredth of its mean edge, a welded vertex follows the
+// copy's surface: the point beneath it, plus its offset from that point at rest, turned and
+// scaled as the copy turned and stretched at the coarse triangle's corners (blended by the
+// point's coordinates there, so that an offset turns continuously from one coarse triangle to
+// the next). Over a coarse triangle where only some corners moved, that blends into the warp
+// moved by as much as the copy moved beneath it, so that the two meet without a step; the rest
+// stays as the warp put it (the sweeps move every vertex of their rings a little). An `outline`
+// vertex keeps its x and y. Each mesh vertex moved is appended to `carried` with its position
+// before; returns the welded vertices moved.
+std::vector<uint32_t> carry_down(const Mesh& original, const FoldTopology& f, const CoarseCopy& c, const std::vector<glm::vec3>& on,
+                                 const std::vector<uint8_t>* outline, std::vector<glm::vec3>& deformed,
+                                 std::vector<std::pair<uint32_t, glm::vec3>>& carried) {
+  std::vector<glm::vec3> moved(on.size(), glm::vec3(0));
+  std::vector<uint8_t> any(on.size(), 0), beneath_moved(c.rest.triangles.size(), 0);
+  const float least = 0.01f * c.edge;
+  std::vector<uint32_t> hosts;  // the coarse triangles beneath what moves
+  for (size_t k = 0; k < on.size(); ++k) {
+    const glm::vec3 d = on[k] - deformed[c.vertex[k]];
+    if (glm::dot(d, d) <= least * least) continue;
+    moved[k] = d, any[k] = 1;
+    const int cw = c.topology.weld[k];
+    for (uint32_t j = c.topology.tri_first[cw]; j < c.topology.tri_first[cw + 1]; ++j)
+      if (!beneath_moved[c.topology.tri_of[j]]) beneath_moved[c.topology.tri_of[j]] = 1, hosts.push_back(c.topology.tri_of[j]);
+  }
+  // Per coarse vertex, once: how the copy turned and stretched there, from orthonormal frames of
+  // its normal and its edge to one neighbour, at rest and after the repair.
+  std::vector<int> frame_of(on.size(), -1);
+  std::vector<glm::mat3> frames;
+  auto frame = [&](uint32_t k) -> glm::mat3 {
+    if (frame_of[k] < 0) {
+      const int cw = c.topology.weld[k];
+      glm::vec3 n0(0), n1(0);
+      for (uint32_t j = c.topology.tri_first[cw]; j < c.topology.tri_first[cw + 1]; ++j) {
+        const glm::uvec3 t = c.rest.triangles[c.topology.tri_of[j]];
+        n0 += glm::cross(c.rest.positions[t.y] - c.rest.positions[t.x], c.rest.positions[t.z] - c.rest.positions[t.x]);
+        n1 += glm::cross(on[t.y] - on[t.x], on[t.z] - on[t.x]);
+      }
+      glm::mat3 turn(1);
+      const int first = c.topology.nb_first[cw];
+      if (first < c.topology.nb_first[cw + 1] && glm::length(n0) > 0 && glm::length(n1) > 0) {
+        const uint32_t u = static_cast<uint32_t>(c.topology.vertex_of[c.topology.nb[first]]);
+        auto basis = [](glm::vec3 n, glm::vec3 e) {
+          n = glm::normalize(n);
+          e -= glm::dot(e, n) * n;
+          const float l = glm::length(e);
+          e = l > 0 ? e / l : glm::vec3(0);
+          return glm::mat3(e, glm::cross(n, e), n);
+        };
+        const glm::mat3 from = basis(n0, c.rest.positions[u] - c.rest.positions[k]), to = basis(n1, on[u] - on[k]);
+        const float scale = std::clamp(std::sqrt(glm::length(n1) / glm::length(n0)), 0.5f, 2.0f);
+        if (glm::length(from[0]) > 0 && glm::length(to[0]) > 0) turn = scale * to * glm::transpose(from);
+      }
+      frame_of[k] = static_cast<int>(frames.size());
+      frames.push_back(turn);
+    }
+    return frames[frame_of[k]];
+  };
+  std::vector<uint32_t> region;
+  for (uint32_t h : hosts) {
+    const glm::uvec3 t = c.rest.triangles[h];
+    const glm::mat3 turn[3] = {frame(t.x), frame(t.y), frame(t.z)};
+    const glm::vec3 rest[3] = {c.rest.positions[t.x], c.rest.positions[t.y], c.rest.positions[t.z]};
+    const glm::vec3 now[3] = {on[t.x], on[t.y], on[t.z]}, by[3] = {moved[t.x], moved[t.y], moved[t.z]};
+    const glm::vec3 movers(any[t.x], any[t.y], any[t.z]);
+    for (uint32_t j = c.hosted_first[h]; j < c.hosted_first[h + 1]; ++j) {
+      const uint32_t w = c.hosted[j];
+      const glm::vec3 b = c.bary[w];
+      const uint32_t v = static_cast<uint32_t>(f.vertex_of[w]);
+      const glm::vec3 offset = original.positions[v] - (b.x * rest[0] + b.y * rest[1] + b.z * rest[2]);
+      const glm::vec3 follow = b.x * (now[0] + turn[0] * offset) + b.y * (now[1] + turn[1] * offset) + b.z * (now[2] + turn[2] * offset);
+      const glm::vec3 along = deformed[v] + b.x * by[0] + b.y * by[1] + b.z * by[2];
+      const float share = glm::dot(b, movers);
+      glm::vec3 x = share * follow + (1 - share) * along;
+      if (outline && (*outline)[w]) x.x = deformed[v].x, x.y = deformed[v].y;
+      for (uint32_t a = f.at_first[w]; a < f.at_first[w + 1]; ++a) carried.emplace_back(f.at[a], deformed[f.at[a]]), deformed[f.at[a]] = x;
+      region.push_back(w);
+    }
+  }
+  return region;
+}
+
+// relax_folds, in at most `rounds` rounds.
+size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+              const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed, Unfold how,
+              const SharesOf& shares_of, const CoarseCopy* coarse, int rounds) {
   if (how == Unfold::None) return 0;
   const std::vector<double> turns = part_turns(original, deformed, labels, part_count);
-  const FlipTest is_flipped(original, deformed, labels, turns);
-  std::vector<uint32_t> folds = flipped_triangles(original, deformed, labels, turns);
+  const FlipTest is_flipped(original, deformed, labels, turns, &f.rest_normal);
+  std::vector<uint32_t> folds;
+  for (uint32_t i = 0; i < original.triangles.size(); ++i)
+    if (is_flipped(i)) folds.push_back(i);
   const size_t before = folds.size();
   if (folds.empty()) return 0;
+  const size_t W = f.vertex_of.size(), T = original.triangles.size();
+  std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
+  uint32_t round_id = 0;
+  // The folds after moving `region`: its triangles and the folds before, looked at again.
+  auto refold = [&] {
+    next.clear();
+    auto recheck = [&](uint32_t i) {
+      if (seen[i] == round_id) return;
+      seen[i] = round_id;
+      if (is_flipped(i)) next.push_back(i);
+    };
+    for (uint32_t w : region)
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
+    for (uint32_t i : folds) recheck(i);
+    folds.swap(next);
+  };
+  // On a coarse copy first; each welded vertex then moves as the copy moved beneath it.
+  std::vector<std::pair<uint32_t, glm::vec3>> carried;  // the warp's positions of what the copy moved, for an undo
+  if (coarse && !coarse->empty() && coarse->host.size() == W && folds.size() >= kCoarseFrom) {
+    const CoarseCopy& c = *coarse;
+    std::vector<glm::vec3> on(c.vertex.size());
+    for (size_t k = 0; k < on.size(); ++k) on[k] = deformed[c.vertex[k]];
+    repair(c.rest, c.labels, part_count, c.topology, c.outline, drawn, on, how,
+           shares_of ? SharesOf([&](uint32_t k, std::vector<std::pair<uint16_t, float>>& out) { shares_of(c.vertex[k], out); }) : SharesOf(),
+           nullptr, kCoarseRounds);
+    region = carry_down(original, f, c, on, how == Unfold::Outline && outline.size() == W ? &outline : nullptr, deformed, carried);
+    ++round_id;
+    refold();
+    if (folds.empty()) return 0;
+  }
   // Measured on four sketches: each round is a few Gauss-Seidel sweeps over the folds and rings
   // around them, which widen as a fold persists; a fold still there after kRingFrom rounds has its
   // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
   // first round frees its outline vertices.
-  const int kRounds = 40, kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
-  const size_t W = f.vertex_of.size(), T = original.triangles.size();
+  const int kRounds = rounds, kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
   const std::vector<glm::vec3> guide = deformed;  // the warp, whose edges the repair keeps where it can
   // What the warp left where it was (a part whose target is its source) stays there.
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -179,20 +372,35 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     for (const auto& [p, w] : shares) sum += double(w) * turn_cs[p];
     return sum;
   };
-  auto reshape = [&](uint32_t i) {
-    if (slot[i] >= 0) return;
-    const glm::uvec3 t = original.triangles[i];
-    glm::dvec2 r = vertex_turn(t.x) + vertex_turn(t.y) + vertex_turn(t.z);
-    r = glm::length(r) > 0 ? r / glm::length(r) : glm::dvec2(1, 0);
+  // Per vertex, once: its turn, and the lengths of its edges in the warp and at rest.
+  std::vector<int> vertex_slot(original.vertex_count(), -1);
+  struct VertexShape {
+    glm::dvec2 turn;
     double warped = 0, rest = 0;
-    for (uint32_t v : {t.x, t.y, t.z}) {
+  };
+  std::vector<VertexShape> vertex_shapes;
+  auto vertex_shape = [&](uint32_t v) -> VertexShape {
+    if (vertex_slot[v] < 0) {
+      VertexShape vs;
+      vs.turn = vertex_turn(v);
       const int w = f.weld[v];
       for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) {
         const int a = f.vertex_of[w], b = f.vertex_of[f.nb[j]];
-        warped += glm::length(guide[b] - guide[a]);
-        rest += glm::length(original.positions[b] - original.positions[a]);
+        vs.warped += glm::length(guide[b] - guide[a]);
+        vs.rest += glm::length(original.positions[b] - original.positions[a]);
       }
+      vertex_slot[v] = static_cast<int>(vertex_shapes.size());
+      vertex_shapes.push_back(vs);
     }
+    return vertex_shapes[vertex_slot[v]];
+  };
+  auto reshape = [&](uint32_t i) {
+    if (slot[i] >= 0) return;
+    const glm::uvec3 t = original.triangles[i];
+    const VertexShape a = vertex_shape(t.x), b = vertex_shape(t.y), c = vertex_shape(t.z);
+    glm::dvec2 r = a.turn + b.turn + c.turn;
+    r = glm::length(r) > 0 ? r / glm::length(r) : glm::dvec2(1, 0);
+    const double warped = a.warped + b.warped + c.warped, rest = a.rest + b.rest + c.rest;
     slot[i] = static_cast<int>(turn_of.size());
     turn_of.push_back(r);
     scale_of.push_back(rest > 0 ? warped / rest : 1.0);
@@ -204,7 +412,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     float weight;
     glm::vec3 edge;
   };
-  std::vector<uint32_t> term_first;
+  std::vector<uint32_t> term_first, term_weld;
   std::vector<Term> terms;
   auto gather = [&](const std::vector<uint32_t>& region) {
     term_first.assign(1, 0);
@@ -229,10 +437,23 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
           } else {
             e = glm::dvec3(guide[a]) - glm::dvec3(guide[u]);
           }
-          terms.push_back({u, static_cast<float>(1 / l2), glm::vec3(e)});
+          // An edge's two triangles give one term: their weights add, their target edges average.
+          const float weight = static_cast<float>(1 / l2);
+          const uint32_t uw = static_cast<uint32_t>(f.weld[u]);
+          size_t j = term_first.back();
+          while (j < terms.size() && term_weld[j - term_first.back()] != uw) ++j;
+          if (j == terms.size()) {
+            terms.push_back({u, weight, glm::vec3(e)});
+            term_weld.push_back(uw);
+          } else {
+            Term& t = terms[j];
+            t.edge = (t.weight * t.edge + weight * glm::vec3(e)) / (t.weight + weight);
+            t.weight += weight;
+          }
         }
       }
       term_first.push_back(static_cast<uint32_t>(terms.size()));
+      term_weld.clear();
     }
   };
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
@@ -244,11 +465,16 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
       if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
       const DrawnBound& d = drawn[p];
       const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
-      const double r = glm::length(to);
-      if (r <= d.inner) continue;
+      const double r2 = glm::dot(to, to);
+      if (r2 <= d.inner * d.inner) continue;
       const glm::vec3 warped = guide[f.at[j]];
-      const double limit = std::max(d.reach_toward(glm::dvec2(x.x, x.y)), glm::length(glm::dvec2(warped.x, warped.y) - d.centre));
-      if (r > limit) x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
+      const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
+      const double warped2 = glm::dot(from, from);
+      if (r2 <= warped2) continue;  // no further out than the warp put it
+      const double reach = d.reach_toward(glm::dvec2(x.x, x.y));
+      if (r2 <= reach * reach) continue;
+      const double r = std::sqrt(r2), limit = std::max(reach, std::sqrt(warped2));
+      x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
     }
     return x;
   };
@@ -273,21 +499,6 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   };
   std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
   std::vector<uint8_t> moved(W, 0);
-  std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
-  uint32_t round_id = 0;
-  // The folds after moving `region`: its triangles and the folds before, looked at again.
-  auto refold = [&] {
-    next.clear();
-    auto recheck = [&](uint32_t i) {
-      if (seen[i] == round_id) return;
-      seen[i] = round_id;
-      if (is_flipped(i)) next.push_back(i);
-    };
-    for (uint32_t w : region)
-      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
-    for (uint32_t i : folds) recheck(i);
-    folds.swap(next);
-  };
   size_t fewest = folds.size();
   int stalled = 0;  // rounds since the count last fell
   for (int round = 0; round < kRounds && !folds.empty() && stalled < kStall; ++round) {
@@ -376,9 +587,17 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // A repair that made things worse is undone.
   if (folds.size() > before) {
     for (const auto& [v, p] : saved) deformed[v] = p;
+    for (const auto& [v, p] : carried) deformed[v] = p;
     return before;
   }
   return folds.size();
+}
+}  // namespace
+
+size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+                   const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
+                   Unfold how, const SharesOf& shares_of, const CoarseCopy* coarse) {
+  return repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, 40);
 }
 
 }  // namespace scaffold::deform

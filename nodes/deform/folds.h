@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "nodes/mesh/decimate.h"
 #include "nodes/mesh/mesh.h"
 
 namespace scaffold::deform {
@@ -32,6 +33,7 @@ struct FoldTopology {
   std::vector<uint32_t> at_first, at;           // welded vertex -> every mesh vertex at it
   std::vector<uint32_t> tri_first, tri_of;      // welded vertex -> the triangles on it
   std::vector<int> nb_first, nb;                // welded vertex -> its welded neighbours
+  std::vector<glm::vec3> rest_normal;           // per triangle, its normal at rest (not normalised)
 };
 FoldTopology fold_topology(const Mesh& mesh);
 
@@ -64,6 +66,31 @@ struct DrawnBound {
   static glm::dvec2 direction(double around);
 };
 
+// A coarser copy of a fine mesh's surface, on which the folds are repaired first (folds a warp
+// makes cover the same area of the surface at any resolution, so on a fine mesh they are many
+// edges wide, which the sweeps would take many rounds to cross): a subset of the welded vertices,
+// each where it was, and triangles between them (decimate.h); and where each welded vertex of
+// the fine mesh lies over it.
+struct CoarseCopy {
+  Mesh rest;                       // the copy at rest
+  std::vector<uint32_t> vertex;    // per coarse vertex, a mesh vertex at it
+  std::vector<uint16_t> labels;    // per coarse vertex, its part
+  FoldTopology topology;           // of `rest`
+  std::vector<uint8_t> outline;    // per coarse vertex, on its part's front outline
+  std::vector<int> host;           // per welded vertex of the mesh, the coarse triangle nearest it (-1: none)
+  std::vector<glm::vec3> bary;     // and the nearest point's barycentric coordinates in it
+  std::vector<uint32_t> hosted_first, hosted;  // per coarse triangle, the welded vertices over it
+  float edge = 0;                  // the copy's mean edge length
+  bool empty() const { return vertex.empty(); }
+};
+// The copy at about `vertices` vertices; empty if the mesh's welded surface has fewer than three
+// times that many.
+CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
+                       const std::vector<uint8_t>& outline, size_t vertices);
+// The copy that `decimated` (of the mesh's welded surface) describes.
+CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
+                       const std::vector<uint8_t>& outline, const Decimated& decimated);
+
 // A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.
 using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint16_t, float>>& out)>;
 
@@ -81,13 +108,16 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // their x and y until a fold on them persists. No vertex moves out of its part's `drawn` outline
 // (one the warp put outside moves no further out), so that a repair near a wide neighbour's
 // drawing does not widen the part. A repair that ends with more folds than it began with is
-// undone. Returns how many triangles are still flipped.
+// undone. With a `coarse` copy, the folds are repaired on it first and each welded vertex moves
+// as the copy moved beneath it (an outline vertex, with Unfold::Outline, in depth only); then the
+// folds that are left are repaired on the mesh itself. Returns how many triangles are still
+// flipped.
 //
 // Written by hand: the repair runs at every sketch edit, so it must touch only the folds'
 // neighbourhoods; a sparse solver over the same energy (Eigen's LDLT, tried) took 200-400 ms at
 // 100K vertices.
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& topology,
                    const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
-                   Unfold how, const SharesOf& shares_of = {});
+                   Unfold how, const SharesOf& shares_of = {}, const CoarseCopy* coarse = nullptr);
 
 }  // namespace scaffold::deform

@@ -160,6 +160,39 @@ double reach_at(const std::vector<float>& reach, double t) {
   return (1 - f) * reach[i] + f * reach[(i + 1) % kRays];
 }
 
+void write_topology(graph::Writer& w, const FoldTopology& f) {
+  w.vec(f.weld), w.vec(f.vertex_of), w.vec(f.at_first), w.vec(f.at);
+  w.vec(f.tri_first), w.vec(f.tri_of), w.vec(f.nb_first), w.vec(f.nb), w.vec(f.rest_normal);
+}
+
+// Whether a binding's coarse copy (folds.h) is one for this mesh: a cached binding is checked
+// before it is used.
+bool coarse_fits(const CoarseCopy& c, size_t vertices, size_t welded) {
+  if (c.empty()) return false;
+  const size_t C = c.vertex.size();
+  if (c.rest.positions.size() != C || c.labels.size() != C || c.outline.size() != C || c.host.size() != welded || c.bary.size() != welded ||
+      c.topology.weld.size() != C || c.topology.vertex_of.size() != C || c.topology.tri_first.size() != C + 1 ||
+      c.topology.tri_of.size() != 3 * c.rest.triangles.size())
+    return false;
+  for (uint32_t v : c.vertex)
+    if (v >= vertices) return false;
+  for (const auto& t : c.rest.triangles)
+    if (t.x >= C || t.y >= C || t.z >= C) return false;
+  for (int h : c.host)
+    if (h >= static_cast<int>(c.rest.triangles.size())) return false;
+  if (c.hosted_first.size() != c.rest.triangles.size() + 1 || c.hosted_first.back() != c.hosted.size()) return false;
+  for (uint32_t w : c.hosted)
+    if (w >= welded) return false;
+  return true;
+}
+
+FoldTopology read_topology(graph::Reader& r) {
+  FoldTopology f;
+  f.weld = r.vec<int>(), f.vertex_of = r.vec<int>(), f.at_first = r.vec<uint32_t>(), f.at = r.vec<uint32_t>();
+  f.tri_first = r.vec<uint32_t>(), f.tri_of = r.vec<uint32_t>(), f.nb_first = r.vec<int>(), f.nb = r.vec<int>(), f.rest_normal = r.vec<glm::vec3>();
+  return f;
+}
+
 }  // namespace
 
 const bool kRegistered = graph::register_value_type_of<Binding>("StWarp's per-vertex binding to the source cages (cached between sketch edits)");
@@ -173,9 +206,12 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(depth_centre);
   w.vec(depth_is_girth);
   w.vec(labels);
-  w.vec(folds.weld), w.vec(folds.vertex_of), w.vec(folds.at_first), w.vec(folds.at);
-  w.vec(folds.tri_first), w.vec(folds.tri_of), w.vec(folds.nb_first), w.vec(folds.nb);
+  write_topology(w, folds);
   w.vec(outline);
+  w.vec(coarse.rest.positions), w.vec(coarse.rest.triangles), w.vec(coarse.vertex), w.vec(coarse.labels);
+  write_topology(w, coarse.topology);
+  w.vec(coarse.outline), w.vec(coarse.host), w.vec(coarse.bary), w.vec(coarse.hosted_first), w.vec(coarse.hosted);
+  w.pod(coarse.edge);
 }
 
 std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
@@ -188,9 +224,14 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->depth_centre = r.vec<double>();
   b->depth_is_girth = r.vec<uint8_t>();
   b->labels = r.vec<uint16_t>();
-  b->folds.weld = r.vec<int>(), b->folds.vertex_of = r.vec<int>(), b->folds.at_first = r.vec<uint32_t>(), b->folds.at = r.vec<uint32_t>();
-  b->folds.tri_first = r.vec<uint32_t>(), b->folds.tri_of = r.vec<uint32_t>(), b->folds.nb_first = r.vec<int>(), b->folds.nb = r.vec<int>();
+  b->folds = read_topology(r);
   b->outline = r.vec<uint8_t>();
+  b->coarse.rest.positions = r.vec<glm::vec3>(), b->coarse.rest.triangles = r.vec<glm::uvec3>();
+  b->coarse.vertex = r.vec<uint32_t>(), b->coarse.labels = r.vec<uint16_t>();
+  b->coarse.topology = read_topology(r);
+  b->coarse.outline = r.vec<uint8_t>(), b->coarse.host = r.vec<int>(), b->coarse.bary = r.vec<glm::vec3>();
+  b->coarse.hosted_first = r.vec<uint32_t>(), b->coarse.hosted = r.vec<uint32_t>();
+  b->coarse.edge = r.pod<float>();
   return b;
 }
 
@@ -259,6 +300,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     for (size_t p = 0; p < P; ++p) hulls[p] = geometry::convex_hull(xy[p]);
   }
   if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, b.folds, hulls);
+  if (opt.unfold != Unfold::None) b.coarse = coarse_copy(mesh, parts.labels, b.folds, b.outline, opt.coarse_vertices);
   std::vector<std::vector<float>> reach(P);
   if (opt.s_from_outline)
     for (size_t p = 0; p < P; ++p)
@@ -399,7 +441,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
         shares.emplace_back(in.part, static_cast<float>(in.weight * (1 - k)));
         if (k > 0) shares.emplace_back(static_cast<uint16_t>(in.other), static_cast<float>(in.weight * k));
       }
-    });
+    }, coarse_fits(b.coarse, mesh.vertex_count(), b.folds.vertex_of.size()) ? &b.coarse : nullptr);
   return out;
 }
 

@@ -24,6 +24,9 @@ struct WarpOptions {
   // part's cage and its zone's neighbour), which can tear where the own part changes.
   double border = 0;
   Unfold unfold = Unfold::Outline;  // repair the folds the warp makes (folds.h)
+  // A mesh with at least three times this many welded vertices has its folds repaired on a coarse
+  // copy of about this many first (folds.h, CoarseCopy); 0: never.
+  size_t coarse_vertices = 8000;
   // Measure each vertex's s against its part's own front outline (the convex hull of its
   // vertices), for the zones, Eqn 3's weights and, given the drawn outlines, for landing the
   // part's outline on its drawn one; false: against the source vector's shape, as the thesis
@@ -69,6 +72,7 @@ struct Binding : graph::Value {
   std::vector<uint16_t> labels;        // Segment's, for the folds' repair
   FoldTopology folds;
   std::vector<uint8_t> outline;        // per welded vertex, on its part's front outline (folds.h)
+  CoarseCopy coarse;                   // for a fine mesh, where its folds are repaired first
 
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;
