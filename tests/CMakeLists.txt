@@ -17,6 +17,7 @@ add_executable(scaffold_tests
   nodes/ffd_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
+  bench/bench_meshes.cpp
 )
 target_include_directories(scaffold_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scaffold_tests PRIVATE scaffold_nodes GTest::gtest GTest::gmock GTest::gtest_main)

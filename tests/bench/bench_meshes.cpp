@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/segment.h"
+#include "nodes/shape/fit.h"
+#include "nodes/sketch/sketch.h"
 
 namespace scaffold::bench {
 namespace {
@@ -83,6 +86,31 @@ const Mesh& human_100k() {
     return subdivide(base, &only);
   }();
   return m;
+}
+
+shape::ShapeVectors part_vectors(const Mesh& mesh, const Parts& parts) {
+  shape::ShapeVectors out;
+  for (const auto& o : part_hulls(mesh, parts, 64).items) {
+    shape::FitOptions opt;
+    opt.direction = o.direction;
+    out.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+  }
+  return out;
+}
+
+Sketch sketch_on(const std::string& name, const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& anatomy) {
+  std::vector<std::string> warnings;
+  sketch::SketchOptions options;
+  options.anatomy = &anatomy, options.target_mesh = &mesh, options.target_parts = &parts;
+  const std::string path = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/" + name + ".svg";
+  Sketch out;
+  out.outlines = sketch::build_outlines(sketch::drawn_from_svg(path, warnings), options, warnings);
+  for (const auto& o : out.outlines->items) {
+    shape::FitOptions opt;
+    opt.direction = o.direction;
+    out.vectors.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+  }
+  return out;
 }
 
 }  // namespace scaffold::bench

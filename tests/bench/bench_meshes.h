@@ -3,7 +3,12 @@
 // midpoints), shared by the benchmark files; the subdivision is never timed.
 #pragma once
 
+#include <memory>
+#include <string>
+
+#include "nodes/anatomy/anatomy.h"
 #include "nodes/mesh/mesh.h"
+#include "nodes/shape/values.h"
 
 namespace scaffold::bench {
 
@@ -15,5 +20,16 @@ const Mesh& human(int level);
 // subdivided region's edge are split to match, so the mesh has no hanging vertices (an earlier
 // version's cracks cut the surface there, and the segmentation and the warp fell apart along them).
 const Mesh& human_100k();
+
+// Each part's vector fitted to its front outline (Hull + FitVector): a mesh's source vectors.
+shape::ShapeVectors part_vectors(const Mesh& mesh, const Parts& parts);
+
+// A sketch from graphs/sketches (heavy, heroic, cartoon, posed) fitted onto the mesh as LoadSketch
+// fits it: its outlines in mesh space and the vectors FitVector fits to them.
+struct Sketch {
+  std::shared_ptr<shape::Outlines> outlines;
+  shape::ShapeVectors vectors;
+};
+Sketch sketch_on(const std::string& name, const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& anatomy);
 
 }  // namespace scaffold::bench

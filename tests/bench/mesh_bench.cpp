@@ -120,6 +120,26 @@ void BM_StWarpApply_Human(benchmark::State& state) {
 }
 BENCHMARK(BM_StWarpApply_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// A drawn sketch in place of the mild edit: graphs/sketches/heavy.svg fitted onto the mesh, as
+// the shipped stwarp graph runs it. Its warp folds far more of the surface (1,300 triangles at
+// 60K vertices, 2,300 at 104K), which the fold repair then undoes.
+const bench::Sketch& heavy(int level) {
+  static std::map<int, bench::Sketch> cache;
+  if (!cache.count(level)) cache[level] = bench::sketch_on("heavy", human(level), warp(level).parts, humanoid());
+  return cache.at(level);
+}
+
+void BM_StWarpApply_Sketch(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  const bench::Sketch& s = heavy(level);
+  for (auto _ : state) benchmark::DoNotOptimize(deform::apply_st_warp(m, w.binding, s.vectors, w.zones, {}, s.outlines.get()));
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+  state.counters["peak_MiB"] = peak_mib();
+}
+BENCHMARK(BM_StWarpApply_Sketch)->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+
 // The same edit without the fold repair (unfold = "none"): the mapping alone, drawn outlines'
 // reach included.
 void BM_StWarpMap_Human(benchmark::State& state) {

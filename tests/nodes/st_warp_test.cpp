@@ -1,7 +1,8 @@
 // scaffold — tests. SPDX-License-Identifier: MIT
 // StWarp and zone rules: identity targets leave the mesh where it was, moved or scaled targets
-// move it the same way, zones wrap through t = 0, feathered zone borders are continuous, and the
-// zones file's errors cite file:line.
+// move it the same way, zones wrap through t = 0, feathered zone borders are continuous, the fold
+// repair (on a fine mesh through a coarse copy) leaves few folds, and the zones file's errors cite
+// file:line.
 #include <gtest/gtest.h>
 
 #include "graph/atomic_file.h"
@@ -9,10 +10,14 @@
 #include "nodes/deform/metrics.h"
 #include "nodes/deform/st_warp.h"
 #include "nodes/geometry/hull.h"
+#include "nodes/geometry/triangle_tree.h"
+#include "nodes/mesh/embed.h"
+#include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/shape/fit.h"
 #include "nodes/shape/st_space.h"
+#include "tests/bench/bench_meshes.h"
 
 namespace scaffold::deform {
 namespace {
@@ -370,6 +375,86 @@ TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
   }
   EXPECT_GT(moved, 100u);
   EXPECT_EQ(escaped, 0u) << escaped << " of " << moved << " moved vertices left their part's drawing";
+}
+
+TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
+  const Rig& r = bcn();
+  const FoldTopology topo = fold_topology(*r.mesh);
+  const size_t W = topo.vertex_of.size();
+  const std::vector<uint8_t> no_outline(W, 0);
+  EXPECT_TRUE(coarse_copy(*r.mesh, r.parts.labels, topo, no_outline, W / 2).empty()) << "a copy not three times coarser is not made";
+  const size_t target = W / 6;
+  const CoarseCopy c = coarse_copy(*r.mesh, r.parts.labels, topo, no_outline, target);
+  ASSERT_FALSE(c.empty());
+  EXPECT_NEAR(double(c.vertex.size()), double(target), 0.1 * target);
+  for (size_t k = 0; k < c.vertex.size(); ++k) {
+    EXPECT_EQ(c.rest.positions[k], r.mesh->positions[c.vertex[k]]);
+    EXPECT_EQ(c.labels[k], r.parts.labels[c.vertex[k]]);
+  }
+  // Every welded vertex lies over one coarse triangle, near the point its coordinates there give:
+  // exactly a kept vertex, and any other within a coarse edge or so.
+  std::vector<int> times(W, 0);
+  for (size_t h = 0; h + 1 < c.hosted_first.size(); ++h)
+    for (uint32_t j = c.hosted_first[h]; j < c.hosted_first[h + 1]; ++j) {
+      ++times[c.hosted[j]];
+      EXPECT_EQ(c.host[c.hosted[j]], static_cast<int>(h));
+    }
+  size_t far = 0;
+  double worst_kept = 0;
+  std::vector<uint8_t> kept(W, 0);
+  for (uint32_t v : c.vertex) kept[topo.weld[v]] = 1;
+  for (size_t w = 0; w < W; ++w) {
+    ASSERT_EQ(times[w], 1) << "welded vertex " << w;
+    const glm::uvec3 t = c.rest.triangles[c.host[w]];
+    const glm::vec3 b = c.bary[w];
+    EXPECT_NEAR(b.x + b.y + b.z, 1.0f, 1e-5f);
+    const glm::vec3 at = b.x * c.rest.positions[t.x] + b.y * c.rest.positions[t.y] + b.z * c.rest.positions[t.z];
+    const double off = glm::length(at - r.mesh->positions[topo.vertex_of[w]]);
+    if (kept[w]) worst_kept = std::max(worst_kept, off);
+    else far += off > 2 * c.edge;
+  }
+  EXPECT_EQ(worst_kept, 0.0);
+  EXPECT_LT(far, W / 100) << far << " of " << W << " vertices lie more than two coarse edges from the copy";
+}
+
+TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
+  const std::vector<glm::dvec3> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}};
+  const std::vector<glm::uvec3> triangles = {{0, 1, 2}, {3, 4, 5}};
+  const geometry::TriangleTree tree(points, triangles);
+  const auto above = tree.nearest({0.25, 0.25, 2});
+  EXPECT_EQ(above.triangle, 0);
+  EXPECT_NEAR(above.bary.x, 0.5, 1e-9);
+  EXPECT_NEAR(above.bary.y, 0.25, 1e-9);
+  EXPECT_NEAR(above.bary.z, 0.25, 1e-9);
+  const auto beyond = tree.nearest({7, -1, 0});  // nearest the second triangle's corner (6, 0, 0)
+  EXPECT_EQ(beyond.triangle, 1);
+  EXPECT_NEAR(beyond.bary.y, 1.0, 1e-9);
+  EXPECT_FALSE(geometry::TriangleTree(points, {}).nearest({0, 0, 0}).triangle >= 0);
+}
+
+TEST(StWarp, OnAFineMeshTheRepairThroughACoarseCopyLeavesFewFolds) {
+  // human.zae subdivided to 60K vertices and warped to the heavy sketch: the folds the warp makes
+  // are some 1,300 triangles, bands too many edges wide for the rounds on the mesh alone.
+  const Mesh& m = bench::human(1);
+  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_by_heat(m, an, embed_skeleton(m, an, warnings), warnings);
+  const shape::ShapeVectors source = bench::part_vectors(m, parts);
+  const bench::Sketch heavy = bench::sketch_on("heavy", m, parts, an);
+  std::vector<std::string> names;
+  for (const auto& p : an.parts) names.push_back(p.name);
+  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  auto warp = [&](size_t coarse_vertices) {
+    WarpOptions opt;
+    opt.coarse_vertices = coarse_vertices;
+    Mesh out = m;
+    out.positions = apply_st_warp(m, bind_st_warp(m, parts, source, zones, opt), heavy.vectors, zones, opt, heavy.outlines.get());
+    return measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
+  };
+  const Metrics alone = warp(0), through = warp(WarpOptions{}.coarse_vertices);
+  EXPECT_LE(through.flipped_triangles, 20u);
+  EXPECT_LT(3 * through.flipped_triangles, alone.flipped_triangles) << through.flipped_triangles << " against " << alone.flipped_triangles;
+  EXPECT_GT(through.mean_iou, 0.83);
 }
 
 TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
