@@ -82,6 +82,7 @@ add_library(scaffold_geometry STATIC
   nodes/render/mesh_raster.cpp
   nodes/geometry/hull.cpp
   nodes/geometry/triangle_tree.cpp
+  nodes/geometry/decimate.cpp
   nodes/mesh/segment.cpp
   nodes/deform/zones.cpp
   nodes/deform/st_warp.cpp
@@ -97,7 +98,7 @@ target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore OpenMeshTools pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
+  PRIVATE TinyGLTF::TinyGLTF assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
   PUBLIC nlohmann_json::nlohmann_json)
 
 # OpenImageIO lives in a plugin opened on first use: linked into the executable it would load some

@@ -3,7 +3,7 @@
 
 #include "nodes/geometry/hull.h"
 #include "nodes/geometry/triangle_tree.h"
-#include "nodes/mesh/decimate.h"
+#include "nodes/geometry/decimate.h"
 #include "nodes/mesh/surface.h"
 
 #include <algorithm>
@@ -129,15 +129,14 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
 
 CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
                        size_t vertices) {
-  CoarseCopy c;
+  if (vertices == 0 || f.vertex_of.size() < 3 * vertices) return {};
   const Surface s = make_surface(mesh);
-  const size_t W = s.pos.size();
-  if (vertices == 0 || W < 3 * vertices || f.vertex_of.size() != W) return c;
-  return coarse_copy(mesh, labels, f, outline, decimate(s.pos, s.triangles, vertices));
+  if (s.pos.size() != f.vertex_of.size()) return {};
+  return coarse_copy(mesh, labels, f, outline, geometry::decimate(s.pos, s.triangles, vertices));
 }
 
 CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
-                       const Decimated& d) {
+                       const geometry::Decimated& d) {
   CoarseCopy c;
   const size_t W = f.vertex_of.size();
   if (d.triangles.empty()) return c;
@@ -216,6 +215,8 @@ constexpr int kCoarseRounds = 8;
 // (measured at 60K and 104K vertices: 657 folds took 7.3 ms alone and 11-14 ms through the copy,
 // 1,200 took 16.5 and 13).
 constexpr size_t kCoarseFrom = 1000;
+// Rounds in a repair, and repairs at most (relax_folds).
+constexpr int kRounds = 40, kRepairs = 4;
 
 // The coarse copy's repair (`on`, its vertices' positions after it) carried down to the mesh.
 // Where the copy moved by more than a hundredth of its mean edge, a welded vertex follows the
@@ -345,7 +346,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // around them, which widen as a fold persists; a fold still there after kRingFrom rounds has its
   // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
   // first round frees its outline vertices.
-  const int kRounds = rounds, kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
+  const int kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
   const std::vector<glm::vec3> guide = deformed;  // the warp, whose edges the repair keeps where it can
   // What the warp left where it was (a part whose target is its source) stays there.
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -501,7 +502,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   std::vector<uint8_t> moved(W, 0);
   size_t fewest = folds.size();
   int stalled = 0;  // rounds since the count last fell
-  for (int round = 0; round < kRounds && !folds.empty() && stalled < kStall; ++round) {
+  for (int round = 0; round < rounds && !folds.empty() && stalled < kStall; ++round) {
     for (uint32_t i : folds) {
       reshape(i);
       if (round >= kRingFrom)
@@ -597,7 +598,16 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
 size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
                    const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
                    Unfold how, const SharesOf& shares_of, const CoarseCopy* coarse) {
-  return repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, 40);
+  // A repair that leaves folds runs again from where it ended, its rings and reshaped triangles
+  // starting afresh around the few folds left, while that leaves fewer (measured at 104K vertices
+  // on four sketches: 65 folds left after two repairs, 16 after three, against 257 after one).
+  size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds);
+  for (int again = 1; again < kRepairs && left > 0; ++again) {
+    const size_t now = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds);
+    if (now >= left) break;
+    left = now;
+  }
+  return left;
 }
 
 }  // namespace scaffold::deform

@@ -6,7 +6,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
-#include "nodes/mesh/decimate.h"
+#include "nodes/geometry/decimate.h"
 #include "nodes/mesh/mesh.h"
 
 namespace scaffold::deform {
@@ -89,7 +89,7 @@ CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, co
                        const std::vector<uint8_t>& outline, size_t vertices);
 // The copy that `decimated` (of the mesh's welded surface) describes.
 CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
-                       const std::vector<uint8_t>& outline, const Decimated& decimated);
+                       const std::vector<uint8_t>& outline, const geometry::Decimated& decimated);
 
 // A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.
 using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint16_t, float>>& out)>;

@@ -1,17 +1,12 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
-// OBJ, PLY, OFF and STL through OpenMesh, and its decimater: the one translation unit that
-// includes OpenMesh.
+// OBJ, PLY, OFF and STL through OpenMesh; the one translation unit that includes it.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModEdgeLengthT.hh>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
-#include "nodes/mesh/decimate.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -98,47 +93,3 @@ Mesh load_openmesh(const std::string& path) {
 }
 
 }  // namespace scaffold::detail
-
-namespace scaffold {
-
-Decimated decimate(const std::vector<glm::dvec3>& positions, const std::vector<glm::uvec3>& triangles, size_t target) {
-  using DMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-  detail::QuietOpenMesh quiet;  // add_face reports each triangle it refuses
-  DMesh om;
-  om.request_vertex_status();
-  om.request_edge_status();
-  om.request_face_status();
-  om.request_face_normals();
-  std::vector<DMesh::VertexHandle> handle;
-  handle.reserve(positions.size());
-  for (const auto& p : positions) handle.push_back(om.add_vertex(DMesh::Point(float(p.x), float(p.y), float(p.z))));
-  for (const auto& t : triangles) om.add_face(handle[t.x], handle[t.y], handle[t.z]);
-  om.update_face_normals();
-  OpenMesh::Decimater::DecimaterT<DMesh> decimater(om);
-  // Shortest edge first: the copy's triangles stay even in size, so that a fold is about as many
-  // of them wide anywhere on the body (the quadric error, tried, keeps the flat torso coarse but
-  // makes slivers there: slower to repair on the four sketches).
-  OpenMesh::Decimater::ModEdgeLengthT<DMesh>::Handle shortest;
-  OpenMesh::Decimater::ModNormalFlippingT<DMesh>::Handle no_flip;
-  decimater.add(shortest);
-  decimater.module(shortest).set_binary(false);
-  decimater.add(no_flip);
-  decimater.initialize();
-  decimater.decimate_to(target);
-  Decimated out;
-  std::vector<int> index(positions.size(), -1);
-  for (auto v : om.vertices())
-    if (!om.status(v).deleted() && !om.is_isolated(v)) index[v.idx()] = 0;
-  for (size_t v = 0; v < positions.size(); ++v)
-    if (index[v] == 0) index[v] = static_cast<int>(out.kept.size()), out.kept.push_back(static_cast<uint32_t>(v));
-  for (auto f : om.faces()) {
-    if (om.status(f).deleted()) continue;
-    int k = 0;
-    glm::uvec3 t;
-    for (auto v : om.fv_range(f)) t[k++] = static_cast<uint32_t>(index[v.idx()]);
-    if (k == 3) out.triangles.push_back(t);
-  }
-  return out;
-}
-
-}  // namespace scaffold

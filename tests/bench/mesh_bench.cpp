@@ -138,7 +138,7 @@ void BM_StWarpApply_Sketch(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
   state.counters["peak_MiB"] = peak_mib();
 }
-BENCHMARK(BM_StWarpApply_Sketch)->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StWarpApply_Sketch)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The same edit without the fold repair (unfold = "none"): the mapping alone, drawn outlines'
 // reach included.

@@ -432,9 +432,10 @@ TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
   EXPECT_FALSE(geometry::TriangleTree(points, {}).nearest({0, 0, 0}).triangle >= 0);
 }
 
-TEST(StWarp, OnAFineMeshTheRepairThroughACoarseCopyLeavesFewFolds) {
-  // human.zae subdivided to 60K vertices and warped to the heavy sketch: the folds the warp makes
-  // are some 1,300 triangles, bands too many edges wide for the rounds on the mesh alone.
+TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
+  // human.zae subdivided to 60K vertices and warped to the heavy sketch: the warp folds some
+  // 1,300 triangles, in bands many edges wide, which the repair takes first on the binding's
+  // coarse copy.
   const Mesh& m = bench::human(1);
   const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
   std::vector<std::string> warnings;
@@ -444,17 +445,20 @@ TEST(StWarp, OnAFineMeshTheRepairThroughACoarseCopyLeavesFewFolds) {
   std::vector<std::string> names;
   for (const auto& p : an.parts) names.push_back(p.name);
   const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
-  auto warp = [&](size_t coarse_vertices) {
-    WarpOptions opt;
-    opt.coarse_vertices = coarse_vertices;
-    Mesh out = m;
-    out.positions = apply_st_warp(m, bind_st_warp(m, parts, source, zones, opt), heavy.vectors, zones, opt, heavy.outlines.get());
-    return measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
-  };
-  const Metrics alone = warp(0), through = warp(WarpOptions{}.coarse_vertices);
-  EXPECT_LE(through.flipped_triangles, 20u);
-  EXPECT_LT(3 * through.flipped_triangles, alone.flipped_triangles) << through.flipped_triangles << " against " << alone.flipped_triangles;
-  EXPECT_GT(through.mean_iou, 0.83);
+  WarpOptions opt;
+  const Binding binding = bind_st_warp(m, parts, source, zones, opt);
+  ASSERT_FALSE(binding.coarse.empty()) << "a 60K-vertex mesh gets a coarse copy";
+  EXPECT_NEAR(double(binding.coarse.vertex.size()), double(opt.coarse_vertices), 0.05 * opt.coarse_vertices);
+  Mesh out = m;
+  opt.unfold = Unfold::None;
+  out.positions = apply_st_warp(m, binding, heavy.vectors, zones, opt, heavy.outlines.get());
+  const Metrics folded = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
+  opt.unfold = Unfold::Outline;
+  out.positions = apply_st_warp(m, binding, heavy.vectors, zones, opt, heavy.outlines.get());
+  const Metrics repaired = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
+  EXPECT_GT(folded.flipped_triangles, 1000u);
+  EXPECT_LE(repaired.flipped_triangles, 5u) << "of " << folded.flipped_triangles;
+  EXPECT_GT(repaired.mean_iou, 0.83);
 }
 
 TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
