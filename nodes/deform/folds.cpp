@@ -215,8 +215,8 @@ constexpr int kCoarseRounds = 8;
 // (measured at 60K and 104K vertices: 657 folds took 7.3 ms alone and 11-14 ms through the copy,
 // 1,200 took 16.5 and 13).
 constexpr size_t kCoarseFrom = 1000;
-// Rounds in a repair, and repairs at most (relax_folds).
-constexpr int kRounds = 40, kRepairs = 4;
+// Rounds in the first repair and in each after it, and repairs at most (relax_folds).
+constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 4;
 
 // The coarse copy's repair (`on`, its vertices' positions after it) carried down to the mesh.
 // Where the copy moved by more than a hundredth of its mean edge, a welded vertex follows the
@@ -599,9 +599,11 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
                    const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
                    Unfold how, const SharesOf& shares_of, const CoarseCopy* coarse) {
   // A repair that leaves folds runs again from where it ended, its rings and reshaped triangles
-  // starting afresh around the few folds left, while that leaves fewer (measured at 104K vertices
-  // on four sketches: 65 folds left after two repairs, 16 after three, against 257 after one).
-  size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds);
+  // starting afresh around the few folds left, while that leaves fewer. The first stops early: its
+  // last rounds crawl over folds that a fresh repair takes quickly (measured at 104K vertices on
+  // four sketches: 257 folds left after one repair of 40 rounds, 14 after four, 17 after a first
+  // of 12 rounds and three of 40, in three quarters of the time).
+  size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds);
   for (int again = 1; again < kRepairs && left > 0; ++again) {
     const size_t now = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds);
     if (now >= left) break;
