@@ -160,7 +160,7 @@ void BM_StWarpBind_Human(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(deform::bind_st_warp(m, w.parts, w.source, w.zones, {}));
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
 }
-BENCHMARK(BM_StWarpBind_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StWarpBind_Human)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // FFD per sketch edit: the target lattices change; each vertex's coordinates in the source
 // lattices (the Newton inversion) are reused.
