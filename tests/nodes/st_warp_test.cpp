@@ -417,6 +417,28 @@ TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
   EXPECT_LT(far, W / 100) << far << " of " << W << " vertices lie more than two coarse edges from the copy";
 }
 
+TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
+  // The warp's binding is cached between sketch edits: read back, it holds the same coarse copy and
+  // warps exactly as the one computed did.
+  const Rig& r = bcn();
+  WarpOptions opt;
+  opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
+  const Binding bound = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  ASSERT_FALSE(bound.coarse.empty());
+  graph::Writer w;
+  bound.serialize(w);
+  graph::Reader in(w.bytes());
+  const auto back = Binding::deserialize(in);
+  EXPECT_EQ(back->coarse.vertex, bound.coarse.vertex);
+  EXPECT_EQ(back->coarse.host, bound.coarse.host);
+  EXPECT_EQ(back->coarse.edge, bound.coarse.edge);
+  const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
+  EXPECT_EQ(apply_st_warp(*r.mesh, *back, target, r.zones, opt), apply_st_warp(*r.mesh, bound, target, r.zones, opt));
+  // Cut short, it is refused as corrupt rather than read past its end.
+  graph::Reader cut(std::string_view(w.bytes()).substr(0, w.bytes().size() - 8));
+  EXPECT_THROW(Binding::deserialize(cut), graph::CorruptData);
+}
+
 TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
   const std::vector<glm::dvec3> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}};
   const std::vector<glm::uvec3> triangles = {{0, 1, 2}, {3, 4, 5}};
