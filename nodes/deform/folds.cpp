@@ -80,10 +80,11 @@ std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<
   return out;
 }
 
-FoldTopology fold_topology(const Mesh& mesh) {
+FoldTopology fold_topology(const Mesh& mesh) { return fold_topology(mesh, make_surface(mesh)); }
+
+FoldTopology fold_topology(const Mesh& mesh, const Surface& s) {
   FoldTopology f;
   // The welded surface segmentation works on: its vertices and edges are the repair's.
-  const Surface s = make_surface(mesh);
   const size_t W = s.pos.size();
   f.weld = s.weld;
   f.vertex_of.assign(W, -1);
@@ -127,11 +128,9 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
   return on;
 }
 
-CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
-                       size_t vertices) {
-  if (vertices == 0 || f.vertex_of.size() < 3 * vertices) return {};
-  const Surface s = make_surface(mesh);
-  if (s.pos.size() != f.vertex_of.size()) return {};
+CoarseCopy coarse_copy(const Mesh& mesh, const Surface& s, const std::vector<uint16_t>& labels, const FoldTopology& f,
+                       const std::vector<uint8_t>& outline, size_t vertices) {
+  if (vertices == 0 || f.vertex_of.size() < 3 * vertices || s.pos.size() != f.vertex_of.size()) return {};
   return coarse_copy(mesh, labels, f, outline, geometry::decimate(s.pos, s.triangles, vertices));
 }
 

@@ -8,6 +8,7 @@
 
 #include "nodes/geometry/decimate.h"
 #include "nodes/mesh/mesh.h"
+#include "nodes/mesh/surface.h"
 
 namespace scaffold::deform {
 
@@ -36,6 +37,7 @@ struct FoldTopology {
   std::vector<glm::vec3> rest_normal;           // per triangle, its normal at rest (not normalised)
 };
 FoldTopology fold_topology(const Mesh& mesh);
+FoldTopology fold_topology(const Mesh& mesh, const Surface& surface);  // make_surface(mesh)'s
 
 // Per welded vertex (FoldTopology), whether it lies on its part's front-view outline: a vertex of
 // `hulls[part]`, the convex hull of the part's vertices' XY. Under StWarp these land on the
@@ -83,9 +85,9 @@ struct CoarseCopy {
   float edge = 0;                  // the copy's mean edge length
   bool empty() const { return vertex.empty(); }
 };
-// The copy at about `vertices` vertices; empty if the mesh's welded surface has fewer than three
-// times that many.
-CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
+// The copy at about `vertices` vertices of the mesh's welded `surface` (make_surface's); empty
+// if that has fewer than three times as many.
+CoarseCopy coarse_copy(const Mesh& mesh, const Surface& surface, const std::vector<uint16_t>& labels, const FoldTopology& topology,
                        const std::vector<uint8_t>& outline, size_t vertices);
 // The copy that `decimated` (of the mesh's welded surface) describes.
 CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,

@@ -290,7 +290,8 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     }
   }
   b.labels = parts.labels;
-  if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh);
+  const Surface surface = opt.unfold != Unfold::None ? make_surface(mesh) : Surface{};
+  if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh, surface);
   // Each part's front outline, the convex hull of its vertices' XY: what s is measured against,
   // and the vertices the fold repair holds.
   std::vector<std::vector<glm::dvec2>> hulls(P);
@@ -300,7 +301,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     for (size_t p = 0; p < P; ++p) hulls[p] = geometry::convex_hull(xy[p]);
   }
   if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, b.folds, hulls);
-  if (opt.unfold != Unfold::None) b.coarse = coarse_copy(mesh, parts.labels, b.folds, b.outline, opt.coarse_vertices);
+  if (opt.unfold != Unfold::None) b.coarse = coarse_copy(mesh, surface, parts.labels, b.folds, b.outline, opt.coarse_vertices);
   std::vector<std::vector<float>> reach(P);
   if (opt.s_from_outline)
     for (size_t p = 0; p < P; ++p)

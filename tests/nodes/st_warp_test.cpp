@@ -382,9 +382,10 @@ TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
   const FoldTopology topo = fold_topology(*r.mesh);
   const size_t W = topo.vertex_of.size();
   const std::vector<uint8_t> no_outline(W, 0);
-  EXPECT_TRUE(coarse_copy(*r.mesh, r.parts.labels, topo, no_outline, W / 2).empty()) << "a copy not three times coarser is not made";
+  const Surface surface = make_surface(*r.mesh);
+  EXPECT_TRUE(coarse_copy(*r.mesh, surface, r.parts.labels, topo, no_outline, W / 2).empty()) << "a copy not three times coarser is not made";
   const size_t target = W / 6;
-  const CoarseCopy c = coarse_copy(*r.mesh, r.parts.labels, topo, no_outline, target);
+  const CoarseCopy c = coarse_copy(*r.mesh, surface, r.parts.labels, topo, no_outline, target);
   ASSERT_FALSE(c.empty());
   EXPECT_NEAR(double(c.vertex.size()), double(target), 0.1 * target);
   for (size_t k = 0; k < c.vertex.size(); ++k) {
