@@ -128,14 +128,10 @@ std::vector<uint8_t> outline_vertices(const Mesh& mesh, const std::vector<uint16
   return on;
 }
 
-CoarseCopy coarse_copy(const Mesh& mesh, const Surface& s, const std::vector<uint16_t>& labels, const FoldTopology& f,
-                       const std::vector<uint8_t>& outline, size_t vertices) {
-  if (vertices == 0 || f.vertex_of.size() < 3 * vertices || s.pos.size() != f.vertex_of.size()) return {};
-  return coarse_copy(mesh, labels, f, outline, geometry::decimate(s.pos, s.triangles, vertices));
-}
-
-CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
-                       const geometry::Decimated& d) {
+namespace {
+// The copy that `d` (of the mesh's welded surface) describes.
+CoarseCopy copy_of(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& f, const std::vector<uint8_t>& outline,
+                    const geometry::Decimated& d) {
   CoarseCopy c;
   const size_t W = f.vertex_of.size();
   if (d.triangles.empty()) return c;
@@ -165,19 +161,52 @@ CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, co
     c.host[w] = near.triangle;
     c.bary[w] = glm::vec3(near.bary);
   }
-  c.hosted_first.assign(c.rest.triangles.size() + 1, 0);
-  for (int h : c.host)
-    if (h >= 0) ++c.hosted_first[h + 1];
-  std::partial_sum(c.hosted_first.begin(), c.hosted_first.end(), c.hosted_first.begin());
-  c.hosted.resize(c.hosted_first.back());
-  std::vector<uint32_t> fill(c.hosted_first.begin(), c.hosted_first.end() - 1);
-  for (size_t w = 0; w < W; ++w)
-    if (c.host[w] >= 0) c.hosted[fill[c.host[w]]++] = static_cast<uint32_t>(w);
-  double length = 0;
-  for (const auto& t : c.rest.triangles)
-    for (int k = 0; k < 3; ++k) length += glm::length(c.rest.positions[t[k]] - c.rest.positions[t[(k + 1) % 3]]);
-  c.edge = static_cast<float>(length / (3.0 * double(c.rest.triangles.size())));
+  c.index();
   return c;
+}
+
+}  // namespace
+
+void CoarseCopy::index() {
+  hosted_first.assign(rest.triangles.size() + 1, 0);
+  for (int h : host)
+    if (h >= 0) ++hosted_first[h + 1];
+  std::partial_sum(hosted_first.begin(), hosted_first.end(), hosted_first.begin());
+  hosted.resize(hosted_first.back());
+  std::vector<uint32_t> fill(hosted_first.begin(), hosted_first.end() - 1);
+  for (size_t w = 0; w < host.size(); ++w)
+    if (host[w] >= 0) hosted[fill[host[w]]++] = static_cast<uint32_t>(w);
+  double length = 0;
+  for (const auto& t : rest.triangles)
+    for (int k = 0; k < 3; ++k) length += glm::length(rest.positions[t[k]] - rest.positions[t[(k + 1) % 3]]);
+  edge = rest.triangles.empty() ? 0.0f : static_cast<float>(length / (3.0 * double(rest.triangles.size())));
+}
+
+bool CoarseCopy::consistent(size_t welded) const {
+  const size_t C = vertex.size(), T = rest.triangles.size();
+  if (rest.positions.size() != C || labels.size() != C || outline.size() != C || host.size() != welded || bary.size() != welded ||
+      topology.weld.size() != C || topology.vertex_of.size() != C || topology.tri_first.size() != C + 1 || topology.tri_of.size() != 3 * T ||
+      topology.nb_first.size() != topology.vertex_of.size() + 1 || topology.rest_normal.size() != T)
+    return false;
+  for (const auto& t : rest.triangles)
+    if (t.x >= C || t.y >= C || t.z >= C) return false;
+  for (int h : host)
+    if (h >= static_cast<int>(T)) return false;
+  for (int w : topology.weld)
+    if (w < 0 || static_cast<size_t>(w) >= C) return false;
+  for (int v : topology.vertex_of)
+    if (v < 0 || static_cast<size_t>(v) >= C) return false;
+  for (uint32_t i : topology.tri_of)
+    if (i >= T) return false;
+  for (int n : topology.nb)
+    if (n < 0 || static_cast<size_t>(n) >= C) return false;
+  return topology.tri_first.back() == topology.tri_of.size() && static_cast<size_t>(topology.nb_first.back()) == topology.nb.size();
+}
+
+CoarseCopy coarse_copy(const Mesh& mesh, const Surface& s, const std::vector<uint16_t>& labels, const FoldTopology& f,
+                       const std::vector<uint8_t>& outline, size_t vertices) {
+  if (vertices == 0 || f.vertex_of.size() < 3 * vertices || s.pos.size() != f.vertex_of.size()) return {};
+  return copy_of(mesh, labels, f, outline, geometry::decimate(s.pos, s.triangles, vertices));
 }
 
 // A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:

@@ -81,17 +81,20 @@ struct CoarseCopy {
   std::vector<uint8_t> outline;    // per coarse vertex, on its part's front outline
   std::vector<int> host;           // per welded vertex of the mesh, the coarse triangle nearest it (-1: none)
   std::vector<glm::vec3> bary;     // and the nearest point's barycentric coordinates in it
-  std::vector<uint32_t> hosted_first, hosted;  // per coarse triangle, the welded vertices over it
-  float edge = 0;                  // the copy's mean edge length
+  // Derived from the above by index(): per coarse triangle the welded vertices over it, and the
+  // copy's mean edge length.
+  std::vector<uint32_t> hosted_first, hosted;
+  float edge = 0;
   bool empty() const { return vertex.empty(); }
+  void index();
+  // Whether the copy is whole: its sizes agree and its indices are in range (a copy read from the
+  // cache is checked once, before it is indexed and used).
+  bool consistent(size_t welded) const;
 };
 // The copy at about `vertices` vertices of the mesh's welded `surface` (make_surface's); empty
 // if that has fewer than three times as many.
 CoarseCopy coarse_copy(const Mesh& mesh, const Surface& surface, const std::vector<uint16_t>& labels, const FoldTopology& topology,
                        const std::vector<uint8_t>& outline, size_t vertices);
-// The copy that `decimated` (of the mesh's welded surface) describes.
-CoarseCopy coarse_copy(const Mesh& mesh, const std::vector<uint16_t>& labels, const FoldTopology& topology,
-                       const std::vector<uint8_t>& outline, const geometry::Decimated& decimated);
 
 // A vertex's parts and their shares in its warp: (part, share) pairs appended to `out`.
 using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint16_t, float>>& out)>;

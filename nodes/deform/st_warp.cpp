@@ -165,24 +165,12 @@ void write_topology(graph::Writer& w, const FoldTopology& f) {
   w.vec(f.tri_first), w.vec(f.tri_of), w.vec(f.nb_first), w.vec(f.nb), w.vec(f.rest_normal);
 }
 
-// Whether a binding's coarse copy (folds.h) is one for this mesh: a cached binding is checked
-// before it is used.
+// Whether a binding's coarse copy (folds.h) is one for this mesh; whether it is whole was checked
+// when it was made or read back.
 bool coarse_fits(const CoarseCopy& c, size_t vertices, size_t welded) {
-  if (c.empty()) return false;
-  const size_t C = c.vertex.size();
-  if (c.rest.positions.size() != C || c.labels.size() != C || c.outline.size() != C || c.host.size() != welded || c.bary.size() != welded ||
-      c.topology.weld.size() != C || c.topology.vertex_of.size() != C || c.topology.tri_first.size() != C + 1 ||
-      c.topology.tri_of.size() != 3 * c.rest.triangles.size())
-    return false;
+  if (c.empty() || c.host.size() != welded) return false;
   for (uint32_t v : c.vertex)
     if (v >= vertices) return false;
-  for (const auto& t : c.rest.triangles)
-    if (t.x >= C || t.y >= C || t.z >= C) return false;
-  for (int h : c.host)
-    if (h >= static_cast<int>(c.rest.triangles.size())) return false;
-  if (c.hosted_first.size() != c.rest.triangles.size() + 1 || c.hosted_first.back() != c.hosted.size()) return false;
-  for (uint32_t w : c.hosted)
-    if (w >= welded) return false;
   return true;
 }
 
@@ -210,8 +198,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(outline);
   w.vec(coarse.rest.positions), w.vec(coarse.rest.triangles), w.vec(coarse.vertex), w.vec(coarse.labels);
   write_topology(w, coarse.topology);
-  w.vec(coarse.outline), w.vec(coarse.host), w.vec(coarse.bary), w.vec(coarse.hosted_first), w.vec(coarse.hosted);
-  w.pod(coarse.edge);
+  w.vec(coarse.outline), w.vec(coarse.host), w.vec(coarse.bary);
 }
 
 std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
@@ -230,8 +217,10 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->coarse.vertex = r.vec<uint32_t>(), b->coarse.labels = r.vec<uint16_t>();
   b->coarse.topology = read_topology(r);
   b->coarse.outline = r.vec<uint8_t>(), b->coarse.host = r.vec<int>(), b->coarse.bary = r.vec<glm::vec3>();
-  b->coarse.hosted_first = r.vec<uint32_t>(), b->coarse.hosted = r.vec<uint32_t>();
-  b->coarse.edge = r.pod<float>();
+  if (!b->coarse.empty()) {
+    if (!b->coarse.consistent(b->folds.vertex_of.size())) throw graph::CorruptData("StWarpBinding: its coarse copy is not whole");
+    b->coarse.index();
+  }
   return b;
 }
 

@@ -435,9 +435,16 @@ TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
   EXPECT_EQ(back->coarse.edge, bound.coarse.edge);
   const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
   EXPECT_EQ(apply_st_warp(*r.mesh, *back, target, r.zones, opt), apply_st_warp(*r.mesh, bound, target, r.zones, opt));
-  // Cut short, it is refused as corrupt rather than read past its end.
+  // Cut short, it is refused as corrupt rather than read past its end; so is a copy whose vertex
+  // lies over a triangle it does not have.
   graph::Reader cut(std::string_view(w.bytes()).substr(0, w.bytes().size() - 8));
   EXPECT_THROW(Binding::deserialize(cut), graph::CorruptData);
+  Binding broken = bound;
+  broken.coarse.host[0] = static_cast<int>(broken.coarse.rest.triangles.size()) + 5;
+  graph::Writer bw;
+  broken.serialize(bw);
+  graph::Reader bin(bw.bytes());
+  EXPECT_THROW(Binding::deserialize(bin), graph::CorruptData);
 }
 
 TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
