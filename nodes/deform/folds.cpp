@@ -388,6 +388,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // The triangles the repair reshapes, each toward its rest shape turned as its vertices' parts
   // turned (by their shares in the warp) and scaled as the warp scaled around it.
   std::vector<int> slot(T, -1);
+  std::vector<uint32_t> term_at(W, UINT32_MAX), term_end(W);  // per welded vertex, its energy terms' run (below), while valid
   std::vector<glm::dvec2> turn_of;  // per slot: cosine and sine
   std::vector<double> scale_of;
   std::vector<glm::dvec2> turn_cs;  // each part's turn as its cosine and sine
@@ -433,56 +434,65 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     slot[i] = static_cast<int>(turn_of.size());
     turn_of.push_back(r);
     scale_of.push_back(rest > 0 ? warped / rest : 1.0);
+    for (uint32_t v : {t.x, t.y, t.z}) term_at[f.weld[v]] = UINT32_MAX;  // their terms change
   };
   // The energy's terms at each region vertex w, for a round's sweeps: for each of its triangles'
   // edges (u, w), the other end u, the target edge from u to w, and the weight 1 / |rest edge|^2.
+  // A vertex's terms are kept from round to round until one of its triangles is reshaped (its
+  // target edges change then); a region lives for many rounds and moves little between them.
   struct Term {
     uint32_t u;
     float weight;
     glm::vec3 edge;
   };
-  std::vector<uint32_t> term_first, term_weld;
-  std::vector<Term> terms;
-  auto gather = [&](const std::vector<uint32_t>& region) {
-    term_first.assign(1, 0);
-    terms.clear();
-    for (uint32_t w : region) {
-      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) {
-        const uint32_t i = f.tri_of[k];
-        const glm::uvec3 t = original.triangles[i];
-        const uint32_t v3[3] = {t.x, t.y, t.z};
-        uint32_t a = t.x;
-        for (uint32_t v : v3)
-          if (f.weld[v] == static_cast<int>(w)) a = v;
-        for (uint32_t u : v3) {
-          if (f.weld[u] == static_cast<int>(w)) continue;
-          const glm::dvec3 rest = glm::dvec3(original.positions[a]) - glm::dvec3(original.positions[u]);
-          const double l2 = glm::dot(rest, rest);
-          if (l2 <= 0) continue;
-          glm::dvec3 e;
-          if (slot[i] >= 0) {
-            const glm::dvec2 r = turn_of[slot[i]];
-            e = scale_of[slot[i]] * glm::dvec3(r.x * rest.x - r.y * rest.y, r.y * rest.x + r.x * rest.y, rest.z);
-          } else {
-            e = glm::dvec3(guide[a]) - glm::dvec3(guide[u]);
-          }
-          // An edge's two triangles give one term: their weights add, their target edges average.
-          const float weight = static_cast<float>(1 / l2);
-          const uint32_t uw = static_cast<uint32_t>(f.weld[u]);
-          size_t j = term_first.back();
-          while (j < terms.size() && term_weld[j - term_first.back()] != uw) ++j;
-          if (j == terms.size()) {
-            terms.push_back({u, weight, glm::vec3(e)});
-            term_weld.push_back(uw);
-          } else {
-            Term& t = terms[j];
-            t.edge = (t.weight * t.edge + weight * glm::vec3(e)) / (t.weight + weight);
-            t.weight += weight;
-          }
+  std::vector<Term> terms;                                    // every vertex's, in runs
+  std::vector<std::pair<uint32_t, uint32_t>> term_span;       // per region vertex, its run
+  std::vector<uint32_t> term_weld;
+  auto terms_of = [&](uint32_t w) {
+    const size_t start = terms.size();
+    for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) {
+      const uint32_t i = f.tri_of[k];
+      const glm::uvec3 t = original.triangles[i];
+      const uint32_t v3[3] = {t.x, t.y, t.z};
+      uint32_t a = t.x;
+      for (uint32_t v : v3)
+        if (f.weld[v] == static_cast<int>(w)) a = v;
+      for (uint32_t u : v3) {
+        if (f.weld[u] == static_cast<int>(w)) continue;
+        const glm::dvec3 rest = glm::dvec3(original.positions[a]) - glm::dvec3(original.positions[u]);
+        const double l2 = glm::dot(rest, rest);
+        if (l2 <= 0) continue;
+        glm::dvec3 e;
+        if (slot[i] >= 0) {
+          const glm::dvec2 r = turn_of[slot[i]];
+          e = scale_of[slot[i]] * glm::dvec3(r.x * rest.x - r.y * rest.y, r.y * rest.x + r.x * rest.y, rest.z);
+        } else {
+          e = glm::dvec3(guide[a]) - glm::dvec3(guide[u]);
+        }
+        // An edge's two triangles give one term: their weights add, their target edges average.
+        const float weight = static_cast<float>(1 / l2);
+        const uint32_t uw = static_cast<uint32_t>(f.weld[u]);
+        size_t j = start;
+        while (j < terms.size() && term_weld[j - start] != uw) ++j;
+        if (j == terms.size()) {
+          terms.push_back({u, weight, glm::vec3(e)});
+          term_weld.push_back(uw);
+        } else {
+          Term& t = terms[j];
+          t.edge = (t.weight * t.edge + weight * glm::vec3(e)) / (t.weight + weight);
+          t.weight += weight;
         }
       }
-      term_first.push_back(static_cast<uint32_t>(terms.size()));
-      term_weld.clear();
+    }
+    term_weld.clear();
+    term_at[w] = static_cast<uint32_t>(start), term_end[w] = static_cast<uint32_t>(terms.size());
+  };
+  auto gather = [&](const std::vector<uint32_t>& region) {
+    term_span.resize(region.size());
+    for (size_t k = 0; k < region.size(); ++k) {
+      const uint32_t w = region[k];
+      if (term_at[w] == UINT32_MAX) terms_of(w);
+      term_span[k] = {term_at[w], term_end[w]};
     }
   };
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
@@ -517,7 +527,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   auto relax = [&](size_t k, uint32_t w) {
     glm::vec3 num(0);
     float den = 0;
-    for (uint32_t j = term_first[k]; j < term_first[k + 1]; ++j) {
+    for (uint32_t j = term_span[k].first; j < term_span[k].second; ++j) {
       const Term& e = terms[j];
       num += e.weight * (deformed[e.u] + e.edge);
       den += e.weight;

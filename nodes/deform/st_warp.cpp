@@ -19,10 +19,7 @@ using shape::Cage;
 using shape::ShapeVector;
 using shape::Vec2;
 
-double wrap8(double t) {
-  t = std::fmod(t, 8.0);
-  return t < 0 ? t + 8 : t;
-}
+using shape::wrap8;
 
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -100,7 +97,14 @@ std::vector<double> ray_reach(Vec2 c, const std::vector<Vec2>& dirs, std::span<c
   const size_t R = dirs.size();
   std::vector<std::pair<double, int>> by_angle(R);
   for (size_t k = 0; k < R; ++k) by_angle[k] = {DrawnBound::around(dirs[k]), static_cast<int>(k)};
-  std::sort(by_angle.begin(), by_angle.end());
+  // The rays come in order around the centre, one way or the other, from some start: then the
+  // order is a turn of the list, found in one pass (a sort of every part's rays at every sketch
+  // edit was a twentieth of the warp's time); any other order is sorted.
+  if (R > 1 && by_angle[1].first < by_angle[0].first) std::reverse(by_angle.begin(), by_angle.end());
+  const auto descent = std::is_sorted_until(by_angle.begin(), by_angle.end());
+  if (descent != by_angle.end() && std::is_sorted(descent, by_angle.end()) && by_angle.back() < by_angle.front())
+    std::rotate(by_angle.begin(), descent, by_angle.end());
+  if (!std::is_sorted(by_angle.begin(), by_angle.end())) std::sort(by_angle.begin(), by_angle.end());
   std::vector<double> best(R, -1);
   for (size_t i = 0; i < outline.size(); ++i) {
     const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;

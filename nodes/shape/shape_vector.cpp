@@ -89,14 +89,6 @@ Outline8 blend(const Weights& w) {
   return o;
 }
 
-Vec2 point_at(const Outline8& o, double t) {
-  t = std::fmod(t, 8.0);
-  if (t < 0) t += 8;
-  int j = static_cast<int>(t);
-  if (j > 7) j = 7;
-  return o[j].at(t - j);
-}
-
 Vec2 ShapeVector::to_world(Vec2 u) const {
   const double c = std::cos(rotation), s = std::sin(rotation);
   const Vec2 l{u.x * width, u.y * height};

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <glm/glm.hpp>
 #include <string>
 #include <vector>
@@ -44,8 +45,22 @@ const Outline8& primitive(Primitive p);
 // normalised to fill [-0.5, 0.5]^2.
 Outline8 blend(const Weights& w);
 
+// t brought into [0, 8): the same value std::fmod gives, without its cost for a t in [0, 16) (a
+// warp asks once or twice per vertex per sketch edit). t - 8 is exact there (Sterbenz).
+inline double wrap8(double t) {
+  if (t >= 0 && t < 8) return t;
+  if (t >= 8 && t < 16) return t - 8;
+  t = std::fmod(t, 8.0);
+  return t < 0 ? t + 8 : t;
+}
+
 // A point on an outline: t in [0, 8), integer part the segment, fraction its parameter.
-Vec2 point_at(const Outline8& o, double t);
+inline Vec2 point_at(const Outline8& o, double t) {
+  t = wrap8(t);
+  int j = static_cast<int>(t);
+  if (j > 7) j = 7;
+  return o[j].at(t - j);
+}
 
 struct ShapeVector {
   Vec2 center{0, 0};   // middle of the shape's box in its own axis frame

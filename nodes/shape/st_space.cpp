@@ -86,11 +86,5 @@ St Cage::to_st(Vec2 world) const {
   return {len / table_r_[k], table_t_[k]};
 }
 
-Vec2 Cage::from_st(St st) const {
-  // v_.to_world, with the rotation's cosine and sine computed once per cage.
-  const Vec2 u = st.s * point_at(o_, st.t);
-  const Vec2 l{u.x * v_.width, u.y * v_.height};
-  return v_.center + Vec2{cos_ * l.x - sin_ * l.y, sin_ * l.x + cos_ * l.y};
-}
 
 }  // namespace scaffold::shape

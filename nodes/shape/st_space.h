@@ -23,7 +23,12 @@ class Cage {
   // Exact to floating-point precision: the table only picks the segment, and the ray is then
   // intersected with that segment's quadratic in closed form.
   St to_st(Vec2 world) const;
-  Vec2 from_st(St st) const;
+  Vec2 from_st(St st) const {
+    // v_.to_world, with the rotation's cosine and sine computed once per cage.
+    const Vec2 u = st.s * point_at(o_, st.t);
+    const Vec2 l{u.x * v_.width, u.y * v_.height};
+    return v_.center + Vec2{cos_ * l.x - sin_ * l.y, sin_ * l.x + cos_ * l.y};
+  }
   const ShapeVector& vector() const { return v_; }
   const Outline8& unit_outline() const { return o_; }
   bool inside(Vec2 world) const { return to_st(world).s <= 1; }
