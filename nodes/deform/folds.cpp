@@ -244,7 +244,7 @@ constexpr int kCoarseRounds = 8;
 // 1,200 took 16.5 and 13).
 constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
-constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 4;
+constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
 
 // The coarse copy's repair (`on`, its vertices' positions after it) carried down to the mesh.
 // Where the copy moved by more than a hundredth of its mean edge, a welded vertex follows the
@@ -328,32 +328,76 @@ std::vector<uint32_t> carry_down(const Mesh& original, const FoldTopology& f, co
   return region;
 }
 
-// relax_folds, in at most `rounds` rounds.
+// The flipped triangles under `is_flipped`, in order.
+std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
+  std::vector<uint32_t> out;
+  for (uint32_t i = 0; i < triangles; ++i)
+    if (is_flipped(i)) out.push_back(i);
+  return out;
+}
+
+// What the warp left where it was (a part whose target is its source): per welded vertex.
+std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f, const std::vector<glm::vec3>& warped) {
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  const double still = 1e-6 * glm::length(hi - lo);
+  std::vector<uint8_t> out(f.vertex_of.size());
+  for (size_t w = 0; w < out.size(); ++w) out[w] = glm::length(warped[f.vertex_of[w]] - original.positions[f.vertex_of[w]]) < still;
+  return out;
+}
+
+// What a fold repair is given by relax_folds: each part's turn (part_turns), which the flip test
+// and the reshaped triangles follow; the vertices the warp left where they were, which stay
+// there; and the flipped triangles, which each repair updates as it goes, so that the next one
+// starts from them without looking at every triangle again.
+struct Folding {
+  std::vector<double> turns;
+  std::vector<uint8_t> pinned;
+  std::vector<uint32_t> folds;
+};
+
+Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+                const std::vector<glm::vec3>& warped) {
+  Folding g;
+  g.turns = part_turns(original, warped, labels, part_count);
+  g.pinned = still_vertices(original, f, warped);
+  g.folds = scan(FlipTest(original, warped, labels, g.turns, &f.rest_normal), original.triangles.size());
+  return g;
+}
+
+// relax_folds, in at most `rounds` rounds, from `g.folds`, which it updates.
 size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
               const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed, Unfold how,
-              const SharesOf& shares_of, const CoarseCopy* coarse, int rounds) {
+              const SharesOf& shares_of, const CoarseCopy* coarse, int rounds, Folding& g) {
   if (how == Unfold::None) return 0;
-  const std::vector<double> turns = part_turns(original, deformed, labels, part_count);
+  const std::vector<double>& turns = g.turns;
+  const std::vector<uint8_t>& pinned = g.pinned;
   const FlipTest is_flipped(original, deformed, labels, turns, &f.rest_normal);
-  std::vector<uint32_t> folds;
-  for (uint32_t i = 0; i < original.triangles.size(); ++i)
-    if (is_flipped(i)) folds.push_back(i);
+  std::vector<uint32_t>& folds = g.folds;
+  const std::vector<uint32_t> folds_before = folds;
   const size_t before = folds.size();
   if (folds.empty()) return 0;
   const size_t W = f.vertex_of.size(), T = original.triangles.size();
   std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
   uint32_t round_id = 0;
-  // The folds after moving `region`: its triangles and the folds before, looked at again.
+  // The folds after moving `region`: its triangles and the folds before, looked at again (or,
+  // when that is most of the mesh, every triangle, which is quicker).
   auto refold = [&] {
     next.clear();
-    auto recheck = [&](uint32_t i) {
-      if (seen[i] == round_id) return;
-      seen[i] = round_id;
-      if (is_flipped(i)) next.push_back(i);
-    };
-    for (uint32_t w : region)
-      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
-    for (uint32_t i : folds) recheck(i);
+    size_t around = folds.size();
+    for (uint32_t w : region) around += f.tri_first[w + 1] - f.tri_first[w];
+    if (around > T / 2) {
+      next = scan(is_flipped, T);
+    } else {
+      auto recheck = [&](uint32_t i) {
+        if (seen[i] == round_id) return;
+        seen[i] = round_id;
+        if (is_flipped(i)) next.push_back(i);
+      };
+      for (uint32_t w : region)
+        for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
+      for (uint32_t i : folds) recheck(i);
+    }
     folds.swap(next);
   };
   // On a coarse copy first; each welded vertex then moves as the copy moved beneath it.
@@ -362,9 +406,10 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     const CoarseCopy& c = *coarse;
     std::vector<glm::vec3> on(c.vertex.size());
     for (size_t k = 0; k < on.size(); ++k) on[k] = deformed[c.vertex[k]];
+    Folding coarse_folding = folding(c.rest, c.labels, part_count, c.topology, on);
     repair(c.rest, c.labels, part_count, c.topology, c.outline, drawn, on, how,
            shares_of ? SharesOf([&](uint32_t k, std::vector<std::pair<uint16_t, float>>& out) { shares_of(c.vertex[k], out); }) : SharesOf(),
-           nullptr, kCoarseRounds);
+           nullptr, kCoarseRounds, coarse_folding);
     region = carry_down(original, f, c, on, how == Unfold::Outline && outline.size() == W ? &outline : nullptr, deformed, carried);
     ++round_id;
     refold();
@@ -376,12 +421,6 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // first round frees its outline vertices.
   const int kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
   const std::vector<glm::vec3> guide = deformed;  // the warp, whose edges the repair keeps where it can
-  // What the warp left where it was (a part whose target is its source) stays there.
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
-  const double still = 1e-6 * glm::length(hi - lo);
-  std::vector<uint8_t> pinned(W);
-  for (size_t w = 0; w < W; ++w) pinned[w] = glm::length(guide[f.vertex_of[w]] - original.positions[f.vertex_of[w]]) < still;
   // Vertices whose x and y are held: with Unfold::Outline, the parts' outlines, until a fold
   // there persists.
   std::vector<uint8_t> hold = how == Unfold::Outline && outline.size() == W ? outline : std::vector<uint8_t>(W, 0);
@@ -627,6 +666,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   if (folds.size() > before) {
     for (const auto& [v, p] : saved) deformed[v] = p;
     for (const auto& [v, p] : carried) deformed[v] = p;
+    folds = folds_before;
     return before;
   }
   return folds.size();
@@ -640,10 +680,21 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // starting afresh around the few folds left, while that leaves fewer. The first stops early: its
   // last rounds crawl over folds that a fresh repair takes quickly (measured at 104K vertices on
   // four sketches: 257 folds left after one repair of 40 rounds, 14 after four, 17 after a first
-  // of 12 rounds and three of 40, in three quarters of the time).
-  size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds);
+  // of 12 rounds and three of 40, in three quarters of the time). The repairs after the first
+  // start from the folds the last one left, so they cost little, and up to seven are run (with
+  // three, the posed sketch kept 11 folds at 104K vertices; with seven, 7).
+  if (how == Unfold::None) return 0;
+  Folding g = folding(original, labels, part_count, f, deformed);
+  size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds, g);
+  // The first repair moves the most (through a coarse copy, much of the mesh), and so the parts'
+  // turns, which the folds are judged by: they are taken again after it, and the folds found again.
+  if (left > 0) {
+    g.turns = part_turns(original, deformed, labels, part_count);
+    g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
+    left = g.folds.size();
+  }
   for (int again = 1; again < kRepairs && left > 0; ++again) {
-    const size_t now = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds);
+    const size_t now = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds, g);
     if (now >= left) break;
     left = now;
   }
