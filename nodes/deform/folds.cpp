@@ -246,6 +246,35 @@ constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
 constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
 
+// Where `x` may go in the front view, given a part's drawing `d`: inside the drawing, or no further
+// from its centre than `warped` (where the warp put the vertex); else it moves toward the centre
+// until it is one or the other.
+glm::vec3 within(const DrawnBound& d, glm::vec3 x, glm::vec3 warped) {
+  const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
+  const double r2 = glm::dot(to, to);
+  if (r2 <= d.inner * d.inner) return x;
+  const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
+  const double warped2 = glm::dot(from, from);
+  if (r2 <= warped2) return x;  // no further out than the warp put it
+  const double reach = d.reach_toward(glm::dvec2(x.x, x.y));
+  if (r2 <= reach * reach) return x;
+  const double r = std::sqrt(r2), limit = std::max(reach, std::sqrt(warped2));
+  x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
+  return x;
+}
+
+// Bounds `x`, the new place of welded vertex `w`, by the drawing of each part its mesh vertices
+// belong to (a vertex where two parts meet belongs to both); `warped`, where the warp put them.
+glm::vec3 within_drawings(const FoldTopology& f, const std::vector<uint16_t>& labels, const std::vector<DrawnBound>& drawn, uint32_t w,
+                          glm::vec3 x, const std::vector<glm::vec3>& warped) {
+  for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
+    const int p = labels[f.at[j]];
+    if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
+    x = within(drawn[p], x, warped[f.at[j]]);
+  }
+  return x;
+}
+
 // The coarse copy's repair (`on`, its vertices' positions after it) carried down to the mesh.
 // Where the copy moved by more than a hundredth of its mean edge, a welded vertex follows the
 // copy's surface: the point beneath it, plus its offset from that point at rest, turned and
@@ -254,10 +283,15 @@ constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
 // the next). Over a coarse triangle where only some corners moved, that blends into the warp
 // moved by as much as the copy moved beneath it, so that the two meet without a step; the rest
 // stays as the warp put it (the sweeps move every vertex of their rings a little). An `outline`
-// vertex keeps its x and y. Each mesh vertex moved is appended to `carried` with its position
+// vertex keeps its x and y; any other moves no further out of its parts' `drawn` outlines than
+// the warp put it (the copy follows the drawings only at its own vertices, and a mesh vertex that
+// follows the copy's surface out of its part's drawing widens the part's outline: measured on
+// four sketches at 60K and 104K vertices, this brings mean part IoU from 0.818-0.850 to
+// 0.837-0.862). Each mesh vertex moved is appended to `carried` with its position
 // before; returns the welded vertices moved.
-std::vector<uint32_t> carry_down(const Mesh& original, const FoldTopology& f, const CoarseCopy& c, const std::vector<glm::vec3>& on,
-                                 const std::vector<uint8_t>* outline, std::vector<glm::vec3>& deformed,
+std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_t>& labels, const FoldTopology& f, const CoarseCopy& c,
+                                 const std::vector<glm::vec3>& on, const std::vector<uint8_t>* outline,
+                                 const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
                                  std::vector<std::pair<uint32_t, glm::vec3>>& carried) {
   std::vector<glm::vec3> moved(on.size(), glm::vec3(0));
   std::vector<uint8_t> any(on.size(), 0), beneath_moved(c.rest.triangles.size(), 0);
@@ -321,6 +355,7 @@ std::vector<uint32_t> carry_down(const Mesh& original, const FoldTopology& f, co
       const float share = glm::dot(b, movers);
       glm::vec3 x = share * follow + (1 - share) * along;
       if (outline && (*outline)[w]) x.x = deformed[v].x, x.y = deformed[v].y;
+      else if (!drawn.empty()) x = within_drawings(f, labels, drawn, w, x, deformed);
       for (uint32_t a = f.at_first[w]; a < f.at_first[w + 1]; ++a) carried.emplace_back(f.at[a], deformed[f.at[a]]), deformed[f.at[a]] = x;
       region.push_back(w);
     }
@@ -410,7 +445,8 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     repair(c.rest, c.labels, part_count, c.topology, c.outline, drawn, on, how,
            shares_of ? SharesOf([&](uint32_t k, std::vector<std::pair<uint16_t, float>>& out) { shares_of(c.vertex[k], out); }) : SharesOf(),
            nullptr, kCoarseRounds, coarse_folding);
-    region = carry_down(original, f, c, on, how == Unfold::Outline && outline.size() == W ? &outline : nullptr, deformed, carried);
+    region = carry_down(original, labels, f, c, on, how == Unfold::Outline && outline.size() == W ? &outline : nullptr, drawn, deformed,
+                        carried);
     ++round_id;
     refold();
     if (folds.empty()) return 0;
@@ -537,25 +573,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
   // stays within the drawing of each part it belongs to (a vertex where two parts' vertices meet
   // belongs to both), or no further out than the warp put it.
-  auto bound = [&](uint32_t w, glm::vec3 x) {
-    for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
-      const int p = labels[f.at[j]];
-      if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
-      const DrawnBound& d = drawn[p];
-      const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
-      const double r2 = glm::dot(to, to);
-      if (r2 <= d.inner * d.inner) continue;
-      const glm::vec3 warped = guide[f.at[j]];
-      const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
-      const double warped2 = glm::dot(from, from);
-      if (r2 <= warped2) continue;  // no further out than the warp put it
-      const double reach = d.reach_toward(glm::dvec2(x.x, x.y));
-      if (r2 <= reach * reach) continue;
-      const double r = std::sqrt(r2), limit = std::max(reach, std::sqrt(warped2));
-      x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
-    }
-    return x;
-  };
+  auto bound = [&](uint32_t w, glm::vec3 x) { return within_drawings(f, labels, drawn, w, x, guide); };
   auto constrain = [&](uint32_t w, glm::vec3 x) {
     const glm::vec3 now = deformed[f.vertex_of[w]];
     if (hold[w]) x.x = now.x, x.y = now.y;

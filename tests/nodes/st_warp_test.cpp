@@ -488,7 +488,8 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
   const Metrics repaired = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
   EXPECT_GT(folded.flipped_triangles, 1000u);
   EXPECT_LE(repaired.flipped_triangles, 5u) << "of " << folded.flipped_triangles;
-  EXPECT_GT(repaired.mean_iou, 0.83);
+  // 0.850 as shipped; 0.838 when what followed the copy could leave its part's drawing.
+  EXPECT_GT(repaired.mean_iou, 0.845);
 }
 
 TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
