@@ -2,6 +2,7 @@
 // The `scaffold` executable: a thin main over graph/ (the engine) and nodes/ (the node types).
 // Exit status: 0 success, 1 a node failed, 2 a usage or graph error.
 #include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -51,6 +52,24 @@ std::optional<g::ResolvedGraph> load(const std::string& path, const std::vector<
 
 uint64_t cache_limit_bytes(double mib) { return static_cast<uint64_t>(mib * 1024 * 1024); }
 
+// Every page a run touches for the first time costs a fault, and on the reference machine (a
+// virtual machine) a 4 KiB fault costs some 10 us: a sketch-edit rerun at 100K vertices touches
+// some 90 MB and spent over half its 0.4 s faulting (22,000 faults). So the heap is grown once, by
+// more than a run needs, and that range asked for transparent huge pages (2 MiB a fault), then
+// freed: with the trim threshold above it, malloc keeps it and carves every later block from it,
+// all threads from the one arena. The rerun then takes some 1,000 faults and 0.22 s. Where the
+// kernel gives no huge pages, or the reservation fails, nothing changes.
+void reserve_heap_in_huge_pages() {
+  mallopt(M_ARENA_MAX, 1);
+  const size_t reserve = size_t(768) << 20;  // under M_TRIM_THRESHOLD, so it is not given back
+  char* p = static_cast<char*>(std::malloc(reserve));
+  if (!p) return;
+  const uintptr_t huge = uintptr_t(2) << 20, at = reinterpret_cast<uintptr_t>(p);
+  const uintptr_t lo = (at + huge - 1) & ~(huge - 1), hi = (at + reserve) & ~(huge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  std::free(p);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +78,7 @@ int main(int argc, char** argv) {
   // page costs enough that a sketch-edit rerun at 100K vertices spent some 50 ms faulting them in.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  reserve_heap_in_huge_pages();
   CLI::App app{"scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch, through text graph files"};
   app.set_version_flag("--version", std::string("scaffold ") + SCAFFOLD_VERSION);
   app.require_subcommand(1);
