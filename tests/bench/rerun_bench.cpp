@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -70,8 +71,10 @@ void BM_CachedRerun_HumanZae(benchmark::State& state) {
 BENCHMARK(BM_CachedRerun_HumanZae)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One sketch edit on the shape-based pipeline (graphs/stwarp.graph on a subdivided human.zae):
-// the head drawn wider, then back, alternately; everything else, the segmentation and the warp's
-// binding among it, comes from the cache. Measured per `scaffold run`, process start included.
+// the head drawn a little wider at every run, never twice the same (an edit back to a drawing
+// the cache has seen would load the warp instead of computing it); everything else, the
+// segmentation and the warp's binding among it, comes from the cache. Measured per
+// `scaffold run`, process start included.
 // Target: under 300 ms for a 100K-vertex mesh (issue: deformation).
 // Level 3 stands for the 100K-vertex mesh (bench_meshes.h).
 const scaffold::Mesh& of(int level) { return level == 3 ? scaffold::bench::human_100k() : scaffold::bench::human(level); }
@@ -79,7 +82,9 @@ const scaffold::Mesh& of(int level) { return level == 3 ? scaffold::bench::human
 struct SketchEdit {
   fs::path dir;
   std::string graph, cache, svg_path, svg;
+  int edits = 0;
   explicit SketchEdit(int level) : dir(fs::temp_directory_path() / ("scaffold-bench-edit-" + std::to_string(level))) {
+    fs::remove_all(dir);  // a cache left by an earlier run may hold the edits this one makes
     fs::create_directories(dir / "sketches");
     const std::string mesh = (dir / "human.glb").string();
     std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(of(level), nullptr, mesh);
@@ -99,9 +104,12 @@ struct SketchEdit {
     cache = (dir / "cache").string();
     spawn({SCAFFOLD_BIN, "run", graph, "--cache", cache});  // everything computed once
   }
-  void edit(bool wide) {
+  // The head's ellipse 22 wide in the sketch: 22.01, 22.02, ...
+  void edit() {
     std::string s = svg;
-    if (wide) s.replace(s.find("rx=\"22.00\""), 10, "rx=\"26.00\"");
+    char rx[32];
+    std::snprintf(rx, sizeof rx, "rx=\"%.2f\"", 22.0 + 0.01 * ++edits);
+    s.replace(s.find("rx=\"22.00\""), 10, rx);
     std::ofstream(svg_path) << s;
   }
 };
@@ -111,11 +119,9 @@ void BM_SketchEditRerun_StWarp(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   if (!spaces.count(level)) spaces[level] = std::make_unique<SketchEdit>(level);
   SketchEdit& w = *spaces[level];
-  bool wide = true;
   for (auto _ : state) {
     state.PauseTiming();
-    w.edit(wide);
-    wide = !wide;
+    w.edit();
     state.ResumeTiming();
     if (spawn({SCAFFOLD_BIN, "run", w.graph, "--cache", w.cache}) != 0) state.SkipWithError("run failed");
   }
