@@ -53,7 +53,6 @@ Canvas::~Canvas() = default;
 Canvas::Canvas(Canvas&&) noexcept = default;
 Canvas& Canvas::operator=(Canvas&&) noexcept = default;
 
-glm::dvec2 Canvas::to_pixel(glm::dvec2 p) const { return {origin_.x + p.x * scale_, origin_.y - p.y * scale_}; }
 
 void Canvas::line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness) {
   // Bresenham with a square brush. Drawn here rather than through OpenImageIO so that a picture

@@ -23,7 +23,7 @@ class Canvas {
   ~Canvas();
   Canvas(Canvas&&) noexcept;
   Canvas& operator=(Canvas&&) noexcept;
-  glm::dvec2 to_pixel(glm::dvec2 world) const;
+  glm::dvec2 to_pixel(glm::dvec2 world) const { return {origin_.x + world.x * scale_, origin_.y - world.y * scale_}; }
   void line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness = 1);
   void polyline(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness = 1);
   void dashed(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness = 1);

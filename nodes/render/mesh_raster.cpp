@@ -30,15 +30,18 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
     const float d0 = view == View::Front ? a.z : -a.x, d1 = view == View::Front ? b.z : -b.x, d2 = view == View::Front ? c.z : -c.x;
     const double area = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
     if (std::abs(area) < 1e-12) continue;
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({p0.x, p1.x, p2.x}))));
-    const int x1 = std::min(w - 1, static_cast<int>(std::ceil(std::max({p0.x, p1.x, p2.x}))));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({p0.y, p1.y, p2.y}))));
-    const int y1 = std::min(h - 1, static_cast<int>(std::ceil(std::max({p0.y, p1.y, p2.y}))));
+    const double inv_area = 1 / area;
+    // The pixels whose centres (x + 0.5, y + 0.5) lie in the triangle's box: on a fine mesh most
+    // triangles are smaller than a pixel and cover one centre or none.
+    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({p0.x, p1.x, p2.x}) - 0.5)));
+    const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max({p0.x, p1.x, p2.x}) - 0.5)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({p0.y, p1.y, p2.y}) - 0.5)));
+    const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max({p0.y, p1.y, p2.y}) - 0.5)));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const double sx = x + 0.5, sy = y + 0.5;
-        const double l0 = ((p1.x - sx) * (p2.y - sy) - (p2.x - sx) * (p1.y - sy)) / area;
-        const double l1 = ((p2.x - sx) * (p0.y - sy) - (p0.x - sx) * (p2.y - sy)) / area;
+        const double l0 = ((p1.x - sx) * (p2.y - sy) - (p2.x - sx) * (p1.y - sy)) * inv_area;
+        const double l1 = ((p2.x - sx) * (p0.y - sy) - (p0.x - sx) * (p2.y - sy)) * inv_area;
         const double l2 = 1 - l0 - l1;
         if (l0 < 0 || l1 < 0 || l2 < 0) continue;
         const float depth = static_cast<float>(l0 * d0 + l1 * d1 + l2 * d2);

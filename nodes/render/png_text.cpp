@@ -36,10 +36,16 @@ std::string encode_png(const std::vector<float>& rgb, int width, int height) {
       nullptr);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Pictures are for looking at, not archiving: one filter and a quicker compression (the
+  // defaults, every filter tried on every row at zlib's level 6, took 12 ms more of the 88 ms a
+  // picture of the 104K-vertex mesh took, for files a fifth smaller).
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_compression_level(png, 3);
   png_write_info(png, info);  // no time chunk: the same pixels give the same bytes
   for (int y = 0; y < height; ++y) {
     const float* src = rgb.data() + static_cast<size_t>(y) * width * 3;
-    for (int i = 0; i < width * 3; ++i) row[i] = static_cast<png_byte>(std::lround(std::clamp(src[i], 0.0f, 1.0f) * 255.0f));
+    // Rounded half up, as std::lround rounds these non-negative values, without its call.
+    for (int i = 0; i < width * 3; ++i) row[i] = static_cast<png_byte>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
     png_write_row(png, row.data());
   }
   png_write_end(png, nullptr);
