@@ -474,6 +474,25 @@ TEST(Creature, SpiderLegsBodyAndHeadFromTheAnatomyFileAlone) {
 namespace scaffold {
 namespace {
 
+TEST(Render, ATriangleSmallerThanAPixelColoursThePixelWhoseCentreItCovers) {
+  // On a fine mesh most triangles are smaller than a pixel: each must colour the pixels whose
+  // centres it covers, and no other.
+  render::Canvas canvas(20, 20, {0, 0}, {1, 1});
+  const glm::dvec2 o = canvas.to_pixel({0, 0});
+  const double scale = canvas.to_pixel({1, 0}).x - o.x;
+  auto at = [&](double px, double py) { return glm::vec3(float((px - o.x) / scale), float((o.y - py) / scale), 0.0f); };
+  Mesh m;
+  m.positions = {at(10.3, 10.3), at(10.8, 10.4), at(10.4, 10.8),   // over the centre of pixel (10, 10)
+                 at(12.6, 12.6), at(12.9, 12.6), at(12.6, 12.9)};  // between centres: covers none
+  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  render::draw_mesh(canvas, m, std::vector<render::Color>(6, render::Color{0.2f, 0.4f, 0.6f}), render::View::Front, 0);
+  std::vector<std::pair<int, int>> coloured;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x)
+      if (canvas.pixels()[(y * 20 + x) * 3] < 1.0f) coloured.emplace_back(x, y);
+  EXPECT_EQ(coloured, (std::vector<std::pair<int, int>>{{10, 10}}));
+}
+
 // The picture a user judges a segmentation by, against a golden image with a tolerance: the front
 // view of human.zae coloured by the embedding's parts. A border that moves by more than a few
 // pixels, a part that changes colour or vanishes, fails it. After an intended change, look at
