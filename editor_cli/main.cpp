@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -58,10 +59,15 @@ uint64_t cache_limit_bytes(double mib) { return static_cast<uint64_t>(mib * 1024
 // more than a run needs, and that range asked for transparent huge pages (2 MiB a fault), then
 // freed: with the trim threshold above it, malloc keeps it and carves every later block from it,
 // all threads from the one arena. The rerun then takes some 1,000 faults and 0.22 s. Where the
-// kernel gives no huge pages, or the reservation fails, nothing changes.
+// kernel gives no huge pages, or the reservation fails, nothing changes. The reservation is
+// address space, not memory, but a kernel that accounts strictly (vm.overcommit_memory = 2)
+// counts it: it is kept to a sixteenth of the machine's memory, 768 MiB at most.
 void reserve_heap_in_huge_pages() {
   mallopt(M_ARENA_MAX, 1);
-  const size_t reserve = size_t(768) << 20;  // under M_TRIM_THRESHOLD, so it is not given back
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  const size_t memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
+  const size_t reserve = std::min(size_t(768) << 20, memory / 16);  // under M_TRIM_THRESHOLD, so it is not given back
+  if (reserve < (size_t(16) << 20)) return;
   char* p = static_cast<char*>(std::malloc(reserve));
   if (!p) return;
   const uintptr_t huge = uintptr_t(2) << 20, at = reinterpret_cast<uintptr_t>(p);
