@@ -391,12 +391,18 @@ struct Folding {
   std::vector<uint32_t> folds;
 };
 
+// The parts' turns in `deformed`, and the folds they judge.
+void judge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+           const std::vector<glm::vec3>& deformed) {
+  g.turns = part_turns(original, deformed, labels, part_count);
+  g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
+}
+
 Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
                 const std::vector<glm::vec3>& warped) {
   Folding g;
-  g.turns = part_turns(original, warped, labels, part_count);
   g.pinned = still_vertices(original, f, warped);
-  g.folds = scan(FlipTest(original, warped, labels, g.turns, &f.rest_normal), original.triangles.size());
+  judge(g, original, labels, part_count, f, warped);
   return g;
 }
 
@@ -699,16 +705,15 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // last rounds crawl over folds that a fresh repair takes quickly (measured at 104K vertices on
   // four sketches: 257 folds left after one repair of 40 rounds, 14 after four, 17 after a first
   // of 12 rounds and three of 40, in three quarters of the time). The repairs after the first
-  // start from the folds the last one left, so they cost little, and up to seven are run (with
-  // three, the posed sketch kept 11 folds at 104K vertices; with seven, 7).
+  // start from the folds the last one left, so they cost little (0.2-1.5 ms each at 104K), and up
+  // to seven are run (with three, the cartoon sketch kept a fold at 104K vertices).
   if (how == Unfold::None) return 0;
   Folding g = folding(original, labels, part_count, f, deformed);
   size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds, g);
   // The first repair moves the most (through a coarse copy, much of the mesh), and so the parts'
   // turns, which the folds are judged by: they are taken again after it, and the folds found again.
   if (left > 0) {
-    g.turns = part_turns(original, deformed, labels, part_count);
-    g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
+    judge(g, original, labels, part_count, f, deformed);
     left = g.folds.size();
   }
   for (int again = 1; again < kRepairs && left > 0; ++again) {
