@@ -53,7 +53,6 @@ Canvas::~Canvas() = default;
 Canvas::Canvas(Canvas&&) noexcept = default;
 Canvas& Canvas::operator=(Canvas&&) noexcept = default;
 
-
 void Canvas::line(glm::dvec2 a, glm::dvec2 b, Color c, int thickness) {
   // Bresenham with a square brush. Drawn here rather than through OpenImageIO so that a picture
   // needs the image plugin only to be encoded (see image_plugin.h).

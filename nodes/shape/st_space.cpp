@@ -86,5 +86,4 @@ St Cage::to_st(Vec2 world) const {
   return {len / table_r_[k], table_t_[k]};
 }
 
-
 }  // namespace scaffold::shape
