@@ -16,7 +16,6 @@
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/segment.h"
-#include "nodes/shape/fit.h"
 #include "tests/bench/bench_meshes.h"
 
 namespace {
@@ -85,11 +84,7 @@ const Warp& warp(int level) {
   Warp w;
   std::vector<std::string> warnings;
   w.parts = segment_by_heat(m, humanoid(), embed_skeleton(m, humanoid(), warnings), warnings);
-  for (const auto& o : part_hulls(m, w.parts, 64).items) {
-    shape::FitOptions opt;
-    opt.direction = o.direction;
-    w.source.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
-  }
+  w.source = bench::part_vectors(m, w.parts);
   w.target = w.source;  // a sketch edit: every part wider, the arms longer
   for (auto& v : w.target.items) v.vector.width *= 1.2, v.vector.height *= (v.name.find("arm") != std::string::npos ? 1.15 : 1.0);
   for (const auto& [name, v] : w.target.items) {
