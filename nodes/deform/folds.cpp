@@ -8,24 +8,40 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numeric>
 
 namespace scaffold::deform {
 
 std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
                                size_t P) {
+  // Vertices come in runs of one part: each sum is held in registers along a run and stored when
+  // the part changes (the same additions in the same order as summing into the part's slot, without
+  // a store and reload of the slot at every vertex, which was most of the time).
+  const size_t V = original.vertex_count();
   std::vector<glm::dvec3> c0(P, glm::dvec3(0)), c1(P, glm::dvec3(0));
   std::vector<size_t> n(P, 0);
-  for (size_t v = 0; v < original.vertex_count(); ++v)
-    c0[labels[v]] += glm::dvec3(original.positions[v]), c1[labels[v]] += glm::dvec3(deformed[v]), ++n[labels[v]];
+  for (size_t v = 0; v < V;) {
+    const uint16_t p = labels[v];
+    glm::dvec3 a = c0[p], b = c1[p];
+    size_t k = n[p];
+    for (; v < V && labels[v] == p; ++v) a += glm::dvec3(original.positions[v]), b += glm::dvec3(deformed[v]), ++k;
+    c0[p] = a, c1[p] = b, n[p] = k;
+  }
   for (size_t p = 0; p < P; ++p)
     if (n[p]) c0[p] /= double(n[p]), c1[p] /= double(n[p]);
   std::vector<double> dot(P, 0), cross(P, 0), turn(P, 0);
-  for (size_t v = 0; v < original.vertex_count(); ++v) {
-    const int p = labels[v];
-    const glm::dvec2 a = glm::dvec2(original.positions[v]) - glm::dvec2(c0[p]), b = glm::dvec2(deformed[v]) - glm::dvec2(c1[p]);
-    dot[p] += a.x * b.x + a.y * b.y;
-    cross[p] += a.x * b.y - a.y * b.x;
+  for (size_t v = 0; v < V;) {
+    const uint16_t p = labels[v];
+    const glm::dvec2 m0(c0[p]), m1(c1[p]);
+    double d = dot[p], c = cross[p];
+    for (; v < V && labels[v] == p; ++v) {
+      const glm::dvec2 a = glm::dvec2(original.positions[v]) - m0, b = glm::dvec2(deformed[v]) - m1;
+      d += a.x * b.x + a.y * b.y;
+      c += a.x * b.y - a.y * b.x;
+    }
+    dot[p] = d, cross[p] = c;
   }
   for (size_t p = 0; p < P; ++p) turn[p] = std::atan2(cross[p], dot[p]);
   return turn;
@@ -39,45 +55,57 @@ glm::vec3 normal(const Mesh& m, uint32_t i) {
   return glm::cross(m.positions[t.y] - a, m.positions[t.z] - a);
 }
 
-// The flip test, with each part's turn as its cosine and sine.
+// The flip test, with each part's turn as its cosine and sine. It runs on every triangle after a
+// warp and after a carry, and on the triangles around the folds at every round, so it reads
+// through raw pointers (`deformed` is changed in place, never resized, while a test lives).
 struct FlipTest {
-  const Mesh& original;
-  const std::vector<glm::vec3>& deformed;
-  const std::vector<uint16_t>& labels;
-  std::vector<double> cs, sn;
+  const glm::uvec3* triangles;
+  const glm::vec3* positions;              // at rest
   const glm::vec3* rest_normal = nullptr;  // per triangle, if known (FoldTopology)
+  const glm::vec3* deformed;
+  const uint16_t* labels;
+  std::vector<double> cs, sn;
   FlipTest(const Mesh& o, const std::vector<glm::vec3>& d, const std::vector<uint16_t>& l, const std::vector<double>& turns,
            const std::vector<glm::vec3>* normals = nullptr)
-      : original(o), deformed(d), labels(l) {
+      : triangles(o.triangles.data()), positions(o.positions.data()), deformed(d.data()), labels(l.data()) {
     if (normals && normals->size() == o.triangles.size()) rest_normal = normals->data();
     for (double t : turns) cs.push_back(std::cos(t)), sn.push_back(std::sin(t));
   }
   // Flipped under the turn of every part its vertices belong to: a triangle between an arm that
   // turned and a chest that did not may turn with either.
   bool operator()(uint32_t i) const {
-    const glm::uvec3& t = original.triangles[i];
+    const glm::uvec3 t = triangles[i];
     const glm::vec3 a1 = deformed[t.x];
-    const glm::vec3 n0 = rest_normal ? rest_normal[i] : normal(original, i);
+    const glm::vec3 n0 =
+        rest_normal ? rest_normal[i] : glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
     const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
-    const int ps[3] = {labels[t.x], labels[t.y], labels[t.z]};
-    for (int k = 0; k < 3; ++k) {
-      const int p = ps[k];
-      if ((k == 1 && p == ps[0]) || (k == 2 && (p == ps[0] || p == ps[1]))) continue;
+    // Whether the normal turned more than a right angle from the rest normal turned by part p's turn.
+    auto back = [&](int p) {
       const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
-      if (rx * n1.x + ry * n1.y + double(n0.z) * n1.z >= 0) return false;
-    }
-    return true;
+      return !(rx * n1.x + ry * n1.y + double(n0.z) * n1.z >= 0);
+    };
+    const int p0 = labels[t.x], p1 = labels[t.y], p2 = labels[t.z];
+    return back(p0) && (p1 == p0 || back(p1)) && (p2 == p0 || p2 == p1 || back(p2));
   }
 };
+
+// The flipped triangles under `is_flipped`, in order.
+std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
+  // Without a branch on the outcome, which no predictor can guess, into a buffer left
+  // uninitialised (every slot up to the count is written before it is read).
+  const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
+  size_t n = 0;
+  for (uint32_t i = 0; i < triangles; ++i) {
+    buffer[n] = i;
+    n += is_flipped(i);
+  }
+  return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
+}
 }  // namespace
 
 std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
                                         const std::vector<double>& turns) {
-  const FlipTest is_flipped(original, deformed, labels, turns);
-  std::vector<uint32_t> out;
-  for (uint32_t i = 0; i < original.triangles.size(); ++i)
-    if (is_flipped(i)) out.push_back(i);
-  return out;
+  return scan(FlipTest(original, deformed, labels, turns), original.triangles.size());
 }
 
 FoldTopology fold_topology(const Mesh& mesh) { return fold_topology(mesh, make_surface(mesh)); }
@@ -174,8 +202,9 @@ void CoarseCopy::index() {
   std::partial_sum(hosted_first.begin(), hosted_first.end(), hosted_first.begin());
   hosted.resize(hosted_first.back());
   std::vector<uint32_t> fill(hosted_first.begin(), hosted_first.end() - 1);
+  hosted_bary.resize(hosted.size());
   for (size_t w = 0; w < host.size(); ++w)
-    if (host[w] >= 0) hosted[fill[host[w]]++] = static_cast<uint32_t>(w);
+    if (host[w] >= 0) hosted_bary[fill[host[w]]] = bary[w], hosted[fill[host[w]]++] = static_cast<uint32_t>(w);
   double length = 0;
   for (const auto& t : rest.triangles)
     for (int k = 0; k < 3; ++k) length += glm::length(rest.positions[t[k]] - rest.positions[t[(k + 1) % 3]]);
@@ -209,29 +238,12 @@ CoarseCopy coarse_copy(const Mesh& mesh, const Surface& s, const std::vector<uin
   return copy_of(mesh, labels, f, outline, geometry::decimate(s.pos, s.triangles, vertices));
 }
 
-// A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:
-// monotonic in the angle and free of trigonometry (the repair asks at every step).
-double DrawnBound::around(glm::dvec2 d) {
-  const double s = std::abs(d.x) + std::abs(d.y);
-  if (s <= 0) return 0;
-  const double x = d.x / s, y = d.y / s;
-  if (y >= 0) return x >= 0 ? y : 1 - x;
-  return x < 0 ? 2 - y : 3 + x;
-}
-
 glm::dvec2 DrawnBound::direction(double a) {
   a = std::fmod(a, 4.0);
   if (a < 1) return {1 - a, a};
   if (a < 2) return {1 - a, 2 - a};
   if (a < 3) return {a - 3, 2 - a};
   return {a - 3, a - 4};
-}
-
-double DrawnBound::reach_toward(glm::dvec2 p) const {
-  const double x = around(p - centre) / 4 * kAngles;
-  const int i = static_cast<int>(x) % kAngles;
-  const double f = x - std::floor(x);
-  return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
 }
 
 namespace {
@@ -246,15 +258,19 @@ constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
 constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
 
+// How far from a drawing's centre `warped` (where the warp put a vertex) lies, squared.
+double from_centre2(const DrawnBound& d, glm::vec3 warped) {
+  const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
+  return glm::dot(from, from);
+}
+
 // Where `x` may go in the front view, given a part's drawing `d`: inside the drawing, or no further
-// from its centre than `warped` (where the warp put the vertex); else it moves toward the centre
-// until it is one or the other.
-glm::vec3 within(const DrawnBound& d, glm::vec3 x, glm::vec3 warped) {
+// from its centre than the warp put the vertex (`warped2`, from_centre2); else it moves toward the
+// centre until it is one or the other.
+glm::vec3 within(const DrawnBound& d, glm::vec3 x, double warped2) {
   const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
   const double r2 = glm::dot(to, to);
   if (r2 <= d.inner * d.inner) return x;
-  const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
-  const double warped2 = glm::dot(from, from);
   if (r2 <= warped2) return x;  // no further out than the warp put it
   const double reach = d.reach_toward(glm::dvec2(x.x, x.y));
   if (r2 <= reach * reach) return x;
@@ -263,15 +279,22 @@ glm::vec3 within(const DrawnBound& d, glm::vec3 x, glm::vec3 warped) {
   return x;
 }
 
+// The drawing that bounds the j-th mesh vertex at welded vertex `w` (FoldTopology::at): its part's,
+// unless that has none or is the part of the one before (a vertex where two parts meet belongs to
+// both).
+const DrawnBound* drawing_at(const FoldTopology& f, const std::vector<uint16_t>& labels, const std::vector<DrawnBound>& drawn, uint32_t w,
+                             uint32_t j) {
+  const int p = labels[f.at[j]];
+  if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) return nullptr;
+  return &drawn[p];
+}
+
 // Bounds `x`, the new place of welded vertex `w`, by the drawing of each part its mesh vertices
-// belong to (a vertex where two parts meet belongs to both); `warped`, where the warp put them.
+// belong to; `warped`, where the warp put them.
 glm::vec3 within_drawings(const FoldTopology& f, const std::vector<uint16_t>& labels, const std::vector<DrawnBound>& drawn, uint32_t w,
                           glm::vec3 x, const std::vector<glm::vec3>& warped) {
-  for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) {
-    const int p = labels[f.at[j]];
-    if (p >= static_cast<int>(drawn.size()) || drawn[p].radius.empty() || (j > f.at_first[w] && p == labels[f.at[j - 1]])) continue;
-    x = within(drawn[p], x, warped[f.at[j]]);
-  }
+  for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j)
+    if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) x = within(*d, x, from_centre2(*d, warped[f.at[j]]));
   return x;
 }
 
@@ -347,7 +370,7 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
     const glm::vec3 movers(any[t.x], any[t.y], any[t.z]);
     for (uint32_t j = c.hosted_first[h]; j < c.hosted_first[h + 1]; ++j) {
       const uint32_t w = c.hosted[j];
-      const glm::vec3 b = c.bary[w];
+      const glm::vec3 b = c.hosted_bary[j];
       const uint32_t v = static_cast<uint32_t>(f.vertex_of[w]);
       const glm::vec3 offset = original.positions[v] - (b.x * rest[0] + b.y * rest[1] + b.z * rest[2]);
       const glm::vec3 follow = b.x * (now[0] + turn[0] * offset) + b.y * (now[1] + turn[1] * offset) + b.z * (now[2] + turn[2] * offset);
@@ -363,19 +386,11 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
   return region;
 }
 
-// The flipped triangles under `is_flipped`, in order.
-std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
-  std::vector<uint32_t> out;
-  for (uint32_t i = 0; i < triangles; ++i)
-    if (is_flipped(i)) out.push_back(i);
-  return out;
-}
-
 // What the warp left where it was (a part whose target is its source): per welded vertex.
 std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f, const std::vector<glm::vec3>& warped) {
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
-  const double still = 1e-6 * glm::length(hi - lo);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& p : original.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double still = 1e-6 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
   std::vector<uint8_t> out(f.vertex_of.size());
   for (size_t w = 0; w < out.size(); ++w) out[w] = glm::length(warped[f.vertex_of[w]] - original.positions[f.vertex_of[w]]) < still;
   return out;
@@ -389,6 +404,18 @@ struct Folding {
   std::vector<double> turns;
   std::vector<uint8_t> pinned;
   std::vector<uint32_t> folds;
+  // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
+  // it found them, clearing only what it touched (allocating and clearing them for every repair
+  // was a third of a later repair's time at 100K vertices). Stamps compare with `round`, which
+  // keeps counting from one repair to the next.
+  struct Scratch {
+    uint32_t round = 0;
+    std::vector<uint32_t> stamp, seen;           // per welded vertex, per triangle: the round that last marked it
+    std::vector<int> slot, vertex_slot;          // per triangle, per mesh vertex; -1: none
+    std::vector<uint32_t> term_at, term_end, bounds_at;  // per welded vertex; UINT32_MAX: none
+    std::vector<uint8_t> moved;                  // per welded vertex
+    std::vector<uint32_t> slotted, vertex_slotted, termed, bounded, movers;  // what was set, to clear
+  } scratch;
 };
 
 // The parts' turns in `deformed`, and the folds they judge.
@@ -419,8 +446,37 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   const size_t before = folds.size();
   if (folds.empty()) return 0;
   const size_t W = f.vertex_of.size(), T = original.triangles.size();
-  std::vector<uint32_t> region, stamp(W, 0), seen(T, 0), frontier, next_ring, next;
-  uint32_t round_id = 0;
+  Folding::Scratch& z = g.scratch;
+  if (z.stamp.size() != W || z.seen.size() != T) {
+    z = Folding::Scratch();
+    z.stamp.assign(W, 0), z.seen.assign(T, 0), z.slot.assign(T, -1), z.vertex_slot.assign(original.vertex_count(), -1);
+    z.term_at.assign(W, UINT32_MAX), z.term_end.assign(W, 0), z.bounds_at.assign(W, UINT32_MAX), z.moved.assign(W, 0);
+  }
+  std::vector<uint32_t>& stamp = z.stamp;
+  std::vector<uint32_t>& seen = z.seen;
+  std::vector<int>& slot = z.slot;
+  std::vector<int>& vertex_slot = z.vertex_slot;
+  std::vector<uint32_t>& term_at = z.term_at;
+  std::vector<uint32_t>& term_end = z.term_end;
+  std::vector<uint32_t>& bounds_at = z.bounds_at;
+  std::vector<uint8_t>& moved = z.moved;
+  // On every way out, the marks this repair set are cleared for the next.
+  struct Clear {
+    Folding::Scratch& z;
+    uint32_t& round_id;
+    ~Clear() {
+      for (uint32_t i : z.slotted) z.slot[i] = -1;
+      for (uint32_t v : z.vertex_slotted) z.vertex_slot[v] = -1;
+      for (uint32_t w : z.termed) z.term_at[w] = UINT32_MAX;
+      for (uint32_t w : z.bounded) z.bounds_at[w] = UINT32_MAX;
+      for (uint32_t w : z.movers) z.moved[w] = 0;
+      z.slotted.clear(), z.vertex_slotted.clear(), z.termed.clear(), z.bounded.clear(), z.movers.clear();
+      z.round = round_id;
+    }
+  };
+  std::vector<uint32_t> region, frontier, next_ring, next;
+  uint32_t round_id = z.round;
+  const Clear clear{z, round_id};
   // The folds after moving `region`: its triangles and the folds before, looked at again (or,
   // when that is most of the mesh, every triangle, which is quicker).
   auto refold = [&] {
@@ -468,8 +524,8 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   std::vector<uint8_t> hold = how == Unfold::Outline && outline.size() == W ? outline : std::vector<uint8_t>(W, 0);
   // The triangles the repair reshapes, each toward its rest shape turned as its vertices' parts
   // turned (by their shares in the warp) and scaled as the warp scaled around it.
-  std::vector<int> slot(T, -1);
-  std::vector<uint32_t> term_at(W, UINT32_MAX), term_end(W);  // per welded vertex, its energy terms' run (below), while valid
+  // slot: per triangle, its place in turn_of and scale_of; term_at, term_end: per welded vertex, its
+  // energy terms' run (below), while valid.
   std::vector<glm::dvec2> turn_of;  // per slot: cosine and sine
   std::vector<double> scale_of;
   std::vector<glm::dvec2> turn_cs;  // each part's turn as its cosine and sine
@@ -484,7 +540,6 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     return sum;
   };
   // Per vertex, once: its turn, and the lengths of its edges in the warp and at rest.
-  std::vector<int> vertex_slot(original.vertex_count(), -1);
   struct VertexShape {
     glm::dvec2 turn;
     double warped = 0, rest = 0;
@@ -501,6 +556,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         vs.rest += glm::length(original.positions[b] - original.positions[a]);
       }
       vertex_slot[v] = static_cast<int>(vertex_shapes.size());
+      z.vertex_slotted.push_back(v);
       vertex_shapes.push_back(vs);
     }
     return vertex_shapes[vertex_slot[v]];
@@ -513,6 +569,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     r = glm::length(r) > 0 ? r / glm::length(r) : glm::dvec2(1, 0);
     const double warped = a.warped + b.warped + c.warped, rest = a.rest + b.rest + c.rest;
     slot[i] = static_cast<int>(turn_of.size());
+    z.slotted.push_back(i);
     turn_of.push_back(r);
     scale_of.push_back(rest > 0 ? warped / rest : 1.0);
     for (uint32_t v : {t.x, t.y, t.z}) term_at[f.weld[v]] = UINT32_MAX;  // their terms change
@@ -567,6 +624,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     }
     term_weld.clear();
     term_at[w] = static_cast<uint32_t>(start), term_end[w] = static_cast<uint32_t>(terms.size());
+    z.termed.push_back(w);
   };
   auto gather = [&](const std::vector<uint32_t>& region) {
     term_span.resize(region.size());
@@ -579,10 +637,22 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
   // stays within the drawing of each part it belongs to (a vertex where two parts' vertices meet
   // belongs to both), or no further out than the warp put it.
-  auto bound = [&](uint32_t w, glm::vec3 x) { return within_drawings(f, labels, drawn, w, x, guide); };
+  // Each vertex's drawings and how far from their centres the warp put it are found once per
+  // repair (the sweeps ask at every step): runs of (drawing, warped2), each ended by a null drawing.
+  std::vector<std::pair<const DrawnBound*, double>> bounds;
+  auto bound = [&](uint32_t w, glm::vec3 x) {
+    if (bounds_at[w] == UINT32_MAX) {
+      bounds_at[w] = static_cast<uint32_t>(bounds.size());
+      z.bounded.push_back(w);
+      for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j)
+        if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) bounds.emplace_back(d, from_centre2(*d, guide[f.at[j]]));
+      bounds.emplace_back(nullptr, 0.0);
+    }
+    for (uint32_t k = bounds_at[w]; bounds[k].first; ++k) x = within(*bounds[k].first, x, bounds[k].second);
+    return x;
+  };
   auto constrain = [&](uint32_t w, glm::vec3 x) {
-    const glm::vec3 now = deformed[f.vertex_of[w]];
-    if (hold[w]) x.x = now.x, x.y = now.y;
+    if (hold[w]) x.x = deformed[f.vertex_of[w]].x, x.y = deformed[f.vertex_of[w]].y;
     else if (!drawn.empty()) x = bound(w, x);
     return x;
   };
@@ -600,7 +670,6 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]] = x;
   };
   std::vector<std::pair<uint32_t, glm::vec3>> saved;  // warped positions of what the repair moves, for an undo
-  std::vector<uint8_t> moved(W, 0);
   size_t fewest = folds.size();
   int stalled = 0;  // rounds since the count last fell
   for (int round = 0; round < rounds && !folds.empty() && stalled < kStall; ++round) {
@@ -631,6 +700,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     for (uint32_t w : region) {
       if (moved[w]) continue;
       moved[w] = 1;
+      z.movers.push_back(w);
       for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) saved.emplace_back(f.at[j], deformed[f.at[j]]);
     }
     gather(region);
@@ -679,6 +749,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         improved = true;
         if (!moved[w]) {
           moved[w] = 1;
+          z.movers.push_back(w);
           for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) saved.emplace_back(f.at[j], now);
         }
       }

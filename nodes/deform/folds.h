@@ -2,6 +2,7 @@
 // Flipped triangles, as Metrics counts them, and their repair after a warp.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <glm/glm.hpp>
 #include <vector>
@@ -68,6 +69,25 @@ struct DrawnBound {
   static glm::dvec2 direction(double around);
 };
 
+// Inline: the fold repair asks at every step. The floor of x (>= 0) is its integer part.
+inline double DrawnBound::reach_toward(glm::dvec2 p) const {
+  const double x = around(p - centre) / 4 * kAngles;
+  const int whole = static_cast<int>(x);
+  const int i = whole % kAngles;
+  const double f = x - whole;
+  return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
+}
+
+// A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:
+// monotonic in the angle and free of trigonometry.
+inline double DrawnBound::around(glm::dvec2 d) {
+  const double s = std::abs(d.x) + std::abs(d.y);
+  if (s <= 0) return 0;
+  const double x = d.x / s, y = d.y / s;
+  if (y >= 0) return x >= 0 ? y : 1 - x;
+  return x < 0 ? 2 - y : 3 + x;
+}
+
 // A coarser copy of a fine mesh's surface, on which the folds are repaired first (folds a warp
 // makes cover the same area of the surface at any resolution, so on a fine mesh they are many
 // edges wide, which the sweeps would take many rounds to cross): a subset of the welded vertices,
@@ -81,9 +101,11 @@ struct CoarseCopy {
   std::vector<uint8_t> outline;    // per coarse vertex, on its part's front outline
   std::vector<int> host;           // per welded vertex of the mesh, the coarse triangle nearest it (-1: none)
   std::vector<glm::vec3> bary;     // and the nearest point's barycentric coordinates in it
-  // Derived from the above by index(): per coarse triangle the welded vertices over it, and the
-  // copy's mean edge length.
+  // Derived from the above by index(): per coarse triangle the welded vertices over it (and their
+  // `bary`, in the same order, read in turn as the copy's repair is carried down), and the copy's
+  // mean edge length.
   std::vector<uint32_t> hosted_first, hosted;
+  std::vector<glm::vec3> hosted_bary;
   float edge = 0;
   bool empty() const { return vertex.empty(); }
   void index();

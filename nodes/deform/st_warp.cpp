@@ -156,11 +156,13 @@ DrawnBound drawn_bound(Vec2 c, std::span<const Vec2> outline) {
   return d;
 }
 
-double reach_at(const std::vector<float>& reach, double t) {
+// Inline, and x's floor taken as its integer part (x >= 0): this runs per vertex per sketch edit.
+inline double reach_at(const std::vector<float>& reach, double t) {
   if (reach.empty()) return 1;
   const double x = wrap8(t) / 8 * kRays;
-  const int i = static_cast<int>(x) % kRays;
-  const double f = x - std::floor(x);
+  const int whole = static_cast<int>(x);
+  const int i = whole % kRays;
+  const double f = x - whole;
   return (1 - f) * reach[i] + f * reach[(i + 1) % kRays];
 }
 
