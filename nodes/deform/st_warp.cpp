@@ -106,13 +106,27 @@ std::vector<double> ray_reach(Vec2 c, const std::vector<Vec2>& dirs, std::span<c
     std::rotate(by_angle.begin(), descent, by_angle.end());
   if (!std::is_sorted(by_angle.begin(), by_angle.end())) std::sort(by_angle.begin(), by_angle.end());
   std::vector<double> best(R, -1);
+  // An outline's edges come mostly in order around the centre too, so each edge's first ray is
+  // searched for outward from the last edge's (the same ray a binary search of all would find;
+  // searching all for every edge was most of this function's time).
+  size_t hint = 0;
+  auto first_at_least = [&](double lo) {
+    const std::pair key{lo, -1};
+    size_t below = hint, above = hint;  // by_angle[below] < key <= by_angle[above], once found
+    if (hint < R && by_angle[hint] < key) {
+      for (size_t step = 1; above < R && by_angle[above] < key; step *= 2) below = above, above = std::min(R, above + step);
+      return static_cast<size_t>(std::lower_bound(by_angle.begin() + below, by_angle.begin() + above, key) - by_angle.begin());
+    }
+    for (size_t step = 1; below > 0 && !(by_angle[below - 1] < key); step *= 2) above = below, below = below > step ? below - step : 0;
+    return static_cast<size_t>(std::lower_bound(by_angle.begin() + below, by_angle.begin() + above, key) - by_angle.begin());
+  };
   for (size_t i = 0; i < outline.size(); ++i) {
     const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;
     double lo = DrawnBound::around(w), span = std::remainder(DrawnBound::around(w + e) - lo, 4.0);
     if (span < 0) lo += span, span = -span;
     lo = lo - 1e-9, span += 2e-9;
     if (lo < 0) lo += 4;
-    const size_t first = std::lower_bound(by_angle.begin(), by_angle.end(), std::pair{lo, -1}) - by_angle.begin();
+    const size_t first = hint = first_at_least(lo);
     for (size_t n = 0; n < R; ++n) {
       const auto& [angle, k] = by_angle[(first + n) % R];
       double off = angle - lo;
@@ -147,8 +161,11 @@ std::vector<float> outline_reach(const Cage& cage, std::span<const Vec2> outline
 DrawnBound drawn_bound(Vec2 c, std::span<const Vec2> outline) {
   DrawnBound d;
   d.centre = c;
-  std::vector<Vec2> dirs(DrawnBound::kAngles);
-  for (int k = 0; k < DrawnBound::kAngles; ++k) dirs[k] = glm::normalize(DrawnBound::direction(4.0 * k / DrawnBound::kAngles));
+  static const std::vector<Vec2> dirs = [] {  // the same for every drawing
+    std::vector<Vec2> d(DrawnBound::kAngles);
+    for (int k = 0; k < DrawnBound::kAngles; ++k) d[k] = glm::normalize(DrawnBound::direction(4.0 * k / DrawnBound::kAngles));
+    return d;
+  }();
   const std::vector<double> best = ray_reach(c, dirs, outline);
   d.radius.resize(DrawnBound::kAngles);
   for (int k = 0; k < DrawnBound::kAngles; ++k) d.radius[k] = static_cast<float>(best[k] > 0 ? best[k] : 0);
