@@ -240,6 +240,9 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->coarse.vertex = r.vec<uint32_t>(), b->coarse.labels = r.vec<uint16_t>();
   b->coarse.topology = read_topology(r);
   b->coarse.outline = r.vec<uint8_t>(), b->coarse.host = r.vec<int>(), b->coarse.bary = r.vec<glm::vec3>();
+  for (const auto& in : b->influences)
+    if (in.part >= b->parts.size() || in.other >= static_cast<int>(b->parts.size()))
+      throw graph::CorruptData("StWarpBinding: an influence names a part it does not have");
   if (!b->coarse.empty()) {
     if (!b->coarse.consistent(b->folds.vertex_of.size())) throw graph::CorruptData("StWarpBinding: its coarse copy is not whole");
     b->coarse.index();
@@ -386,8 +389,8 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   if (b.first.size() != mesh.vertex_count() + 1 || b.first.back() != b.influences.size() || b.source.size() != P ||
       b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.labels.size() != mesh.vertex_count())
     throw std::runtime_error("the warp's binding does not fit the mesh");
-  for (const auto& in : b.influences)
-    if (in.part >= P || in.other >= static_cast<int>(P)) throw std::runtime_error("the warp's binding does not fit the mesh");
+  // Each influence's parts are in range: bind_st_warp makes them so, and deserialize checks a
+  // binding read back (a pass over them here was a fifteenth of the mapping's time).
   std::vector<Cage> cages;
   std::vector<int> turn(P);
   std::vector<double> ratio(P), part_turn(P);

@@ -445,6 +445,13 @@ TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
   broken.serialize(bw);
   graph::Reader bin(bw.bytes());
   EXPECT_THROW(Binding::deserialize(bin), graph::CorruptData);
+  // So is one whose vertex is influenced by a part it does not name (the warp trusts them).
+  Binding stray = bound;
+  stray.influences.back().other = static_cast<int16_t>(stray.parts.size());
+  graph::Writer sw;
+  stray.serialize(sw);
+  graph::Reader sin(sw.bytes());
+  EXPECT_THROW(Binding::deserialize(sin), graph::CorruptData);
 }
 
 TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
