@@ -406,8 +406,8 @@ struct Folding {
   std::vector<uint32_t> folds;
   // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
   // it found them, clearing only what it touched (allocating and clearing them for every repair
-  // was a third of a later repair's time at 100K vertices). Stamps compare with `round`, which
-  // keeps counting from one repair to the next.
+  // was a fifth of the later repairs' time on the heavy sketch at 104K vertices: 2.6 -> 2.0 ms).
+  // Stamps compare with `round`, which keeps counting from one repair to the next.
   struct Scratch {
     uint32_t round = 0;
     std::vector<uint32_t> stamp, seen;           // per welded vertex, per triangle: the round that last marked it
