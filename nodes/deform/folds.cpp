@@ -49,10 +49,9 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
 
 namespace {
 // A triangle's normal at rest, not normalised: the flip test's.
-glm::vec3 normal(const Mesh& m, uint32_t i) {
-  const glm::uvec3& t = m.triangles[i];
-  const glm::vec3 a = m.positions[t.x];
-  return glm::cross(m.positions[t.y] - a, m.positions[t.z] - a);
+glm::vec3 normal(const glm::vec3* positions, glm::uvec3 t) {
+  const glm::vec3 a = positions[t.x];
+  return glm::cross(positions[t.y] - a, positions[t.z] - a);
 }
 
 // The flip test, with each part's turn as its cosine and sine. It runs on every triangle after a
@@ -76,8 +75,7 @@ struct FlipTest {
   bool operator()(uint32_t i) const {
     const glm::uvec3 t = triangles[i];
     const glm::vec3 a1 = deformed[t.x];
-    const glm::vec3 n0 =
-        rest_normal ? rest_normal[i] : glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
+    const glm::vec3 n0 = rest_normal ? rest_normal[i] : normal(positions, t);
     const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
     // Whether the normal turned more than a right angle from the rest normal turned by part p's turn.
     auto back = [&](int p) {
@@ -133,7 +131,7 @@ FoldTopology fold_topology(const Mesh& mesh, const Surface& s) {
     for (size_t v = 0; v < mesh.vertex_count(); ++v) put(f.weld[v], static_cast<uint32_t>(v));
   });
   f.rest_normal.resize(mesh.triangles.size());
-  for (uint32_t i = 0; i < mesh.triangles.size(); ++i) f.rest_normal[i] = normal(mesh, i);
+  for (uint32_t i = 0; i < mesh.triangles.size(); ++i) f.rest_normal[i] = normal(mesh.positions.data(), mesh.triangles[i]);
   rows(f.tri_first, f.tri_of, 3 * mesh.triangles.size(), [&](auto&& put) {
     for (size_t i = 0; i < mesh.triangles.size(); ++i)
       for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) put(f.weld[v], static_cast<uint32_t>(i));
