@@ -83,9 +83,9 @@ inline double DrawnBound::reach_toward(glm::dvec2 p) const {
 inline double DrawnBound::around(glm::dvec2 d) {
   const double s = std::abs(d.x) + std::abs(d.y);
   if (s <= 0) return 0;
-  const double x = d.x / s, y = d.y / s;
-  if (y >= 0) return x >= 0 ? y : 1 - x;
-  return x < 0 ? 2 - y : 3 + x;
+  // One division: the quadrant follows from the signs of d itself.
+  if (d.y >= 0) return d.x >= 0 ? d.y / s : 1 - d.x / s;
+  return d.x < 0 ? 2 - d.y / s : 3 + d.x / s;
 }
 
 // A coarser copy of a fine mesh's surface, on which the folds are repaired first (folds a warp
