@@ -256,23 +256,27 @@ constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
 constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
 
-// How far from a drawing's centre `warped` (where the warp put a vertex) lies, squared.
-double from_centre2(const DrawnBound& d, glm::vec3 warped) {
+// How far beyond a part's drawing `d` the warp put a vertex (at `warped`), along the direction
+// from the drawing's centre; 0 inside.
+double beyond(const DrawnBound& d, glm::vec3 warped) {
   const glm::dvec2 from(warped.x - d.centre.x, warped.y - d.centre.y);
-  return glm::dot(from, from);
+  const double r2 = glm::dot(from, from);
+  if (r2 <= d.inner * d.inner) return 0;
+  return std::max(0.0, std::sqrt(r2) - d.reach_toward(glm::dvec2(warped.x, warped.y)));
 }
 
 // Where `x` may go in the front view, given a part's drawing `d`: inside the drawing, or no further
-// from its centre than the warp put the vertex (`warped2`, from_centre2); else it moves toward the
-// centre until it is one or the other.
-glm::vec3 within(const DrawnBound& d, glm::vec3 x, double warped2) {
+// beyond it (along the direction from its centre) than the warp put the vertex (`warped_beyond`,
+// beyond()); else it moves toward the centre until it is. (Bounded instead by its distance from
+// the centre, as the warp put it, a vertex near the end of a long part was free to swing out
+// sideways: at 104K vertices the heavy sketch's shins and feet fell to IoU 0.63-0.75.)
+glm::vec3 within(const DrawnBound& d, glm::vec3 x, double warped_beyond) {
   const glm::dvec2 to(x.x - d.centre.x, x.y - d.centre.y);
-  const double r2 = glm::dot(to, to);
-  if (r2 <= d.inner * d.inner) return x;
-  if (r2 <= warped2) return x;  // no further out than the warp put it
-  const double reach = d.reach_toward(glm::dvec2(x.x, x.y));
-  if (r2 <= reach * reach) return x;
-  const double r = std::sqrt(r2), limit = std::max(reach, std::sqrt(warped2));
+  const double r2 = glm::dot(to, to), least = d.inner + warped_beyond;
+  if (r2 <= least * least) return x;  // the drawing reaches at least `inner` every way
+  const double limit = d.reach_toward(glm::dvec2(x.x, x.y)) + warped_beyond;
+  if (r2 <= limit * limit) return x;
+  const double r = std::sqrt(r2);
   x.x = static_cast<float>(d.centre.x + to.x * limit / r), x.y = static_cast<float>(d.centre.y + to.y * limit / r);
   return x;
 }
@@ -292,7 +296,7 @@ const DrawnBound* drawing_at(const FoldTopology& f, const std::vector<uint16_t>&
 glm::vec3 within_drawings(const FoldTopology& f, const std::vector<uint16_t>& labels, const std::vector<DrawnBound>& drawn, uint32_t w,
                           glm::vec3 x, const std::vector<glm::vec3>& warped) {
   for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j)
-    if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) x = within(*d, x, from_centre2(*d, warped[f.at[j]]));
+    if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) x = within(*d, x, beyond(*d, warped[f.at[j]]));
   return x;
 }
 
@@ -634,16 +638,16 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   };
   // Where a vertex may go: an outline vertex (held) keeps its place in the front view; any other
   // stays within the drawing of each part it belongs to (a vertex where two parts' vertices meet
-  // belongs to both), or no further out than the warp put it.
-  // Each vertex's drawings and how far from their centres the warp put it are found once per
-  // repair (the sweeps ask at every step): runs of (drawing, warped2), each ended by a null drawing.
+  // belongs to both), or no further beyond it than the warp put it.
+  // Each vertex's drawings and how far beyond them the warp put it are found once per repair (the
+  // sweeps ask at every step): runs of (drawing, beyond), each ended by a null drawing.
   std::vector<std::pair<const DrawnBound*, double>> bounds;
   auto bound = [&](uint32_t w, glm::vec3 x) {
     if (bounds_at[w] == UINT32_MAX) {
       bounds_at[w] = static_cast<uint32_t>(bounds.size());
       z.bounded.push_back(w);
       for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j)
-        if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) bounds.emplace_back(d, from_centre2(*d, guide[f.at[j]]));
+        if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) bounds.emplace_back(d, beyond(*d, guide[f.at[j]]));
       bounds.emplace_back(nullptr, 0.0);
     }
     for (uint32_t k = bounds_at[w]; bounds[k].first; ++k) x = within(*bounds[k].first, x, bounds[k].second);

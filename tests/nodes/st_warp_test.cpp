@@ -344,17 +344,27 @@ TEST(StWarp, UnfoldRepairsTheFoldsTheWarpMakesAndNothingElse) {
                                        << all_moved << " with all";
 }
 
-bool inside(const std::vector<glm::dvec2>& poly, glm::dvec2 p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if ((poly[i].y > p.y) != (poly[j].y > p.y) && p.x < poly[j].x + (p.y - poly[j].y) / (poly[i].y - poly[j].y) * (poly[i].x - poly[j].x))
-      in = !in;
-  return in;
+// How far `p` lies beyond the polygon along the ray from `c` through it: its distance from `c`
+// less the furthest the ray meets the polygon's edges; 0 or less inside.
+double beyond(const std::vector<glm::dvec2>& poly, glm::dvec2 c, glm::dvec2 p) {
+  const glm::dvec2 d = p - c;
+  const double r = glm::length(d);
+  if (r <= 0) return 0;
+  const glm::dvec2 u = d / r;
+  double reach = 0;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const glm::dvec2 a = poly[j] - c, e = poly[i] - poly[j];
+    const double den = u.x * e.y - u.y * e.x;
+    if (std::abs(den) < 1e-15) continue;
+    const double t = (a.x * e.y - a.y * e.x) / den, s = (a.x * u.y - a.y * u.x) / den;
+    if (s >= 0 && s <= 1 && t > reach) reach = t;
+  }
+  return r - reach;
 }
 
 TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
   // Drawn outlines given: a vertex the repair moves ends inside its part's drawing, or no further
-  // from the drawing's centre than the warp put it.
+  // beyond it (along the direction from the drawing's centre) than the warp put it.
   const Rig& r = bcn();
   const shape::ShapeVectors target = alternating(r.source, 0.6, 1.6);
   const shape::Outlines drawn = drawn_as(target);
@@ -364,17 +374,21 @@ TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
   };
   const auto folded = warp(Unfold::None), repaired = warp(Unfold::All);
   size_t moved = 0, escaped = 0;
+  double worst = 0;
   for (size_t v = 0; v < folded.size(); ++v) {
     if (glm::length(folded[v] - repaired[v]) < 1e-6f) continue;
     ++moved;
     const std::string& part = r.parts.names[r.parts.labels[v]];
     const shape::Outline& o = *drawn.find(part);
     const glm::dvec2 c = target.find(part)->center, now(repaired[v].x, repaired[v].y), was(folded[v].x, folded[v].y);
-    // (On the drawing's edge counts as inside: a point 0.5% nearer its centre is inside.)
-    if (!inside(o.points, c + 0.995 * (now - c)) && glm::length(now - c) > glm::length(was - c) + 1e-6) ++escaped;
+    // The repair knows the drawing at 720 directions, straight between them: it may differ from
+    // the polygon by a fraction of a percent of the distance from the centre.
+    const double over = beyond(o.points, c, now) - std::max(0.0, beyond(o.points, c, was));
+    if (over > 0.005 * glm::length(now - c) + 1e-6) ++escaped, worst = std::max(worst, over);
   }
   EXPECT_GT(moved, 100u);
-  EXPECT_EQ(escaped, 0u) << escaped << " of " << moved << " moved vertices left their part's drawing";
+  EXPECT_EQ(escaped, 0u) << escaped << " of " << moved << " moved vertices went further out of their part's drawing than the warp"
+                         << " put them, by up to " << worst;
 }
 
 TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
@@ -495,8 +509,11 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
   const Metrics repaired = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
   EXPECT_GT(folded.flipped_triangles, 1000u);
   EXPECT_LE(repaired.flipped_triangles, 5u) << "of " << folded.flipped_triangles;
-  // 0.850 as shipped; 0.838 when what followed the copy could leave its part's drawing.
-  EXPECT_GT(repaired.mean_iou, 0.845);
+  // 0.875 and 0.740 as shipped; 0.850 and 0.680 when a vertex could move anywhere no further from
+  // its drawing's centre than the warp put it (near the end of a shin, out sideways), and 0.838
+  // when what followed the copy could leave its part's drawing.
+  EXPECT_GT(repaired.mean_iou, 0.865);
+  EXPECT_GT(repaired.min_iou, 0.72);
 }
 
 TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
