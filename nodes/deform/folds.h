@@ -135,10 +135,10 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // their x and y until a fold on them persists. No vertex moves out of its part's `drawn` outline
 // (one the warp put outside moves no further beyond it, along the direction from the drawing's
 // centre, than the warp put it), so that a repair near a wide neighbour's drawing does not widen
-// the part. A repair that ends with more folds than it began with is
-// undone. With a `coarse` copy and 1,000 folds or more, the folds are repaired on the copy first
-// and each welded vertex moves as the copy moved beneath it (an outline vertex, with
-// Unfold::Outline, in depth only); then the folds that are left are repaired on the mesh itself.
+// the part. A repair that ends with more folds than it began with is undone. With a `coarse` copy
+// and 1,000 folds or more, the folds are repaired on the copy first and each welded vertex moves
+// as the copy moved beneath it (an outline vertex, with Unfold::Outline, in depth only); then the
+// folds that are left are repaired on the mesh itself.
 // A repair that leaves folds runs again from where it ended, while that leaves fewer (eight
 // repairs at most); the parts' turns the flip test follows are taken from the warp, and again
 // after the first repair. Returns how many triangles are still flipped.

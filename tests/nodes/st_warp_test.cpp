@@ -509,9 +509,9 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
   const Metrics repaired = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
   EXPECT_GT(folded.flipped_triangles, 1000u);
   EXPECT_LE(repaired.flipped_triangles, 5u) << "of " << folded.flipped_triangles;
-  // 0.875 and 0.740 as shipped; 0.850 and 0.680 when a vertex could move anywhere no further from
-  // its drawing's centre than the warp put it (near the end of a shin, out sideways), and 0.838
-  // when what followed the copy could leave its part's drawing.
+  // 0.875 and 0.740 as shipped; 0.850 and 0.680 when a vertex could go anywhere inside its
+  // part's drawing or no further from the drawing's centre than the warp put it (near the end of
+  // a shin, out sideways), and 0.838 when what followed the copy could leave its part's drawing.
   EXPECT_GT(repaired.mean_iou, 0.865);
   EXPECT_GT(repaired.min_iou, 0.72);
 }
