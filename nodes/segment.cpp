@@ -30,6 +30,7 @@ const graph::NodeSchema& segment_schema() {
             std::string method = ctx.string("method");
             if (method == "auto") method = mesh->skin ? "skin" : "embed";
             std::vector<std::string> warnings;
+            check_orientation(*mesh, an, warnings);
             std::shared_ptr<Parts> parts;
             if (method == "skin") {
               if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -372,6 +373,44 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   std::map<std::string, glm::vec3> out;
   for (size_t j = 0; j < J; ++j) out[names[j]] = s.to_mesh(at[j]);
   return out;
+}
+
+void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+  if (an.rest.empty() || mesh.positions.empty()) return;
+  glm::dvec3 rlo(1e300), rhi(-1e300), mlo(1e300), mhi(-1e300);
+  for (const auto& [name, r] : an.rest) rlo = glm::min(rlo, glm::dvec3(r.x, r.y, r.z)), rhi = glm::max(rhi, glm::dvec3(r.x, r.y, r.z));
+  for (const auto& p : mesh.positions) mlo = glm::min(mlo, glm::dvec3(p)), mhi = glm::max(mhi, glm::dvec3(p));
+  const glm::dvec3 rest = rhi - rlo, box = mhi - mlo;
+  if (box.x <= 0 || box.y <= 0 || box.z <= 0) return;
+  auto times = [](double a, double b) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", a / b);
+    return std::string(buf);
+  };
+  // Upright: the rest pose is clearly taller than it is broad or deep. A mesh lying down is then
+  // much longer along x or z than along y (a T-pose's arm span can match its height, so the bound
+  // is loose: measured on Debian's test meshes, a standing figure is at least 0.78 times as tall
+  // as its longest other extent, a Z-up one read as Y-up 0.15).
+  const double across = std::max(box.x, box.z);
+  if (rest.y > 1.2 * std::max(rest.x, rest.z) && box.y < 0.5 * across) {
+    const bool along_z = box.z >= box.x;
+    warnings.push_back(mesh.source + ": the mesh is " + times(across, box.y) + " times as long along " + (along_z ? "z" : "x") +
+                       " as it is tall along y, where anatomy '" + an.name + "' stands upright: it may be lying down. Give LoadMesh "
+                       "the file's up axis (" + (along_z ? "up = \"+z\" or \"-z\"; Blender's Z-up files: up = \"+z\", forward = \"-y\""
+                                                          : "up = \"+x\" or \"-x\"") + ") and check the before picture");
+    return;
+  }
+  // Facing: the rest pose's breadth (x) against its depth (z), and the mesh's. Joints lie inside
+  // the body, so a rest pose is flatter than its mesh; only opposite proportions are told.
+  const double rest_aspect = rest.z > 0 ? rest.x / rest.z : 1e9, aspect = box.x / box.z;
+  if ((rest_aspect > 1.2 && aspect < 1 / 1.1) || (rest_aspect < 1 / 1.2 && aspect > 1.1)) {
+    const bool deeper = aspect < 1;
+    warnings.push_back(mesh.source + ": the mesh is " + (deeper ? times(box.z, box.x) + " times as deep (z) as it is broad (x)"
+                                                                 : times(box.x, box.z) + " times as broad (x) as it is deep (z)") +
+                       ", where anatomy '" + an.name + "' is " + (deeper ? "broader than deep" : "deeper than broad") +
+                       ": it may face along x in its file. Give LoadMesh forward = \"+x\" or \"-x\" (the way the character faces) and "
+                       "check the before picture");
+  }
 }
 
 }  // namespace scaffold

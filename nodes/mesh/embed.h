@@ -28,4 +28,11 @@ namespace scaffold {
 // the anatomy file if a joint has no rest position, or the mesh if it has too few extremities.
 std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
+// Whether the mesh stands as the anatomy's rest pose does (+Y up, facing +Z), judged from the
+// proportions of their boxes: a warning appended to `warnings` if the mesh lies along x or z where
+// the rest pose is upright, or is deeper than broad where the rest pose is broader than deep (or
+// the other way round), as a file with another up or forward axis loads; with what to give
+// LoadMesh. Nothing when the anatomy has no rest positions.
+void check_orientation(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+
 }  // namespace scaffold

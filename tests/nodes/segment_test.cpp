@@ -417,6 +417,33 @@ TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
   }
 }
 
+// A file loaded with the wrong up or forward axis is told, with what to give LoadMesh; the same
+// files with the right axes, and the meshes that need none, are not.
+TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
+  const anatomy::Anatomy human = anatomy::load_anatomy(kAnatomy);
+  const anatomy::Anatomy spider = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/spider8.anatomy");
+  const std::string models = "/usr/share/assimp/models/";
+  auto warned = [&](const std::string& file, const LoadOptions& options, const anatomy::Anatomy& an) {
+    std::vector<std::string> warnings;
+    check_orientation(*load_mesh(models + file, options), an, warnings);
+    return warnings.empty() ? std::string() : warnings.front();
+  };
+  const std::string lying = warned("BLEND/HUMAN.blend", {}, human);
+  EXPECT_NE(lying.find(models + "BLEND/HUMAN.blend: the mesh is 6.8 times as long along z as it is tall along y"), std::string::npos) << lying;
+  EXPECT_NE(lying.find("up = \"+z\", forward = \"-y\""), std::string::npos) << lying;
+  for (const char* file : {"IQM/mrfixit.iqm", "COB/dwarf.cob", "MD2/sydney.md2"}) {
+    const std::string side_on = warned(file, {}, human);
+    EXPECT_NE(side_on.find("as deep (z) as it is broad (x), where anatomy 'humanoid16' is broader than deep"), std::string::npos) << file << ": " << side_on;
+    EXPECT_NE(side_on.find("forward = \"+x\" or \"-x\""), std::string::npos) << side_on;
+  }
+  EXPECT_NE(warned("OBJ/spider.obj", {}, spider).find("face along x"), std::string::npos);
+  EXPECT_EQ(warned("BLEND/HUMAN.blend", {"+z", "-y"}, human), "");
+  EXPECT_EQ(warned("IQM/mrfixit.iqm", {"+y", "+x"}, human), "");
+  EXPECT_EQ(warned("Collada/human.zae", {}, human), "");
+  EXPECT_EQ(warned("X/BCN_Epileptic.X", {}, human), "");
+  EXPECT_EQ(warned("OBJ/spider.obj", {"+y", "-x"}, spider), "");
+}
+
 }  // namespace
 }  // namespace scaffold
 
