@@ -132,10 +132,11 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // neighbours' mean, halfway there, where the warp put it) and keeps the one with fewest of its
 // triangles flipped. Vertices away from folds do not move, nor do vertices the warp left where
 // they were (a part whose target is its source); with Unfold::Outline the `outline` vertices keep
-// their x and y until a fold on them persists. No vertex moves out of its part's `drawn` outline
-// (one the warp put outside moves no further beyond it, along the direction from the drawing's
-// centre, than the warp put it), so that a repair near a wide neighbour's drawing does not widen
-// the part. A repair that ends with more folds than it began with is undone. With a `coarse` copy
+// their x and y until a fold on them persists (on a mesh of fewer than 24,000 welded vertices,
+// one released still pulls toward where the warp put it, in the first repair). No vertex moves
+// out of its part's `drawn` outline (one the warp put outside moves no further beyond it, along
+// the direction from the drawing's centre, than the warp put it), so that a repair near a wide
+// neighbour's drawing does not widen the part. A repair that ends with more folds than it began with is undone. With a `coarse` copy
 // and 1,000 folds or more, the folds are repaired on the copy first and each welded vertex moves
 // as the copy moved beneath it (an outline vertex, with Unfold::Outline, in depth only); then the
 // folds that are left are repaired on the mesh itself.

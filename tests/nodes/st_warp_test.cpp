@@ -516,6 +516,31 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
   EXPECT_GT(repaired.min_iou, 0.72);
 }
 
+TEST(StWarp, AThinArmDrawnThickKeepsFillingItsDrawingThroughTheFoldRepair) {
+  // BLEND/HUMAN.blend: a low-poly figure whose arms hug its body, on the heroic sketch's thick
+  // arms. The warp folds the upper arms against the chest; repaired toward their rest shapes,
+  // they fell back to near their rest width (IoU 0.59 and 0.61, from 0.88 after the warp); their
+  // outlines, released by the folds, now still pull toward the drawing.
+  const auto m = load_mesh("/usr/share/assimp/models/BLEND/HUMAN.blend", {"+z", "-y"});
+  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_by_heat(*m, an, embed_skeleton(*m, an, warnings), warnings);
+  const shape::ShapeVectors source = bench::part_vectors(*m, parts);
+  const bench::Sketch heroic = bench::sketch_on("heroic", *m, parts, an);
+  std::vector<std::string> names;
+  for (const auto& p : an.parts) names.push_back(p.name);
+  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  WarpOptions opt;
+  const Binding binding = bind_st_warp(*m, parts, source, zones, opt);
+  Mesh out = *m;
+  out.positions = apply_st_warp(*m, binding, heroic.vectors, zones, opt, heroic.outlines.get());
+  const Metrics got = measure(*m, out, parts, heroic.outlines.get(), &heroic.vectors);
+  EXPECT_EQ(got.flipped_triangles, 0u);
+  for (const auto& part : got.parts)
+    if (part.part.rfind("upper_arm", 0) == 0) EXPECT_GT(part.iou, 0.66) << part.part;  // 0.695 and 0.70
+  EXPECT_GT(got.mean_iou, 0.845);  // 0.833 before
+}
+
 TEST(StWarp, ADrawingsBoundLooksUpDirectionsWithoutTrigonometry) {
   // The pseudo-angle the repair's bound is indexed by goes round with the angle and back.
   double last = -1;
