@@ -3,20 +3,21 @@
 // vertex blending the lattices of its parts by Segment's smooth weights (paper 5).
 #include "graph/schema.h"
 #include "nodes/deform/lattice.h"
+#include "nodes/deform/rig.h"
 
 namespace scaffold {
 namespace {
 
 const graph::NodeSchema& ffd_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("FFD", 2,
+      graph::NodeSchema("FFD", 3,
                         "Deform a mesh from source to target lattices (trivariate Bernstein FFD, each vertex inverted into its "
                         "parts' source lattices by Newton's method and blended by the smooth part weights)")
           .input("mesh", "Mesh", "the mesh")
           .input("parts", "Parts", "its parts (Segment), whose smooth weights blend the lattices")
           .input("source", "Lattices", "lattices from the mesh's vectors (BuildLattice)")
           .input("target", "Lattices", "lattices from the target vectors (BuildLattice)")
-          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs and skin kept")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs kept, the skin's joints moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
@@ -29,6 +30,7 @@ const graph::NodeSchema& ffd_schema() {
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
             compute_normals(*out);
+            deform::follow_with_skin(*mesh, *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -11,7 +11,7 @@ namespace {
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 1,
+      graph::NodeSchema("Render", 2,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -21,6 +21,7 @@ const graph::NodeSchema& render_schema() {
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton (off for a deformed mesh, whose skeleton was not moved)")
+          .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
           .output_file("path", "the .png to write")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
@@ -55,6 +56,12 @@ const graph::NodeSchema& render_schema() {
                 canvas.dashed(v.outline(12), true, {0.9f, 0.1f, 0.1f}, thick);
                 canvas.line(v.center, v.center + 0.5 * v.height * v.axis(), {0.9f, 0.1f, 0.1f}, thick);
               }
+            if (front && mesh->skin && ctx.boolean("rig")) {
+              const Skin& rig = *mesh->skin;
+              auto at = [&](int j) { return render::project(render::View::Front, glm::vec3(rig.rest_world[j][3]), 0); };
+              for (size_t j = 0; j < rig.joint_count(); ++j)
+                if (rig.parents[j] >= 0) canvas.line(at(static_cast<int>(j)), at(rig.parents[j]), {1, 1, 1}, 2 * thick);
+            }
             if (front && parts) {
               if (ctx.boolean("skeleton"))
                 for (size_t b = 0; b < parts->bones.size(); ++b)

@@ -1,6 +1,7 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // StWarp: the mesh follows the target vectors through each part's {s,t} space (paper 6.1).
 #include "graph/schema.h"
+#include "nodes/deform/rig.h"
 #include "nodes/deform/st_warp.h"
 
 namespace scaffold {
@@ -8,7 +9,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 9,
+      graph::NodeSchema("StWarp", 10,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -36,7 +37,7 @@ const graph::NodeSchema& st_warp_schema() {
           .number("turn_fade", 4, graph::Range{0, 64},
                   "a zone's neighbour that turned by d more than the part pulls with its weight times cos(d/2)^turn_fade, so a "
                   "raised arm drags less of the chest with it; 0 is the paper's rule")
-          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs and skin kept")
+          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs kept, the skin's joints moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             deform::WarpOptions opt;
@@ -57,6 +58,7 @@ const graph::NodeSchema& st_warp_schema() {
             auto outlines = ctx.input<shape::Outlines>("outlines");
             out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt, outlines.get());
             compute_normals(*out);
+            deform::follow_with_skin(*mesh, *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -187,6 +187,26 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   expect_valid_gltf(dir.file("out/heavy.lattice.glb"));
   expect_valid_gltf(dir.file("out/raised_arm.glb"));
   expect_valid_gltf(dir.file("out/spider.glb"));
+  expect_valid_gltf(dir.file("out/rigged.glb"));
+  {
+    // The rigged character on the posed sketch: its rig went with the raised arm. The left hand's
+    // joint, on the artist's rig hanging beside the hips, is now above the head, on the raised hand.
+    auto before = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+    auto after = load_mesh(dir.file("out/rigged.glb"));
+    ASSERT_TRUE(after->skin);
+    auto at = [](const Mesh& m, const std::string& name) {
+      for (size_t j = 0; j < m.skin->joint_count(); ++j)
+        if (m.skin->joint_names[j] == name) return glm::vec3(m.skin->rest_world[j][3]);
+      ADD_FAILURE() << name;
+      return glm::vec3(0);
+    };
+    EXPECT_LT(at(*before, "B_Hand_Left").y, at(*before, "B_Spine1").y);
+    EXPECT_GT(at(*after, "B_Hand_Left").y, at(*after, "B_Neck").y + 0.3f);
+    float lo = 1e30f, hi = -1e30f, nearest = 1e30f;
+    for (const auto& p : after->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    for (size_t v = 0; v < after->vertex_count(); ++v) nearest = std::min(nearest, glm::length(after->positions[v] - at(*after, "B_Hand_Left")));
+    EXPECT_LT(nearest, 0.03f * (hi - lo));  // inside the hand, as on the artist's rig
+  }
   {
     // The creature: spider8's legs drawn 1.3 times as long reach 1.3 times as far from the body.
     auto before = load_mesh("/usr/share/assimp/models/OBJ/spider.obj", {"+y", "-x"});

@@ -1,0 +1,113 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+#include "nodes/deform/rig.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace scaffold::deform {
+namespace {
+
+// The affine map fitted around one joint: where it takes the joint, and its rotation.
+struct LocalMap {
+  glm::dvec3 place{0};
+  Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+};
+
+// Fits the map around `joint` over vertices weighted by exp(-d^2 / (2 width^2)) out to three
+// widths, times `kin` (per vertex; a vertex at 0 is left out; empty: every vertex alike). False when fewer than a dozen vertices are that near, or they lie nearly in a plane or
+// on a line, so that the map across them is not determined.
+bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>& moved, const std::vector<float>& kin, const glm::dvec3& joint,
+                double width, LocalMap& out) {
+  const double reach2 = 9 * width * width, k = 1 / (2 * width * width);
+  double total = 0;
+  size_t count = 0;
+  Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
+  // Two passes: the weighted means, then the covariances about them (one pass of raw moments
+  // loses the digits a small neighbourhood far from the origin needs).
+  for (size_t v = 0; v < rest.size(); ++v) {
+    const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
+    const double d2 = glm::dot(x, x);
+    if (d2 > reach2 || !(kin.empty() || kin[v] > 0)) continue;
+    const double w = std::exp(-k * d2) * (kin.empty() ? 1.0 : kin[v]);
+    const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
+    mx += w * Eigen::Vector3d(x.x, x.y, x.z), my += w * Eigen::Vector3d(y.x, y.y, y.z), total += w, ++count;
+  }
+  if (count < 12 || total <= 0) return false;
+  mx /= total, my /= total;
+  Eigen::Matrix3d cxx = Eigen::Matrix3d::Zero(), cyx = Eigen::Matrix3d::Zero();
+  for (size_t v = 0; v < rest.size(); ++v) {
+    const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
+    const double d2 = glm::dot(x, x);
+    if (d2 > reach2 || !(kin.empty() || kin[v] > 0)) continue;
+    const double w = std::exp(-k * d2) * (kin.empty() ? 1.0 : kin[v]);
+    const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
+    const Eigen::Vector3d a = Eigen::Vector3d(x.x, x.y, x.z) - mx, b = Eigen::Vector3d(y.x, y.y, y.z) - my;
+    cxx += w * a * a.transpose(), cyx += w * b * a.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(cxx);
+  const Eigen::Vector3d e = spread.eigenvalues();  // ascending
+  if (!(e(0) > 1e-6 * e(2))) return false;
+  const Eigen::Matrix3d a = cyx * cxx.inverse();
+  // The joint sits at the origin of x: the map takes it to my - a mx.
+  const Eigen::Vector3d p = my - a * mx;
+  out.place = joint + glm::dvec3(p(0), p(1), p(2));
+  // The rotation nearest the map (polar decomposition), never a reflection.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+  fix(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  out.turn = svd.matrixU() * fix * svd.matrixV().transpose();
+  return true;
+}
+
+}  // namespace
+
+void follow_with_skin(const Mesh& original, Mesh& deformed) {
+  if (!deformed.skin || !original.skin || original.positions.empty() || deformed.positions.size() != original.positions.size()) return;
+  Skin& skin = *deformed.skin;
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  const double size = glm::length(hi - lo);
+  const size_t V = original.positions.size();
+  const std::vector<float> all;  // every vertex, by distance alone
+  // Each joint looks at every vertex (a few dozen joints, so a few million distances on a 100K
+  // mesh, some milliseconds); a spatial index would cost more to build than it saves here.
+  for (size_t j = 0; j < skin.joint_count(); ++j) {
+    const glm::dvec3 joint(original.skin->rest_world[j][3]);
+    double nearest2 = std::numeric_limits<double>::max();
+    for (const auto& p : original.positions) nearest2 = std::min(nearest2, glm::dot(glm::dvec3(p) - joint, glm::dvec3(p) - joint));
+    // The vertices the joint's own bones move, by their skin weights for it, the joint it hangs
+    // from and the joints hanging from it: a spine joint deep in the chest then follows the
+    // chest, not an arm raised beside it.
+    std::vector<float> kin(V, 0.0f);
+    const Skin& rig = *original.skin;
+    for (size_t v = 0; v < V && v < rig.joints.size(); ++v)
+      for (int q = 0; q < 4; ++q) {
+        const int b = rig.joints[v][q];
+        if (b == static_cast<int>(j) || b == rig.parents[j] || (b < static_cast<int>(rig.parents.size()) && rig.parents[b] == static_cast<int>(j)))
+          kin[v] += rig.weights[v][q];
+      }
+    const double least = std::max(1.5 * std::sqrt(nearest2), 0.01 * size);
+    LocalMap map;
+    bool fitted = false;
+    // Among those vertices first; where they are too few (a joint no vertex is weighted to), among
+    // all, by distance alone.
+    for (const std::vector<float>* among : {static_cast<const std::vector<float>*>(&kin), &all}) {
+      double width = least;
+      for (int tries = 0; tries < 8 && !fitted; ++tries, width *= 2) fitted = fit_around(original.positions, deformed.positions, *among, joint, width, map);
+      if (fitted) break;
+    }
+    if (!fitted) continue;  // too few vertices anywhere near (a mesh of a handful): the joint stays
+    glm::mat4& frame = skin.rest_world[j];
+    Eigen::Matrix3d basis;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) basis(r, c) = original.skin->rest_world[j][c][r];
+    const Eigen::Matrix3d turned = map.turn * basis;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) frame[c][r] = static_cast<float>(turned(r, c));
+    frame[3] = glm::vec4(glm::vec3(map.place), 1.0f);
+  }
+}
+
+}  // namespace scaffold::deform

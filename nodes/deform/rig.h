@@ -1,0 +1,21 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+// A skinned mesh's joints moved with a deformation of the mesh, so that the reshaped character
+// still animates: an elbow stays at the elbow of an arm drawn longer, a hip inside a hip drawn
+// wider.
+#pragma once
+
+#include "nodes/mesh/mesh.h"
+
+namespace scaffold::deform {
+
+// Moves each joint of `deformed`'s skin (a copy of `original`'s) as the deformation from
+// `original`'s positions to `deformed`'s moved the surface around it: by the affine map that best
+// takes the rest positions of the vertices near the joint to their deformed ones (least squares,
+// each vertex weighted by a Gaussian of its distance from the joint, as wide as 1.5 times the
+// distance to the nearest vertex), applied to the joint's place, and that map's rotation applied
+// to the joint's frame. A deformation that is one affine map everywhere moves every joint exactly
+// as it moves the mesh. The inverse bind matrices follow, being the rest frames' inverses (Skin).
+// Nothing happens to a mesh without a skin.
+void follow_with_skin(const Mesh& original, Mesh& deformed);
+
+}  // namespace scaffold::deform

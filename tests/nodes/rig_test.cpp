@@ -1,0 +1,102 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// A rigged character reshaped by a deformer keeps a rig that fits it: the joints move with the
+// surface around them, and the reshaped mesh and its rig come back from the .glb as they went in.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "nodes/deform/rig.h"
+#include "nodes/mesh/mesh_io.h"
+#include "test_util.h"
+
+namespace scaffold {
+namespace {
+
+const std::string kBcn = "/usr/share/assimp/models/X/BCN_Epileptic.X";
+
+int joint(const Skin& s, const std::string& name) {
+  for (size_t j = 0; j < s.joint_count(); ++j)
+    if (s.joint_names[j] == name) return static_cast<int>(j);
+  ADD_FAILURE() << "no joint " << name;
+  return 0;
+}
+
+glm::vec3 place(const Skin& s, int j) { return glm::vec3(s.rest_world[j][3]); }
+
+TEST(Rig, AnAffineReshapeMovesEveryJointAsItMovesTheMesh) {
+  const auto original = load_mesh(kBcn);
+  ASSERT_TRUE(original->skin);
+  // Turned 30 degrees about y, stretched unevenly, moved.
+  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
+  const glm::mat3 turn(c, 0, -s, 0, 1, 0, s, 0, c);
+  const glm::mat3 map = turn * glm::mat3(glm::vec3(1.3f, 0, 0), glm::vec3(0, 0.8f, 0), glm::vec3(0, 0, 1.1f));
+  const glm::vec3 shift(0.2f, -0.1f, 0.3f);
+  Mesh reshaped = *original;
+  for (auto& p : reshaped.positions) p = map * p + shift;
+  deform::follow_with_skin(*original, reshaped);
+  const Skin& before = *original->skin;
+  const Skin& after = *reshaped.skin;
+  for (size_t j = 0; j < before.joint_count(); ++j) {
+    const glm::vec3 want = map * place(before, j) + shift;
+    EXPECT_LT(glm::length(place(after, j) - want), 1e-4f) << before.joint_names[j];
+    // Its frame turned as the mesh turned (the stretch is not a turn).
+    const glm::mat3 frame = turn * glm::mat3(before.rest_world[j]);
+    for (int k = 0; k < 3; ++k) EXPECT_LT(glm::length(glm::mat3(after.rest_world[j])[k] - frame[k]), 1e-4f) << before.joint_names[j];
+  }
+}
+
+TEST(Rig, LegsDrawnLongerTakeTheirKneesAndAnklesAlongAndLeaveTheArms) {
+  // BCN_Epileptic.X with everything below the hips 40% longer: each knee and ankle goes where the
+  // longer leg puts it (the surface around them all moved by one map), the elbows stay.
+  const auto original = load_mesh(kBcn);
+  const Skin& rig = *original->skin;
+  const float hip = place(rig, joint(rig, "B_Hip_Left")).y;
+  auto longer = [&](glm::vec3 p) {
+    if (p.y < hip) p.y = hip - (hip - p.y) * 1.4f;
+    return p;
+  };
+  Mesh reshaped = *original;
+  for (auto& p : reshaped.positions) p = longer(p);
+  deform::follow_with_skin(*original, reshaped);
+  for (const char* name : {"B_Knee_Left", "B_Knee_Right", "B_Ankle_Left", "B_Ankle_Right"}) {
+    const int j = joint(rig, name);
+    EXPECT_LT(glm::length(place(*reshaped.skin, j) - longer(place(rig, j))), 1e-3f) << name;
+    EXPECT_GT(glm::length(place(*reshaped.skin, j) - place(rig, j)), 0.1f) << name << " moved";
+  }
+  for (const char* name : {"B_ForeArm_Left", "B_ForeArm_Right", "B_Neck"}) {
+    const int j = joint(rig, name);
+    EXPECT_LT(glm::length(place(*reshaped.skin, j) - place(rig, j)), 1e-4f) << name;
+  }
+  // A mesh without a skin is left alone.
+  Mesh bare = reshaped;
+  bare.skin.reset();
+  deform::follow_with_skin(*original, bare);
+  EXPECT_FALSE(bare.skin);
+}
+
+TEST(Rig, AReshapedRiggedMeshAndItsRigComeBackFromTheGlb) {
+  // The .glb a TD takes into an engine: its bind pose is the reshaped mesh (the loader places a
+  // skinned mesh where its rig puts it at rest, so a rig that did not fit would move it).
+  test::TempDir dir;
+  const auto original = load_mesh(kBcn);
+  Mesh reshaped = *original;
+  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  deform::follow_with_skin(*original, reshaped);
+  const std::string path = dir.file("reshaped.glb");
+  std::ofstream(path, std::ios::binary) << encode_mesh(reshaped, nullptr, path);
+  const auto back = load_mesh(path);
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->vertex_count(), reshaped.vertex_count());
+  float worst = 0;
+  for (size_t v = 0; v < back->vertex_count(); ++v) worst = std::max(worst, glm::length(back->positions[v] - reshaped.positions[v]));
+  EXPECT_LT(worst, 1e-4f);
+  // In the file, each joint is where the reshape took it: 1.2 times as high (the height map is one
+  // linear map everywhere, so the fit around every joint has it exactly).
+  for (size_t j = 0; j < reshaped.skin->joint_count(); ++j) {
+    EXPECT_LT(glm::length(place(*back->skin, j) - place(*reshaped.skin, j)), 1e-4f) << reshaped.skin->joint_names[j];
+    EXPECT_NEAR(place(*back->skin, j).y, 1.2f * place(*original->skin, j).y, 1e-4f) << reshaped.skin->joint_names[j];
+  }
+}
+
+}  // namespace
+}  // namespace scaffold
