@@ -5,6 +5,7 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -17,6 +18,11 @@ namespace {
 glm::mat4 to_glm(const aiMatrix4x4& m) {
   // Assimp's matrices are row-major; glm's are column-major.
   return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
+}
+
+aiMatrix4x4 to_assimp(const glm::mat4& m) {
+  return aiMatrix4x4(m[0][0], m[1][0], m[2][0], m[3][0], m[0][1], m[1][1], m[2][1], m[3][1], m[0][2], m[1][2], m[2][2], m[3][2], m[0][3],
+                     m[1][3], m[2][3], m[3][3]);
 }
 
 }  // namespace
@@ -132,12 +138,40 @@ Mesh load_assimp(const std::string& path) {
 namespace scaffold::detail {
 
 // OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
-// non-manifold meshes artists make. The skin is not written to these formats; glTF keeps it.
+// non-manifold meshes artists make. FBX also keeps the skin (the joints as a node hierarchy beside
+// the mesh, each a bone with its weights and its rest frame's inverse); the others have none.
 std::string write_assimp(const Mesh& mesh, const std::string& format_id) {
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("root");
-  scene->mRootNode->mNumMeshes = 1;
-  scene->mRootNode->mMeshes = new unsigned[1]{0};
+  const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
+                       mesh.skin->joints.size() == mesh.positions.size() && mesh.skin->weights.size() == mesh.positions.size();
+  aiNode* mesh_node = scene->mRootNode;
+  if (skinned) {
+    // root -> the mesh's node, and the joints' roots; each joint's transform is its rest frame in
+    // its parent's.
+    const Skin& s = *mesh.skin;
+    const size_t J = s.joint_count();
+    std::vector<aiNode*> nodes(J);
+    std::vector<std::vector<aiNode*>> children(J + 1);  // J: the root's
+    mesh_node = new aiNode("mesh");
+    children[J].push_back(mesh_node);
+    for (size_t j = 0; j < J; ++j) {
+      nodes[j] = new aiNode(s.joint_names[j]);
+      const glm::mat4 parent = s.parents[j] >= 0 ? s.rest_world[s.parents[j]] : glm::mat4(1);
+      nodes[j]->mTransformation = to_assimp(glm::inverse(parent) * s.rest_world[j]);
+      children[s.parents[j] >= 0 ? s.parents[j] : J].push_back(nodes[j]);
+    }
+    auto adopt = [](aiNode* parent, const std::vector<aiNode*>& kids) {
+      if (kids.empty()) return;
+      parent->mNumChildren = static_cast<unsigned>(kids.size());
+      parent->mChildren = new aiNode*[kids.size()];
+      for (size_t k = 0; k < kids.size(); ++k) parent->mChildren[k] = kids[k], kids[k]->mParent = parent;
+    };
+    adopt(scene->mRootNode, children[J]);
+    for (size_t j = 0; j < J; ++j) adopt(nodes[j], children[j]);
+  }
+  mesh_node->mNumMeshes = 1;
+  mesh_node->mMeshes = new unsigned[1]{0};
   scene->mNumMaterials = 1;
   scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
   scene->mNumMeshes = 1;
@@ -165,6 +199,23 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id) {
   for (unsigned f = 0; f < m->mNumFaces; ++f) {
     m->mFaces[f].mNumIndices = 3;
     m->mFaces[f].mIndices = new unsigned[3]{mesh.triangles[f].x, mesh.triangles[f].y, mesh.triangles[f].z};
+  }
+  if (skinned) {
+    const Skin& s = *mesh.skin;
+    std::vector<std::vector<aiVertexWeight>> weights(s.joint_count());
+    for (unsigned v = 0; v < n; ++v)
+      for (int k = 0; k < 4; ++k)
+        if (s.weights[v][k] > 0 && s.joints[v][k] < s.joint_count()) weights[s.joints[v][k]].emplace_back(v, s.weights[v][k]);
+    m->mNumBones = static_cast<unsigned>(s.joint_count());
+    m->mBones = new aiBone*[m->mNumBones];
+    for (size_t j = 0; j < s.joint_count(); ++j) {
+      aiBone* bone = m->mBones[j] = new aiBone();
+      bone->mName.Set(s.joint_names[j]);
+      bone->mOffsetMatrix = to_assimp(glm::inverse(s.rest_world[j]));
+      bone->mNumWeights = static_cast<unsigned>(weights[j].size());
+      bone->mWeights = new aiVertexWeight[std::max<size_t>(1, weights[j].size())];
+      std::copy(weights[j].begin(), weights[j].end(), bone->mWeights);
+    }
   }
   Assimp::Exporter exporter;
   const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), format_id);

@@ -85,6 +85,49 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
     EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[j][3])), 1e-4) << m->skin->joint_names[j];
 }
 
+TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
+  // What a game team imports into an engine: the rig, its hierarchy and weights, in the FBX.
+  TempDir dir;
+  auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  const std::string fbx = dir.file("bcn.fbx");
+  save(*m, fbx);
+  auto back = load_mesh(fbx);
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->skin->joint_count(), m->skin->joint_count());
+  std::map<std::string, int> index;
+  for (size_t j = 0; j < m->skin->joint_count(); ++j) index[m->skin->joint_names[j]] = static_cast<int>(j);
+  for (size_t j = 0; j < back->skin->joint_count(); ++j) {
+    const std::string& name = back->skin->joint_names[j];
+    ASSERT_TRUE(index.count(name)) << name;
+    const int o = index[name];
+    EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[o][3])), 1e-4) << name;
+    const int parent = back->skin->parents[j];
+    EXPECT_EQ(parent < 0 ? std::string() : back->skin->joint_names[parent],
+              m->skin->parents[o] < 0 ? std::string() : m->skin->joint_names[m->skin->parents[o]]) << name;
+  }
+  // Each vertex read back is one of the originals, where it was, with its weights (the reader
+  // numbers them otherwise; where two originals share a place, as along a seam, either will do).
+  auto weight_of = [](const Skin& s, size_t v, const std::string& joint) {
+    float w = 0;
+    for (int q = 0; q < 4; ++q)
+      if (s.weights[v][q] > 0 && s.joint_names[s.joints[v][q]] == joint) w += s.weights[v][q];
+    return w;
+  };
+  size_t matched = 0;
+  for (size_t v = 0; v < back->vertex_count(); ++v) {
+    bool same = false;
+    for (size_t o = 0; o < m->vertex_count() && !same; ++o) {
+      if (glm::length(back->positions[v] - m->positions[o]) > 1e-4f) continue;
+      same = true;
+      for (const auto& name : m->skin->joint_names)
+        same = same && std::abs(weight_of(*back->skin, v, name) - weight_of(*m->skin, o, name)) < 1e-4f;
+    }
+    matched += same;
+  }
+  EXPECT_EQ(matched, back->vertex_count());
+  EXPECT_EQ(back->triangles.size(), m->triangles.size());
+}
+
 TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   TempDir dir;
   auto m = load_mesh(kModels + "Collada/human.zae");
