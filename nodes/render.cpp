@@ -20,7 +20,7 @@ const graph::NodeSchema& render_schema() {
           .optional_input("vectors", "ShapeVectors", "shape vectors to overlay on the front view (FitVector)")
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
-          .boolean("skeleton", true, "draw the parts' skeleton (off for a deformed mesh, whose skeleton was not moved)")
+          .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
           .output_file("path", "the .png to write")
           .compute([](graph::NodeContext& ctx) {
