@@ -16,9 +16,12 @@ struct LocalMap {
 };
 
 // Fits the map around `joint` over vertices weighted by exp(-d^2 / (2 width^2)) out to three
-// widths, times `kin` (per vertex; a vertex at 0 is left out; empty: every vertex alike). False when fewer than a dozen vertices are that near, or they lie nearly in a plane or
+// widths, among `among`, times each one's own weight. False when fewer than a dozen vertices are that near, or they lie nearly in a plane or
 // on a line, so that the map across them is not determined.
-bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>& moved, const std::vector<float>& kin, const glm::dvec3& joint,
+// The vertices a joint's fit looks at, each with a weight of its own.
+using Among = std::vector<std::pair<uint32_t, float>>;
+
+bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>& moved, const Among& among, const glm::dvec3& joint,
                 double width, LocalMap& out) {
   const double reach2 = 9 * width * width, k = 1 / (2 * width * width);
   double total = 0;
@@ -26,22 +29,22 @@ bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>
   Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
   // Two passes: the weighted means, then the covariances about them (one pass of raw moments
   // loses the digits a small neighbourhood far from the origin needs).
-  for (size_t v = 0; v < rest.size(); ++v) {
+  for (const auto& [v, own] : among) {
     const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
     const double d2 = glm::dot(x, x);
-    if (d2 > reach2 || !(kin.empty() || kin[v] > 0)) continue;
-    const double w = std::exp(-k * d2) * (kin.empty() ? 1.0 : kin[v]);
+    if (d2 > reach2) continue;
+    const double w = std::exp(-k * d2) * own;
     const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
     mx += w * Eigen::Vector3d(x.x, x.y, x.z), my += w * Eigen::Vector3d(y.x, y.y, y.z), total += w, ++count;
   }
   if (count < 12 || total <= 0) return false;
   mx /= total, my /= total;
   Eigen::Matrix3d cxx = Eigen::Matrix3d::Zero(), cyx = Eigen::Matrix3d::Zero();
-  for (size_t v = 0; v < rest.size(); ++v) {
+  for (const auto& [v, own] : among) {
     const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
     const double d2 = glm::dot(x, x);
-    if (d2 > reach2 || !(kin.empty() || kin[v] > 0)) continue;
-    const double w = std::exp(-k * d2) * (kin.empty() ? 1.0 : kin[v]);
+    if (d2 > reach2) continue;
+    const double w = std::exp(-k * d2) * own;
     const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
     const Eigen::Vector3d a = Eigen::Vector3d(x.x, x.y, x.z) - mx, b = Eigen::Vector3d(y.x, y.y, y.z) - my;
     cxx += w * a * a.transpose(), cyx += w * b * a.transpose();
@@ -70,39 +73,59 @@ void follow_with_skin(const Mesh& original, Mesh& deformed) {
   for (const auto& p : original.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
   const double size = glm::length(hi - lo);
   const size_t V = original.positions.size();
-  const std::vector<float> all;  // every vertex, by distance alone
-  // Each joint looks at every vertex (a few dozen joints, so a few million distances on a 100K
-  // mesh, some milliseconds); a spatial index would cost more to build than it saves here.
-  for (size_t j = 0; j < skin.joint_count(); ++j) {
-    const glm::dvec3 joint(original.skin->rest_world[j][3]);
-    double nearest2 = std::numeric_limits<double>::max();
-    for (const auto& p : original.positions) nearest2 = std::min(nearest2, glm::dot(glm::dvec3(p) - joint, glm::dvec3(p) - joint));
-    // The vertices the joint's own bones move, by their skin weights for it, the joint it hangs
-    // from and the joints hanging from it: a spine joint deep in the chest then follows the
-    // chest, not an arm raised beside it.
-    std::vector<float> kin(V, 0.0f);
-    const Skin& rig = *original.skin;
-    for (size_t v = 0; v < V && v < rig.joints.size(); ++v)
+  const Skin& rig = *original.skin;
+  const size_t J = rig.joint_count();
+  // Per joint, the vertices its own bones move, by their skin weights for it, the joint it hangs
+  // from and the joints hanging from it: a spine joint deep in the chest then follows the chest,
+  // not an arm raised beside it. Found in one pass over the weights, so that each joint looks
+  // only at its own (a joint looking at every vertex cost 70 ms at 168K vertices and 54 joints).
+  std::vector<std::vector<int>> children(J);
+  for (size_t j = 0; j < J; ++j)
+    if (rig.parents[j] >= 0) children[rig.parents[j]].push_back(static_cast<int>(j));
+  std::vector<Among> kin(J);
+  auto each = [&](auto&& add) {
+    for (uint32_t v = 0; v < V && v < rig.joints.size(); ++v)
       for (int q = 0; q < 4; ++q) {
         const int b = rig.joints[v][q];
-        if (b == static_cast<int>(j) || b == rig.parents[j] || (b < static_cast<int>(rig.parents.size()) && rig.parents[b] == static_cast<int>(j)))
-          kin[v] += rig.weights[v][q];
+        const float w = rig.weights[v][q];
+        if (!(w > 0) || b >= static_cast<int>(J)) continue;
+        add(b, v, w);
+        if (rig.parents[b] >= 0) add(rig.parents[b], v, w);
+        for (int c : children[b]) add(c, v, w);
       }
+  };
+  // Counted first, so that each list is allocated once (growing them was a third of the time).
+  std::vector<size_t> count(J, 0);
+  each([&](int j, uint32_t, float) { ++count[j]; });
+  for (size_t j = 0; j < J; ++j) kin[j].reserve(count[j]);
+  each([&](int j, uint32_t v, float w) {
+    if (!kin[j].empty() && kin[j].back().first == v) kin[j].back().second += w;
+    else kin[j].emplace_back(v, w);
+  });
+  Among all;  // every vertex, by distance alone: for a joint too few of whose own are near
+  for (size_t j = 0; j < J; ++j) {
+    const glm::dvec3 joint(rig.rest_world[j][3]);
+    double nearest2 = std::numeric_limits<double>::max();
+    for (const auto& [v, w] : kin[j]) nearest2 = std::min(nearest2, glm::dot(glm::dvec3(original.positions[v]) - joint, glm::dvec3(original.positions[v]) - joint));
+    if (kin[j].empty())
+      for (const auto& p : original.positions) nearest2 = std::min(nearest2, glm::dot(glm::dvec3(p) - joint, glm::dvec3(p) - joint));
     const double least = std::max(1.5 * std::sqrt(nearest2), 0.01 * size);
     LocalMap map;
     bool fitted = false;
     // Among those vertices first; where they are too few (a joint no vertex is weighted to), among
     // all, by distance alone.
-    for (const std::vector<float>* among : {static_cast<const std::vector<float>*>(&kin), &all}) {
+    for (int pass = 0; pass < 2 && !fitted; ++pass) {
+      if (pass == 1 && all.empty())
+        for (uint32_t v = 0; v < V; ++v) all.emplace_back(v, 1.0f);
+      const Among& among = pass == 0 ? kin[j] : all;
       double width = least;
-      for (int tries = 0; tries < 8 && !fitted; ++tries, width *= 2) fitted = fit_around(original.positions, deformed.positions, *among, joint, width, map);
-      if (fitted) break;
+      for (int tries = 0; tries < 8 && !fitted; ++tries, width *= 2) fitted = fit_around(original.positions, deformed.positions, among, joint, width, map);
     }
     if (!fitted) continue;  // too few vertices anywhere near (a mesh of a handful): the joint stays
     glm::mat4& frame = skin.rest_world[j];
     Eigen::Matrix3d basis;
     for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) basis(r, c) = original.skin->rest_world[j][c][r];
+      for (int r = 0; r < 3; ++r) basis(r, c) = rig.rest_world[j][c][r];
     const Eigen::Matrix3d turned = map.turn * basis;
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) frame[c][r] = static_cast<float>(turned(r, c));

@@ -10,10 +10,12 @@ namespace scaffold::deform {
 
 // Moves each joint of `deformed`'s skin (a copy of `original`'s) as the deformation from
 // `original`'s positions to `deformed`'s moved the surface around it: by the affine map that best
-// takes the rest positions of the vertices near the joint to their deformed ones (least squares,
-// each vertex weighted by a Gaussian of its distance from the joint, as wide as 1.5 times the
-// distance to the nearest vertex), applied to the joint's place, and that map's rotation applied
-// to the joint's frame. A deformation that is one affine map everywhere moves every joint exactly
+// takes the rest positions of the vertices near the joint to their deformed ones, applied to the
+// joint's place, and that map's rotation applied to the joint's frame. The fit is least squares
+// over the vertices the joint's bones move (skinned to it, to the joint it hangs from or to one
+// hanging from it), each weighted by that skin weight and by a Gaussian of its distance from the
+// joint, as wide as 1.5 times the distance to the nearest of them; a joint with too few such
+// vertices near it fits over every vertex, by distance alone. A deformation that is one affine map everywhere moves every joint exactly
 // as it moves the mesh. The inverse bind matrices follow, being the rest frames' inverses (Skin).
 // Nothing happens to a mesh without a skin.
 void follow_with_skin(const Mesh& original, Mesh& deformed);

@@ -22,12 +22,30 @@ Mesh subdivide(const Mesh& m, const std::vector<bool>* only = nullptr) {
   out.positions = m.positions;
   out.components = m.components;
   std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+  if (m.skin) out.skin = m.skin;
+  // A midpoint's skin: the two ends' weights averaged, the four largest kept.
+  auto blend = [&](uint32_t a, uint32_t b) {
+    std::map<uint16_t, float> sum;
+    for (uint32_t e : {a, b})
+      for (int k = 0; k < 4; ++k)
+        if (m.skin->weights[e][k] > 0) sum[m.skin->joints[e][k]] += 0.5f * m.skin->weights[e][k];
+    std::vector<std::pair<float, uint16_t>> top;
+    for (auto [j, w] : sum) top.emplace_back(w, j);
+    std::sort(top.rbegin(), top.rend());
+    glm::u16vec4 joints(0);
+    glm::vec4 weights(0);
+    float total = 0;
+    for (size_t k = 0; k < top.size() && k < 4; ++k) joints[k] = top[k].second, weights[k] = top[k].first, total += top[k].first;
+    out.skin->joints.push_back(joints);
+    out.skin->weights.push_back(total > 0 ? weights / total : weights);
+  };
   auto midpoint = [&](uint32_t a, uint32_t b) {
     auto key = std::minmax(a, b);
     auto [it, fresh] = mid.emplace(key, static_cast<uint32_t>(out.positions.size()));
     if (fresh) {
       out.positions.push_back(0.5f * (m.positions[a] + m.positions[b]));
       out.components.push_back(m.components.empty() ? 0 : m.components[a]);
+      if (m.skin) blend(a, b);
     }
     return it->second;
   };
@@ -70,6 +88,12 @@ Mesh subdivide(const Mesh& m, const std::vector<bool>* only = nullptr) {
 const Mesh& human(int level) {
   static std::map<int, Mesh> cache;
   if (!cache.count(level)) cache[level] = level == 0 ? *load_mesh("/usr/share/assimp/models/Collada/human.zae") : subdivide(human(level - 1));
+  return cache.at(level);
+}
+
+const Mesh& bcn(int level) {
+  static std::map<int, Mesh> cache;
+  if (!cache.count(level)) cache[level] = level == 0 ? *load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X") : subdivide(bcn(level - 1));
   return cache.at(level);
 }
 

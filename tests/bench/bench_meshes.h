@@ -15,6 +15,10 @@ namespace scaffold::bench {
 // level 0: human.zae (15.6K vertices, 29K triangles); 1: 60K / 115K; 2: 235K / 461K.
 const Mesh& human(int level);
 
+// X/BCN_Epileptic.X (3,014 vertices, skinned, 54 joints) at level 0, subdivided as `human` (its
+// skin weights averaged at the midpoints) at the levels above.
+const Mesh& bcn(int level);
+
 // Level 1 with the quarter of its triangles furthest to the character's left subdivided once
 // more: about 100K vertices, the size the deformation targets are set for. The triangles along the
 // subdivided region's edge are split to match, so the mesh has no hanging vertices (an earlier

@@ -10,6 +10,7 @@
 
 #include "graph/atomic_file.h"
 #include "nodes/deform/lattice.h"
+#include "nodes/deform/rig.h"
 #include "nodes/deform/st_warp.h"
 #include "nodes/shape/st_space.h"
 #include "nodes/mesh/embed.h"
@@ -177,5 +178,20 @@ void BM_FfdBind_Human(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
 }
 BENCHMARK(BM_FfdBind_Human)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Moving a skinned mesh's rig with a deformation, as StWarp, FFD and SkinBaseline do after each
+// edit: BCN_Epileptic.X's 54 joints, the mesh at its own 3K vertices and subdivided to 48K and
+// 190K, reshaped by a smooth non-affine map.
+void BM_FollowWithSkin_Bcn(benchmark::State& state) {
+  const Mesh& m = bench::bcn(static_cast<int>(state.range(0)));
+  Mesh reshaped = m;
+  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  for (auto _ : state) {
+    deform::follow_with_skin(m, reshaped);
+    benchmark::DoNotOptimize(reshaped.skin->rest_world.data());
+  }
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_FollowWithSkin_Bcn)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -537,7 +537,9 @@ TEST(StWarp, AThinArmDrawnThickKeepsFillingItsDrawingThroughTheFoldRepair) {
   const Metrics got = measure(*m, out, parts, heroic.outlines.get(), &heroic.vectors);
   EXPECT_EQ(got.flipped_triangles, 0u);
   for (const auto& part : got.parts)
-    if (part.part.rfind("upper_arm", 0) == 0) EXPECT_GT(part.iou, 0.66) << part.part;  // 0.695 and 0.70
+    if (part.part.rfind("upper_arm", 0) == 0) {
+      EXPECT_GT(part.iou, 0.66) << part.part;  // 0.695 and 0.70
+    }
   EXPECT_GT(got.mean_iou, 0.845);  // 0.833 before
 }
 
