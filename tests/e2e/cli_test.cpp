@@ -206,6 +206,11 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     for (const auto& p : after->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
     for (size_t v = 0; v < after->vertex_count(); ++v) nearest = std::min(nearest, glm::length(after->positions[v] - at(*after, "B_Hand_Left")));
     EXPECT_LT(nearest, 0.03f * (hi - lo));  // inside the hand, as on the artist's rig
+    // The FBX beside it carries the same rig.
+    auto fbx = load_mesh(dir.file("out/rigged.fbx"));
+    ASSERT_TRUE(fbx->skin);
+    EXPECT_EQ(fbx->skin->joint_count(), after->skin->joint_count());
+    EXPECT_LT(glm::length(at(*fbx, "B_Hand_Left") - at(*after, "B_Hand_Left")), 1e-4f);
   }
   {
     // The creature: spider8's legs drawn 1.3 times as long reach 1.3 times as far from the body.
