@@ -400,6 +400,56 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
                                                           : "up = \"+x\" or \"-x\"") + ") and check the before picture");
     return;
   }
+  // Upside down: the box is the same, so count what stands at the top and at the bottom. The rest
+  // pose's tips (joints no bone leaves from: a head's top, toes) within its top and bottom tenth,
+  // against the separate pieces of the surface within the mesh's top and bottom twelfth (a head;
+  // two feet). A humanoid read upside down shows two pieces at the top and one at the bottom; one
+  // with raised arms still shows two feet at the bottom, and one in a robe one piece at each end.
+  if (!an.skeleton.empty()) {
+    std::set<std::string> from;
+    for (const auto& b : an.skeleton) from.insert(b.from);
+    int rest_top = 0, rest_bottom = 0;
+    for (const auto& [name, r] : an.rest) {
+      if (from.count(name)) continue;
+      rest_top += r.y >= rhi.y - 0.1 * rest.y;
+      rest_bottom += r.y <= rlo.y + 0.1 * rest.y;
+    }
+    if (rest_top != rest_bottom) {
+      const Surface surface = make_surface(mesh);
+      auto pieces_within = [&](bool top) {
+        const double edge = top ? surface.to_unit(glm::vec3(mhi)).y - box.y / surface.height / 12
+                                : surface.to_unit(glm::vec3(mlo)).y + box.y / surface.height / 12;
+        auto in = [&](int v) { return top ? surface.pos[v].y >= edge : surface.pos[v].y <= edge; };
+        std::vector<int> piece(surface.pos.size(), -1);
+        std::vector<size_t> sizes;
+        for (size_t v = 0; v < surface.pos.size(); ++v) {
+          if (!in(static_cast<int>(v)) || piece[v] >= 0) continue;
+          std::vector<int> stack{static_cast<int>(v)};
+          piece[v] = static_cast<int>(sizes.size());
+          size_t n = 0;
+          while (!stack.empty()) {
+            const int a = stack.back();
+            stack.pop_back();
+            ++n;
+            for (int k = surface.first[a]; k < surface.first[a + 1]; ++k)
+              if (const int b = surface.adj[k]; piece[b] < 0 && in(b)) piece[b] = piece[v], stack.push_back(b);
+          }
+          sizes.push_back(n);
+        }
+        // Pieces at least a third the size of the biggest (two feet, not a head's eyes and brows).
+        const size_t biggest = sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end());
+        return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](size_t n) { return 3 * n >= biggest; }));
+      };
+      const int top = pieces_within(true), bottom = pieces_within(false);
+      if (top == rest_bottom && bottom == rest_top) {
+        warnings.push_back(mesh.source + ": the mesh shows " + std::to_string(top) + " piece" + (top == 1 ? "" : "s") + " at its top and " +
+                           std::to_string(bottom) + " at its bottom, where anatomy '" + an.name + "' has " + std::to_string(rest_top) +
+                           " and " + std::to_string(rest_bottom) + ": it may be upside down. Give LoadMesh the file's up axis with the other "
+                           "sign (up = \"-y\" for a Y-down file) and check the before picture");
+        return;
+      }
+    }
+  }
   // Facing: the rest pose's breadth (x) against its depth (z), and the mesh's. Joints lie inside
   // the body, so a rest pose is flatter than its mesh; only opposite proportions are told.
   const double rest_aspect = rest.z > 0 ? rest.x / rest.z : 1e9, aspect = box.x / box.z;

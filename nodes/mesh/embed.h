@@ -29,10 +29,12 @@ namespace scaffold {
 std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
 // Whether the mesh stands as the anatomy's rest pose does (+Y up, facing +Z), judged from the
-// proportions of their boxes: a warning appended to `warnings` if the mesh lies along x or z where
-// the rest pose is upright, or is deeper than broad where the rest pose is broader than deep (or
-// the other way round), as a file with another up or forward axis loads; with what to give
-// LoadMesh. Nothing when the anatomy has no rest positions.
+// proportions of their boxes and what stands at their top and bottom: a warning appended to
+// `warnings` if the mesh lies along x or z where the rest pose is upright, shows the rest pose's
+// top and bottom the other way up (two pieces at the top and one at the bottom, for a humanoid),
+// or is deeper than broad where the rest pose is broader than deep (or the other way round), as a
+// file with another up or forward axis loads; with what to give LoadMesh. Nothing when the anatomy
+// has no rest positions.
 void check_orientation(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
 }  // namespace scaffold

@@ -437,6 +437,13 @@ TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
     EXPECT_NE(side_on.find("forward = \"+x\" or \"-x\""), std::string::npos) << side_on;
   }
   EXPECT_NE(warned("OBJ/spider.obj", {}, spider).find("face along x"), std::string::npos);
+  // Upside down, the box is the same: two feet at the top and a head at the bottom tell it.
+  for (const auto& [file, options] : std::vector<std::pair<std::string, LoadOptions>>{
+           {"Collada/human.zae", {"-y", "-z"}}, {"X/BCN_Epileptic.X", {"-y", "-z"}}, {"BLEND/HUMAN.blend", {"-z", "-y"}}}) {
+    const std::string flipped = warned(file, options, human);
+    EXPECT_NE(flipped.find("shows 2 pieces at its top and 1 at its bottom, where anatomy 'humanoid16' has 1 and 2: it may be upside down"),
+              std::string::npos) << file << ": " << flipped;
+  }
   EXPECT_EQ(warned("BLEND/HUMAN.blend", {"+z", "-y"}, human), "");
   EXPECT_EQ(warned("IQM/mrfixit.iqm", {"+y", "+x"}, human), "");
   EXPECT_EQ(warned("Collada/human.zae", {}, human), "");
