@@ -2,6 +2,7 @@
 // Render: a mesh's front and side views, coloured by part, with hulls, vectors and the skeleton
 // overlaid, to PNG, so a segmentation or a deformation is judged by looking at it.
 #include "graph/schema.h"
+#include "nodes/deform/folds.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/mesh_raster.h"
 #include "nodes/shape/values.h"
@@ -18,6 +19,9 @@ const graph::NodeSchema& render_schema() {
           .optional_input("parts", "Parts", "colour by part, and draw the skeleton")
           .optional_input("hulls", "Outlines", "outlines to overlay on the front view (Hull)")
           .optional_input("vectors", "ShapeVectors", "shape vectors to overlay on the front view (FitVector)")
+          .optional_input("original", "Mesh",
+                          "the mesh before a deformation: with parts, the triangles it flipped (as Metrics counts them) are outlined "
+                          "in red on top, and counted")
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
@@ -56,6 +60,26 @@ const graph::NodeSchema& render_schema() {
                 canvas.dashed(v.outline(12), true, {0.9f, 0.1f, 0.1f}, thick);
                 canvas.line(v.center, v.center + 0.5 * v.height * v.axis(), {0.9f, 0.1f, 0.1f}, thick);
               }
+            if (auto original = ctx.input<Mesh>("original"); original && parts) {
+              if (original->vertex_count() != mesh->vertex_count() || original->triangles != mesh->triangles)
+                throw graph::NodeError("original: not the same mesh before deformation (its vertices or triangles differ)");
+              const auto turns = deform::part_turns(*original, mesh->positions, parts->labels, parts->names.size());
+              const auto flipped = deform::flipped_triangles(*original, mesh->positions, parts->labels, turns);
+              // Outlined over everything, so that a fold under an overlap or smaller than a pixel shows.
+              for (const render::View v : {render::View::Front, render::View::Side}) {
+                if (v == render::View::Front ? !front : !side) continue;
+                for (uint32_t i : flipped) {
+                  const glm::uvec3 t = mesh->triangles[i];
+                  canvas.polyline({render::project(v, mesh->positions[t.x], side_offset), render::project(v, mesh->positions[t.y], side_offset),
+                                   render::project(v, mesh->positions[t.z], side_offset)},
+                                  true, {0.9f, 0.05f, 0.05f}, 2 * thick);
+                }
+              }
+              canvas.text({(wlo.x + whi.x) / 2, wlo.y + 0.5 * pad},
+                          std::to_string(flipped.size()) + (flipped.size() == 1 ? " flipped triangle" : " flipped triangles") +
+                              (flipped.empty() ? "" : " (red)"),
+                          flipped.empty() ? ink : render::Color{0.8f, 0.05f, 0.05f}, std::max(9, h / 60));
+            }
             if (front && mesh->skin && ctx.boolean("rig")) {
               const Skin& rig = *mesh->skin;
               auto at = [&](int j) { return render::project(render::View::Front, glm::vec3(rig.rest_world[j][3]), 0); };

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/render/image_plugin.h"
 #include "test_util.h"
 
 namespace scaffold::test {
@@ -232,6 +233,21 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
         if (l0 > 1e-6) worst = std::max(worst, l1 / l0);
       }
     EXPECT_LT(worst, 5.0);  // measured 3.2 (depth follows the breadth); 8.9 with the mismatched target
+  }
+  {
+    // The after pictures outline the flipped triangles in their own red, over everything: FFD's
+    // folds on the heavy sketch show, and StWarp's picture, with none, has none of that red.
+    auto fold_pixels = [&](const std::string& png) {
+      const render::Image image = render::read_image(dir.file(png));
+      size_t n = 0;
+      for (int i = 0; i < image.width * image.height; ++i) {
+        const float* p = &image.pixels[static_cast<size_t>(i) * image.channels];
+        n += p[0] > 0.87f && p[1] < 0.07f && p[2] < 0.07f;
+      }
+      return n;
+    };
+    EXPECT_GT(fold_pixels("out/heavy.lattice.png"), 200u);
+    EXPECT_EQ(fold_pixels("out/heavy.after.png"), 0u);
   }
   // The metrics reports are JSON with a number for every part.
   for (const char* report : {"out/heavy.stwarp.metrics.json", "out/heavy.lattice.metrics.json"}) {
