@@ -375,6 +375,34 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   return out;
 }
 
+namespace {
+// How many separate pieces of the surface lie within its top (or bottom) twelfth, counting those at
+// least a third the size of the biggest there (two feet, not a head's eyes and brows).
+int pieces_at_end(const Surface& surface, bool top) {
+  // Surface positions are in units of the mesh's height about its box's centre: y in [-0.5, 0.5].
+  const double edge = top ? 0.5 - 1.0 / 12 : -0.5 + 1.0 / 12;
+  auto in = [&](int v) { return top ? surface.pos[v].y >= edge : surface.pos[v].y <= edge; };
+  std::vector<int> piece(surface.pos.size(), -1);
+  std::vector<size_t> sizes;
+  for (size_t v = 0; v < surface.pos.size(); ++v) {
+    if (!in(static_cast<int>(v)) || piece[v] >= 0) continue;
+    std::vector<int> stack{static_cast<int>(v)};
+    piece[v] = static_cast<int>(sizes.size());
+    size_t n = 0;
+    while (!stack.empty()) {
+      const int a = stack.back();
+      stack.pop_back();
+      ++n;
+      for (int k = surface.first[a]; k < surface.first[a + 1]; ++k)
+        if (const int b = surface.adj[k]; piece[b] < 0 && in(b)) piece[b] = piece[v], stack.push_back(b);
+    }
+    sizes.push_back(n);
+  }
+  const size_t biggest = sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end());
+  return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](size_t n) { return 3 * n >= biggest; }));
+}
+}  // namespace
+
 void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
   if (an.rest.empty() || mesh.positions.empty()) return;
   glm::dvec3 rlo(1e300), rhi(-1e300), mlo(1e300), mhi(-1e300);
@@ -416,31 +444,7 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
     }
     if (rest_top != rest_bottom) {
       const Surface surface = make_surface(mesh);
-      auto pieces_within = [&](bool top) {
-        const double edge = top ? surface.to_unit(glm::vec3(mhi)).y - box.y / surface.height / 12
-                                : surface.to_unit(glm::vec3(mlo)).y + box.y / surface.height / 12;
-        auto in = [&](int v) { return top ? surface.pos[v].y >= edge : surface.pos[v].y <= edge; };
-        std::vector<int> piece(surface.pos.size(), -1);
-        std::vector<size_t> sizes;
-        for (size_t v = 0; v < surface.pos.size(); ++v) {
-          if (!in(static_cast<int>(v)) || piece[v] >= 0) continue;
-          std::vector<int> stack{static_cast<int>(v)};
-          piece[v] = static_cast<int>(sizes.size());
-          size_t n = 0;
-          while (!stack.empty()) {
-            const int a = stack.back();
-            stack.pop_back();
-            ++n;
-            for (int k = surface.first[a]; k < surface.first[a + 1]; ++k)
-              if (const int b = surface.adj[k]; piece[b] < 0 && in(b)) piece[b] = piece[v], stack.push_back(b);
-          }
-          sizes.push_back(n);
-        }
-        // Pieces at least a third the size of the biggest (two feet, not a head's eyes and brows).
-        const size_t biggest = sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end());
-        return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](size_t n) { return 3 * n >= biggest; }));
-      };
-      const int top = pieces_within(true), bottom = pieces_within(false);
+      const int top = pieces_at_end(surface, true), bottom = pieces_at_end(surface, false);
       if (top == rest_bottom && bottom == rest_top) {
         warnings.push_back(mesh.source + ": the mesh shows " + std::to_string(top) + " piece" + (top == 1 ? "" : "s") + " at its top and " +
                            std::to_string(bottom) + " at its bottom, where anatomy '" + an.name + "' has " + std::to_string(rest_top) +
