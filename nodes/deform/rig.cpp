@@ -15,12 +15,12 @@ struct LocalMap {
   Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
 };
 
-// Fits the map around `joint` over vertices weighted by exp(-d^2 / (2 width^2)) out to three
-// widths, among `among`, times each one's own weight. False when fewer than a dozen vertices are that near, or they lie nearly in a plane or
-// on a line, so that the map across them is not determined.
 // The vertices a joint's fit looks at, each with a weight of its own.
 using Among = std::vector<std::pair<uint32_t, float>>;
 
+// Fits the map around `joint` over the vertices `among`, each weighted by its own weight times
+// exp(-d^2 / (2 width^2)), out to three widths. False when fewer than a dozen are that near, or
+// they lie nearly in a plane or on a line, so that the map across them is not determined.
 bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>& moved, const Among& among, const glm::dvec3& joint,
                 double width, LocalMap& out) {
   const double reach2 = 9 * width * width, k = 1 / (2 * width * width);
