@@ -10,6 +10,30 @@
 namespace scaffold {
 namespace {
 
+const render::Color kFoldRed{0.9f, 0.05f, 0.05f};
+
+// Outlines, over everything drawn so far, each triangle the deformation from `original` to `mesh`
+// flipped (as Metrics counts them), so that a fold under an overlap or smaller than a pixel
+// shows; returns how many.
+size_t outline_folds(render::Canvas& canvas, const Mesh& mesh, const Mesh& original, const Parts& parts, bool front, bool side,
+                     double side_offset, int thickness) {
+  const auto turns = deform::part_turns(original, mesh.positions, parts.labels, parts.names.size());
+  const auto flipped = deform::flipped_triangles(original, mesh.positions, parts.labels, turns);
+  for (const render::View v : {render::View::Front, render::View::Side}) {
+    if (v == render::View::Front ? !front : !side) continue;
+    auto at = [&](uint32_t k) { return render::project(v, mesh.positions[k], side_offset); };
+    for (uint32_t i : flipped) canvas.polyline({at(mesh.triangles[i].x), at(mesh.triangles[i].y), at(mesh.triangles[i].z)}, true, kFoldRed, thickness);
+  }
+  return flipped.size();
+}
+
+// A skinned mesh's own rig in the front view: each joint joined to its parent.
+void draw_rig(render::Canvas& canvas, const Skin& rig, int thickness) {
+  auto at = [&](int j) { return render::project(render::View::Front, glm::vec3(rig.rest_world[j][3]), 0); };
+  for (size_t j = 0; j < rig.joint_count(); ++j)
+    if (rig.parents[j] >= 0) canvas.line(at(static_cast<int>(j)), at(rig.parents[j]), {1, 1, 1}, thickness);
+}
+
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("Render", 2,
@@ -62,30 +86,13 @@ const graph::NodeSchema& render_schema() {
               }
             if (auto original = ctx.input<Mesh>("original"); original && parts) {
               if (original->vertex_count() != mesh->vertex_count() || original->triangles != mesh->triangles)
-                throw graph::NodeError("original: not the same mesh before deformation (its vertices or triangles differ)");
-              const auto turns = deform::part_turns(*original, mesh->positions, parts->labels, parts->names.size());
-              const auto flipped = deform::flipped_triangles(*original, mesh->positions, parts->labels, turns);
-              // Outlined over everything, so that a fold under an overlap or smaller than a pixel shows.
-              for (const render::View v : {render::View::Front, render::View::Side}) {
-                if (v == render::View::Front ? !front : !side) continue;
-                for (uint32_t i : flipped) {
-                  const glm::uvec3 t = mesh->triangles[i];
-                  canvas.polyline({render::project(v, mesh->positions[t.x], side_offset), render::project(v, mesh->positions[t.y], side_offset),
-                                   render::project(v, mesh->positions[t.z], side_offset)},
-                                  true, {0.9f, 0.05f, 0.05f}, 2 * thick);
-                }
-              }
+                throw graph::NodeError("original: not the mesh this one was deformed from (its vertices or triangles differ)");
+              const size_t flipped = outline_folds(canvas, *mesh, *original, *parts, front, side, side_offset, 2 * thick);
               canvas.text({(wlo.x + whi.x) / 2, wlo.y + 0.5 * pad},
-                          std::to_string(flipped.size()) + (flipped.size() == 1 ? " flipped triangle" : " flipped triangles") +
-                              (flipped.empty() ? "" : " (red)"),
-                          flipped.empty() ? ink : render::Color{0.8f, 0.05f, 0.05f}, std::max(9, h / 60));
+                          std::to_string(flipped) + (flipped == 1 ? " flipped triangle" : " flipped triangles") + (flipped ? " (red)" : ""),
+                          flipped ? kFoldRed : ink, std::max(9, h / 60));
             }
-            if (front && mesh->skin && ctx.boolean("rig")) {
-              const Skin& rig = *mesh->skin;
-              auto at = [&](int j) { return render::project(render::View::Front, glm::vec3(rig.rest_world[j][3]), 0); };
-              for (size_t j = 0; j < rig.joint_count(); ++j)
-                if (rig.parents[j] >= 0) canvas.line(at(static_cast<int>(j)), at(rig.parents[j]), {1, 1, 1}, 2 * thick);
-            }
+            if (front && mesh->skin && ctx.boolean("rig")) draw_rig(canvas, *mesh->skin, 2 * thick);
             if (front && parts) {
               if (ctx.boolean("skeleton"))
                 for (size_t b = 0; b < parts->bones.size(); ++b)
