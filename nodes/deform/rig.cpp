@@ -24,31 +24,28 @@ using Among = std::vector<std::pair<uint32_t, float>>;
 bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>& moved, const Among& among, const glm::dvec3& joint,
                 double width, LocalMap& out) {
   const double reach2 = 9 * width * width, k = 1 / (2 * width * width);
+  // Each vertex within reach, as its rest and moved places about the joint and its weight.
+  auto each_near = [&](auto&& use) {
+    for (const auto& [v, own] : among) {
+      const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
+      const double d2 = glm::dot(x, x);
+      if (d2 > reach2) continue;
+      const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
+      use(Eigen::Vector3d(x.x, x.y, x.z), Eigen::Vector3d(y.x, y.y, y.z), std::exp(-k * d2) * own);
+    }
+  };
   double total = 0;
   size_t count = 0;
   Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
   // Two passes: the weighted means, then the covariances about them (one pass of raw moments
   // loses the digits a small neighbourhood far from the origin needs).
-  for (const auto& [v, own] : among) {
-    const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
-    const double d2 = glm::dot(x, x);
-    if (d2 > reach2) continue;
-    const double w = std::exp(-k * d2) * own;
-    const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
-    mx += w * Eigen::Vector3d(x.x, x.y, x.z), my += w * Eigen::Vector3d(y.x, y.y, y.z), total += w, ++count;
-  }
+  each_near([&](const Eigen::Vector3d& x, const Eigen::Vector3d& y, double w) { mx += w * x, my += w * y, total += w, ++count; });
   if (count < 12 || total <= 0) return false;
   mx /= total, my /= total;
   Eigen::Matrix3d cxx = Eigen::Matrix3d::Zero(), cyx = Eigen::Matrix3d::Zero();
-  for (const auto& [v, own] : among) {
-    const glm::dvec3 x = glm::dvec3(rest[v]) - joint;
-    const double d2 = glm::dot(x, x);
-    if (d2 > reach2) continue;
-    const double w = std::exp(-k * d2) * own;
-    const glm::dvec3 y = glm::dvec3(moved[v]) - joint;
-    const Eigen::Vector3d a = Eigen::Vector3d(x.x, x.y, x.z) - mx, b = Eigen::Vector3d(y.x, y.y, y.z) - my;
-    cxx += w * a * a.transpose(), cyx += w * b * a.transpose();
-  }
+  each_near([&](const Eigen::Vector3d& x, const Eigen::Vector3d& y, double w) {
+    cxx += w * (x - mx) * (x - mx).transpose(), cyx += w * (y - my) * (x - mx).transpose();
+  });
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(cxx);
   const Eigen::Vector3d e = spread.eigenvalues();  // ascending
   if (!(e(0) > 1e-6 * e(2))) return false;
