@@ -64,6 +64,21 @@ TEST_F(Cli, NodeFailureExitsOneAndNamesTheNodeAndLine) {
   EXPECT_NE(r.err.find("nope.obj: cannot open"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
+  // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
+  // is not written and the error says which node and input.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"" + kHuman + "\")\n"
+                              "other = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
+                              "parts = Segment(mesh = mesh)\n"
+                              "Render(mesh = mesh, original = other, parts = parts, path = \"r.png\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(g + ":5:1: error: Render"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("original: not the mesh this one was deformed from"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("r.png")));
+}
+
 TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(scaffold("frobnicate").exit_code, 2);
   EXPECT_EQ(scaffold("run").exit_code, 2);
