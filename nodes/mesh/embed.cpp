@@ -9,9 +9,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <set>
 #include <stdexcept>
+#include <tuple>
+
+#include <boost/pending/disjoint_sets.hpp>
 
 #include "nodes/mesh/surface.h"
 
@@ -376,30 +380,31 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
 }
 
 namespace {
-// How many separate pieces of the surface lie within its top (or bottom) twelfth, counting those at
-// least a third the size of the biggest there (two feet, not a head's eyes and brows).
-int pieces_at_end(const Surface& surface, bool top) {
-  // Surface positions are in units of the mesh's height about its box's centre: y in [-0.5, 0.5].
-  const double edge = top ? 0.5 - 1.0 / 12 : -0.5 + 1.0 / 12;
-  auto in = [&](int v) { return top ? surface.pos[v].y >= edge : surface.pos[v].y <= edge; };
-  std::vector<int> piece(surface.pos.size(), -1);
-  std::vector<size_t> sizes;
-  for (size_t v = 0; v < surface.pos.size(); ++v) {
-    if (!in(static_cast<int>(v)) || piece[v] >= 0) continue;
-    std::vector<int> stack{static_cast<int>(v)};
-    piece[v] = static_cast<int>(sizes.size());
-    size_t n = 0;
-    while (!stack.empty()) {
-      const int a = stack.back();
-      stack.pop_back();
-      ++n;
-      for (int k = surface.first[a]; k < surface.first[a + 1]; ++k)
-        if (const int b = surface.adj[k]; piece[b] < 0 && in(b)) piece[b] = piece[v], stack.push_back(b);
-    }
-    sizes.push_back(n);
-  }
-  const size_t biggest = sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end());
-  return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](size_t n) { return 3 * n >= biggest; }));
+// How many separate pieces of the surface lie within the mesh's top (or bottom) twelfth, counting
+// those at least a third the size of the biggest there (two feet, not a head's eyes and brows).
+// Vertices at one place (a UV seam) are one; only the band's vertices are looked at, so that the
+// check costs little beside the embedding (a whole welded surface for it took as long as making
+// the embedding's own, 42 ms at 115K triangles).
+int pieces_at_end(const Mesh& mesh, double lo, double hi, bool top) {
+  const double edge = top ? hi - (hi - lo) / 12 : lo + (hi - lo) / 12;
+  const size_t V = mesh.vertex_count();
+  auto in = [&](uint32_t v) { return top ? mesh.positions[v].y >= edge : mesh.positions[v].y <= edge; };
+  boost::disjoint_sets_with_storage<> sets(V);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (in(t[k]) && in(t[(k + 1) % 3])) sets.union_set(t[k], t[(k + 1) % 3]);
+  std::vector<uint32_t> band;
+  for (uint32_t v = 0; v < V; ++v)
+    if (in(v)) band.push_back(v);
+  auto place = [&](uint32_t v) { return std::tuple(mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z); };
+  std::sort(band.begin(), band.end(), [&](uint32_t a, uint32_t b) { return place(a) < place(b); });
+  for (size_t k = 1; k < band.size(); ++k)
+    if (place(band[k]) == place(band[k - 1])) sets.union_set(band[k], band[k - 1]);
+  std::map<size_t, size_t> sizes;  // piece -> its vertices
+  for (uint32_t v : band) ++sizes[sets.find_set(v)];
+  size_t biggest = 0;
+  for (const auto& [piece, n] : sizes) biggest = std::max(biggest, n);
+  return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](const auto& p) { return 3 * p.second >= biggest; }));
 }
 }  // namespace
 
@@ -443,8 +448,7 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
       rest_bottom += r.y <= rlo.y + 0.1 * rest.y;
     }
     if (rest_top != rest_bottom) {
-      const Surface surface = make_surface(mesh);
-      const int top = pieces_at_end(surface, true), bottom = pieces_at_end(surface, false);
+      const int top = pieces_at_end(mesh, mlo.y, mhi.y, true), bottom = pieces_at_end(mesh, mlo.y, mhi.y, false);
       if (top == rest_bottom && bottom == rest_top) {
         warnings.push_back(mesh.source + ": the mesh shows " + std::to_string(top) + " piece" + (top == 1 ? "" : "s") + " at its top and " +
                            std::to_string(bottom) + " at its bottom, where anatomy '" + an.name + "' has " + std::to_string(rest_top) +
