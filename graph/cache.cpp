@@ -86,13 +86,30 @@ std::string Cache::entry_path(const std::string& key) const {
   return (fs::path(dir_) / "entries" / key.substr(0, 2) / key).string();
 }
 
+const Cache::MemEntry* Cache::held(const std::string& key, const std::string& preimage) {
+  auto it = mem_.find(key);
+  if (it == mem_.end() || it->second.preimage != preimage) return nullptr;
+  if (keep_) used_.insert(key);
+  return &it->second;
+}
+
+void Cache::next_run() {
+  std::lock_guard lock(mu_);
+  file_hashes_.clear();
+  if (!keep_) return;
+  for (auto it = mem_.begin(); it != mem_.end();) it = used_.count(it->first) ? std::next(it) : mem_.erase(it);
+  used_.clear();
+}
+
 ProbeResult Cache::probe(const std::string& key, const std::string& preimage) {
   ProbeResult res;
-  if (!on_disk()) {
+  if (!on_disk() || keep_) {
     std::lock_guard lock(mu_);
-    auto it = mem_.find(key);
-    if (it != mem_.end() && it->second.preimage == preimage) res.hit = true, res.warnings = it->second.warnings;
-    return res;
+    if (const MemEntry* e = held(key, preimage)) {
+      res.hit = true, res.warnings = e->warnings;
+      return res;
+    }
+    if (!on_disk()) return res;
   }
   const std::string path = entry_path(key);
   std::string head;
@@ -121,14 +138,13 @@ ProbeResult Cache::probe(const std::string& key, const std::string& preimage) {
 
 std::optional<std::vector<CachedOutput>> Cache::load(const std::string& key, const std::string& preimage,
                                                      std::string* problem) {
-  if (!on_disk()) {
+  if (!on_disk() || keep_) {
     std::lock_guard lock(mu_);
-    auto it = mem_.find(key);
-    if (it == mem_.end() || it->second.preimage != preimage) {
+    if (const MemEntry* e = held(key, preimage)) return e->outputs;
+    if (!on_disk()) {
       if (problem) *problem = "no cached result";
       return std::nullopt;
     }
-    return it->second.outputs;
   }
   const std::string path = entry_path(key);
   auto fail = [&](const std::string& why) -> std::optional<std::vector<CachedOutput>> {
@@ -180,6 +196,11 @@ std::optional<std::vector<CachedOutput>> Cache::load(const std::string& key, con
       if (!vr.done()) return fail("value '" + o.port + "' has trailing bytes");
       outs.push_back(std::move(o));
     }
+    if (keep_) {
+      std::lock_guard lock(mu_);
+      mem_[key] = MemEntry{preimage, outs, warnings};
+      used_.insert(key);
+    }
     return outs;
   } catch (const std::exception& e) {
     return fail(std::string("payload is corrupt: ") + e.what());
@@ -188,10 +209,11 @@ std::optional<std::vector<CachedOutput>> Cache::load(const std::string& key, con
 
 void Cache::store(const std::string& key, const std::string& preimage, const std::vector<CachedOutput>& outputs,
                   const std::vector<std::string>& warnings, std::string* problem) {
-  if (!on_disk()) {
+  if (!on_disk() || keep_) {
     std::lock_guard lock(mu_);
     mem_[key] = MemEntry{preimage, outputs, warnings};
-    return;
+    if (keep_) used_.insert(key);
+    if (!on_disk()) return;
   }
   Writer payload;
   payload.u32(static_cast<uint32_t>(outputs.size()));

@@ -1,5 +1,6 @@
 // scaffold — graph engine. SPDX-License-Identifier: MIT
-// The result cache. In memory for one run, and on disk across runs: one file per entry, holding
+// The result cache. In memory for one run (or, for `scaffold run --watch`, from one run to the
+// next), and on disk across runs: one file per entry, holding
 // a magic and cache version, the key's preimage (compared on every hit, so a hash collision or a
 // foreign entry is never trusted), the node's warnings, and the zstd-compressed payload with its
 // checksum. Entries are written by temp file + rename, so processes sharing one cache (make -j2)
@@ -11,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -68,6 +70,14 @@ class Cache {
   // unchanged file is not reread on every run. Throws std::runtime_error if it cannot be read.
   std::string file_hash(const std::string& path);
 
+  // For a process that runs graphs again and again (`scaffold run --watch`): values loaded or
+  // stored are also held in memory, so that the next run takes them from there rather than
+  // reading and decompressing them again. next_run() starts a run: it forgets this run's file
+  // hashes (a file may have changed since) and lets go of the values the last run did not use,
+  // so that what is held stays about one run's working set.
+  void keep_values_between_runs() { keep_ = true; }
+  void next_run();
+
   // Evicts least-recently-used entries until the cache is under its limit.
   void trim();
   CacheStats stats();
@@ -78,13 +88,18 @@ class Cache {
   std::string dir_;
   uint64_t limit_;
   std::mutex mu_;
-  // Memory-only mode keeps entries here.
+  // Memory-only mode keeps entries here, and so does keep_values_between_runs() on disk.
   struct MemEntry {
     std::string preimage;
     std::vector<CachedOutput> outputs;
     std::vector<std::string> warnings;
   };
   std::map<std::string, MemEntry> mem_;
+  bool keep_ = false;
+  std::set<std::string> used_;  // with keep_: the keys this run loaded or stored
+  // With keep_: the entry held for `key` under this preimage, marked used; nullptr if none.
+  // Called with mu_ held.
+  const MemEntry* held(const std::string& key, const std::string& preimage);
   std::map<std::string, std::string> file_hashes_;  // this run's
 };
 

@@ -7,6 +7,7 @@ add_executable(scaffold_tests
   graph/cache_test.cpp
   graph/evaluator_test.cpp
   graph/edit_test.cpp
+  graph/watch_test.cpp
   graph/test_nodes.cpp
   nodes/mesh_io_test.cpp
   nodes/shape_test.cpp

@@ -95,6 +95,43 @@ TEST_F(CacheTest, SameSizeContentChangeIsSeenThroughTheFastPath) {
   EXPECT_EQ(computed("TestRead"), 1);
 }
 
+// `scaffold run --watch` runs a graph again and again in one process, on one cache.
+TEST_F(CacheTest, ValuesKeptBetweenRunsComeFromMemoryAndGoWhenARunDoesNotUseThem) {
+  graph::Cache cache(dir.file("cache"), uint64_t(1) << 30);
+  cache.keep_values_between_runs();
+  graph::Diagnostics d;
+  auto set = [&](const std::string& s) { return std::vector<graph::Override>{*graph::parse_override(s, d)}; };
+  auto drop_disk_entries = [&] {
+    for (const auto& e : entries()) fs::remove(e);
+  };
+  cache.next_run();
+  ASSERT_TRUE(run_on(cache).result.ok);
+  // Without its disk entry, the file's value is taken from memory: only what changed computes.
+  drop_disk_entries();
+  cache.next_run();
+  reset_computed();
+  auto second = run_on(cache, set("n.value=3"));
+  ASSERT_TRUE(second.result.ok) << second.log;
+  EXPECT_EQ(computed("TestRead"), 0) << second.log;
+  EXPECT_EQ(computed("TestNum"), 1);
+  EXPECT_EQ(read(dir.file("out.txt")), "8.000000\n");
+  // The run with value 3 did not use value 2's result: it is let go, and computed again.
+  drop_disk_entries();
+  cache.next_run();
+  reset_computed();
+  auto third = run_on(cache, set("n.value=2"));
+  ASSERT_TRUE(third.result.ok) << third.log;
+  EXPECT_EQ(computed("TestNum"), 1) << third.log;
+  EXPECT_EQ(computed("TestRead"), 0) << third.log;
+  // A file changed between runs is hashed again: the cache forgets its hashes at each run.
+  dir.write("input.txt", "hello world");
+  cache.next_run();
+  reset_computed();
+  auto fourth = run_on(cache, set("n.value=2"));
+  EXPECT_EQ(computed("TestRead"), 1) << fourth.log;
+  EXPECT_EQ(read(dir.file("out.txt")), "13.000000\n");
+}
+
 TEST_F(CacheTest, CorruptEntryIsDroppedAndRecomputed) {
   auto first = run();
   const fs::path e = entry_of(first, "s");

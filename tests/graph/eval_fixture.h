@@ -38,9 +38,15 @@ class GraphFixture : public ::testing::Test {
     std::vector<graph::Override> overrides;
     for (const auto& s : sets)
       if (auto o = graph::parse_override(s, d)) overrides.push_back(*o);
+    graph::Cache cache(disk ? dir.file("cache") : "", uint64_t(1) << 30);
+    return run_on(cache, overrides, targets, jobs);
+  }
+  // A run on a cache the test keeps (several runs of one process, as `scaffold run --watch`).
+  GraphRun run_on(graph::Cache& cache, const std::vector<graph::Override>& overrides = {}, const std::vector<std::string>& targets = {},
+                  int jobs = 1) {
+    graph::Diagnostics d;
     auto g = graph::load_graph(graph_path(), overrides, d);
     if (!g) throw std::runtime_error(d.format());
-    graph::Cache cache(disk ? dir.file("cache") : "", uint64_t(1) << 30);
     std::ostringstream log;
     graph::RunOptions opt;
     opt.jobs = jobs;
