@@ -2,13 +2,16 @@
 // The `scaffold` executable: a thin main over graph/ (the engine) and nodes/ (the node types).
 // Exit status: 0 success, 1 a node failed, 2 a usage or graph error.
 #include <malloc.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -18,6 +21,7 @@
 #include "graph/describe.h"
 #include "graph/edit.h"
 #include "graph/evaluator.h"
+#include "graph/watch.h"
 
 namespace g = scaffold::graph;
 
@@ -76,6 +80,124 @@ void reserve_heap_in_huge_pages() {
   std::free(p);
 }
 
+
+struct RunArgs {
+  const std::string& graph_path;
+  const std::vector<std::string>& sets;
+  const std::vector<std::string>& targets;
+  int jobs;
+  bool explain, strict, quiet;
+};
+
+// A loaded graph evaluated, as `scaffold run` does it; says what failed.
+int run_loaded(const RunArgs& a, const g::ResolvedGraph& graph, g::Cache& c, g::RunResult* result = nullptr) {
+  for (const auto& t : a.targets)
+    if (graph.find(t) < 0) {
+      std::cerr << "scaffold: no node named '" << t << "' in " << a.graph_path << "\n";
+      return kUsage;
+    }
+  g::RunOptions opt;
+  opt.jobs = a.jobs;
+  opt.explain = a.explain;
+  opt.strict = a.strict;
+  opt.targets = a.targets;
+  opt.log = &std::cerr;
+  opt.progress = !a.quiet && ::isatty(2) && !std::getenv("CI");
+  g::RunResult r = g::run_graph(graph, c, opt);
+  if (!r.ok) {
+    size_t failed = 0, skipped = 0;
+    for (const auto& rep : r.reports) {
+      failed += rep.status == g::NodeReport::Status::Failed;
+      skipped += rep.status == g::NodeReport::Status::Skipped;
+    }
+    if (failed || skipped)
+      std::cerr << a.graph_path << ": " << failed << " node" << (failed == 1 ? "" : "s") << " failed, " << skipped << " skipped\n";
+    else
+      std::cerr << a.graph_path << ": warnings with --strict\n";
+  }
+  const int status = r.ok ? kOk : kNodeFailed;
+  if (result) *result = std::move(r);
+  return status;
+}
+
+// One `scaffold run`.
+int run_once(const RunArgs& a, g::Cache& c) {
+  auto graph = load(a.graph_path, a.sets);
+  return graph ? run_loaded(a, *graph, c) : kUsage;
+}
+
+volatile std::sig_atomic_t g_stop = 0, g_running = 0;
+
+// `scaffold run --watch`: runs the graph, then again whenever the graph file or a file it reads
+// changes, until Ctrl-C (or SIGTERM). One process throughout, so a rerun pays no process start
+// and takes the values the last run used from memory rather than from the disk cache; a run that
+// fails (a node, or a graph that no longer parses) is reported and the watch goes on, so that the
+// user fixes the file and saves again. A first Ctrl-C during a run lets it finish, since a
+// half-run graph has nothing to show; a second one stops at once (every output is written
+// atomically, so that leaves no half-written file).
+int watch_graph(const RunArgs& a, g::Cache& c) {
+  namespace fs = std::filesystem;
+  c.keep_values_between_runs();
+  struct sigaction sa {};
+  sa.sa_handler = [](int) {
+    static const char say[] = "\nscaffold: stopping when this run ends (Ctrl-C again stops now)\n";
+    g_stop = 1;
+    if (g_running) (void)!::write(2, say, sizeof say - 1);  // write(2) is safe in a signal handler; iostreams are not
+  };
+  sa.sa_flags = SA_RESETHAND;  // the second one is not caught
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  using clock = std::chrono::steady_clock;
+  const auto pause = [](int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); };
+  const std::string graph_file = fs::absolute(a.graph_path).lexically_normal().string();
+  std::vector<std::string> reads;  // what the graph read when it last loaded
+  for (;;) {
+    c.next_run();
+    const auto t0 = clock::now();
+    // Every stamp is taken before the run, so that a file saved during it runs the graph again;
+    // the graph's first, before it is read.
+    g::FileStamps before({graph_file});
+    auto graph = load(a.graph_path, a.sets);
+    if (graph) {
+      reads.clear();
+      for (const auto& p : g::graph_files(*graph, a.targets).reads)
+        if (p != graph_file && std::find(reads.begin(), reads.end(), p) == reads.end()) reads.push_back(p);
+    }  // else the files it read before are watched, with it, until it loads again
+    for (const auto& p : reads) before.add(p);
+    g::RunResult r;
+    g_running = 1;
+    const int status = graph ? run_loaded(a, *graph, c, &r) : kUsage;
+    g_running = 0;
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    size_t computed = 0, cached = 0;
+    for (const auto& rep : r.reports) {
+      computed += rep.status == g::NodeReport::Status::Computed;
+      cached += rep.status == g::NodeReport::Status::Cached;
+    }
+    std::fprintf(stderr, "scaffold: %s %s in %.0f ms (%zu computed, %zu cached); watching %zu files, Ctrl-C stops\n",
+                 status == kOk ? "ran" : "failed", a.graph_path.c_str(), 1000 * s, computed, cached, before.paths().size());
+    std::vector<std::string> changed;
+    while (!g_stop && changed.empty()) {
+      changed = before.changed();
+      if (changed.empty()) pause(5);  // a few stat calls 200 times a second: some 1 ms of CPU a second
+    }
+    if (g_stop) break;
+    // An editor may write a file in more than one step: wait until it has been still for 5 ms
+    // (two seconds at most), rather than run on half a file. (A save still going on after that
+    // changes the stamps taken before the run, so the graph runs once more when it ends.)
+    for (int i = 0; i < 400; ++i) {
+      const g::FileStamps now(before.paths());
+      pause(5);
+      if (now.changed().empty() || g_stop) break;
+    }
+    if (g_stop) break;
+    std::fprintf(stderr, "scaffold: %s changed; running %s again\n", fs::path(changed.front()).filename().c_str(), a.graph_path.c_str());
+  }
+  std::fprintf(stderr, "scaffold: stopped watching %s\n", a.graph_path.c_str());
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,7 +214,7 @@ int main(int argc, char** argv) {
 
   std::string graph_path, cache_dir, depfile_out;
   std::vector<std::string> sets, targets, edits;
-  bool explain = false, no_cache = false, strict = false, markdown = false, quiet = false;
+  bool explain = false, no_cache = false, strict = false, markdown = false, quiet = false, watch = false;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double cache_mib = 4096;
   if (const char* l = std::getenv("SCAFFOLD_CACHE_LIMIT_MB")) cache_mib = std::atof(l);
@@ -111,6 +233,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-cache", no_cache, "neither read nor write the disk cache");
   run->add_flag("--strict", strict, "warnings fail the run");
   run->add_flag("-q,--quiet", quiet, "no progress line on a terminal");
+  run->add_flag("-w,--watch", watch, "run again whenever the graph or a file it reads changes, until Ctrl-C");
   add_cache_opts(run);
 
   auto* check = app.add_subcommand("check", "parse and type-check a graph; run nothing");
@@ -153,34 +276,10 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      auto graph = load(graph_path, sets);
-      if (!graph) return kUsage;
-      for (const auto& t : targets)
-        if (graph->find(t) < 0) {
-          std::cerr << "scaffold: no node named '" << t << "' in " << graph_path << "\n";
-          return kUsage;
-        }
-      g::Cache c(no_cache ? "" : (cache_dir.empty() ? g::Cache::default_dir() : cache_dir), cache_limit_bytes(cache_mib));
-      g::RunOptions opt;
-      opt.jobs = jobs;
-      opt.explain = explain;
-      opt.strict = strict;
-      opt.targets = targets;
-      opt.log = &std::cerr;
-      opt.progress = !quiet && ::isatty(2) && !std::getenv("CI");
-      const g::RunResult r = g::run_graph(*graph, c, opt);
-      if (!r.ok) {
-        size_t failed = 0, skipped = 0;
-        for (const auto& rep : r.reports) {
-          failed += rep.status == g::NodeReport::Status::Failed;
-          skipped += rep.status == g::NodeReport::Status::Skipped;
-        }
-        if (failed || skipped)
-          std::cerr << graph_path << ": " << failed << " node" << (failed == 1 ? "" : "s") << " failed, " << skipped << " skipped\n";
-        else
-          std::cerr << graph_path << ": warnings with --strict\n";
-      }
-      return r.ok ? kOk : kNodeFailed;
+      RunArgs a{graph_path, sets, targets, jobs, explain, strict, quiet};
+      const std::string dir = no_cache ? "" : (cache_dir.empty() ? g::Cache::default_dir() : cache_dir);
+      g::Cache c(dir, cache_limit_bytes(cache_mib));
+      return watch ? watch_graph(a, c) : run_once(a, c);
     }
     if (*check) {
       auto graph = load(graph_path, sets);

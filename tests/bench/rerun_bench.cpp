@@ -3,11 +3,15 @@
 // difference is what the engine adds (parse, check, key hashing, cache probes, sink checks).
 // Target: under 50 ms beyond process start (issue: foundation).
 #include <benchmark/benchmark.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fcntl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -114,11 +118,15 @@ struct SketchEdit {
   }
 };
 
-void BM_SketchEditRerun_StWarp(benchmark::State& state) {
+SketchEdit& sketch_edit(int level) {
   static std::map<int, std::unique_ptr<SketchEdit>> spaces;
-  const int level = static_cast<int>(state.range(0));
   if (!spaces.count(level)) spaces[level] = std::make_unique<SketchEdit>(level);
-  SketchEdit& w = *spaces[level];
+  return *spaces[level];
+}
+
+void BM_SketchEditRerun_StWarp(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  SketchEdit& w = sketch_edit(level);
   for (auto _ : state) {
     state.PauseTiming();
     w.edit();
@@ -128,5 +136,66 @@ void BM_SketchEditRerun_StWarp(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(of(level).vertex_count());
 }
 BENCHMARK(BM_SketchEditRerun_StWarp)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
+
+// The lines of `log` that end a watched run ("scaffold: ran ..."), and the time each says it took.
+std::vector<double> watched_runs(const std::string& log) {
+  std::ifstream in(log);
+  std::vector<double> ms;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("scaffold: ran ", 0) == 0 || line.rfind("scaffold: failed ", 0) == 0) {
+      const size_t at = line.find(" in ");
+      ms.push_back(at == std::string::npos ? -1 : std::atof(line.c_str() + at + 4));
+    }
+  return ms;
+}
+
+// The same edits with `scaffold run --watch` left running, as a user iterating on a sketch would:
+// timed from the sketch's save to the end of the run it starts (the watch's "ran" line), so the
+// poll that sees the save and the wait for the file to settle are in it. The counter run_ms is
+// the runs' own time, as the watch reports it. One edit before the timing: the watch's first run
+// finds every sink cached and loads nothing, so the first edit reads from the disk cache what
+// the later ones take from memory.
+void BM_SketchEditWatch_StWarp(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  SketchEdit& w = sketch_edit(level);
+  const std::string log = (w.dir / "watch.log").string();
+  std::vector<std::string> args{SCAFFOLD_BIN, "run", "--watch", w.graph, "--cache", w.cache};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) return state.SkipWithError("cannot start scaffold");
+  posix_spawn_file_actions_destroy(&fa);
+  size_t runs = 0;
+  auto wait_for_run = [&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (watched_runs(log).size() <= runs && std::chrono::steady_clock::now() < give_up) usleep(500);
+    return watched_runs(log).size() > runs++;
+  };
+  bool ok = wait_for_run();
+  w.edit();
+  ok = ok && wait_for_run();
+  for (auto _ : state) {
+    w.edit();
+    if (!wait_for_run()) {
+      state.SkipWithError("the watch did not run again");
+      break;
+    }
+  }
+  if (!ok) state.SkipWithError("the watch did not start");
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::vector<double> ms = watched_runs(log);
+  ms.erase(ms.begin(), ms.begin() + std::min<size_t>(2, ms.size()));
+  std::sort(ms.begin(), ms.end());
+  if (!ms.empty()) state.counters["run_ms"] = ms[ms.size() / 2];
+  state.counters["vertices"] = static_cast<double>(of(level).vertex_count());
+}
+BENCHMARK(BM_SketchEditWatch_StWarp)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(4);
 
 }  // namespace

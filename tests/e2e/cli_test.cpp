@@ -1,9 +1,15 @@
 // scaffold — tests. SPDX-License-Identifier: MIT
 // The `scaffold` binary end to end: exit codes, messages, the example graphs, concurrent runs on
 // one cache, `set`, `deps`, and docs/nodes.md kept true to the schemas.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <fstream>
 #include <thread>
@@ -11,6 +17,8 @@
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/render/image_plugin.h"
 #include "test_util.h"
+
+extern char** environ;
 
 namespace scaffold::test {
 namespace {
@@ -107,6 +115,68 @@ TEST_F(Cli, TwoConcurrentRunsShareOneCacheSafely) {
   EXPECT_NE(third.err.find("mesh: cached (loaded)"), std::string::npos) << third.err;
   EXPECT_EQ(test::read(dir.file("c.glb")), test::read(dir.file("a.glb")));
   for (const char* f : {"a.glb", "b.glb", "c.glb"}) expect_valid_gltf(dir.file(f));
+}
+
+// Counts the lines of a file that start with `prefix`.
+size_t lines_starting(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += line.rfind(prefix, 0) == 0;
+  return n;
+}
+
+// Waits for `done` to hold, for at most a minute (the process under test works meanwhile).
+bool eventually(const std::function<bool()>& done) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!done())
+    if (std::chrono::steady_clock::now() > give_up) return false;
+    else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return true;
+}
+
+TEST_F(Cli, WatchRunsAgainOnEverySaveAndGoesOnThroughErrorsUntilCtrlC) {
+  const auto save = [&](const std::string& name, const std::string& text) {  // as editors save: a new file renamed over
+    const std::string tmp = dir.write(name + ".new", text);
+    fs::rename(tmp, dir.file(name));
+  };
+  save("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string text = "format = 1\nmesh = LoadMesh(path = \"a.obj\")\nSaveMesh(mesh = mesh, path = \"out/a.obj\")\n";
+  const std::string g = graph(text), log = dir.file("watch.log"), out = dir.file("out/a.obj");
+  std::vector<std::string> args{SCAFFOLD_BIN, "run", "--watch", g, "--cache", dir.file("cache")};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const auto runs = [&] { return lines_starting(log, "scaffold: ran "); };
+  EXPECT_TRUE(eventually([&] { return runs() == 1; })) << read(log);
+  EXPECT_NE(read(out).find("v 1 0 0"), std::string::npos);
+  // The mesh saved: the graph runs again and the output follows.
+  save("a.obj", "v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(eventually([&] { return runs() == 2; })) << read(log);
+  EXPECT_NE(read(out).find("v 2 0 0"), std::string::npos) << read(out);
+  EXPECT_NE(read(log).find("a.obj changed"), std::string::npos) << read(log);
+  // The graph saved broken: the error points into it, nothing is written, the watch goes on.
+  save("g.graph", text + "oops\n");
+  EXPECT_TRUE(eventually([&] { return lines_starting(log, "scaffold: failed ") == 1; })) << read(log);
+  EXPECT_NE(read(log).find(g + ":4:"), std::string::npos) << read(log);
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the watch stopped at an error";
+  // Fixed, with a mesh that no longer loads and then one that does.
+  save("g.graph", text);
+  save("a.obj", "v 0 0 0\nf 1 2 9\n");
+  EXPECT_TRUE(eventually([&] { return read(log).find("LoadMesh 'mesh' failed") != std::string::npos; })) << read(log);
+  save("a.obj", "v 0 0 0\nv 3 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(eventually([&] { return read(out).find("v 3 0 0") != std::string::npos; })) << read(log);
+  // Ctrl-C ends it, successfully.
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status << "\n" << read(log);
+  EXPECT_NE(read(log).find("stopped watching"), std::string::npos) << read(log);
 }
 
 TEST_F(Cli, SetEditsTheFileKeepingComments) {
