@@ -1,6 +1,6 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // SaveMesh: writes a mesh atomically (.glb, .gltf, .obj, .ply, .fbx, .stl), with body parts as
-// glTF's `_PART` attribute when given. An unchanged output keeps its mtime.
+// glTF's `_PART` attribute or an OBJ group per part when given. An unchanged output keeps its mtime.
 #include "graph/schema.h"
 #include "nodes/mesh/mesh_io.h"
 
@@ -9,16 +9,18 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 1,
+      graph::NodeSchema("SaveMesh", 2,
                         "Write a mesh to .glb/.gltf (normals, UVs, skin, `_PART`), .obj, .ply, .fbx or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
-          .optional_input("parts", "Parts", "body parts, written as the `_PART` vertex attribute (glTF only)")
+          .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format")
           .compute([](graph::NodeContext& ctx) {
             const std::string path = ctx.output_file("path");
             if (!can_write_mesh(path)) throw graph::NodeError(path + ": unsupported extension; use .glb, .gltf, .obj, .ply, .fbx or .stl");
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
+            if (parts && !keeps_parts(path))
+              ctx.warn(path + ": parts are not written to this format; .glb and .gltf keep them as the _PART attribute, .obj as a group per part");
             ctx.write_output("path", encode_mesh(*mesh, parts.get(), path));
           });
   return s;

@@ -6,8 +6,10 @@
 
 #include <assimp/Importer.hpp>
 #include <algorithm>
+#include <climits>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 
 #include "nodes/mesh/mesh_io.h"
@@ -140,7 +142,7 @@ namespace scaffold::detail {
 // OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
 // non-manifold meshes artists make. FBX also keeps the skin (the joints as a node hierarchy beside
 // the mesh, each a bone with its weights and its rest frame's inverse); the others have none.
-std::string write_assimp(const Mesh& mesh, const std::string& format_id) {
+std::string write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts) {
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("root");
   const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
@@ -170,36 +172,79 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id) {
     adopt(scene->mRootNode, children[J]);
     for (size_t j = 0; j < J; ++j) adopt(nodes[j], children[j]);
   }
-  mesh_node->mNumMeshes = 1;
-  mesh_node->mMeshes = new unsigned[1]{0};
   scene->mNumMaterials = 1;
   scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
-  scene->mNumMeshes = 1;
-  scene->mMeshes = new aiMesh*[1]{new aiMesh()};
-  aiMesh* m = scene->mMeshes[0];
-  m->mName = "mesh";
-  m->mMaterialIndex = 0;
-  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
   const unsigned n = static_cast<unsigned>(mesh.positions.size());
-  m->mNumVertices = n;
-  m->mVertices = new aiVector3D[n];
-  for (unsigned i = 0; i < n; ++i) m->mVertices[i] = aiVector3D(mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z);
-  if (mesh.normals.size() == n) {
-    m->mNormals = new aiVector3D[n];
-    for (unsigned i = 0; i < n; ++i) m->mNormals[i] = aiVector3D(mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z);
+  // The mesh's triangles, or with `parts` in an OBJ, each part's as a group named after it (the
+  // OBJ writer shares the positions between groups, so the parts still meet without a crack). A
+  // triangle goes to the part most of its vertices belong to (its first vertex's at a three-way
+  // tie).
+  std::vector<std::pair<std::string, std::vector<unsigned>>> groups;
+  if (parts && format_id.rfind("obj", 0) == 0 && parts->labels.size() == n && !parts->names.empty()) {
+    groups.resize(parts->names.size());
+    for (size_t p = 0; p < groups.size(); ++p) groups[p].first = parts->names[p];
+    for (unsigned f = 0; f < mesh.triangles.size(); ++f) {
+      const glm::uvec3 t = mesh.triangles[f];
+      const uint16_t a = parts->labels[t.x], b = parts->labels[t.y], c = parts->labels[t.z];
+      const uint16_t p = (b == c && b != a) ? b : a;
+      if (p < groups.size()) groups[p].second.push_back(f);
+    }
+    groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.second.empty(); }), groups.end());
+  } else {
+    groups.emplace_back("mesh", std::vector<unsigned>(mesh.triangles.size()));
+    std::iota(groups[0].second.begin(), groups[0].second.end(), 0u);
   }
-  if (mesh.uvs.size() == n) {
-    m->mTextureCoords[0] = new aiVector3D[n];
-    m->mNumUVComponents[0] = 2;
-    // Files in these formats put the v origin at the bottom.
-    for (unsigned i = 0; i < n; ++i) m->mTextureCoords[0][i] = aiVector3D(mesh.uvs[i].x, 1.0f - mesh.uvs[i].y, 0);
+  const unsigned M = static_cast<unsigned>(groups.size());
+  mesh_node->mNumMeshes = M;
+  mesh_node->mMeshes = new unsigned[M];
+  scene->mNumMeshes = M;
+  scene->mMeshes = new aiMesh*[M];
+  for (unsigned g = 0; g < M; ++g) {
+    mesh_node->mMeshes[g] = g;
+    aiMesh* m = scene->mMeshes[g] = new aiMesh();
+    m->mName = groups[g].first;
+    m->mMaterialIndex = 0;
+    m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    // The group's vertices, in the mesh's order (all of them when there is one group, so that a
+    // skin's vertex indices stay the mesh's).
+    std::vector<unsigned> used;
+    std::vector<unsigned> local(n, UINT_MAX);
+    if (M == 1) {
+      used.resize(n);
+      std::iota(used.begin(), used.end(), 0u);
+    } else {
+      for (unsigned f : groups[g].second)
+        for (unsigned v : {mesh.triangles[f].x, mesh.triangles[f].y, mesh.triangles[f].z}) local[v] = 0;
+      for (unsigned v = 0; v < n; ++v)
+        if (local[v] == 0) used.push_back(v);
+    }
+    for (unsigned k = 0; k < used.size(); ++k) local[used[k]] = k;
+    const unsigned u = static_cast<unsigned>(used.size());
+    m->mNumVertices = u;
+    m->mVertices = new aiVector3D[u];
+    for (unsigned k = 0; k < u; ++k) {
+      const glm::vec3 p = mesh.positions[used[k]];
+      m->mVertices[k] = aiVector3D(p.x, p.y, p.z);
+    }
+    if (mesh.normals.size() == n) {
+      m->mNormals = new aiVector3D[u];
+      for (unsigned k = 0; k < u; ++k) m->mNormals[k] = aiVector3D(mesh.normals[used[k]].x, mesh.normals[used[k]].y, mesh.normals[used[k]].z);
+    }
+    if (mesh.uvs.size() == n) {
+      m->mTextureCoords[0] = new aiVector3D[u];
+      m->mNumUVComponents[0] = 2;
+      // Files in these formats put the v origin at the bottom.
+      for (unsigned k = 0; k < u; ++k) m->mTextureCoords[0][k] = aiVector3D(mesh.uvs[used[k]].x, 1.0f - mesh.uvs[used[k]].y, 0);
+    }
+    m->mNumFaces = static_cast<unsigned>(groups[g].second.size());
+    m->mFaces = new aiFace[m->mNumFaces];
+    for (unsigned i = 0; i < m->mNumFaces; ++i) {
+      const glm::uvec3 t = mesh.triangles[groups[g].second[i]];
+      m->mFaces[i].mNumIndices = 3;
+      m->mFaces[i].mIndices = new unsigned[3]{local[t.x], local[t.y], local[t.z]};
+    }
   }
-  m->mNumFaces = static_cast<unsigned>(mesh.triangles.size());
-  m->mFaces = new aiFace[m->mNumFaces];
-  for (unsigned f = 0; f < m->mNumFaces; ++f) {
-    m->mFaces[f].mNumIndices = 3;
-    m->mFaces[f].mIndices = new unsigned[3]{mesh.triangles[f].x, mesh.triangles[f].y, mesh.triangles[f].z};
-  }
+  aiMesh* m = scene->mMeshes[0];
   if (skinned) {
     const Skin& s = *mesh.skin;
     std::vector<std::vector<aiVertexWeight>> weights(s.joint_count());

@@ -22,9 +22,12 @@ struct LoadOptions {
 std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {});
 
 // Encodes a mesh for `path`'s extension (.glb, .gltf, .obj, .ply, .fbx, .stl). `parts`, if given, is written
-// as glTF's `_PART` attribute and `extras.parts`. Throws std::runtime_error for an unsupported
-// extension or a Parts value that does not fit the mesh.
+// as glTF's `_PART` attribute and `extras.parts`, or as an OBJ group per part; the other formats
+// leave them out (keeps_parts). Throws std::runtime_error for an unsupported extension or a Parts
+// value that does not fit the mesh.
 std::string encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
+// Whether encode_mesh writes parts into `path`'s format.
+bool keeps_parts(const std::string& path);
 
 // True for the extensions encode_mesh writes.
 bool can_write_mesh(const std::string& path);
@@ -39,7 +42,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary);
 Mesh load_assimp(const std::string& path);
 Mesh load_openmesh(const std::string& path);
 // Assimp exporter format ids: "objnomtl", "plyb", "fbxa", "stlb".
-std::string write_assimp(const Mesh& mesh, const std::string& format_id);
+std::string write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr);
 }  // namespace detail
 
 }  // namespace scaffold

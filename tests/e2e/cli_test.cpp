@@ -72,6 +72,23 @@ TEST_F(Cli, NodeFailureExitsOneAndNamesTheNodeAndLine) {
   EXPECT_NE(r.err.find("nope.obj: cannot open"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
+                              "parts = Segment(mesh = mesh, method = \"skin\")\n"
+                              "SaveMesh(mesh = mesh, parts = parts, path = \"out/bcn.obj\")\n"
+                              "SaveMesh(mesh = mesh, parts = parts, path = \"out/bcn.fbx\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(g + ":5:1: warning: SaveMesh"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bcn.fbx: parts are not written to this format"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("bcn.obj"), std::string::npos) << r.err;
+  const std::string obj = read(dir.file("out/bcn.obj"));
+  for (const char* part : {"\ng head\n", "\ng forearm_l\n", "\ng foot_r\n"}) EXPECT_NE(obj.find(part), std::string::npos) << part;
+  // --strict makes the lost parts fail the run.
+  EXPECT_EQ(scaffold("run " + quote(g) + " " + cache() + " --strict").exit_code, 1);
+}
+
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
   // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
   // is not written and the error says which node and input.

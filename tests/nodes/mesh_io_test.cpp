@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
@@ -169,6 +170,46 @@ TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {
   wrong.names = {"a"};
   wrong.labels = {0};
   EXPECT_THROW(encode_mesh(*m, &wrong, out), std::runtime_error);
+}
+
+TEST(MeshIO, ObjWritesAGroupPerPartWhosePartsStillMeet) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "Collada/human.zae");
+  Parts parts;
+  parts.names = {"upper", "left", "right", "unused"};
+  for (const auto& p : m->positions) parts.labels.push_back(p.y > 1.0f ? 0 : p.x > 0 ? 1 : 2);
+  const std::string with = dir.file("parts.obj"), without = dir.file("plain.obj");
+  save(*m, with, &parts);
+  save(*m, without);
+  // Each triangle in the group of the part most of its vertices belong to.
+  std::map<std::string, size_t> expected;
+  for (const auto& t : m->triangles) {
+    const uint16_t a = parts.labels[t.x], b = parts.labels[t.y], c = parts.labels[t.z];
+    ++expected[parts.names[(a == b || a == c) ? a : b == c ? b : a]];
+  }
+  std::vector<std::string> order;
+  std::map<std::string, size_t> faces;
+  size_t positions = 0, plain_positions = 0;
+  std::string group;
+  std::ifstream in(with);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("g ", 0) == 0) order.push_back(group = line.substr(2));
+    if (line.rfind("f ", 0) == 0) ++faces[group];
+    positions += line.rfind("v ", 0) == 0;
+  }
+  std::ifstream plain(without);
+  for (std::string line; std::getline(plain, line);) plain_positions += line.rfind("v ", 0) == 0;
+  EXPECT_EQ(order, (std::vector<std::string>{"upper", "left", "right"}));  // in the parts' order; no empty group
+  EXPECT_EQ(faces, expected);
+  // The groups share their border's positions: no more than the mesh without parts, so no crack.
+  EXPECT_EQ(positions, plain_positions);
+  auto back = load_mesh(with);
+  EXPECT_EQ(back->triangles.size(), m->triangles.size());
+  EXPECT_TRUE(keeps_parts("a.obj") && keeps_parts("a.GLB") && !keeps_parts("a.fbx") && !keeps_parts("a.stl"));
+  Parts wrong;
+  wrong.names = {"a"};
+  wrong.labels = {0};
+  EXPECT_THROW(encode_mesh(*m, &wrong, with), std::runtime_error);
 }
 
 TEST(MeshIO, ObjPlyFbxRoundTripsKeepGeometry) {
