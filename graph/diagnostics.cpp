@@ -8,7 +8,7 @@ namespace scaffold::graph {
 
 std::string SourceFile::line(int n) const {
   int cur = 1;
-  size_t start = 0;
+  size_t start = text.compare(0, 3, kUtf8Bom) == 0 ? 3 : 0;  // as the lexer counts columns
   while (cur < n) {
     size_t nl = text.find('\n', start);
     if (nl == std::string::npos) return "";

@@ -8,6 +8,9 @@
 
 namespace scaffold::graph {
 
+// The UTF-8 byte order mark some editors put at the start of a text file.
+inline constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
+
 struct SourceFile {
   std::string path;  // as shown to the user
   std::string text;

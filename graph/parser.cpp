@@ -29,7 +29,11 @@ struct Token {
 
 class Lexer {
  public:
-  explicit Lexer(const SourceFile& src) : src_(src) {}
+  // A UTF-8 byte order mark (Windows Notepad writes one) is not part of the graph: it is skipped,
+  // columns count after it, and offsets stay the file's, so `scaffold set` keeps it.
+  explicit Lexer(const SourceFile& src) : src_(src) {
+    if (src_.text.compare(0, 3, kUtf8Bom) == 0) pos_ = line_start_ = 3;
+  }
 
   Token next() {
     for (;;) {

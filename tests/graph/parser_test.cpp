@@ -76,6 +76,20 @@ TEST(Parser, VersionLineMustComeFirstAndOnce) {
   EXPECT_NE(d.format().find("must come first"), std::string::npos);
 }
 
+TEST(Parser, AByteOrderMarkIsNotPartOfTheGraph) {
+  // Windows Notepad starts a UTF-8 file with one.
+  Diagnostics d;
+  GraphAst ast = parse("\xEF\xBB\xBF" "format = 1\nm = LoadMesh(path = \"a.obj\")\n", d);
+  EXPECT_FALSE(d.has_errors()) << d.format();
+  ASSERT_EQ(ast.statements.size(), 1u);
+  // Columns on the first line count after it, and the line quoted leaves it out.
+  Diagnostics e;
+  parse("\xEF\xBB\xBF" "format = 1 )\n", e);
+  ASSERT_TRUE(e.has_errors());
+  EXPECT_NE(e.format().find("g.graph:1:12: error"), std::string::npos) << e.format();
+  EXPECT_NE(e.format().find("\n    format = 1 )\n               ^"), std::string::npos) << e.format();
+}
+
 TEST(Parser, ReferencesCannotGoInLists) {
   Diagnostics d;
   parse("format = 1\na = Foo(x = [1, m])\n", d);

@@ -30,6 +30,11 @@ std::string error(const std::string& text) {
   return "no error";
 }
 
+TEST(Anatomy, AByteOrderMarkIsNotText) {
+  EXPECT_EQ(error("\xEF\xBB\xBF" "format 1\npart body\npart tail parent body\n"), "no error");
+  EXPECT_EQ(error("\xEF\xBB\xBF" "format 1\nprat body\n"), "c.anatomy:2: unknown keyword 'prat'; did you mean 'part'?");
+}
+
 TEST(Anatomy, ErrorsCiteFileAndLine) {
   EXPECT_EQ(error("format 1\npart body\npart tail parent bdy\n"), "c.anatomy:3: unknown part 'bdy'; did you mean 'body'?");
   EXPECT_EQ(error("format 1\npart body\n\npart body\n"), "c.anatomy:4: duplicate part 'body' (first on line 2)");
