@@ -133,7 +133,9 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
   ResolvedGraph g;
   g.path = src.path;
   std::error_code ec;
-  g.dir = fs::absolute(fs::path(src.path).parent_path(), ec).lexically_normal().string();
+  // The folder of the graph made absolute (not the folder part made absolute: for a graph in the
+  // current folder that is empty, and its paths stayed relative).
+  g.dir = fs::absolute(fs::path(src.path), ec).parent_path().lexically_normal().string();
   g.src = src;
 
   if (!ast.format) {
@@ -204,6 +206,12 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
   }
 
   // Pass 2: arguments.
+  struct Site {
+    int node;
+    const SourceFile* src;
+    Loc loc;
+  };
+  std::map<std::string, std::vector<Site>> writers;  // output path -> the nodes that write it
   for (size_t i = 0; i < g.nodes.size(); ++i) {
     ResolvedNode& n = g.nodes[i];
     if (!n.schema) continue;
@@ -287,6 +295,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
           diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
           continue;
         }
+        if (p->kind == ParamKind::OutputFile) writers[v.text].push_back({static_cast<int>(i), a.src, a.value.loc});
         n.params[a.key] = v;
         n.arg_locs[a.key] = a.value.loc;
       } else {
@@ -308,6 +317,17 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
       n.params[p.name] = v;
     }
   }
+
+  // One writer per file: two sinks writing one path would race under -j, and each rerun would
+  // find the other's bytes there and write it again.
+  for (const auto& [path, sites] : writers)
+    for (size_t k = 1; k < sites.size(); ++k) {
+      const Site& first = sites[0];
+      diags.error(*sites[k].src, sites[k].loc,
+                  node_label(g.nodes[sites[k].node]) + ": " + path + " is also written by '" + g.nodes[first.node].name + "' (line " +
+                      std::to_string(g.nodes[first.node].loc.line) + ")",
+                  "each output file is written by one node");
+    }
 
   // Cycles: a depth-first walk over input edges; a back edge closes a cycle.
   std::vector<int> color(g.nodes.size(), 0);

@@ -2,6 +2,8 @@
 // Each class of graph error: its file, line, column, message and hint; all reported at once.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "graph/checker.h"
 
 namespace scaffold::graph {
@@ -124,6 +126,26 @@ TEST(Checker, ValueOutOfRangeAndBadChoice) {
   expect_error(c, "value 0 is out of range [1, 10]", 3, 42);
   expect_error(c, "did you mean 'sum'?", 3, 52);
   expect_error(c, "value 100 is out of range [1, 64]", 3, 72);
+}
+
+TEST(Checker, AGraphInTheCurrentFolderGetsAbsolutePathsToo) {
+  // `scaffold run g.graph` from the graph's own folder: its folder part is empty.
+  Diagnostics d;
+  auto g = check_graph(parse_graph(SourceFile{"g.graph", "format = 1\nTestWrite(x = n, path = \"out/x.txt\")\nn = TestNum()\n"}, d), {}, d);
+  ASSERT_TRUE(g) << d.format();
+  EXPECT_EQ(g->nodes[g->sinks[0]].params.at("path").text, (std::filesystem::current_path() / "out/x.txt").string());
+}
+
+TEST(Checker, TwoNodesWritingOneFileAreRefused) {
+  // However the path is spelled; the second writer is pointed at, the first named.
+  auto c = check("format = 1\nn = TestNum()\nTestWrite(x = n, path = \"out/x.txt\")\nTestWrite(x = n, path = \"out/../out/./x.txt\")\n");
+  EXPECT_FALSE(c.graph);
+  expect_error(c, "is also written by 'TestWrite@3' (line 3)", 4, 25, "each output file is written by one node");
+  // A --set that makes two paths one is refused the same way, pointing into the --set.
+  auto o = check("format = 1\nn = TestNum()\nTestWrite(x = n, path = \"out/x.txt\")\nw = TestWrite(x = n, path = \"out/y.txt\")\n",
+                 {"w.path=out/x.txt"});
+  EXPECT_FALSE(o.graph);
+  EXPECT_NE(o.diags.format().find("--set:1:8: error: TestWrite 'w': "), std::string::npos) << o.diags.format();
 }
 
 TEST(Checker, DuplicateNameNamesTheFirstDefinition) {
