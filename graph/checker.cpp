@@ -212,6 +212,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     Loc loc;
   };
   std::map<std::string, std::vector<Site>> writers;  // output path -> the nodes that write it
+  std::map<std::string, int> readers;                // input path -> the first node that reads it
   for (size_t i = 0; i < g.nodes.size(); ++i) {
     ResolvedNode& n = g.nodes[i];
     if (!n.schema) continue;
@@ -296,6 +297,8 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
           continue;
         }
         if (p->kind == ParamKind::OutputFile) writers[v.text].push_back({static_cast<int>(i), a.src, a.value.loc});
+        if (p->kind == ParamKind::InputFile && !v.text.empty() && !(p->allow_none && v.text == "none"))
+          readers.emplace(v.text, static_cast<int>(i));
         n.params[a.key] = v;
         n.arg_locs[a.key] = a.value.loc;
       } else {
@@ -314,12 +317,21 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
       Literal v = *p.default_value;
       if (std::string err = resolve_path(p, v, g.dir); !err.empty())
         diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": parameter '" + p.name + "' (default): " + err);
+      if (p.kind == ParamKind::InputFile && !v.text.empty() && !(p.allow_none && v.text == "none")) readers.emplace(v.text, static_cast<int>(i));
       n.params[p.name] = v;
     }
   }
 
   // One writer per file: two sinks writing one path would race under -j, and each rerun would
   // find the other's bytes there and write it again.
+  // Nor a file it reads: it would overwrite its own input (a character's only mesh, say), and
+  // each run would start from the last one's output.
+  for (const auto& [path, sites] : writers)
+    if (auto r = readers.find(path); r != readers.end())
+      diags.error(*sites[0].src, sites[0].loc,
+                  node_label(g.nodes[sites[0].node]) + ": " + path + " is read by '" + g.nodes[r->second].name + "' (line " +
+                      std::to_string(g.nodes[r->second].loc.line) + ")",
+                  "a graph does not write over the files it reads; write another file, or connect the nodes");
   for (const auto& [path, sites] : writers)
     for (size_t k = 1; k < sites.size(); ++k) {
       const Site& first = sites[0];

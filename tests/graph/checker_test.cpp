@@ -148,6 +148,13 @@ TEST(Checker, TwoNodesWritingOneFileAreRefused) {
   EXPECT_NE(o.diags.format().find("--set:1:8: error: TestWrite 'w': "), std::string::npos) << o.diags.format();
 }
 
+TEST(Checker, ANodeWritingAFileTheGraphReadsIsRefused) {
+  // A SaveMesh given its LoadMesh's path would write over the mesh it reads.
+  auto c = check("format = 1\nr = TestRead(path = \"in.txt\")\nTestWrite(x = r, path = \"./in.txt\")\n");
+  EXPECT_FALSE(c.graph);
+  expect_error(c, "in.txt is read by 'r' (line 2)", 3, 25, "does not write over the files it reads");
+}
+
 TEST(Checker, DuplicateNameNamesTheFirstDefinition) {
   auto c = check("format = 1\nn = TestNum()\n\nn = TestNum(value = 2)\n");
   expect_error(c, "duplicate name 'n'", 4, 1, "first defined on line 2");
