@@ -36,7 +36,7 @@ void draw_rig(render::Canvas& canvas, const Skin& rig, int thickness) {
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 2,
+      graph::NodeSchema("Render", 3,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -101,8 +101,10 @@ const graph::NodeSchema& render_schema() {
               // Part names at their vertices' centres.
               std::vector<size_t> count;
               const auto centre = part_centres(*mesh, *parts, &count);
+              std::vector<std::pair<glm::dvec2, std::string>> names;
               for (size_t p = 0; p < centre.size(); ++p)
-                if (count[p]) canvas.text(glm::dvec2(centre[p]), parts->names[p], ink, std::max(9, h / 70));
+                if (count[p]) names.emplace_back(glm::dvec2(centre[p]), parts->names[p]);
+              canvas.labels(names, ink, std::max(9, h / 70));
             }
             ctx.write_output("path", canvas.png());
           });

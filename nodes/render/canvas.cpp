@@ -95,6 +95,47 @@ void Canvas::text(glm::dvec2 at, const std::string& s, Color c, int size) {
   draw_text(impl_->rgb, w_, h_, int(p.x), int(p.y + size / 3), s, size, font_path(), c.data());
 }
 
+std::vector<glm::dvec2> place_labels(const std::vector<LabelBox>& labels) {
+  std::vector<glm::dvec2> out;
+  std::vector<LabelBox> placed;
+  auto clear = [&](const LabelBox& b) {
+    for (const LabelBox& q : placed)
+      if (std::abs(b.centre.x - q.centre.x) < (b.width + q.width) / 2 && std::abs(b.centre.y - q.centre.y) < (b.height + q.height) / 2)
+        return false;
+    return true;
+  };
+  for (const LabelBox& want : labels) {
+    LabelBox b = want;
+    const double step = std::max(1.0, want.height / 5);
+    for (int k = 1; !clear(b) && k <= 200; ++k)  // 0, +1, -1, +2, -2 ... steps
+      b.centre.y = want.centre.y + (k % 2 ? 1 : -1) * step * ((k + 1) / 2);
+    if (!clear(b)) b = want;  // nowhere near: where it was wanted
+    placed.push_back(b);
+    out.push_back(b.centre);
+  }
+  return out;
+}
+
+void Canvas::labels(const std::vector<std::pair<glm::dvec2, std::string>>& at, Color c, int size) {
+  std::vector<LabelBox> boxes;
+  for (const auto& [world, s] : at) {
+    const glm::dvec2 p = to_pixel(world);
+    // A little room around each: the glyphs' height, and a space's width either side.
+    boxes.push_back({p, text_width(s, size, font_path()) + 0.5 * size, 1.1 * size});
+  }
+  const auto centres = place_labels(boxes);
+  // Each on a white halo, so that it reads over dark parts and the rig's lines.
+  const float halo[3] = {1, 1, 1};
+  const int r = std::max(1, size / 12);
+  for (size_t i = 0; i < at.size(); ++i) {
+    const int x = int(centres[i].x), y = int(centres[i].y + size / 3);
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (dx || dy) draw_text(impl_->rgb, w_, h_, x + dx, y + dy, at[i].second, size, font_path(), halo);
+    draw_text(impl_->rgb, w_, h_, x, y, at[i].second, size, font_path(), c.data());
+  }
+}
+
 void Canvas::fill_rect(int x0, int y0, int x1, int y1, Color c) {
   for (int y = std::max(0, y0); y < std::min(h_, y1); ++y)
     for (int x = std::max(0, x0); x < std::min(w_, x1); ++x) {

@@ -29,6 +29,9 @@ class Canvas {
   void dashed(const std::vector<glm::dvec2>& pts, bool closed, Color c, int thickness = 1);
   // Centred text; throws std::runtime_error if the font cannot be loaded.
   void text(glm::dvec2 at, const std::string& s, Color c, int size = 14);
+  // Centred labels, each at its place or, where it would overlap one drawn before it, the nearest
+  // free place above or below (place_labels).
+  void labels(const std::vector<std::pair<glm::dvec2, std::string>>& at, Color c, int size);
   void fill_rect(int x0, int y0, int x1, int y1, Color c);
   // Raw pixel access, for the rasteriser: RGB floats, row 0 at the top.
   float* pixels();
@@ -43,6 +46,16 @@ class Canvas {
   double scale_ = 1;
   glm::dvec2 origin_{0, 0};
 };
+
+// A label's box in pixels: its centre and size.
+struct LabelBox {
+  glm::dvec2 centre;
+  double width = 0, height = 0;
+};
+// Where to centre each label so that no two overlap: in the order given, each stays where it is
+// wanted or moves up or down to the nearest place clear of those placed before it (a step of a
+// fifth of its height, at most twenty heights away).
+std::vector<glm::dvec2> place_labels(const std::vector<LabelBox>& labels);
 
 // The font labels are drawn with (Debian's fonts-dejavu-core).
 std::string font_path();

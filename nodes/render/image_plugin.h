@@ -22,6 +22,8 @@ Image read_image(const std::string& path);
 // Encodes RGB float pixels (0..1, row 0 at the top) as PNG bytes; no timestamp, so the same pixels
 // give the same bytes.
 std::string encode_png(const std::vector<float>& rgb, int width, int height);
+// The width in pixels of `text` at `size`.
+int text_width(const std::string& text, int size, const std::string& font);
 // Draws text centred at (x, y) (its baseline y) into RGB float pixels.
 void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
                const std::string& font, const float colour[3]);

@@ -75,6 +75,17 @@ Fonts& fonts() {
 }
 }  // namespace
 
+int text_width(const std::string& text, int size, const std::string& font) {
+  Fonts& f = fonts();
+  std::lock_guard lock(f.mu);
+  FT_Face face = f.face(font);
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::max(size, 1)));
+  long advance = 0;
+  for (unsigned char c : text)
+    if (!FT_Load_Char(face, c, FT_LOAD_DEFAULT)) advance += face->glyph->advance.x;
+  return static_cast<int>(advance / 64);
+}
+
 void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
                const std::string& font, const float colour[3]) {
   Fonts& f = fonts();

@@ -527,6 +527,23 @@ TEST(Render, ATriangleSmallerThanAPixelColoursThePixelWhoseCentreItCovers) {
   EXPECT_EQ(coloured, (std::vector<std::pair<int, int>>{{10, 10}}));
 }
 
+TEST(Render, PartNamesAreMovedApartWhereTheyWouldOverlap) {
+  // Two thighs' names wanted side by side, too close to read (as on BCN_Epileptic.X), a third
+  // name on top of them, and one alone: each ends up clear of the others, the one alone where
+  // it was wanted, and the first placed never moves.
+  const std::vector<render::LabelBox> wanted = {{{100, 200}, 40, 12}, {{120, 200}, 40, 12}, {{110, 203}, 40, 12}, {{300, 50}, 40, 12}};
+  const auto at = render::place_labels(wanted);
+  ASSERT_EQ(at.size(), wanted.size());
+  EXPECT_EQ(at[0], wanted[0].centre);
+  EXPECT_EQ(at[3], wanted[3].centre);
+  for (size_t i = 0; i < at.size(); ++i) {
+    EXPECT_EQ(at[i].x, wanted[i].centre.x) << "labels move up or down only";
+    EXPECT_LT(std::abs(at[i].y - wanted[i].centre.y), 3 * 12.0) << "and not far";
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_FALSE(std::abs(at[i].x - at[j].x) < 40 && std::abs(at[i].y - at[j].y) < 12) << i << " overlaps " << j;
+  }
+}
+
 // The picture a user judges a segmentation by, against a golden image with a tolerance: the front
 // view of human.zae coloured by the embedding's parts. A border that moves by more than a few
 // pixels, a part that changes colour or vanishes, fails it. After an intended change, look at
