@@ -90,6 +90,14 @@ Mesh load_gltf(const std::string& path) {
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
+  // Compressed geometry tinygltf does not decode: its accessors have no data to read, and what
+  // would be read is garbage or nothing. (KHR_mesh_quantization needs nothing more: the accessors
+  // say their component types, which are read as such.)
+  for (const std::string& e : model.extensionsRequired)
+    if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
+      throw std::runtime_error(path + ": its geometry is compressed (" + e +
+                               "), which scaffold does not read; export it without mesh compression (in Blender's glTF "
+                               "exporter, untick Compression)");
 
   // World transforms of every node, from each scene root (all scenes' roots if none is default).
   std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));

@@ -287,6 +287,10 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   expect_error(tiny_gltf("nan", std::nanf(""), 2), "non-finite");
   const std::string gltf = tiny_gltf("bad", 0, 7);
   expect_error(gltf, "index out of range");
+  // Geometry compressed with Draco, which tinygltf does not decode, is refused with what to do.
+  std::string draco = test::read(tiny_gltf("draco", 0, 2));
+  draco.insert(draco.find(R"("asset")"), R"("extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],)");
+  expect_error(dir.write("draco.gltf", draco), "compressed (KHR_draco_mesh_compression)");
 }
 
 TEST(MeshIO, SeveralAssimpFormatsLoad) {
