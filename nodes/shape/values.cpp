@@ -1,6 +1,9 @@
 // scaffold — shape library. SPDX-License-Identifier: MIT
 #include "nodes/shape/values.h"
 
+#include "graph/diagnostics.h"
+
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -102,14 +105,44 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
     throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": not valid JSON");
   }
   auto fail = [&](const std::string& what) -> void { throw std::runtime_error(path + ": " + what); };
+  // The line of the first `"key"` at or after byte `from`, for errors in a hand-edited file
+  // (nlohmann keeps no positions); `from` is moved there. 0 if not found.
+  auto line_of = [&](const std::string& key, size_t& from) -> int {
+    const size_t at = text.find("\"" + key + "\"", from);
+    if (at == std::string::npos) return 0;
+    from = at;
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  };
+  size_t cursor = text.find("\"parts\"");
+  if (cursor == std::string::npos) cursor = 0;
   if (!doc.is_object()) fail("expected an object {\"format\": 1, \"parts\": {...}}");
   if (!doc.contains("format") || doc["format"] != 1) fail("expected \"format\": 1");
   if (!doc.contains("parts") || !doc["parts"].is_object()) fail("expected \"parts\": {...}");
   auto out = std::make_shared<ShapeVectors>();
   for (const auto& [name, p] : doc["parts"].items()) {
-    auto bad = [&](const std::string& what) { fail("part '" + name + "': " + what); };
+    size_t part_at = cursor;
+    const int line = line_of(name, part_at);
+    if (line) cursor = part_at + 1;
+    auto bad = [&](const std::string& what) {
+      throw std::runtime_error(path + (line ? ":" + std::to_string(line) : "") + ": part '" + name + "': " + what);
+    };
+    // A key misspelt by hand would be dropped without a word ("rotaton": 0.5 read as no turn).
+    auto known_keys = [&](const nlohmann::ordered_json& j, const std::vector<std::string>& keys, const std::string& in) {
+      if (!j.is_object()) return;
+      for (const auto& [key, value] : j.items())
+        if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+          size_t at = part_at;
+          const int key_line = line_of(key, at);
+          const std::string near = graph::nearest(key, keys);
+          throw std::runtime_error(path + (key_line ? ":" + std::to_string(key_line) : "") + ": part '" + name + "': unknown key '" + key +
+                                   "'" + in + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+        }
+    };
+    known_keys(p, {"center", "width", "height", "rotation", "weights", "error", "reversed"}, "");
+    if (p.contains("weights")) known_keys(p["weights"], {"square", "triangle", "circle"}, " in 'weights'");
     auto number = [&](const nlohmann::ordered_json& j, const char* key) -> double {
-      if (!j.contains(key) || !j[key].is_number()) bad(std::string("'") + key + "' must be a number");
+      if (!j.contains(key)) bad(std::string("'") + key + "' is missing");
+      if (!j[key].is_number()) bad(std::string("'") + key + "' must be a number");
       const double v = j[key].get<double>();
       if (!std::isfinite(v)) bad(std::string("'") + key + "' is not finite");
       return v;

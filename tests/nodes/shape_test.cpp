@@ -289,9 +289,18 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
     return std::string("no error");
   };
   EXPECT_EQ(error("{\"format\": 1, \"parts\": {\"arm\": {\"center\": [0], \"width\": 1, \"height\": 1, \"weights\": {}}}}"),
-            "v.json: part 'arm': 'center' must be [x, y]");
+            "v.json:1: part 'arm': 'center' must be [x, y]");
   EXPECT_EQ(error("{\"format\": 1, \"parts\": {\"arm\": {\"center\": [0, 0], \"width\": -1, \"height\": 1}}}"),
-            "v.json: part 'arm': width and height must be positive");
+            "v.json:1: part 'arm': width and height must be positive");
+  // A key misspelt by hand is named with its line, not dropped (a "rotaton" read as no turn).
+  const std::string arm = "{\"format\": 1,\n \"parts\": {\n  \"head\": {\"center\": [0, 0], \"width\": 1, \"height\": 1,\n"
+                          "   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}},\n  \"arm\": {\"center\": [0, 0],\n";
+  EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1, \"rotaton\": 0.5,\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
+            "v.json:6: part 'arm': unknown key 'rotaton'; did you mean 'rotation'?");
+  EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1,\n   \"weights\": {\"square\": 1, \"triangel\": 0, \"circle\": 0}}}}"),
+            "v.json:7: part 'arm': unknown key 'triangel' in 'weights'; did you mean 'triangle'?");
+  EXPECT_EQ(error(arm + "   \"height\": 1,\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
+            "v.json:5: part 'arm': 'width' is missing");
   EXPECT_EQ(error("{\"format\": 2, \"parts\": {}}"), "v.json: expected \"format\": 1");
   EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {,}}"), "v.json:2:13: not valid JSON");
   // Hand-edited weights are rescaled to sum to 1.
