@@ -89,6 +89,19 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_EQ(scaffold("run " + quote(g) + " " + cache() + " --strict").exit_code, 1);
 }
 
+TEST_F(Cli, AJointMisspeltInTheJointsFileIsNamedWithTheFileAndTheNearestName) {
+  std::string joints = read(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json");
+  joints.replace(joints.find("\"neck\":"), 7, "\"nekc\":");
+  const std::string j = dir.write("mine.joints.json", joints);
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\n"
+                              "parts = Segment(mesh = mesh, method = \"heat\", joints = \"mine.joints.json\")\n"
+                              "SaveMesh(mesh = mesh, parts = parts, path = \"out/h.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(g + ":3:1: error: Segment 'parts' failed: " + j + ": no joint 'neck', which the bone on line"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("humanoid16.anatomy needs; did you mean 'nekc'?"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
   // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
   // is not written and the error says which node and input.
