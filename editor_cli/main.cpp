@@ -93,7 +93,10 @@ struct RunArgs {
 int run_loaded(const RunArgs& a, const g::ResolvedGraph& graph, g::Cache& c, g::RunResult* result = nullptr) {
   for (const auto& t : a.targets)
     if (graph.find(t) < 0) {
-      std::cerr << "scaffold: no node named '" << t << "' in " << a.graph_path << "\n";
+      std::vector<std::string> names;
+      for (const auto& n : graph.nodes) names.push_back(n.name);
+      const std::string near = g::nearest(t, names);
+      std::cerr << "scaffold: no node named '" << t << "' in " << a.graph_path << (near.empty() ? "" : "; did you mean '" + near + "'?") << "\n";
       return kUsage;
     }
   g::RunOptions opt;

@@ -122,6 +122,9 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(scaffold("run").exit_code, 2);
   EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " --bogus").exit_code, 2);
   EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " nosuchnode").exit_code, 2);
+  const auto misspelt = scaffold("run " + quote(convert_graph()) + " mesj");
+  EXPECT_EQ(misspelt.exit_code, 2);
+  EXPECT_NE(misspelt.err.find("no node named 'mesj' in " + convert_graph() + "; did you mean 'mesh'?"), std::string::npos) << misspelt.err;
   EXPECT_EQ(scaffold("run " + quote(convert_graph()) + " --set mesh.up").exit_code, 2);
   EXPECT_EQ(scaffold("nodes LoadMsh").exit_code, 2);
 }
