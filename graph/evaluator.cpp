@@ -333,6 +333,11 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   };
 
   size_t total_compute = 0, done_compute = 0;
+  // Results the cache could not store (a full disk, a cache folder that is a file): the run
+  // goes on, and says so at the end, since every later run would compute them again.
+  std::mutex store_mu;
+  std::string store_problem;
+  size_t unstored = 0;
   auto show_progress = [&](const std::string& what) {
     if (opt.progress && opt.log)
       *opt.log << "\r\033[K[" << done_compute << "/" << total_compute << "] " << what << std::flush;
@@ -372,7 +377,13 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
               wf->files = ctx->written;
               outs.push_back({kFilesPort, wf});
             }
-            cache.store(keys[v], preimages[v], outs, ctx->warnings);
+            std::string problem;
+            cache.store(keys[v], preimages[v], outs, ctx->warnings, &problem);
+            if (!problem.empty()) {
+              std::lock_guard lock(store_mu);
+              if (store_problem.empty()) store_problem = problem;
+              ++unstored;
+            }
             cache.remember_preimage(g.path + "\n" + g.nodes[v].name, preimages[v]);
           }
         },
@@ -470,6 +481,12 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   for (auto& w : workers) w.join();
   if (opt.progress && opt.log) *opt.log << "\r\033[K" << std::flush;
   if (total_compute > 0) cache.trim();  // only a run that stored something can have grown the cache
+  if (unstored) {
+    result.cache_problem = store_problem;
+    if (opt.log)
+      *opt.log << "scaffold: warning: " << unstored << (unstored == 1 ? " result" : " results")
+               << " not cached, so the next run computes them again: " << store_problem << "\n";
+  }
 
   // Report, in topological order.
   for (int v : order) {

@@ -40,6 +40,7 @@ struct NodeReport {
 struct RunResult {
   bool ok = true;
   bool warned = false;
+  std::string cache_problem;               // why results could not be stored, if any could not
   std::vector<NodeReport> reports;         // requested nodes and their upstream, in topological order
   std::map<std::string, std::map<std::string, ValuePtr>> values;  // the values this run held
   std::map<std::string, std::string> keys;                         // node name -> cache key

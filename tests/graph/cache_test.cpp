@@ -132,6 +132,18 @@ TEST_F(CacheTest, ValuesKeptBetweenRunsComeFromMemoryAndGoWhenARunDoesNotUseThem
   EXPECT_EQ(read(dir.file("out.txt")), "13.000000\n");
 }
 
+TEST_F(CacheTest, ACacheThatCannotBeWrittenIsSaidOnceAndTheRunGoesOn) {
+  dir.write("cache", "a file where the cache folder should be");
+  auto r = run();
+  ASSERT_TRUE(r.result.ok) << r.log;
+  EXPECT_EQ(read(dir.file("out.txt")), "7.000000\n");
+  EXPECT_NE(r.result.cache_problem.find("cannot write"), std::string::npos) << r.result.cache_problem;
+  EXPECT_NE(r.log.find("scaffold: warning: 4 results not cached, so the next run computes them again: "), std::string::npos) << r.log;
+  reset_computed();
+  run();
+  EXPECT_EQ(computed("TestAdd"), 1);
+}
+
 TEST_F(CacheTest, CorruptEntryIsDroppedAndRecomputed) {
   auto first = run();
   const fs::path e = entry_of(first, "s");
