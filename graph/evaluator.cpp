@@ -484,8 +484,9 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   if (unstored) {
     result.cache_problem = store_problem;
     if (opt.log)
-      *opt.log << "scaffold: warning: " << unstored << (unstored == 1 ? " result" : " results")
-               << " not cached, so the next run computes them again: " << store_problem << "\n";
+      *opt.log << "scaffold: warning: " << unstored
+               << (unstored == 1 ? " result not cached, so the next run computes it again: " : " results not cached, so the next run computes them again: ")
+               << store_problem << "\n";
   }
 
   // Report, in topological order.
