@@ -371,6 +371,17 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
 
   for (size_t i = 0; i < g.nodes.size(); ++i)
     if (g.nodes[i].sink) g.sinks.push_back(static_cast<int>(i));
+  // A named node that is not a sink and that nothing uses never runs (unless named as a target):
+  // most often a node left over from an edit, or one the user meant to connect.
+  if (!diags.has_errors()) {
+    std::vector<bool> used(g.nodes.size(), false);
+    for (const auto& n : g.nodes)
+      for (const auto& [_, b] : n.inputs) used[b.node] = true;
+    for (size_t i = 0; i < g.nodes.size(); ++i)
+      if (!g.nodes[i].sink && !used[i] && g.nodes[i].schema)
+        diags.warning(src, g.nodes[i].loc, node_label(g.nodes[i]) + ": nothing uses it, so it does not run",
+                      "connect it to a node that runs, or run it by name: scaffold run " + src.path + " " + g.nodes[i].name);
+  }
   if (diags.has_errors()) return std::nullopt;
   return g;
 }

@@ -155,6 +155,18 @@ TEST(Checker, ANodeWritingAFileTheGraphReadsIsRefused) {
   expect_error(c, "in.txt is read by 'r' (line 2)", 3, 25, "does not write over the files it reads");
 }
 
+TEST(Checker, ANamedNodeNothingUsesIsWarnedAbout) {
+  // It never runs (not a sink, no consumer): a warning, not an error; the graph still checks.
+  auto c = check("format = 1\nn = TestNum()\nleft = TestNum(value = 3)\nTestWrite(x = n, path = \"out/x.txt\")\n");
+  ASSERT_TRUE(c.graph) << c.diags.format();
+  ASSERT_EQ(c.diags.items().size(), 1u) << c.diags.format();
+  const Diagnostic& d = c.diags.items()[0];
+  EXPECT_EQ(d.severity, Diagnostic::Severity::Warning);
+  EXPECT_EQ(d.loc.line, 3);
+  EXPECT_NE(d.message.find("TestNum 'left': nothing uses it, so it does not run"), std::string::npos) << d.format();
+  EXPECT_NE(d.hint.find("scaffold run dir/g.graph left"), std::string::npos) << d.format();
+}
+
 TEST(Checker, DuplicateNameNamesTheFirstDefinition) {
   auto c = check("format = 1\nn = TestNum()\n\nn = TestNum(value = 2)\n");
   expect_error(c, "duplicate name 'n'", 4, 1, "first defined on line 2");
