@@ -73,17 +73,21 @@ Fonts& fonts() {
   static Fonts f;
   return f;
 }
+// The face at `size` pixels, and the width of `text` in it in 26.6 fixed point. Called with
+// the fonts' lock held.
+long sized_advance(FT_Face face, const std::string& text, int size) {
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::max(size, 1)));
+  long advance = 0;
+  for (unsigned char c : text)
+    if (!FT_Load_Char(face, c, FT_LOAD_DEFAULT)) advance += face->glyph->advance.x;
+  return advance;
+}
 }  // namespace
 
 int text_width(const std::string& text, int size, const std::string& font) {
   Fonts& f = fonts();
   std::lock_guard lock(f.mu);
-  FT_Face face = f.face(font);
-  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::max(size, 1)));
-  long advance = 0;
-  for (unsigned char c : text)
-    if (!FT_Load_Char(face, c, FT_LOAD_DEFAULT)) advance += face->glyph->advance.x;
-  return static_cast<int>(advance / 64);
+  return static_cast<int>(sized_advance(f.face(font), text, size) / 64);
 }
 
 void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, const std::string& text, int size,
@@ -91,11 +95,8 @@ void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, con
   Fonts& f = fonts();
   std::lock_guard lock(f.mu);
   FT_Face face = f.face(font);
-  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(std::max(size, 1)));
   // Centred on x: measure the advance first.
-  long advance = 0;
-  for (unsigned char c : text)
-    if (!FT_Load_Char(face, c, FT_LOAD_DEFAULT)) advance += face->glyph->advance.x;
+  const long advance = sized_advance(face, text, size);
   int pen = x - static_cast<int>(advance / 64 / 2);
   for (unsigned char c : text) {
     if (FT_Load_Char(face, c, FT_LOAD_RENDER)) continue;

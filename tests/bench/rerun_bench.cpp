@@ -30,17 +30,25 @@ extern char** environ;
 namespace {
 namespace fs = std::filesystem;
 
-int spawn(std::vector<std::string> args) {
+// Starts a process, its output to /dev/null and its errors to `errors`; returns its pid, or -1.
+pid_t start(std::vector<std::string> args, const std::string& errors = "/dev/null") {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, errors.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid;
-  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) return -1;
+  const bool ok = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) == 0;
   posix_spawn_file_actions_destroy(&fa);
+  return ok ? pid : -1;
+}
+
+// Runs a process to its end; returns its exit status, or -1.
+int spawn(std::vector<std::string> args) {
+  const pid_t pid = start(std::move(args));
+  if (pid < 0) return -1;
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -159,17 +167,8 @@ void BM_SketchEditWatch_StWarp(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   SketchEdit& w = sketch_edit(level);
   const std::string log = (w.dir / "watch.log").string();
-  std::vector<std::string> args{SCAFFOLD_BIN, "run", "--watch", w.graph, "--cache", w.cache};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid;
-  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) return state.SkipWithError("cannot start scaffold");
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = start({SCAFFOLD_BIN, "run", "--watch", w.graph, "--cache", w.cache}, log);
+  if (pid < 0) return state.SkipWithError("cannot start scaffold");
   size_t runs = 0;
   auto wait_for_run = [&] {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
