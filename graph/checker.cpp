@@ -57,6 +57,16 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
         return hint.empty() ? msg : msg + "; did you mean '" + hint + "'?";
       }
       if (p.kind == ParamKind::OutputFile && v.text.empty()) return "an output path cannot be empty";
+      if (p.kind == ParamKind::OutputFile && !p.extensions.empty()) {
+        std::string ext = fs::path(v.text).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (std::find(p.extensions.begin(), p.extensions.end(), ext) == p.extensions.end()) {
+          std::string all;
+          for (size_t k = 0; k < p.extensions.size(); ++k)
+            all += (k == 0 ? "" : k + 1 == p.extensions.size() ? " or " : ", ") + p.extensions[k];
+          return (ext.empty() ? std::string("the path has no extension") : "'" + ext + "' is not a format it writes") + "; use " + all;
+        }
+      }
       if (p.kind == ParamKind::InputFile && !p.optional_file && v.text.empty()) return "a file path cannot be empty";
       return "";
     case ParamKind::NumberList:

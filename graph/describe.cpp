@@ -23,6 +23,7 @@ std::string range_text(const ParamDecl& p) {
   if (!p.choices.empty()) {
     for (const auto& c : p.choices) s += (s.empty() ? "" : " | ") + c;
   }
+  for (const auto& e : p.extensions) s += (s.empty() ? "" : " | ") + e;
   return s;
 }
 std::string escape_make(const std::string& path) {

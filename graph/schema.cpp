@@ -136,8 +136,10 @@ NodeSchema& NodeSchema::optional_input_file(std::string name, std::string doc) {
   p.optional_file = true;
   return add_param(std::move(p));
 }
-NodeSchema& NodeSchema::output_file(std::string name, std::string doc) {
-  return add_param(make_param(std::move(name), ParamKind::OutputFile, std::nullopt, std::nullopt, {}, std::move(doc)));
+NodeSchema& NodeSchema::output_file(std::string name, std::string doc, std::vector<std::string> extensions) {
+  ParamDecl p = make_param(std::move(name), ParamKind::OutputFile, std::nullopt, std::nullopt, {}, std::move(doc));
+  p.extensions = std::move(extensions);
+  return add_param(std::move(p));
 }
 NodeSchema& NodeSchema::resource_file(std::string name, std::string def, std::string ext, bool allow_none, std::string doc) {
   ParamDecl p = make_param(std::move(name), ParamKind::InputFile, Literal::of_string(std::move(def)), std::nullopt, {}, std::move(doc));

@@ -49,6 +49,8 @@ struct ParamDecl {
   // <data dir>/<name><resource_ext>; "none" stays "none" when allow_none.
   std::string resource_ext;
   bool allow_none = false;
+  // OutputFile: the extensions the node writes (".glb", ...), lower case; empty: any.
+  std::vector<std::string> extensions;
 };
 
 // Where shipped data files live: $SCAFFOLD_DATA, else the folder compiled in.
@@ -73,7 +75,9 @@ class NodeSchema {
   NodeSchema& number_list(std::string name, std::vector<double> def, Range item_range, std::string doc);
   NodeSchema& input_file(std::string name, std::string doc);            // required
   NodeSchema& optional_input_file(std::string name, std::string doc);   // may be ""
-  NodeSchema& output_file(std::string name, std::string doc);           // required
+  // Required. `extensions`: the formats the node writes, by extension (".png"); a path with any
+  // other is an error when the graph is checked, before anything runs.
+  NodeSchema& output_file(std::string name, std::string doc, std::vector<std::string> extensions = {});
   // A file that may be named by a bare name of a shipped one (see ParamDecl::resource_ext).
   NodeSchema& resource_file(std::string name, std::string def, std::string ext, bool allow_none, std::string doc);
   NodeSchema& compute(ComputeFn fn);

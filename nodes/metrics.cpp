@@ -16,7 +16,7 @@ const graph::NodeSchema& metrics_schema() {
           .input("parts", "Parts", "the parts (Segment)")
           .optional_input("outlines", "Outlines", "the sketch's outlines, in mesh space (LoadSketch with a target mesh)")
           .optional_input("target", "ShapeVectors", "the target vectors")
-          .output_file("path", "the .json report to write")
+          .output_file("path", "the .json report to write", {".json"})
           .compute([](graph::NodeContext& ctx) {
             const deform::Metrics m = deform::measure(*ctx.input<Mesh>("original"), *ctx.input<Mesh>("mesh"), *ctx.input<Parts>("parts"),
                                                       ctx.input<shape::Outlines>("outlines").get(),

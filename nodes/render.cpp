@@ -50,7 +50,7 @@ const graph::NodeSchema& render_schema() {
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
-          .output_file("path", "the .png to write")
+          .output_file("path", "the .png to write", {".png"})
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");

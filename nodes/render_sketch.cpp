@@ -15,7 +15,7 @@ const graph::NodeSchema& render_sketch_schema() {
           .input("outlines", "Outlines", "the outlines")
           .optional_input("vectors", "ShapeVectors", "vectors to overlay, matched to outlines by part name")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels; the width follows the drawing")
-          .output_file("path", "the .png to write")
+          .output_file("path", "the .png to write", {".png"})
           .compute([](graph::NodeContext& ctx) {
             auto outlines = ctx.input<shape::Outlines>("outlines");
             auto vectors = ctx.input<shape::ShapeVectors>("vectors");

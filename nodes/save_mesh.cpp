@@ -13,7 +13,7 @@ const graph::NodeSchema& save_mesh_schema() {
                         "Write a mesh to .glb/.gltf (normals, UVs, skin, `_PART`), .obj, .ply, .fbx or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
-          .output_file("path", "the file to write; the extension picks the format")
+          .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
           .compute([](graph::NodeContext& ctx) {
             const std::string path = ctx.output_file("path");
             if (!can_write_mesh(path)) throw graph::NodeError(path + ": unsupported extension; use .glb, .gltf, .obj, .ply, .fbx or .stl");

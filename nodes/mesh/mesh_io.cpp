@@ -67,9 +67,14 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   return std::make_shared<Mesh>(std::move(m));
 }
 
+const std::vector<std::string>& mesh_extensions_written() {
+  static const std::vector<std::string> all = {".glb", ".gltf", ".obj", ".ply", ".fbx", ".stl"};
+  return all;
+}
+
 bool can_write_mesh(const std::string& path) {
-  const std::string ext = lower_extension(path);
-  return ext == ".glb" || ext == ".gltf" || ext == ".obj" || ext == ".ply" || ext == ".fbx" || ext == ".stl";
+  const auto& all = mesh_extensions_written();
+  return std::find(all.begin(), all.end(), lower_extension(path)) != all.end();
 }
 
 bool keeps_parts(const std::string& path) {

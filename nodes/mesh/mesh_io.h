@@ -31,6 +31,8 @@ bool keeps_parts(const std::string& path);
 
 // True for the extensions encode_mesh writes.
 bool can_write_mesh(const std::string& path);
+// Those extensions, lower case: ".glb", ".gltf", ".obj", ".ply", ".fbx", ".stl".
+const std::vector<std::string>& mesh_extensions_written();
 
 // The axis change from a file's convention to scaffold's; throws std::invalid_argument for a
 // bad or parallel pair. Exposed for tests.

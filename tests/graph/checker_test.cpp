@@ -167,6 +167,18 @@ TEST(Checker, ANamedNodeNothingUsesIsWarnedAbout) {
   EXPECT_NE(d.hint.find("scaffold run dir/g.graph left"), std::string::npos) << d.format();
 }
 
+TEST(Checker, AnOutputPathInAFormatTheNodeDoesNotWriteIsRefusedBeforeAnythingRuns) {
+  // Not after an hour of upstream work: the extension is checked with the graph.
+  auto c = check("format = 1\nn = TestNum()\nTestWrite(x = n, path = \"out/x.TXT\")\nTestWrite(x = n, path = \"out/x.csv\")\n"
+                 "w = TestWrite(x = n, path = \"out/y.txt\")\n",
+                 {"w.path=out/noext"});
+  EXPECT_FALSE(c.graph);
+  expect_error(c, "'.csv' is not a format it writes; use .txt", 4, 25);
+  EXPECT_NE(c.diags.format().find("--set:1:8: error: TestWrite 'w': parameter 'path': the path has no extension; use .txt"), std::string::npos)
+      << c.diags.format();
+  EXPECT_EQ(c.diags.format().find("x.TXT"), std::string::npos) << "the extension's case does not matter";
+}
+
 TEST(Checker, DuplicateNameNamesTheFirstDefinition) {
   auto c = check("format = 1\nn = TestNum()\n\nn = TestNum(value = 2)\n");
   expect_error(c, "duplicate name 'n'", 4, 1, "first defined on line 2");

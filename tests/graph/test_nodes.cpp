@@ -68,7 +68,7 @@ const NodeSchema& read_schema() {
 const NodeSchema& write_schema() {
   static const NodeSchema s = NodeSchema("TestWrite", 1, "writes a number as text")
                                   .input("x", "Number", "the number")
-                                  .output_file("path", "where")
+                                  .output_file("path", "where", {".txt"})
                                   .compute([](NodeContext& ctx) {
                                     count_computed("TestWrite");
                                     ctx.write_output("path", std::to_string(ctx.input<Number>("x")->v) + "\n");
