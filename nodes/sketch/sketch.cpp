@@ -2,12 +2,14 @@
 #include "nodes/sketch/sketch.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "graph/atomic_file.h"
+#include "graph/diagnostics.h"
 #include "nodes/shape/fit.h"
 #include "nodes/sketch/svg.h"
 
@@ -219,6 +221,22 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
           label_used = l;
           break;
         }
+    // A label that names no part but is a typo away from one (or any data-part, which is only
+    // ever a label) was most likely meant as that part: said, since the layout then decides.
+    if (an && part < 0) {
+      std::vector<std::string> names;
+      for (const auto& p : an->parts) names.push_back(p.name);
+      for (size_t k = 0; k < d.labels.size(); ++k) {
+        std::string norm;
+        for (char c : d.labels[k]) norm += static_cast<char>(c == ' ' || c == '-' || c == '.' ? '_' : std::tolower(static_cast<unsigned char>(c)));
+        if (norm.empty()) continue;
+        const std::string near = graph::nearest(norm, names);
+        if (k == 0 || !near.empty())
+          warnings.push_back(d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
+                             (near.empty() ? "" : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
+        if (k == 0 || !near.empty()) break;
+      }
+    }
     const std::string who = d.origin + (part >= 0 ? " (part '" + an->parts[part].name + "')" : "");
     std::vector<Vec2> pts;
     try {

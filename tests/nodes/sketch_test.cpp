@@ -172,6 +172,22 @@ TEST(LoadSketch, LabelledAndUnlabelledOutlinesMix) {
   for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1.0) << name;
 }
 
+TEST(LoadSketch, ALabelATypoAwayFromAPartIsSaidAndTheLayoutDecides) {
+  std::string text = test::read(kData + "standing_labelled.svg");
+  text.replace(text.find("id=\"head\""), 9, "id=\"haed\"");
+  TempDir dir;
+  auto typo = load(dir.write("typo.svg", text));
+  auto labelled = load(kData + "standing_labelled.svg");
+  ASSERT_TRUE(typo.ok) << typo.log;
+  EXPECT_NE(typo.log.find("<ellipse id=\"haed\">: 'haed' names no part of"), std::string::npos) << typo.log;
+  EXPECT_NE(typo.log.find("did you mean 'head'? It is identified from the layout instead"), std::string::npos) << typo.log;
+  EXPECT_LT(glm::length(centres(*typo.outlines).at("head") - centres(*labelled.outlines).at("head")), 1.0);
+  // Ids far from every part's name (Inkscape's "path2000") are not labels, and say nothing.
+  auto unlabelled = load(kData + "standing_unlabelled.svg");
+  ASSERT_TRUE(unlabelled.ok) << unlabelled.log;
+  EXPECT_EQ(unlabelled.log.find("names no part"), std::string::npos) << unlabelled.log;
+}
+
 TEST(LoadSketch, FitsOntoTheMeshPartsWhenGiven) {
   // With target parts, body height runs from the head's top to the feet's bottom on the mesh too:
   // a raised arm on the mesh (here, a vertex high above the head) changes nothing.
