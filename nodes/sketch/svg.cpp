@@ -337,78 +337,117 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
   struct Walker {
     const std::string& text;
     const std::string& path;
+    const pugi::xml_node& root;
     SvgDocument& out;
+    int depth = 0;  // of <use> within <use>, against a clone that refers to itself
+    static std::string tag_of(const pugi::xml_node& c) {
+      std::string tag = c.name();
+      if (const size_t colon = tag.find(':'); colon != std::string::npos) tag = tag.substr(colon + 1);
+      return tag;
+    }
+    Affine with_transform(const pugi::xml_node& c, const Affine& up, const std::string& tag, int line) const {
+      if (const auto t = c.attribute("transform")) {
+        try {
+          return up * parse_transform(t.value());
+        } catch (const std::invalid_argument& e) {
+          throw std::runtime_error(path + ":" + std::to_string(line) + ": <" + tag + ">: " + e.what());
+        }
+      }
+      return up;
+    }
     void walk(const pugi::xml_node& n, const Affine& up) {
       for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
         if (c.type() != pugi::node_element) continue;
-        std::string tag = c.name();
-        if (const size_t colon = tag.find(':'); colon != std::string::npos) tag = tag.substr(colon + 1);
+        const std::string tag = tag_of(c);
         if (tag == "defs" || tag == "clipPath" || tag == "mask" || tag == "pattern" || tag == "symbol" || tag == "marker" ||
             tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text" || hidden(c))
           continue;
         const int line = line_of(text, c.offset_debug());
-        Affine m = up;
-        if (const auto t = c.attribute("transform")) {
-          try {
-            m = up * parse_transform(t.value());
-          } catch (const std::invalid_argument& e) {
-            throw std::runtime_error(path + ":" + std::to_string(line) + ": <" + tag + ">: " + e.what());
-          }
-        }
+        const Affine m = with_transform(c, up, tag, line);
         if (tag == "g" || tag == "a" || tag == "switch") {
           walk(c, m);
           continue;
         }
-        SvgShape s;
-        s.tag = tag;
-        s.id = c.attribute("id").value();
-        s.label = c.attribute("inkscape:label").value();
-        s.data_part = c.attribute("data-part").value();
-        s.line = line;
-        try {
-          if (tag == "path") {
-            s.subpaths = parse_path_data(c.attribute("d").value());
-          } else if (tag == "polygon" || tag == "polyline") {
-            s.subpaths.push_back({number_pairs(c.attribute("points").value()), tag == "polygon"});
-          } else if (tag == "line") {
-            s.subpaths.push_back({{{attr_number(c, "x1"), attr_number(c, "y1")}, {attr_number(c, "x2"), attr_number(c, "y2")}}, false});
-          } else if (tag == "circle") {
-            const double r = attr_number(c, "r");
-            s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), r, r), true});
-          } else if (tag == "ellipse") {
-            s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), attr_number(c, "rx"), attr_number(c, "ry")), true});
-          } else if (tag == "rect") {
-            const double x = attr_number(c, "x"), y = attr_number(c, "y"), w = attr_number(c, "width"), h = attr_number(c, "height");
-            double rx = attr_number(c, "rx", -1), ry = attr_number(c, "ry", -1);
-            if (rx < 0) rx = ry;
-            if (ry < 0) ry = rx;
-            rx = std::clamp(rx, 0.0, w / 2), ry = std::clamp(ry, 0.0, h / 2);
-            Polyline p;
-            p.closed = true;
-            if (rx <= 0 || ry <= 0) {
-              p.points = {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}};
-            } else {  // rounded corners: quarter ellipses
-              const Vec2 centers[4] = {{x + w - rx, y + ry}, {x + w - rx, y + h - ry}, {x + rx, y + h - ry}, {x + rx, y + ry}};
-              for (int k = 0; k < 4; ++k)
-                for (int i = 0; i <= 8; ++i) {
-                  const double a = -M_PI / 2 + (k + i / 8.0) * M_PI / 2;
-                  p.points.push_back(centers[k] + Vec2{rx * std::cos(a), ry * std::sin(a)});
-                }
-            }
-            s.subpaths.push_back(p);
-          } else {
-            continue;  // image, use, foreignObject...: not outlines
-          }
-        } catch (const std::invalid_argument& e) {
-          throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.element() + ": " + e.what());
+        if (tag == "use") {
+          use(c, m, line);
+          continue;
         }
-        for (auto& sp : s.subpaths)
-          for (auto& q : sp.points) q = apply(m, q);
-        out.shapes.push_back(std::move(s));
+        shape(c, tag, m, c, line);
       }
     }
+    // A clone (Inkscape's Edit > Clone, Illustrator's symbols): the element it refers to, drawn
+    // here, moved by x and y and its own transform (not its ancestors'). The clone is named by
+    // its own labels, so that a mirrored hand_l cloned as hand_r is hand_r.
+    void use(const pugi::xml_node& c, const Affine& m, int line) {
+      std::string href = c.attribute("href").value();
+      if (href.empty()) href = c.attribute("xlink:href").value();
+      const std::string where = path + ":" + std::to_string(line) + ": <use" + (c.attribute("id") ? std::string(" id=\"") + c.attribute("id").value() + "\"" : "") + ">";
+      if (href.size() < 2 || href[0] != '#') throw std::runtime_error(where + ": refers to '" + href + "', not to an element of this file (#id)");
+      const pugi::xml_node ref = root.find_node([&](const pugi::xml_node& x) { return x.type() == pugi::node_element && href.compare(1, std::string::npos, x.attribute("id").value()) == 0; });
+      if (!ref) throw std::runtime_error(where + ": refers to " + href + ", which is not in the file");
+      if (depth > 16) throw std::runtime_error(where + ": clones of clones nest too deep (one refers to itself?)");
+      Affine at = m;
+      at[2] = m * glm::dvec3(attr_number(c, "x"), attr_number(c, "y"), 1);
+      const std::string tag = tag_of(ref);
+      const int ref_line = line_of(text, ref.offset_debug());
+      const Affine placed = with_transform(ref, at, tag, ref_line);
+      ++depth;
+      if (tag == "g" || tag == "symbol" || tag == "a" || tag == "switch") walk(ref, placed);
+      else if (tag == "use") use(ref, placed, ref_line);
+      else shape(ref, tag, placed, c, line);
+      --depth;
+    }
+    // One element's outline(s), with the labels of `named` (the element, or the clone of it).
+    void shape(const pugi::xml_node& c, const std::string& tag, const Affine& m, const pugi::xml_node& named, int line) {
+      SvgShape s;
+      s.tag = tag;
+      s.id = named.attribute("id").value();
+      s.label = named.attribute("inkscape:label").value();
+      s.data_part = named.attribute("data-part").value();
+      s.line = line;
+      try {
+        if (tag == "path") {
+          s.subpaths = parse_path_data(c.attribute("d").value());
+        } else if (tag == "polygon" || tag == "polyline") {
+          s.subpaths.push_back({number_pairs(c.attribute("points").value()), tag == "polygon"});
+        } else if (tag == "line") {
+          s.subpaths.push_back({{{attr_number(c, "x1"), attr_number(c, "y1")}, {attr_number(c, "x2"), attr_number(c, "y2")}}, false});
+        } else if (tag == "circle") {
+          const double r = attr_number(c, "r");
+          s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), r, r), true});
+        } else if (tag == "ellipse") {
+          s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), attr_number(c, "rx"), attr_number(c, "ry")), true});
+        } else if (tag == "rect") {
+          const double x = attr_number(c, "x"), y = attr_number(c, "y"), w = attr_number(c, "width"), h = attr_number(c, "height");
+          double rx = attr_number(c, "rx", -1), ry = attr_number(c, "ry", -1);
+          if (rx < 0) rx = ry;
+          if (ry < 0) ry = rx;
+          rx = std::clamp(rx, 0.0, w / 2), ry = std::clamp(ry, 0.0, h / 2);
+          Polyline p;
+          p.closed = true;
+          if (rx <= 0 || ry <= 0) {
+            p.points = {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}};
+          } else {  // rounded corners: quarter ellipses
+            const Vec2 centers[4] = {{x + w - rx, y + ry}, {x + w - rx, y + h - ry}, {x + rx, y + h - ry}, {x + rx, y + ry}};
+            for (int k = 0; k < 4; ++k)
+              for (int i = 0; i <= 8; ++i) {
+                const double a = -M_PI / 2 + (k + i / 8.0) * M_PI / 2;
+                p.points.push_back(centers[k] + Vec2{rx * std::cos(a), ry * std::sin(a)});
+              }
+          }
+          s.subpaths.push_back(p);
+        } else {
+          return;  // image, foreignObject...: not outlines
+        }
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.element() + ": " + e.what());
+      }
+      for (auto& sp : s.subpaths)
+        for (auto& q : sp.points) q = apply(m, q);
+      out.shapes.push_back(std::move(s));
+    }
   };
-  Walker{text, path, out}.walk(root, Affine(1));
+  Walker{text, path, root, out}.walk(root, Affine(1));
   return out;
 }
 

@@ -131,6 +131,47 @@ TEST(Svg, TransformsOnElementsAndGroupsAndEveryShape) {
   }
 }
 
+TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
+  // <use>: the element it refers to (in <defs> or drawn), moved by x, y and the clone's transform,
+  // with its own transform but not its ancestors'; named by the clone's labels.
+  const std::string svg = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" viewBox="0 0 200 100">
+  <defs><circle id="proto" cx="10" cy="10" r="2" transform="translate(1,0)"/></defs>
+  <g transform="translate(100,0)"><rect id="orig" x="0" y="0" width="4" height="2" transform="scale(2)"/></g>
+  <use id="u1" href="#orig" x="5" y="7"/>
+  <use id="u2" xlink:href="#proto" transform="matrix(-1,0,0,1,50,0)" data-part="hand_r"/>
+</svg>)SVG";
+  const SvgDocument doc = parse_svg(svg, "t.svg");
+  ASSERT_EQ(doc.shapes.size(), 3u);
+  EXPECT_EQ(doc.shapes[0].id, "orig");
+  EXPECT_EQ(doc.shapes[0].subpaths[0].points[0], Vec2(100, 0));
+  EXPECT_EQ(doc.shapes[1].id, "u1");
+  EXPECT_EQ(doc.shapes[1].tag, "rect");
+  EXPECT_EQ(doc.shapes[1].line, 4);
+  EXPECT_EQ(doc.shapes[1].subpaths[0].points[0], Vec2(5, 7));
+  EXPECT_EQ(doc.shapes[1].subpaths[0].points[2], Vec2(13, 11));
+  EXPECT_EQ(doc.shapes[2].data_part, "hand_r");
+  EXPECT_LT(glm::length(centroid(doc.shapes[2].subpaths[0].points) - Vec2(39, 10)), 1e-9);  // mirrored about x = 25
+  try {
+    parse_svg("<svg>\n<use id='u' href='#nothing'/></svg>", "bad.svg");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.svg:2: <use id=\"u\">: refers to #nothing, which is not in the file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_svg("<svg><use id='a' href='#b'/><use id='b' href='#a'/></svg>", "loop.svg"), std::runtime_error);
+}
+
+TEST(LoadSketch, AHandClonedAndMirroredIsTheOtherHand) {
+  // Inkscape: Edit > Clone, then flip: the right hand a mirrored clone of the left.
+  std::string text = test::read(kData + "standing_labelled.svg");
+  const size_t at = text.find("<ellipse id=\"hand_r\"");
+  text.replace(at, text.find("/>", at) + 2 - at, "<use id=\"hand_r\" href=\"#hand_l\" transform=\"matrix(-1,0,0,1,225,0)\"/>");
+  TempDir dir;
+  auto cloned = load(dir.write("cloned.svg", text));
+  auto drawn = load(kData + "standing_labelled.svg");
+  ASSERT_TRUE(cloned.ok) << cloned.log;
+  EXPECT_LT(glm::length(centres(*cloned.outlines).at("hand_r") - centres(*drawn.outlines).at("hand_r")), 1e-6);
+}
+
 TEST(LoadSketch, LabelsFromIdInkscapeLabelAndDataPartThroughAnInkscapeLayer) {
   auto r = load(kData + "standing_labelled.svg");
   ASSERT_TRUE(r.ok) << r.log;
