@@ -127,10 +127,11 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
       throw std::runtime_error(path + (line ? ":" + std::to_string(line) : "") + ": part '" + name + "': " + what);
     };
     // A key misspelt by hand would be dropped without a word ("rotaton": 0.5 read as no turn).
+    // "comment" is JSON's stand-in for a comment, and is let be.
     auto known_keys = [&](const nlohmann::ordered_json& j, const std::vector<std::string>& keys, const std::string& in) {
       if (!j.is_object()) return;
       for (const auto& [key, value] : j.items())
-        if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        if (key != "comment" && std::find(keys.begin(), keys.end(), key) == keys.end()) {
           size_t at = part_at;
           const int key_line = line_of(key, at);
           const std::string near = graph::nearest(key, keys);

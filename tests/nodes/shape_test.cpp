@@ -301,6 +301,9 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
             "v.json:7: part 'arm': unknown key 'triangel' in 'weights'; did you mean 'triangle'?");
   EXPECT_EQ(error(arm + "   \"height\": 1,\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
             "v.json:5: part 'arm': 'width' is missing");
+  // "comment", JSON's stand-in for one, is let be.
+  EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1, \"comment\": \"drawn longer\",\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
+            "no error");
   EXPECT_EQ(error("{\"format\": 2, \"parts\": {}}"), "v.json: expected \"format\": 1");
   EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {,}}"), "v.json:2:13: not valid JSON");
   // Hand-edited weights are rescaled to sum to 1.
