@@ -6,7 +6,9 @@
 
 #include <assimp/Importer.hpp>
 #include <algorithm>
+#include <cctype>
 #include <climits>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -36,7 +38,26 @@ Mesh load_assimp(const std::string& path) {
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                          aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path, flags);
-  if (!scene || !scene->mRootNode) throw std::runtime_error(path + ": cannot read: " + importer.GetErrorString());
+  if (!scene || !scene->mRootNode) {
+    std::string hint;
+    // Assimp's .blend reader knows Blender's old file layout only (the last that reads is 2.79,
+    // assimp issue #1172; the reader is deprecated, #5348); a file from a newer Blender, or one
+    // Blender 3+ compressed, fails with a message about the stream that says nothing of it.
+    std::string ext = path.size() >= 6 ? path.substr(path.size() - 6) : "";
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".blend") {
+      char head[12] = {};
+      std::ifstream(path, std::ios::binary).read(head, sizeof head);
+      const std::string magic(head, 7), version(head + 9, 3);
+      const std::string advice = "Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead";
+      const bool digits = std::all_of(version.begin(), version.end(), [](unsigned char c) { return std::isdigit(c); });
+      if (magic == "BLENDER" && digits && version >= "280")
+        hint = " (it is from Blender " + version.substr(0, 1) + "." + std::to_string(std::stoi(version.substr(1))) + "; " + advice + ")";
+      else if (magic != "BLENDER")
+        hint = " (a compressed .blend, as Blender 3 and later can save; " + advice + ")";
+    }
+    throw std::runtime_error(path + ": cannot read: " + importer.GetErrorString() + hint);
+  }
 
   // Node world transforms, and every node by name (bones refer to nodes by name).
   std::map<const aiNode*, glm::mat4> world;

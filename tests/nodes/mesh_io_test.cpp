@@ -291,6 +291,9 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   std::string draco = test::read(tiny_gltf("draco", 0, 2));
   draco.insert(draco.find(R"("asset")"), R"("extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],)");
   expect_error(dir.write("draco.gltf", draco), "compressed (KHR_draco_mesh_compression)");
+  // A .blend from a Blender Assimp cannot read says which Blender wrote it, and what to do.
+  expect_error(dir.write("new.blend", std::string("BLENDER-v402") + std::string(200, '\0')),
+               "(it is from Blender 4.2; Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead)");
 }
 
 TEST(MeshIO, SeveralAssimpFormatsLoad) {
