@@ -190,13 +190,15 @@ int Anatomy::part_of_bone(const std::string& bone) const {
 
 Anatomy load_anatomy(const std::string& path) { return parse_anatomy(graph::read_file(path), path); }
 
-int match_part(const Anatomy& a, const std::string& label) {
+std::string part_name_of(const std::string& label) {
   std::string norm;
   for (char c : label) {
     if (c == ' ' || c == '-' || c == '.') c = '_';
     norm += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   }
-  return a.find(norm);
+  return norm;
 }
+
+int match_part(const Anatomy& a, const std::string& label) { return a.find(part_name_of(label)); }
 
 }  // namespace scaffold::anatomy

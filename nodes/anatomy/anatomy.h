@@ -88,7 +88,10 @@ std::vector<V> anatomical_directions(const Anatomy& a, const std::vector<V>& cen
   return out;
 }
 
-// The part named by a label as users write it ("Upper Arm L", "upper-arm_l"), or -1.
+// A label as users write it ("Upper Arm L", "upper-arm_l") in the form part names take
+// ("upper_arm_l"): lower case, spaces, '-' and '.' as '_'.
+std::string part_name_of(const std::string& label);
+// The part named by a label as users write it, or -1.
 int match_part(const Anatomy& a, const std::string& label);
 
 }  // namespace scaffold::anatomy

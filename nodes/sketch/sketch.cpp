@@ -227,8 +227,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
       std::vector<std::string> names;
       for (const auto& p : an->parts) names.push_back(p.name);
       for (size_t k = 0; k < d.labels.size(); ++k) {
-        std::string norm;
-        for (char c : d.labels[k]) norm += static_cast<char>(c == ' ' || c == '-' || c == '.' ? '_' : std::tolower(static_cast<unsigned char>(c)));
+        const std::string norm = anatomy::part_name_of(d.labels[k]);
         if (norm.empty()) continue;
         const std::string near = graph::nearest(norm, names);
         if (k == 0 || !near.empty())
