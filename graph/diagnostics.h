@@ -8,8 +8,10 @@
 
 namespace scaffold::graph {
 
-// The UTF-8 byte order mark some editors put at the start of a text file.
+// The UTF-8 byte order mark some editors put at the start of a text file (Windows Notepad).
 inline constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
+// A text file's contents without that mark.
+inline std::string without_bom(const std::string& text) { return text.compare(0, 3, kUtf8Bom) == 0 ? text.substr(3) : text; }
 
 struct SourceFile {
   std::string path;  // as shown to the user

@@ -30,7 +30,7 @@ int Anatomy::root() const {
 Anatomy parse_anatomy(const std::string& text, const std::string& path) {
   Anatomy a;
   a.path = path;
-  std::istringstream in(text.compare(0, 3, graph::kUtf8Bom) == 0 ? text.substr(3) : text);  // a byte order mark is not text
+  std::istringstream in(graph::without_bom(text));
   std::string raw;
   int line = 0;
   bool saw_format = false;

@@ -76,7 +76,7 @@ std::shared_ptr<const Zones> Zones::deserialize(graph::Reader& r) {
 Zones parse_zones(const std::string& text, const std::string& path, const std::vector<std::string>& parts) {
   Zones out;
   out.path = path;
-  std::istringstream in(text.compare(0, 3, graph::kUtf8Bom) == 0 ? text.substr(3) : text);  // a byte order mark is not text
+  std::istringstream in(graph::without_bom(text));
   std::string raw;
   int line = 0;
   bool saw_format = false;
