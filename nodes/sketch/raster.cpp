@@ -1,6 +1,7 @@
 // scaffold — sketch library. SPDX-License-Identifier: MIT
-// Raster sketches. OpenImageIO reads the image; an Otsu threshold on luminance separates strokes
-// from paper (robust to the grey paper and uneven light of a scan or photo). The strokes are
+// Raster sketches. OpenImageIO reads the image; the paper's own brightness is divided out (the
+// shadow across a photo of a page) and an Otsu threshold on what is left separates strokes from
+// paper. The strokes are
 // thinned to their centrelines and followed through crossings by good continuation
 // (stroke_graph.h), as vectorisers do, so an arm drawn over the chest stays an arm and a chest;
 // potrace turns each followed stroke's pixel staircase into smooth curves.
@@ -21,6 +22,48 @@
 
 namespace scaffold::sketch {
 namespace {
+
+// Luminance over the paper's brightness around each pixel, so that a page lit unevenly (a phone's
+// photo, darker on one side) reads as evenly lit: the paper's brightness is the brightest pixel
+// of each block of a size well beyond a stroke's width (a twentieth of the image's shorter side,
+// at least 16 pixels), its blocks' neighbourhood taken, and blended between block centres.
+// (By hand: the pixels are here, OpenImageIO lives in the plugin that read them, and a block
+// maximum is a few lines.) A page that is evenly lit is only scaled.
+void divide_out_the_paper(std::vector<float>& lum, int w, int h) {
+  const int block = std::max(16, std::min(w, h) / 20);
+  const int bw = (w + block - 1) / block, bh = (h + block - 1) / block;
+  std::vector<float> top(static_cast<size_t>(bw) * bh, 0.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float& t = top[static_cast<size_t>(y / block) * bw + x / block];
+      t = std::max(t, lum[static_cast<size_t>(y) * w + x]);
+    }
+  // A block all ink (where strokes cross densely) takes its brightest neighbour's paper.
+  std::vector<float> paper(top.size());
+  for (int by = 0; by < bh; ++by)
+    for (int bx = 0; bx < bw; ++bx) {
+      float m = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = bx + dx, y = by + dy;
+          if (x >= 0 && y >= 0 && x < bw && y < bh) m = std::max(m, top[static_cast<size_t>(y) * bw + x]);
+        }
+      paper[static_cast<size_t>(by) * bw + bx] = m;
+    }
+  for (int y = 0; y < h; ++y) {
+    const double fy = std::clamp((y + 0.5) / block - 0.5, 0.0, bh - 1.0);
+    const int y0 = static_cast<int>(fy), y1 = std::min(y0 + 1, bh - 1);
+    for (int x = 0; x < w; ++x) {
+      const double fx = std::clamp((x + 0.5) / block - 0.5, 0.0, bw - 1.0);
+      const int x0 = static_cast<int>(fx), x1 = std::min(x0 + 1, bw - 1);
+      const double ax = fx - x0, ay = fy - y0;
+      const double p = (1 - ay) * ((1 - ax) * paper[y0 * bw + x0] + ax * paper[y0 * bw + x1]) +
+                       ay * ((1 - ax) * paper[y1 * bw + x0] + ax * paper[y1 * bw + x1]);
+      float& l = lum[static_cast<size_t>(y) * w + x];
+      l = p > 1e-3 ? static_cast<float>(std::min(1.0, l / p)) : 1.0f;
+    }
+  }
+}
 
 // Otsu's threshold over a 256-bin histogram of values in [0, 1].
 double otsu(const std::vector<float>& lum) {
@@ -115,6 +158,7 @@ std::vector<Drawn> trace_raster(const std::string& path) {
     if (alpha >= 0) l = p[alpha] * l + (1 - p[alpha]);
     lum[i] = std::clamp(l, 0.0f, 1.0f);
   }
+  divide_out_the_paper(lum, w, h);
   const double thr = otsu(lum);
   std::vector<uint8_t> ink(lum.size());
   size_t dark = 0;

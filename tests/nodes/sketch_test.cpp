@@ -416,6 +416,39 @@ TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   }
 }
 
+TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
+  // A phone's photo of a sketch: the page lit from the left, its right edge at 30% of the left's
+  // brightness, so that the paper there is darker than the ink is on the left. Every shape comes
+  // back whole, where it was drawn (one threshold for the whole image found none: "no closed
+  // strokes").
+  render::Canvas canvas(500, 500, {0, 0}, {100, 100});
+  canvas.fill_rect(0, 0, 500, 500, {0.9f, 0.88f, 0.84f});
+  const render::Color pen{0.12f, 0.1f, 0.1f};
+  const auto chest = ellipse(40, 45, 22, 30, 0), arm = ellipse(66, 52, 8, 28, 0.5), head = ellipse(40, 88, 9, 9, 0),
+             hand = ellipse(88, 14, 7, 9, 0);
+  for (const auto* shape : {&chest, &arm, &head, &hand}) canvas.polyline(*shape, true, pen, 3);
+  float* px = canvas.pixels();
+  for (int y = 0; y < 500; ++y)
+    for (int x = 0; x < 500; ++x)
+      for (int c = 0; c < 3; ++c) px[(y * 500 + x) * 3 + c] *= float(1.0 - 0.7 * x / 499.0);
+  TempDir dir;
+  const std::string png = dir.file("photo.png");
+  graph::write_file_atomically(png, canvas.png());
+  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.vectors->items.size(), 4u);
+  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
+  for (const auto* shape : {&chest, &arm, &head, &hand}) {
+    const ShapeVector truth = shape::fit_shape_vector(*shape);
+    const glm::dvec2 at = canvas.to_pixel(truth.center);
+    const shape::ShapeVector* found = nullptr;
+    for (const auto& v : r.vectors->items)
+      if (glm::length(v.vector.center - Vec2{at.x, -at.y}) < 0.1 * truth.height * scale) found = &v.vector;
+    ASSERT_TRUE(found) << "nothing near " << at.x << ", " << -at.y;
+    EXPECT_NEAR(found->height, truth.height * scale, 0.06 * truth.height * scale);
+  }
+}
+
 TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
   // A head resting on a neck, a neck on a chest: strokes that touch without crossing.
   render::Canvas canvas(400, 600, {0, 0}, {60, 90});
