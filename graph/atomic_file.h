@@ -17,4 +17,7 @@ WriteResult write_file_atomically(const std::string& path, const std::string& by
 // Reads a whole file; throws std::runtime_error naming the path if it cannot.
 std::string read_file(const std::string& path);
 
+// A path's extension in lower case, with its dot (".glb"); "" if it has none.
+std::string lower_extension(const std::string& path);
+
 }  // namespace scaffold::graph

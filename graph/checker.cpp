@@ -58,8 +58,7 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
       }
       if (p.kind == ParamKind::OutputFile && v.text.empty()) return "an output path cannot be empty";
       if (p.kind == ParamKind::OutputFile && !p.extensions.empty()) {
-        std::string ext = fs::path(v.text).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        const std::string ext = lower_extension(v.text);
         if (std::find(p.extensions.begin(), p.extensions.end(), ext) == p.extensions.end()) {
           std::string all;
           for (size_t k = 0; k < p.extensions.size(); ++k)

@@ -14,12 +14,6 @@
 namespace scaffold {
 namespace {
 
-std::string lower_ext(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("LoadSketch", 1,
@@ -41,7 +35,7 @@ const graph::NodeSchema& load_sketch_schema() {
             std::optional<anatomy::Anatomy> an;
             if (anatomy_path != "none") an = anatomy::load_anatomy(anatomy_path);
             std::vector<std::string> warnings;
-            const std::string ext = lower_ext(path);
+            const std::string ext = graph::lower_extension(path);
             std::vector<sketch::Drawn> drawn;
             sketch::SketchOptions opt;
             if (ext == ".svg") {

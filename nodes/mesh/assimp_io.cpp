@@ -14,6 +14,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "graph/atomic_file.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -43,9 +44,7 @@ Mesh load_assimp(const std::string& path) {
     // Assimp's .blend reader knows Blender's old file layout only (the last that reads is 2.79,
     // assimp issue #1172; the reader is deprecated, #5348); a file from a newer Blender, or one
     // Blender 3+ compressed, fails with a message about the stream that says nothing of it.
-    std::string ext = path.size() >= 6 ? path.substr(path.size() - 6) : "";
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".blend") {
+    if (graph::lower_extension(path) == ".blend") {
       char head[12] = {};
       std::ifstream(path, std::ios::binary).read(head, sizeof head);
       const std::string magic(head, 7), version(head + 9, 3);

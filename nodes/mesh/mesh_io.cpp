@@ -3,6 +3,8 @@
 // passes before any node sees it.
 #include "nodes/mesh/mesh_io.h"
 
+#include "graph/atomic_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -13,11 +15,7 @@ namespace scaffold {
 namespace fs = std::filesystem;
 
 namespace {
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
+using graph::lower_extension;
 
 glm::vec3 axis(const std::string& name, const char* which) {
   static const std::pair<const char*, glm::vec3> table[] = {{"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"+y", {0, 1, 0}},
