@@ -2,7 +2,6 @@
 // Segment: one part label per vertex, smooth per-part weights, and the skeleton used.
 #include "graph/schema.h"
 #include "graph/atomic_file.h"
-#include "graph/diagnostics.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/segment.h"
@@ -42,16 +41,7 @@ const graph::NodeSchema& segment_schema() {
               if (!path.empty()) joints = load_joints(graph::read_file(path), path);
               if (method == "heat" && path.empty())
                 throw graph::NodeError("method \"heat\" needs a joints file; method \"embed\" places the skeleton automatically");
-              if (method == "heat")  // a joint the skeleton needs, missing: most often misspelt in the file
-                for (const auto& bone : an.skeleton)
-                  for (const std::string* j : {&bone.from, &bone.to})
-                    if (!joints.count(*j)) {
-                      std::vector<std::string> names;
-                      for (const auto& [name, _] : joints) names.push_back(name);
-                      const std::string near = graph::nearest(*j, names);
-                      throw graph::NodeError(path + ": no joint '" + *j + "', which the bone on line " + std::to_string(bone.line) + " of " +
-                                             an.path + " needs" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
-                    }
+              if (method == "heat") require_joints(an, joints, path);  // before the heat, naming the file
               if (method == "embed") joints.merge(embed_skeleton(*mesh, an, warnings));  // the file's joints win
               parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, joints, warnings));
             }

@@ -1,6 +1,8 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 // The one translation unit that solves with Eigen's sparse Cholesky.
 #include "nodes/mesh/heat.h"
+
+#include "graph/diagnostics.h"
 #include "nodes/mesh/segment.h"
 #include "nodes/mesh/surface.h"
 
@@ -33,6 +35,18 @@ std::map<std::string, glm::vec3> load_joints(const std::string& text, const std:
   return out;
 }
 
+void require_joints(const anatomy::Anatomy& an, const std::map<std::string, glm::vec3>& joints, const std::string& source) {
+  for (const auto& bone : an.skeleton)
+    for (const std::string* j : {&bone.from, &bone.to})
+      if (!joints.count(*j)) {
+        std::vector<std::string> names;
+        for (const auto& [name, _] : joints) names.push_back(name);
+        const std::string near = graph::nearest(*j, names);
+        throw std::runtime_error(source + ": no joint '" + *j + "', which the bone on line " + std::to_string(bone.line) + " of " + an.path +
+                                 " needs" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+      }
+}
+
 namespace {
 glm::dvec3 closest_on_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
   const glm::dvec3 ab = b - a;
@@ -50,11 +64,10 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
   const Surface surface = make_surface(mesh);
   auto norm = [&](glm::vec3 p) { return surface.to_unit(p); };
 
+  require_joints(an, joints, "the joints given");
   std::vector<glm::dvec3> ja(B), jb(B);
   for (size_t b = 0; b < B; ++b) {
     const auto& bone = an.skeleton[b];
-    for (const std::string* j : {&bone.from, &bone.to})
-      if (!joints.count(*j)) throw std::runtime_error("the joints file has no joint '" + *j + "' (needed by the bone on line " + std::to_string(bone.line) + " of " + an.path + ")");
     ja[b] = norm(joints.at(bone.from));
     jb[b] = norm(joints.at(bone.to));
   }

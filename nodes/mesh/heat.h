@@ -16,6 +16,11 @@ namespace scaffold {
 // Throws std::runtime_error naming the file.
 std::map<std::string, glm::vec3> load_joints(const std::string& text, const std::string& path);
 
+// Throws std::runtime_error if `joints` lacks a joint the anatomy's skeleton template needs,
+// naming `source` (the joints file), the anatomy line of the bone that needs it, and the nearest
+// name `joints` has (most often the joint misspelt).
+void require_joints(const anatomy::Anatomy& anatomy, const std::map<std::string, glm::vec3>& joints, const std::string& source);
+
 // Parts by bone heat from the anatomy's skeleton template placed at `joints`: for every bone b,
 // solve (-L + M H) w_b = M H p_b, with L the cotangent Laplacian, M the lumped vertex areas, H the
 // heat (1 / d^2 to the nearest bone) and p_b the indicator of the vertices whose nearest bone is b;
