@@ -230,10 +230,10 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
         const std::string norm = anatomy::part_name_of(d.labels[k]);
         if (norm.empty()) continue;
         const std::string near = graph::nearest(norm, names);
-        if (k == 0 || !near.empty())
-          warnings.push_back(d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
-                             (near.empty() ? "" : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
-        if (k == 0 || !near.empty()) break;
+        if (k > 0 && near.empty()) continue;  // an id or label far from every part's name is no label
+        warnings.push_back(d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
+                           (near.empty() ? "" : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
+        break;
       }
     }
     const std::string who = d.origin + (part >= 0 ? " (part '" + an->parts[part].name + "')" : "");
