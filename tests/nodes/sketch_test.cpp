@@ -376,6 +376,26 @@ std::vector<glm::dvec2> ellipse(double cx, double cy, double rx, double ry, doub
   return p;
 }
 
+// What tracing a raster gave for a shape drawn on `canvas`: the traced vector centred within a
+// tenth of the shape's height of where it was drawn (pixels, y flipped), or nullptr; and the
+// shape's own vector in pixels, to compare with.
+struct Traced {
+  const ShapeVector* found = nullptr;
+  ShapeVector drawn;
+  Vec2 at;
+};
+Traced traced(const ShapeVectors& vectors, const render::Canvas& canvas, const std::vector<Vec2>& shape) {
+  Traced t;
+  t.drawn = shape::fit_shape_vector(shape);
+  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
+  t.drawn.width *= scale, t.drawn.height *= scale;
+  const glm::dvec2 px = canvas.to_pixel(t.drawn.center);
+  t.at = {px.x, -px.y};
+  for (const auto& v : vectors.items)
+    if (glm::length(v.vector.center - t.at) < 0.1 * t.drawn.height) t.found = &v.vector;
+  return t;
+}
+
 TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   // A scan: dark strokes on grey paper. A chest, an arm drawn across it (the strokes cross
   // twice), a head apart, and a hand whose stroke was not quite closed.
@@ -397,22 +417,16 @@ TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   EXPECT_EQ(r.outlines->space, "pixels");
   ASSERT_EQ(r.vectors->items.size(), 4u);
   // Each drawn shape comes back whole, where it was drawn (pixels, y flipped), its own size.
-  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
   struct Want {
     std::vector<glm::dvec2> pts;
     const char* what;
   };
   for (const Want& want : {Want{chest, "chest"}, Want{arm, "arm"}, Want{head, "head"}, Want{hand, "hand"}}) {
-    const ShapeVector truth = shape::fit_shape_vector(want.pts);
-    const glm::dvec2 px = canvas.to_pixel(truth.center);
-    const Vec2 expect{px.x, -px.y};
-    const shape::ShapeVector* found = nullptr;
-    for (const auto& v : r.vectors->items)
-      if (glm::length(v.vector.center - expect) < 0.1 * truth.height * scale) found = &v.vector;
-    ASSERT_TRUE(found) << want.what << " not found near " << expect.x << ", " << expect.y;
-    EXPECT_NEAR(found->height, truth.height * scale, 0.06 * truth.height * scale) << want.what;
-    EXPECT_NEAR(found->width, truth.width * scale, 0.08 * truth.height * scale) << want.what;
-    EXPECT_GE(found->weights.circle, 0.8) << want.what;
+    const Traced t = traced(*r.vectors, canvas, want.pts);
+    ASSERT_TRUE(t.found) << want.what << " not found near " << t.at.x << ", " << t.at.y;
+    EXPECT_NEAR(t.found->height, t.drawn.height, 0.06 * t.drawn.height) << want.what;
+    EXPECT_NEAR(t.found->width, t.drawn.width, 0.08 * t.drawn.height) << want.what;
+    EXPECT_GE(t.found->weights.circle, 0.8) << want.what;
   }
 }
 
@@ -437,15 +451,10 @@ TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   auto r = load(png, "anatomy = \"none\", fit = \"none\"");
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.vectors->items.size(), 4u);
-  const double scale = canvas.to_pixel({1, 0}).x - canvas.to_pixel({0, 0}).x;
   for (const auto* shape : {&chest, &arm, &head, &hand}) {
-    const ShapeVector truth = shape::fit_shape_vector(*shape);
-    const glm::dvec2 at = canvas.to_pixel(truth.center);
-    const shape::ShapeVector* found = nullptr;
-    for (const auto& v : r.vectors->items)
-      if (glm::length(v.vector.center - Vec2{at.x, -at.y}) < 0.1 * truth.height * scale) found = &v.vector;
-    ASSERT_TRUE(found) << "nothing near " << at.x << ", " << -at.y;
-    EXPECT_NEAR(found->height, truth.height * scale, 0.06 * truth.height * scale);
+    const Traced t = traced(*r.vectors, canvas, *shape);
+    ASSERT_TRUE(t.found) << "nothing near " << t.at.x << ", " << t.at.y;
+    EXPECT_NEAR(t.found->height, t.drawn.height, 0.06 * t.drawn.height);
   }
 }
 
