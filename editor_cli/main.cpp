@@ -41,11 +41,13 @@ bool parse_sets(const std::vector<std::string>& sets, std::vector<g::Override>& 
   return true;
 }
 
-std::optional<g::ResolvedGraph> load(const std::string& path, const std::vector<std::string>& sets) {
+// `targets`: the nodes asked for by name, which the checker then does not call unused.
+std::optional<g::ResolvedGraph> load(const std::string& path, const std::vector<std::string>& sets,
+                                     const std::vector<std::string>& targets = {}) {
   std::vector<g::Override> overrides;
   if (!parse_sets(sets, overrides)) return std::nullopt;
   g::Diagnostics diags;
-  auto graph = g::load_graph(path, overrides, diags);
+  auto graph = g::load_graph(path, overrides, diags, targets);
   std::cerr << diags.format();  // warnings too
   if (!graph) {
     size_t errors = 0;
@@ -125,7 +127,7 @@ int run_loaded(const RunArgs& a, const g::ResolvedGraph& graph, g::Cache& c, g::
 
 // One `scaffold run`.
 int run_once(const RunArgs& a, g::Cache& c) {
-  auto graph = load(a.graph_path, a.sets);
+  auto graph = load(a.graph_path, a.sets, a.targets);
   return graph ? run_loaded(a, *graph, c) : kUsage;
 }
 
@@ -161,7 +163,7 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
     // Every stamp is taken before the run, so that a file saved during it runs the graph again;
     // the graph's first, before it is read.
     g::FileStamps before({graph_file});
-    auto graph = load(a.graph_path, a.sets);
+    auto graph = load(a.graph_path, a.sets, a.targets);
     if (graph) {
       reads.clear();
       for (const auto& p : g::graph_files(*graph, a.targets).reads)
@@ -344,7 +346,7 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*deps) {
-      auto graph = load(graph_path, {});
+      auto graph = load(graph_path, {}, targets);
       if (!graph) return kUsage;
       const g::GraphFiles files = g::graph_files(*graph, targets);
       if (!depfile_out.empty()) {

@@ -137,7 +137,7 @@ std::optional<Override> parse_override(const std::string& text, Diagnostics& dia
 }
 
 std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<Override>& overrides,
-                                         Diagnostics& diags) {
+                                         Diagnostics& diags, const std::vector<std::string>& targets) {
   const SourceFile& src = ast.src;
   ResolvedGraph g;
   g.path = src.path;
@@ -386,6 +386,8 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     std::vector<bool> used(g.nodes.size(), false);
     for (const auto& n : g.nodes)
       for (const auto& [_, b] : n.inputs) used[b.node] = true;
+    for (const auto& t : targets)
+      if (const int i = g.find(t); i >= 0) used[i] = true;
     for (size_t i = 0; i < g.nodes.size(); ++i)
       if (!g.nodes[i].sink && !used[i] && g.nodes[i].schema)
         diags.warning(src, g.nodes[i].loc, node_label(g.nodes[i]) + ": nothing uses it, so it does not run",
@@ -396,7 +398,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
 }
 
 std::optional<ResolvedGraph> load_graph(const std::string& path, const std::vector<Override>& overrides,
-                                        Diagnostics& diags) {
+                                        Diagnostics& diags, const std::vector<std::string>& targets) {
   SourceFile src{path, ""};
   try {
     src.text = read_file(path);
@@ -405,7 +407,7 @@ std::optional<ResolvedGraph> load_graph(const std::string& path, const std::vect
     return std::nullopt;
   }
   GraphAst ast = parse_graph(src, diags);
-  auto g = check_graph(ast, overrides, diags);
+  auto g = check_graph(ast, overrides, diags, targets);
   if (diags.has_errors()) return std::nullopt;
   return g;
 }

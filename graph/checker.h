@@ -54,12 +54,14 @@ struct Override {
 // Parses "name.param=value" (the form `--set` and `scaffold set` take). Errors go to diags.
 std::optional<Override> parse_override(const std::string& text, Diagnostics& diags);
 
+// `targets`: the nodes a run is asked for by name (none: its sinks). A named node that is not a
+// sink, that nothing uses and that is not a target is warned about: it will not run.
 std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<Override>& overrides,
-                                         Diagnostics& diags);
+                                         Diagnostics& diags, const std::vector<std::string>& targets = {});
 
 // Reads, parses and checks a graph file. An unreadable file is reported as a diagnostic.
 std::optional<ResolvedGraph> load_graph(const std::string& path, const std::vector<Override>& overrides,
-                                        Diagnostics& diags);
+                                        Diagnostics& diags, const std::vector<std::string>& targets = {});
 
 // Nodes in an order where every node comes after its inputs.
 std::vector<int> topological_order(const ResolvedGraph& g);

@@ -14,12 +14,12 @@ struct Checked {
   Diagnostics diags;
 };
 
-Checked check(const std::string& text, const std::vector<std::string>& sets = {}) {
+Checked check(const std::string& text, const std::vector<std::string>& sets = {}, const std::vector<std::string>& targets = {}) {
   Checked c;
   std::vector<Override> overrides;
   for (const auto& s : sets)
     if (auto o = parse_override(s, c.diags)) overrides.push_back(*o);
-  c.graph = check_graph(parse_graph(SourceFile{"dir/g.graph", text}, c.diags), overrides, c.diags);
+  c.graph = check_graph(parse_graph(SourceFile{"dir/g.graph", text}, c.diags), overrides, c.diags, targets);
   return c;
 }
 
@@ -165,6 +165,16 @@ TEST(Checker, ANamedNodeNothingUsesIsWarnedAbout) {
   EXPECT_EQ(d.loc.line, 3);
   EXPECT_NE(d.message.find("TestNum 'left': nothing uses it, so it does not run"), std::string::npos) << d.format();
   EXPECT_NE(d.hint.find("scaffold run dir/g.graph left"), std::string::npos) << d.format();
+}
+
+TEST(Checker, ANodeRunByNameIsNotCalledUnused) {
+  // `scaffold run g.graph left` runs it: the warning's own advice must silence it.
+  const std::string text = "format = 1\nn = TestNum()\nleft = TestNum(value = 3)\nTestWrite(x = n, path = \"out/x.txt\")\n";
+  auto c = check(text, {}, {"left"});
+  ASSERT_TRUE(c.graph) << c.diags.format();
+  EXPECT_TRUE(c.diags.items().empty()) << c.diags.format();
+  // Another target leaves it unused.
+  EXPECT_EQ(check(text, {}, {"n"}).diags.items().size(), 1u);
 }
 
 TEST(Checker, AnOutputPathInAFormatTheNodeDoesNotWriteIsRefusedBeforeAnythingRuns) {
