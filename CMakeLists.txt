@@ -67,6 +67,7 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/gltf_io.cpp
   nodes/mesh/assimp_io.cpp
   nodes/mesh/openmesh_io.cpp
+  nodes/mesh/file_check.cpp
   nodes/mesh/mesh_io.cpp
   nodes/shape/shape_vector.cpp
   nodes/shape/st_space.cpp

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "graph/atomic_file.h"
+#include "nodes/mesh/file_check.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -40,6 +42,7 @@ struct QuietOpenMesh {
 }  // namespace
 
 Mesh load_openmesh(const std::string& path) {
+  check_mesh_file(path, graph::read_file(path), graph::lower_extension(path));
   QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();

@@ -296,6 +296,56 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
                "(it is from Blender 4.2; Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead)");
 }
 
+TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
+  // Each of these crashed OpenMesh's reader (heap corruption, a segfault) or hung it, before the
+  // check in file_check.h; found by fuzzing LoadMesh and cut down to the lines that mattered.
+  TempDir dir;
+  auto expect_error = [&](const std::string& name, const std::string& text, const std::string& where) {
+    const std::string path = dir.write(name, text);
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << name << " loaded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ":" + where), std::string::npos) << e.what();
+    }
+  };
+  const std::string cube_v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  expect_error("far.obj", "vn -1 0 0\nf 2//1 8//1 4//1\n", "2: face corner '2//1': vertex 2 is not in the file (it has 0 vertices)");
+  expect_error("huge.obj", cube_v + "vn 0 0 1\nf 2//1 89999999999999999999//1 4//1\n", "6: face corner '89999999999999999999//1'");
+  expect_error("dot.obj", cube_v + "vn 1 0 0\nf .27//1 3//1 4//1\n", "6: face corner '.27//1': '.27' is not an index");
+  expect_error("back.obj", "v 0 0 0\nf -1 -2 -3\nv 1 0 0\nv 0 1 0\n", "2: face corner '-2': vertex -2 is not in the file (it has 1 vertex by then)");
+  expect_error("short.obj", cube_v + "v 1 2\nf 1 2 3\n", "5: a vertex ('v') needs three numbers");
+  expect_error("inf.obj", "v 0 0 0\nv 1e3081.0 0 0\nv 0 1 0\nf 1 2 3\n", "2: a vertex ('v'): '1e3081.0' is not a finite number");
+  expect_error("more.obj", "v 0 0 0\nv 1 0 0\nv 0 1.5+e2 0\nf 1 2 3\n", "3: a vertex ('v'): '1.5+e2' is not a finite number");
+  expect_error("cut.off", "OFF\n8\n", "2: expected the vertex and face counts");
+  expect_error("few.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n", "4: the file ends after 2 of its 4 vertices");
+  expect_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "6: face index '7' is not a vertex (the file has 3)");
+  const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  expect_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty Float x\nend_header\n", "4: unknown property type 'Float'");
+  expect_error("claims.ply", ply_head + "element face 99999999\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n",
+               "7: element 'face' claims 99999999 items");
+  expect_error("face.ply", ply_head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n",
+               "13: face 0: '5' is not a vertex (the file has 3)");
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const std::string good = binary + std::string("\x03\x00\x00\x00\x00\x01\x00\x00\x00\x02\x00\x00\x00", 13);
+  expect_error("cut.ply", good.substr(0, good.size() - 2), "7: the file ends in element 'face', item 1 of 1");
+  expect_error("far.ply", binary + std::string("\x03\x00\x00\x00\x00\x01\x00\x00\x00\x09\x00\x00\x00", 13), "7: face 0 names vertex 9; the file has 3");
+  // What OpenMesh reads is still read: negative indices, v/vt/vn corners, a number a stream reads
+  // the start of (in its last place), comments, a texture coordinate the file lacks (passed over),
+  // a header line PLY does not define.
+  EXPECT_EQ(load_mesh(dir.write("ok.obj", cube_v + "vt 0 0\nvn 0 0 1\nf -4/1/1 -3/7/1 -2/1/1 # one\nv 0 1 3.1+e2\nf 2 1 5\n"))->triangles.size(), 2u);
+  EXPECT_EQ(load_mesh(dir.write("ok.off", "OFF\n\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 # one\n"))->triangles.size(), 1u);
+  expect_error("comment.off", "OFF\n# a corner\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "2: a comment line in an OFF file is not read");
+  expect_error("one.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "1: put the vertex and face counts on the line after OFF");
+  EXPECT_EQ(load_mesh(dir.write("ok.ply", good))->triangles.size(), 1u);
+  std::string blender = good;
+  blender.insert(blender.find("element"), "Created by Blender3D 247\n");
+  EXPECT_EQ(load_mesh(dir.write("blender.ply", blender))->triangles.size(), 1u);
+}
+
 TEST(MeshIO, SeveralAssimpFormatsLoad) {
   for (const char* f : {"BLEND/HUMAN.blend", "IQM/mrfixit.iqm", "MD2/sydney.md2", "OBJ/spider.obj"}) {
     auto m = load_mesh(kModels + f);

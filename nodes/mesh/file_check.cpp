@@ -1,0 +1,315 @@
+// scaffold — mesh library. SPDX-License-Identifier: MIT
+#include "nodes/mesh/file_check.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+namespace scaffold::detail {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, size_t line, const std::string& what) {
+  throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+// The whitespace-separated words of a line, up to a '#' comment.
+std::vector<std::string_view> words(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    if (i >= line.size() || line[i] == '#') break;
+    const size_t start = i;
+    while (i < line.size() && !is_space(line[i])) ++i;
+    out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+// Calls `each(line_number, line)` for every line of `text`.
+template <class F>
+void for_lines(std::string_view text, F&& each) {
+  size_t number = 1, start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    each(number++, text.substr(start, end - start));
+    start = end + 1;
+  }
+}
+
+// A finite number, the whole word (a leading '+' allowed, as C's strtod does); with `prefix`, the
+// number the word starts with, as a C++ stream reads it (OpenMesh's OBJ reader reads "3.1+e2" as
+// 3.1).
+bool number(std::string_view w, double& out, bool prefix = false) {
+  if (!w.empty() && w[0] == '+') w.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
+  return ec == std::errc() && (prefix || end == w.data() + w.size()) && std::isfinite(out);
+}
+
+bool integer(std::string_view w, long long& out, bool prefix = false) {
+  if (!w.empty() && w[0] == '+') w.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
+  return ec == std::errc() && (prefix || end == w.data() + w.size());
+}
+
+std::string quoted(std::string_view w) { return "'" + std::string(w.substr(0, 40)) + (w.size() > 40 ? "...'" : "'"); }
+
+// OBJ: OpenMesh reads every vertex first, then the faces, counting vertices again as it goes for
+// negative (relative) indices; it looks up a face's vertex index without checking it.
+void check_obj(const std::string& path, std::string_view text) {
+  long long vertices = 0;
+  for_lines(text, [&](size_t n, std::string_view line) {
+    const auto w = words(line);
+    if (w.empty()) return;
+    const size_t need = w[0] == "v" || w[0] == "vn" ? 3 : w[0] == "vt" ? 2 : 0;
+    if (!need) return;
+    const char* what = w[0] == "v" ? "a vertex ('v')" : w[0] == "vn" ? "a normal ('vn')" : "a texture coordinate ('vt')";
+    if (w.size() < need + 1) fail(path, n, std::string(what) + " needs " + (need == 3 ? "three" : "two") + " numbers");
+    // One stream reads the numbers in turn: a word with more after its number ("3.1+e2") leaves
+    // that for the next read, which fails, so only the last may have more.
+    for (size_t k = 1; k <= need; ++k) {
+      double x;
+      if (!number(w[k], x, k == need)) fail(path, n, std::string(what) + ": " + quoted(w[k]) + " is not a finite number");
+    }
+    vertices += w[0] == "v";
+  });
+  // Only a corner's vertex index matters: OpenMesh checks texture coordinate and normal indices
+  // itself (it passes over one out of range, as before).
+  long long seen = 0;  // vertices so far
+  for_lines(text, [&](size_t n, std::string_view line) {
+    const auto w = words(line);
+    if (w.empty()) return;
+    if (w[0] == "v") ++seen;
+    if (w[0] != "f") return;
+    for (size_t k = 1; k < w.size(); ++k) {
+      const std::string_view corner = w[k], index = corner.substr(0, corner.find('/'));
+      long long i;
+      // A word that is no index at all, and no v/vt/vn triple, OpenMesh passes over.
+      if (corner.find('/') == std::string_view::npos && !integer(corner, i, true)) continue;
+      if (index.empty()) fail(path, n, "face corner " + quoted(corner) + " has no vertex index");
+      if (!integer(index, i, true)) fail(path, n, "face corner " + quoted(corner) + ": " + quoted(index) + " is not an index");
+      // Negative indices count back from the last vertex read so far.
+      const long long at = i < 0 ? seen + i + 1 : i;
+      if (i == 0 || at < 1 || at > vertices)
+        fail(path, n, "face corner " + quoted(corner) + ": vertex " + std::to_string(i) + " is not in the file (it has " +
+                          std::to_string(i < 0 ? seen : vertices) + ((i < 0 ? seen : vertices) == 1 ? " vertex" : " vertices") + (i < 0 ? " by then" : "") + ")");
+    }
+  });
+}
+
+// OFF, as text: a header word ending in OFF, the counts, a line per vertex, a line per face. The
+// variants with a dimension (4OFF, nOFF) and binary OFF are left to OpenMesh.
+void check_off(const std::string& path, std::string_view text) {
+  size_t n = 0, start = 0;
+  // The next line with words on it; false at the end of the file.
+  auto next = [&](std::vector<std::string_view>& w) {
+    while (start < text.size()) {
+      size_t end = text.find('\n', start);
+      if (end == std::string_view::npos) end = text.size();
+      ++n;
+      const std::string_view line = text.substr(start, end - start);
+      w = words(line);
+      start = end + 1;
+      // OpenMesh's OFF reader takes a comment line for data (after the header it spent 20 s on
+      // one, then found no faces).
+      if (w.empty() && line.find('#') != std::string_view::npos) fail(path, n, "a comment line in an OFF file is not read: remove it");
+      if (!w.empty()) return true;
+    }
+    return false;
+  };
+  std::vector<std::string_view> w;
+  if (!next(w) || w[0].size() < 3 || w[0].substr(w[0].size() - 3) != "OFF") fail(path, n ? n : 1, "not an OFF file (no OFF header)");
+  const std::string_view head = w[0];
+  if (head.find_first_of("4n") != std::string_view::npos || (w.size() > 1 && w[1] == "BINARY")) return;
+  if (w.size() > 1) fail(path, n, "put the vertex and face counts on the line after " + std::string(head));
+  if (!next(w)) fail(path, n, "the file ends before the vertex and face counts");
+  long long vertices, faces;
+  if (w.size() < 2 || !integer(w[0], vertices) || !integer(w[1], faces) || vertices < 0 || faces < 0)
+    fail(path, n, "expected the vertex and face counts");
+  if (vertices > static_cast<long long>(text.size()) || faces > static_cast<long long>(text.size()))
+    fail(path, n, "counts of " + std::to_string(vertices) + " vertices and " + std::to_string(faces) + " faces are more than the file holds");
+  for (long long v = 0; v < vertices; ++v) {
+    if (!next(w)) fail(path, n, "the file ends after " + std::to_string(v) + " of its " + std::to_string(vertices) + " vertices");
+    double x;
+    if (w.size() < 3 || !number(w[0], x) || !number(w[1], x) || !number(w[2], x)) fail(path, n, "a vertex needs three finite numbers");
+  }
+  for (long long f = 0; f < faces; ++f) {
+    if (!next(w)) fail(path, n, "the file ends after " + std::to_string(f) + " of its " + std::to_string(faces) + " faces");
+    long long corners;
+    if (!integer(w[0], corners) || corners < 0 || static_cast<size_t>(corners) + 1 > w.size())
+      fail(path, n, "a face is its corner count and that many vertex indices");
+    for (long long k = 1; k <= corners; ++k) {
+      long long i;
+      if (!integer(w[k], i) || i < 0 || i >= vertices)
+        fail(path, n, "face index " + quoted(w[k]) + " is not a vertex (the file has " + std::to_string(vertices) + ")");
+    }
+  }
+}
+
+// PLY: the header OpenMesh understands, then each element's items walked (text or binary), face
+// indices checked against the vertex count.
+void check_ply(const std::string& path, std::string_view bytes) {
+  struct Property {
+    int size = 0, count_size = 0;  // bytes; count_size > 0 for a list
+    bool integral = false, is_signed = false, count_signed = false;
+    bool indices = false;  // a face's vertex_indices
+  };
+  struct Element {
+    std::string name;
+    long long count = 0;
+    size_t line = 0;
+    std::vector<Property> properties;
+  };
+  auto type_size = [](std::string_view t, bool& integral, bool& is_signed) {
+    integral = true, is_signed = true;
+    if (t == "char" || t == "int8") return 1;
+    if (t == "short" || t == "int16") return 2;
+    if (t == "int" || t == "int32") return 4;
+    is_signed = false;
+    if (t == "uchar" || t == "uint8") return 1;
+    if (t == "ushort" || t == "uint16") return 2;
+    if (t == "uint" || t == "uint32") return 4;
+    integral = false, is_signed = true;
+    if (t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  std::vector<Element> elements;
+  int format = -1;  // 0 ascii, 1 little endian, 2 big endian
+  size_t n = 0, at = 0;
+  bool ended = false;
+  while (at < bytes.size() && !ended) {
+    size_t end = bytes.find('\n', at);
+    if (end == std::string_view::npos) end = bytes.size();
+    const auto w = words(bytes.substr(at, end - at));
+    ++n;
+    at = end + 1;
+    if (n == 1) {
+      if (w.empty() || w[0] != "ply") fail(path, 1, "not a PLY file (no 'ply' line)");
+      continue;
+    }
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "end_header") {
+      ended = true;
+    } else if (w[0] == "format") {
+      if (w.size() < 2 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+        fail(path, n, "format must be ascii, binary_little_endian or binary_big_endian");
+      format = w[1] == "ascii" ? 0 : w[1] == "binary_little_endian" ? 1 : 2;
+    } else if (w[0] == "element") {
+      Element e;
+      if (w.size() != 3 || !integer(w[2], e.count) || e.count < 0) fail(path, n, "expected 'element NAME COUNT'");
+      e.name = std::string(w[1]), e.line = n;
+      elements.push_back(e);
+    } else if (w[0] == "property") {
+      if (elements.empty()) fail(path, n, "a property before any element");
+      Property p;
+      bool integral, is_signed;
+      if (w.size() == 5 && w[1] == "list") {
+        p.count_size = type_size(w[2], integral, p.count_signed);
+        if (!p.count_size || !integral) fail(path, n, "a list's count type must be an integer type, not " + quoted(w[2]));
+        p.size = type_size(w[3], p.integral, p.is_signed);
+        if (!p.size) fail(path, n, "unknown property type " + quoted(w[3]));
+        p.indices = elements.back().name == "face" && (w[4] == "vertex_indices" || w[4] == "vertex_index");
+      } else if (w.size() == 3) {
+        p.size = type_size(w[1], integral, is_signed);
+        if (!p.size) fail(path, n, "unknown property type " + quoted(w[1]));
+      } else {
+        fail(path, n, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
+      }
+      elements.back().properties.push_back(p);
+    }  // other lines OpenMesh passes over, as Blender 2.4's "Created by ..."
+  }
+  if (!ended) fail(path, n, "the header has no end_header");
+  if (format < 0) fail(path, n, "the header has no format line");
+  long long vertices = 0;
+  for (const auto& e : elements)
+    if (e.name == "vertex") vertices = e.count;
+  // Every item takes at least a byte (two in text): a count beyond that is not in the file.
+  const size_t body = bytes.size() - std::min(at, bytes.size());
+  for (const auto& e : elements)
+    if (!e.properties.empty() && static_cast<unsigned long long>(e.count) > body)
+      fail(path, e.line, "element '" + e.name + "' claims " + std::to_string(e.count) + " items, more than the file holds");
+  if (format == 0) {
+    size_t start = std::min(at, bytes.size());
+    std::vector<std::string_view> w;
+    size_t k = 0;
+    // The next word of the body, across lines.
+    auto word = [&](const Element& e, long long item) -> std::string_view {
+      while (k >= w.size()) {
+        if (start >= bytes.size())
+          fail(path, n, "the file ends in element '" + e.name + "', item " + std::to_string(item + 1) + " of " + std::to_string(e.count));
+        size_t end = bytes.find('\n', start);
+        if (end == std::string_view::npos) end = bytes.size();
+        w = words(bytes.substr(start, end - start)), k = 0, ++n;
+        start = end + 1;
+      }
+      return w[k++];
+    };
+    for (const auto& e : elements)
+      for (long long item = 0; item < e.count; ++item)
+        for (const auto& p : e.properties) {
+          long long count = 1;
+          if (p.count_size) {
+            const std::string_view c = word(e, item);
+            if (!integer(c, count) || count < 0) fail(path, n, "a list's count " + quoted(c) + " is not a count");
+          }
+          for (long long j = 0; j < count; ++j) {
+            const std::string_view v = word(e, item);
+            double x;
+            if (!number(v, x)) fail(path, n, quoted(v) + " is not a number");
+            if (p.indices && (x < 0 || x >= double(vertices) || x != std::floor(x)))
+              fail(path, n, "face " + std::to_string(item) + ": " + quoted(v) + " is not a vertex (the file has " + std::to_string(vertices) + ")");
+          }
+        }
+    return;
+  }
+  const bool big = format == 2;
+  // An integer of `size` bytes at `p`, in the file's byte order.
+  auto read_int = [&](const char* p, int size, bool is_signed) -> long long {
+    uint64_t u = 0;
+    for (int b = 0; b < size; ++b) u |= uint64_t(uint8_t(p[big ? b : size - 1 - b])) << (8 * (size - 1 - b));
+    if (is_signed && size < 8 && (u >> (8 * size - 1)) & 1) return static_cast<long long>(u) - (1LL << (8 * size));
+    return static_cast<long long>(u);
+  };
+  size_t pos = std::min(at, bytes.size());
+  for (const auto& e : elements)
+    for (long long item = 0; item < e.count; ++item)
+      for (const auto& p : e.properties) {
+        auto need = [&](size_t b) {
+          if (bytes.size() - pos < b)
+            fail(path, e.line, "the file ends in element '" + e.name + "', item " + std::to_string(item + 1) + " of " + std::to_string(e.count));
+        };
+        long long count = 1;
+        if (p.count_size) {
+          need(p.count_size);
+          count = read_int(bytes.data() + pos, p.count_size, p.count_signed);
+          pos += p.count_size;
+          if (count < 0) fail(path, e.line, "element '" + e.name + "', item " + std::to_string(item + 1) + ": a list of " + std::to_string(count));
+        }
+        need(static_cast<size_t>(count) * p.size);
+        if (p.indices && !p.integral) fail(path, e.line, "face indices must be of an integer type");
+        if (p.indices)
+          for (long long j = 0; j < count; ++j) {
+            const long long i = read_int(bytes.data() + pos + j * p.size, p.size, p.is_signed);
+            if (i < 0 || i >= vertices)
+              fail(path, e.line, "face " + std::to_string(item) + " names vertex " + std::to_string(i) + "; the file has " + std::to_string(vertices));
+          }
+        pos += static_cast<size_t>(count) * p.size;
+      }
+}
+
+}  // namespace
+
+void check_mesh_file(const std::string& path, std::string_view bytes, const std::string& ext) {
+  if (ext == ".obj") check_obj(path, bytes);
+  else if (ext == ".off") check_off(path, bytes);
+  else if (ext == ".ply") check_ply(path, bytes);
+}
+
+}  // namespace scaffold::detail
