@@ -73,6 +73,7 @@ add_library(scaffold_geometry STATIC
   nodes/shape/st_space.cpp
   nodes/shape/fit.cpp
   nodes/shape/values.cpp
+  nodes/shape/json_file.cpp
   nodes/anatomy/anatomy.cpp
   nodes/sketch/svg.cpp
   nodes/sketch/sketch.cpp

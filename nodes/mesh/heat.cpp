@@ -14,22 +14,22 @@
 #include <stdexcept>
 
 #include "nodes/geometry/triangle_tree.h"
+#include "nodes/shape/json_file.h"
 
 namespace scaffold {
 
 std::map<std::string, glm::vec3> load_joints(const std::string& text, const std::string& path) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object() || doc.value("format", 0) != 1 || !doc.contains("joints") || !doc["joints"].is_object())
+  const nlohmann::ordered_json doc = shape::parse_json_file(text, path);
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != 1 || !doc.contains("joints") || !doc["joints"].is_object())
     throw std::runtime_error(path + ": expected {\"format\": 1, \"joints\": {\"name\": [x, y, z], ...}}");
   std::map<std::string, glm::vec3> out;
+  size_t cursor = text.find("\"joints\"");
+  if (cursor == std::string::npos) cursor = 0;
   for (const auto& [name, v] : doc["joints"].items()) {
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-      throw std::runtime_error(path + ": joint '" + name + "' must be [x, y, z]");
+    const int line = shape::json_key_line(text, name, cursor);
+    auto valid = [](const nlohmann::ordered_json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
+    if (!v.is_array() || v.size() != 3 || !valid(v[0]) || !valid(v[1]) || !valid(v[2]))
+      throw std::runtime_error(path + (line ? ":" + std::to_string(line) : "") + ": joint '" + name + "' must be [x, y, z]");
     out[name] = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
   }
   return out;

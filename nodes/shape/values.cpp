@@ -2,6 +2,7 @@
 #include "nodes/shape/values.h"
 
 #include "graph/diagnostics.h"
+#include "nodes/shape/json_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -92,27 +93,9 @@ std::string vectors_to_json(const ShapeVectors& v) {
 }
 
 std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const std::string& path) {
-  nlohmann::ordered_json doc;
-  try {
-    doc = nlohmann::ordered_json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann reports a byte offset; turn it into a line and column.
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
-    }
-    throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": not valid JSON");
-  }
+  nlohmann::ordered_json doc = parse_json_file(text, path);
   auto fail = [&](const std::string& what) -> void { throw std::runtime_error(path + ": " + what); };
-  // The line of the first `"key"` at or after byte `from`, for errors in a hand-edited file
-  // (nlohmann keeps no positions); `from` is moved there. 0 if not found.
-  auto line_of = [&](const std::string& key, size_t& from) -> int {
-    const size_t at = text.find("\"" + key + "\"", from);
-    if (at == std::string::npos) return 0;
-    from = at;
-    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-  };
+  auto line_of = [&](const std::string& key, size_t& from) { return json_key_line(text, key, from); };
   size_t cursor = text.find("\"parts\"");
   if (cursor == std::string::npos) cursor = 0;
   if (!doc.is_object()) fail("expected an object {\"format\": 1, \"parts\": {...}}");

@@ -305,7 +305,8 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
   EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1, \"comment\": \"drawn longer\",\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
             "no error");
   EXPECT_EQ(error("{\"format\": 2, \"parts\": {}}"), "v.json: expected \"format\": 1");
-  EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {,}}"), "v.json:2:13: not valid JSON");
+  EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {,}}"),
+            "v.json:2:12: not valid JSON: syntax error while parsing object key - unexpected ','; expected string literal");
   // Hand-edited weights are rescaled to sum to 1.
   auto scaled = vectors_from_json(
       "{\"format\": 1, \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1, \"height\": 1, \"weights\": {\"square\": 1, \"triangle\": 1, \"circle\": 2}}}}",
