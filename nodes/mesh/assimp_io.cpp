@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <climits>
 #include <fstream>
 #include <functional>
@@ -28,6 +29,50 @@ glm::mat4 to_glm(const aiMatrix4x4& m) {
 aiMatrix4x4 to_assimp(const glm::mat4& m) {
   return aiMatrix4x4(m[0][0], m[1][0], m[2][0], m[3][0], m[0][1], m[1][1], m[2][1], m[3][1], m[0][2], m[1][2], m[2][2], m[3][2], m[0][3],
                      m[1][3], m[2][3], m[3][3]);
+}
+
+// PNG or JPEG, by the bytes' own signature ("" for anything else: glTF holds no other).
+std::string image_mime(const std::string& bytes) {
+  if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return "image/png";
+  if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8 &&
+      static_cast<unsigned char>(bytes[2]) == 0xFF)
+    return "image/jpeg";
+  return "";
+}
+
+// A material as glTF holds it: the colour (the base colour where the file has one, else the
+// diffuse colour and opacity) and the colour texture's bytes, embedded in the file (a Collada
+// .zae's, an FBX's) or in a PNG or JPEG file beside it. A texture in another format, or whose file
+// is missing, is left out; the UVs are kept, so it can be put back by hand.
+Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path) {
+  Material out;
+  aiString name;
+  if (m->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+  aiColor4D colour;
+  if (m->Get(AI_MATKEY_BASE_COLOR, colour) == AI_SUCCESS) {
+    out.base_color = glm::vec4(colour.r, colour.g, colour.b, colour.a);
+  } else if (m->Get(AI_MATKEY_COLOR_DIFFUSE, colour) == AI_SUCCESS) {
+    float opacity = 1;
+    m->Get(AI_MATKEY_OPACITY, opacity);
+    out.base_color = glm::vec4(colour.r, colour.g, colour.b, std::clamp(opacity, 0.0f, 1.0f));
+  }
+  aiString file;
+  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &file) != AI_SUCCESS && m->GetTexture(aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
+    return out;
+  // A textured material with no colour of its own (IQM's read as black): the texture alone.
+  if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
+  if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
+    if (t->mHeight == 0) out.image.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
+  } else {
+    std::string rel = file.C_Str();
+    std::replace(rel.begin(), rel.end(), '\\', '/');  // Windows exporters write .\\tex.jpg
+    const std::filesystem::path at = std::filesystem::path(model_path).parent_path() / rel;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(at, ec)) out.image = graph::read_file(at.lexically_normal().string());
+  }
+  out.image_mime = image_mime(out.image);
+  if (out.image_mime.empty()) out.image.clear();
+  return out;
 }
 
 }  // namespace
@@ -73,6 +118,7 @@ Mesh load_assimp(const std::string& path) {
 
   Mesh out;
   out.source = path;
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path));
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;
@@ -136,6 +182,7 @@ Mesh load_assimp(const std::string& path) {
           throw std::runtime_error(path + ": index out of range in mesh '" + std::string(m->mName.C_Str()) + "'");
         out.triangles.push_back(t + glm::uvec3(base));
       }
+      out.triangle_materials.resize(out.triangles.size(), m->mMaterialIndex < out.materials.size() ? static_cast<int32_t>(m->mMaterialIndex) : -1);
       ++component;
     }
   }

@@ -83,10 +83,45 @@ class AccessorReader {
 
 }  // namespace
 
+// tinygltf's image callback: keeps each image's bytes as they are in the file (PNG or JPEG),
+// undecoded, for the materials (they are written back as they came).
+bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
+                      void* kept) {
+  if (index >= 0 && bytes && size > 0) (*static_cast<std::map<int, std::string>*>(kept))[index].assign(reinterpret_cast<const char*>(bytes), size);
+  return true;
+}
+
+// The glTF's materials as scaffold keeps them: the base colour factor and texture (a PNG or
+// JPEG image; one in another format, through an extension, is left out).
+std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images) {
+  std::vector<Material> out;
+  for (const auto& g : model.materials) {
+    Material m;
+    m.name = g.name;
+    const auto& f = g.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() == 4) m.base_color = glm::vec4(f[0], f[1], f[2], f[3]);
+    const int t = g.pbrMetallicRoughness.baseColorTexture.index;
+    if (t >= 0 && t < static_cast<int>(model.textures.size())) {
+      const int source = model.textures[t].source;
+      auto it = images.find(source);
+      if (source >= 0 && source < static_cast<int>(model.images.size()) && it != images.end()) {
+        const std::string& bytes = it->second;
+        const bool png = bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+        const bool jpeg = bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8;
+        if (png || jpeg) m.image = bytes, m.image_mime = png ? "image/png" : "image/jpeg";
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 Mesh load_gltf(const std::string& path) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
+  std::map<int, std::string> images;
+  loader.SetImageLoader(keep_image_bytes, &images);
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
@@ -119,10 +154,12 @@ Mesh load_gltf(const std::string& path) {
 
   Mesh out;
   out.source = path;
+  out.materials = materials_of(model, images);
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
   bool any_skin = false;
   uint32_t component = 0;
+  std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
 
   for (int n : order) {
     const auto& node = model.nodes[n];
@@ -157,7 +194,10 @@ Mesh load_gltf(const std::string& path) {
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
       AccessorReader pos(model, pos_it->second, path, "POSITION");
-      const size_t base = out.positions.size(), count = pos.count();
+      // Primitives of one node that share their vertex attributes (one per material, as scaffold
+      // writes them) share their vertices.
+      auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, prim.attributes), out.positions.size());
+      const size_t base = range->second, count = pos.count();
       std::unique_ptr<AccessorReader> nrm, uv, jts, wts;
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL");
       if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0");
@@ -167,7 +207,7 @@ Mesh load_gltf(const std::string& path) {
       }
       for (auto* r : {nrm.get(), uv.get(), jts.get(), wts.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
-      for (size_t i = 0; i < count; ++i) {
+      for (size_t i = 0; fresh_range && i < count; ++i) {
         glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
         glm::vec4 nv = nrm ? glm::vec4(nrm->get(i, 0), nrm->get(i, 1), nrm->get(i, 2), 0) : glm::vec4(0);
         glm::mat4 m = world[n];
@@ -207,7 +247,8 @@ Mesh load_gltf(const std::string& path) {
       } else {
         for (size_t i = 0; i + 2 < count; i += 3) out.triangles.push_back(glm::uvec3(base + i, base + i + 1, base + i + 2));
       }
-      ++component;
+      out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
+      if (fresh_range) ++component;
     }
   }
   if (any_skin) {
@@ -272,10 +313,45 @@ class GltfBuilder {
     m_.accessors.push_back(acc);
     return static_cast<int>(m_.accessors.size()) - 1;
   }
+  // A buffer view of raw bytes (an image's), with no target.
+  int add_bytes(const std::string& bytes) {
+    auto& buf = m_.buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.size();
+    view.byteLength = bytes.size();
+    buf.insert(buf.end(), bytes.begin(), bytes.end());
+    m_.bufferViews.push_back(view);
+    return static_cast<int>(m_.bufferViews.size()) - 1;
+  }
 
  private:
   tinygltf::Model& m_;
 };
+
+// A material written: its base colour, and its texture's image embedded in the buffer. Not
+// metallic (glTF's default is fully metallic; what comes from a diffuse colour is not), fully
+// rough.
+tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, GltfBuilder& b) {
+  tinygltf::Material g;
+  g.name = m.name;
+  g.pbrMetallicRoughness.baseColorFactor = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
+  g.pbrMetallicRoughness.metallicFactor = 0;
+  g.pbrMetallicRoughness.roughnessFactor = 1;
+  if (m.base_color.a < 1) g.alphaMode = "BLEND";
+  if (!m.image.empty()) {
+    tinygltf::Image image;
+    image.bufferView = b.add_bytes(m.image);
+    image.mimeType = m.image_mime;
+    model.images.push_back(image);
+    tinygltf::Texture texture;
+    texture.source = static_cast<int>(model.images.size()) - 1;
+    model.textures.push_back(texture);
+    g.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
+  }
+  return g;
+}
 
 void set_trs(tinygltf::Node& node, const glm::mat4& local) {
   glm::vec3 scale, translation, skew;
@@ -400,14 +476,26 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
     model.nodes.push_back(mesh_node);
   }
 
-  std::vector<uint32_t> indices;
-  indices.reserve(mesh.triangles.size() * 3);
-  for (const auto& t : mesh.triangles) indices.insert(indices.end(), {t.x, t.y, t.z});
-  prim.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-
+  // One primitive per material, the vertex attributes shared: each has its own triangles.
+  std::map<int, std::vector<uint32_t>> by_material;  // material (-1: none) -> indices
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const glm::uvec3 t = mesh.triangles[i];
+    auto& indices = by_material[i < mesh.triangle_materials.size() ? mesh.triangle_materials[i] : -1];
+    indices.insert(indices.end(), {t.x, t.y, t.z});
+  }
   tinygltf::Mesh gmesh;
   gmesh.name = "mesh";
-  gmesh.primitives.push_back(prim);
+  std::map<int, int> written;  // our material -> the glTF's
+  for (const auto& [material, indices] : by_material) {
+    tinygltf::Primitive p = prim;
+    p.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    if (material >= 0) {
+      auto [it, fresh] = written.emplace(material, static_cast<int>(model.materials.size()));
+      if (fresh) model.materials.push_back(gltf_material(mesh.materials[material], model, b));
+      p.material = it->second;
+    }
+    gmesh.primitives.push_back(p);
+  }
   if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
   model.meshes.push_back(gmesh);
 

@@ -28,6 +28,14 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(skin->joints);
     w.vec(skin->weights);
   }
+  w.u32(static_cast<uint32_t>(materials.size()));
+  for (const auto& m : materials) {
+    w.str(m.name);
+    w.vec(std::vector<glm::vec4>{m.base_color});
+    w.str(m.image);
+    w.str(m.image_mime);
+  }
+  w.vec(triangle_materials);
 }
 
 std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
@@ -47,6 +55,18 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     s.weights = r.vec<glm::vec4>();
     m->skin = std::move(s);
   }
+  const uint32_t materials = r.u32();
+  for (uint32_t i = 0; i < materials; ++i) {
+    Material mat;
+    mat.name = r.str();
+    const auto colour = r.vec<glm::vec4>();
+    if (colour.size() != 1) throw std::runtime_error("a material's colour is corrupt");
+    mat.base_color = colour[0];
+    mat.image = r.str();
+    mat.image_mime = r.str();
+    m->materials.push_back(std::move(mat));
+  }
+  m->triangle_materials = r.vec<int32_t>();
   validate_mesh(*m);  // a payload that decodes but breaks the invariants is corrupt
   return m;
 }
@@ -112,6 +132,11 @@ void validate_mesh(const Mesh& m) {
       for (int k = 0; k < 4; ++k)
         if (s.weights[v][k] > 0 && s.joints[v][k] >= j) fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
   }
+  if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
+  for (int32_t mat : m.triangle_materials)
+    if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
+  for (const auto& mat : m.materials)
+    if (!mat.image.empty() && mat.image_mime != "image/png" && mat.image_mime != "image/jpeg") fail("material '" + mat.name + "' has an image that is neither PNG nor JPEG");
 }
 
 void compute_normals(Mesh& m) {
@@ -133,6 +158,15 @@ void append_geometry(Mesh& a, const Mesh& b) {
   const uint32_t base = static_cast<uint32_t>(a.positions.size());
   uint32_t comp_base = 0;
   for (uint32_t c : a.components) comp_base = std::max(comp_base, c + 1);
+  const int material_base = static_cast<int>(a.materials.size());
+  a.materials.insert(a.materials.end(), b.materials.begin(), b.materials.end());
+  if (!a.triangle_materials.empty() || !b.triangle_materials.empty()) {
+    a.triangle_materials.resize(a.triangles.size(), -1);
+    for (size_t t = 0; t < b.triangles.size(); ++t) {
+      const int32_t m = t < b.triangle_materials.size() ? b.triangle_materials[t] : -1;
+      a.triangle_materials.push_back(m < 0 ? -1 : m + material_base);
+    }
+  }
   const bool a_uv = !a.uvs.empty() || base == 0, b_uv = !b.uvs.empty();
   a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
   if (!b.normals.empty() && (base == 0 || !a.normals.empty())) a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());

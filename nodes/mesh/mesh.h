@@ -25,6 +25,16 @@ struct Skin {
   size_t joint_count() const { return joint_names.size(); }
 };
 
+// A surface's look, as glTF's metallic-roughness material holds it: enough for a character to
+// come out of scaffold looking as it went in (its colour, and its colour texture).
+struct Material {
+  std::string name;
+  glm::vec4 base_color{1.0f};  // linear RGBA
+  std::string image;           // the base colour texture, PNG or JPEG bytes as in its file; empty: none
+  std::string image_mime;      // "image/png" or "image/jpeg"
+  bool operator==(const Material&) const = default;
+};
+
 struct Mesh : graph::Value {
   static constexpr std::string_view kTypeName = "Mesh";
   std::vector<glm::vec3> positions;
@@ -34,6 +44,8 @@ struct Mesh : graph::Value {
   std::vector<uint32_t> components;   // per vertex: which source mesh / connected piece it came from
   std::optional<Skin> skin;
   std::string source;                 // the file it was loaded from, for messages
+  std::vector<Material> materials;
+  std::vector<int32_t> triangle_materials;  // per triangle, its material or -1 (none); empty: none at all
 
   size_t vertex_count() const { return positions.size(); }
   std::string_view type_name() const override { return kTypeName; }
@@ -68,13 +80,14 @@ struct Parts : graph::Value {
 std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts = nullptr);
 
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
-// to the vertices, skin weights summing to 1); throws std::runtime_error naming `source`.
+// to the vertices, skin weights summing to 1, materials in range); throws std::runtime_error
+// naming `source`.
 void validate_mesh(const Mesh& mesh);
 
 // Recomputes area-weighted vertex normals; a vertex on no face gets +Y.
 void compute_normals(Mesh& mesh);
 
-// Appends `b` to `a`, offsetting indices and component ids. Skins are not merged here.
+// Appends `b` to `a`, offsetting indices, component ids and materials. Skins are not merged here.
 void append_geometry(Mesh& a, const Mesh& b);
 
 }  // namespace scaffold

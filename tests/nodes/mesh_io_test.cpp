@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
+#include "graph/serialize.h"
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
 
@@ -148,6 +150,48 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
     EXPECT_EQ(back->vertex_count(), m->vertex_count()) << ext;
     EXPECT_EQ(back->triangles, m->triangles) << ext;
     EXPECT_EQ(back->uvs.size(), m->uvs.size()) << ext;
+  }
+}
+
+TEST(MeshIO, MaterialsAndTexturesComeOutAsTheyWentIn) {
+  // A TD's character, reshaped, must come out of scaffold looking as it went in: its colours, and
+  // its textures embedded in the .glb.
+  TempDir dir;
+  auto m = load_mesh(kModels + "Collada/human.zae");
+  ASSERT_EQ(m->materials.size(), 2u);
+  EXPECT_EQ(m->materials[0].name, "DefaultSkin");
+  EXPECT_NEAR(m->materials[0].base_color.r, 0.59f, 0.01f);
+  EXPECT_NEAR(m->materials[0].base_color.g, 0.44f, 0.01f);
+  EXPECT_TRUE(m->materials[0].image.empty());
+  EXPECT_EQ(m->materials[1].image_mime, "image/png");  // the eyes' texture, embedded in the .zae
+  EXPECT_EQ(m->materials[1].image.size(), 610817u);
+  ASSERT_EQ(m->triangle_materials.size(), m->triangles.size());
+  EXPECT_EQ(std::count(m->triangle_materials.begin(), m->triangle_materials.end(), 1), 2040);
+  for (const char* ext : {".glb", ".gltf"}) {
+    const std::string out = dir.file(std::string("textured") + ext);
+    save(*m, out);
+    if (std::string(ext) == ".glb") {
+      EXPECT_EQ(validator_errors(out), 0);
+    }
+    auto back = load_mesh(out);
+    EXPECT_EQ(back->vertex_count(), m->vertex_count()) << ext << ": one primitive per material, the vertices shared";
+    EXPECT_EQ(back->triangles, m->triangles) << ext;
+    EXPECT_EQ(back->materials, m->materials) << ext;
+    EXPECT_EQ(back->triangle_materials, m->triangle_materials) << ext;
+  }
+  // The cache keeps them too.
+  graph::Writer w;
+  m->serialize(w);
+  graph::Reader in(w.bytes());
+  EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
+  // Textures in files beside the mesh (IQM's JPEGs) are read and embedded; a textured material with
+  // no colour of its own is white, not black.
+  auto fixit = load_mesh(kModels + "IQM/mrfixit.iqm");
+  ASSERT_EQ(fixit->materials.size(), 2u);
+  for (const auto& mat : fixit->materials) {
+    EXPECT_EQ(mat.image_mime, "image/jpeg") << mat.name;
+    EXPECT_EQ(mat.image, test::read(kModels + "IQM/" + mat.name)) << mat.name;
+    EXPECT_EQ(mat.base_color, glm::vec4(1)) << mat.name;
   }
 }
 
