@@ -31,15 +31,6 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
                      m[1][3], m[2][3], m[3][3]);
 }
 
-// PNG or JPEG, by the bytes' own signature ("" for anything else: glTF holds no other).
-std::string image_mime(const std::string& bytes) {
-  if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return "image/png";
-  if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8 &&
-      static_cast<unsigned char>(bytes[2]) == 0xFF)
-    return "image/jpeg";
-  return "";
-}
-
 // A material as glTF holds it: the colour (the base colour where the file has one, else the
 // diffuse colour and opacity) and the colour texture's bytes, embedded in the file (a Collada
 // .zae's, an FBX's) or in a PNG or JPEG file beside it. A texture in another format, or whose file

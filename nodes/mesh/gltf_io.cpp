@@ -105,10 +105,8 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
       const int source = model.textures[t].source;
       auto it = images.find(source);
       if (source >= 0 && source < static_cast<int>(model.images.size()) && it != images.end()) {
-        const std::string& bytes = it->second;
-        const bool png = bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
-        const bool jpeg = bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8;
-        if (png || jpeg) m.image = bytes, m.image_mime = png ? "image/png" : "image/jpeg";
+        m.image_mime = image_mime(it->second);
+        if (!m.image_mime.empty()) m.image = it->second;
       }
     }
     out.push_back(std::move(m));

@@ -13,6 +13,14 @@ const bool kPartsRegistered =
     graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
 }  // namespace
 
+std::string image_mime(const std::string& bytes) {
+  if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return "image/png";
+  if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8 &&
+      static_cast<unsigned char>(bytes[2]) == 0xFF)
+    return "image/jpeg";
+  return "";
+}
+
 void Mesh::serialize(graph::Writer& w) const {
   w.vec(positions);
   w.vec(normals);

@@ -35,6 +35,10 @@ struct Material {
   bool operator==(const Material&) const = default;
 };
 
+// "image/png" or "image/jpeg", by the bytes' own signature; "" for anything else (glTF holds no
+// other).
+std::string image_mime(const std::string& bytes);
+
 struct Mesh : graph::Value {
   static constexpr std::string_view kTypeName = "Mesh";
   std::vector<glm::vec3> positions;

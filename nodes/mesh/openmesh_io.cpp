@@ -3,6 +3,10 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -48,6 +52,8 @@ Mesh load_openmesh(const std::string& path) {
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
   om.request_halfedge_texcoords2D();
+  const bool obj = graph::lower_extension(path) == ".obj";
+  if (obj) om.request_face_texture_index();  // the .mtl's map_Kd, per face
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexTexCoord |
                               OpenMesh::IO::Options::FaceTexCoord;
   if (!OpenMesh::IO::read_mesh(om, path, opt)) {
@@ -76,6 +82,33 @@ Mesh load_openmesh(const std::string& path) {
     }
     return it->second;
   };
+  // OBJ's textured materials, as OpenMesh reads a .mtl: per face the index of its material's
+  // map_Kd (0: none). Only these: OpenMesh leaves the Kd colour of a face with no material
+  // uninitialised, so plain colours cannot be told from garbage. The base colour is white, the
+  // texture alone (as Blender's importer takes it).
+  std::map<int, std::string> texture_files;
+  OpenMesh::MPropHandleT<std::map<int, std::string>> mapping;
+  if (obj && om.get_property_handle(mapping, "TextureMapping")) texture_files = om.property(mapping);
+  std::map<int, int32_t> material_of;  // texture index -> material
+  auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
+    const int texture = obj ? om.texture_index(f) : 0;
+    const auto file = texture_files.find(texture);
+    if (texture <= 0 || file == texture_files.end()) return -1;
+    auto [it, fresh] = material_of.emplace(texture, static_cast<int32_t>(out.materials.size()));
+    if (fresh) {
+      std::string rel = file->second;
+      std::replace(rel.begin(), rel.end(), '\\', '/');  // Windows exporters write .\\tex.jpg
+      Material m;
+      m.name = std::filesystem::path(rel).filename().string();
+      const std::filesystem::path at = std::filesystem::path(path).parent_path() / rel;
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(at, ec)) m.image = graph::read_file(at.lexically_normal().string());
+      m.image_mime = image_mime(m.image);
+      if (m.image_mime.empty()) m.image.clear();
+      out.materials.push_back(std::move(m));
+    }
+    return it->second;
+  };
   for (auto f : om.faces()) {
     std::vector<uint32_t> ids;
     for (auto h : om.fh_range(f)) {
@@ -83,10 +116,14 @@ Mesh load_openmesh(const std::string& path) {
       OpenMesh::Vec2f uv(0, 0);
       if (face_uv) uv = om.texcoord2D(h);
       else if (vertex_uv) uv = om.texcoord2D(v);
+      // A face without texture coordinates in a file where others have them: OpenMesh leaves
+      // its corners' unset (regr01.obj's read as NaN, which no glTF may hold).
+      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
       ids.push_back(emit(v, uv));
     }
-    if (ids.size() == 3) out.triangles.emplace_back(ids[0], ids[1], ids[2]);
+    if (ids.size() == 3) out.triangles.emplace_back(ids[0], ids[1], ids[2]), out.triangle_materials.push_back(face_material(f));
   }
+  if (out.materials.empty()) out.triangle_materials.clear();
   if (!face_uv && !vertex_uv) out.uvs.clear();
   if (!has_normals) out.normals.clear();
   if (out.triangles.empty()) throw std::runtime_error(path + ": the file holds no faces");

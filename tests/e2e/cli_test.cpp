@@ -7,12 +7,14 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <fstream>
 #include <thread>
+#include <tuple>
 
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/render/image_plugin.h"
@@ -343,7 +345,14 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     EXPECT_NEAR(reach(*after) / reach(*before), 1.3, 0.08);
     // And every leg stays a leg: no edge stretched far beyond the parts' scaling (a leg whose target
     // vector no longer matched its source once was pulled across the body).
-    ASSERT_EQ(after->triangles, before->triangles);
+    // The same triangles on the same vertices (the .glb groups them by material, one primitive each).
+    auto sorted = [](std::vector<glm::uvec3> t) {
+      std::sort(t.begin(), t.end(), [](const glm::uvec3& a, const glm::uvec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+      return t;
+    };
+    ASSERT_EQ(after->vertex_count(), before->vertex_count());
+    ASSERT_EQ(sorted(after->triangles), sorted(before->triangles));
+    EXPECT_EQ(after->materials.size(), 4u);  // its four textures came along
     double worst = 0;
     for (const auto& t : before->triangles)
       for (auto [a, b] : {std::pair{t.x, t.y}, std::pair{t.y, t.z}, std::pair{t.z, t.x}}) {

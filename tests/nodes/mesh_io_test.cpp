@@ -193,6 +193,19 @@ TEST(MeshIO, MaterialsAndTexturesComeOutAsTheyWentIn) {
     EXPECT_EQ(mat.image, test::read(kModels + "IQM/" + mat.name)) << mat.name;
     EXPECT_EQ(mat.base_color, glm::vec4(1)) << mat.name;
   }
+  // OBJ: the .mtl's colour textures (map_Kd, here written ".\\SpiderTex.jpg"), one material each.
+  auto spider = load_mesh(kModels + "OBJ/spider.obj");
+  ASSERT_EQ(spider->materials.size(), 4u);
+  for (const auto& mat : spider->materials) EXPECT_EQ(mat.image, test::read(kModels + "OBJ/" + mat.name)) << mat.name;
+  EXPECT_EQ(std::count(spider->triangle_materials.begin(), spider->triangle_materials.end(), -1), 0);
+  const std::string spider_glb = dir.file("spider.glb");
+  save(*spider, spider_glb);
+  EXPECT_EQ(validator_errors(spider_glb), 0);
+  // A face without texture coordinates beside faces with them: OpenMesh leaves its corners' UVs
+  // unset (NaN), which made a .glb the validator refused; they are 0.
+  const std::string mixed = dir.file("regr01.glb");
+  save(*load_mesh(kModels + "OBJ/regr01.obj"), mixed);
+  EXPECT_EQ(validator_errors(mixed), 0);
 }
 
 TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {
