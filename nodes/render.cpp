@@ -4,6 +4,7 @@
 #include "graph/schema.h"
 #include "nodes/deform/folds.h"
 #include "nodes/mesh/mesh.h"
+#include "nodes/render/image_plugin.h"
 #include "nodes/render/mesh_raster.h"
 #include "nodes/shape/values.h"
 
@@ -47,6 +48,9 @@ const graph::NodeSchema& render_schema() {
                           "the mesh before a deformation: with parts, the triangles it flipped (as Metrics counts them) are outlined "
                           "in red on top, and counted")
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
+          .choice("colour", "parts", {"parts", "material"},
+                  "what the surface shows: the parts' colours (grey without parts), or the mesh's own materials, their colours and "
+                  "textures, as a viewer would show it")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
@@ -73,8 +77,23 @@ const graph::NodeSchema& render_schema() {
             std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
             if (parts)
               for (size_t v = 0; v < colours.size(); ++v) colours[v] = render::palette(parts->labels[v]);
-            if (front) render::draw_mesh(canvas, *mesh, colours, render::View::Front, side_offset);
-            if (side) render::draw_mesh(canvas, *mesh, colours, render::View::Side, side_offset);
+            render::Paint paint = [&](size_t t, double, double, double) { return colours[mesh->triangles[t].x]; };
+            std::vector<render::Image> textures;  // per material, decoded
+            if (ctx.string("colour") == "material") {
+              if (mesh->materials.empty()) ctx.warn("the mesh has no materials: drawn grey");
+              for (const auto& m : mesh->materials) {
+                textures.emplace_back();
+                if (m.image.empty()) continue;
+                try {
+                  textures.back() = render::decode_image(m.image, m.image_mime == "image/png" ? ".png" : ".jpg");
+                } catch (const std::exception& e) {
+                  ctx.warn("material '" + m.name + "': " + e.what() + "; drawn in its colour alone");
+                }
+              }
+              paint = render::material_paint(*mesh, textures);
+            }
+            if (front) render::draw_mesh(canvas, *mesh, paint, render::View::Front, side_offset);
+            if (side) render::draw_mesh(canvas, *mesh, paint, render::View::Side, side_offset);
             const int thick = std::max(1, h / 500);
             const render::Color ink{0.05f, 0.05f, 0.05f};
             if (front && hulls)

@@ -15,6 +15,7 @@ namespace {
 
 struct Plugin {
   decltype(&scaffold_image_read) read = nullptr;
+  decltype(&scaffold_image_decode) decode = nullptr;
   decltype(&scaffold_image_free) free = nullptr;
 };
 
@@ -42,8 +43,9 @@ const Plugin& plugin() {
       return;
     }
     p.read = reinterpret_cast<decltype(p.read)>(dlsym(h, "scaffold_image_read"));
+    p.decode = reinterpret_cast<decltype(p.decode)>(dlsym(h, "scaffold_image_decode"));
     p.free = reinterpret_cast<decltype(p.free)>(dlsym(h, "scaffold_image_free"));
-    if (!p.read || !p.free) failure = "the image plugin lacks its entry points", p = Plugin{};
+    if (!p.read || !p.decode || !p.free) failure = "the image plugin lacks its entry points", p = Plugin{};
   });
   if (!p.read) throw std::runtime_error(failure);
   return p;
@@ -62,6 +64,16 @@ Image read_image(const std::string& path) {
   Image img;
   float* px = nullptr;
   check(plugin().read(path.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha), path + ": cannot read the image: ");
+  img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
+  plugin().free(px);
+  return img;
+}
+
+Image decode_image(const std::string& bytes, const std::string& extension) {
+  Image img;
+  float* px = nullptr;
+  check(plugin().decode(bytes.data(), bytes.size(), extension.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha),
+        "cannot decode the " + extension + " image: ");
   img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
   plugin().free(px);
   return img;

@@ -17,9 +17,9 @@ char* error(const std::string& s) { return strdup(s.c_str()); }
 
 extern "C" {
 
-char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return error(OIIO::geterror());
+namespace {
+// Reads an opened image's pixels as floats.
+char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height, int* channels, int* alpha) {
   const OIIO::ImageSpec spec = in->spec();
   *width = spec.width, *height = spec.height, *channels = spec.nchannels, *alpha = spec.alpha_channel;
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return error("the image is empty");
@@ -32,6 +32,21 @@ char* scaffold_image_read(const char* path, float** pixels, int* width, int* hei
   }
   in->close();
   return nullptr;
+}
+}  // namespace
+
+char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return error(OIIO::geterror());
+  return read_opened(in.get(), pixels, width, height, channels, alpha);
+}
+
+char* scaffold_image_decode(const void* bytes, size_t size, const char* extension, float** pixels, int* width, int* height, int* channels,
+                            int* alpha) {
+  OIIO::Filesystem::IOMemReader memory(bytes, size);
+  auto in = OIIO::ImageInput::open(std::string("image") + extension, nullptr, &memory);
+  if (!in) return error(OIIO::geterror());
+  return read_opened(in.get(), pixels, width, height, channels, alpha);
 }
 
 void scaffold_image_free(void* p) { std::free(p); }

@@ -7,6 +7,7 @@
 // (png_text.cpp), so a rerun that only writes pictures never loads the plugin.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct Image {
 
 // Reads any image OpenImageIO reads (through the plugin). Throws std::runtime_error naming the path.
 Image read_image(const std::string& path);
+// Decodes an image file's bytes in memory (a material's PNG or JPEG texture); `extension` (".png",
+// ".jpg") names the format. Throws std::runtime_error.
+Image decode_image(const std::string& bytes, const std::string& extension);
 // Encodes RGB float pixels (0..1, row 0 at the top) as PNG bytes; no timestamp, so the same pixels
 // give the same bytes.
 std::string encode_png(const std::vector<float>& rgb, int width, int height);
@@ -34,5 +38,7 @@ void draw_text(std::vector<float>& rgb, int width, int height, int x, int y, con
 // error message the caller frees with scaffold_image_free.
 extern "C" {
 char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha);
+char* scaffold_image_decode(const void* bytes, size_t size, const char* extension, float** pixels, int* width, int* height, int* channels,
+                            int* alpha);
 void scaffold_image_free(void* p);
 }

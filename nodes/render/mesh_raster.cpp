@@ -12,11 +12,36 @@ glm::dvec2 project(View v, glm::vec3 p, double side_offset) {
 }
 
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset) {
+  draw_mesh(canvas, mesh, [&](size_t t, double, double, double) { return colours[mesh.triangles[t].x]; }, view, side_offset);
+}
+
+Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures) {
+  return [&mesh, &textures](size_t t, double l0, double l1, double l2) -> Color {
+    const int m = t < mesh.triangle_materials.size() ? mesh.triangle_materials[t] : -1;
+    if (m < 0 || m >= static_cast<int>(mesh.materials.size())) return {0.75f, 0.75f, 0.78f};
+    const glm::vec4 base = mesh.materials[m].base_color;
+    Color c{base.r, base.g, base.b};
+    const Image* tex = m < static_cast<int>(textures.size()) && !textures[m].pixels.empty() ? &textures[m] : nullptr;
+    if (tex && mesh.uvs.size() == mesh.positions.size()) {
+      const glm::uvec3 tri = mesh.triangles[t];
+      const glm::dvec2 uv = l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]);
+      // UVs from the top left (glTF's); a texel by wrapping, as glTF's default sampler repeats.
+      const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * tex->width), 0, tex->width - 1);
+      const int y = std::clamp(static_cast<int>((uv.y - std::floor(uv.y)) * tex->height), 0, tex->height - 1);
+      const float* p = &tex->pixels[(static_cast<size_t>(y) * tex->width + x) * tex->channels];
+      for (int k = 0; k < 3; ++k) c[k] *= p[tex->channels >= 3 ? k : 0];
+    }
+    return c;
+  };
+}
+
+void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset) {
   const int w = canvas.width(), h = canvas.height();
   // The z-buffer is per view, so that the two views never hide each other.
   std::vector<float> zbuf(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
   float* px = canvas.pixels();
-  for (const auto& t : mesh.triangles) {
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const glm::uvec3 t = mesh.triangles[i];
     const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
     const glm::vec3 n3 = glm::cross(b - a, c - a);
     const float len = glm::length(n3);
@@ -24,7 +49,6 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
     // Toward the viewer: +Z for the front view, -X for the side view.
     const float facing = std::abs(view == View::Front ? n3.z : n3.x) / len;
     const float shade = 0.35f + 0.65f * facing;
-    const Color col = colours[t.x];
     const glm::dvec2 p0 = canvas.to_pixel(project(view, a, side_offset)), p1 = canvas.to_pixel(project(view, b, side_offset)),
                      p2 = canvas.to_pixel(project(view, c, side_offset));
     const float d0 = view == View::Front ? a.z : -a.x, d1 = view == View::Front ? b.z : -b.x, d2 = view == View::Front ? c.z : -c.x;
@@ -49,6 +73,7 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
         if (depth <= z) continue;
         z = depth;
         float* q = &px[(static_cast<size_t>(y) * w + x) * 3];
+        const Color col = paint(i, l0, l1, l2);
         for (int k = 0; k < 3; ++k) q[k] = col[k] * shade;
       }
   }

@@ -4,10 +4,12 @@
 // Debian library renders offscreen without a GPU or a window.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/canvas.h"
+#include "nodes/render/image_plugin.h"
 
 namespace scaffold::render {
 
@@ -20,8 +22,17 @@ enum class View {
 // right by `side_offset` so that both views share one canvas.
 glm::dvec2 project(View v, glm::vec3 p, double side_offset);
 
-// Draws the triangles flat-shaded, each in the colour of its first vertex's entry in `colours`
-// (one per vertex), hidden surfaces removed.
+// A triangle's colour at a point of it: (triangle index, the point's barycentric coordinates).
+using Paint = std::function<Color(size_t triangle, double l0, double l1, double l2)>;
+
+// Draws the triangles flat-shaded in the colours `paint` gives, hidden surfaces removed.
+void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset);
+// Each triangle in the colour of its first vertex's entry in `colours` (one per vertex).
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset);
+
+// A mesh's own look: each triangle in its material's base colour times its texture at the point's
+// UV (nearest texel, wrapping), light grey where it has none. `textures`: per material, its image
+// decoded (empty: none).
+Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures);
 
 }  // namespace scaffold::render

@@ -309,6 +309,13 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   expect_valid_gltf(dir.file("out/raised_arm.glb"));
   expect_valid_gltf(dir.file("out/spider.glb"));
   expect_valid_gltf(dir.file("out/rigged.glb"));
+  expect_valid_gltf(dir.file("out/textured.glb"));
+  {
+    // The textured character keeps its two JPEG textures, embedded in the .glb, through the warp.
+    auto after = load_mesh(dir.file("out/textured.glb"));
+    ASSERT_EQ(after->materials.size(), 2u);
+    for (const auto& m : after->materials) EXPECT_EQ(m.image, read("/usr/share/assimp/models/IQM/" + m.name)) << m.name;
+  }
   {
     // The rigged character on the posed sketch: its rig went with the raised arm. The left hand's
     // joint, on the artist's rig hanging beside the hips, is now above the head, on the raised hand.

@@ -543,6 +543,33 @@ TEST(Render, ATriangleSmallerThanAPixelColoursThePixelWhoseCentreItCovers) {
   EXPECT_EQ(coloured, (std::vector<std::pair<int, int>>{{10, 10}}));
 }
 
+TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
+  // A square facing the viewer, its texture red on the left half and blue on the right, the UVs
+  // flipped left to right: the picture shows blue on the left, red on the right, each times the
+  // material's colour; a triangle with no material is grey.
+  std::vector<float> rgb = {1, 0, 0, 0, 0, 1};  // 2 x 1 pixels: red, blue
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}};
+  m.uvs = {{1, 1}, {0, 1}, {0, 0}, {1, 0}, {0, 0}, {0, 0}, {0, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}};
+  Material mat;
+  mat.base_color = glm::vec4(1, 1, 0.5f, 1);
+  mat.image = render::encode_png(rgb, 2, 1), mat.image_mime = "image/png";
+  m.materials = {mat};
+  m.triangle_materials = {0, 0, -1};
+  const std::vector<render::Image> textures = {render::decode_image(mat.image, ".png")};
+  render::Canvas canvas(40, 10, {0, 0}, {3, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
+  auto colour = [&](double x, double y) {
+    const glm::dvec2 p = canvas.to_pixel({x, y});
+    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+    return render::Color{q[0], q[1], q[2]};
+  };
+  EXPECT_EQ(colour(0.25, 0.5), (render::Color{0, 0, 0.5f}));  // blue, times the colour's 0.5 blue
+  EXPECT_EQ(colour(0.75, 0.5), (render::Color{1, 0, 0}));
+  EXPECT_EQ(colour(2.8, 0.2), (render::Color{0.75f, 0.75f, 0.78f}));
+}
+
 TEST(Render, PartNamesAreMovedApartWhereTheyWouldOverlap) {
   // Two thighs' names wanted side by side, too close to read (as on BCN_Epileptic.X), a third
   // name on top of them, and one alone: each ends up clear of the others, the one alone where
