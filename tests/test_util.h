@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -36,6 +37,8 @@ CommandResult run_command(const std::string& command);
 CommandResult scaffold(const std::string& args);
 
 std::string read(const std::string& path);
+// What `f` throws (a std::runtime_error's message), or "no error": for tests of error texts.
+std::string error_of(const std::function<void()>& f);
 // Runs the Khronos glTF validator on a .glb; fails the test (with its messages) on any error or
 // warning. Every .glb the tests write goes through it.
 void expect_valid_gltf(const std::string& path);

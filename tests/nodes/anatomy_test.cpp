@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "nodes/anatomy/anatomy.h"
+#include "test_util.h"
 
 namespace scaffold::anatomy {
 namespace {
@@ -21,14 +22,7 @@ TEST(Anatomy, ShippedHumanoid16HasTheSixteenParts) {
   EXPECT_EQ(match_part(a, "tail"), -1);
 }
 
-std::string error(const std::string& text) {
-  try {
-    parse_anatomy(text, "c.anatomy");
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string error(const std::string& text) { return test::error_of([&] { parse_anatomy(text, "c.anatomy"); }); }
 
 TEST(Anatomy, AByteOrderMarkIsNotText) {
   EXPECT_EQ(error("\xEF\xBB\xBF" "format 1\npart body\npart tail parent body\n"), "no error");

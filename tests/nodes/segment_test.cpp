@@ -247,14 +247,7 @@ TEST(Heat, AgreesWithTheArtistsSkinOnBCNEpileptic) {
 
 TEST(Heat, AJointsFileWithAMistakeNamesItsLine) {
   // A hand-edited joints file: the error is where an editor jumps to, and says what is wrong.
-  auto error = [](const std::string& text) {
-    try {
-      load_joints(text, "j.json");
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [](const std::string& text) { return test::error_of([&] { load_joints(text, "j.json"); }); };
   EXPECT_EQ(error("{\"format\": 1, \"joints\": {\n  \"neck\": [0, 1.5, 0],\n  \"hip\": [0, 1, t]}}"),
             "j.json:3:18: not valid JSON: syntax error while parsing value - invalid literal; last read: '1, t]'");
   EXPECT_EQ(error("{\"format\": 1, \"joints\": {\n  \"neck\": [0, 1.5, 0],\n  \"hip\": [0, 1]}}"), "j.json:3: joint 'hip' must be [x, y, z]");

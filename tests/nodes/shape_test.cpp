@@ -10,6 +10,7 @@
 #include "nodes/shape/fit.h"
 #include "nodes/shape/st_space.h"
 #include "nodes/shape/values.h"
+#include "test_util.h"
 
 namespace scaffold::shape {
 namespace {
@@ -280,14 +281,7 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
   EXPECT_EQ(back->items[0].name, "head");
   EXPECT_DOUBLE_EQ(back->items[0].vector.center.y, -2);
   EXPECT_DOUBLE_EQ(back->items[0].vector.weights.triangle, 0.6);
-  auto error = [](const std::string& text) {
-    try {
-      vectors_from_json(text, "v.json");
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [](const std::string& text) { return test::error_of([&] { vectors_from_json(text, "v.json"); }); };
   EXPECT_EQ(error("{\"format\": 1, \"parts\": {\"arm\": {\"center\": [0], \"width\": 1, \"height\": 1, \"weights\": {}}}}"),
             "v.json:1: part 'arm': 'center' must be [x, y]");
   EXPECT_EQ(error("{\"format\": 1, \"parts\": {\"arm\": {\"center\": [0, 0], \"width\": -1, \"height\": 1}}}"),

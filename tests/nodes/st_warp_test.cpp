@@ -18,6 +18,7 @@
 #include "nodes/shape/fit.h"
 #include "nodes/shape/st_space.h"
 #include "tests/bench/bench_meshes.h"
+#include "test_util.h"
 
 namespace scaffold::deform {
 namespace {
@@ -579,12 +580,7 @@ TEST(Zones, ShippedHumanoidZonesParse) {
 }
 
 std::string zone_error(const std::string& text) {
-  try {
-    parse_zones(text, "c.zones", {"chest", "neck", "upper_arm_l"});
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::error_of([&] { parse_zones(text, "c.zones", {"chest", "neck", "upper_arm_l"}); });
 }
 
 TEST(Zones, ErrorsCiteFileAndLine) {
