@@ -81,8 +81,6 @@ class AccessorReader {
   bool zeros_ = false;
 };
 
-}  // namespace
-
 // tinygltf's image callback: keeps each image's bytes as they are in the file (PNG or JPEG),
 // undecoded, for the materials (they are written back as they came).
 bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
@@ -113,6 +111,8 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
   }
   return out;
 }
+
+}  // namespace
 
 Mesh load_gltf(const std::string& path) {
   tinygltf::TinyGLTF loader;
