@@ -7,7 +7,6 @@
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
 #include <climits>
 #include <fstream>
 #include <functional>
@@ -55,11 +54,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
     if (t->mHeight == 0) out.image.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
   } else {
-    std::string rel = file.C_Str();
-    std::replace(rel.begin(), rel.end(), '\\', '/');  // Windows exporters write .\\tex.jpg
-    const std::filesystem::path at = std::filesystem::path(model_path).parent_path() / rel;
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(at, ec)) out.image = graph::read_file(at.lexically_normal().string());
+    out.image = texture_beside(model_path, file.C_Str());
   }
   out.image_mime = image_mime(out.image);
   if (out.image_mime.empty()) out.image.clear();

@@ -1,6 +1,11 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 #include "nodes/mesh/mesh.h"
 
+#include <algorithm>
+#include <filesystem>
+
+#include "graph/atomic_file.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -19,6 +24,15 @@ std::string image_mime(const std::string& bytes) {
       static_cast<unsigned char>(bytes[2]) == 0xFF)
     return "image/jpeg";
   return "";
+}
+
+std::string texture_beside(const std::string& mesh_path, std::string relative) {
+  std::replace(relative.begin(), relative.end(), '\\', '/');  // ".\\tex.jpg"
+  const std::filesystem::path at = std::filesystem::path(mesh_path).parent_path() / relative;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(at, ec)) return "";
+  std::string bytes = graph::read_file(at.lexically_normal().string());
+  return image_mime(bytes).empty() ? "" : bytes;
 }
 
 void Mesh::serialize(graph::Writer& w) const {

@@ -38,6 +38,9 @@ struct Material {
 // "image/png" or "image/jpeg", by the bytes' own signature; "" for anything else (glTF holds no
 // other).
 std::string image_mime(const std::string& bytes);
+// The PNG or JPEG bytes of a texture file a mesh file names (`relative` to the mesh's folder;
+// Windows exporters' backslashes allowed); "" if it is missing or in another format.
+std::string texture_beside(const std::string& mesh_path, std::string relative);
 
 struct Mesh : graph::Value {
   static constexpr std::string_view kTypeName = "Mesh";

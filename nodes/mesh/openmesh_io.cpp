@@ -96,15 +96,12 @@ Mesh load_openmesh(const std::string& path) {
     if (texture <= 0 || file == texture_files.end()) return -1;
     auto [it, fresh] = material_of.emplace(texture, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
-      std::string rel = file->second;
-      std::replace(rel.begin(), rel.end(), '\\', '/');  // Windows exporters write .\\tex.jpg
+      std::string name = file->second;
+      std::replace(name.begin(), name.end(), '\\', '/');
       Material m;
-      m.name = std::filesystem::path(rel).filename().string();
-      const std::filesystem::path at = std::filesystem::path(path).parent_path() / rel;
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(at, ec)) m.image = graph::read_file(at.lexically_normal().string());
+      m.name = std::filesystem::path(name).filename().string();
+      m.image = texture_beside(path, file->second);
       m.image_mime = image_mime(m.image);
-      if (m.image_mime.empty()) m.image.clear();
       out.materials.push_back(std::move(m));
     }
     return it->second;
