@@ -274,26 +274,17 @@ class GltfBuilder {
   // to 4 bytes, so a scalar unsigned short (`_PART`) takes 4.
   template <class T>
   int add(const std::vector<T>& data, int component_type, int type, int target, bool minmax = false, size_t stride = sizeof(T)) {
-    auto& buf = m_.buffers[0].data;
-    while (buf.size() % 4) buf.push_back(0);
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = buf.size();
-    view.byteLength = data.size() * stride;
-    if (target) view.target = target;
-    if (stride != sizeof(T)) view.byteStride = stride;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+    const auto* bytes = reinterpret_cast<const char*>(data.data());
+    std::string packed;
     if (stride == sizeof(T)) {
-      buf.insert(buf.end(), bytes, bytes + view.byteLength);
+      packed.assign(bytes, data.size() * sizeof(T));
     } else {
-      for (size_t i = 0; i < data.size(); ++i) {
-        buf.insert(buf.end(), bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
-        buf.insert(buf.end(), stride - sizeof(T), 0);
-      }
+      packed.reserve(data.size() * stride);
+      for (size_t i = 0; i < data.size(); ++i) packed.append(bytes + i * sizeof(T), sizeof(T)).append(stride - sizeof(T), '\0');
     }
-    m_.bufferViews.push_back(view);
+    const int view = add_bytes(packed, target, stride != sizeof(T) ? stride : 0);
     tinygltf::Accessor acc;
-    acc.bufferView = static_cast<int>(m_.bufferViews.size()) - 1;
+    acc.bufferView = view;
     acc.componentType = component_type;
     acc.type = type;
     acc.count = data.size();
@@ -311,14 +302,17 @@ class GltfBuilder {
     m_.accessors.push_back(acc);
     return static_cast<int>(m_.accessors.size()) - 1;
   }
-  // A buffer view of raw bytes (an image's), with no target.
-  int add_bytes(const std::string& bytes) {
+  // A buffer view of `bytes`, 4-byte aligned in the buffer; `target` and `stride` 0: none (an
+  // image's).
+  int add_bytes(const std::string& bytes, int target = 0, size_t stride = 0) {
     auto& buf = m_.buffers[0].data;
     while (buf.size() % 4) buf.push_back(0);
     tinygltf::BufferView view;
     view.buffer = 0;
     view.byteOffset = buf.size();
     view.byteLength = bytes.size();
+    if (target) view.target = target;
+    if (stride) view.byteStride = stride;
     buf.insert(buf.end(), bytes.begin(), bytes.end());
     m_.bufferViews.push_back(view);
     return static_cast<int>(m_.bufferViews.size()) - 1;

@@ -132,6 +132,8 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
 }
 
 TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
+  // Both meshes, and their materials: a TD's character, reshaped, must come out of scaffold
+  // looking as it went in, its colours and its textures embedded in the .glb.
   TempDir dir;
   auto m = load_mesh(kModels + "Collada/human.zae");
   EXPECT_EQ(m->vertex_count(), 15593u);
@@ -140,24 +142,6 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   for (auto c : m->components) comps = std::max(comps, c + 1);
   EXPECT_GE(comps, 2u);  // body plus the eyes
   for (const auto& n : m->normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f);
-  for (const char* ext : {".glb", ".gltf"}) {
-    const std::string out = dir.file(std::string("human") + ext);
-    save(*m, out);
-    if (std::string(ext) == ".glb") {
-      EXPECT_EQ(validator_errors(out), 0);
-    }
-    auto back = load_mesh(out);
-    EXPECT_EQ(back->vertex_count(), m->vertex_count()) << ext;
-    EXPECT_EQ(back->triangles, m->triangles) << ext;
-    EXPECT_EQ(back->uvs.size(), m->uvs.size()) << ext;
-  }
-}
-
-TEST(MeshIO, MaterialsAndTexturesComeOutAsTheyWentIn) {
-  // A TD's character, reshaped, must come out of scaffold looking as it went in: its colours, and
-  // its textures embedded in the .glb.
-  TempDir dir;
-  auto m = load_mesh(kModels + "Collada/human.zae");
   ASSERT_EQ(m->materials.size(), 2u);
   EXPECT_EQ(m->materials[0].name, "DefaultSkin");
   EXPECT_NEAR(m->materials[0].base_color.r, 0.59f, 0.01f);
@@ -168,7 +152,7 @@ TEST(MeshIO, MaterialsAndTexturesComeOutAsTheyWentIn) {
   ASSERT_EQ(m->triangle_materials.size(), m->triangles.size());
   EXPECT_EQ(std::count(m->triangle_materials.begin(), m->triangle_materials.end(), 1), 2040);
   for (const char* ext : {".glb", ".gltf"}) {
-    const std::string out = dir.file(std::string("textured") + ext);
+    const std::string out = dir.file(std::string("human") + ext);
     save(*m, out);
     if (std::string(ext) == ".glb") {
       EXPECT_EQ(validator_errors(out), 0);
@@ -176,14 +160,19 @@ TEST(MeshIO, MaterialsAndTexturesComeOutAsTheyWentIn) {
     auto back = load_mesh(out);
     EXPECT_EQ(back->vertex_count(), m->vertex_count()) << ext << ": one primitive per material, the vertices shared";
     EXPECT_EQ(back->triangles, m->triangles) << ext;
+    EXPECT_EQ(back->uvs.size(), m->uvs.size()) << ext;
     EXPECT_EQ(back->materials, m->materials) << ext;
     EXPECT_EQ(back->triangle_materials, m->triangle_materials) << ext;
   }
-  // The cache keeps them too.
+  // The cache keeps the materials too.
   graph::Writer w;
   m->serialize(w);
   graph::Reader in(w.bytes());
   EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
+}
+
+TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
+  TempDir dir;
   // Textures in files beside the mesh (IQM's JPEGs) are read and embedded; a textured material with
   // no colour of its own is white, not black.
   auto fixit = load_mesh(kModels + "IQM/mrfixit.iqm");
