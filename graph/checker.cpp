@@ -163,7 +163,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
   for (const auto& st : ast.statements) {
     ResolvedNode n;
     n.bound = !st.name.empty();
-    n.name = n.bound ? st.name : st.call.type + "@" + std::to_string(st.call.type_loc.line);
+    n.name = st.label();
     n.loc = n.bound ? st.name_loc : st.call.type_loc;
     n.schema = registry.find(st.call.type);
     if (!n.schema)
@@ -178,9 +178,13 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     g.nodes.push_back(std::move(n));
     stmts.push_back(&st);
   }
-  std::vector<std::string> node_names;
-  for (const auto& n : g.nodes)
+  // What a reference may name (a bound node), and what an override may (any node, a bare sink by
+  // its Type@LINE label).
+  std::vector<std::string> node_names, labels;
+  for (const auto& n : g.nodes) {
     if (n.bound) node_names.push_back(n.name);
+    labels.push_back(n.name);
+  }
 
   // Overrides replace (or add) one argument of a bound node.
   struct Given {
@@ -205,7 +209,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     const int idx = g.find(o.node);
     if (idx < 0) {
       diags.error(o.src, Loc{1, 1, static_cast<int>(o.node.size()), 0}, "--set names no node '" + o.node + "'",
-                  did_you_mean(o.node, node_names));
+                  did_you_mean(o.node, labels));
       continue;
     }
     bool replaced = false;

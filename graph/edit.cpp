@@ -19,12 +19,11 @@ std::string apply_edits(const GraphAst& ast, const std::vector<Override>& overri
   for (const auto& o : overrides) {
     const Statement* st = nullptr;
     for (const auto& s : ast.statements)
-      if (s.name == o.node) st = &s;
+      if (s.label() == o.node) st = &s;
     if (!st) {
-      std::vector<std::string> names;
-      for (const auto& s : ast.statements)
-        if (!s.name.empty()) names.push_back(s.name);
-      const std::string n = nearest(o.node, names);
+      std::vector<std::string> labels;
+      for (const auto& s : ast.statements) labels.push_back(s.label());
+      const std::string n = nearest(o.node, labels);
       diags.error(o.src, Loc{1, 1, static_cast<int>(o.node.size()), 0}, "no node named '" + o.node + "' in " + ast.src.path,
                   n.empty() ? "" : "did you mean '" + n + "'?");
       continue;

@@ -39,6 +39,9 @@ struct Statement {
   std::string name;  // empty for a bare call (a sink)
   Loc name_loc;
   Call call;
+  // What messages, `--explain`, `--set` and `scaffold set` call it: its name, or for a bare call
+  // `Type@LINE` (`SaveMesh@5`).
+  std::string label() const { return name.empty() ? call.type + "@" + std::to_string(call.type_loc.line) : name; }
 };
 
 struct GraphAst {

@@ -225,5 +225,18 @@ TEST(Checker, OverridesReplaceParametersAndAreChecked) {
   EXPECT_TRUE(named && typed) << bad.diags.format();
 }
 
+TEST(Checker, AnOverrideNamesABareSinkByTypeAndLine) {
+  const std::string text = "format = 1\nn = TestNum(value = 1)\nTestWrite(x = n, path = \"a.txt\")\n";
+  auto ok = check(text, {"TestWrite@3.path=b.txt"});
+  ASSERT_TRUE(ok.graph) << ok.diags.format();
+  const std::string path = ok.graph->nodes[ok.graph->find("TestWrite@3")].params.at("path").text;
+  EXPECT_EQ(path.substr(path.size() - 6), "/b.txt");
+  // A label with the wrong line is refused, pointing at the right one.
+  auto off = check(text, {"TestWrite@4.path=b.txt"});
+  EXPECT_FALSE(off.graph);
+  ASSERT_EQ(off.diags.items().size(), 1u) << off.diags.format();
+  EXPECT_EQ(off.diags.items()[0].hint, "did you mean 'TestWrite@3'?");
+}
+
 }  // namespace
 }  // namespace scaffold::graph

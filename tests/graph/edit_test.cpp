@@ -44,6 +44,12 @@ TEST(Edit, StringsAndListsAreWrittenAsLiterals) {
             "format = 1\nl = BuildLattice(divisions = [3, 3, 2])\n");
 }
 
+TEST(Edit, ABareSinkIsEditedByItsTypeAndLine) {
+  const std::string text = "format = 1\nn = TestNum()\nTestWrite(x = n, path = \"a.txt\")  # out\n";
+  EXPECT_EQ(edit(text, {"TestWrite@3.path=b.txt"}), "format = 1\nn = TestNum()\nTestWrite(x = n, path = \"b.txt\")  # out\n");
+  EXPECT_NE(edit(text, {"TestWrite@2.path=b.txt"}).find("did you mean 'TestWrite@3'?"), std::string::npos);
+}
+
 TEST(Edit, UnknownNodeIsAnError) {
   EXPECT_NE(edit("format = 1\nn = TestNum()\n", {"m.value=1"}).find("did you mean 'n'?"), std::string::npos);
 }
