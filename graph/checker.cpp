@@ -186,7 +186,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     labels.push_back(n.name);
   }
 
-  // Overrides replace (or add) one argument of a bound node.
+  // Overrides replace (or add) one argument of a node, named or a bare sink.
   struct Given {
     std::string key;
     Loc key_loc;
