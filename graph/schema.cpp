@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 
 #include "graph/atomic_file.h"
@@ -220,6 +221,14 @@ void NodeContext::set_output(const std::string& name, ValuePtr value) { put_outp
 
 void NodeContext::write_output(const std::string& param, const std::string& bytes) {
   const std::string path = output_file(param);
+  write_file_atomically(path, bytes);
+  record_written(path, hash_hex(bytes));
+}
+
+void NodeContext::write_beside(const std::string& param, const std::string& name, const std::string& bytes) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
+    throw std::logic_error("write_beside: '" + name + "' is not a file name");
+  const std::string path = (std::filesystem::path(output_file(param)).parent_path() / name).string();
   write_file_atomically(path, bytes);
   record_written(path, hash_hex(bytes));
 }

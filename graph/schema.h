@@ -157,6 +157,11 @@ class NodeContext {
   // Writes the bytes to an OutputFile parameter's path atomically; leaves the file untouched
   // (same mtime) when it already holds these bytes.
   void write_output(const std::string& param, const std::string& bytes);
+  // Writes a file that goes with an OutputFile parameter's (an OBJ's .mtl and textures) into the
+  // same folder, as `name` (a file name, no folder), in the same way; a cached run checks that it
+  // is still there as written, like the output itself. Write these before the output, so that
+  // the output never names a file not yet written.
+  void write_beside(const std::string& param, const std::string& name, const std::string& bytes);
   // A problem the user can live with; `--strict` makes it fail the run.
   virtual void warn(const std::string& message) = 0;
   // Progress in [0, 1] for long nodes; shown on a terminal only.
