@@ -12,6 +12,8 @@
 #include <functional>
 #include <map>
 #include <numeric>
+#include <set>
+#include <string_view>
 #include <stdexcept>
 
 #include "graph/atomic_file.h"
@@ -192,10 +194,74 @@ Mesh load_assimp(const std::string& path) {
 
 namespace scaffold::detail {
 
+namespace {
+// A name an OBJ or .mtl statement can hold: no spaces (`mtllib` lists several files, and readers
+// split `usemtl` differently), not empty.
+std::string obj_word(const std::string& name, const std::string& otherwise) {
+  std::string out;
+  for (unsigned char c : name) out += std::isspace(c) || std::iscntrl(c) ? '_' : static_cast<char>(c);
+  return out.empty() ? otherwise : out;
+}
+
+// An OBJ's materials for its .mtl, and the texture files that go beside it: per material of the
+// mesh its name there (each once), colour, opacity and texture file (`stem`_name.png or .jpg; one
+// file for materials that share an image's bytes); a last "default" one for triangles with none.
+struct ObjMaterials {
+  std::vector<aiMaterial*> materials;
+  std::vector<std::pair<std::string, std::string>> textures;  // file name, bytes
+};
+ObjMaterials obj_materials(const Mesh& mesh, const std::string& stem, bool with_default) {
+  ObjMaterials out;
+  std::set<std::string> names;
+  std::map<std::string, std::string> file_of;  // image bytes -> its file
+  auto unique = [&](const std::string& base) {  // base, or base_2, base_3...: each name once
+    std::string name = base;
+    for (int k = 2; !names.insert(name).second; ++k) name = base + "_" + std::to_string(k);
+    return name;
+  };
+  for (size_t k = 0; k < mesh.materials.size(); ++k) {
+    const Material& m = mesh.materials[k];
+    auto* a = new aiMaterial();
+    const aiString name(unique(obj_word(m.name, "material_" + std::to_string(k))));
+    a->AddProperty(&name, AI_MATKEY_NAME);
+    const aiColor3D colour(m.base_color.r, m.base_color.g, m.base_color.b);
+    a->AddProperty(&colour, 1, AI_MATKEY_COLOR_DIFFUSE);
+    const float opacity = m.base_color.a;
+    if (opacity < 1) a->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
+    if (!m.image.empty() && (m.image_mime == "image/png" || m.image_mime == "image/jpeg")) {
+      auto [it, fresh] = file_of.emplace(m.image, "");
+      if (fresh) {
+        // Named after the material, less an image extension of its own (IQM's are "Body.jpg").
+        std::string base = name.C_Str();
+        const size_t dot = base.rfind('.');
+        if (dot != std::string::npos && dot > 0) {
+          std::string ext = base.substr(dot);
+          std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+          if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp") base.resize(dot);
+        }
+        it->second = unique(stem + "_" + base) + (m.image_mime == "image/png" ? ".png" : ".jpg");
+        out.textures.emplace_back(it->second, m.image);
+      }
+      const aiString file(it->second);
+      a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
+    }
+    out.materials.push_back(a);
+  }
+  if (with_default || out.materials.empty()) {
+    auto* a = new aiMaterial();
+    const aiString name(unique("default"));
+    a->AddProperty(&name, AI_MATKEY_NAME);
+    out.materials.push_back(a);
+  }
+  return out;
+}
+}  // namespace
+
 // OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
 // non-manifold meshes artists make. FBX also keeps the skin (the joints as a node hierarchy beside
-// the mesh, each a bone with its weights and its rest frame's inverse); the others have none.
-std::string write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts) {
+// the mesh, each a bone with its weights and its rest frame's inverse); the others have none. An
+// OBJ of a mesh with materials names its .mtl (`stem`.mtl), which goes beside it with the textures.
+EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts, const std::string& stem) {
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("root");
   const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
@@ -225,9 +291,24 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id, const P
     adopt(scene->mRootNode, children[J]);
     for (size_t j = 0; j < J; ++j) adopt(nodes[j], children[j]);
   }
-  scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
   const unsigned n = static_cast<unsigned>(mesh.positions.size());
+  // An OBJ's materials: each triangle's, in a group per material within each part's (OBJ has one
+  // material per face run).
+  const bool obj = format_id.rfind("obj", 0) == 0;
+  const bool materials = obj && !mesh.materials.empty() && mesh.triangle_materials.size() == mesh.triangles.size();
+  const std::string file_stem = obj_word(stem, "mesh");
+  const bool unassigned = materials && std::any_of(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), [&](int32_t k) {
+                            return k < 0 || static_cast<size_t>(k) >= mesh.materials.size();
+                          });
+  ObjMaterials mats = materials ? obj_materials(mesh, file_stem, unassigned) : ObjMaterials{{new aiMaterial()}, {}};
+  scene->mNumMaterials = static_cast<unsigned>(mats.materials.size());
+  scene->mMaterials = new aiMaterial*[mats.materials.size()];
+  std::copy(mats.materials.begin(), mats.materials.end(), scene->mMaterials);
+  auto material_at = [&](unsigned f) -> unsigned {
+    if (!materials) return 0;
+    const int32_t k = mesh.triangle_materials[f];
+    return k < 0 || static_cast<size_t>(k) >= mesh.materials.size() ? static_cast<unsigned>(mesh.materials.size()) : static_cast<unsigned>(k);
+  };
   // The mesh's triangles, or with `parts` in an OBJ, each part's as a group named after it (the
   // OBJ writer shares the positions between groups, so the parts still meet without a crack). A
   // triangle goes to the part most of its vertices belong to (its first vertex's at a three-way
@@ -247,6 +328,19 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id, const P
     groups.emplace_back("mesh", std::vector<unsigned>(mesh.triangles.size()));
     std::iota(groups[0].second.begin(), groups[0].second.end(), 0u);
   }
+  // Each group split by material, in the materials' order.
+  std::vector<unsigned> group_material(groups.size(), 0);
+  if (materials) {
+    std::vector<std::pair<std::string, std::vector<unsigned>>> split;
+    group_material.clear();
+    for (const auto& [name, faces] : groups) {
+      std::vector<std::vector<unsigned>> by(mats.materials.size());
+      for (unsigned f : faces) by[material_at(f)].push_back(f);
+      for (unsigned k = 0; k < by.size(); ++k)
+        if (!by[k].empty()) split.emplace_back(name, std::move(by[k])), group_material.push_back(k);
+    }
+    groups = std::move(split);
+  }
   const unsigned M = static_cast<unsigned>(groups.size());
   mesh_node->mNumMeshes = M;
   mesh_node->mMeshes = new unsigned[M];
@@ -256,7 +350,7 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id, const P
     mesh_node->mMeshes[g] = g;
     aiMesh* m = scene->mMeshes[g] = new aiMesh();
     m->mName = groups[g].first;
-    m->mMaterialIndex = 0;
+    m->mMaterialIndex = group_material[g];
     m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
     // The group's vertices, in the mesh's order (all of them when there is one group, so that a
     // skin's vertex indices stay the mesh's).
@@ -316,9 +410,36 @@ std::string write_assimp(const Mesh& mesh, const std::string& format_id, const P
     }
   }
   Assimp::Exporter exporter;
-  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), format_id);
-  if (!blob) throw std::runtime_error("cannot encode " + format_id + ": " + exporter.GetErrorString());
-  return std::string(static_cast<const char*>(blob->data), blob->size);
+  const std::string id = obj ? (materials ? "obj" : "objnomtl") : format_id;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), id);
+  if (!blob) throw std::runtime_error("cannot encode " + id + ": " + exporter.GetErrorString());
+  EncodedMesh out;
+  out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
+  if (materials) {
+    // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.
+    const std::string blob_name = "mtllib $blobfile.mtl", mtl = file_stem + ".mtl";
+    const size_t at = out.bytes.find(blob_name);
+    if (at == std::string::npos || !blob->next) throw std::logic_error("Assimp's OBJ exporter wrote no material library");
+    out.bytes.replace(at, blob_name.size(), "mtllib " + mtl);
+    out.beside.emplace_back(mtl, std::string(static_cast<const char*>(blob->next->data), blob->next->size));
+    // A part's faces of each material are a mesh of their own, which the exporter starts with the
+    // part's `g` again; one `g` per part, its materials' `usemtl` within it, is how OBJ files
+    // usually split a group by material, and what importers splitting by group expect.
+    std::string merged;
+    merged.reserve(out.bytes.size());
+    std::string group;
+    for (size_t at = 0; at < out.bytes.size();) {
+      const size_t end = std::min(out.bytes.find('\n', at), out.bytes.size());
+      const std::string_view line(out.bytes.data() + at, end - at);
+      const bool is_group = line.rfind("g ", 0) == 0;
+      if (!is_group || line != group) merged.append(line).append(end < out.bytes.size() ? "\n" : "");
+      if (is_group) group = line;
+      at = end + 1;
+    }
+    out.bytes = std::move(merged);
+    for (auto& texture : mats.textures) out.beside.push_back(std::move(texture));
+  }
+  return out;
 }
 
 }  // namespace scaffold::detail

@@ -80,14 +80,14 @@ bool keeps_parts(const std::string& path) {
   return ext == ".glb" || ext == ".gltf" || ext == ".obj";
 }
 
-std::string encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path) {
+EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path) {
   const std::string ext = lower_extension(path);
   if (parts && parts->labels.size() != mesh.positions.size())
     throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " +
                              std::to_string(mesh.positions.size()) + " vertices");
-  if (ext == ".glb") return detail::write_gltf(mesh, parts, true);
-  if (ext == ".gltf") return detail::write_gltf(mesh, parts, false);
-  if (ext == ".obj") return detail::write_assimp(mesh, "objnomtl", parts);
+  if (ext == ".glb") return {detail::write_gltf(mesh, parts, true), {}};
+  if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false), {}};
+  if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, std::filesystem::path(path).stem().string());
   if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
   // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
   // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.

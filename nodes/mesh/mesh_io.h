@@ -8,6 +8,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "nodes/mesh/mesh.h"
 
@@ -21,11 +23,20 @@ struct LoadOptions {
 // Loads any supported file. Throws std::runtime_error whose message starts with the path.
 std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {});
 
+// A mesh encoded for a file: its bytes, and the files that go beside it in its folder, by file
+// name: an OBJ's .mtl and the textures it names.
+struct EncodedMesh {
+  std::string bytes;
+  std::vector<std::pair<std::string, std::string>> beside;
+};
+
 // Encodes a mesh for `path`'s extension (.glb, .gltf, .obj, .ply, .fbx, .stl). `parts`, if given, is written
 // as glTF's `_PART` attribute and `extras.parts`, or as an OBJ group per part; the other formats
-// leave them out (keeps_parts). Throws std::runtime_error for an unsupported extension or a Parts
-// value that does not fit the mesh.
-std::string encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
+// leave them out (keeps_parts). Materials go into glTF (textures embedded) and OBJ (a .mtl named
+// after the file, `hero.mtl` for `hero.obj`, and a texture file per image, `hero_Skin.png`,
+// beside it); the other formats leave them out. Throws std::runtime_error for an unsupported
+// extension or a Parts value that does not fit the mesh.
+EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
 // Whether encode_mesh writes parts into `path`'s format.
 bool keeps_parts(const std::string& path);
 
@@ -43,8 +54,9 @@ Mesh load_gltf(const std::string& path);
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary);
 Mesh load_assimp(const std::string& path);
 Mesh load_openmesh(const std::string& path);
-// Assimp exporter format ids: "objnomtl", "plyb", "fbxa", "stlb".
-std::string write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr);
+// Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and textures are named
+// after `stem`.
+EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr, const std::string& stem = "mesh");
 }  // namespace detail
 
 }  // namespace scaffold

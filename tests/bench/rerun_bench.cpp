@@ -99,7 +99,7 @@ struct SketchEdit {
     fs::remove_all(dir);  // a cache left by an earlier run may hold the edits this one makes
     fs::create_directories(dir / "sketches");
     const std::string mesh = (dir / "human.glb").string();
-    std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(of(level), nullptr, mesh);
+    std::ofstream(mesh, std::ios::binary) << scaffold::encode_mesh(of(level), nullptr, mesh).bytes;
     std::ifstream in(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/stwarp.graph");
     std::stringstream text;
     text << in.rdbuf();

@@ -91,6 +91,35 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_EQ(scaffold("run " + quote(g) + " " + cache() + " --strict").exit_code, 1);
 }
 
+TEST_F(Cli, AnObjGoesWithItsMtlAndTexturesAndARerunPutsBackOneDeleted) {
+  const std::string models = "/usr/share/assimp/models/IQM/";
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"" + models + "mrfixit.iqm\", forward = \"+x\")\n"
+                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read(dir.file("out/fixit.obj")).find("\nmtllib fixit.mtl\n"), std::string::npos);
+  const std::string mtl = read(dir.file("out/fixit.mtl"));
+  EXPECT_NE(mtl.find("map_Kd fixit_Body.jpg"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("map_Kd fixit_Head.jpg"), std::string::npos) << mtl;
+  EXPECT_EQ(read(dir.file("out/fixit_Body.jpg")), read(models + "Body.jpg"));
+  EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
+  // The OBJ reads back with both textures, each on as many triangles as in the model.
+  auto original = load_mesh(models + "mrfixit.iqm"), back = load_mesh(dir.file("out/fixit.obj"));
+  ASSERT_EQ(back->materials.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(back->materials[k].image, original->materials[k].image);
+    EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), k),
+              std::count(original->triangle_materials.begin(), original->triangle_materials.end(), k));
+  }
+  // A file beside the OBJ is checked on a rerun like the OBJ itself.
+  fs::remove(dir.file("out/fixit_Head.jpg"));
+  auto again = scaffold("run " + quote(g) + " " + cache() + " --explain");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("fixit_Head.jpg is missing"), std::string::npos) << again.err;
+  EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
+}
+
 TEST_F(Cli, AJointMisspeltInTheJointsFileIsNamedWithTheFileAndTheNearestName) {
   std::string joints = read(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json");
   joints.replace(joints.find("\"neck\":"), 7, "\"nekc\":");

@@ -42,9 +42,11 @@ nlohmann::json glb_json(const std::string& path) {
   return nlohmann::json::parse(b.substr(20, len));
 }
 
+// Writes the mesh and what goes beside it (an OBJ's .mtl and textures), as SaveMesh does.
 void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr) {
-  const std::string bytes = encode_mesh(m, parts, path);
-  std::ofstream(path, std::ios::binary) << bytes;
+  const EncodedMesh e = encode_mesh(m, parts, path);
+  for (const auto& [name, bytes] : e.beside) std::ofstream(std::filesystem::path(path).parent_path() / name, std::ios::binary) << bytes;
+  std::ofstream(path, std::ios::binary) << e.bytes;
 }
 
 TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
@@ -195,6 +197,38 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   const std::string mixed = dir.file("regr01.glb");
   save(*load_mesh(kModels + "OBJ/regr01.obj"), mixed);
   EXPECT_EQ(validator_errors(mixed), 0);
+}
+
+TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
+  // Two materials of one name sharing an image, one with a colour and opacity only, and a triangle
+  // with none: four names in the .mtl, one texture file, every triangle under its own `usemtl`.
+  Mesh m;
+  for (int k = 0; k < 4; ++k)
+    for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) m.positions.push_back(p + glm::vec3(2 * k, 0, 0));
+  for (uint32_t k = 0; k < 4; ++k) m.triangles.emplace_back(3 * k, 3 * k + 1, 3 * k + 2);
+  m.uvs.assign(12, glm::vec2(0.5f));
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "pixels";
+  m.materials = {{"my skin", glm::vec4(1), png, "image/png"}, {"my skin", glm::vec4(1), png, "image/png"}, {"", glm::vec4(0.2f, 0.4f, 0.6f, 0.5f), "", ""}};
+  m.triangle_materials = {0, 1, 2, -1};
+  const EncodedMesh e = encode_mesh(m, nullptr, "out/hero one.obj");
+  ASSERT_EQ(e.beside.size(), 2u);
+  EXPECT_EQ(e.beside[0].first, "hero_one.mtl");
+  EXPECT_EQ(e.beside[1], (std::pair<std::string, std::string>("hero_one_my_skin.png", png)));
+  const std::string mtl = e.beside[0].second;
+  for (const char* line : {"newmtl my_skin\n", "newmtl my_skin_2\n", "newmtl material_2\n", "newmtl default\n", "d 0.5\n"})
+    EXPECT_NE(mtl.find(line), std::string::npos) << line << " in\n" << mtl;
+  size_t maps = 0;
+  for (size_t at = mtl.find("map_Kd hero_one_my_skin.png"); at != std::string::npos; at = mtl.find("map_Kd hero_one_my_skin.png", at + 1)) ++maps;
+  EXPECT_EQ(maps, 2u);
+  EXPECT_NE(e.bytes.find("\nmtllib hero_one.mtl\n"), std::string::npos);
+  for (const char* use : {"usemtl my_skin\n", "usemtl my_skin_2\n", "usemtl material_2\n", "usemtl default\n"})
+    EXPECT_NE(e.bytes.find(use), std::string::npos) << use;
+  // A mesh without materials is one file, as before.
+  Mesh plain = m;
+  plain.materials.clear(), plain.triangle_materials.clear();
+  const EncodedMesh p = encode_mesh(plain, nullptr, "plain.obj");
+  EXPECT_TRUE(p.beside.empty());
+  EXPECT_EQ(p.bytes.find("mtllib"), std::string::npos);
 }
 
 TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {

@@ -83,7 +83,7 @@ TEST(Rig, AReshapedRiggedMeshAndItsRigComeBackFromTheGlb) {
   for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
   deform::follow_with_skin(*original, reshaped);
   const std::string path = dir.file("reshaped.glb");
-  std::ofstream(path, std::ios::binary) << encode_mesh(reshaped, nullptr, path);
+  std::ofstream(path, std::ios::binary) << encode_mesh(reshaped, nullptr, path).bytes;
   const auto back = load_mesh(path);
   ASSERT_TRUE(back->skin);
   ASSERT_EQ(back->vertex_count(), reshaped.vertex_count());
