@@ -1,7 +1,7 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // SaveMesh: writes a mesh atomically (.glb, .gltf, .obj, .ply, .fbx, .stl), with body parts as
-// glTF's `_PART` attribute or an OBJ group per part when given, and an OBJ's materials as a .mtl
-// and texture files beside it. An unchanged output keeps its mtime.
+// glTF's `_PART` attribute or an OBJ group per part when given, an OBJ's materials as a .mtl and
+// texture files beside it, an FBX's textures as files beside it. An unchanged output keeps its mtime.
 #include "graph/schema.h"
 #include "nodes/mesh/mesh_io.h"
 
@@ -11,7 +11,7 @@ namespace {
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("SaveMesh", 3,
-                        "Write a mesh to .glb/.gltf (normals, UVs, skin, materials, `_PART`), .obj (with its .mtl and textures), .ply, .fbx or .stl, atomically")
+                        "Write a mesh to .glb/.gltf (normals, UVs, skin, materials, `_PART`), .obj (with its .mtl and textures), .fbx (skin, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
@@ -22,8 +22,8 @@ const graph::NodeSchema& save_mesh_schema() {
             auto parts = ctx.input<Parts>("parts");
             if (parts && !keeps_parts(path))
               ctx.warn(path + ": parts are not written to this format; .glb and .gltf keep them as the _PART attribute, .obj as a group per part");
-            // What goes beside the file first (an OBJ's .mtl and textures), so that it never names
-            // a file not yet written.
+            // What goes beside the file first (an OBJ's .mtl, textures), so that it never names a
+            // file not yet written.
             const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path);
             for (const auto& [name, bytes] : encoded.beside) ctx.write_beside("path", name, bytes);
             ctx.write_output("path", encoded.bytes);

@@ -203,15 +203,15 @@ std::string obj_word(const std::string& name, const std::string& otherwise) {
   return out.empty() ? otherwise : out;
 }
 
-// An OBJ's materials for its .mtl, and the texture files that go beside it: per material of the
-// mesh its name there (each once), colour, opacity and texture file (`stem`_name.png or .jpg; one
-// file for materials that share an image's bytes); a last "default" one for triangles with none.
-struct ObjMaterials {
+// An OBJ's or FBX's materials, and the texture files that go beside it: per material of the mesh
+// its name there (each once), colour, opacity and texture file (`stem`_name.png or .jpg; one file
+// for materials that share an image's bytes); a last "default" one for triangles with none.
+struct FileMaterials {
   std::vector<aiMaterial*> materials;
   std::vector<std::pair<std::string, std::string>> textures;  // file name, bytes
 };
-ObjMaterials obj_materials(const Mesh& mesh, const std::string& stem, bool with_default) {
-  ObjMaterials out;
+FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool with_default) {
+  FileMaterials out;
   std::set<std::string> names;
   std::map<std::string, std::string> file_of;  // image bytes -> its file
   auto unique = [&](const std::string& base) {  // base, or base_2, base_3...: each name once
@@ -260,7 +260,8 @@ ObjMaterials obj_materials(const Mesh& mesh, const std::string& stem, bool with_
 // OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
 // non-manifold meshes artists make. FBX also keeps the skin (the joints as a node hierarchy beside
 // the mesh, each a bone with its weights and its rest frame's inverse); the others have none. An
-// OBJ of a mesh with materials names its .mtl (`stem`.mtl), which goes beside it with the textures.
+// OBJ of a mesh with materials names its .mtl (`stem`.mtl), which goes beside it with the
+// textures; an FBX names its textures, which go beside it.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts, const std::string& stem) {
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("root");
@@ -292,15 +293,15 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     for (size_t j = 0; j < J; ++j) adopt(nodes[j], children[j]);
   }
   const unsigned n = static_cast<unsigned>(mesh.positions.size());
-  // An OBJ's materials: each triangle's, in a group per material within each part's (OBJ has one
-  // material per face run).
-  const bool obj = format_id.rfind("obj", 0) == 0;
-  const bool materials = obj && !mesh.materials.empty() && mesh.triangle_materials.size() == mesh.triangles.size();
+  // An OBJ's and an FBX's materials: each triangle's, in a mesh per material within each group
+  // (both formats give a run of faces, or a mesh, one material).
+  const bool obj = format_id.rfind("obj", 0) == 0, fbx = format_id.rfind("fbx", 0) == 0;
+  const bool materials = (obj || fbx) && !mesh.materials.empty() && mesh.triangle_materials.size() == mesh.triangles.size();
   const std::string file_stem = obj_word(stem, "mesh");
   const bool unassigned = materials && std::any_of(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), [&](int32_t k) {
                             return k < 0 || static_cast<size_t>(k) >= mesh.materials.size();
                           });
-  ObjMaterials mats = materials ? obj_materials(mesh, file_stem, unassigned) : ObjMaterials{{new aiMaterial()}, {}};
+  FileMaterials mats = materials ? file_materials(mesh, file_stem, unassigned) : FileMaterials{{new aiMaterial()}, {}};
   scene->mNumMaterials = static_cast<unsigned>(mats.materials.size());
   scene->mMaterials = new aiMaterial*[mats.materials.size()];
   std::copy(mats.materials.begin(), mats.materials.end(), scene->mMaterials);
@@ -346,15 +347,15 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   mesh_node->mMeshes = new unsigned[M];
   scene->mNumMeshes = M;
   scene->mMeshes = new aiMesh*[M];
+  std::vector<std::vector<unsigned>> used_of(M);  // per mesh, the mesh's vertices in it
   for (unsigned g = 0; g < M; ++g) {
     mesh_node->mMeshes[g] = g;
     aiMesh* m = scene->mMeshes[g] = new aiMesh();
     m->mName = groups[g].first;
     m->mMaterialIndex = group_material[g];
     m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    // The group's vertices, in the mesh's order (all of them when there is one group, so that a
-    // skin's vertex indices stay the mesh's).
-    std::vector<unsigned> used;
+    // The group's vertices, in the mesh's order (all of them when there is one group).
+    std::vector<unsigned>& used = used_of[g];
     std::vector<unsigned> local(n, UINT_MAX);
     if (M == 1) {
       used.resize(n);
@@ -391,13 +392,16 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       m->mFaces[i].mIndices = new unsigned[3]{local[t.x], local[t.y], local[t.z]};
     }
   }
-  aiMesh* m = scene->mMeshes[0];
-  if (skinned) {
+  // Each mesh's bones: every joint, with the weights of the mesh's own vertices.
+  for (unsigned g = 0; skinned && g < M; ++g) {
     const Skin& s = *mesh.skin;
+    aiMesh* m = scene->mMeshes[g];
     std::vector<std::vector<aiVertexWeight>> weights(s.joint_count());
-    for (unsigned v = 0; v < n; ++v)
-      for (int k = 0; k < 4; ++k)
-        if (s.weights[v][k] > 0 && s.joints[v][k] < s.joint_count()) weights[s.joints[v][k]].emplace_back(v, s.weights[v][k]);
+    for (unsigned k = 0; k < used_of[g].size(); ++k) {
+      const unsigned v = used_of[g][k];
+      for (int q = 0; q < 4; ++q)
+        if (s.weights[v][q] > 0 && s.joints[v][q] < s.joint_count()) weights[s.joints[v][q]].emplace_back(k, s.weights[v][q]);
+    }
     m->mNumBones = static_cast<unsigned>(s.joint_count());
     m->mBones = new aiBone*[m->mNumBones];
     for (size_t j = 0; j < s.joint_count(); ++j) {
@@ -415,7 +419,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   if (!blob) throw std::runtime_error("cannot encode " + id + ": " + exporter.GetErrorString());
   EncodedMesh out;
   out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
-  if (materials) {
+  if (materials && obj) {
     // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.
     const std::string blob_name = "mtllib $blobfile.mtl", mtl = file_stem + ".mtl";
     const size_t at = out.bytes.find(blob_name);
@@ -437,8 +441,8 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       at = end + 1;
     }
     out.bytes = std::move(merged);
-    for (auto& texture : mats.textures) out.beside.push_back(std::move(texture));
   }
+  for (auto& texture : mats.textures) out.beside.push_back(std::move(texture));
   return out;
 }
 

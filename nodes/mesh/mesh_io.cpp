@@ -91,7 +91,7 @@ EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string&
   if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
   // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
   // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.
-  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa");
+  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa", nullptr, std::filesystem::path(path).stem().string());
   if (ext == ".stl") return detail::write_assimp(mesh, "stlb");
   throw std::runtime_error(path + ": cannot write '" + ext + "' files; use .glb, .gltf, .obj, .ply, .fbx or .stl");
 }

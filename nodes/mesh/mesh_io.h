@@ -24,7 +24,7 @@ struct LoadOptions {
 std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {});
 
 // A mesh encoded for a file: its bytes, and the files that go beside it in its folder, by file
-// name: an OBJ's .mtl and the textures it names.
+// name: an OBJ's .mtl, and the textures an OBJ or FBX names.
 struct EncodedMesh {
   std::string bytes;
   std::vector<std::pair<std::string, std::string>> beside;
@@ -32,9 +32,9 @@ struct EncodedMesh {
 
 // Encodes a mesh for `path`'s extension (.glb, .gltf, .obj, .ply, .fbx, .stl). `parts`, if given, is written
 // as glTF's `_PART` attribute and `extras.parts`, or as an OBJ group per part; the other formats
-// leave them out (keeps_parts). Materials go into glTF (textures embedded) and OBJ (a .mtl named
-// after the file, `hero.mtl` for `hero.obj`, and a texture file per image, `hero_Skin.png`,
-// beside it); the other formats leave them out. Throws std::runtime_error for an unsupported
+// leave them out (keeps_parts). Materials go into glTF (textures embedded), OBJ (a .mtl named
+// after the file, `hero.mtl` for `hero.obj`, beside it) and FBX, each texture of those two as a
+// file beside them, `hero_Skin.png`; PLY and STL leave them out. Throws std::runtime_error for an unsupported
 // extension or a Parts value that does not fit the mesh.
 EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
 // Whether encode_mesh writes parts into `path`'s format.
@@ -54,8 +54,8 @@ Mesh load_gltf(const std::string& path);
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary);
 Mesh load_assimp(const std::string& path);
 Mesh load_openmesh(const std::string& path);
-// Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and textures are named
-// after `stem`.
+// Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and an OBJ's or FBX's
+// textures are named after `stem`.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr, const std::string& stem = "mesh");
 }  // namespace detail
 

@@ -91,11 +91,12 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_EQ(scaffold("run " + quote(g) + " " + cache() + " --strict").exit_code, 1);
 }
 
-TEST_F(Cli, AnObjGoesWithItsMtlAndTexturesAndARerunPutsBackOneDeleted) {
+TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   const std::string models = "/usr/share/assimp/models/IQM/";
   const std::string g = graph("format = 1\n"
                               "mesh = LoadMesh(path = \"" + models + "mrfixit.iqm\", forward = \"+x\")\n"
-                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n");
+                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n"
+                              "SaveMesh(mesh = mesh, path = \"fbx/fixit.fbx\")\n");
   auto r = scaffold("run " + quote(g) + " " + cache());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read(dir.file("out/fixit.obj")).find("\nmtllib fixit.mtl\n"), std::string::npos);
@@ -104,14 +105,19 @@ TEST_F(Cli, AnObjGoesWithItsMtlAndTexturesAndARerunPutsBackOneDeleted) {
   EXPECT_NE(mtl.find("map_Kd fixit_Head.jpg"), std::string::npos) << mtl;
   EXPECT_EQ(read(dir.file("out/fixit_Body.jpg")), read(models + "Body.jpg"));
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
-  // The OBJ reads back with both textures, each on as many triangles as in the model.
-  auto original = load_mesh(models + "mrfixit.iqm"), back = load_mesh(dir.file("out/fixit.obj"));
-  ASSERT_EQ(back->materials.size(), 2u);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(back->materials[k].image, original->materials[k].image);
-    EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), k),
-              std::count(original->triangle_materials.begin(), original->triangle_materials.end(), k));
+  // The OBJ reads back with both textures, each on as many triangles as in the model; so does the
+  // FBX, its textures beside it too.
+  auto original = load_mesh(models + "mrfixit.iqm");
+  for (const char* file : {"out/fixit.obj", "fbx/fixit.fbx"}) {
+    auto back = load_mesh(dir.file(file));
+    ASSERT_EQ(back->materials.size(), 2u) << file;
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(back->materials[k].image, original->materials[k].image) << file;
+      EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), k),
+                std::count(original->triangle_materials.begin(), original->triangle_materials.end(), k)) << file;
+    }
   }
+  EXPECT_EQ(read(dir.file("fbx/fixit_Head.jpg")), read(models + "Head.jpg"));
   // A file beside the OBJ is checked on a rerun like the OBJ itself.
   fs::remove(dir.file("out/fixit_Head.jpg"));
   auto again = scaffold("run " + quote(g) + " " + cache() + " --explain");

@@ -94,9 +94,22 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
   // What a game team imports into an engine: the rig, its hierarchy and weights, in the FBX.
   TempDir dir;
   auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  // A second material on the upper body, so that the FBX holds a mesh per material, each with its
+  // own vertices' weights.
+  ASSERT_EQ(m->materials.size(), 1u);
+  m->materials.push_back({"upper", glm::vec4(0.8f, 0.2f, 0.2f, 1), "", ""});
+  float top = -1e9f, bottom = 1e9f;
+  for (const auto& p : m->positions) top = std::max(top, p.y), bottom = std::min(bottom, p.y);
+  for (size_t i = 0; i < m->triangles.size(); ++i)
+    if (m->positions[m->triangles[i].x].y > bottom + 0.7f * (top - bottom)) m->triangle_materials[i] = 1;
+  const auto upper = std::count(m->triangle_materials.begin(), m->triangle_materials.end(), 1);
+  ASSERT_GT(upper, 100);
   const std::string fbx = dir.file("bcn.fbx");
   save(*m, fbx);
   auto back = load_mesh(fbx);
+  ASSERT_EQ(back->materials.size(), 2u);
+  EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), 1), upper);
+  EXPECT_EQ(back->materials[1].base_color, m->materials[1].base_color);
   ASSERT_TRUE(back->skin);
   ASSERT_EQ(back->skin->joint_count(), m->skin->joint_count());
   std::map<std::string, int> index;
