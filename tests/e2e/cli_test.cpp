@@ -350,6 +350,10 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     auto after = load_mesh(dir.file("out/textured.glb"));
     ASSERT_EQ(after->materials.size(), 2u);
     for (const auto& m : after->materials) EXPECT_EQ(m.image, read("/usr/share/assimp/models/IQM/" + m.name)) << m.name;
+    // And so does its OBJ, with its .mtl and the textures beside it.
+    auto obj = load_mesh(dir.file("out/textured.obj"));
+    ASSERT_EQ(obj->materials.size(), 2u);
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(obj->materials[k].image, after->materials[k].image);
   }
   {
     // The rigged character on the posed sketch: its rig went with the raised arm. The left hand's
