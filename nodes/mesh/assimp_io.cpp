@@ -432,13 +432,13 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     std::string merged;
     merged.reserve(out.bytes.size());
     std::string group;
-    for (size_t at = 0; at < out.bytes.size();) {
-      const size_t end = std::min(out.bytes.find('\n', at), out.bytes.size());
-      const std::string_view line(out.bytes.data() + at, end - at);
+    for (size_t from = 0; from < out.bytes.size();) {
+      const size_t end = std::min(out.bytes.find('\n', from), out.bytes.size());
+      const std::string_view line(out.bytes.data() + from, end - from);
       const bool is_group = line.rfind("g ", 0) == 0;
       if (!is_group || line != group) merged.append(line).append(end < out.bytes.size() ? "\n" : "");
       if (is_group) group = line;
-      at = end + 1;
+      from = end + 1;
     }
     out.bytes = std::move(merged);
   }
