@@ -157,6 +157,7 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
   const auto pause = [](int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); };
   const std::string graph_file = fs::absolute(a.graph_path).lexically_normal().string();
   std::vector<std::string> reads;  // what the graph read when it last loaded
+  std::vector<std::string> found;  // what its nodes read beyond their parameters, as runs found it (a mesh's textures)
   for (;;) {
     c.next_run();
     const auto t0 = clock::now();
@@ -170,10 +171,15 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
         if (p != graph_file && std::find(reads.begin(), reads.end(), p) == reads.end()) reads.push_back(p);
     }  // else the files it read before are watched, with it, until it loads again
     for (const auto& p : reads) before.add(p);
+    for (const auto& p : found)
+      if (std::find(reads.begin(), reads.end(), p) == reads.end()) before.add(p);
     g::RunResult r;
     g_running = 1;
     const int status = graph ? run_loaded(a, *graph, c, &r) : kUsage;
     g_running = 0;
+    for (const auto& p : r.discovered)
+      if (std::find(found.begin(), found.end(), p) == found.end() && std::find(reads.begin(), reads.end(), p) == reads.end())
+        found.push_back(p), before.add(p);
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     size_t computed = 0, cached = 0;
     for (const auto& rep : r.reports) {
@@ -265,6 +271,7 @@ int main(int argc, char** argv) {
   deps->add_option("graph", graph_path, "the graph file")->required();
   deps->add_option("targets", targets, "nodes (default: every sink)");
   deps->add_option("-M", depfile_out, "write a make/ninja depfile here instead");
+  deps->add_option("--cache", cache_dir, "the cache whose last runs tell the files nodes read beyond their parameters (textures beside a mesh)");
 
   auto* cache = app.add_subcommand("cache", "inspect or empty the cache");
   auto* stats = cache->add_subcommand("stats", "entries and size");
@@ -348,7 +355,11 @@ int main(int argc, char** argv) {
     if (*deps) {
       auto graph = load(graph_path, {}, targets);
       if (!graph) return kUsage;
-      const g::GraphFiles files = g::graph_files(*graph, targets);
+      g::GraphFiles files = g::graph_files(*graph, targets);
+      // What the last runs found nodes reading beyond their parameters (a mesh's textures).
+      g::Cache c(cache_dir.empty() ? g::Cache::default_dir() : cache_dir, cache_limit_bytes(cache_mib));
+      for (const auto& p : g::files_read_beyond_parameters(*graph, c, targets))
+        if (std::find(files.reads.begin(), files.reads.end(), p) == files.reads.end()) files.reads.push_back(p);
       if (!depfile_out.empty()) {
         g::write_file_atomically(depfile_out, g::depfile(*graph, files));
         return kOk;

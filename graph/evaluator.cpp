@@ -17,28 +17,86 @@ namespace scaffold::graph {
 
 namespace {
 
+// Files and their content hashes, as the cache entries below hold them.
+using FileHashes = std::vector<std::pair<std::string, std::string>>;  // path, content hash
+void write_file_hashes(Writer& w, const FileHashes& files) {
+  w.u64(files.size());
+  for (const auto& [p, h] : files) w.str(p), w.str(h);
+}
+FileHashes read_file_hashes(Reader& r) {
+  FileHashes files;
+  const uint64_t n = r.u64();
+  for (uint64_t i = 0; i < n; ++i) {
+    std::string p = r.str();
+    files.emplace_back(std::move(p), r.str());
+  }
+  return files;
+}
+
 // What a sink's cache entry holds: the files it wrote and their content hashes, so that a rerun
 // can tell whether the outputs on disk are still the ones it produced.
 struct WrittenFiles : Value {
   static constexpr std::string_view kTypeName = "WrittenFiles";
-  std::vector<std::pair<std::string, std::string>> files;  // path, content hash
+  FileHashes files;
   std::string_view type_name() const override { return kTypeName; }
-  void serialize(Writer& w) const override {
-    w.u64(files.size());
-    for (const auto& [p, h] : files) w.str(p), w.str(h);
-  }
+  void serialize(Writer& w) const override { write_file_hashes(w, files); }
   static std::shared_ptr<const WrittenFiles> deserialize(Reader& r) {
     auto v = std::make_shared<WrittenFiles>();
-    const uint64_t n = r.u64();
-    for (uint64_t i = 0; i < n; ++i) {
-      std::string p = r.str();
-      v->files.emplace_back(std::move(p), r.str());
-    }
+    v->files = read_file_hashes(r);
     return v;
   }
 };
 const bool kWrittenFilesRegistered = register_value_type_of<WrittenFiles>("files a sink wrote (engine-internal)");
 constexpr const char* kFilesPort = "_files";
+
+// What a node that reads more files than its parameters name (NodeSchema::reads_more_files) read
+// when it last computed, kept in the cache under its key without them: each file's content hash
+// then ("absent": looked for, not found), and the preimage its result was stored under. A run
+// whose files still hash the same finds that result under the same preimage; one where a file
+// changed puts their hashes into the preimage, so the node and all that depends on it compute.
+struct ReadFiles : Value {
+  static constexpr std::string_view kTypeName = "ReadFiles";
+  std::string preimage;
+  FileHashes files;  // a hash "absent": looked for, not found
+  std::string_view type_name() const override { return kTypeName; }
+  void serialize(Writer& w) const override {
+    w.str(preimage);
+    write_file_hashes(w, files);
+  }
+  static std::shared_ptr<const ReadFiles> deserialize(Reader& r) {
+    auto v = std::make_shared<ReadFiles>();
+    v->preimage = r.str();
+    v->files = read_file_hashes(r);
+    return v;
+  }
+};
+const bool kReadFilesRegistered = register_value_type_of<ReadFiles>("files a node read beyond its parameters (engine-internal)");
+constexpr const char* kReadsPort = "_reads";
+// The preimage's last line for such a node that has read nothing more yet, as far as the cache knows.
+constexpr std::string_view kUnrecorded = "reads unrecorded\n";
+
+std::string hash_or_absent(Cache& cache, const std::string& path) {
+  try {
+    return cache.file_hash(path);
+  } catch (const std::exception&) {
+    return "absent";
+  }
+}
+
+// The key, and its preimage, under which a node's ReadFiles are kept: its own preimage without them.
+std::string reads_preimage(const std::string& preimage) { return "scaffold-reads 1\n" + preimage; }
+
+// The files a node read when it last computed, for this preimage (none recorded: nullptr).
+std::shared_ptr<const ReadFiles> recorded_reads(Cache& cache, const std::string& preimage) {
+  const std::string pre = reads_preimage(preimage), key = hash_hex(pre);
+  if (!cache.probe(key, pre).hit) return nullptr;
+  std::string problem;
+  const auto outs = cache.load(key, pre, &problem);
+  if (outs)
+    for (const auto& o : *outs)
+      if (auto rf = std::dynamic_pointer_cast<const ReadFiles>(o.value)) return rf;
+  return nullptr;
+}
 
 class EvalContext : public NodeContext {
  public:
@@ -47,7 +105,12 @@ class EvalContext : public NodeContext {
   void warn(const std::string& message) override { warnings.push_back(message); }
   std::map<std::string, ValuePtr> outputs;
   std::vector<std::pair<std::string, std::string>> written;
+  std::vector<std::string> reads;  // note_read's, in order, each once
   std::vector<std::string> warnings;
+  void note_read(const std::string& path) override {
+    if (!node_.schema->discovers_reads()) throw std::logic_error(node_.schema->name() + " notes a read but is not declared reads_more_files()");
+    if (std::find(reads.begin(), reads.end(), path) == reads.end()) reads.push_back(path);
+  }
   std::vector<std::string> memo_notes;  // "binding cached" / "binding computed", for --explain
 
  protected:
@@ -128,6 +191,44 @@ std::string make_preimage(const ResolvedGraph& g, int n, const std::vector<std::
   return p.str();
 }
 
+// Every node's key and preimage, upstream first (make_preimage), and for a node that reads more
+// files than its parameters name, the files it read when it last computed (ReadFiles): if they
+// are as they were then, it is keyed as then; if one changed, appeared or went, their hashes now
+// go into its preimage; never computed, it says so.
+struct NodeKeys {
+  std::vector<std::string> keys, preimages, file_problems, base_preimages, read_reasons;
+  std::set<std::string> discovered;  // the files those nodes read last time
+};
+NodeKeys node_keys(const ResolvedGraph& g, const std::vector<int>& order, Cache& cache) {
+  const size_t N = g.nodes.size();
+  NodeKeys k{std::vector<std::string>(N), std::vector<std::string>(N), std::vector<std::string>(N), std::vector<std::string>(N),
+             std::vector<std::string>(N), {}};
+  for (int v : order) {
+    std::string& pre = k.preimages[v];
+    pre = make_preimage(g, v, k.keys, cache, k.file_problems[v]);
+    if (g.nodes[v].schema->discovers_reads()) {
+      k.base_preimages[v] = pre;
+      std::string& why = k.read_reasons[v];
+      if (const auto rec = recorded_reads(cache, pre)) {
+        std::string lines;
+        for (const auto& [path, then] : rec->files) {
+          k.discovered.insert(path);
+          const std::string now = hash_or_absent(cache, path);
+          lines += "read " + path + " = " + now + "\n";
+          if (now != then)
+            why += std::string(why.empty() ? "" : ", ") + "file " + path +
+                   (now == "absent" ? " is gone" : then == "absent" ? " appeared" : " content changed");
+        }
+        pre = why.empty() ? rec->preimage : pre + lines;
+      } else {
+        pre += kUnrecorded;
+      }
+    }
+    k.keys[v] = hash_hex(pre);
+  }
+  return k;
+}
+
 // Says what differs between the last run's preimage and this one, as --explain prints it.
 std::string explain_change(const std::optional<std::string>& before, const std::string& now) {
   if (!before) return "first run: nothing cached yet";
@@ -142,6 +243,7 @@ std::string explain_change(const std::optional<std::string>& before, const std::
       if (kind == "param" || kind == "file" || kind == "input") ls >> name;
       std::string rest;
       std::getline(ls, rest);
+      if (kind == "read" || kind == "reads") continue;  // told from the recorded reads (run_graph)
       m[kind + " " + name] = rest;
     }
     return m;
@@ -240,6 +342,11 @@ std::vector<int> needed_nodes(const ResolvedGraph& g, const std::vector<std::str
   return order;
 }
 
+std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets) {
+  const NodeKeys k = node_keys(g, needed_nodes(g, targets), cache);
+  return std::vector<std::string>(k.discovered.begin(), k.discovered.end());
+}
+
 RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
   RunResult result;
@@ -251,12 +358,11 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     for (const auto& t : opt.targets) targets.insert(g.find(t));
 
   // Phase 1: keys, upstream first.
-  std::vector<std::string> keys(N), preimages(N), file_problems(N);
-  for (int v : order) {
-    preimages[v] = make_preimage(g, v, keys, cache, file_problems[v]);
-    keys[v] = hash_hex(preimages[v]);
-    result.keys[g.nodes[v].name] = keys[v];
-  }
+  NodeKeys k = node_keys(g, order, cache);
+  std::vector<std::string>&keys = k.keys, &preimages = k.preimages, &file_problems = k.file_problems,
+                          &base_preimages = k.base_preimages, &read_reasons = k.read_reasons;
+  std::set<std::string>& discovered = k.discovered;
+  for (int v : order) result.keys[g.nodes[v].name] = keys[v];
 
   // Phase 2: what is already cached. A sink is cached only if the files it wrote are still there
   // with the content it wrote.
@@ -293,6 +399,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     }
     hit[v] = pr.hit;
     reports[v].warnings = pr.warnings;
+    if (!pr.hit && reason[v].empty() && !read_reasons[v].empty()) reason[v] = read_reasons[v];
     if (!pr.hit && reason[v].empty())
       reason[v] = !pr.problem.empty() ? pr.problem : explain_change(cache.previous_preimage(g.path + "\n" + node.name), preimages[v]);
   }
@@ -379,6 +486,15 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
             }
             std::string problem;
             cache.store(keys[v], preimages[v], outs, ctx->warnings, &problem);
+            // (A node that read nothing more, and had no record, needs none: it is keyed as unrecorded.)
+            const bool was_unrecorded = std::string_view(preimages[v]).ends_with(kUnrecorded);
+            if (g.nodes[v].schema->discovers_reads() && !(ctx->reads.empty() && was_unrecorded)) {
+              auto rf = std::make_shared<ReadFiles>();
+              rf->preimage = preimages[v];
+              for (const auto& path : ctx->reads) rf->files.emplace_back(path, hash_or_absent(cache, path));
+              const std::string pre = reads_preimage(base_preimages[v]);
+              cache.store(hash_hex(pre), pre, {{kReadsPort, rf}}, {}, problem.empty() ? &problem : nullptr);
+            }
             if (!problem.empty()) {
               std::lock_guard lock(store_mu);
               if (store_problem.empty()) store_problem = problem;
@@ -391,6 +507,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
           ++done_compute;
           reports[v].ms = *ms;
           reports[v].warnings = ctx->warnings;
+          discovered.insert(ctx->reads.begin(), ctx->reads.end());
           if (error->empty()) {
             state[v] = State::Ready;
             values[v] = ctx->outputs;
@@ -510,6 +627,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     if (state[v] == State::Ready) result.values[node.name] = values[v];
   }
   if (opt.strict && result.warned) result.ok = false;
+  result.discovered.assign(discovered.begin(), discovered.end());
   if (opt.explain && opt.log) {
     for (int v : order) {
       const NodeReport& r = reports[v];

@@ -44,9 +44,14 @@ struct RunResult {
   std::vector<NodeReport> reports;         // requested nodes and their upstream, in topological order
   std::map<std::string, std::map<std::string, ValuePtr>> values;  // the values this run held
   std::map<std::string, std::string> keys;                         // node name -> cache key
+  std::vector<std::string> discovered;  // files nodes read beyond their parameters (NodeContext::note_read)
   const NodeReport* report(const std::string& name) const;
   ValuePtr value(const std::string& node, const std::string& port = "") const;
 };
+
+// The files the graph's nodes (those `targets` need; none: its sinks') read beyond what their
+// parameters name, as they last computed them (NodeContext::note_read): none before a first run.
+std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
 
 // The tool version that goes into every key; tests may override it.
 std::string tool_version();

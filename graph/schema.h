@@ -81,6 +81,14 @@ class NodeSchema {
   // A file that may be named by a bare name of a shipped one (see ParamDecl::resource_ext).
   NodeSchema& resource_file(std::string name, std::string def, std::string ext, bool allow_none, std::string doc);
   NodeSchema& compute(ComputeFn fn);
+  // The node may read files its parameters do not name, found as it computes (the textures and
+  // .mtl beside a mesh), and says so with NodeContext::note_read: their content goes into its key
+  // from the next run on, so that editing one recomputes the node.
+  NodeSchema& reads_more_files() {
+    reads_more_files_ = true;
+    return *this;
+  }
+  bool discovers_reads() const { return reads_more_files_; }
 
   const std::string& name() const { return name_; }
   int version() const { return version_; }
@@ -103,6 +111,7 @@ class NodeSchema {
   std::vector<PortDecl> inputs_, outputs_;
   std::vector<ParamDecl> params_;
   ComputeFn fn_;
+  bool reads_more_files_ = false;
 };
 
 // The registry of node types. Node files register themselves with a static NodeRegistration.
@@ -162,6 +171,10 @@ class NodeContext {
   // is still there as written, like the output itself. Write these before the output, so that
   // the output never names a file not yet written.
   void write_beside(const std::string& param, const std::string& name, const std::string& bytes);
+  // A file the node read, or looked for and did not find, beyond those its parameters name (a
+  // texture beside a mesh): a later run recomputes the node when it changes, appears or vanishes,
+  // and `scaffold deps` and `--watch` list it. For node types declared reads_more_files().
+  virtual void note_read(const std::string& path) { (void)path; }
   // A problem the user can live with; `--strict` makes it fail the run.
   virtual void warn(const std::string& message) = 0;
   // Progress in [0, 1] for long nodes; shown on a terminal only.

@@ -129,6 +129,40 @@ TEST_F(EvaluatorTest, KeyIgnoresArgumentOrderButNotValues) {
   EXPECT_NE(a.result.keys.at("s"), c.result.keys.at("s"));
 }
 
+TEST_F(GraphFixture, FilesANodeReadsBeyondItsParametersAreWatchedByTheCache) {
+  // A list naming two files, one of them not there yet, and a sink writing the total: like a mesh
+  // and the textures beside it.
+  dir.write("list.txt", "a.txt\nb.txt\n");
+  dir.write("a.txt", "xx");
+  write_graph("format = 1\nn = TestList(path = \"list.txt\")\nout = TestWrite(x = n, path = \"out.txt\")\n");
+  EXPECT_EQ(run().result.ok, true);
+  EXPECT_EQ(test::read(dir.file("out.txt")), "2.000000\n");
+  // Nothing changed: all cached.
+  GraphRun again = run();
+  EXPECT_EQ(again.report("n").status, graph::NodeReport::Status::Cached) << again.log;
+  EXPECT_EQ(again.report("out").status, graph::NodeReport::Status::Cached) << again.log;
+  EXPECT_EQ(computed("TestList"), 1);
+  // A file it read changes, appears, goes: it and what depends on it compute, and say why.
+  dir.write("a.txt", "xxxx");
+  GraphRun changed = run();
+  EXPECT_NE(changed.report("n").reason.find(dir.file("a.txt") + " content changed"), std::string::npos) << changed.report("n").reason;
+  EXPECT_EQ(changed.report("out").status, graph::NodeReport::Status::Computed);
+  EXPECT_EQ(test::read(dir.file("out.txt")), "4.000000\n");
+  EXPECT_EQ(run().report("n").status, graph::NodeReport::Status::Cached);
+  dir.write("b.txt", "yyy");
+  EXPECT_NE(run().report("n").reason.find(dir.file("b.txt") + " appeared"), std::string::npos);
+  EXPECT_EQ(test::read(dir.file("out.txt")), "7.000000\n");
+  std::filesystem::remove(dir.file("a.txt"));
+  EXPECT_NE(run().report("n").reason.find(dir.file("a.txt") + " is gone"), std::string::npos);
+  EXPECT_EQ(test::read(dir.file("out.txt")), "3.000000\n");
+  EXPECT_EQ(computed("TestList"), 4);
+  // What `scaffold deps` and `--watch` are told.
+  graph::Diagnostics d;
+  auto g = graph::load_graph(graph_path(), {}, d);
+  graph::Cache cache(dir.file("cache"), uint64_t(1) << 30);
+  EXPECT_EQ(graph::files_read_beyond_parameters(*g, cache), (std::vector<std::string>{dir.file("a.txt"), dir.file("b.txt")}));
+}
+
 }  // namespace
 }  // namespace scaffold::test
 

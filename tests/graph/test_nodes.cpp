@@ -1,6 +1,8 @@
 // scaffold — tests. SPDX-License-Identifier: MIT
 // Node types that exist only in the test binary, to exercise the engine without geometry.
 #include <chrono>
+#include <filesystem>
+#include <sstream>
 #include <condition_variable>
 #include <mutex>
 
@@ -136,8 +138,31 @@ const NodeSchema& memo_schema() {
   return s;
 }
 
+// Like a mesh naming its textures: a file listing other files (one name a line, beside it), whose
+// lengths it adds up (0 for one that is missing), each noted as read.
+const NodeSchema& list_schema() {
+  static const NodeSchema s = NodeSchema("TestList", 1, "the total length of the files a list names")
+                                  .input_file("path", "the list")
+                                  .output("out", "Number", "their total size in bytes")
+                                  .reads_more_files()
+                                  .compute([](NodeContext& ctx) {
+                                    count_computed("TestList");
+                                    const std::filesystem::path list = ctx.input_file("path");
+                                    std::istringstream names(graph::read_file(list.string()));
+                                    double total = 0;
+                                    for (std::string name; std::getline(names, name);) {
+                                      const std::string file = (list.parent_path() / name).string();
+                                      ctx.note_read(file);
+                                      std::error_code ec;
+                                      if (std::filesystem::exists(file, ec)) total += static_cast<double>(graph::read_file(file).size());
+                                    }
+                                    ctx.set_output("out", std::make_shared<Number>(total));
+                                  });
+  return s;
+}
+
 const graph::NodeRegistration r1(num_schema), r2(add_schema), r3(split_schema), r4(read_schema), r5(write_schema),
-    r6(fail_schema), r7(warn_schema), r8(rendezvous_schema), r9(memo_schema);
+    r6(fail_schema), r7(warn_schema), r8(rendezvous_schema), r9(memo_schema), r10(list_schema);
 }  // namespace
 
 void reset_rendezvous() {
