@@ -8,15 +8,19 @@ namespace {
 
 const graph::NodeSchema& load_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadMesh", 1,
+      graph::NodeSchema("LoadMesh", 2,
                         "Load a mesh (glTF, OBJ, PLY, OFF, STL, FBX, Collada, .X, .blend, IQM, MD2, ...) "
                         "into +Y-up, +Z-facing space, skinned meshes at their rest pose")
           .input_file("path", "the mesh file")
           .choice("up", "+y", {"+x", "-x", "+y", "-y", "+z", "-z"}, "the file's up axis")
           .choice("forward", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"}, "the way the character faces in the file")
           .output("mesh", "Mesh", "the mesh, several meshes in the file merged into one")
+          .reads_more_files()  // textures beside the mesh, an OBJ's .mtl, a .gltf's buffers
           .compute([](graph::NodeContext& ctx) {
-            ctx.set_output("mesh", load_mesh(ctx.input_file("path"), LoadOptions{ctx.string("up"), ctx.string("forward")}));
+            std::vector<std::string> side_files;
+            auto mesh = load_mesh(ctx.input_file("path"), LoadOptions{ctx.string("up"), ctx.string("forward")}, &side_files);
+            for (const auto& f : side_files) ctx.note_read(f);
+            ctx.set_output("mesh", std::move(mesh));
           });
   return s;
 }

@@ -4,10 +4,12 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -36,7 +38,7 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
 // diffuse colour and opacity) and the colour texture's bytes, embedded in the file (a Collada
 // .zae's, an FBX's) or in a PNG or JPEG file beside it. A texture in another format, or whose file
 // is missing, is left out; the UVs are kept, so it can be put back by hand.
-Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path) {
+Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path, std::vector<std::string>* side_files) {
   Material out;
   aiString name;
   if (m->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
@@ -56,17 +58,42 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
     if (t->mHeight == 0) out.image.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
   } else {
-    out.image = texture_beside(model_path, file.C_Str());
+    out.image = texture_beside(model_path, file.C_Str(), side_files);
   }
   out.image_mime = image_mime(out.image);
   if (out.image_mime.empty()) out.image.clear();
   return out;
 }
 
+// Assimp's file system, noting every file it opens or looks for beside the one it was asked to
+// read (a material library, an external skin).
+class NotingIO : public Assimp::DefaultIOSystem {
+ public:
+  NotingIO(std::string main, std::vector<std::string>* side_files) : main_(std::move(main)), side_files_(side_files) {}
+  bool Exists(const char* file) const override {
+    note(file);
+    return DefaultIOSystem::Exists(file);
+  }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    note(file);
+    return DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  void note(const char* file) const {
+    const std::string at = std::filesystem::absolute(file).lexically_normal().string();
+    if (side_files_ && at != main_ && std::find(side_files_->begin(), side_files_->end(), at) == side_files_->end())
+      side_files_->push_back(at);
+  }
+  std::string main_;
+  std::vector<std::string>* side_files_;
+};
+
 }  // namespace
 
-Mesh load_assimp(const std::string& path) {
+Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) {
   Assimp::Importer importer;
+  if (side_files) importer.SetIOHandler(new NotingIO(std::filesystem::absolute(path).lexically_normal().string(), side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
@@ -106,7 +133,7 @@ Mesh load_assimp(const std::string& path) {
 
   Mesh out;
   out.source = path;
-  for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path));
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files));
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;

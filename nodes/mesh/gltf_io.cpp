@@ -3,12 +3,14 @@
 // libtinygltf; this is the one translation unit that includes its header).
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/gtx/matrix_decompose.hpp>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -112,14 +114,36 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
   return out;
 }
 
+// tinygltf's own file access, noting every file a .gltf's buffers and images name (besides the
+// file itself), found or not.
+struct Noting {
+  std::string main;
+  std::vector<std::string>* side_files;
+  void note(const std::string& file) const {
+    const std::string at = std::filesystem::absolute(file).lexically_normal().string();
+    if (at != main && std::find(side_files->begin(), side_files->end(), at) == side_files->end()) side_files->push_back(at);
+  }
+};
+bool noting_exists(const std::string& file, void* user) {
+  static_cast<const Noting*>(user)->note(file);
+  return tinygltf::FileExists(file, nullptr);
+}
+bool noting_read(std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
+  static_cast<const Noting*>(user)->note(file);
+  return tinygltf::ReadWholeFile(out, err, file, nullptr);
+}
+
 }  // namespace
 
-Mesh load_gltf(const std::string& path) {
+Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
   std::map<int, std::string> images;
   loader.SetImageLoader(keep_image_bytes, &images);
+  Noting noting{std::filesystem::absolute(path).lexically_normal().string(), side_files};
+  if (side_files)
+    loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));

@@ -26,9 +26,10 @@ std::string image_mime(const std::string& bytes) {
   return "";
 }
 
-std::string texture_beside(const std::string& mesh_path, std::string relative) {
+std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
   std::replace(relative.begin(), relative.end(), '\\', '/');  // ".\\tex.jpg"
   const std::filesystem::path at = std::filesystem::path(mesh_path).parent_path() / relative;
+  if (looked_at) looked_at->push_back(std::filesystem::absolute(at).lexically_normal().string());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(at, ec)) return "";
   std::string bytes = graph::read_file(at.lexically_normal().string());

@@ -40,7 +40,8 @@ struct Material {
 std::string image_mime(const std::string& bytes);
 // The PNG or JPEG bytes of a texture file a mesh file names (`relative` to the mesh's folder;
 // Windows exporters' backslashes allowed); "" if it is missing or in another format.
-std::string texture_beside(const std::string& mesh_path, std::string relative);
+// `looked_at`, if given, gets the file's path, found or not (a cache watches it).
+std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 
 struct Mesh : graph::Value {
   static constexpr std::string_view kTypeName = "Mesh";

@@ -21,7 +21,10 @@ struct LoadOptions {
 };
 
 // Loads any supported file. Throws std::runtime_error whose message starts with the path.
-std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {});
+// `side_files`, if given, gets every other file the load read or looked for (textures beside the
+// mesh, an OBJ's .mtl, a .gltf's buffers and images, what Assimp opened), absolute, so that a
+// cache can tell when one changes.
+std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {}, std::vector<std::string>* side_files = nullptr);
 
 // A mesh encoded for a file: its bytes, and the files that go beside it in its folder, by file
 // name: an OBJ's .mtl, and the textures an OBJ or FBX names.
@@ -50,10 +53,10 @@ const std::vector<std::string>& mesh_extensions_written();
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward);
 
 namespace detail {
-Mesh load_gltf(const std::string& path);
+Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = nullptr);
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary);
-Mesh load_assimp(const std::string& path);
-Mesh load_openmesh(const std::string& path);
+Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files = nullptr);
+Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files = nullptr);
 // Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and an OBJ's or FBX's
 // textures are named after `stem`.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr, const std::string& stem = "mesh");

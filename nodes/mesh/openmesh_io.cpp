@@ -43,10 +43,25 @@ struct QuietOpenMesh {
   }
 };
 
+// The material libraries an OBJ names (`mtllib a.mtl b.mtl`), beside it.
+void note_material_libraries(const std::string& path, std::string_view bytes, std::vector<std::string>& side_files) {
+  for (size_t at = 0; at < bytes.size();) {
+    size_t end = bytes.find('\n', at);
+    if (end == std::string_view::npos) end = bytes.size();
+    std::string_view line = bytes.substr(at, end - at);
+    at = end + 1;
+    if (line.substr(0, 7) != "mtllib " && line.substr(0, 7) != "mtllib\t") continue;
+    std::istringstream names{std::string(line.substr(7))};
+    for (std::string name; names >> name;) texture_beside(path, name, &side_files);
+  }
+}
+
 }  // namespace
 
-Mesh load_openmesh(const std::string& path) {
-  check_mesh_file(path, graph::read_file(path), graph::lower_extension(path));
+Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files) {
+  const std::string bytes = graph::read_file(path);
+  check_mesh_file(path, bytes, graph::lower_extension(path));
+  if (side_files && graph::lower_extension(path) == ".obj") note_material_libraries(path, bytes, *side_files);
   QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();
@@ -100,7 +115,7 @@ Mesh load_openmesh(const std::string& path) {
       std::replace(name.begin(), name.end(), '\\', '/');
       Material m;
       m.name = std::filesystem::path(name).filename().string();
-      m.image = texture_beside(path, file->second);
+      m.image = texture_beside(path, file->second, side_files);
       m.image_mime = image_mime(m.image);
       out.materials.push_back(std::move(m));
     }

@@ -126,6 +126,28 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
 }
 
+TEST_F(Cli, ATextureEditedBesideTheMeshIsSeenByTheNextRunAndByDeps) {
+  // mrfixit.iqm names its JPEGs, which lie beside it: editing one must reach the .glb.
+  const std::string models = "/usr/share/assimp/models/IQM/";
+  fs::create_directories(dir.file("model"));
+  for (const char* f : {"mrfixit.iqm", "Body.jpg", "Head.jpg"}) fs::copy(models + f, dir.file(std::string("model/") + f));
+  const std::string g = graph("format = 1\n"
+                              "m = LoadMesh(path = \"model/mrfixit.iqm\", forward = \"+x\")\n"
+                              "SaveMesh(mesh = m, path = \"out/fixit.glb\")\n");
+  ASSERT_EQ(scaffold("run " + quote(g) + " " + cache()).exit_code, 0);
+  EXPECT_NE(scaffold("run " + quote(g) + " " + cache() + " --explain").err.find("m: cached"), std::string::npos);
+  fs::copy(models + "Body.jpg", dir.file("model/Head.jpg"), fs::copy_options::overwrite_existing);
+  auto r = scaffold("run " + quote(g) + " " + cache() + " --explain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("m: file " + dir.file("model/Head.jpg") + " content changed"), std::string::npos) << r.err;
+  auto out = load_mesh(dir.file("out/fixit.glb"));
+  ASSERT_EQ(out->materials.size(), 2u);
+  EXPECT_EQ(out->materials[1].image, read(models + "Body.jpg"));
+  // deps lists the textures the last run read, for make and for --watch.
+  const std::string deps = scaffold("deps " + quote(g) + " " + cache()).out;
+  EXPECT_NE(deps.find("read  " + dir.file("model/Head.jpg") + "\n"), std::string::npos) << deps;
+}
+
 TEST_F(Cli, AJointMisspeltInTheJointsFileIsNamedWithTheFileAndTheNearestName) {
   std::string joints = read(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/human.joints.json");
   joints.replace(joints.find("\"neck\":"), 7, "\"nekc\":");
