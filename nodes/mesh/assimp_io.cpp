@@ -55,6 +55,8 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     return out;
   // A textured material with no colour of its own (IQM's read as black): the texture alone.
   if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
+  // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
+  if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
   if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
     if (t->mHeight == 0) out.image.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
   } else {
