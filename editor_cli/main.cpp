@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
   deps->add_option("graph", graph_path, "the graph file")->required();
   deps->add_option("targets", targets, "nodes (default: every sink)");
   deps->add_option("-M", depfile_out, "write a make/ninja depfile here instead");
+  deps->add_option("--set", sets, "the files of the run with these overrides: name.param=value (repeatable)");
   deps->add_option("--cache", cache_dir, "the cache whose last runs tell the files nodes read beyond their parameters (textures beside a mesh)");
 
   auto* cache = app.add_subcommand("cache", "inspect or empty the cache");
@@ -353,7 +354,7 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*deps) {
-      auto graph = load(graph_path, {}, targets);
+      auto graph = load(graph_path, sets, targets);
       if (!graph) return kUsage;
       g::GraphFiles files = g::graph_files(*graph, targets);
       // What the last runs found nodes reading beyond their parameters (a mesh's textures).

@@ -304,6 +304,11 @@ TEST_F(Cli, DepsListsReadsAndWritesAndWritesADepfile) {
   EXPECT_EQ(d.rfind(dir.file("out/human.glb") + ":", 0), 0u) << d;
   EXPECT_NE(d.find(kHuman), std::string::npos) << d;
   EXPECT_NE(d.find(g), std::string::npos) << d;
+  // With the overrides a run is given, the files of that run.
+  auto variant = scaffold("deps " + quote(g) + " --set SaveMesh@4.path=out/variant.obj");
+  ASSERT_EQ(variant.exit_code, 0) << variant.err;
+  EXPECT_NE(variant.out.find("write " + dir.file("out/variant.obj")), std::string::npos) << variant.out;
+  EXPECT_EQ(variant.out.find("human.glb"), std::string::npos) << variant.out;
 }
 
 TEST_F(Cli, ShowPrintsAGraphThatChecksAgain) {
