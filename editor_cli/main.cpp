@@ -361,6 +361,9 @@ int main(int argc, char** argv) {
       g::Cache c(cache_dir.empty() ? g::Cache::default_dir() : cache_dir, cache_limit_bytes(cache_mib));
       for (const auto& p : g::files_read_beyond_parameters(*graph, c, targets))
         if (std::find(files.reads.begin(), files.reads.end(), p) == files.reads.end()) files.reads.push_back(p);
+      // And what its sinks wrote beside their outputs (an OBJ's .mtl and textures), as cached.
+      for (const auto& p : g::files_written_by_cached_sinks(*graph, c, targets))
+        if (std::find(files.writes.begin(), files.writes.end(), p) == files.writes.end()) files.writes.push_back(p);
       if (!depfile_out.empty()) {
         g::write_file_atomically(depfile_out, g::depfile(*graph, files));
         return kOk;

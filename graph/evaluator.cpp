@@ -347,6 +347,22 @@ std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Ca
   return std::vector<std::string>(k.discovered.begin(), k.discovered.end());
 }
 
+std::vector<std::string> files_written_by_cached_sinks(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets) {
+  const std::vector<int> order = needed_nodes(g, targets);
+  const NodeKeys k = node_keys(g, order, cache);
+  std::vector<std::string> out;
+  for (int v : order) {
+    if (!g.nodes[v].schema->is_sink() || !cache.probe(k.keys[v], k.preimages[v]).hit) continue;
+    std::string problem;
+    if (const auto outs = cache.load(k.keys[v], k.preimages[v], &problem))
+      for (const auto& o : *outs)
+        if (auto wf = std::dynamic_pointer_cast<const WrittenFiles>(o.value))
+          for (const auto& [path, hash] : wf->files)
+            if (std::find(out.begin(), out.end(), path) == out.end()) out.push_back(path);
+  }
+  return out;
+}
+
 RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
   RunResult result;

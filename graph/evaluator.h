@@ -52,6 +52,9 @@ struct RunResult {
 // The files the graph's nodes (those `targets` need; none: its sinks') read beyond what their
 // parameters name, as they last computed them (NodeContext::note_read): none before a first run.
 std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
+// The files the graph's sinks wrote when they last ran with the keys they have now (an OBJ's .mtl
+// and textures beside it among them): none for a sink not in the cache.
+std::vector<std::string> files_written_by_cached_sinks(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
 
 // The tool version that goes into every key; tests may override it.
 std::string tool_version();

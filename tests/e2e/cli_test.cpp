@@ -118,6 +118,10 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
     }
   }
   EXPECT_EQ(read(dir.file("fbx/fixit_Head.jpg")), read(models + "Head.jpg"));
+  // deps knows them from the run, for a build system.
+  const std::string deps = scaffold("deps " + quote(g) + " " + cache()).out;
+  for (const char* f : {"out/fixit.mtl", "out/fixit_Body.jpg", "fbx/fixit_Head.jpg"})
+    EXPECT_NE(deps.find("write " + dir.file(f) + "\n"), std::string::npos) << f << " in\n" << deps;
   // A file beside the OBJ is checked on a rerun like the OBJ itself.
   fs::remove(dir.file("out/fixit_Head.jpg"));
   auto again = scaffold("run " + quote(g) + " " + cache() + " --explain");
