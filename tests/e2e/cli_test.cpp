@@ -268,6 +268,17 @@ TEST_F(Cli, WatchRunsAgainOnEverySaveAndGoesOnThroughErrorsUntilCtrlC) {
   EXPECT_TRUE(eventually([&] { return read(log).find("LoadMesh 'mesh' failed") != std::string::npos; })) << read(log);
   save("a.obj", "v 0 0 0\nv 3 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_TRUE(eventually([&] { return read(out).find("v 3 0 0") != std::string::npos; })) << read(log);
+  // A texture beside the mesh, named by its .mtl: saved again, the graph runs again and the
+  // texture beside the output follows.
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8);
+  save("skin.png", png + "first");
+  save("a.mtl", "newmtl skin\nmap_Kd skin.png\n");
+  save("a.obj", "mtllib a.mtl\nv 0 0 0\nv 4 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\n");
+  EXPECT_TRUE(eventually([&] { return fs::exists(dir.file("out/a_skin.png")) && read(dir.file("out/a_skin.png")) == png + "first"; }))
+      << read(log);
+  save("skin.png", png + "second");
+  EXPECT_TRUE(eventually([&] { return read(dir.file("out/a_skin.png")) == png + "second"; })) << read(log);
+  EXPECT_NE(read(log).find("skin.png changed"), std::string::npos) << read(log);
   // Ctrl-C ends it, successfully.
   ASSERT_EQ(kill(pid, SIGINT), 0);
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
