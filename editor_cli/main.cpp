@@ -174,12 +174,15 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
     for (const auto& p : found)
       if (std::find(reads.begin(), reads.end(), p) == reads.end()) before.add(p);
     g::RunResult r;
+    // (Less 20 ms: a file's modification time comes from the kernel's coarse clock, a tick behind.)
+    const long long started_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count() - 20'000'000;
     g_running = 1;
     const int status = graph ? run_loaded(a, *graph, c, &r) : kUsage;
     g_running = 0;
     for (const auto& p : r.discovered)
       if (std::find(found.begin(), found.end(), p) == found.end() && std::find(reads.begin(), reads.end(), p) == reads.end())
-        found.push_back(p), before.add(p);
+        found.push_back(p), before.add_read_since(p, started_ns);
     const double s = std::chrono::duration<double>(clock::now() - t0).count();
     size_t computed = 0, cached = 0;
     for (const auto& rep : r.reports) {

@@ -14,6 +14,13 @@ void FileStamps::add(const std::string& path) {
   stamps_.push_back(stamp(path));
 }
 
+void FileStamps::add_read_since(const std::string& path, long long since_ns) {
+  Stamp s = stamp(path);
+  if (s.exists && s.mtime_ns >= since_ns) s = Stamp{false, -1, -1, 0};  // matches no stamp, missing or not
+  paths_.push_back(path);
+  stamps_.push_back(s);
+}
+
 FileStamps::Stamp FileStamps::stamp(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return {};

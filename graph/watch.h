@@ -18,6 +18,10 @@ class FileStamps {
   explicit FileStamps(std::vector<std::string> paths);
   // Takes one more file's stamp now.
   void add(const std::string& path);
+  // One more file, found only by the run that read it (a texture beside a mesh): its stamp is taken
+  // now, but if it was modified at or after `since_ns` (the run's start, wall clock), it may have
+  // been saved after the run read it, so it counts as changed.
+  void add_read_since(const std::string& path, long long since_ns);
   const std::vector<std::string>& paths() const { return paths_; }
   // The files whose stamp differs from the one taken, in the order given.
   std::vector<std::string> changed() const;

@@ -276,9 +276,11 @@ TEST_F(Cli, WatchRunsAgainOnEverySaveAndGoesOnThroughErrorsUntilCtrlC) {
   save("a.obj", "mtllib a.mtl\nv 0 0 0\nv 4 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\n");
   EXPECT_TRUE(eventually([&] { return fs::exists(dir.file("out/a_skin.png")) && read(dir.file("out/a_skin.png")) == png + "first"; }))
       << read(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let any run for the saves above end
+  const size_t settled = read(log).size();
   save("skin.png", png + "second");
   EXPECT_TRUE(eventually([&] { return read(dir.file("out/a_skin.png")) == png + "second"; })) << read(log);
-  EXPECT_NE(read(log).find("skin.png changed"), std::string::npos) << read(log);
+  EXPECT_NE(read(log).find("skin.png changed", settled), std::string::npos) << read(log);
   // Ctrl-C ends it, successfully.
   ASSERT_EQ(kill(pid, SIGINT), 0);
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
