@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -81,6 +82,16 @@ std::string hash_or_absent(Cache& cache, const std::string& path) {
   } catch (const std::exception&) {
     return "absent";
   }
+}
+
+// A file's hash for ReadFiles, taken after the node read it: a file modified since the node began
+// (less a tick of the coarse clock file times come from) may have changed after it was read, so
+// its hash is one no file has, and the next run computes the node again.
+std::string settled_hash(Cache& cache, const std::string& path, std::filesystem::file_time_type started) {
+  std::error_code ec;
+  const auto modified = std::filesystem::last_write_time(path, ec);
+  if (!ec && modified >= started - std::chrono::milliseconds(20)) return "unsettled";
+  return hash_or_absent(cache, path);
 }
 
 // The key, and its preimage, under which a node's ReadFiles are kept: its own preimage without them.
@@ -197,12 +208,13 @@ std::string make_preimage(const ResolvedGraph& g, int n, const std::vector<std::
 // go into its preimage; never computed, it says so.
 struct NodeKeys {
   std::vector<std::string> keys, preimages, file_problems, base_preimages, read_reasons;
+  std::vector<std::map<std::string, std::string>> read_hashes;  // per node, those files' hashes now
   std::set<std::string> discovered;  // the files those nodes read last time
 };
 NodeKeys node_keys(const ResolvedGraph& g, const std::vector<int>& order, Cache& cache) {
   const size_t N = g.nodes.size();
   NodeKeys k{std::vector<std::string>(N), std::vector<std::string>(N), std::vector<std::string>(N), std::vector<std::string>(N),
-             std::vector<std::string>(N), {}};
+             std::vector<std::string>(N), std::vector<std::map<std::string, std::string>>(N), {}};
   for (int v : order) {
     std::string& pre = k.preimages[v];
     pre = make_preimage(g, v, k.keys, cache, k.file_problems[v]);
@@ -214,6 +226,7 @@ NodeKeys node_keys(const ResolvedGraph& g, const std::vector<int>& order, Cache&
         for (const auto& [path, then] : rec->files) {
           k.discovered.insert(path);
           const std::string now = hash_or_absent(cache, path);
+          k.read_hashes[v][path] = now;
           lines += "read " + path + " = " + now + "\n";
           if (now != then)
             why += std::string(why.empty() ? "" : ", ") + "file " + path +
@@ -483,6 +496,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     post(
         [&, ctx, error, ms, v] {
           const auto t0 = Clock::now();
+          const auto started = std::filesystem::file_time_type::clock::now();
           try {
             if (!file_problems[v].empty()) throw std::runtime_error(file_problems[v]);
             g.nodes[v].schema->fn()(*ctx);
@@ -507,7 +521,12 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
             if (g.nodes[v].schema->discovers_reads() && !(ctx->reads.empty() && was_unrecorded)) {
               auto rf = std::make_shared<ReadFiles>();
               rf->preimage = preimages[v];
-              for (const auto& path : ctx->reads) rf->files.emplace_back(path, hash_or_absent(cache, path));
+              // Each file's hash from before the node read it where the keys took one (a file
+              // it read last time too), else taken now, unless it may have changed since it was read.
+              for (const auto& path : ctx->reads) {
+                const auto before = k.read_hashes[v].find(path);
+                rf->files.emplace_back(path, before != k.read_hashes[v].end() ? before->second : settled_hash(cache, path, started));
+              }
               const std::string pre = reads_preimage(base_preimages[v]);
               cache.store(hash_hex(pre), pre, {{kReadsPort, rf}}, {}, problem.empty() ? &problem : nullptr);
             }

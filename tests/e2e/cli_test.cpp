@@ -135,6 +135,8 @@ TEST_F(Cli, ATextureEditedBesideTheMeshIsSeenByTheNextRunAndByDeps) {
   const std::string models = "/usr/share/assimp/models/IQM/";
   fs::create_directories(dir.file("model"));
   for (const char* f : {"mrfixit.iqm", "Body.jpg", "Head.jpg"}) fs::copy(models + f, dir.file(std::string("model/") + f));
+  // (A texture saved in the instant before LoadMesh first reads it is trusted from the run after.)
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
   const std::string g = graph("format = 1\n"
                               "m = LoadMesh(path = \"model/mrfixit.iqm\", forward = \"+x\")\n"
                               "SaveMesh(mesh = m, path = \"out/fixit.glb\")\n");

@@ -3,7 +3,9 @@
 // its downstream only, and sinks leave unchanged outputs untouched.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "eval_fixture.h"
 
@@ -131,10 +133,13 @@ TEST_F(EvaluatorTest, KeyIgnoresArgumentOrderButNotValues) {
 
 TEST_F(GraphFixture, FilesANodeReadsBeyondItsParametersAreWatchedByTheCache) {
   // A list naming two files, one of them not there yet, and a sink writing the total: like a mesh
-  // and the textures beside it.
+  // and the textures beside it. A file saved in the instant before a node reads it may have
+  // changed after it was read, so it is trusted from the run after; `settle` waits that instant out.
+  const auto settle = [] { std::this_thread::sleep_for(std::chrono::milliseconds(40)); };
   dir.write("list.txt", "a.txt\nb.txt\n");
   dir.write("a.txt", "xx");
   write_graph("format = 1\nn = TestList(path = \"list.txt\")\nout = TestWrite(x = n, path = \"out.txt\")\n");
+  settle();
   EXPECT_EQ(run().result.ok, true);
   EXPECT_EQ(test::read(dir.file("out.txt")), "2.000000\n");
   // Nothing changed: all cached.
@@ -156,11 +161,19 @@ TEST_F(GraphFixture, FilesANodeReadsBeyondItsParametersAreWatchedByTheCache) {
   EXPECT_NE(run().report("n").reason.find(dir.file("a.txt") + " is gone"), std::string::npos);
   EXPECT_EQ(test::read(dir.file("out.txt")), "3.000000\n");
   EXPECT_EQ(computed("TestList"), 4);
+  // A list never read before, whose file was saved as the run began: read again by the next run,
+  // then cached.
+  dir.write("list2.txt", "c.txt\n");
+  dir.write("c.txt", "z");
+  write_graph("format = 1\nn = TestList(path = \"list2.txt\")\nout = TestWrite(x = n, path = \"out.txt\")\n");
+  run();
+  EXPECT_EQ(run().report("n").status, graph::NodeReport::Status::Computed);
+  EXPECT_EQ(run().report("n").status, graph::NodeReport::Status::Cached);
   // What `scaffold deps` and `--watch` are told.
   graph::Diagnostics d;
   auto g = graph::load_graph(graph_path(), {}, d);
   graph::Cache cache(dir.file("cache"), uint64_t(1) << 30);
-  EXPECT_EQ(graph::files_read_beyond_parameters(*g, cache), (std::vector<std::string>{dir.file("a.txt"), dir.file("b.txt")}));
+  EXPECT_EQ(graph::files_read_beyond_parameters(*g, cache), (std::vector<std::string>{dir.file("c.txt")}));
 }
 
 }  // namespace
