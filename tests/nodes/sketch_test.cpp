@@ -62,6 +62,14 @@ SketchRun load(const std::string& sketch, const std::string& args = "fit = \"non
   return r;
 }
 
+// A drawn canvas as a scan: written to a PNG and loaded with no anatomy and no fitting.
+SketchRun load_scan(const render::Canvas& canvas) {
+  TempDir dir;
+  const std::string png = dir.file("scan.png");
+  graph::write_file_atomically(png, canvas.png());
+  return load(png, "anatomy = \"none\", fit = \"none\"");
+}
+
 std::map<std::string, Vec2> centres(const Outlines& o) {
   std::map<std::string, Vec2> m;
   for (const auto& item : o.items) m[item.name] = centroid(item.points);
@@ -409,10 +417,7 @@ TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   canvas.polyline(arm, true, pen, 3);
   canvas.polyline(head, true, pen, 3);
   canvas.polyline(hand, false, pen, 3);
-  TempDir dir;
-  const std::string png = dir.file("scan.png");
-  graph::write_file_atomically(png, canvas.png());
-  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  auto r = load_scan(canvas);
   ASSERT_TRUE(r.ok) << r.log;
   EXPECT_EQ(r.outlines->space, "pixels");
   ASSERT_EQ(r.vectors->items.size(), 4u);
@@ -445,10 +450,7 @@ TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   for (int y = 0; y < 500; ++y)
     for (int x = 0; x < 500; ++x)
       for (int c = 0; c < 3; ++c) px[(y * 500 + x) * 3 + c] *= float(1.0 - 0.7 * x / 499.0);
-  TempDir dir;
-  const std::string png = dir.file("photo.png");
-  graph::write_file_atomically(png, canvas.png());
-  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  auto r = load_scan(canvas);
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.vectors->items.size(), 4u);
   for (const auto* shape : {&chest, &arm, &head, &hand}) {
@@ -466,10 +468,7 @@ TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
   canvas.polyline(ellipse(30, 75, 10, 12, 0), true, pen, 3);
   canvas.polyline({{26, 63}, {34, 63}, {34, 53}, {26, 53}}, true, pen, 3);
   canvas.polyline(ellipse(30, 33, 18, 20, 0), true, pen, 3);
-  TempDir dir;
-  const std::string png = dir.file("touch.png");
-  graph::write_file_atomically(png, canvas.png());
-  auto r = load(png, "anatomy = \"none\", fit = \"none\"");
+  auto r = load_scan(canvas);
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.vectors->items.size(), 3u);
   // With no anatomy a near-round part may take either axis: compare its larger extent.
