@@ -360,12 +360,13 @@ int main(int argc, char** argv) {
       auto graph = load(graph_path, sets, targets);
       if (!graph) return kUsage;
       g::GraphFiles files = g::graph_files(*graph, targets);
-      // What the last runs found nodes reading beyond their parameters (a mesh's textures).
+      // And what the last runs found: files nodes read beyond their parameters (a mesh's
+      // textures), and files sinks wrote beside their outputs (an OBJ's .mtl and textures).
       g::Cache c(cache_dir.empty() ? g::Cache::default_dir() : cache_dir, cache_limit_bytes(cache_mib));
-      for (const auto& p : g::files_read_beyond_parameters(*graph, c, targets))
+      const g::CachedFiles known = g::files_known_from_cache(*graph, c, targets);
+      for (const auto& p : known.reads)
         if (std::find(files.reads.begin(), files.reads.end(), p) == files.reads.end()) files.reads.push_back(p);
-      // And what its sinks wrote beside their outputs (an OBJ's .mtl and textures), as cached.
-      for (const auto& p : g::files_written_by_cached_sinks(*graph, c, targets))
+      for (const auto& p : known.writes)
         if (std::find(files.writes.begin(), files.writes.end(), p) == files.writes.end()) files.writes.push_back(p);
       if (!depfile_out.empty()) {
         g::write_file_atomically(depfile_out, g::depfile(*graph, files));

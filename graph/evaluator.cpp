@@ -355,15 +355,12 @@ std::vector<int> needed_nodes(const ResolvedGraph& g, const std::vector<std::str
   return order;
 }
 
-std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets) {
-  const NodeKeys k = node_keys(g, needed_nodes(g, targets), cache);
-  return std::vector<std::string>(k.discovered.begin(), k.discovered.end());
-}
-
-std::vector<std::string> files_written_by_cached_sinks(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets) {
+CachedFiles files_known_from_cache(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets) {
   const std::vector<int> order = needed_nodes(g, targets);
   const NodeKeys k = node_keys(g, order, cache);
-  std::vector<std::string> out;
+  CachedFiles files;
+  files.reads.assign(k.discovered.begin(), k.discovered.end());
+  std::vector<std::string>& out = files.writes;
   for (int v : order) {
     if (!g.nodes[v].schema->is_sink() || !cache.probe(k.keys[v], k.preimages[v]).hit) continue;
     std::string problem;
@@ -373,7 +370,7 @@ std::vector<std::string> files_written_by_cached_sinks(const ResolvedGraph& g, C
           for (const auto& [path, hash] : wf->files)
             if (std::find(out.begin(), out.end(), path) == out.end()) out.push_back(path);
   }
-  return out;
+  return files;
 }
 
 RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt) {

@@ -49,12 +49,14 @@ struct RunResult {
   ValuePtr value(const std::string& node, const std::string& port = "") const;
 };
 
-// The files the graph's nodes (those `targets` need; none: its sinks') read beyond what their
-// parameters name, as they last computed them (NodeContext::note_read): none before a first run.
-std::vector<std::string> files_read_beyond_parameters(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
-// The files the graph's sinks wrote when they last ran with the keys they have now (an OBJ's .mtl
-// and textures beside it among them): none for a sink not in the cache.
-std::vector<std::string> files_written_by_cached_sinks(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
+// What the cache knows of the files of the nodes `targets` need (none: the sinks'), beyond those
+// their parameters name: `reads`, the files nodes read when they last computed
+// (NodeContext::note_read); `writes`, the files sinks wrote when they last ran with the keys they
+// have now (an OBJ's .mtl and textures among them). Both empty before a first run.
+struct CachedFiles {
+  std::vector<std::string> reads, writes;
+};
+CachedFiles files_known_from_cache(const ResolvedGraph& g, Cache& cache, const std::vector<std::string>& targets = {});
 
 // The tool version that goes into every key; tests may override it.
 std::string tool_version();

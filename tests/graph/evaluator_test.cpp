@@ -173,7 +173,9 @@ TEST_F(GraphFixture, FilesANodeReadsBeyondItsParametersAreWatchedByTheCache) {
   graph::Diagnostics d;
   auto g = graph::load_graph(graph_path(), {}, d);
   graph::Cache cache(dir.file("cache"), uint64_t(1) << 30);
-  EXPECT_EQ(graph::files_read_beyond_parameters(*g, cache), (std::vector<std::string>{dir.file("c.txt")}));
+  const graph::CachedFiles known = graph::files_known_from_cache(*g, cache);
+  EXPECT_EQ(known.reads, (std::vector<std::string>{dir.file("c.txt")}));
+  EXPECT_EQ(known.writes, (std::vector<std::string>{dir.file("out.txt")}));
 }
 
 }  // namespace
