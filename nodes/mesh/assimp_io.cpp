@@ -71,7 +71,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
 // read (a material library, an external skin).
 class NotingIO : public Assimp::DefaultIOSystem {
  public:
-  NotingIO(std::string main, std::vector<std::string>* side_files) : main_(std::move(main)), side_files_(side_files) {}
+  NotingIO(std::string main, std::vector<std::string>& side_files) : main_(std::move(main)), side_files_(side_files) {}
   bool Exists(const char* file) const override {
     note(file);
     return DefaultIOSystem::Exists(file);
@@ -82,20 +82,16 @@ class NotingIO : public Assimp::DefaultIOSystem {
   }
 
  private:
-  void note(const char* file) const {
-    const std::string at = std::filesystem::absolute(file).lexically_normal().string();
-    if (side_files_ && at != main_ && std::find(side_files_->begin(), side_files_->end(), at) == side_files_->end())
-      side_files_->push_back(at);
-  }
+  void note(const char* file) const { note_side_file(side_files_, file, main_); }
   std::string main_;
-  std::vector<std::string>* side_files_;
+  std::vector<std::string>& side_files_;
 };
 
 }  // namespace
 
 Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) {
   Assimp::Importer importer;
-  if (side_files) importer.SetIOHandler(new NotingIO(std::filesystem::absolute(path).lexically_normal().string(), side_files));
+  if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |

@@ -119,10 +119,7 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
 struct Noting {
   std::string main;
   std::vector<std::string>* side_files;
-  void note(const std::string& file) const {
-    const std::string at = std::filesystem::absolute(file).lexically_normal().string();
-    if (at != main && std::find(side_files->begin(), side_files->end(), at) == side_files->end()) side_files->push_back(at);
-  }
+  void note(const std::string& file) const { note_side_file(*side_files, file, main); }
 };
 bool noting_exists(const std::string& file, void* user) {
   static_cast<const Noting*>(user)->note(file);
@@ -141,7 +138,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
   std::string err, warn;
   std::map<int, std::string> images;
   loader.SetImageLoader(keep_image_bytes, &images);
-  Noting noting{std::filesystem::absolute(path).lexically_normal().string(), side_files};
+  Noting noting{path, side_files};
   if (side_files)
     loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");

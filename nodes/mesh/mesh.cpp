@@ -26,10 +26,17 @@ std::string image_mime(const std::string& bytes) {
   return "";
 }
 
+void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path) {
+  const auto absolute = [](const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
+  const std::string at = absolute(file);
+  if ((mesh_path.empty() || at != absolute(mesh_path)) && std::find(side_files.begin(), side_files.end(), at) == side_files.end())
+    side_files.push_back(at);
+}
+
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
   std::replace(relative.begin(), relative.end(), '\\', '/');  // ".\\tex.jpg"
   const std::filesystem::path at = std::filesystem::path(mesh_path).parent_path() / relative;
-  if (looked_at) looked_at->push_back(std::filesystem::absolute(at).lexically_normal().string());
+  if (looked_at) note_side_file(*looked_at, at.string());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(at, ec)) return "";
   std::string bytes = graph::read_file(at.lexically_normal().string());

@@ -40,6 +40,9 @@ struct Material {
 std::string image_mime(const std::string& bytes);
 // The PNG or JPEG bytes of a texture file a mesh file names (`relative` to the mesh's folder;
 // Windows exporters' backslashes allowed); "" if it is missing or in another format.
+// Adds a file a mesh load read or looked for to `side_files` (load_mesh's), absolute, once each,
+// unless it is the mesh file `mesh_path` itself.
+void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path = "");
 // `looked_at`, if given, gets the file's path, found or not (a cache watches it).
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 
