@@ -1,7 +1,8 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // SaveMesh: writes a mesh atomically (.glb, .gltf, .obj, .ply, .fbx, .stl), with body parts as
 // glTF's `_PART` attribute or an OBJ group per part when given, an OBJ's materials as a .mtl and
-// texture files beside it, an FBX's textures as files beside it. An unchanged output keeps its mtime.
+// texture files beside it, an FBX's textures as files beside it; an OBJ, PLY or STL in the axes
+// given, as LoadMesh reads them. An unchanged output keeps its mtime.
 #include "graph/schema.h"
 #include "nodes/mesh/mesh_io.h"
 
@@ -10,11 +11,15 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 3,
+      graph::NodeSchema("SaveMesh", 4,
                         "Write a mesh to .glb/.gltf (normals, UVs, skin, materials, `_PART`), .obj (with its .mtl and textures), .fbx (skin, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
+          .choice("up", "+y", {"+x", "-x", "+y", "-y", "+z", "-z"},
+                  "the file's up axis, as LoadMesh's (.obj, .ply, .stl; glTF and FBX are +Y up)")
+          .choice("forward", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"},
+                  "the way the character faces in the file, as LoadMesh's (.obj, .ply, .stl; glTF and FBX face +Z)")
           .compute([](graph::NodeContext& ctx) {
             const std::string path = ctx.output_file("path");
             if (!can_write_mesh(path)) throw graph::NodeError(path + ": unsupported extension; use .glb, .gltf, .obj, .ply, .fbx or .stl");
@@ -24,7 +29,7 @@ const graph::NodeSchema& save_mesh_schema() {
               ctx.warn(path + ": parts are not written to this format; .glb and .gltf keep them as the _PART attribute, .obj as a group per part");
             // What goes beside the file first (an OBJ's .mtl, textures), so that it never names a
             // file not yet written.
-            const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path);
+            const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path, FileAxes{ctx.string("up"), ctx.string("forward")});
             for (const auto& [name, bytes] : encoded.beside) ctx.write_beside("path", name, bytes);
             ctx.write_output("path", encoded.bytes);
           });

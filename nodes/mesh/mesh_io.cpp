@@ -24,6 +24,15 @@ glm::vec3 axis(const std::string& name, const char* which) {
     if (name == n) return v;
   throw std::invalid_argument(std::string(which) + " must be one of +x -x +y -y +z -z, not '" + name + "'");
 }
+
+// Turns a mesh by `c`, a rotation taking axes to axes (every entry 0 or +-1, so exact in floats):
+// its vertices, normals and skeleton at rest.
+void turn(Mesh& m, const glm::mat3& c) {
+  for (auto& p : m.positions) p = c * p;
+  for (auto& n : m.normals) n = c * n;
+  if (m.skin)
+    for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
+}
 }  // namespace
 
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward) {
@@ -49,12 +58,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   else m = detail::load_assimp(path, side_files);
   m.source = path;
 
-  if (c != glm::mat3(1)) {
-    for (auto& p : m.positions) p = c * p;
-    for (auto& n : m.normals) n = c * n;
-    if (m.skin)
-      for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
-  }
+  if (c != glm::mat3(1)) turn(m, c);
   validate_mesh(m);
   for (auto& n : m.normals) {
     const float l = glm::length(n);
@@ -80,11 +84,26 @@ bool keeps_parts(const std::string& path) {
   return ext == ".glb" || ext == ".gltf" || ext == ".obj";
 }
 
-EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path) {
+EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::string& path, const FileAxes& axes) {
   const std::string ext = lower_extension(path);
-  if (parts && parts->labels.size() != mesh.positions.size())
+  if (parts && parts->labels.size() != canonical.positions.size())
     throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " +
-                             std::to_string(mesh.positions.size()) + " vertices");
+                             std::to_string(canonical.positions.size()) + " vertices");
+  const glm::mat3 c = axis_conversion(axes.up, axes.forward);
+  const bool turned = c != glm::mat3(1);
+  if (turned && (ext == ".glb" || ext == ".gltf"))
+    throw std::runtime_error(path + ": a glTF file is +Y up and faces +Z by the glTF specification, and every glTF reader takes it so; "
+                             "up and forward are for .obj, .ply and .stl files");
+  if (turned && ext == ".fbx")
+    throw std::runtime_error(path + ": an FBX file names its axes in its header (scaffold writes +Y up, facing +Z), and the "
+                             "applications that read it turn it into their own; up and forward are for .obj, .ply and .stl files");
+  // The inverse of LoadMesh's conversion: a rotation's inverse is its transpose.
+  Mesh in_file_axes;
+  if (turned) {
+    in_file_axes = canonical;
+    turn(in_file_axes, glm::transpose(c));
+  }
+  const Mesh& mesh = turned ? in_file_axes : canonical;
   if (ext == ".glb") return {detail::write_gltf(mesh, parts, true), {}};
   if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false), {}};
   if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, std::filesystem::path(path).stem().string());

@@ -15,10 +15,12 @@
 
 namespace scaffold {
 
-struct LoadOptions {
+// A file's axes, as LoadMesh and SaveMesh take them.
+struct FileAxes {
   std::string up = "+y";       // the file's up axis: +x -x +y -y +z -z
   std::string forward = "+z";  // the way the character faces in the file
 };
+using LoadOptions = FileAxes;
 
 // Loads any supported file. Throws std::runtime_error whose message starts with the path.
 // `side_files`, if given, gets every other file the load read or looked for (textures beside the
@@ -37,9 +39,12 @@ struct EncodedMesh {
 // as glTF's `_PART` attribute and `extras.parts`, or as an OBJ group per part; the other formats
 // leave them out (keeps_parts). Materials go into glTF (textures embedded), OBJ (a .mtl named
 // after the file, `hero.mtl` for `hero.obj`, beside it) and FBX, each texture of those two as a
-// file beside them, `hero_Skin.png`; PLY and STL leave them out. Throws std::runtime_error for an unsupported
-// extension or a Parts value that does not fit the mesh.
-EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path);
+// file beside them, `hero_Skin.png`; PLY and STL leave them out. `axes` are the file's: an OBJ,
+// PLY or STL is turned from canonical space into them, as LoadMesh turns it back. Throws
+// std::runtime_error for an unsupported extension, a Parts value that does not fit the mesh, or
+// axes other than canonical for glTF or FBX (whose axes are fixed by the format or named in the
+// file); std::invalid_argument for a bad or parallel pair of axes.
+EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path, const FileAxes& axes = {});
 // Whether encode_mesh writes parts into `path`'s format.
 bool keeps_parts(const std::string& path);
 

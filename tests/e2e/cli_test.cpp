@@ -130,6 +130,27 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
 }
 
+TEST_F(Cli, SaveMeshWritesAnObjInTheAxesLoadMeshReadItIn) {
+  // mrfixit faces +x in its file: read so, reshaped, and written back so, it stands where it stood.
+  const std::string models = "/usr/share/assimp/models/IQM/";
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"" + models + "mrfixit.iqm\", forward = \"+x\")\n"
+                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\", forward = \"+x\")\n"
+                              "SaveMesh(mesh = mesh, path = \"out/fixit.glb\", forward = \"+x\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  // A glTF file's axes are the specification's: refused at its line, and not written.
+  EXPECT_NE(r.err.find(g + ":4:1: error: SaveMesh 'SaveMesh@4' failed: " + dir.file("out/fixit.glb") + ": a glTF file is +Y up"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("out/fixit.glb")));
+  const auto as_filed = load_mesh(models + "mrfixit.iqm");
+  const auto obj = load_mesh(dir.file("out/fixit.obj"));
+  glm::vec3 lo(1e9f), hi(-1e9f), lo2(1e9f), hi2(-1e9f);
+  for (const auto& p : as_filed->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  for (const auto& p : obj->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
+  EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-5f * glm::length(hi - lo));
+}
+
 TEST_F(Cli, ATextureEditedBesideTheMeshIsSeenByTheNextRunAndByDeps) {
   // mrfixit.iqm names its JPEGs, which lie beside it: editing one must reach the .glb.
   const std::string models = "/usr/share/assimp/models/IQM/";

@@ -348,6 +348,48 @@ TEST(MeshIO, AxisConversionMapsUpAndForward) {
   EXPECT_LT(glm::length(m->positions[2] - glm::vec3(0, 2, 0)), 1e-6f);
 }
 
+TEST(MeshIO, AMeshWrittenInTheAxesItWasReadInIsTheFileAgain) {
+  // A TD's Z-up OBJ, or mrfixit facing +x: reshaped in canonical space, written back the way the
+  // file had it, so that it drops into their scene where the original stood.
+  TempDir dir;
+  const auto as_filed = load_mesh(kModels + "IQM/mrfixit.iqm");  // the file's own coordinates
+  const auto m = load_mesh(kModels + "IQM/mrfixit.iqm", LoadOptions{"+y", "+x"});
+  for (const FileAxes& axes : {FileAxes{"+y", "+x"}, FileAxes{"+z", "-y"}}) {
+    for (const char* ext : {".obj", ".ply", ".stl"}) {
+      const std::string out = dir.file("fixit" + axes.up + axes.forward + ext);
+      const EncodedMesh e = encode_mesh(*m, nullptr, out, axes);
+      for (const auto& [name, bytes] : e.beside) std::ofstream(dir.file(name), std::ios::binary) << bytes;
+      std::ofstream(out, std::ios::binary) << e.bytes;
+      // Read with the same axes, it is the mesh that was written; with the defaults, in the
+      // file's axes: for +y/+x, mrfixit.iqm's own.
+      const auto back = load_mesh(out, axes);
+      glm::vec3 lo(1e9f), hi(-1e9f), lo2(1e9f), hi2(-1e9f);
+      for (const auto& p : m->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+      for (const auto& p : back->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
+      EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-5f * glm::length(hi - lo)) << out;
+      if (axes.forward == "+x" && std::string(ext) == ".obj") {
+        const auto raw = load_mesh(out);
+        ASSERT_EQ(raw->triangles.size(), as_filed->triangles.size());
+        double worst = 0;
+        for (size_t i = 0; i < raw->triangles.size(); ++i)
+          worst = std::max<double>(worst, glm::length(raw->positions[raw->triangles[i].x] - as_filed->positions[as_filed->triangles[i].x]));
+        EXPECT_LT(worst, 1e-5) << out;
+      }
+    }
+  }
+  // glTF's axes are the specification's and FBX names its own: a turn is refused, naming the file.
+  for (const char* f : {"x.glb", "x.gltf", "x.fbx"}) {
+    try {
+      encode_mesh(*m, nullptr, f, FileAxes{"+y", "+x"});
+      ADD_FAILURE() << f;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(std::string(f) + ": ", 0), 0u) << e.what();
+    }
+    EXPECT_NO_THROW(encode_mesh(*m, nullptr, f, FileAxes{}));
+  }
+  EXPECT_THROW(encode_mesh(*m, nullptr, "x.obj", FileAxes{"+z", "+z"}), std::invalid_argument);
+}
+
 TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   TempDir dir;
   auto expect_error = [](const std::string& path, const std::string& text) {
