@@ -26,6 +26,15 @@ std::string range_text(const ParamDecl& p) {
   for (const auto& e : p.extensions) s += (s.empty() ? "" : " | ") + e;
   return s;
 }
+// A cell of a GitHub Markdown table: a pipe in it would end the cell, so it is escaped.
+std::string cell(const std::string& text) {
+  std::string s;
+  for (char c : text) {
+    if (c == '|') s += '\\';
+    s += c;
+  }
+  return s;
+}
 std::string escape_make(const std::string& path) {
   std::string s;
   for (char c : path) {
@@ -143,16 +152,17 @@ std::string nodes_markdown() {
     if (!s->inputs().empty()) {
       out << "\n| input | type | doc |\n|---|---|---|\n";
       for (const auto& p : s->inputs())
-        out << "| `" << p.name << "` | " << p.type << (p.optional ? " (optional)" : "") << " | " << p.doc << " |\n";
+        out << "| `" << p.name << "` | " << p.type << (p.optional ? " (optional)" : "") << " | " << cell(p.doc) << " |\n";
     }
     if (!s->params().empty()) {
       out << "\n| parameter | kind | default | range | doc |\n|---|---|---|---|---|\n";
       for (const auto& p : s->params())
-        out << "| `" << p.name << "` | " << describe(p.kind) << " | `" << default_text(p) << "` | " << range_text(p) << " | " << p.doc << " |\n";
+        out << "| `" << p.name << "` | " << describe(p.kind) << " | `" << cell(default_text(p)) << "` | " << cell(range_text(p)) << " | "
+            << cell(p.doc) << " |\n";
     }
     out << "\n| output | type | doc |\n|---|---|---|\n";
     if (s->outputs().empty()) out << "| (none) | | a sink: it writes files |\n";
-    for (const auto& p : s->outputs()) out << "| `" << p.name << "` | " << p.type << " | " << p.doc << " |\n";
+    for (const auto& p : s->outputs()) out << "| `" << p.name << "` | " << p.type << " | " << cell(p.doc) << " |\n";
   }
   return out.str();
 }

@@ -13,6 +13,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <fstream>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -533,6 +534,20 @@ TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_EQ(read(std::string(SCAFFOLD_SOURCE_DIR) + "/docs/nodes.md"), r.out)
       << "docs/nodes.md is stale: run `scaffold nodes --markdown > docs/nodes.md`";
+  // Every row of a table has its header's cells: a choice list's or a doc's pipes are escaped, so
+  // that no range spills into the doc column when the page is rendered.
+  std::istringstream lines(r.out);
+  size_t columns = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] != '|') {
+      columns = 0;
+      continue;
+    }
+    size_t cells = 0;
+    for (size_t i = 0; i < line.size(); ++i) cells += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    if (columns == 0) columns = cells;
+    EXPECT_EQ(cells, columns) << line;
+  }
 }
 
 TEST(Examples, EveryGraphInGraphsChecks) {
