@@ -11,7 +11,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 4,
+      graph::NodeSchema("SaveMesh", 5,
                         "Write a mesh to .glb/.gltf (normals, UVs, skin, materials, `_PART`), .obj (with its .mtl and textures), .fbx (skin, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")

@@ -50,6 +50,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     m->Get(AI_MATKEY_OPACITY, opacity);
     out.base_color = glm::vec4(colour.r, colour.g, colour.b, std::clamp(opacity, 0.0f, 1.0f));
   }
+  if (out.base_color.a < 1) out.alpha_mode = "BLEND";  // glTF's way to show a translucent colour
   aiString file;
   if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &file) != AI_SUCCESS && m->GetTexture(aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
     return out;

@@ -91,24 +91,43 @@ bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::stri
   return true;
 }
 
-// The glTF's materials as scaffold keeps them: the base colour factor and texture (a PNG or
-// JPEG image; one in another format, through an extension, is left out).
+// A texture a glTF material names, as its image's bytes. None for an image in another format
+// (through an extension), nor for a texture on a second set of texture coordinates: scaffold keeps
+// one.
+Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string>& images, int index, int tex_coord) {
+  Texture out;
+  if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord != 0) return out;
+  const int source = model.textures[index].source;
+  auto it = images.find(source);
+  if (source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end()) return out;
+  out.mime = image_mime(it->second);
+  if (!out.mime.empty()) out.bytes = it->second;
+  return out;
+}
+
+// The glTF's materials as scaffold keeps them: the metallic-roughness model's factors and
+// textures, the normal, occlusion and emissive textures, alpha mode and sidedness. Extensions
+// (clear coat, sheen, texture transforms, ...) are not kept.
 std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images) {
   std::vector<Material> out;
   for (const auto& g : model.materials) {
     Material m;
     m.name = g.name;
-    const auto& f = g.pbrMetallicRoughness.baseColorFactor;
-    if (f.size() == 4) m.base_color = glm::vec4(f[0], f[1], f[2], f[3]);
-    const int t = g.pbrMetallicRoughness.baseColorTexture.index;
-    if (t >= 0 && t < static_cast<int>(model.textures.size())) {
-      const int source = model.textures[t].source;
-      auto it = images.find(source);
-      if (source >= 0 && source < static_cast<int>(model.images.size()) && it != images.end()) {
-        m.image_mime = image_mime(it->second);
-        if (!m.image_mime.empty()) m.image = it->second;
-      }
-    }
+    const auto& pbr = g.pbrMetallicRoughness;
+    if (const auto& f = pbr.baseColorFactor; f.size() == 4) m.base_color = glm::vec4(f[0], f[1], f[2], f[3]);
+    const Texture base = texture_of(model, images, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
+    m.image = base.bytes, m.image_mime = base.mime;
+    m.metallic = static_cast<float>(pbr.metallicFactor), m.roughness = static_cast<float>(pbr.roughnessFactor);
+    m.metallic_roughness = texture_of(model, images, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord);
+    m.normal = texture_of(model, images, g.normalTexture.index, g.normalTexture.texCoord);
+    m.normal_scale = static_cast<float>(g.normalTexture.scale);
+    m.occlusion = texture_of(model, images, g.occlusionTexture.index, g.occlusionTexture.texCoord);
+    m.occlusion_strength = static_cast<float>(g.occlusionTexture.strength);
+    m.emissive = texture_of(model, images, g.emissiveTexture.index, g.emissiveTexture.texCoord);
+    if (g.emissiveFactor.size() == 3) m.emissive_factor = glm::vec3(g.emissiveFactor[0], g.emissiveFactor[1], g.emissiveFactor[2]);
+    m.alpha_mode = g.alphaMode == "MASK" || g.alphaMode == "BLEND" ? g.alphaMode : "OPAQUE";
+    m.alpha_cutoff = static_cast<float>(g.alphaCutoff);
+    m.double_sided = g.doubleSided;
     out.push_back(std::move(m));
   }
   return out;
@@ -343,26 +362,49 @@ class GltfBuilder {
   tinygltf::Model& m_;
 };
 
-// A material written: its base colour, and its texture's image embedded in the buffer. Not
-// metallic (glTF's default is fully metallic; what comes from a diffuse colour is not), fully
-// rough.
-tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, GltfBuilder& b) {
-  tinygltf::Material g;
-  g.name = m.name;
-  g.pbrMetallicRoughness.baseColorFactor = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
-  g.pbrMetallicRoughness.metallicFactor = 0;
-  g.pbrMetallicRoughness.roughnessFactor = 1;
-  if (m.base_color.a < 1) g.alphaMode = "BLEND";
-  if (!m.image.empty()) {
+// A texture for a material: the image embedded in the buffer, once however many materials use it
+// (`done`: each image's texture, by its bytes).
+int add_texture(const std::string& bytes, const std::string& mime, tinygltf::Model& model, GltfBuilder& b,
+                std::map<std::string_view, int>& done) {
+  auto [it, fresh] = done.emplace(bytes, -1);
+  if (fresh) {
     tinygltf::Image image;
-    image.bufferView = b.add_bytes(m.image);
-    image.mimeType = m.image_mime;
+    image.bufferView = b.add_bytes(bytes);
+    image.mimeType = mime;
     model.images.push_back(image);
     tinygltf::Texture texture;
     texture.source = static_cast<int>(model.images.size()) - 1;
     model.textures.push_back(texture);
-    g.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
+    it->second = static_cast<int>(model.textures.size()) - 1;
   }
+  return it->second;
+}
+
+// A material written, as materials_of reads it. One from another format is not metallic (glTF's
+// default is fully metallic; what comes from a diffuse colour is not) and fully rough.
+tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, GltfBuilder& b, std::map<std::string_view, int>& textures) {
+  tinygltf::Material g;
+  g.name = m.name;
+  auto& pbr = g.pbrMetallicRoughness;
+  pbr.baseColorFactor = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
+  pbr.metallicFactor = m.metallic;
+  pbr.roughnessFactor = m.roughness;
+  g.alphaMode = m.alpha_mode;
+  if (g.alphaMode == "MASK") g.alphaCutoff = m.alpha_cutoff;
+  g.doubleSided = m.double_sided;
+  g.emissiveFactor = {m.emissive_factor.r, m.emissive_factor.g, m.emissive_factor.b};
+  if (!m.image.empty()) pbr.baseColorTexture.index = add_texture(m.image, m.image_mime, model, b, textures);
+  if (!m.metallic_roughness.bytes.empty())
+    pbr.metallicRoughnessTexture.index = add_texture(m.metallic_roughness.bytes, m.metallic_roughness.mime, model, b, textures);
+  if (!m.normal.bytes.empty()) {
+    g.normalTexture.index = add_texture(m.normal.bytes, m.normal.mime, model, b, textures);
+    g.normalTexture.scale = m.normal_scale;
+  }
+  if (!m.occlusion.bytes.empty()) {
+    g.occlusionTexture.index = add_texture(m.occlusion.bytes, m.occlusion.mime, model, b, textures);
+    g.occlusionTexture.strength = m.occlusion_strength;
+  }
+  if (!m.emissive.bytes.empty()) g.emissiveTexture.index = add_texture(m.emissive.bytes, m.emissive.mime, model, b, textures);
   return g;
 }
 
@@ -499,12 +541,13 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
   tinygltf::Mesh gmesh;
   gmesh.name = "mesh";
   std::map<int, int> written;  // our material -> the glTF's
+  std::map<std::string_view, int> textures;  // an image's bytes -> its texture
   for (const auto& [material, indices] : by_material) {
     tinygltf::Primitive p = prim;
     p.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     if (material >= 0) {
       auto [it, fresh] = written.emplace(material, static_cast<int>(model.materials.size()));
-      if (fresh) model.materials.push_back(gltf_material(mesh.materials[material], model, b));
+      if (fresh) model.materials.push_back(gltf_material(mesh.materials[material], model, b, textures));
       p.material = it->second;
     }
     gmesh.primitives.push_back(p);

@@ -64,6 +64,11 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(std::vector<glm::vec4>{m.base_color});
     w.str(m.image);
     w.str(m.image_mime);
+    w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
+                             m.emissive_factor.b, m.alpha_cutoff});
+    for (const Texture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) w.str(t->bytes), w.str(t->mime);
+    w.str(m.alpha_mode);
+    w.u32(m.double_sided ? 1 : 0);
   }
   w.vec(triangle_materials);
 }
@@ -94,6 +99,13 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     mat.base_color = colour[0];
     mat.image = r.str();
     mat.image_mime = r.str();
+    const auto f = r.vec<float>();
+    if (f.size() != 8) throw std::runtime_error("a material's factors are corrupt");
+    mat.metallic = f[0], mat.roughness = f[1], mat.normal_scale = f[2], mat.occlusion_strength = f[3];
+    mat.emissive_factor = glm::vec3(f[4], f[5], f[6]), mat.alpha_cutoff = f[7];
+    for (Texture* t : {&mat.metallic_roughness, &mat.normal, &mat.occlusion, &mat.emissive}) t->bytes = r.str(), t->mime = r.str();
+    mat.alpha_mode = r.str();
+    mat.double_sided = r.u32() != 0;
     m->materials.push_back(std::move(mat));
   }
   m->triangle_materials = r.vec<int32_t>();
@@ -165,8 +177,14 @@ void validate_mesh(const Mesh& m) {
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
   for (int32_t mat : m.triangle_materials)
     if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
-  for (const auto& mat : m.materials)
-    if (!mat.image.empty() && mat.image_mime != "image/png" && mat.image_mime != "image/jpeg") fail("material '" + mat.name + "' has an image that is neither PNG nor JPEG");
+  auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
+  for (const auto& mat : m.materials) {
+    if (!mat.image.empty() && !png_or_jpeg(mat.image_mime)) fail("material '" + mat.name + "' has an image that is neither PNG nor JPEG");
+    for (const Texture* t : {&mat.metallic_roughness, &mat.normal, &mat.occlusion, &mat.emissive})
+      if (!t->bytes.empty() && !png_or_jpeg(t->mime)) fail("material '" + mat.name + "' has a texture that is neither PNG nor JPEG");
+    if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")
+      fail("material '" + mat.name + "' has alpha mode '" + mat.alpha_mode + "'");
+  }
 }
 
 void compute_normals(Mesh& m) {

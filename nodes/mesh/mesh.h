@@ -27,11 +27,28 @@ struct Skin {
 
 // A surface's look, as glTF's metallic-roughness material holds it: enough for a character to
 // come out of scaffold looking as it went in (its colour, and its colour texture).
+// A texture as its file holds it: PNG or JPEG bytes, undecoded.
+struct Texture {
+  std::string bytes;  // empty: none
+  std::string mime;   // "image/png" or "image/jpeg"
+  bool operator==(const Texture&) const = default;
+};
+
 struct Material {
   std::string name;
   glm::vec4 base_color{1.0f};  // linear RGBA
   std::string image;           // the base colour texture, PNG or JPEG bytes as in its file; empty: none
   std::string image_mime;      // "image/png" or "image/jpeg"
+  // The rest of glTF's metallic-roughness material, kept from a glTF file for a glTF file (a
+  // game character's normal map, its metal and roughness, its glow, its cut-out hair). A material
+  // from another format is not metallic, fully rough, and has no other texture.
+  float metallic = 0, roughness = 1;
+  Texture metallic_roughness, normal, occlusion, emissive;
+  float normal_scale = 1, occlusion_strength = 1;
+  glm::vec3 emissive_factor{0};
+  std::string alpha_mode = "OPAQUE";  // glTF's: "OPAQUE", "MASK" or "BLEND" (other formats: BLEND if translucent)
+  float alpha_cutoff = 0.5f;
+  bool double_sided = false;
   bool operator==(const Material&) const = default;
 };
 

@@ -42,6 +42,12 @@ nlohmann::json glb_json(const std::string& path) {
   return nlohmann::json::parse(b.substr(20, len));
 }
 
+Material material(const std::string& name, glm::vec4 colour, const std::string& image = "", const std::string& mime = "") {
+  Material m;
+  m.name = name, m.base_color = colour, m.image = image, m.image_mime = mime;
+  return m;
+}
+
 // Writes the mesh and what goes beside it (an OBJ's .mtl and textures), as SaveMesh does.
 void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr) {
   const EncodedMesh e = encode_mesh(m, parts, path);
@@ -97,7 +103,7 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
   // A second material on the upper body, so that the FBX holds a mesh per material, each with its
   // own vertices' weights.
   ASSERT_EQ(m->materials.size(), 1u);
-  m->materials.push_back({"upper", glm::vec4(0.8f, 0.2f, 0.2f, 1), "", ""});
+  m->materials.push_back(material("upper", glm::vec4(0.8f, 0.2f, 0.2f, 1)));
   float top = -1e9f, bottom = 1e9f;
   for (const auto& p : m->positions) top = std::max(top, p.y), bottom = std::min(bottom, p.y);
   for (size_t i = 0; i < m->triangles.size(); ++i)
@@ -186,6 +192,61 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
 }
 
+TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
+  // What a game character's glTF materials hold beyond a colour: its normal, metal-roughness and
+  // emissive maps, their factors, its alpha mode. Khronos's clear-coat test scene has them all.
+  TempDir dir;
+  const std::string folder = kModels + "glTF2/ClearCoat-glTF/";
+  auto m = load_mesh(folder + "ClearCoatTest.gltf");
+  auto named = [&](const Mesh& mesh, const std::string& name) -> const Material& {
+    for (const auto& mat : mesh.materials)
+      if (mat.name == name) return mat;
+    throw std::runtime_error("no material " + name);
+  };
+  EXPECT_EQ(named(*m, "BaseNorm_Base").normal.bytes, test::read(folder + "RibsNormal.png"));
+  EXPECT_EQ(named(*m, "SharedNorm_Coating").normal.bytes, test::read(folder + "RibsNormal.png"));
+  EXPECT_EQ(named(*m, "CoatNorm_Coating").normal.bytes, test::read(folder + "PlasticWrap_normals.jpg"));
+  EXPECT_EQ(named(*m, "CoatNorm_Coating").normal.mime, "image/jpeg");
+  EXPECT_EQ(named(*m, "RoughVariations_Coating").metallic_roughness.bytes, test::read(folder + "RoughnessStripes.png"));
+  EXPECT_EQ(named(*m, "RoughVariations_Coating").roughness, 1.0f);  // glTF's default, as the file leaves it
+  EXPECT_NEAR(named(*m, "Simple_Base").roughness, 0.44f, 1e-6f);
+  EXPECT_EQ(named(*m, "Simple_Base").metallic, 0.0f);
+  EXPECT_EQ(named(*m, "LabelMaterial").emissive.bytes, test::read(folder + "ClearCoatLabels.png"));
+  EXPECT_EQ(named(*m, "LabelMaterial").emissive_factor, glm::vec3(1));
+  EXPECT_EQ(named(*m, "Partial_Coating").alpha_mode, "BLEND");  // though its colour is opaque
+  EXPECT_EQ(named(*m, "Simple_Base").alpha_mode, "OPAQUE");
+  // Cut-out hair and two-sided cloth.
+  for (auto& mat : m->materials)
+    if (mat.name == "Simple_Coating") mat.alpha_mode = "MASK", mat.alpha_cutoff = 0.3f, mat.double_sided = true;
+
+  const std::string glb = dir.file("coat.glb");
+  save(*m, glb);
+  // The validator's only warnings: a normal-mapped primitive without tangents, which a reader
+  // generates (MikkTSpace, the space normal maps are baked in) for the surface as reshaped.
+  auto r = test::run_command("node " + test::quote(SCAFFOLD_VALIDATOR) + " " + test::quote(glb));
+  const auto report = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  EXPECT_EQ(report["errors"].get<int>(), 0) << r.out;
+  for (const auto& message : report["messages"])
+    EXPECT_NE(message.get<std::string>().find("MESH_PRIMITIVE_GENERATED_TANGENT_SPACE"), std::string::npos) << message;
+  // Each image once, though several materials share it (RibsNormal.png is five materials' normal
+  // map); the clear coat's own textures, an extension, are not kept.
+  EXPECT_EQ(glb_json(glb)["images"].size(), 5u);
+  auto back = load_mesh(glb);
+  EXPECT_EQ(back->materials, m->materials);
+  EXPECT_EQ(named(*back, "Simple_Coating").alpha_mode, "MASK");
+  // And the cache keeps them.
+  graph::Writer w;
+  m->serialize(w);
+  graph::Reader in(w.bytes());
+  EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
+  // A material from elsewhere (Collada's colour) is written not metallic, fully rough.
+  const std::string human = dir.file("human.glb");
+  save(*load_mesh(kModels + "Collada/human.zae"), human);
+  const auto j = glb_json(human)["materials"][0]["pbrMetallicRoughness"];
+  EXPECT_EQ(j["metallicFactor"].get<double>(), 0.0) << j;
+  EXPECT_EQ(j.value("roughnessFactor", 1.0), 1.0) << j;
+}
+
 TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   TempDir dir;
   // Textures in files beside the mesh (IQM's JPEGs) are read and embedded; a textured material with
@@ -221,7 +282,8 @@ TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
   for (uint32_t k = 0; k < 4; ++k) m.triangles.emplace_back(3 * k, 3 * k + 1, 3 * k + 2);
   m.uvs.assign(12, glm::vec2(0.5f));
   const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "pixels";
-  m.materials = {{"my skin", glm::vec4(1), png, "image/png"}, {"my skin", glm::vec4(1), png, "image/png"}, {"", glm::vec4(0.2f, 0.4f, 0.6f, 0.5f), "", ""}};
+  m.materials = {material("my skin", glm::vec4(1), png, "image/png"), material("my skin", glm::vec4(1), png, "image/png"),
+                 material("", glm::vec4(0.2f, 0.4f, 0.6f, 0.5f))};
   m.triangle_materials = {0, 1, 2, -1};
   const EncodedMesh e = encode_mesh(m, nullptr, "out/hero one.obj");
   ASSERT_EQ(e.beside.size(), 2u);
