@@ -34,10 +34,25 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
                      m[1][3], m[2][3], m[3][3]);
 }
 
+// A texture a material names, as its PNG or JPEG bytes: embedded in the file (a Collada .zae's,
+// an FBX's) or in a file beside it. Nothing for one in another format, or whose file is missing.
+Texture texture_of(const aiScene* scene, const aiString& file, const std::string& model_path, std::vector<std::string>* side_files) {
+  Texture out;
+  // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
+  if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
+  if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
+    if (t->mHeight == 0) out.bytes.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
+  } else {
+    out.bytes = texture_beside(model_path, file.C_Str(), side_files);
+  }
+  out.mime = image_mime(out.bytes);
+  if (out.mime.empty()) out.bytes.clear();
+  return out;
+}
+
 // A material as glTF holds it: the colour (the base colour where the file has one, else the
-// diffuse colour and opacity) and the colour texture's bytes, embedded in the file (a Collada
-// .zae's, an FBX's) or in a PNG or JPEG file beside it. A texture in another format, or whose file
-// is missing, is left out; the UVs are kept, so it can be put back by hand.
+// diffuse colour and opacity), the colour texture and the normal map. A texture left out
+// (texture_of) keeps the UVs, so it can be put back by hand.
 Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path, std::vector<std::string>* side_files) {
   Material out;
   aiString name;
@@ -52,19 +67,13 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   }
   if (out.base_color.a < 1) out.alpha_mode = "BLEND";  // glTF's way to show a translucent colour
   aiString file;
+  if (m->GetTexture(aiTextureType_NORMALS, 0, &file) == AI_SUCCESS) out.normal = texture_of(scene, file, model_path, side_files);
   if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &file) != AI_SUCCESS && m->GetTexture(aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
     return out;
   // A textured material with no colour of its own (IQM's read as black): the texture alone.
   if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
-  // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
-  if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
-  if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
-    if (t->mHeight == 0) out.image.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
-  } else {
-    out.image = texture_beside(model_path, file.C_Str(), side_files);
-  }
-  out.image_mime = image_mime(out.image);
-  if (out.image_mime.empty()) out.image.clear();
+  const Texture base = texture_of(scene, file, model_path, side_files);
+  out.image = base.bytes, out.image_mime = base.mime;
   return out;
 }
 
@@ -230,8 +239,9 @@ std::string obj_word(const std::string& name, const std::string& otherwise) {
 }
 
 // An OBJ's or FBX's materials, and the texture files that go beside it: per material of the mesh
-// its name there (each once), colour, opacity and texture file (`stem`_name.png or .jpg; one file
-// for materials that share an image's bytes); a last "default" one for triangles with none.
+// its name there (each once), colour, opacity, texture file (`stem`_name.png or .jpg; one file
+// for materials that share an image's bytes) and normal map (`stem`_name_normal.png, an OBJ's
+// `map_bump`, an FBX's NormalMap); a last "default" one for triangles with none.
 struct FileMaterials {
   std::vector<aiMaterial*> materials;
   std::vector<std::pair<std::string, std::string>> textures;  // file name, bytes
@@ -254,10 +264,11 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
     a->AddProperty(&colour, 1, AI_MATKEY_COLOR_DIFFUSE);
     const float opacity = m.base_color.a;
     if (opacity < 1) a->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
-    if (!m.image.empty() && (m.image_mime == "image/png" || m.image_mime == "image/jpeg")) {
-      auto [it, fresh] = file_of.emplace(m.image, "");
+    // Each image in one file, named after the first material that uses it (less an image
+    // extension of the material's own name: IQM's are "Body.jpg") and what it is for.
+    auto file_for = [&](const std::string& bytes, const std::string& mime, const std::string& what) {
+      auto [it, fresh] = file_of.emplace(bytes, "");
       if (fresh) {
-        // Named after the material, less an image extension of its own (IQM's are "Body.jpg").
         std::string base = name.C_Str();
         const size_t dot = base.rfind('.');
         if (dot != std::string::npos && dot > 0) {
@@ -265,11 +276,18 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
           std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
           if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp") base.resize(dot);
         }
-        it->second = unique(stem + "_" + base) + (m.image_mime == "image/png" ? ".png" : ".jpg");
-        out.textures.emplace_back(it->second, m.image);
+        it->second = unique(stem + "_" + base + what) + (mime == "image/png" ? ".png" : ".jpg");
+        out.textures.emplace_back(it->second, bytes);
       }
-      const aiString file(it->second);
+      return aiString(it->second);
+    };
+    if (!m.image.empty()) {
+      const aiString file = file_for(m.image, m.image_mime, "");
       a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
+    }
+    if (!m.normal.bytes.empty()) {
+      const aiString file = file_for(m.normal.bytes, m.normal.mime, "_normal");
+      a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
     }
     out.materials.push_back(a);
   }

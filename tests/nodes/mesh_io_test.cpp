@@ -247,6 +247,30 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
   EXPECT_EQ(j.value("roughnessFactor", 1.0), 1.0) << j;
 }
 
+TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
+  // Game engines take FBX: a normal map read from glTF is an FBX's NormalMap, its file beside it,
+  // and reads back; an OBJ's .mtl names it as `map_bump`, as Blender and Maya read normal maps.
+  TempDir dir;
+  const std::string folder = kModels + "glTF2/ClearCoat-glTF/";
+  const auto m = load_mesh(folder + "ClearCoatTest.gltf");
+  const std::string fbx = dir.file("coat.fbx"), obj = dir.file("coat.obj");
+  save(*m, fbx);
+  save(*m, obj);
+  const auto back = load_mesh(fbx);
+  ASSERT_EQ(back->materials.size(), m->materials.size());
+  size_t normal_mapped = 0;
+  for (size_t k = 0; k < m->materials.size(); ++k) {
+    EXPECT_EQ(back->materials[k].normal, m->materials[k].normal) << m->materials[k].name;
+    normal_mapped += !m->materials[k].normal.bytes.empty();
+  }
+  EXPECT_EQ(normal_mapped, 6u);
+  const std::string mtl = test::read(dir.file("coat.mtl"));
+  EXPECT_NE(mtl.find("newmtl BaseNorm_Base\n"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("map_bump coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
+  EXPECT_EQ(test::read(dir.file("coat_BaseNorm_Base_normal.png")), test::read(folder + "RibsNormal.png"));
+  EXPECT_EQ(test::read(dir.file("coat_CoatNorm_Coating_normal.jpg")), test::read(folder + "PlasticWrap_normals.jpg"));
+}
+
 TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   TempDir dir;
   // Textures in files beside the mesh (IQM's JPEGs) are read and embedded; a textured material with
