@@ -36,6 +36,13 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+double box_mismatch(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  glm::dvec3 lo(1e30), hi(-1e30), lo2(1e30), hi2(-1e30);
+  for (const auto& p : a) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  for (const auto& p : b) lo2 = glm::min(lo2, glm::dvec3(p)), hi2 = glm::max(hi2, glm::dvec3(p));
+  return (glm::length(lo - lo2) + glm::length(hi - hi2)) / glm::length(hi - lo);
+}
+
 CommandResult run_command(const std::string& command) {
   TempDir tmp;
   const std::string out = tmp.file("out"), err = tmp.file("err");

@@ -5,9 +5,11 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <glm/glm.hpp>
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "graph/value.h"
 
@@ -44,6 +46,9 @@ std::string error_of(const std::function<void()>& f);
 void expect_valid_gltf(const std::string& path);
 int64_t mtime_ns(const std::string& path);
 std::string quote(const std::string& s);
+// How far the bounding box of `b` is from that of `a` (the distance between their lows plus
+// that between their highs), as a share of `a`'s diagonal: 0 for the same box.
+double box_mismatch(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b);
 
 // A number, the value type of the test nodes.
 struct Number : graph::Value {

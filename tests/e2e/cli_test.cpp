@@ -28,12 +28,17 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kHuman = "/usr/share/assimp/models/Collada/human.zae";
+const std::string kFixit = "/usr/share/assimp/models/IQM/mrfixit.iqm";
 
 class Cli : public ::testing::Test {
  protected:
   TempDir dir;
   std::string cache() const { return "--cache " + quote(dir.file("cache")); }
   std::string graph(const std::string& text, const std::string& name = "g.graph") { return dir.write(name, text); }
+  // mrfixit.iqm, which faces +x in its file, read so, and the lines after it.
+  std::string fixit_graph(const std::string& lines) {
+    return graph("format = 1\nmesh = LoadMesh(path = \"" + kFixit + "\", forward = \"+x\")\n" + lines);
+  }
   std::string convert_graph(const std::string& out = "out/human.glb") {
     return graph("format = 1\n# convert\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"" + out + "\")\n");
   }
@@ -94,10 +99,8 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
 
 TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   const std::string models = "/usr/share/assimp/models/IQM/";
-  const std::string g = graph("format = 1\n"
-                              "mesh = LoadMesh(path = \"" + models + "mrfixit.iqm\", forward = \"+x\")\n"
-                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n"
-                              "SaveMesh(mesh = mesh, path = \"fbx/fixit.fbx\")\n");
+  const std::string g = fixit_graph("SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n"
+                                    "SaveMesh(mesh = mesh, path = \"fbx/fixit.fbx\")\n");
   auto r = scaffold("run " + quote(g) + " " + cache());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read(dir.file("out/fixit.obj")).find("\nmtllib fixit.mtl\n"), std::string::npos);
@@ -108,7 +111,7 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
   // The OBJ reads back with both textures, each on as many triangles as in the model; so does the
   // FBX, its textures beside it too.
-  auto original = load_mesh(models + "mrfixit.iqm");
+  auto original = load_mesh(kFixit);
   for (const char* file : {"out/fixit.obj", "fbx/fixit.fbx"}) {
     auto back = load_mesh(dir.file(file));
     ASSERT_EQ(back->materials.size(), 2u) << file;
@@ -133,23 +136,15 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
 
 TEST_F(Cli, SaveMeshWritesAnObjInTheAxesLoadMeshReadItIn) {
   // mrfixit faces +x in its file: read so, reshaped, and written back so, it stands where it stood.
-  const std::string models = "/usr/share/assimp/models/IQM/";
-  const std::string g = graph("format = 1\n"
-                              "mesh = LoadMesh(path = \"" + models + "mrfixit.iqm\", forward = \"+x\")\n"
-                              "SaveMesh(mesh = mesh, path = \"out/fixit.obj\", forward = \"+x\")\n"
-                              "SaveMesh(mesh = mesh, path = \"out/fixit.glb\", forward = \"+x\")\n");
+  const std::string g = fixit_graph("SaveMesh(mesh = mesh, path = \"out/fixit.obj\", forward = \"+x\")\n"
+                                    "SaveMesh(mesh = mesh, path = \"out/fixit.glb\", forward = \"+x\")\n");
   auto r = scaffold("run " + quote(g) + " " + cache());
   EXPECT_EQ(r.exit_code, 1);
   // A glTF file's axes are the specification's: refused at its line, and not written.
   EXPECT_NE(r.err.find(g + ":4:1: error: SaveMesh 'SaveMesh@4' failed: " + dir.file("out/fixit.glb") + ": a glTF file is +Y up"),
             std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.file("out/fixit.glb")));
-  const auto as_filed = load_mesh(models + "mrfixit.iqm");
-  const auto obj = load_mesh(dir.file("out/fixit.obj"));
-  glm::vec3 lo(1e9f), hi(-1e9f), lo2(1e9f), hi2(-1e9f);
-  for (const auto& p : as_filed->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  for (const auto& p : obj->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
-  EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-5f * glm::length(hi - lo));
+  EXPECT_LT(box_mismatch(load_mesh(kFixit)->positions, load_mesh(dir.file("out/fixit.obj"))->positions), 1e-5);
 }
 
 TEST_F(Cli, ATextureEditedBesideTheMeshIsSeenByTheNextRunAndByDeps) {

@@ -399,10 +399,7 @@ TEST(MeshIO, ObjPlyFbxRoundTripsKeepGeometry) {
     save(*m, out);
     auto back = load_mesh(out);
     EXPECT_EQ(back->triangles.size(), m->triangles.size()) << ext;
-    glm::vec3 lo(1e9), hi(-1e9), lo2(1e9), hi2(-1e9);
-    for (const auto& p : m->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    for (const auto& p : back->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
-    EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-3f * glm::length(hi - lo)) << ext;
+    EXPECT_LT(test::box_mismatch(m->positions, back->positions), 1e-3) << ext;
   }
 }
 
@@ -449,10 +446,7 @@ TEST(MeshIO, AMeshWrittenInTheAxesItWasReadInIsTheFileAgain) {
       // Read with the same axes, it is the mesh that was written; with the defaults, in the
       // file's axes: for +y/+x, mrfixit.iqm's own.
       const auto back = load_mesh(out, axes);
-      glm::vec3 lo(1e9f), hi(-1e9f), lo2(1e9f), hi2(-1e9f);
-      for (const auto& p : m->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-      for (const auto& p : back->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
-      EXPECT_LT(glm::length(lo - lo2) + glm::length(hi - hi2), 1e-5f * glm::length(hi - lo)) << out;
+      EXPECT_LT(test::box_mismatch(m->positions, back->positions), 1e-5) << out;
       if (axes.forward == "+x" && std::string(ext) == ".obj") {
         const auto raw = load_mesh(out);
         ASSERT_EQ(raw->triangles.size(), as_filed->triangles.size());
