@@ -66,7 +66,7 @@ void Mesh::serialize(graph::Writer& w) const {
     w.str(m.image_mime);
     w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
                              m.emissive_factor.b, m.alpha_cutoff});
-    for (const Texture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) w.str(t->bytes), w.str(t->mime);
+    for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime);
     w.str(m.alpha_mode);
     w.u32(m.double_sided ? 1 : 0);
   }
@@ -103,7 +103,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     if (f.size() != 8) throw std::runtime_error("a material's factors are corrupt");
     mat.metallic = f[0], mat.roughness = f[1], mat.normal_scale = f[2], mat.occlusion_strength = f[3];
     mat.emissive_factor = glm::vec3(f[4], f[5], f[6]), mat.alpha_cutoff = f[7];
-    for (Texture* t : {&mat.metallic_roughness, &mat.normal, &mat.occlusion, &mat.emissive}) t->bytes = r.str(), t->mime = r.str();
+    for (Texture* t : mat.maps()) t->bytes = r.str(), t->mime = r.str();
     mat.alpha_mode = r.str();
     mat.double_sided = r.u32() != 0;
     m->materials.push_back(std::move(mat));
@@ -180,7 +180,7 @@ void validate_mesh(const Mesh& m) {
   auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
   for (const auto& mat : m.materials) {
     if (!mat.image.empty() && !png_or_jpeg(mat.image_mime)) fail("material '" + mat.name + "' has an image that is neither PNG nor JPEG");
-    for (const Texture* t : {&mat.metallic_roughness, &mat.normal, &mat.occlusion, &mat.emissive})
+    for (const Texture* t : mat.maps())
       if (!t->bytes.empty() && !png_or_jpeg(t->mime)) fail("material '" + mat.name + "' has a texture that is neither PNG nor JPEG");
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")
       fail("material '" + mat.name + "' has alpha mode '" + mat.alpha_mode + "'");

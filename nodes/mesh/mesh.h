@@ -3,6 +3,7 @@
 // character facing +Z, so its left is +X. UVs follow glTF (origin top-left).
 #pragma once
 
+#include <array>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>
 #include <optional>
@@ -49,6 +50,9 @@ struct Material {
   std::string alpha_mode = "OPAQUE";  // glTF's: "OPAQUE", "MASK" or "BLEND" (other formats: BLEND if translucent)
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
+  // The textures beyond the base colour's, in a fixed order (for the cache and the checks).
+  std::array<const Texture*, 4> maps() const { return {&metallic_roughness, &normal, &occlusion, &emissive}; }
+  std::array<Texture*, 4> maps() { return {&metallic_roughness, &normal, &occlusion, &emissive}; }
   bool operator==(const Material&) const = default;
 };
 
