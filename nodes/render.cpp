@@ -83,9 +83,9 @@ const graph::NodeSchema& render_schema() {
               if (mesh->materials.empty()) ctx.warn("the mesh has no materials: drawn grey");
               for (const auto& m : mesh->materials) {
                 textures.emplace_back();
-                if (m.image.empty()) continue;
+                if (m.base_texture.bytes.empty()) continue;
                 try {
-                  textures.back() = render::decode_image(m.image, m.image_mime == "image/png" ? ".png" : ".jpg");
+                  textures.back() = render::decode_image(m.base_texture.bytes, m.base_texture.mime == "image/png" ? ".png" : ".jpg");
                 } catch (const std::exception& e) {
                   ctx.warn("material '" + m.name + "': " + e.what() + "; drawn in its colour alone");
                 }

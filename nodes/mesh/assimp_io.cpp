@@ -72,8 +72,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     return out;
   // A textured material with no colour of its own (IQM's read as black): the texture alone.
   if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
-  const Texture base = texture_of(scene, file, model_path, side_files);
-  out.image = base.bytes, out.image_mime = base.mime;
+  out.base_texture = texture_of(scene, file, model_path, side_files);
   return out;
 }
 
@@ -281,8 +280,8 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
       }
       return aiString(it->second);
     };
-    if (!m.image.empty()) {
-      const aiString file = file_for(m.image, m.image_mime, "");
+    if (!m.base_texture.bytes.empty()) {
+      const aiString file = file_for(m.base_texture.bytes, m.base_texture.mime, "");
       a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
     }
     if (!m.normal.bytes.empty()) {

@@ -115,8 +115,7 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
     m.name = g.name;
     const auto& pbr = g.pbrMetallicRoughness;
     if (const auto& f = pbr.baseColorFactor; f.size() == 4) m.base_color = glm::vec4(f[0], f[1], f[2], f[3]);
-    const Texture base = texture_of(model, images, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
-    m.image = base.bytes, m.image_mime = base.mime;
+    m.base_texture = texture_of(model, images, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
     m.metallic = static_cast<float>(pbr.metallicFactor), m.roughness = static_cast<float>(pbr.roughnessFactor);
     m.metallic_roughness = texture_of(model, images, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord);
     m.normal = texture_of(model, images, g.normalTexture.index, g.normalTexture.texCoord);
@@ -393,7 +392,8 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   if (g.alphaMode == "MASK") g.alphaCutoff = m.alpha_cutoff;
   g.doubleSided = m.double_sided;
   g.emissiveFactor = {m.emissive_factor.r, m.emissive_factor.g, m.emissive_factor.b};
-  if (!m.image.empty()) pbr.baseColorTexture.index = add_texture(m.image, m.image_mime, model, b, textures);
+  if (!m.base_texture.bytes.empty())
+    pbr.baseColorTexture.index = add_texture(m.base_texture.bytes, m.base_texture.mime, model, b, textures);
   if (!m.metallic_roughness.bytes.empty())
     pbr.metallicRoughnessTexture.index = add_texture(m.metallic_roughness.bytes, m.metallic_roughness.mime, model, b, textures);
   if (!m.normal.bytes.empty()) {

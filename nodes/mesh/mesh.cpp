@@ -62,8 +62,6 @@ void Mesh::serialize(graph::Writer& w) const {
   for (const auto& m : materials) {
     w.str(m.name);
     w.vec(std::vector<glm::vec4>{m.base_color});
-    w.str(m.image);
-    w.str(m.image_mime);
     w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
                              m.emissive_factor.b, m.alpha_cutoff});
     for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime);
@@ -97,8 +95,6 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     const auto colour = r.vec<glm::vec4>();
     if (colour.size() != 1) throw std::runtime_error("a material's colour is corrupt");
     mat.base_color = colour[0];
-    mat.image = r.str();
-    mat.image_mime = r.str();
     const auto f = r.vec<float>();
     if (f.size() != 8) throw std::runtime_error("a material's factors are corrupt");
     mat.metallic = f[0], mat.roughness = f[1], mat.normal_scale = f[2], mat.occlusion_strength = f[3];
@@ -179,7 +175,6 @@ void validate_mesh(const Mesh& m) {
     if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
   auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
   for (const auto& mat : m.materials) {
-    if (!mat.image.empty() && !png_or_jpeg(mat.image_mime)) fail("material '" + mat.name + "' has an image that is neither PNG nor JPEG");
     for (const Texture* t : mat.maps())
       if (!t->bytes.empty() && !png_or_jpeg(t->mime)) fail("material '" + mat.name + "' has a texture that is neither PNG nor JPEG");
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")

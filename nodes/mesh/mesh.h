@@ -26,8 +26,6 @@ struct Skin {
   size_t joint_count() const { return joint_names.size(); }
 };
 
-// A surface's look, as glTF's metallic-roughness material holds it: enough for a character to
-// come out of scaffold looking as it went in (its colour, and its colour texture).
 // A texture as its file holds it: PNG or JPEG bytes, undecoded.
 struct Texture {
   std::string bytes;  // empty: none
@@ -35,14 +33,16 @@ struct Texture {
   bool operator==(const Texture&) const = default;
 };
 
+// A surface's look, as glTF's metallic-roughness material holds it: enough for a character to
+// come out of scaffold looking as it went in.
 struct Material {
   std::string name;
   glm::vec4 base_color{1.0f};  // linear RGBA
-  std::string image;           // the base colour texture, PNG or JPEG bytes as in its file; empty: none
-  std::string image_mime;      // "image/png" or "image/jpeg"
+  Texture base_texture;        // its colour, times base_color
   // The rest of glTF's metallic-roughness material, kept from a glTF file for a glTF file (a
-  // game character's normal map, its metal and roughness, its glow, its cut-out hair). A material
-  // from another format is not metallic, fully rough, and has no other texture.
+  // game character's normal map, its metal and roughness, its glow, its cut-out hair); the normal
+  // map also from and for FBX and OBJ. A material from another format is not metallic and fully
+  // rough.
   float metallic = 0, roughness = 1;
   Texture metallic_roughness, normal, occlusion, emissive;
   float normal_scale = 1, occlusion_strength = 1;
@@ -50,9 +50,9 @@ struct Material {
   std::string alpha_mode = "OPAQUE";  // glTF's: "OPAQUE", "MASK" or "BLEND" (other formats: BLEND if translucent)
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
-  // The textures beyond the base colour's, in a fixed order (for the cache and the checks).
-  std::array<const Texture*, 4> maps() const { return {&metallic_roughness, &normal, &occlusion, &emissive}; }
-  std::array<Texture*, 4> maps() { return {&metallic_roughness, &normal, &occlusion, &emissive}; }
+  // Every texture, in a fixed order (for the cache and the checks).
+  std::array<const Texture*, 5> maps() const { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
+  std::array<Texture*, 5> maps() { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
   bool operator==(const Material&) const = default;
 };
 

@@ -115,8 +115,8 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       std::replace(name.begin(), name.end(), '\\', '/');
       Material m;
       m.name = std::filesystem::path(name).filename().string();
-      m.image = texture_beside(path, file->second, side_files);
-      m.image_mime = image_mime(m.image);
+      m.base_texture.bytes = texture_beside(path, file->second, side_files);
+      m.base_texture.mime = image_mime(m.base_texture.bytes);
       out.materials.push_back(std::move(m));
     }
     return it->second;

@@ -116,7 +116,7 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
     auto back = load_mesh(dir.file(file));
     ASSERT_EQ(back->materials.size(), 2u) << file;
     for (int k = 0; k < 2; ++k) {
-      EXPECT_EQ(back->materials[k].image, original->materials[k].image) << file;
+      EXPECT_EQ(back->materials[k].base_texture.bytes, original->materials[k].base_texture.bytes) << file;
       EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), k),
                 std::count(original->triangle_materials.begin(), original->triangle_materials.end(), k)) << file;
     }
@@ -165,7 +165,7 @@ TEST_F(Cli, ATextureEditedBesideTheMeshIsSeenByTheNextRunAndByDeps) {
   EXPECT_NE(r.err.find("m: file " + dir.file("model/Head.jpg") + " content changed"), std::string::npos) << r.err;
   auto out = load_mesh(dir.file("out/fixit.glb"));
   ASSERT_EQ(out->materials.size(), 2u);
-  EXPECT_EQ(out->materials[1].image, read(models + "Body.jpg"));
+  EXPECT_EQ(out->materials[1].base_texture.bytes, read(models + "Body.jpg"));
   // deps lists the textures the last run read, for make and for --watch.
   const std::string deps = scaffold("deps " + quote(g) + " " + cache()).out;
   EXPECT_NE(deps.find("read  " + dir.file("model/Head.jpg") + "\n"), std::string::npos) << deps;
@@ -412,11 +412,11 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     // The textured character keeps its two JPEG textures, embedded in the .glb, through the warp.
     auto after = load_mesh(dir.file("out/textured.glb"));
     ASSERT_EQ(after->materials.size(), 2u);
-    for (const auto& m : after->materials) EXPECT_EQ(m.image, read("/usr/share/assimp/models/IQM/" + m.name)) << m.name;
+    for (const auto& m : after->materials) EXPECT_EQ(m.base_texture.bytes, read("/usr/share/assimp/models/IQM/" + m.name)) << m.name;
     // And so does its OBJ, with its .mtl and the textures beside it.
     auto obj = load_mesh(dir.file("out/textured.obj"));
     ASSERT_EQ(obj->materials.size(), 2u);
-    for (int k = 0; k < 2; ++k) EXPECT_EQ(obj->materials[k].image, after->materials[k].image);
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(obj->materials[k].base_texture.bytes, after->materials[k].base_texture.bytes);
   }
   {
     // The rigged character on the posed sketch: its rig went with the raised arm. The left hand's

@@ -44,7 +44,7 @@ nlohmann::json glb_json(const std::string& path) {
 
 Material material(const std::string& name, glm::vec4 colour, const std::string& image = "", const std::string& mime = "") {
   Material m;
-  m.name = name, m.base_color = colour, m.image = image, m.image_mime = mime;
+  m.name = name, m.base_color = colour, m.base_texture.bytes = image, m.base_texture.mime = mime;
   return m;
 }
 
@@ -167,9 +167,9 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   EXPECT_EQ(m->materials[0].name, "DefaultSkin");
   EXPECT_NEAR(m->materials[0].base_color.r, 0.59f, 0.01f);
   EXPECT_NEAR(m->materials[0].base_color.g, 0.44f, 0.01f);
-  EXPECT_TRUE(m->materials[0].image.empty());
-  EXPECT_EQ(m->materials[1].image_mime, "image/png");  // the eyes' texture, embedded in the .zae
-  EXPECT_EQ(m->materials[1].image.size(), 610817u);
+  EXPECT_TRUE(m->materials[0].base_texture.bytes.empty());
+  EXPECT_EQ(m->materials[1].base_texture.mime, "image/png");  // the eyes' texture, embedded in the .zae
+  EXPECT_EQ(m->materials[1].base_texture.bytes.size(), 610817u);
   ASSERT_EQ(m->triangle_materials.size(), m->triangles.size());
   EXPECT_EQ(std::count(m->triangle_materials.begin(), m->triangle_materials.end(), 1), 2040);
   for (const char* ext : {".glb", ".gltf"}) {
@@ -278,14 +278,14 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   auto fixit = load_mesh(kModels + "IQM/mrfixit.iqm");
   ASSERT_EQ(fixit->materials.size(), 2u);
   for (const auto& mat : fixit->materials) {
-    EXPECT_EQ(mat.image_mime, "image/jpeg") << mat.name;
-    EXPECT_EQ(mat.image, test::read(kModels + "IQM/" + mat.name)) << mat.name;
+    EXPECT_EQ(mat.base_texture.mime, "image/jpeg") << mat.name;
+    EXPECT_EQ(mat.base_texture.bytes, test::read(kModels + "IQM/" + mat.name)) << mat.name;
     EXPECT_EQ(mat.base_color, glm::vec4(1)) << mat.name;
   }
   // OBJ: the .mtl's colour textures (map_Kd, here written ".\\SpiderTex.jpg"), one material each.
   auto spider = load_mesh(kModels + "OBJ/spider.obj");
   ASSERT_EQ(spider->materials.size(), 4u);
-  for (const auto& mat : spider->materials) EXPECT_EQ(mat.image, test::read(kModels + "OBJ/" + mat.name)) << mat.name;
+  for (const auto& mat : spider->materials) EXPECT_EQ(mat.base_texture.bytes, test::read(kModels + "OBJ/" + mat.name)) << mat.name;
   EXPECT_EQ(std::count(spider->triangle_materials.begin(), spider->triangle_materials.end(), -1), 0);
   const std::string spider_glb = dir.file("spider.glb");
   save(*spider, spider_glb);

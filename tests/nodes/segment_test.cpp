@@ -547,10 +547,10 @@ TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
   m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}};
   Material mat;
   mat.base_color = glm::vec4(1, 1, 0.5f, 1);
-  mat.image = render::encode_png(rgb, 2, 1), mat.image_mime = "image/png";
+  mat.base_texture.bytes = render::encode_png(rgb, 2, 1), mat.base_texture.mime = "image/png";
   m.materials = {mat};
   m.triangle_materials = {0, 0, -1};
-  const std::vector<render::Image> textures = {render::decode_image(mat.image, ".png")};
+  const std::vector<render::Image> textures = {render::decode_image(mat.base_texture.bytes, ".png")};
   render::Canvas canvas(40, 10, {0, 0}, {3, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
   auto colour = [&](double x, double y) {
