@@ -1,6 +1,7 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 #include "nodes/mesh/file_check.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -305,6 +306,63 @@ void check_ply(const std::string& path, std::string_view bytes) {
 }
 
 }  // namespace
+
+ObjTriangles obj_triangles(std::string_view text) {
+  ObjTriangles out;
+  std::map<std::string, int32_t, std::less<>> index;
+  int32_t current = -1;
+  long long seen = 0;  // vertices so far, for negative indices
+  std::vector<uint32_t> polygon;
+  for_lines(text, [&](size_t, std::string_view line) {
+    const auto w = words(line);
+    if (w.empty()) return;
+    if (w[0] == "v") ++seen, ++out.vertices;
+    if (w[0] == "usemtl" && w.size() > 1) {
+      auto [it, fresh] = index.emplace(std::string(w[1]), static_cast<int32_t>(out.materials.size()));
+      if (fresh) out.materials.emplace_back(w[1]);
+      current = it->second;
+    }
+    if (w[0] != "f") return;
+    polygon.clear();
+    for (size_t k = 1; k < w.size(); ++k) {
+      const std::string_view corner = w[k], at = corner.substr(0, corner.find('/'));
+      long long i;
+      // As check_obj: a word that is no index, and no v/vt/vn triple, OpenMesh passes over.
+      if (corner.find('/') == std::string_view::npos && !integer(corner, i, true)) continue;
+      if (!integer(at, i, true)) continue;
+      polygon.push_back(static_cast<uint32_t>((i < 0 ? seen + i + 1 : i) - 1));
+    }
+    for (size_t k = 2; k < polygon.size(); ++k) {
+      const std::array<uint32_t, 3> t = {polygon[0], polygon[k - 1], polygon[k]};
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      out.corners.push_back(t);
+      out.material.push_back(current);
+    }
+  });
+  return out;
+}
+
+std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
+  std::map<std::string, MtlMaterial> out;
+  MtlMaterial* m = nullptr;
+  for_lines(text, [&](size_t, std::string_view line) {
+    const auto w = words(line);
+    if (w.empty()) return;
+    if (w[0] == "newmtl") {
+      m = w.size() > 1 ? &out[std::string(w[1])] : nullptr;
+      return;
+    }
+    if (!m) return;
+    double x[3];
+    if (w[0] == "Kd" && w.size() >= 4 && number(w[1], x[0]) && number(w[2], x[1]) && number(w[3], x[2]))
+      m->coloured = true, m->colour = glm::vec4(x[0], x[1], x[2], m->colour.a);
+    else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2 && number(w[1], x[0]))
+      m->colour.a = static_cast<float>(std::clamp(w[0] == "d" ? x[0] : 1 - x[0], 0.0, 1.0));
+    else if (w[0] == "map_Kd")
+      m->textured = true;
+  });
+  return out;
+}
 
 void check_mesh_file(const std::string& path, std::string_view bytes, const std::string& ext) {
   if (ext == ".obj") check_obj(path, bytes);

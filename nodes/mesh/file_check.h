@@ -1,5 +1,6 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
-// A check of OBJ, OFF and PLY files before OpenMesh reads them.
+// A check of OBJ, OFF and PLY files before OpenMesh reads them, and what OpenMesh's OBJ reader
+// leaves out (each face's material, a .mtl's plain colours).
 //
 // Written by hand because OpenMesh 9's readers trust their input: an OBJ face naming a vertex the
 // file lacks corrupts the heap ("double free or corruption"), a PLY header with a misspelt type or
@@ -10,8 +11,13 @@
 // the line.
 #pragma once
 
+#include <array>
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace scaffold::detail {
 
@@ -20,5 +26,27 @@ namespace scaffold::detail {
 // names a vertex (texture coordinate, normal) the file does not have, a vertex that is not three
 // finite numbers, a PLY header OpenMesh does not know, counts the file is too short to hold.
 void check_mesh_file(const std::string& path, std::string_view bytes, const std::string& ext);
+
+// What OpenMesh's OBJ reader leaves out, read from the same text: the material each face's
+// `usemtl` gave it (OpenMesh keeps a .mtl's colour per face, and leaves a face with no material
+// uninitialised, so a colour cannot be told from garbage). Each polygon is a fan of triangles from
+// its first corner, as OpenMesh adds it; a triangle two of whose corners are one vertex, which
+// OpenMesh does not add, is left out. Call after check_mesh_file.
+struct ObjTriangles {
+  std::vector<std::string> materials;           // the names `usemtl` gave, each once
+  std::vector<std::array<uint32_t, 3>> corners;  // per triangle, its vertices (0-based)
+  std::vector<int32_t> material;                // per triangle, into `materials`; -1: before any usemtl
+  size_t vertices = 0;                          // the file's `v` lines
+};
+ObjTriangles obj_triangles(std::string_view text);
+
+// A .mtl's materials by name: the colour (Kd, and d or 1 - Tr as its alpha; a material with no Kd
+// has none) and whether it names a colour texture (map_Kd).
+struct MtlMaterial {
+  bool coloured = false;
+  glm::vec4 colour{1.0f};
+  bool textured = false;
+};
+std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 
 }  // namespace scaffold::detail

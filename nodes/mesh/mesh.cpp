@@ -33,13 +33,17 @@ void note_side_file(std::vector<std::string>& side_files, const std::string& fil
     side_files.push_back(at);
 }
 
-std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
+std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
   std::replace(relative.begin(), relative.end(), '\\', '/');  // ".\\tex.jpg"
   const std::filesystem::path at = std::filesystem::path(mesh_path).parent_path() / relative;
   if (looked_at) note_side_file(*looked_at, at.string());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(at, ec)) return "";
-  std::string bytes = graph::read_file(at.lexically_normal().string());
+  return graph::read_file(at.lexically_normal().string());
+}
+
+std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
+  std::string bytes = file_beside(mesh_path, std::move(relative), looked_at);
   return image_mime(bytes).empty() ? "" : bytes;
 }
 

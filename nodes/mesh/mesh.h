@@ -59,12 +59,14 @@ struct Material {
 // "image/png" or "image/jpeg", by the bytes' own signature; "" for anything else (glTF holds no
 // other).
 std::string image_mime(const std::string& bytes);
-// The PNG or JPEG bytes of a texture file a mesh file names (`relative` to the mesh's folder;
-// Windows exporters' backslashes allowed); "" if it is missing or in another format.
 // Adds a file a mesh load read or looked for to `side_files` (load_mesh's), absolute, once each,
 // unless it is the mesh file `mesh_path` itself.
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path = "");
-// `looked_at`, if given, gets the file's path, found or not (a cache watches it).
+// The bytes of a file a mesh file names (`relative` to the mesh's folder; Windows exporters'
+// backslashes allowed); "" if it is missing. `looked_at`, if given, gets the file's path, found or
+// not (a cache watches it).
+std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
+// The same for a texture: its PNG or JPEG bytes; "" if it is missing or in another format.
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 
 struct Mesh : graph::Value {

@@ -25,6 +25,26 @@ glm::vec3 axis(const std::string& name, const char* which) {
   throw std::invalid_argument(std::string(which) + " must be one of +x -x +y -y +z -z, not '" + name + "'");
 }
 
+// A name as UTF-8, which glTF's JSON requires: as it is if it is UTF-8 already, else read as
+// Latin-1, as files from older tools often are (regr01.obj's "Terraind\xe6k").
+std::string as_utf8(const std::string& name) {
+  bool valid = true;
+  for (size_t i = 0; i < name.size() && valid;) {
+    const unsigned char c = name[i];
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    valid = n > 0 && i + n <= name.size();
+    for (size_t k = 1; valid && k < n; ++k) valid = (static_cast<unsigned char>(name[i + k]) >> 6) == 0x2;
+    i += n ? n : 1;
+  }
+  if (valid) return name;
+  std::string out;
+  for (unsigned char c : name) {
+    if (c < 0x80) out += static_cast<char>(c);
+    else out += static_cast<char>(0xC0 | (c >> 6)), out += static_cast<char>(0x80 | (c & 0x3F));
+  }
+  return out;
+}
+
 // Turns a mesh by `c`, a rotation taking axes to axes (every entry 0 or +-1, so exact in floats):
 // its vertices, normals and skeleton at rest.
 void turn(Mesh& m, const glm::mat3& c) {
@@ -59,6 +79,9 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   m.source = path;
 
   if (c != glm::mat3(1)) turn(m, c);
+  for (auto& material : m.materials) material.name = as_utf8(material.name);
+  if (m.skin)
+    for (auto& joint : m.skin->joint_names) joint = as_utf8(joint);
   validate_mesh(m);
   for (auto& n : m.normals) {
     const float l = glm::length(n);

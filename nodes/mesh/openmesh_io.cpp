@@ -43,8 +43,10 @@ struct QuietOpenMesh {
   }
 };
 
-// The material libraries an OBJ names (`mtllib a.mtl b.mtl`), beside it.
-void note_material_libraries(const std::string& path, std::string_view bytes, std::vector<std::string>& side_files) {
+// The materials of the libraries an OBJ names (`mtllib a.mtl b.mtl`), beside it; each library
+// goes into `side_files`, found or not.
+std::map<std::string, MtlMaterial> material_libraries(const std::string& path, std::string_view bytes, std::vector<std::string>* side_files) {
+  std::map<std::string, MtlMaterial> out;
   for (size_t at = 0; at < bytes.size();) {
     size_t end = bytes.find('\n', at);
     if (end == std::string_view::npos) end = bytes.size();
@@ -52,8 +54,9 @@ void note_material_libraries(const std::string& path, std::string_view bytes, st
     at = end + 1;
     if (line.substr(0, 7) != "mtllib " && line.substr(0, 7) != "mtllib\t") continue;
     std::istringstream names{std::string(line.substr(7))};
-    for (std::string name; names >> name;) texture_beside(path, name, &side_files);
+    for (std::string name; names >> name;) out.merge(mtl_materials(file_beside(path, name, side_files)));
   }
+  return out;
 }
 
 }  // namespace
@@ -61,13 +64,14 @@ void note_material_libraries(const std::string& path, std::string_view bytes, st
 Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files) {
   const std::string bytes = graph::read_file(path);
   check_mesh_file(path, bytes, graph::lower_extension(path));
-  if (side_files && graph::lower_extension(path) == ".obj") note_material_libraries(path, bytes, *side_files);
+  const bool obj = graph::lower_extension(path) == ".obj";
+  const std::map<std::string, MtlMaterial> library = obj ? material_libraries(path, bytes, side_files) : std::map<std::string, MtlMaterial>{};
+  const ObjTriangles file_triangles = obj ? obj_triangles(bytes) : ObjTriangles{};
   QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
   om.request_halfedge_texcoords2D();
-  const bool obj = graph::lower_extension(path) == ".obj";
   if (obj) om.request_face_texture_index();  // the .mtl's map_Kd, per face
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexTexCoord |
                               OpenMesh::IO::Options::FaceTexCoord;
@@ -98,14 +102,12 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     return it->second;
   };
   // OBJ's textured materials, as OpenMesh reads a .mtl: per face the index of its material's
-  // map_Kd (0: none). Only these: OpenMesh leaves the Kd colour of a face with no material
-  // uninitialised, so plain colours cannot be told from garbage. The base colour is white, the
-  // texture alone (as Blender's importer takes it).
+  // map_Kd (0: none). The base colour is white, the texture alone (as Blender's importer takes it).
   std::map<int, std::string> texture_files;
   OpenMesh::MPropHandleT<std::map<int, std::string>> mapping;
   if (obj && om.get_property_handle(mapping, "TextureMapping")) texture_files = om.property(mapping);
   std::map<int, int32_t> material_of;  // texture index -> material
-  auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
+  auto textured_material = [&](OMesh::FaceHandle f) -> int32_t {
     const int texture = obj ? om.texture_index(f) : 0;
     const auto file = texture_files.find(texture);
     if (texture <= 0 || file == texture_files.end()) return -1;
@@ -120,6 +122,39 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       out.materials.push_back(std::move(m));
     }
     return it->second;
+  };
+  // Its plain colours (Kd and d), which OpenMesh leaves uninitialised on a face with no material:
+  // by the file's own `usemtl` lines (obj_triangles). OpenMesh adds the faces in the file's order,
+  // one it cannot join to its neighbours (a non-manifold edge) on copies of its vertices; the two
+  // are trusted to agree only if the counts do and every face on the file's own vertices has its
+  // file triangle's corners.
+  bool in_file_order = obj && file_triangles.corners.size() == om.n_faces();
+  for (auto f : om.faces()) {
+    if (!in_file_order) break;
+    std::array<uint32_t, 3> v{};
+    int k = 0;
+    for (auto u : om.fv_range(f)) v[std::min(k++, 2)] = static_cast<uint32_t>(u.idx());
+    if (k != 3 || std::max({v[0], v[1], v[2]}) >= file_triangles.vertices) continue;
+    const auto& c = file_triangles.corners[f.idx()];
+    in_file_order = v == c || v == std::array<uint32_t, 3>{c[1], c[2], c[0]} || v == std::array<uint32_t, 3>{c[2], c[0], c[1]};
+  }
+  std::map<std::string, int32_t> coloured;  // usemtl name -> material
+  auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
+    if (const int32_t m = textured_material(f); m >= 0 || !in_file_order) return m;
+    const int32_t used = file_triangles.material[f.idx()];
+    if (used < 0) return -1;
+    const std::string& name = file_triangles.materials[used];
+    const auto it = library.find(name);
+    if (it == library.end() || !it->second.coloured) return -1;
+    auto [at, fresh] = coloured.emplace(name, static_cast<int32_t>(out.materials.size()));
+    if (fresh) {
+      Material m;
+      m.name = name;
+      m.base_color = it->second.colour;
+      if (m.base_color.a < 1) m.alpha_mode = "BLEND";
+      out.materials.push_back(std::move(m));
+    }
+    return at->second;
   };
   for (auto f : om.faces()) {
     std::vector<uint32_t> ids;

@@ -297,6 +297,54 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   EXPECT_EQ(validator_errors(mixed), 0);
 }
 
+TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
+  // A blockout exported with a colour per material (Kd) comes in coloured, each face in the
+  // material its `usemtl` gave it, though OpenMesh adds a non-manifold face on copies of its
+  // vertices and leaves out a degenerate one.
+  TempDir dir;
+  dir.write("c.mtl", "newmtl red\nKd 1 0 0\nnewmtl glass\nKd 0 0 1\nd 0.5\nnewmtl plain\nNs 10\n");
+  const std::string obj = dir.write("c.obj",
+                                    "mtllib c.mtl\n"
+                                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 1 1 1\nv 2 2 2\nv 3 0 0\n"
+                                    "f 1 2 3\n"           // before any usemtl: no material
+                                    "usemtl red\nf 2 1 4\n"
+                                    "f 1 2 5\n"           // a third face on the edge 1-2
+                                    "usemtl glass\nf 3 2 6 7\n"  // a quad: two triangles
+                                    "f 1 1 2\n"           // two corners at one vertex: not a face
+                                    "usemtl nothing\nf 6 7 8\n"   // a material no library has
+                                    "usemtl plain\nf 2 6 8\n");   // one with no colour
+  const auto m = load_mesh(obj);
+  ASSERT_EQ(m->triangles.size(), 7u);
+  ASSERT_EQ(m->materials.size(), 2u);
+  EXPECT_EQ(m->materials[0].name, "red");
+  EXPECT_EQ(m->materials[0].base_color, glm::vec4(1, 0, 0, 1));
+  EXPECT_EQ(m->materials[0].alpha_mode, "OPAQUE");
+  EXPECT_EQ(m->materials[1].name, "glass");
+  EXPECT_EQ(m->materials[1].base_color, glm::vec4(0, 0, 1, 0.5f));
+  EXPECT_EQ(m->materials[1].alpha_mode, "BLEND");
+  EXPECT_EQ(m->triangle_materials, (std::vector<int32_t>{-1, 0, 0, 1, 1, -1, -1}));
+
+  // So an OBJ scaffold wrote reads back with its colours: human.zae's skin, beside its textured eyes.
+  const auto human = load_mesh(kModels + "Collada/human.zae");
+  const std::string out = dir.file("human.obj");
+  save(*human, out);
+  const auto back = load_mesh(out);
+  ASSERT_EQ(back->materials.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const Material& mat = back->materials[k];
+    const int was = mat.base_texture.bytes.empty() ? 0 : 1;  // DefaultSkin, Eye_brown
+    EXPECT_EQ(std::count(back->triangle_materials.begin(), back->triangle_materials.end(), static_cast<int32_t>(k)),
+              std::count(human->triangle_materials.begin(), human->triangle_materials.end(), was)) << mat.name;
+    if (was == 0) {
+      EXPECT_EQ(mat.base_color, human->materials[0].base_color);
+    }
+  }
+  // A name not in UTF-8 (regr01.obj's Latin-1 "Terraind\xe6k") is made UTF-8, as glTF needs.
+  const auto regr = load_mesh(kModels + "OBJ/regr01.obj");
+  EXPECT_NE(std::find_if(regr->materials.begin(), regr->materials.end(), [](const Material& mat) { return mat.name == "Terraind\xc3\xa6k"; }),
+            regr->materials.end());
+}
+
 TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
   // Two materials of one name sharing an image, one with a colour and opacity only, and a triangle
   // with none: four names in the .mtl, one texture file, every triangle under its own `usemtl`.
