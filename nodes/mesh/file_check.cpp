@@ -307,6 +307,12 @@ void check_ply(const std::string& path, std::string_view bytes) {
 
 }  // namespace
 
+// A name that runs to the end of its line (`usemtl`'s, `newmtl`'s), spaces within it kept:
+// from the second word to the end of the last.
+std::string name_of(const std::vector<std::string_view>& w) {
+  return std::string(w[1].data(), w.back().data() + w.back().size() - w[1].data());
+}
+
 ObjTriangles obj_triangles(std::string_view text) {
   ObjTriangles out;
   std::map<std::string, int32_t, std::less<>> index;
@@ -318,8 +324,8 @@ ObjTriangles obj_triangles(std::string_view text) {
     if (w.empty()) return;
     if (w[0] == "v") ++seen, ++out.vertices;
     if (w[0] == "usemtl" && w.size() > 1) {
-      auto [it, fresh] = index.emplace(std::string(w[1]), static_cast<int32_t>(out.materials.size()));
-      if (fresh) out.materials.emplace_back(w[1]);
+      auto [it, fresh] = index.emplace(name_of(w), static_cast<int32_t>(out.materials.size()));
+      if (fresh) out.materials.push_back(it->first);
       current = it->second;
     }
     if (w[0] != "f") return;
@@ -349,7 +355,7 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
     const auto w = words(line);
     if (w.empty()) return;
     if (w[0] == "newmtl") {
-      m = w.size() > 1 ? &out[std::string(w[1])] : nullptr;
+      m = w.size() > 1 ? &out[name_of(w)] : nullptr;
       return;
     }
     if (!m) return;

@@ -124,24 +124,36 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     return it->second;
   };
   // Its plain colours (Kd and d), which OpenMesh leaves uninitialised on a face with no material:
-  // by the file's own `usemtl` lines (obj_triangles). OpenMesh adds the faces in the file's order,
-  // one it cannot join to its neighbours (a non-manifold edge) on copies of its vertices; the two
-  // are trusted to agree only if the counts do and every face on the file's own vertices has its
-  // file triangle's corners.
-  bool in_file_order = obj && file_triangles.corners.size() == om.n_faces();
-  for (auto f : om.faces()) {
-    if (!in_file_order) break;
-    std::array<uint32_t, 3> v{};
-    int k = 0;
-    for (auto u : om.fv_range(f)) v[std::min(k++, 2)] = static_cast<uint32_t>(u.idx());
-    if (k != 3 || std::max({v[0], v[1], v[2]}) >= file_triangles.vertices) continue;
-    const auto& c = file_triangles.corners[f.idx()];
-    in_file_order = v == c || v == std::array<uint32_t, 3>{c[1], c[2], c[0]} || v == std::array<uint32_t, 3>{c[2], c[0], c[1]};
+  // by the file's own `usemtl` lines (obj_triangles), each face matched to its file triangle.
+  // OpenMesh adds the faces in the file's order, one it cannot join to its neighbours (a
+  // non-manifold edge) on copies of its vertices, and leaves some out (in a polygon that visits a
+  // vertex twice): a face is the next file triangle whose corners are where its own are. If one
+  // matches none, no face is trusted.
+  std::vector<int32_t> file_triangle(om.n_faces(), -1);
+  if (obj && file_triangles.vertices <= om.n_vertices()) {
+    auto at = [&](uint32_t file_vertex) { return om.point(OMesh::VertexHandle(static_cast<int>(file_vertex))); };
+    size_t next = 0;
+    for (auto f : om.faces()) {
+      std::array<OpenMesh::Vec3f, 3> p;
+      int k = 0;
+      for (auto u : om.fv_range(f)) p[std::min(k++, 2)] = om.point(u);
+      auto matches = [&](const std::array<uint32_t, 3>& c) {
+        for (int r = 0; r < 3; ++r)
+          if (p[0] == at(c[r]) && p[1] == at(c[(r + 1) % 3]) && p[2] == at(c[(r + 2) % 3])) return true;
+        return false;
+      };
+      while (next < file_triangles.corners.size() && !matches(file_triangles.corners[next])) ++next;
+      if (k != 3 || next == file_triangles.corners.size()) {
+        file_triangle.assign(om.n_faces(), -1);
+        break;
+      }
+      file_triangle[f.idx()] = static_cast<int32_t>(next++);
+    }
   }
   std::map<std::string, int32_t> coloured;  // usemtl name -> material
   auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
-    if (const int32_t m = textured_material(f); m >= 0 || !in_file_order) return m;
-    const int32_t used = file_triangles.material[f.idx()];
+    if (const int32_t m = textured_material(f); m >= 0 || file_triangle[f.idx()] < 0) return m;
+    const int32_t used = file_triangles.material[file_triangle[f.idx()]];
     if (used < 0) return -1;
     const std::string& name = file_triangles.materials[used];
     const auto it = library.find(name);

@@ -339,6 +339,14 @@ TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
       EXPECT_EQ(mat.base_color, human->materials[0].base_color);
     }
   }
+  // A material's name may hold spaces.
+  for (const auto& [file, name] : std::vector<std::pair<std::string, std::string>>{
+           {"space_in_material_name.obj", "Hard Shiny Plastic White"}, {"box_mat_with_spaces.obj", "Material name with many, many spaces"}}) {
+    const auto spaced = load_mesh(kModels + "OBJ/" + file);
+    ASSERT_EQ(spaced->materials.size(), 1u) << file;
+    EXPECT_EQ(spaced->materials[0].name, name);
+    EXPECT_EQ(std::count(spaced->triangle_materials.begin(), spaced->triangle_materials.end(), 0), static_cast<long>(spaced->triangles.size()));
+  }
   // A name not in UTF-8 (regr01.obj's Latin-1 "Terraind\xe6k") is made UTF-8, as glTF needs.
   const auto regr = load_mesh(kModels + "OBJ/regr01.obj");
   EXPECT_NE(std::find_if(regr->materials.begin(), regr->materials.end(), [](const Material& mat) { return mat.name == "Terraind\xc3\xa6k"; }),
