@@ -307,9 +307,14 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
 // textures; an FBX names its textures, which go beside it.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts, const std::string& stem) {
   auto scene = std::make_unique<aiScene>();
-  scene->mRootNode = new aiNode("root");
   const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
                        mesh.skin->joints.size() == mesh.positions.size() && mesh.skin->weights.size() == mesh.positions.size();
+  // The object is named after the file (`hero.fbx`'s is "hero"), as an application that imports
+  // several shows them, and not after a joint (bones find their nodes by name).
+  std::string object = obj_word(stem, "mesh");
+  if (mesh.skin && std::find(mesh.skin->joint_names.begin(), mesh.skin->joint_names.end(), object) != mesh.skin->joint_names.end())
+    object += "_mesh";
+  scene->mRootNode = new aiNode(skinned ? "root" : object);
   aiNode* mesh_node = scene->mRootNode;
   if (skinned) {
     // root -> the mesh's node, and the joints' roots; each joint's transform is its rest frame in
@@ -318,7 +323,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     const size_t J = s.joint_count();
     std::vector<aiNode*> nodes(J);
     std::vector<std::vector<aiNode*>> children(J + 1);  // J: the root's
-    mesh_node = new aiNode("mesh");
+    mesh_node = new aiNode(object);
     children[J].push_back(mesh_node);
     for (size_t j = 0; j < J; ++j) {
       nodes[j] = new aiNode(s.joint_names[j]);
@@ -369,7 +374,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     }
     groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.second.empty(); }), groups.end());
   } else {
-    groups.emplace_back("mesh", std::vector<unsigned>(mesh.triangles.size()));
+    groups.emplace_back(object, std::vector<unsigned>(mesh.triangles.size()));
     std::iota(groups[0].second.begin(), groups[0].second.end(), 0u);
   }
   // Each group split by material, in the materials' order.
@@ -384,6 +389,13 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
         if (!by[k].empty()) split.emplace_back(name, std::move(by[k])), group_material.push_back(k);
     }
     groups = std::move(split);
+    // An FBX's meshes are objects an application lists: each named for its material too.
+    if (fbx && groups.size() > 1)
+      for (size_t g = 0; g < groups.size(); ++g) {
+        aiString material;
+        mats.materials[group_material[g]]->Get(AI_MATKEY_NAME, material);
+        groups[g].first += "_" + std::string(material.C_Str());
+      }
   }
   const unsigned M = static_cast<unsigned>(groups.size());
   mesh_node->mNumMeshes = M;

@@ -431,7 +431,7 @@ void set_trs(tinygltf::Node& node, const glm::mat4& local) {
 
 }  // namespace
 
-std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
+std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "scaffold " SCAFFOLD_VERSION;
@@ -469,7 +469,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
 
   tinygltf::Node mesh_node;
   mesh_node.mesh = 0;
-  mesh_node.name = "mesh";
+  mesh_node.name = name;
   if (mesh.skin && mesh.skin->joint_count() > 0) {
     const Skin& s = *mesh.skin;
     // glTF requires weights that sum to 1 and no joint named twice with a weight; a vertex the
@@ -539,7 +539,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary) {
     indices.insert(indices.end(), {t.x, t.y, t.z});
   }
   tinygltf::Mesh gmesh;
-  gmesh.name = "mesh";
+  gmesh.name = name;
   std::map<int, int> written;  // our material -> the glTF's
   std::map<std::string_view, int> textures;  // an image's bytes -> its texture
   for (const auto& [material, indices] : by_material) {

@@ -127,8 +127,10 @@ EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::st
     turn(in_file_axes, glm::transpose(c));
   }
   const Mesh& mesh = turned ? in_file_axes : canonical;
-  if (ext == ".glb") return {detail::write_gltf(mesh, parts, true), {}};
-  if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false), {}};
+  // The object is named after the file, as an application that imports several shows them.
+  const std::string object = as_utf8(std::filesystem::path(path).stem().string());
+  if (ext == ".glb") return {detail::write_gltf(mesh, parts, true, object.empty() ? "mesh" : object), {}};
+  if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false, object.empty() ? "mesh" : object), {}};
   if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, std::filesystem::path(path).stem().string());
   if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
   // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader

@@ -224,12 +224,13 @@ TEST_F(Cli, TwoConcurrentRunsShareOneCacheSafely) {
   // mesh from the cache finds it intact.
   for (auto& e : fs::recursive_directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
-  const std::string g3 = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"c.glb\")\n", "g3.graph");
+  // (Of the same name, in another folder: the object in a .glb is named after the file.)
+  const std::string g3 = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"again/a.glb\")\n", "g3.graph");
   auto third = scaffold("run " + quote(g3) + " " + cache() + " --explain");
   ASSERT_EQ(third.exit_code, 0) << third.err;
   EXPECT_NE(third.err.find("mesh: cached (loaded)"), std::string::npos) << third.err;
-  EXPECT_EQ(test::read(dir.file("c.glb")), test::read(dir.file("a.glb")));
-  for (const char* f : {"a.glb", "b.glb", "c.glb"}) expect_valid_gltf(dir.file(f));
+  EXPECT_EQ(test::read(dir.file("again/a.glb")), test::read(dir.file("a.glb")));
+  for (const char* f : {"a.glb", "b.glb", "again/a.glb"}) expect_valid_gltf(dir.file(f));
 }
 
 // Counts the lines of a file that start with `prefix`.

@@ -185,6 +185,11 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
     EXPECT_EQ(back->materials, m->materials) << ext;
     EXPECT_EQ(back->triangle_materials, m->triangle_materials) << ext;
   }
+  // The object is named after the file, as an application that imports several shows them.
+  EXPECT_EQ(glb_json(dir.file("human.glb"))["nodes"][0]["name"], "human");
+  EXPECT_EQ(glb_json(dir.file("human.glb"))["meshes"][0]["name"], "human");
+  save(*m, dir.file("hero one.obj"));
+  EXPECT_NE(test::read(dir.file("hero one.obj")).find("\ng hero_one\n"), std::string::npos);
   // The cache keeps the materials too.
   graph::Writer w;
   m->serialize(w);
@@ -264,6 +269,8 @@ TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
     normal_mapped += !m->materials[k].normal.bytes.empty();
   }
   EXPECT_EQ(normal_mapped, 6u);
+  // Its objects are named after the file and, one per material, the material.
+  EXPECT_NE(test::read(fbx).find("\"Model::coat_BaseNorm_Base\", \"Mesh\""), std::string::npos);
   const std::string mtl = test::read(dir.file("coat.mtl"));
   EXPECT_NE(mtl.find("newmtl BaseNorm_Base\n"), std::string::npos) << mtl;
   EXPECT_NE(mtl.find("map_bump coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
