@@ -311,7 +311,8 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
                        mesh.skin->joints.size() == mesh.positions.size() && mesh.skin->weights.size() == mesh.positions.size();
   // The object is named after the file (`hero.fbx`'s is "hero"), as an application that imports
   // several shows them, and not after a joint (bones find their nodes by name).
-  std::string object = obj_word(stem, "mesh");
+  const std::string file_stem = obj_word(stem, "mesh");
+  std::string object = file_stem;
   if (mesh.skin && std::find(mesh.skin->joint_names.begin(), mesh.skin->joint_names.end(), object) != mesh.skin->joint_names.end())
     object += "_mesh";
   scene->mRootNode = new aiNode(skinned ? "root" : object);
@@ -345,7 +346,6 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   // (both formats give a run of faces, or a mesh, one material).
   const bool obj = format_id.rfind("obj", 0) == 0, fbx = format_id.rfind("fbx", 0) == 0;
   const bool materials = (obj || fbx) && !mesh.materials.empty() && mesh.triangle_materials.size() == mesh.triangles.size();
-  const std::string file_stem = obj_word(stem, "mesh");
   const bool unassigned = materials && std::any_of(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), [&](int32_t k) {
                             return k < 0 || static_cast<size_t>(k) >= mesh.materials.size();
                           });

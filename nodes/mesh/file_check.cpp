@@ -323,6 +323,7 @@ ObjTriangles obj_triangles(std::string_view text) {
     const auto w = words(line);
     if (w.empty()) return;
     if (w[0] == "v") ++seen, ++out.vertices;
+    if (w[0] == "mtllib") out.libraries.insert(out.libraries.end(), w.begin() + 1, w.end());
     if (w[0] == "usemtl" && w.size() > 1) {
       auto [it, fresh] = index.emplace(name_of(w), static_cast<int32_t>(out.materials.size()));
       if (fresh) out.materials.push_back(it->first);
@@ -364,8 +365,6 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
       m->coloured = true, m->colour = glm::vec4(x[0], x[1], x[2], m->colour.a);
     else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2 && number(w[1], x[0]))
       m->colour.a = static_cast<float>(std::clamp(w[0] == "d" ? x[0] : 1 - x[0], 0.0, 1.0));
-    else if (w[0] == "map_Kd")
-      m->textured = true;
   });
   return out;
 }

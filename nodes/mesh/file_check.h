@@ -37,15 +37,15 @@ struct ObjTriangles {
   std::vector<std::array<uint32_t, 3>> corners;  // per triangle, its vertices (0-based)
   std::vector<int32_t> material;                // per triangle, into `materials`; -1: before any usemtl
   size_t vertices = 0;                          // the file's `v` lines
+  std::vector<std::string> libraries;           // the .mtl files `mtllib` names
 };
 ObjTriangles obj_triangles(std::string_view text);
 
 // A .mtl's materials by name: the colour (Kd, and d or 1 - Tr as its alpha; a material with no Kd
-// has none) and whether it names a colour texture (map_Kd).
+// has none). Its textures are OpenMesh's to read.
 struct MtlMaterial {
   bool coloured = false;
   glm::vec4 colour{1.0f};
-  bool textured = false;
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 

@@ -128,14 +128,15 @@ EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::st
   }
   const Mesh& mesh = turned ? in_file_axes : canonical;
   // The object is named after the file, as an application that imports several shows them.
-  const std::string object = as_utf8(std::filesystem::path(path).stem().string());
-  if (ext == ".glb") return {detail::write_gltf(mesh, parts, true, object.empty() ? "mesh" : object), {}};
-  if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false, object.empty() ? "mesh" : object), {}};
-  if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, std::filesystem::path(path).stem().string());
+  const std::string stem = std::filesystem::path(path).stem().string();
+  const std::string object = stem.empty() ? "mesh" : as_utf8(stem);
+  if (ext == ".glb") return {detail::write_gltf(mesh, parts, true, object), {}};
+  if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false, object), {}};
+  if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, stem);
   if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
   // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
   // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.
-  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa", nullptr, std::filesystem::path(path).stem().string());
+  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa", nullptr, stem);
   if (ext == ".stl") return detail::write_assimp(mesh, "stlb");
   throw std::runtime_error(path + ": cannot write '" + ext + "' files; use .glb, .gltf, .obj, .ply, .fbx or .stl");
 }

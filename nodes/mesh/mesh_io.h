@@ -60,7 +60,7 @@ glm::mat3 axis_conversion(const std::string& up, const std::string& forward);
 namespace detail {
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = nullptr);
 // `name`: the mesh's and its node's (UTF-8).
-std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name = "mesh");
+std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name);
 Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files = nullptr);
 Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files = nullptr);
 // Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and an OBJ's or FBX's

@@ -8,7 +8,6 @@
 #include <array>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 #include "graph/atomic_file.h"
@@ -45,17 +44,9 @@ struct QuietOpenMesh {
 
 // The materials of the libraries an OBJ names (`mtllib a.mtl b.mtl`), beside it; each library
 // goes into `side_files`, found or not.
-std::map<std::string, MtlMaterial> material_libraries(const std::string& path, std::string_view bytes, std::vector<std::string>* side_files) {
+std::map<std::string, MtlMaterial> material_libraries(const std::string& path, const ObjTriangles& obj, std::vector<std::string>* side_files) {
   std::map<std::string, MtlMaterial> out;
-  for (size_t at = 0; at < bytes.size();) {
-    size_t end = bytes.find('\n', at);
-    if (end == std::string_view::npos) end = bytes.size();
-    std::string_view line = bytes.substr(at, end - at);
-    at = end + 1;
-    if (line.substr(0, 7) != "mtllib " && line.substr(0, 7) != "mtllib\t") continue;
-    std::istringstream names{std::string(line.substr(7))};
-    for (std::string name; names >> name;) out.merge(mtl_materials(file_beside(path, name, side_files)));
-  }
+  for (const std::string& name : obj.libraries) out.merge(mtl_materials(file_beside(path, name, side_files)));
   return out;
 }
 
@@ -65,8 +56,8 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   const std::string bytes = graph::read_file(path);
   check_mesh_file(path, bytes, graph::lower_extension(path));
   const bool obj = graph::lower_extension(path) == ".obj";
-  const std::map<std::string, MtlMaterial> library = obj ? material_libraries(path, bytes, side_files) : std::map<std::string, MtlMaterial>{};
   const ObjTriangles file_triangles = obj ? obj_triangles(bytes) : ObjTriangles{};
+  const std::map<std::string, MtlMaterial> library = material_libraries(path, file_triangles, side_files);
   QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();
