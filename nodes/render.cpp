@@ -37,7 +37,7 @@ void draw_rig(render::Canvas& canvas, const Skin& rig, int thickness) {
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 3,
+      graph::NodeSchema("Render", 4,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -50,7 +50,7 @@ const graph::NodeSchema& render_schema() {
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .choice("colour", "parts", {"parts", "material"},
                   "what the surface shows: the parts' colours (grey without parts), or the mesh's own materials, their colours and "
-                  "textures, as a viewer would show it")
+                  "textures, times its vertex colours, as a viewer would show it")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
@@ -80,7 +80,7 @@ const graph::NodeSchema& render_schema() {
             render::Paint paint = [&](size_t t, double, double, double) { return colours[mesh->triangles[t].x]; };
             std::vector<render::Image> textures;  // per material, decoded
             if (ctx.string("colour") == "material") {
-              if (mesh->materials.empty()) ctx.warn("the mesh has no materials: drawn grey");
+              if (mesh->materials.empty() && mesh->colors.empty()) ctx.warn("the mesh has no materials and no vertex colours: drawn grey");
               for (const auto& m : mesh->materials) {
                 textures.emplace_back();
                 if (m.base_texture.bytes.empty()) continue;

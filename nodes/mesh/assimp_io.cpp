@@ -144,7 +144,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;
-  bool any_bones = false;
+  bool any_bones = false, any_colour = false;
 
   for (const auto& [node, node_world] : mesh_nodes) {
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
@@ -186,6 +186,10 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
           out.normals.push_back(glm::vec3(0));
         }
         out.uvs.push_back(m->mTextureCoords[0] ? glm::vec2(m->mTextureCoords[0][v].x, m->mTextureCoords[0][v].y) : glm::vec2(0));
+        // A mesh without colours beside one with them: white, which leaves its material's.
+        const aiColor4D c = m->mColors[0] ? m->mColors[0][v] : aiColor4D(1, 1, 1, 1);
+        out.colors.push_back(srgb_to_linear(glm::vec4(c.r, c.g, c.b, c.a)));
+        any_colour = any_colour || m->mColors[0];
         out.components.push_back(component);
         glm::u16vec4 j(0);
         glm::vec4 w(0);
@@ -217,6 +221,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
         }
     out.skin = std::move(skin);
   }
+  if (!any_colour) out.colors.clear();
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
   return out;
@@ -438,6 +443,13 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       m->mNumUVComponents[0] = 2;
       // Files in these formats put the v origin at the bottom.
       for (unsigned k = 0; k < u; ++k) m->mTextureCoords[0][k] = aiVector3D(mesh.uvs[used[k]].x, 1.0f - mesh.uvs[used[k]].y, 0);
+    }
+    if (mesh.colors.size() == n) {  // OBJ's `v x y z r g b`, PLY's red green blue alpha, FBX's LayerElementColor
+      m->mColors[0] = new aiColor4D[u];
+      for (unsigned k = 0; k < u; ++k) {
+        const glm::vec4 c = linear_to_srgb(mesh.colors[used[k]]);
+        m->mColors[0][k] = aiColor4D(c.r, c.g, c.b, c.a);
+      }
     }
     m->mNumFaces = static_cast<unsigned>(groups[g].second.size());
     m->mFaces = new aiFace[m->mNumFaces];

@@ -322,7 +322,7 @@ ObjTriangles obj_triangles(std::string_view text) {
   for_lines(text, [&](size_t, std::string_view line) {
     const auto w = words(line);
     if (w.empty()) return;
-    if (w[0] == "v") ++seen, ++out.vertices;
+    if (w[0] == "v") ++seen, ++out.vertices, out.coloured_vertices += w.size() >= 7;
     if (w[0] == "mtllib") out.libraries.insert(out.libraries.end(), w.begin() + 1, w.end());
     if (w[0] == "usemtl" && w.size() > 1) {
       auto [it, fresh] = index.emplace(name_of(w), static_cast<int32_t>(out.materials.size()));

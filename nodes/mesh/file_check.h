@@ -37,6 +37,7 @@ struct ObjTriangles {
   std::vector<std::array<uint32_t, 3>> corners;  // per triangle, its vertices (0-based)
   std::vector<int32_t> material;                // per triangle, into `materials`; -1: before any usemtl
   size_t vertices = 0;                          // the file's `v` lines
+  size_t coloured_vertices = 0;                 // of them, those with a colour (`v x y z r g b`)
   std::vector<std::string> libraries;           // the .mtl files `mtllib` names
 };
 ObjTriangles obj_triangles(std::string_view text);

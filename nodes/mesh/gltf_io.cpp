@@ -194,7 +194,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
   out.materials = materials_of(model, images);
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
-  bool any_skin = false;
+  bool any_skin = false, any_colour = false;
   uint32_t component = 0;
   std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
 
@@ -235,14 +235,19 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
       // writes them) share their vertices.
       auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, prim.attributes), out.positions.size());
       const size_t base = range->second, count = pos.count();
-      std::unique_ptr<AccessorReader> nrm, uv, jts, wts;
+      std::unique_ptr<AccessorReader> nrm, uv, col, jts, wts;
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL");
       if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0");
+      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+        col = std::make_unique<AccessorReader>(model, it->second, path, "COLOR_0");
+        if (col->components() != 3 && col->components() != 4) throw std::runtime_error(path + ": COLOR_0 is neither VEC3 nor VEC4");
+        any_colour = true;
+      }
       if (gskin) {
         if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0");
         if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0");
       }
-      for (auto* r : {nrm.get(), uv.get(), jts.get(), wts.get()})
+      for (auto* r : {nrm.get(), uv.get(), col.get(), jts.get(), wts.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
       for (size_t i = 0; fresh_range && i < count; ++i) {
         glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
@@ -269,6 +274,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
         out.positions.push_back(glm::vec3(m * p));
         out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(m)) * nv));
         out.uvs.push_back(uv ? glm::vec2(uv->get(i, 0), uv->get(i, 1)) : glm::vec2(0));
+        // A primitive without colours beside one with them: white, which leaves its material's.
+        out.colors.push_back(col ? glm::vec4(col->get(i, 0), col->get(i, 1), col->get(i, 2), col->components() == 4 ? col->get(i, 3) : 1)
+                                 : glm::vec4(1));
         out.components.push_back(component);
         skin.joints.push_back(jv);
         skin.weights.push_back(wv);
@@ -297,6 +305,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
         }
     out.skin = std::move(skin);
   }
+  if (!any_colour) out.colors.clear();
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   return out;
 }
@@ -454,6 +463,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   }
   prim.attributes["NORMAL"] = b.add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(mesh.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+  if (!mesh.colors.empty()) prim.attributes["COLOR_0"] = b.add(mesh.colors, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
 
   tinygltf::Value::Object mesh_extras;
   if (parts) {

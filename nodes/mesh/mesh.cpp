@@ -13,7 +13,7 @@ namespace scaffold {
 
 namespace {
 const bool kMeshRegistered =
-    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, optional skin");
+    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, vertex colours, materials, optional skin");
 const bool kPartsRegistered =
     graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
 }  // namespace
@@ -51,6 +51,7 @@ void Mesh::serialize(graph::Writer& w) const {
   w.vec(positions);
   w.vec(normals);
   w.vec(uvs);
+  w.vec(colors);
   w.vec(triangles);
   w.vec(components);
   w.str(source);
@@ -80,6 +81,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   m->positions = r.vec<glm::vec3>();
   m->normals = r.vec<glm::vec3>();
   m->uvs = r.vec<glm::vec2>();
+  m->colors = r.vec<glm::vec4>();
   m->triangles = r.vec<glm::uvec3>();
   m->components = r.vec<uint32_t>();
   m->source = r.str();
@@ -162,6 +164,10 @@ void validate_mesh(const Mesh& m) {
              std::to_string(n));
   if (!m.normals.empty() && m.normals.size() != n) fail("normals do not match the vertices");
   if (!m.uvs.empty() && m.uvs.size() != n) fail("UVs do not match the vertices");
+  if (!m.colors.empty() && m.colors.size() != n) fail("vertex colours do not match the vertices");
+  for (size_t i = 0; i < m.colors.size(); ++i)
+    if (!(glm::all(glm::greaterThanEqual(m.colors[i], glm::vec4(0))) && glm::all(glm::lessThanEqual(m.colors[i], glm::vec4(1)))))
+      fail("vertex " + std::to_string(i) + " has a colour outside 0 to 1");
   if (!m.components.empty() && m.components.size() != n) fail("component ids do not match the vertices");
   if (m.skin) {
     const Skin& s = *m.skin;
@@ -201,32 +207,20 @@ void compute_normals(Mesh& m) {
   }
 }
 
-void append_geometry(Mesh& a, const Mesh& b) {
-  const uint32_t base = static_cast<uint32_t>(a.positions.size());
-  uint32_t comp_base = 0;
-  for (uint32_t c : a.components) comp_base = std::max(comp_base, c + 1);
-  const int material_base = static_cast<int>(a.materials.size());
-  a.materials.insert(a.materials.end(), b.materials.begin(), b.materials.end());
-  if (!a.triangle_materials.empty() || !b.triangle_materials.empty()) {
-    a.triangle_materials.resize(a.triangles.size(), -1);
-    for (size_t t = 0; t < b.triangles.size(); ++t) {
-      const int32_t m = t < b.triangle_materials.size() ? b.triangle_materials[t] : -1;
-      a.triangle_materials.push_back(m < 0 ? -1 : m + material_base);
-    }
-  }
-  const bool a_uv = !a.uvs.empty() || base == 0, b_uv = !b.uvs.empty();
-  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
-  if (!b.normals.empty() && (base == 0 || !a.normals.empty())) a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());
-  else a.normals.clear();
-  if (a_uv && b_uv) a.uvs.insert(a.uvs.end(), b.uvs.begin(), b.uvs.end());
-  else if (b_uv || !a.uvs.empty()) {  // one side has UVs: pad the other with zeros
-    a.uvs.resize(base, glm::vec2(0));
-    if (b_uv) a.uvs.insert(a.uvs.end(), b.uvs.begin(), b.uvs.end());
-    else a.uvs.resize(a.positions.size(), glm::vec2(0));
-  }
-  for (const auto& t : b.triangles) a.triangles.push_back(t + glm::uvec3(base));
-  a.components.resize(base, 0);
-  for (size_t i = 0; i < b.positions.size(); ++i) a.components.push_back(comp_base + (b.components.empty() ? 0 : b.components[i]));
+glm::vec4 clamp_colour(glm::vec4 c) {
+  for (int k = 0; k < 4; ++k) c[k] = std::isnan(c[k]) ? 1.0f : std::clamp(c[k], 0.0f, 1.0f);
+  return c;
+}
+// The sRGB transfer function (IEC 61966-2-1), as glTF's specification gives it.
+glm::vec4 srgb_to_linear(glm::vec4 c) {
+  c = clamp_colour(c);
+  for (int k = 0; k < 3; ++k) c[k] = c[k] <= 0.04045f ? c[k] / 12.92f : std::pow((c[k] + 0.055f) / 1.055f, 2.4f);
+  return c;
+}
+glm::vec4 linear_to_srgb(glm::vec4 c) {
+  c = clamp_colour(c);
+  for (int k = 0; k < 3; ++k) c[k] = c[k] <= 0.0031308f ? c[k] * 12.92f : 1.055f * std::pow(c[k], 1 / 2.4f) - 0.055f;
+  return clamp_colour(c);
 }
 
 }  // namespace scaffold

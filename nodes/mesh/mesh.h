@@ -74,6 +74,9 @@ struct Mesh : graph::Value {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;     // per vertex, unit length (empty: not computed yet)
   std::vector<glm::vec2> uvs;         // per vertex, or empty
+  // Per vertex, linear RGBA (glTF's COLOR_0), or empty. Multiplies the material's colour, as in
+  // glTF; painted masks and tints a game's shaders read.
+  std::vector<glm::vec4> colors;
   std::vector<glm::uvec3> triangles;
   std::vector<uint32_t> components;   // per vertex: which source mesh / connected piece it came from
   std::optional<Skin> skin;
@@ -121,7 +124,11 @@ void validate_mesh(const Mesh& mesh);
 // Recomputes area-weighted vertex normals; a vertex on no face gets +Y.
 void compute_normals(Mesh& mesh);
 
-// Appends `b` to `a`, offsetting indices, component ids and materials. Skins are not merged here.
-void append_geometry(Mesh& a, const Mesh& b);
+// A vertex colour as the formats other than glTF hold it (sRGB-encoded, as painted; Blender's
+// FBX, PLY and OBJ colours) as glTF's linear one, and back; alpha is linear in both. Out of 0 to 1,
+// or NaN, clamped first (NaN as 1).
+glm::vec4 srgb_to_linear(glm::vec4 c);
+glm::vec4 linear_to_srgb(glm::vec4 c);
+glm::vec4 clamp_colour(glm::vec4 c);
 
 }  // namespace scaffold

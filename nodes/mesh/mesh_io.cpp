@@ -80,6 +80,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
 
   if (c != glm::mat3(1)) turn(m, c);
   for (auto& material : m.materials) material.name = as_utf8(material.name);
+  for (auto& colour : m.colors) colour = clamp_colour(colour);  // a glTF's floats may stray out of 0 to 1
   if (m.skin)
     for (auto& joint : m.skin->joint_names) joint = as_utf8(joint);
   validate_mesh(m);
@@ -133,7 +134,10 @@ EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::st
   if (ext == ".glb") return {detail::write_gltf(mesh, parts, true, object), {}};
   if (ext == ".gltf") return {detail::write_gltf(mesh, parts, false, object), {}};
   if (ext == ".obj") return detail::write_assimp(mesh, "obj", parts, stem);
-  if (ext == ".ply") return detail::write_assimp(mesh, "plyb");
+  // Binary PLY unless the mesh has colours: Debian 12's Assimp 5.2 writes a binary PLY's colours
+  // as floats under a header that says bytes, so no reader can read it (assimp issue #3827, fixed
+  // in 5.4); its ASCII PLY is right.
+  if (ext == ".ply") return detail::write_assimp(mesh, mesh.colors.empty() ? "plyb" : "ply");
   // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
   // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.
   if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa", nullptr, stem);

@@ -21,7 +21,8 @@ struct Traits : OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3f;
   using Normal = OpenMesh::Vec3f;
   using TexCoord2D = OpenMesh::Vec2f;
-  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::TexCoord2D);
+  using Color = OpenMesh::Vec4f;  // a PLY's bytes scaled to 0 to 1
+  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::TexCoord2D | OpenMesh::Attributes::Color);
   HalfedgeAttributes(OpenMesh::Attributes::TexCoord2D | OpenMesh::Attributes::PrevHalfedge);
 };
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
@@ -63,9 +64,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
   om.request_halfedge_texcoords2D();
+  om.request_vertex_colors();
   if (obj) om.request_face_texture_index();  // the .mtl's map_Kd, per face
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexTexCoord |
-                              OpenMesh::IO::Options::FaceTexCoord;
+                              OpenMesh::IO::Options::FaceTexCoord | OpenMesh::IO::Options::VertexColor;
   if (!OpenMesh::IO::read_mesh(om, path, opt)) {
     std::string why = quiet.errors.str();
     while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
@@ -76,6 +78,11 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   const bool face_uv = opt.check(OpenMesh::IO::Options::FaceTexCoord);
   const bool vertex_uv = opt.check(OpenMesh::IO::Options::VertexTexCoord);
   const bool has_normals = opt.check(OpenMesh::IO::Options::VertexNormal);
+  // OpenMesh leaves the colour of an OBJ vertex without one uninitialised: an OBJ's colours are
+  // kept only if every vertex has one. Its STL reader says it read colours, and leaves them
+  // uninitialised: STL has none.
+  const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor) && graph::lower_extension(path) != ".stl" &&
+                           (!obj || file_triangles.coloured_vertices == file_triangles.vertices);
   // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs.
   std::map<std::pair<int, std::pair<float, float>>, uint32_t> split;
   auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv) -> uint32_t {
@@ -88,6 +95,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       out.normals.emplace_back(has_normals ? glm::vec3(n[0], n[1], n[2]) : glm::vec3(0));
       // OBJ's v axis points up; glTF's (and scaffold's) points down.
       out.uvs.emplace_back(uv[0], 1.0f - uv[1]);
+      if (has_colours) {
+        const auto& c = om.color(v);
+        out.colors.push_back(srgb_to_linear(glm::vec4(c[0], c[1], c[2], c[3])));
+      }
       out.components.push_back(0);
     }
     return it->second;

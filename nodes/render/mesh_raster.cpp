@@ -18,20 +18,27 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
 Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures) {
   return [&mesh, &textures](size_t t, double l0, double l1, double l2) -> Color {
     const int m = t < mesh.triangle_materials.size() ? mesh.triangle_materials[t] : -1;
-    if (m < 0 || m >= static_cast<int>(mesh.materials.size())) return {0.75f, 0.75f, 0.78f};
-    const glm::vec4 base = mesh.materials[m].base_color;
-    Color c{base.r, base.g, base.b};
-    const Image* tex = m < static_cast<int>(textures.size()) && !textures[m].pixels.empty() ? &textures[m] : nullptr;
+    const bool coloured = mesh.colors.size() == mesh.positions.size();
+    if ((m < 0 || m >= static_cast<int>(mesh.materials.size())) && !coloured) return {0.75f, 0.75f, 0.78f};
+    // glTF's product, in linear light: the material's colour, its texture's texel (sRGB-encoded,
+    // as an image holds it) and the vertices' colours; shown sRGB-encoded, as a viewer shows it.
+    glm::vec4 c = m >= 0 && m < static_cast<int>(mesh.materials.size()) ? mesh.materials[m].base_color : glm::vec4(1);
+    const glm::uvec3 tri = mesh.triangles[t];
+    const Image* tex = m >= 0 && m < static_cast<int>(textures.size()) && !textures[m].pixels.empty() ? &textures[m] : nullptr;
     if (tex && mesh.uvs.size() == mesh.positions.size()) {
-      const glm::uvec3 tri = mesh.triangles[t];
       const glm::dvec2 uv = l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]);
       // UVs from the top left (glTF's); a texel by wrapping, as glTF's default sampler repeats.
       const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * tex->width), 0, tex->width - 1);
       const int y = std::clamp(static_cast<int>((uv.y - std::floor(uv.y)) * tex->height), 0, tex->height - 1);
       const float* p = &tex->pixels[(static_cast<size_t>(y) * tex->width + x) * tex->channels];
-      for (int k = 0; k < 3; ++k) c[k] *= p[tex->channels >= 3 ? k : 0];
+      const bool grey = tex->channels < 3;  // one channel, or grey and alpha
+      c *= srgb_to_linear(glm::vec4(p[0], p[grey ? 0 : 1], p[grey ? 0 : 2], 1));
     }
-    return c;
+    if (coloured)
+      c *= glm::vec4(static_cast<float>(l0) * mesh.colors[tri.x] + static_cast<float>(l1) * mesh.colors[tri.y] +
+                     static_cast<float>(l2) * mesh.colors[tri.z]);
+    const glm::vec4 shown = linear_to_srgb(c);
+    return {shown.r, shown.g, shown.b};
   };
 }
 

@@ -30,9 +30,10 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, 
 // Each triangle in the colour of its first vertex's entry in `colours` (one per vertex).
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset);
 
-// A mesh's own look: each triangle in its material's base colour times its texture at the point's
-// UV (nearest texel, wrapping), light grey where it has none. `textures`: per material, its image
-// decoded (empty: none).
+// A mesh's own look, as a glTF viewer shows it unlit: each triangle in its material's base colour
+// times its texture at the point's UV (nearest texel, wrapping) times its vertices' colours
+// (interpolated), multiplied in linear light and shown sRGB-encoded; light grey where it has
+// neither a material nor vertex colours. `textures`: per material, its image decoded (empty: none).
 Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures);
 
 }  // namespace scaffold::render

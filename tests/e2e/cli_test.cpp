@@ -184,6 +184,58 @@ TEST_F(Cli, AJointMisspeltInTheJointsFileIsNamedWithTheFileAndTheNearestName) {
   EXPECT_NE(r.err.find("humanoid16.anatomy needs; did you mean 'nekc'?"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursThroughTheWarp) {
+  // A game character whose shaders read a painted mask from its vertex colours: reshaped by the
+  // shape-based pipeline, the .glb and .fbx it comes out as carry the same colours on the same
+  // vertices, and Render's material colours show them. human.zae painted at test time: its left
+  // side (+x) red, its right white.
+  auto human = load_mesh(kHuman);
+  Mesh painted = *human;
+  for (const auto& p : painted.positions) painted.colors.push_back(p.x > 0 ? glm::vec4(1, 0, 0, 1) : glm::vec4(1));
+  dir.write("painted.glb", encode_mesh(painted, nullptr, dir.file("painted.glb")).bytes);
+  const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
+  const std::string g = graph("format = 1\n"
+                              "mesh   = LoadMesh(path = \"painted.glb\")\n"
+                              "parts  = Segment(mesh = mesh)\n"
+                              "hulls  = Hull(mesh = mesh, parts = parts)\n"
+                              "source = FitVector(outlines = hulls)\n"
+                              "sketch = LoadSketch(path = \"" + src + "sketches/heavy.svg\", target_mesh = mesh, target_parts = parts)\n"
+                              "target = FitVector(outlines = sketch)\n"
+                              "zones  = ZoneRules()\n"
+                              "warped = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones, outlines = sketch)\n"
+                              "SaveMesh(mesh = warped, path = \"out/painted.glb\")\n"
+                              "SaveMesh(mesh = warped, path = \"out/painted.fbx\")\n"
+                              "Render(mesh = warped, colour = \"material\", view = \"front\", path = \"out/painted.png\", size = 400)\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_valid_gltf(dir.file("out/painted.glb"));
+  auto glb = load_mesh(dir.file("out/painted.glb"));
+  ASSERT_EQ(glb->vertex_count(), painted.vertex_count());
+  EXPECT_EQ(glb->colors, painted.colors);
+  EXPECT_GT(test::box_mismatch(glb->positions, painted.positions), 0.01) << "the warp moved the mesh";
+  auto fbx = load_mesh(dir.file("out/painted.fbx"));
+  ASSERT_EQ(fbx->colors.size(), fbx->vertex_count());
+  size_t red = 0;
+  for (const auto& c : fbx->colors) red += c == glm::vec4(1, 0, 0, 1);
+  const size_t painted_red = std::count(painted.colors.begin(), painted.colors.end(), glm::vec4(1, 0, 0, 1));
+  EXPECT_GT(red, 0u);
+  EXPECT_NEAR(double(red) / fbx->vertex_count(), double(painted_red) / painted.vertex_count(), 0.05);
+  // The picture: the character's left (the viewer's right) red, its right in the skin's colour.
+  const render::Image picture = render::read_image(dir.file("out/painted.png"));
+  auto redness = [&](bool right_half) {
+    double sum = 0;
+    size_t n = 0;
+    for (int y = 0; y < picture.height; ++y)
+      for (int x = right_half ? picture.width / 2 : 0; x < (right_half ? picture.width : picture.width / 2); ++x) {
+        const float* q = &picture.pixels[(static_cast<size_t>(y) * picture.width + x) * picture.channels];
+        if (q[0] + q[1] + q[2] > 2.99f) continue;  // the background
+        sum += q[0] - 0.5 * (q[1] + q[2]), ++n;
+      }
+    return n ? sum / n : 0;
+  };
+  EXPECT_GT(redness(true), redness(false) + 0.2);
+}
+
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
   // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
   // is not written and the error says which node and input.

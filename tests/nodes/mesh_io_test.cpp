@@ -304,6 +304,62 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   EXPECT_EQ(validator_errors(mixed), 0);
 }
 
+TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
+  // A game character's painted masks and tints are its vertex colours: read from a Collada file,
+  // and written to and read back from every format that holds them, in glTF's linear light, as
+  // the formats other than glTF hold them sRGB-encoded.
+  TempDir dir;
+  auto painted = load_mesh(kModels + "Collada/kwxport_test_vcolors.dae");
+  ASSERT_EQ(painted->colors.size(), painted->vertex_count());
+  for (size_t v = 0; v < painted->vertex_count(); ++v) {
+    // kwxport's box is white, its bottom front edge red and its top back edge green.
+    const glm::vec3 p = painted->positions[v];
+    const glm::vec4 want = p.y < 0 && p.z > 0 ? glm::vec4(1, 0, 0, 1) : p.y > 0 && p.z < 0 ? glm::vec4(0, 1, 0, 1) : glm::vec4(1);
+    EXPECT_EQ(painted->colors[v], want) << "vertex " << v;
+  }
+  EXPECT_TRUE(load_mesh(kModels + "Collada/human.zae")->colors.empty()) << "a mesh without colours gets none";
+
+  // A tetrahedron, each corner its own colour and its own place (so that a format's own vertex
+  // order cannot hide a colour moved to another corner).
+  Mesh m;
+  m.source = "tetra";
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  m.colors = {{0.2f, 0.5f, 0.8f, 0.6f}, {1, 0, 0, 1}, {0.05f, 0.9f, 0.3f, 1}, {0.5f, 0.5f, 0.5f, 0.25f}};
+  compute_normals(m);
+  for (const char* ext : {".glb", ".gltf", ".obj", ".ply", ".fbx"}) {
+    const std::string out = dir.file(std::string("tetra") + ext);
+    save(m, out);
+    if (std::string(ext) == ".glb") {
+      EXPECT_EQ(validator_errors(out), 0);
+    }
+    auto back = load_mesh(out);
+    ASSERT_EQ(back->colors.size(), back->vertex_count()) << ext;
+    const bool alpha = std::string(ext) != ".obj";  // OBJ's `v x y z r g b` has none: opaque
+    const float within = std::string(ext) == ".ply" ? 0.01f : 1e-5f;  // PLY's are bytes
+    for (size_t v = 0; v < back->vertex_count(); ++v) {
+      const auto k = std::find(m.positions.begin(), m.positions.end(), back->positions[v]) - m.positions.begin();
+      ASSERT_LT(k, 4) << ext;
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(back->colors[v][c], m.colors[k][c], within) << ext << " corner " << k;
+      EXPECT_NEAR(back->colors[v].a, alpha ? m.colors[k].a : 1.0f, within) << ext << " corner " << k;
+    }
+  }
+  // The OBJ holds them sRGB-encoded, as painted: linear 0.2 is 0.4845.
+  const std::string obj = test::read(dir.file("tetra.obj"));
+  EXPECT_NE(obj.find("v 0 0 0 0.484"), std::string::npos) << obj.substr(0, 300);
+  // STL holds none; the cache keeps them.
+  save(m, dir.file("tetra.stl"));
+  EXPECT_TRUE(load_mesh(dir.file("tetra.stl"))->colors.empty());
+  graph::Writer w;
+  m.serialize(w);
+  graph::Reader in(w.bytes());
+  EXPECT_EQ(Mesh::deserialize(in)->colors, m.colors);
+  // A colour out of 0 to 1 in a payload is corrupt, not drawn.
+  Mesh bad = m;
+  bad.colors[2].g = 1.5f;
+  EXPECT_THROW(validate_mesh(bad), std::runtime_error);
+}
+
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   // A blockout exported with a colour per material (Kd) comes in coloured, each face in the
   // material its `usemtl` gave it, though OpenMesh adds a non-manifold face on copies of its

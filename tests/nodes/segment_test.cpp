@@ -558,9 +558,43 @@ TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
     const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
     return render::Color{q[0], q[1], q[2]};
   };
-  EXPECT_EQ(colour(0.25, 0.5), (render::Color{0, 0, 0.5f}));  // blue, times the colour's 0.5 blue
-  EXPECT_EQ(colour(0.75, 0.5), (render::Color{1, 0, 0}));
+  // Blue, times the colour's 0.5 blue: in linear light, shown sRGB-encoded as a viewer shows it.
+  const render::Color half_blue = colour(0.25, 0.5);
+  EXPECT_EQ(half_blue[0], 0.0f);
+  EXPECT_EQ(half_blue[1], 0.0f);
+  EXPECT_NEAR(half_blue[2], 0.7354f, 1e-4f);
+  const render::Color red = colour(0.75, 0.5);
+  EXPECT_NEAR(red[0], 1.0f, 1e-6f);
+  EXPECT_EQ(red[1], 0.0f);
+  EXPECT_EQ(red[2], 0.0f);
   EXPECT_EQ(colour(2.8, 0.2), (render::Color{0.75f, 0.75f, 0.78f}));
+}
+
+TEST(Render, MaterialColourIsTimesTheVertexColours) {
+  // A painted mesh: its vertices' colours, interpolated, times its material's; one with vertex
+  // colours and no material shows them alone.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}};
+  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  m.colors = {glm::vec4(0.2f, 0.4f, 1, 1), glm::vec4(0.2f, 0.4f, 1, 1), glm::vec4(0.2f, 0.4f, 1, 1),
+              glm::vec4(1, 0, 0, 1), glm::vec4(0, 0, 1, 1), glm::vec4(0, 0, 1, 1)};
+  m.materials.emplace_back();
+  m.materials[0].base_color = glm::vec4(0.5f, 1, 1, 1);
+  m.triangle_materials = {0, -1};
+  render::Canvas canvas(60, 20, {0, 0}, {3, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, {}), render::View::Front, 0);
+  auto colour = [&](double x, double y) {
+    const glm::dvec2 p = canvas.to_pixel({x, y});
+    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+    return glm::vec3(q[0], q[1], q[2]);
+  };
+  const glm::vec3 first = colour(0.8, 0.2), want = glm::vec3(linear_to_srgb(glm::vec4(0.1f, 0.4f, 1, 1)));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(first[k], want[k], 1e-4f) << k;
+  // Red at the left corner, blue at the right: the colour across the triangle is interpolated.
+  EXPECT_GT(colour(2.1, 0.05).r, 0.8f);
+  EXPECT_LT(colour(2.1, 0.05).b, 0.5f);
+  EXPECT_LT(colour(2.9, 0.05).r, 0.5f);
+  EXPECT_GT(colour(2.9, 0.05).b, 0.8f);
 }
 
 TEST(Render, PartNamesAreMovedApartWhereTheyWouldOverlap) {
