@@ -50,7 +50,7 @@ const graph::NodeSchema& render_schema() {
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .choice("colour", "parts", {"parts", "material"},
                   "what the surface shows: the parts' colours (grey without parts), or the mesh's own materials, their colours and "
-                  "textures, times its vertex colours, as a viewer would show it")
+                  "textures, times its vertex colours, and their glow, as a viewer would show it unlit")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
@@ -78,19 +78,21 @@ const graph::NodeSchema& render_schema() {
             if (parts)
               for (size_t v = 0; v < colours.size(); ++v) colours[v] = render::palette(parts->labels[v]);
             render::Paint paint = [&](size_t t, double, double, double) { return colours[mesh->triangles[t].x]; };
-            std::vector<render::Image> textures;  // per material, decoded
+            std::vector<render::MaterialImages> images;  // per material
             if (ctx.string("colour") == "material") {
               if (mesh->materials.empty() && mesh->colors.empty()) ctx.warn("the mesh has no materials and no vertex colours: drawn grey");
               for (const auto& m : mesh->materials) {
-                textures.emplace_back();
-                if (m.base_texture.bytes.empty()) continue;
-                try {
-                  textures.back() = render::decode_image(m.base_texture.bytes, m.base_texture.mime == "image/png" ? ".png" : ".jpg");
-                } catch (const std::exception& e) {
-                  ctx.warn("material '" + m.name + "': " + e.what() + "; drawn in its colour alone");
+                auto& own = images.emplace_back();
+                for (auto [texture, image, what] : {std::tuple(&m.base_texture, &own.base, "colour"), std::tuple(&m.emissive, &own.emissive, "emissive")}) {
+                  if (texture->bytes.empty()) continue;
+                  try {
+                    *image = render::decode_image(texture->bytes, texture->mime == "image/png" ? ".png" : ".jpg");
+                  } catch (const std::exception& e) {
+                    ctx.warn("material '" + m.name + "': its " + what + " texture: " + e.what() + "; drawn without it");
+                  }
                 }
               }
-              paint = render::material_paint(*mesh, textures);
+              paint = render::material_paint(*mesh, images);
             }
             if (front) render::draw_mesh(canvas, *mesh, paint, render::View::Front, side_offset);
             if (side) render::draw_mesh(canvas, *mesh, paint, render::View::Side, side_offset);

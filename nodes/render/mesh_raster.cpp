@@ -15,30 +15,48 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
   draw_mesh(canvas, mesh, [&](size_t t, double, double, double) { return colours[mesh.triangles[t].x]; }, view, side_offset);
 }
 
-Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures) {
-  return [&mesh, &textures](size_t t, double l0, double l1, double l2) -> Color {
+namespace {
+// An image's texel at a UV (from the top left, glTF's; nearest, wrapping, as glTF's default
+// sampler repeats) in linear light, as RGBA (sRGB-encoded, as an image holds its colours).
+glm::vec4 texel(const Image& image, glm::dvec2 uv) {
+  const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * image.width), 0, image.width - 1);
+  const int y = std::clamp(static_cast<int>((uv.y - std::floor(uv.y)) * image.height), 0, image.height - 1);
+  const float* p = &image.pixels[(static_cast<size_t>(y) * image.width + x) * image.channels];
+  const bool grey = image.channels < 3;  // one channel, or grey and alpha
+  return srgb_to_linear(glm::vec4(p[0], p[grey ? 0 : 1], p[grey ? 0 : 2], image.alpha >= 0 ? p[image.alpha] : 1));
+}
+}  // namespace
+
+Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images) {
+  return [&mesh, &images](size_t t, double l0, double l1, double l2) -> Painted {
     const int m = t < mesh.triangle_materials.size() ? mesh.triangle_materials[t] : -1;
+    const bool has_material = m >= 0 && m < static_cast<int>(mesh.materials.size());
     const bool coloured = mesh.colors.size() == mesh.positions.size();
-    if ((m < 0 || m >= static_cast<int>(mesh.materials.size())) && !coloured) return {0.75f, 0.75f, 0.78f};
-    // glTF's product, in linear light: the material's colour, its texture's texel (sRGB-encoded,
-    // as an image holds it) and the vertices' colours; shown sRGB-encoded, as a viewer shows it.
-    glm::vec4 c = m >= 0 && m < static_cast<int>(mesh.materials.size()) ? mesh.materials[m].base_color : glm::vec4(1);
+    if (!has_material && !coloured) return Color{0.75f, 0.75f, 0.78f};
+    // glTF's, in linear light: the material's colour times its texture's texel times the
+    // vertices' colours, plus its glow; shown sRGB-encoded, as a viewer shows it.
+    glm::vec4 c = has_material ? mesh.materials[m].base_color : glm::vec4(1);
+    glm::vec3 glow = has_material ? mesh.materials[m].emissive_factor : glm::vec3(0);
     const glm::uvec3 tri = mesh.triangles[t];
-    const Image* tex = m >= 0 && m < static_cast<int>(textures.size()) && !textures[m].pixels.empty() ? &textures[m] : nullptr;
-    if (tex && mesh.uvs.size() == mesh.positions.size()) {
-      const glm::dvec2 uv = l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]);
-      // UVs from the top left (glTF's); a texel by wrapping, as glTF's default sampler repeats.
-      const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * tex->width), 0, tex->width - 1);
-      const int y = std::clamp(static_cast<int>((uv.y - std::floor(uv.y)) * tex->height), 0, tex->height - 1);
-      const float* p = &tex->pixels[(static_cast<size_t>(y) * tex->width + x) * tex->channels];
-      const bool grey = tex->channels < 3;  // one channel, or grey and alpha
-      c *= srgb_to_linear(glm::vec4(p[0], p[grey ? 0 : 1], p[grey ? 0 : 2], 1));
-    }
+    const MaterialImages* own = has_material && m < static_cast<int>(images.size()) ? &images[m] : nullptr;
+    const bool uvs = own && mesh.uvs.size() == mesh.positions.size();
+    const glm::dvec2 uv =
+        uvs ? l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]) : glm::dvec2(0);
+    if (uvs && !own->base.pixels.empty()) c *= texel(own->base, uv);
+    // A glow that a texture shapes (a label's letters) glows only where the texture says.
+    if (has_material && !mesh.materials[m].emissive.bytes.empty())
+      glow = uvs && !own->emissive.pixels.empty() ? glow * glm::vec3(texel(own->emissive, uv)) : glm::vec3(0);
     if (coloured)
       c *= glm::vec4(static_cast<float>(l0) * mesh.colors[tri.x] + static_cast<float>(l1) * mesh.colors[tri.y] +
                      static_cast<float>(l2) * mesh.colors[tri.z]);
-    const glm::vec4 shown = linear_to_srgb(c);
-    return {shown.r, shown.g, shown.b};
+    const glm::vec4 shown = linear_to_srgb(glm::vec4(glm::vec3(c) + glow, c.a));
+    float alpha = 1;
+    if (has_material) {
+      const Material& mat = mesh.materials[m];
+      if (mat.alpha_mode == "MASK") alpha = c.a >= mat.alpha_cutoff ? 1.0f : 0.0f;
+      else if (mat.alpha_mode == "BLEND") alpha = c.a;
+    }
+    return {{shown.r, shown.g, shown.b}, alpha};
   };
 }
 
@@ -47,6 +65,13 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, 
   // The z-buffer is per view, so that the two views never hide each other.
   std::vector<float> zbuf(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
   float* px = canvas.pixels();
+  struct Fragment {  // a translucent point, blended once the opaque surfaces are drawn
+    size_t pixel;
+    float depth;
+    Color colour;
+    float alpha;
+  };
+  std::vector<Fragment> translucent;
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
     const glm::uvec3 t = mesh.triangles[i];
     const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
@@ -78,11 +103,25 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, 
         const float depth = static_cast<float>(l0 * d0 + l1 * d1 + l2 * d2);
         float& z = zbuf[static_cast<size_t>(y) * w + x];
         if (depth <= z) continue;
+        const size_t at = static_cast<size_t>(y) * w + x;
+        const Painted p = paint(i, l0, l1, l2);
+        if (!(p.alpha > 0)) continue;  // a hole: what is behind shows
+        Color col;
+        for (int k = 0; k < 3; ++k) col[k] = p.colour[k] * shade;
+        if (p.alpha < 1) {
+          translucent.push_back({at, depth, col, p.alpha});
+          continue;
+        }
         z = depth;
-        float* q = &px[(static_cast<size_t>(y) * w + x) * 3];
-        const Color col = paint(i, l0, l1, l2);
-        for (int k = 0; k < 3; ++k) q[k] = col[k] * shade;
+        for (int k = 0; k < 3; ++k) px[at * 3 + k] = col[k];
       }
+  }
+  // Back to front over each pixel, those behind its opaque surface hidden.
+  std::sort(translucent.begin(), translucent.end(),
+            [](const Fragment& a, const Fragment& b) { return a.pixel != b.pixel ? a.pixel < b.pixel : a.depth < b.depth; });
+  for (const Fragment& f : translucent) {
+    if (f.depth <= zbuf[f.pixel]) continue;
+    for (int k = 0; k < 3; ++k) px[f.pixel * 3 + k] = f.colour[k] * f.alpha + px[f.pixel * 3 + k] * (1 - f.alpha);
   }
 }
 

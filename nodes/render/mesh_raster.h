@@ -22,18 +22,34 @@ enum class View {
 // right by `side_offset` so that both views share one canvas.
 glm::dvec2 project(View v, glm::vec3 p, double side_offset);
 
+// A surface's colour at a point, and how opaque it is there: 1 hides what is behind, 0 is a hole
+// (a cut-out's), between the two is blended over what is behind.
+struct Painted {
+  Painted(Color c, float a = 1) : colour(c), alpha(a) {}
+  Color colour;
+  float alpha;
+};
 // A triangle's colour at a point of it: (triangle index, the point's barycentric coordinates).
-using Paint = std::function<Color(size_t triangle, double l0, double l1, double l2)>;
+using Paint = std::function<Painted(size_t triangle, double l0, double l1, double l2)>;
 
-// Draws the triangles flat-shaded in the colours `paint` gives, hidden surfaces removed.
+// Draws the triangles flat-shaded in the colours `paint` gives, hidden surfaces removed. A
+// translucent point is blended, after the opaque surfaces are drawn, over what lies behind it,
+// translucent points further back first, so the picture does not depend on the triangles' order.
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset);
 // Each triangle in the colour of its first vertex's entry in `colours` (one per vertex).
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset);
 
+// A material's images, decoded (empty: none).
+struct MaterialImages {
+  Image base, emissive;
+};
 // A mesh's own look, as a glTF viewer shows it unlit: each triangle in its material's base colour
 // times its texture at the point's UV (nearest texel, wrapping) times its vertices' colours
-// (interpolated), multiplied in linear light and shown sRGB-encoded; light grey where it has
-// neither a material nor vertex colours. `textures`: per material, its image decoded (empty: none).
-Paint material_paint(const Mesh& mesh, const std::vector<Image>& textures);
+// (interpolated), plus its emissive colour (times its emissive texture: glowing eyes, a label),
+// in linear light and shown sRGB-encoded; light grey where it has neither a material nor vertex
+// colours. The alphas multiply too, and the material's alpha mode says what they do: nothing
+// (OPAQUE), a hole where below the cutoff (MASK: cut-out hair, leaves), or blend (BLEND).
+// `images`: per material.
+Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images);
 
 }  // namespace scaffold::render

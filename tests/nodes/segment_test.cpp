@@ -550,7 +550,7 @@ TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
   mat.base_texture.bytes = render::encode_png(rgb, 2, 1), mat.base_texture.mime = "image/png";
   m.materials = {mat};
   m.triangle_materials = {0, 0, -1};
-  const std::vector<render::Image> textures = {render::decode_image(mat.base_texture.bytes, ".png")};
+  const std::vector<render::MaterialImages> textures = {{render::decode_image(mat.base_texture.bytes, ".png"), {}}};
   render::Canvas canvas(40, 10, {0, 0}, {3, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
   auto colour = [&](double x, double y) {
@@ -595,6 +595,71 @@ TEST(Render, MaterialColourIsTimesTheVertexColours) {
   EXPECT_LT(colour(2.1, 0.05).b, 0.5f);
   EXPECT_LT(colour(2.9, 0.05).r, 0.5f);
   EXPECT_GT(colour(2.9, 0.05).b, 0.8f);
+}
+
+TEST(Render, MaskMaterialsAreCutOutAndBlendMaterialsBlended) {
+  // Cut-out hair cards and a translucent visor in front of a red wall: where a MASK material's
+  // alpha (its texture's, here) is below the cutoff the wall shows through, and above it the card
+  // is opaque; a BLEND material is blended over the wall, whichever order the triangles come in;
+  // an OPAQUE one ignores its alpha.
+  auto square = [](Mesh& m, float x, float z, int material) {
+    const uint32_t b = static_cast<uint32_t>(m.positions.size());
+    m.positions.insert(m.positions.end(), {{x, 0, z}, {x + 1, 0, z}, {x + 1, 1, z}, {x, 1, z}});
+    m.uvs.insert(m.uvs.end(), {{0, 1}, {1, 1}, {1, 0}, {0, 0}});
+    m.triangles.insert(m.triangles.end(), {{b, b + 1, b + 2}, {b, b + 2, b + 3}});
+    m.triangle_materials.insert(m.triangle_materials.end(), {material, material});
+  };
+  Mesh m;
+  m.materials.resize(4);
+  m.materials[0].base_color = glm::vec4(1, 0, 0, 1);                              // the wall
+  m.materials[1].alpha_mode = "MASK", m.materials[1].alpha_cutoff = 0.5f;          // textured below
+  m.materials[2].alpha_mode = "BLEND", m.materials[2].base_color = glm::vec4(1, 1, 1, 0.5f);
+  m.materials[3].base_color = glm::vec4(1, 1, 1, 0.2f);                            // OPAQUE
+  for (float x : {1.0f, 2.0f}) square(m, x, 1, x == 1 ? 1 : 2);  // in front, drawn before the wall
+  for (float x : {0.0f, 1.0f, 2.0f, 3.0f}) square(m, x, 0, 0);
+  square(m, 3, 1, 3);
+  std::vector<render::MaterialImages> textures(4);
+  textures[1].base = render::Image{2, 1, 4, 3, {1, 1, 1, 0.3f, 1, 1, 1, 0.7f}};  // white: its left half below the cutoff
+  render::Canvas canvas(80, 20, {0, 0}, {4, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
+  auto colour = [&](double x) {
+    const glm::dvec2 p = canvas.to_pixel({x, 0.5});
+    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+    return glm::vec3(q[0], q[1], q[2]);
+  };
+  auto near = [](glm::vec3 a, glm::vec3 b) { return glm::all(glm::lessThan(glm::abs(a - b), glm::vec3(1e-3f))); };
+  EXPECT_TRUE(near(colour(0.5), {1, 0, 0})) << "the bare wall";
+  EXPECT_TRUE(near(colour(1.25), {1, 0, 0})) << "the card's cut-out";
+  EXPECT_TRUE(near(colour(1.75), {1, 1, 1})) << "the card";
+  EXPECT_TRUE(near(colour(2.5), {1, 0.5f, 0.5f})) << "half white over red";
+  EXPECT_TRUE(near(colour(3.5), {1, 1, 1})) << "opaque, its alpha ignored";
+}
+
+TEST(Render, EmissiveMaterialsGlowWhereTheirTextureSays) {
+  // Khronos's test scenes letter their labels in glow on black: a material's emissive colour is
+  // added to its colour, shaped by its emissive texture; a glow with no texture covers it all.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}};
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}};
+  m.materials.resize(2);
+  m.materials[0].base_color = glm::vec4(0, 0, 0, 1), m.materials[0].emissive_factor = glm::vec3(1);
+  m.materials[0].emissive.bytes = "an image", m.materials[0].emissive.mime = "image/png";
+  m.materials[1].base_color = glm::vec4(0, 0, 0, 1), m.materials[1].emissive_factor = glm::vec3(1, 0.5f, 0);
+  m.triangle_materials = {0, 0, 1};
+  std::vector<render::MaterialImages> images(2);
+  images[0].emissive = render::Image{2, 1, 3, -1, {0, 0, 0, 1, 1, 1}};  // dark on the left, lit on the right
+  render::Canvas canvas(60, 20, {0, 0}, {3, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, images), render::View::Front, 0);
+  auto colour = [&](double x, double y) {
+    const glm::dvec2 p = canvas.to_pixel({x, y});
+    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+    return glm::vec3(q[0], q[1], q[2]);
+  };
+  EXPECT_LT(glm::length(colour(0.25, 0.5)), 1e-4f);
+  EXPECT_GT(glm::min(colour(0.75, 0.5).r, colour(0.75, 0.5).b), 0.999f);
+  const glm::vec3 orange = colour(2.8, 0.2), want = glm::vec3(linear_to_srgb(glm::vec4(1, 0.5f, 0, 1)));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(orange[k], want[k], 1e-4f) << k;
 }
 
 TEST(Render, PartNamesAreMovedApartWhereTheyWouldOverlap) {
