@@ -97,6 +97,7 @@ add_library(scaffold_geometry STATIC
   nodes/deform/folds.cpp
   nodes/deform/skin_baseline.cpp
   nodes/deform/rig.cpp
+  nodes/deform/morphs.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)

@@ -3,7 +3,7 @@
 // vertex blending the lattices of its parts by Segment's smooth weights (paper 5).
 #include "graph/schema.h"
 #include "nodes/deform/lattice.h"
-#include "nodes/deform/rig.h"
+#include "nodes/deform/morphs.h"
 
 namespace scaffold {
 namespace {
@@ -17,7 +17,7 @@ const graph::NodeSchema& ffd_schema() {
           .input("parts", "Parts", "its parts (Segment), whose smooth weights blend the lattices")
           .input("source", "Lattices", "lattices from the mesh's vectors (BuildLattice)")
           .input("target", "Lattices", "lattices from the target vectors (BuildLattice)")
-          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints moved with it")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
@@ -29,8 +29,7 @@ const graph::NodeSchema& ffd_schema() {
               ctx.warn(std::to_string(b->unconverged) + " vertex inversions did not converge and use the nearest grid point");
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
-            compute_normals(*out);
-            deform::follow_with_skin(*mesh, *out);
+            deform::finish_deformation(*mesh, *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -12,8 +12,8 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 6,
-                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, materials, `_PART`), .obj (with its .mtl and textures), .fbx (skin, textures beside it), .ply or .stl, atomically")
+      graph::NodeSchema("SaveMesh", 7,
+                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (skin, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
@@ -28,8 +28,12 @@ const graph::NodeSchema& save_mesh_schema() {
             auto parts = ctx.input<Parts>("parts");
             if (parts && !keeps_parts(path))
               ctx.warn(path + ": parts are not written to this format; .glb and .gltf keep them as the _PART attribute, .obj as a group per part");
-            if (!mesh->colors.empty() && graph::lower_extension(path) == ".stl")
+            const std::string ext = graph::lower_extension(path);
+            if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
+            if (!mesh->morphs.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
+              ctx.warn(path + ": " + std::to_string(mesh->morphs.size()) + " blend shape" + (mesh->morphs.size() == 1 ? " is" : "s are") +
+                       " not written to this format; .glb, .gltf and .fbx keep them");
             // What goes beside the file first (an OBJ's .mtl, textures), so that it never names a
             // file not yet written.
             const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path, FileAxes{ctx.string("up"), ctx.string("forward")});

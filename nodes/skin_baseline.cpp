@@ -1,7 +1,7 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // SkinBaseline: the skeletal comparison deformer (linear blend skinning toward the target vectors).
 #include "graph/schema.h"
-#include "nodes/deform/rig.h"
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/skin_baseline.h"
 
 namespace scaffold {
@@ -16,14 +16,13 @@ const graph::NodeSchema& skin_baseline_schema() {
           .input("parts", "Parts", "its parts (Segment)")
           .input("source", "ShapeVectors", "the mesh's part vectors")
           .input("target", "ShapeVectors", "the target vectors")
-          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, the skin's joints moved with it")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, the skin's joints and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::skin_baseline(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"),
                                                    *ctx.input<shape::ShapeVectors>("target"));
-            compute_normals(*out);
-            deform::follow_with_skin(*mesh, *out);
+            deform::finish_deformation(*mesh, *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -1,7 +1,7 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
 // StWarp: the mesh follows the target vectors through each part's {s,t} space (paper 6.1).
 #include "graph/schema.h"
-#include "nodes/deform/rig.h"
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/st_warp.h"
 
 namespace scaffold {
@@ -37,7 +37,7 @@ const graph::NodeSchema& st_warp_schema() {
           .number("turn_fade", 4, graph::Range{0, 64},
                   "a zone's neighbour that turned by d more than the part pulls with its weight times cos(d/2)^turn_fade, so a "
                   "raised arm drags less of the chest with it; 0 is the paper's rule")
-          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints moved with it")
+          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             deform::WarpOptions opt;
@@ -57,8 +57,7 @@ const graph::NodeSchema& st_warp_schema() {
             auto out = std::make_shared<Mesh>(*mesh);
             auto outlines = ctx.input<shape::Outlines>("outlines");
             out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt, outlines.get());
-            compute_normals(*out);
-            deform::follow_with_skin(*mesh, *out);
+            deform::finish_deformation(*mesh, *out);
             ctx.set_output("mesh", out);
           });
   return s;

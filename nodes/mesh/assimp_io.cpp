@@ -200,6 +200,31 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
         skin.joints.push_back(j);
         skin.weights.push_back(w);
       }
+      // Blend shapes (an FBX's, a Collada morph's): Assimp holds each as the vertices' places and
+      // normals at full weight; by name, across the file's meshes.
+      for (unsigned a = 0; a < m->mNumAnimMeshes; ++a) {
+        const aiAnimMesh* shape = m->mAnimMeshes[a];
+        if (!shape->mVertices || shape->mNumVertices != m->mNumVertices) continue;
+        const std::string name = shape->mName.length ? shape->mName.C_Str() : "shape_" + std::to_string(out.morphs.size());
+        auto it = std::find_if(out.morphs.begin(), out.morphs.end(), [&](const MorphTarget& t) { return t.name == name; });
+        if (it == out.morphs.end()) {
+          // At rest, unweighted: Assimp's weight is an FBX's full weight (100%), not the current one.
+          out.morphs.push_back({name, {}, {}, 0.0f});
+          it = out.morphs.end() - 1;
+        }
+        it->positions.resize(base + m->mNumVertices, glm::vec3(0));
+        const bool normals = shape->mNormals && m->mNormals;
+        if (normals) it->normals.resize(base + m->mNumVertices, glm::vec3(0));
+        for (unsigned v = 0; v < m->mNumVertices; ++v) {
+          const glm::mat4 mat = total[v] > 0 ? mats[v] / total[v] : node_world;
+          const aiVector3D d = shape->mVertices[v] - m->mVertices[v];
+          it->positions[base + v] = glm::mat3(mat) * glm::vec3(d.x, d.y, d.z);
+          if (normals) {
+            const aiVector3D dn = shape->mNormals[v] - m->mNormals[v];
+            it->normals[base + v] = glm::mat3(glm::transpose(glm::inverse(mat))) * glm::vec3(dn.x, dn.y, dn.z);
+          }
+        }
+      }
       for (unsigned f = 0; f < m->mNumFaces; ++f) {
         const aiFace& face = m->mFaces[f];
         if (face.mNumIndices != 3) continue;
@@ -222,6 +247,10 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
+  for (auto& t : out.morphs) {  // zero for the vertices of the meshes that do not have it
+    t.positions.resize(out.positions.size(), glm::vec3(0));
+    if (!t.normals.empty()) t.normals.resize(out.positions.size(), glm::vec3(0));
+  }
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
   return out;
@@ -449,6 +478,31 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       for (unsigned k = 0; k < u; ++k) {
         const glm::vec4 c = linear_to_srgb(mesh.colors[used[k]]);
         m->mColors[0][k] = aiColor4D(c.r, c.g, c.b, c.a);
+      }
+    }
+    if (fbx && !mesh.morphs.empty()) {  // blend shapes: Assimp holds the places at full weight
+      m->mNumAnimMeshes = static_cast<unsigned>(mesh.morphs.size());
+      m->mAnimMeshes = new aiAnimMesh*[m->mNumAnimMeshes];
+      for (unsigned k = 0; k < m->mNumAnimMeshes; ++k) {
+        const MorphTarget& t = mesh.morphs[k];
+        aiAnimMesh* a = m->mAnimMeshes[k] = new aiAnimMesh();
+        a->mName = t.name;
+        a->mWeight = t.weight;
+        a->mNumVertices = u;
+        a->mVertices = new aiVector3D[u];
+        for (unsigned i = 0; i < u; ++i) {
+          const glm::vec3 p = mesh.positions[used[i]] + t.positions[used[i]];
+          a->mVertices[i] = aiVector3D(p.x, p.y, p.z);
+        }
+        // Normals always, unchanged if the shape has none: Assimp's FBX reader drops a shape
+        // without them.
+        if (m->mNormals) {
+          a->mNormals = new aiVector3D[u];
+          for (unsigned i = 0; i < u; ++i) {
+            const glm::vec3 q = mesh.normals[used[i]] + (t.normals.size() == n ? t.normals[used[i]] : glm::vec3(0));
+            a->mNormals[i] = aiVector3D(q.x, q.y, q.z);
+          }
+        }
       }
     }
     m->mNumFaces = static_cast<unsigned>(groups[g].second.size());

@@ -148,6 +148,44 @@ bool noting_read(std::vector<unsigned char>* out, std::string* err, const std::s
   return tinygltf::ReadWholeFile(out, err, file, nullptr);
 }
 
+// A primitive's morph targets, into the mesh's blend shapes by name (a glTF mesh names its targets
+// in `extras.targetNames`, as Blender writes them; one it does not name is "target_<k>"): the
+// offsets of its `count` vertices, from `base`, turned by each vertex's matrix `placed`. A blend
+// shape another primitive also has gets these vertices' offsets; a new one starts at zero for the
+// vertices before them.
+void read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::Primitive& prim, const std::string& path,
+                  const std::vector<glm::mat4>& placed, size_t base, std::vector<MorphTarget>& morphs) {
+  const tinygltf::Mesh& mesh = model.meshes[mesh_index];
+  const tinygltf::Value names = mesh.extras.Get("targetNames");
+  for (size_t k = 0; k < prim.targets.size(); ++k) {
+    std::string name = "target_" + std::to_string(k);
+    if (names.IsArray() && k < names.ArrayLen() && names.Get(static_cast<int>(k)).IsString()) name = names.Get(static_cast<int>(k)).Get<std::string>();
+    auto it = std::find_if(morphs.begin(), morphs.end(), [&](const MorphTarget& t) { return t.name == name; });
+    if (it == morphs.end()) {
+      MorphTarget fresh;
+      fresh.name = name;
+      if (k < mesh.weights.size()) fresh.weight = static_cast<float>(mesh.weights[k]);
+      morphs.push_back(std::move(fresh));
+      it = morphs.end() - 1;
+    }
+    const auto& target = prim.targets[k];
+    const size_t count = placed.size();
+    it->positions.resize(base + count, glm::vec3(0));
+    if (auto at = target.find("POSITION"); at != target.end()) {
+      AccessorReader d(model, at->second, path, "a morph target's POSITION");
+      if (d.count() != count) throw std::runtime_error(path + ": morph target '" + name + "' does not match its primitive's vertices");
+      for (size_t i = 0; i < count; ++i) it->positions[base + i] = glm::mat3(placed[i]) * glm::vec3(d.get(i, 0), d.get(i, 1), d.get(i, 2));
+    }
+    if (auto at = target.find("NORMAL"); at != target.end()) {
+      AccessorReader d(model, at->second, path, "a morph target's NORMAL");
+      if (d.count() != count) throw std::runtime_error(path + ": morph target '" + name + "' does not match its primitive's vertices");
+      it->normals.resize(base + count, glm::vec3(0));
+      for (size_t i = 0; i < count; ++i)
+        it->normals[base + i] = glm::mat3(glm::transpose(glm::inverse(placed[i]))) * glm::vec3(d.get(i, 0), d.get(i, 1), d.get(i, 2));
+    }
+  }
+}
+
 }  // namespace
 
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
@@ -231,9 +269,12 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
       AccessorReader pos(model, pos_it->second, path, "POSITION");
-      // Primitives of one node that share their vertex attributes (one per material, as scaffold
-      // writes them) share their vertices.
-      auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, prim.attributes), out.positions.size());
+      // Primitives of one node that share their vertex attributes and morph targets (one per
+      // material, as scaffold writes them) share their vertices.
+      std::map<std::string, int> shared = prim.attributes;
+      for (size_t k = 0; k < prim.targets.size(); ++k)
+        for (const auto& [what, accessor] : prim.targets[k]) shared["target " + std::to_string(k) + " " + what] = accessor;
+      auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, shared), out.positions.size());
       const size_t base = range->second, count = pos.count();
       std::unique_ptr<AccessorReader> nrm, uv, col, jts, wts;
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL");
@@ -249,6 +290,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
       }
       for (auto* r : {nrm.get(), uv.get(), col.get(), jts.get(), wts.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
+      std::vector<glm::mat4> placed;  // per vertex, its matrix, for its blend shapes' offsets
       for (size_t i = 0; fresh_range && i < count; ++i) {
         glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
         glm::vec4 nv = nrm ? glm::vec4(nrm->get(i, 0), nrm->get(i, 1), nrm->get(i, 2), 0) : glm::vec4(0);
@@ -272,6 +314,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
           else m /= total, wv /= total;
         }
         out.positions.push_back(glm::vec3(m * p));
+        if (!prim.targets.empty()) placed.push_back(m);
         out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(m)) * nv));
         out.uvs.push_back(uv ? glm::vec2(uv->get(i, 0), uv->get(i, 1)) : glm::vec2(0));
         // A primitive without colours beside one with them: white, which leaves its material's.
@@ -293,6 +336,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
         for (size_t i = 0; i + 2 < count; i += 3) out.triangles.push_back(glm::uvec3(base + i, base + i + 1, base + i + 2));
       }
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
+      if (fresh_range) read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
       if (fresh_range) ++component;
     }
   }
@@ -306,6 +350,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
+  for (auto& t : out.morphs) {  // zero for the vertices of the primitives that do not have it
+    t.positions.resize(out.positions.size(), glm::vec3(0));
+    if (!t.normals.empty()) t.normals.resize(out.positions.size(), glm::vec3(0));
+  }
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   return out;
 }
@@ -464,6 +512,18 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   prim.attributes["NORMAL"] = b.add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(mesh.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (!mesh.colors.empty()) prim.attributes["COLOR_0"] = b.add(mesh.colors, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+  // Blend shapes: a morph target each, named in the mesh's `extras.targetNames` (as Blender and
+  // three.js read them), their weights at rest the mesh's `weights`.
+  tinygltf::Value::Array target_names;
+  std::vector<double> target_weights;
+  for (const MorphTarget& t : mesh.morphs) {
+    std::map<std::string, int> target;
+    target["POSITION"] = b.add(t.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    if (!t.normals.empty()) target["NORMAL"] = b.add(t.normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+    prim.targets.push_back(std::move(target));
+    target_names.emplace_back(t.name);
+    target_weights.push_back(t.weight);
+  }
 
   tinygltf::Value::Object mesh_extras;
   if (parts) {
@@ -561,6 +621,10 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
       p.material = it->second;
     }
     gmesh.primitives.push_back(p);
+  }
+  if (!mesh.morphs.empty()) {
+    mesh_extras["targetNames"] = tinygltf::Value(target_names);
+    gmesh.weights = target_weights;
   }
   if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
   model.meshes.push_back(gmesh);

@@ -13,7 +13,7 @@ namespace scaffold {
 
 namespace {
 const bool kMeshRegistered =
-    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, vertex colours, materials, optional skin");
+    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, vertex colours, materials, blend shapes, optional skin");
 const bool kPartsRegistered =
     graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
 }  // namespace
@@ -74,6 +74,13 @@ void Mesh::serialize(graph::Writer& w) const {
     w.u32(m.double_sided ? 1 : 0);
   }
   w.vec(triangle_materials);
+  w.u32(static_cast<uint32_t>(morphs.size()));
+  for (const auto& t : morphs) {
+    w.str(t.name);
+    w.vec(t.positions);
+    w.vec(t.normals);
+    w.vec(std::vector<float>{t.weight});
+  }
 }
 
 std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
@@ -111,6 +118,17 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     m->materials.push_back(std::move(mat));
   }
   m->triangle_materials = r.vec<int32_t>();
+  const uint32_t morphs = r.u32();
+  for (uint32_t i = 0; i < morphs; ++i) {
+    MorphTarget t;
+    t.name = r.str();
+    t.positions = r.vec<glm::vec3>();
+    t.normals = r.vec<glm::vec3>();
+    const auto weight = r.vec<float>();
+    if (weight.size() != 1) throw std::runtime_error("a blend shape's weight is corrupt");
+    t.weight = weight[0];
+    m->morphs.push_back(std::move(t));
+  }
   validate_mesh(*m);  // a payload that decodes but breaks the invariants is corrupt
   return m;
 }
@@ -183,6 +201,13 @@ void validate_mesh(const Mesh& m) {
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
   for (int32_t mat : m.triangle_materials)
     if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
+  auto finite = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  for (const auto& t : m.morphs) {
+    if (t.positions.size() != n || (!t.normals.empty() && t.normals.size() != n)) fail("blend shape '" + t.name + "' does not match the vertices");
+    if (!std::all_of(t.positions.begin(), t.positions.end(), finite) || !std::all_of(t.normals.begin(), t.normals.end(), finite) ||
+        !std::isfinite(t.weight))
+      fail("blend shape '" + t.name + "' has a non-finite offset or weight");
+  }
   auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
   for (const auto& mat : m.materials) {
     for (const Texture* t : mat.maps())

@@ -69,6 +69,16 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
 // The same for a texture: its PNG or JPEG bytes; "" if it is missing or in another format.
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 
+// A blend shape (glTF's morph target, FBX's blend shape channel): a face's smile, a blink, a
+// corrective shape. Per vertex, how far it moves at full weight.
+struct MorphTarget {
+  std::string name;
+  std::vector<glm::vec3> positions;  // per vertex, the offset at weight 1
+  std::vector<glm::vec3> normals;    // per vertex, the normal's offset at weight 1, or empty
+  float weight = 0;                  // its weight at rest (glTF's mesh.weights)
+  bool operator==(const MorphTarget&) const = default;
+};
+
 struct Mesh : graph::Value {
   static constexpr std::string_view kTypeName = "Mesh";
   std::vector<glm::vec3> positions;
@@ -83,6 +93,7 @@ struct Mesh : graph::Value {
   std::string source;                 // the file it was loaded from, for messages
   std::vector<Material> materials;
   std::vector<int32_t> triangle_materials;  // per triangle, its material or -1 (none); empty: none at all
+  std::vector<MorphTarget> morphs;          // blend shapes, in the file's order
 
   size_t vertex_count() const { return positions.size(); }
   std::string_view type_name() const override { return kTypeName; }

@@ -46,10 +46,14 @@ std::string as_utf8(const std::string& name) {
 }
 
 // Turns a mesh by `c`, a rotation taking axes to axes (every entry 0 or +-1, so exact in floats):
-// its vertices, normals and skeleton at rest.
+// its vertices, normals, blend shapes and skeleton at rest.
 void turn(Mesh& m, const glm::mat3& c) {
   for (auto& p : m.positions) p = c * p;
   for (auto& n : m.normals) n = c * n;
+  for (auto& t : m.morphs) {
+    for (auto& d : t.positions) d = c * d;
+    for (auto& d : t.normals) d = c * d;
+  }
   if (m.skin)
     for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
 }
@@ -84,9 +88,14 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   if (m.skin)
     for (auto& joint : m.skin->joint_names) joint = as_utf8(joint);
   validate_mesh(m);
-  for (auto& n : m.normals) {
-    const float l = glm::length(n);
-    n = l > 0 && std::isfinite(l) ? n / l : glm::vec3(0);
+  // Unit normals; a blend shape's normal offsets are scaled with their vertex's normal, which
+  // leaves the normal it gives (the sum, made unit, as glTF's readers take it) as it was.
+  for (size_t v = 0; v < m.normals.size(); ++v) {
+    const float l = glm::length(m.normals[v]);
+    const bool unit = l > 0 && std::isfinite(l);
+    m.normals[v] = unit ? m.normals[v] / l : glm::vec3(0);
+    for (auto& t : m.morphs)
+      if (unit && v < t.normals.size()) t.normals[v] /= l;
   }
   if (m.normals.empty() || std::any_of(m.normals.begin(), m.normals.end(), [](const glm::vec3& n) { return n == glm::vec3(0); }))
     compute_normals(m);

@@ -184,14 +184,19 @@ TEST_F(Cli, AJointMisspeltInTheJointsFileIsNamedWithTheFileAndTheNearestName) {
   EXPECT_NE(r.err.find("humanoid16.anatomy needs; did you mean 'nekc'?"), std::string::npos) << r.err;
 }
 
-TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursThroughTheWarp) {
-  // A game character whose shaders read a painted mask from its vertex colours: reshaped by the
-  // shape-based pipeline, the .glb and .fbx it comes out as carry the same colours on the same
-  // vertices, and Render's material colours show them. human.zae painted at test time: its left
-  // side (+x) red, its right white.
+TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursAndBlendShapesThroughTheWarp) {
+  // A game character whose shaders read a painted mask from its vertex colours, and whose face
+  // has blend shapes: reshaped by the shape-based pipeline, the .glb and .fbx it comes out as carry
+  // the same colours on the same vertices, and the blend shape on the vertices it moved, moved
+  // with the head; Render's material colours show the paint. human.zae painted at test time: its
+  // left side (+x) red, its right white, and a shape lifting its face.
   auto human = load_mesh(kHuman);
   Mesh painted = *human;
   for (const auto& p : painted.positions) painted.colors.push_back(p.x > 0 ? glm::vec4(1, 0, 0, 1) : glm::vec4(1));
+  MorphTarget lift{"face_lift", std::vector<glm::vec3>(painted.vertex_count(), glm::vec3(0)), {}, 0.0f};
+  for (size_t v = 0; v < painted.vertex_count(); ++v)
+    if (painted.positions[v].y > 1.6f && painted.positions[v].z > 0.05f) lift.positions[v] = glm::vec3(0, 0.01f, 0);
+  painted.morphs.push_back(lift);
   dir.write("painted.glb", encode_mesh(painted, nullptr, dir.file("painted.glb")).bytes);
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
   const std::string g = graph("format = 1\n"
@@ -213,8 +218,24 @@ TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursThroughTheWarp) {
   ASSERT_EQ(glb->vertex_count(), painted.vertex_count());
   EXPECT_EQ(glb->colors, painted.colors);
   EXPECT_GT(test::box_mismatch(glb->positions, painted.positions), 0.01) << "the warp moved the mesh";
+  ASSERT_EQ(glb->morphs.size(), 1u);
+  EXPECT_EQ(glb->morphs[0].name, "face_lift");
+  // The lift is still on the face alone, still mostly up, and as large as the face around it was
+  // scaled: about a centimetre still (0.9 to 1.34 cm on the heavy sketch's head).
+  for (size_t v = 0; v < painted.vertex_count(); ++v) {
+    const glm::vec3 d = glb->morphs[0].positions[v];
+    if (lift.positions[v] == glm::vec3(0)) {
+      ASSERT_EQ(d, glm::vec3(0)) << "vertex " << v;
+      continue;
+    }
+    ASSERT_GT(d.y, 0.005f) << "vertex " << v;
+    ASSERT_LT(glm::length(d), 0.02f) << "vertex " << v;
+    ASSERT_GT(d.y, 0.9f * glm::length(d)) << "vertex " << v;
+  }
   auto fbx = load_mesh(dir.file("out/painted.fbx"));
   ASSERT_EQ(fbx->colors.size(), fbx->vertex_count());
+  ASSERT_EQ(fbx->morphs.size(), 1u);
+  EXPECT_EQ(fbx->morphs[0].name, "face_lift");
   size_t red = 0;
   for (const auto& c : fbx->colors) red += c == glm::vec4(1, 0, 0, 1);
   const size_t painted_red = std::count(painted.colors.begin(), painted.colors.end(), glm::vec4(1, 0, 0, 1));

@@ -360,6 +360,50 @@ TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
   EXPECT_THROW(validate_mesh(bad), std::runtime_error);
 }
 
+TEST(MeshIO, BlendShapesGoThroughGltfAndFbx) {
+  // A face's smile and blink are its blend shapes: read from Khronos's morphing cube, named and
+  // weighted as a glTF names them, and written to and read back from .glb and .fbx; the cache
+  // keeps them, and LoadMesh's axes turn them with the mesh.
+  TempDir dir;
+  const std::string cube_file = kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf";
+  auto cube = load_mesh(cube_file);
+  ASSERT_EQ(cube->morphs.size(), 2u);
+  EXPECT_EQ(cube->morphs[0].name, "target_0") << "the file names none";
+  size_t moved = 0;
+  for (const auto& d : cube->morphs[0].positions) moved += d != glm::vec3(0);
+  EXPECT_EQ(moved, 12u) << "the cube's top face's corners, three copies each for its three faces' normals";
+  EXPECT_EQ(cube->morphs[1].normals.size(), cube->vertex_count());
+  Mesh m = *cube;
+  m.morphs[0].name = "smile", m.morphs[1].name = "blink", m.morphs[0].weight = 0.25f;
+  save(m, dir.file("cube.glb"));
+  EXPECT_EQ(validator_errors(dir.file("cube.glb")), 0);
+  EXPECT_EQ(glb_json(dir.file("cube.glb"))["meshes"][0]["extras"]["targetNames"], nlohmann::json({"smile", "blink"}));
+  auto glb = load_mesh(dir.file("cube.glb"));
+  EXPECT_EQ(glb->morphs, m.morphs);
+  save(m, dir.file("cube.fbx"));
+  auto fbx = load_mesh(dir.file("cube.fbx"));
+  ASSERT_EQ(fbx->morphs.size(), 2u);
+  EXPECT_EQ(fbx->morphs[0].name, "smile");
+  EXPECT_EQ(fbx->morphs[1].name, "blink");
+  for (size_t v = 0; v < fbx->vertex_count(); ++v) {
+    // The FBX's vertices in its own order: each matched by place and normal.
+    size_t k = 0;
+    while (k < m.vertex_count() && (glm::length(m.positions[k] - fbx->positions[v]) > 1e-5f || glm::dot(m.normals[k], fbx->normals[v]) < 0.99f)) ++k;
+    ASSERT_LT(k, m.vertex_count()) << "vertex " << v;
+    for (int t = 0; t < 2; ++t) EXPECT_LT(glm::length(fbx->morphs[t].positions[v] - m.morphs[t].positions[k]), 1e-5f) << t << " at " << v;
+  }
+  graph::Writer w;
+  m.serialize(w);
+  graph::Reader in(w.bytes());
+  EXPECT_EQ(Mesh::deserialize(in)->morphs, m.morphs);
+  // Read Z-up, the offsets turn with the vertices: the file's +y is scaffold's -z.
+  auto turned = load_mesh(cube_file, LoadOptions{"+z", "-y"});
+  for (size_t v = 0; v < cube->vertex_count(); ++v) {
+    const glm::vec3 d = cube->morphs[0].positions[v], e = turned->morphs[0].positions[v];
+    ASSERT_EQ(e, glm::vec3(d.x, d.z, -d.y)) << "vertex " << v;
+  }
+}
+
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   // A blockout exported with a colour per material (Kd) comes in coloured, each face in the
   // material its `usemtl` gave it, though OpenMesh adds a non-manifold face on copies of its

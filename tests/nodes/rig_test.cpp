@@ -1,10 +1,12 @@
 // scaffold — tests. SPDX-License-Identifier: MIT
 // A rigged character reshaped by a deformer keeps a rig that fits it: the joints move with the
 // surface around them, and the reshaped mesh and its rig come back from the .glb as they went in.
+// Its blend shapes go with it too.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
@@ -22,6 +24,49 @@ int joint(const Skin& s, const std::string& name) {
 }
 
 glm::vec3 place(const Skin& s, int j) { return glm::vec3(s.rest_world[j][3]); }
+
+// human.zae with a blend shape on its head: its face's vertices lifted, each by its own amount.
+Mesh with_brow_shape() {
+  Mesh m = *load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  MorphTarget brow{"brow_up", std::vector<glm::vec3>(m.vertex_count(), glm::vec3(0)), {}, 0.0f};
+  for (size_t v = 0; v < m.vertex_count(); ++v)
+    if (m.positions[v].y > 1.6f && m.positions[v].z > 0.05f) brow.positions[v] = glm::vec3(0.001f * static_cast<float>(v % 3), 0.01f, 0.002f);
+  brow.normals.assign(m.vertex_count(), glm::vec3(0));
+  m.morphs.push_back(std::move(brow));
+  return m;
+}
+
+TEST(Morphs, AnAffineReshapeMovesEveryBlendShapeAsItMovesTheMesh) {
+  const Mesh original = with_brow_shape();
+  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
+  const glm::mat3 map = glm::mat3(c, 0, -s, 0, 1, 0, s, 0, c) * glm::mat3(glm::vec3(1.3f, 0, 0), glm::vec3(0, 0.8f, 0), glm::vec3(0, 0, 1.1f));
+  Mesh reshaped = original;
+  for (auto& p : reshaped.positions) p = map * p + glm::vec3(0.2f, -0.1f, 0.3f);
+  deform::finish_deformation(original, reshaped);
+  const auto& before = original.morphs[0].positions;
+  const auto& after = reshaped.morphs[0].positions;
+  size_t moved = 0;
+  for (size_t v = 0; v < before.size(); ++v) {
+    const glm::vec3 want = map * before[v];
+    ASSERT_LT(glm::length(after[v] - want), 1e-6f + 1e-4f * glm::length(want)) << "vertex " << v;
+    moved += before[v] != glm::vec3(0);
+  }
+  EXPECT_GE(moved, 50u);
+  // The normal offsets are the reshaped face's, lifted against not.
+  Mesh lifted = reshaped;
+  for (size_t v = 0; v < lifted.vertex_count(); ++v) lifted.positions[v] += after[v];
+  compute_normals(lifted);
+  for (size_t v = 0; v < lifted.vertex_count(); ++v)
+    ASSERT_LT(glm::length(reshaped.normals[v] + reshaped.morphs[0].normals[v] - lifted.normals[v]), 1e-5f) << "vertex " << v;
+}
+
+TEST(Morphs, AnUntouchedMeshKeepsItsBlendShapes) {
+  const Mesh original = with_brow_shape();
+  Mesh same = original;
+  deform::finish_deformation(original, same);
+  for (size_t v = 0; v < original.vertex_count(); ++v)
+    ASSERT_LT(glm::length(same.morphs[0].positions[v] - original.morphs[0].positions[v]), 1e-6f) << "vertex " << v;
+}
 
 TEST(Rig, AnAffineReshapeMovesEveryJointAsItMovesTheMesh) {
   const auto original = load_mesh(kBcn);

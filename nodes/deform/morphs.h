@@ -1,0 +1,25 @@
+// scaffold — deformation library. SPDX-License-Identifier: MIT
+// A mesh's blend shapes moved with a deformation of the mesh, so that a reshaped face still
+// smiles and blinks: each offset turned and stretched as the surface around its vertex was.
+#pragma once
+
+#include "nodes/mesh/mesh.h"
+
+namespace scaffold::deform {
+
+// Carries each blend shape of `deformed` (a copy of `original`'s, its positions deformed and its
+// normals recomputed) through the deformation: each vertex's offset by the deformation's gradient
+// there, the linear map that best takes the places two rings of triangles around it from
+// `original` to `deformed` in least squares (on a flat patch, its normal too). Copies of a vertex
+// at one place (along a UV seam) share it. A deformation that is one affine map everywhere moves
+// every offset on a curved surface exactly as it moves the mesh. A blend shape with normal offsets
+// gets them anew: the normals of the deformed mesh with its offsets added, against those without.
+// Nothing happens to a mesh without blend shapes.
+void follow_with_morphs(const Mesh& original, Mesh& deformed);
+
+// What every deformer does once it has moved the vertices of `deformed` (a copy of `original`):
+// recompute the normals, move the skin's joints (follow_with_skin) and the blend shapes
+// (follow_with_morphs).
+void finish_deformation(const Mesh& original, Mesh& deformed);
+
+}  // namespace scaffold::deform
