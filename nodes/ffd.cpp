@@ -17,7 +17,7 @@ const graph::NodeSchema& ffd_schema() {
           .input("parts", "Parts", "its parts (Segment), whose smooth weights blend the lattices")
           .input("source", "Lattices", "lattices from the mesh's vectors (BuildLattice)")
           .input("target", "Lattices", "lattices from the target vectors (BuildLattice)")
-          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints and the blend shapes moved with it")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints, its animations and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");

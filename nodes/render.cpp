@@ -3,6 +3,7 @@
 // overlaid, to PNG, so a segmentation or a deformation is judged by looking at it.
 #include "graph/schema.h"
 #include "nodes/deform/folds.h"
+#include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/image_plugin.h"
 #include "nodes/render/mesh_raster.h"
@@ -35,9 +36,28 @@ void draw_rig(render::Canvas& canvas, const Skin& rig, int thickness) {
     if (rig.parents[j] >= 0) canvas.line(at(static_cast<int>(j)), at(rig.parents[j]), {1, 1, 1}, thickness);
 }
 
+// The mesh, and its rig, posed at `time` of its skin's animation `name`.
+std::shared_ptr<const Mesh> posed(const std::shared_ptr<const Mesh>& mesh, const std::string& name, float time) {
+  std::string known;
+  if (mesh->skin)
+    for (const auto& a : mesh->skin->animations) {
+      if (a.name != name) {
+        known += (known.empty() ? "" : ", ") + ("'" + a.name + "'");
+        continue;
+      }
+      auto out = std::make_shared<Mesh>(*mesh);
+      const auto joints = deform::pose_at(*mesh->skin, a, time);
+      out->positions = deform::skinned(*mesh, joints);
+      out->skin->rest_world = joints;
+      compute_normals(*out);
+      return out;
+    }
+  throw graph::NodeError("animation: the mesh has no animation '" + name + "'" + (known.empty() ? " (it has none)" : "; it has " + known));
+}
+
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 4,
+      graph::NodeSchema("Render", 5,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -54,9 +74,12 @@ const graph::NodeSchema& render_schema() {
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
+          .string("animation", "", "draw a skinned mesh posed by this animation of its skin (its name), at `time`; \"\": at rest")
+          .number("time", 0, graph::Range{0, 1e6}, "seconds into `animation`")
           .output_file("path", "the .png to write", {".png"})
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
+            if (const std::string name = ctx.string("animation"); !name.empty()) mesh = posed(mesh, name, static_cast<float>(ctx.number("time")));
             auto parts = ctx.input<Parts>("parts");
             auto hulls = ctx.input<shape::Outlines>("hulls");
             auto vectors = ctx.input<shape::ShapeVectors>("vectors");
@@ -106,6 +129,8 @@ const graph::NodeSchema& render_schema() {
                 canvas.line(v.center, v.center + 0.5 * v.height * v.axis(), {0.9f, 0.1f, 0.1f}, thick);
               }
             if (auto original = ctx.input<Mesh>("original"); original && parts) {
+              // Posed alike, so that the outlines show what the deformation folded, not the pose.
+              if (const std::string name = ctx.string("animation"); !name.empty()) original = posed(original, name, static_cast<float>(ctx.number("time")));
               if (original->vertex_count() != mesh->vertex_count() || original->triangles != mesh->triangles)
                 throw graph::NodeError("original: not the mesh this one was deformed from (its vertices or triangles differ)");
               const size_t flipped = outline_folds(canvas, *mesh, *original, *parts, front, side, side_offset, 2 * thick);

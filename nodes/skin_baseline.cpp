@@ -16,7 +16,7 @@ const graph::NodeSchema& skin_baseline_schema() {
           .input("parts", "Parts", "its parts (Segment)")
           .input("source", "ShapeVectors", "the mesh's part vectors")
           .input("target", "ShapeVectors", "the target vectors")
-          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, the skin's joints and the blend shapes moved with it")
+          .output("mesh", "Mesh", "the deformed mesh, normals recomputed, the skin's joints, its animations and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto out = std::make_shared<Mesh>(*mesh);

@@ -37,7 +37,7 @@ const graph::NodeSchema& st_warp_schema() {
           .number("turn_fade", 4, graph::Range{0, 64},
                   "a zone's neighbour that turned by d more than the part pulls with its weight times cos(d/2)^turn_fade, so a "
                   "raised arm drags less of the chest with it; 0 is the paper's rule")
-          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints and the blend shapes moved with it")
+          .output("mesh", "Mesh", "the warped mesh, normals recomputed, UVs, vertex colours and materials kept, the skin's joints, its animations and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             deform::WarpOptions opt;

@@ -3,6 +3,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <functional>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <cmath>
 #include <limits>
 
@@ -59,6 +62,48 @@ bool fit_around(const std::vector<glm::vec3>& rest, const std::vector<glm::vec3>
   fix(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
   out.turn = svd.matrixU() * fix * svd.matrixV().transpose();
   return true;
+}
+
+// A frame's rotation: its axes made unit (a rest frame may carry a scale).
+glm::quat rotation_of(const glm::mat4& frame) {
+  glm::mat3 r(frame);
+  for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
+  return glm::normalize(glm::quat_cast(r));
+}
+glm::quat from_xyzw(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
+
+// Each animation of `after` (a copy of `before`'s, on the moved rig) made to play on the moved
+// rig as it was authored: each joint's rotation keys, relative to its parent, are kept, so that at
+// every moment each joint's frame is turned as the artist keyed it (the pose the sketch gave the
+// rest frames is the bind pose, which the animation overrides, as an engine plays it); each bone
+// keeps its new length, and points as its parent's frame now holds it (on the posed sketch,
+// BCN_Epileptic's bones within 18 degrees of the original's at every moment). A vertex's place in
+// its joints' frames is much as it was, since the frames turned with the surface around them, so
+// the skin follows.
+//  - A translation key of a joint with a parent moves it from its new rest place by the original's
+//    offset from its rest place, scaled as the bone was.
+//  - A root joint's translation keys (a walk's travel) move it from its new rest place by the
+//    original's offset, scaled as the root's height above the mesh's lowest point was.
+void retarget(const Skin& before, const Mesh& original, const Mesh& deformed, Skin& after) {
+  if (before.animations.empty()) return;
+  float low0 = std::numeric_limits<float>::max(), low1 = std::numeric_limits<float>::max();
+  for (const auto& p : original.positions) low0 = std::min(low0, p.y);
+  for (const auto& p : deformed.positions) low1 = std::min(low1, p.y);
+  auto local = [](const Skin& s, size_t j) { return s.parents[j] >= 0 ? glm::inverse(s.rest_world[s.parents[j]]) * s.rest_world[j] : s.rest_world[j]; };
+  for (Animation& anim : after.animations)
+    for (JointTrack& t : anim.tracks) {
+      const size_t j = t.joint;
+      const glm::vec3 rest0(local(before, j)[3]), rest1(local(after, j)[3]);
+      float scale = 1;
+      if (before.parents[j] >= 0) {
+        const float length0 = glm::length(rest0);
+        if (length0 > 1e-9f) scale = glm::length(rest1) / length0;
+      } else {
+        const float height0 = rest0.y - low0;
+        if (height0 > 1e-9f) scale = (rest1.y - low1) / height0;
+      }
+      for (auto& x : t.translations) x = rest1 + scale * (x - rest0);
+    }
 }
 
 }  // namespace
@@ -128,6 +173,78 @@ void follow_with_skin(const Mesh& original, Mesh& deformed) {
       for (int r = 0; r < 3; ++r) frame[c][r] = static_cast<float>(turned(r, c));
     frame[3] = glm::vec4(glm::vec3(map.place), 1.0f);
   }
+  retarget(rig, original, deformed, skin);
+}
+
+namespace {
+// The key segment of `times` around `t`: the keys before and after it and how far between (held
+// before the first key and after the last, and by a step track).
+struct Between {
+  size_t a = 0, b = 0;
+  float f = 0;
+};
+Between between(const std::vector<float>& times, float t, bool step) {
+  const auto after = std::upper_bound(times.begin(), times.end(), t);
+  if (after == times.begin()) return {0, 0, 0};
+  if (after == times.end()) return {times.size() - 1, times.size() - 1, 0};
+  const size_t b = static_cast<size_t>(after - times.begin()), a = b - 1;
+  const float span = times[b] - times[a];
+  return {a, b, step || !(span > 0) ? 0.0f : (t - times[a]) / span};
+}
+}  // namespace
+
+std::vector<glm::mat4> pose_at(const Skin& skin, const Animation& animation, float time) {
+  const size_t J = skin.joint_count();
+  std::vector<const JointTrack*> track(J, nullptr);
+  for (const auto& t : animation.tracks)
+    if (t.joint < J) track[t.joint] = &t;
+  std::vector<glm::mat4> world(J);
+  std::vector<bool> done(J, false);
+  std::function<const glm::mat4&(size_t)> at = [&](size_t j) -> const glm::mat4& {
+    if (done[j]) return world[j];
+    const int p = skin.parents[j];
+    const glm::mat4 rest = p >= 0 ? glm::inverse(skin.rest_world[p]) * skin.rest_world[j] : skin.rest_world[j];
+    glm::mat4 local = rest;
+    if (const JointTrack* t = track[j]) {
+      glm::vec3 scale(glm::length(glm::vec3(rest[0])), glm::length(glm::vec3(rest[1])), glm::length(glm::vec3(rest[2])));
+      glm::quat turn = rotation_of(rest);
+      glm::vec3 place(rest[3]);
+      if (!t->translations.empty()) {
+        const Between k = between(t->translation_times, time, t->step);
+        place = glm::mix(t->translations[k.a], t->translations[k.b], k.f);
+      }
+      if (!t->rotations.empty()) {
+        const Between k = between(t->rotation_times, time, t->step);
+        turn = glm::slerp(glm::normalize(from_xyzw(t->rotations[k.a])), glm::normalize(from_xyzw(t->rotations[k.b])), k.f);
+      }
+      if (!t->scales.empty()) {
+        const Between k = between(t->scale_times, time, t->step);
+        scale = glm::mix(t->scales[k.a], t->scales[k.b], k.f);
+      }
+      local = glm::translate(glm::mat4(1), place) * glm::mat4_cast(turn) * glm::scale(glm::mat4(1), scale);
+    }
+    world[j] = p >= 0 ? at(static_cast<size_t>(p)) * local : local;
+    done[j] = true;
+    return world[j];
+  };
+  for (size_t j = 0; j < J; ++j) at(j);
+  return world;
+}
+
+std::vector<glm::vec3> skinned(const Mesh& mesh, const std::vector<glm::mat4>& joint_world) {
+  std::vector<glm::vec3> out = mesh.positions;
+  if (!mesh.skin) return out;
+  const Skin& s = *mesh.skin;
+  std::vector<glm::mat4> move(s.joint_count());
+  for (size_t j = 0; j < s.joint_count(); ++j) move[j] = joint_world[j] * glm::inverse(s.rest_world[j]);
+  for (size_t v = 0; v < out.size(); ++v) {
+    glm::mat4 m(0);
+    float total = 0;
+    for (int k = 0; k < 4; ++k)
+      if (s.weights[v][k] > 0) m += s.weights[v][k] * move[s.joints[v][k]], total += s.weights[v][k];
+    if (total > 0) out[v] = glm::vec3((m / total) * glm::vec4(mesh.positions[v], 1));
+  }
+  return out;
 }
 
 }  // namespace scaffold::deform

@@ -17,7 +17,16 @@ namespace scaffold::deform {
 // joint, as wide as 1.5 times the distance to the nearest of them; a joint with too few such
 // vertices near it fits over every vertex, by distance alone. A deformation that is one affine map everywhere moves every joint exactly
 // as it moves the mesh. The inverse bind matrices follow, being the rest frames' inverses (Skin).
-// Nothing happens to a mesh without a skin.
+// The skin's animations are retargeted onto the moved rig: each joint's rotation keys (relative to
+// its parent) are kept, so the animation plays as authored, and each bone keeps its new length; a
+// root's travel is scaled as its height above the mesh's lowest point was. Nothing happens to a
+// mesh without a skin.
 void follow_with_skin(const Mesh& original, Mesh& deformed);
+
+// The joints' world frames at `time` (seconds) of `animation` (keys interpolated linearly,
+// rotations along the shortest arc; before the first key and after the last, held), and the
+// mesh's vertices skinned by them (linear blend skinning from the rest frames).
+std::vector<glm::mat4> pose_at(const Skin& skin, const Animation& animation, float time);
+std::vector<glm::vec3> skinned(const Mesh& mesh, const std::vector<glm::mat4>& joint_world);
 
 }  // namespace scaffold::deform

@@ -96,6 +96,49 @@ class NotingIO : public Assimp::DefaultIOSystem {
   std::vector<std::string>& side_files_;
 };
 
+// The file's animations of the skin's joints (a channel of another node is not kept), each key's
+// time in seconds (Assimp's ticks, at 25 a second where the file gives no rate), relative to the
+// joint's parent joint (rebase_track).
+void read_animations(const aiScene* scene, const std::map<const aiNode*, int>& joint_of, const std::map<const aiNode*, glm::mat4>& world,
+                     Skin& skin) {
+  std::map<std::string, std::pair<const aiNode*, int>> by_name;
+  for (auto [node, joint] : joint_of) by_name.emplace(node->mName.C_Str(), std::make_pair(node, joint));
+  for (unsigned a = 0; a < scene->mNumAnimations; ++a) {
+    const aiAnimation* src = scene->mAnimations[a];
+    const double per_second = src->mTicksPerSecond > 0 ? src->mTicksPerSecond : 25.0;
+    Animation anim;
+    anim.name = src->mName.length ? src->mName.C_Str() : "animation_" + std::to_string(a);
+    for (unsigned c = 0; c < src->mNumChannels; ++c) {
+      const aiNodeAnim* ch = src->mChannels[c];
+      const auto it = by_name.find(ch->mNodeName.C_Str());
+      if (it == by_name.end()) continue;
+      const auto [node, joint] = it->second;
+      JointTrack t;
+      t.joint = static_cast<uint32_t>(joint);
+      auto seconds = [&](double ticks) { return static_cast<float>(ticks / per_second); };
+      for (unsigned k = 0; k < ch->mNumPositionKeys; ++k) {
+        const aiVectorKey& key = ch->mPositionKeys[k];
+        t.translation_times.push_back(seconds(key.mTime)), t.translations.emplace_back(key.mValue.x, key.mValue.y, key.mValue.z);
+      }
+      for (unsigned k = 0; k < ch->mNumRotationKeys; ++k) {
+        const aiQuatKey& key = ch->mRotationKeys[k];
+        t.rotation_times.push_back(seconds(key.mTime)), t.rotations.emplace_back(key.mValue.x, key.mValue.y, key.mValue.z, key.mValue.w);
+      }
+      for (unsigned k = 0; k < ch->mNumScalingKeys; ++k) {
+        const aiVectorKey& key = ch->mScalingKeys[k];
+        t.scale_times.push_back(seconds(key.mTime)), t.scales.emplace_back(key.mValue.x, key.mValue.y, key.mValue.z);
+      }
+      const int joint_parent = skin.parents[joint];
+      const glm::mat4 up = node->mParent ? world.at(node->mParent) : glm::mat4(1);
+      rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
+      anim.tracks.push_back(std::move(t));
+    }
+    // In the joints' order, as a glTF's are read.
+    std::stable_sort(anim.tracks.begin(), anim.tracks.end(), [](const JointTrack& x, const JointTrack& y) { return x.joint < y.joint; });
+    if (!anim.tracks.empty()) skin.animations.push_back(std::move(anim));
+  }
+}
+
 }  // namespace
 
 Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) {
@@ -244,6 +287,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
           skin.parents[joint] = it->second;
           break;
         }
+    read_animations(scene, joint_of, world, skin);
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();

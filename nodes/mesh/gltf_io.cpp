@@ -186,6 +186,52 @@ void read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::
   }
 }
 
+// The glTF's animations of the skin's joints, each channel's keys a property of a joint's track
+// (relative to its parent joint, rebase_track). Channels of other nodes, and of morph weights, are
+// not kept; a cubic spline's keys are read as their values, interpolated linearly.
+void read_animations(const tinygltf::Model& model, const std::map<int, int>& joint_of_node, const std::vector<int>& parent,
+                     const std::vector<glm::mat4>& world, const std::string& path, Skin& skin) {
+  std::vector<int> node_of_joint(skin.joint_count(), -1);
+  for (auto [node, joint] : joint_of_node) node_of_joint[joint] = node;
+  for (size_t a = 0; a < model.animations.size(); ++a) {
+    const tinygltf::Animation& ga = model.animations[a];
+    Animation anim;
+    anim.name = ga.name.empty() ? "animation_" + std::to_string(a) : ga.name;
+    std::map<int, JointTrack> tracks;  // in the joints' order
+    for (const auto& ch : ga.channels) {
+      const auto joint = joint_of_node.find(ch.target_node);
+      if (joint == joint_of_node.end() || ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) continue;
+      if (ch.target_path != "translation" && ch.target_path != "rotation" && ch.target_path != "scale") continue;
+      const tinygltf::AnimationSampler& sampler = ga.samplers[ch.sampler];
+      const AccessorReader in(model, sampler.input, path, "an animation's times"), out(model, sampler.output, path, "an animation's keys");
+      const bool cubic = sampler.interpolation == "CUBICSPLINE";
+      const size_t keys = in.count(), per = cubic ? 3 : 1;  // a cubic spline: in-tangent, value, out-tangent
+      if (out.count() != keys * per) throw std::runtime_error(path + ": animation '" + anim.name + "' has a sampler whose keys do not match its times");
+      JointTrack& t = tracks[joint->second];
+      t.joint = static_cast<uint32_t>(joint->second);
+      t.step = sampler.interpolation == "STEP";
+      for (size_t k = 0; k < keys; ++k) {
+        const float time = static_cast<float>(in.get(k, 0));
+        const size_t at = k * per + (cubic ? 1 : 0);
+        if (ch.target_path == "rotation") {
+          t.rotation_times.push_back(time);
+          t.rotations.push_back(glm::vec4(out.get(at, 0), out.get(at, 1), out.get(at, 2), out.get(at, 3)));
+        } else {
+          (ch.target_path == "translation" ? t.translation_times : t.scale_times).push_back(time);
+          (ch.target_path == "translation" ? t.translations : t.scales).push_back(glm::vec3(out.get(at, 0), out.get(at, 1), out.get(at, 2)));
+        }
+      }
+    }
+    for (auto& [joint, t] : tracks) {
+      const int node_parent = parent[node_of_joint[joint]], joint_parent = skin.parents[joint];
+      const glm::mat4 up = node_parent >= 0 ? world[node_parent] : glm::mat4(1);
+      rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
+      anim.tracks.push_back(std::move(t));
+    }
+    if (!anim.tracks.empty()) skin.animations.push_back(std::move(anim));
+  }
+}
+
 }  // namespace
 
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
@@ -347,6 +393,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
           skin.parents[joint] = it->second;
           break;
         }
+    read_animations(model, joint_of_node, parent, world, path, skin);
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
@@ -486,6 +533,41 @@ void set_trs(tinygltf::Node& node, const glm::mat4& local) {
   node.translation = {local[3][0], local[3][1], local[3][2]};
 }
 
+// The skin's animations: a channel per animated property of a joint (node `joint_base` + joint),
+// its keys at strictly increasing times, as glTF requires (a key at the time of the one before it
+// is left out).
+void write_animations(const Skin& s, int joint_base, GltfBuilder& b, tinygltf::Model& model) {
+  for (const Animation& anim : s.animations) {
+    tinygltf::Animation ga;
+    ga.name = anim.name;
+    for (const JointTrack& t : anim.tracks) {
+      auto channel = [&](const char* path, const std::vector<float>& times, const auto& values, int type) {
+        std::vector<float> in;
+        std::remove_cvref_t<decltype(values)> out;
+        for (size_t k = 0; k < times.size(); ++k)
+          if (in.empty() || times[k] > in.back()) in.push_back(times[k]), out.push_back(values[k]);
+        if (in.empty()) return;
+        tinygltf::AnimationSampler sampler;
+        sampler.input = b.add(in, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 0, true);
+        sampler.output = b.add(out, TINYGLTF_COMPONENT_TYPE_FLOAT, type, 0);
+        sampler.interpolation = t.step ? "STEP" : "LINEAR";
+        tinygltf::AnimationChannel c;
+        c.sampler = static_cast<int>(ga.samplers.size());
+        c.target_node = joint_base + static_cast<int>(t.joint);
+        c.target_path = path;
+        ga.samplers.push_back(sampler);
+        ga.channels.push_back(c);
+      };
+      std::vector<glm::vec4> unit = t.rotations;  // the validator wants unit quaternions
+      for (auto& q : unit) q = glm::normalize(q);
+      channel("translation", t.translation_times, t.translations, TINYGLTF_TYPE_VEC3);
+      channel("rotation", t.rotation_times, unit, TINYGLTF_TYPE_VEC4);
+      channel("scale", t.scale_times, t.scales, TINYGLTF_TYPE_VEC3);
+    }
+    if (!ga.channels.empty()) model.animations.push_back(std::move(ga));
+  }
+}
+
 }  // namespace
 
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name) {
@@ -594,6 +676,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     gskin.skeleton = 1;
     gskin.name = "skin";
     model.skins.push_back(gskin);
+    write_animations(s, joint_base, b, model);
     mesh_node.skin = 0;
     model.nodes.insert(model.nodes.begin(), root);
     model.nodes.insert(model.nodes.begin(), mesh_node);

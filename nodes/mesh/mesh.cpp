@@ -6,6 +6,8 @@
 
 #include "graph/atomic_file.h"
 
+#include <glm/gtc/quaternion.hpp>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -62,6 +64,17 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(skin->rest_world);
     w.vec(skin->joints);
     w.vec(skin->weights);
+    w.u32(static_cast<uint32_t>(skin->animations.size()));
+    for (const auto& a : skin->animations) {
+      w.str(a.name);
+      w.u32(static_cast<uint32_t>(a.tracks.size()));
+      for (const auto& t : a.tracks) {
+        w.u32(t.joint), w.u32(t.step ? 1 : 0);
+        w.vec(t.translation_times), w.vec(t.translations);
+        w.vec(t.rotation_times), w.vec(t.rotations);
+        w.vec(t.scale_times), w.vec(t.scales);
+      }
+    }
   }
   w.u32(static_cast<uint32_t>(materials.size()));
   for (const auto& m : materials) {
@@ -99,6 +112,21 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     s.rest_world = r.vec<glm::mat4>();
     s.joints = r.vec<glm::u16vec4>();
     s.weights = r.vec<glm::vec4>();
+    const uint32_t animations = r.u32();
+    for (uint32_t i = 0; i < animations; ++i) {
+      Animation a;
+      a.name = r.str();
+      const uint32_t tracks = r.u32();
+      for (uint32_t k = 0; k < tracks; ++k) {
+        JointTrack t;
+        t.joint = r.u32(), t.step = r.u32() != 0;
+        t.translation_times = r.vec<float>(), t.translations = r.vec<glm::vec3>();
+        t.rotation_times = r.vec<float>(), t.rotations = r.vec<glm::vec4>();
+        t.scale_times = r.vec<float>(), t.scales = r.vec<glm::vec3>();
+        a.tracks.push_back(std::move(t));
+      }
+      s.animations.push_back(std::move(a));
+    }
     m->skin = std::move(s);
   }
   const uint32_t materials = r.u32();
@@ -197,6 +225,18 @@ void validate_mesh(const Mesh& m) {
     for (size_t v = 0; v < n; ++v)
       for (int k = 0; k < 4; ++k)
         if (s.weights[v][k] > 0 && s.joints[v][k] >= j) fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
+    for (const auto& a : s.animations)
+      for (const auto& t : a.tracks) {
+        auto keys_ok = [](const std::vector<float>& times, size_t values) {
+          if (times.size() != values) return false;
+          for (size_t k = 0; k < times.size(); ++k)
+            if (!std::isfinite(times[k]) || (k && times[k] < times[k - 1])) return false;
+          return true;
+        };
+        if (t.joint >= j || !keys_ok(t.translation_times, t.translations.size()) || !keys_ok(t.rotation_times, t.rotations.size()) ||
+            !keys_ok(t.scale_times, t.scales.size()))
+          fail("animation '" + a.name + "' has a track that is corrupt (a joint that does not exist, or keys out of order)");
+      }
   }
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
   for (int32_t mat : m.triangle_materials)
@@ -229,6 +269,24 @@ void compute_normals(Mesh& m) {
   for (auto& n : m.normals) {
     const float len = glm::length(n);
     n = len > 0 && std::isfinite(len) ? n / len : glm::vec3(0, 1, 0);
+  }
+}
+
+void rebase_track(JointTrack& track, const glm::mat4& between) {
+  // The parent node is the parent joint (its transform found as a product of two, so not exactly
+  // the identity): the keys are left exactly as they are.
+  bool identity = true;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) identity = identity && std::abs(between[c][r] - (c == r ? 1.0f : 0.0f)) < 1e-6f;
+  if (identity) return;
+  glm::mat3 turn(between);
+  for (int c = 0; c < 3; ++c) turn[c] = glm::normalize(turn[c]);
+  const glm::quat q = glm::quat_cast(turn);
+  const glm::vec3 shift(between[3]);
+  for (auto& p : track.translations) p = turn * p + shift;
+  for (auto& r : track.rotations) {
+    const glm::quat turned = glm::normalize(q * glm::quat(r.w, r.x, r.y, r.z));
+    r = glm::vec4(turned.x, turned.y, turned.z, turned.w);
   }
 }
 

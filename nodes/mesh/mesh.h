@@ -14,6 +14,30 @@
 
 namespace scaffold {
 
+// A joint's keys in a skeletal animation, each property (translation, rotation, scale, as glTF's
+// channels) with its own times: its transform relative to its parent joint (a root joint's, to the
+// mesh's space). A property without keys stays as it is at rest.
+struct JointTrack {
+  uint32_t joint = 0;
+  std::vector<float> translation_times, rotation_times, scale_times;  // seconds, increasing
+  std::vector<glm::vec3> translations, scales;
+  std::vector<glm::vec4> rotations;  // unit quaternions, (x, y, z, w) as glTF stores them
+  bool step = false;                 // each key held until the next (glTF's STEP), not interpolated
+  bool operator==(const JointTrack&) const = default;
+};
+// A walk, an idle, a punch: the tracks of the joints it moves.
+struct Animation {
+  std::string name;
+  std::vector<JointTrack> tracks;
+  bool operator==(const Animation&) const = default;
+};
+
+// Makes keys read relative to the joint's parent node (in the file) relative to its parent joint
+// instead: `between` is the parent node's transform relative to the parent joint (for a root
+// joint, to the mesh's space) at rest, the nodes between them (an armature) being still. Its
+// rotation and translation are applied; a scale in it is not.
+void rebase_track(JointTrack& track, const glm::mat4& between);
+
 // A skeleton and its per-vertex binding. Joint matrices are the rest pose in mesh space; the
 // mesh's positions are the skin at that rest pose, so inverse bind matrices are their inverses.
 struct Skin {
@@ -23,6 +47,7 @@ struct Skin {
   // Per vertex: up to four joints and weights summing to 1 (glTF's JOINTS_0/WEIGHTS_0).
   std::vector<glm::u16vec4> joints;
   std::vector<glm::vec4> weights;
+  std::vector<Animation> animations;  // the file's skeletal animations, on these joints
   size_t joint_count() const { return joint_names.size(); }
 };
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/gtc/quaternion.hpp>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
@@ -54,8 +55,20 @@ void turn(Mesh& m, const glm::mat3& c) {
     for (auto& d : t.positions) d = c * d;
     for (auto& d : t.normals) d = c * d;
   }
-  if (m.skin)
+  if (m.skin) {
     for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
+    // A root joint's keys are in the mesh's space, and turn with it.
+    const glm::quat q = glm::quat_cast(c);
+    for (auto& a : m.skin->animations)
+      for (auto& t : a.tracks) {
+        if (m.skin->parents[t.joint] >= 0) continue;
+        for (auto& p : t.translations) p = c * p;
+        for (auto& r : t.rotations) {
+          const glm::quat turned = q * glm::quat(r.w, r.x, r.y, r.z);
+          r = glm::vec4(turned.x, turned.y, turned.z, turned.w);
+        }
+      }
+  }
 }
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include <thread>
 #include <tuple>
 
+#include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/render/image_plugin.h"
 #include "test_util.h"
@@ -255,6 +256,27 @@ TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursAndBlendShapesThroughTheWarp) 
     return n ? sum / n : 0;
   };
   EXPECT_GT(redness(true), redness(false) + 0.2);
+}
+
+TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
+  // A TD checks an animation on the reshaped character by its picture at a moment of it; a name
+  // the mesh has no animation of is an error that lists the ones it has, and nothing is written.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
+                              "Render(mesh = mesh, path = \"rest.png\", size = 200)\n"
+                              "Render(mesh = mesh, animation = \"Epileptisch\", time = 1.2, path = \"posed.png\", size = 200)\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read(dir.file("rest.png")), read(dir.file("posed.png")));
+  const std::string bad = graph("format = 1\n"
+                                "mesh = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
+                                "Render(mesh = mesh, animation = \"Walk\", path = \"walk.png\")\n",
+                                "bad.graph");
+  auto e = scaffold("run " + quote(bad) + " " + cache());
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_NE(e.err.find(bad + ":3:1: error: Render"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("no animation 'Walk'; it has 'Epileptisch'"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(dir.file("walk.png")));
 }
 
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
@@ -510,6 +532,23 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     for (const auto& p : after->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
     for (size_t v = 0; v < after->vertex_count(); ++v) nearest = std::min(nearest, glm::length(after->positions[v] - at(*after, "B_Hand_Left")));
     EXPECT_LT(nearest, 0.03f * (hi - lo));  // inside the hand, as on the artist's rig
+    // Its animation plays on it as the artist made it, though the sketch raised its arm at rest: at
+    // every moment nine bones in ten point within 15 degrees of where they pointed on the original
+    // (the rest differ as the sketch's proportions do: 18 degrees at most).
+    ASSERT_EQ(after->skin->animations.size(), 1u);
+    for (float time : {0.5f, 1.2f, 2.4f}) {
+      const auto a = deform::pose_at(*before->skin, before->skin->animations[0], time);
+      const auto b = deform::pose_at(*after->skin, after->skin->animations[0], time);
+      size_t bones = 0, along = 0;
+      for (size_t j = 0; j < a.size(); ++j) {
+        const int p = before->skin->parents[j];
+        const glm::vec3 was = glm::vec3(a[j][3] - a[p < 0 ? j : p][3]), now = glm::vec3(b[j][3] - b[p < 0 ? j : p][3]);
+        if (p < 0 || glm::length(was) < 0.02f) continue;  // a root, or a bone too short to point
+        ++bones;
+        along += glm::dot(glm::normalize(was), glm::normalize(now)) > std::cos(glm::radians(15.0f));
+      }
+      EXPECT_GE(along, bones * 9 / 10) << "at " << time << " s: " << along << " of " << bones << " bones within 15 degrees";
+    }
     // The FBX beside it carries the same rig.
     auto fbx = load_mesh(dir.file("out/rigged.fbx"));
     ASSERT_TRUE(fbx->skin);

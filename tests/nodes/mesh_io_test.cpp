@@ -12,6 +12,7 @@
 #include <map>
 
 #include "graph/serialize.h"
+#include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
 
@@ -94,6 +95,52 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
   EXPECT_LT(worst_w, 1e-5);
   for (size_t j = 0; j < 54; ++j)
     EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[j][3])), 1e-4) << m->skin->joint_names[j];
+}
+
+TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
+  // The artist's animation of BCN_Epileptic.X (3.3 s on its 54 joints) is read, written to the .glb
+  // (validator clean) and read back with the same keys; read in other axes, it plays turned with
+  // the mesh.
+  TempDir dir;
+  auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  ASSERT_TRUE(m->skin);
+  ASSERT_EQ(m->skin->animations.size(), 1u);
+  const Animation& anim = m->skin->animations[0];
+  EXPECT_EQ(anim.name, "Epileptisch");
+  EXPECT_EQ(anim.tracks.size(), 54u);
+  float end = 0;
+  size_t rotations = 0;
+  for (const auto& t : anim.tracks) {
+    rotations += t.rotations.size();
+    if (!t.rotation_times.empty()) end = std::max(end, t.rotation_times.back());
+  }
+  EXPECT_NEAR(end, 3.3f, 1e-4f) << "15,840 ticks at 4,800 a second";
+  EXPECT_GT(rotations, 1000u);
+  const std::string glb = dir.file("bcn.glb");
+  save(*m, glb);
+  EXPECT_EQ(validator_errors(glb), 0);
+  auto back = load_mesh(glb);
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->skin->animations.size(), 1u);
+  const Animation& again = back->skin->animations[0];
+  EXPECT_EQ(again.name, anim.name);
+  ASSERT_EQ(again.tracks.size(), anim.tracks.size());
+  for (size_t k = 0; k < anim.tracks.size(); ++k) {
+    const JointTrack &a = anim.tracks[k], &b = again.tracks[k];
+    ASSERT_EQ(b.joint, a.joint);
+    ASSERT_EQ(b.rotation_times, a.rotation_times) << m->skin->joint_names[a.joint];
+    for (size_t i = 0; i < a.rotations.size(); ++i) ASSERT_LT(glm::length(b.rotations[i] - glm::normalize(a.rotations[i])), 1e-6f);
+    ASSERT_EQ(b.translations.size(), a.translations.size());
+    for (size_t i = 0; i < a.translations.size(); ++i) ASSERT_LT(glm::length(b.translations[i] - a.translations[i]), 1e-5f);
+  }
+  // Read Z-up, each moment of it is the same pose turned: the file's +y is scaffold's -z.
+  auto turned = load_mesh(kModels + "X/BCN_Epileptic.X", LoadOptions{"+z", "-y"});
+  const glm::mat3 c = axis_conversion("+z", "-y");
+  for (float time : {0.5f, 1.7f, 3.0f}) {
+    const auto a = deform::skinned(*m, deform::pose_at(*m->skin, anim, time));
+    const auto b = deform::skinned(*turned, deform::pose_at(*turned->skin, turned->skin->animations[0], time));
+    for (size_t v = 0; v < a.size(); ++v) ASSERT_LT(glm::length(c * a[v] - b[v]), 1e-4f) << "at " << time << " s, vertex " << v;
+  }
 }
 
 TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
