@@ -3,6 +3,7 @@
 // overlaid, to PNG, so a segmentation or a deformation is judged by looking at it.
 #include "graph/schema.h"
 #include "nodes/deform/folds.h"
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/image_plugin.h"
@@ -36,28 +37,31 @@ void draw_rig(render::Canvas& canvas, const Skin& rig, int thickness) {
     if (rig.parents[j] >= 0) canvas.line(at(static_cast<int>(j)), at(rig.parents[j]), {1, 1, 1}, thickness);
 }
 
-// The mesh, and its rig, posed at `time` of its skin's animation `name`.
+// The mesh, and its rig, posed at `time` of its animation `name`: its blend shapes at their
+// weights then, and its skin's joints where the animation has them.
 std::shared_ptr<const Mesh> posed(const std::shared_ptr<const Mesh>& mesh, const std::string& name, float time) {
   std::string known;
-  if (mesh->skin)
-    for (const auto& a : mesh->skin->animations) {
-      if (a.name != name) {
-        known += (known.empty() ? "" : ", ") + ("'" + a.name + "'");
-        continue;
-      }
-      auto out = std::make_shared<Mesh>(*mesh);
-      const auto joints = deform::pose_at(*mesh->skin, a, time);
-      out->positions = deform::skinned(*mesh, joints);
-      out->skin->rest_world = joints;
-      compute_normals(*out);
-      return out;
+  for (const auto& a : mesh->animations) {
+    if (a.name != name) {
+      known += (known.empty() ? "" : ", ") + ("'" + a.name + "'");
+      continue;
     }
+    auto out = std::make_shared<Mesh>(*mesh);
+    out->positions = deform::shaped(*mesh, &a, time);
+    if (mesh->skin) {
+      const auto joints = deform::pose_at(*mesh->skin, a, time);
+      out->positions = deform::skinned(*out, joints);
+      out->skin->rest_world = joints;
+    }
+    compute_normals(*out);
+    return out;
+  }
   throw graph::NodeError("animation: the mesh has no animation '" + name + "'" + (known.empty() ? " (it has none)" : "; it has " + known));
 }
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 5,
+      graph::NodeSchema("Render", 6,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -74,7 +78,7 @@ const graph::NodeSchema& render_schema() {
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
-          .string("animation", "", "draw a skinned mesh posed by this animation of its skin (its name), at `time`; \"\": at rest")
+          .string("animation", "", "draw the mesh posed by this animation of it (its name; its skin's joints and its blend shapes' weights), at `time`; \"\": at rest")
           .number("time", 0, graph::Range{0, 1e6}, "seconds into `animation`")
           .output_file("path", "the .png to write", {".png"})
           .compute([](graph::NodeContext& ctx) {

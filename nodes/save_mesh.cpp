@@ -12,8 +12,8 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 8,
-                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin and its animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (skin, blend shapes, textures beside it), .ply or .stl, atomically")
+      graph::NodeSchema("SaveMesh", 9,
+                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (skin, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
@@ -31,7 +31,7 @@ const graph::NodeSchema& save_mesh_schema() {
             const std::string ext = graph::lower_extension(path);
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
-            if (mesh->skin && !mesh->skin->animations.empty() && ext == ".fbx")
+            if (!mesh->animations.empty() && ext == ".fbx")
               ctx.warn(path + ": animations are not written to FBX (an animation Debian 12's Assimp 5.2 writes to FBX reads back "
                        "with most of its channels and keys gone, so it cannot be checked); .glb and .gltf keep them");
             if (!mesh->morphs.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))

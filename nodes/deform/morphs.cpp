@@ -98,6 +98,26 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed) {
   }
 }
 
+std::vector<glm::vec3> shaped(const Mesh& mesh, const Animation* animation, float time) {
+  const size_t n = mesh.morphs.size();
+  std::vector<float> weight(n);
+  for (size_t s = 0; s < n; ++s) weight[s] = mesh.morphs[s].weight;
+  if (animation && !animation->weights.times.empty()) {
+    const MorphWeights& w = animation->weights;
+    const auto after = std::upper_bound(w.times.begin(), w.times.end(), time);
+    const size_t b = after == w.times.end() ? w.times.size() - 1 : static_cast<size_t>(after - w.times.begin());
+    const size_t a = after == w.times.begin() || after == w.times.end() ? b : b - 1;
+    const float span = w.times[b] - w.times[a];
+    const float f = w.step || !(span > 0) ? 0.0f : (time - w.times[a]) / span;
+    for (size_t s = 0; s < n; ++s) weight[s] = (1 - f) * w.values[a * n + s] + f * w.values[b * n + s];
+  }
+  std::vector<glm::vec3> out = mesh.positions;
+  for (size_t s = 0; s < n; ++s)
+    if (weight[s] != 0)
+      for (size_t v = 0; v < out.size(); ++v) out[v] += weight[s] * mesh.morphs[s].positions[v];
+  return out;
+}
+
 void finish_deformation(const Mesh& original, Mesh& deformed) {
   compute_normals(deformed);
   follow_with_skin(original, deformed);

@@ -17,6 +17,11 @@ namespace scaffold::deform {
 // Nothing happens to a mesh without blend shapes.
 void follow_with_morphs(const Mesh& original, Mesh& deformed);
 
+// The mesh's vertices with its blend shapes applied at their weights at `time` (seconds) of
+// `animation` (keys interpolated linearly; before the first key and after the last, held), or at
+// their weights at rest without one.
+std::vector<glm::vec3> shaped(const Mesh& mesh, const Animation* animation = nullptr, float time = 0);
+
 // What every deformer does once it has moved the vertices of `deformed` (a copy of `original`):
 // recompute the normals, move the skin's joints (follow_with_skin) and the blend shapes
 // (follow_with_morphs).

@@ -84,13 +84,13 @@ glm::quat from_xyzw(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); 
 //    offset from its rest place, scaled as the bone was.
 //  - A root joint's translation keys (a walk's travel) move it from its new rest place by the
 //    original's offset, scaled as the root's height above the mesh's lowest point was.
-void retarget(const Skin& before, const Mesh& original, const Mesh& deformed, Skin& after) {
-  if (before.animations.empty()) return;
+void retarget(const Skin& before, const Mesh& original, Mesh& deformed, const Skin& after) {
+  if (deformed.animations.empty()) return;
   float low0 = std::numeric_limits<float>::max(), low1 = std::numeric_limits<float>::max();
   for (const auto& p : original.positions) low0 = std::min(low0, p.y);
   for (const auto& p : deformed.positions) low1 = std::min(low1, p.y);
   auto local = [](const Skin& s, size_t j) { return s.parents[j] >= 0 ? glm::inverse(s.rest_world[s.parents[j]]) * s.rest_world[j] : s.rest_world[j]; };
-  for (Animation& anim : after.animations)
+  for (Animation& anim : deformed.animations)
     for (JointTrack& t : anim.tracks) {
       const size_t j = t.joint;
       const glm::vec3 rest0(local(before, j)[3]), rest1(local(after, j)[3]);
@@ -173,7 +173,7 @@ void follow_with_skin(const Mesh& original, Mesh& deformed) {
       for (int r = 0; r < 3; ++r) frame[c][r] = static_cast<float>(turned(r, c));
     frame[3] = glm::vec4(glm::vec3(map.place), 1.0f);
   }
-  retarget(rig, original, deformed, skin);
+  retarget(rig, original, deformed, skin);  // after the loop: `skin` is the moved rig
 }
 
 namespace {

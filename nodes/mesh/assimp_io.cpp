@@ -96,11 +96,12 @@ class NotingIO : public Assimp::DefaultIOSystem {
   std::vector<std::string>& side_files_;
 };
 
-// The file's animations of the skin's joints (a channel of another node is not kept), each key's
-// time in seconds (Assimp's ticks, at 25 a second where the file gives no rate), relative to the
-// joint's parent joint (rebase_track).
-void read_animations(const aiScene* scene, const std::map<const aiNode*, int>& joint_of, const std::map<const aiNode*, glm::mat4>& world,
-                     Skin& skin) {
+// The file's animations of the skin's joints (a channel of another node, and a blend shape's
+// weights, are not kept), each key's time in seconds (Assimp's ticks, at 25 a second where the file
+// gives no rate), relative to the joint's parent joint (rebase_track).
+std::vector<Animation> read_animations(const aiScene* scene, const std::map<const aiNode*, int>& joint_of,
+                                       const std::map<const aiNode*, glm::mat4>& world, const Skin& skin) {
+  std::vector<Animation> out;
   std::map<std::string, std::pair<const aiNode*, int>> by_name;
   for (auto [node, joint] : joint_of) by_name.emplace(node->mName.C_Str(), std::make_pair(node, joint));
   for (unsigned a = 0; a < scene->mNumAnimations; ++a) {
@@ -135,8 +136,9 @@ void read_animations(const aiScene* scene, const std::map<const aiNode*, int>& j
     }
     // In the joints' order, as a glTF's are read.
     std::stable_sort(anim.tracks.begin(), anim.tracks.end(), [](const JointTrack& x, const JointTrack& y) { return x.joint < y.joint; });
-    if (!anim.tracks.empty()) skin.animations.push_back(std::move(anim));
+    if (!anim.tracks.empty()) out.push_back(std::move(anim));
   }
+  return out;
 }
 
 }  // namespace
@@ -287,7 +289,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
           skin.parents[joint] = it->second;
           break;
         }
-    read_animations(scene, joint_of, world, skin);
+    out.animations = read_animations(scene, joint_of, world, skin);
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();

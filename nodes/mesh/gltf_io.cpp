@@ -153,9 +153,11 @@ bool noting_read(std::vector<unsigned char>* out, std::string* err, const std::s
 // offsets of its `count` vertices, from `base`, turned by each vertex's matrix `placed`. A blend
 // shape another primitive also has gets these vertices' offsets; a new one starts at zero for the
 // vertices before them.
-void read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::Primitive& prim, const std::string& path,
-                  const std::vector<glm::mat4>& placed, size_t base, std::vector<MorphTarget>& morphs) {
+// Returns, per target, its blend shape.
+std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::Primitive& prim, const std::string& path,
+                              const std::vector<glm::mat4>& placed, size_t base, std::vector<MorphTarget>& morphs) {
   const tinygltf::Mesh& mesh = model.meshes[mesh_index];
+  std::vector<int> shape_of;
   const tinygltf::Value names = mesh.extras.Get("targetNames");
   for (size_t k = 0; k < prim.targets.size(); ++k) {
     std::string name = "target_" + std::to_string(k);
@@ -168,6 +170,7 @@ void read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::
       morphs.push_back(std::move(fresh));
       it = morphs.end() - 1;
     }
+    shape_of.push_back(static_cast<int>(it - morphs.begin()));
     const auto& target = prim.targets[k];
     const size_t count = placed.size();
     it->positions.resize(base + count, glm::vec3(0));
@@ -184,29 +187,55 @@ void read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::
         it->normals[base + i] = glm::mat3(glm::transpose(glm::inverse(placed[i]))) * glm::vec3(d.get(i, 0), d.get(i, 1), d.get(i, 2));
     }
   }
+  return shape_of;
 }
 
-// The glTF's animations of the skin's joints, each channel's keys a property of a joint's track
-// (relative to its parent joint, rebase_track). Channels of other nodes, and of morph weights, are
-// not kept; a cubic spline's keys are read as their values, interpolated linearly.
-void read_animations(const tinygltf::Model& model, const std::map<int, int>& joint_of_node, const std::vector<int>& parent,
-                     const std::vector<glm::mat4>& world, const std::string& path, Skin& skin) {
+// The glTF's animations: each channel of a skin's joint the keys of one property of its track
+// (relative to its parent joint, rebase_track), and each `weights` channel of a node whose mesh
+// has morph targets the weights of its blend shapes (`shapes_of_node`: per target, its blend
+// shape), sampled at the times of every weights channel of the animation, the shapes none of them
+// keys at their weights at rest. Channels of other nodes are not kept; a cubic spline's keys are
+// read as their values, interpolated linearly.
+std::vector<Animation> read_animations(const tinygltf::Model& model, const std::map<int, int>& joint_of_node, const std::vector<int>& parent,
+                                       const std::vector<glm::mat4>& world, const std::string& path, const Skin& skin,
+                                       const std::map<int, std::vector<int>>& shapes_of_node, const std::vector<MorphTarget>& shapes) {
   std::vector<int> node_of_joint(skin.joint_count(), -1);
   for (auto [node, joint] : joint_of_node) node_of_joint[joint] = node;
+  std::vector<Animation> out;
   for (size_t a = 0; a < model.animations.size(); ++a) {
     const tinygltf::Animation& ga = model.animations[a];
     Animation anim;
     anim.name = ga.name.empty() ? "animation_" + std::to_string(a) : ga.name;
     std::map<int, JointTrack> tracks;  // in the joints' order
+    struct Keyed {  // one weights channel: its keys, and the blend shape of each of its values
+      std::vector<float> times, values;
+      std::vector<int> shapes;
+      bool step;
+    };
+    std::vector<Keyed> keyed;
     for (const auto& ch : ga.channels) {
+      if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) continue;
       const auto joint = joint_of_node.find(ch.target_node);
-      if (joint == joint_of_node.end() || ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) continue;
-      if (ch.target_path != "translation" && ch.target_path != "rotation" && ch.target_path != "scale") continue;
+      const auto shaped = shapes_of_node.find(ch.target_node);
+      const bool moves = joint != joint_of_node.end() && (ch.target_path == "translation" || ch.target_path == "rotation" || ch.target_path == "scale");
+      const bool weighs = shaped != shapes_of_node.end() && ch.target_path == "weights";
+      if (!moves && !weighs) continue;
       const tinygltf::AnimationSampler& sampler = ga.samplers[ch.sampler];
-      const AccessorReader in(model, sampler.input, path, "an animation's times"), out(model, sampler.output, path, "an animation's keys");
+      const AccessorReader in(model, sampler.input, path, "an animation's times"), values(model, sampler.output, path, "an animation's keys");
       const bool cubic = sampler.interpolation == "CUBICSPLINE";
       const size_t keys = in.count(), per = cubic ? 3 : 1;  // a cubic spline: in-tangent, value, out-tangent
-      if (out.count() != keys * per) throw std::runtime_error(path + ": animation '" + anim.name + "' has a sampler whose keys do not match its times");
+      const size_t width = weighs ? shaped->second.size() : 1;  // a weights key is one value per target
+      if (values.count() != keys * per * width)
+        throw std::runtime_error(path + ": animation '" + anim.name + "' has a sampler whose keys do not match its times");
+      if (weighs) {
+        Keyed k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
+        for (size_t i = 0; i < keys; ++i) {
+          k.times.push_back(static_cast<float>(in.get(i, 0)));
+          for (size_t w = 0; w < width; ++w) k.values.push_back(static_cast<float>(values.get((i * per + (cubic ? 1 : 0)) * width + w, 0)));
+        }
+        keyed.push_back(std::move(k));
+        continue;
+      }
       JointTrack& t = tracks[joint->second];
       t.joint = static_cast<uint32_t>(joint->second);
       t.step = sampler.interpolation == "STEP";
@@ -215,10 +244,10 @@ void read_animations(const tinygltf::Model& model, const std::map<int, int>& joi
         const size_t at = k * per + (cubic ? 1 : 0);
         if (ch.target_path == "rotation") {
           t.rotation_times.push_back(time);
-          t.rotations.push_back(glm::vec4(out.get(at, 0), out.get(at, 1), out.get(at, 2), out.get(at, 3)));
+          t.rotations.push_back(glm::vec4(values.get(at, 0), values.get(at, 1), values.get(at, 2), values.get(at, 3)));
         } else {
           (ch.target_path == "translation" ? t.translation_times : t.scale_times).push_back(time);
-          (ch.target_path == "translation" ? t.translations : t.scales).push_back(glm::vec3(out.get(at, 0), out.get(at, 1), out.get(at, 2)));
+          (ch.target_path == "translation" ? t.translations : t.scales).push_back(glm::vec3(values.get(at, 0), values.get(at, 1), values.get(at, 2)));
         }
       }
     }
@@ -228,8 +257,33 @@ void read_animations(const tinygltf::Model& model, const std::map<int, int>& joi
       rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
       anim.tracks.push_back(std::move(t));
     }
-    if (!anim.tracks.empty()) skin.animations.push_back(std::move(anim));
+    if (!keyed.empty()) {
+      MorphWeights& w = anim.weights;
+      for (const Keyed& k : keyed) w.times.insert(w.times.end(), k.times.begin(), k.times.end());
+      std::sort(w.times.begin(), w.times.end());
+      w.times.erase(std::unique(w.times.begin(), w.times.end()), w.times.end());
+      w.step = keyed[0].step;
+      const size_t n = shapes.size();
+      w.values.resize(w.times.size() * n);
+      for (size_t i = 0; i < w.times.size(); ++i)
+        for (size_t s = 0; s < n; ++s) w.values[i * n + s] = shapes[s].weight;
+      for (const Keyed& k : keyed)
+        for (size_t i = 0; i < w.times.size(); ++i) {
+          // This channel's value at the time: held outside its keys, linear (or stepped) between.
+          const auto after = std::upper_bound(k.times.begin(), k.times.end(), w.times[i]);
+          const size_t b = after == k.times.end() ? k.times.size() - 1 : static_cast<size_t>(after - k.times.begin());
+          const size_t c = after == k.times.begin() ? 0 : b - (after == k.times.end() ? 0 : 1);
+          const float span = k.times[b] - k.times[c];
+          const float f = k.step || !(span > 0) ? 0.0f : (w.times[i] - k.times[c]) / span;
+          for (size_t q = 0; q < k.shapes.size(); ++q) {
+            const size_t width = k.shapes.size();
+            w.values[i * n + k.shapes[q]] = (1 - f) * k.values[c * width + q] + f * k.values[b * width + q];
+          }
+        }
+    }
+    if (!anim.tracks.empty() || !anim.weights.times.empty()) out.push_back(std::move(anim));
   }
+  return out;
 }
 
 }  // namespace
@@ -279,6 +333,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
   bool any_skin = false, any_colour = false;
+  std::map<int, std::vector<int>> shapes_of_node;  // a node whose mesh has morph targets -> each one's blend shape
   uint32_t component = 0;
   std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
 
@@ -382,7 +437,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
         for (size_t i = 0; i + 2 < count; i += 3) out.triangles.push_back(glm::uvec3(base + i, base + i + 1, base + i + 2));
       }
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
-      if (fresh_range) read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
+      if (fresh_range && !prim.targets.empty()) shapes_of_node[n] = read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
       if (fresh_range) ++component;
     }
   }
@@ -393,9 +448,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
           skin.parents[joint] = it->second;
           break;
         }
-    read_animations(model, joint_of_node, parent, world, path, skin);
     out.skin = std::move(skin);
   }
+  static const Skin no_skin;
+  out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs);
   if (!any_colour) out.colors.clear();
   for (auto& t : out.morphs) {  // zero for the vertices of the primitives that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));
@@ -533,37 +589,44 @@ void set_trs(tinygltf::Node& node, const glm::mat4& local) {
   node.translation = {local[3][0], local[3][1], local[3][2]};
 }
 
-// The skin's animations: a channel per animated property of a joint (node `joint_base` + joint),
-// its keys at strictly increasing times, as glTF requires (a key at the time of the one before it
-// is left out).
-void write_animations(const Skin& s, int joint_base, GltfBuilder& b, tinygltf::Model& model) {
-  for (const Animation& anim : s.animations) {
+// The mesh's animations: a channel per animated property of a joint (node `joint_base` + joint)
+// and one for the blend shapes' weights (node 0, the mesh's), its keys at strictly increasing
+// times, as glTF requires (a key at the time of the one before it is left out).
+void write_animations(const Mesh& mesh, int joint_base, GltfBuilder& b, tinygltf::Model& model) {
+  for (const Animation& anim : mesh.animations) {
     tinygltf::Animation ga;
     ga.name = anim.name;
+    // `values`: `width` per key.
+    auto channel = [&](int node, const char* path, bool step, const std::vector<float>& times, const auto& values, int type, size_t width) {
+      std::vector<float> in;
+      std::remove_cvref_t<decltype(values)> out;
+      for (size_t k = 0; k < times.size(); ++k)
+        if (in.empty() || times[k] > in.back()) {
+          in.push_back(times[k]);
+          out.insert(out.end(), values.begin() + k * width, values.begin() + (k + 1) * width);
+        }
+      if (in.empty()) return;
+      tinygltf::AnimationSampler sampler;
+      sampler.input = b.add(in, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 0, true);
+      sampler.output = b.add(out, TINYGLTF_COMPONENT_TYPE_FLOAT, type, 0);
+      sampler.interpolation = step ? "STEP" : "LINEAR";
+      tinygltf::AnimationChannel c;
+      c.sampler = static_cast<int>(ga.samplers.size());
+      c.target_node = node;
+      c.target_path = path;
+      ga.samplers.push_back(sampler);
+      ga.channels.push_back(c);
+    };
     for (const JointTrack& t : anim.tracks) {
-      auto channel = [&](const char* path, const std::vector<float>& times, const auto& values, int type) {
-        std::vector<float> in;
-        std::remove_cvref_t<decltype(values)> out;
-        for (size_t k = 0; k < times.size(); ++k)
-          if (in.empty() || times[k] > in.back()) in.push_back(times[k]), out.push_back(values[k]);
-        if (in.empty()) return;
-        tinygltf::AnimationSampler sampler;
-        sampler.input = b.add(in, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 0, true);
-        sampler.output = b.add(out, TINYGLTF_COMPONENT_TYPE_FLOAT, type, 0);
-        sampler.interpolation = t.step ? "STEP" : "LINEAR";
-        tinygltf::AnimationChannel c;
-        c.sampler = static_cast<int>(ga.samplers.size());
-        c.target_node = joint_base + static_cast<int>(t.joint);
-        c.target_path = path;
-        ga.samplers.push_back(sampler);
-        ga.channels.push_back(c);
-      };
+      const int node = joint_base + static_cast<int>(t.joint);
       std::vector<glm::vec4> unit = t.rotations;  // the validator wants unit quaternions
       for (auto& q : unit) q = glm::normalize(q);
-      channel("translation", t.translation_times, t.translations, TINYGLTF_TYPE_VEC3);
-      channel("rotation", t.rotation_times, unit, TINYGLTF_TYPE_VEC4);
-      channel("scale", t.scale_times, t.scales, TINYGLTF_TYPE_VEC3);
+      channel(node, "translation", t.step, t.translation_times, t.translations, TINYGLTF_TYPE_VEC3, 1);
+      channel(node, "rotation", t.step, t.rotation_times, unit, TINYGLTF_TYPE_VEC4, 1);
+      channel(node, "scale", t.step, t.scale_times, t.scales, TINYGLTF_TYPE_VEC3, 1);
     }
+    if (!mesh.morphs.empty())
+      channel(0, "weights", anim.weights.step, anim.weights.times, anim.weights.values, TINYGLTF_TYPE_SCALAR, mesh.morphs.size());
     if (!ga.channels.empty()) model.animations.push_back(std::move(ga));
   }
 }
@@ -676,13 +739,13 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     gskin.skeleton = 1;
     gskin.name = "skin";
     model.skins.push_back(gskin);
-    write_animations(s, joint_base, b, model);
     mesh_node.skin = 0;
     model.nodes.insert(model.nodes.begin(), root);
     model.nodes.insert(model.nodes.begin(), mesh_node);
   } else {
     model.nodes.push_back(mesh_node);
   }
+  write_animations(mesh, 2, b, model);  // the joints from node 2, after the mesh's and the skeleton's root
 
   // One primitive per material, the vertex attributes shared: each has its own triangles.
   std::map<int, std::vector<uint32_t>> by_material;  // material (-1: none) -> indices

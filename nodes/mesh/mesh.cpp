@@ -64,17 +64,6 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(skin->rest_world);
     w.vec(skin->joints);
     w.vec(skin->weights);
-    w.u32(static_cast<uint32_t>(skin->animations.size()));
-    for (const auto& a : skin->animations) {
-      w.str(a.name);
-      w.u32(static_cast<uint32_t>(a.tracks.size()));
-      for (const auto& t : a.tracks) {
-        w.u32(t.joint), w.u32(t.step ? 1 : 0);
-        w.vec(t.translation_times), w.vec(t.translations);
-        w.vec(t.rotation_times), w.vec(t.rotations);
-        w.vec(t.scale_times), w.vec(t.scales);
-      }
-    }
   }
   w.u32(static_cast<uint32_t>(materials.size()));
   for (const auto& m : materials) {
@@ -94,6 +83,18 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(t.normals);
     w.vec(std::vector<float>{t.weight});
   }
+  w.u32(static_cast<uint32_t>(animations.size()));
+  for (const auto& a : animations) {
+    w.str(a.name);
+    w.u32(static_cast<uint32_t>(a.tracks.size()));
+    for (const auto& t : a.tracks) {
+      w.u32(t.joint), w.u32(t.step ? 1 : 0);
+      w.vec(t.translation_times), w.vec(t.translations);
+      w.vec(t.rotation_times), w.vec(t.rotations);
+      w.vec(t.scale_times), w.vec(t.scales);
+    }
+    w.u32(a.weights.step ? 1 : 0), w.vec(a.weights.times), w.vec(a.weights.values);
+  }
 }
 
 std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
@@ -112,21 +113,6 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     s.rest_world = r.vec<glm::mat4>();
     s.joints = r.vec<glm::u16vec4>();
     s.weights = r.vec<glm::vec4>();
-    const uint32_t animations = r.u32();
-    for (uint32_t i = 0; i < animations; ++i) {
-      Animation a;
-      a.name = r.str();
-      const uint32_t tracks = r.u32();
-      for (uint32_t k = 0; k < tracks; ++k) {
-        JointTrack t;
-        t.joint = r.u32(), t.step = r.u32() != 0;
-        t.translation_times = r.vec<float>(), t.translations = r.vec<glm::vec3>();
-        t.rotation_times = r.vec<float>(), t.rotations = r.vec<glm::vec4>();
-        t.scale_times = r.vec<float>(), t.scales = r.vec<glm::vec3>();
-        a.tracks.push_back(std::move(t));
-      }
-      s.animations.push_back(std::move(a));
-    }
     m->skin = std::move(s);
   }
   const uint32_t materials = r.u32();
@@ -156,6 +142,22 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     if (weight.size() != 1) throw std::runtime_error("a blend shape's weight is corrupt");
     t.weight = weight[0];
     m->morphs.push_back(std::move(t));
+  }
+  const uint32_t animations = r.u32();
+  for (uint32_t i = 0; i < animations; ++i) {
+    Animation a;
+    a.name = r.str();
+    const uint32_t tracks = r.u32();
+    for (uint32_t k = 0; k < tracks; ++k) {
+      JointTrack t;
+      t.joint = r.u32(), t.step = r.u32() != 0;
+      t.translation_times = r.vec<float>(), t.translations = r.vec<glm::vec3>();
+      t.rotation_times = r.vec<float>(), t.rotations = r.vec<glm::vec4>();
+      t.scale_times = r.vec<float>(), t.scales = r.vec<glm::vec3>();
+      a.tracks.push_back(std::move(t));
+    }
+    a.weights.step = r.u32() != 0, a.weights.times = r.vec<float>(), a.weights.values = r.vec<float>();
+    m->animations.push_back(std::move(a));
   }
   validate_mesh(*m);  // a payload that decodes but breaks the invariants is corrupt
   return m;
@@ -225,22 +227,27 @@ void validate_mesh(const Mesh& m) {
     for (size_t v = 0; v < n; ++v)
       for (int k = 0; k < 4; ++k)
         if (s.weights[v][k] > 0 && s.joints[v][k] >= j) fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
-    for (const auto& a : s.animations)
-      for (const auto& t : a.tracks) {
-        auto keys_ok = [](const std::vector<float>& times, size_t values) {
-          if (times.size() != values) return false;
-          for (size_t k = 0; k < times.size(); ++k)
-            if (!std::isfinite(times[k]) || (k && times[k] < times[k - 1])) return false;
-          return true;
-        };
-        if (t.joint >= j || !keys_ok(t.translation_times, t.translations.size()) || !keys_ok(t.rotation_times, t.rotations.size()) ||
-            !keys_ok(t.scale_times, t.scales.size()))
-          fail("animation '" + a.name + "' has a track that is corrupt (a joint that does not exist, or keys out of order)");
-      }
+
   }
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
   for (int32_t mat : m.triangle_materials)
     if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
+  const size_t joints = m.skin ? m.skin->joint_count() : 0;
+  auto keys_ok = [](const std::vector<float>& times, size_t values) {
+    if (times.size() != values) return false;
+    for (size_t k = 0; k < times.size(); ++k)
+      if (!std::isfinite(times[k]) || (k && times[k] < times[k - 1])) return false;
+    return true;
+  };
+  for (const auto& a : m.animations) {
+    for (const auto& t : a.tracks)
+      if (t.joint >= joints || !keys_ok(t.translation_times, t.translations.size()) || !keys_ok(t.rotation_times, t.rotations.size()) ||
+          !keys_ok(t.scale_times, t.scales.size()))
+        fail("animation '" + a.name + "' has a track that is corrupt (a joint that does not exist, or keys out of order)");
+    if (!keys_ok(a.weights.times, m.morphs.empty() ? 0 : a.weights.values.size() / m.morphs.size()) ||
+        a.weights.values.size() != a.weights.times.size() * m.morphs.size())
+      fail("animation '" + a.name + "' has blend shape weights that do not match the blend shapes");
+  }
   auto finite = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   for (const auto& t : m.morphs) {
     if (t.positions.size() != n || (!t.normals.empty() && t.normals.size() != n)) fail("blend shape '" + t.name + "' does not match the vertices");

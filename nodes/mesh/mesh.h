@@ -25,10 +25,20 @@ struct JointTrack {
   bool step = false;                 // each key held until the next (glTF's STEP), not interpolated
   bool operator==(const JointTrack&) const = default;
 };
-// A walk, an idle, a punch: the tracks of the joints it moves.
+// An animation's keys of the blend shapes' weights (a face talking, blinking): per key, a weight
+// for each of the mesh's blend shapes, in their order (glTF's `weights` channel).
+struct MorphWeights {
+  std::vector<float> times;   // seconds, increasing
+  std::vector<float> values;  // times.size() x the mesh's blend shapes
+  bool step = false;
+  bool operator==(const MorphWeights&) const = default;
+};
+// A walk, an idle, a punch, a line of dialogue: the tracks of the joints it moves, and the weights
+// of the blend shapes it keys.
 struct Animation {
   std::string name;
   std::vector<JointTrack> tracks;
+  MorphWeights weights;
   bool operator==(const Animation&) const = default;
 };
 
@@ -47,7 +57,6 @@ struct Skin {
   // Per vertex: up to four joints and weights summing to 1 (glTF's JOINTS_0/WEIGHTS_0).
   std::vector<glm::u16vec4> joints;
   std::vector<glm::vec4> weights;
-  std::vector<Animation> animations;  // the file's skeletal animations, on these joints
   size_t joint_count() const { return joint_names.size(); }
 };
 
@@ -119,6 +128,7 @@ struct Mesh : graph::Value {
   std::vector<Material> materials;
   std::vector<int32_t> triangle_materials;  // per triangle, its material or -1 (none); empty: none at all
   std::vector<MorphTarget> morphs;          // blend shapes, in the file's order
+  std::vector<Animation> animations;        // the file's animations of the skin's joints and the blend shapes' weights
 
   size_t vertex_count() const { return positions.size(); }
   std::string_view type_name() const override { return kTypeName; }

@@ -59,7 +59,7 @@ void turn(Mesh& m, const glm::mat3& c) {
     for (auto& w : m.skin->rest_world) w = glm::mat4(c) * w;
     // A root joint's keys are in the mesh's space, and turn with it.
     const glm::quat q = glm::quat_cast(c);
-    for (auto& a : m.skin->animations)
+    for (auto& a : m.animations)
       for (auto& t : a.tracks) {
         if (m.skin->parents[t.joint] >= 0) continue;
         for (auto& p : t.translations) p = c * p;

@@ -535,10 +535,10 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     // Its animation plays on it as the artist made it, though the sketch raised its arm at rest: at
     // every moment nine bones in ten point within 15 degrees of where they pointed on the original
     // (the rest differ as the sketch's proportions do: 18 degrees at most).
-    ASSERT_EQ(after->skin->animations.size(), 1u);
+    ASSERT_EQ(after->animations.size(), 1u);
     for (float time : {0.5f, 1.2f, 2.4f}) {
-      const auto a = deform::pose_at(*before->skin, before->skin->animations[0], time);
-      const auto b = deform::pose_at(*after->skin, after->skin->animations[0], time);
+      const auto a = deform::pose_at(*before->skin, before->animations[0], time);
+      const auto b = deform::pose_at(*after->skin, after->animations[0], time);
       size_t bones = 0, along = 0;
       for (size_t j = 0; j < a.size(); ++j) {
         const int p = before->skin->parents[j];

@@ -12,6 +12,7 @@
 #include <map>
 
 #include "graph/serialize.h"
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
@@ -104,8 +105,8 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   TempDir dir;
   auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
   ASSERT_TRUE(m->skin);
-  ASSERT_EQ(m->skin->animations.size(), 1u);
-  const Animation& anim = m->skin->animations[0];
+  ASSERT_EQ(m->animations.size(), 1u);
+  const Animation& anim = m->animations[0];
   EXPECT_EQ(anim.name, "Epileptisch");
   EXPECT_EQ(anim.tracks.size(), 54u);
   float end = 0;
@@ -121,8 +122,8 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   EXPECT_EQ(validator_errors(glb), 0);
   auto back = load_mesh(glb);
   ASSERT_TRUE(back->skin);
-  ASSERT_EQ(back->skin->animations.size(), 1u);
-  const Animation& again = back->skin->animations[0];
+  ASSERT_EQ(back->animations.size(), 1u);
+  const Animation& again = back->animations[0];
   EXPECT_EQ(again.name, anim.name);
   ASSERT_EQ(again.tracks.size(), anim.tracks.size());
   for (size_t k = 0; k < anim.tracks.size(); ++k) {
@@ -138,7 +139,7 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   const glm::mat3 c = axis_conversion("+z", "-y");
   for (float time : {0.5f, 1.7f, 3.0f}) {
     const auto a = deform::skinned(*m, deform::pose_at(*m->skin, anim, time));
-    const auto b = deform::skinned(*turned, deform::pose_at(*turned->skin, turned->skin->animations[0], time));
+    const auto b = deform::skinned(*turned, deform::pose_at(*turned->skin, turned->animations[0], time));
     for (size_t v = 0; v < a.size(); ++v) ASSERT_LT(glm::length(c * a[v] - b[v]), 1e-4f) << "at " << time << " s, vertex " << v;
   }
 }
@@ -449,6 +450,30 @@ TEST(MeshIO, BlendShapesGoThroughGltfAndFbx) {
     const glm::vec3 d = cube->morphs[0].positions[v], e = turned->morphs[0].positions[v];
     ASSERT_EQ(e, glm::vec3(d.x, d.z, -d.y)) << "vertex " << v;
   }
+}
+
+TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
+  // A face that talks is keyed in its blend shapes' weights: Khronos's morphing cube's 4.2 s of
+  // them are read, written to the .glb (validator clean) and read back key for key, and the cube
+  // at a moment of them is its blend shapes at those weights.
+  TempDir dir;
+  auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  ASSERT_EQ(cube->animations.size(), 1u);
+  const Animation& a = cube->animations[0];
+  EXPECT_EQ(a.name, "Square");
+  EXPECT_TRUE(a.tracks.empty()) << "it has no skin";
+  ASSERT_EQ(a.weights.times.size(), 127u);
+  ASSERT_EQ(a.weights.values.size(), 2 * 127u);
+  EXPECT_NEAR(a.weights.times.back(), 4.2f, 1e-4f);
+  save(*cube, dir.file("cube.glb"));
+  EXPECT_EQ(validator_errors(dir.file("cube.glb")), 0);
+  EXPECT_EQ(load_mesh(dir.file("cube.glb"))->animations, cube->animations);
+  const size_t k = 40;
+  const float w0 = a.weights.values[2 * k], w1 = a.weights.values[2 * k + 1];
+  EXPECT_GT(w0 + w1, 0.1f);
+  const auto at = deform::shaped(*cube, &a, a.weights.times[k]);
+  for (size_t v = 0; v < cube->vertex_count(); ++v)
+    ASSERT_LT(glm::length(at[v] - (cube->positions[v] + w0 * cube->morphs[0].positions[v] + w1 * cube->morphs[1].positions[v])), 1e-5f);
 }
 
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {

@@ -30,22 +30,22 @@ TEST(Rig, AnAnimationPlaysOnAScaledCharacterScaled) {
   // moment the reshaped character's pose is the original's, scaled and moved alike (its bones
   // keep their new lengths, its travel is scaled with its height).
   const auto original = load_mesh(kBcn);
-  ASSERT_EQ(original->skin->animations.size(), 1u);
+  ASSERT_EQ(original->animations.size(), 1u);
   const glm::vec3 shift(0.2f, -0.1f, 0.3f);
   Mesh reshaped = *original;
   for (auto& p : reshaped.positions) p = 1.5f * p + shift;
   deform::follow_with_skin(*original, reshaped);
   for (float time : {0.0f, 0.8f, 1.65f, 3.3f}) {
-    const auto before = deform::skinned(*original, deform::pose_at(*original->skin, original->skin->animations[0], time));
-    const auto after = deform::skinned(reshaped, deform::pose_at(*reshaped.skin, reshaped.skin->animations[0], time));
+    const auto before = deform::skinned(*original, deform::pose_at(*original->skin, original->animations[0], time));
+    const auto after = deform::skinned(reshaped, deform::pose_at(*reshaped.skin, reshaped.animations[0], time));
     for (size_t v = 0; v < before.size(); ++v) ASSERT_LT(glm::length(after[v] - (1.5f * before[v] + shift)), 2e-4f) << time << " s, vertex " << v;
   }
   // Untouched, it is the same animation, key for key.
   Mesh same = *original;
   deform::follow_with_skin(*original, same);
-  ASSERT_EQ(same.skin->animations.size(), 1u);
-  for (size_t k = 0; k < original->skin->animations[0].tracks.size(); ++k) {
-    const JointTrack &a = original->skin->animations[0].tracks[k], &b = same.skin->animations[0].tracks[k];
+  ASSERT_EQ(same.animations.size(), 1u);
+  for (size_t k = 0; k < original->animations[0].tracks.size(); ++k) {
+    const JointTrack &a = original->animations[0].tracks[k], &b = same.animations[0].tracks[k];
     EXPECT_EQ(b.rotations, a.rotations);
     for (size_t i = 0; i < a.translations.size(); ++i) ASSERT_LT(glm::length(b.translations[i] - a.translations[i]), 1e-5f);
   }
