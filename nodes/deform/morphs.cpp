@@ -60,6 +60,7 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed) {
     }
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
+    if (near.size() < 2) continue;  // a lone vertex: its offsets are kept as they were
     Eigen::Matrix3d xx = Eigen::Matrix3d::Zero(), yx = Eigen::Matrix3d::Zero();
     double rest_length = 0, moved_length = 0;
     for (uint32_t u : near) {
@@ -69,7 +70,6 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed) {
       xx += x * x.transpose(), yx += y * x.transpose();
       rest_length += x.norm(), moved_length += y.norm();
     }
-    if (near.size() < 2) continue;  // a lone vertex: its offsets are kept as they were
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(xx, Eigen::EigenvaluesOnly);
     if (spread.eigenvalues()(0) < 1e-4 * spread.eigenvalues()(2)) {
       const double l0 = glm::length(normal0[v]), l1 = glm::length(normal1[v]);
@@ -104,12 +104,8 @@ std::vector<glm::vec3> shaped(const Mesh& mesh, const Animation* animation, floa
   for (size_t s = 0; s < n; ++s) weight[s] = mesh.morphs[s].weight;
   if (animation && !animation->weights.times.empty()) {
     const MorphWeights& w = animation->weights;
-    const auto after = std::upper_bound(w.times.begin(), w.times.end(), time);
-    const size_t b = after == w.times.end() ? w.times.size() - 1 : static_cast<size_t>(after - w.times.begin());
-    const size_t a = after == w.times.begin() || after == w.times.end() ? b : b - 1;
-    const float span = w.times[b] - w.times[a];
-    const float f = w.step || !(span > 0) ? 0.0f : (time - w.times[a]) / span;
-    for (size_t s = 0; s < n; ++s) weight[s] = (1 - f) * w.values[a * n + s] + f * w.values[b * n + s];
+    const KeySpan k = key_span(w.times, time, w.step);
+    for (size_t s = 0; s < n; ++s) weight[s] = (1 - k.f) * w.values[k.a * n + s] + k.f * w.values[k.b * n + s];
   }
   std::vector<glm::vec3> out = mesh.positions;
   for (size_t s = 0; s < n; ++s)

@@ -72,8 +72,8 @@ glm::quat rotation_of(const glm::mat4& frame) {
 }
 glm::quat from_xyzw(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
 
-// Each animation of `after` (a copy of `before`'s, on the moved rig) made to play on the moved
-// rig as it was authored: each joint's rotation keys, relative to its parent, are kept, so that at
+// Each animation of `deformed` (a copy of `original`'s, whose rig `before` has moved to `after`)
+// made to play on the moved rig as it was authored: each joint's rotation keys, relative to its parent, are kept, so that at
 // every moment each joint's frame is turned as the artist keyed it (the pose the sketch gave the
 // rest frames is the bind pose, which the animation overrides, as an engine plays it); each bone
 // keeps its new length, and points as its parent's frame now holds it (on the posed sketch,
@@ -176,23 +176,6 @@ void follow_with_skin(const Mesh& original, Mesh& deformed) {
   retarget(rig, original, deformed, skin);  // after the loop: `skin` is the moved rig
 }
 
-namespace {
-// The key segment of `times` around `t`: the keys before and after it and how far between (held
-// before the first key and after the last, and by a step track).
-struct Between {
-  size_t a = 0, b = 0;
-  float f = 0;
-};
-Between between(const std::vector<float>& times, float t, bool step) {
-  const auto after = std::upper_bound(times.begin(), times.end(), t);
-  if (after == times.begin()) return {0, 0, 0};
-  if (after == times.end()) return {times.size() - 1, times.size() - 1, 0};
-  const size_t b = static_cast<size_t>(after - times.begin()), a = b - 1;
-  const float span = times[b] - times[a];
-  return {a, b, step || !(span > 0) ? 0.0f : (t - times[a]) / span};
-}
-}  // namespace
-
 std::vector<glm::mat4> pose_at(const Skin& skin, const Animation& animation, float time) {
   const size_t J = skin.joint_count();
   std::vector<const JointTrack*> track(J, nullptr);
@@ -210,15 +193,15 @@ std::vector<glm::mat4> pose_at(const Skin& skin, const Animation& animation, flo
       glm::quat turn = rotation_of(rest);
       glm::vec3 place(rest[3]);
       if (!t->translations.empty()) {
-        const Between k = between(t->translation_times, time, t->step);
+        const KeySpan k = key_span(t->translation_times, time, t->step);
         place = glm::mix(t->translations[k.a], t->translations[k.b], k.f);
       }
       if (!t->rotations.empty()) {
-        const Between k = between(t->rotation_times, time, t->step);
+        const KeySpan k = key_span(t->rotation_times, time, t->step);
         turn = glm::slerp(glm::normalize(from_xyzw(t->rotations[k.a])), glm::normalize(from_xyzw(t->rotations[k.b])), k.f);
       }
       if (!t->scales.empty()) {
-        const Between k = between(t->scale_times, time, t->step);
+        const KeySpan k = key_span(t->scale_times, time, t->step);
         scale = glm::mix(t->scales[k.a], t->scales[k.b], k.f);
       }
       local = glm::translate(glm::mat4(1), place) * glm::mat4_cast(turn) * glm::scale(glm::mat4(1), scale);

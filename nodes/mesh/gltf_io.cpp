@@ -152,8 +152,7 @@ bool noting_read(std::vector<unsigned char>* out, std::string* err, const std::s
 // in `extras.targetNames`, as Blender writes them; one it does not name is "target_<k>"): the
 // offsets of its `count` vertices, from `base`, turned by each vertex's matrix `placed`. A blend
 // shape another primitive also has gets these vertices' offsets; a new one starts at zero for the
-// vertices before them.
-// Returns, per target, its blend shape.
+// vertices before them. Returns, per target, its blend shape.
 std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, const tinygltf::Primitive& prim, const std::string& path,
                               const std::vector<glm::mat4>& placed, size_t base, std::vector<MorphTarget>& morphs) {
   const tinygltf::Mesh& mesh = model.meshes[mesh_index];
@@ -227,15 +226,15 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       const size_t width = weighs ? shaped->second.size() : 1;  // a weights key is one value per target
       if (values.count() != keys * per * width)
         throw std::runtime_error(path + ": animation '" + anim.name + "' has a sampler whose keys do not match its times");
-      if (weighs) {
+      if (weighs && keys > 0) {
         Keyed k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
         for (size_t i = 0; i < keys; ++i) {
           k.times.push_back(static_cast<float>(in.get(i, 0)));
           for (size_t w = 0; w < width; ++w) k.values.push_back(static_cast<float>(values.get((i * per + (cubic ? 1 : 0)) * width + w, 0)));
         }
         keyed.push_back(std::move(k));
-        continue;
       }
+      if (weighs) continue;
       JointTrack& t = tracks[joint->second];
       t.joint = static_cast<uint32_t>(joint->second);
       t.step = sampler.interpolation == "STEP";
@@ -269,16 +268,9 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
         for (size_t s = 0; s < n; ++s) w.values[i * n + s] = shapes[s].weight;
       for (const Keyed& k : keyed)
         for (size_t i = 0; i < w.times.size(); ++i) {
-          // This channel's value at the time: held outside its keys, linear (or stepped) between.
-          const auto after = std::upper_bound(k.times.begin(), k.times.end(), w.times[i]);
-          const size_t b = after == k.times.end() ? k.times.size() - 1 : static_cast<size_t>(after - k.times.begin());
-          const size_t c = after == k.times.begin() ? 0 : b - (after == k.times.end() ? 0 : 1);
-          const float span = k.times[b] - k.times[c];
-          const float f = k.step || !(span > 0) ? 0.0f : (w.times[i] - k.times[c]) / span;
-          for (size_t q = 0; q < k.shapes.size(); ++q) {
-            const size_t width = k.shapes.size();
-            w.values[i * n + k.shapes[q]] = (1 - f) * k.values[c * width + q] + f * k.values[b * width + q];
-          }
+          const KeySpan at = key_span(k.times, w.times[i], k.step);
+          const size_t width = k.shapes.size();
+          for (size_t q = 0; q < width; ++q) w.values[i * n + k.shapes[q]] = (1 - at.f) * k.values[at.a * width + q] + at.f * k.values[at.b * width + q];
         }
     }
     if (!anim.tracks.empty() || !anim.weights.times.empty()) out.push_back(std::move(anim));

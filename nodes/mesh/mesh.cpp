@@ -15,7 +15,7 @@ namespace scaffold {
 
 namespace {
 const bool kMeshRegistered =
-    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, vertex colours, materials, blend shapes, optional skin");
+    graph::register_value_type_of<Mesh>("a triangle mesh: positions, normals, UVs, vertex colours, materials, blend shapes, animations, optional skin");
 const bool kPartsRegistered =
     graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
 }  // namespace
@@ -277,6 +277,15 @@ void compute_normals(Mesh& m) {
     const float len = glm::length(n);
     n = len > 0 && std::isfinite(len) ? n / len : glm::vec3(0, 1, 0);
   }
+}
+
+KeySpan key_span(const std::vector<float>& times, float time, bool step) {
+  const auto after = std::upper_bound(times.begin(), times.end(), time);
+  if (after == times.begin()) return {0, 0, 0};
+  if (after == times.end()) return {times.size() - 1, times.size() - 1, 0};
+  const size_t b = static_cast<size_t>(after - times.begin()), a = b - 1;
+  const float span = times[b] - times[a];
+  return {a, b, step || !(span > 0) ? 0.0f : (time - times[a]) / span};
 }
 
 void rebase_track(JointTrack& track, const glm::mat4& between) {

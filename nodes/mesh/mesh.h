@@ -42,6 +42,15 @@ struct Animation {
   bool operator==(const Animation&) const = default;
 };
 
+// Where `time` falls among increasing key `times` (not empty): the keys before and after it and
+// how far between them (0 to 1), held before the first key and after the last, and at the key
+// before it when `step`.
+struct KeySpan {
+  size_t a = 0, b = 0;
+  float f = 0;
+};
+KeySpan key_span(const std::vector<float>& times, float time, bool step);
+
 // Makes keys read relative to the joint's parent node (in the file) relative to its parent joint
 // instead: `between` is the parent node's transform relative to the parent joint (for a root
 // joint, to the mesh's space) at rest, the nodes between them (an armature) being still. Its
