@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& load_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadMesh", 7,
+      graph::NodeSchema("LoadMesh", 8,
                         "Load a mesh (glTF, OBJ, PLY, OFF, STL, FBX, Collada, .X, .blend, IQM, MD2, ...) "
                         "into +Y-up, +Z-facing space, skinned meshes at their rest pose")
           .input_file("path", "the mesh file")
@@ -17,9 +17,11 @@ const graph::NodeSchema& load_mesh_schema() {
           .output("mesh", "Mesh", "the mesh, several meshes in the file merged into one")
           .reads_more_files()  // textures beside the mesh, an OBJ's .mtl, a .gltf's buffers
           .compute([](graph::NodeContext& ctx) {
-            std::vector<std::string> side_files;
-            auto mesh = load_mesh(ctx.input_file("path"), LoadOptions{ctx.string("up"), ctx.string("forward")}, &side_files);
+            std::vector<std::string> side_files, not_kept;
+            const std::string path = ctx.input_file("path");
+            auto mesh = load_mesh(path, LoadOptions{ctx.string("up"), ctx.string("forward")}, &side_files, &not_kept);
             for (const auto& f : side_files) ctx.note_read(f);
+            for (const auto& what : not_kept) ctx.warn(path + ": not kept: " + what);
             ctx.set_output("mesh", std::move(mesh));
           });
   return s;

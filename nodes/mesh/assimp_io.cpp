@@ -100,7 +100,7 @@ class NotingIO : public Assimp::DefaultIOSystem {
 // weights, are not kept), each key's time in seconds (Assimp's ticks, at 25 a second where the file
 // gives no rate), relative to the joint's parent joint (rebase_track).
 std::vector<Animation> read_animations(const aiScene* scene, const std::map<const aiNode*, int>& joint_of,
-                                       const std::map<const aiNode*, glm::mat4>& world, const Skin& skin) {
+                                       const std::map<const aiNode*, glm::mat4>& world, const Skin& skin, std::vector<std::string>& dropped) {
   std::vector<Animation> out;
   std::map<std::string, std::pair<const aiNode*, int>> by_name;
   for (auto [node, joint] : joint_of) by_name.emplace(node->mName.C_Str(), std::make_pair(node, joint));
@@ -109,10 +109,15 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
     const double per_second = src->mTicksPerSecond > 0 ? src->mTicksPerSecond : 25.0;
     Animation anim;
     anim.name = src->mName.length ? src->mName.C_Str() : "animation_" + std::to_string(a);
+    size_t passed_over = 0;
     for (unsigned c = 0; c < src->mNumChannels; ++c) {
       const aiNodeAnim* ch = src->mChannels[c];
       const auto it = by_name.find(ch->mNodeName.C_Str());
-      if (it == by_name.end()) continue;
+      if (it == by_name.end()) {
+        // One that holds a node still (a key each, as .X files give every node) loses nothing.
+        passed_over += ch->mNumPositionKeys > 1 || ch->mNumRotationKeys > 1 || ch->mNumScalingKeys > 1;
+        continue;
+      }
       const auto [node, joint] = it->second;
       JointTrack t;
       t.joint = static_cast<uint32_t>(joint);
@@ -134,6 +139,10 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
       rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
       anim.tracks.push_back(std::move(t));
     }
+    if (passed_over)
+      dropped.push_back("animation '" + anim.name + "': " + std::to_string(passed_over) + " channel" + (passed_over == 1 ? "" : "s") +
+                        " of nodes that are not the skin's joints");
+    if (src->mNumMorphMeshChannels || src->mNumMeshChannels) dropped.push_back("animation '" + anim.name + "': its blend shape weights");
     // In the joints' order, as a glTF's are read.
     std::stable_sort(anim.tracks.begin(), anim.tracks.end(), [](const JointTrack& x, const JointTrack& y) { return x.joint < y.joint; });
     if (!anim.tracks.empty()) out.push_back(std::move(anim));
@@ -143,7 +152,7 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
 
 }  // namespace
 
-Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) {
+Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   Assimp::Importer importer;
   if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -185,6 +194,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
 
   Mesh out;
   out.source = path;
+  std::vector<std::string> dropped;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files));
   Skin skin;
   std::map<const aiNode*, int> joint_of;
@@ -195,6 +205,8 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
       if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+      if (m->mTextureCoords[1]) dropped.push_back("a second set of texture coordinates");
+      if (m->mColors[1]) dropped.push_back("a second set of vertex colours");
       const size_t base = out.positions.size();
       // Per vertex: the rest-pose matrix (a weighted sum of bone world x offset) and its weights.
       std::vector<glm::mat4> mats(m->mNumVertices, glm::mat4(0));
@@ -289,10 +301,14 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files) 
           skin.parents[joint] = it->second;
           break;
         }
-    out.animations = read_animations(scene, joint_of, world, skin);
+    out.animations = read_animations(scene, joint_of, world, skin, dropped);
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
+  if (!any_bones)  // a file's animations without a skin to move
+    for (unsigned a = 0; a < scene->mNumAnimations; ++a)
+      dropped.push_back("animation '" + std::string(scene->mAnimations[a]->mName.C_Str()) + "' (the mesh has no skin)");
+  if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
   for (auto& t : out.morphs) {  // zero for the vertices of the meshes that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));
     if (!t.normals.empty()) t.normals.resize(out.positions.size(), glm::vec3(0));

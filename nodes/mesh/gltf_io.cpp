@@ -193,11 +193,12 @@ std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, cons
 // (relative to its parent joint, rebase_track), and each `weights` channel of a node whose mesh
 // has morph targets the weights of its blend shapes (`shapes_of_node`: per target, its blend
 // shape), sampled at the times of every weights channel of the animation, the shapes none of them
-// keys at their weights at rest. Channels of other nodes are not kept; a cubic spline's keys are
-// read as their values, interpolated linearly.
+// keys at their weights at rest. Channels of other nodes are not kept (each animation with any is
+// told in `dropped`); a cubic spline's keys are read as their values, interpolated linearly.
 std::vector<Animation> read_animations(const tinygltf::Model& model, const std::map<int, int>& joint_of_node, const std::vector<int>& parent,
                                        const std::vector<glm::mat4>& world, const std::string& path, const Skin& skin,
-                                       const std::map<int, std::vector<int>>& shapes_of_node, const std::vector<MorphTarget>& shapes) {
+                                       const std::map<int, std::vector<int>>& shapes_of_node, const std::vector<MorphTarget>& shapes,
+                                       std::vector<std::string>& dropped) {
   std::vector<int> node_of_joint(skin.joint_count(), -1);
   for (auto [node, joint] : joint_of_node) node_of_joint[joint] = node;
   std::vector<Animation> out;
@@ -212,13 +213,17 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       bool step;
     };
     std::vector<Keyed> keyed;
+    size_t passed_over = 0;
     for (const auto& ch : ga.channels) {
       if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) continue;
       const auto joint = joint_of_node.find(ch.target_node);
       const auto shaped = shapes_of_node.find(ch.target_node);
       const bool moves = joint != joint_of_node.end() && (ch.target_path == "translation" || ch.target_path == "rotation" || ch.target_path == "scale");
       const bool weighs = shaped != shapes_of_node.end() && ch.target_path == "weights";
-      if (!moves && !weighs) continue;
+      if (!moves && !weighs) {
+        ++passed_over;
+        continue;
+      }
       const tinygltf::AnimationSampler& sampler = ga.samplers[ch.sampler];
       const AccessorReader in(model, sampler.input, path, "an animation's times"), values(model, sampler.output, path, "an animation's keys");
       const bool cubic = sampler.interpolation == "CUBICSPLINE";
@@ -273,6 +278,9 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
           for (size_t q = 0; q < width; ++q) w.values[i * n + k.shapes[q]] = (1 - at.f) * k.values[at.a * width + q] + at.f * k.values[at.b * width + q];
         }
     }
+    if (passed_over)
+      dropped.push_back("animation '" + anim.name + "': " + std::to_string(passed_over) + " channel" + (passed_over == 1 ? "" : "s") +
+                        " of nodes that are neither the skin's joints nor meshes with morph targets");
     if (!anim.tracks.empty() || !anim.weights.times.empty()) out.push_back(std::move(anim));
   }
   return out;
@@ -280,7 +288,7 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
 
 }  // namespace
 
-Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
+Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
@@ -301,6 +309,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
                                "), which scaffold does not read; export it without mesh compression (in Blender's glTF "
                                "exporter, untick Compression)");
 
+  std::vector<std::string> dropped;
+  for (const std::string& e : model.extensionsUsed)
+    if (e != "KHR_mesh_quantization") dropped.push_back("extension " + e);
   // World transforms of every node, from each scene root (all scenes' roots if none is default).
   std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));
   std::vector<int> parent(model.nodes.size(), -1);
@@ -358,7 +369,20 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
       }
     }
     for (const auto& prim : model.meshes[node.mesh].primitives) {
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines carry no surface
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {  // points and lines carry no surface
+        dropped.push_back("primitives of points or lines");
+        continue;
+      }
+      // TANGENTs are made again by readers for the reshaped surface (mesh-io.md); `_PART` is
+      // Segment's to make.
+      for (const auto& [attribute, accessor] : prim.attributes)
+        if (attribute != "POSITION" && attribute != "NORMAL" && attribute != "TEXCOORD_0" && attribute != "COLOR_0" && attribute != "JOINTS_0" &&
+            attribute != "WEIGHTS_0" && attribute != "TANGENT" && attribute != "_PART")
+          dropped.push_back(attribute == "TEXCOORD_1"  ? "a second set of texture coordinates (TEXCOORD_1)"
+                            : attribute == "COLOR_1"   ? "a second set of vertex colours (COLOR_1)"
+                            : attribute == "JOINTS_1"  ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
+                            : attribute == "WEIGHTS_1" ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
+                                                       : "vertex attribute " + attribute);
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
       AccessorReader pos(model, pos_it->second, path, "POSITION");
@@ -443,7 +467,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files) {
     out.skin = std::move(skin);
   }
   static const Skin no_skin;
-  out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs);
+  out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs, dropped);
+  if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
   if (!any_colour) out.colors.clear();
   for (auto& t : out.morphs) {  // zero for the vertices of the primitives that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));

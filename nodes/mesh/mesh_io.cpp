@@ -81,7 +81,8 @@ glm::mat3 axis_conversion(const std::string& up, const std::string& forward) {
   return glm::transpose(glm::mat3(l, u, f));
 }
 
-std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options, std::vector<std::string>* side_files) {
+std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options, std::vector<std::string>* side_files,
+                                std::vector<std::string>* not_kept) {
   const glm::mat3 c = axis_conversion(options.up, options.forward);
   std::error_code ec;
   if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such file");
@@ -90,9 +91,13 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
 
   const std::string ext = lower_extension(path);
   Mesh m;
-  if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path, side_files);
+  std::vector<std::string> dropped;
+  if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path, side_files, &dropped);
   else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path, side_files);
-  else m = detail::load_assimp(path, side_files);
+  else m = detail::load_assimp(path, side_files, &dropped);
+  if (not_kept)
+    for (auto& what : dropped)
+      if (std::find(not_kept->begin(), not_kept->end(), what) == not_kept->end()) not_kept->push_back(std::move(what));
   m.source = path;
 
   if (c != glm::mat3(1)) turn(m, c);

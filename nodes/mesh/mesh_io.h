@@ -26,7 +26,11 @@ using LoadOptions = FileAxes;
 // `side_files`, if given, gets every other file the load read or looked for (textures beside the
 // mesh, an OBJ's .mtl, a .gltf's buffers and images, what Assimp opened), absolute, so that a
 // cache can tell when one changes.
-std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {}, std::vector<std::string>* side_files = nullptr);
+// `not_kept`, if given, gets what of the file scaffold read past and does not keep, each once, so
+// that nothing is lost unsaid: "a second set of texture coordinates (TEXCOORD_1)", "extension
+// KHR_materials_clearcoat", "animation 'Walk': 2 channels of nodes that are not joints".
+std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& options = {}, std::vector<std::string>* side_files = nullptr,
+                                std::vector<std::string>* not_kept = nullptr);
 
 // A mesh encoded for a file: its bytes, and the files that go beside it in its folder, by file
 // name: an OBJ's .mtl, and the textures an OBJ or FBX names.
@@ -58,10 +62,10 @@ const std::vector<std::string>& mesh_extensions_written();
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward);
 
 namespace detail {
-Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = nullptr);
+Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = nullptr, std::vector<std::string>* not_kept = nullptr);
 // `name`: the mesh's and its node's (UTF-8).
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name);
-Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files = nullptr);
+Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files = nullptr, std::vector<std::string>* not_kept = nullptr);
 Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files = nullptr);
 // Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and an OBJ's or FBX's
 // textures are named after `stem`.

@@ -279,6 +279,22 @@ TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
   EXPECT_FALSE(fs::exists(dir.file("walk.png")));
 }
 
+TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
+  // A TD whose glTF's materials have a clear coat learns it at the line that loads it, and again
+  // on a rerun from the cache.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf\")\n"
+                              "SaveMesh(mesh = mesh, path = \"coat.glb\")\n");
+  for (int run = 0; run < 2; ++run) {
+    auto r = scaffold("run " + quote(g) + " " + cache());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf: not kept: "
+                             "extension KHR_materials_clearcoat"),
+              std::string::npos)
+        << "run " << run << ": " << r.err;
+  }
+}
+
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
   // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
   // is not written and the error says which node and input.

@@ -476,6 +476,23 @@ TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
     ASSERT_LT(glm::length(at[v] - (cube->positions[v] + w0 * cube->morphs[0].positions[v] + w1 * cube->morphs[1].positions[v])), 1e-5f);
 }
 
+TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
+  // Nothing is lost unsaid: a load tells what of the file it read past, each once, and a file all
+  // of whose character scaffold keeps tells nothing.
+  auto not_kept = [](const std::string& file) {
+    std::vector<std::string> out;
+    load_mesh(kModels + file, {}, nullptr, &out);
+    return out;
+  };
+  EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"), std::vector<std::string>{"extension KHR_materials_clearcoat"});
+  EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{"extension KHR_texture_transform"});
+  EXPECT_EQ(not_kept("FBX/animation_with_skeleton.fbx"),
+            std::vector<std::string>{"animation 'Armature|ArmatureAction': 2 channels of nodes that are not the skin's joints"});
+  // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each: nothing lost.
+  for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"})
+    EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
+}
+
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   // A blockout exported with a colour per material (Kd) comes in coloured, each face in the
   // material its `usemtl` gave it, though OpenMesh adds a non-manifold face on copies of its
