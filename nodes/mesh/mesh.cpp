@@ -232,6 +232,12 @@ void validate_mesh(const Mesh& m) {
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");
   for (int32_t mat : m.triangle_materials)
     if (mat < -1 || mat >= static_cast<int32_t>(m.materials.size())) fail("a triangle's material does not exist");
+  auto finite = [](const auto& v) {
+    for (int k = 0; k < v.length(); ++k)
+      if (!std::isfinite(v[k])) return false;
+    return true;
+  };
+  auto all_finite = [&](const auto& values) { return std::all_of(values.begin(), values.end(), finite); };
   const size_t joints = m.skin ? m.skin->joint_count() : 0;
   auto keys_ok = [](const std::vector<float>& times, size_t values) {
     if (times.size() != values) return false;
@@ -244,15 +250,19 @@ void validate_mesh(const Mesh& m) {
       if (t.joint >= joints || !keys_ok(t.translation_times, t.translations.size()) || !keys_ok(t.rotation_times, t.rotations.size()) ||
           !keys_ok(t.scale_times, t.scales.size()))
         fail("animation '" + a.name + "' has a track that is corrupt (a joint that does not exist, or keys out of order)");
+    for (const auto& t : a.tracks)
+      if (!all_finite(t.translations) || !all_finite(t.rotations) || !all_finite(t.scales))
+        fail("animation '" + a.name + "' has a key that is not a finite number (joint " + std::to_string(t.joint) + ")");
+    if (!std::all_of(a.weights.values.begin(), a.weights.values.end(), [](float w) { return std::isfinite(w); }))
+      fail("animation '" + a.name + "' has a blend shape weight that is not a finite number");
     if (!keys_ok(a.weights.times, m.morphs.empty() ? 0 : a.weights.values.size() / m.morphs.size()) ||
         a.weights.values.size() != a.weights.times.size() * m.morphs.size())
       fail("animation '" + a.name + "' has blend shape weights that do not match the blend shapes");
   }
-  auto finite = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+
   for (const auto& t : m.morphs) {
     if (t.positions.size() != n || (!t.normals.empty() && t.normals.size() != n)) fail("blend shape '" + t.name + "' does not match the vertices");
-    if (!std::all_of(t.positions.begin(), t.positions.end(), finite) || !std::all_of(t.normals.begin(), t.normals.end(), finite) ||
-        !std::isfinite(t.weight))
+    if (!all_finite(t.positions) || !all_finite(t.normals) || !std::isfinite(t.weight))
       fail("blend shape '" + t.name + "' has a non-finite offset or weight");
   }
   auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };

@@ -134,6 +134,18 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
     ASSERT_EQ(b.translations.size(), a.translations.size());
     for (size_t i = 0; i < a.translations.size(); ++i) ASSERT_LT(glm::length(b.translations[i] - a.translations[i]), 1e-5f);
   }
+  // A key that is not a number is refused at load, the file named, not carried into a .glb an
+  // engine chokes on.
+  Mesh broken = *m;
+  broken.animations[0].tracks[3].rotations[0].x = std::nanf("");
+  save(broken, dir.file("broken.glb"));
+  try {
+    load_mesh(dir.file("broken.glb"));
+    ADD_FAILURE() << "a NaN key was loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir.file("broken.glb") + ": animation 'Epileptisch' has a key that is not a finite number"), std::string::npos)
+        << e.what();
+  }
   // Read Z-up, each moment of it is the same pose turned: the file's +y is scaffold's -z.
   auto turned = load_mesh(kModels + "X/BCN_Epileptic.X", LoadOptions{"+z", "-y"});
   const glm::mat3 c = axis_conversion("+z", "-y");
