@@ -37,11 +37,15 @@ glm::mat4 node_local(const tinygltf::Node& n) {
 // Reads an accessor as floats (normalised integers scaled) or as unsigned integers.
 class AccessorReader {
  public:
-  AccessorReader(const tinygltf::Model& m, int index, const std::string& path, const char* what) : m_(m) {
+  // `components`, if given: how many each element must have (3 for a VEC3), or the accessor is
+  // refused (one with fewer would be read past its elements).
+  AccessorReader(const tinygltf::Model& m, int index, const std::string& path, const char* what, int components = 0) : m_(m) {
     if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw std::runtime_error(path + ": " + what + " accessor out of range");
     a_ = &m.accessors[index];
     if (a_->sparse.isSparse) throw std::runtime_error(path + ": sparse accessors are not supported (" + what + ")");
     comps_ = tinygltf::GetNumComponentsInType(a_->type);
+    if (components && comps_ != components)
+      throw std::runtime_error(path + ": " + what + " has " + std::to_string(comps_) + " components an element, not " + std::to_string(components));
     csize_ = tinygltf::GetComponentSizeInBytes(a_->componentType);
     if (a_->bufferView < 0) {  // all zeros, per the spec
       zeros_ = true;
@@ -61,7 +65,7 @@ class AccessorReader {
   size_t count() const { return a_->count; }
   int components() const { return comps_; }
   double get(size_t i, int c) const {
-    if (zeros_) return 0;
+    if (zeros_ || c >= comps_) return 0;
     const unsigned char* p = data_ + base_ + stride_ * i + c * csize_;
     switch (a_->componentType) {
       case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
@@ -174,12 +178,12 @@ std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, cons
     const size_t count = placed.size();
     it->positions.resize(base + count, glm::vec3(0));
     if (auto at = target.find("POSITION"); at != target.end()) {
-      AccessorReader d(model, at->second, path, "a morph target's POSITION");
+      AccessorReader d(model, at->second, path, "a morph target's POSITION", 3);
       if (d.count() != count) throw std::runtime_error(path + ": morph target '" + name + "' does not match its primitive's vertices");
       for (size_t i = 0; i < count; ++i) it->positions[base + i] = glm::mat3(placed[i]) * glm::vec3(d.get(i, 0), d.get(i, 1), d.get(i, 2));
     }
     if (auto at = target.find("NORMAL"); at != target.end()) {
-      AccessorReader d(model, at->second, path, "a morph target's NORMAL");
+      AccessorReader d(model, at->second, path, "a morph target's NORMAL", 3);
       if (d.count() != count) throw std::runtime_error(path + ": morph target '" + name + "' does not match its primitive's vertices");
       it->normals.resize(base + count, glm::vec3(0));
       for (size_t i = 0; i < count; ++i)
@@ -231,6 +235,10 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       const size_t width = weighs ? shaped->second.size() : 1;  // a weights key is one value per target
       if (values.count() != keys * per * width)
         throw std::runtime_error(path + ": animation '" + anim.name + "' has a sampler whose keys do not match its times");
+      const int components = weighs ? 1 : ch.target_path == "rotation" ? 4 : 3;
+      if (in.components() != 1 || values.components() != components)
+        throw std::runtime_error(path + ": animation '" + anim.name + "' has a " + ch.target_path + " channel whose keys are not " +
+                                 (components == 1 ? "scalars" : components == 3 ? "VEC3s" : "VEC4s") + ", or whose times are not scalars");
       if (weighs && keys > 0) {
         Keyed k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
         for (size_t i = 0; i < keys; ++i) {
@@ -351,7 +359,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       any_skin = true;
       std::vector<glm::mat4> ibm(gskin->joints.size(), glm::mat4(1));
       if (gskin->inverseBindMatrices >= 0) {
-        AccessorReader r(model, gskin->inverseBindMatrices, path, "inverseBindMatrices");
+        AccessorReader r(model, gskin->inverseBindMatrices, path, "inverseBindMatrices", 16);
         for (size_t j = 0; j < ibm.size() && j < r.count(); ++j)
           for (int k = 0; k < 16; ++k) ibm[j][k / 4][k % 4] = static_cast<float>(r.get(j, k));
       }
@@ -385,7 +393,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
                                                        : "vertex attribute " + attribute);
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
-      AccessorReader pos(model, pos_it->second, path, "POSITION");
+      AccessorReader pos(model, pos_it->second, path, "POSITION", 3);
       // Primitives of one node that share their vertex attributes and morph targets (one per
       // material, as scaffold writes them) share their vertices.
       std::map<std::string, int> shared = prim.attributes;
@@ -394,16 +402,16 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, shared), out.positions.size());
       const size_t base = range->second, count = pos.count();
       std::unique_ptr<AccessorReader> nrm, uv, col, jts, wts;
-      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL");
-      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0");
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL", 3);
+      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0", 2);
       if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
         col = std::make_unique<AccessorReader>(model, it->second, path, "COLOR_0");
         if (col->components() != 3 && col->components() != 4) throw std::runtime_error(path + ": COLOR_0 is neither VEC3 nor VEC4");
         any_colour = true;
       }
       if (gskin) {
-        if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0");
-        if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0");
+        if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0", 4);
+        if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0", 4);
       }
       for (auto* r : {nrm.get(), uv.get(), col.get(), jts.get(), wts.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
@@ -442,7 +450,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         skin.weights.push_back(wv);
       }
       if (prim.indices >= 0) {
-        AccessorReader idx(model, prim.indices, path, "indices");
+        AccessorReader idx(model, prim.indices, path, "indices", 1);
         for (size_t i = 0; i + 2 < idx.count(); i += 3) {
           glm::uvec3 t(idx.get(i, 0), idx.get(i + 1, 0), idx.get(i + 2, 0));
           if (t.x >= count || t.y >= count || t.z >= count)

@@ -505,6 +505,26 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
     EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
 }
 
+TEST(MeshIO, AGltfAccessorOfTheWrongTypeIsRefusedNotReadPast) {
+  // The morphing cube with its positions declared VEC2 (each element two floats): reading three
+  // from each would run past the last. It is refused, the file and the attribute named.
+  TempDir dir;
+  const std::string folder = kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/";
+  std::string text = test::read(folder + "AnimatedMorphCube.gltf");
+  const std::string third = "\"count\": 24,\n      \"type\": \"VEC3\",\n      \"max\"";  // accessor 2, the POSITION
+  ASSERT_NE(text.find(third), std::string::npos);
+  text.replace(text.find(third), third.size(), "\"count\": 24,\n      \"type\": \"VEC2\",\n      \"max\"");
+  dir.write("cube.gltf", text);
+  dir.write("AnimatedMorphCube.bin", test::read(folder + "AnimatedMorphCube.bin"));
+  try {
+    load_mesh(dir.file("cube.gltf"));
+    ADD_FAILURE() << "a VEC2 POSITION was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cube.gltf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("POSITION has 2 components an element, not 3"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   // A blockout exported with a colour per material (Kd) comes in coloured, each face in the
   // material its `usemtl` gave it, though OpenMesh adds a non-manifold face on copies of its
