@@ -1,100 +1,127 @@
 // scaffold — deformation library. SPDX-License-Identifier: MIT
 #include "nodes/deform/morphs.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
-#include <map>
 
 #include "nodes/deform/rig.h"
 
 namespace scaffold::deform {
 
-namespace {
-Eigen::Vector3d to_eigen(const glm::vec3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
-}  // namespace
-
 void follow_with_morphs(const Mesh& original, Mesh& deformed) {
   if (deformed.morphs.empty()) return;
   const size_t n = original.positions.size();
   // Copies of a vertex along a UV or material seam move their offsets alike, or the shape would
-  // open the seam: the fit is made once per place.
-  std::map<std::array<float, 3>, uint32_t> place_of;
+  // open the seam: the fit is made once per place (vertices sorted by place, each run one place).
+  std::vector<std::pair<std::array<float, 3>, uint32_t>> order(n);
+  for (uint32_t v = 0; v < n; ++v) order[v] = {{original.positions[v].x, original.positions[v].y, original.positions[v].z}, v};
+  std::sort(order.begin(), order.end());
   std::vector<uint32_t> welded(n), first;
-  for (size_t v = 0; v < n; ++v) {
-    const glm::vec3 p = original.positions[v];
-    auto [it, fresh] = place_of.emplace(std::array<float, 3>{p.x, p.y, p.z}, static_cast<uint32_t>(first.size()));
-    if (fresh) first.push_back(static_cast<uint32_t>(v));
-    welded[v] = it->second;
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || order[k].first != order[k - 1].first) first.push_back(order[k].second);
+    welded[order[k].second] = static_cast<uint32_t>(first.size() - 1);
   }
   const size_t w = first.size();
-  std::vector<std::vector<uint32_t>> ring(w);
+  // Only the places a shape moves need the map: a face's shapes move a face.
+  std::vector<uint8_t> needed(w, 0);
+  for (const MorphTarget& t : deformed.morphs)
+    for (size_t v = 0; v < n; ++v)
+      if (t.positions[v] != glm::vec3(0)) needed[welded[v]] = 1;
+  // Each place's neighbours (compressed rows) and its normal before and after (area-weighted).
+  std::vector<uint32_t> start(w + 1, 0), ring;
+  for (const auto& t : original.triangles)
+    for (int k = 0; k < 3; ++k) start[welded[t[k]] + 1] += 2;
+  for (size_t v = 0; v < w; ++v) start[v + 1] += start[v];
+  ring.resize(start[w]);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   std::vector<glm::dvec3> normal0(w, glm::dvec3(0)), normal1(w, glm::dvec3(0));
+  auto at = [&](const Mesh& m, uint32_t place) { return glm::dvec3(m.positions[first[place]]); };
   for (const auto& t : original.triangles) {
     const glm::uvec3 c(welded[t.x], welded[t.y], welded[t.z]);
-    auto at = [&](const Mesh& m, uint32_t k) { return glm::dvec3(m.positions[first[k]]); };
     const glm::dvec3 a0 = glm::cross(at(original, c.y) - at(original, c.x), at(original, c.z) - at(original, c.x));
     const glm::dvec3 a1 = glm::cross(at(deformed, c.y) - at(deformed, c.x), at(deformed, c.z) - at(deformed, c.x));
     for (int k = 0; k < 3; ++k) {
       normal0[c[k]] += a0, normal1[c[k]] += a1;
-      ring[c[k]].push_back(c[(k + 1) % 3]), ring[c[k]].push_back(c[(k + 2) % 3]);
+      ring[fill[c[k]]++] = c[(k + 1) % 3], ring[fill[c[k]]++] = c[(k + 2) % 3];
     }
-  }
-  for (auto& r : ring) {
-    std::sort(r.begin(), r.end());
-    r.erase(std::unique(r.begin(), r.end()), r.end());
   }
   // Per place, the gradient F = (sum y x^T) (sum x x^T)^-1 over the differences x (rest) -> y
   // (deformed) to the places two rings around it, which on a curved surface span all three
   // directions, so that an affine map is found exactly. Where they lie nearly in a plane (a flat
-  // patch), the normal too, as long as the mean difference before and after, says how the map
-  // stretches across the surface.
+  // patch: the spread's determinant below a ten-thousandth of an even spread's), the normal too,
+  // as long as the mean difference before and after, says how the map stretches across the surface.
   std::vector<glm::mat3> gradient(w, glm::mat3(1));
-  std::vector<uint32_t> near;
+  std::vector<uint32_t> seen(w, UINT32_MAX), near;
   for (uint32_t v = 0; v < w; ++v) {
+    if (!needed[v]) continue;
     near.clear();
-    for (uint32_t u : ring[v]) {
-      near.push_back(u);
-      for (uint32_t q : ring[u]) near.push_back(q);
+    seen[v] = v;
+    for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+      const uint32_t u = ring[i];
+      if (seen[u] != v) seen[u] = v, near.push_back(u);
+      for (uint32_t k = start[u]; k < start[u + 1]; ++k)
+        if (seen[ring[k]] != v) seen[ring[k]] = v, near.push_back(ring[k]);
     }
-    std::sort(near.begin(), near.end());
-    near.erase(std::unique(near.begin(), near.end()), near.end());
-    if (near.size() < 2) continue;  // a lone vertex: its offsets are kept as they were
-    Eigen::Matrix3d xx = Eigen::Matrix3d::Zero(), yx = Eigen::Matrix3d::Zero();
+    if (near.empty()) continue;  // a lone vertex: its offsets are kept as they were
+    glm::dmat3 xx(0), yx(0);
     double rest_length = 0, moved_length = 0;
     for (uint32_t u : near) {
-      if (u == v) continue;
-      const Eigen::Vector3d x = to_eigen(original.positions[first[u]]) - to_eigen(original.positions[first[v]]);
-      const Eigen::Vector3d y = to_eigen(deformed.positions[first[u]]) - to_eigen(deformed.positions[first[v]]);
-      xx += x * x.transpose(), yx += y * x.transpose();
-      rest_length += x.norm(), moved_length += y.norm();
+      const glm::dvec3 x = at(original, u) - at(original, v), y = at(deformed, u) - at(deformed, v);
+      xx += glm::outerProduct(x, x), yx += glm::outerProduct(y, x);
+      rest_length += glm::length(x), moved_length += glm::length(y);
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(xx, Eigen::EigenvaluesOnly);
-    if (spread.eigenvalues()(0) < 1e-4 * spread.eigenvalues()(2)) {
+    const double trace = xx[0][0] + xx[1][1] + xx[2][2];
+    if (!(trace > 0)) continue;
+    if (glm::determinant(xx) < 1e-4 * trace * trace * trace / 27) {
       const double l0 = glm::length(normal0[v]), l1 = glm::length(normal1[v]);
       if (l0 > 0 && l1 > 0) {
-        const double count = static_cast<double>(near.size() - 1);
+        const double count = static_cast<double>(near.size());
         const glm::dvec3 x = normal0[v] / l0 * (rest_length / count), y = normal1[v] / l1 * (moved_length / count);
-        const Eigen::Vector3d ex(x.x, x.y, x.z), ey(y.x, y.y, y.z);
-        xx += ex * ex.transpose(), yx += ey * ex.transpose();
+        xx += glm::outerProduct(x, x), yx += glm::outerProduct(y, x);
       }
     }
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(xx);
-    if (lu.rank() < 3) continue;
-    const Eigen::Matrix3d f = yx * lu.inverse();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) gradient[v][c][r] = static_cast<float>(f(r, c));
+    const double det = glm::determinant(xx);
+    if (!(std::abs(det) > 1e-12 * trace * trace * trace)) continue;  // degenerate: the offsets are kept
+    gradient[v] = glm::mat3(yx * glm::inverse(xx));
   }
-  Mesh shaped;  // the deformed mesh with one blend shape's offsets added, for its normals
-  shaped.triangles = deformed.triangles;
-  for (MorphTarget& t : deformed.morphs) {
-    for (size_t v = 0; v < n; ++v) t.positions[v] = gradient[welded[v]] * t.positions[v];
+  // Each vertex's triangles (compressed rows), for the normals a shape changes.
+  std::vector<uint32_t> tri_start(n + 1, 0), tri_of(3 * deformed.triangles.size());
+  for (const auto& t : deformed.triangles)
+    for (int k = 0; k < 3; ++k) ++tri_start[t[k] + 1];
+  for (size_t v = 0; v < n; ++v) tri_start[v + 1] += tri_start[v];
+  std::vector<uint32_t> tri_fill(tri_start.begin(), tri_start.end() - 1);
+  for (uint32_t f = 0; f < deformed.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) tri_of[tri_fill[deformed.triangles[f][k]]++] = f;
+  // A vertex's normal as compute_normals makes it (area-weighted), of the deformed surface with
+  // `offsets` added, or without.
+  auto normal_at = [&](uint32_t v, const std::vector<glm::vec3>* offsets) {
+    glm::vec3 sum(0);
+    for (uint32_t i = tri_start[v]; i < tri_start[v + 1]; ++i) {
+      const glm::uvec3 t = deformed.triangles[tri_of[i]];
+      auto q = [&](uint32_t u) { return offsets ? deformed.positions[u] + (*offsets)[u] : deformed.positions[u]; };
+      sum += glm::cross(q(t.y) - q(t.x), q(t.z) - q(t.x));
+    }
+    const float len = glm::length(sum);
+    return len > 0 && std::isfinite(len) ? sum / len : glm::vec3(0, 1, 0);
+  };
+  // Each shape: its offsets through the gradient (a zero offset stays zero), and its normal
+  // offsets made anew at the corners of the triangles it moves (elsewhere none).
+  std::vector<uint32_t> moved, corners, stamp(n, UINT32_MAX);
+  for (size_t s = 0; s < deformed.morphs.size(); ++s) {
+    MorphTarget& t = deformed.morphs[s];
+    moved.clear();
+    for (uint32_t v = 0; v < n; ++v)
+      if (t.positions[v] != glm::vec3(0)) moved.push_back(v), t.positions[v] = gradient[welded[v]] * t.positions[v];
     if (t.normals.empty()) continue;
-    shaped.positions = deformed.positions;
-    for (size_t v = 0; v < n; ++v) shaped.positions[v] += t.positions[v];
-    compute_normals(shaped);
-    for (size_t v = 0; v < n; ++v) t.normals[v] = shaped.normals[v] - deformed.normals[v];
+    std::fill(t.normals.begin(), t.normals.end(), glm::vec3(0));
+    corners.clear();
+    for (uint32_t v : moved)
+      for (uint32_t i = tri_start[v]; i < tri_start[v + 1]; ++i)
+        for (uint32_t c : {deformed.triangles[tri_of[i]].x, deformed.triangles[tri_of[i]].y, deformed.triangles[tri_of[i]].z})
+          if (stamp[c] != s) stamp[c] = static_cast<uint32_t>(s), corners.push_back(c);
+    for (uint32_t c : corners) t.normals[c] = normal_at(c, &t.positions) - normal_at(c, nullptr);
   }
 }
 

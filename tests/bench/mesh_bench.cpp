@@ -10,6 +10,7 @@
 
 #include "graph/atomic_file.h"
 #include "nodes/deform/lattice.h"
+#include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/deform/st_warp.h"
 #include "nodes/shape/st_space.h"
@@ -193,5 +194,33 @@ void BM_FollowWithSkin_Bcn(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
 }
 BENCHMARK(BM_FollowWithSkin_Bcn)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// Carrying blend shapes through a deformation, as the deformers do after each edit: human.zae at
+// its own 15.6K vertices and subdivided to 60K, with 1 or 50 face shapes (each lifting the front
+// of the head above its own height, normals included), reshaped by a smooth non-affine map. The
+// shapes are copied back before each run (not timed), since carrying them changes them.
+void BM_FollowWithMorphs_Human(benchmark::State& state) {
+  Mesh m = bench::human(static_cast<int>(state.range(0)));
+  compute_normals(m);
+  for (int k = 0; k < state.range(1); ++k) {
+    MorphTarget t{"shape_" + std::to_string(k), std::vector<glm::vec3>(m.vertex_count(), glm::vec3(0)),
+                  std::vector<glm::vec3>(m.vertex_count(), glm::vec3(0)), 0};
+    for (size_t v = 0; v < m.vertex_count(); ++v)
+      if (m.positions[v].y > 1.55f + 0.002f * static_cast<float>(k % 10) && m.positions[v].z > 0) t.positions[v] = glm::vec3(0, 0.001f, 0);
+    m.morphs.push_back(std::move(t));
+  }
+  Mesh reshaped = m;
+  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.3f * std::max(0.0f, p.y)), p.y * 1.1f, p.z * 0.9f);
+  compute_normals(reshaped);
+  for (auto _ : state) {
+    state.PauseTiming();
+    reshaped.morphs = m.morphs;
+    state.ResumeTiming();
+    deform::follow_with_morphs(m, reshaped);
+    benchmark::DoNotOptimize(reshaped.morphs.data());
+  }
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_FollowWithMorphs_Human)->Args({0, 1})->Args({0, 50})->Args({1, 1})->Args({1, 50})->Unit(benchmark::kMillisecond);
 
 }  // namespace
