@@ -144,7 +144,8 @@ const graph::NodeSchema& render_schema() {
             }
             if (front && mesh->skin && ctx.boolean("rig")) draw_rig(canvas, *mesh->skin, 2 * thick);
             if (front && parts) {
-              if (ctx.boolean("skeleton"))
+              // Segment's skeleton is the rest pose's: not drawn over a posed mesh.
+              if (ctx.boolean("skeleton") && ctx.string("animation").empty())
                 for (size_t b = 0; b < parts->bones.size(); ++b)
                   canvas.line(render::project(render::View::Front, parts->joint_positions[parts->bones[b].x], 0),
                               render::project(render::View::Front, parts->joint_positions[parts->bones[b].y], 0), {1, 1, 1}, thick);

@@ -40,6 +40,14 @@ class Cli : public ::testing::Test {
   std::string fixit_graph(const std::string& lines) {
     return graph("format = 1\nmesh = LoadMesh(path = \"" + kFixit + "\", forward = \"+x\")\n" + lines);
   }
+  // Runs `g`, which must fail at `line` in `node` with `message`, writing nothing at `unwritten`.
+  void expect_node_error(const std::string& g, int line, const std::string& node, const std::string& message, const std::string& unwritten) {
+    auto r = scaffold("run " + quote(g) + " " + cache());
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find(g + ":" + std::to_string(line) + ":1: error: " + node), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file(unwritten)));
+  }
   std::string convert_graph(const std::string& out = "out/human.glb") {
     return graph("format = 1\n# convert\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"" + out + "\")\n");
   }
@@ -272,11 +280,7 @@ TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
                                 "mesh = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
                                 "Render(mesh = mesh, animation = \"Walk\", path = \"walk.png\")\n",
                                 "bad.graph");
-  auto e = scaffold("run " + quote(bad) + " " + cache());
-  EXPECT_EQ(e.exit_code, 1);
-  EXPECT_NE(e.err.find(bad + ":3:1: error: Render"), std::string::npos) << e.err;
-  EXPECT_NE(e.err.find("no animation 'Walk'; it has 'Epileptisch'"), std::string::npos) << e.err;
-  EXPECT_FALSE(fs::exists(dir.file("walk.png")));
+  expect_node_error(bad, 3, "Render", "no animation 'Walk'; it has 'Epileptisch'", "walk.png");
 }
 
 TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
@@ -303,11 +307,7 @@ TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
                               "other = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
                               "parts = Segment(mesh = mesh)\n"
                               "Render(mesh = mesh, original = other, parts = parts, path = \"r.png\")\n");
-  auto r = scaffold("run " + quote(g) + " " + cache());
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find(g + ":5:1: error: Render"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("original: not the mesh this one was deformed from"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir.file("r.png")));
+  expect_node_error(g, 5, "Render", "original: not the mesh this one was deformed from", "r.png");
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {
