@@ -61,7 +61,7 @@ std::shared_ptr<const Mesh> posed(const std::shared_ptr<const Mesh>& mesh, const
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 6,
+      graph::NodeSchema("Render", 7,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")

@@ -3,6 +3,8 @@
 // glTF's `_PART` attribute or an OBJ group per part when given, an OBJ's materials as a .mtl and
 // texture files beside it, an FBX's textures as files beside it; an OBJ, PLY or STL in the axes
 // given, as LoadMesh reads them. An unchanged output keeps its mtime.
+#include <algorithm>
+
 #include "graph/atomic_file.h"
 #include "graph/schema.h"
 #include "nodes/mesh/mesh_io.h"
@@ -12,7 +14,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 9,
+      graph::NodeSchema("SaveMesh", 10,
                         "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (skin, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
@@ -34,6 +36,10 @@ const graph::NodeSchema& save_mesh_schema() {
             if (!mesh->animations.empty() && ext == ".fbx")
               ctx.warn(path + ": animations are not written to FBX (an animation Debian 12's Assimp 5.2 writes to FBX reads back "
                        "with most of its channels and keys gone, so it cannot be checked); .glb and .gltf keep them");
+            if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
+                  return m.base_texture.transformed() || m.normal.transformed();
+                }))
+              ctx.warn(path + ": textures placed by a transform (KHR_texture_transform) are written without it; .glb and .gltf keep it");
             if (!mesh->morphs.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": " + std::to_string(mesh->morphs.size()) + " blend shape" + (mesh->morphs.size() == 1 ? " is" : "s are") +
                        " not written to this format; .glb, .gltf and .fbx keep them");

@@ -98,9 +98,23 @@ bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::stri
 // A texture a glTF material names, as its image's bytes. None for an image in another format
 // (through an extension), nor for a texture on a second set of texture coordinates: scaffold keeps
 // one.
-Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string>& images, int index, int tex_coord) {
+Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string>& images, int index, int tex_coord,
+                   const tinygltf::ExtensionMap& extensions) {
   Texture out;
-  if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord != 0) return out;
+  // KHR_texture_transform: where the UVs are placed on the image, and perhaps another UV set.
+  if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end() && it->second.IsObject()) {
+    const tinygltf::Value& t = it->second;
+    auto pair = [&](const char* key, glm::vec2& to) {
+      const tinygltf::Value& v = t.Get(key);
+      if (v.IsArray() && v.ArrayLen() == 2 && v.Get(0).IsNumber() && v.Get(1).IsNumber())
+        to = glm::vec2(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble());
+    };
+    pair("offset", out.offset);
+    pair("scale", out.scale);
+    if (t.Get("rotation").IsNumber()) out.rotation = static_cast<float>(t.Get("rotation").GetNumberAsDouble());
+    if (t.Get("texCoord").IsInt()) tex_coord = t.Get("texCoord").GetNumberAsInt();
+  }
+  if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord != 0) return Texture{};
   const int source = model.textures[index].source;
   auto it = images.find(source);
   if (source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end()) return out;
@@ -119,14 +133,14 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
     m.name = g.name;
     const auto& pbr = g.pbrMetallicRoughness;
     if (const auto& f = pbr.baseColorFactor; f.size() == 4) m.base_color = glm::vec4(f[0], f[1], f[2], f[3]);
-    m.base_texture = texture_of(model, images, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
+    m.base_texture = texture_of(model, images, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions);
     m.metallic = static_cast<float>(pbr.metallicFactor), m.roughness = static_cast<float>(pbr.roughnessFactor);
-    m.metallic_roughness = texture_of(model, images, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord);
-    m.normal = texture_of(model, images, g.normalTexture.index, g.normalTexture.texCoord);
+    m.metallic_roughness = texture_of(model, images, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions);
+    m.normal = texture_of(model, images, g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.extensions);
     m.normal_scale = static_cast<float>(g.normalTexture.scale);
-    m.occlusion = texture_of(model, images, g.occlusionTexture.index, g.occlusionTexture.texCoord);
+    m.occlusion = texture_of(model, images, g.occlusionTexture.index, g.occlusionTexture.texCoord, g.occlusionTexture.extensions);
     m.occlusion_strength = static_cast<float>(g.occlusionTexture.strength);
-    m.emissive = texture_of(model, images, g.emissiveTexture.index, g.emissiveTexture.texCoord);
+    m.emissive = texture_of(model, images, g.emissiveTexture.index, g.emissiveTexture.texCoord, g.emissiveTexture.extensions);
     if (g.emissiveFactor.size() == 3) m.emissive_factor = glm::vec3(g.emissiveFactor[0], g.emissiveFactor[1], g.emissiveFactor[2]);
     m.alpha_mode = g.alphaMode == "MASK" || g.alphaMode == "BLEND" ? g.alphaMode : "OPAQUE";
     m.alpha_cutoff = static_cast<float>(g.alphaCutoff);
@@ -319,7 +333,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
 
   std::vector<std::string> dropped;
   for (const std::string& e : model.extensionsUsed)
-    if (e != "KHR_mesh_quantization") dropped.push_back("extension " + e);
+    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform") dropped.push_back("extension " + e);
   // World transforms of every node, from each scene root (all scenes' roots if none is default).
   std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));
   std::vector<int> parent(model.nodes.size(), -1);
@@ -577,19 +591,26 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   if (g.alphaMode == "MASK") g.alphaCutoff = m.alpha_cutoff;
   g.doubleSided = m.double_sided;
   g.emissiveFactor = {m.emissive_factor.r, m.emissive_factor.g, m.emissive_factor.b};
-  if (!m.base_texture.bytes.empty())
-    pbr.baseColorTexture.index = add_texture(m.base_texture.bytes, m.base_texture.mime, model, b, textures);
-  if (!m.metallic_roughness.bytes.empty())
-    pbr.metallicRoughnessTexture.index = add_texture(m.metallic_roughness.bytes, m.metallic_roughness.mime, model, b, textures);
-  if (!m.normal.bytes.empty()) {
-    g.normalTexture.index = add_texture(m.normal.bytes, m.normal.mime, model, b, textures);
-    g.normalTexture.scale = m.normal_scale;
-  }
-  if (!m.occlusion.bytes.empty()) {
-    g.occlusionTexture.index = add_texture(m.occlusion.bytes, m.occlusion.mime, model, b, textures);
-    g.occlusionTexture.strength = m.occlusion_strength;
-  }
-  if (!m.emissive.bytes.empty()) g.emissiveTexture.index = add_texture(m.emissive.bytes, m.emissive.mime, model, b, textures);
+  // A texture's index, and its placement (KHR_texture_transform) if it has one.
+  auto use = [&](const Texture& t, int& index, tinygltf::ExtensionMap& extensions) {
+    if (t.bytes.empty()) return;
+    index = add_texture(t.bytes, t.mime, model, b, textures);
+    if (!t.transformed()) return;
+    tinygltf::Value::Object placed;
+    placed["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(t.offset.x), tinygltf::Value(t.offset.y)});
+    placed["scale"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(t.scale.x), tinygltf::Value(t.scale.y)});
+    placed["rotation"] = tinygltf::Value(static_cast<double>(t.rotation));
+    extensions["KHR_texture_transform"] = tinygltf::Value(placed);
+    if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_texture_transform") == model.extensionsUsed.end())
+      model.extensionsUsed.push_back("KHR_texture_transform");
+  };
+  use(m.base_texture, pbr.baseColorTexture.index, pbr.baseColorTexture.extensions);
+  use(m.metallic_roughness, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.extensions);
+  use(m.normal, g.normalTexture.index, g.normalTexture.extensions);
+  if (!m.normal.bytes.empty()) g.normalTexture.scale = m.normal_scale;
+  use(m.occlusion, g.occlusionTexture.index, g.occlusionTexture.extensions);
+  if (!m.occlusion.bytes.empty()) g.occlusionTexture.strength = m.occlusion_strength;
+  use(m.emissive, g.emissiveTexture.index, g.emissiveTexture.extensions);
   return g;
 }
 

@@ -20,6 +20,14 @@ const bool kPartsRegistered =
     graph::register_value_type_of<Parts>("body parts: per-vertex labels and smooth weights, and the skeleton");
 }  // namespace
 
+glm::vec2 Texture::place(glm::vec2 uv) const {
+  // KHR_texture_transform's matrix: translation * rotation * scale, its rotation
+  // [cos sin; -sin cos] (counter-clockwise in UV space, whose v points down).
+  const glm::vec2 s = scale * uv;
+  const float c = std::cos(rotation), n = std::sin(rotation);
+  return offset + glm::vec2(c * s.x + n * s.y, -n * s.x + c * s.y);
+}
+
 std::string image_mime(const std::string& bytes) {
   if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return "image/png";
   if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8 &&
@@ -71,7 +79,7 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(std::vector<glm::vec4>{m.base_color});
     w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
                              m.emissive_factor.b, m.alpha_cutoff});
-    for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime);
+    for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime), w.vec(std::vector<float>{t->offset.x, t->offset.y, t->scale.x, t->scale.y, t->rotation});
     w.str(m.alpha_mode);
     w.u32(m.double_sided ? 1 : 0);
   }
@@ -126,7 +134,12 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     if (f.size() != 8) throw std::runtime_error("a material's factors are corrupt");
     mat.metallic = f[0], mat.roughness = f[1], mat.normal_scale = f[2], mat.occlusion_strength = f[3];
     mat.emissive_factor = glm::vec3(f[4], f[5], f[6]), mat.alpha_cutoff = f[7];
-    for (Texture* t : mat.maps()) t->bytes = r.str(), t->mime = r.str();
+    for (Texture* t : mat.maps()) {
+      t->bytes = r.str(), t->mime = r.str();
+      const auto placed = r.vec<float>();
+      if (placed.size() != 5) throw std::runtime_error("a texture's transform is corrupt");
+      t->offset = glm::vec2(placed[0], placed[1]), t->scale = glm::vec2(placed[2], placed[3]), t->rotation = placed[4];
+    }
     mat.alpha_mode = r.str();
     mat.double_sided = r.u32() != 0;
     m->materials.push_back(std::move(mat));

@@ -69,10 +69,17 @@ struct Skin {
   size_t joint_count() const { return joint_names.size(); }
 };
 
-// A texture as its file holds it: PNG or JPEG bytes, undecoded.
+// A texture as its file holds it: PNG or JPEG bytes, undecoded, and how its UVs are placed on
+// the image (glTF's KHR_texture_transform: a tiling detail map, an atlas's cell): a texel is
+// looked up at offset + rotate(rotation) * (scale * uv), as that extension gives it.
 struct Texture {
   std::string bytes;  // empty: none
   std::string mime;   // "image/png" or "image/jpeg"
+  glm::vec2 offset{0}, scale{1};
+  float rotation = 0;  // radians
+  bool transformed() const { return offset != glm::vec2(0) || scale != glm::vec2(1) || rotation != 0; }
+  // The UV at which a point with `uv` looks up this texture.
+  glm::vec2 place(glm::vec2 uv) const;
   bool operator==(const Texture&) const = default;
 };
 

@@ -42,10 +42,12 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
     const bool uvs = own && mesh.uvs.size() == mesh.positions.size();
     const glm::dvec2 uv =
         uvs ? l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]) : glm::dvec2(0);
-    if (uvs && !own->base.pixels.empty()) c *= texel(own->base, uv);
+    // Each texture at the point's UV as the texture places it (KHR_texture_transform).
+    auto placed = [&](const Texture& t) { return glm::dvec2(t.place(glm::vec2(uv))); };
+    if (uvs && !own->base.pixels.empty()) c *= texel(own->base, placed(mesh.materials[m].base_texture));
     // A glow that a texture shapes (a label's letters) glows only where the texture says.
     if (has_material && !mesh.materials[m].emissive.bytes.empty())
-      glow = uvs && !own->emissive.pixels.empty() ? glow * glm::vec3(texel(own->emissive, uv)) : glm::vec3(0);
+      glow = uvs && !own->emissive.pixels.empty() ? glow * glm::vec3(texel(own->emissive, placed(mesh.materials[m].emissive))) : glm::vec3(0);
     if (coloured)
       c *= glm::vec4(static_cast<float>(l0) * mesh.colors[tri.x] + static_cast<float>(l1) * mesh.colors[tri.y] +
                      static_cast<float>(l2) * mesh.colors[tri.z]);

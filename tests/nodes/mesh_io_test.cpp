@@ -497,7 +497,7 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
     return out;
   };
   EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"), std::vector<std::string>{"extension KHR_materials_clearcoat"});
-  EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{"extension KHR_texture_transform"});
+  EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
   EXPECT_EQ(not_kept("FBX/animation_with_skeleton.fbx"),
             std::vector<std::string>{"animation 'Armature|ArmatureAction': 2 channels of nodes that are not the skin's joints"});
   // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each: nothing lost.
@@ -523,6 +523,32 @@ TEST(MeshIO, AGltfAccessorOfTheWrongTypeIsRefusedNotReadPast) {
     EXPECT_NE(std::string(e.what()).find("cube.gltf"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("POSITION has 2 components an element, not 3"), std::string::npos) << e.what();
   }
+}
+
+TEST(MeshIO, ATexturesPlacementOnItsImageIsKeptThroughTheGlb) {
+  // KHR_texture_transform (a tiling detail map, an atlas's cell): Khronos's test scene's offsets,
+  // rotation and scales are read, and written back into the .glb (validator clean).
+  TempDir dir;
+  auto m = load_mesh(kModels + "glTF2/textureTransform/TextureTransformTest.gltf");
+  auto named = [&](const Mesh& mesh, const std::string& name) -> const Texture& {
+    for (const auto& mat : mesh.materials)
+      if (mat.name == name) return mat.base_texture;
+    ADD_FAILURE() << name;
+    return mesh.materials[0].base_texture;
+  };
+  EXPECT_EQ(named(*m, "Offset U").offset, glm::vec2(0.5f, 0));
+  EXPECT_NEAR(named(*m, "Rotation").rotation, 0.3927f, 1e-4f);
+  EXPECT_EQ(named(*m, "Scale").scale, glm::vec2(1.5f));
+  EXPECT_EQ(named(*m, "All").offset, glm::vec2(-0.2f, -0.1f));
+  EXPECT_FALSE(named(*m, "Correct").transformed());
+  // Turned a quarter, a UV along u goes along -v (KHR_texture_transform's rotation matrix).
+  Texture quarter;
+  quarter.rotation = 1.5707963f;
+  EXPECT_LT(glm::length(quarter.place({1, 0}) - glm::vec2(0, -1)), 1e-6f);
+  save(*m, dir.file("placed.glb"));
+  EXPECT_EQ(validator_errors(dir.file("placed.glb")), 0);
+  EXPECT_EQ(glb_json(dir.file("placed.glb"))["extensionsUsed"], nlohmann::json({"KHR_texture_transform"}));
+  EXPECT_EQ(load_mesh(dir.file("placed.glb"))->materials, m->materials);
 }
 
 TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {

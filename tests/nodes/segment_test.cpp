@@ -597,6 +597,31 @@ TEST(Render, MaterialColourIsTimesTheVertexColours) {
   EXPECT_GT(colour(2.9, 0.05).b, 0.8f);
 }
 
+TEST(Render, ATextureIsLookedUpWhereItsTransformPlacesTheUVs) {
+  // A texture red on its left half and blue on its right, offset by half its width: a square
+  // whose UVs span it shows blue on the left and red on the right.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.materials.emplace_back();
+  m.materials[0].base_texture.bytes = "an image", m.materials[0].base_texture.mime = "image/png";
+  m.materials[0].base_texture.offset = glm::vec2(0.5f, 0);
+  m.triangle_materials = {0, 0};
+  const std::vector<render::MaterialImages> images = {{render::Image{2, 1, 3, -1, {1, 0, 0, 0, 0, 1}}, {}}};
+  render::Canvas canvas(40, 40, {0, 0}, {1, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, images), render::View::Front, 0);
+  auto colour = [&](double x) {
+    const glm::dvec2 p = canvas.to_pixel({x, 0.5});
+    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+    return glm::vec3(q[0], q[1], q[2]);
+  };
+  EXPECT_GT(colour(0.25).b, 0.99f);
+  EXPECT_LT(colour(0.25).r, 0.01f);
+  EXPECT_GT(colour(0.75).r, 0.99f);
+  EXPECT_LT(colour(0.75).b, 0.01f);
+}
+
 TEST(Render, MaskMaterialsAreCutOutAndBlendMaterialsBlended) {
   // Cut-out hair cards and a translucent visor in front of a red wall: where a MASK material's
   // alpha (its texture's, here) is below the cutoff the wall shows through, and above it the card
