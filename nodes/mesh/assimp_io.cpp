@@ -96,6 +96,12 @@ class NotingIO : public Assimp::DefaultIOSystem {
   std::vector<std::string>& side_files_;
 };
 
+// The file's `a`th animation's name, or "animation_<a>" for one without.
+std::string animation_name(const aiScene* scene, unsigned a) {
+  const aiString& name = scene->mAnimations[a]->mName;
+  return name.length ? name.C_Str() : "animation_" + std::to_string(a);
+}
+
 // The file's animations of the skin's joints (a channel of another node, and a blend shape's
 // weights, are not kept), each key's time in seconds (Assimp's ticks, at 25 a second where the file
 // gives no rate), relative to the joint's parent joint (rebase_track).
@@ -108,7 +114,7 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
     const aiAnimation* src = scene->mAnimations[a];
     const double per_second = src->mTicksPerSecond > 0 ? src->mTicksPerSecond : 25.0;
     Animation anim;
-    anim.name = src->mName.length ? src->mName.C_Str() : "animation_" + std::to_string(a);
+    anim.name = animation_name(scene, a);
     size_t passed_over = 0;
     for (unsigned c = 0; c < src->mNumChannels; ++c) {
       const aiNodeAnim* ch = src->mChannels[c];
@@ -307,7 +313,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   if (!any_colour) out.colors.clear();
   if (!any_bones)  // a file's animations without a skin to move
     for (unsigned a = 0; a < scene->mNumAnimations; ++a)
-      dropped.push_back("animation '" + std::string(scene->mAnimations[a]->mName.C_Str()) + "' (the mesh has no skin)");
+      dropped.push_back("animation '" + animation_name(scene, a) + "' (the mesh has no skin)");
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
   for (auto& t : out.morphs) {  // zero for the vertices of the meshes that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));

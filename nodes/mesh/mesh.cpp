@@ -268,8 +268,7 @@ void validate_mesh(const Mesh& m) {
         fail("animation '" + a.name + "' has a key that is not a finite number (joint " + std::to_string(t.joint) + ")");
     if (!std::all_of(a.weights.values.begin(), a.weights.values.end(), [](float w) { return std::isfinite(w); }))
       fail("animation '" + a.name + "' has a blend shape weight that is not a finite number");
-    if (!keys_ok(a.weights.times, m.morphs.empty() ? 0 : a.weights.values.size() / m.morphs.size()) ||
-        a.weights.values.size() != a.weights.times.size() * m.morphs.size())
+    if (!keys_ok(a.weights.times, a.weights.times.size()) || a.weights.values.size() != a.weights.times.size() * m.morphs.size())
       fail("animation '" + a.name + "' has blend shape weights that do not match the blend shapes");
   }
 

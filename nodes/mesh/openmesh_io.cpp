@@ -55,8 +55,9 @@ std::map<std::string, MtlMaterial> material_libraries(const std::string& path, c
 
 Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files) {
   const std::string bytes = graph::read_file(path);
-  check_mesh_file(path, bytes, graph::lower_extension(path));
-  const bool obj = graph::lower_extension(path) == ".obj";
+  const std::string ext = graph::lower_extension(path);
+  check_mesh_file(path, bytes, ext);
+  const bool obj = ext == ".obj";
   const ObjTriangles file_triangles = obj ? obj_triangles(bytes) : ObjTriangles{};
   const std::map<std::string, MtlMaterial> library = material_libraries(path, file_triangles, side_files);
   QuietOpenMesh quiet;
@@ -81,7 +82,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // OpenMesh leaves the colour of an OBJ vertex without one uninitialised: an OBJ's colours are
   // kept only if every vertex has one. Its STL reader says it read colours, and leaves them
   // uninitialised: STL has none.
-  const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor) && graph::lower_extension(path) != ".stl" &&
+  const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor) && ext != ".stl" &&
                            (!obj || file_triangles.coloured_vertices == file_triangles.vertices);
   // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs.
   std::map<std::pair<int, std::pair<float, float>>, uint32_t> split;

@@ -35,6 +35,13 @@ render::Canvas front_view(const Mesh& mesh, const Parts& parts, int width, int h
   return canvas;
 }
 
+// The canvas's colour at a point of its world plane.
+glm::vec3 pixel_at(render::Canvas& canvas, double x, double y) {
+  const glm::dvec2 p = canvas.to_pixel({x, y});
+  const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
+  return glm::vec3(q[0], q[1], q[2]);
+}
+
 // human.zae as artists' meshes often are: 40 triangles cut out of the chest (a hole), and 200
 // vertices duplicated along a would-be UV seam, some triangles re-pointed at the copies. The
 // original vertices keep their indices.
@@ -553,21 +560,17 @@ TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
   const std::vector<render::MaterialImages> textures = {{render::decode_image(mat.base_texture.bytes, ".png"), {}}};
   render::Canvas canvas(40, 10, {0, 0}, {3, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
-  auto colour = [&](double x, double y) {
-    const glm::dvec2 p = canvas.to_pixel({x, y});
-    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
-    return render::Color{q[0], q[1], q[2]};
-  };
+  auto colour = [&](double x, double y) { return pixel_at(canvas, x, y); };
   // Blue, times the colour's 0.5 blue: in linear light, shown sRGB-encoded as a viewer shows it.
-  const render::Color half_blue = colour(0.25, 0.5);
+  const glm::vec3 half_blue = colour(0.25, 0.5);
   EXPECT_EQ(half_blue[0], 0.0f);
   EXPECT_EQ(half_blue[1], 0.0f);
   EXPECT_NEAR(half_blue[2], 0.7354f, 1e-4f);
-  const render::Color red = colour(0.75, 0.5);
+  const glm::vec3 red = colour(0.75, 0.5);
   EXPECT_NEAR(red[0], 1.0f, 1e-6f);
   EXPECT_EQ(red[1], 0.0f);
   EXPECT_EQ(red[2], 0.0f);
-  EXPECT_EQ(colour(2.8, 0.2), (render::Color{0.75f, 0.75f, 0.78f}));
+  EXPECT_EQ(colour(2.8, 0.2), glm::vec3(0.75f, 0.75f, 0.78f));
 }
 
 TEST(Render, MaterialColourIsTimesTheVertexColours) {
@@ -583,11 +586,7 @@ TEST(Render, MaterialColourIsTimesTheVertexColours) {
   m.triangle_materials = {0, -1};
   render::Canvas canvas(60, 20, {0, 0}, {3, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, {}), render::View::Front, 0);
-  auto colour = [&](double x, double y) {
-    const glm::dvec2 p = canvas.to_pixel({x, y});
-    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
-    return glm::vec3(q[0], q[1], q[2]);
-  };
+  auto colour = [&](double x, double y) { return pixel_at(canvas, x, y); };
   const glm::vec3 first = colour(0.8, 0.2), want = glm::vec3(linear_to_srgb(glm::vec4(0.1f, 0.4f, 1, 1)));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(first[k], want[k], 1e-4f) << k;
   // Red at the left corner, blue at the right: the colour across the triangle is interpolated.
@@ -611,11 +610,7 @@ TEST(Render, ATextureIsLookedUpWhereItsTransformPlacesTheUVs) {
   const std::vector<render::MaterialImages> images = {{render::Image{2, 1, 3, -1, {1, 0, 0, 0, 0, 1}}, {}}};
   render::Canvas canvas(40, 40, {0, 0}, {1, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, images), render::View::Front, 0);
-  auto colour = [&](double x) {
-    const glm::dvec2 p = canvas.to_pixel({x, 0.5});
-    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
-    return glm::vec3(q[0], q[1], q[2]);
-  };
+  auto colour = [&](double x) { return pixel_at(canvas, x, 0.5); };
   EXPECT_GT(colour(0.25).b, 0.99f);
   EXPECT_LT(colour(0.25).r, 0.01f);
   EXPECT_GT(colour(0.75).r, 0.99f);
@@ -647,11 +642,7 @@ TEST(Render, MaskMaterialsAreCutOutAndBlendMaterialsBlended) {
   textures[1].base = render::Image{2, 1, 4, 3, {1, 1, 1, 0.3f, 1, 1, 1, 0.7f}};  // white: its left half below the cutoff
   render::Canvas canvas(80, 20, {0, 0}, {4, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
-  auto colour = [&](double x) {
-    const glm::dvec2 p = canvas.to_pixel({x, 0.5});
-    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
-    return glm::vec3(q[0], q[1], q[2]);
-  };
+  auto colour = [&](double x) { return pixel_at(canvas, x, 0.5); };
   auto near = [](glm::vec3 a, glm::vec3 b) { return glm::all(glm::lessThan(glm::abs(a - b), glm::vec3(1e-3f))); };
   EXPECT_TRUE(near(colour(0.5), {1, 0, 0})) << "the bare wall";
   EXPECT_TRUE(near(colour(1.25), {1, 0, 0})) << "the card's cut-out";
@@ -676,11 +667,7 @@ TEST(Render, EmissiveMaterialsGlowWhereTheirTextureSays) {
   images[0].emissive = render::Image{2, 1, 3, -1, {0, 0, 0, 1, 1, 1}};  // dark on the left, lit on the right
   render::Canvas canvas(60, 20, {0, 0}, {3, 1});
   render::draw_mesh(canvas, m, render::material_paint(m, images), render::View::Front, 0);
-  auto colour = [&](double x, double y) {
-    const glm::dvec2 p = canvas.to_pixel({x, y});
-    const float* q = &canvas.pixels()[(static_cast<int>(p.y) * canvas.width() + static_cast<int>(p.x)) * 3];
-    return glm::vec3(q[0], q[1], q[2]);
-  };
+  auto colour = [&](double x, double y) { return pixel_at(canvas, x, y); };
   EXPECT_LT(glm::length(colour(0.25, 0.5)), 1e-4f);
   EXPECT_GT(glm::min(colour(0.75, 0.5).r, colour(0.75, 0.5).b), 0.999f);
   const glm::vec3 orange = colour(2.8, 0.2), want = glm::vec3(linear_to_srgb(glm::vec4(1, 0.5f, 0, 1)));
