@@ -406,6 +406,32 @@ int pieces_at_end(const Mesh& mesh, double lo, double hi, bool top) {
   for (const auto& [piece, n] : sizes) biggest = std::max(biggest, n);
   return static_cast<int>(std::count_if(sizes.begin(), sizes.end(), [&](const auto& p) { return 3 * p.second >= biggest; }));
 }
+
+// The standard deviation of the surface's area along each axis (each triangle's area at its centroid).
+glm::dvec3 area_spread(const Mesh& mesh) {
+  auto each = [&](auto&& take) {
+    for (const auto& t : mesh.triangles) {
+      const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+      take(glm::length(glm::cross(b - a, c - a)), (a + b + c) / 3.0);
+    }
+  };
+  glm::dvec3 sum(0), squares(0);
+  double total = 0;
+  each([&](double area, glm::dvec3 centre) { sum += area * centre, total += area; });
+  if (total <= 0) return glm::dvec3(0);
+  const glm::dvec3 mean = sum / total;  // then the deviations from it, which keep their digits far from the origin
+  each([&](double area, glm::dvec3 centre) { squares += area * (centre - mean) * (centre - mean); });
+  return glm::sqrt(squares / total);
+}
+
+// The standard deviation of the vertices along each axis.
+glm::dvec3 vertex_spread(const Mesh& mesh) {
+  glm::dvec3 mean(0), squares(0);
+  for (const auto& p : mesh.positions) mean += glm::dvec3(p);
+  mean /= double(mesh.positions.size());
+  for (const auto& p : mesh.positions) squares += (glm::dvec3(p) - mean) * (glm::dvec3(p) - mean);
+  return glm::sqrt(squares / double(mesh.positions.size()));
+}
 }  // namespace
 
 void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
@@ -425,10 +451,21 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
   // is loose: measured on Debian's test meshes, a standing figure is at least 0.78 times as tall
   // as its longest other extent, a Z-up one read as Y-up 0.15).
   const double across = std::max(box.x, box.z);
-  if (rest.y > 1.2 * std::max(rest.x, rest.z) && box.y < 0.5 * across) {
-    const bool along_z = box.z >= box.x;
-    warnings.push_back(mesh.source + ": the mesh is " + times(across, box.y) + " times as long along " + (along_z ? "z" : "x") +
-                       " as it is tall along y, where anatomy '" + an.name + "' stands upright: it may be lying down. Give LoadMesh "
+  // A prop held up (COB/dwarf.cob's axe) can make a figure lying down as tall as it is long, so
+  // the surface's spread is asked too: the standard deviation of its area along each axis. The
+  // body is most of the area, and a standing figure's spreads furthest up: measured on Debian's
+  // test meshes, 1.36-3.9 times as far along y as along x or z (a T-pose 1.46, a squat dwarf with
+  // his axe 1.36), lying down 0.16-0.74.
+  const glm::dvec3 spread = area_spread(mesh);
+  const double spread_across = std::max(spread.x, spread.z);
+  const bool long_box = box.y < 0.5 * across, spread_out = spread.y < spread_across;
+  if (rest.y > 1.2 * std::max(rest.x, rest.z) && (long_box || spread_out)) {
+    const bool along_z = long_box ? box.z >= box.x : spread.z >= spread.x;
+    const std::string how = long_box ? "the mesh is " + times(across, box.y) + " times as long along " + (along_z ? "z" : "x") +
+                                           " as it is tall along y"
+                                     : "the mesh's surface spreads " + times(spread_across, spread.y) + " times as far along " +
+                                           (along_z ? "z" : "x") + " as along y (a prop held up may make it as tall as it is long)";
+    warnings.push_back(mesh.source + ": " + how + ", where anatomy '" + an.name + "' stands upright: it may be lying down. Give LoadMesh "
                        "the file's up axis (" + (along_z ? "up = \"+z\" or \"-z\"; Blender's Z-up files: up = \"+z\", forward = \"-y\""
                                                           : "up = \"+x\" or \"-x\"") + ") and check the before picture");
     return;
@@ -460,8 +497,15 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
   }
   // Facing: the rest pose's breadth (x) against its depth (z), and the mesh's. Joints lie inside
   // the body, so a rest pose is flatter than its mesh; only opposite proportions are told.
+  // A prop held forward (the dwarf's axe, read with his right axes) makes the box deep, so the
+  // vertices' spread has to agree: measured on Debian's test meshes, it is on the box's side of 1
+  // for every one read side-on (0.21-0.69 where the box is 0.28-0.78), and 1.03 for the dwarf
+  // standing, whose box is 0.75. (The area's spread, which tells a figure lying down, says 0.96
+  // for the spider read side-on: its legs are most of its vertices and little of its area.)
   const double rest_aspect = rest.z > 0 ? rest.x / rest.z : 1e9, aspect = box.x / box.z;
-  if ((rest_aspect > 1.2 && aspect < 1 / 1.1) || (rest_aspect < 1 / 1.2 && aspect > 1.1)) {
+  const glm::dvec3 vertices = vertex_spread(mesh);
+  const double spread_aspect = vertices.z > 0 ? vertices.x / vertices.z : 1e9;
+  if ((rest_aspect > 1.2 && aspect < 1 / 1.1 && spread_aspect < 1) || (rest_aspect < 1 / 1.2 && aspect > 1.1 && spread_aspect > 1)) {
     const bool deeper = aspect < 1;
     warnings.push_back(mesh.source + ": the mesh is " + (deeper ? times(box.z, box.x) + " times as deep (z) as it is broad (x)"
                                                                  : times(box.x, box.z) + " times as broad (x) as it is deep (z)") +

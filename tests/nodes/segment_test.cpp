@@ -447,7 +447,12 @@ TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
   const std::string lying = warned("BLEND/HUMAN.blend", {}, human);
   EXPECT_NE(lying.find(models + "BLEND/HUMAN.blend: the mesh is 6.8 times as long along z as it is tall along y"), std::string::npos) << lying;
   EXPECT_NE(lying.find("up = \"+z\", forward = \"-y\""), std::string::npos) << lying;
-  for (const char* file : {"IQM/mrfixit.iqm", "COB/dwarf.cob", "MD2/sydney.md2"}) {
+  // A dwarf lying along z holds his axe up, which makes him as tall as he is long: his surface's
+  // spread tells it.
+  const std::string dwarf = warned("COB/dwarf.cob", {}, human);
+  EXPECT_NE(dwarf.find(models + "COB/dwarf.cob: the mesh's surface spreads 1.4 times as far along z as along y"), std::string::npos) << dwarf;
+  EXPECT_NE(dwarf.find("it may be lying down. Give LoadMesh the file's up axis (up = \"+z\" or \"-z\""), std::string::npos) << dwarf;
+  for (const char* file : {"IQM/mrfixit.iqm", "MD2/sydney.md2"}) {
     const std::string side_on = warned(file, {}, human);
     EXPECT_NE(side_on.find("as deep (z) as it is broad (x), where anatomy 'humanoid16' is broader than deep"), std::string::npos) << file << ": " << side_on;
     EXPECT_NE(side_on.find("forward = \"+x\" or \"-x\""), std::string::npos) << side_on;
@@ -462,6 +467,7 @@ TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
   }
   EXPECT_EQ(warned("BLEND/HUMAN.blend", {"+z", "-y"}, human), "");
   EXPECT_EQ(warned("IQM/mrfixit.iqm", {"+y", "+x"}, human), "");
+  EXPECT_EQ(warned("COB/dwarf.cob", {"+z", "+y"}, human), "");  // his axe held forward makes his box deep
   EXPECT_EQ(warned("Collada/human.zae", {}, human), "");
   EXPECT_EQ(warned("X/BCN_Epileptic.X", {}, human), "");
   EXPECT_EQ(warned("OBJ/spider.obj", {"+y", "-x"}, spider), "");
