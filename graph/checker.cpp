@@ -75,6 +75,11 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
         if (std::string r = in_range(item.number); !r.empty()) return r;
       }
       return "";
+    case ParamKind::StringList:
+      if (v.kind != Literal::Kind::List) return "type mismatch: expected list of strings, found " + v.describe();
+      for (const auto& item : v.items)
+        if (item.kind != Literal::Kind::String) return "type mismatch: expected list of strings, found " + item.describe() + " in the list";
+      return "";
   }
   return "";
 }

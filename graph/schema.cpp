@@ -69,6 +69,7 @@ std::string describe(ParamKind kind) {
     case ParamKind::String: return "string";
     case ParamKind::Bool: return "boolean";
     case ParamKind::NumberList: return "list of numbers";
+    case ParamKind::StringList: return "list of strings";
     case ParamKind::InputFile: return "input file path (string)";
     case ParamKind::OutputFile: return "output file path (string)";
   }
@@ -128,6 +129,11 @@ NodeSchema& NodeSchema::number_list(std::string name, std::vector<double> def, R
   for (double d : def) items.push_back(Literal::of_number(d, std::floor(d) == d));
   return add_param(make_param(std::move(name), ParamKind::NumberList, Literal::of_list(std::move(items)), item_range, {},
                     std::move(doc)));
+}
+NodeSchema& NodeSchema::string_list(std::string name, std::vector<std::string> def, std::string doc) {
+  std::vector<Literal> items;
+  for (auto& d : def) items.push_back(Literal::of_string(std::move(d)));
+  return add_param(make_param(std::move(name), ParamKind::StringList, Literal::of_list(std::move(items)), std::nullopt, {}, std::move(doc)));
 }
 NodeSchema& NodeSchema::input_file(std::string name, std::string doc) {
   return add_param(make_param(std::move(name), ParamKind::InputFile, std::nullopt, std::nullopt, {}, std::move(doc)));
@@ -211,6 +217,11 @@ bool NodeContext::boolean(const std::string& name) const { return param_value(na
 std::vector<double> NodeContext::number_list(const std::string& name) const {
   std::vector<double> v;
   for (const auto& l : param_value(name).items) v.push_back(l.number);
+  return v;
+}
+std::vector<std::string> NodeContext::string_list(const std::string& name) const {
+  std::vector<std::string> v;
+  for (const auto& l : param_value(name).items) v.push_back(l.text);
   return v;
 }
 // The checker has already resolved file parameters to absolute paths.

@@ -23,6 +23,7 @@ enum class ParamKind {
   String,      // free text, or one of `choices`
   Bool,
   NumberList,  // a list of numbers, e.g. divisions = [5, 5, 2]
+  StringList,  // a list of strings, e.g. props = ["Axe", "Shield"]
   InputFile,   // a path the node reads: its content goes into the cache key
   OutputFile,  // a path a sink writes atomically
 };
@@ -73,6 +74,7 @@ class NodeSchema {
   NodeSchema& choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
   NodeSchema& boolean(std::string name, bool def, std::string doc);
   NodeSchema& number_list(std::string name, std::vector<double> def, Range item_range, std::string doc);
+  NodeSchema& string_list(std::string name, std::vector<std::string> def, std::string doc);
   NodeSchema& input_file(std::string name, std::string doc);            // required
   NodeSchema& optional_input_file(std::string name, std::string doc);   // may be ""
   // Required. `extensions`: the formats the node writes, by extension (".png"); a path with any
@@ -157,6 +159,7 @@ class NodeContext {
   std::string string(const std::string& name) const;  // strings and choices
   bool boolean(const std::string& name) const;
   std::vector<double> number_list(const std::string& name) const;
+  std::vector<std::string> string_list(const std::string& name) const;
   // Absolute path of an InputFile parameter ("" when an optional file is not given).
   std::string input_file(const std::string& name) const;
   // Absolute path of an OutputFile parameter.

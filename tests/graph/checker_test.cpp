@@ -52,6 +52,7 @@ TEST(Checker, AcceptsAGoodGraphInAnyOrderAndFillsDefaults) {
   const ResolvedNode& sum = g.nodes[g.find("sum")];
   EXPECT_EQ(sum.params.at("scale").canonical(), "1.0");
   EXPECT_EQ(sum.params.at("divisions").canonical(), "[5, 5, 2]");
+  EXPECT_EQ(sum.params.at("tags").canonical(), "[]");
   EXPECT_EQ(sum.inputs.at("b").port, "twice");
   ASSERT_EQ(g.sinks.size(), 1u);
   // Relative paths resolve against the graph file's folder.
@@ -78,12 +79,16 @@ TEST(Checker, TypeMismatchSaysExpectedAndFound) {
       "b = TestAdd(a = a, count = 2.5)\n"
       "c = TestAdd(a = 4)\n"
       "d = TestRead(path = a)\n"
-      "e = TestAdd(a = a, divisions = [1, \"x\"])\n");
+      "e = TestAdd(a = a, divisions = [1, \"x\"])\n"
+      "f = TestAdd(a = a, tags = [\"axe\", 2])\n"
+      "g = TestAdd(a = a, tags = \"axe\")\n");
   expect_error(c, "expected number, found string \"three\"", 2, 21);
   expect_error(c, "expected integer, found number 2.5", 3, 28);
   expect_error(c, "expected Number (a reference to a node), found integer 4", 4, 17);
   expect_error(c, "expected input file path (string), found a reference to 'a' (TestNum)", 5, 21);
   expect_error(c, "found string \"x\" in the list", 6, 32);
+  expect_error(c, "expected list of strings, found integer 2 in the list", 7, 27);
+  expect_error(c, "expected list of strings, found string \"axe\"", 8, 27);
 }
 
 TEST(Checker, WrongUpstreamTypeAndPorts) {

@@ -34,6 +34,7 @@ const NodeSchema& add_schema() {
                                   .integer("count", 3, Range{1, 10}, "an integer")
                                   .choice("mode", "sum", {"sum", "max"}, "how")
                                   .number_list("divisions", {5, 5, 2}, Range{1, 64}, "a list")
+                                  .string_list("tags", {}, "a list of strings")
                                   .output("out", "Number", "the result")
                                   .compute([](NodeContext& ctx) {
                                     count_computed("TestAdd");
