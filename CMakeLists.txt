@@ -87,6 +87,7 @@ add_library(scaffold_geometry STATIC
   nodes/geometry/triangle_tree.cpp
   nodes/geometry/decimate.cpp
   nodes/mesh/segment.cpp
+  nodes/mesh/props.cpp
   nodes/deform/zones.cpp
   nodes/deform/st_warp.cpp
   nodes/mesh/heat.cpp
@@ -98,6 +99,7 @@ add_library(scaffold_geometry STATIC
   nodes/deform/skin_baseline.cpp
   nodes/deform/rig.cpp
   nodes/deform/morphs.cpp
+  nodes/deform/props.cpp
 )
 target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)

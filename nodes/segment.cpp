@@ -4,6 +4,7 @@
 #include "graph/atomic_file.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
+#include "nodes/mesh/props.h"
 #include "nodes/mesh/segment.h"
 
 namespace scaffold {
@@ -11,7 +12,7 @@ namespace {
 
 const graph::NodeSchema& segment_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Segment", 2,
+      graph::NodeSchema("Segment", 3,
                         "Cut a mesh into the anatomy's body parts: per-vertex labels, smooth weights and the skeleton used "
                         "(paper 4 a). Methods: skin (the mesh's own skin weights through the anatomy's bone-name patterns), "
                         "heat (bone heat from the anatomy's skeleton at the joints file's positions), embed (the skeleton placed "
@@ -23,28 +24,32 @@ const graph::NodeSchema& segment_schema() {
                   "automatically; auto: skin when the mesh has one, else embed")
           .optional_input_file("joints", "joint positions for heat: {\"format\": 1, \"joints\": {\"neck\": [x, y, z], ...}}; "
                                "with embed, the joints it names are kept and the rest placed automatically")
+          .string_list("props", {},
+                       "materials whose pieces are props a part holds (a sword, a shield): the body is cut without them, each "
+                       "goes to the part nearest it, and the deformers move it rigidly with that part")
           .output("parts", "Parts", "labels, weights summing to 1 per vertex, and the skeleton")
           .compute([](graph::NodeContext& ctx) {
-            auto mesh = ctx.input<Mesh>("mesh");
+            auto whole = ctx.input<Mesh>("mesh");
             const anatomy::Anatomy an = anatomy::load_anatomy(ctx.input_file("anatomy"));
             std::string method = ctx.string("method");
-            if (method == "auto") method = mesh->skin ? "skin" : "embed";
+            if (method == "auto") method = whole->skin ? "skin" : "embed";
             std::vector<std::string> warnings;
-            check_orientation(*mesh, an, warnings);
-            std::shared_ptr<Parts> parts;
-            if (method == "skin") {
-              if (!mesh->skin) throw graph::NodeError(mesh->source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");
-              parts = std::make_shared<Parts>(segment_from_skin(*mesh, an, warnings));
-            } else {
+            // With props, the body is cut without them, and they are given to it after.
+            auto parts = std::make_shared<Parts>(segment_around_props(*whole, ctx.string_list("props"), warnings, [&](const Mesh& mesh) {
+              check_orientation(mesh, an, warnings);
+              if (method == "skin") {
+                if (!mesh.skin) throw graph::NodeError(mesh.source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");
+                return segment_from_skin(mesh, an, warnings);
+              }
               const std::string path = ctx.input_file("joints");
               std::map<std::string, glm::vec3> joints;
               if (!path.empty()) joints = load_joints(graph::read_file(path), path);
               if (method == "heat" && path.empty())
                 throw graph::NodeError("method \"heat\" needs a joints file; method \"embed\" places the skeleton automatically");
               if (method == "heat") require_joints(an, joints, path);  // before the heat, naming the file
-              if (method == "embed") joints.merge(embed_skeleton(*mesh, an, warnings));  // the file's joints win
-              parts = std::make_shared<Parts>(segment_by_heat(*mesh, an, joints, warnings));
-            }
+              if (method == "embed") joints.merge(embed_skeleton(mesh, an, warnings));  // the file's joints win
+              return segment_by_heat(mesh, an, joints, warnings);
+            }));
             for (const auto& w : warnings) ctx.warn(w);
             ctx.set_output("parts", parts);
           });

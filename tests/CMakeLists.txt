@@ -17,6 +17,7 @@ add_executable(scaffold_tests
   nodes/st_warp_test.cpp
   nodes/ffd_test.cpp
   nodes/rig_test.cpp
+  nodes/props_test.cpp
   e2e/cli_test.cpp
   test_util.cpp
   bench/bench_meshes.cpp

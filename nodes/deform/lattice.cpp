@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "nodes/deform/props.h"
 #include "nodes/shape/st_space.h"
 
 namespace scaffold::deform {
@@ -214,6 +215,7 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
   // Depth: the part's z extent with a margin, unless the lattice gives one (paper 5 d).
   b.z0.assign(P, 1e300), b.z1.assign(P, -1e300);
   for (size_t v = 0; v < V; ++v) {
+    if (parts.on_prop(v)) continue;
     const uint16_t p = parts.labels[v];
     b.z0[p] = std::min(b.z0[p], double(mesh.positions[v].z)), b.z1[p] = std::max(b.z1[p], double(mesh.positions[v].z));
   }
@@ -224,6 +226,7 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
   }
   b.vertices.resize(V);
   for (size_t v = 0; v < V; ++v) {
+    if (parts.on_prop(v)) continue;  // placed rigidly after the lattices (place_props)
     const glm::dvec2 xy(mesh.positions[v].x, mesh.positions[v].y);
     double total = 0;
     for (size_t p = 0; p < P; ++p) {
@@ -269,6 +272,7 @@ std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const Ffd
     }
     out[v] = glm::vec3(acc);
   }
+  place_props(mesh, parts, out);
   return out;
 }
 

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "nodes/deform/props.h"
+
 namespace scaffold::deform {
 
 std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const shape::ShapeVectors& source,
@@ -34,6 +36,7 @@ std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const
     }
     out[v] = glm::vec3(total > 0 ? acc / total : glm::dvec3(mesh.positions[v]));
   }
+  place_props(mesh, parts, out);
   return out;
 }
 

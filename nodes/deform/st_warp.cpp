@@ -9,6 +9,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "nodes/deform/props.h"
 #include "nodes/geometry/hull.h"
 #include "nodes/mesh/surface.h"
 #include "nodes/shape/st_space.h"
@@ -222,6 +223,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(coarse.rest.positions), w.vec(coarse.rest.triangles), w.vec(coarse.vertex), w.vec(coarse.labels);
   write_topology(w, coarse.topology);
   w.vec(coarse.outline), w.vec(coarse.host), w.vec(coarse.bary);
+  write_props(w, props, prop_of);
 }
 
 std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
@@ -240,6 +242,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->coarse.vertex = r.vec<uint32_t>(), b->coarse.labels = r.vec<uint16_t>();
   b->coarse.topology = read_topology(r);
   b->coarse.outline = r.vec<uint8_t>(), b->coarse.host = r.vec<int>(), b->coarse.bary = r.vec<glm::vec3>();
+  read_props(r, b->parts.size(), b->labels.size(), b->props, b->prop_of);
   for (const auto& in : b->influences)
     if (in.part >= b->parts.size() || in.other >= static_cast<int>(b->parts.size()))
       throw graph::CorruptData("StWarpBinding: an influence names a part it does not have");
@@ -293,7 +296,8 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   {
     // A part's depth: the spread of its vertices' z between the 5th and 95th percentiles.
     std::vector<std::vector<float>> zs(P);
-    for (size_t v = 0; v < mesh.vertex_count(); ++v) zs[parts.labels[v]].push_back(mesh.positions[v].z);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v)
+      if (!parts.on_prop(v)) zs[parts.labels[v]].push_back(mesh.positions[v].z);
     for (size_t p = 0; p < P; ++p) {
       auto& z = zs[p];
       double depth = 0;
@@ -305,6 +309,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     }
   }
   b.labels = parts.labels;
+  b.props = parts.props, b.prop_of = parts.prop_of;
   const Surface surface = opt.unfold != Unfold::None ? make_surface(mesh) : Surface{};
   if (opt.unfold != Unfold::None) b.folds = fold_topology(mesh, surface);
   // Each part's front outline, the convex hull of its vertices' XY: what s is measured against,
@@ -312,7 +317,8 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   std::vector<std::vector<glm::dvec2>> hulls(P);
   if (opt.s_from_outline || opt.unfold == Unfold::Outline) {
     std::vector<std::vector<glm::dvec2>> xy(P);
-    for (size_t v = 0; v < mesh.vertex_count(); ++v) xy[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v)
+      if (!parts.on_prop(v)) xy[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
     for (size_t p = 0; p < P; ++p) hulls[p] = geometry::convex_hull(xy[p]);
   }
   if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, b.folds, hulls);
@@ -331,6 +337,10 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   b.first.reserve(mesh.vertex_count() + 1);
   b.influences.reserve(mesh.vertex_count() * 2);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (parts.on_prop(v)) {  // placed rigidly after the mapping
+      b.first.push_back(static_cast<uint32_t>(b.influences.size()));
+      continue;
+    }
     const Vec2 p(mesh.positions[v].x, mesh.positions[v].y);
     const size_t begin = b.influences.size();
     std::vector<std::pair<int, double>> shares{{parts.labels[v], 1.0}};
@@ -446,6 +456,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     }
     out[v] = glm::vec3(sum);
   }
+  place_props(mesh, b.labels, b.prop_of, b.props, out);  // before the repair, which then finds them whole
   if (opt.unfold != Unfold::None && b.folds.weld.size() == mesh.vertex_count() && b.folds.tri_first.size() == b.folds.vertex_of.size() + 1 &&
       b.folds.tri_of.size() == 3 * mesh.triangles.size())
     relax_folds(mesh, b.labels, P, b.folds, b.outline, bounds, out, opt.unfold, [&](uint32_t v, std::vector<std::pair<uint16_t, float>>& shares) {
@@ -458,6 +469,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
         if (k > 0) shares.emplace_back(static_cast<uint16_t>(in.other), static_cast<float>(in.weight * k));
       }
     }, coarse_fits(b.coarse, mesh.vertex_count(), b.folds.vertex_of.size()) ? &b.coarse : nullptr);
+  place_props(mesh, b.labels, b.prop_of, b.props, out);  // after it, with their grips where it left them
   return out;
 }
 

@@ -73,6 +73,10 @@ struct Binding : graph::Value {
   FoldTopology folds;
   std::vector<uint8_t> outline;        // per welded vertex, on its part's front outline (folds.h)
   CoarseCopy coarse;                   // for a fine mesh, where its folds are repaired first
+  // Segment's props, which the warp moves rigidly with their parts (deform/props.h); their
+  // vertices have no influences.
+  std::vector<Parts::Prop> props;
+  std::vector<uint16_t> prop_of;
 
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;

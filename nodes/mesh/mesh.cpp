@@ -176,6 +176,30 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   return m;
 }
 
+void write_props(graph::Writer& w, const std::vector<Parts::Prop>& props, const std::vector<uint16_t>& prop_of) {
+  w.u64(props.size());
+  for (const auto& p : props) w.str(p.material), w.pod(p.part), w.vec(p.grip);
+  w.vec(prop_of);
+}
+
+void read_props(graph::Reader& r, size_t parts, size_t vertices, std::vector<Parts::Prop>& props, std::vector<uint16_t>& prop_of) {
+  const uint64_t n = r.u64();
+  if (n > vertices) throw graph::CorruptData("props: more than the vertices");
+  props.clear();
+  for (uint64_t k = 0; k < n; ++k) {
+    Parts::Prop prop;
+    prop.material = r.str(), prop.part = r.pod<uint16_t>(), prop.grip = r.vec<uint32_t>();
+    if (prop.part >= parts) throw graph::CorruptData("props: one is held by a part there is not");
+    for (uint32_t v : prop.grip)
+      if (v >= vertices) throw graph::CorruptData("props: one is gripped at a vertex there is not");
+    props.push_back(std::move(prop));
+  }
+  prop_of = r.vec<uint16_t>();
+  if (!prop_of.empty() && prop_of.size() != vertices) throw graph::CorruptData("props: they do not fit the vertices");
+  for (uint16_t k : prop_of)
+    if (k > props.size()) throw graph::CorruptData("props: a vertex is on one there is not");
+}
+
 void Parts::serialize(graph::Writer& w) const {
   w.strings(names);
   w.vec(labels);
@@ -185,6 +209,7 @@ void Parts::serialize(graph::Writer& w) const {
   w.vec(bones);
   w.vec(bone_parts);
   w.vec(directions);
+  write_props(w, props, prop_of);
 }
 
 std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
@@ -197,13 +222,15 @@ std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
   p->bones = r.vec<glm::ivec2>();
   p->bone_parts = r.vec<int>();
   p->directions = r.vec<glm::vec3>();
+  read_props(r, p->names.size(), p->labels.size(), p->props, p->prop_of);
   return p;
 }
 
 std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts) {
   std::vector<glm::dvec3> centre(parts.names.size(), glm::dvec3(0));
   std::vector<size_t> n(parts.names.size(), 0);
-  for (size_t v = 0; v < mesh.vertex_count() && v < parts.labels.size(); ++v) centre[parts.labels[v]] += glm::dvec3(mesh.positions[v]), ++n[parts.labels[v]];
+  for (size_t v = 0; v < mesh.vertex_count() && v < parts.labels.size(); ++v)
+    if (!parts.on_prop(v)) centre[parts.labels[v]] += glm::dvec3(mesh.positions[v]), ++n[parts.labels[v]];
   for (size_t p = 0; p < centre.size(); ++p)
     if (n[p]) centre[p] /= double(n[p]);
   if (counts) *counts = std::move(n);

@@ -168,14 +168,32 @@ struct Parts : graph::Value {
   // Per part, its anatomical direction (the anatomy's rule on the parts' centres), which Hull
   // gives its outline so that FitVector keeps the part's axis along the body, as on the sketch.
   std::vector<glm::vec3> directions;
+  // Props (Segment's `props`): pieces a part holds, such as a dwarf's axe. Each is labelled with
+  // the part that holds it, is left out of every part's outline, centre and fit, and is moved
+  // rigidly by the deformers: turned as its part turns in the front view and carried by the
+  // body vertices that grip it.
+  struct Prop {
+    std::string material;         // what selected it
+    uint16_t part = 0;            // the part holding it
+    std::vector<uint32_t> grip;   // the body vertices nearest it, which it follows
+    bool operator==(const Prop&) const = default;
+  };
+  std::vector<Prop> props;
+  std::vector<uint16_t> prop_of;  // per vertex, its prop plus one, 0 on the body; empty: no props
 
+  bool on_prop(size_t v) const { return !prop_of.empty() && prop_of[v] != 0; }
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;
   static std::shared_ptr<const Parts> deserialize(graph::Reader& in);
 };
 
+// Parts' props in a cache payload (Parts, and StWarp's binding): read back, each is checked to fit
+// `parts` parts and `vertices` vertices, or graph::CorruptData is thrown.
+void write_props(graph::Writer& w, const std::vector<Parts::Prop>& props, const std::vector<uint16_t>& prop_of);
+void read_props(graph::Reader& r, size_t parts, size_t vertices, std::vector<Parts::Prop>& props, std::vector<uint16_t>& prop_of);
+
 // The mean position of each part's labelled vertices ((0, 0, 0) for a part with none), and how
-// many vertices each part has, if `counts` is given.
+// many vertices each part has, if `counts` is given; props left out.
 std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts = nullptr);
 
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized

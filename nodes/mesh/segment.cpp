@@ -80,7 +80,8 @@ shape::Outlines part_hulls(const Mesh& mesh, const Parts& parts, int samples) {
                              std::to_string(mesh.vertex_count()) + " vertices");
   const size_t P = parts.names.size();
   std::vector<std::vector<glm::dvec2>> pts(P);
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) pts[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
+  for (size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (!parts.on_prop(v)) pts[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
   shape::Outlines out;
   out.space = "mesh";
   for (size_t p = 0; p < P; ++p) {

@@ -299,7 +299,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
             if (it == tp.names.end()) continue;
             const auto label = static_cast<uint16_t>(it - tp.names.begin());
             for (size_t v = 0; v < tp.labels.size() && v < opt.target_mesh->positions.size(); ++v) {
-              if (tp.labels[v] != label) continue;
+              if (tp.labels[v] != label || tp.on_prop(v)) continue;  // a prop held high is not the top of the figure
               const auto& q = opt.target_mesh->positions[v];
               if (which == 0) hi.y = std::max(hi.y, double(q.y)), any_top = true;
               if (which == 1) lo.y = std::min(lo.y, double(q.y)), any_bottom = true;

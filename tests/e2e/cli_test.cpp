@@ -19,6 +19,7 @@
 
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/props.h"
 #include "nodes/render/image_plugin.h"
 #include "test_util.h"
 
@@ -520,6 +521,8 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
   expect_valid_gltf(dir.file("out/spider.glb"));
   expect_valid_gltf(dir.file("out/rigged.glb"));
   expect_valid_gltf(dir.file("out/textured.glb"));
+  expect_valid_gltf(dir.file("out/dwarf.glb"));
+  expect_valid_gltf(dir.file("out/dwarf.lattice.glb"));
   {
     // The textured character keeps its two JPEG textures, embedded in the .glb, through the warp.
     auto after = load_mesh(dir.file("out/textured.glb"));
@@ -598,6 +601,48 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
         if (l0 > 1e-6) worst = std::max(worst, l1 / l0);
       }
     EXPECT_LT(worst, 5.0);  // measured 3.2 (depth follows the breadth); 8.9 with the mismatched target
+  }
+  {
+    // The dwarf with his axe (graphs/props.graph): both deformers reshape his body after the sketch
+    // and carry the axe in his left hand, its shape kept.
+    auto before = load_mesh("/usr/share/assimp/models/COB/dwarf.cob", {"+z", "+y"});
+    const std::vector<uint8_t> axe = prop_vertices(*before, {"#mat_1_0"});
+    float lo = 1e30f, hi = -1e30f;
+    for (const auto& p : before->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    const float height = hi - lo;
+    // How near the axe comes to the body's vertices.
+    auto gap = [&](const Mesh& m) {
+      float nearest = 1e30f;
+      for (size_t a = 0; a < m.vertex_count(); ++a)
+        for (size_t b = 0; b < m.vertex_count() && axe[a]; ++b)
+          if (!axe[b]) nearest = std::min(nearest, glm::length(m.positions[a] - m.positions[b]));
+      return nearest;
+    };
+    for (const char* out : {"out/dwarf.glb", "out/dwarf.lattice.glb"}) {
+      auto after = load_mesh(dir.file(out));
+      ASSERT_EQ(after->vertex_count(), before->vertex_count()) << out;
+      EXPECT_EQ(prop_vertices(*after, {"#mat_1_0"}), axe) << out;
+      float body_moved = 0, worst = 0;
+      size_t first = 0;
+      while (!axe[first]) ++first;
+      for (size_t v = 0; v < before->vertex_count(); ++v) {
+        if (!axe[v]) {
+          body_moved = std::max(body_moved, glm::length(after->positions[v] - before->positions[v]));
+          continue;
+        }
+        // Rigid: every axe vertex as far from the first as it was.
+        const float was = glm::length(before->positions[v] - before->positions[first]), is = glm::length(after->positions[v] - after->positions[first]);
+        worst = std::max(worst, std::abs(is - was));
+      }
+      EXPECT_GT(body_moved, 0.1f * height) << out;  // the body took the sketch
+      EXPECT_LT(worst, 1e-4f * height) << out;
+      // Gripped as before: it comes as near the body (1% of the height; after, 1.6% and 0.8%).
+      EXPECT_LT(gap(*after), gap(*before) + 0.015f * height) << out << ": the axe left the hand";
+    }
+    const auto m = nlohmann::json::parse(read(dir.file("out/dwarf.stwarp.metrics.json")));
+    EXPECT_GE(m["mean_iou"].get<double>(), 0.8);
+    EXPECT_GE(m["min_iou"].get<double>(), 0.65);
+    EXPECT_LE(m["flipped_triangles"].get<int>(), 1);
   }
   {
     // The after pictures outline the flipped triangles in their own red, over everything: FFD's

@@ -1,0 +1,139 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// Props: a piece a part holds (COB/dwarf.cob's axe), cut from the body, given to the part that
+// holds it, and moved rigidly by the deformers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nodes/deform/props.h"
+#include "nodes/mesh/embed.h"
+#include "nodes/mesh/heat.h"
+#include "nodes/mesh/mesh_io.h"
+#include "nodes/mesh/props.h"
+#include "nodes/mesh/segment.h"
+#include "test_util.h"
+
+namespace scaffold {
+namespace {
+
+using test::error_of;
+
+const std::string kDwarf = "/usr/share/assimp/models/COB/dwarf.cob";
+const std::string kAxe = "#mat_1_0";  // what Assimp names the axe's material in that file
+
+std::shared_ptr<Mesh> dwarf() { return load_mesh(kDwarf, {"+z", "+y"}); }
+
+// The automatic embedding and bone heat, as Segment runs them.
+Parts embed_and_heat(const Mesh& mesh, std::vector<std::string>& warnings) {
+  const anatomy::Anatomy an = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  return segment_by_heat(mesh, an, embed_skeleton(mesh, an, warnings), warnings);
+}
+
+int part_index(const Parts& parts, const std::string& name) {
+  return static_cast<int>(std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin());
+}
+
+TEST(Props, TheDwarfsAxeIsCutFromHisBodyAndGoesToHisLeftHand) {
+  const auto mesh = dwarf();
+  std::vector<std::string> warnings;
+  const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
+  ASSERT_EQ(parts.props.size(), 1u);  // the blade and the handle, modelled apart, are one axe
+  EXPECT_EQ(parts.props[0].material, kAxe);
+  EXPECT_EQ(parts.props[0].part, part_index(parts, "hand_l"));
+  EXPECT_FALSE(parts.props[0].grip.empty());
+  // Its vertices are those of the axe's triangles, labelled with the hand; the rest is the body,
+  // cut as the mesh without the axe is.
+  const std::vector<uint8_t> on_axe = prop_vertices(*mesh, {kAxe});
+  std::vector<uint32_t> kept;
+  const Mesh body = without_props(*mesh, on_axe, kept);
+  std::vector<std::string> body_warnings;
+  const Parts alone = embed_and_heat(body, body_warnings);
+  ASSERT_EQ(parts.prop_of.size(), mesh->vertex_count());
+  size_t axe = 0;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) {
+    EXPECT_EQ(parts.on_prop(v), on_axe[v] != 0) << v;
+    if (!parts.on_prop(v)) continue;
+    ++axe;
+    EXPECT_EQ(parts.labels[v], parts.props[0].part);
+  }
+  EXPECT_EQ(axe, mesh->vertex_count() - body.vertex_count());
+  EXPECT_GT(axe, 200u);
+  for (size_t k = 0; k < kept.size(); ++k) ASSERT_EQ(parts.labels[kept[k]], alone.labels[k]) << k;
+  for (uint32_t v : parts.props[0].grip) EXPECT_FALSE(parts.on_prop(v));
+  // The hands' outlines are the body's: the axe widens none.
+  const shape::Outlines with = part_hulls(*mesh, parts, 64), without = part_hulls(body, alone, 64);
+  for (size_t p = 0; p < parts.names.size(); ++p) EXPECT_EQ(with.items[p].points, without.items[p].points) << parts.names[p];
+}
+
+TEST(Props, AMaterialTheMeshHasNoneOfIsAnErrorListingItsMaterials) {
+  const auto mesh = dwarf();
+  EXPECT_EQ(error_of([&] { prop_vertices(*mesh, {"axe"}); }),
+            kDwarf + ": props: no material is named 'axe'; its materials are '#mat_1_0' (232 triangles), '#mat_2_1' (1664 triangles)");
+  EXPECT_EQ(error_of([&] { prop_vertices(*mesh, {"#mat_1_0", "#mat_2_1"}); }),
+            kDwarf + ": props: the materials given cover the whole mesh, leaving no body");
+}
+
+// A motion of the body in the front view: turned by `angle` about z, moved by `by`.
+glm::vec3 moved(glm::vec3 p, double angle, glm::vec3 by) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return glm::vec3(float(c * p.x - s * p.y), float(s * p.x + c * p.y), p.z) + by;
+}
+
+TEST(Props, FollowTheirPartRigidly) {
+  const auto mesh = dwarf();
+  std::vector<std::string> warnings;
+  const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
+  // The whole body turned and moved: the axe goes exactly with it.
+  std::vector<glm::vec3> deformed(mesh->vertex_count(), glm::vec3(0));
+  for (size_t v = 0; v < deformed.size(); ++v)
+    if (!parts.on_prop(v)) deformed[v] = moved(mesh->positions[v], 0.3, {2, -1, 0.5f});
+  deform::place_props(*mesh, parts, deformed);
+  for (size_t v = 0; v < deformed.size(); ++v) {
+    const glm::vec3 want = moved(mesh->positions[v], 0.3, {2, -1, 0.5f});
+    ASSERT_LT(glm::length(deformed[v] - want), 1e-3f) << v;
+  }
+  // The body stretched across and lengthened: the axe keeps its shape, and its grip on the hand.
+  for (size_t v = 0; v < deformed.size(); ++v) {
+    const glm::vec3 p = mesh->positions[v];
+    deformed[v] = parts.on_prop(v) ? glm::vec3(0) : glm::vec3(1.4f * p.x, 1.1f * p.y + 0.02f * p.x * p.x, p.z);
+  }
+  deform::place_props(*mesh, parts, deformed);
+  std::vector<uint32_t> axe;
+  for (uint32_t v = 0; v < deformed.size(); ++v)
+    if (parts.on_prop(v)) axe.push_back(v);
+  for (size_t k = 1; k < axe.size(); k += 7)
+    for (size_t j = 0; j < k; j += 5)
+      ASSERT_NEAR(glm::length(deformed[axe[k]] - deformed[axe[j]]), glm::length(mesh->positions[axe[k]] - mesh->positions[axe[j]]), 1e-3);
+  glm::dvec3 rest(0), now(0);
+  const auto& grip = parts.props[0].grip;
+  for (uint32_t v : grip) rest += glm::dvec3(mesh->positions[v]), now += glm::dvec3(deformed[v]);
+  rest /= double(grip.size()), now /= double(grip.size());
+  // The grip's middle is where it was on the axe: the same offset from the axe's first vertex,
+  // turned with it.
+  const glm::dvec3 before = glm::dvec3(mesh->positions[axe[0]]) - rest, after = glm::dvec3(deformed[axe[0]]) - now;
+  EXPECT_NEAR(glm::length(after), glm::length(before), 1e-3);
+  EXPECT_NEAR(after.z, before.z, 1e-3);
+}
+
+TEST(Props, SurviveTheCacheAndACorruptOneIsRefused) {
+  const auto mesh = dwarf();
+  std::vector<std::string> warnings;
+  const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
+  graph::Writer w;
+  parts.serialize(w);
+  graph::Reader r(w.bytes());
+  const auto back = Parts::deserialize(r);
+  EXPECT_EQ(back->props, parts.props);
+  EXPECT_EQ(back->prop_of, parts.prop_of);
+  EXPECT_EQ(back->labels, parts.labels);
+  // A vertex on a second prop, where there is one.
+  Parts bad = parts;
+  bad.prop_of[0] = 2;
+  graph::Writer wb;
+  bad.serialize(wb);
+  graph::Reader rb(wb.bytes());
+  EXPECT_THROW(Parts::deserialize(rb), graph::CorruptData);
+}
+
+}  // namespace
+}  // namespace scaffold
