@@ -25,8 +25,9 @@ const graph::NodeSchema& segment_schema() {
           .optional_input_file("joints", "joint positions for heat: {\"format\": 1, \"joints\": {\"neck\": [x, y, z], ...}}; "
                                "with embed, the joints it names are kept and the rest placed automatically")
           .string_list("props", {},
-                       "materials whose pieces are props a part holds (a sword, a shield): the body is cut without them, each "
-                       "goes to the part nearest it, and the deformers move it rigidly with that part")
+                       "the names of the materials, or of the file's meshes (its nodes), that are props a part holds (a sword, a "
+                       "shield): the body is cut without them, each goes to the part nearest it, and the deformers move it "
+                       "rigidly with that part")
           .output("parts", "Parts", "labels, weights summing to 1 per vertex, and the skeleton")
           .compute([](graph::NodeContext& ctx) {
             auto whole = ctx.input<Mesh>("mesh");

@@ -297,6 +297,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
         out.triangles.push_back(t + glm::uvec3(base));
       }
       out.triangle_materials.resize(out.triangles.size(), m->mMaterialIndex < out.materials.size() ? static_cast<int32_t>(m->mMaterialIndex) : -1);
+      out.component_names.push_back(node->mName.length ? node->mName.C_Str() : m->mName.C_Str());
       ++component;
     }
   }

@@ -476,7 +476,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       }
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
       if (fresh_range && !prim.targets.empty()) shapes_of_node[n] = read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
-      if (fresh_range) ++component;
+      if (fresh_range) {
+        out.component_names.push_back(node.name.empty() ? model.meshes[node.mesh].name : node.name);
+        ++component;
+      }
     }
   }
   if (any_skin) {

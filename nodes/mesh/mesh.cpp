@@ -64,6 +64,7 @@ void Mesh::serialize(graph::Writer& w) const {
   w.vec(colors);
   w.vec(triangles);
   w.vec(components);
+  w.strings(component_names);
   w.str(source);
   w.u32(skin ? 1 : 0);
   if (skin) {
@@ -113,6 +114,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   m->colors = r.vec<glm::vec4>();
   m->triangles = r.vec<glm::uvec3>();
   m->components = r.vec<uint32_t>();
+  m->component_names = r.strings();
   m->source = r.str();
   if (r.u32()) {
     Skin s;
@@ -178,7 +180,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
 
 void write_props(graph::Writer& w, const std::vector<Parts::Prop>& props, const std::vector<uint16_t>& prop_of) {
   w.u64(props.size());
-  for (const auto& p : props) w.str(p.material), w.pod(p.part), w.vec(p.grip);
+  for (const auto& p : props) w.str(p.name), w.pod(p.part), w.vec(p.grip);
   w.vec(prop_of);
 }
 
@@ -188,7 +190,7 @@ void read_props(graph::Reader& r, size_t parts, size_t vertices, std::vector<Par
   props.clear();
   for (uint64_t k = 0; k < n; ++k) {
     Parts::Prop prop;
-    prop.material = r.str(), prop.part = r.pod<uint16_t>(), prop.grip = r.vec<uint32_t>();
+    prop.name = r.str(), prop.part = r.pod<uint16_t>(), prop.grip = r.vec<uint32_t>();
     if (prop.part >= parts) throw graph::CorruptData("props: one is held by a part there is not");
     for (uint32_t v : prop.grip)
       if (v >= vertices) throw graph::CorruptData("props: one is gripped at a vertex there is not");
@@ -257,6 +259,9 @@ void validate_mesh(const Mesh& m) {
     if (!(glm::all(glm::greaterThanEqual(m.colors[i], glm::vec4(0))) && glm::all(glm::lessThanEqual(m.colors[i], glm::vec4(1)))))
       fail("vertex " + std::to_string(i) + " has a colour outside 0 to 1");
   if (!m.components.empty() && m.components.size() != n) fail("component ids do not match the vertices");
+  if (!m.component_names.empty())
+    for (uint32_t c : m.components)
+      if (c >= m.component_names.size()) fail("a component has no name");
   if (m.skin) {
     const Skin& s = *m.skin;
     const size_t j = s.joint_names.size();

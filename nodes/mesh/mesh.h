@@ -139,6 +139,9 @@ struct Mesh : graph::Value {
   std::vector<glm::vec4> colors;
   std::vector<glm::uvec3> triangles;
   std::vector<uint32_t> components;   // per vertex: which source mesh / connected piece it came from
+  // Per component, the name of the file's node it came from (as a DCC names its objects), or
+  // its mesh's where the node has none; empty where the format names none (OBJ, PLY).
+  std::vector<std::string> component_names;
   std::optional<Skin> skin;
   std::string source;                 // the file it was loaded from, for messages
   std::vector<Material> materials;
@@ -173,7 +176,7 @@ struct Parts : graph::Value {
   // rigidly by the deformers: turned as its part turns in the front view and carried by the
   // body vertices that grip it.
   struct Prop {
-    std::string material;         // what selected it
+    std::string name;             // what chose it: its material's or its mesh's name
     uint16_t part = 0;            // the part holding it
     std::vector<uint32_t> grip;   // the body vertices nearest it, which it follows
     bool operator==(const Prop&) const = default;

@@ -14,38 +14,63 @@
 
 namespace scaffold {
 
-std::vector<uint8_t> prop_vertices(const Mesh& mesh, const std::vector<std::string>& materials) {
-  std::vector<uint8_t> chosen(mesh.materials.size(), 0);
-  for (const std::string& name : materials) {
+std::vector<uint16_t> prop_vertices(const Mesh& mesh, const std::vector<std::string>& names) {
+  // Per material and per component, the name that chose it, plus one.
+  std::vector<uint16_t> by_material(mesh.materials.size(), 0), by_component(mesh.component_names.size(), 0);
+  for (size_t k = 0; k < names.size(); ++k) {
     bool found = false;
     for (size_t m = 0; m < mesh.materials.size(); ++m)
-      if (mesh.materials[m].name == name) chosen[m] = 1, found = true;
+      if (mesh.materials[m].name == names[k] && !by_material[m]) by_material[m] = static_cast<uint16_t>(k + 1), found = true;
+    for (size_t c = 0; c < mesh.component_names.size(); ++c)
+      if (mesh.component_names[c] == names[k] && !by_component[c]) by_component[c] = static_cast<uint16_t>(k + 1), found = true;
     if (!found) {
       // Each with how many triangles it covers, which tells a small prop from a body.
-      std::vector<size_t> covers(mesh.materials.size(), 0);
-      for (int32_t m : mesh.triangle_materials)
-        if (m >= 0 && static_cast<size_t>(m) < covers.size()) ++covers[m];
-      std::string names;
-      for (size_t m = 0; m < mesh.materials.size(); ++m)
-        names += (names.empty() ? "'" : ", '") + mesh.materials[m].name + "' (" + std::to_string(covers[m]) + " triangles)";
-      throw std::runtime_error(mesh.source + ": props: no material is named '" + name + "'; " +
-                               (names.empty() ? std::string("the mesh has no materials") : "its materials are " + names));
+      std::vector<size_t> of_material(mesh.materials.size(), 0), of_component(mesh.component_names.size(), 0);
+      for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const int32_t m = mesh.triangle_materials.empty() ? -1 : mesh.triangle_materials[i];
+        if (m >= 0 && static_cast<size_t>(m) < of_material.size()) ++of_material[m];
+        const uint32_t c = mesh.components.empty() ? 0 : mesh.components[mesh.triangles[i].x];
+        if (c < of_component.size()) ++of_component[c];
+      }
+      // Each name once, in the file's order, with the triangles of all it names.
+      auto list = [](const auto& items, const std::vector<size_t>& counts, auto&& name_of) {
+        std::vector<std::pair<std::string, size_t>> named;
+        for (size_t i = 0; i < items.size(); ++i) {
+          const std::string name = name_of(items[i]);
+          if (name.empty()) continue;
+          auto it = std::find_if(named.begin(), named.end(), [&](const auto& n) { return n.first == name; });
+          if (it == named.end()) named.emplace_back(name, counts[i]);
+          else it->second += counts[i];
+        }
+        std::string out;
+        for (const auto& [name, count] : named) out += (out.empty() ? "'" : ", '") + name + "' (" + std::to_string(count) + " triangles)";
+        return out;
+      };
+      const std::string materials = list(mesh.materials, of_material, [](const Material& m) { return m.name; });
+      const std::string meshes = list(mesh.component_names, of_component, [](const std::string& n) { return n; });
+      throw std::runtime_error(mesh.source + ": props: no material or mesh is named '" + names[k] + "'; " +
+                               (materials.empty() ? std::string("it has no named materials") : "its materials are " + materials) +
+                               (meshes.empty() ? std::string(", and no named meshes") : "; its meshes are " + meshes));
     }
   }
-  // 1: on a prop's triangle; 2: on a body triangle too, which makes it the body's.
-  std::vector<uint8_t> on(mesh.vertex_count(), 0);
+  // On a prop's triangle (the name that chose it, plus one), unless also on a body triangle (-1).
+  std::vector<int> on(mesh.vertex_count(), 0);
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const int m = mesh.triangle_materials.empty() ? -1 : mesh.triangle_materials[i];
-    const bool prop = m >= 0 && chosen[m];
-    for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z}) on[v] |= prop ? 1 : 2;
+    const int32_t m = mesh.triangle_materials.empty() ? -1 : mesh.triangle_materials[i];
+    const uint32_t c = mesh.components.empty() ? UINT32_MAX : mesh.components[mesh.triangles[i].x];
+    uint16_t chosen = m >= 0 && static_cast<size_t>(m) < by_material.size() ? by_material[m] : 0;
+    if (!chosen && c < by_component.size()) chosen = by_component[c];
+    for (uint32_t v : {mesh.triangles[i].x, mesh.triangles[i].y, mesh.triangles[i].z})
+      on[v] = !chosen || on[v] < 0 ? -1 : on[v] == 0 ? chosen : on[v];
   }
+  std::vector<uint16_t> out(mesh.vertex_count(), 0);
   size_t props = 0, body = 0;
-  for (uint8_t& o : on) props += o == 1, body += o >= 2, o = o == 1;
-  if (props > 0 && body == 0) throw std::runtime_error(mesh.source + ": props: the materials given cover the whole mesh, leaving no body");
-  return on;
+  for (size_t v = 0; v < out.size(); ++v) out[v] = on[v] > 0 ? static_cast<uint16_t>(on[v]) : 0, props += on[v] > 0, body += on[v] < 0;
+  if (props > 0 && body == 0) throw std::runtime_error(mesh.source + ": props: the materials and meshes given cover the whole mesh, leaving no body");
+  return out;
 }
 
-Mesh without_props(const Mesh& mesh, const std::vector<uint8_t>& on_prop, std::vector<uint32_t>& kept) {
+Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::vector<uint32_t>& kept) {
   Mesh out;
   out.source = mesh.source;
   kept.clear();
@@ -60,6 +85,7 @@ Mesh without_props(const Mesh& mesh, const std::vector<uint8_t>& on_prop, std::v
   take(mesh.positions, out.positions);
   take(mesh.normals, out.normals);
   take(mesh.components, out.components);
+  out.component_names = mesh.component_names;
   if (mesh.skin) {
     out.skin = mesh.skin;
     out.skin->joints.clear(), out.skin->weights.clear();
@@ -73,12 +99,12 @@ Mesh without_props(const Mesh& mesh, const std::vector<uint8_t>& on_prop, std::v
 }
 
 namespace {
-// The props' pieces, each of one material: what its triangles connect, welded by position (a
-// prop's UV seams split its vertices), and then what of one material touches or overlaps, by
-// boxes grown by a hundredth of the mesh's height (an axe's blade is modelled apart from its
+// The props' pieces, each chosen by one name: what its triangles connect, welded by position (a
+// prop's UV seams split its vertices), and then what that name chose that touches or overlaps
+// it, by boxes grown by a hundredth of the mesh's height (an axe's blade is modelled apart from its
 // handle; two swords of one material, one in each hand, stay two). Per vertex its piece, -1 off
-// the props; `material_of` gets each piece's material.
-std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint8_t>& on_prop, double height, std::vector<std::string>& material_of) {
+// the props; `chosen_by` gets each piece's name's index in prop_vertices's.
+std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint16_t>& on_prop, double height, std::vector<uint16_t>& chosen_by) {
   std::vector<uint32_t> up(mesh.vertex_count());
   std::iota(up.begin(), up.end(), 0u);
   auto find = [&](uint32_t v) {
@@ -86,23 +112,18 @@ std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint8_t>& on_pr
     return v;
   };
   auto join = [&](uint32_t a, uint32_t b) { up[find(a)] = find(b); };
-  std::vector<int> material(mesh.vertex_count(), -1);
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const glm::uvec3 t = mesh.triangles[i];
-    if (!on_prop[t.x] || !on_prop[t.y] || !on_prop[t.z]) continue;
-    join(t.x, t.y), join(t.y, t.z);
-    for (uint32_t v : {t.x, t.y, t.z}) material[v] = mesh.triangle_materials.empty() ? -1 : mesh.triangle_materials[i];
-  }
-  std::map<std::tuple<float, float, float, int>, uint32_t> at;  // a position (and material) -> its first vertex
+  for (const auto& t : mesh.triangles)
+    if (on_prop[t.x] && on_prop[t.x] == on_prop[t.y] && on_prop[t.y] == on_prop[t.z]) join(t.x, t.y), join(t.y, t.z);
+  std::map<std::tuple<float, float, float, uint16_t>, uint32_t> at;  // a position (and name) -> its first vertex
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
     if (!on_prop[v]) continue;
     const glm::vec3 p = mesh.positions[v];
-    const auto [it, fresh] = at.try_emplace({p.x, p.y, p.z, material[v]}, v);
+    const auto [it, fresh] = at.try_emplace({p.x, p.y, p.z, on_prop[v]}, v);
     if (!fresh) join(v, it->second);
   }
   struct Box {
     uint32_t root;
-    int material;
+    uint16_t name;
     glm::vec3 lo, hi;
   };
   std::map<uint32_t, size_t> box_of;
@@ -111,15 +132,15 @@ std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint8_t>& on_pr
     if (!on_prop[v]) continue;
     const uint32_t r = find(v);
     const auto [it, fresh] = box_of.try_emplace(r, boxes.size());
-    if (fresh) boxes.push_back({r, material[v], mesh.positions[v], mesh.positions[v]});
+    if (fresh) boxes.push_back({r, on_prop[v], mesh.positions[v], mesh.positions[v]});
     Box& b = boxes[it->second];
     b.lo = glm::min(b.lo, mesh.positions[v]), b.hi = glm::max(b.hi, mesh.positions[v]);
   }
   const float grow = static_cast<float>(0.01 * height);
   for (size_t a = 0; a < boxes.size(); ++a)
     for (size_t b = a + 1; b < boxes.size(); ++b)
-      // With a thousand pieces or more (hair cards), one prop a material.
-      if (boxes[a].material == boxes[b].material &&
+      // With a thousand pieces or more (hair cards), one prop a name.
+      if (boxes[a].name == boxes[b].name &&
           (boxes.size() > 1000 ||
            (glm::all(glm::lessThanEqual(boxes[a].lo - grow, boxes[b].hi)) && glm::all(glm::lessThanEqual(boxes[b].lo - grow, boxes[a].hi)))))
         join(boxes[a].root, boxes[b].root);
@@ -128,15 +149,15 @@ std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint8_t>& on_pr
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
     if (!on_prop[v]) continue;
     const auto [it, fresh] = number.try_emplace(find(v), static_cast<int>(number.size()));
-    if (fresh) material_of.push_back(material[v] >= 0 ? mesh.materials[material[v]].name : "");
+    if (fresh) chosen_by.push_back(static_cast<uint16_t>(on_prop[v] - 1));
     piece[v] = it->second;
   }
   return piece;
 }
 }  // namespace
 
-Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t>& kept, const std::vector<uint8_t>& on_prop,
-                 std::vector<std::string>& warnings) {
+Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t>& kept, const std::vector<uint16_t>& on_prop,
+                 const std::vector<std::string>& names, std::vector<std::string>& warnings) {
   const size_t V = mesh.vertex_count(), P = body.names.size();
   Parts out = body;
   out.labels.assign(V, 0);
@@ -148,9 +169,9 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
   float lo = mesh.positions[0].y, hi = lo;
   for (const auto& p : mesh.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
   const double height = hi - lo;
-  std::vector<std::string> material_of;
-  const std::vector<int> piece = prop_pieces(mesh, on_prop, height, material_of);
-  if (material_of.empty()) return out;
+  std::vector<uint16_t> chosen_by;
+  const std::vector<int> piece = prop_pieces(mesh, on_prop, height, chosen_by);
+  if (chosen_by.empty()) return out;
   // Where each prop vertex is nearest the body (CGAL's AABB tree over the body's triangles).
   std::vector<glm::dvec3> points(kept.size());
   for (size_t k = 0; k < kept.size(); ++k) points[k] = glm::dvec3(mesh.positions[kept[k]]);
@@ -166,7 +187,7 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
     glm::uvec3 corners;  // body vertices (indices into the mesh)
     glm::dvec3 bary;
   };
-  std::vector<std::vector<Near>> near(material_of.size());
+  std::vector<std::vector<Near>> near(chosen_by.size());
   for (uint32_t v = 0; v < V; ++v) {
     if (piece[v] < 0) continue;
     const glm::dvec3 p(mesh.positions[v]);
@@ -178,12 +199,12 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
     near[piece[v]].push_back({glm::length(p - at), corners, n.bary});
   }
   out.prop_of.assign(V, 0);
-  for (size_t k = 0; k < material_of.size(); ++k) {
+  for (size_t k = 0; k < chosen_by.size(); ++k) {
     if (near[k].empty()) continue;
     const Near& closest = *std::min_element(near[k].begin(), near[k].end(), [](const Near& a, const Near& b) { return a.distance < b.distance; });
     const int corner = static_cast<int>(std::max_element(&closest.bary.x, &closest.bary.x + 3) - &closest.bary.x);
     Parts::Prop prop;
-    prop.material = material_of[k];
+    prop.name = names[chosen_by[k]];
     prop.part = out.labels[closest.corners[corner]];
     // The grip: the holder's vertices at the body triangles nearest the prop where it comes within
     // a fiftieth of the height of its closest: a fist round a handle, not the thigh the blade
@@ -198,7 +219,7 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
     if (closest.distance > 0.05 * height) {
       char far[96];
       std::snprintf(far, sizeof far, "%.3g (a twentieth of the mesh's height is %.3g)", closest.distance, 0.05 * height);
-      warnings.push_back(mesh.source + ": the prop of material '" + prop.material + "' comes no nearer the body than " + far +
+      warnings.push_back(mesh.source + ": prop '" + prop.name + "' comes no nearer the body than " + far +
                          "; it follows part '" + out.names[prop.part] + "', the nearest, from there");
     }
     out.props.push_back(std::move(prop));
@@ -213,12 +234,12 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
   return out;
 }
 
-Parts segment_around_props(const Mesh& mesh, const std::vector<std::string>& materials, std::vector<std::string>& warnings,
+Parts segment_around_props(const Mesh& mesh, const std::vector<std::string>& names, std::vector<std::string>& warnings,
                            const std::function<Parts(const Mesh& body)>& segment) {
-  if (materials.empty()) return segment(mesh);
-  const std::vector<uint8_t> on_prop = prop_vertices(mesh, materials);
+  if (names.empty()) return segment(mesh);
+  const std::vector<uint16_t> on_prop = prop_vertices(mesh, names);
   std::vector<uint32_t> kept;
-  return with_props(mesh, segment(without_props(mesh, on_prop, kept)), kept, on_prop, warnings);
+  return with_props(mesh, segment(without_props(mesh, on_prop, kept)), kept, on_prop, names, warnings);
 }
 
 }  // namespace scaffold

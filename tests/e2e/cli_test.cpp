@@ -606,7 +606,7 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     // The dwarf with his axe (graphs/props.graph): both deformers reshape his body after the sketch
     // and carry the axe in his left hand, its shape kept.
     auto before = load_mesh("/usr/share/assimp/models/COB/dwarf.cob", {"+z", "+y"});
-    const std::vector<uint8_t> axe = prop_vertices(*before, {"#mat_1_0"});
+    const std::vector<uint16_t> axe = prop_vertices(*before, {"#mat_1_0"});
     float lo = 1e30f, hi = -1e30f;
     for (const auto& p : before->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
     const float height = hi - lo;

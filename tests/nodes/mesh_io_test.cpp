@@ -222,6 +222,8 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   uint32_t comps = 0;
   for (auto c : m->components) comps = std::max(comps, c + 1);
   EXPECT_GE(comps, 2u);  // body plus the eyes
+  // Each named as the file names its node, which Segment's props can choose.
+  EXPECT_EQ(m->component_names, (std::vector<std::string>{"human-baseObject", "human-highpolyeyesObject"}));
   for (const auto& n : m->normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f);
   ASSERT_EQ(m->materials.size(), 2u);
   EXPECT_EQ(m->materials[0].name, "DefaultSkin");
@@ -254,7 +256,16 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   graph::Writer w;
   m->serialize(w);
   graph::Reader in(w.bytes());
-  EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
+  const auto cached = Mesh::deserialize(in);
+  EXPECT_EQ(cached->materials, m->materials);
+  EXPECT_EQ(cached->component_names, m->component_names);
+  // A glTF's nodes name its components the same way.
+  auto engine = load_mesh(kModels + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+  uint32_t pieces = 0;
+  for (auto c : engine->components) pieces = std::max(pieces, c + 1);
+  ASSERT_EQ(engine->component_names.size(), pieces);
+  EXPECT_EQ(engine->component_names[0], "body");
+  EXPECT_EQ(engine->component_names[2], "Lifter_123-923_0_Parts_1");
 }
 
 TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {

@@ -38,12 +38,12 @@ TEST(Props, TheDwarfsAxeIsCutFromHisBodyAndGoesToHisLeftHand) {
   std::vector<std::string> warnings;
   const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
   ASSERT_EQ(parts.props.size(), 1u);  // the blade and the handle, modelled apart, are one axe
-  EXPECT_EQ(parts.props[0].material, kAxe);
+  EXPECT_EQ(parts.props[0].name, kAxe);
   EXPECT_EQ(parts.props[0].part, part_index(parts, "hand_l"));
   EXPECT_FALSE(parts.props[0].grip.empty());
   // Its vertices are those of the axe's triangles, labelled with the hand; the rest is the body,
   // cut as the mesh without the axe is.
-  const std::vector<uint8_t> on_axe = prop_vertices(*mesh, {kAxe});
+  const std::vector<uint16_t> on_axe = prop_vertices(*mesh, {kAxe});
   std::vector<uint32_t> kept;
   const Mesh body = without_props(*mesh, on_axe, kept);
   std::vector<std::string> body_warnings;
@@ -65,12 +65,30 @@ TEST(Props, TheDwarfsAxeIsCutFromHisBodyAndGoesToHisLeftHand) {
   for (size_t p = 0; p < parts.names.size(); ++p) EXPECT_EQ(with.items[p].points, without.items[p].points) << parts.names[p];
 }
 
-TEST(Props, AMaterialTheMeshHasNoneOfIsAnErrorListingItsMaterials) {
+TEST(Props, ANameTheMeshHasNoneOfIsAnErrorListingItsMaterialsAndMeshes) {
   const auto mesh = dwarf();
   EXPECT_EQ(error_of([&] { prop_vertices(*mesh, {"axe"}); }),
-            kDwarf + ": props: no material is named 'axe'; its materials are '#mat_1_0' (232 triangles), '#mat_2_1' (1664 triangles)");
+            kDwarf + ": props: no material or mesh is named 'axe'; its materials are '#mat_1_0' (232 triangles), '#mat_2_1' (1664 triangles); "
+                     "its meshes are 'test2Mesh_0' (1896 triangles)");
   EXPECT_EQ(error_of([&] { prop_vertices(*mesh, {"#mat_1_0", "#mat_2_1"}); }),
-            kDwarf + ": props: the materials given cover the whole mesh, leaving no body");
+            kDwarf + ": props: the materials and meshes given cover the whole mesh, leaving no body");
+}
+
+// A game character often has one material for everything, its texture an atlas: a prop is then
+// named by its mesh, as the file's nodes name them (BCN_Epileptic.X: 'Torso', 'Head', 'Legs').
+TEST(Props, AreChosenByTheirMeshsNameToo) {
+  const auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
+  ASSERT_EQ(mesh->component_names, (std::vector<std::string>{"Torso", "Head", "Legs"}));
+  const std::vector<uint16_t> head = prop_vertices(*mesh, {"Head"});
+  size_t chosen = 0, of_head = 0;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) {
+    chosen += head[v] == 1;
+    of_head += mesh->components[v] == 1;
+    if (head[v]) EXPECT_EQ(mesh->components[v], 1u) << v;
+  }
+  EXPECT_EQ(chosen, of_head);
+  EXPECT_GT(chosen, 500u);
+  EXPECT_NE(error_of([&] { prop_vertices(*mesh, {"Hed"}); }).find("its meshes are 'Torso' ("), std::string::npos);
 }
 
 // A motion of the body in the front view: turned by `angle` about z, moved by `by`.
