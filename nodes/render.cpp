@@ -103,7 +103,11 @@ const graph::NodeSchema& render_schema() {
             render::Canvas canvas(w, h, wlo, whi);
             std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
             if (parts)
-              for (size_t v = 0; v < colours.size(); ++v) colours[v] = render::palette(parts->labels[v]);
+              for (size_t v = 0; v < colours.size(); ++v) {
+                colours[v] = render::palette(parts->labels[v]);
+                if (parts->on_prop(v))  // a prop: a paler shade of the part holding it
+                  for (float& c : colours[v]) c = 0.45f * c + 0.55f;
+              }
             render::Paint paint = [&](size_t t, double, double, double) { return colours[mesh->triangles[t].x]; };
             std::vector<render::MaterialImages> images;  // per material
             if (ctx.string("colour") == "material") {
