@@ -48,7 +48,7 @@ const graph::NodeSchema& segment_schema() {
               if (method == "heat" && path.empty())
                 throw graph::NodeError("method \"heat\" needs a joints file; method \"embed\" places the skeleton automatically");
               if (method == "heat") require_joints(an, joints, path);  // before the heat, naming the file
-              if (method == "embed") joints.merge(embed_skeleton(mesh, an, warnings));  // the file's joints win
+              if (method == "embed") joints.merge(embed_skeleton(mesh, an, warnings, joints));  // the file's joints win
               return segment_by_heat(mesh, an, joints, warnings);
             }));
             for (const auto& w : warnings) ctx.warn(w);

@@ -152,7 +152,8 @@ class LevelSets {
 
 }  // namespace
 
-std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings,
+                                                const std::map<std::string, glm::vec3>& given) {
   if (an.skeleton.empty()) throw std::runtime_error(an.path + ": the anatomy has no skeleton template ('bone' lines) to embed");
   // The template as a tree of joints.
   std::vector<std::string> names;
@@ -213,7 +214,10 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   for (const auto& [v, _] : persistent_maxima(s, from_root, 0.04 * scale)) candidates.push_back(v);
   std::vector<int> tip_vertex(J, -1);
   std::vector<int> side_tips;
+  for (int t : tips)  // where the caller put it
+    if (const auto it = given.find(names[t]); it != given.end()) tip_vertex[t] = nearest_vertex(s.to_unit(it->second));
   for (int t : tips) {
+    if (tip_vertex[t] >= 0) continue;
     const glm::dvec3 dir = placed_rest(t) - placed_rest(root);
     const bool central = std::abs(rest[t].x - rmid.x) < 1e-6;
     int best = -1;
@@ -227,8 +231,15 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  // An extremity a tip took is no other's; nor, for a tip given, one beside it (the other side
+  // of a fingertip the TD put a point on).
   for (int t : tips)
-    if (tip_vertex[t] >= 0) candidates.erase(std::remove(candidates.begin(), candidates.end(), tip_vertex[t]), candidates.end());
+    if (tip_vertex[t] >= 0) {
+      const double apart = given.count(names[t]) ? 0.05 * scale : 0;
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [&](int c) { return c == tip_vertex[t] || glm::length(s.pos[c] - s.pos[tip_vertex[t]]) < apart; }),
+                       candidates.end());
+    }
   if (candidates.size() < side_tips.size())
     throw std::runtime_error(mesh.source + ": found " + std::to_string(candidates.size()) + " extremities for the " +
                              std::to_string(side_tips.size()) + " limbs of anatomy '" + an.name + "'s skeleton; give Segment a joints file");

@@ -26,7 +26,12 @@ namespace scaffold {
 // The mesh is taken at unit size and its pieces (eyes, a separate head) joined to the largest,
 // so the result does not depend on units, holes or components. Throws std::runtime_error naming
 // the anatomy file if a joint has no rest position, or the mesh if it has too few extremities.
-std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+// A tip among `given` (a joints file's, in mesh space) is the surface vertex nearest it, and no
+// other tip takes that extremity, so that the limb is embedded from where the TD put its end (an
+// arm raised behind the head, whose hand the rest pose's matching would miss); the other joints
+// given are the caller's to keep.
+std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings,
+                                                const std::map<std::string, glm::vec3>& given = {});
 
 // Whether the mesh stands as the anatomy's rest pose does (+Y up, facing +Z), judged from the
 // proportions of their boxes and what stands at their top and bottom: a warning appended to

@@ -433,6 +433,36 @@ TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
   }
 }
 
+// MD2/sydney.md2 holds her left hand up behind her head, where the rest pose's matching of
+// extremities misses it (it takes her ponytail's end, at her back, for that hand, and the arm's
+// parts land on her chest). One point in a joints file, the hand's tip, is where the whole arm is
+// then embedded from: the wrist and elbow follow the arm up from it.
+TEST(Embed, ATipAJointsFileGivesIsWhereItsLimbIsEmbeddedFrom) {
+  auto mesh = load_mesh("/usr/share/assimp/models/MD2/sydney.md2", {"+y", "+x"});
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  float lo = 1e30f, hi = -1e30f;
+  for (const auto& p : mesh->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  const float height = hi - lo;
+  const glm::vec3 hand(8.4f, 26.0f, 2.18f);  // beside her head, read off the picture
+  std::vector<std::string> warnings;
+  std::map<std::string, glm::vec3> given{{"hand_tip_l", hand}};
+  const auto joints = embed_skeleton(*mesh, an, warnings, given);
+  EXPECT_LT(glm::length(joints.at("hand_tip_l") - hand), 0.02f * height);
+  // The arm folds up from the elbow to the hand, on her left: the wrist near the hand and above
+  // the elbow, neither nearer the midline than the shoulder.
+  const glm::vec3 shoulder = joints.at("shoulder_l"), elbow = joints.at("elbow_l"), wrist = joints.at("wrist_l");
+  EXPECT_LT(glm::length(wrist - hand), 0.12f * height);
+  EXPECT_GT(wrist.y, elbow.y + 0.05f * height);
+  for (const glm::vec3& j : {elbow, wrist}) EXPECT_GT(j.x, shoulder.x - 0.02f * height);
+  // And the heat gives the hand's vertices to the hand.
+  given.merge(std::map<std::string, glm::vec3>(joints));
+  const Parts parts = segment_by_heat(*mesh, an, given, warnings);
+  size_t nearest = 0;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v)
+    if (glm::length(mesh->positions[v] - hand) < glm::length(mesh->positions[nearest] - hand)) nearest = v;
+  EXPECT_EQ(parts.names[parts.labels[nearest]], "hand_l");
+}
+
 // A file loaded with the wrong up or forward axis is told, with what to give LoadMesh; the same
 // files with the right axes, and the meshes that need none, are not.
 TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
