@@ -6,11 +6,13 @@
 #include <cmath>
 
 #include "nodes/deform/props.h"
+#include "nodes/deform/skin_baseline.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/props.h"
 #include "nodes/mesh/segment.h"
+#include "nodes/shape/fit.h"
 #include "test_util.h"
 
 namespace scaffold {
@@ -131,6 +133,35 @@ TEST(Props, FollowTheirPartRigidly) {
   const glm::dvec3 before = glm::dvec3(mesh->positions[axe[0]]) - rest, after = glm::dvec3(deformed[axe[0]]) - now;
   EXPECT_NEAR(glm::length(after), glm::length(before), 1e-3);
   EXPECT_NEAR(after.z, before.z, 1e-3);
+}
+
+// The skinning baseline too, as StWarp and FFD (graphs/props.graph, tested end to end): the body
+// reshaped, the axe rigid.
+TEST(Props, TheSkinningBaselineCarriesThemRigidly) {
+  const auto mesh = dwarf();
+  std::vector<std::string> warnings;
+  const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
+  shape::ShapeVectors source, target;
+  for (const auto& o : part_hulls(*mesh, parts, 64).items) {
+    shape::FitOptions opt;
+    opt.direction = o.direction;
+    source.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+  }
+  target = source;
+  for (auto& [name, v] : target.items) v.width *= 1.3, v.rotation += name.find("_l") != std::string::npos ? 0.2 : 0.0;
+  const std::vector<glm::vec3> out = deform::skin_baseline(*mesh, parts, source, target);
+  float body = 0, worst = 0;
+  size_t first = 0;
+  while (!parts.on_prop(first)) ++first;
+  for (size_t v = 0; v < out.size(); ++v) {
+    if (!parts.on_prop(v)) {
+      body = std::max(body, glm::length(out[v] - mesh->positions[v]));
+      continue;
+    }
+    worst = std::max(worst, std::abs(glm::length(out[v] - out[first]) - glm::length(mesh->positions[v] - mesh->positions[first])));
+  }
+  EXPECT_GT(body, 1.0f);
+  EXPECT_LT(worst, 1e-3f);
 }
 
 TEST(Props, SurviveTheCacheAndACorruptOneIsRefused) {
