@@ -172,6 +172,18 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
   std::vector<uint16_t> chosen_by;
   const std::vector<int> piece = prop_pieces(mesh, on_prop, height, chosen_by);
   if (chosen_by.empty()) return out;
+  // A part the body has no vertex of was a prop (BCN_Epileptic.X's 'Head' mesh, its head): every
+  // part needs its own outline downstream.
+  std::vector<size_t> count(P, 0);
+  for (uint16_t l : body.labels) ++count[l];
+  for (size_t p = 0; p < P; ++p)
+    if (count[p] == 0) {
+      std::string given;
+      for (uint16_t k : chosen_by)
+        if (given.find("'" + names[k] + "'") == std::string::npos) given += (given.empty() ? "'" : ", '") + names[k] + "'";
+      throw std::runtime_error(mesh.source + ": props: with " + given + " cut away, part '" + body.names[p] +
+                               "' has no vertices left: a body part cannot be a prop");
+    }
   // Where each prop vertex is nearest the body (CGAL's AABB tree over the body's triangles).
   std::vector<glm::dvec3> points(kept.size());
   for (size_t k = 0; k < kept.size(); ++k) points[k] = glm::dvec3(mesh.positions[kept[k]]);

@@ -27,7 +27,8 @@ Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::
 // the props (of one name) becomes a Parts::Prop, held by the part nearest it and gripped at the
 // body vertices near where it is nearest the body. Its vertices take that part's label and
 // weight alone. A prop further than a twentieth of the mesh's height from the body is told in
-// `warnings`: it follows its part from afar.
+// `warnings`: it follows its part from afar. Throws, naming the mesh, if a part has no body
+// vertices (a body part was given as a prop).
 Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t>& kept, const std::vector<uint16_t>& on_prop,
                  const std::vector<std::string>& names, std::vector<std::string>& warnings);
 

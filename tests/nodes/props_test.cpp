@@ -91,6 +91,14 @@ TEST(Props, AreChosenByTheirMeshsNameToo) {
   EXPECT_EQ(chosen, of_head);
   EXPECT_GT(chosen, 500u);
   EXPECT_NE(error_of([&] { prop_vertices(*mesh, {"Hed"}); }).find("its meshes are 'Torso' ("), std::string::npos);
+  // The head is a part, not a prop: cut away, it leaves the part nothing, which Segment refuses.
+  const anatomy::Anatomy an = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.anatomy");
+  std::vector<std::string> warnings;
+  EXPECT_EQ(error_of([&] {
+              segment_around_props(*mesh, {"Head"}, warnings, [&](const Mesh& body) { return segment_from_skin(body, an, warnings); });
+            }),
+            "/usr/share/assimp/models/X/BCN_Epileptic.X: props: with 'Head' cut away, part 'head' has no vertices left: a body part "
+            "cannot be a prop");
 }
 
 // A motion of the body in the front view: turned by `angle` about z, moved by `by`.
