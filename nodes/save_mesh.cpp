@@ -4,6 +4,7 @@
 // texture files beside it, an FBX's textures as files beside it; an OBJ, PLY or STL in the axes
 // given, as LoadMesh reads them. An unchanged output keeps its mtime.
 #include <algorithm>
+#include <set>
 
 #include "graph/atomic_file.h"
 #include "graph/schema.h"
@@ -40,6 +41,14 @@ const graph::NodeSchema& save_mesh_schema() {
                   return m.base_texture.transformed() || m.normal.transformed();
                 }))
               ctx.warn(path + ": textures placed by a transform (KHR_texture_transform) are written without it; .glb and .gltf keep it");
+            if (ext != ".glb" && ext != ".gltf") {
+              std::set<std::string> extensions;
+              for (const auto& m : mesh->materials)
+                for (const auto& [name, json] : m.gltf_extensions) extensions.insert(name);
+              std::string names;
+              for (const auto& e : extensions) names += (names.empty() ? "" : ", ") + e;
+              if (!names.empty()) ctx.warn(path + ": glTF material extensions are not written to this format (" + names + "); .glb and .gltf keep them");
+            }
             if (!mesh->morphs.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": " + std::to_string(mesh->morphs.size()) + " blend shape" + (mesh->morphs.size() == 1 ? " is" : "s are") +
                        " not written to this format; .glb, .gltf and .fbx keep them");

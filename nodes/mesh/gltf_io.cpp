@@ -12,6 +12,8 @@
 #include <glm/gtx/matrix_decompose.hpp>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -123,10 +125,60 @@ Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string
   return out;
 }
 
+// A glTF extension's value as JSON, and back, to keep one scaffold does not read (tinygltf holds
+// it as its own tree; nlohmann's text is what a Mesh keeps).
+nlohmann::json to_json(const tinygltf::Value& v) {
+  if (v.IsBool()) return v.Get<bool>();
+  if (v.IsInt()) return v.GetNumberAsInt();
+  if (v.IsNumber()) return v.GetNumberAsDouble();
+  if (v.IsString()) return v.Get<std::string>();
+  if (v.IsArray()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(to_json(v.Get(static_cast<int>(i))));
+    return a;
+  }
+  if (v.IsObject()) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const std::string& key : v.Keys()) o[key] = to_json(v.Get(key));
+    return o;
+  }
+  return nullptr;
+}
+tinygltf::Value to_value(const nlohmann::json& j) {
+  if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
+  if (j.is_number_integer()) return tinygltf::Value(j.get<int>());
+  if (j.is_number()) return tinygltf::Value(j.get<double>());
+  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  if (j.is_array()) {
+    tinygltf::Value::Array a;
+    for (const auto& item : j) a.push_back(to_value(item));
+    return tinygltf::Value(std::move(a));
+  }
+  if (j.is_object()) {
+    tinygltf::Value::Object o;
+    for (const auto& [key, item] : j.items()) o[key] = to_value(item);
+    return tinygltf::Value(std::move(o));
+  }
+  return tinygltf::Value();
+}
+// Whether an extension's value names a texture (a textureInfo, {"index": ...}, anywhere in it).
+bool names_texture(const tinygltf::Value& v) {
+  if (v.IsObject()) {
+    if (v.Has("index")) return true;
+    for (const std::string& key : v.Keys())
+      if (names_texture(v.Get(key))) return true;
+  }
+  if (v.IsArray())
+    for (size_t i = 0; i < v.ArrayLen(); ++i)
+      if (names_texture(v.Get(static_cast<int>(i)))) return true;
+  return false;
+}
+
 // The glTF's materials as scaffold keeps them: the metallic-roughness model's factors and
-// textures, the normal, occlusion and emissive textures, alpha mode and sidedness. Extensions
-// (clear coat, sheen, texture transforms, ...) are not kept.
-std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images) {
+// textures, the normal, occlusion and emissive textures, alpha mode and sidedness, and the
+// extensions that name no texture, as they are. An extension that names one (a clear coat's
+// texture, sheen's) is not kept: `dropped` counts the materials it was dropped from.
+std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images, std::map<std::string, int>& dropped) {
   std::vector<Material> out;
   for (const auto& g : model.materials) {
     Material m;
@@ -145,6 +197,10 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
     m.alpha_mode = g.alphaMode == "MASK" || g.alphaMode == "BLEND" ? g.alphaMode : "OPAQUE";
     m.alpha_cutoff = static_cast<float>(g.alphaCutoff);
     m.double_sided = g.doubleSided;
+    for (const auto& [name, value] : g.extensions) {
+      if (names_texture(value)) ++dropped[name];
+      else m.gltf_extensions[name] = to_json(value).dump();
+    }
     out.push_back(std::move(m));
   }
   return out;
@@ -332,8 +388,18 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
                                "exporter, untick Compression)");
 
   std::vector<std::string> dropped;
+  std::map<std::string, int> dropped_from_materials;
+  Mesh out;
+  out.materials = materials_of(model, images, dropped_from_materials);
+  // What is kept: the extensions scaffold reads, and those every material that has kept.
+  std::set<std::string> kept_on_materials;
+  for (const auto& m : out.materials)
+    for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
   for (const std::string& e : model.extensionsUsed)
-    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform") dropped.push_back("extension " + e);
+    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
+      dropped.push_back("extension " + e + (dropped_from_materials.count(e) ? " on " + std::to_string(dropped_from_materials[e]) + " material" +
+                                                                                   (dropped_from_materials[e] == 1 ? "" : "s") + ", where it names textures"
+                                                                             : ""));
   // World transforms of every node, from each scene root (all scenes' roots if none is default).
   std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));
   std::vector<int> parent(model.nodes.size(), -1);
@@ -352,9 +418,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (size_t i = 0; i < model.nodes.size(); ++i)
     if (parent[i] < 0) walk(static_cast<int>(i), glm::mat4(1), 0);
 
-  Mesh out;
   out.source = path;
-  out.materials = materials_of(model, images);
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
   bool any_skin = false, any_colour = false;
@@ -614,6 +678,11 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   use(m.occlusion, g.occlusionTexture.index, g.occlusionTexture.extensions);
   if (!m.occlusion.bytes.empty()) g.occlusionTexture.strength = m.occlusion_strength;
   use(m.emissive, g.emissiveTexture.index, g.emissiveTexture.extensions);
+  for (const auto& [name, json] : m.gltf_extensions) {  // kept as they came, from a glTF
+    g.extensions[name] = to_value(nlohmann::json::parse(json, nullptr, false));
+    if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) == model.extensionsUsed.end())
+      model.extensionsUsed.push_back(name);
+  }
   return g;
 }
 

@@ -83,6 +83,8 @@ void Mesh::serialize(graph::Writer& w) const {
     for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime), w.vec(std::vector<float>{t->offset.x, t->offset.y, t->scale.x, t->scale.y, t->rotation});
     w.str(m.alpha_mode);
     w.u32(m.double_sided ? 1 : 0);
+    w.u64(m.gltf_extensions.size());
+    for (const auto& [name, json] : m.gltf_extensions) w.str(name), w.str(json);
   }
   w.vec(triangle_materials);
   w.u32(static_cast<uint32_t>(morphs.size()));
@@ -144,6 +146,11 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     }
     mat.alpha_mode = r.str();
     mat.double_sided = r.u32() != 0;
+    const uint64_t extensions = r.u64();
+    for (uint64_t k = 0; k < extensions; ++k) {
+      std::string name = r.str();
+      mat.gltf_extensions[std::move(name)] = r.str();
+    }
     m->materials.push_back(std::move(mat));
   }
   m->triangle_materials = r.vec<int32_t>();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>
 #include <optional>
@@ -100,6 +101,11 @@ struct Material {
   std::string alpha_mode = "OPAQUE";  // glTF's: "OPAQUE", "MASK" or "BLEND" (other formats: BLEND if translucent)
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
+  // A glTF material's extensions that name no texture (KHR_materials_ior, _specular,
+  // _emissive_strength, a clear coat's factors), by name, each as its JSON: scaffold does not read
+  // them, but keeps them for a glTF file, so that a material comes out as it went in. (One that
+  // names a texture is not kept, and LoadMesh says so.)
+  std::map<std::string, std::string> gltf_extensions;
   // Every texture, in a fixed order (for the cache and the checks).
   std::array<const Texture*, 5> maps() const { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
   std::array<Texture*, 5> maps() { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }

@@ -289,15 +289,23 @@ TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
   // on a rerun from the cache.
   const std::string g = graph("format = 1\n"
                               "mesh = LoadMesh(path = \"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf\")\n"
-                              "SaveMesh(mesh = mesh, path = \"coat.glb\")\n");
+                              "SaveMesh(mesh = mesh, path = \"coat.glb\")\n"
+                              "SaveMesh(mesh = mesh, path = \"coat.fbx\")\n");
   for (int run = 0; run < 2; ++run) {
     auto r = scaffold("run " + quote(g) + " " + cache());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf: not kept: "
-                             "extension KHR_materials_clearcoat"),
+                             "extension KHR_materials_clearcoat on 4 materials, where it names textures"),
               std::string::npos)
         << "run " << run << ": " << r.err;
   }
+  // The clear coats of factors alone, which the .glb keeps, an FBX cannot hold: said at its line.
+  auto r = scaffold("run " + quote(g) + " " + cache() + " --no-cache");
+  EXPECT_NE(r.err.find(g + ":4:1: warning: SaveMesh 'SaveMesh@4': " + dir.file("coat.fbx") +
+                       ": glTF material extensions are not written to this format (KHR_materials_clearcoat); .glb and .gltf keep them"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find(g + ":3:1: warning: SaveMesh"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {

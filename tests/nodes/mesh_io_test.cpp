@@ -307,6 +307,18 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
   // Each image once, though several materials share it (RibsNormal.png is five materials' normal
   // map); the clear coat's own textures, an extension, are not kept.
   EXPECT_EQ(glb_json(glb)["images"].size(), 5u);
+  // A clear coat of factors alone goes through as it came, and one that names textures not at all.
+  const auto materials = glb_json(glb)["materials"];
+  auto written = [&](const std::string& name) {
+    for (const auto& mat : materials)
+      if (mat["name"] == name) return mat.value("extensions", nlohmann::json::object());
+    return nlohmann::json();
+  };
+  EXPECT_EQ(written("Simple_Coated"), nlohmann::json::parse(R"({"KHR_materials_clearcoat": {"clearcoatFactor": 1, "clearcoatRoughnessFactor": 0.03}})"));
+  EXPECT_EQ(written("Partial_Coated"), nlohmann::json::object());
+  EXPECT_EQ(written("Simple_Base"), nlohmann::json::object());
+  const auto used = glb_json(glb)["extensionsUsed"];
+  EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_clearcoat"), used.end()) << used;
   auto back = load_mesh(glb);
   EXPECT_EQ(back->materials, m->materials);
   EXPECT_EQ(named(*back, "Simple_Coating").alpha_mode, "MASK");
@@ -507,7 +519,8 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
     load_mesh(kModels + file, {}, nullptr, &out);
     return out;
   };
-  EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"), std::vector<std::string>{"extension KHR_materials_clearcoat"});
+  EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"),
+            std::vector<std::string>{"extension KHR_materials_clearcoat on 4 materials, where it names textures"});
   EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
   EXPECT_EQ(not_kept("FBX/animation_with_skeleton.fbx"),
             std::vector<std::string>{"animation 'Armature|ArmatureAction': 2 channels of nodes that are not the skin's joints"});
