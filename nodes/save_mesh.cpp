@@ -49,6 +49,13 @@ const graph::NodeSchema& save_mesh_schema() {
               for (const auto& e : extensions) names += (names.empty() ? "" : ", ") + e;
               if (!names.empty()) ctx.warn(path + ": glTF material extensions are not written to this format (" + names + "); .glb and .gltf keep them");
             }
+            if (!mesh->uvs1.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
+              ctx.warn(path + ": a second set of texture coordinates is not written to this format; .glb, .gltf and .fbx keep it");
+            if (ext == ".fbx" && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
+                  return m.base_texture.uv_set == 1 || m.normal.uv_set == 1;
+                }))
+              ctx.warn(path + ": a texture looked up with the second set of texture coordinates is written as if with the first (Debian "
+                       "12's Assimp writes no FBX texture's UV set); .glb and .gltf keep it");
             if (!mesh->morphs.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": " + std::to_string(mesh->morphs.size()) + " blend shape" + (mesh->morphs.size() == 1 ? " is" : "s are") +
                        " not written to this format; .glb, .gltf and .fbx keep them");

@@ -67,12 +67,25 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   }
   if (out.base_color.a < 1) out.alpha_mode = "BLEND";  // glTF's way to show a translucent colour
   aiString file;
-  if (m->GetTexture(aiTextureType_NORMALS, 0, &file) == AI_SUCCESS) out.normal = texture_of(scene, file, model_path, side_files);
-  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &file) != AI_SUCCESS && m->GetTexture(aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
+  // Which set of texture coordinates a texture is looked up with (the file's UV source); a third
+  // set or beyond is not kept, nor a texture on it.
+  auto uv_set = [&](aiTextureType type) {
+    int source = 0;
+    m->Get(AI_MATKEY_UVWSRC(type, 0), source);
+    return source;
+  };
+  if (m->GetTexture(aiTextureType_NORMALS, 0, &file) == AI_SUCCESS && uv_set(aiTextureType_NORMALS) <= 1) {
+    out.normal = texture_of(scene, file, model_path, side_files);
+    out.normal.uv_set = uv_set(aiTextureType_NORMALS);
+  }
+  aiTextureType colour_type = aiTextureType_BASE_COLOR;
+  if (m->GetTexture(colour_type, 0, &file) != AI_SUCCESS && m->GetTexture(colour_type = aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
     return out;
   // A textured material with no colour of its own (IQM's read as black): the texture alone.
   if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
+  if (uv_set(colour_type) > 1) return out;
   out.base_texture = texture_of(scene, file, model_path, side_files);
+  out.base_texture.uv_set = uv_set(colour_type);
   return out;
 }
 
@@ -205,13 +218,13 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;
-  bool any_bones = false, any_colour = false;
+  bool any_bones = false, any_colour = false, any_uv1 = false;
 
   for (const auto& [node, node_world] : mesh_nodes) {
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
       if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-      if (m->mTextureCoords[1]) dropped.push_back("a second set of texture coordinates");
+      if (m->mTextureCoords[2]) dropped.push_back("a third set of texture coordinates");
       if (m->mColors[1]) dropped.push_back("a second set of vertex colours");
       const size_t base = out.positions.size();
       // Per vertex: the rest-pose matrix (a weighted sum of bone world x offset) and its weights.
@@ -249,6 +262,8 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
           out.normals.push_back(glm::vec3(0));
         }
         out.uvs.push_back(m->mTextureCoords[0] ? glm::vec2(m->mTextureCoords[0][v].x, m->mTextureCoords[0][v].y) : glm::vec2(0));
+        out.uvs1.push_back(m->mTextureCoords[1] ? glm::vec2(m->mTextureCoords[1][v].x, m->mTextureCoords[1][v].y) : glm::vec2(0));
+        any_uv1 = any_uv1 || m->mTextureCoords[1];
         // A mesh without colours beside one with them: white, which leaves its material's.
         const aiColor4D c = m->mColors[0] ? m->mColors[0][v] : aiColor4D(1, 1, 1, 1);
         out.colors.push_back(srgb_to_linear(glm::vec4(c.r, c.g, c.b, c.a)));
@@ -312,6 +327,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
+  if (!any_uv1) out.uvs1.clear();
   if (!any_bones)  // a file's animations without a skin to move
     for (unsigned a = 0; a < scene->mNumAnimations; ++a)
       dropped.push_back("animation '" + animation_name(scene, a) + "' (the mesh has no skin)");
@@ -386,10 +402,12 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
     if (!m.base_texture.bytes.empty()) {
       const aiString file = file_for(m.base_texture.bytes, m.base_texture.mime, "");
       a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
+      a->AddProperty(&m.base_texture.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_DIFFUSE, 0));
     }
     if (!m.normal.bytes.empty()) {
       const aiString file = file_for(m.normal.bytes, m.normal.mime, "_normal");
       a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
+      a->AddProperty(&m.normal.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_NORMALS, 0));
     }
     out.materials.push_back(a);
   }
@@ -536,11 +554,15 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       m->mNormals = new aiVector3D[u];
       for (unsigned k = 0; k < u; ++k) m->mNormals[k] = aiVector3D(mesh.normals[used[k]].x, mesh.normals[used[k]].y, mesh.normals[used[k]].z);
     }
-    if (mesh.uvs.size() == n) {
-      m->mTextureCoords[0] = new aiVector3D[u];
-      m->mNumUVComponents[0] = 2;
-      // Files in these formats put the v origin at the bottom.
-      for (unsigned k = 0; k < u; ++k) m->mTextureCoords[0][k] = aiVector3D(mesh.uvs[used[k]].x, 1.0f - mesh.uvs[used[k]].y, 0);
+    // Files in these formats put the v origin at the bottom. A second set goes into an FBX only:
+    // OBJ holds one, and Assimp's PLY writes it as properties `s1 t1` that readers pass over.
+    int sets = 0;
+    for (const auto* uvs : {&mesh.uvs, &mesh.uvs1}) {
+      if (uvs->size() != n || (sets == 1 && !fbx)) break;  // a second set only after a first
+      m->mTextureCoords[sets] = new aiVector3D[u];
+      m->mNumUVComponents[sets] = 2;
+      for (unsigned k = 0; k < u; ++k) m->mTextureCoords[sets][k] = aiVector3D((*uvs)[used[k]].x, 1.0f - (*uvs)[used[k]].y, 0);
+      ++sets;
     }
     if (mesh.colors.size() == n) {  // OBJ's `v x y z r g b`, PLY's red green blue alpha, FBX's LayerElementColor
       m->mColors[0] = new aiColor4D[u];

@@ -97,9 +97,9 @@ bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::stri
   return true;
 }
 
-// A texture a glTF material names, as its image's bytes. None for an image in another format
-// (through an extension), nor for a texture on a second set of texture coordinates: scaffold keeps
-// one.
+// A texture a glTF material names, as its image's bytes, on the first or second set of texture
+// coordinates. None for an image in another format (through an extension), nor for a texture on a
+// third set: scaffold keeps two.
 Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string>& images, int index, int tex_coord,
                    const tinygltf::ExtensionMap& extensions) {
   Texture out;
@@ -116,7 +116,8 @@ Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string
     if (t.Get("rotation").IsNumber()) out.rotation = static_cast<float>(t.Get("rotation").GetNumberAsDouble());
     if (t.Get("texCoord").IsInt()) tex_coord = t.Get("texCoord").GetNumberAsInt();
   }
-  if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord != 0) return Texture{};
+  if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord < 0 || tex_coord > 1) return Texture{};
+  out.uv_set = tex_coord;
   const int source = model.textures[index].source;
   auto it = images.find(source);
   if (source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end()) return out;
@@ -421,7 +422,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   out.source = path;
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
-  bool any_skin = false, any_colour = false;
+  bool any_skin = false, any_colour = false, any_uv1 = false;
   std::map<int, std::vector<int>> shapes_of_node;  // a node whose mesh has morph targets -> each one's blend shape
   uint32_t component = 0;
   std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
@@ -462,9 +463,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       // TANGENTs are made again by readers for the reshaped surface (mesh-io.md); `_PART` is
       // Segment's to make.
       for (const auto& [attribute, accessor] : prim.attributes)
-        if (attribute != "POSITION" && attribute != "NORMAL" && attribute != "TEXCOORD_0" && attribute != "COLOR_0" && attribute != "JOINTS_0" &&
-            attribute != "WEIGHTS_0" && attribute != "TANGENT" && attribute != "_PART")
-          dropped.push_back(attribute == "TEXCOORD_1"  ? "a second set of texture coordinates (TEXCOORD_1)"
+        if (attribute != "POSITION" && attribute != "NORMAL" && attribute != "TEXCOORD_0" && attribute != "TEXCOORD_1" && attribute != "COLOR_0" &&
+            attribute != "JOINTS_0" && attribute != "WEIGHTS_0" && attribute != "TANGENT" && attribute != "_PART")
+          dropped.push_back(attribute == "TEXCOORD_2"  ? "a third set of texture coordinates (TEXCOORD_2)"
                             : attribute == "COLOR_1"   ? "a second set of vertex colours (COLOR_1)"
                             : attribute == "JOINTS_1"  ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
                             : attribute == "WEIGHTS_1" ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
@@ -479,9 +480,13 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         for (const auto& [what, accessor] : prim.targets[k]) shared["target " + std::to_string(k) + " " + what] = accessor;
       auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, shared), out.positions.size());
       const size_t base = range->second, count = pos.count();
-      std::unique_ptr<AccessorReader> nrm, uv, col, jts, wts;
+      std::unique_ptr<AccessorReader> nrm, uv, uv1, col, jts, wts;
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL", 3);
       if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0", 2);
+      if (auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end()) {
+        uv1 = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_1", 2);
+        any_uv1 = true;
+      }
       if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
         col = std::make_unique<AccessorReader>(model, it->second, path, "COLOR_0");
         if (col->components() != 3 && col->components() != 4) throw std::runtime_error(path + ": COLOR_0 is neither VEC3 nor VEC4");
@@ -491,7 +496,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0", 4);
         if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0", 4);
       }
-      for (auto* r : {nrm.get(), uv.get(), col.get(), jts.get(), wts.get()})
+      for (auto* r : {nrm.get(), uv.get(), uv1.get(), col.get(), jts.get(), wts.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
       std::vector<glm::mat4> placed;  // per vertex, its matrix, for its blend shapes' offsets
       for (size_t i = 0; fresh_range && i < count; ++i) {
@@ -520,6 +525,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         if (!prim.targets.empty()) placed.push_back(m);
         out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(m)) * nv));
         out.uvs.push_back(uv ? glm::vec2(uv->get(i, 0), uv->get(i, 1)) : glm::vec2(0));
+        out.uvs1.push_back(uv1 ? glm::vec2(uv1->get(i, 0), uv1->get(i, 1)) : glm::vec2(0));
         // A primitive without colours beside one with them: white, which leaves its material's.
         out.colors.push_back(col ? glm::vec4(col->get(i, 0), col->get(i, 1), col->get(i, 2), col->components() == 4 ? col->get(i, 3) : 1)
                                  : glm::vec4(1));
@@ -559,6 +565,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs, dropped);
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
   if (!any_colour) out.colors.clear();
+  if (!any_uv1) out.uvs1.clear();
   for (auto& t : out.morphs) {  // zero for the vertices of the primitives that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));
     if (!t.normals.empty()) t.normals.resize(out.positions.size(), glm::vec3(0));
@@ -659,9 +666,11 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   g.doubleSided = m.double_sided;
   g.emissiveFactor = {m.emissive_factor.r, m.emissive_factor.g, m.emissive_factor.b};
   // A texture's index, and its placement (KHR_texture_transform) if it has one.
-  auto use = [&](const Texture& t, int& index, tinygltf::ExtensionMap& extensions) {
+  auto use = [&](const Texture& t, auto& info) {
     if (t.bytes.empty()) return;
-    index = add_texture(t.bytes, t.mime, model, b, textures);
+    info.index = add_texture(t.bytes, t.mime, model, b, textures);
+    info.texCoord = t.uv_set;
+    tinygltf::ExtensionMap& extensions = info.extensions;
     if (!t.transformed()) return;
     tinygltf::Value::Object placed;
     placed["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(t.offset.x), tinygltf::Value(t.offset.y)});
@@ -671,13 +680,13 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
     if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_texture_transform") == model.extensionsUsed.end())
       model.extensionsUsed.push_back("KHR_texture_transform");
   };
-  use(m.base_texture, pbr.baseColorTexture.index, pbr.baseColorTexture.extensions);
-  use(m.metallic_roughness, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.extensions);
-  use(m.normal, g.normalTexture.index, g.normalTexture.extensions);
+  use(m.base_texture, pbr.baseColorTexture);
+  use(m.metallic_roughness, pbr.metallicRoughnessTexture);
+  use(m.normal, g.normalTexture);
   if (!m.normal.bytes.empty()) g.normalTexture.scale = m.normal_scale;
-  use(m.occlusion, g.occlusionTexture.index, g.occlusionTexture.extensions);
+  use(m.occlusion, g.occlusionTexture);
   if (!m.occlusion.bytes.empty()) g.occlusionTexture.strength = m.occlusion_strength;
-  use(m.emissive, g.emissiveTexture.index, g.emissiveTexture.extensions);
+  use(m.emissive, g.emissiveTexture);
   for (const auto& [name, json] : m.gltf_extensions) {  // kept as they came, from a glTF
     g.extensions[name] = to_value(nlohmann::json::parse(json, nullptr, false));
     if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) == model.extensionsUsed.end())
@@ -774,6 +783,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   }
   prim.attributes["NORMAL"] = b.add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(mesh.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+  if (!mesh.uvs1.empty()) prim.attributes["TEXCOORD_1"] = b.add(mesh.uvs1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (!mesh.colors.empty()) prim.attributes["COLOR_0"] = b.add(mesh.colors, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
   // Blend shapes: a morph target each, named in the mesh's `extras.targetNames` (as Blender and
   // three.js read them), their weights at rest the mesh's `weights`.

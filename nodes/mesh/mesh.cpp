@@ -61,6 +61,7 @@ void Mesh::serialize(graph::Writer& w) const {
   w.vec(positions);
   w.vec(normals);
   w.vec(uvs);
+  w.vec(uvs1);
   w.vec(colors);
   w.vec(triangles);
   w.vec(components);
@@ -80,7 +81,8 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(std::vector<glm::vec4>{m.base_color});
     w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
                              m.emissive_factor.b, m.alpha_cutoff});
-    for (const Texture* t : m.maps()) w.str(t->bytes), w.str(t->mime), w.vec(std::vector<float>{t->offset.x, t->offset.y, t->scale.x, t->scale.y, t->rotation});
+    for (const Texture* t : m.maps())
+      w.str(t->bytes), w.str(t->mime), w.vec(std::vector<float>{t->offset.x, t->offset.y, t->scale.x, t->scale.y, t->rotation, float(t->uv_set)});
     w.str(m.alpha_mode);
     w.u32(m.double_sided ? 1 : 0);
     w.u64(m.gltf_extensions.size());
@@ -113,6 +115,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   m->positions = r.vec<glm::vec3>();
   m->normals = r.vec<glm::vec3>();
   m->uvs = r.vec<glm::vec2>();
+  m->uvs1 = r.vec<glm::vec2>();
   m->colors = r.vec<glm::vec4>();
   m->triangles = r.vec<glm::uvec3>();
   m->components = r.vec<uint32_t>();
@@ -141,8 +144,9 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     for (Texture* t : mat.maps()) {
       t->bytes = r.str(), t->mime = r.str();
       const auto placed = r.vec<float>();
-      if (placed.size() != 5) throw std::runtime_error("a texture's transform is corrupt");
+      if (placed.size() != 6 || (placed[5] != 0 && placed[5] != 1)) throw std::runtime_error("a texture's transform is corrupt");
       t->offset = glm::vec2(placed[0], placed[1]), t->scale = glm::vec2(placed[2], placed[3]), t->rotation = placed[4];
+      t->uv_set = static_cast<int>(placed[5]);
     }
     mat.alpha_mode = r.str();
     mat.double_sided = r.u32() != 0;
@@ -261,6 +265,7 @@ void validate_mesh(const Mesh& m) {
              std::to_string(n));
   if (!m.normals.empty() && m.normals.size() != n) fail("normals do not match the vertices");
   if (!m.uvs.empty() && m.uvs.size() != n) fail("UVs do not match the vertices");
+  if (!m.uvs1.empty() && m.uvs1.size() != n) fail("the second UVs do not match the vertices");
   if (!m.colors.empty() && m.colors.size() != n) fail("vertex colours do not match the vertices");
   for (size_t i = 0; i < m.colors.size(); ++i)
     if (!(glm::all(glm::greaterThanEqual(m.colors[i], glm::vec4(0))) && glm::all(glm::lessThanEqual(m.colors[i], glm::vec4(1)))))

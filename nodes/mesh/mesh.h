@@ -78,8 +78,9 @@ struct Texture {
   std::string mime;   // "image/png" or "image/jpeg"
   glm::vec2 offset{0}, scale{1};
   float rotation = 0;  // radians
+  int uv_set = 0;      // the texture coordinates it is looked up with: 0 (Mesh::uvs) or 1 (uvs1), glTF's texCoord
   bool transformed() const { return offset != glm::vec2(0) || scale != glm::vec2(1) || rotation != 0; }
-  // The UV at which a point with `uv` looks up this texture.
+  // The UV at which a point with `uv` (of its set) looks up this texture.
   glm::vec2 place(glm::vec2 uv) const;
   bool operator==(const Texture&) const = default;
 };
@@ -140,6 +141,9 @@ struct Mesh : graph::Value {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;     // per vertex, unit length (empty: not computed yet)
   std::vector<glm::vec2> uvs;         // per vertex, or empty
+  // Per vertex, a second set of texture coordinates (glTF's TEXCOORD_1: a lightmap's, an
+  // occlusion or mask map's), or empty.
+  std::vector<glm::vec2> uvs1;
   // Per vertex, linear RGBA (glTF's COLOR_0), or empty. Multiplies the material's colour, as in
   // glTF; painted masks and tints a game's shaders read.
   std::vector<glm::vec4> colors;

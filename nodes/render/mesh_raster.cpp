@@ -39,15 +39,22 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
     glm::vec3 glow = has_material ? mesh.materials[m].emissive_factor : glm::vec3(0);
     const glm::uvec3 tri = mesh.triangles[t];
     const MaterialImages* own = has_material && m < static_cast<int>(images.size()) ? &images[m] : nullptr;
-    const bool uvs = own && mesh.uvs.size() == mesh.positions.size();
-    const glm::dvec2 uv =
-        uvs ? l0 * glm::dvec2(mesh.uvs[tri.x]) + l1 * glm::dvec2(mesh.uvs[tri.y]) + l2 * glm::dvec2(mesh.uvs[tri.z]) : glm::dvec2(0);
-    // Each texture at the point's UV as the texture places it (KHR_texture_transform).
-    auto placed = [&](const Texture& t) { return glm::dvec2(t.place(glm::vec2(uv))); };
-    if (uvs && !own->base.pixels.empty()) c *= texel(own->base, placed(mesh.materials[m].base_texture));
+    // The point's UV in each set the mesh has.
+    const std::vector<glm::vec2>* sets[2] = {&mesh.uvs, &mesh.uvs1};
+    auto has = [&](const Texture& t) { return own && sets[t.uv_set]->size() == mesh.positions.size(); };
+    auto uv = [&](const Texture& t) {
+      const std::vector<glm::vec2>& s = *sets[t.uv_set];
+      return l0 * glm::dvec2(s[tri.x]) + l1 * glm::dvec2(s[tri.y]) + l2 * glm::dvec2(s[tri.z]);
+    };
+    // Each texture at the point's UV in its set, as the texture places it (KHR_texture_transform).
+    auto placed = [&](const Texture& t) { return glm::dvec2(t.place(glm::vec2(uv(t)))); };
+    if (has_material && has(mesh.materials[m].base_texture) && !own->base.pixels.empty())
+      c *= texel(own->base, placed(mesh.materials[m].base_texture));
     // A glow that a texture shapes (a label's letters) glows only where the texture says.
     if (has_material && !mesh.materials[m].emissive.bytes.empty())
-      glow = uvs && !own->emissive.pixels.empty() ? glow * glm::vec3(texel(own->emissive, placed(mesh.materials[m].emissive))) : glm::vec3(0);
+      glow = has(mesh.materials[m].emissive) && !own->emissive.pixels.empty()
+                 ? glow * glm::vec3(texel(own->emissive, placed(mesh.materials[m].emissive)))
+                 : glm::vec3(0);
     if (coloured)
       c *= glm::vec4(static_cast<float>(l0) * mesh.colors[tri.x] + static_cast<float>(l1) * mesh.colors[tri.y] +
                      static_cast<float>(l2) * mesh.colors[tri.z]);

@@ -335,6 +335,41 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
   EXPECT_EQ(j.value("roughnessFactor", 1.0), 1.0) << j;
 }
 
+// A second set of texture coordinates (a lightmap's, a mask's) and the textures looked up with it:
+// Khronos's BoxTexcoords puts its metal-roughness map on TEXCOORD_1.
+TEST(MeshIO, ASecondSetOfTextureCoordinatesGoesThroughWithTheTexturesOnIt) {
+  TempDir dir;
+  auto m = load_mesh(kModels + "glTF2/BoxTexcoords-glTF/boxTexcoords.gltf");
+  ASSERT_EQ(m->uvs1.size(), m->vertex_count());
+  EXPECT_NE(m->uvs1, m->uvs);
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_texture.uv_set, 0);
+  EXPECT_EQ(m->materials[0].metallic_roughness.uv_set, 1);
+  EXPECT_FALSE(m->materials[0].metallic_roughness.bytes.empty());
+  std::vector<std::string> not_kept;
+  load_mesh(kModels + "glTF2/BoxTexcoords-glTF/boxTexcoords.gltf", {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{});
+  const std::string glb = dir.file("box.glb");
+  save(*m, glb);
+  EXPECT_EQ(validator_errors(glb), 0);
+  EXPECT_EQ(glb_json(glb)["materials"][0]["pbrMetallicRoughness"]["metallicRoughnessTexture"]["texCoord"], 1);
+  auto back = load_mesh(glb);
+  EXPECT_EQ(back->uvs1, m->uvs1);
+  EXPECT_EQ(back->materials, m->materials);
+  graph::Writer w;
+  m->serialize(w);
+  graph::Reader in(w.bytes());
+  const auto cached = Mesh::deserialize(in);
+  EXPECT_EQ(cached->uvs1, m->uvs1);
+  EXPECT_EQ(cached->materials, m->materials);
+  // An FBX holds the second set too (to float rounding of its bottom-up v).
+  const std::string fbx = dir.file("box.fbx");
+  save(*m, fbx);
+  auto from_fbx = load_mesh(fbx);
+  ASSERT_EQ(from_fbx->uvs1.size(), m->vertex_count());
+  for (size_t v = 0; v < m->vertex_count(); ++v) ASSERT_LT(glm::length(from_fbx->uvs1[v] - m->uvs1[v]), 1e-6f) << v;
+}
+
 TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
   // Game engines take FBX: a normal map read from glTF is an FBX's NormalMap, its file beside it,
   // and reads back; an OBJ's .mtl names it as `map_bump`, as Blender and Maya read normal maps.

@@ -653,6 +653,31 @@ TEST(Render, ATextureIsLookedUpWhereItsTransformPlacesTheUVs) {
   EXPECT_LT(colour(0.75).b, 0.01f);
 }
 
+TEST(Render, ATextureOnTheSecondSetOfTextureCoordinatesIsLookedUpWithIt) {
+  // A texture red on its left half and blue on its right. The first set puts every point at its
+  // red left edge; the second spans it, and the texture is on the second.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.uvs.assign(4, glm::vec2(0.1f, 0.5f));
+  m.uvs1 = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.materials.emplace_back();
+  m.materials[0].base_texture.bytes = "an image", m.materials[0].base_texture.mime = "image/png";
+  m.materials[0].base_texture.uv_set = 1;
+  m.triangle_materials = {0, 0};
+  const std::vector<render::MaterialImages> images = {{render::Image{2, 1, 3, -1, {1, 0, 0, 0, 0, 1}}, {}}};
+  render::Canvas canvas(40, 40, {0, 0}, {1, 1});
+  render::draw_mesh(canvas, m, render::material_paint(m, images), render::View::Front, 0);
+  EXPECT_GT(pixel_at(canvas, 0.25, 0.5).r, 0.99f);
+  EXPECT_GT(pixel_at(canvas, 0.75, 0.5).b, 0.99f);
+  // Without a second set, nothing to look it up with: the material's colour alone (white).
+  m.uvs1.clear();
+  render::Canvas plain(40, 40, {0, 0}, {1, 1});
+  render::draw_mesh(plain, m, render::material_paint(m, images), render::View::Front, 0);
+  EXPECT_GT(pixel_at(plain, 0.75, 0.5).r, 0.99f);
+  EXPECT_GT(pixel_at(plain, 0.75, 0.5).g, 0.99f);
+}
+
 TEST(Render, MaskMaterialsAreCutOutAndBlendMaterialsBlended) {
   // Cut-out hair cards and a translucent visor in front of a red wall: where a MASK material's
   // alpha (its texture's, here) is below the cutoff the wall shows through, and above it the card
