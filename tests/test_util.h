@@ -50,6 +50,15 @@ std::string quote(const std::string& s);
 // that between their highs), as a share of `a`'s diagonal: 0 for the same box.
 double box_mismatch(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b);
 
+// `value` written as the disk cache writes it and read back, as a cached rerun reads it.
+template <class T>
+std::shared_ptr<const T> through_cache(const T& value) {
+  graph::Writer w;
+  value.serialize(w);
+  graph::Reader r(w.bytes());
+  return T::deserialize(r);
+}
+
 // A number, the value type of the test nodes.
 struct Number : graph::Value {
   static constexpr std::string_view kTypeName = "Number";

@@ -253,10 +253,7 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   save(*m, dir.file("hero one.obj"));
   EXPECT_NE(test::read(dir.file("hero one.obj")).find("\ng hero_one\n"), std::string::npos);
   // The cache keeps the materials too.
-  graph::Writer w;
-  m->serialize(w);
-  graph::Reader in(w.bytes());
-  const auto cached = Mesh::deserialize(in);
+  const auto cached = test::through_cache(*m);
   EXPECT_EQ(cached->materials, m->materials);
   EXPECT_EQ(cached->component_names, m->component_names);
   // A glTF's nodes name its components the same way.
@@ -323,10 +320,7 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
   EXPECT_EQ(back->materials, m->materials);
   EXPECT_EQ(named(*back, "Simple_Coating").alpha_mode, "MASK");
   // And the cache keeps them.
-  graph::Writer w;
-  m->serialize(w);
-  graph::Reader in(w.bytes());
-  EXPECT_EQ(Mesh::deserialize(in)->materials, m->materials);
+  EXPECT_EQ(test::through_cache(*m)->materials, m->materials);
   // A material from elsewhere (Collada's colour) is written not metallic, fully rough.
   const std::string human = dir.file("human.glb");
   save(*load_mesh(kModels + "Collada/human.zae"), human);
@@ -356,10 +350,7 @@ TEST(MeshIO, ASecondSetOfTextureCoordinatesGoesThroughWithTheTexturesOnIt) {
   auto back = load_mesh(glb);
   EXPECT_EQ(back->uvs1, m->uvs1);
   EXPECT_EQ(back->materials, m->materials);
-  graph::Writer w;
-  m->serialize(w);
-  graph::Reader in(w.bytes());
-  const auto cached = Mesh::deserialize(in);
+  const auto cached = test::through_cache(*m);
   EXPECT_EQ(cached->uvs1, m->uvs1);
   EXPECT_EQ(cached->materials, m->materials);
   // An FBX holds the second set too (to float rounding of its bottom-up v).
@@ -468,10 +459,7 @@ TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
   // STL holds none; the cache keeps them.
   save(m, dir.file("tetra.stl"));
   EXPECT_TRUE(load_mesh(dir.file("tetra.stl"))->colors.empty());
-  graph::Writer w;
-  m.serialize(w);
-  graph::Reader in(w.bytes());
-  EXPECT_EQ(Mesh::deserialize(in)->colors, m.colors);
+  EXPECT_EQ(test::through_cache(m)->colors, m.colors);
   // A colour out of 0 to 1 in a payload is corrupt, not drawn.
   Mesh bad = m;
   bad.colors[2].g = 1.5f;
@@ -510,10 +498,7 @@ TEST(MeshIO, BlendShapesGoThroughGltfAndFbx) {
     ASSERT_LT(k, m.vertex_count()) << "vertex " << v;
     for (int t = 0; t < 2; ++t) EXPECT_LT(glm::length(fbx->morphs[t].positions[v] - m.morphs[t].positions[k]), 1e-5f) << t << " at " << v;
   }
-  graph::Writer w;
-  m.serialize(w);
-  graph::Reader in(w.bytes());
-  EXPECT_EQ(Mesh::deserialize(in)->morphs, m.morphs);
+  EXPECT_EQ(test::through_cache(m)->morphs, m.morphs);
   // Read Z-up, the offsets turn with the vertices: the file's +y is scaffold's -z.
   auto turned = load_mesh(cube_file, LoadOptions{"+z", "-y"});
   for (size_t v = 0; v < cube->vertex_count(); ++v) {

@@ -5,7 +5,9 @@
 
 #include <cmath>
 
+#include "graph/atomic_file.h"
 #include "nodes/deform/props.h"
+#include "nodes/deform/st_warp.h"
 #include "nodes/deform/skin_baseline.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
@@ -143,19 +145,25 @@ TEST(Props, FollowTheirPartRigidly) {
   EXPECT_NEAR(after.z, before.z, 1e-3);
 }
 
+// Each part's vector fitted to its outline, as Hull and FitVector make them.
+shape::ShapeVectors part_vectors(const Mesh& mesh, const Parts& parts) {
+  shape::ShapeVectors out;
+  for (const auto& o : part_hulls(mesh, parts, 64).items) {
+    shape::FitOptions opt;
+    opt.direction = o.direction;
+    out.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
+  }
+  return out;
+}
+
 // The skinning baseline too, as StWarp and FFD (graphs/props.graph, tested end to end): the body
 // reshaped, the axe rigid.
 TEST(Props, TheSkinningBaselineCarriesThemRigidly) {
   const auto mesh = dwarf();
   std::vector<std::string> warnings;
   const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
-  shape::ShapeVectors source, target;
-  for (const auto& o : part_hulls(*mesh, parts, 64).items) {
-    shape::FitOptions opt;
-    opt.direction = o.direction;
-    source.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
-  }
-  target = source;
+  const shape::ShapeVectors source = part_vectors(*mesh, parts);
+  shape::ShapeVectors target = source;
   for (auto& [name, v] : target.items) v.width *= 1.3, v.rotation += name.find("_l") != std::string::npos ? 0.2 : 0.0;
   const std::vector<glm::vec3> out = deform::skin_baseline(*mesh, parts, source, target);
   float body = 0, worst = 0;
@@ -172,24 +180,34 @@ TEST(Props, TheSkinningBaselineCarriesThemRigidly) {
   EXPECT_LT(worst, 1e-3f);
 }
 
+// StWarp keeps the props with its binding, which a sketch edit reads back from the cache; with
+// the targets its sources, nothing moves, the axe included.
+TEST(Props, StWarpsBindingKeepsThem) {
+  const auto mesh = dwarf();
+  std::vector<std::string> warnings;
+  const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
+  const shape::ShapeVectors source = part_vectors(*mesh, parts);
+  const std::string zones_path = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.zones";
+  const deform::Zones zones = deform::parse_zones(graph::read_file(zones_path), zones_path, parts.names);
+  const auto bound = test::through_cache(deform::bind_st_warp(*mesh, parts, source, zones, {}));
+  EXPECT_EQ(bound->props, parts.props);
+  EXPECT_EQ(bound->prop_of, parts.prop_of);
+  const std::vector<glm::vec3> out = deform::apply_st_warp(*mesh, *bound, source, zones, {});
+  for (size_t v = 0; v < out.size(); ++v) ASSERT_LT(glm::length(out[v] - mesh->positions[v]), 1e-4f) << v << (parts.on_prop(v) ? " (axe)" : "");
+}
+
 TEST(Props, SurviveTheCacheAndACorruptOneIsRefused) {
   const auto mesh = dwarf();
   std::vector<std::string> warnings;
   const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
-  graph::Writer w;
-  parts.serialize(w);
-  graph::Reader r(w.bytes());
-  const auto back = Parts::deserialize(r);
+  const auto back = test::through_cache(parts);
   EXPECT_EQ(back->props, parts.props);
   EXPECT_EQ(back->prop_of, parts.prop_of);
   EXPECT_EQ(back->labels, parts.labels);
   // A vertex on a second prop, where there is one.
   Parts bad = parts;
   bad.prop_of[0] = 2;
-  graph::Writer wb;
-  bad.serialize(wb);
-  graph::Reader rb(wb.bytes());
-  EXPECT_THROW(Parts::deserialize(rb), graph::CorruptData);
+  EXPECT_THROW(test::through_cache(bad), graph::CorruptData);
 }
 
 }  // namespace
