@@ -147,7 +147,7 @@ nlohmann::json to_json(const tinygltf::Value& v) {
 }
 tinygltf::Value to_value(const nlohmann::json& j) {
   if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
-  if (j.is_number_integer()) return tinygltf::Value(j.get<int>());
+  if (j.is_number_integer() && j.get<int64_t>() == static_cast<int>(j.get<int64_t>())) return tinygltf::Value(j.get<int>());
   if (j.is_number()) return tinygltf::Value(j.get<double>());
   if (j.is_string()) return tinygltf::Value(j.get<std::string>());
   if (j.is_array()) {
@@ -392,7 +392,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::map<std::string, int> dropped_from_materials;
   Mesh out;
   out.materials = materials_of(model, images, dropped_from_materials);
-  // What is kept: the extensions scaffold reads, and those every material that has kept.
+  // Told as not kept: every extension used but those scaffold reads and those the materials that
+  // have them all keep.
   std::set<std::string> kept_on_materials;
   for (const auto& m : out.materials)
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);

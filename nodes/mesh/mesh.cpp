@@ -323,8 +323,10 @@ void validate_mesh(const Mesh& m) {
   }
   auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
   for (const auto& mat : m.materials) {
-    for (const Texture* t : mat.maps())
+    for (const Texture* t : mat.maps()) {
       if (!t->bytes.empty() && !png_or_jpeg(t->mime)) fail("material '" + mat.name + "' has a texture that is neither PNG nor JPEG");
+      if (t->uv_set != 0 && t->uv_set != 1) fail("material '" + mat.name + "' has a texture on a set of texture coordinates it does not keep");
+    }
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")
       fail("material '" + mat.name + "' has alpha mode '" + mat.alpha_mode + "'");
   }

@@ -212,9 +212,10 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
   }
   out.prop_of.assign(V, 0);
   for (size_t k = 0; k < chosen_by.size(); ++k) {
-    if (near[k].empty()) continue;
+    // Every prop vertex has a nearest body triangle: prop_vertices leaves a body with triangles.
     const Near& closest = *std::min_element(near[k].begin(), near[k].end(), [](const Near& a, const Near& b) { return a.distance < b.distance; });
-    const int corner = static_cast<int>(std::max_element(&closest.bary.x, &closest.bary.x + 3) - &closest.bary.x);
+    const glm::dvec3 b = closest.bary;
+    const int corner = b.x >= b.y && b.x >= b.z ? 0 : b.y >= b.z ? 1 : 2;  // the body vertex nearest it
     Parts::Prop prop;
     prop.name = names[chosen_by[k]];
     prop.part = out.labels[closest.corners[corner]];

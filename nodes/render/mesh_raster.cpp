@@ -41,9 +41,9 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
     const MaterialImages* own = has_material && m < static_cast<int>(images.size()) ? &images[m] : nullptr;
     // The point's UV in each set the mesh has.
     const std::vector<glm::vec2>* sets[2] = {&mesh.uvs, &mesh.uvs1};
-    auto has = [&](const Texture& t) { return own && sets[t.uv_set]->size() == mesh.positions.size(); };
+    auto has = [&](const Texture& t) { return own && sets[t.uv_set == 1]->size() == mesh.positions.size(); };
     auto uv = [&](const Texture& t) {
-      const std::vector<glm::vec2>& s = *sets[t.uv_set];
+      const std::vector<glm::vec2>& s = *sets[t.uv_set == 1];
       return l0 * glm::dvec2(s[tri.x]) + l1 * glm::dvec2(s[tri.y]) + l2 * glm::dvec2(s[tri.z]);
     };
     // Each texture at the point's UV in its set, as the texture places it (KHR_texture_transform).
