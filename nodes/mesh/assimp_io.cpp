@@ -498,20 +498,45 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     groups.emplace_back(object, std::vector<unsigned>(mesh.triangles.size()));
     std::iota(groups[0].second.begin(), groups[0].second.end(), 0u);
   }
+  // An FBX keeps the file's objects apart, each its own node named as it was (a body and the axe
+  // it holds, for an engine to attach and detach), when the mesh came with named pieces.
+  std::vector<std::string> objects;  // per group, its object's name, where kept
+  if (fbx && !mesh.component_names.empty() && mesh.components.size() == n && groups.size() == 1) {
+    std::map<std::string, size_t> object_of;
+    std::vector<std::pair<std::string, std::vector<unsigned>>> by;
+    for (unsigned f = 0; f < mesh.triangles.size(); ++f) {
+      const uint32_t c = mesh.components[mesh.triangles[f].x];
+      const std::string name = c < mesh.component_names.size() && !mesh.component_names[c].empty() ? mesh.component_names[c] : object;
+      const auto [it, fresh] = object_of.try_emplace(name, by.size());
+      if (fresh) by.emplace_back(name, std::vector<unsigned>{});
+      by[it->second].second.push_back(f);
+    }
+    if (by.size() > 1) {
+      groups = std::move(by);
+      for (const auto& g : groups) objects.push_back(g.first);
+    }
+  }
   // Each group split by material, in the materials' order.
   std::vector<unsigned> group_material(groups.size(), 0);
   if (materials) {
     std::vector<std::pair<std::string, std::vector<unsigned>>> split;
+    std::vector<std::string> split_objects;
     group_material.clear();
-    for (const auto& [name, faces] : groups) {
+    for (size_t g = 0; g < groups.size(); ++g) {
       std::vector<std::vector<unsigned>> by(mats.materials.size());
-      for (unsigned f : faces) by[material_at(f)].push_back(f);
+      for (unsigned f : groups[g].second) by[material_at(f)].push_back(f);
       for (unsigned k = 0; k < by.size(); ++k)
-        if (!by[k].empty()) split.emplace_back(name, std::move(by[k])), group_material.push_back(k);
+        if (!by[k].empty()) {
+          split.emplace_back(groups[g].first, std::move(by[k])), group_material.push_back(k);
+          if (!objects.empty()) split_objects.push_back(objects[g]);
+        }
     }
     groups = std::move(split);
-    // An FBX's meshes are objects an application lists: each named for its material too.
-    if (fbx && groups.size() > 1)
+    objects = std::move(split_objects);
+    // An FBX's meshes are objects an application lists: each named for its material too, but for
+    // the file's own objects, which keep their names (an object of two materials is two meshes of
+    // its name, which a reader takes for one object again).
+    if (fbx && groups.size() > 1 && objects.empty())
       for (size_t g = 0; g < groups.size(); ++g) {
         aiString material;
         mats.materials[group_material[g]]->Get(AI_MATKEY_NAME, material);
@@ -519,13 +544,31 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       }
   }
   const unsigned M = static_cast<unsigned>(groups.size());
-  mesh_node->mNumMeshes = M;
-  mesh_node->mMeshes = new unsigned[M];
   scene->mNumMeshes = M;
   scene->mMeshes = new aiMesh*[M];
+  if (objects.empty()) {
+    mesh_node->mNumMeshes = M;
+    mesh_node->mMeshes = new unsigned[M];
+    for (unsigned g = 0; g < M; ++g) mesh_node->mMeshes[g] = g;
+  } else {  // a node per object under the mesh's, each with its meshes
+    std::vector<std::string> names;
+    for (const auto& o : objects)
+      if (std::find(names.begin(), names.end(), o) == names.end()) names.push_back(o);
+    mesh_node->mNumChildren = static_cast<unsigned>(names.size());
+    mesh_node->mChildren = new aiNode*[names.size()];
+    for (size_t k = 0; k < names.size(); ++k) {
+      aiNode* child = mesh_node->mChildren[k] = new aiNode(names[k]);
+      child->mParent = mesh_node;
+      std::vector<unsigned> own;
+      for (unsigned g = 0; g < M; ++g)
+        if (objects[g] == names[k]) own.push_back(g);
+      child->mNumMeshes = static_cast<unsigned>(own.size());
+      child->mMeshes = new unsigned[own.size()];
+      std::copy(own.begin(), own.end(), child->mMeshes);
+    }
+  }
   std::vector<std::vector<unsigned>> used_of(M);  // per mesh, the mesh's vertices in it
   for (unsigned g = 0; g < M; ++g) {
-    mesh_node->mMeshes[g] = g;
     aiMesh* m = scene->mMeshes[g] = new aiMesh();
     m->mName = groups[g].first;
     m->mMaterialIndex = group_material[g];

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "graph/serialize.h"
 #include "nodes/deform/morphs.h"
@@ -210,6 +211,9 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
   }
   EXPECT_EQ(matched, back->vertex_count());
   EXPECT_EQ(back->triangles.size(), m->triangles.size());
+  // Its three objects stay three, named as they were.
+  std::set<std::string> objects(back->component_names.begin(), back->component_names.end());
+  EXPECT_EQ(objects, (std::set<std::string>{"Torso", "Head", "Legs"}));
 }
 
 TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
@@ -378,8 +382,13 @@ TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
     normal_mapped += !m->materials[k].normal.bytes.empty();
   }
   EXPECT_EQ(normal_mapped, 6u);
-  // Its objects are named after the file and, one per material, the material.
-  EXPECT_NE(test::read(fbx).find("\"Model::coat_BaseNorm_Base\", \"Mesh\""), std::string::npos);
+  // Its objects are the file's, named as its nodes name them, for an engine to take apart.
+  EXPECT_NE(test::read(fbx).find("\"Model::R2_BaseLayerSample\", \"Mesh\""), std::string::npos);
+  auto sorted = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(sorted(back->component_names), sorted(m->component_names));
   const std::string mtl = test::read(dir.file("coat.mtl"));
   EXPECT_NE(mtl.find("newmtl BaseNorm_Base\n"), std::string::npos) << mtl;
   EXPECT_NE(mtl.find("map_bump coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
