@@ -14,7 +14,7 @@
 #include "nodes/mesh/mesh_io.h"
 #include "nodes/mesh/props.h"
 #include "nodes/mesh/segment.h"
-#include "nodes/shape/fit.h"
+#include "tests/bench/bench_meshes.h"
 #include "test_util.h"
 
 namespace scaffold {
@@ -145,24 +145,13 @@ TEST(Props, FollowTheirPartRigidly) {
   EXPECT_NEAR(after.z, before.z, 1e-3);
 }
 
-// Each part's vector fitted to its outline, as Hull and FitVector make them.
-shape::ShapeVectors part_vectors(const Mesh& mesh, const Parts& parts) {
-  shape::ShapeVectors out;
-  for (const auto& o : part_hulls(mesh, parts, 64).items) {
-    shape::FitOptions opt;
-    opt.direction = o.direction;
-    out.items.push_back({o.name, shape::fit_shape_vector(o.points, opt)});
-  }
-  return out;
-}
-
 // The skinning baseline too, as StWarp and FFD (graphs/props.graph, tested end to end): the body
 // reshaped, the axe rigid.
 TEST(Props, TheSkinningBaselineCarriesThemRigidly) {
   const auto mesh = dwarf();
   std::vector<std::string> warnings;
   const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
-  const shape::ShapeVectors source = part_vectors(*mesh, parts);
+  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
   shape::ShapeVectors target = source;
   for (auto& [name, v] : target.items) v.width *= 1.3, v.rotation += name.find("_l") != std::string::npos ? 0.2 : 0.0;
   const std::vector<glm::vec3> out = deform::skin_baseline(*mesh, parts, source, target);
@@ -186,7 +175,7 @@ TEST(Props, StWarpsBindingKeepsThem) {
   const auto mesh = dwarf();
   std::vector<std::string> warnings;
   const Parts parts = segment_around_props(*mesh, {kAxe}, warnings, [&](const Mesh& body) { return embed_and_heat(body, warnings); });
-  const shape::ShapeVectors source = part_vectors(*mesh, parts);
+  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
   const std::string zones_path = std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/humanoid16.zones";
   const deform::Zones zones = deform::parse_zones(graph::read_file(zones_path), zones_path, parts.names);
   const auto bound = test::through_cache(deform::bind_st_warp(*mesh, parts, source, zones, {}));
