@@ -24,6 +24,7 @@ std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const
   for (const auto& c : part_centres(mesh, parts)) zc.push_back(c.z);
   std::vector<glm::vec3> out(V);
   for (size_t v = 0; v < V; ++v) {
+    if (parts.on_prop(v)) continue;  // placed rigidly below (place_props)
     const glm::dvec2 xy(mesh.positions[v].x, mesh.positions[v].y);
     glm::dvec3 acc(0);
     double total = 0;

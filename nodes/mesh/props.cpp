@@ -156,8 +156,8 @@ std::vector<int> prop_pieces(const Mesh& mesh, const std::vector<uint16_t>& on_p
 }
 }  // namespace
 
-Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t>& kept, const std::vector<uint16_t>& on_prop,
-                 const std::vector<std::string>& names, std::vector<std::string>& warnings) {
+Parts with_props(const Mesh& mesh, const Mesh& body_mesh, const Parts& body, const std::vector<uint32_t>& kept,
+                 const std::vector<uint16_t>& on_prop, const std::vector<std::string>& names, std::vector<std::string>& warnings) {
   const size_t V = mesh.vertex_count(), P = body.names.size();
   Parts out = body;
   out.labels.assign(V, 0);
@@ -185,14 +185,8 @@ Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t
                                "' has no vertices left: a body part cannot be a prop");
     }
   // Where each prop vertex is nearest the body (CGAL's AABB tree over the body's triangles).
-  std::vector<glm::dvec3> points(kept.size());
-  for (size_t k = 0; k < kept.size(); ++k) points[k] = glm::dvec3(mesh.positions[kept[k]]);
-  std::vector<glm::uvec3> triangles;
-  std::vector<int64_t> index(V, -1);
-  for (size_t k = 0; k < kept.size(); ++k) index[kept[k]] = static_cast<int64_t>(k);
-  for (const auto& t : mesh.triangles)
-    if (index[t.x] >= 0 && index[t.y] >= 0 && index[t.z] >= 0)
-      triangles.emplace_back(uint32_t(index[t.x]), uint32_t(index[t.y]), uint32_t(index[t.z]));
+  const std::vector<glm::dvec3> points(body_mesh.positions.begin(), body_mesh.positions.end());
+  const std::vector<glm::uvec3>& triangles = body_mesh.triangles;
   const geometry::TriangleTree tree(points, triangles);
   struct Near {
     double distance;
@@ -252,7 +246,8 @@ Parts segment_around_props(const Mesh& mesh, const std::vector<std::string>& nam
   if (names.empty()) return segment(mesh);
   const std::vector<uint16_t> on_prop = prop_vertices(mesh, names);
   std::vector<uint32_t> kept;
-  return with_props(mesh, segment(without_props(mesh, on_prop, kept)), kept, on_prop, names, warnings);
+  const Mesh body = without_props(mesh, on_prop, kept);
+  return with_props(mesh, body, segment(body), kept, on_prop, names, warnings);
 }
 
 }  // namespace scaffold

@@ -23,14 +23,14 @@ std::vector<uint16_t> prop_vertices(const Mesh& mesh, const std::vector<std::str
 // triangles, the skin's weights, components). `kept` gets the mesh's vertex of each of its own.
 Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::vector<uint32_t>& kept);
 
-// `body`, the parts of the mesh without its props, over the whole mesh: each connected piece of
-// the props (of one name) becomes a Parts::Prop, held by the part nearest it and gripped at the
-// body vertices near where it is nearest the body. Its vertices take that part's label and
+// `body`, the parts of `body_mesh` (the mesh without its props, without_props), over the whole
+// mesh: each connected piece of the props (of one name) becomes a Parts::Prop, held by the part
+// nearest it and gripped at the body vertices near where it is nearest the body. Its vertices take that part's label and
 // weight alone. A prop further than a twentieth of the mesh's height from the body is told in
 // `warnings`: it follows its part from afar. Throws, naming the mesh, if a part has no body
 // vertices (a body part was given as a prop).
-Parts with_props(const Mesh& mesh, const Parts& body, const std::vector<uint32_t>& kept, const std::vector<uint16_t>& on_prop,
-                 const std::vector<std::string>& names, std::vector<std::string>& warnings);
+Parts with_props(const Mesh& mesh, const Mesh& body_mesh, const Parts& body, const std::vector<uint32_t>& kept,
+                 const std::vector<uint16_t>& on_prop, const std::vector<std::string>& names, std::vector<std::string>& warnings);
 
 // Segment's way with props: `segment` run on `mesh` without the props `names` choose (on all of
 // it without any), its parts then given the props (with_props).

@@ -88,7 +88,9 @@ TEST(Props, AreChosenByTheirMeshsNameToo) {
   for (size_t v = 0; v < mesh->vertex_count(); ++v) {
     chosen += head[v] == 1;
     of_head += mesh->components[v] == 1;
-    if (head[v]) EXPECT_EQ(mesh->components[v], 1u) << v;
+    if (head[v]) {
+      EXPECT_EQ(mesh->components[v], 1u) << v;
+    }
   }
   EXPECT_EQ(chosen, of_head);
   EXPECT_GT(chosen, 500u);
