@@ -501,19 +501,11 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   // An FBX keeps the file's objects apart, each its own node named as it was (a body and the axe
   // it holds, for an engine to attach and detach), when the mesh came with named pieces.
   std::vector<std::string> objects;  // per group, its object's name, where kept
-  if (fbx && !mesh.component_names.empty() && mesh.components.size() == n && groups.size() == 1) {
-    std::map<std::string, size_t> object_of;
-    std::vector<std::pair<std::string, std::vector<unsigned>>> by;
-    for (unsigned f = 0; f < mesh.triangles.size(); ++f) {
-      const uint32_t c = mesh.components[mesh.triangles[f].x];
-      const std::string name = c < mesh.component_names.size() && !mesh.component_names[c].empty() ? mesh.component_names[c] : object;
-      const auto [it, fresh] = object_of.try_emplace(name, by.size());
-      if (fresh) by.emplace_back(name, std::vector<unsigned>{});
-      by[it->second].second.push_back(f);
-    }
-    if (by.size() > 1) {
-      groups = std::move(by);
-      for (const auto& g : groups) objects.push_back(g.first);
+  if (fbx && groups.size() == 1) {
+    std::vector<MeshObject> by = mesh_objects(mesh, object);
+    if (!by.empty()) {
+      groups.clear();
+      for (MeshObject& o : by) objects.push_back(o.name), groups.emplace_back(o.name, std::move(o.triangles));
     }
   }
   // Each group split by material, in the materials' order.

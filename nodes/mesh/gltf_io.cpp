@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -718,9 +719,11 @@ void set_trs(tinygltf::Node& node, const glm::mat4& local) {
 }
 
 // The mesh's animations: a channel per animated property of a joint (node `joint_base` + joint)
-// and one for the blend shapes' weights (node 0, the mesh's), its keys at strictly increasing
-// times, as glTF requires (a key at the time of the one before it is left out).
-void write_animations(const Mesh& mesh, int joint_base, GltfBuilder& b, tinygltf::Model& model) {
+// and, per node of `weighed` (a node and the blend shapes its mesh holds), one for the weights of
+// its blend shapes; keys at strictly increasing times, as glTF requires (a key at the time of the
+// one before it is left out).
+void write_animations(const Mesh& mesh, int joint_base, const std::vector<std::pair<int, std::vector<uint32_t>>>& weighed, GltfBuilder& b,
+                      tinygltf::Model& model) {
   for (const Animation& anim : mesh.animations) {
     tinygltf::Animation ga;
     ga.name = anim.name;
@@ -753,10 +756,26 @@ void write_animations(const Mesh& mesh, int joint_base, GltfBuilder& b, tinygltf
       channel(node, "rotation", t.step, t.rotation_times, unit, TINYGLTF_TYPE_VEC4, 1);
       channel(node, "scale", t.step, t.scale_times, t.scales, TINYGLTF_TYPE_VEC3, 1);
     }
-    if (!mesh.morphs.empty())
-      channel(0, "weights", anim.weights.step, anim.weights.times, anim.weights.values, TINYGLTF_TYPE_SCALAR, mesh.morphs.size());
+    const size_t S = mesh.morphs.size();
+    if (anim.weights.values.size() == anim.weights.times.size() * S)
+      for (const auto& [node, shapes] : weighed) {
+        std::vector<float> values;  // its shapes' weights, key by key
+        values.reserve(anim.weights.times.size() * shapes.size());
+        for (size_t k = 0; k < anim.weights.times.size(); ++k)
+          for (uint32_t q : shapes) values.push_back(anim.weights.values[k * S + q]);
+        channel(node, "weights", anim.weights.step, anim.weights.times, values, TINYGLTF_TYPE_SCALAR, shapes.size());
+      }
     if (!ga.channels.empty()) model.animations.push_back(std::move(ga));
   }
+}
+
+// `data` at `vertices`, in their order.
+template <class T>
+std::vector<T> picked(const std::vector<T>& data, const std::vector<uint32_t>& vertices) {
+  std::vector<T> out;
+  out.reserve(vertices.size());
+  for (uint32_t v : vertices) out.push_back(data[v]);
+  return out;
 }
 
 }  // namespace
@@ -766,63 +785,34 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   model.asset.version = "2.0";
   model.asset.generator = "scaffold " SCAFFOLD_VERSION;
   GltfBuilder b(model);
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-
-  prim.attributes["POSITION"] = b.add(mesh.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  const size_t n = mesh.vertex_count();
+  if (parts && parts->labels.size() != n)
+    throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " + std::to_string(n) +
+                             " vertices");
   std::vector<glm::vec3> normals = mesh.normals;
-  if (normals.size() != mesh.positions.size()) {
+  if (normals.size() != n) {
     Mesh tmp;
     tmp.positions = mesh.positions;
     tmp.triangles = mesh.triangles;
     compute_normals(tmp);
     normals = tmp.normals;
   }
-  for (auto& n : normals) {  // the validator wants unit normals
-    const float l = glm::length(n);
-    n = l > 1e-12f && std::isfinite(l) ? n / l : glm::vec3(0, 1, 0);
+  for (auto& nv : normals) {  // the validator wants unit normals
+    const float l = glm::length(nv);
+    nv = l > 1e-12f && std::isfinite(l) ? nv / l : glm::vec3(0, 1, 0);
   }
-  prim.attributes["NORMAL"] = b.add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
-  if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(mesh.uvs, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
-  if (!mesh.uvs1.empty()) prim.attributes["TEXCOORD_1"] = b.add(mesh.uvs1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
-  if (!mesh.colors.empty()) prim.attributes["COLOR_0"] = b.add(mesh.colors, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
-  // Blend shapes: a morph target each, named in the mesh's `extras.targetNames` (as Blender and
-  // three.js read them), their weights at rest the mesh's `weights`.
-  tinygltf::Value::Array target_names;
-  std::vector<double> target_weights;
-  for (const MorphTarget& t : mesh.morphs) {
-    std::map<std::string, int> target;
-    target["POSITION"] = b.add(t.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-    if (!t.normals.empty()) target["NORMAL"] = b.add(t.normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.targets.push_back(std::move(target));
-    target_names.emplace_back(t.name);
-    target_weights.push_back(t.weight);
-  }
-
-  tinygltf::Value::Object mesh_extras;
-  if (parts) {
-    if (parts->labels.size() != mesh.positions.size())
-      throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " +
-                               std::to_string(mesh.positions.size()) + " vertices");
-    prim.attributes["_PART"] =
-        b.add(parts->labels, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ARRAY_BUFFER, false, 4);
-    tinygltf::Value::Array names;
-    for (const auto& n : parts->names) names.emplace_back(n);
-    mesh_extras["parts"] = tinygltf::Value(names);
-  }
-
-  tinygltf::Node mesh_node;
-  mesh_node.mesh = 0;
-  mesh_node.name = name;
-  if (mesh.skin && mesh.skin->joint_count() > 0) {
+  const bool skinned = mesh.skin && mesh.skin->joint_count() > 0;
+  std::vector<glm::u16vec4> joints;
+  std::vector<glm::vec4> weights;
+  if (skinned) {
     const Skin& s = *mesh.skin;
     // glTF requires weights that sum to 1 and no joint named twice with a weight; a vertex the
     // skin left unbound goes to the first root joint, which at rest is the identity.
     int first_root = 0;
     for (size_t j = 0; j < s.joint_count(); ++j)
       if (s.parents[j] < 0) { first_root = static_cast<int>(j); break; }
-    std::vector<glm::u16vec4> joints(s.joints.size());
-    std::vector<glm::vec4> weights(s.weights.size());
+    joints.resize(s.joints.size());
+    weights.resize(s.weights.size());
     for (size_t v = 0; v < s.joints.size(); ++v) {
       glm::u16vec4 j(0);
       glm::vec4 w(0);
@@ -842,71 +832,140 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
       joints[v] = j;
       weights[v] = w;
     }
-    prim.attributes["JOINTS_0"] = b.add(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.attributes["WEIGHTS_0"] = b.add(weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
 
+  // The file's objects, a node and a mesh each (a body, its eyes, the axe it holds, for an engine
+  // to take apart), or the whole as one.
+  std::vector<MeshObject> objects = mesh_objects(mesh, name);
+  const bool whole = objects.empty();
+  if (whole) {
+    MeshObject all{name, std::vector<uint32_t>(mesh.triangles.size()), std::vector<uint32_t>(n)};
+    std::iota(all.triangles.begin(), all.triangles.end(), 0u);
+    std::iota(all.vertices.begin(), all.vertices.end(), 0u);
+    objects.push_back(std::move(all));
+  }
+  const int G = static_cast<int>(objects.size());
+  // Nodes: each object's (under one named after the file, if there are several and no skin: glTF
+  // ignores a skinned mesh's parents, and its validator warns of them), then a common skeleton
+  // root (glTF wants one) and the joints.
+  const bool parent = !whole && !skinned;
+  const int first_object = parent ? 1 : 0, root_node = first_object + G, joint_base = root_node + 1;
+  model.nodes.resize(first_object + G);
+  if (parent) {
+    model.nodes[0].name = name;
+    for (int g = 0; g < G; ++g) model.nodes[0].children.push_back(first_object + g);
+  }
+  std::vector<std::pair<int, std::vector<uint32_t>>> weighed;  // per node with blend shapes, which
+  // The materials the triangles use, in the mesh's order, whichever object uses them first.
+  std::map<int, int> written;                // our material -> the glTF's
+  std::map<std::string_view, int> textures;  // an image's bytes -> its texture
+  for (int32_t k : mesh.triangle_materials)
+    if (k >= 0) written.emplace(k, -1);
+  for (auto& [k, at] : written) at = static_cast<int>(model.materials.size()), model.materials.push_back(gltf_material(mesh.materials[k], model, b, textures));
+  std::vector<uint32_t> local(n, UINT32_MAX);
+  for (int g = 0; g < G; ++g) {
+    const MeshObject& o = objects[g];
+    const std::vector<uint32_t>& vs = o.vertices;
+    for (uint32_t k = 0; k < vs.size(); ++k) local[vs[k]] = k;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = b.add(picked(mesh.positions, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    prim.attributes["NORMAL"] = b.add(picked(normals, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+    if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(picked(mesh.uvs, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+    if (!mesh.uvs1.empty()) prim.attributes["TEXCOORD_1"] = b.add(picked(mesh.uvs1, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+    if (!mesh.colors.empty()) prim.attributes["COLOR_0"] = b.add(picked(mesh.colors, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+    // Blend shapes: a morph target each (of an object's, those that move it), named in the mesh's
+    // `extras.targetNames` (as Blender and three.js read them), their weights at rest the mesh's
+    // `weights`.
+    tinygltf::Value::Array target_names;
+    std::vector<double> target_weights;
+    std::vector<uint32_t> shapes;
+    for (uint32_t q = 0; q < mesh.morphs.size(); ++q) {
+      const MorphTarget& t = mesh.morphs[q];
+      const bool moves = whole || std::any_of(vs.begin(), vs.end(), [&](uint32_t v) {
+                           return t.positions[v] != glm::vec3(0) || (!t.normals.empty() && t.normals[v] != glm::vec3(0));
+                         });
+      if (!moves) continue;
+      std::map<std::string, int> target;
+      target["POSITION"] = b.add(picked(t.positions, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+      if (!t.normals.empty()) target["NORMAL"] = b.add(picked(t.normals, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+      prim.targets.push_back(std::move(target));
+      target_names.emplace_back(t.name);
+      target_weights.push_back(t.weight);
+      shapes.push_back(q);
+    }
+    tinygltf::Value::Object mesh_extras;
+    if (parts) {
+      prim.attributes["_PART"] =
+          b.add(picked(parts->labels, vs), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ARRAY_BUFFER, false, 4);
+      tinygltf::Value::Array part_names;
+      for (const auto& p : parts->names) part_names.emplace_back(p);
+      mesh_extras["parts"] = tinygltf::Value(part_names);
+    }
+    if (skinned) {
+      prim.attributes["JOINTS_0"] = b.add(picked(joints, vs), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+      prim.attributes["WEIGHTS_0"] = b.add(picked(weights, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+    }
+    // One primitive per material, the vertex attributes shared: each has its own triangles.
+    std::map<int, std::vector<uint32_t>> by_material;  // material (-1: none) -> indices
+    for (uint32_t i : o.triangles) {
+      const glm::uvec3 t = mesh.triangles[i];
+      auto& indices = by_material[i < mesh.triangle_materials.size() ? mesh.triangle_materials[i] : -1];
+      indices.insert(indices.end(), {local[t.x], local[t.y], local[t.z]});
+    }
+    tinygltf::Mesh gmesh;
+    gmesh.name = o.name;
+    for (const auto& [material, indices] : by_material) {
+      tinygltf::Primitive p = prim;
+      p.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+      if (material >= 0) p.material = written.at(material);
+      gmesh.primitives.push_back(p);
+    }
+    if (!shapes.empty()) {
+      mesh_extras["targetNames"] = tinygltf::Value(target_names);
+      gmesh.weights = target_weights;
+      weighed.emplace_back(first_object + g, shapes);
+    }
+    if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
+    model.meshes.push_back(gmesh);
+    tinygltf::Node& node = model.nodes[first_object + g];
+    node.name = o.name;
+    node.mesh = g;
+    if (skinned) node.skin = 0;
+    for (uint32_t v : vs) local[v] = UINT32_MAX;
+  }
+
+  if (skinned) {
+    const Skin& s = *mesh.skin;
     std::vector<glm::mat4> ibm;
     for (const auto& m : s.rest_world) ibm.push_back(glm::inverse(m));
     for (auto& m : ibm) m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;  // exactly affine, as the validator checks
     tinygltf::Skin gskin;
     gskin.inverseBindMatrices = b.add(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 0);
-    // Nodes: 0 the mesh, 1 a common skeleton root (glTF wants one), then the joints.
-    const int joint_base = 2;
     tinygltf::Node root;
     root.name = "skeleton";
+    model.nodes.push_back(root);
     for (size_t j = 0; j < s.joint_count(); ++j) {
       tinygltf::Node jn;
       jn.name = s.joint_names[j];
       const glm::mat4 parent_world = s.parents[j] >= 0 ? s.rest_world[s.parents[j]] : glm::mat4(1);
       set_trs(jn, glm::inverse(parent_world) * s.rest_world[j]);
       gskin.joints.push_back(joint_base + static_cast<int>(j));
-      if (s.parents[j] < 0) root.children.push_back(joint_base + static_cast<int>(j));
       model.nodes.push_back(jn);
     }
     for (size_t j = 0; j < s.joint_count(); ++j)
-      if (s.parents[j] >= 0) model.nodes[s.parents[j]].children.push_back(joint_base + static_cast<int>(j));
-    gskin.skeleton = 1;
+      model.nodes[s.parents[j] >= 0 ? joint_base + s.parents[j] : root_node].children.push_back(joint_base + static_cast<int>(j));
+    gskin.skeleton = root_node;
     gskin.name = "skin";
     model.skins.push_back(gskin);
-    mesh_node.skin = 0;
-    model.nodes.insert(model.nodes.begin(), root);
-    model.nodes.insert(model.nodes.begin(), mesh_node);
-  } else {
-    model.nodes.push_back(mesh_node);
   }
-  write_animations(mesh, 2, b, model);  // the joints from node 2, after the mesh's and the skeleton's root
-
-  // One primitive per material, the vertex attributes shared: each has its own triangles.
-  std::map<int, std::vector<uint32_t>> by_material;  // material (-1: none) -> indices
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const glm::uvec3 t = mesh.triangles[i];
-    auto& indices = by_material[i < mesh.triangle_materials.size() ? mesh.triangle_materials[i] : -1];
-    indices.insert(indices.end(), {t.x, t.y, t.z});
-  }
-  tinygltf::Mesh gmesh;
-  gmesh.name = name;
-  std::map<int, int> written;  // our material -> the glTF's
-  std::map<std::string_view, int> textures;  // an image's bytes -> its texture
-  for (const auto& [material, indices] : by_material) {
-    tinygltf::Primitive p = prim;
-    p.indices = b.add(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    if (material >= 0) {
-      auto [it, fresh] = written.emplace(material, static_cast<int>(model.materials.size()));
-      if (fresh) model.materials.push_back(gltf_material(mesh.materials[material], model, b, textures));
-      p.material = it->second;
-    }
-    gmesh.primitives.push_back(p);
-  }
-  if (!mesh.morphs.empty()) {
-    mesh_extras["targetNames"] = tinygltf::Value(target_names);
-    gmesh.weights = target_weights;
-  }
-  if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
-  model.meshes.push_back(gmesh);
+  write_animations(mesh, joint_base, weighed, b, model);
 
   tinygltf::Scene scene;
-  scene.nodes.push_back(0);
-  if (mesh.skin && mesh.skin->joint_count() > 0) scene.nodes.push_back(1);
+  if (parent) scene.nodes.push_back(0);
+  else
+    for (int g = 0; g < G; ++g) scene.nodes.push_back(g);
+  if (skinned) scene.nodes.push_back(root_node);
   model.scenes.push_back(scene);
   model.defaultScene = 0;
   model.buffers[0].name = "buffer";

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "graph/atomic_file.h"
 
@@ -248,6 +249,42 @@ std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::
     if (n[p]) centre[p] /= double(n[p]);
   if (counts) *counts = std::move(n);
   return centre;
+}
+
+std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed) {
+  const size_t n = mesh.vertex_count();
+  if (mesh.component_names.empty() || mesh.components.size() != n) return {};
+  std::vector<MeshObject> out;
+  std::map<std::string, uint32_t> index;
+  std::vector<uint32_t> object_of(n);
+  for (size_t v = 0; v < n; ++v) {
+    const uint32_t c = mesh.components[v];
+    const std::string& name = c < mesh.component_names.size() && !mesh.component_names[c].empty() ? mesh.component_names[c] : unnamed;
+    const auto [it, fresh] = index.try_emplace(name, static_cast<uint32_t>(out.size()));
+    if (fresh) out.push_back({name, {}, {}});
+    object_of[v] = it->second;
+  }
+  for (uint32_t i = 0; i < mesh.triangles.size(); ++i) out[object_of[mesh.triangles[i].x]].triangles.push_back(i);
+  // An object of no triangles (loose points) is no surface to write.
+  std::vector<uint32_t> renumber(out.size(), UINT32_MAX);
+  size_t kept = 0;
+  for (size_t k = 0; k < out.size(); ++k)
+    if (!out[k].triangles.empty()) {
+      if (kept != k) out[kept] = std::move(out[k]);
+      renumber[k] = static_cast<uint32_t>(kept++);
+    }
+  out.resize(kept);
+  if (out.size() < 2) return {};
+  for (auto& o : object_of) o = renumber[o];
+  // Each object's vertices: a mark per vertex, reused from one object to the next.
+  std::vector<uint32_t> mark(n, UINT32_MAX);
+  for (uint32_t k = 0; k < out.size(); ++k) {
+    for (uint32_t i : out[k].triangles)
+      for (int c = 0; c < 3; ++c) mark[mesh.triangles[i][c]] = k;
+    for (uint32_t v = 0; v < n; ++v)
+      if (mark[v] == k || object_of[v] == k) out[k].vertices.push_back(v);
+  }
+  return out;
 }
 
 void validate_mesh(const Mesh& m) {

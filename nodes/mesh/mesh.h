@@ -209,6 +209,18 @@ void read_props(graph::Reader& r, size_t parts, size_t vertices, std::vector<Par
 // many vertices each part has, if `counts` is given; props left out.
 std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::vector<size_t>* counts = nullptr);
 
+// The file's objects a mesh came with, as the writers keep them apart (a node each in a .glb, an
+// object each in an FBX): its named components, those of one name one object, in the order they
+// first appear, each with its triangles (a triangle is its first vertex's object's) and its
+// vertices (its components' and any other its triangles use, in the mesh's order). A component
+// without a name is `unnamed`'s; an object of no triangles is left out. Empty when the mesh has
+// fewer than two objects.
+struct MeshObject {
+  std::string name;
+  std::vector<uint32_t> triangles, vertices;
+};
+std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed);
+
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
 // to the vertices, skin weights summing to 1, materials in range); throws std::runtime_error
 // naming `source`.

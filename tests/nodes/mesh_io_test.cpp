@@ -251,9 +251,14 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
     EXPECT_EQ(back->materials, m->materials) << ext;
     EXPECT_EQ(back->triangle_materials, m->triangle_materials) << ext;
   }
-  // The object is named after the file, as an application that imports several shows them.
-  EXPECT_EQ(glb_json(dir.file("human.glb"))["nodes"][0]["name"], "human");
-  EXPECT_EQ(glb_json(dir.file("human.glb"))["meshes"][0]["name"], "human");
+  // The object is named after the file, as an application that imports several shows them; the
+  // file's two objects, body and eyes, are its children, named as they were.
+  const auto human = glb_json(dir.file("human.glb"));
+  EXPECT_EQ(human["nodes"][0]["name"], "human");
+  EXPECT_EQ(human["nodes"][0]["children"], nlohmann::json({1, 2}));
+  EXPECT_EQ(human["nodes"][1]["name"], "human-baseObject");
+  EXPECT_EQ(human["meshes"][1]["name"], "human-highpolyeyesObject");
+  EXPECT_EQ(load_mesh(dir.file("human.glb"))->component_names, m->component_names);
   save(*m, dir.file("hero one.obj"));
   EXPECT_NE(test::read(dir.file("hero one.obj")).find("\ng hero_one\n"), std::string::npos);
   // The cache keeps the materials too.
@@ -540,6 +545,77 @@ TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
     ASSERT_LT(glm::length(at[v] - (cube->positions[v] + w0 * cube->morphs[0].positions[v] + w1 * cube->morphs[1].positions[v])), 1e-5f);
 }
 
+TEST(MeshIO, AGlbKeepsTheFilesObjectsApart) {
+  // A character of several objects (a body, its head, the axe it holds) comes back from the .glb
+  // as those objects, each a node named as it was, for an engine to take apart; read back, it is
+  // the mesh that went in, vertex for vertex.
+  TempDir dir;
+  auto bcn = load_mesh(kModels + "X/BCN_Epileptic.X");
+  const std::string out = dir.file("bcn.glb");
+  save(*bcn, out);
+  EXPECT_EQ(validator_errors(out), 0);
+  const auto j = glb_json(out);
+  // Skinned: the objects are the scene's roots beside the skeleton (glTF ignores a skinned mesh's
+  // parents), each with the one skin.
+  ASSERT_EQ(j["meshes"].size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(j["nodes"][k]["name"], bcn->component_names[k]);
+    EXPECT_EQ(j["nodes"][k]["mesh"], k);
+    EXPECT_EQ(j["nodes"][k]["skin"], 0);
+  }
+  EXPECT_EQ(j["nodes"][3]["name"], "skeleton");
+  EXPECT_EQ(j["scenes"][0]["nodes"], nlohmann::json({0, 1, 2, 3}));
+  auto back = load_mesh(out);
+  EXPECT_EQ(back->component_names, bcn->component_names);
+  EXPECT_EQ(back->components, bcn->components);
+  EXPECT_EQ(back->triangles, bcn->triangles);
+  EXPECT_EQ(back->triangle_materials, bcn->triangle_materials);
+  ASSERT_EQ(back->vertex_count(), bcn->vertex_count());
+  for (size_t v = 0; v < bcn->vertex_count(); ++v) {
+    ASSERT_LT(glm::length(back->positions[v] - bcn->positions[v]), 1e-5f) << v;
+    ASSERT_EQ(back->skin->joints[v], bcn->skin->joints[v]) << v;
+  }
+  EXPECT_EQ(back->skin->joint_names, bcn->skin->joint_names);
+  EXPECT_EQ(back->animations.size(), bcn->animations.size());
+
+  // Blend shapes go with the object they move: Khronos's morphing cube beside a plain box, its
+  // shapes and their animation on the cube's mesh alone, and all of it read back as it was.
+  auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  Mesh two = *cube;
+  const uint32_t n = static_cast<uint32_t>(cube->vertex_count());
+  two.component_names = {"Cube", "Box"};
+  two.components.assign(2 * n, 0);
+  std::fill(two.components.begin() + n, two.components.end(), 1u);
+  for (uint32_t v = 0; v < n; ++v) {
+    two.positions.push_back(cube->positions[v] + glm::vec3(3, 0, 0));
+    two.normals.push_back(cube->normals[v]);
+    two.uvs.push_back(cube->uvs.empty() ? glm::vec2(0) : cube->uvs[v]);
+  }
+  if (cube->uvs.empty()) two.uvs.clear();
+  for (const auto& t : cube->triangles) two.triangles.push_back(t + glm::uvec3(n));
+  two.triangle_materials.insert(two.triangle_materials.end(), cube->triangle_materials.begin(), cube->triangle_materials.end());
+  for (auto& t : two.morphs) {
+    t.positions.resize(2 * n, glm::vec3(0));
+    if (!t.normals.empty()) t.normals.resize(2 * n, glm::vec3(0));
+  }
+  validate_mesh(two);
+  const std::string shaped = dir.file("two.glb");
+  save(two, shaped);
+  EXPECT_EQ(validator_errors(shaped), 0);
+  const auto k = glb_json(shaped);
+  EXPECT_EQ(k["nodes"][0]["name"], "two");
+  EXPECT_EQ(k["nodes"][0]["children"], nlohmann::json({1, 2}));
+  EXPECT_EQ(k["meshes"][0]["primitives"][0]["targets"].size(), 2u);
+  EXPECT_FALSE(k["meshes"][1]["primitives"][0].contains("targets")) << "the box has no blend shapes";
+  ASSERT_EQ(k["animations"][0]["channels"].size(), 1u);
+  EXPECT_EQ(k["animations"][0]["channels"][0]["target"]["node"], 1);
+  auto again = load_mesh(shaped);
+  EXPECT_EQ(again->component_names, two.component_names);
+  EXPECT_EQ(again->positions, two.positions);
+  EXPECT_EQ(again->morphs, two.morphs);
+  EXPECT_EQ(again->animations, two.animations);
+}
+
 TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   // Nothing is lost unsaid: a load tells what of the file it read past, each once, and a file all
   // of whose character scaffold keeps tells nothing.
@@ -703,11 +779,16 @@ TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {
   save(*m, out, &parts);
   EXPECT_EQ(validator_errors(out), 0);
   const auto j = glb_json(out);
-  const auto& mesh = j["meshes"][0];
-  EXPECT_EQ(mesh["extras"]["parts"], nlohmann::json({"head", "chest"}));
-  const int acc = mesh["primitives"][0]["attributes"]["_PART"];
-  EXPECT_EQ(j["accessors"][acc]["componentType"], 5123);  // UNSIGNED_SHORT
-  EXPECT_EQ(j["accessors"][acc]["count"], m->vertex_count());
+  // On each of its three objects' meshes, for each of their vertices.
+  ASSERT_EQ(j["meshes"].size(), 3u);
+  size_t labelled = 0;
+  for (const auto& mesh : j["meshes"]) {
+    EXPECT_EQ(mesh["extras"]["parts"], nlohmann::json({"head", "chest"}));
+    const int acc = mesh["primitives"][0]["attributes"]["_PART"];
+    EXPECT_EQ(j["accessors"][acc]["componentType"], 5123);  // UNSIGNED_SHORT
+    labelled += j["accessors"][acc]["count"].get<size_t>();
+  }
+  EXPECT_EQ(labelled, m->vertex_count());
   Parts wrong;
   wrong.names = {"a"};
   wrong.labels = {0};
