@@ -37,7 +37,9 @@ glm::mat4 node_local(const tinygltf::Node& n) {
   return t;
 }
 
-// Reads an accessor as floats (normalised integers scaled) or as unsigned integers.
+// Reads an accessor as floats (normalised integers scaled) or as unsigned integers. A sparse one
+// (glTF's: the few elements that differ from its base, or from zeros; Blender and glTF-Transform
+// write blend shapes so) is read whole into a dense copy when it is opened.
 class AccessorReader {
  public:
   // `components`, if given: how many each element must have (3 for a VEC3), or the accessor is
@@ -45,32 +47,45 @@ class AccessorReader {
   AccessorReader(const tinygltf::Model& m, int index, const std::string& path, const char* what, int components = 0) : m_(m) {
     if (index < 0 || index >= static_cast<int>(m.accessors.size())) throw std::runtime_error(path + ": " + what + " accessor out of range");
     a_ = &m.accessors[index];
-    if (a_->sparse.isSparse) throw std::runtime_error(path + ": sparse accessors are not supported (" + what + ")");
     comps_ = tinygltf::GetNumComponentsInType(a_->type);
+    if (comps_ <= 0) throw std::runtime_error(path + ": " + what + " has an unknown element type");
     if (components && comps_ != components)
       throw std::runtime_error(path + ": " + what + " has " + std::to_string(comps_) + " components an element, not " + std::to_string(components));
     csize_ = tinygltf::GetComponentSizeInBytes(a_->componentType);
-    if (a_->bufferView < 0) {  // all zeros, per the spec
-      zeros_ = true;
-      return;
+    if (a_->bufferView < 0) {
+      zeros_ = true;  // all zeros, per the spec, unless sparse
+    } else {
+      const auto [buf, view_end] = view_bytes(a_->bufferView, path, what);
+      const auto& view = m.bufferViews[a_->bufferView];
+      stride_ = view.byteStride ? view.byteStride : comps_ * csize_;
+      base_ = view.byteOffset + a_->byteOffset;
+      const size_t need = a_->count == 0 ? 0 : base_ + stride_ * (a_->count - 1) + comps_ * csize_;
+      if (need > view_end) throw std::runtime_error(path + ": " + what + " accessor reaches past its buffer");
+      data_ = buf;
     }
-    if (a_->bufferView >= static_cast<int>(m.bufferViews.size())) throw std::runtime_error(path + ": " + what + " buffer view out of range");
-    const auto& view = m.bufferViews[a_->bufferView];
-    if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) throw std::runtime_error(path + ": " + what + " buffer out of range");
-    const auto& buf = m.buffers[view.buffer].data;
-    stride_ = view.byteStride ? view.byteStride : comps_ * csize_;
-    base_ = view.byteOffset + a_->byteOffset;
-    const size_t need = a_->count == 0 ? 0 : base_ + stride_ * (a_->count - 1) + comps_ * csize_;
-    if (need > buf.size() || need > view.byteOffset + view.byteLength)
-      throw std::runtime_error(path + ": " + what + " accessor reaches past its buffer");
-    data_ = buf.data();
+    if (a_->sparse.isSparse) densify(path, what);
   }
   size_t count() const { return a_->count; }
   int components() const { return comps_; }
   double get(size_t i, int c) const {
-    if (zeros_ || c >= comps_) return 0;
-    const unsigned char* p = data_ + base_ + stride_ * i + c * csize_;
-    switch (a_->componentType) {
+    if (c >= comps_) return 0;
+    if (!dense_.empty()) return dense_[i * comps_ + c];
+    if (zeros_) return 0;
+    return component(data_ + base_ + stride_ * i + c * csize_, a_->componentType);
+  }
+
+ private:
+  // The bytes of buffer view `v`'s buffer, and where the view ends in it, checked.
+  std::pair<const unsigned char*, size_t> view_bytes(int v, const std::string& path, const char* what) const {
+    if (v < 0 || v >= static_cast<int>(m_.bufferViews.size())) throw std::runtime_error(path + ": " + what + " buffer view out of range");
+    const auto& view = m_.bufferViews[v];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(m_.buffers.size())) throw std::runtime_error(path + ": " + what + " buffer out of range");
+    const auto& buf = m_.buffers[view.buffer].data;
+    if (view.byteOffset + view.byteLength > buf.size()) throw std::runtime_error(path + ": " + what + " buffer view reaches past its buffer");
+    return {buf.data(), view.byteOffset + view.byteLength};
+  }
+  double component(const unsigned char* p, int type) const {
+    switch (type) {
       case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
       case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a_->normalized ? *p / 255.0 : *p;
       case TINYGLTF_COMPONENT_TYPE_BYTE: { int8_t v; std::memcpy(&v, p, 1); return a_->normalized ? std::max(v / 127.0, -1.0) : v; }
@@ -80,14 +95,45 @@ class AccessorReader {
       default: return 0;
     }
   }
+  // The base (its buffer view's elements, or zeros) with the sparse elements put in.
+  void densify(const std::string& path, const char* what) {
+    const auto& sp = a_->sparse;
+    const size_t n = a_->count, k = sp.count < 0 ? 0 : static_cast<size_t>(sp.count);
+    std::vector<double> dense(n * comps_, 0.0);
+    if (!zeros_)
+      for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < comps_; ++c) dense[i * comps_ + c] = get(i, c);
+    const int isize = tinygltf::GetComponentSizeInBytes(sp.indices.componentType);
+    if (sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      throw std::runtime_error(path + ": " + what + " is sparse with indices that are not unsigned integers");
+    const auto [ibuf, iend] = view_bytes(sp.indices.bufferView, path, what);
+    const auto [vbuf, vend] = view_bytes(sp.values.bufferView, path, what);
+    const size_t ifrom = m_.bufferViews[sp.indices.bufferView].byteOffset + std::max(0, sp.indices.byteOffset);
+    const size_t vfrom = m_.bufferViews[sp.values.bufferView].byteOffset + std::max(0, sp.values.byteOffset);
+    if (ifrom + k * isize > iend || vfrom + k * comps_ * csize_ > vend)
+      throw std::runtime_error(path + ": " + what + " is sparse and reaches past its buffer");
+    for (size_t j = 0; j < k; ++j) {
+      const unsigned char* q = ibuf + ifrom + j * isize;  // an index, never normalised
+      uint32_t at32 = 0;
+      if (isize == 1) at32 = *q;
+      else if (isize == 2) { uint16_t v; std::memcpy(&v, q, 2); at32 = v; }
+      else std::memcpy(&at32, q, 4);
+      const size_t at = at32;
+      if (at >= n) throw std::runtime_error(path + ": " + what + " is sparse with an index past its " + std::to_string(n) + " elements");
+      for (int c = 0; c < comps_; ++c) dense[at * comps_ + c] = component(vbuf + vfrom + (j * comps_ + c) * csize_, a_->componentType);
+    }
+    dense_ = std::move(dense);
+    if (dense_.empty()) zeros_ = true;
+  }
 
- private:
   const tinygltf::Model& m_;
   const tinygltf::Accessor* a_ = nullptr;
   const unsigned char* data_ = nullptr;
   size_t stride_ = 0, base_ = 0;
   int comps_ = 0, csize_ = 0;
   bool zeros_ = false;
+  std::vector<double> dense_;  // a sparse accessor's elements
 };
 
 // tinygltf's image callback: keeps each image's bytes as they are in the file (PNG or JPEG),

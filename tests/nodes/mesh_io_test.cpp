@@ -37,12 +37,33 @@ int validator_errors(const std::string& path) {
   return j["errors"].get<int>();
 }
 
-// The JSON chunk of a .glb.
-nlohmann::json glb_json(const std::string& path) {
+// A .glb's two chunks: its JSON and its binary buffer.
+struct Glb {
+  nlohmann::json json;
+  std::string bin;
+};
+Glb read_glb(const std::string& path) {
   const std::string b = test::read(path);
-  uint32_t len = 0;
+  uint32_t len = 0, bin = 0;
   std::memcpy(&len, b.data() + 12, 4);
-  return nlohmann::json::parse(b.substr(20, len));
+  Glb g{nlohmann::json::parse(b.substr(20, len)), {}};
+  if (b.size() >= 28 + len) {
+    std::memcpy(&bin, b.data() + 20 + len, 4);
+    g.bin = b.substr(28 + len, bin);
+  }
+  return g;
+}
+nlohmann::json glb_json(const std::string& path) { return read_glb(path).json; }
+// Writes `g` as a .glb, each chunk padded to four bytes as the container wants.
+void write_glb(Glb g, const std::string& path) {
+  g.json["buffers"][0]["byteLength"] = g.bin.size();
+  std::string json = g.json.dump();
+  json.append((4 - json.size() % 4) % 4, ' ');
+  g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string out = "glTF" + u32(2) + u32(static_cast<uint32_t>(28 + json.size() + g.bin.size())) + u32(static_cast<uint32_t>(json.size())) +
+                          "JSON" + json + u32(static_cast<uint32_t>(g.bin.size())) + std::string("BIN\0", 4) + g.bin;
+  std::ofstream(path, std::ios::binary) << out;
 }
 
 Material material(const std::string& name, glm::vec4 colour, const std::string& image = "", const std::string& mime = "") {
@@ -543,6 +564,87 @@ TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
   const auto at = deform::shaped(*cube, &a, a.weights.times[k]);
   for (size_t v = 0; v < cube->vertex_count(); ++v)
     ASSERT_LT(glm::length(at[v] - (cube->positions[v] + w0 * cube->morphs[0].positions[v] + w1 * cube->morphs[1].positions[v])), 1e-5f);
+}
+
+TEST(MeshIO, SparseAccessorsAreRead) {
+  // Blender (3.6 on) and glTF-Transform write a blend shape as a sparse accessor: only the
+  // vertices it moves. The morphing cube written so (validator clean) reads back as it was; a
+  // sparse accessor over a base keeps the base's other elements; one whose index is past its
+  // elements is refused, naming the file.
+  TempDir dir;
+  auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  save(*cube, dir.file("dense.glb"));
+  Glb g = read_glb(dir.file("dense.glb"));
+  auto& accessors = g.json["accessors"];
+  // Where buffer view `v` starts in the buffer.
+  auto view_at = [&](size_t v) { return g.json["bufferViews"][v].value("byteOffset", size_t(0)); };
+  // Appends `bytes` as a buffer view of its own; returns it.
+  auto view_of = [&](const std::string& bytes) {
+    g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+    g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", g.bin.size()}, {"byteLength", bytes.size()}});
+    g.bin += bytes;
+    return g.json["bufferViews"].size() - 1;
+  };
+  // Makes VEC3 float accessor `a` sparse: the elements `keep` says, over its base or over zeros.
+  auto sparsify = [&](size_t a, bool over_base, auto&& keep) {
+    auto& acc = accessors[a];
+    const size_t from = view_at(acc["bufferView"]) + acc.value("byteOffset", size_t(0));
+    std::string indices, values;
+    for (uint32_t i = 0; i < acc["count"].get<uint32_t>(); ++i) {
+      glm::vec3 x;
+      std::memcpy(&x, g.bin.data() + from + 12 * i, 12);
+      if (!keep(i, x)) continue;
+      indices.append(reinterpret_cast<const char*>(&i), 4);
+      values.append(reinterpret_cast<const char*>(&x), 12);
+    }
+    const size_t n = indices.size() / 4;
+    if (!over_base) acc.erase("bufferView"), acc.erase("byteOffset");
+    if (n == 0) return n;  // all zeros: no buffer view says so
+    acc["sparse"] = {{"count", n},
+                     {"indices", {{"bufferView", view_of(indices)}, {"componentType", 5125}}},
+                     {"values", {{"bufferView", view_of(values)}}}};
+    return n;
+  };
+  size_t targets = 0, stored = 0;
+  for (const auto& t : g.json["meshes"][0]["primitives"][0]["targets"])
+    for (const char* what : {"POSITION", "NORMAL"})
+      if (t.contains(what)) stored += sparsify(t[what].get<size_t>(), false, [](uint32_t, glm::vec3 x) { return x != glm::vec3(0); }), ++targets;
+  ASSERT_EQ(targets, 4u);
+  EXPECT_LT(stored, 4 * cube->vertex_count() / 2) << "the shapes move the top of the cube alone";
+  write_glb(g, dir.file("sparse.glb"));
+  EXPECT_EQ(validator_errors(dir.file("sparse.glb")), 0);
+  auto back = load_mesh(dir.file("sparse.glb"));
+  EXPECT_EQ(back->morphs, cube->morphs);
+  EXPECT_EQ(back->positions, cube->positions);
+
+  // Over a base: the cube's own positions, its first vertex put elsewhere.
+  const size_t position = g.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const size_t base_view = accessors[position]["bufferView"];
+  const glm::vec3 moved(0.5f, 0.25f, -0.5f);
+  std::memcpy(g.bin.data() + view_at(base_view), &moved, 12);  // for the sparse element to take
+  const Glb dense = read_glb(dir.file("dense.glb"));
+  sparsify(position, true, [](uint32_t i, glm::vec3) { return i == 0; });
+  // The base is the file's own positions again; the sparse element holds the moved one.
+  g.bin.replace(view_at(base_view), 12, dense.bin.substr(dense.json["bufferViews"][base_view].value("byteOffset", size_t(0)), 12));
+  write_glb(g, dir.file("over.glb"));
+  EXPECT_EQ(validator_errors(dir.file("over.glb")), 0);
+  auto over = load_mesh(dir.file("over.glb"));
+  EXPECT_EQ(over->positions[0], moved);
+  for (size_t v = 1; v < cube->vertex_count(); ++v) ASSERT_EQ(over->positions[v], cube->positions[v]) << v;
+
+  // An index past the accessor's elements.
+  auto& sparse = accessors[position]["sparse"];
+  const size_t index_view = sparse["indices"]["bufferView"];
+  const uint32_t past = static_cast<uint32_t>(cube->vertex_count());
+  std::memcpy(g.bin.data() + view_at(index_view), &past, 4);
+  write_glb(g, dir.file("past.glb"));
+  try {
+    load_mesh(dir.file("past.glb"));
+    ADD_FAILURE() << "an index past the elements was read";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("past.glb"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sparse with an index past its"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MeshIO, AGlbKeepsTheFilesObjectsApart) {
