@@ -3,6 +3,8 @@
 // libtinygltf; this is the one translation unit that includes its header).
 #include <tiny_gltf.h>
 
+#include <draco/compression/decode.h>
+
 #include <algorithm>
 #include <cstring>
 #include <functional>
@@ -11,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/gtx/matrix_decompose.hpp>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -414,6 +417,149 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
 
 }  // namespace
 
+namespace {
+// A Draco attribute's values for every point, as `T`, into `out` (`comps` a point).
+template <class T>
+bool draco_values(const draco::Mesh& mesh, const draco::PointAttribute& a, int comps, std::vector<unsigned char>& out) {
+  out.resize(static_cast<size_t>(mesh.num_points()) * comps * sizeof(T));
+  T values[16] = {};
+  for (draco::PointIndex i(0); i < mesh.num_points(); ++i) {
+    if (!a.ConvertValue<T>(a.mapped_index(i), static_cast<int8_t>(comps), values)) return false;
+    std::memcpy(out.data() + static_cast<size_t>(i.value()) * comps * sizeof(T), values, comps * sizeof(T));
+  }
+  return true;
+}
+
+// Geometry compressed with Draco (KHR_draco_mesh_compression), decoded into buffers of its own:
+// each such primitive's indices and the attributes the extension names get plain buffer views,
+// of the component types their accessors declare, which are then read as any other. Written
+// here rather than through tinygltf's TINYGLTF_ENABLE_DRACO, whose decoder indexes the file's
+// buffer views and attributes unchecked (a damaged file would be read out of bounds). A primitive
+// whose accessors still have their data (the extension used, not required) is read as it is.
+void decode_draco(tinygltf::Model& model, const std::string& path) {
+  const bool required = std::count(model.extensionsRequired.begin(), model.extensionsRequired.end(), "KHR_draco_mesh_compression") > 0;
+  std::map<int, std::shared_ptr<draco::Mesh>> decoded;  // per compressed buffer view
+  auto add_view = [&](std::vector<unsigned char> bytes) {
+    tinygltf::Buffer b;
+    b.data = std::move(bytes);
+    model.buffers.push_back(std::move(b));
+    tinygltf::BufferView v;
+    v.buffer = static_cast<int>(model.buffers.size()) - 1;
+    v.byteLength = model.buffers.back().data.size();
+    model.bufferViews.push_back(v);
+    return static_cast<int>(model.bufferViews.size()) - 1;
+  };
+  for (auto& gmesh : model.meshes)
+    for (auto& prim : gmesh.primitives) {
+      const auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+      if (ext == prim.extensions.end()) continue;
+      const auto position = prim.attributes.find("POSITION");
+      const bool has_data = position != prim.attributes.end() && position->second >= 0 &&
+                            position->second < static_cast<int>(model.accessors.size()) && model.accessors[position->second].bufferView >= 0;
+      if (!required && has_data) continue;
+      const std::string where = path + ": mesh '" + gmesh.name + "': its Draco-compressed geometry ";
+      const tinygltf::Value& e = ext->second;
+      if (!e.IsObject() || !e.Get("bufferView").IsInt() || !e.Get("attributes").IsObject()) throw std::runtime_error(where + "names no buffer view or attributes");
+      const int view = e.Get("bufferView").GetNumberAsInt();
+      if (view < 0 || view >= static_cast<int>(model.bufferViews.size())) throw std::runtime_error(where + "names a buffer view out of range");
+      auto [it, fresh] = decoded.try_emplace(view);
+      if (fresh) {
+        const tinygltf::BufferView& bv = model.bufferViews[view];
+        if (bv.buffer < 0 || bv.buffer >= static_cast<int>(model.buffers.size()) || bv.byteOffset + bv.byteLength > model.buffers[bv.buffer].data.size())
+          throw std::runtime_error(where + "lies outside its buffer");
+        draco::DecoderBuffer in;
+        in.Init(reinterpret_cast<const char*>(model.buffers[bv.buffer].data.data() + bv.byteOffset), bv.byteLength);
+        draco::Decoder decoder;
+        auto result = decoder.DecodeMeshFromBuffer(&in);
+        if (!result.ok() || !result.value()) throw std::runtime_error(where + "does not decode: " + result.status().error_msg_string());
+        it->second = std::shared_ptr<draco::Mesh>(std::move(result).value());
+      }
+      const draco::Mesh& dm = *it->second;
+      if (prim.indices >= 0) {
+        if (prim.indices >= static_cast<int>(model.accessors.size())) throw std::runtime_error(path + ": indices accessor out of range");
+        std::vector<unsigned char> bytes(static_cast<size_t>(dm.num_faces()) * 3 * 4);
+        for (draco::FaceIndex f(0); f < dm.num_faces(); ++f)
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t v = dm.face(f)[k].value();
+            std::memcpy(bytes.data() + (static_cast<size_t>(f.value()) * 3 + k) * 4, &v, 4);
+          }
+        tinygltf::Accessor& a = model.accessors[prim.indices];
+        a.bufferView = add_view(std::move(bytes)), a.byteOffset = 0, a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        a.count = static_cast<size_t>(dm.num_faces()) * 3, a.sparse.isSparse = false;
+      }
+      for (const auto& name : e.Get("attributes").Keys()) {
+        const tinygltf::Value& id = e.Get("attributes").Get(name);
+        const auto at = prim.attributes.find(name);
+        if (!id.IsInt() || at == prim.attributes.end() || at->second < 0 || at->second >= static_cast<int>(model.accessors.size()))
+          throw std::runtime_error(where + "names attribute " + name + ", which the primitive has no accessor for");
+        const draco::PointAttribute* pa = dm.GetAttributeByUniqueId(static_cast<uint32_t>(id.GetNumberAsInt()));
+        if (!pa) throw std::runtime_error(where + "has no attribute " + std::to_string(id.GetNumberAsInt()) + " for " + name);
+        tinygltf::Accessor& a = model.accessors[at->second];
+        const int comps = tinygltf::GetNumComponentsInType(a.type);
+        if (comps <= 0 || comps > 16) throw std::runtime_error(where + "gives " + name + " an unknown element type");
+        std::vector<unsigned char> bytes;
+        bool ok = false;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = draco_values<float>(dm, *pa, comps, bytes); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = draco_values<uint8_t>(dm, *pa, comps, bytes); break;
+          case TINYGLTF_COMPONENT_TYPE_BYTE: ok = draco_values<int8_t>(dm, *pa, comps, bytes); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = draco_values<uint16_t>(dm, *pa, comps, bytes); break;
+          case TINYGLTF_COMPONENT_TYPE_SHORT: ok = draco_values<int16_t>(dm, *pa, comps, bytes); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = draco_values<uint32_t>(dm, *pa, comps, bytes); break;
+          default: break;
+        }
+        if (!ok) throw std::runtime_error(where + "cannot give " + name + " as its accessor's component type");
+        a.bufferView = add_view(std::move(bytes)), a.byteOffset = 0, a.count = dm.num_points(), a.sparse.isSparse = false;
+      }
+    }
+}
+}  // namespace
+
+namespace {
+// tinygltf 2.7 refuses a primitive whose indices accessor has no buffer view, as a Draco-compressed
+// one's has none (its data is in the compressed view). So in a file that uses Draco, such an
+// accessor is pointed at its primitive's compressed view before tinygltf parses the file, and
+// decode_draco gives it its decoded data after. Returns the file so patched (a .glb rebuilt around
+// its new JSON), or "" if it uses no Draco or needs no patch.
+std::string draco_indices_pointed(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  uint32_t json_length = 0;
+  if (binary) {
+    if (file.size() < 20) return "";
+    std::memcpy(&json_length, file.data() + 12, 4);
+    if (json_length > file.size() - 20) return "";
+  }
+  const std::string text = binary ? file.substr(20, json_length) : file;
+  if (text.find("KHR_draco_mesh_compression") == std::string::npos) return "";
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object() || !j["meshes"].is_array() || !j["accessors"].is_array()) return "";
+  bool changed = false;
+  for (auto& m : j["meshes"]) {
+    if (!m.is_object() || !m["primitives"].is_array()) continue;
+    for (auto& p : m["primitives"]) {
+      if (!p.is_object() || !p["indices"].is_number_unsigned()) continue;
+      const auto ext = p.value("extensions", nlohmann::json::object());
+      if (!ext.is_object() || !ext.contains("KHR_draco_mesh_compression")) continue;
+      const auto& d = ext["KHR_draco_mesh_compression"];
+      const size_t i = p["indices"];
+      if (!d.is_object() || !d.contains("bufferView") || i >= j["accessors"].size() || !j["accessors"][i].is_object()) continue;
+      if (j["accessors"][i].contains("bufferView")) continue;
+      j["accessors"][i]["bufferView"] = d["bufferView"];
+      changed = true;
+    }
+  }
+  if (!changed) return "";
+  std::string patched = j.dump();
+  if (!binary) return patched;
+  patched.append((4 - patched.size() % 4) % 4, ' ');
+  const std::string rest = file.substr(20 + json_length);  // the binary chunk, as it was
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  return file.substr(0, 8) + u32(static_cast<uint32_t>(20 + patched.size() + rest.size())) + u32(static_cast<uint32_t>(patched.size())) + "JSON" +
+         patched + rest;
+}
+}  // namespace
+
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
@@ -424,16 +570,25 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   if (side_files)
     loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  bool ok = false;
+  if (std::string patched = draco_indices_pointed(path, binary); !patched.empty()) {
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(patched.data()),
+                                              static_cast<unsigned>(patched.size()), dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, patched.data(), static_cast<unsigned>(patched.size()), dir);
+  } else {
+    ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  }
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
-  // Compressed geometry tinygltf does not decode: its accessors have no data to read, and what
-  // would be read is garbage or nothing. (KHR_mesh_quantization needs nothing more: the accessors
-  // say their component types, which are read as such.)
+  // Geometry compressed with meshopt, which scaffold does not decode: its accessors have no data
+  // to read, and what would be read is garbage or nothing. Draco's is decoded. (KHR_mesh_quantization
+  // needs nothing more: the accessors say their component types, which are read as such.)
   for (const std::string& e : model.extensionsRequired)
-    if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
+    if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
       throw std::runtime_error(path + ": its geometry is compressed (" + e +
                                "), which scaffold does not read; export it without mesh compression (in Blender's glTF "
                                "exporter, untick Compression)");
+  decode_draco(model, path);
 
   std::vector<std::string> dropped;
   std::map<std::string, int> dropped_from_materials;
@@ -445,7 +600,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const auto& m : out.materials)
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
   for (const std::string& e : model.extensionsUsed)
-    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
+    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
       dropped.push_back("extension " + e + (dropped_from_materials.count(e) ? " on " + std::to_string(dropped_from_materials[e]) + " material" +
                                                                                    (dropped_from_materials[e] == 1 ? "" : "s") + ", where it names textures"
                                                                              : ""));

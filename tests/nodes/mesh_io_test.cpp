@@ -647,6 +647,79 @@ TEST(MeshIO, SparseAccessorsAreRead) {
   }
 }
 
+TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
+  // A glTF compressed with Draco (Blender's exporter's Compression) reads as the same model
+  // uncompressed: Khronos's engine both ways, its 29 objects, their triangles and their extent
+  // alike (Draco quantises positions, here to 14 bits). A damaged compressed view is an error
+  // naming the file, never read past.
+  std::vector<std::string> not_kept;
+  const auto packed = load_mesh(kModels + "glTF2/draco/2CylinderEngine.gltf", {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{}) << "the extension is read, not passed over";
+  const auto plain = load_mesh(kModels + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
+  EXPECT_EQ(packed->component_names, plain->component_names);
+  // As many triangles as the file's accessors declare: Draco's encoder dropped degenerate ones
+  // (110,336 where the uncompressed model has 121,496; each object's area agrees, below).
+  const std::string folder = kModels + "glTF2/draco/";
+  const auto j = nlohmann::json::parse(test::read(folder + "2CylinderEngine.gltf"));
+  size_t declared = 0;
+  for (const auto& node : j["nodes"])
+    if (node.contains("mesh"))
+      for (const auto& p : j["meshes"][node["mesh"].get<size_t>()]["primitives"]) declared += j["accessors"][p["indices"].get<size_t>()]["count"].get<size_t>() / 3;
+  EXPECT_EQ(packed->triangles.size(), declared);
+  EXPECT_EQ(declared, 110336u);
+  EXPECT_EQ(packed->materials.size(), plain->materials.size());
+  auto extent = [](const Mesh& m) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const auto& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    return std::pair{lo, hi};
+  };
+  auto area_of = [](const Mesh& m, uint32_t component) {
+    double a = 0;
+    for (const auto& t : m.triangles)
+      if (m.components[t.x] == component) a += glm::length(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x])) / 2;
+    return a;
+  };
+  const auto [lo, hi] = extent(*plain);
+  const auto [plo, phi] = extent(*packed);
+  const float size = glm::length(hi - lo);
+  EXPECT_LT(glm::length(plo - lo), 1e-3f * size);
+  EXPECT_LT(glm::length(phi - hi), 1e-3f * size);
+  for (uint32_t c = 0; c < plain->component_names.size(); ++c) {
+    const double a = area_of(*plain, c), b = area_of(*packed, c);
+    EXPECT_NEAR(b, a, 0.01 * a + 1e-9) << plain->component_names[c];
+  }
+  for (const auto& n : packed->normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-2f);
+
+  // The compressed view's header overwritten.
+  TempDir dir;
+  const size_t view = j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"];
+  std::string bin = test::read(folder + "2CylinderEngine.bin");
+  const size_t at = j["bufferViews"][view].value("byteOffset", size_t(0));
+  ASSERT_EQ(bin.substr(at, 5), "DRACO");
+  bin.replace(at, 8, std::string(8, '\0'));
+  const std::string damaged = dir.write("2CylinderEngine.gltf", test::read(folder + "2CylinderEngine.gltf"));
+  dir.write("2CylinderEngine.bin", bin);
+  try {
+    load_mesh(damaged);
+    ADD_FAILURE() << "a damaged Draco view was read";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(damaged + ": mesh '"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("its Draco-compressed geometry does not decode"), std::string::npos) << e.what();
+  }
+  // And one naming a view the file does not have.
+  auto k = j;
+  k["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 9999;
+  dir.write("2CylinderEngine.bin", test::read(folder + "2CylinderEngine.bin"));
+  const std::string astray = dir.write("astray.gltf", k.dump());
+  std::filesystem::copy_file(folder + "2CylinderEngine.bin", dir.file("astray.bin"));
+  try {
+    load_mesh(astray);
+    ADD_FAILURE() << "a view out of range was read";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(astray + ":"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshIO, AGlbKeepsTheFilesObjectsApart) {
   // A character of several objects (a body, its head, the axe it holds) comes back from the .glb
   // as those objects, each a node named as it was, for an engine to take apart; read back, it is
@@ -1048,10 +1121,10 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   expect_error(tiny_gltf("nan", std::nanf(""), 2), "non-finite");
   const std::string gltf = tiny_gltf("bad", 0, 7);
   expect_error(gltf, "index out of range");
-  // Geometry compressed with Draco, which tinygltf does not decode, is refused with what to do.
-  std::string draco = test::read(tiny_gltf("draco", 0, 2));
-  draco.insert(draco.find(R"("asset")"), R"("extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"],)");
-  expect_error(dir.write("draco.gltf", draco), "compressed (KHR_draco_mesh_compression)");
+  // Geometry compressed with meshopt, which scaffold does not decode, is refused with what to do.
+  std::string meshopt = test::read(tiny_gltf("meshopt", 0, 2));
+  meshopt.insert(meshopt.find(R"("asset")"), R"("extensionsUsed":["EXT_meshopt_compression"],"extensionsRequired":["EXT_meshopt_compression"],)");
+  expect_error(dir.write("meshopt.gltf", meshopt), "compressed (EXT_meshopt_compression)");
   // A .blend from a Blender Assimp cannot read says which Blender wrote it, and what to do.
   expect_error(dir.write("new.blend", std::string("BLENDER-v402") + std::string(200, '\0')),
                "(it is from Blender 4.2; Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead)");
