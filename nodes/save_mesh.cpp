@@ -15,8 +15,8 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 11,
-                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (skin, blend shapes, textures beside it), .ply or .stl, atomically")
+      graph::NodeSchema("SaveMesh", 12,
+                        "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (binary or ASCII: skin, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
           .output_file("path", "the file to write; the extension picks the format", mesh_extensions_written())
@@ -24,6 +24,8 @@ const graph::NodeSchema& save_mesh_schema() {
                   "the file's up axis, as LoadMesh's (.obj, .ply, .stl; glTF and FBX are +Y up)")
           .choice("forward", "+z", {"+x", "-x", "+y", "-y", "+z", "-z"},
                   "the way the character faces in the file, as LoadMesh's (.obj, .ply, .stl; glTF and FBX face +Z)")
+          .choice("fbx", "binary", {"binary", "ascii"},
+                  "an FBX's form: binary (FBX 7.5, the form DCCs and engines write, which Blender reads) or ascii (text that diffs, which Autodesk's tools and Assimp read and Blender does not)")
           .compute([](graph::NodeContext& ctx) {
             const std::string path = ctx.output_file("path");
             if (!can_write_mesh(path)) throw graph::NodeError(path + ": unsupported extension; use .glb, .gltf, .obj, .ply, .fbx or .stl");
@@ -61,7 +63,8 @@ const graph::NodeSchema& save_mesh_schema() {
                        " not written to this format; .glb, .gltf and .fbx keep them");
             // What goes beside the file first (an OBJ's .mtl, textures), so that it never names a
             // file not yet written.
-            const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path, FileAxes{ctx.string("up"), ctx.string("forward")});
+            const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path, FileAxes{ctx.string("up"), ctx.string("forward")},
+                                                    ctx.string("fbx") == "ascii" ? FbxForm::Ascii : FbxForm::Binary);
             for (const auto& [name, bytes] : encoded.beside) ctx.write_beside("path", name, bytes);
             ctx.write_output("path", encoded.bytes);
           });

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -421,6 +422,122 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
 }
 }  // namespace
 
+namespace {
+// Debian 12's Assimp 5.2 writes FBX that readers refuse, in two ways this mends:
+// - A binary FBX lacks the null record that must end each node's list of children (assimp issue
+//   #4686, fixed in 5.3: its 25 zero bytes were passed on as a C string, which is empty), so no
+//   reader accepts it: Blender says "failed to read nested block sentinel", Assimp's own reader
+//   "block offset is out of range". Its node tree is right, and its offsets are, for a file
+//   without the records: it is read back from them and written again with a record after the
+//   children of each node that has children or no properties (as the FBX SDK writes them), each
+//   node's end offset moved to match, then the footer with its padding to 16 bytes made again.
+// - A blend shape's geometry is named as of class "Blendshape", and the deformer holding the
+//   shapes "Blendshapes" (assimp issue #5418), where readers want "Geometry" and "Deformer", as
+//   the FBX SDK names them: Blender stops at the first with an assertion.
+// Written by hand because no library on Debian writes FBX but Assimp (Autodesk's SDK is not free
+// software), whose writer is otherwise sound.
+constexpr std::pair<std::string_view, std::string_view> kFbxClasses[] = {{"Blendshapes", "Deformer"}, {"Blendshape", "Geometry"}};
+
+// A binary FBX node's properties (`count` of them, `props` their bytes) with a Geometry or
+// Deformer node's name (its second, a string "name\0\1Class") in the class the readers want.
+std::string fbx_properties_named(std::string_view node, std::string props, uint64_t count) {
+  if ((node != "Geometry" && node != "Deformer") || count < 2) return props;
+  // Steps over one property at `at`: its type code and its value.
+  auto skip = [&](size_t at) -> size_t {
+    if (at >= props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
+    auto u32 = [&](size_t k) {
+      uint32_t v = 0;
+      if (k + 4 > props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
+      std::memcpy(&v, props.data() + k, 4);
+      return size_t(v);
+    };
+    switch (props[at]) {
+      case 'Y': return at + 3;
+      case 'C': return at + 2;
+      case 'I': case 'F': return at + 5;
+      case 'D': case 'L': return at + 9;
+      case 'S': case 'R': return at + 5 + u32(at + 1);
+      default: return at + 13 + u32(at + 9);  // an array: length, encoding, bytes that follow
+    }
+  };
+  const size_t name = skip(0);
+  if (name >= props.size() || props[name] != 'S') return props;
+  uint32_t length = 0;
+  std::memcpy(&length, props.data() + name + 1, 4);
+  const std::string value = props.substr(name + 5, length);
+  for (const auto& [from, to] : kFbxClasses) {
+    const std::string tail = std::string("\0\1", 2) + std::string(from);
+    if (value.size() < tail.size() || value.compare(value.size() - tail.size(), tail.size(), tail) != 0) continue;
+    const std::string renamed = value.substr(0, value.size() - from.size()) + std::string(to);
+    const uint32_t n = static_cast<uint32_t>(renamed.size());
+    return props.substr(0, name + 1) + std::string(reinterpret_cast<const char*>(&n), 4) + renamed + props.substr(name + 5 + length);
+  }
+  return props;
+}
+
+std::string with_fbx_null_records(const std::string& in) {
+  static const char kMagic[] = "Kaydara FBX Binary  ";
+  if (in.size() < 27 || in.compare(0, 20, kMagic) != 0) throw std::logic_error("Assimp's FBX writer wrote no binary FBX");
+  uint32_t version = 0;
+  std::memcpy(&version, in.data() + 23, 4);
+  const bool wide = version >= 7500;  // 64-bit offsets and counts, and a 25-byte record; else 32 and 13
+  const size_t word = wide ? 8 : 4, header = 3 * word + 1;
+  auto read_word = [&](size_t at) -> uint64_t {
+    if (at + word > in.size()) throw std::logic_error("Assimp's binary FBX ends inside a node");
+    uint64_t v = 0;
+    std::memcpy(&v, in.data() + at, word);  // little-endian, as the format and this machine are
+    return v;
+  };
+  std::string out = in.substr(0, 27);
+  auto put_word = [&](size_t at, uint64_t v) { std::memcpy(out.data() + at, &v, word); };
+  // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
+  // written the same way; returns where it ended in `in`.
+  std::function<size_t(size_t, int)> copy = [&](size_t at, int depth) -> size_t {
+    const uint64_t end = read_word(at), properties = read_word(at + word), length = read_word(at + 2 * word);
+    if (depth > 64 || at + header > in.size()) throw std::logic_error("Assimp's binary FBX nests too deep or ends early");
+    const size_t name = static_cast<unsigned char>(in[at + 3 * word]);
+    const size_t children = at + header + name + length;
+    if (end > in.size() || children > end) throw std::logic_error("Assimp's binary FBX has a node past its end");
+    const size_t start = out.size();
+    const std::string props = fbx_properties_named(std::string_view(in).substr(at + header, name), in.substr(at + header + name, length), properties);
+    out.append(in, at, header + name).append(props);
+    put_word(start + 2 * word, props.size());
+    size_t next = children;
+    bool any = false;
+    while (next < end) next = copy(next, depth + 1), any = true;
+    if (next != end) throw std::logic_error("Assimp's binary FBX has a child past its node's end");
+    if (any || properties == 0) out.append(header, '\0');
+    put_word(start, out.size());
+    return end;
+  };
+  size_t at = 27;
+  while (read_word(at) != 0) at = copy(at, 0);
+  out.append(header, '\0');  // the top level's own record
+  // The footer: its id, four zeros, padding to 16 bytes (16 where already aligned), the version,
+  // 120 zeros and its closing magic, as the FBX SDK writes it.
+  static const unsigned char kFooterId[16] = {0xfa, 0xbc, 0xab, 0x09, 0xd0, 0xc8, 0xd4, 0x66, 0xb1, 0x76, 0xfb, 0x83, 0x1c, 0xf7, 0x26, 0x7e};
+  static const unsigned char kClosing[16] = {0xf8, 0x5a, 0x8c, 0x6a, 0xde, 0xf5, 0xd9, 0x7e, 0xec, 0xe9, 0x0c, 0xe3, 0x75, 0x8f, 0x29, 0x0b};
+  out.append(reinterpret_cast<const char*>(kFooterId), 16).append(4, '\0');
+  const size_t pad = 16 - out.size() % 16;
+  out.append(pad, '\0').append(reinterpret_cast<const char*>(&version), 4).append(120, '\0');
+  out.append(reinterpret_cast<const char*>(kClosing), 16);
+  return out;
+}
+
+// The same classes in an ASCII FBX: `Geometry: 1000004, "Blendshape::smile", "Shape"`.
+std::string fbx_ascii_classes(std::string text) {
+  for (const auto& [from, to] : kFbxClasses)
+    for (const std::string node : {"Geometry: ", "Deformer: "}) {
+      const std::string was = std::string("\"") + std::string(from) + "::", now = std::string("\"") + std::string(to) + "::";
+      for (size_t at = text.find(node); at != std::string::npos; at = text.find(node, at + 1)) {
+        const size_t line_end = text.find('\n', at), name = text.find(was, at);
+        if (name != std::string::npos && name < line_end) text.replace(name, was.size(), now);
+      }
+    }
+  return text;
+}
+}  // namespace
+
 // OBJ, PLY, FBX and STL out through Assimp's exporters, which (unlike OpenMesh) also store the
 // non-manifold meshes artists make. FBX also keeps the skin (the joints as a node hierarchy beside
 // the mesh, each a bone with its weights and its rest frame's inverse); the others have none. An
@@ -666,6 +783,8 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   if (!blob) throw std::runtime_error("cannot encode " + id + ": " + exporter.GetErrorString());
   EncodedMesh out;
   out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
+  if (id == "fbx") out.bytes = with_fbx_null_records(out.bytes);
+  if (id == "fbxa") out.bytes = fbx_ascii_classes(out.bytes);
   if (materials && obj) {
     // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.
     const std::string blob_name = "mtllib $blobfile.mtl", mtl = file_stem + ".mtl";

@@ -135,7 +135,7 @@ bool keeps_parts(const std::string& path) {
   return ext == ".glb" || ext == ".gltf" || ext == ".obj";
 }
 
-EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::string& path, const FileAxes& axes) {
+EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::string& path, const FileAxes& axes, FbxForm fbx) {
   const std::string ext = lower_extension(path);
   if (parts && parts->labels.size() != canonical.positions.size())
     throw std::runtime_error("parts do not fit the mesh: " + std::to_string(parts->labels.size()) + " labels for " +
@@ -165,9 +165,8 @@ EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::st
   // as floats under a header that says bytes, so no reader can read it (assimp issue #3827, fixed
   // in 5.4); its ASCII PLY is right.
   if (ext == ".ply") return detail::write_assimp(mesh, mesh.colors.empty() ? "plyb" : "ply");
-  // ASCII FBX: the binary FBX writer of Debian 12's Assimp 5.2 writes files that no reader
-  // accepts (a padding bug, assimp issue #4686); the ASCII form reads back.
-  if (ext == ".fbx") return detail::write_assimp(mesh, "fbxa", nullptr, stem);
+  // Binary FBX through Assimp's writer, with its missing null records put in (write_assimp).
+  if (ext == ".fbx") return detail::write_assimp(mesh, fbx == FbxForm::Ascii ? "fbxa" : "fbx", nullptr, stem);
   if (ext == ".stl") return detail::write_assimp(mesh, "stlb");
   throw std::runtime_error(path + ": cannot write '" + ext + "' files; use .glb, .gltf, .obj, .ply, .fbx or .stl");
 }

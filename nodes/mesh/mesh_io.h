@@ -48,7 +48,11 @@ struct EncodedMesh {
 // std::runtime_error for an unsupported extension, a Parts value that does not fit the mesh, or
 // axes other than canonical for glTF or FBX (whose axes are fixed by the format or named in the
 // file); std::invalid_argument for a bad or parallel pair of axes.
-EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path, const FileAxes& axes = {});
+// An FBX is binary (FBX 7.5, the form DCCs and engines write, which Blender reads) unless `fbx`
+// asks for ASCII (which Autodesk's tools and Assimp read, and which diffs as text; Blender does not).
+enum class FbxForm { Binary, Ascii };
+EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string& path, const FileAxes& axes = {},
+                        FbxForm fbx = FbxForm::Binary);
 // Whether encode_mesh writes parts into `path`'s format.
 bool keeps_parts(const std::string& path);
 

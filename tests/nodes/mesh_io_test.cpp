@@ -408,8 +408,10 @@ TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
     normal_mapped += !m->materials[k].normal.bytes.empty();
   }
   EXPECT_EQ(normal_mapped, 6u);
-  // Its objects are the file's, named as its nodes name them, for an engine to take apart.
-  EXPECT_NE(test::read(fbx).find("\"Model::R2_BaseLayerSample\", \"Mesh\""), std::string::npos);
+  // Its objects are the file's, named as its nodes name them, for an engine to take apart (in
+  // the ASCII form too, as a text a TD diffs shows them).
+  const std::string ascii = encode_mesh(*m, nullptr, fbx, {}, FbxForm::Ascii).bytes;
+  EXPECT_NE(ascii.find("\"Model::R2_BaseLayerSample\", \"Mesh\""), std::string::npos);
   auto sorted = [](std::vector<std::string> v) {
     std::sort(v.begin(), v.end());
     return v;
@@ -540,6 +542,67 @@ TEST(MeshIO, BlendShapesGoThroughGltfAndFbx) {
     const glm::vec3 d = cube->morphs[0].positions[v], e = turned->morphs[0].positions[v];
     ASSERT_EQ(e, glm::vec3(d.x, d.z, -d.y)) << "vertex " << v;
   }
+}
+
+// A binary FBX's nodes, as Blender's importer reads them: each node's end offset, and after the
+// children of a node that has any, the 25 zero bytes that end them. Returns each node's name and
+// whether its children were so ended; fails the test on a node that is not well formed.
+std::vector<std::pair<std::string, bool>> fbx_nodes(const std::string& f) {
+  std::vector<std::pair<std::string, bool>> out;
+  EXPECT_EQ(f.compare(0, 20, "Kaydara FBX Binary  "), 0);
+  uint32_t version = 0;
+  std::memcpy(&version, f.data() + 23, 4);
+  EXPECT_EQ(version, 7500u);
+  auto u64 = [&](size_t at) {
+    uint64_t v = 0;
+    if (at + 8 <= f.size()) std::memcpy(&v, f.data() + at, 8);
+    return v;
+  };
+  const std::string record(25, '\0');
+  std::function<size_t(size_t)> node = [&](size_t at) -> size_t {
+    const uint64_t end = u64(at), length = u64(at + 16);
+    const size_t name = static_cast<unsigned char>(f[at + 24]);
+    size_t next = at + 25 + name + length;
+    const size_t me = out.size();
+    out.emplace_back(f.substr(at + 25, name), false);
+    bool children = false;
+    while (next < end && f.compare(next, 25, record) != 0) next = node(next), children = true;
+    if (next < end) out[me].second = true, next += 25;
+    EXPECT_EQ(next, end) << out[me].first << " at " << at;
+    if (children) EXPECT_TRUE(out[me].second) << out[me].first << "'s children are not ended";
+    return end;
+  };
+  size_t at = 27;
+  while (at < f.size() && u64(at) != 0) at = node(at);
+  EXPECT_EQ(f.compare(at, 25, record), 0) << "the top level is not ended";
+  return out;
+}
+
+TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
+  // Debian 12's Assimp writes binary FBX without the records that end a node's children (which
+  // Blender refuses: "failed to read nested block sentinel") and names a blend shape's geometry as
+  // of class "Blendshape" (where Blender asserts "Geometry"); what SaveMesh writes has both right.
+  auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  const std::string fbx = encode_mesh(*cube, nullptr, "cube.fbx").bytes;
+  const auto nodes = fbx_nodes(fbx);
+  size_t objects = 0, ended = 0;
+  for (const auto& [name, closed] : nodes) objects += name == "Objects", ended += closed;
+  EXPECT_EQ(objects, 1u);
+  EXPECT_GT(ended, 40u);
+  EXPECT_NE(fbx.find(std::string("target_0\0\1Geometry", 18)), std::string::npos);
+  EXPECT_NE(fbx.find(std::string("cube\0\1Deformer", 14)), std::string::npos);
+  EXPECT_EQ(fbx.find(std::string("\0\1Blendshape", 12)), std::string::npos);
+  // The ASCII form names them so too.
+  const std::string ascii = encode_mesh(*cube, nullptr, "cube.fbx", {}, FbxForm::Ascii).bytes;
+  EXPECT_NE(ascii.find("\"Geometry::target_0\", \"Shape\""), std::string::npos);
+  EXPECT_NE(ascii.find("\"Deformer::cube\", \"BlendShape\""), std::string::npos);
+  EXPECT_EQ(ascii.find("Blendshape"), std::string::npos);
+  // A skinned character's too, and it reads back.
+  auto bcn = load_mesh(kModels + "X/BCN_Epileptic.X");
+  TempDir dir;
+  save(*bcn, dir.file("bcn.fbx"));
+  fbx_nodes(test::read(dir.file("bcn.fbx")));
+  EXPECT_EQ(load_mesh(dir.file("bcn.fbx"))->skin->joint_count(), bcn->skin->joint_count());
 }
 
 TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
