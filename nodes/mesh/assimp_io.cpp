@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -214,6 +215,14 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
 
   Mesh out;
   out.source = path;
+  // An FBX's unit, in centimetres (Assimp keeps the file's own coordinates and says its unit in
+  // the scene's metadata, as a float or a double by version).
+  if (scene->mMetaData) {
+    float f = 0;
+    double d = 0;
+    const double cm = scene->mMetaData->Get("UnitScaleFactor", f) ? double(f) : scene->mMetaData->Get("UnitScaleFactor", d) ? d : 0;
+    if (cm > 0 && std::isfinite(cm)) out.metres_per_unit = cm / 100;
+  }
   std::vector<std::string> dropped;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files));
   Skin skin;
@@ -545,6 +554,10 @@ std::string fbx_ascii_classes(std::string text) {
 // textures; an FBX names its textures, which go beside it.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts, const std::string& stem) {
   auto scene = std::make_unique<aiScene>();
+  // The unit, which an FBX says in centimetres (Assimp's FBX writer takes it from the metadata).
+  scene->mMetaData = new aiMetadata();
+  scene->mMetaData->Add("UnitScaleFactor", 100 * mesh.metres_per_unit);
+  scene->mMetaData->Add("OriginalUnitScaleFactor", 100 * mesh.metres_per_unit);
   const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
                        mesh.skin->joints.size() == mesh.positions.size() && mesh.skin->weights.size() == mesh.positions.size();
   // The object is named after the file (`hero.fbx`'s is "hero"), as an application that imports

@@ -1161,6 +1161,9 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     model.skins.push_back(gskin);
   }
   write_animations(mesh, joint_base, weighed, b, model);
+  // The unit: glTF's is the metre, so a mesh in another is scaled on the node above it (for a
+  // skinned one, above the joints, which alone place its vertices).
+  if (const double u = mesh.metres_per_unit; u != 1) model.nodes[skinned ? root_node : 0].scale = {u, u, u};
 
   tinygltf::Scene scene;
   if (parent) scene.nodes.push_back(0);

@@ -68,6 +68,7 @@ void Mesh::serialize(graph::Writer& w) const {
   w.vec(components);
   w.strings(component_names);
   w.str(source);
+  w.vec(std::vector<double>{metres_per_unit});
   w.u32(skin ? 1 : 0);
   if (skin) {
     w.strings(skin->joint_names);
@@ -122,6 +123,9 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   m->components = r.vec<uint32_t>();
   m->component_names = r.strings();
   m->source = r.str();
+  const std::vector<double> unit = r.vec<double>();
+  if (unit.size() != 1 || !(unit[0] > 0) || !std::isfinite(unit[0])) throw graph::CorruptData("Mesh: its unit is not a length");
+  m->metres_per_unit = unit[0];
   if (r.u32()) {
     Skin s;
     s.joint_names = r.strings();
@@ -292,6 +296,8 @@ void validate_mesh(const Mesh& m) {
   auto fail = [&](const std::string& what) { throw std::runtime_error(m.source + ": " + what); };
   if (n == 0) fail("the file holds no vertices");
   if (m.triangles.empty()) fail("the file holds no triangles");
+  if (!(m.metres_per_unit > 0) || !std::isfinite(m.metres_per_unit))
+    fail("its unit of length (" + std::to_string(m.metres_per_unit) + " metres) is not a length");
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(m.positions[i].x) || !std::isfinite(m.positions[i].y) || !std::isfinite(m.positions[i].z))
       fail("vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");

@@ -154,6 +154,12 @@ struct Mesh : graph::Value {
   std::vector<std::string> component_names;
   std::optional<Skin> skin;
   std::string source;                 // the file it was loaded from, for messages
+  // How many metres one unit of the positions is, as the file said: an FBX's UnitScaleFactor over
+  // 100 (0.01 for one in centimetres, as Maya and Mixamo write them); 1 for glTF, whose unit is the
+  // metre, and for the formats that name none. The writers declare it (an FBX's UnitScaleFactor, a
+  // .glb's scale on its root node), so that a character keeps its size in the application reading
+  // it; the positions stay in the file's units.
+  double metres_per_unit = 1;
   std::vector<Material> materials;
   std::vector<int32_t> triangle_materials;  // per triangle, its material or -1 (none); empty: none at all
   std::vector<MorphTarget> morphs;          // blend shapes, in the file's order

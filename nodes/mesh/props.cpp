@@ -73,6 +73,7 @@ std::vector<uint16_t> prop_vertices(const Mesh& mesh, const std::vector<std::str
 Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::vector<uint32_t>& kept) {
   Mesh out;
   out.source = mesh.source;
+  out.metres_per_unit = mesh.metres_per_unit;
   kept.clear();
   std::vector<int64_t> index(mesh.vertex_count(), -1);
   for (uint32_t v = 0; v < mesh.vertex_count(); ++v)

@@ -783,6 +783,53 @@ TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
   }
 }
 
+TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
+  // Maya and Mixamo write FBX in centimetres, glTF is in metres: a character read from one and
+  // written to the other keeps its size in the application that reads it. Its positions stay in
+  // the file's units, which the mesh records and each writer declares (an FBX's UnitScaleFactor,
+  // a .glb's scale on its root node).
+  TempDir dir;
+  const auto cm = load_mesh(kModels + "FBX/cubes_nonames.fbx");  // UnitScaleFactor 1: centimetres
+  EXPECT_DOUBLE_EQ(cm->metres_per_unit, 0.01);
+  EXPECT_DOUBLE_EQ(load_mesh(kModels + "FBX/box.fbx")->metres_per_unit, 1.0) << "UnitScaleFactor 100: metres";
+  EXPECT_DOUBLE_EQ(load_mesh(kModels + "Collada/human.zae")->metres_per_unit, 1.0);
+  EXPECT_DOUBLE_EQ(test::through_cache(*cm)->metres_per_unit, 0.01);
+  // To .glb: scaled to metres on the node above the objects, and so read back.
+  save(*cm, dir.file("cubes.glb"));
+  EXPECT_EQ(validator_errors(dir.file("cubes.glb")), 0);
+  EXPECT_EQ(glb_json(dir.file("cubes.glb"))["nodes"][0]["scale"], nlohmann::json({0.01, 0.01, 0.01}));
+  const auto metres = load_mesh(dir.file("cubes.glb"));
+  EXPECT_DOUBLE_EQ(metres->metres_per_unit, 1.0);
+  ASSERT_EQ(metres->vertex_count(), cm->vertex_count());
+  for (size_t v = 0; v < cm->vertex_count(); ++v) ASSERT_LT(glm::length(metres->positions[v] - 0.01f * cm->positions[v]), 1e-6f) << v;
+  // To FBX and back: the file's unit and coordinates as they were; from metres, UnitScaleFactor 100.
+  save(*cm, dir.file("cubes.fbx"));
+  const auto again = load_mesh(dir.file("cubes.fbx"));
+  EXPECT_DOUBLE_EQ(again->metres_per_unit, 0.01);
+  EXPECT_EQ(again->vertex_count(), cm->vertex_count());
+  const std::string ascii = encode_mesh(*metres, nullptr, "m.fbx", {}, FbxForm::Ascii).bytes;
+  EXPECT_NE(ascii.find("P: \"UnitScaleFactor\", \"double\", \"Number\", \"\", 100"), std::string::npos);
+  save(*metres, dir.file("metres.fbx"));
+  EXPECT_DOUBLE_EQ(load_mesh(dir.file("metres.fbx"))->metres_per_unit, 1.0);
+  // A skinned character in centimetres: its skeleton's root node is scaled, which moves its joints
+  // and so its vertices.
+  const auto rigged = load_mesh(kModels + "FBX/animation_with_skeleton.fbx");
+  ASSERT_TRUE(rigged->skin);
+  EXPECT_DOUBLE_EQ(rigged->metres_per_unit, 0.01);
+  save(*rigged, dir.file("rigged.glb"));
+  EXPECT_EQ(validator_errors(dir.file("rigged.glb")), 0);
+  const auto rigged_m = load_mesh(dir.file("rigged.glb"));
+  ASSERT_EQ(rigged_m->vertex_count(), rigged->vertex_count());
+  for (size_t v = 0; v < rigged->vertex_count(); ++v) ASSERT_LT(glm::length(rigged_m->positions[v] - 0.01f * rigged->positions[v]), 1e-5f) << v;
+  ASSERT_EQ(rigged_m->skin->joint_count(), rigged->skin->joint_count());
+  for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
+    ASSERT_LT(glm::length(glm::vec3(rigged_m->skin->rest_world[j][3]) - 0.01f * glm::vec3(rigged->skin->rest_world[j][3])), 1e-5f) << j;
+  // A unit that is no length is refused.
+  Mesh bad = *cm;
+  bad.metres_per_unit = 0;
+  EXPECT_THROW(validate_mesh(bad), std::runtime_error);
+}
+
 TEST(MeshIO, AGlbKeepsTheFilesObjectsApart) {
   // A character of several objects (a body, its head, the axe it holds) comes back from the .glb
   // as those objects, each a node named as it was, for an engine to take apart; read back, it is
