@@ -36,9 +36,13 @@ const graph::NodeSchema& save_mesh_schema() {
             const std::string ext = graph::lower_extension(path);
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
-            if (!mesh->animations.empty() && ext == ".fbx")
-              ctx.warn(path + ": animations are not written to FBX (an animation Debian 12's Assimp 5.2 writes to FBX reads back "
-                       "with most of its channels and keys gone, so it cannot be checked); .glb and .gltf keep them");
+            if (ext == ".fbx") {
+              size_t weighed = 0;
+              for (const auto& a : mesh->animations) weighed += !a.weights.times.empty();
+              if (weighed)
+                ctx.warn(path + ": " + std::to_string(weighed) + " animation" + (weighed == 1 ? "'s keys" : "s' keys") +
+                         " of the blend shapes' weights are not written to FBX (Debian 12's Assimp writes none); .glb and .gltf keep them");
+            }
             if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
                   return m.base_texture.transformed() || m.normal.transformed();
                 }))

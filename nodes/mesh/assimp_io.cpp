@@ -432,59 +432,84 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
 }  // namespace
 
 namespace {
-// Debian 12's Assimp 5.2 writes FBX that readers refuse, in two ways this mends:
+// Debian 12's Assimp 5.2 writes FBX that readers refuse or misread, in three ways this mends:
 // - A binary FBX lacks the null record that must end each node's list of children (assimp issue
 //   #4686, fixed in 5.3: its 25 zero bytes were passed on as a C string, which is empty), so no
 //   reader accepts it: Blender says "failed to read nested block sentinel", Assimp's own reader
 //   "block offset is out of range". Its node tree is right, and its offsets are, for a file
 //   without the records: it is read back from them and written again with a record after the
-//   children of each node that has children or no properties (as the FBX SDK writes them), each
+//   children of each node that has children, no properties, or is an animation stack or layer
+//   (as the FBX SDK writes them), each
 //   node's end offset moved to match, then the footer with its padding to 16 bytes made again.
 // - A blend shape's geometry is named as of class "Blendshape", and the deformer holding the
 //   shapes "Blendshapes" (assimp issue #5418), where readers want "Geometry" and "Deformer", as
 //   the FBX SDK names them: Blender stops at the first with an assertion.
+// - An animation stack ends at its duration cut down to a whole second, and readers (Assimp's,
+//   engines taking a clip's length) drop the keys after it: its LocalStop and ReferenceStop are put
+//   at its last key.
 // Written by hand because no library on Debian writes FBX but Assimp (Autodesk's SDK is not free
 // software), whose writer is otherwise sound.
 constexpr std::pair<std::string_view, std::string_view> kFbxClasses[] = {{"Blendshapes", "Deformer"}, {"Blendshape", "Geometry"}};
 
-// A binary FBX node's properties (`count` of them, `props` their bytes) with a Geometry or
-// Deformer node's name (its second, a string "name\0\1Class") in the class the readers want.
-std::string fbx_properties_named(std::string_view node, std::string props, uint64_t count) {
-  if ((node != "Geometry" && node != "Deformer") || count < 2) return props;
-  // Steps over one property at `at`: its type code and its value.
-  auto skip = [&](size_t at) -> size_t {
-    if (at >= props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
-    auto u32 = [&](size_t k) {
-      uint32_t v = 0;
-      if (k + 4 > props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
-      std::memcpy(&v, props.data() + k, 4);
-      return size_t(v);
-    };
-    switch (props[at]) {
-      case 'Y': return at + 3;
-      case 'C': return at + 2;
-      case 'I': case 'F': return at + 5;
-      case 'D': case 'L': return at + 9;
-      case 'S': case 'R': return at + 5 + u32(at + 1);
-      default: return at + 13 + u32(at + 9);  // an array: length, encoding, bytes that follow
-    }
+// Where each of a binary FBX node's `count` properties starts in `props`, and (last) where they end.
+std::vector<size_t> property_starts(const std::string& props, uint64_t count) {
+  auto u32 = [&](size_t k) {
+    uint32_t v = 0;
+    if (k + 4 > props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
+    std::memcpy(&v, props.data() + k, 4);
+    return size_t(v);
   };
-  const size_t name = skip(0);
-  if (name >= props.size() || props[name] != 'S') return props;
-  uint32_t length = 0;
-  std::memcpy(&length, props.data() + name + 1, 4);
-  const std::string value = props.substr(name + 5, length);
+  std::vector<size_t> starts{0};
+  for (uint64_t k = 0; k < count; ++k) {
+    const size_t at = starts.back();
+    if (at >= props.size()) throw std::logic_error("Assimp's binary FBX has a property past its node");
+    switch (props[at]) {  // a type code, then the value
+      case 'Y': starts.push_back(at + 3); break;
+      case 'C': starts.push_back(at + 2); break;
+      case 'I': case 'F': starts.push_back(at + 5); break;
+      case 'D': case 'L': starts.push_back(at + 9); break;
+      case 'S': case 'R': starts.push_back(at + 5 + u32(at + 1)); break;
+      default: starts.push_back(at + 13 + u32(at + 9));  // an array: length, encoding, bytes that follow
+    }
+  }
+  return starts;
+}
+
+// A binary FBX node's properties (`count` of them, `props` their bytes), mended:
+// - a Geometry's or Deformer's name (its second, a string "name\0\1Class") in the class the
+//   readers want;
+// - an animation stack's LocalStop and ReferenceStop (each a P node of its Properties70, named by
+//   its first property, its time its last) at `stop`, where given: Assimp 5.2 writes its
+//   animation's duration in whole seconds, cut down, and readers then cut the keys after it.
+std::string mended_properties(std::string_view node, std::string_view grandparent, std::string props, uint64_t count, const int64_t* stop) {
+  const bool named = (node == "Geometry" || node == "Deformer") && count >= 2, timed = node == "P" && grandparent == "AnimationStack" && stop;
+  if (!named && !timed) return props;
+  const std::vector<size_t> at = property_starts(props, count);
+  auto string_at = [&](size_t k) {
+    if (props[at[k]] != 'S') return std::string();
+    return props.substr(at[k] + 5, at[k + 1] - at[k] - 5);
+  };
+  if (timed) {
+    const std::string what = string_at(0);
+    if ((what == "LocalStop" || what == "ReferenceStop") && props[at[count - 1]] == 'L') std::memcpy(props.data() + at[count - 1] + 1, stop, 8);
+    return props;
+  }
+  const std::string value = string_at(1);
   for (const auto& [from, to] : kFbxClasses) {
     const std::string tail = std::string("\0\1", 2) + std::string(from);
     if (value.size() < tail.size() || value.compare(value.size() - tail.size(), tail.size(), tail) != 0) continue;
     const std::string renamed = value.substr(0, value.size() - from.size()) + std::string(to);
     const uint32_t n = static_cast<uint32_t>(renamed.size());
-    return props.substr(0, name + 1) + std::string(reinterpret_cast<const char*>(&n), 4) + renamed + props.substr(name + 5 + length);
+    return props.substr(0, at[1] + 1) + std::string(reinterpret_cast<const char*>(&n), 4) + renamed + props.substr(at[2]);
   }
   return props;
 }
 
-std::string with_fbx_null_records(const std::string& in) {
+// FBX time: 46,186,158,000 ticks a second.
+int64_t fbx_time(double seconds) { return static_cast<int64_t>(std::llround(seconds * 46186158000.0)); }
+
+// Assimp's binary FBX `in`, mended; `stops`: each animation stack's end, in FBX time.
+std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops) {
   static const char kMagic[] = "Kaydara FBX Binary  ";
   if (in.size() < 27 || in.compare(0, 20, kMagic) != 0) throw std::logic_error("Assimp's FBX writer wrote no binary FBX");
   uint32_t version = 0;
@@ -501,26 +526,33 @@ std::string with_fbx_null_records(const std::string& in) {
   auto put_word = [&](size_t at, uint64_t v) { std::memcpy(out.data() + at, &v, word); };
   // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
   // written the same way; returns where it ended in `in`.
-  std::function<size_t(size_t, int)> copy = [&](size_t at, int depth) -> size_t {
+  size_t stacks = 0;  // animation stacks met
+  std::function<size_t(size_t, int, std::string_view, std::string_view)> copy = [&](size_t at, int depth, std::string_view parent,
+                                                                                    std::string_view grandparent) -> size_t {
     const uint64_t end = read_word(at), properties = read_word(at + word), length = read_word(at + 2 * word);
     if (depth > 64 || at + header > in.size()) throw std::logic_error("Assimp's binary FBX nests too deep or ends early");
     const size_t name = static_cast<unsigned char>(in[at + 3 * word]);
     const size_t children = at + header + name + length;
     if (end > in.size() || children > end) throw std::logic_error("Assimp's binary FBX has a node past its end");
     const size_t start = out.size();
-    const std::string props = fbx_properties_named(std::string_view(in).substr(at + header, name), in.substr(at + header + name, length), properties);
+    const std::string_view node_name = std::string_view(in).substr(at + header, name);
+    stacks += node_name == "AnimationStack";
+    const int64_t* stop = stacks > 0 && stacks <= stops.size() ? &stops[stacks - 1] : nullptr;
+    const std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
     out.append(in, at, header + name).append(props);
     put_word(start + 2 * word, props.size());
     size_t next = children;
     bool any = false;
-    while (next < end) next = copy(next, depth + 1), any = true;
+    while (next < end) next = copy(next, depth + 1, node_name, parent), any = true;
     if (next != end) throw std::logic_error("Assimp's binary FBX has a child past its node's end");
-    if (any || properties == 0) out.append(header, '\0');
+    // The SDK also ends an animation layer's empty list, and readers want it (Assimp's drops the
+    // whole animation stack without it).
+    if (any || properties == 0 || node_name == "AnimationLayer" || node_name == "AnimationStack") out.append(header, '\0');
     put_word(start, out.size());
     return end;
   };
   size_t at = 27;
-  while (read_word(at) != 0) at = copy(at, 0);
+  while (read_word(at) != 0) at = copy(at, 0, "", "");
   out.append(header, '\0');  // the top level's own record
   // The footer: its id, four zeros, padding to 16 bytes (16 where already aligned), the version,
   // 120 zeros and its closing magic, as the FBX SDK writes it.
@@ -533,8 +565,19 @@ std::string with_fbx_null_records(const std::string& in) {
   return out;
 }
 
-// The same classes in an ASCII FBX: `Geometry: 1000004, "Blendshape::smile", "Shape"`.
-std::string fbx_ascii_classes(std::string text) {
+// The same in an ASCII FBX: the classes (`Geometry: 1000004, "Blendshape::smile", "Shape"`) and
+// each animation stack's `P: "LocalStop", "KTime", "Time", "", 138558474000`.
+std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops) {
+  size_t stack = 0;
+  for (size_t at = text.find("\tAnimationStack: "); at != std::string::npos && stack < stops.size(); at = text.find("\tAnimationStack: ", at + 1), ++stack) {
+    const size_t block_end = text.find("\n\t}", at);
+    for (const std::string key : {"P: \"LocalStop\", \"KTime\", \"Time\", \"\", ", "P: \"ReferenceStop\", \"KTime\", \"Time\", \"\", "}) {
+      const size_t p = text.find(key, at);
+      if (p == std::string::npos || p > block_end) continue;
+      const size_t from = p + key.size(), to = text.find('\n', from);
+      text.replace(from, to - from, std::to_string(stops[stack]));
+    }
+  }
   for (const auto& [from, to] : kFbxClasses)
     for (const std::string node : {"Geometry: ", "Deformer: "}) {
       const std::string was = std::string("\"") + std::string(from) + "::", now = std::string("\"") + std::string(to) + "::";
@@ -790,14 +833,55 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       std::copy(weights[j].begin(), weights[j].end(), bone->mWeights);
     }
   }
+  // The skin's animations, each joint's keys relative to its parent joint, as its node's
+  // transform is (a blend shape's weights Assimp's FBX writer does not write), and when each ends.
+  std::vector<int64_t> stops;
+  if (skinned && !mesh.animations.empty()) {
+    constexpr double kTicks = 1;  // Assimp 5.2's FBX writer takes a key's time in seconds, whatever the rate
+    scene->mNumAnimations = static_cast<unsigned>(mesh.animations.size());
+    scene->mAnimations = new aiAnimation*[scene->mNumAnimations];
+    for (unsigned a = 0; a < scene->mNumAnimations; ++a) {
+      const Animation& anim = mesh.animations[a];
+      aiAnimation* out = scene->mAnimations[a] = new aiAnimation();
+      out->mName.Set(anim.name);
+      out->mTicksPerSecond = kTicks;
+      out->mNumChannels = static_cast<unsigned>(anim.tracks.size());
+      out->mChannels = new aiNodeAnim*[std::max<size_t>(1, anim.tracks.size())];
+      double last = 0;
+      for (unsigned c = 0; c < out->mNumChannels; ++c) {
+        const JointTrack& t = anim.tracks[c];
+        aiNodeAnim* ch = out->mChannels[c] = new aiNodeAnim();
+        ch->mNodeName.Set(mesh.skin->joint_names.at(t.joint));
+        // A track whose keys are held (glTF's STEP) gets a key just before each, holding the one
+        // before it, since Assimp writes every FBX curve interpolated.
+        auto keys = [&](auto*& to, unsigned& count, const std::vector<float>& times, const auto& values, auto&& value) {
+          std::vector<std::pair<double, size_t>> at;  // (time, the key whose value)
+          for (size_t k = 0; k < times.size(); ++k) {
+            const double held = times[k] - 1e-4;
+            if (t.step && k > 0 && held > times[k - 1]) at.emplace_back(held, k - 1);
+            at.emplace_back(times[k], k);
+          }
+          count = static_cast<unsigned>(at.size());
+          to = new std::remove_reference_t<decltype(*to)>[std::max<size_t>(1, at.size())];
+          for (unsigned k = 0; k < count; ++k)
+            to[k].mTime = kTicks * at[k].first, to[k].mValue = value(values[at[k].second]), last = std::max(last, to[k].mTime);
+        };
+        keys(ch->mPositionKeys, ch->mNumPositionKeys, t.translation_times, t.translations, [](glm::vec3 v) { return aiVector3D(v.x, v.y, v.z); });
+        keys(ch->mRotationKeys, ch->mNumRotationKeys, t.rotation_times, t.rotations, [](glm::vec4 q) { return aiQuaternion(q.w, q.x, q.y, q.z); });
+        keys(ch->mScalingKeys, ch->mNumScalingKeys, t.scale_times, t.scales, [](glm::vec3 v) { return aiVector3D(v.x, v.y, v.z); });
+      }
+      out->mDuration = last;
+      stops.push_back(fbx_time(last));
+    }
+  }
   Assimp::Exporter exporter;
   const std::string id = obj ? (materials ? "obj" : "objnomtl") : format_id;
   const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), id);
   if (!blob) throw std::runtime_error("cannot encode " + id + ": " + exporter.GetErrorString());
   EncodedMesh out;
   out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
-  if (id == "fbx") out.bytes = with_fbx_null_records(out.bytes);
-  if (id == "fbxa") out.bytes = fbx_ascii_classes(out.bytes);
+  if (id == "fbx") out.bytes = mended_fbx(out.bytes, stops);
+  if (id == "fbxa") out.bytes = mended_ascii_fbx(out.bytes, stops);
   if (materials && obj) {
     // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.
     const std::string blob_name = "mtllib $blobfile.mtl", mtl = file_stem + ".mtl";

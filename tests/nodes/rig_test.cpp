@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
 #include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
@@ -166,6 +167,40 @@ TEST(Rig, AReshapedRiggedMeshAndItsRigComeBackFromTheGlb) {
   for (size_t j = 0; j < reshaped.skin->joint_count(); ++j) {
     EXPECT_LT(glm::length(place(*back->skin, j) - place(*reshaped.skin, j)), 1e-4f) << reshaped.skin->joint_names[j];
     EXPECT_NEAR(place(*back->skin, j).y, 1.2f * place(*original->skin, j).y, 1e-4f) << reshaped.skin->joint_names[j];
+  }
+}
+
+TEST(Rig, ARiggedCharactersAnimationComesBackFromTheFbx) {
+  // An engine takes the character as FBX: its animation goes too, each joint keyed where it was
+  // (checked in Blender 3.4 as well, against the .glb: every bone within 0.01 mm at 0.5, 1.2 and
+  // 2 s), reshaped or not.
+  test::TempDir dir;
+  const auto original = load_mesh(kBcn);
+  Mesh reshaped = *original;
+  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  deform::finish_deformation(*original, reshaped);
+  // Keys held until the next (glTF's STEP), which an FBX curve interpolates: held still between them.
+  Mesh held = *original;
+  for (auto& t : held.animations[0].tracks) t.step = true;
+  for (const Mesh* m : {original.get(), &reshaped, &held}) {
+    const std::string path = dir.file("bcn.fbx");
+    std::ofstream(path, std::ios::binary) << encode_mesh(*m, nullptr, path).bytes;
+    const auto back = load_mesh(path);
+    ASSERT_TRUE(back->skin);
+    ASSERT_EQ(back->animations.size(), m->animations.size());
+    EXPECT_EQ(back->animations[0].name, m->animations[0].name);
+    // (Assimp's reader leaves out the tracks of joints their keys hold still; each joint's place
+    // at every moment is what counts.)
+    std::map<std::string, size_t> joint;
+    for (size_t j = 0; j < back->skin->joint_count(); ++j) joint[back->skin->joint_names[j]] = j;
+    for (float time : {0.0f, 0.5f, 0.52f, 1.2f, 2.0f, 3.1f}) {
+      const auto want = deform::pose_at(*m->skin, m->animations[0], time), got = deform::pose_at(*back->skin, back->animations[0], time);
+      for (size_t j = 0; j < m->skin->joint_count(); ++j) {
+        const std::string& name = m->skin->joint_names[j];
+        ASSERT_TRUE(joint.count(name)) << name;
+        EXPECT_LT(glm::length(glm::vec3(got[joint[name]][3]) - glm::vec3(want[j][3])), 1e-4f) << name << " at " << time << " s";
+      }
+    }
   }
 }
 
