@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "graph/atomic_file.h"
 
@@ -56,6 +57,15 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
   std::string bytes = file_beside(mesh_path, std::move(relative), looked_at);
   return image_mime(bytes).empty() ? "" : bytes;
+}
+
+float Material::emissive_strength() const {
+  const auto it = gltf_extensions.find("KHR_materials_emissive_strength");
+  if (it == gltf_extensions.end()) return 1;
+  const nlohmann::json j = nlohmann::json::parse(it->second, nullptr, false);
+  if (!j.is_object() || !j.contains("emissiveStrength") || !j["emissiveStrength"].is_number()) return 1;
+  const double v = j["emissiveStrength"].get<double>();
+  return std::isfinite(v) && v >= 0 ? static_cast<float>(v) : 1.0f;
 }
 
 void Mesh::serialize(graph::Writer& w) const {

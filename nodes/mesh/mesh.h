@@ -107,6 +107,9 @@ struct Material {
   // them, but keeps them for a glTF file, so that a material comes out as it went in. (One that
   // names a texture is not kept, and LoadMesh says so.)
   std::map<std::string, std::string> gltf_extensions;
+  // The glow's strength (KHR_materials_emissive_strength's emissiveStrength, which multiplies
+  // emissive_factor beyond 1), or 1 where the material has none.
+  float emissive_strength() const;
   // Every texture, in a fixed order (for the cache and the checks).
   std::array<const Texture*, 5> maps() const { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
   std::array<Texture*, 5> maps() { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }

@@ -36,7 +36,7 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
     // glTF's, in linear light: the material's colour times its texture's texel times the
     // vertices' colours, plus its glow; shown sRGB-encoded, as a viewer shows it.
     glm::vec4 c = has_material ? mesh.materials[m].base_color : glm::vec4(1);
-    glm::vec3 glow = has_material ? mesh.materials[m].emissive_factor : glm::vec3(0);
+    glm::vec3 glow = has_material ? mesh.materials[m].emissive_factor * mesh.materials[m].emissive_strength() : glm::vec3(0);
     const glm::uvec3 tri = mesh.triangles[t];
     const MaterialImages* own = has_material && m < static_cast<int>(images.size()) ? &images[m] : nullptr;
     // The point's UV in each set the mesh has.

@@ -733,6 +733,14 @@ TEST(Render, EmissiveMaterialsGlowWhereTheirTextureSays) {
   EXPECT_GT(glm::min(colour(0.75, 0.5).r, colour(0.75, 0.5).b), 0.999f);
   const glm::vec3 orange = colour(2.8, 0.2), want = glm::vec3(linear_to_srgb(glm::vec4(1, 0.5f, 0, 1)));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(orange[k], want[k], 1e-4f) << k;
+  // A glow made stronger (KHR_materials_emissive_strength), as a glTF viewer shows it.
+  m.materials[1].emissive_factor = glm::vec3(0.1f, 0.05f, 0);
+  m.materials[1].gltf_extensions["KHR_materials_emissive_strength"] = R"({"emissiveStrength":4})";
+  EXPECT_FLOAT_EQ(m.materials[1].emissive_strength(), 4.0f);
+  render::Canvas strong(60, 20, {0, 0}, {3, 1});
+  render::draw_mesh(strong, m, render::material_paint(m, images), render::View::Front, 0);
+  const glm::vec3 lit = pixel_at(strong, 2.8, 0.2), four = glm::vec3(linear_to_srgb(glm::vec4(0.4f, 0.2f, 0, 1)));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(lit[k], four[k], 1e-4f) << k;
 }
 
 TEST(Render, PartNamesAreMovedApartWhereTheyWouldOverlap) {
