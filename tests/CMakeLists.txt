@@ -19,6 +19,7 @@ add_executable(scaffold_tests
   nodes/rig_test.cpp
   nodes/props_test.cpp
   e2e/cli_test.cpp
+  e2e/blender_test.cpp
   test_util.cpp
   bench/bench_meshes.cpp
 )

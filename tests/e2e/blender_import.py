@@ -1,0 +1,81 @@
+# scaffold — end-to-end tests. SPDX-License-Identifier: MIT
+# Run inside Blender (`blender -b --factory-startup --python blender_import.py -- FILE OUT.json
+# [SECONDS...]`): imports FILE with Blender's own FBX importer and writes what a TD would look at
+# in Blender as JSON: each mesh object's vertices, vertex groups (and how each vertex's weights
+# sum), shape keys (and how many vertices each moves), materials and images; the armature's bones;
+# how far the armature moves the mesh at rest; and, at each of SECONDS into the first action, each
+# bone's head in the world and the evaluated meshes' extent. Blender is Z up and its FBX importer
+# starts an action at frame 1.
+import json
+import sys
+
+import bpy
+
+args = sys.argv[sys.argv.index("--") + 1:]
+path, out, times = args[0], args[1], [float(t) for t in args[2:]]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+result = {"imported": False}
+try:
+    result["imported"] = "FINISHED" in bpy.ops.import_scene.fbx(filepath=path)
+except Exception as e:  # what Blender says of a file it refuses
+    result["error"] = str(e)
+
+scene = bpy.context.scene
+meshes = [o for o in bpy.data.objects if o.type == "MESH"]
+armatures = [o for o in bpy.data.objects if o.type == "ARMATURE"]
+result["fps"] = scene.render.fps / scene.render.fps_base
+result["images"] = len(bpy.data.images)
+result["actions"] = [a.name for a in bpy.data.actions]
+result["bones"] = len(armatures[0].data.bones) if armatures else 0
+
+
+def extent(points):
+    if not points:
+        return []
+    return [min(p[i] for p in points) for i in range(3)] + [max(p[i] for p in points) for i in range(3)]
+
+
+def evaluated_points():
+    graph = bpy.context.evaluated_depsgraph_get()
+    points = []
+    for o in meshes:
+        e = o.evaluated_get(graph)
+        m = e.to_mesh()
+        points += [list(e.matrix_world @ v.co) for v in m.vertices]
+        e.to_mesh_clear()
+    return points
+
+
+objects = []
+rest = [list(o.matrix_world @ v.co) for o in meshes for v in o.data.vertices]
+for o in meshes:
+    me = o.data
+    sums = [sum(g.weight for g in v.groups) for v in me.vertices]
+    keys = []
+    if me.shape_keys:
+        basis = me.shape_keys.key_blocks[0]
+        for k in me.shape_keys.key_blocks[1:]:
+            moved = sum(1 for a, b in zip(k.data, basis.data) if (a.co - b.co).length > 1e-6)
+            keys.append({"name": k.name, "moved": moved})
+    objects.append({"name": o.name, "vertices": len(me.vertices), "groups": len(o.vertex_groups),
+                    "weight_sum": [min(sums), max(sums)] if sums and o.vertex_groups else [],
+                    "shape_keys": keys, "materials": len([m for m in me.materials if m])})
+result["objects"] = objects
+result["extent"] = extent(rest)
+if armatures:  # the rest pose, as the armature deforms the mesh in it
+    armatures[0].data.pose_position = "REST"
+    scene.frame_set(1)
+    result["rest_moved"] = max((sum((a - b) ** 2 for a, b in zip(p, q)) ** 0.5 for p, q in zip(rest, evaluated_points())), default=0)
+    armatures[0].data.pose_position = "POSE"
+poses = {}
+for t in times:
+    f = 1 + t * result["fps"]
+    scene.frame_set(int(f), subframe=f - int(f))
+    pose = {"extent": extent(evaluated_points())}
+    if armatures:
+        a = armatures[0]
+        pose["bones"] = {b.name: list(a.matrix_world @ b.head) for b in a.pose.bones}
+    poses[str(t)] = pose
+result["poses"] = poses
+with open(out, "w") as f:
+    json.dump(result, f)

@@ -1,0 +1,126 @@
+// scaffold — end-to-end tests. SPDX-License-Identifier: MIT
+// What SaveMesh writes as FBX, read by Blender's own importer (Debian's Blender 3.4, which
+// .ci/setup installs), as a TD takes a reshaped character into Blender: its objects and size, its
+// armature and weights, its shape keys, and its animation playing as scaffold plays it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "nodes/deform/rig.h"
+#include "nodes/mesh/mesh_io.h"
+#include "test_util.h"
+
+namespace scaffold {
+namespace {
+using test::quote;
+
+const std::string kModels = "/usr/share/assimp/models/";
+
+// Blender's reading of `fbx` (tests/e2e/blender_import.py), with each bone's head at `times`.
+nlohmann::json blender_reads(const std::string& fbx, const std::string& times = "") {
+  const std::string out = fbx + ".blender.json";
+  const auto r = test::run_command("blender -b --factory-startup --python " + quote(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/e2e/blender_import.py") +
+                                   " -- " + quote(fbx) + " " + quote(out) + " " + times);
+  if (r.exit_code != 0 || !std::filesystem::exists(out)) {
+    ADD_FAILURE() << "Blender did not run (.ci/setup installs it): " << r.err.substr(0, 2000);
+    return nlohmann::json::object();
+  }
+  return nlohmann::json::parse(test::read(out));
+}
+
+TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbx) {
+  // BCN_Epileptic.X reshaped to the posed sketch, as graphs/rigged.graph does it, saved as FBX.
+  test::TempDir dir;
+  const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
+  const std::string g = dir.write("g.graph", "format = 1\n"
+                                             "mesh = LoadMesh(path = \"" + kModels + "X/BCN_Epileptic.X\")\n"
+                                             "parts = Segment(mesh = mesh, anatomy = \"humanoid16\", method = \"skin\")\n"
+                                             "hulls = Hull(mesh = mesh, parts = parts, samples = 64)\n"
+                                             "source = FitVector(outlines = hulls)\n"
+                                             "sketch = LoadSketch(path = \"" + src + "sketches/posed.svg\", anatomy = \"humanoid16\", fit = \"height\",\n"
+                                             "                    target_mesh = mesh, target_parts = parts)\n"
+                                             "target = FitVector(outlines = sketch)\n"
+                                             "zones = ZoneRules(path = \"humanoid16\", anatomy = \"humanoid16\")\n"
+                                             "warped = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones, outlines = sketch)\n"
+                                             "SaveMesh(mesh = warped, path = \"rigged.fbx\")\n");
+  const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string fbx = dir.file("rigged.fbx");
+  const auto b = blender_reads(fbx, "0.5 1.2 2.0");
+  ASSERT_TRUE(b.value("imported", false)) << b.dump().substr(0, 500);
+  // Its three objects, named as the file named them, on one armature of 54 bones, each vertex's
+  // weights summing to 1, the rest pose the reshaped mesh (the armature moves nothing at rest).
+  std::set<std::string> names;
+  for (const auto& o : b["objects"]) {
+    names.insert(o["name"].get<std::string>());
+    EXPECT_GT(o["groups"].get<int>(), 0) << o["name"];
+    EXPECT_NEAR(o["weight_sum"][0].get<double>(), 1.0, 1e-3) << o["name"];
+    EXPECT_NEAR(o["weight_sum"][1].get<double>(), 1.0, 1e-3) << o["name"];
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"Torso", "Head", "Legs"}));
+  EXPECT_EQ(b["bones"], 54);
+  EXPECT_LT(b["rest_moved"].get<double>(), 1e-4);
+  ASSERT_EQ(b["actions"].size(), 1u);
+  EXPECT_NE(b["actions"][0].get<std::string>().find("Epileptisch"), std::string::npos);
+  // The animation: each bone's head where scaffold puts that joint at that moment (scaffold's +Y
+  // up is Blender's +Z, its +Z Blender's -Y).
+  const auto mesh = load_mesh(fbx);
+  ASSERT_TRUE(mesh->skin);
+  double worst = 0;
+  for (const char* t : {"0.5", "1.2", "2.0"}) {
+    const auto pose = deform::pose_at(*mesh->skin, mesh->animations.at(0), std::stof(t));
+    const auto& bones = b["poses"][t]["bones"];
+    for (size_t j = 0; j < mesh->skin->joint_count(); ++j) {
+      const std::string& name = mesh->skin->joint_names[j];
+      ASSERT_TRUE(bones.contains(name)) << name;
+      const glm::vec3 p(pose[j][3]), q(bones[name][0].get<float>(), bones[name][1].get<float>(), bones[name][2].get<float>());
+      worst = std::max(worst, double(glm::length(glm::vec3(p.x, -p.z, p.y) - q)));
+    }
+  }
+  EXPECT_LT(worst, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
+}
+
+TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
+  test::TempDir dir;
+  const std::string g = dir.write("g.graph", "format = 1\n"
+                                             "cube = LoadMesh(path = \"" + kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf\")\n"
+                                             "human = LoadMesh(path = \"" + kModels + "Collada/human.zae\")\n"
+                                             "SaveMesh(mesh = cube, path = \"cube.fbx\")\n"
+                                             "SaveMesh(mesh = human, path = \"human.fbx\")\n");
+  const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // The cube's two blend shapes are shape keys, each moving the vertices it moves in scaffold.
+  const auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  const auto c = blender_reads(dir.file("cube.fbx"));
+  ASSERT_TRUE(c.value("imported", false)) << c.dump().substr(0, 500);
+  ASSERT_EQ(c["objects"].size(), 1u);
+  const auto& keys = c["objects"][0]["shape_keys"];
+  ASSERT_EQ(keys.size(), cube->morphs.size());
+  for (size_t k = 0; k < cube->morphs.size(); ++k) {
+    EXPECT_EQ(keys[k]["name"], cube->morphs[k].name);
+    size_t moved = 0;
+    for (const auto& d : cube->morphs[k].positions) moved += glm::length(d) > 1e-6f;
+    EXPECT_EQ(keys[k]["moved"].get<size_t>(), moved) << cube->morphs[k].name;
+  }
+  // human.zae: its two objects with their materials and the eyes' texture, 1.66 m tall as in
+  // the file (metres), not 1.66 cm.
+  const auto human = load_mesh(kModels + "Collada/human.zae");
+  const auto h = blender_reads(dir.file("human.fbx"));
+  ASSERT_TRUE(h.value("imported", false)) << h.dump().substr(0, 500);
+  std::set<std::string> names;
+  for (const auto& o : h["objects"]) {
+    names.insert(o["name"].get<std::string>());
+    EXPECT_GE(o["materials"].get<int>(), 1) << o["name"];
+  }
+  EXPECT_EQ(names, std::set<std::string>(human->component_names.begin(), human->component_names.end()));
+  EXPECT_GE(h["images"].get<int>(), 1);
+  float lo = 1e30f, hi = -1e30f;
+  for (const auto& p : human->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  EXPECT_NEAR(h["extent"][5].get<double>() - h["extent"][2].get<double>(), hi - lo, 1e-3);
+}
+
+}  // namespace
+}  // namespace scaffold
