@@ -36,12 +36,12 @@ const graph::NodeSchema& save_mesh_schema() {
             const std::string ext = graph::lower_extension(path);
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
-            if (ext == ".fbx") {
+            if (ext == ".fbx" && ctx.string("fbx") == "ascii") {
               size_t weighed = 0;
               for (const auto& a : mesh->animations) weighed += !a.weights.times.empty();
               if (weighed)
                 ctx.warn(path + ": " + std::to_string(weighed) + " animation" + (weighed == 1 ? "'s keys" : "s' keys") +
-                         " of the blend shapes' weights are not written to FBX (Debian 12's Assimp writes none); .glb and .gltf keep them");
+                         " of the blend shapes' weights are not written to an ASCII FBX; a binary FBX, .glb and .gltf keep them");
             }
             if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
                   return m.base_texture.transformed() || m.normal.transformed();

@@ -117,11 +117,15 @@ std::string animation_name(const aiScene* scene, unsigned a) {
   return name.length ? name.C_Str() : "animation_" + std::to_string(a);
 }
 
-// The file's animations of the skin's joints (a channel of another node, and a blend shape's
-// weights, are not kept), each key's time in seconds (Assimp's ticks, at 25 a second where the file
-// gives no rate), relative to the joint's parent joint (rebase_track).
+// The file's animations of the skin's joints (a channel of another node is not kept), relative to
+// each joint's parent joint (rebase_track), and of its blend shapes' weights (Assimp's morph
+// channels, an FBX's DeformPercent curves: `shape_of` gives each (mesh, anim mesh)'s blend shape),
+// those of all the channels sampled at all their keys' times, a shape none keys at its weight at
+// rest; each key's time in seconds (Assimp's ticks, at 25 a second where the file gives no rate).
 std::vector<Animation> read_animations(const aiScene* scene, const std::map<const aiNode*, int>& joint_of,
-                                       const std::map<const aiNode*, glm::mat4>& world, const Skin& skin, std::vector<std::string>& dropped) {
+                                       const std::map<const aiNode*, glm::mat4>& world, const Skin& skin,
+                                       const std::map<std::pair<const aiMesh*, unsigned>, int>& shape_of, const std::vector<MorphTarget>& shapes,
+                                       std::vector<std::string>& dropped) {
   std::vector<Animation> out;
   std::map<std::string, std::pair<const aiNode*, int>> by_name;
   for (auto [node, joint] : joint_of) by_name.emplace(node->mName.C_Str(), std::make_pair(node, joint));
@@ -160,13 +164,61 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
       rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
       anim.tracks.push_back(std::move(t));
     }
-    if (passed_over)
+    if (passed_over && skin.joint_count() == 0) dropped.push_back("animation '" + anim.name + "' of nodes (the mesh has no skin)");
+    else if (passed_over)
       dropped.push_back("animation '" + anim.name + "': " + std::to_string(passed_over) + " channel" + (passed_over == 1 ? "" : "s") +
                         " of nodes that are not the skin's joints");
-    if (src->mNumMorphMeshChannels || src->mNumMeshChannels) dropped.push_back("animation '" + anim.name + "': its blend shape weights");
+    if (src->mNumMeshChannels) dropped.push_back("animation '" + anim.name + "': its vertex animation");
+    // The blend shapes' weights: each morph channel names its mesh ("body*0"), each key its anim
+    // meshes and their weights.
+    struct Keyed {
+      std::vector<float> times;
+      std::vector<std::vector<std::pair<int, float>>> weights;  // per key, (blend shape, weight)
+    };
+    std::vector<Keyed> keyed;
+    for (unsigned c = 0; c < src->mNumMorphMeshChannels && !shapes.empty(); ++c) {
+      const aiMeshMorphAnim* ch = src->mMorphMeshChannels[c];
+      const std::string name = ch->mName.C_Str(), mesh_name = name.substr(0, name.find('*'));
+      const aiMesh* mesh = nullptr;
+      for (unsigned k = 0; k < scene->mNumMeshes && !mesh; ++k)
+        if (scene->mMeshes[k]->mNumAnimMeshes && (mesh_name == scene->mMeshes[k]->mName.C_Str() || scene->mNumMeshes == 1)) mesh = scene->mMeshes[k];
+      if (!mesh) continue;
+      Keyed k;
+      for (unsigned i = 0; i < ch->mNumKeys; ++i) {
+        const aiMeshMorphKey& key = ch->mKeys[i];
+        std::vector<std::pair<int, float>> w;
+        for (unsigned q = 0; q < key.mNumValuesAndWeights; ++q)
+          if (auto it = shape_of.find({mesh, key.mValues[q]}); it != shape_of.end()) w.emplace_back(it->second, static_cast<float>(key.mWeights[q]));
+        if (!k.times.empty() && float(key.mTime / per_second) <= k.times.back()) continue;  // keys at increasing times
+        k.times.push_back(static_cast<float>(key.mTime / per_second));
+        k.weights.push_back(std::move(w));
+      }
+      if (!k.times.empty()) keyed.push_back(std::move(k));
+    }
+    if (!keyed.empty()) {
+      MorphWeights& w = anim.weights;
+      for (const Keyed& k : keyed) w.times.insert(w.times.end(), k.times.begin(), k.times.end());
+      std::sort(w.times.begin(), w.times.end());
+      w.times.erase(std::unique(w.times.begin(), w.times.end()), w.times.end());
+      const size_t n = shapes.size();
+      w.values.resize(w.times.size() * n);
+      for (size_t i = 0; i < w.times.size(); ++i)
+        for (size_t q = 0; q < n; ++q) w.values[i * n + q] = shapes[q].weight;
+      for (const Keyed& k : keyed)
+        for (size_t i = 0; i < w.times.size(); ++i) {
+          const KeySpan at = key_span(k.times, w.times[i], false);
+          std::map<int, float> a, b;  // a shape a key leaves out is at 0 in it
+          for (auto [q, x] : k.weights[at.a]) a[q] = x;
+          for (auto [q, x] : k.weights[at.b]) b[q] = x;
+          std::set<int> keyed_shapes;
+          for (const auto& m : {a, b})
+            for (auto [q, x] : m) keyed_shapes.insert(q);
+          for (int q : keyed_shapes) w.values[i * n + q] = (1 - at.f) * a[q] + at.f * b[q];
+        }
+    }
     // In the joints' order, as a glTF's are read.
     std::stable_sort(anim.tracks.begin(), anim.tracks.end(), [](const JointTrack& x, const JointTrack& y) { return x.joint < y.joint; });
-    if (!anim.tracks.empty()) out.push_back(std::move(anim));
+    if (!anim.tracks.empty() || !anim.weights.times.empty()) out.push_back(std::move(anim));
   }
   return out;
 }
@@ -229,6 +281,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;
   bool any_bones = false, any_colour = false, any_uv1 = false;
+  std::map<std::pair<const aiMesh*, unsigned>, int> shape_of;  // (mesh, its anim mesh) -> blend shape
 
   for (const auto& [node, node_world] : mesh_nodes) {
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
@@ -300,6 +353,7 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
           out.morphs.push_back({name, {}, {}, 0.0f});
           it = out.morphs.end() - 1;
         }
+        shape_of[{m, a}] = static_cast<int>(it - out.morphs.begin());
         it->positions.resize(base + m->mNumVertices, glm::vec3(0));
         const bool normals = shape->mNormals && m->mNormals;
         if (normals) it->normals.resize(base + m->mNumVertices, glm::vec3(0));
@@ -333,14 +387,12 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
           skin.parents[joint] = it->second;
           break;
         }
-    out.animations = read_animations(scene, joint_of, world, skin, dropped);
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
   if (!any_uv1) out.uvs1.clear();
-  if (!any_bones)  // a file's animations without a skin to move
-    for (unsigned a = 0; a < scene->mNumAnimations; ++a)
-      dropped.push_back("animation '" + animation_name(scene, a) + "' (the mesh has no skin)");
+  static const Skin no_skin;
+  out.animations = read_animations(scene, joint_of, world, out.skin ? *out.skin : no_skin, shape_of, out.morphs, dropped);
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
   for (auto& t : out.morphs) {  // zero for the vertices of the meshes that do not have it
     t.positions.resize(out.positions.size(), glm::vec3(0));
@@ -508,8 +560,55 @@ std::string mended_properties(std::string_view node, std::string_view grandparen
 // FBX time: 46,186,158,000 ticks a second.
 int64_t fbx_time(double seconds) { return static_cast<int64_t>(std::llround(seconds * 46186158000.0)); }
 
-// Assimp's binary FBX `in`, mended; `stops`: each animation stack's end, in FBX time.
-std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops) {
+// An animation of the blend shapes' weights, which Assimp's FBX writer does not write, to add to
+// its file: per blend shape (by name), its keys' FBX times and percentages (FBX's DeformPercent).
+struct FbxShapeCurves {
+  std::string animation;  // its stack's name: a stack of that name gets the curves, else a new one
+  int64_t stop = 0;       // where a new stack ends
+  std::vector<std::pair<std::string, std::pair<std::vector<int64_t>, std::vector<float>>>> shapes;
+};
+
+// A binary FBX 7.5 node to write: its properties encoded, as the format encodes them.
+struct FbxNode {
+  std::string name, props;
+  uint64_t count = 0;
+  std::vector<FbxNode> children;
+  FbxNode(std::string n) : name(std::move(n)) {}
+  template <class T>
+  FbxNode& raw(char type, const T& v) {
+    props += type, props.append(reinterpret_cast<const char*>(&v), sizeof v), ++count;
+    return *this;
+  }
+  FbxNode& L(int64_t v) { return raw('L', v); }
+  FbxNode& D(double v) { return raw('D', v); }
+  FbxNode& I(int32_t v) { return raw('I', v); }
+  FbxNode& S(const std::string& v) {
+    const uint32_t n = static_cast<uint32_t>(v.size());
+    props += 'S', props.append(reinterpret_cast<const char*>(&n), 4).append(v), ++count;
+    return *this;
+  }
+  template <class T>
+  FbxNode& array(char type, const std::vector<T>& v) {  // uncompressed: length, encoding 0, bytes
+    const uint32_t head[3] = {static_cast<uint32_t>(v.size()), 0, static_cast<uint32_t>(v.size() * sizeof(T))};
+    props += type, props.append(reinterpret_cast<const char*>(head), 12).append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)), ++count;
+    return *this;
+  }
+  FbxNode& child(FbxNode c) {
+    children.push_back(std::move(c));
+    return *this;
+  }
+};
+
+// A Properties70 entry: P "name", "type", "label", "flags", values.
+FbxNode fbx_p(const std::string& name, const std::string& type, const std::string& label, const std::string& flags) {
+  FbxNode p("P");
+  p.S(name).S(type).S(label).S(flags);
+  return p;
+}
+
+// Assimp's binary FBX `in`, mended; `stops`: each animation stack's end, in FBX time; `curves`:
+// the blend shapes' weight animations to add.
+std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves = {}) {
   static const char kMagic[] = "Kaydara FBX Binary  ";
   if (in.size() < 27 || in.compare(0, 20, kMagic) != 0) throw std::logic_error("Assimp's FBX writer wrote no binary FBX");
   uint32_t version = 0;
@@ -527,6 +626,74 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops)
   // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
   // written the same way; returns where it ended in `in`.
   size_t stacks = 0;  // animation stacks met
+  // What the added curves hang on, found as Objects is copied: each stack's layer (Assimp writes
+  // a stack's layer right after it), each blend shape channel by its shape's name, and the
+  // largest object id, above which the new objects' ids go.
+  std::map<std::string, int64_t> layer_of;
+  std::string last_stack;
+  std::map<std::string, std::vector<int64_t>> channels;
+  int64_t next_id = 0;
+  std::vector<FbxNode> links;  // the new objects' connections, written into Connections
+  auto id_and_name = [&](const std::string& props, uint64_t count) -> std::pair<int64_t, std::string> {
+    if (count < 2 || props.empty() || props[0] != 'L') return {0, ""};
+    const std::vector<size_t> at = property_starts(props, count);
+    int64_t id = 0;
+    std::memcpy(&id, props.data() + 1, 8);
+    const std::string full = props[at[1]] == 'S' ? props.substr(at[1] + 5, at[2] - at[1] - 5) : "";
+    return {id, full.substr(0, full.find(std::string("\0\1", 2)))};
+  };
+  // Writes `n` at the end of `out`, ending its children with a record as readers want.
+  std::function<void(const FbxNode&)> put = [&](const FbxNode& n) {
+    const size_t start = out.size();
+    out.append(header, '\0').append(n.name).append(n.props);
+    put_word(start + word, n.count), put_word(start + 2 * word, n.props.size());
+    out[start + 3 * word] = static_cast<char>(n.name.size());
+    for (const auto& c : n.children) put(c);
+    if (!n.children.empty() || n.count == 0 || n.name == "AnimationLayer" || n.name == "AnimationStack") out.append(header, '\0');
+    put_word(start, out.size());
+  };
+  // The added objects, at the end of Objects: a stack and layer where none has the animation's
+  // name, then per blend shape channel a curve node and its curve, each linked as the FBX SDK
+  // links them (node to layer, node to the channel's DeformPercent, curve to the node's).
+  auto add_objects = [&] {
+    for (const FbxShapeCurves& c : curves) {
+      int64_t layer = 0;
+      if (auto it = layer_of.find(c.animation); it != layer_of.end()) {
+        layer = it->second;
+      } else {
+        const int64_t stack = ++next_id;
+        layer = ++next_id;
+        FbxNode props("Properties70");
+        for (const char* key : {"LocalStart", "LocalStop", "ReferenceStart", "ReferenceStop"})
+          props.child(fbx_p(key, "KTime", "Time", "").L(std::string_view(key).ends_with("Stop") ? c.stop : 0));
+        put(FbxNode("AnimationStack").L(stack).S(c.animation + std::string("\0\1AnimStack", 11)).S("").child(props));
+        put(FbxNode("AnimationLayer").L(layer).S(std::string("\0\1AnimLayer", 11)).S(""));
+        links.push_back(FbxNode("C").S("OO").L(layer).L(stack));
+      }
+      for (const auto& [shape, keys] : c.shapes) {
+        const auto& [times, values] = keys;
+        for (int64_t channel : channels[shape]) {
+          const int64_t node = ++next_id, curve = ++next_id;
+          FbxNode props("Properties70");
+          props.child(fbx_p("d|DeformPercent", "Number", "", "A").D(values.empty() ? 0.0 : values[0]));
+          put(FbxNode("AnimationCurveNode").L(node).S(std::string("DeformPercent\0\1AnimCurveNode", 28)).S("").child(props));
+          FbxNode k("AnimationCurve");
+          k.L(curve).S(std::string("\0\1AnimCurve", 11)).S("");
+          k.child(FbxNode("Default").D(values.empty() ? 0.0 : values[0]));
+          k.child(FbxNode("KeyVer").I(4009));
+          k.child(FbxNode("KeyTime").array('l', times));
+          k.child(FbxNode("KeyValueFloat").array('f', values));
+          k.child(FbxNode("KeyAttrFlags").array('i', std::vector<int32_t>{0x00000104}));  // linear
+          k.child(FbxNode("KeyAttrDataFloat").array('f', std::vector<float>{0, 0, 0, 0}));
+          k.child(FbxNode("KeyAttrRefCount").array('i', std::vector<int32_t>{static_cast<int32_t>(times.size())}));
+          put(k);
+          links.push_back(FbxNode("C").S("OO").L(node).L(layer));
+          links.push_back(FbxNode("C").S("OP").L(node).L(channel).S("DeformPercent"));
+          links.push_back(FbxNode("C").S("OP").L(curve).L(node).S("d|DeformPercent"));
+        }
+      }
+    }
+  };
   std::function<size_t(size_t, int, std::string_view, std::string_view)> copy = [&](size_t at, int depth, std::string_view parent,
                                                                                     std::string_view grandparent) -> size_t {
     const uint64_t end = read_word(at), properties = read_word(at + word), length = read_word(at + 2 * word);
@@ -541,10 +708,22 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops)
     const std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
     out.append(in, at, header + name).append(props);
     put_word(start + 2 * word, props.size());
+    if (parent == "Objects" && !curves.empty()) {
+      const auto [id, what] = id_and_name(props, properties);
+      next_id = std::max(next_id, id);
+      if (node_name == "AnimationStack") last_stack = what;
+      if (node_name == "AnimationLayer" && !last_stack.empty()) layer_of.emplace(last_stack, id);
+      if (node_name == "Deformer" && props.find("BlendShapeChannel") != std::string::npos) channels[what].push_back(id);
+    }
     size_t next = children;
     bool any = false;
     while (next < end) next = copy(next, depth + 1, node_name, parent), any = true;
     if (next != end) throw std::logic_error("Assimp's binary FBX has a child past its node's end");
+    if (depth == 0 && node_name == "Objects" && !curves.empty()) add_objects(), any = true;
+    if (depth == 0 && node_name == "Connections" && !links.empty()) {
+      for (const FbxNode& l : links) put(l);
+      any = true;
+    }
     // The SDK also ends an animation layer's empty list, and readers want it (Assimp's drops the
     // whole animation stack without it).
     if (any || properties == 0 || node_name == "AnimationLayer" || node_name == "AnimationStack") out.append(header, '\0');
@@ -871,8 +1050,29 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
         keys(ch->mScalingKeys, ch->mNumScalingKeys, t.scale_times, t.scales, [](glm::vec3 v) { return aiVector3D(v.x, v.y, v.z); });
       }
       out->mDuration = last;
-      stops.push_back(fbx_time(last));
+      const bool weighed = !anim.weights.times.empty();
+      stops.push_back(fbx_time(std::max(last, weighed ? double(anim.weights.times.back()) : 0.0)));
     }
+  }
+  // The blend shapes' weight animations, which the FBX mending adds as each channel's
+  // DeformPercent curve (held keys baked as the joints' are).
+  std::vector<FbxShapeCurves> shape_curves;
+  for (const Animation& anim : fbx && !mesh.morphs.empty() ? mesh.animations : std::vector<Animation>{}) {
+    const MorphWeights& w = anim.weights;
+    const size_t S = mesh.morphs.size();
+    if (w.times.empty() || w.values.size() != w.times.size() * S) continue;
+    FbxShapeCurves c{anim.name, fbx_time(w.times.back()), {}};
+    for (size_t q = 0; q < S; ++q) {
+      std::vector<int64_t> times;
+      std::vector<float> percent;
+      for (size_t k = 0; k < w.times.size(); ++k) {
+        const double held = w.times[k] - 1e-4;
+        if (w.step && k > 0 && held > w.times[k - 1]) times.push_back(fbx_time(held)), percent.push_back(100 * w.values[(k - 1) * S + q]);
+        times.push_back(fbx_time(w.times[k])), percent.push_back(100 * w.values[k * S + q]);
+      }
+      c.shapes.emplace_back(mesh.morphs[q].name, std::make_pair(std::move(times), std::move(percent)));
+    }
+    shape_curves.push_back(std::move(c));
   }
   Assimp::Exporter exporter;
   const std::string id = obj ? (materials ? "obj" : "objnomtl") : format_id;
@@ -880,7 +1080,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   if (!blob) throw std::runtime_error("cannot encode " + id + ": " + exporter.GetErrorString());
   EncodedMesh out;
   out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
-  if (id == "fbx") out.bytes = mended_fbx(out.bytes, stops);
+  if (id == "fbx") out.bytes = mended_fbx(out.bytes, stops, shape_curves);
   if (id == "fbxa") out.bytes = mended_ascii_fbx(out.bytes, stops);
   if (materials && obj) {
     // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.

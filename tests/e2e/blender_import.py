@@ -4,7 +4,7 @@
 # in Blender as JSON: each mesh object's vertices, vertex groups (and how each vertex's weights
 # sum), shape keys (and how many vertices each moves), materials and images; the armature's bones;
 # how far the armature moves the mesh at rest; and, at each of SECONDS into the first action, each
-# bone's head in the world and the evaluated meshes' extent. Blender is Z up and its FBX importer
+# bone's head in the world, each shape key's value and the evaluated meshes' extent. Blender is Z up and its FBX importer
 # starts an action at frame 1.
 import json
 import sys
@@ -75,6 +75,15 @@ for t in times:
     if armatures:
         a = armatures[0]
         pose["bones"] = {b.name: list(a.matrix_world @ b.head) for b in a.pose.bones}
+    # Each shape key's value as its action has it then.
+    shapes = {}
+    for o in meshes:
+        keys = o.data.shape_keys
+        action = keys.animation_data.action if keys and keys.animation_data else None
+        for c in action.fcurves if action else []:
+            if c.data_path.startswith('key_blocks["') and c.data_path.endswith('"].value'):
+                shapes[c.data_path[len('key_blocks["'):-len('"].value')]] = c.evaluate(f)
+    pose["shapes"] = shapes
     poses[str(t)] = pose
 result["poses"] = poses
 with open(out, "w") as f:

@@ -94,8 +94,19 @@ TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   // The cube's two blend shapes are shape keys, each moving the vertices it moves in scaffold.
   const auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
-  const auto c = blender_reads(dir.file("cube.fbx"));
+  const auto c = blender_reads(dir.file("cube.fbx"), "0.5 1.0 2.0 3.3");
   ASSERT_TRUE(c.value("imported", false)) << c.dump().substr(0, 500);
+  // And its animation of their weights (a face talking) plays as scaffold plays it.
+  const MorphWeights& w = cube->animations.at(0).weights;
+  const size_t S = cube->morphs.size();
+  for (const char* t : {"0.5", "1.0", "2.0", "3.3"}) {
+    const KeySpan at = key_span(w.times, std::stof(t), w.step);
+    for (size_t k = 0; k < S; ++k) {
+      const float want = (1 - at.f) * w.values[at.a * S + k] + at.f * w.values[at.b * S + k];
+      ASSERT_TRUE(c["poses"][t]["shapes"].contains(cube->morphs[k].name)) << t << " s: " << c["poses"][t].dump();
+      EXPECT_NEAR(c["poses"][t]["shapes"][cube->morphs[k].name].get<double>(), want, 1e-4) << cube->morphs[k].name << " at " << t << " s";
+    }
+  }
   ASSERT_EQ(c["objects"].size(), 1u);
   const auto& keys = c["objects"][0]["shape_keys"];
   ASSERT_EQ(keys.size(), cube->morphs.size());
