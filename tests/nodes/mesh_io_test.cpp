@@ -766,6 +766,16 @@ TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
     EXPECT_NEAR(b, a, 0.01 * a + 1e-9) << plain->component_names[c];
   }
   for (const auto& n : packed->normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-2f);
+  // The same file as a .glb, its buffer in the binary chunk: read the same.
+  {
+    TempDir glb;
+    Glb g{nlohmann::json::parse(test::read(kModels + "glTF2/draco/2CylinderEngine.gltf")), test::read(kModels + "glTF2/draco/2CylinderEngine.bin")};
+    g.json["buffers"][0].erase("uri");
+    write_glb(g, glb.file("engine.glb"));
+    const auto from_glb = load_mesh(glb.file("engine.glb"));
+    EXPECT_EQ(from_glb->positions, packed->positions);
+    EXPECT_EQ(from_glb->triangles, packed->triangles);
+  }
 
   // The compressed view's header overwritten.
   TempDir dir;
