@@ -416,15 +416,20 @@ void rebase_track(JointTrack& track, const glm::mat4& between) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) identity = identity && std::abs(between[c][r] - (c == r ? 1.0f : 0.0f)) < 1e-6f;
   if (identity) return;
+  // `between` as a turn, a shift and a scale (taken as uniform: its columns' mean length), such as
+  // a parent node's unit conversion (Blender's FBX armature is scaled 100, a .glb of a mesh in
+  // centimetres scales its skeleton 0.01): the keys move, turn and scale with it.
   glm::mat3 turn(between);
-  for (int c = 0; c < 3; ++c) turn[c] = glm::normalize(turn[c]);
+  float scale = 0;
+  for (int c = 0; c < 3; ++c) scale += glm::length(turn[c]) / 3, turn[c] = glm::normalize(turn[c]);
   const glm::quat q = glm::quat_cast(turn);
   const glm::vec3 shift(between[3]);
-  for (auto& p : track.translations) p = turn * p + shift;
+  for (auto& p : track.translations) p = scale * (turn * p) + shift;
   for (auto& r : track.rotations) {
     const glm::quat turned = glm::normalize(q * glm::quat(r.w, r.x, r.y, r.z));
     r = glm::vec4(turned.x, turned.y, turned.z, turned.w);
   }
+  for (auto& s : track.scales) s *= scale;
 }
 
 glm::vec4 clamp_colour(glm::vec4 c) {

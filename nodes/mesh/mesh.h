@@ -55,7 +55,7 @@ KeySpan key_span(const std::vector<float>& times, float time, bool step);
 // Makes keys read relative to the joint's parent node (in the file) relative to its parent joint
 // instead: `between` is the parent node's transform relative to the parent joint (for a root
 // joint, to the mesh's space) at rest, the nodes between them (an armature) being still. Its
-// rotation and translation are applied; a scale in it is not.
+// rotation, translation and scale (uniform: a unit conversion's) are applied.
 void rebase_track(JointTrack& track, const glm::mat4& between);
 
 // A skeleton and its per-vertex binding. Joint matrices are the rest pose in mesh space; the

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -131,6 +133,43 @@ TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
   float lo = 1e30f, hi = -1e30f;
   for (const auto& p : human->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
   EXPECT_NEAR(h["extent"][5].get<double>() - h["extent"][2].get<double>(), hi - lo, 1e-3);
+}
+
+TEST(Blender, ACharacterBlenderExportsLoadsAtItsSizeWithItsRigAndAnimation) {
+  // BCN_Epileptic.X through SaveMesh's FBX into Blender and out of Blender's own FBX exporter:
+  // what LoadMesh reads of that is the character it was, in the file's centimetres, its rig and
+  // its animation at every moment where they were.
+  test::TempDir dir;
+  const auto bcn = load_mesh(kModels + "X/BCN_Epileptic.X");
+  const std::string ours = dir.file("bcn.fbx"), theirs = dir.file("bcn.blender.fbx");
+  std::ofstream(ours, std::ios::binary) << encode_mesh(*bcn, nullptr, ours).bytes;
+  const auto r = test::run_command("blender -b --factory-startup --python " + quote(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/e2e/blender_export.py") +
+                                   " -- " + quote(ours) + " " + quote(theirs));
+  ASSERT_TRUE(std::filesystem::exists(theirs)) << "Blender did not run (.ci/setup installs it): " << r.err.substr(0, 2000);
+  EXPECT_NE(test::read(theirs).find("Blender (stable FBX IO)"), std::string::npos);
+  const auto back = load_mesh(theirs);
+  EXPECT_DOUBLE_EQ(back->metres_per_unit, 0.01) << "Blender writes centimetres";
+  ASSERT_EQ(back->vertex_count(), bcn->vertex_count());
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->animations.size(), 1u);
+  auto height = [](const Mesh& m) {
+    float lo = 1e30f, hi = -1e30f;
+    for (const auto& p : m.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    return double(hi - lo) * m.metres_per_unit;
+  };
+  EXPECT_NEAR(height(*back), height(*bcn), 1e-4);
+  std::map<std::string, size_t> joint;
+  for (size_t j = 0; j < back->skin->joint_count(); ++j) joint[back->skin->joint_names[j]] = j;
+  double worst = 0;
+  for (float t : {0.0f, 0.5f, 1.25f, 2.0f}) {  // at Blender's frames, which its exporter keys
+    const auto want = deform::pose_at(*bcn->skin, bcn->animations[0], t), got = deform::pose_at(*back->skin, back->animations[0], t);
+    for (size_t j = 0; j < bcn->skin->joint_count(); ++j) {
+      const auto it = joint.find(bcn->skin->joint_names[j]);
+      ASSERT_NE(it, joint.end()) << bcn->skin->joint_names[j];
+      worst = std::max(worst, double(glm::length(float(back->metres_per_unit) * glm::vec3(got[it->second][3]) - glm::vec3(want[j][3]))));
+    }
+  }
+  EXPECT_LT(worst, 1e-4) << "metres, the farthest a joint is from where it was";
 }
 
 }  // namespace

@@ -848,6 +848,13 @@ TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   ASSERT_EQ(rigged_m->skin->joint_count(), rigged->skin->joint_count());
   for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
     ASSERT_LT(glm::length(glm::vec3(rigged_m->skin->rest_world[j][3]) - 0.01f * glm::vec3(rigged->skin->rest_world[j][3])), 1e-5f) << j;
+  // And its animation plays at that size: the root's keys read through the scaled skeleton node.
+  ASSERT_EQ(rigged_m->animations.size(), rigged->animations.size());
+  for (float t : {0.2f, 0.6f}) {
+    const auto cm_pose = deform::pose_at(*rigged->skin, rigged->animations[0], t), m_pose = deform::pose_at(*rigged_m->skin, rigged_m->animations[0], t);
+    for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
+      ASSERT_LT(glm::length(glm::vec3(m_pose[j][3]) - 0.01f * glm::vec3(cm_pose[j][3])), 1e-5f) << rigged->skin->joint_names[j] << " at " << t;
+  }
   // A unit that is no length is refused.
   Mesh bad = *cm;
   bad.metres_per_unit = 0;
