@@ -489,16 +489,16 @@ namespace {
 //   #4686, fixed in 5.3: its 25 zero bytes were passed on as a C string, which is empty), so no
 //   reader accepts it: Blender says "failed to read nested block sentinel", Assimp's own reader
 //   "block offset is out of range". Its node tree is right, and its offsets are, for a file
-//   without the records: it is read back from them and written again with a record after the
-//   children of each node that has children, no properties, or is an animation stack or layer
-//   (as the FBX SDK writes them), each
-//   node's end offset moved to match, then the footer with its padding to 16 bytes made again.
+//   without the records: it is read back from them and written again with the records where the
+//   FBX SDK writes them (fbx_ends_children), each node's end offset moved to match, then the
+//   footer with its padding to 16 bytes made again.
 // - A blend shape's geometry is named as of class "Blendshape", and the deformer holding the
 //   shapes "Blendshapes" (assimp issue #5418), where readers want "Geometry" and "Deformer", as
 //   the FBX SDK names them: Blender stops at the first with an assertion.
 // - An animation stack ends at its duration cut down to a whole second, and readers (Assimp's,
 //   engines taking a clip's length) drop the keys after it: its LocalStop and ReferenceStop are put
 //   at its last key.
+// And it adds what Assimp's writer leaves out: the animations of the blend shapes' weights.
 // Written by hand because no library on Debian writes FBX but Assimp (Autodesk's SDK is not free
 // software), whose writer is otherwise sound.
 constexpr std::pair<std::string_view, std::string_view> kFbxClasses[] = {{"Blendshapes", "Deformer"}, {"Blendshape", "Geometry"}};
@@ -557,6 +557,18 @@ std::string mended_properties(std::string_view node, std::string_view grandparen
   return props;
 }
 
+// Keys as an FBX curve, always interpolated, holds them: each (time, the key whose value), with a
+// key just before each key held until it (glTF's STEP), holding the one before.
+std::vector<std::pair<double, size_t>> interpolated_keys(const std::vector<float>& times, bool step) {
+  std::vector<std::pair<double, size_t>> at;
+  for (size_t k = 0; k < times.size(); ++k) {
+    const double held = times[k] - 1e-4;
+    if (step && k > 0 && held > times[k - 1]) at.emplace_back(held, k - 1);
+    at.emplace_back(times[k], k);
+  }
+  return at;
+}
+
 // FBX time: 46,186,158,000 ticks a second.
 int64_t fbx_time(double seconds) { return static_cast<int64_t>(std::llround(seconds * 46186158000.0)); }
 
@@ -568,12 +580,19 @@ struct FbxShapeCurves {
   std::vector<std::pair<std::string, std::pair<std::vector<int64_t>, std::vector<float>>>> shapes;
 };
 
+// Whether a node's list of children ends with a null record: where it has children, no
+// properties, or is an animation stack or layer, as the FBX SDK writes them (readers want the
+// layer's: Assimp's drops the whole stack without it).
+bool fbx_ends_children(std::string_view name, uint64_t properties, bool children) {
+  return children || properties == 0 || name == "AnimationLayer" || name == "AnimationStack";
+}
+
 // A binary FBX 7.5 node to write: its properties encoded, as the format encodes them.
 struct FbxNode {
   std::string name, props;
   uint64_t count = 0;
   std::vector<FbxNode> children;
-  FbxNode(std::string n) : name(std::move(n)) {}
+  explicit FbxNode(std::string n) : name(std::move(n)) {}
   template <class T>
   FbxNode& raw(char type, const T& v) {
     props += type, props.append(reinterpret_cast<const char*>(&v), sizeof v), ++count;
@@ -623,8 +642,6 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
   };
   std::string out = in.substr(0, 27);
   auto put_word = [&](size_t at, uint64_t v) { std::memcpy(out.data() + at, &v, word); };
-  // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
-  // written the same way; returns where it ended in `in`.
   size_t stacks = 0;  // animation stacks met
   // What the added curves hang on, found as Objects is copied: each stack's layer (Assimp writes
   // a stack's layer right after it), each blend shape channel by its shape's name, and the
@@ -634,13 +651,21 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
   std::map<std::string, std::vector<int64_t>> channels;
   int64_t next_id = 0;
   std::vector<FbxNode> links;  // the new objects' connections, written into Connections
-  auto id_and_name = [&](const std::string& props, uint64_t count) -> std::pair<int64_t, std::string> {
-    if (count < 2 || props.empty() || props[0] != 'L') return {0, ""};
-    const std::vector<size_t> at = property_starts(props, count);
+  // An object's id, name (without its class) and kind: its first three properties.
+  struct Object {
     int64_t id = 0;
-    std::memcpy(&id, props.data() + 1, 8);
-    const std::string full = props[at[1]] == 'S' ? props.substr(at[1] + 5, at[2] - at[1] - 5) : "";
-    return {id, full.substr(0, full.find(std::string("\0\1", 2)))};
+    std::string name, kind;
+  };
+  auto object_of = [&](const std::string& props, uint64_t count) {
+    Object o;
+    if (count < 3 || props.empty() || props[0] != 'L') return o;
+    const std::vector<size_t> at = property_starts(props, count);
+    auto string_at = [&](size_t k) { return props[at[k]] == 'S' ? props.substr(at[k] + 5, at[k + 1] - at[k] - 5) : std::string(); };
+    std::memcpy(&o.id, props.data() + 1, 8);
+    const std::string full = string_at(1);
+    o.name = full.substr(0, full.find(std::string("\0\1", 2)));
+    o.kind = string_at(2);
+    return o;
   };
   // Writes `n` at the end of `out`, ending its children with a record as readers want.
   std::function<void(const FbxNode&)> put = [&](const FbxNode& n) {
@@ -649,7 +674,7 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     put_word(start + word, n.count), put_word(start + 2 * word, n.props.size());
     out[start + 3 * word] = static_cast<char>(n.name.size());
     for (const auto& c : n.children) put(c);
-    if (!n.children.empty() || n.count == 0 || n.name == "AnimationLayer" || n.name == "AnimationStack") out.append(header, '\0');
+    if (fbx_ends_children(n.name, n.count, !n.children.empty())) out.append(header, '\0');
     put_word(start, out.size());
   };
   // The added objects, at the end of Objects: a stack and layer where none has the animation's
@@ -694,6 +719,8 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
       }
     }
   };
+  // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
+  // written the same way; returns where it ended in `in`.
   std::function<size_t(size_t, int, std::string_view, std::string_view)> copy = [&](size_t at, int depth, std::string_view parent,
                                                                                     std::string_view grandparent) -> size_t {
     const uint64_t end = read_word(at), properties = read_word(at + word), length = read_word(at + 2 * word);
@@ -709,11 +736,11 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     out.append(in, at, header + name).append(props);
     put_word(start + 2 * word, props.size());
     if (parent == "Objects" && !curves.empty()) {
-      const auto [id, what] = id_and_name(props, properties);
-      next_id = std::max(next_id, id);
-      if (node_name == "AnimationStack") last_stack = what;
-      if (node_name == "AnimationLayer" && !last_stack.empty()) layer_of.emplace(last_stack, id);
-      if (node_name == "Deformer" && props.find("BlendShapeChannel") != std::string::npos) channels[what].push_back(id);
+      const Object o = object_of(props, properties);
+      next_id = std::max(next_id, o.id);
+      if (node_name == "AnimationStack") last_stack = o.name;
+      if (node_name == "AnimationLayer" && !last_stack.empty()) layer_of.emplace(last_stack, o.id);
+      if (node_name == "Deformer" && o.kind == "BlendShapeChannel") channels[o.name].push_back(o.id);
     }
     size_t next = children;
     bool any = false;
@@ -724,9 +751,7 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
       for (const FbxNode& l : links) put(l);
       any = true;
     }
-    // The SDK also ends an animation layer's empty list, and readers want it (Assimp's drops the
-    // whole animation stack without it).
-    if (any || properties == 0 || node_name == "AnimationLayer" || node_name == "AnimationStack") out.append(header, '\0');
+    if (fbx_ends_children(node_name, properties, any)) out.append(header, '\0');
     put_word(start, out.size());
     return end;
   };
@@ -1031,15 +1056,8 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
         const JointTrack& t = anim.tracks[c];
         aiNodeAnim* ch = out->mChannels[c] = new aiNodeAnim();
         ch->mNodeName.Set(mesh.skin->joint_names.at(t.joint));
-        // A track whose keys are held (glTF's STEP) gets a key just before each, holding the one
-        // before it, since Assimp writes every FBX curve interpolated.
         auto keys = [&](auto*& to, unsigned& count, const std::vector<float>& times, const auto& values, auto&& value) {
-          std::vector<std::pair<double, size_t>> at;  // (time, the key whose value)
-          for (size_t k = 0; k < times.size(); ++k) {
-            const double held = times[k] - 1e-4;
-            if (t.step && k > 0 && held > times[k - 1]) at.emplace_back(held, k - 1);
-            at.emplace_back(times[k], k);
-          }
+          const std::vector<std::pair<double, size_t>> at = interpolated_keys(times, t.step);
           count = static_cast<unsigned>(at.size());
           to = new std::remove_reference_t<decltype(*to)>[std::max<size_t>(1, at.size())];
           for (unsigned k = 0; k < count; ++k)
@@ -1057,19 +1075,16 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   // The blend shapes' weight animations, which the FBX mending adds as each channel's
   // DeformPercent curve (held keys baked as the joints' are).
   std::vector<FbxShapeCurves> shape_curves;
-  for (const Animation& anim : fbx && !mesh.morphs.empty() ? mesh.animations : std::vector<Animation>{}) {
-    const MorphWeights& w = anim.weights;
+  for (size_t a = 0; fbx && !mesh.morphs.empty() && a < mesh.animations.size(); ++a) {
+    const MorphWeights& w = mesh.animations[a].weights;
     const size_t S = mesh.morphs.size();
     if (w.times.empty() || w.values.size() != w.times.size() * S) continue;
-    FbxShapeCurves c{anim.name, fbx_time(w.times.back()), {}};
+    FbxShapeCurves c{mesh.animations[a].name, fbx_time(w.times.back()), {}};
+    const std::vector<std::pair<double, size_t>> at = interpolated_keys(w.times, w.step);
     for (size_t q = 0; q < S; ++q) {
       std::vector<int64_t> times;
       std::vector<float> percent;
-      for (size_t k = 0; k < w.times.size(); ++k) {
-        const double held = w.times[k] - 1e-4;
-        if (w.step && k > 0 && held > w.times[k - 1]) times.push_back(fbx_time(held)), percent.push_back(100 * w.values[(k - 1) * S + q]);
-        times.push_back(fbx_time(w.times[k])), percent.push_back(100 * w.values[k * S + q]);
-      }
+      for (const auto& [time, k] : at) times.push_back(fbx_time(time)), percent.push_back(100 * w.values[k * S + q]);
       c.shapes.emplace_back(mesh.morphs[q].name, std::make_pair(std::move(times), std::move(percent)));
     }
     shape_curves.push_back(std::move(c));

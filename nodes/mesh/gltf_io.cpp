@@ -55,6 +55,7 @@ class AccessorReader {
     if (components && comps_ != components)
       throw std::runtime_error(path + ": " + what + " has " + std::to_string(comps_) + " components an element, not " + std::to_string(components));
     csize_ = tinygltf::GetComponentSizeInBytes(a_->componentType);
+    if (csize_ <= 0) throw std::runtime_error(path + ": " + what + " has an unknown component type");
     if (a_->bufferView < 0) {
       zeros_ = true;  // all zeros, per the spec, unless sparse
     } else {
@@ -522,15 +523,21 @@ namespace {
 // decode_draco gives it its decoded data after. Returns the file so patched (a .glb rebuilt around
 // its new JSON), or "" if it uses no Draco or needs no patch.
 std::string draco_indices_pointed(const std::string& path, bool binary) {
+  // A .glb's JSON chunk only (its binary chunk is read only to rebuild it), a .gltf whole.
   std::ifstream in(path, std::ios::binary);
-  std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
   uint32_t json_length = 0;
+  std::string head(20, '\0');
   if (binary) {
-    if (file.size() < 20) return "";
-    std::memcpy(&json_length, file.data() + 12, 4);
-    if (json_length > file.size() - 20) return "";
+    if (!in.read(head.data(), 20)) return "";
+    std::memcpy(&json_length, head.data() + 12, 4);
+    std::error_code ec;
+    if (json_length > std::filesystem::file_size(path, ec) || ec) return "";  // tinygltf says what is wrong with it
+    text.resize(json_length);
+    if (!in.read(text.data(), json_length)) return "";
+  } else {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  const std::string text = binary ? file.substr(20, json_length) : file;
   if (text.find("KHR_draco_mesh_compression") == std::string::npos) return "";
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (!j.is_object() || !j["meshes"].is_array() || !j["accessors"].is_array()) return "";
@@ -553,9 +560,9 @@ std::string draco_indices_pointed(const std::string& path, bool binary) {
   std::string patched = j.dump();
   if (!binary) return patched;
   patched.append((4 - patched.size() % 4) % 4, ' ');
-  const std::string rest = file.substr(20 + json_length);  // the binary chunk, as it was
+  const std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());  // the binary chunk, as it was
   auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  return file.substr(0, 8) + u32(static_cast<uint32_t>(20 + patched.size() + rest.size())) + u32(static_cast<uint32_t>(patched.size())) + "JSON" +
+  return head.substr(0, 8) + u32(static_cast<uint32_t>(20 + patched.size() + rest.size())) + u32(static_cast<uint32_t>(patched.size())) + "JSON" +
          patched + rest;
 }
 }  // namespace
@@ -586,8 +593,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const std::string& e : model.extensionsRequired)
     if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
       throw std::runtime_error(path + ": its geometry is compressed (" + e +
-                               "), which scaffold does not read; export it without mesh compression (in Blender's glTF "
-                               "exporter, untick Compression)");
+                               "), which scaffold does not read; export it without it (Draco compression, Blender's, "
+                               "scaffold reads)");
   decode_draco(model, path);
 
   std::vector<std::string> dropped;
