@@ -165,7 +165,7 @@ EncodedMesh encode_mesh(const Mesh& canonical, const Parts* parts, const std::st
   // as floats under a header that says bytes, so no reader can read it (assimp issue #3827, fixed
   // in 5.4); its ASCII PLY is right.
   if (ext == ".ply") return detail::write_assimp(mesh, mesh.colors.empty() ? "plyb" : "ply");
-  // Binary FBX through Assimp's writer, with its missing null records put in (write_assimp).
+  // FBX through Assimp's writer, binary unless asked, mended where Debian 12's Assimp errs (write_assimp).
   if (ext == ".fbx") return detail::write_assimp(mesh, fbx == FbxForm::Ascii ? "fbxa" : "fbx", nullptr, stem);
   if (ext == ".stl") return detail::write_assimp(mesh, "stlb");
   throw std::runtime_error(path + ": cannot write '" + ext + "' files; use .glb, .gltf, .obj, .ply, .fbx or .stl");
