@@ -170,12 +170,8 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
                         " of nodes that are not the skin's joints");
     if (src->mNumMeshChannels) dropped.push_back("animation '" + anim.name + "': its vertex animation");
     // The blend shapes' weights: each morph channel names its mesh ("body*0"), each key its anim
-    // meshes and their weights.
-    struct Keyed {
-      std::vector<float> times;
-      std::vector<std::vector<std::pair<int, float>>> weights;  // per key, (blend shape, weight)
-    };
-    std::vector<Keyed> keyed;
+    // meshes and their weights; a shape a key leaves out is at 0 in it.
+    std::vector<WeightChannel> keyed;
     for (unsigned c = 0; c < src->mNumMorphMeshChannels && !shapes.empty(); ++c) {
       const aiMeshMorphAnim* ch = src->mMorphMeshChannels[c];
       const std::string name = ch->mName.C_Str(), mesh_name = name.substr(0, name.find('*'));
@@ -183,39 +179,23 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
       for (unsigned k = 0; k < scene->mNumMeshes && !mesh; ++k)
         if (scene->mMeshes[k]->mNumAnimMeshes && (mesh_name == scene->mMeshes[k]->mName.C_Str() || scene->mNumMeshes == 1)) mesh = scene->mMeshes[k];
       if (!mesh) continue;
-      Keyed k;
+      WeightChannel k;
+      std::map<int, size_t> column;  // blend shape -> its place in the channel's keys
+      for (unsigned a = 0; a < mesh->mNumAnimMeshes; ++a)
+        if (auto it = shape_of.find({mesh, a}); it != shape_of.end() && column.emplace(it->second, k.shapes.size()).second) k.shapes.push_back(it->second);
       for (unsigned i = 0; i < ch->mNumKeys; ++i) {
         const aiMeshMorphKey& key = ch->mKeys[i];
-        std::vector<std::pair<int, float>> w;
+        const float time = static_cast<float>(key.mTime / per_second);
+        if (!k.times.empty() && time <= k.times.back()) continue;  // keys at increasing times
+        k.times.push_back(time);
+        k.values.resize(k.times.size() * k.shapes.size(), 0.0f);
         for (unsigned q = 0; q < key.mNumValuesAndWeights; ++q)
-          if (auto it = shape_of.find({mesh, key.mValues[q]}); it != shape_of.end()) w.emplace_back(it->second, static_cast<float>(key.mWeights[q]));
-        if (!k.times.empty() && float(key.mTime / per_second) <= k.times.back()) continue;  // keys at increasing times
-        k.times.push_back(static_cast<float>(key.mTime / per_second));
-        k.weights.push_back(std::move(w));
+          if (auto it = shape_of.find({mesh, key.mValues[q]}); it != shape_of.end())
+            k.values[(k.times.size() - 1) * k.shapes.size() + column.at(it->second)] = static_cast<float>(key.mWeights[q]);
       }
       if (!k.times.empty()) keyed.push_back(std::move(k));
     }
-    if (!keyed.empty()) {
-      MorphWeights& w = anim.weights;
-      for (const Keyed& k : keyed) w.times.insert(w.times.end(), k.times.begin(), k.times.end());
-      std::sort(w.times.begin(), w.times.end());
-      w.times.erase(std::unique(w.times.begin(), w.times.end()), w.times.end());
-      const size_t n = shapes.size();
-      w.values.resize(w.times.size() * n);
-      for (size_t i = 0; i < w.times.size(); ++i)
-        for (size_t q = 0; q < n; ++q) w.values[i * n + q] = shapes[q].weight;
-      for (const Keyed& k : keyed)
-        for (size_t i = 0; i < w.times.size(); ++i) {
-          const KeySpan at = key_span(k.times, w.times[i], false);
-          std::map<int, float> a, b;  // a shape a key leaves out is at 0 in it
-          for (auto [q, x] : k.weights[at.a]) a[q] = x;
-          for (auto [q, x] : k.weights[at.b]) b[q] = x;
-          std::set<int> keyed_shapes;
-          for (const auto& m : {a, b})
-            for (auto [q, x] : m) keyed_shapes.insert(q);
-          for (int q : keyed_shapes) w.values[i * n + q] = (1 - at.f) * a[q] + at.f * b[q];
-        }
-    }
+    anim.weights = merged_weights(keyed, shapes);
     // In the joints' order, as a glTF's are read.
     std::stable_sort(anim.tracks.begin(), anim.tracks.end(), [](const JointTrack& x, const JointTrack& y) { return x.joint < y.joint; });
     if (!anim.tracks.empty() || !anim.weights.times.empty()) out.push_back(std::move(anim));

@@ -333,12 +333,7 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
     Animation anim;
     anim.name = ga.name.empty() ? "animation_" + std::to_string(a) : ga.name;
     std::map<int, JointTrack> tracks;  // in the joints' order
-    struct Keyed {  // one weights channel: its keys, and the blend shape of each of its values
-      std::vector<float> times, values;
-      std::vector<int> shapes;
-      bool step;
-    };
-    std::vector<Keyed> keyed;
+    std::vector<WeightChannel> keyed;
     size_t passed_over = 0;
     for (const auto& ch : ga.channels) {
       if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) continue;
@@ -362,7 +357,7 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
         throw std::runtime_error(path + ": animation '" + anim.name + "' has a " + ch.target_path + " channel whose keys are not " +
                                  (components == 1 ? "scalars" : components == 3 ? "VEC3s" : "VEC4s") + ", or whose times are not scalars");
       if (weighs && keys > 0) {
-        Keyed k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
+        WeightChannel k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
         for (size_t i = 0; i < keys; ++i) {
           k.times.push_back(static_cast<float>(in.get(i, 0)));
           for (size_t w = 0; w < width; ++w) k.values.push_back(static_cast<float>(values.get((i * per + (cubic ? 1 : 0)) * width + w, 0)));
@@ -391,23 +386,7 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       rebase_track(t, joint_parent >= 0 ? glm::inverse(skin.rest_world[joint_parent]) * up : up);
       anim.tracks.push_back(std::move(t));
     }
-    if (!keyed.empty()) {
-      MorphWeights& w = anim.weights;
-      for (const Keyed& k : keyed) w.times.insert(w.times.end(), k.times.begin(), k.times.end());
-      std::sort(w.times.begin(), w.times.end());
-      w.times.erase(std::unique(w.times.begin(), w.times.end()), w.times.end());
-      w.step = keyed[0].step;
-      const size_t n = shapes.size();
-      w.values.resize(w.times.size() * n);
-      for (size_t i = 0; i < w.times.size(); ++i)
-        for (size_t s = 0; s < n; ++s) w.values[i * n + s] = shapes[s].weight;
-      for (const Keyed& k : keyed)
-        for (size_t i = 0; i < w.times.size(); ++i) {
-          const KeySpan at = key_span(k.times, w.times[i], k.step);
-          const size_t width = k.shapes.size();
-          for (size_t q = 0; q < width; ++q) w.values[i * n + k.shapes[q]] = (1 - at.f) * k.values[at.a * width + q] + at.f * k.values[at.b * width + q];
-        }
-    }
+    anim.weights = merged_weights(keyed, shapes);
     if (passed_over)
       dropped.push_back("animation '" + anim.name + "': " + std::to_string(passed_over) + " channel" + (passed_over == 1 ? "" : "s") +
                         " of nodes that are neither the skin's joints nor meshes with morph targets");
@@ -552,6 +531,8 @@ std::string draco_indices_pointed(const std::string& path, bool binary) {
       const size_t i = p["indices"];
       if (!d.is_object() || !d.contains("bufferView") || i >= j["accessors"].size() || !j["accessors"][i].is_object()) continue;
       if (j["accessors"][i].contains("bufferView")) continue;
+      if (!d["bufferView"].is_number_unsigned() || !j["bufferViews"].is_array() || d["bufferView"].get<size_t>() >= j["bufferViews"].size())
+        throw std::runtime_error(path + ": mesh '" + (m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : std::string()) + "': its Draco-compressed geometry names a buffer view out of range");
       j["accessors"][i]["bufferView"] = d["bufferView"];
       changed = true;
     }

@@ -409,6 +409,30 @@ KeySpan key_span(const std::vector<float>& times, float time, bool step) {
   return {a, b, step || !(span > 0) ? 0.0f : (time - times[a]) / span};
 }
 
+MorphWeights merged_weights(const std::vector<WeightChannel>& channels, const std::vector<MorphTarget>& shapes) {
+  MorphWeights w;
+  if (channels.empty()) return w;
+  for (const WeightChannel& k : channels) w.times.insert(w.times.end(), k.times.begin(), k.times.end());
+  std::sort(w.times.begin(), w.times.end());
+  w.times.erase(std::unique(w.times.begin(), w.times.end()), w.times.end());
+  w.step = channels[0].step;
+  const size_t n = shapes.size();
+  w.values.resize(w.times.size() * n);
+  for (size_t i = 0; i < w.times.size(); ++i)
+    for (size_t q = 0; q < n; ++q) w.values[i * n + q] = shapes[q].weight;
+  for (const WeightChannel& k : channels) {
+    if (k.times.empty()) continue;
+    const size_t width = k.shapes.size();
+    for (size_t i = 0; i < w.times.size(); ++i) {
+      const KeySpan at = key_span(k.times, w.times[i], k.step);
+      for (size_t q = 0; q < width; ++q)
+        if (k.shapes[q] >= 0 && static_cast<size_t>(k.shapes[q]) < n)
+          w.values[i * n + k.shapes[q]] = (1 - at.f) * k.values[at.a * width + q] + at.f * k.values[at.b * width + q];
+    }
+  }
+  return w;
+}
+
 void rebase_track(JointTrack& track, const glm::mat4& between) {
   // The parent node is the parent joint (its transform found as a product of two, so not exactly
   // the identity): the keys are left exactly as they are.

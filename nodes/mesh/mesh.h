@@ -52,6 +52,19 @@ struct KeySpan {
 };
 KeySpan key_span(const std::vector<float>& times, float time, bool step);
 
+// One channel of an animation's blend shape weights as a file keys it: at each of its times, a
+// value for each of the shapes it names (`values`: times × shapes, key by key).
+struct WeightChannel {
+  std::vector<float> times, values;
+  std::vector<int> shapes;  // indices into the mesh's blend shapes
+  bool step = false;
+};
+struct MorphTarget;
+// Several channels as one animation's weights: each channel sampled at all their times (held or
+// linear as it is), a shape none keys at its weight at rest (`shapes`' weights); held if the
+// first channel is.
+MorphWeights merged_weights(const std::vector<WeightChannel>& channels, const std::vector<MorphTarget>& shapes);
+
 // Makes keys read relative to the joint's parent node (in the file) relative to its parent joint
 // instead: `between` is the parent node's transform relative to the parent joint (for a root
 // joint, to the mesh's space) at rest, the nodes between them (an armature) being still. Its

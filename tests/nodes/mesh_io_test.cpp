@@ -715,13 +715,9 @@ TEST(MeshIO, SparseAccessorsAreRead) {
   const uint32_t past = static_cast<uint32_t>(cube->vertex_count());
   std::memcpy(g.bin.data() + view_at(index_view), &past, 4);
   write_glb(g, dir.file("past.glb"));
-  try {
-    load_mesh(dir.file("past.glb"));
-    ADD_FAILURE() << "an index past the elements was read";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("past.glb"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("sparse with an index past its"), std::string::npos) << e.what();
-  }
+  const std::string past_error = test::error_of([&] { load_mesh(dir.file("past.glb")); });
+  EXPECT_NE(past_error.find(dir.file("past.glb") + ": "), std::string::npos) << past_error;
+  EXPECT_NE(past_error.find("sparse with an index past its"), std::string::npos) << past_error;
 }
 
 TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
@@ -786,25 +782,18 @@ TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
   bin.replace(at, 8, std::string(8, '\0'));
   const std::string damaged = dir.write("2CylinderEngine.gltf", test::read(folder + "2CylinderEngine.gltf"));
   dir.write("2CylinderEngine.bin", bin);
-  try {
-    load_mesh(damaged);
-    ADD_FAILURE() << "a damaged Draco view was read";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(damaged + ": mesh '"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("its Draco-compressed geometry does not decode"), std::string::npos) << e.what();
-  }
+  const std::string damaged_error = test::error_of([&] { load_mesh(damaged); });
+  EXPECT_NE(damaged_error.find(damaged + ": mesh '"), std::string::npos) << damaged_error;
+  EXPECT_NE(damaged_error.find("its Draco-compressed geometry does not decode"), std::string::npos) << damaged_error;
   // And one naming a view the file does not have.
   auto k = j;
   k["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 9999;
   dir.write("2CylinderEngine.bin", test::read(folder + "2CylinderEngine.bin"));
   const std::string astray = dir.write("astray.gltf", k.dump());
   std::filesystem::copy_file(folder + "2CylinderEngine.bin", dir.file("astray.bin"));
-  try {
-    load_mesh(astray);
-    ADD_FAILURE() << "a view out of range was read";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(astray + ":"), std::string::npos) << e.what();
-  }
+  const std::string astray_error = test::error_of([&] { load_mesh(astray); });
+  EXPECT_NE(astray_error.find(astray + ": mesh '"), std::string::npos) << astray_error;
+  EXPECT_NE(astray_error.find("names a buffer view out of range"), std::string::npos) << astray_error;
 }
 
 TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {

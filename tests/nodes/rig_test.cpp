@@ -146,13 +146,20 @@ TEST(Rig, LegsDrawnLongerTakeTheirKneesAndAnklesAlongAndLeaveTheArms) {
   EXPECT_FALSE(bare.skin);
 }
 
+// `m` half as wide again at its top and 1.2 times as tall: a reshape that is one linear map in
+// height, so that the fit around every joint has it exactly.
+Mesh widened_and_taller(const Mesh& m) {
+  Mesh out = m;
+  for (auto& p : out.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  return out;
+}
+
 TEST(Rig, AReshapedRiggedMeshAndItsRigComeBackFromTheGlb) {
   // The .glb a TD takes into an engine: its bind pose is the reshaped mesh (the loader places a
   // skinned mesh where its rig puts it at rest, so a rig that did not fit would move it).
   test::TempDir dir;
   const auto original = load_mesh(kBcn);
-  Mesh reshaped = *original;
-  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  Mesh reshaped = widened_and_taller(*original);
   deform::follow_with_skin(*original, reshaped);
   const std::string path = dir.file("reshaped.glb");
   std::ofstream(path, std::ios::binary) << encode_mesh(reshaped, nullptr, path).bytes;
@@ -176,8 +183,7 @@ TEST(Rig, ARiggedCharactersAnimationComesBackFromTheFbx) {
   // 2 s), reshaped or not.
   test::TempDir dir;
   const auto original = load_mesh(kBcn);
-  Mesh reshaped = *original;
-  for (auto& p : reshaped.positions) p = glm::vec3(p.x * (1 + 0.5f * std::max(0.0f, p.y)), p.y * 1.2f, p.z);
+  Mesh reshaped = widened_and_taller(*original);
   deform::finish_deformation(*original, reshaped);
   // Keys held until the next (glTF's STEP), which an FBX curve interpolates: held still between them.
   Mesh held = *original;
