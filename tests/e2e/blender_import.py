@@ -1,22 +1,28 @@
 # scaffold — end-to-end tests. SPDX-License-Identifier: MIT
 # Run inside Blender (`blender -b --factory-startup --python blender_import.py -- FILE OUT.json
-# [SECONDS...]`): imports FILE with Blender's own FBX importer and writes what a TD would look at
+# [SECONDS...]`): imports FILE (.fbx, .glb or .gltf) with Blender's own importer and writes what a TD would look at
 # in Blender as JSON: each mesh object's vertices, vertex groups (and how each vertex's weights
 # sum), shape keys (and how many vertices each moves), materials and images; the armature's bones;
 # how far the armature moves the mesh at rest; and, at each of SECONDS into the first action, each
-# bone's head in the world, each shape key's value and the evaluated meshes' extent. Blender is Z up and its FBX importer
-# starts an action at frame 1.
+# bone's head in the world, each shape key's value and the evaluated meshes' extent. Blender is Z up; its FBX importer
+# starts an action at frame 1, its glTF importer at frame 0.
 import json
 import sys
 
 import bpy
+import numpy
+
+# Blender 3.4's glTF importer still calls numpy.bool, which numpy 1.24 (Debian 12's) removed.
+numpy.bool = bool
 
 args = sys.argv[sys.argv.index("--") + 1:]
 path, out, times = args[0], args[1], [float(t) for t in args[2:]]
 bpy.ops.wm.read_factory_settings(use_empty=True)
 result = {"imported": False}
+gltf = path.endswith((".glb", ".gltf"))
 try:
-    result["imported"] = "FINISHED" in bpy.ops.import_scene.fbx(filepath=path)
+    importer = bpy.ops.import_scene.gltf if gltf else bpy.ops.import_scene.fbx
+    result["imported"] = "FINISHED" in importer(filepath=path)
 except Exception as e:  # what Blender says of a file it refuses
     result["error"] = str(e)
 
@@ -61,15 +67,16 @@ for o in meshes:
                     "weight_sum": [min(sums), max(sums)] if sums and o.vertex_groups else [],
                     "shape_keys": keys, "materials": len([m for m in me.materials if m])})
 result["objects"] = objects
+result["empties"] = [o.name for o in bpy.data.objects if o.type == "EMPTY"]
 result["extent"] = extent(rest)
 if armatures:  # the rest pose, as the armature deforms the mesh in it
     armatures[0].data.pose_position = "REST"
-    scene.frame_set(1)
+    scene.frame_set(0 if gltf else 1)
     result["rest_moved"] = max((sum((a - b) ** 2 for a, b in zip(p, q)) ** 0.5 for p, q in zip(rest, evaluated_points())), default=0)
     armatures[0].data.pose_position = "POSE"
 poses = {}
 for t in times:
-    f = 1 + t * result["fps"]
+    f = (0 if gltf else 1) + t * result["fps"]
     scene.frame_set(int(f), subframe=f - int(f))
     pose = {"extent": extent(evaluated_points())}
     if armatures:

@@ -21,11 +21,18 @@ using test::quote;
 
 const std::string kModels = "/usr/share/assimp/models/";
 
-// Blender's reading of `fbx` (tests/e2e/blender_import.py), with each bone's head at `times`.
-nlohmann::json blender_reads(const std::string& fbx, const std::string& times = "") {
-  const std::string out = fbx + ".blender.json";
+// A mesh's height in metres (its extent along its +Y, in its file's unit).
+double height(const Mesh& m) {
+  float lo = 1e30f, hi = -1e30f;
+  for (const auto& p : m.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  return double(hi - lo) * m.metres_per_unit;
+}
+
+// Blender's reading of `file` (.fbx, .glb: tests/e2e/blender_import.py), with each bone's head at `times`.
+nlohmann::json blender_reads(const std::string& file, const std::string& times = "") {
+  const std::string out = file + ".blender.json";
   const auto r = test::run_command("blender -b --factory-startup --python " + quote(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/e2e/blender_import.py") +
-                                   " -- " + quote(fbx) + " " + quote(out) + " " + times);
+                                   " -- " + quote(file) + " " + quote(out) + " " + times);
   if (r.exit_code != 0 || !std::filesystem::exists(out)) {
     ADD_FAILURE() << "Blender did not run (.ci/setup installs it): " << r.err.substr(0, 2000);
     return nlohmann::json::object();
@@ -33,8 +40,11 @@ nlohmann::json blender_reads(const std::string& fbx, const std::string& times = 
   return nlohmann::json::parse(test::read(out));
 }
 
-TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbx) {
-  // BCN_Epileptic.X reshaped to the posed sketch, as graphs/rigged.graph does it, saved as FBX.
+void expect_blender_plays_bcn(const std::string& file);
+
+TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbxAndGlb) {
+  // BCN_Epileptic.X reshaped to the posed sketch, as graphs/rigged.graph does it, saved as FBX
+  // and as .glb.
   test::TempDir dir;
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
   const std::string g = dir.write("g.graph", "format = 1\n"
@@ -47,11 +57,19 @@ TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbx) {
                                              "target = FitVector(outlines = sketch)\n"
                                              "zones = ZoneRules(path = \"humanoid16\", anatomy = \"humanoid16\")\n"
                                              "warped = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones, outlines = sketch)\n"
-                                             "SaveMesh(mesh = warped, path = \"rigged.fbx\")\n");
+                                             "SaveMesh(mesh = warped, path = \"rigged.fbx\")\n"
+                                             "SaveMesh(mesh = warped, path = \"rigged.glb\")\n");
   const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string fbx = dir.file("rigged.fbx");
-  const auto b = blender_reads(fbx, "0.5 1.2 2.0");
+  for (const char* file : {"rigged.fbx", "rigged.glb"}) {
+    SCOPED_TRACE(file);
+    expect_blender_plays_bcn(dir.file(file));
+  }
+}
+
+// What Blender's importer makes of BCN reshaped and saved as `file` (.fbx or .glb).
+void expect_blender_plays_bcn(const std::string& file) {
+  const auto b = blender_reads(file, "0.5 1.2 2.0");
   ASSERT_TRUE(b.value("imported", false)) << b.dump().substr(0, 500);
   // Its three objects, named as the file named them, on one armature of 54 bones, each vertex's
   // weights summing to 1, the rest pose the reshaped mesh (the armature moves nothing at rest).
@@ -69,7 +87,7 @@ TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbx) {
   EXPECT_NE(b["actions"][0].get<std::string>().find("Epileptisch"), std::string::npos);
   // The animation: each bone's head where scaffold puts that joint at that moment (scaffold's +Y
   // up is Blender's +Z, its +Z Blender's -Y).
-  const auto mesh = load_mesh(fbx);
+  const auto mesh = load_mesh(file);
   ASSERT_TRUE(mesh->skin);
   double worst = 0;
   for (const char* t : {"0.5", "1.2", "2.0"}) {
@@ -86,53 +104,65 @@ TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbx) {
 }
 
 TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
+  // Each written as FBX and as .glb, and each read by Blender's importer for it.
   test::TempDir dir;
   const std::string g = dir.write("g.graph", "format = 1\n"
                                              "cube = LoadMesh(path = \"" + kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf\")\n"
                                              "human = LoadMesh(path = \"" + kModels + "Collada/human.zae\")\n"
+                                             "cubes = LoadMesh(path = \"" + kModels + "FBX/cubes_nonames.fbx\")\n"
                                              "SaveMesh(mesh = cube, path = \"cube.fbx\")\n"
-                                             "SaveMesh(mesh = human, path = \"human.fbx\")\n");
+                                             "SaveMesh(mesh = cube, path = \"cube.glb\")\n"
+                                             "SaveMesh(mesh = human, path = \"human.fbx\")\n"
+                                             "SaveMesh(mesh = human, path = \"human.glb\")\n"
+                                             "SaveMesh(mesh = cubes, path = \"cubes.glb\")\n");
   const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  // The cube's two blend shapes are shape keys, each moving the vertices it moves in scaffold.
   const auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
-  const auto c = blender_reads(dir.file("cube.fbx"), "0.5 1.0 2.0 3.3");
-  ASSERT_TRUE(c.value("imported", false)) << c.dump().substr(0, 500);
-  // And its animation of their weights (a face talking) plays as scaffold plays it.
-  const MorphWeights& w = cube->animations.at(0).weights;
-  const size_t S = cube->morphs.size();
-  for (const char* t : {"0.5", "1.0", "2.0", "3.3"}) {
-    const KeySpan at = key_span(w.times, std::stof(t), w.step);
-    for (size_t k = 0; k < S; ++k) {
-      const float want = (1 - at.f) * w.values[at.a * S + k] + at.f * w.values[at.b * S + k];
-      ASSERT_TRUE(c["poses"][t]["shapes"].contains(cube->morphs[k].name)) << t << " s: " << c["poses"][t].dump();
-      EXPECT_NEAR(c["poses"][t]["shapes"][cube->morphs[k].name].get<double>(), want, 1e-4) << cube->morphs[k].name << " at " << t << " s";
-    }
-  }
-  ASSERT_EQ(c["objects"].size(), 1u);
-  const auto& keys = c["objects"][0]["shape_keys"];
-  ASSERT_EQ(keys.size(), cube->morphs.size());
-  for (size_t k = 0; k < cube->morphs.size(); ++k) {
-    EXPECT_EQ(keys[k]["name"], cube->morphs[k].name);
-    size_t moved = 0;
-    for (const auto& d : cube->morphs[k].positions) moved += glm::length(d) > 1e-6f;
-    EXPECT_EQ(keys[k]["moved"].get<size_t>(), moved) << cube->morphs[k].name;
-  }
-  // human.zae: its two objects with their materials and the eyes' texture, 1.66 m tall as in
-  // the file (metres), not 1.66 cm.
   const auto human = load_mesh(kModels + "Collada/human.zae");
-  const auto h = blender_reads(dir.file("human.fbx"));
-  ASSERT_TRUE(h.value("imported", false)) << h.dump().substr(0, 500);
-  std::set<std::string> names;
-  for (const auto& o : h["objects"]) {
-    names.insert(o["name"].get<std::string>());
-    EXPECT_GE(o["materials"].get<int>(), 1) << o["name"];
+  for (const char* ext : {".fbx", ".glb"}) {
+    SCOPED_TRACE(ext);
+    // The cube's two blend shapes are shape keys, each moving the vertices it moves in scaffold.
+    const auto c = blender_reads(dir.file(std::string("cube") + ext), "0.5 1.0 2.0 3.3");
+    ASSERT_TRUE(c.value("imported", false)) << c.dump().substr(0, 500);
+    // And its animation of their weights (a face talking) plays as scaffold plays it.
+    const MorphWeights& w = cube->animations.at(0).weights;
+    const size_t S = cube->morphs.size();
+    for (const char* t : {"0.5", "1.0", "2.0", "3.3"}) {
+      const KeySpan at = key_span(w.times, std::stof(t), w.step);
+      for (size_t k = 0; k < S; ++k) {
+        const float want = (1 - at.f) * w.values[at.a * S + k] + at.f * w.values[at.b * S + k];
+        ASSERT_TRUE(c["poses"][t]["shapes"].contains(cube->morphs[k].name)) << t << " s: " << c["poses"][t].dump();
+        EXPECT_NEAR(c["poses"][t]["shapes"][cube->morphs[k].name].get<double>(), want, 1e-4) << cube->morphs[k].name << " at " << t << " s";
+      }
+    }
+    ASSERT_EQ(c["objects"].size(), 1u);
+    const auto& keys = c["objects"][0]["shape_keys"];
+    ASSERT_EQ(keys.size(), cube->morphs.size());
+    for (size_t k = 0; k < cube->morphs.size(); ++k) {
+      EXPECT_EQ(keys[k]["name"], cube->morphs[k].name);
+      size_t moved = 0;
+      for (const auto& d : cube->morphs[k].positions) moved += glm::length(d) > 1e-6f;
+      EXPECT_EQ(keys[k]["moved"].get<size_t>(), moved) << cube->morphs[k].name;
+    }
+    // human.zae: its two objects with their materials and the eyes' texture, 1.66 m tall as in
+    // the file (metres), not 1.66 cm; in the .glb, under an empty named after the file.
+    const auto h = blender_reads(dir.file(std::string("human") + ext));
+    ASSERT_TRUE(h.value("imported", false)) << h.dump().substr(0, 500);
+    std::set<std::string> names;
+    for (const auto& o : h["objects"]) {
+      names.insert(o["name"].get<std::string>());
+      EXPECT_GE(o["materials"].get<int>(), 1) << o["name"];
+    }
+    EXPECT_EQ(names, std::set<std::string>(human->component_names.begin(), human->component_names.end()));
+    if (std::string(ext) == ".glb") EXPECT_EQ(h["empties"], nlohmann::json({"human"}));
+    EXPECT_GE(h["images"].get<int>(), 1);
+    EXPECT_NEAR(h["extent"][5].get<double>() - h["extent"][2].get<double>(), height(*human), 1e-3);
   }
-  EXPECT_EQ(names, std::set<std::string>(human->component_names.begin(), human->component_names.end()));
-  EXPECT_GE(h["images"].get<int>(), 1);
-  float lo = 1e30f, hi = -1e30f;
-  for (const auto& p : human->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
-  EXPECT_NEAR(h["extent"][5].get<double>() - h["extent"][2].get<double>(), hi - lo, 1e-3);
+  // A character in centimetres (an FBX's UnitScaleFactor 1) is, in Blender, the size it was.
+  const auto cm = load_mesh(kModels + "FBX/cubes_nonames.fbx");
+  const auto m = blender_reads(dir.file("cubes.glb"));
+  ASSERT_TRUE(m.value("imported", false)) << m.dump().substr(0, 500);
+  EXPECT_NEAR(m["extent"][5].get<double>() - m["extent"][2].get<double>(), height(*cm), 1e-4) << "metres";
 }
 
 TEST(Blender, ACharacterBlenderExportsLoadsAtItsSizeWithItsRigAndAnimation) {
@@ -152,11 +182,6 @@ TEST(Blender, ACharacterBlenderExportsLoadsAtItsSizeWithItsRigAndAnimation) {
   ASSERT_EQ(back->vertex_count(), bcn->vertex_count());
   ASSERT_TRUE(back->skin);
   ASSERT_EQ(back->animations.size(), 1u);
-  auto height = [](const Mesh& m) {
-    float lo = 1e30f, hi = -1e30f;
-    for (const auto& p : m.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
-    return double(hi - lo) * m.metres_per_unit;
-  };
   EXPECT_NEAR(height(*back), height(*bcn), 1e-4);
   std::map<std::string, size_t> joint;
   for (size_t j = 0; j < back->skin->joint_count(); ++j) joint[back->skin->joint_names[j]] = j;
