@@ -5,6 +5,7 @@
 // given, as LoadMesh reads them. An unchanged output keeps its mtime.
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 #include "graph/atomic_file.h"
 #include "graph/schema.h"
@@ -34,6 +35,12 @@ const graph::NodeSchema& save_mesh_schema() {
             if (parts && !keeps_parts(path))
               ctx.warn(path + ": parts are not written to this format; .glb and .gltf keep them as the _PART attribute, .obj as a group per part");
             const std::string ext = graph::lower_extension(path);
+            if (mesh->metres_per_unit != 1 && (ext == ".obj" || ext == ".ply" || ext == ".stl")) {
+              std::ostringstream unit;
+              unit << mesh->metres_per_unit;
+              ctx.warn(path + ": the mesh's unit is " + unit.str() + " m (its file's), which this format cannot say; a reader that takes "
+                       "metres shows it " + (mesh->metres_per_unit < 1 ? "larger" : "smaller") + " than it is (.glb, .gltf and .fbx say it)");
+            }
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
             if (ext == ".fbx" && ctx.string("fbx") == "ascii") {

@@ -114,6 +114,22 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_EQ(scaffold("run " + quote(g) + " " + cache() + " --strict").exit_code, 1);
 }
 
+TEST_F(Cli, AUnitlessFormatSaysItCannotHoldTheMeshsUnit) {
+  // A character in centimetres (an FBX's UnitScaleFactor 1) written to OBJ: OBJ names no unit, and
+  // Blender takes an OBJ's in metres, so SaveMesh says so; its .glb and FBX say the unit.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/FBX/cubes_nonames.fbx\")\n"
+                              "SaveMesh(mesh = mesh, path = \"out/cubes.obj\")\n"
+                              "SaveMesh(mesh = mesh, path = \"out/cubes.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("cubes.obj: the mesh's unit is 0.01 m (its file's), which this format cannot say; a reader that takes metres "
+                       "shows it larger than it is"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("cubes.glb"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   const std::string models = "/usr/share/assimp/models/IQM/";
   const std::string g = fixit_graph("SaveMesh(mesh = mesh, path = \"out/fixit.obj\")\n"
