@@ -99,10 +99,13 @@ class AccessorReader {
       default: return 0;
     }
   }
-  // The base (its buffer view's elements, or zeros) with the sparse elements put in.
+  // The base (its buffer view's elements, or zeros) with the sparse elements put in. Its count,
+  // which no buffer bounds where it has no base, is held to what a character could have.
   void densify(const std::string& path, const char* what) {
     const auto& sp = a_->sparse;
     const size_t n = a_->count, k = sp.count < 0 ? 0 : static_cast<size_t>(sp.count);
+    if (n > (size_t(1) << 26))
+      throw std::runtime_error(path + ": " + what + " is a sparse accessor of " + std::to_string(n) + " elements, more than scaffold reads");
     std::vector<double> dense(n * comps_, 0.0);
     if (!zeros_)
       for (size_t i = 0; i < n; ++i)

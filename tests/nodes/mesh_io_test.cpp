@@ -718,6 +718,12 @@ TEST(MeshIO, SparseAccessorsAreRead) {
   const std::string past_error = test::error_of([&] { load_mesh(dir.file("past.glb")); });
   EXPECT_NE(past_error.find(dir.file("past.glb") + ": "), std::string::npos) << past_error;
   EXPECT_NE(past_error.find("sparse with an index past its"), std::string::npos) << past_error;
+  // A sparse accessor with no base and two billion elements: refused, not allocated.
+  Glb huge = read_glb(dir.file("sparse.glb"));
+  huge.json["accessors"][huge.json["meshes"][0]["primitives"][0]["targets"][0]["POSITION"].get<size_t>()]["count"] = 2147483647;
+  write_glb(huge, dir.file("huge.glb"));
+  const std::string huge_error = test::error_of([&] { load_mesh(dir.file("huge.glb")); });
+  EXPECT_NE(huge_error.find("is a sparse accessor of 2147483647 elements, more than scaffold reads"), std::string::npos) << huge_error;
 }
 
 TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
