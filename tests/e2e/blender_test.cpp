@@ -28,6 +28,13 @@ double height(const Mesh& m) {
   return double(hi - lo) * m.metres_per_unit;
 }
 
+// Runs the graph `text` in `dir` (its outputs land there); fails the test if the run fails.
+void run_graph(const test::TempDir& dir, const std::string& text) {
+  const std::string g = dir.write("g.graph", text);
+  const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+}
+
 // Blender's reading of `file` (.fbx, .glb: tests/e2e/blender_import.py), with each bone's head at `times`.
 nlohmann::json blender_reads(const std::string& file, const std::string& times = "") {
   const std::string out = file + ".blender.json";
@@ -47,7 +54,7 @@ TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbxAndGlb) {
   // and as .glb.
   test::TempDir dir;
   const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
-  const std::string g = dir.write("g.graph", "format = 1\n"
+  run_graph(dir, "format = 1\n"
                                              "mesh = LoadMesh(path = \"" + kModels + "X/BCN_Epileptic.X\")\n"
                                              "parts = Segment(mesh = mesh, anatomy = \"humanoid16\", method = \"skin\")\n"
                                              "hulls = Hull(mesh = mesh, parts = parts, samples = 64)\n"
@@ -59,8 +66,7 @@ TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbxAndGlb) {
                                              "warped = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones, outlines = sketch)\n"
                                              "SaveMesh(mesh = warped, path = \"rigged.fbx\")\n"
                                              "SaveMesh(mesh = warped, path = \"rigged.glb\")\n");
-  const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  if (HasFatalFailure()) return;
   for (const char* file : {"rigged.fbx", "rigged.glb"}) {
     SCOPED_TRACE(file);
     expect_blender_plays_bcn(dir.file(file));
@@ -106,7 +112,7 @@ void expect_blender_plays_bcn(const std::string& file) {
 TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
   // Each written as FBX and as .glb, and each read by Blender's importer for it.
   test::TempDir dir;
-  const std::string g = dir.write("g.graph", "format = 1\n"
+  run_graph(dir, "format = 1\n"
                                              "cube = LoadMesh(path = \"" + kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf\")\n"
                                              "human = LoadMesh(path = \"" + kModels + "Collada/human.zae\")\n"
                                              "cubes = LoadMesh(path = \"" + kModels + "FBX/cubes_nonames.fbx\")\n"
@@ -115,8 +121,7 @@ TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
                                              "SaveMesh(mesh = human, path = \"human.fbx\")\n"
                                              "SaveMesh(mesh = human, path = \"human.glb\")\n"
                                              "SaveMesh(mesh = cubes, path = \"cubes.glb\")\n");
-  const auto run = test::scaffold("run " + quote(g) + " --cache " + quote(dir.file("cache")));
-  ASSERT_EQ(run.exit_code, 0) << run.err;
+  if (HasFatalFailure()) return;
   const auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
   const auto human = load_mesh(kModels + "Collada/human.zae");
   for (const char* ext : {".fbx", ".glb"}) {
