@@ -361,6 +361,22 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
     }
   }
   if (any_bones) {
+    // A node between two joints is a joint too, though no vertex is weighted to it: Assimp makes
+    // no bone of an FBX cluster without weights, and such a bone (Blender's chains have them)
+    // still moves the joints below it, in its animation as at rest.
+    std::vector<const aiNode*> between;
+    for (const auto& [node, joint] : std::map<const aiNode*, int>(joint_of)) {
+      between.clear();
+      for (const aiNode* p = node->mParent; p; p = p->mParent) {
+        if (joint_of.count(p)) {
+          for (const aiNode* b : between)
+            if (joint_of.emplace(b, static_cast<int>(skin.joint_names.size())).second)
+              skin.joint_names.push_back(b->mName.C_Str()), skin.rest_world.push_back(world[b]), skin.parents.push_back(-1);
+          break;
+        }
+        between.push_back(p);
+      }
+    }
     for (auto [node, joint] : joint_of)
       for (const aiNode* p = node->mParent; p; p = p->mParent)
         if (auto it = joint_of.find(p); it != joint_of.end()) {

@@ -4,6 +4,7 @@
 // armature and weights, its shape keys, and its animation playing as scaffold plays it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,37 @@ TEST(Blender, ACharacterBlenderExportsLoadsAtItsSizeWithItsRigAndAnimation) {
     }
   }
   EXPECT_LT(worst, 1e-4) << "metres, the farthest a joint is from where it was";
+}
+
+TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
+  // A Blender FBX's chains of bones: every bone Blender makes of it (but the leaf bones Blender's
+  // exporter adds at each chain's end) is a joint, Bone.001 too, which no vertex is weighted to
+  // (Assimp makes no bone of it; LoadMesh takes it as a joint between two), and at each moment
+  // every joint is where Blender's own importer puts its bone.
+  const std::string file = kModels + "FBX/animation_with_skeleton.fbx";
+  test::TempDir dir;
+  const std::string copy = dir.file("chain.fbx");
+  std::filesystem::copy_file(file, copy);
+  const auto b = blender_reads(copy, "0.0 0.25 0.5 0.75");
+  ASSERT_TRUE(b.value("imported", false)) << b.dump().substr(0, 500);
+  const auto mesh = load_mesh(file);
+  ASSERT_TRUE(mesh->skin);
+  const auto& names = mesh->skin->joint_names;
+  for (const auto& [bone, head] : b["poses"]["0.0"]["bones"].items())
+    if (!bone.ends_with("_end")) EXPECT_NE(std::find(names.begin(), names.end(), bone), names.end()) << bone;
+  double worst = 0;
+  for (const char* t : {"0.0", "0.25", "0.5", "0.75"}) {
+    const auto pose = deform::pose_at(*mesh->skin, mesh->animations.at(0), std::stof(t));
+    const auto& bones = b["poses"][t]["bones"];
+    for (size_t j = 0; j < mesh->skin->joint_count(); ++j) {
+      const std::string& name = mesh->skin->joint_names[j];
+      ASSERT_TRUE(bones.contains(name)) << name;
+      const glm::vec3 p = float(mesh->metres_per_unit) * glm::vec3(pose[j][3]);
+      const glm::vec3 q(bones[name][0].get<float>(), bones[name][1].get<float>(), bones[name][2].get<float>());
+      worst = std::max(worst, double(glm::length(glm::vec3(p.x, -p.z, p.y) - q)));
+    }
+  }
+  EXPECT_LT(worst, 1e-3) << "metres, the farthest a bone is from where Blender puts it";
 }
 
 }  // namespace

@@ -938,8 +938,10 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"),
             std::vector<std::string>{"extension KHR_materials_clearcoat on 4 materials, where it names textures"});
   EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
+  // The armature object's channel (its bone Bone.001, weighted to no vertex, is a joint: it moves
+  // the bones below it).
   EXPECT_EQ(not_kept("FBX/animation_with_skeleton.fbx"),
-            std::vector<std::string>{"animation 'Armature|ArmatureAction': 2 channels of nodes that are not the skin's joints"});
+            std::vector<std::string>{"animation 'Armature|ArmatureAction': 1 channel of nodes that are not the skin's joints"});
   // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each: nothing lost.
   for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"})
     EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
