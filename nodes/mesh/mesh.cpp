@@ -290,13 +290,20 @@ std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unname
   out.resize(kept);
   if (out.size() < 2) return {};
   for (auto& o : object_of) o = renumber[o];
-  // Each object's vertices: a mark per vertex, reused from one object to the next.
-  std::vector<uint32_t> mark(n, UINT32_MAX);
+  // Each object's vertices: its own, in one pass over the mesh, and those of other objects its
+  // triangles use, merged in (one pass over each object's triangles, not over the mesh per object).
+  for (uint32_t v = 0; v < n; ++v)
+    if (object_of[v] != UINT32_MAX) out[object_of[v]].vertices.push_back(v);
   for (uint32_t k = 0; k < out.size(); ++k) {
+    std::vector<uint32_t> borrowed;
     for (uint32_t i : out[k].triangles)
-      for (int c = 0; c < 3; ++c) mark[mesh.triangles[i][c]] = k;
-    for (uint32_t v = 0; v < n; ++v)
-      if (mark[v] == k || object_of[v] == k) out[k].vertices.push_back(v);
+      for (int c = 0; c < 3; ++c)
+        if (object_of[mesh.triangles[i][c]] != k) borrowed.push_back(mesh.triangles[i][c]);
+    if (borrowed.empty()) continue;
+    std::vector<uint32_t>& vs = out[k].vertices;
+    vs.insert(vs.end(), borrowed.begin(), borrowed.end());
+    std::sort(vs.begin(), vs.end());
+    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
   }
   return out;
 }
