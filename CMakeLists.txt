@@ -26,6 +26,7 @@ find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
 find_package(draco CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(pugixml REQUIRED)
@@ -106,7 +107,7 @@ target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF draco::draco assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
+  PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
   PUBLIC nlohmann_json::nlohmann_json)
 
 # OpenImageIO lives in a plugin opened on first use: linked into the executable it would load some

@@ -4,6 +4,7 @@
 #include <tiny_gltf.h>
 
 #include <draco/compression/decode.h>
+#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <cstring>
@@ -499,12 +500,16 @@ void decode_draco(tinygltf::Model& model, const std::string& path) {
 }  // namespace
 
 namespace {
-// tinygltf 2.7 refuses a primitive whose indices accessor has no buffer view, as a Draco-compressed
-// one's has none (its data is in the compressed view). So in a file that uses Draco, such an
-// accessor is pointed at its primitive's compressed view before tinygltf parses the file, and
-// decode_draco gives it its decoded data after. Returns the file so patched (a .glb rebuilt around
-// its new JSON), or "" if it uses no Draco or needs no patch.
-std::string draco_indices_pointed(const std::string& path, bool binary) {
+// What tinygltf 2.7 refuses in a compressed file, patched before it parses the file:
+// - a primitive whose indices accessor has no buffer view, as a Draco-compressed one's has none
+//   (its data is in the compressed view): the accessor is pointed at its primitive's compressed
+//   view, and decode_draco gives it its decoded data after;
+// - a meshopt fallback buffer with no data (EXT_meshopt_compression's `fallback`, as gltfpack
+//   writes it): tinygltf takes a .glb's buffer without a uri for the binary chunk, and refuses it
+//   when it is the longer, and a .gltf's for a file it cannot find. It is given a byte of its own;
+//   decode_meshopt points every view of it at its decoded data after.
+// Returns the file so patched (a .glb rebuilt around its new JSON), or "" if it needs no patch.
+std::string patched_for_tinygltf(const std::string& path, bool binary) {
   // A .glb's JSON chunk only (its binary chunk is read only to rebuild it), a .gltf whole.
   std::ifstream in(path, std::ios::binary);
   std::string text;
@@ -520,10 +525,20 @@ std::string draco_indices_pointed(const std::string& path, bool binary) {
   } else {
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  if (text.find("KHR_draco_mesh_compression") == std::string::npos) return "";
+  if (text.find("KHR_draco_mesh_compression") == std::string::npos && text.find("meshopt_compression") == std::string::npos) return "";
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (!j.is_object() || !j["meshes"].is_array() || !j["accessors"].is_array()) return "";
   bool changed = false;
+  if (j.contains("buffers") && j["buffers"].is_array())
+    for (auto& b : j["buffers"]) {
+      if (!b.is_object() || b.contains("uri") || !b.contains("extensions") || !b["extensions"].is_object()) continue;
+      for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"})
+        if (b["extensions"].contains(name) && b["extensions"][name].is_object() && b["extensions"][name].value("fallback", false)) {
+          b["uri"] = "data:application/octet-stream;base64,AA==", b["byteLength"] = 1;
+          changed = true;
+          break;
+        }
+    }
   for (auto& m : j["meshes"]) {
     if (!m.is_object() || !m["primitives"].is_array()) continue;
     for (auto& p : m["primitives"]) {
@@ -549,6 +564,72 @@ std::string draco_indices_pointed(const std::string& path, bool binary) {
   return head.substr(0, 8) + u32(static_cast<uint32_t>(20 + patched.size() + rest.size())) + u32(static_cast<uint32_t>(patched.size())) + "JSON" +
          patched + rest;
 }
+
+// Geometry compressed with meshoptimizer's codecs (EXT_meshopt_compression, as gltfpack -c writes
+// it, and KHR_meshopt_compression): each compressed buffer view decoded, by meshoptimizer's own
+// decoders, which check their input's bounds, into a buffer of its own that the view then points
+// at, so that its accessors are read as any other. The view's own buffer is a fallback, empty
+// unless the writer filled it for readers without the extension; the compressed data is read
+// whether or not it is, so that the two cannot disagree.
+void decode_meshopt(tinygltf::Model& model, const std::string& path) {
+  for (size_t i = 0; i < model.bufferViews.size(); ++i) {
+    tinygltf::BufferView& view = model.bufferViews[i];
+    auto ext = view.extensions.find("EXT_meshopt_compression");
+    if (ext == view.extensions.end()) ext = view.extensions.find("KHR_meshopt_compression");
+    if (ext == view.extensions.end()) continue;
+    const std::string where = path + ": buffer view " + std::to_string(i) + ": its compressed data (" + ext->first + ") ";
+    const tinygltf::Value& e = ext->second;
+    auto number = [&](const char* key, bool needed) -> size_t {
+      const tinygltf::Value& v = e.Get(key);
+      if (!v.IsNumber() && !v.IsInt()) {
+        if (needed) throw std::runtime_error(where + "has no " + key);
+        return 0;
+      }
+      const double d = v.GetNumberAsDouble();
+      if (!(d >= 0) || d > double(1ull << 40) || d != std::floor(d)) {
+        std::ostringstream said;
+        said << d;
+        throw std::runtime_error(where + "has " + key + " " + said.str() + ", not a whole number of at least 0");
+      }
+      return static_cast<size_t>(d);
+    };
+    if (!e.IsObject()) throw std::runtime_error(where + "is not described");
+    const size_t buffer = number("buffer", true), offset = number("byteOffset", false), length = number("byteLength", true);
+    const size_t stride = number("byteStride", true), count = number("count", true);
+    const std::string mode = e.Get("mode").IsString() ? e.Get("mode").Get<std::string>() : "";
+    const std::string filter = e.Get("filter").IsString() ? e.Get("filter").Get<std::string>() : "NONE";
+    if (buffer >= model.buffers.size() || offset + length > model.buffers[buffer].data.size())
+      throw std::runtime_error(where + "lies outside buffer " + std::to_string(buffer));
+    const bool indices = mode == "TRIANGLES" || mode == "INDICES";
+    if (mode != "ATTRIBUTES" && !indices) throw std::runtime_error(where + "has mode '" + mode + "', not ATTRIBUTES, TRIANGLES or INDICES");
+    if (mode == "ATTRIBUTES" ? stride == 0 || stride % 4 != 0 || stride > 256 : stride != 2 && stride != 4)
+      throw std::runtime_error(where + "has a byte stride of " + std::to_string(stride) + ", which its mode " + mode + " does not allow");
+    if (mode == "TRIANGLES" && count % 3 != 0) throw std::runtime_error(where + "has " + std::to_string(count) + " indices, not whole triangles");
+    // The codecs' best ratio is some 64 to 1 (a vertex byte that never changes costs two bits in
+    // sixteen); a view claiming far more than that of its data is refused before it is allocated.
+    if (count * stride > view.byteLength || count * stride > 1024 * (length + 64))
+      throw std::runtime_error(where + "claims " + std::to_string(count) + " elements of " + std::to_string(stride) + " bytes, more than " +
+                               (count * stride > view.byteLength ? "the view holds" : "its compressed bytes can hold"));
+    std::vector<unsigned char> out(view.byteLength, 0);
+    const unsigned char* in = model.buffers[buffer].data.data() + offset;
+    const int rc = mode == "ATTRIBUTES" ? meshopt_decodeVertexBuffer(out.data(), count, stride, in, length)
+                   : mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out.data(), count, stride, in, length)
+                                         : meshopt_decodeIndexSequence(out.data(), count, stride, in, length);
+    if (rc != 0)
+      throw std::runtime_error(where + "does not decode (meshoptimizer " + std::to_string(MESHOPTIMIZER_VERSION / 1000) + "." +
+                               std::to_string(MESHOPTIMIZER_VERSION % 1000 / 10) + ", error " + std::to_string(rc) +
+                               "): it is damaged, or written by a newer codec version than this one reads");
+    if (filter == "OCTAHEDRAL" && mode == "ATTRIBUTES" && (stride == 4 || stride == 8)) meshopt_decodeFilterOct(out.data(), count, stride);
+    else if (filter == "QUATERNION" && mode == "ATTRIBUTES" && stride == 8) meshopt_decodeFilterQuat(out.data(), count, stride);
+    else if (filter == "EXPONENTIAL" && mode == "ATTRIBUTES") meshopt_decodeFilterExp(out.data(), count, stride);
+    else if (filter != "NONE") throw std::runtime_error(where + "has filter '" + filter + "', which scaffold does not read for mode " + mode + " and a stride of " + std::to_string(stride));
+    tinygltf::Buffer decoded;
+    decoded.data = std::move(out);
+    model.buffers.push_back(std::move(decoded));
+    view.buffer = static_cast<int>(model.buffers.size()) - 1;
+    view.byteOffset = 0;
+  }
+}
 }  // namespace
 
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
@@ -562,7 +643,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
   bool ok = false;
-  if (std::string patched = draco_indices_pointed(path, binary); !patched.empty()) {
+  if (std::string patched = patched_for_tinygltf(path, binary); !patched.empty()) {
     const std::string dir = std::filesystem::path(path).parent_path().string();
     ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(patched.data()),
                                               static_cast<unsigned>(patched.size()), dir)
@@ -571,14 +652,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   }
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
-  // Geometry compressed with meshopt, which scaffold does not decode: its accessors have no data
-  // to read, and what would be read is garbage or nothing. Draco's is decoded. (KHR_mesh_quantization
-  // needs nothing more: the accessors say their component types, which are read as such.)
-  for (const std::string& e : model.extensionsRequired)
-    if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
-      throw std::runtime_error(path + ": its geometry is compressed (" + e +
-                               "), which scaffold does not read; export it without it (Draco compression, Blender's, "
-                               "scaffold reads)");
+  // Compressed geometry is decoded, meshopt's before Draco's (which reads a buffer view of its own).
+  // KHR_mesh_quantization needs nothing more: the accessors say their component types, which are
+  // read as such.
+  decode_meshopt(model, path);
   decode_draco(model, path);
 
   std::vector<std::string> dropped;
@@ -591,7 +668,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const auto& m : out.materials)
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
   for (const std::string& e : model.extensionsUsed)
-    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
+    if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" &&
+        e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
       dropped.push_back("extension " + e + (dropped_from_materials.count(e) ? " on " + std::to_string(dropped_from_materials[e]) + " material" +
                                                                                    (dropped_from_materials[e] == 1 ? "" : "s") + ", where it names textures"
                                                                              : ""));
@@ -620,6 +698,18 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::map<int, std::vector<int>> shapes_of_node;  // a node whose mesh has morph targets -> each one's blend shape
   uint32_t component = 0;
   std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
+  // An object's name: its node's, or its mesh's, or where both are unnamed, the nearest named node
+  // above it that is no joint (gltfpack -kn keeps a DCC's named objects as nodes, each over an
+  // unnamed node of its mesh).
+  std::set<int> joint_nodes;
+  for (const auto& s : model.skins) joint_nodes.insert(s.joints.begin(), s.joints.end());
+  auto object_name = [&](int n) {
+    if (!model.nodes[n].name.empty() || !model.meshes[model.nodes[n].mesh].name.empty())
+      return model.nodes[n].name.empty() ? model.meshes[model.nodes[n].mesh].name : model.nodes[n].name;
+    for (int p = parent[n]; p >= 0; p = parent[p])
+      if (!model.nodes[p].name.empty() && !joint_nodes.count(p)) return model.nodes[p].name;
+    return std::string();
+  };
 
   for (int n : order) {
     const auto& node = model.nodes[n];
@@ -741,7 +831,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
       if (fresh_range && !prim.targets.empty()) shapes_of_node[n] = read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
       if (fresh_range) {
-        out.component_names.push_back(node.name.empty() ? model.meshes[node.mesh].name : node.name);
+        out.component_names.push_back(object_name(n));
         ++component;
       }
     }

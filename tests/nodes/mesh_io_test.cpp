@@ -802,6 +802,115 @@ TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
   EXPECT_NE(astray_error.find("names a buffer view out of range"), std::string::npos) << astray_error;
 }
 
+TEST(MeshIO, MeshoptCompressedGlbIsDecoded) {
+  // What a game team's pipeline makes of a character: gltfpack's compression (EXT_meshopt_compression,
+  // with KHR_mesh_quantization), its filters too (-cc). Read back, it is the character scaffold
+  // wrote, as far as the quantisation keeps it: human.zae's objects, extent and areas, and
+  // BCN_Epileptic's skin and animation, every joint where it was at each moment. A damaged or
+  // overstated compressed view is an error naming the file and the view.
+  TempDir dir;
+  auto pack = [&](const std::string& in, const std::string& out, const std::string& options) {
+    const auto r = test::run_command("gltfpack " + options + " -i " + test::quote(in) + " -o " + test::quote(out));
+    ASSERT_EQ(r.exit_code, 0) << "gltfpack (Debian's package gltfpack, which .ci/setup installs): " << r.out << r.err;
+  };
+  auto extent = [](const std::vector<glm::vec3>& ps) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const auto& p : ps) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    return std::pair{lo, hi};
+  };
+  auto area_of = [](const Mesh& m, const std::vector<glm::vec3>& at, uint32_t component) {
+    double a = 0;
+    for (const auto& t : m.triangles)
+      if (m.components[t.x] == component) a += glm::length(glm::cross(at[t.y] - at[t.x], at[t.z] - at[t.x])) / 2;
+    return a;
+  };
+  // Each object's area and the whole extent agree, within the 14-bit positions gltfpack writes
+  // (the vertices themselves it welds and reorders).
+  auto expect_same_shape = [&](const Mesh& a, const std::vector<glm::vec3>& pa, const Mesh& b, const std::vector<glm::vec3>& pb, const std::string& what) {
+    const auto [lo, hi] = extent(pa);
+    const auto [blo, bhi] = extent(pb);
+    const float size = glm::length(hi - lo);
+    EXPECT_LT(glm::length(blo - lo), 1e-3f * size) << what;
+    EXPECT_LT(glm::length(bhi - hi), 1e-3f * size) << what;
+    ASSERT_EQ(b.component_names, a.component_names) << what;
+    for (uint32_t c = 0; c < a.component_names.size(); ++c) {
+      const double x = area_of(a, pa, c), y = area_of(b, pb, c);
+      EXPECT_NEAR(y, x, 0.01 * x) << what << ": " << a.component_names[c];
+    }
+  };
+
+  const auto human = load_mesh(kModels + "Collada/human.zae");
+  save(*human, dir.file("human.glb"));
+  for (const std::string options : {"-c -kn", "-cc -kn"}) {
+    const std::string packed = dir.file("human" + std::string(options == "-c -kn" ? "_c" : "_cc") + ".glb");
+    pack(dir.file("human.glb"), packed, options);
+    const auto j = glb_json(packed);
+    ASSERT_EQ(j["extensionsRequired"], nlohmann::json::array({"KHR_mesh_quantization", "EXT_meshopt_compression"})) << options;
+    std::vector<std::string> not_kept;
+    const auto back = load_mesh(packed, {}, nullptr, &not_kept);
+    EXPECT_EQ(not_kept, std::vector<std::string>{}) << options << ": the extensions are read, not passed over";
+    expect_same_shape(*human, human->positions, *back, back->positions, "human.zae, gltfpack " + options);
+    EXPECT_EQ(back->materials.size(), human->materials.size());
+    for (const auto& n : back->normals) ASSERT_NEAR(glm::length(n), 1.0f, 2e-2f) << options;
+  }
+
+  // As a .gltf beside its .bin, the fallback buffer (which has no data) with no file: the same.
+  pack(dir.file("human.glb"), dir.file("human_cc.gltf"), "-cc -kn");
+  const auto from_gltf = load_mesh(dir.file("human_cc.gltf")), from_glb = load_mesh(dir.file("human_cc.glb"));
+  EXPECT_EQ(from_gltf->positions, from_glb->positions);
+  EXPECT_EQ(from_gltf->triangles, from_glb->triangles);
+
+  // Skinned and animated, with every filter: octahedral normals, quaternion rotations, exponential
+  // translations and scales.
+  const auto bcn = load_mesh(kModels + "X/BCN_Epileptic.X");
+  save(*bcn, dir.file("bcn.glb"));
+  pack(dir.file("bcn.glb"), dir.file("bcn_cc.glb"), "-cc -kn");
+  std::set<std::string> filters;
+  const auto bcn_json = glb_json(dir.file("bcn_cc.glb"));
+  for (const auto& view : bcn_json["bufferViews"])
+    if (view.contains("extensions")) filters.insert(view["extensions"]["EXT_meshopt_compression"].value("filter", "NONE"));
+  EXPECT_EQ(filters, (std::set<std::string>{"NONE", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL"}));
+  const auto packed = load_mesh(dir.file("bcn_cc.glb"));
+  ASSERT_TRUE(packed->skin);
+  ASSERT_EQ(packed->animations.size(), bcn->animations.size());
+  std::map<std::string, size_t> joint;
+  for (size_t k = 0; k < packed->skin->joint_count(); ++k) joint[packed->skin->joint_names[k]] = k;
+  const auto [lo, hi] = extent(bcn->positions);
+  const float size = glm::length(hi - lo);
+  for (float t : {0.0f, 0.9f, 2.3f}) {
+    const auto a = deform::pose_at(*bcn->skin, bcn->animations[0], t), b = deform::pose_at(*packed->skin, packed->animations[0], t);
+    for (size_t k = 0; k < bcn->skin->joint_count(); ++k) {
+      const auto it = joint.find(bcn->skin->joint_names[k]);
+      if (it == joint.end()) continue;  // gltfpack drops joints no vertex follows
+      ASSERT_LT(glm::length(glm::vec3(b[it->second][3]) - glm::vec3(a[k][3])), 2e-3f * size) << bcn->skin->joint_names[k] << " at " << t << " s";
+    }
+    expect_same_shape(*bcn, deform::skinned(*bcn, a), *packed, deform::skinned(*packed, b), "BCN_Epileptic at " + std::to_string(t) + " s");
+  }
+
+  // Damaged: the compressed bytes of the positions overwritten, and a view claiming far more
+  // elements than its bytes could hold (refused before anything is allocated).
+  Glb g = read_glb(dir.file("human_c.glb"));
+  const auto& views = g.json["bufferViews"];
+  const size_t position = g.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const size_t view = g.json["accessors"][position]["bufferView"];
+  const auto& ext = views[view]["extensions"]["EXT_meshopt_compression"];
+  Glb damaged = g;
+  const size_t at = ext.value("byteOffset", size_t(0)), length = ext["byteLength"];
+  for (size_t k = 0; k < length; ++k) damaged.bin[at + k] = static_cast<char>(0xff);
+  write_glb(damaged, dir.file("damaged.glb"));
+  const std::string damaged_error = test::error_of([&] { load_mesh(dir.file("damaged.glb")); });
+  EXPECT_NE(damaged_error.find(dir.file("damaged.glb") + ": buffer view " + std::to_string(view) + ": its compressed data (EXT_meshopt_compression) does not decode"),
+            std::string::npos) << damaged_error;
+  Glb huge = g;
+  const size_t claimed = 400000000;  // elements, in a view that says it holds them all
+  huge.json["bufferViews"][view]["byteLength"] = claimed * ext["byteStride"].get<size_t>();
+  huge.json["bufferViews"][view]["extensions"]["EXT_meshopt_compression"]["count"] = claimed;
+  write_glb(huge, dir.file("huge.glb"));
+  const std::string huge_error = test::error_of([&] { load_mesh(dir.file("huge.glb")); });
+  EXPECT_NE(huge_error.find(dir.file("huge.glb") + ": buffer view " + std::to_string(view) + ": "), std::string::npos) << huge_error;
+  EXPECT_NE(huge_error.find("more than its compressed bytes can hold"), std::string::npos) << huge_error;
+}
+
 TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   // Maya and Mixamo write FBX in centimetres, glTF is in metres: a character read from one and
   // written to the other keeps its size in the application that reads it. Its positions stay in
@@ -1259,10 +1368,11 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   expect_error(tiny_gltf("nan", std::nanf(""), 2), "non-finite");
   const std::string gltf = tiny_gltf("bad", 0, 7);
   expect_error(gltf, "index out of range");
-  // Geometry compressed with meshopt, which scaffold does not decode, is refused with what to do.
-  std::string meshopt = test::read(tiny_gltf("meshopt", 0, 2));
-  meshopt.insert(meshopt.find(R"("asset")"), R"("extensionsUsed":["EXT_meshopt_compression"],"extensionsRequired":["EXT_meshopt_compression"],)");
-  expect_error(dir.write("meshopt.gltf", meshopt), "compressed (EXT_meshopt_compression)");
+  // A meshopt-compressed view of a mode the extension does not have names the view.
+  auto meshopt = nlohmann::json::parse(test::read(tiny_gltf("meshopt", 0, 2)));
+  meshopt["extensionsUsed"] = meshopt["extensionsRequired"] = {"EXT_meshopt_compression"};
+  meshopt["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = {{"buffer", 0}, {"byteLength", 36}, {"byteStride", 12}, {"count", 3}, {"mode", "POINTS"}};
+  expect_error(dir.write("meshopt.gltf", meshopt.dump()), "buffer view 0: its compressed data (EXT_meshopt_compression) has mode 'POINTS'");
   // A .blend from a Blender Assimp cannot read says which Blender wrote it, and what to do.
   expect_error(dir.write("new.blend", std::string("BLENDER-v402") + std::string(200, '\0')),
                "(it is from Blender 4.2; Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead)");
