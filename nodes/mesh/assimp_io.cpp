@@ -803,6 +803,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   scene->mMetaData->Add("OriginalUnitScaleFactor", 100 * mesh.metres_per_unit);
   const bool skinned = format_id.rfind("fbx", 0) == 0 && mesh.skin && mesh.skin->joint_count() > 0 &&
                        mesh.skin->joints.size() == mesh.positions.size() && mesh.skin->weights.size() == mesh.positions.size();
+  const float joint_scale = skinned ? static_cast<float>(common_joint_scale(*mesh.skin)) : 1.0f;
   // The object is named after the file (`hero.fbx`'s is "hero"), as an application that imports
   // several shows them, and not after a joint (bones find their nodes by name).
   const std::string file_stem = obj_word(stem, "mesh");
@@ -814,16 +815,26 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   if (skinned) {
     // root -> the mesh's node, and the joints' roots; each joint's transform is its rest frame in
     // its parent's.
+    // The joints' common scale at rest (common_joint_scale) is held by a node above them, as
+    // Blender's own FBX armatures hold theirs, and taken off the joints.
     const Skin& s = *mesh.skin;
     const size_t J = s.joint_count();
     std::vector<aiNode*> nodes(J);
-    std::vector<std::vector<aiNode*>> children(J + 1);  // J: the root's
+    std::vector<std::vector<aiNode*>> children(J + 1);  // J: the joints' roots'
     mesh_node = new aiNode(object);
-    children[J].push_back(mesh_node);
+    std::vector<aiNode*> top{mesh_node};
+    aiNode* above_joints = scene->mRootNode;
+    if (joint_scale != 1) {
+      above_joints = new aiNode("skeleton");
+      above_joints->mTransformation = to_assimp(glm::scale(glm::mat4(1), glm::vec3(joint_scale)));
+      top.push_back(above_joints);
+    }
+    std::vector<glm::mat4> rest;
+    for (const auto& m : s.rest_world) rest.push_back(glm::scale(glm::mat4(1), glm::vec3(1 / joint_scale)) * m);
     for (size_t j = 0; j < J; ++j) {
       nodes[j] = new aiNode(s.joint_names[j]);
-      const glm::mat4 parent = s.parents[j] >= 0 ? s.rest_world[s.parents[j]] : glm::mat4(1);
-      nodes[j]->mTransformation = to_assimp(glm::inverse(parent) * s.rest_world[j]);
+      const glm::mat4 parent = s.parents[j] >= 0 ? rest[s.parents[j]] : glm::mat4(1);
+      nodes[j]->mTransformation = to_assimp(glm::inverse(parent) * rest[j]);
       children[s.parents[j] >= 0 ? s.parents[j] : J].push_back(nodes[j]);
     }
     auto adopt = [](aiNode* parent, const std::vector<aiNode*>& kids) {
@@ -832,7 +843,9 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       parent->mChildren = new aiNode*[kids.size()];
       for (size_t k = 0; k < kids.size(); ++k) parent->mChildren[k] = kids[k], kids[k]->mParent = parent;
     };
-    adopt(scene->mRootNode, children[J]);
+    if (above_joints == scene->mRootNode) top.insert(top.end(), children[J].begin(), children[J].end());
+    else adopt(above_joints, children[J]);
+    adopt(scene->mRootNode, top);
     for (size_t j = 0; j < J; ++j) adopt(nodes[j], children[j]);
   }
   const unsigned n = static_cast<unsigned>(mesh.positions.size());
@@ -1059,9 +1072,12 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
           for (unsigned k = 0; k < count; ++k)
             to[k].mTime = kTicks * at[k].first, to[k].mValue = value(values[at[k].second]), last = std::max(last, to[k].mTime);
         };
-        keys(ch->mPositionKeys, ch->mNumPositionKeys, t.translation_times, t.translations, [](glm::vec3 v) { return aiVector3D(v.x, v.y, v.z); });
+        // A root joint's keys without the scale the node above it holds.
+        const float by = mesh.skin->parents.at(t.joint) < 0 ? joint_scale : 1.0f;
+        auto vector = [by](glm::vec3 v) { return aiVector3D(v.x / by, v.y / by, v.z / by); };
+        keys(ch->mPositionKeys, ch->mNumPositionKeys, t.translation_times, t.translations, vector);
         keys(ch->mRotationKeys, ch->mNumRotationKeys, t.rotation_times, t.rotations, [](glm::vec4 q) { return aiQuaternion(q.w, q.x, q.y, q.z); });
-        keys(ch->mScalingKeys, ch->mNumScalingKeys, t.scale_times, t.scales, [](glm::vec3 v) { return aiVector3D(v.x, v.y, v.z); });
+        keys(ch->mScalingKeys, ch->mNumScalingKeys, t.scale_times, t.scales, vector);
       }
       out->mDuration = last;
       const bool weighed = !anim.weights.times.empty();

@@ -1004,8 +1004,10 @@ void set_trs(tinygltf::Node& node, const glm::mat4& local) {
 // and, per node of `weighed` (a node and the blend shapes its mesh holds), one for the weights of
 // its blend shapes; keys at strictly increasing times, as glTF requires (a key at the time of the
 // one before it is left out).
-void write_animations(const Mesh& mesh, int joint_base, const std::vector<std::pair<int, std::vector<uint32_t>>>& weighed, GltfBuilder& b,
-                      tinygltf::Model& model) {
+// A root joint's translations and scales are divided by `joint_scale` (common_joint_scale), which
+// the node above the joints holds instead.
+void write_animations(const Mesh& mesh, int joint_base, float joint_scale, const std::vector<std::pair<int, std::vector<uint32_t>>>& weighed,
+                      GltfBuilder& b, tinygltf::Model& model) {
   for (const Animation& anim : mesh.animations) {
     tinygltf::Animation ga;
     ga.name = anim.name;
@@ -1034,9 +1036,15 @@ void write_animations(const Mesh& mesh, int joint_base, const std::vector<std::p
       const int node = joint_base + static_cast<int>(t.joint);
       std::vector<glm::vec4> unit = t.rotations;  // the validator wants unit quaternions
       for (auto& q : unit) q = glm::normalize(q);
-      channel(node, "translation", t.step, t.translation_times, t.translations, TINYGLTF_TYPE_VEC3, 1);
+      const bool root = mesh.skin && t.joint < mesh.skin->parents.size() && mesh.skin->parents[t.joint] < 0 && joint_scale != 1;
+      auto unscaled = [&](std::vector<glm::vec3> v) {
+        if (root)
+          for (auto& x : v) x /= joint_scale;
+        return v;
+      };
+      channel(node, "translation", t.step, t.translation_times, unscaled(t.translations), TINYGLTF_TYPE_VEC3, 1);
       channel(node, "rotation", t.step, t.rotation_times, unit, TINYGLTF_TYPE_VEC4, 1);
-      channel(node, "scale", t.step, t.scale_times, t.scales, TINYGLTF_TYPE_VEC3, 1);
+      channel(node, "scale", t.step, t.scale_times, unscaled(t.scales), TINYGLTF_TYPE_VEC3, 1);
     }
     const size_t S = mesh.morphs.size();
     if (anim.weights.values.size() == anim.weights.times.size() * S)
@@ -1084,6 +1092,14 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     nv = l > 1e-12f && std::isfinite(l) ? nv / l : glm::vec3(0, 1, 0);
   }
   const bool skinned = mesh.skin && mesh.skin->joint_count() > 0;
+  // The joints' common scale at rest moves to the node above them; the vertices and blend shapes
+  // are written in the joints' space without it.
+  const float joint_scale = skinned ? static_cast<float>(common_joint_scale(*mesh.skin)) : 1.0f;
+  auto in_joint_space = [&](std::vector<glm::vec3> v) {
+    if (joint_scale != 1)
+      for (auto& x : v) x /= joint_scale;
+    return v;
+  };
   std::vector<glm::u16vec4> joints;
   std::vector<glm::vec4> weights;
   if (skinned) {
@@ -1151,7 +1167,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     for (uint32_t k = 0; k < vs.size(); ++k) local[vs[k]] = k;
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = b.add(picked(mesh.positions, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    prim.attributes["POSITION"] = b.add(in_joint_space(picked(mesh.positions, vs)), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
     prim.attributes["NORMAL"] = b.add(picked(normals, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
     if (!mesh.uvs.empty()) prim.attributes["TEXCOORD_0"] = b.add(picked(mesh.uvs, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
     if (!mesh.uvs1.empty()) prim.attributes["TEXCOORD_1"] = b.add(picked(mesh.uvs1, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -1169,7 +1185,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
                          });
       if (!moves) continue;
       std::map<std::string, int> target;
-      target["POSITION"] = b.add(picked(t.positions, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+      target["POSITION"] = b.add(in_joint_space(picked(t.positions, vs)), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
       if (!t.normals.empty()) target["NORMAL"] = b.add(picked(t.normals, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
       prim.targets.push_back(std::move(target));
       target_names.emplace_back(t.name);
@@ -1219,8 +1235,10 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
 
   if (skinned) {
     const Skin& s = *mesh.skin;
+    std::vector<glm::mat4> rest;  // the joints' frames at rest without their common scale
+    for (const auto& m : s.rest_world) rest.push_back(glm::scale(glm::mat4(1), glm::vec3(1 / joint_scale)) * m);
     std::vector<glm::mat4> ibm;
-    for (const auto& m : s.rest_world) ibm.push_back(glm::inverse(m));
+    for (const auto& m : rest) ibm.push_back(glm::inverse(m));
     for (auto& m : ibm) m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;  // exactly affine, as the validator checks
     tinygltf::Skin gskin;
     gskin.inverseBindMatrices = b.add(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 0);
@@ -1230,8 +1248,8 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     for (size_t j = 0; j < s.joint_count(); ++j) {
       tinygltf::Node jn;
       jn.name = s.joint_names[j];
-      const glm::mat4 parent_world = s.parents[j] >= 0 ? s.rest_world[s.parents[j]] : glm::mat4(1);
-      set_trs(jn, glm::inverse(parent_world) * s.rest_world[j]);
+      const glm::mat4 parent_world = s.parents[j] >= 0 ? rest[s.parents[j]] : glm::mat4(1);
+      set_trs(jn, glm::inverse(parent_world) * rest[j]);
       gskin.joints.push_back(joint_base + static_cast<int>(j));
       model.nodes.push_back(jn);
     }
@@ -1241,10 +1259,10 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     gskin.name = "skin";
     model.skins.push_back(gskin);
   }
-  write_animations(mesh, joint_base, weighed, b, model);
+  write_animations(mesh, joint_base, joint_scale, weighed, b, model);
   // The unit: glTF's is the metre, so a mesh in another is scaled on the node above it (for a
-  // skinned one, above the joints, which alone place its vertices).
-  if (const double u = mesh.metres_per_unit; u != 1) model.nodes[skinned ? root_node : 0].scale = {u, u, u};
+  // skinned one, above the joints, which alone place its vertices, with their common scale).
+  if (const double u = mesh.metres_per_unit * joint_scale; u != 1) model.nodes[skinned ? root_node : 0].scale = {u, u, u};
 
   tinygltf::Scene scene;
   if (parent) scene.nodes.push_back(0);

@@ -265,6 +265,17 @@ std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::
   return centre;
 }
 
+double common_joint_scale(const Skin& skin) {
+  double k = 0;
+  for (const glm::mat4& m : skin.rest_world) {
+    const double x = glm::length(glm::dvec3(m[0])), y = glm::length(glm::dvec3(m[1])), z = glm::length(glm::dvec3(m[2]));
+    if (!(x > 0) || !std::isfinite(x) || std::abs(y - x) > 1e-4 * x || std::abs(z - x) > 1e-4 * x) return 1;
+    if (k == 0) k = x;
+    else if (std::abs(x - k) > 1e-4 * k) return 1;
+  }
+  return k > 0 && std::abs(k - 1) > 1e-6 ? k : 1;
+}
+
 std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed) {
   const size_t n = mesh.vertex_count();
   if (mesh.component_names.empty() || mesh.components.size() != n) return {};

@@ -243,6 +243,13 @@ struct MeshObject {
 };
 std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed);
 
+// The uniform scale every joint of `skin` has at rest, or 1 when they differ or have none: a
+// Blender armature's, written to FBX in centimetres, is 100. The writers move it off the joints
+// onto the node above them (and the vertices into the joints' unscaled space), since Blender's
+// importers drop a bone's scale at rest and then skin the mesh as though it had none: such a
+// character's .glb played in Blender was misplaced by metres wherever its pose was not the rest.
+double common_joint_scale(const Skin& skin);
+
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
 // to the vertices, skin weights summing to 1, materials in range); throws std::runtime_error
 // naming `source`.

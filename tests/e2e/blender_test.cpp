@@ -48,6 +48,37 @@ nlohmann::json blender_reads(const std::string& file, const std::string& times =
   return nlohmann::json::parse(test::read(out));
 }
 
+// How far, at most, what Blender plays of a file (blender_reads at `times`) is from what scaffold
+// plays of `mesh`, in metres: each bone's head from its joint, and the evaluated meshes' extent
+// from the skinned mesh's (scaffold's +Y up is Blender's +Z, its +Z Blender's -Y).
+struct Apart {
+  double bones = 0, extent = 0;
+};
+Apart blender_apart(const Mesh& mesh, const nlohmann::json& b, const std::vector<std::string>& times) {
+  Apart worst;
+  const float unit = float(mesh.metres_per_unit);
+  auto blender = [unit](glm::vec3 p) { return unit * glm::vec3(p.x, -p.z, p.y); };
+  for (const std::string& t : times) {
+    const auto pose = deform::pose_at(*mesh.skin, mesh.animations.at(0), std::stof(t));
+    const auto& bones = b["poses"][t]["bones"];
+    for (size_t j = 0; j < mesh.skin->joint_count(); ++j) {
+      const std::string& name = mesh.skin->joint_names[j];
+      if (!bones.contains(name)) {
+        ADD_FAILURE() << "Blender has no bone " << name;
+        return Apart{1e9, 1e9};
+      }
+      const glm::vec3 q(bones[name][0].get<float>(), bones[name][1].get<float>(), bones[name][2].get<float>());
+      worst.bones = std::max(worst.bones, double(glm::length(blender(glm::vec3(pose[j][3])) - q)));
+    }
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const glm::vec3& p : deform::skinned(mesh, pose)) lo = glm::min(lo, blender(p)), hi = glm::max(hi, blender(p));
+    const auto& e = b["poses"][t]["extent"];
+    for (int k = 0; k < 3; ++k)
+      worst.extent = std::max({worst.extent, std::abs(double(lo[k]) - e[k].get<double>()), std::abs(double(hi[k]) - e[k + 3].get<double>())});
+  }
+  return worst;
+}
+
 void expect_blender_plays_bcn(const std::string& file);
 
 TEST(Blender, ImportsAReshapedRiggedAnimatedCharactersFbxAndGlb) {
@@ -96,18 +127,9 @@ void expect_blender_plays_bcn(const std::string& file) {
   // up is Blender's +Z, its +Z Blender's -Y).
   const auto mesh = load_mesh(file);
   ASSERT_TRUE(mesh->skin);
-  double worst = 0;
-  for (const char* t : {"0.5", "1.2", "2.0"}) {
-    const auto pose = deform::pose_at(*mesh->skin, mesh->animations.at(0), std::stof(t));
-    const auto& bones = b["poses"][t]["bones"];
-    for (size_t j = 0; j < mesh->skin->joint_count(); ++j) {
-      const std::string& name = mesh->skin->joint_names[j];
-      ASSERT_TRUE(bones.contains(name)) << name;
-      const glm::vec3 p(pose[j][3]), q(bones[name][0].get<float>(), bones[name][1].get<float>(), bones[name][2].get<float>());
-      worst = std::max(worst, double(glm::length(glm::vec3(p.x, -p.z, p.y) - q)));
-    }
-  }
-  EXPECT_LT(worst, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
+  const Apart apart = blender_apart(*mesh, b, {"0.5", "1.2", "2.0"});
+  EXPECT_LT(apart.bones, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
+  EXPECT_LT(apart.extent, 1e-3) << "metres, the farthest the mesh's extent is from scaffold's";
 }
 
 TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
@@ -201,6 +223,15 @@ TEST(Blender, ACharacterBlenderExportsLoadsAtItsSizeWithItsRigAndAnimation) {
     }
   }
   EXPECT_LT(worst, 1e-4) << "metres, the farthest a joint is from where it was";
+  // Blender's armature is scaled 100, in centimetres: SaveMesh's .glb of what LoadMesh read plays
+  // in Blender as scaffold plays it.
+  const std::string glb = dir.file("bcn.blender.glb");
+  std::ofstream(glb, std::ios::binary) << encode_mesh(*back, nullptr, glb).bytes;
+  const auto b = blender_reads(glb, "0.5 1.25");
+  ASSERT_TRUE(b.value("imported", false)) << b.dump().substr(0, 500);
+  const Apart apart = blender_apart(*back, b, {"0.5", "1.25"});
+  EXPECT_LT(apart.bones, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
+  EXPECT_LT(apart.extent, 1e-3) << "metres, the farthest the mesh's extent is from scaffold's";
 }
 
 TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
@@ -219,19 +250,22 @@ TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
   const auto& names = mesh->skin->joint_names;
   for (const auto& [bone, head] : b["poses"]["0.0"]["bones"].items())
     if (!bone.ends_with("_end")) EXPECT_NE(std::find(names.begin(), names.end(), bone), names.end()) << bone;
-  double worst = 0;
-  for (const char* t : {"0.0", "0.25", "0.5", "0.75"}) {
-    const auto pose = deform::pose_at(*mesh->skin, mesh->animations.at(0), std::stof(t));
-    const auto& bones = b["poses"][t]["bones"];
-    for (size_t j = 0; j < mesh->skin->joint_count(); ++j) {
-      const std::string& name = mesh->skin->joint_names[j];
-      ASSERT_TRUE(bones.contains(name)) << name;
-      const glm::vec3 p = float(mesh->metres_per_unit) * glm::vec3(pose[j][3]);
-      const glm::vec3 q(bones[name][0].get<float>(), bones[name][1].get<float>(), bones[name][2].get<float>());
-      worst = std::max(worst, double(glm::length(glm::vec3(p.x, -p.z, p.y) - q)));
-    }
+  const std::vector<std::string> times{"0.0", "0.25", "0.5", "0.75"};
+  EXPECT_LT(blender_apart(*mesh, b, times).bones, 1e-3) << "metres, the farthest a bone is from where Blender puts it";
+  // Its rest pose is not the pose it was bound in, and its armature is scaled 100, as Blender's
+  // FBX exporter scales one in centimetres: written again as FBX and as .glb, it plays in Blender
+  // as scaffold plays it, its bones and its mesh (before the writers took the scale off the bones,
+  // Blender bent the chain's first half metres out of place at the clip's start).
+  for (const char* ext : {".fbx", ".glb"}) {
+    SCOPED_TRACE(ext);
+    const std::string out = dir.file(std::string("ours") + ext);
+    std::ofstream(out, std::ios::binary) << encode_mesh(*mesh, nullptr, out).bytes;
+    const auto ours = blender_reads(out, "0.0 0.25 0.5 0.75");
+    ASSERT_TRUE(ours.value("imported", false)) << ours.dump().substr(0, 500);
+    const Apart apart = blender_apart(*mesh, ours, times);
+    EXPECT_LT(apart.bones, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
+    EXPECT_LT(apart.extent, 1e-3) << "metres, the farthest the mesh's extent is from scaffold's";
   }
-  EXPECT_LT(worst, 1e-3) << "metres, the farthest a bone is from where Blender puts it";
 }
 
 }  // namespace

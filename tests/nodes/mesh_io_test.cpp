@@ -948,16 +948,19 @@ TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   EXPECT_EQ(validator_errors(dir.file("rigged.glb")), 0);
   const auto rigged_m = load_mesh(dir.file("rigged.glb"));
   ASSERT_EQ(rigged_m->vertex_count(), rigged->vertex_count());
-  for (size_t v = 0; v < rigged->vertex_count(); ++v) ASSERT_LT(glm::length(rigged_m->positions[v] - 0.01f * rigged->positions[v]), 1e-5f) << v;
+  // Within a float's precision of the chain's 71 m (its armature's scale of 100 is written on the
+  // skeleton's node, and the vertices in the joints' unscaled space).
+  const float close = 1e-6f * 71;
+  for (size_t v = 0; v < rigged->vertex_count(); ++v) ASSERT_LT(glm::length(rigged_m->positions[v] - 0.01f * rigged->positions[v]), close) << v;
   ASSERT_EQ(rigged_m->skin->joint_count(), rigged->skin->joint_count());
   for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
-    ASSERT_LT(glm::length(glm::vec3(rigged_m->skin->rest_world[j][3]) - 0.01f * glm::vec3(rigged->skin->rest_world[j][3])), 1e-5f) << j;
+    ASSERT_LT(glm::length(glm::vec3(rigged_m->skin->rest_world[j][3]) - 0.01f * glm::vec3(rigged->skin->rest_world[j][3])), close) << j;
   // And its animation plays at that size: the root's keys read through the scaled skeleton node.
   ASSERT_EQ(rigged_m->animations.size(), rigged->animations.size());
   for (float t : {0.2f, 0.6f}) {
     const auto cm_pose = deform::pose_at(*rigged->skin, rigged->animations[0], t), m_pose = deform::pose_at(*rigged_m->skin, rigged_m->animations[0], t);
     for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
-      ASSERT_LT(glm::length(glm::vec3(m_pose[j][3]) - 0.01f * glm::vec3(cm_pose[j][3])), 1e-5f) << rigged->skin->joint_names[j] << " at " << t;
+      ASSERT_LT(glm::length(glm::vec3(m_pose[j][3]) - 0.01f * glm::vec3(cm_pose[j][3])), close) << rigged->skin->joint_names[j] << " at " << t;
   }
   // A unit that is no length is refused.
   Mesh bad = *cm;
