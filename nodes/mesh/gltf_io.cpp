@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -642,6 +643,21 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   if (side_files)
     loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
+  // glTF 1.0 (a .glb of container version 1, a .gltf whose asset says "1.x"), which tinygltf does
+  // not read (it finds nothing in such a .gltf, and refuses such a .glb), is Assimp's to read.
+  if (binary) {
+    std::ifstream head(path, std::ios::binary);
+    char magic[8] = {};
+    uint32_t container = 0;
+    if (head.read(magic, 8) && std::memcmp(magic, "glTF", 4) == 0 && (std::memcpy(&container, magic + 4, 4), container == 1)) {
+      try {
+        return load_assimp(path, side_files, not_kept);
+      } catch (const std::runtime_error&) {
+        throw std::runtime_error(path + ": a binary glTF 1.0, which neither tinygltf nor Debian's Assimp reads: convert it to glTF 2.0 "
+                                 "(Khronos's glTF-Pipeline, or Blender)");
+      }
+    }
+  }
   bool ok = false;
   if (std::string patched = patched_for_tinygltf(path, binary); !patched.empty()) {
     const std::string dir = std::filesystem::path(path).parent_path().string();
@@ -651,7 +667,19 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   } else {
     ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   }
+  if (!ok && !binary) {
+    // A glTF 1.0 file tinygltf cannot parse (one without an asset, as 1.0 allowed): Assimp's.
+    std::ifstream text(path, std::ios::binary);
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    auto version_one = [](const nlohmann::json& v) {
+      return v.is_number() ? v.get<double>() < 2 : v.is_string() && v.get<std::string>().rfind("1.", 0) == 0;
+    };
+    const bool one = j.is_object() && (!j.contains("asset") || !j["asset"].is_object() || !j["asset"].contains("version") ||
+                                       version_one(j["asset"]["version"]));
+    if (one && j.contains("meshes") && j["meshes"].is_object()) return load_assimp(path, side_files, not_kept);  // 1.0's are a map
+  }
   if (!ok) throw std::runtime_error(path + ": not a readable glTF file: " + (err.empty() ? "unknown error" : err));
+  if (!binary && model.asset.version.rfind("1.", 0) == 0) return load_assimp(path, side_files, not_kept);
   // Compressed geometry is decoded, meshopt's before Draco's (which reads a buffer view of its own).
   // KHR_mesh_quantization needs nothing more: the accessors say their component types, which are
   // read as such.
@@ -690,6 +718,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   };
   for (size_t i = 0; i < model.nodes.size(); ++i)
     if (parent[i] < 0) walk(static_cast<int>(i), glm::mat4(1), 0);
+  // A node no root reaches is in a cycle, or below one (each node has one parent).
+  if (std::find(placed.begin(), placed.end(), false) != placed.end()) throw std::runtime_error(path + ": node hierarchy has a cycle");
 
   out.source = path;
   std::map<int, int> joint_of_node;  // glTF node -> our joint
@@ -740,7 +770,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       }
     }
     for (const auto& prim : model.meshes[node.mesh].primitives) {
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {  // points and lines carry no surface
+      const bool strip = prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP, fan = prim.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1 && !strip && !fan) {  // points and lines carry no surface
         dropped.push_back("primitives of points or lines");
         continue;
       }
@@ -817,16 +848,26 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         skin.joints.push_back(jv);
         skin.weights.push_back(wv);
       }
-      if (prim.indices >= 0) {
-        AccessorReader idx(model, prim.indices, path, "indices", 1);
-        for (size_t i = 0; i + 2 < idx.count(); i += 3) {
-          glm::uvec3 t(idx.get(i, 0), idx.get(i + 1, 0), idx.get(i + 2, 0));
-          if (t.x >= count || t.y >= count || t.z >= count)
-            throw std::runtime_error(path + ": index out of range in mesh '" + model.meshes[node.mesh].name + "'");
-          out.triangles.push_back(t + glm::uvec3(base));
+      {
+        std::optional<AccessorReader> idx;
+        if (prim.indices >= 0) idx.emplace(model, prim.indices, path, "indices", 1);
+        const size_t corners = idx ? idx->count() : count;
+        auto corner = [&](size_t i) -> uint32_t {
+          const uint32_t v = idx ? static_cast<uint32_t>(idx->get(i, 0)) : static_cast<uint32_t>(i);
+          if (v >= count) throw std::runtime_error(path + ": index out of range in mesh '" + model.meshes[node.mesh].name + "'");
+          return v;
+        };
+        // A strip's or a fan's triangles as glTF winds them; a strip's joins (a corner repeated)
+        // make none.
+        if (strip || fan) {
+          for (size_t i = 0; i + 2 < corners; ++i) {
+            const glm::uvec3 t = fan ? glm::uvec3(corner(i + 1), corner(i + 2), corner(0))
+                                     : glm::uvec3(corner(i), corner(i + 1 + i % 2), corner(i + 2 - i % 2));
+            if (t.x != t.y && t.y != t.z && t.x != t.z) out.triangles.push_back(t + glm::uvec3(base));
+          }
+        } else {
+          for (size_t i = 0; i + 2 < corners; i += 3) out.triangles.push_back(glm::uvec3(corner(i), corner(i + 1), corner(i + 2)) + glm::uvec3(base));
         }
-      } else {
-        for (size_t i = 0; i + 2 < count; i += 3) out.triangles.push_back(glm::uvec3(base + i, base + i + 1, base + i + 2));
       }
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);
       if (fresh_range && !prim.targets.empty()) shapes_of_node[n] = read_targets(model, node.mesh, prim, path, placed, base, out.morphs);

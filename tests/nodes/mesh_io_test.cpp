@@ -911,6 +911,49 @@ TEST(MeshIO, MeshoptCompressedGlbIsDecoded) {
   EXPECT_NE(huge_error.find("more than its compressed bytes can hold"), std::string::npos) << huge_error;
 }
 
+TEST(MeshIO, GltfTriangleStripsAndFansAreRead) {
+  // Khronos's asset generator draws one square in every primitive mode: as a triangle strip and a
+  // fan, with indices and without, it is the square its triangles make, the same area facing the
+  // same way (glTF's winding of a strip's every other triangle); points and lines are passed over.
+  const std::string folder = kModels + "glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_";
+  auto facing = [](const Mesh& m) {
+    glm::dvec3 sum(0);
+    for (const auto& t : m.triangles) sum += glm::dvec3(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x])) / 2.0;
+    return sum;  // the area, along the way the square faces
+  };
+  const auto triangles = load_mesh(folder + "06.gltf");
+  ASSERT_EQ(triangles->triangles.size(), 2u);
+  const glm::dvec3 want = facing(*triangles);
+  for (const char* k : {"04", "05", "11", "12", "13"}) {
+    const auto m = load_mesh(folder + k + ".gltf");
+    EXPECT_EQ(m->triangles.size(), 2u) << k;
+    EXPECT_LT(glm::length(facing(*m) - want), 1e-6 * glm::length(want)) << k;
+  }
+  EXPECT_THROW(load_mesh(folder + "00.gltf"), std::runtime_error);  // points only: no surface at all
+}
+
+TEST(MeshIO, Gltf1IsReadThroughAssimpOrRefusedSayingWhatToDo) {
+  // glTF 1.0, which tinygltf does not read (it finds nothing in such a .gltf): the box of
+  // Khronos's sample, as its glTF 2.0 version has it, and the milk truck, whose asset says its
+  // version as a number. A binary 1.0 file, which Debian's Assimp does not read either, is refused
+  // saying what to do.
+  const auto one = load_mesh(kModels + "glTF/BoxTextured-glTF/BoxTextured.gltf");
+  const auto two = load_mesh(kModels + "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  EXPECT_EQ(one->triangles.size(), two->triangles.size());
+  glm::vec3 lo1(1e30f), hi1(-1e30f), lo2(1e30f), hi2(-1e30f);
+  for (const auto& p : one->positions) lo1 = glm::min(lo1, p), hi1 = glm::max(hi1, p);
+  for (const auto& p : two->positions) lo2 = glm::min(lo2, p), hi2 = glm::max(hi2, p);
+  EXPECT_LT(glm::length(lo1 - lo2) + glm::length(hi1 - hi2), 1e-5f);
+  EXPECT_GT(load_mesh(kModels + "glTF/CesiumMilkTruck/CesiumMilkTruck.gltf")->triangles.size(), 1000u);
+  const std::string binary = kModels + "glTF/BoxTextured-glTF-Binary/BoxTextured.glb";
+  const std::string error = test::error_of([&] { load_mesh(binary); });
+  EXPECT_EQ(error.rfind(binary + ": a binary glTF 1.0", 0), 0u) << error;
+  EXPECT_NE(error.find("convert it to glTF 2.0"), std::string::npos) << error;
+  // Khronos's nodes that are each other's parents: a cycle, said so (not "no vertices").
+  const std::string cycle = kModels + "glTF2/RecursiveNodes/RecursiveNodes.gltf";
+  EXPECT_EQ(test::error_of([&] { load_mesh(cycle); }), cycle + ": node hierarchy has a cycle");
+}
+
 TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   // Maya and Mixamo write FBX in centimetres, glTF is in metres: a character read from one and
   // written to the other keeps its size in the application that reads it. Its positions stay in
