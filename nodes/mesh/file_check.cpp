@@ -370,6 +370,11 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
 }
 
 void check_mesh_file(const std::string& path, std::string_view bytes, const std::string& ext) {
+  // A text format saved as UTF-16 (as some Windows tools save text), which OpenMesh reads as no
+  // faces at all.
+  if ((ext == ".obj" || ext == ".off") && bytes.size() >= 2 &&
+      ((bytes[0] == '\xff' && bytes[1] == '\xfe') || (bytes[0] == '\xfe' && bytes[1] == '\xff')))
+    throw std::runtime_error(path + ": the file is UTF-16 text; save it as UTF-8 or ASCII");
   if (ext == ".obj") check_obj(path, bytes);
   else if (ext == ".off") check_off(path, bytes);
   else if (ext == ".ply") check_ply(path, bytes);

@@ -1443,6 +1443,9 @@ TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
   expect_error("dot.obj", cube_v + "vn 1 0 0\nf .27//1 3//1 4//1\n", "6: face corner '.27//1': '.27' is not an index");
   expect_error("back.obj", "v 0 0 0\nf -1 -2 -3\nv 1 0 0\nv 0 1 0\n", "2: face corner '-2': vertex -2 is not in the file (it has 1 vertex by then)");
   expect_error("short.obj", cube_v + "v 1 2\nf 1 2 3\n", "5: a vertex ('v') needs three numbers");
+  // Assimp's UTF-16 OBJ, which OpenMesh reads as no faces: said what it is.
+  const std::string utf16 = kModels + "OBJ/box_UTF16BE.obj";
+  EXPECT_EQ(test::error_of([&] { load_mesh(utf16); }), utf16 + ": the file is UTF-16 text; save it as UTF-8 or ASCII");
   expect_error("inf.obj", "v 0 0 0\nv 1e3081.0 0 0\nv 0 1 0\nf 1 2 3\n", "2: a vertex ('v'): '1e3081.0' is not a finite number");
   expect_error("more.obj", "v 0 0 0\nv 1 0 0\nv 0 1.5+e2 0\nf 1 2 3\n", "3: a vertex ('v'): '1.5+e2' is not a finite number");
   expect_error("cut.off", "OFF\n8\n", "2: expected the vertex and face counts");
