@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 12,
+      graph::NodeSchema("SaveMesh", 13,
                         "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (binary or ASCII: skin, animations, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
@@ -43,13 +43,6 @@ const graph::NodeSchema& save_mesh_schema() {
             }
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
-            if (ext == ".fbx" && ctx.string("fbx") == "ascii") {
-              size_t weighed = 0;
-              for (const auto& a : mesh->animations) weighed += !a.weights.times.empty();
-              if (weighed)
-                ctx.warn(path + ": " + std::to_string(weighed) + " animation" + (weighed == 1 ? "'s keys" : "s' keys") +
-                         " of the blend shapes' weights are not written to an ASCII FBX; a binary FBX, .glb and .gltf keep them");
-            }
             if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
                   return m.base_texture.transformed() || m.normal.transformed();
                 }))

@@ -621,6 +621,59 @@ FbxNode fbx_p(const std::string& name, const std::string& type, const std::strin
   return p;
 }
 
+// What adds `curves` to a file, as objects and their connections: a stack and layer where the
+// file has no stack of the animation's name (`layer_of`: each stack's layer, by the stack's name),
+// then per blend shape channel (`channels`: each shape's channel ids, by its name) a curve node and
+// its curve, each linked as the FBX SDK links them (node to layer, node to the channel's
+// DeformPercent, curve to the node's); new ids count up from `next_id`.
+struct FbxAdded {
+  std::vector<FbxNode> objects, links;
+};
+FbxAdded fbx_shape_curves(const std::vector<FbxShapeCurves>& curves, const std::map<std::string, int64_t>& layer_of,
+                          const std::map<std::string, std::vector<int64_t>>& channels, int64_t next_id) {
+  FbxAdded added;
+  for (const FbxShapeCurves& c : curves) {
+    int64_t layer = 0;
+    if (auto it = layer_of.find(c.animation); it != layer_of.end()) {
+      layer = it->second;
+    } else {
+      const int64_t stack = ++next_id;
+      layer = ++next_id;
+      FbxNode props("Properties70");
+      for (const char* key : {"LocalStart", "LocalStop", "ReferenceStart", "ReferenceStop"})
+        props.child(fbx_p(key, "KTime", "Time", "").L(std::string_view(key).ends_with("Stop") ? c.stop : 0));
+      added.objects.push_back(FbxNode("AnimationStack").L(stack).S(c.animation + std::string("\0\1AnimStack", 11)).S("").child(props));
+      added.objects.push_back(FbxNode("AnimationLayer").L(layer).S(std::string("\0\1AnimLayer", 11)).S(""));
+      added.links.push_back(FbxNode("C").S("OO").L(layer).L(stack));
+    }
+    for (const auto& [shape, keys] : c.shapes) {
+      const auto& [times, values] = keys;
+      const auto found = channels.find(shape);
+      if (found == channels.end()) continue;
+      for (int64_t channel : found->second) {
+        const int64_t node = ++next_id, curve = ++next_id;
+        FbxNode props("Properties70");
+        props.child(fbx_p("d|DeformPercent", "Number", "", "A").D(values.empty() ? 0.0 : values[0]));
+        added.objects.push_back(FbxNode("AnimationCurveNode").L(node).S(std::string("DeformPercent\0\1AnimCurveNode", 28)).S("").child(props));
+        FbxNode k("AnimationCurve");
+        k.L(curve).S(std::string("\0\1AnimCurve", 11)).S("");
+        k.child(FbxNode("Default").D(values.empty() ? 0.0 : values[0]));
+        k.child(FbxNode("KeyVer").I(4009));
+        k.child(FbxNode("KeyTime").array('l', times));
+        k.child(FbxNode("KeyValueFloat").array('f', values));
+        k.child(FbxNode("KeyAttrFlags").array('i', std::vector<int32_t>{0x00000104}));  // linear
+        k.child(FbxNode("KeyAttrDataFloat").array('f', std::vector<float>{0, 0, 0, 0}));
+        k.child(FbxNode("KeyAttrRefCount").array('i', std::vector<int32_t>{static_cast<int32_t>(times.size())}));
+        added.objects.push_back(std::move(k));
+        added.links.push_back(FbxNode("C").S("OO").L(node).L(layer));
+        added.links.push_back(FbxNode("C").S("OP").L(node).L(channel).S("DeformPercent"));
+        added.links.push_back(FbxNode("C").S("OP").L(curve).L(node).S("d|DeformPercent"));
+      }
+    }
+  }
+  return added;
+}
+
 // Assimp's binary FBX `in`, mended; `stops`: each animation stack's end, in FBX time; `curves`:
 // the blend shapes' weight animations to add.
 std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves = {}) {
@@ -673,47 +726,11 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     if (fbx_ends_children(n.name, n.count, !n.children.empty())) out.append(header, '\0');
     put_word(start, out.size());
   };
-  // The added objects, at the end of Objects: a stack and layer where none has the animation's
-  // name, then per blend shape channel a curve node and its curve, each linked as the FBX SDK
-  // links them (node to layer, node to the channel's DeformPercent, curve to the node's).
+  // The added objects, at the end of Objects, and their connections, into Connections.
   auto add_objects = [&] {
-    for (const FbxShapeCurves& c : curves) {
-      int64_t layer = 0;
-      if (auto it = layer_of.find(c.animation); it != layer_of.end()) {
-        layer = it->second;
-      } else {
-        const int64_t stack = ++next_id;
-        layer = ++next_id;
-        FbxNode props("Properties70");
-        for (const char* key : {"LocalStart", "LocalStop", "ReferenceStart", "ReferenceStop"})
-          props.child(fbx_p(key, "KTime", "Time", "").L(std::string_view(key).ends_with("Stop") ? c.stop : 0));
-        put(FbxNode("AnimationStack").L(stack).S(c.animation + std::string("\0\1AnimStack", 11)).S("").child(props));
-        put(FbxNode("AnimationLayer").L(layer).S(std::string("\0\1AnimLayer", 11)).S(""));
-        links.push_back(FbxNode("C").S("OO").L(layer).L(stack));
-      }
-      for (const auto& [shape, keys] : c.shapes) {
-        const auto& [times, values] = keys;
-        for (int64_t channel : channels[shape]) {
-          const int64_t node = ++next_id, curve = ++next_id;
-          FbxNode props("Properties70");
-          props.child(fbx_p("d|DeformPercent", "Number", "", "A").D(values.empty() ? 0.0 : values[0]));
-          put(FbxNode("AnimationCurveNode").L(node).S(std::string("DeformPercent\0\1AnimCurveNode", 28)).S("").child(props));
-          FbxNode k("AnimationCurve");
-          k.L(curve).S(std::string("\0\1AnimCurve", 11)).S("");
-          k.child(FbxNode("Default").D(values.empty() ? 0.0 : values[0]));
-          k.child(FbxNode("KeyVer").I(4009));
-          k.child(FbxNode("KeyTime").array('l', times));
-          k.child(FbxNode("KeyValueFloat").array('f', values));
-          k.child(FbxNode("KeyAttrFlags").array('i', std::vector<int32_t>{0x00000104}));  // linear
-          k.child(FbxNode("KeyAttrDataFloat").array('f', std::vector<float>{0, 0, 0, 0}));
-          k.child(FbxNode("KeyAttrRefCount").array('i', std::vector<int32_t>{static_cast<int32_t>(times.size())}));
-          put(k);
-          links.push_back(FbxNode("C").S("OO").L(node).L(layer));
-          links.push_back(FbxNode("C").S("OP").L(node).L(channel).S("DeformPercent"));
-          links.push_back(FbxNode("C").S("OP").L(curve).L(node).S("d|DeformPercent"));
-        }
-      }
-    }
+    FbxAdded added = fbx_shape_curves(curves, layer_of, channels, next_id);
+    for (const FbxNode& o : added.objects) put(o);
+    links = std::move(added.links);
   };
   // Copies the node at `at` (ending at its end offset) into `out`, its children first read and
   // written the same way; returns where it ended in `in`.
@@ -765,9 +782,63 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
   return out;
 }
 
-// The same in an ASCII FBX: the classes (`Geometry: 1000004, "Blendshape::smile", "Shape"`) and
-// each animation stack's `P: "LocalStop", "KTime", "Time", "", 138558474000`.
-std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops) {
+// `n` as an ASCII FBX writes it, at `depth` tabs: `Name: property, ... {` and its children, an
+// array as `*count { a: values }`, a name "name\0\1Class" as "Class::name".
+std::string fbx_ascii(const FbxNode& n, int depth) {
+  const std::string tabs(depth, '\t');
+  std::string line = tabs + n.name + ": ";
+  std::string arrays;
+  const std::vector<size_t> at = property_starts(n.props, n.count);
+  auto number = [](auto v) {
+    std::ostringstream o;
+    o.precision(std::numeric_limits<decltype(v)>::max_digits10);
+    o << v;
+    return o.str();
+  };
+  for (size_t k = 0; k < n.count; ++k) {
+    const char type = n.props[at[k]];
+    const char* v = n.props.data() + at[k] + 1;
+    auto value = [&](auto zero) {
+      decltype(zero) x;
+      std::memcpy(&x, v, sizeof x);
+      return x;
+    };
+    std::string text;
+    if (type == 'L') text = std::to_string(value(int64_t()));
+    else if (type == 'I') text = std::to_string(value(int32_t()));
+    else if (type == 'D') text = number(value(double()));
+    else if (type == 'S') {
+      std::string str(v + 4, at[k + 1] - at[k] - 5);
+      if (const size_t cut = str.find(std::string("\0\1", 2)); cut != std::string::npos) str = str.substr(cut + 2) + "::" + str.substr(0, cut);
+      text = "\"" + str + "\"";
+    } else {  // an array: its length, its encoding (0), its bytes
+      uint32_t length = 0;
+      std::memcpy(&length, v, 4);
+      const char* bytes = v + 12;
+      std::string values;
+      for (uint32_t i = 0; i < length; ++i) {
+        if (i) values += ",";
+        if (type == 'l') values += std::to_string(reinterpret_cast<const int64_t*>(bytes)[i]);
+        else if (type == 'i') values += std::to_string(reinterpret_cast<const int32_t*>(bytes)[i]);
+        else if (type == 'f') values += number(reinterpret_cast<const float*>(bytes)[i]);
+        else values += number(reinterpret_cast<const double*>(bytes)[i]);
+      }
+      text = "*" + std::to_string(length);
+      arrays = tabs + "\ta: " + values + "\n";
+    }
+    line += (k ? ", " : "") + text;
+  }
+  if (!arrays.empty()) return line + " {\n" + arrays + tabs + "}\n";
+  if (n.children.empty() && !fbx_ends_children(n.name, n.count, false)) return line + "\n";
+  line += " {\n";  // a layer's, though it has no children, as readers want
+  for (const FbxNode& c : n.children) line += fbx_ascii(c, depth + 1);
+  return line + tabs + "}\n";
+}
+
+// The same in an ASCII FBX: the classes (`Geometry: 1000004, "Blendshape::smile", "Shape"`),
+// each animation stack's `P: "LocalStop", "KTime", "Time", "", 138558474000`, and the blend
+// shapes' weight animations (`curves`), added as in a binary one.
+std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves) {
   size_t stack = 0;
   for (size_t at = text.find("\tAnimationStack: "); at != std::string::npos && stack < stops.size(); at = text.find("\tAnimationStack: ", at + 1), ++stack) {
     const size_t block_end = text.find("\n\t}", at);
@@ -786,6 +857,41 @@ std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops
         if (name != std::string::npos && name < line_end) text.replace(name, was.size(), now);
       }
     }
+  if (curves.empty()) return text;
+  // What the curves hang on, from the objects' lines (`\tKind: id, "Class::name", "kind" {`): each
+  // stack's layer (written right after it), each blend shape channel by its name, the largest id.
+  const size_t objects = text.find("\nObjects:  {"), objects_end = objects == std::string::npos ? objects : text.find("\n}", objects + 1);
+  const size_t connections = text.find("\nConnections:  {");
+  if (objects_end == std::string::npos || connections == std::string::npos || text.find("\n}", connections + 1) == std::string::npos)
+    throw std::logic_error("Assimp's ASCII FBX has no Objects or Connections");
+  std::map<std::string, int64_t> layer_of;
+  std::map<std::string, std::vector<int64_t>> channels;
+  std::string last_stack;
+  int64_t next_id = 0;
+  for (size_t at = text.find("\n\t", objects); at < objects_end; at = text.find("\n\t", at + 1)) {
+    if (text[at + 2] == '\t') continue;  // an object's own lines
+    const size_t colon = text.find(": ", at), line_end = text.find('\n', at + 1);
+    if (colon > line_end) continue;
+    const std::string kind = text.substr(at + 2, colon - at - 2);
+    char* end = nullptr;
+    const int64_t id = std::strtoll(text.c_str() + colon + 2, &end, 10);
+    next_id = std::max(next_id, id);
+    const size_t q = text.find('"', colon), q_end = q < line_end ? text.find('"', q + 1) : std::string::npos;
+    if (q_end == std::string::npos || q_end > line_end) continue;
+    const std::string full = text.substr(q + 1, q_end - q - 1);
+    const size_t sep = full.find("::");
+    const std::string name = sep == std::string::npos ? full : full.substr(sep + 2);
+    if (kind == "AnimationStack") last_stack = name;
+    if (kind == "AnimationLayer" && !last_stack.empty()) layer_of.emplace(last_stack, id);
+    if (kind == "Deformer" && text.compare(line_end - 21, 21, "\"BlendShapeChannel\" {") == 0) channels[name].push_back(id);
+  }
+  const FbxAdded added = fbx_shape_curves(curves, layer_of, channels, next_id);
+  std::string links;
+  for (const FbxNode& l : added.links) links += fbx_ascii(l, 1);
+  text.insert(text.find("\n}", connections + 1) + 1, links);  // Connections is after Objects
+  std::string more;
+  for (const FbxNode& o : added.objects) more += fbx_ascii(o, 1);
+  text.insert(objects_end + 1, more);
   return text;
 }
 }  // namespace
@@ -1108,7 +1214,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   EncodedMesh out;
   out.bytes.assign(static_cast<const char*>(blob->data), blob->size);
   if (id == "fbx") out.bytes = mended_fbx(out.bytes, stops, shape_curves);
-  if (id == "fbxa") out.bytes = mended_ascii_fbx(out.bytes, stops);
+  if (id == "fbxa") out.bytes = mended_ascii_fbx(out.bytes, stops, shape_curves);
   if (materials && obj) {
     // The exporter names its .mtl after the blob it writes to; the OBJ names the file beside it.
     const std::string blob_name = "mtllib $blobfile.mtl", mtl = file_stem + ".mtl";

@@ -105,8 +105,7 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_NE(r.err.find("bcn.fbx: parts are not written to this format"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("bcn.fbx: 1 animation"), std::string::npos) << "BCN's animation of its joints goes into the FBX: " << r.err;
   EXPECT_EQ(r.err.find("cube.fbx: 1 animation"), std::string::npos) << "a binary FBX keeps the face's keys: " << r.err;
-  EXPECT_NE(r.err.find("cube.ascii.fbx: 1 animation's keys of the blend shapes' weights are not written to an ASCII FBX"), std::string::npos)
-      << r.err;
+  EXPECT_EQ(r.err.find("cube.ascii.fbx"), std::string::npos) << "an ASCII FBX keeps them too: " << r.err;
   EXPECT_EQ(r.err.find("bcn.obj"), std::string::npos) << r.err;
   const std::string obj = read(dir.file("out/bcn.obj"));
   for (const char* part : {"\ng head\n", "\ng forearm_l\n", "\ng foot_r\n"}) EXPECT_NE(obj.find(part), std::string::npos) << part;

@@ -598,19 +598,25 @@ TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
   EXPECT_NE(ascii.find("\"Deformer::cube\", \"BlendShape\""), std::string::npos);
   EXPECT_EQ(ascii.find("Blendshape"), std::string::npos);
   // Its animation of the blend shapes' weights (a face talking) is written as each channel's
-  // DeformPercent curve (Blender plays it: blender_test.cpp), and read back key for key.
+  // DeformPercent curve (Blender plays it: blender_test.cpp), and read back key for key; from the
+  // ASCII form too.
   TempDir cubes;
   save(*cube, cubes.file("cube.fbx"));
-  std::vector<std::string> not_kept;
-  const auto back = load_mesh(cubes.file("cube.fbx"), {}, nullptr, &not_kept);
-  EXPECT_EQ(not_kept, std::vector<std::string>{});
-  ASSERT_EQ(back->animations.size(), 1u);
-  EXPECT_EQ(back->animations[0].name, cube->animations[0].name);
-  const MorphWeights &want = cube->animations[0].weights, &got = back->animations[0].weights;
-  ASSERT_EQ(got.times.size(), want.times.size());
-  ASSERT_EQ(got.values.size(), want.values.size());
-  for (size_t k = 0; k < want.times.size(); ++k) ASSERT_NEAR(got.times[k], want.times[k], 1e-4f) << k;
-  for (size_t k = 0; k < want.values.size(); ++k) ASSERT_NEAR(got.values[k], want.values[k], 1e-5f) << k;
+  std::ofstream(cubes.file("cube.ascii.fbx"), std::ios::binary) << ascii;
+  EXPECT_NE(ascii.find("\tAnimationCurve: "), std::string::npos);
+  for (const char* file : {"cube.fbx", "cube.ascii.fbx"}) {
+    SCOPED_TRACE(file);
+    std::vector<std::string> not_kept;
+    const auto back = load_mesh(cubes.file(file), {}, nullptr, &not_kept);
+    EXPECT_EQ(not_kept, std::vector<std::string>{});
+    ASSERT_EQ(back->animations.size(), 1u);
+    EXPECT_EQ(back->animations[0].name, cube->animations[0].name);
+    const MorphWeights &want = cube->animations[0].weights, &got = back->animations[0].weights;
+    ASSERT_EQ(got.times.size(), want.times.size());
+    ASSERT_EQ(got.values.size(), want.values.size());
+    for (size_t k = 0; k < want.times.size(); ++k) ASSERT_NEAR(got.times[k], want.times[k], 1e-4f) << k;
+    for (size_t k = 0; k < want.values.size(); ++k) ASSERT_NEAR(got.values[k], want.values[k], 1e-5f) << k;
+  }
   // A skinned character's too, and it reads back.
   auto bcn = load_mesh(kModels + "X/BCN_Epileptic.X");
   TempDir dir;
