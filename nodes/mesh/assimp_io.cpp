@@ -935,8 +935,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       above_joints->mTransformation = to_assimp(glm::scale(glm::mat4(1), glm::vec3(joint_scale)));
       top.push_back(above_joints);
     }
-    std::vector<glm::mat4> rest;
-    for (const auto& m : s.rest_world) rest.push_back(glm::scale(glm::mat4(1), glm::vec3(1 / joint_scale)) * m);
+    const std::vector<glm::mat4> rest = rest_without_scale(s, joint_scale);
     for (size_t j = 0; j < J; ++j) {
       nodes[j] = new aiNode(s.joint_names[j]);
       const glm::mat4 parent = s.parents[j] >= 0 ? rest[s.parents[j]] : glm::mat4(1);

@@ -18,8 +18,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <set>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -611,7 +611,7 @@ void decode_meshopt(tinygltf::Model& model, const std::string& path) {
     if (count * stride > view.byteLength || count * stride > 1024 * (length + 64))
       throw std::runtime_error(where + "claims " + std::to_string(count) + " elements of " + std::to_string(stride) + " bytes, more than " +
                                (count * stride > view.byteLength ? "the view holds" : "its compressed bytes can hold"));
-    std::vector<unsigned char> out(view.byteLength, 0);
+    std::vector<unsigned char> out(count * stride);  // not the view's length, which nothing bounds
     const unsigned char* in = model.buffers[buffer].data.data() + offset;
     const int rc = mode == "ATTRIBUTES" ? meshopt_decodeVertexBuffer(out.data(), count, stride, in, length)
                    : mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out.data(), count, stride, in, length)
@@ -628,7 +628,7 @@ void decode_meshopt(tinygltf::Model& model, const std::string& path) {
     decoded.data = std::move(out);
     model.buffers.push_back(std::move(decoded));
     view.buffer = static_cast<int>(model.buffers.size()) - 1;
-    view.byteOffset = 0;
+    view.byteOffset = 0, view.byteLength = model.buffers.back().data.size();
   }
 }
 }  // namespace
@@ -1276,8 +1276,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
 
   if (skinned) {
     const Skin& s = *mesh.skin;
-    std::vector<glm::mat4> rest;  // the joints' frames at rest without their common scale
-    for (const auto& m : s.rest_world) rest.push_back(glm::scale(glm::mat4(1), glm::vec3(1 / joint_scale)) * m);
+    const std::vector<glm::mat4> rest = rest_without_scale(s, joint_scale);
     std::vector<glm::mat4> ibm;
     for (const auto& m : rest) ibm.push_back(glm::inverse(m));
     for (auto& m : ibm) m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;  // exactly affine, as the validator checks

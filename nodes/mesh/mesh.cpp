@@ -276,6 +276,14 @@ double common_joint_scale(const Skin& skin) {
   return k > 0 && std::abs(k - 1) > 1e-6 ? k : 1;
 }
 
+std::vector<glm::mat4> rest_without_scale(const Skin& skin, float scale) {
+  std::vector<glm::mat4> rest;
+  rest.reserve(skin.rest_world.size());
+  const glm::mat4 un = glm::mat4(glm::mat3(1 / scale));
+  for (const auto& m : skin.rest_world) rest.push_back(un * m);
+  return rest;
+}
+
 std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed) {
   const size_t n = mesh.vertex_count();
   if (mesh.component_names.empty() || mesh.components.size() != n) return {};

@@ -249,6 +249,8 @@ std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unname
 // importers drop a bone's scale at rest and then skin the mesh as though it had none: such a
 // character's .glb played in Blender was misplaced by metres wherever its pose was not the rest.
 double common_joint_scale(const Skin& skin);
+// The skin's frames at rest without that scale, as the writers write the joints.
+std::vector<glm::mat4> rest_without_scale(const Skin& skin, float scale);
 
 // Checks a mesh's invariants (indices in range, finite coordinates, per-vertex arrays sized
 // to the vertices, skin weights summing to 1, materials in range); throws std::runtime_error
