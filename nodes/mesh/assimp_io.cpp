@@ -816,12 +816,17 @@ std::string fbx_ascii(const FbxNode& n, int depth) {
       std::memcpy(&length, v, 4);
       const char* bytes = v + 12;
       std::string values;
+      auto element = [&](auto zero, uint32_t i) {  // copied out: an array's bytes need not be aligned
+        decltype(zero) x;
+        std::memcpy(&x, bytes + i * sizeof x, sizeof x);
+        return x;
+      };
       for (uint32_t i = 0; i < length; ++i) {
         if (i) values += ",";
-        if (type == 'l') values += std::to_string(reinterpret_cast<const int64_t*>(bytes)[i]);
-        else if (type == 'i') values += std::to_string(reinterpret_cast<const int32_t*>(bytes)[i]);
-        else if (type == 'f') values += number(reinterpret_cast<const float*>(bytes)[i]);
-        else values += number(reinterpret_cast<const double*>(bytes)[i]);
+        if (type == 'l') values += std::to_string(element(int64_t(), i));
+        else if (type == 'i') values += std::to_string(element(int32_t(), i));
+        else if (type == 'f') values += number(element(float(), i));
+        else values += number(element(double(), i));
       }
       text = "*" + std::to_string(length);
       arrays = tabs + "\ta: " + values + "\n";
