@@ -73,19 +73,20 @@ struct DrawnBound {
 inline double DrawnBound::reach_toward(glm::dvec2 p) const {
   const double x = around(p - centre) / 4 * kAngles;
   const int whole = static_cast<int>(x);
-  const int i = whole % kAngles;
+  const int i = whole < kAngles ? whole : whole - kAngles, next = i + 1 < kAngles ? i + 1 : 0;  // selects, not divisions
   const double f = x - whole;
-  return (1 - f) * radius[i] + f * radius[(i + 1) % kAngles];
+  return (1 - f) * radius[i] + f * radius[next];
 }
 
 // A direction's place around the square |x| + |y| = 1, from 0 to 4 counter-clockwise from +x:
-// monotonic in the angle and free of trigonometry.
+// monotonic in the angle and free of trigonometry. One division and one select: on the upper half
+// it is 1 - x / s (which is y / s where x >= 0), on the lower 3 + x / s (2 - y / s where x < 0),
+// so no branch on the quadrant, which the fold repair's lookups could not predict.
 inline double DrawnBound::around(glm::dvec2 d) {
   const double s = std::abs(d.x) + std::abs(d.y);
   if (s <= 0) return 0;
-  // One division: the quadrant follows from the signs of d itself.
-  if (d.y >= 0) return d.x >= 0 ? d.y / s : 1 - d.x / s;
-  return d.x < 0 ? 2 - d.y / s : 3 + d.x / s;
+  const double u = d.x / s;
+  return d.y >= 0 ? 1 - u : 3 + u;
 }
 
 // A coarser copy of a fine mesh's surface, on which the folds are repaired first (folds a warp
