@@ -936,7 +936,10 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     std::vector<aiNode*> top{mesh_node};
     aiNode* above_joints = scene->mRootNode;
     if (joint_scale != 1) {
-      above_joints = new aiNode("skeleton");
+      // Named apart from every joint and the object (bones find their nodes by name).
+      std::string name = "skeleton";
+      while (name == object || std::find(s.joint_names.begin(), s.joint_names.end(), name) != s.joint_names.end()) name += "_";
+      above_joints = new aiNode(name);
       above_joints->mTransformation = to_assimp(glm::scale(glm::mat4(1), glm::vec3(joint_scale)));
       top.push_back(above_joints);
     }

@@ -1011,6 +1011,21 @@ TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
     for (size_t j = 0; j < rigged->skin->joint_count(); ++j)
       ASSERT_LT(glm::length(glm::vec3(m_pose[j][3]) - 0.01f * glm::vec3(cm_pose[j][3])), close) << rigged->skin->joint_names[j] << " at " << t;
   }
+  // Its FBX holds the armature's scale of 100 on a node above the joints, named apart from them:
+  // a joint named "skeleton" keeps its name, and the rig reads back where it was.
+  Mesh named = *rigged;
+  named.skin->joint_names[0] = "skeleton";
+  save(named, dir.file("named.fbx"));
+  const auto named_back = load_mesh(dir.file("named.fbx"));
+  ASSERT_TRUE(named_back->skin);
+  ASSERT_EQ(named_back->skin->joint_count(), named.skin->joint_count());
+  for (size_t j = 0; j < named.skin->joint_count(); ++j) {
+    const auto& names = named_back->skin->joint_names;
+    const auto it = std::find(names.begin(), names.end(), named.skin->joint_names[j]);
+    ASSERT_NE(it, names.end()) << named.skin->joint_names[j];
+    const glm::mat4& back_rest = named_back->skin->rest_world[it - names.begin()];
+    ASSERT_LT(glm::length(glm::vec3(back_rest[3]) - glm::vec3(named.skin->rest_world[j][3])), 1e-6f * 7100) << named.skin->joint_names[j];
+  }
   // A unit that is no length is refused.
   Mesh bad = *cm;
   bad.metres_per_unit = 0;
