@@ -6,10 +6,20 @@
 
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <chrono>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +31,7 @@
 #include <stdexcept>
 
 #include "graph/atomic_file.h"
+#include "graph/serialize.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -205,7 +216,9 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
 
 }  // namespace
 
-Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
+namespace {
+// load_assimp's reading, in this process.
+Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   Assimp::Importer importer;
   if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -397,6 +410,112 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
   if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
   return out;
+}
+
+// Writes all of `bytes` to `fd`; false if it could not.
+bool write_all(int fd, const std::string& bytes) {
+  for (size_t at = 0; at < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + at, bytes.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    at += static_cast<size_t>(n);
+  }
+  return true;
+}
+}  // namespace
+
+// Assimp's readers abort the process on some damaged files (an assertion: a glTF 1.0 primitive
+// without POSITION) and loop for ever on others (a Collada file with a few bytes changed): both
+// found by fuzzing LoadMesh. So the file is read in a child process, which hands the mesh back
+// through a pipe as the cache would store it (Mesh::serialize), and a child that dies or takes
+// longer than a minute and two seconds a megabyte (or the environment's SCAFFOLD_READ_TIMEOUT, in
+// seconds) is an error naming the file, not the end of the run or a build that never finishes.
+// Where no child can be made, the file is read here.
+Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
+  int out[2], err[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) return read_assimp(path, side_files, not_kept);
+  if (::pipe2(err, O_CLOEXEC) != 0) {
+    ::close(out[0]), ::close(out[1]);
+    return read_assimp(path, side_files, not_kept);
+  }
+  const pid_t parent = ::getpid(), child = ::fork();
+  if (child < 0) {
+    for (int fd : {out[0], out[1], err[0], err[1]}) ::close(fd);
+    return read_assimp(path, side_files, not_kept);
+  }
+  if (child == 0) {  // only this thread is here: Assimp, the mesh, the pipe, and out
+    // Killed with the parent, so that a run stopped while Assimp loops leaves nothing behind.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(4);
+    ::dup2(err[1], 2);
+    graph::Writer w;
+    try {
+      std::vector<std::string> side, kept;
+      const Mesh m = read_assimp(path, side_files ? &side : nullptr, &kept);
+      w.u32(1);
+      m.serialize(w);
+      w.strings(side), w.strings(kept);
+    } catch (const std::exception& e) {
+      w = graph::Writer();
+      w.u32(0);
+      w.str(e.what());
+    }
+    ::_exit(write_all(out[1], w.bytes()) ? 0 : 3);
+  }
+  ::close(out[1]), ::close(err[1]);
+  std::error_code ec;
+  const double megabytes = static_cast<double>(std::filesystem::file_size(path, ec)) / (1 << 20);
+  double seconds = 60 + 2 * (ec ? 0 : megabytes);
+  if (const char* given = std::getenv("SCAFFOLD_READ_TIMEOUT")) {  // a build system's own limit
+    char* end = nullptr;
+    const double v = std::strtod(given, &end);
+    if (end != given && v > 0 && std::isfinite(v)) seconds = v;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds));
+  std::string bytes, said;  // the child's mesh, and what it printed
+  bool late = false;
+  const int from[2] = {out[0], err[0]};
+  bool open[2] = {true, true};
+  while (open[0] || open[1]) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      late = true;
+      break;
+    }
+    pollfd fds[2] = {{open[0] ? from[0] : -1, POLLIN, 0}, {open[1] ? from[1] : -1, POLLIN, 0}};
+    const int ready = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left, INT_MAX)));
+    if (ready < 0 && errno != EINTR) break;
+    for (int k = 0; k < 2 && ready > 0; ++k) {
+      if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char buffer[1 << 16];
+      const ssize_t n = ::read(from[k], buffer, sizeof buffer);
+      if (n > 0) (k == 0 ? bytes : said).append(buffer, static_cast<size_t>(n));
+      else if (n == 0 || errno != EINTR) open[k] = false;
+    }
+  }
+  if (late) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  ::close(out[0]), ::close(err[0]);
+  // What Assimp said last, for the message (an assertion names its file and line).
+  std::string last = said.substr(0, said.find_last_not_of("\n") + 1);
+  last = last.substr(last.find_last_of('\n') + 1);
+  if (last.size() > 300) last = last.substr(0, 300);
+  if (late)
+    throw std::runtime_error(path + ": Assimp did not finish reading it in " + std::to_string(static_cast<int>(std::ceil(seconds))) +
+                             " s, and was stopped (a damaged file can make its readers loop; SCAFFOLD_READ_TIMEOUT sets the limit)");
+  if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(path + ": Assimp crashed reading it" +
+                             (WIFSIGNALED(status) ? std::string(" (") + ::strsignal(WTERMSIG(status)) + ")" : std::string()) +
+                             (last.empty() ? std::string() : ": " + last) + "; the file is damaged, or Assimp cannot read this kind of it");
+  graph::Reader r(bytes);
+  if (r.u32() == 0) throw std::runtime_error(r.str());
+  Mesh m = *Mesh::deserialize(r);
+  const std::vector<std::string> side = r.strings(), kept = r.strings();
+  if (side_files) side_files->insert(side_files->end(), side.begin(), side.end());
+  if (not_kept) not_kept->insert(not_kept->end(), kept.begin(), kept.end());
+  return m;
 }
 
 }  // namespace scaffold::detail

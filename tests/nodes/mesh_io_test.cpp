@@ -917,6 +917,34 @@ TEST(MeshIO, MeshoptCompressedGlbIsDecoded) {
   EXPECT_NE(huge_error.find("more than its compressed bytes can hold"), std::string::npos) << huge_error;
 }
 
+TEST(MeshIO, AssimpAbortingOrLoopingOnADamagedFileIsAnErrorNotTheEndOfTheRun) {
+  // Found by fuzzing LoadMesh: Assimp's glTF 1.0 reader aborts the process on a primitive without
+  // POSITION (an assertion), and its Collada reader loops on an index list with a '.' in it. Read
+  // in a child process, each is an error naming the file, and this process goes on.
+  TempDir dir;
+  const std::string boxes = kModels + "glTF/TwoBoxes/";
+  for (const auto& f : fs::directory_iterator(boxes)) fs::copy_file(f.path(), dir.file(f.path().filename().string()));
+  std::string gltf = test::read(boxes + "TwoBoxes.gltf");
+  gltf.replace(gltf.find("\"POSITION\""), 10, "\"POSIT5ON\"");
+  const std::string no_position = dir.write("TwoBoxes.gltf", gltf);
+  const std::string aborted = test::error_of([&] { load_mesh(no_position); });
+  EXPECT_EQ(aborted.rfind(no_position + ": Assimp crashed reading it (Aborted): ai_assert failure in ", 0), 0u) << aborted;
+  std::string duck = test::read(kModels + "Collada/duck.dae");
+  ASSERT_EQ(duck.substr(226316, 8), "1434 529");
+  duck[226319] = '.';
+  const std::string looping = dir.write("duck.dae", duck);
+  ::setenv("SCAFFOLD_READ_TIMEOUT", "2", 1);
+  const std::string stopped = test::error_of([&] { load_mesh(looping); });
+  ::unsetenv("SCAFFOLD_READ_TIMEOUT");
+  EXPECT_EQ(stopped, looping + ": Assimp did not finish reading it in 2 s, and was stopped (a damaged file can make its readers loop; "
+                               "SCAFFOLD_READ_TIMEOUT sets the limit)");
+  // And the undamaged duck reads through the child as a whole: its triangles and its material.
+  const auto whole = load_mesh(kModels + "Collada/duck.dae");
+  EXPECT_GT(whole->triangles.size(), 4000u);
+  ASSERT_EQ(whole->materials.size(), 1u);
+  EXPECT_FALSE(whole->materials[0].name.empty());
+}
+
 TEST(MeshIO, GltfTriangleStripsAndFansAreRead) {
   // Khronos's asset generator draws one square in every primitive mode: as a triangle strip and a
   // fan, with indices and without, it is the square its triangles make, the same area facing the
