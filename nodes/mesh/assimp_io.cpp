@@ -447,7 +447,11 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
     // Killed with the parent, so that a run stopped while Assimp loops leaves nothing behind.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(4);
+    // Its output on 3, what it says on 2, and no other thread's pipes held open (a reader in
+    // another thread waits for its own child's end of the pipe to close).
     ::dup2(err[1], 2);
+    if (out[1] != 3) ::dup2(out[1], 3), out[1] = 3;
+    ::close_range(4, ~0u, 0);
     graph::Writer w;
     try {
       std::vector<std::string> side, kept;
