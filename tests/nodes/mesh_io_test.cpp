@@ -569,7 +569,9 @@ std::vector<std::pair<std::string, bool>> fbx_nodes(const std::string& f) {
     while (next < end && f.compare(next, 25, record) != 0) next = node(next), children = true;
     if (next < end) out[me].second = true, next += 25;
     EXPECT_EQ(next, end) << out[me].first << " at " << at;
-    if (children) EXPECT_TRUE(out[me].second) << out[me].first << "'s children are not ended";
+    if (children) {
+      EXPECT_TRUE(out[me].second) << out[me].first << "'s children are not ended";
+    }
     return end;
   };
   size_t at = 27;
