@@ -182,7 +182,9 @@ TEST(Blender, ImportsShapeKeysMaterialsAndTheCharactersSize) {
       EXPECT_GE(o["materials"].get<int>(), 1) << o["name"];
     }
     EXPECT_EQ(names, std::set<std::string>(human->component_names.begin(), human->component_names.end()));
-    if (std::string(ext) == ".glb") EXPECT_EQ(h["empties"], nlohmann::json({"human"}));
+    if (std::string(ext) == ".glb") {
+      EXPECT_EQ(h["empties"], nlohmann::json({"human"}));
+    }
     EXPECT_GE(h["images"].get<int>(), 1);
     EXPECT_NEAR(h["extent"][5].get<double>() - h["extent"][2].get<double>(), height(*human), 1e-3);
   }
@@ -249,7 +251,9 @@ TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
   ASSERT_TRUE(mesh->skin);
   const auto& names = mesh->skin->joint_names;
   for (const auto& [bone, head] : b["poses"]["0.0"]["bones"].items())
-    if (!bone.ends_with("_end")) EXPECT_NE(std::find(names.begin(), names.end(), bone), names.end()) << bone;
+    if (!bone.ends_with("_end")) {
+      EXPECT_NE(std::find(names.begin(), names.end(), bone), names.end()) << bone;
+    }
   const std::vector<std::string> times{"0.0", "0.25", "0.5", "0.75"};
   EXPECT_LT(blender_apart(*mesh, b, times).bones, 1e-3) << "metres, the farthest a bone is from where Blender puts it";
   // Its rest pose is not the pose it was bound in, and its armature is scaled 100, as Blender's
