@@ -493,11 +493,17 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
       if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       char buffer[1 << 16];
       const ssize_t n = ::read(from[k], buffer, sizeof buffer);
-      if (n > 0) (k == 0 ? bytes : said).append(buffer, static_cast<size_t>(n));
-      else if (n == 0 || errno != EINTR) open[k] = false;
+      if (n <= 0) {
+        if (n == 0 || errno != EINTR) open[k] = false;
+      } else if (k == 0) {
+        bytes.append(buffer, static_cast<size_t>(n));
+      } else {  // what it says, its last 64 KiB
+        if (said.size() > (1 << 16)) said.erase(0, said.size() - (1 << 16));
+        said.append(buffer, static_cast<size_t>(n));
+      }
     }
   }
-  if (late) ::kill(child, SIGKILL);
+  if (late || open[0] || open[1]) ::kill(child, SIGKILL);  // too slow, or the pipes failed: it is not waited for
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
@@ -1001,8 +1007,7 @@ std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops
     const size_t colon = text.find(": ", at), line_end = text.find('\n', at + 1);
     if (colon > line_end) continue;
     const std::string kind = text.substr(at + 2, colon - at - 2);
-    char* end = nullptr;
-    const int64_t id = std::strtoll(text.c_str() + colon + 2, &end, 10);
+    const int64_t id = std::strtoll(text.c_str() + colon + 2, nullptr, 10);
     next_id = std::max(next_id, id);
     const size_t q = text.find('"', colon), q_end = q < line_end ? text.find('"', q + 1) : std::string::npos;
     if (q_end == std::string::npos || q_end > line_end) continue;
