@@ -223,6 +223,11 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
+  // An FBX node's pivots and pre- and post-rotations (a Maya joint's orient) folded into the node
+  // itself, not kept as helper nodes above it: its animation's keys already hold them (a helper
+  // would turn the joint by its orient twice as it plays), and a helper above a joint would be
+  // taken for a joint.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                          aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path, flags);

@@ -2,6 +2,7 @@
 // Mesh I/O over real files: round trips (a skinned one included), every written .glb through the
 // Khronos validator, the axis conversion, and clear errors for bad files.
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -578,6 +579,64 @@ std::vector<std::pair<std::string, bool>> fbx_nodes(const std::string& f) {
   while (at < f.size() && u64(at) != 0) at = node(at);
   EXPECT_EQ(f.compare(at, 25, record), 0) << "the top level is not ended";
   return out;
+}
+
+TEST(MeshIO, AJointOrientPlaysWhereMayaPutsIt) {
+  // Maya writes a joint's orient as its FBX PreRotation, between its translation and its keyed
+  // rotation: local = T * PreRotation * R * S. A rig from Maya has one on most joints; Assimp
+  // reads it as helper nodes above the joint, while the joint's keys already hold it, which would
+  // turn the joint by it twice as it plays. BCN_Epileptic's FBX with a PreRotation given to the
+  // left clavicle, whose arm hangs from it: every joint, at every moment, is where T * P * R * S
+  // puts it, and no helper becomes a joint.
+  TempDir dir;
+  const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  std::string text = encode_mesh(*m, nullptr, dir.file("bcn.fbx"), {}, FbxForm::Ascii).bytes;
+  const size_t model = text.find("\"Model::B_Clavicle_Left\"");
+  ASSERT_NE(model, std::string::npos);
+  const size_t props = text.find("Properties70:  {\n", model);
+  ASSERT_NE(props, std::string::npos);
+  text.insert(props + std::strlen("Properties70:  {\n"), "\t\t\tP: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", 30, 0, 0\n");
+  const std::string path = dir.file("oriented.fbx");
+  std::ofstream(path, std::ios::binary) << text;
+  const auto back = load_mesh(path);
+  ASSERT_TRUE(back->skin);
+  ASSERT_EQ(back->skin->joint_count(), m->skin->joint_count());
+  ASSERT_EQ(back->animations.size(), 1u);
+  std::map<std::string, size_t> joint;
+  for (size_t j = 0; j < back->skin->joint_count(); ++j) {
+    EXPECT_EQ(back->skin->joint_names[j].find("$AssimpFbx$"), std::string::npos) << back->skin->joint_names[j];
+    joint[back->skin->joint_names[j]] = j;
+  }
+  const Skin& s = *m->skin;
+  size_t clavicle = 0;
+  for (size_t j = 0; j < s.joint_count(); ++j)
+    if (s.joint_names[j] == "B_Clavicle_Left") clavicle = j;
+  ASSERT_GE(s.parents[clavicle], 0);
+  auto below = [&](size_t j) {  // the clavicle or a joint under it
+    for (int k = static_cast<int>(j); k >= 0; k = s.parents[k])
+      if (static_cast<size_t>(k) == clavicle) return true;
+    return false;
+  };
+  const glm::mat4 pre = glm::rotate(glm::mat4(1), glm::radians(30.0f), glm::vec3(1, 0, 0));
+  size_t moved = 0;
+  for (float time : {0.0f, 0.5f, 1.2f, 2.0f, 3.1f}) {
+    const auto want = deform::pose_at(s, m->animations[0], time), got = deform::pose_at(*back->skin, back->animations[0], time);
+    // The clavicle's local frame with the orient between its translation and its rotation; what
+    // hangs from it carried along.
+    const glm::mat4 local = glm::inverse(want[s.parents[clavicle]]) * want[clavicle];
+    glm::mat4 turned = glm::mat4(glm::mat3(local));
+    turned = glm::translate(glm::mat4(1), glm::vec3(local[3])) * pre * turned;
+    const glm::mat4 carry = want[s.parents[clavicle]] * turned * glm::inverse(want[clavicle]);
+    for (size_t j = 0; j < s.joint_count(); ++j) {
+      const glm::vec3 expected = below(j) ? glm::vec3(carry * want[j][3]) : glm::vec3(want[j][3]);
+      const auto it = joint.find(s.joint_names[j]);
+      ASSERT_NE(it, joint.end()) << s.joint_names[j];
+      const glm::vec3 at(got[it->second][3]);
+      EXPECT_LT(glm::length(at - expected), 1e-4f) << s.joint_names[j] << " at " << time << " s";
+      moved += glm::length(expected - glm::vec3(want[j][3])) > 0.01f;
+    }
+  }
+  EXPECT_GT(moved, 20u);  // the orient moves the arm: the test can tell
 }
 
 TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
