@@ -320,12 +320,77 @@ std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, cons
   return shape_of;
 }
 
+// A glTF cubic spline (CUBICSPLINE: per key an in-tangent, the value and an out-tangent, `width`
+// floats each, in `triples`) as keys that follow it when interpolated linearly, as scaffold plays
+// and writes every animation: each span between keys cut into as many even steps (1, 2, 4, ...
+// up to 256) as keep the line within a hundred-thousandth of the values' size of the curve at a
+// quarter, half and three quarters of each step (the midpoint alone would pass an ease in and out,
+// which meets its line there) (a slow ease gets a few keys, a sharp overshoot many; a million keys a channel
+// at most). `unit`: the values are
+// quaternions, each normalised as the glTF specification says a reader must. Written by hand:
+// tinygltf reads the keys and leaves their evaluation to the application.
+void linear_from_cubic(const std::vector<float>& times, const std::vector<float>& triples, size_t width, bool unit, std::vector<float>& out_times,
+                       std::vector<float>& out_values) {
+  const size_t keys = times.size();
+  double size = 1;
+  for (size_t k = 0; k < keys; ++k)
+    for (size_t c = 0; c < width; ++c) size = std::max(size, std::abs(double(triples[(3 * k + 1) * width + c])));
+  const double tolerance = 1e-5 * size;
+  std::vector<double> at(width);
+  // The curve over span k at s (0 to 1), into `at`.
+  auto curve = [&](size_t k, double s) {
+    const double dt = double(times[k + 1]) - double(times[k]), s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    double norm = 0;
+    for (size_t c = 0; c < width; ++c) {
+      const double v0 = triples[(3 * k + 1) * width + c], out0 = triples[(3 * k + 2) * width + c];
+      const double v1 = triples[(3 * k + 4) * width + c], in1 = triples[(3 * k + 3) * width + c];
+      at[c] = h00 * v0 + h10 * dt * out0 + h01 * v1 + h11 * dt * in1;
+      norm += at[c] * at[c];
+    }
+    if (unit && norm > 0)
+      for (double& x : at) x /= std::sqrt(norm);
+    return at;
+  };
+  auto put = [&](double time, const std::vector<double>& v) {
+    out_times.push_back(static_cast<float>(time));
+    for (double x : v) out_values.push_back(static_cast<float>(x));
+  };
+  // At most a million keys a channel, however many a file gives (256 steps a span up to 4,096 keys).
+  int most = 256;
+  while (most > 1 && keys * static_cast<size_t>(most) > (size_t(1) << 20)) most /= 2;
+  for (size_t k = 0; k + 1 < keys; ++k) {
+    const double t0 = times[k], t1 = times[k + 1];
+    int steps = 1;
+    for (; steps < most && t1 > t0; steps *= 2) {
+      double worst = 0;
+      for (int i = 0; i < steps && worst <= tolerance; ++i) {
+        const std::vector<double> a = curve(k, double(i) / steps), b = curve(k, double(i + 1) / steps);
+        for (const double f : {0.25, 0.5, 0.75}) {
+          const std::vector<double> x = curve(k, (i + f) / steps);
+          for (size_t c = 0; c < width; ++c) worst = std::max(worst, std::abs((1 - f) * a[c] + f * b[c] - x[c]));
+        }
+      }
+      if (worst <= tolerance) break;
+    }
+    for (int i = 0; i < steps; ++i) put(t0 + (t1 - t0) * i / steps, curve(k, double(i) / steps));
+  }
+  if (keys > 0) {
+    std::vector<double> last(width);
+    double norm = 0;
+    for (size_t c = 0; c < width; ++c) last[c] = triples[(3 * (keys - 1) + 1) * width + c], norm += last[c] * last[c];
+    if (unit && norm > 0)
+      for (double& x : last) x /= std::sqrt(norm);
+    put(times[keys - 1], last);
+  }
+}
+
 // The glTF's animations: each channel of a skin's joint the keys of one property of its track
 // (relative to its parent joint, rebase_track), and each `weights` channel of a node whose mesh
 // has morph targets the weights of its blend shapes (`shapes_of_node`: per target, its blend
 // shape), sampled at the times of every weights channel of the animation, the shapes none of them
 // keys at their weights at rest. Channels of other nodes are not kept (each animation with any is
-// told in `dropped`); a cubic spline's keys are read as their values, interpolated linearly.
+// told in `dropped`); a cubic spline is read as keys that follow it linearly (linear_from_cubic).
 std::vector<Animation> read_animations(const tinygltf::Model& model, const std::map<int, int>& joint_of_node, const std::vector<int>& parent,
                                        const std::vector<glm::mat4>& world, const std::string& path, const Skin& skin,
                                        const std::map<int, std::vector<int>>& shapes_of_node, const std::vector<MorphTarget>& shapes,
@@ -361,27 +426,33 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       if (in.components() != 1 || values.components() != components)
         throw std::runtime_error(path + ": animation '" + anim.name + "' has a " + ch.target_path + " channel whose keys are not " +
                                  (components == 1 ? "scalars" : components == 3 ? "VEC3s" : "VEC4s") + ", or whose times are not scalars");
-      if (weighs && keys > 0) {
-        WeightChannel k{{}, {}, shaped->second, sampler.interpolation == "STEP"};
-        for (size_t i = 0; i < keys; ++i) {
-          k.times.push_back(static_cast<float>(in.get(i, 0)));
-          for (size_t w = 0; w < width; ++w) k.values.push_back(static_cast<float>(values.get((i * per + (cubic ? 1 : 0)) * width + w, 0)));
-        }
-        keyed.push_back(std::move(k));
+      // The keys' times and values (`stride` floats a key), a cubic spline's as linear keys.
+      const size_t stride = width * static_cast<size_t>(components);
+      std::vector<float> times, flat;
+      for (size_t k = 0; k < keys; ++k) times.push_back(static_cast<float>(in.get(k, 0)));
+      for (size_t e = 0; e < keys * per * width; ++e)
+        for (int c = 0; c < components; ++c) flat.push_back(static_cast<float>(values.get(e, c)));
+      if (cubic) {
+        std::vector<float> dense_times, dense;
+        linear_from_cubic(times, flat, stride, ch.target_path == "rotation", dense_times, dense);
+        times.swap(dense_times), flat.swap(dense);
+      }
+      if (weighs && !times.empty()) {
+        keyed.push_back(WeightChannel{std::move(times), std::move(flat), shaped->second, sampler.interpolation == "STEP"});
+        continue;
       }
       if (weighs) continue;
       JointTrack& t = tracks[joint->second];
       t.joint = static_cast<uint32_t>(joint->second);
       t.step = sampler.interpolation == "STEP";
-      for (size_t k = 0; k < keys; ++k) {
-        const float time = static_cast<float>(in.get(k, 0));
-        const size_t at = k * per + (cubic ? 1 : 0);
+      for (size_t k = 0; k < times.size(); ++k) {
+        const float* v = flat.data() + k * stride;
         if (ch.target_path == "rotation") {
-          t.rotation_times.push_back(time);
-          t.rotations.push_back(glm::vec4(values.get(at, 0), values.get(at, 1), values.get(at, 2), values.get(at, 3)));
+          t.rotation_times.push_back(times[k]);
+          t.rotations.push_back(glm::vec4(v[0], v[1], v[2], v[3]));
         } else {
-          (ch.target_path == "translation" ? t.translation_times : t.scale_times).push_back(time);
-          (ch.target_path == "translation" ? t.translations : t.scales).push_back(glm::vec3(values.get(at, 0), values.get(at, 1), values.get(at, 2)));
+          (ch.target_path == "translation" ? t.translation_times : t.scale_times).push_back(times[k]);
+          (ch.target_path == "translation" ? t.translations : t.scales).push_back(glm::vec3(v[0], v[1], v[2]));
         }
       }
     }

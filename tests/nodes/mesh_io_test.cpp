@@ -179,6 +179,130 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   }
 }
 
+TEST(MeshIO, AGltfCubicSplinePlaysAsItsCurve) {
+  // An exporter's cubic spline (glTF's CUBICSPLINE: a tangent either side of each key) plays along
+  // its curve, not along straight lines through its keys: BCN_Epileptic's .glb with every joint's
+  // rotation keyed on a spline through every sixth of its keys, easing in and out of each (its
+  // tangents zero), and its root's translation wiggling between them (tangents alternating in
+  // sign). Each joint, between keys, is where the curve puts it.
+  TempDir dir;
+  const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  save(*m, dir.file("bcn.glb"));
+  Glb g = read_glb(dir.file("bcn.glb"));
+  const auto& nodes = g.json["nodes"];
+  std::map<std::string, int> joint;
+  for (size_t j = 0; j < m->skin->joint_count(); ++j) joint[m->skin->joint_names[j]] = static_cast<int>(j);
+  auto floats = [&](int accessor) {
+    const auto& a = g.json["accessors"][accessor];
+    const auto& v = g.json["bufferViews"][a["bufferView"].get<int>()];
+    const size_t n = a["count"].get<size_t>() * (a["type"] == "SCALAR" ? 1 : a["type"] == "VEC3" ? 3 : 4);
+    std::vector<float> out(n);
+    std::memcpy(out.data(), g.bin.data() + v.value("byteOffset", 0) + a.value("byteOffset", 0), 4 * n);
+    return out;
+  };
+  auto append = [&](const std::vector<float>& data, size_t count, const char* type) {
+    const size_t offset = g.bin.size();
+    g.bin.append(reinterpret_cast<const char*>(data.data()), 4 * data.size());
+    g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 4 * data.size()}});
+    g.json["accessors"].push_back({{"bufferView", g.json["bufferViews"].size() - 1}, {"componentType", 5126}, {"count", count}, {"type", type}});
+    return g.json["accessors"].size() - 1;
+  };
+  const glm::vec3 wiggle(0.6f, -0.4f, 0.5f);  // units a second
+  // The curve sampled finely, and straight lines through its keys, as scaffold's own tracks (the
+  // channels of joints below the root are relative to their parent joint in the file as here).
+  Mesh curve = *m, lines = *m;
+  size_t splines = 0;
+  for (auto& ch : g.json["animations"][0]["channels"]) {
+    const int node = ch["target"]["node"];
+    const std::string path = ch["target"]["path"];
+    if (!joint.count(nodes[node].value("name", "")) || (path != "translation" && path != "rotation")) continue;
+    auto& sampler = g.json["animations"][0]["samplers"][ch["sampler"].get<int>()];
+    const std::vector<float> all_times = floats(sampler["input"]), all = floats(sampler["output"]);
+    const size_t width = path == "rotation" ? 4 : 3;
+    if (all_times.size() < 13) continue;
+    std::vector<float> times, values, triples;
+    for (size_t k = 0; k < all_times.size(); k += 6) {
+      times.push_back(all_times[k]);
+      values.insert(values.end(), all.begin() + static_cast<std::ptrdiff_t>(k * width), all.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
+    }
+    const size_t keys = times.size();
+    // Each rotation on the same side as the one before, as an exporter keys a spline through them.
+    for (size_t k = 1; k < keys && width == 4; ++k) {
+      float dot = 0;
+      for (size_t c = 0; c < 4; ++c) dot += values[k * 4 + c] * values[(k - 1) * 4 + c];
+      if (dot < 0)
+        for (size_t c = 0; c < 4; ++c) values[k * 4 + c] = -values[k * 4 + c];
+    }
+    auto tangent = [&](size_t k, size_t c) { return path == "rotation" ? 0.0f : (k % 2 ? -1.0f : 1.0f) * wiggle[static_cast<int>(c)]; };
+    for (size_t k = 0; k < keys; ++k)
+      for (int part = 0; part < 3; ++part)
+        for (size_t c = 0; c < width; ++c) triples.push_back(part == 1 ? values[k * width + c] : tangent(k, c));
+    sampler["input"] = append(times, keys, "SCALAR");
+    sampler["output"] = append(triples, 3 * keys, width == 4 ? "VEC4" : "VEC3");
+    sampler["interpolation"] = "CUBICSPLINE";
+    ++splines;
+    // The curve, 256 steps a span, by the glTF specification's Hermite form.
+    std::vector<float> fine_times;
+    std::vector<glm::vec4> fine, coarse;
+    for (size_t k = 0; k < keys; ++k) {
+      glm::vec4 v(0);
+      for (size_t c = 0; c < width; ++c) v[static_cast<int>(c)] = values[k * width + c];
+      coarse.push_back(v);
+    }
+    for (size_t k = 0; k + 1 < keys; ++k)
+      for (int i = 0; i < (k + 2 == keys ? 257 : 256); ++i) {
+        const float s = i / 256.0f, dt = times[k + 1] - times[k];
+        glm::vec4 v(0);
+        for (size_t c = 0; c < width; ++c)
+          v[static_cast<int>(c)] = (2 * s * s * s - 3 * s * s + 1) * values[k * width + c] + (s * s * s - 2 * s * s + s) * dt * tangent(k, c) +
+                                   (-2 * s * s * s + 3 * s * s) * values[(k + 1) * width + c] + (s * s * s - s * s) * dt * tangent(k + 1, c);
+        fine_times.push_back(times[k] + s * dt);
+        fine.push_back(width == 4 ? glm::normalize(v) : v);
+      }
+    for (auto [mesh, t, v] : {std::tuple{&curve, &fine_times, &fine}, std::tuple{&lines, &times, &coarse}}) {
+      JointTrack* track = nullptr;
+      for (auto& x : mesh->animations[0].tracks)
+        if (x.joint == static_cast<uint32_t>(joint.at(nodes[node]["name"]))) track = &x;
+      ASSERT_TRUE(track);
+      if (path == "rotation") {
+        track->rotation_times = *t, track->rotations = *v;
+      } else {
+        track->translation_times = *t;
+        track->translations.clear();
+        for (const auto& x : *v) track->translations.emplace_back(x);
+      }
+    }
+  }
+  ASSERT_GT(splines, 15u);
+  write_glb(g, dir.file("spline.glb"));
+  const auto back = load_mesh(dir.file("spline.glb"));
+  ASSERT_EQ(back->animations.size(), 1u);
+  ASSERT_EQ(back->skin->joint_names, m->skin->joint_names);
+  float height = 0, worst = 0, straight = 0;  // from the curve: scaffold's playback, and the lines
+  float low = 1e9f, high = -1e9f;
+  for (const auto& p : m->positions) low = std::min(low, p.y), high = std::max(high, p.y);
+  height = high - low;
+  for (float time = 0.013f; time < 3.3f; time += 0.037f) {
+    const auto want = deform::pose_at(*curve.skin, curve.animations[0], time);
+    const auto got = deform::pose_at(*back->skin, back->animations[0], time);
+    const auto line = deform::pose_at(*lines.skin, lines.animations[0], time);
+    for (size_t j = 0; j < want.size(); ++j) {
+      worst = std::max(worst, glm::length(glm::vec3(got[j][3]) - glm::vec3(want[j][3])));
+      straight = std::max(straight, glm::length(glm::vec3(line[j][3]) - glm::vec3(want[j][3])));
+    }
+  }
+  EXPECT_LT(worst, 1e-4f * height) << "of " << height;
+  EXPECT_GT(straight, 1e-2f * height);  // the lines are far from the curve: the test can tell
+  // Written out, it plays the same: the .glb's keys are linear, along the curve.
+  save(*back, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
+  const auto again = load_mesh(dir.file("again.glb"));
+  for (float time : {0.4f, 1.37f, 2.9f}) {
+    const auto a = deform::pose_at(*back->skin, back->animations[0], time), b = deform::pose_at(*again->skin, again->animations[0], time);
+    for (size_t j = 0; j < a.size(); ++j) EXPECT_LT(glm::length(glm::vec3(a[j][3]) - glm::vec3(b[j][3])), 1e-5f * height);
+  }
+}
+
 TEST(MeshIO, SkinnedBCNEpilepticSurvivesFbxRoundTrip) {
   // What a game team imports into an engine: the rig, its hierarchy and weights, in the FBX.
   TempDir dir;
@@ -1597,3 +1721,4 @@ TEST(MeshIO, SeveralAssimpFormatsLoad) {
 
 }  // namespace
 }  // namespace scaffold
+
