@@ -832,6 +832,38 @@ TEST(MeshIO, AnAnimationOfBlendShapeWeightsGoesThroughTheGlb) {
   const auto at = deform::shaped(*cube, &a, a.weights.times[k]);
   for (size_t v = 0; v < cube->vertex_count(); ++v)
     ASSERT_LT(glm::length(at[v] - (cube->positions[v] + w0 * cube->morphs[0].positions[v] + w1 * cube->morphs[1].positions[v])), 1e-5f);
+  // Keyed on a cubic spline (its tangents zero: easing in and out of every key), the weights
+  // follow the curve between keys, not lines through them.
+  Glb g = read_glb(dir.file("cube.glb"));
+  auto& sampler = g.json["animations"][0]["samplers"][0];
+  std::vector<float> triples;
+  for (size_t i = 0; i < a.weights.times.size(); ++i)
+    for (int part = 0; part < 3; ++part)
+      for (int q = 0; q < 2; ++q) triples.push_back(part == 1 ? a.weights.values[2 * i + q] : 0.0f);
+  g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", g.bin.size()}, {"byteLength", 4 * triples.size()}});
+  g.bin.append(reinterpret_cast<const char*>(triples.data()), 4 * triples.size());
+  g.json["accessors"].push_back({{"bufferView", g.json["bufferViews"].size() - 1}, {"componentType", 5126}, {"count", triples.size()},
+                                 {"type", "SCALAR"}});
+  sampler["output"] = g.json["accessors"].size() - 1;
+  sampler["interpolation"] = "CUBICSPLINE";
+  write_glb(g, dir.file("eased.glb"));
+  const auto eased = load_mesh(dir.file("eased.glb"));
+  ASSERT_EQ(eased->animations.size(), 1u);
+  const MorphWeights& e = eased->animations[0].weights;
+  float worst = 0, straight = 0;
+  for (size_t i = 0; i + 1 < a.weights.times.size(); ++i)
+    for (const float s : {0.25f, 0.5f, 0.8f}) {
+      const float time = a.weights.times[i] + s * (a.weights.times[i + 1] - a.weights.times[i]), ease = s * s * (3 - 2 * s);
+      const KeySpan at = key_span(e.times, time, e.step);
+      for (int q = 0; q < 2; ++q) {
+        const float v0 = a.weights.values[2 * i + q], v1 = a.weights.values[2 * i + 2 + q];
+        const float got = (1 - at.f) * e.values[2 * at.a + q] + at.f * e.values[2 * at.b + q];
+        worst = std::max(worst, std::abs(got - (v0 + ease * (v1 - v0))));
+        straight = std::max(straight, std::abs(v0 + s * (v1 - v0) - (v0 + ease * (v1 - v0))));
+      }
+    }
+  EXPECT_LT(worst, 1e-4f);
+  EXPECT_GT(straight, 20 * 1e-4f);  // the curve is not the lines: the test can tell
 }
 
 TEST(MeshIO, SparseAccessorsAreRead) {
