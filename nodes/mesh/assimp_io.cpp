@@ -217,17 +217,156 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
 }  // namespace
 
 namespace {
+// An aiNodeAnim's transform at `ticks`: each of its keys interpolated linearly (rotations along
+// the shorter arc), held before the first and after the last, as aiNodeAnim's keys play.
+aiMatrix4x4 channel_at(const aiNodeAnim& c, double ticks) {
+  auto span = [&](const auto* keys, unsigned n, auto&& mix) {
+    using Value = decltype(keys[0].mValue);
+    if (n == 0) return Value();
+    if (ticks <= keys[0].mTime) return keys[0].mValue;
+    for (unsigned k = 1; k < n; ++k)
+      if (ticks < keys[k].mTime) {
+        const double f = (ticks - keys[k - 1].mTime) / (keys[k].mTime - keys[k - 1].mTime);
+        return mix(keys[k - 1].mValue, keys[k].mValue, static_cast<float>(f));
+      }
+    return keys[n - 1].mValue;
+  };
+  auto lerp = [](const aiVector3D& a, const aiVector3D& b, float f) { return a + (b - a) * f; };
+  auto slerp = [](const aiQuaternion& a, const aiQuaternion& b, float f) {
+    aiQuaternion out;
+    aiQuaternion::Interpolate(out, a, b, f);  // takes the shorter arc
+    return out;
+  };
+  const aiVector3D t = c.mNumPositionKeys ? span(c.mPositionKeys, c.mNumPositionKeys, lerp) : aiVector3D(0, 0, 0);
+  aiQuaternion r = c.mNumRotationKeys ? span(c.mRotationKeys, c.mNumRotationKeys, slerp) : aiQuaternion();
+  const aiVector3D sc = c.mNumScalingKeys ? span(c.mScalingKeys, c.mNumScalingKeys, lerp) : aiVector3D(1, 1, 1);
+  r.Normalize();
+  return aiMatrix4x4(sc, r, t);
+}
+
+// Assimp keeps an FBX node's pivots and pre- and post-rotation (a Maya joint's orient) as helper
+// nodes above it, "<node>_$AssimpFbx$_<part>", and its animation either as one channel of the node
+// (its whole local transform, when it has no pivots) or as a channel of each helper that moves
+// (with pivots). Each chain is folded into its node here: the node takes the helpers' place, its
+// transform their product with its own, and its animation one channel that plays that product.
+// A helper would otherwise be taken for a joint, and a node's own channel played under its
+// helpers would apply its orient twice. Assimp's own folding (AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS
+// off) leaves a pivoted node's channels naming helpers that are gone (assimp issue #1068), and
+// Debian 12's Assimp 5.2 turns a node's own channel by its post-rotation where the FBX SDK turns
+// it by the inverse (the static helper is right): that is mended too. Written by hand: no library
+// but Assimp reads FBX here, and this is how its output has to be read.
+void fold_fbx_helpers(aiScene* scene) {
+  static const std::string kMark = "_$AssimpFbx$_";
+  auto part_of = [&](const aiNode* n, const std::string& base) -> std::string {  // "" if not base's helper
+    const std::string name = n->mName.C_Str();
+    if (name.size() <= base.size() + kMark.size() || name.compare(0, base.size(), base) != 0 || name.compare(base.size(), kMark.size(), kMark) != 0)
+      return "";
+    return name.substr(base.size() + kMark.size());
+  };
+  // Every node with a chain above it, found before any is changed.
+  std::vector<aiNode*> bases;
+  std::function<void(aiNode*)> find = [&](aiNode* n) {
+    if (n->mParent && !part_of(n->mParent, n->mName.C_Str()).empty()) bases.push_back(n);
+    for (unsigned c = 0; c < n->mNumChildren; ++c) find(n->mChildren[c]);
+  };
+  find(scene->mRootNode);
+  for (aiNode* node : bases) {
+    const std::string base = node->mName.C_Str();
+    std::vector<aiNode*> chain;  // top to bottom, then the node
+    for (aiNode* h = node->mParent; h && !part_of(h, base).empty(); h = h->mParent) {
+      if (h->mNumChildren != 1 || h->mNumMeshes != 0 || !h->mParent) break;
+      chain.insert(chain.begin(), h);
+    }
+    if (chain.empty() || chain.front()->mParent == nullptr) continue;
+    chain.push_back(node);
+    std::vector<aiMatrix4x4> still;  // each one's own transform
+    for (const aiNode* n : chain) still.push_back(n->mTransformation);
+    // The post-rotation the node's own channel is to be turned by (the static helper's; Assimp
+    // 5.2 applied its inverse), and whether a channel is the node's alone.
+    aiQuaternion post;
+    bool has_post = false;
+    for (size_t i = 0; i + 1 < chain.size(); ++i)
+      if (part_of(chain[i], base) == "PostRotation") {
+        aiVector3D sc, t;
+        still[i].Decompose(sc, post, t);
+        has_post = true;
+      }
+    for (unsigned a = 0; a < scene->mNumAnimations; ++a) {
+      aiAnimation* anim = scene->mAnimations[a];
+      std::vector<aiNodeAnim*> of(chain.size(), nullptr);
+      std::vector<unsigned> slots;
+      for (unsigned c = 0; c < anim->mNumChannels; ++c)
+        for (size_t i = 0; i < chain.size(); ++i)
+          if (anim->mChannels[c]->mNodeName == chain[i]->mName) of[i] = anim->mChannels[c], slots.push_back(c);
+      if (slots.empty()) continue;
+      const bool own = of.back() && std::count(of.begin(), of.end(), nullptr) + 1 == static_cast<std::ptrdiff_t>(chain.size());
+      std::vector<double> times;
+      for (const aiNodeAnim* c : of) {
+        if (!c) continue;
+        for (unsigned k = 0; k < c->mNumPositionKeys; ++k) times.push_back(c->mPositionKeys[k].mTime);
+        for (unsigned k = 0; k < c->mNumRotationKeys; ++k) times.push_back(c->mRotationKeys[k].mTime);
+        for (unsigned k = 0; k < c->mNumScalingKeys; ++k) times.push_back(c->mScalingKeys[k].mTime);
+      }
+      std::sort(times.begin(), times.end());
+      times.erase(std::unique(times.begin(), times.end()), times.end());
+      auto* folded = new aiNodeAnim();
+      folded->mNodeName = node->mName;
+      folded->mNumPositionKeys = folded->mNumRotationKeys = folded->mNumScalingKeys = static_cast<unsigned>(times.size());
+      folded->mPositionKeys = new aiVectorKey[times.size()];
+      folded->mRotationKeys = new aiQuatKey[times.size()];
+      folded->mScalingKeys = new aiVectorKey[times.size()];
+      for (size_t k = 0; k < times.size(); ++k) {
+        aiMatrix4x4 m;
+        if (own) {
+          m = channel_at(*of.back(), times[k]);  // the whole local transform already
+        } else {
+          for (size_t i = 0; i < chain.size(); ++i) m = m * (of[i] ? channel_at(*of[i], times[k]) : still[i]);
+        }
+        aiVector3D sc, t;
+        aiQuaternion r;
+        m.Decompose(sc, r, t);
+        if (own && has_post) r = r * post * post;
+        if (k > 0) {  // on the side of the key before, so that no key turns the long way
+          const aiQuaternion& q = folded->mRotationKeys[k - 1].mValue;
+          if (q.x * r.x + q.y * r.y + q.z * r.z + q.w * r.w < 0) r = aiQuaternion(-r.w, -r.x, -r.y, -r.z);
+        }
+        folded->mPositionKeys[k] = aiVectorKey(times[k], t);
+        folded->mRotationKeys[k] = aiQuatKey(times[k], r);
+        folded->mScalingKeys[k] = aiVectorKey(times[k], sc);
+      }
+      // The chain's channels give way to the folded one, in the first one's place.
+      std::vector<aiNodeAnim*> kept;
+      for (unsigned c = 0; c < anim->mNumChannels; ++c) {
+        if (std::find(slots.begin(), slots.end(), c) == slots.end()) kept.push_back(anim->mChannels[c]);
+        else if (c == slots.front()) kept.push_back(folded), delete anim->mChannels[c];
+        else delete anim->mChannels[c];
+      }
+      std::copy(kept.begin(), kept.end(), anim->mChannels);
+      anim->mNumChannels = static_cast<unsigned>(kept.size());
+    }
+    // The node in its chain's place, with their product for its transform.
+    aiMatrix4x4 product;
+    for (const aiMatrix4x4& m : still) product = product * m;
+    aiNode* top = chain.front();
+    aiNode* parent = top->mParent;
+    for (unsigned c = 0; c < parent->mNumChildren; ++c)
+      if (parent->mChildren[c] == top) parent->mChildren[c] = node;
+    node->mParent = parent;
+    node->mTransformation = product;
+    for (size_t i = 0; i + 1 < chain.size(); ++i) {
+      chain[i]->mChildren[0] = nullptr;  // each helper's one child is the next in the chain
+      chain[i]->mNumChildren = 0;
+      delete chain[i];
+    }
+  }
+}
+
 // load_assimp's reading, in this process.
 Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   Assimp::Importer importer;
   if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
-  // An FBX node's pivots and pre- and post-rotations (a Maya joint's orient) folded into the node
-  // itself, not kept as helper nodes above it: its animation's keys already hold them (a helper
-  // would turn the joint by its orient twice as it plays), and a helper above a joint would be
-  // taken for a joint.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                          aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path, flags);
@@ -249,6 +388,8 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     }
     throw std::runtime_error(path + ": cannot read: " + importer.GetErrorString() + hint);
   }
+
+  fold_fbx_helpers(const_cast<aiScene*>(scene));  // the importer's own scene, changed before it is read
 
   // Node world transforms, and every node by name (bones refer to nodes by name).
   std::map<const aiNode*, glm::mat4> world;

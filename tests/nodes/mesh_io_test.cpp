@@ -10,8 +10,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "graph/serialize.h"
 #include "nodes/deform/morphs.h"
@@ -711,26 +713,11 @@ TEST(MeshIO, AJointOrientPlaysWhereMayaPutsIt) {
   // reads it as helper nodes above the joint, while the joint's keys already hold it, which would
   // turn the joint by it twice as it plays. BCN_Epileptic's FBX with a PreRotation given to the
   // left clavicle, whose arm hangs from it: every joint, at every moment, is where T * P * R * S
-  // puts it, and no helper becomes a joint.
+  // puts it, and no helper becomes a joint. The same for a rotation pivot p (T * p * R * -p * S)
+  // and a post-rotation Q (T * R * Q^-1 * S), which Max and MotionBuilder write.
   TempDir dir;
   const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
-  std::string text = encode_mesh(*m, nullptr, dir.file("bcn.fbx"), {}, FbxForm::Ascii).bytes;
-  const size_t model = text.find("\"Model::B_Clavicle_Left\"");
-  ASSERT_NE(model, std::string::npos);
-  const size_t props = text.find("Properties70:  {\n", model);
-  ASSERT_NE(props, std::string::npos);
-  text.insert(props + std::strlen("Properties70:  {\n"), "\t\t\tP: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", 30, 0, 0\n");
-  const std::string path = dir.file("oriented.fbx");
-  std::ofstream(path, std::ios::binary) << text;
-  const auto back = load_mesh(path);
-  ASSERT_TRUE(back->skin);
-  ASSERT_EQ(back->skin->joint_count(), m->skin->joint_count());
-  ASSERT_EQ(back->animations.size(), 1u);
-  std::map<std::string, size_t> joint;
-  for (size_t j = 0; j < back->skin->joint_count(); ++j) {
-    EXPECT_EQ(back->skin->joint_names[j].find("$AssimpFbx$"), std::string::npos) << back->skin->joint_names[j];
-    joint[back->skin->joint_names[j]] = j;
-  }
+  const std::string fbx = encode_mesh(*m, nullptr, dir.file("bcn.fbx"), {}, FbxForm::Ascii).bytes;
   const Skin& s = *m->skin;
   size_t clavicle = 0;
   for (size_t j = 0; j < s.joint_count(); ++j)
@@ -741,26 +728,58 @@ TEST(MeshIO, AJointOrientPlaysWhereMayaPutsIt) {
       if (static_cast<size_t>(k) == clavicle) return true;
     return false;
   };
-  const glm::mat4 pre = glm::rotate(glm::mat4(1), glm::radians(30.0f), glm::vec3(1, 0, 0));
-  size_t moved = 0;
-  for (float time : {0.0f, 0.5f, 1.2f, 2.0f, 3.1f}) {
-    const auto want = deform::pose_at(s, m->animations[0], time), got = deform::pose_at(*back->skin, back->animations[0], time);
-    // The clavicle's local frame with the orient between its translation and its rotation; what
-    // hangs from it carried along.
-    const glm::mat4 local = glm::inverse(want[s.parents[clavicle]]) * want[clavicle];
-    glm::mat4 turned = glm::mat4(glm::mat3(local));
-    turned = glm::translate(glm::mat4(1), glm::vec3(local[3])) * pre * turned;
-    const glm::mat4 carry = want[s.parents[clavicle]] * turned * glm::inverse(want[clavicle]);
-    for (size_t j = 0; j < s.joint_count(); ++j) {
-      const glm::vec3 expected = below(j) ? glm::vec3(carry * want[j][3]) : glm::vec3(want[j][3]);
-      const auto it = joint.find(s.joint_names[j]);
-      ASSERT_NE(it, joint.end()) << s.joint_names[j];
-      const glm::vec3 at(got[it->second][3]);
-      EXPECT_LT(glm::length(at - expected), 1e-4f) << s.joint_names[j] << " at " << time << " s";
-      moved += glm::length(expected - glm::vec3(want[j][3])) > 0.01f;
+  const glm::mat4 turn = glm::rotate(glm::mat4(1), glm::radians(30.0f), glm::vec3(1, 0, 0));
+  const glm::vec3 pivot(0.05f, -0.03f, 0.02f);
+  // Each case: the clavicle's properties, and its local frame from the one without them (T, and
+  // its rotation and scale R * S, the scale from the lengths of the columns).
+  using Local = std::function<glm::mat4(glm::vec3 t, glm::mat4 r, glm::mat4 s)>;
+  const std::vector<std::tuple<std::string, std::string, Local>> cases = {
+      {"PreRotation", "P: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", 30, 0, 0",
+       [&](glm::vec3 t, glm::mat4 r, glm::mat4 sc) { return glm::translate(glm::mat4(1), t) * turn * r * sc; }},
+      {"RotationPivot", "P: \"RotationPivot\", \"Vector3D\", \"Vector\", \"\", 0.05, -0.03, 0.02",
+       [&](glm::vec3 t, glm::mat4 r, glm::mat4 sc) {
+         return glm::translate(glm::mat4(1), t + pivot) * r * glm::translate(glm::mat4(1), -pivot) * sc;
+       }},
+      {"PostRotation", "P: \"PostRotation\", \"Vector3D\", \"Vector\", \"\", 30, 0, 0",
+       [&](glm::vec3 t, glm::mat4 r, glm::mat4 sc) { return glm::translate(glm::mat4(1), t) * r * glm::inverse(turn) * sc; }},
+  };
+  for (const auto& [name, property, frame] : cases) {
+    std::string text = fbx;
+    const size_t model = text.find("\"Model::B_Clavicle_Left\"");
+    ASSERT_NE(model, std::string::npos);
+    const size_t props = text.find("Properties70:  {\n", model);
+    ASSERT_NE(props, std::string::npos);
+    text.insert(props + std::strlen("Properties70:  {\n"), "\t\t\t" + property + "\n");
+    const std::string path = dir.file(name + ".fbx");
+    std::ofstream(path, std::ios::binary) << text;
+    const auto back = load_mesh(path);
+    ASSERT_TRUE(back->skin);
+    ASSERT_EQ(back->skin->joint_count(), s.joint_count()) << name;
+    ASSERT_EQ(back->animations.size(), 1u);
+    std::map<std::string, size_t> joint;
+    for (size_t j = 0; j < back->skin->joint_count(); ++j) {
+      EXPECT_EQ(back->skin->joint_names[j].find("$AssimpFbx$"), std::string::npos) << back->skin->joint_names[j];
+      joint[back->skin->joint_names[j]] = j;
     }
+    size_t moved = 0;
+    for (float time : {0.0f, 0.5f, 1.2f, 2.0f, 3.1f}) {
+      const auto want = deform::pose_at(s, m->animations[0], time), got = deform::pose_at(*back->skin, back->animations[0], time);
+      // The clavicle's local frame as the property makes it; what hangs from it carried along.
+      const glm::mat4 local = glm::inverse(want[s.parents[clavicle]]) * want[clavicle];
+      const glm::vec3 scale(glm::length(glm::vec3(local[0])), glm::length(glm::vec3(local[1])), glm::length(glm::vec3(local[2])));
+      const glm::mat4 sc = glm::scale(glm::mat4(1), scale), r = glm::mat4(glm::mat3(local)) * glm::inverse(sc);
+      const glm::mat4 carry = want[s.parents[clavicle]] * frame(glm::vec3(local[3]), r, sc) * glm::inverse(want[clavicle]);
+      for (size_t j = 0; j < s.joint_count(); ++j) {
+        const glm::vec3 expected = below(j) ? glm::vec3(carry * want[j][3]) : glm::vec3(want[j][3]);
+        const auto it = joint.find(s.joint_names[j]);
+        ASSERT_NE(it, joint.end()) << s.joint_names[j];
+        const glm::vec3 at(got[it->second][3]);
+        EXPECT_LT(glm::length(at - expected), 1e-4f) << name << ": " << s.joint_names[j] << " at " << time << " s";
+        moved += glm::length(expected - glm::vec3(want[j][3])) > 0.01f;
+      }
+    }
+    EXPECT_GT(moved, 20u) << name;  // the property moves the arm: the test can tell
   }
-  EXPECT_GT(moved, 20u);  // the orient moves the arm: the test can tell
 }
 
 TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
