@@ -322,13 +322,13 @@ std::vector<int> read_targets(const tinygltf::Model& model, int mesh_index, cons
 
 // A glTF cubic spline (CUBICSPLINE: per key an in-tangent, the value and an out-tangent, `width`
 // floats each, in `triples`) as keys that follow it when interpolated linearly, as scaffold plays
-// and writes every animation: each span between keys cut into as many even steps (1, 2, 4, ...
-// up to 256) as keep the line within a hundred-thousandth of the values' size of the curve at a
-// quarter, half and three quarters of each step (the midpoint alone would pass an ease in and out,
-// which meets its line there) (a slow ease gets a few keys, a sharp overshoot many; a million keys a channel
-// at most). `unit`: the values are
-// quaternions, each normalised as the glTF specification says a reader must. Written by hand:
-// tinygltf reads the keys and leaves their evaluation to the application.
+// and writes every animation. Each span between keys is cut into as many even steps (1, 2, 4, ...
+// up to 256; a million keys a channel at most) as keep the line within a hundred-thousandth of the
+// values' size of the curve at a quarter, half and three quarters of each step (the midpoint alone
+// would pass an ease in and out, which meets its line there): a slow ease gets a few keys, a sharp
+// overshoot many. `unit`: the values are quaternions, each normalised as the glTF specification
+// says a reader must. Written by hand: tinygltf reads the keys and leaves their evaluation to the
+// application.
 void linear_from_cubic(const std::vector<float>& times, const std::vector<float>& triples, size_t width, bool unit, std::vector<float>& out_times,
                        std::vector<float>& out_values) {
   const size_t keys = times.size();
@@ -336,9 +336,9 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
   for (size_t k = 0; k < keys; ++k)
     for (size_t c = 0; c < width; ++c) size = std::max(size, std::abs(double(triples[(3 * k + 1) * width + c])));
   const double tolerance = 1e-5 * size;
-  std::vector<double> at(width);
-  // The curve over span k at s (0 to 1), into `at`.
-  auto curve = [&](size_t k, double s) {
+  // The curve over span k at s (0 to 1), into `at` (its value at s = 1 is the next key's).
+  auto curve = [&](size_t k, double s, std::vector<double>& at) {
+    at.resize(width);
     const double dt = double(times[k + 1]) - double(times[k]), s2 = s * s, s3 = s2 * s;
     const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
     double norm = 0;
@@ -350,13 +350,21 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
     }
     if (unit && norm > 0)
       for (double& x : at) x /= std::sqrt(norm);
-    return at;
   };
+  std::vector<double> a, b, x;
   auto put = [&](double time, const std::vector<double>& v) {
     out_times.push_back(static_cast<float>(time));
-    for (double x : v) out_values.push_back(static_cast<float>(x));
+    for (double y : v) out_values.push_back(static_cast<float>(y));
   };
-  // At most a million keys a channel, however many a file gives (256 steps a span up to 4,096 keys).
+  if (keys == 1) {
+    a.assign(triples.begin() + static_cast<std::ptrdiff_t>(width), triples.begin() + static_cast<std::ptrdiff_t>(2 * width));
+    double norm = 0;
+    for (double y : a) norm += y * y;
+    if (unit && norm > 0)
+      for (double& y : a) y /= std::sqrt(norm);
+    put(times[0], a);
+    return;
+  }
   int most = 256;
   while (most > 1 && keys * static_cast<size_t>(most) > (size_t(1) << 20)) most /= 2;
   for (size_t k = 0; k + 1 < keys; ++k) {
@@ -365,24 +373,17 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
     for (; steps < most && t1 > t0; steps *= 2) {
       double worst = 0;
       for (int i = 0; i < steps && worst <= tolerance; ++i) {
-        const std::vector<double> a = curve(k, double(i) / steps), b = curve(k, double(i + 1) / steps);
+        curve(k, double(i) / steps, a), curve(k, double(i + 1) / steps, b);
         for (const double f : {0.25, 0.5, 0.75}) {
-          const std::vector<double> x = curve(k, (i + f) / steps);
+          curve(k, (i + f) / steps, x);
           for (size_t c = 0; c < width; ++c) worst = std::max(worst, std::abs((1 - f) * a[c] + f * b[c] - x[c]));
         }
       }
       if (worst <= tolerance) break;
     }
-    for (int i = 0; i < steps; ++i) put(t0 + (t1 - t0) * i / steps, curve(k, double(i) / steps));
+    for (int i = 0; i < steps; ++i) curve(k, double(i) / steps, a), put(t0 + (t1 - t0) * i / steps, a);
   }
-  if (keys > 0) {
-    std::vector<double> last(width);
-    double norm = 0;
-    for (size_t c = 0; c < width; ++c) last[c] = triples[(3 * (keys - 1) + 1) * width + c], norm += last[c] * last[c];
-    if (unit && norm > 0)
-      for (double& x : last) x /= std::sqrt(norm);
-    put(times[keys - 1], last);
-  }
+  if (keys > 1) curve(keys - 2, 1.0, a), put(times[keys - 1], a);
 }
 
 // The glTF's animations: each channel of a skin's joint the keys of one property of its track
@@ -437,11 +438,10 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
         linear_from_cubic(times, flat, stride, ch.target_path == "rotation", dense_times, dense);
         times.swap(dense_times), flat.swap(dense);
       }
-      if (weighs && !times.empty()) {
-        keyed.push_back(WeightChannel{std::move(times), std::move(flat), shaped->second, sampler.interpolation == "STEP"});
+      if (weighs) {
+        if (!times.empty()) keyed.push_back(WeightChannel{std::move(times), std::move(flat), shaped->second, sampler.interpolation == "STEP"});
         continue;
       }
-      if (weighs) continue;
       JointTrack& t = tracks[joint->second];
       t.joint = static_cast<uint32_t>(joint->second);
       t.step = sampler.interpolation == "STEP";
