@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(zstd REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
@@ -68,6 +69,7 @@ add_library(scaffold_geometry STATIC
   nodes/mesh/mesh.cpp
   nodes/mesh/gltf_io.cpp
   nodes/mesh/assimp_io.cpp
+  nodes/mesh/fbx_curves.cpp
   nodes/mesh/openmesh_io.cpp
   nodes/mesh/file_check.cpp
   nodes/mesh/mesh_io.cpp
@@ -107,7 +109,7 @@ target_include_directories(scaffold_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_geometry PRIVATE _USE_MATH_DEFINES)
 target_link_libraries(scaffold_geometry
   PUBLIC scaffold_graph glm::glm
-  PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ${CMAKE_DL_LIBS}
+  PRIVATE TinyGLTF::TinyGLTF draco::draco meshoptimizer::meshoptimizer assimp::assimp OpenMeshCore pugixml::pugixml potrace CGAL::CGAL Eigen3::Eigen PNG::PNG Freetype::Freetype ZLIB::ZLIB ${CMAKE_DL_LIBS}
   PUBLIC nlohmann_json::nlohmann_json)
 
 # OpenImageIO lives in a plugin opened on first use: linked into the executable it would load some

@@ -6,6 +6,7 @@
 
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/MemoryIOWrapper.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -32,6 +33,7 @@
 
 #include "graph/atomic_file.h"
 #include "graph/serialize.h"
+#include "nodes/mesh/fbx_curves.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -104,22 +106,30 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
 
 // Assimp's file system, noting every file it opens or looks for beside the one it was asked to
 // read (a material library, an external skin).
+// `content`, if given, is read in place of the main file's bytes (an FBX with its cubic curves made
+// linear, fbx_curves.h).
 class NotingIO : public Assimp::DefaultIOSystem {
  public:
-  NotingIO(std::string main, std::vector<std::string>& side_files) : main_(std::move(main)), side_files_(side_files) {}
+  NotingIO(std::string main, std::vector<std::string>* side_files, const std::string* content = nullptr)
+      : main_(std::move(main)), side_files_(side_files), content_(content) {}
   bool Exists(const char* file) const override {
     note(file);
-    return DefaultIOSystem::Exists(file);
+    return (content_ && main_ == file) || DefaultIOSystem::Exists(file);
   }
   Assimp::IOStream* Open(const char* file, const char* mode) override {
     note(file);
+    if (content_ && main_ == file)
+      return new Assimp::MemoryIOStream(reinterpret_cast<const uint8_t*>(content_->data()), content_->size(), false);
     return DefaultIOSystem::Open(file, mode);
   }
 
  private:
-  void note(const char* file) const { note_side_file(side_files_, file, main_); }
+  void note(const char* file) const {
+    if (side_files_) note_side_file(*side_files_, file, main_);
+  }
   std::string main_;
-  std::vector<std::string>& side_files_;
+  std::vector<std::string>* side_files_;
+  const std::string* content_;
 };
 
 // The file's `a`th animation's name, or "animation_<a>" for one without.
@@ -363,8 +373,16 @@ void fold_fbx_helpers(aiScene* scene) {
 
 // load_assimp's reading, in this process.
 Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
+  // Assimp plays every FBX curve linearly between its keys: a cubic one (a Maya or Max key's
+  // tangents) is given to it as linear keys that follow the curve, the file read from memory.
+  std::optional<std::string> linear;
+  if (graph::lower_extension(path) == ".fbx") {
+    std::ifstream file(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (bytes.find("AnimationCurve") != std::string::npos) linear = edited_fbx_curves(bytes, linear_fbx_curve);
+  }
   Assimp::Importer importer;
-  if (side_files) importer.SetIOHandler(new NotingIO(path, *side_files));
+  if (side_files || linear) importer.SetIOHandler(new NotingIO(path, side_files, linear ? &*linear : nullptr));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |

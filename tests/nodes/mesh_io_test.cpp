@@ -3,9 +3,11 @@
 // Khronos validator, the axis conversion, and clear errors for bad files.
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include "graph/serialize.h"
 #include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
+#include "nodes/mesh/fbx_curves.h"
 #include "nodes/mesh/mesh_io.h"
 #include "test_util.h"
 
@@ -780,6 +783,147 @@ TEST(MeshIO, AJointOrientPlaysWhereMayaPutsIt) {
     }
     EXPECT_GT(moved, 20u) << name;  // the property moves the arm: the test can tell
   }
+}
+
+TEST(MeshIO, AnFbxCubicCurvePlaysAsItsCurve) {
+  // A Maya or Max animation not baked to a key a frame keeps its keys' tangents: the curve between
+  // keys is a cubic, which Assimp would play as straight lines. BCN_Epileptic's FBX, binary and
+  // ASCII, with its left clavicle's rotation curves thinned to every eighth key and made cubic
+  // (slopes from the keys either side, a few weighted): between keys, the clavicle turns as the
+  // curves say, evaluated here by the FBX Bezier form.
+  TempDir dir;
+  const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  const std::string ascii = encode_mesh(*m, nullptr, dir.file("a.fbx"), {}, FbxForm::Ascii).bytes;
+  const std::string binary = encode_mesh(*m, nullptr, dir.file("b.fbx")).bytes;
+  // The clavicle's rotation curves, by the connections: model -> curve node "Lcl Rotation" -> curves.
+  const size_t named = ascii.find("\"Model::B_Clavicle_Left\"");
+  ASSERT_NE(named, std::string::npos);
+  const long long model = std::stoll(ascii.substr(ascii.rfind("Model: ", named) + 7));
+  std::map<int64_t, int> axis_of;  // curve id -> 0, 1, 2 for d|X, d|Y, d|Z
+  {
+    const std::string tail = ", " + std::to_string(model) + ", \"Lcl Rotation\"";
+    const size_t at = ascii.find(tail);
+    ASSERT_NE(at, std::string::npos);
+    const size_t line = ascii.rfind("C: \"OP\", ", at);
+    const std::string node = ascii.substr(line + 9, at - line - 9);
+    for (int k = 0; k < 3; ++k) {
+      const std::string link = ", " + node + ", \"d|" + std::string(1, "XYZ"[k]) + "\"";
+      const size_t l = ascii.find(link);
+      ASSERT_NE(l, std::string::npos);
+      const size_t start = ascii.rfind("C: \"OP\", ", l) + 9;
+      axis_of[std::stoll(ascii.substr(start, l - start))] = k;
+    }
+  }
+  // Thinned and made cubic; the curves kept, to evaluate.
+  std::map<int, FbxCurve> cubic;
+  auto thin = [&](FbxCurve& c) {
+    const auto it = axis_of.find(c.id);
+    if (it == axis_of.end()) return false;
+    FbxCurve t;
+    t.id = c.id;
+    for (size_t k = 0; k < c.times.size(); k += 8) t.times.push_back(c.times[k]), t.values.push_back(c.values[k]);
+    const size_t n = t.times.size();
+    for (size_t k = 0; k < n; ++k) {
+      // Each key's slope from the keys either side of it (Catmull-Rom), in degrees a second.
+      auto slope = [&](size_t at) {
+        const size_t a = at > 0 ? at - 1 : at, b = at + 1 < n ? at + 1 : at;
+        return (t.values[b] - t.values[a]) / (double(t.times[b] - t.times[a]) / 46186158000.0);
+      };
+      const double right = slope(k), left = k + 1 < n ? slope(k + 1) : 0;
+      const bool weighted = k % 3 == 1;  // a right weight of 0.2, a next left one of 0.5
+      t.flags.push_back(0x8 | 0x400 | (weighted ? 0x03000000 : 0));
+      t.data.push_back(static_cast<float>(right)), t.data.push_back(static_cast<float>(left));
+      t.data.push_back(std::bit_cast<float>(weighted ? (uint32_t(5000) << 16 | 2000u) : (uint32_t(3333) << 16 | 3333u)));
+      t.data.push_back(0);
+      t.refcount.push_back(1);
+    }
+    cubic[it->second] = t;
+    c = t;
+    return true;
+  };
+  // The FBX Bezier form, independently: handles a weight's share of the span along the slopes.
+  auto evaluate = [](const FbxCurve& c, int64_t time) {
+    size_t k = 0;
+    while (k + 2 < c.times.size() && c.times[k + 1] <= time) ++k;
+    const double dt = double(c.times[k + 1] - c.times[k]) / 46186158000.0, s = double(time - c.times[k]) / double(c.times[k + 1] - c.times[k]);
+    const uint32_t bits = std::bit_cast<uint32_t>(c.data[4 * k + 2]);
+    const bool weighted = c.flags[k] & 0x03000000;
+    const double wr = weighted ? (bits & 0xffff) / 9999.0 : 1.0 / 3, wl = weighted ? (bits >> 16) / 9999.0 : 1.0 / 3;
+    const double p0 = c.values[k], p3 = c.values[k + 1], p1 = p0 + wr * dt * c.data[4 * k], p2 = p3 - wl * dt * c.data[4 * k + 1];
+    auto b = [](double a0, double a1, double a2, double a3, double u) {
+      return (1 - u) * (1 - u) * (1 - u) * a0 + 3 * (1 - u) * (1 - u) * u * a1 + 3 * (1 - u) * u * u * a2 + u * u * u * a3;
+    };
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 60; ++i) (b(0, wr, 1 - wl, 1, (lo + hi) / 2) < s ? lo : hi) = (lo + hi) / 2;
+    return b(p0, p1, p2, p3, (lo + hi) / 2);
+  };
+  for (const auto& [form, bytes] : {std::pair{"ascii", ascii}, std::pair{"binary", binary}}) {
+    cubic.clear();
+    const auto edited = edited_fbx_curves(bytes, thin);
+    ASSERT_TRUE(edited) << form;
+    ASSERT_EQ(cubic.size(), 3u) << form;
+    const std::string path = dir.file(std::string(form) + "_cubic.fbx");
+    std::ofstream(path, std::ios::binary) << *edited;
+    const auto back = load_mesh(path);
+    ASSERT_EQ(back->animations.size(), 1u);
+    size_t j = 0;
+    for (size_t k = 0; k < back->skin->joint_count(); ++k)
+      if (back->skin->joint_names[k] == "B_Clavicle_Left") j = k;
+    const int parent = back->skin->parents[j];
+    ASSERT_GE(parent, 0);
+    double worst = 0, straight = 0;
+    const int64_t first = cubic[0].times.front(), last = cubic[0].times.back();
+    for (int64_t time = first; time <= last; time += (last - first) / 97) {
+      const auto pose = deform::pose_at(*back->skin, back->animations[0], static_cast<float>(time / 46186158000.0));
+      const glm::quat got = glm::quat_cast(glm::mat3(glm::inverse(pose[parent]) * pose[j]));
+      // FBX's XYZ order: about x first, then y, then z.
+      glm::dvec3 angles, lines;
+      for (int k = 0; k < 3; ++k) {
+        angles[k] = glm::radians(evaluate(cubic[k], time));
+        const FbxCurve& c = cubic[k];
+        size_t i = 0;
+        while (i + 2 < c.times.size() && c.times[i + 1] <= time) ++i;
+        const double f = double(time - c.times[i]) / double(c.times[i + 1] - c.times[i]);
+        lines[k] = glm::radians(c.values[i] + f * (c.values[i + 1] - c.values[i]));
+      }
+      auto turn = [](glm::dvec3 a) {
+        return glm::quat(glm::angleAxis(a.z, glm::dvec3(0, 0, 1)) * glm::angleAxis(a.y, glm::dvec3(0, 1, 0)) * glm::angleAxis(a.x, glm::dvec3(1, 0, 0)));
+      };
+      auto apart = [](glm::quat a, glm::quat b) {  // the angle between, from the chord (acos loses small ones)
+        const float chord = std::min(glm::length(glm::vec4(a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w)),
+                                     glm::length(glm::vec4(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w)));
+        return glm::degrees(4.0 * std::asin(std::min(1.0, chord / 2.0)));
+      };
+      worst = std::max(worst, apart(got, turn(angles)));
+      straight = std::max(straight, apart(turn(lines), turn(angles)));
+    }
+    EXPECT_LT(worst, 0.02) << form << ": degrees from the curve";
+    EXPECT_GT(straight, 1.0) << form << ": the curve is far from lines through its keys: the test can tell";
+  }
+}
+
+TEST(MeshIO, AnFbxCurvesHeldAndLinearKeysPlayAsKeyed) {
+  // A stepped key (Maya's "stepped" tangent: held to the next key, or at the next key's value
+  // when it says so) stays held; a curve that is linear already is left as it is.
+  const int64_t second = 46186158000;
+  FbxCurve held{1, {0, second, 2 * second}, {10, 20, 30}, {0x2, 0x2 | 0x100}, {0, 0, 0, 0, 0, 0, 0, 0}, {1, 2}};
+  ASSERT_TRUE(linear_fbx_curve(held));
+  auto at = [&](int64_t t) {  // played linearly, as Assimp plays the keys
+    size_t k = 0;
+    while (k + 2 < held.times.size() && held.times[k + 1] <= t) ++k;
+    const double f = double(t - held.times[k]) / double(held.times[k + 1] - held.times[k]);
+    return held.values[k] + f * (held.values[k + 1] - held.values[k]);
+  };
+  EXPECT_NEAR(at(second / 2), 10, 1e-4);
+  EXPECT_NEAR(at(second - 2), 10, 1e-4);
+  EXPECT_NEAR(at(second + second / 3), 30, 1e-4) << "held at the next key's value";
+  EXPECT_NEAR(at(2 * second), 30, 1e-4);
+  ASSERT_EQ(held.refcount, std::vector<int32_t>{static_cast<int32_t>(held.times.size())});
+  FbxCurve linear{2, {0, second}, {0, 90}, {0x4}, {0, 0, 0, 0}, {2}};
+  const FbxCurve before = linear;
+  EXPECT_FALSE(linear_fbx_curve(linear));
+  EXPECT_EQ(linear.times, before.times);
+  EXPECT_EQ(linear.values, before.values);
 }
 
 TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
