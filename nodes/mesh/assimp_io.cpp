@@ -896,9 +896,8 @@ struct FbxNode {
     return *this;
   }
   template <class T>
-  FbxNode& array(char type, const std::vector<T>& v) {  // uncompressed: length, encoding 0, bytes
-    const uint32_t head[3] = {static_cast<uint32_t>(v.size()), 0, static_cast<uint32_t>(v.size() * sizeof(T))};
-    props += type, props.append(reinterpret_cast<const char*>(head), 12).append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)), ++count;
+  FbxNode& array(char type, const std::vector<T>& v) {
+    props += fbx_array_property(type, v), ++count;
     return *this;
   }
   FbxNode& child(FbxNode c) {

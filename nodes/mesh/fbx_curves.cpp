@@ -35,7 +35,7 @@ std::optional<std::string> array_bytes(std::string_view p, size_t element) {
   if (13 + size_t(length) > p.size()) return std::nullopt;
   const size_t want = size_t(count) * element;
   if (encoding == 0) return length == want ? std::optional<std::string>(std::string(p.substr(13, length))) : std::nullopt;
-  if (encoding != 1 || want > (size_t(1) << 31)) return std::nullopt;
+  if (encoding != 1 || want > (size_t(1) << 28)) return std::nullopt;  // a curve's keys are far fewer
   std::string out(want, '\0');
   uLongf got = static_cast<uLongf>(want);
   if (uncompress(reinterpret_cast<Bytef*>(out.data()), &got, reinterpret_cast<const Bytef*>(p.data() + 13), length) != Z_OK || got != want)
@@ -50,14 +50,6 @@ std::vector<T> elements_of(const std::string& bytes) {
   return v;
 }
 
-// A node's properties as one array of `type` holding `v`, uncompressed.
-template <class T>
-std::string array_property(char type, const std::vector<T>& v) {
-  std::string p(1, type);
-  const uint32_t head[3] = {static_cast<uint32_t>(v.size()), 0, static_cast<uint32_t>(v.size() * sizeof(T))};
-  p.append(reinterpret_cast<const char*>(head), 12).append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  return p;
-}
 
 class BinaryFbx {
  public:
@@ -131,11 +123,11 @@ class BinaryFbx {
         copy(k, name);
         continue;
       }
-      const size_t s = begin(kid, 1, *which == kArrays[0]   ? array_property('l', curve->times)
-                                       : *which == kArrays[1] ? array_property('f', curve->values)
-                                       : *which == kArrays[2] ? array_property('i', curve->flags)
-                                       : *which == kArrays[3] ? array_property('f', curve->data)
-                                                               : array_property('i', curve->refcount));
+      const size_t s = begin(kid, 1, *which == kArrays[0]   ? fbx_array_property('l', curve->times)
+                                       : *which == kArrays[1] ? fbx_array_property('f', curve->values)
+                                       : *which == kArrays[2] ? fbx_array_property('i', curve->flags)
+                                       : *which == kArrays[3] ? fbx_array_property('f', curve->data)
+                                                               : fbx_array_property('i', curve->refcount));
       end(s, false);
     }
     end(start, ended);
