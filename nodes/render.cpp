@@ -117,7 +117,7 @@ const graph::NodeSchema& render_schema() {
                 for (auto [texture, image, what] : {std::tuple(&m.base_texture, &own.base, "colour"), std::tuple(&m.emissive, &own.emissive, "emissive")}) {
                   if (texture->bytes.empty()) continue;
                   try {
-                    *image = render::decode_image(texture->bytes, texture->mime == "image/png" ? ".png" : ".jpg");
+                    *image = render::decode_image(texture->bytes, image_extension(texture->mime));
                   } catch (const std::exception& e) {
                     ctx.warn("material '" + m.name + "': its " + what + " texture: " + e.what() + "; drawn without it");
                   }

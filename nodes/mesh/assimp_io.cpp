@@ -743,9 +743,9 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
         if (dot != std::string::npos && dot > 0) {
           std::string ext = base.substr(dot);
           std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-          if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp") base.resize(dot);
+          if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".webp" || ext == ".tga" || ext == ".bmp") base.resize(dot);
         }
-        it->second = unique(stem + "_" + base + what) + (mime == "image/png" ? ".png" : ".jpg");
+        it->second = unique(stem + "_" + base + what) + image_extension(mime);
         out.textures.emplace_back(it->second, bytes);
       }
       return aiString(it->second);

@@ -174,11 +174,20 @@ Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string
   }
   if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord < 0 || tex_coord > 1) return Texture{};
   out.uv_set = tex_coord;
-  const int source = model.textures[index].source;
-  auto it = images.find(source);
-  if (source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end()) return out;
-  out.mime = image_mime(it->second);
-  if (!out.mime.empty()) out.bytes = it->second;
+  // The texture's own image (PNG or JPEG), else its EXT_texture_webp image: a file with both keeps
+  // its fallback, which every reader reads.
+  auto image = [&](int source) -> const std::string* {
+    auto it = images.find(source);
+    return source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end() || image_mime(it->second).empty() ? nullptr
+                                                                                                                                : &it->second;
+  };
+  const std::string* bytes = image(model.textures[index].source);
+  if (auto it = model.textures[index].extensions.find("EXT_texture_webp"); !bytes && it != model.textures[index].extensions.end() &&
+                                                                             it->second.IsObject() && it->second.Get("source").IsInt())
+    bytes = image(it->second.Get("source").GetNumberAsInt());
+  if (!bytes) return out;
+  out.mime = image_mime(*bytes);
+  out.bytes = *bytes;
   return out;
 }
 
@@ -764,8 +773,11 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   // Told as not kept: every extension used but those scaffold reads and those the materials that
   // have them all keep.
   std::set<std::string> kept_on_materials;
-  for (const auto& m : out.materials)
+  for (const auto& m : out.materials) {
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
+    for (const Texture* t : m.maps())
+      if (t->mime == "image/webp") kept_on_materials.insert("EXT_texture_webp");
+  }
   for (const std::string& e : model.extensionsUsed)
     if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" &&
         e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
@@ -1041,7 +1053,14 @@ int add_texture(const std::string& bytes, const std::string& mime, tinygltf::Mod
     image.mimeType = mime;
     model.images.push_back(image);
     tinygltf::Texture texture;
-    texture.source = static_cast<int>(model.images.size()) - 1;
+    if (mime == "image/webp") {  // through EXT_texture_webp, with no fallback: a reader needs it
+      tinygltf::Value::Object source{{"source", tinygltf::Value(static_cast<int>(model.images.size()) - 1)}};
+      texture.extensions["EXT_texture_webp"] = tinygltf::Value(source);
+      for (auto* list : {&model.extensionsUsed, &model.extensionsRequired})
+        if (std::find(list->begin(), list->end(), "EXT_texture_webp") == list->end()) list->push_back("EXT_texture_webp");
+    } else {
+      texture.source = static_cast<int>(model.images.size()) - 1;
+    }
     model.textures.push_back(texture);
     it->second = static_cast<int>(model.textures.size()) - 1;
   }

@@ -35,8 +35,11 @@ std::string image_mime(const std::string& bytes) {
   if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8 &&
       static_cast<unsigned char>(bytes[2]) == 0xFF)
     return "image/jpeg";
+  if (bytes.size() >= 12 && bytes.compare(0, 4, "RIFF") == 0 && bytes.compare(8, 4, "WEBP") == 0) return "image/webp";
   return "";
 }
+
+std::string image_extension(const std::string& mime) { return mime == "image/png" ? ".png" : mime == "image/webp" ? ".webp" : ".jpg"; }
 
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path) {
   const auto absolute = [](const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
@@ -400,10 +403,10 @@ void validate_mesh(const Mesh& m) {
     if (!all_finite(t.positions) || !all_finite(t.normals) || !std::isfinite(t.weight))
       fail("blend shape '" + t.name + "' has a non-finite offset or weight");
   }
-  auto png_or_jpeg = [](const std::string& mime) { return mime == "image/png" || mime == "image/jpeg"; };
   for (const auto& mat : m.materials) {
     for (const Texture* t : mat.maps()) {
-      if (!t->bytes.empty() && !png_or_jpeg(t->mime)) fail("material '" + mat.name + "' has a texture that is neither PNG nor JPEG");
+      if (!t->bytes.empty() && t->mime != "image/png" && t->mime != "image/jpeg" && t->mime != "image/webp")
+        fail("material '" + mat.name + "' has a texture that is neither PNG, JPEG nor WebP");
       if (t->uv_set != 0 && t->uv_set != 1) fail("material '" + mat.name + "' has a texture on a set of texture coordinates it does not keep");
     }
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")

@@ -129,9 +129,12 @@ struct Material {
   bool operator==(const Material&) const = default;
 };
 
-// "image/png" or "image/jpeg", by the bytes' own signature; "" for anything else (glTF holds no
-// other).
+// "image/png", "image/jpeg" or "image/webp", by the bytes' own signature; "" for anything else
+// (glTF holds PNG and JPEG, and WebP through EXT_texture_webp, which glTF-Transform and engines'
+// pipelines write).
 std::string image_mime(const std::string& bytes);
+// The file extension for an image of `mime` (image_mime's): ".png", ".jpg" or ".webp".
+std::string image_extension(const std::string& mime);
 // Adds a file a mesh load read or looked for to `side_files` (load_mesh's), absolute, once each,
 // unless it is the mesh file `mesh_path` itself.
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path = "");

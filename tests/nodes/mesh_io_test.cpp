@@ -22,6 +22,7 @@
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/fbx_curves.h"
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/render/image_plugin.h"
 #include "test_util.h"
 
 namespace scaffold {
@@ -578,6 +579,57 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   const std::string mixed = dir.file("regr01.glb");
   save(*load_mesh(kModels + "OBJ/regr01.obj"), mixed);
   EXPECT_EQ(validator_errors(mixed), 0);
+}
+
+TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
+  // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
+  // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
+  // .glb (validator clean, the extension required since there is no fallback) and beside an OBJ,
+  // and read back, the same bytes; the renderer decodes it. With a PNG fallback beside it, the
+  // fallback is what is kept.
+  TempDir dir;
+  const std::string webp = test::read(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/checker.webp");
+  save(*load_mesh(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"), dir.file("box.glb"));
+  const Glb box = read_glb(dir.file("box.glb"));
+  ASSERT_EQ(box.json["images"].size(), 1u);
+  auto with_webp = [&](bool fallback) {
+    Glb g = box;
+    g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+    g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", g.bin.size()}, {"byteLength", webp.size()}});
+    g.bin += webp;
+    g.json["images"].push_back({{"bufferView", g.json["bufferViews"].size() - 1}, {"mimeType", "image/webp"}});
+    auto& texture = g.json["textures"][0];
+    if (!fallback) texture.erase("source");
+    texture["extensions"]["EXT_texture_webp"]["source"] = 1;
+    g.json["extensionsUsed"].push_back("EXT_texture_webp");
+    if (!fallback) g.json["extensionsRequired"].push_back("EXT_texture_webp");
+    const std::string path = dir.file(fallback ? "both.glb" : "webp.glb");
+    write_glb(g, path);
+    return path;
+  };
+  std::vector<std::string> not_kept;
+  const auto m = load_mesh(with_webp(false), {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_texture.mime, "image/webp");
+  EXPECT_EQ(m->materials[0].base_texture.bytes, webp);
+  save(*m, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
+  const nlohmann::json j = glb_json(dir.file("again.glb"));
+  EXPECT_EQ(j["extensionsRequired"], nlohmann::json::array({"EXT_texture_webp"}));
+  EXPECT_FALSE(j["textures"][0].contains("source"));
+  EXPECT_EQ(j["images"][j["textures"][0]["extensions"]["EXT_texture_webp"]["source"].get<int>()]["mimeType"], "image/webp");
+  EXPECT_EQ(load_mesh(dir.file("again.glb"))->materials[0].base_texture.bytes, webp);
+  save(*m, dir.file("box.obj"));
+  EXPECT_EQ(test::read(dir.file("box_" + m->materials[0].name + ".webp")), webp);
+  EXPECT_EQ(load_mesh(dir.file("box.obj"))->materials[0].base_texture.bytes, webp);
+  const render::Image image = render::decode_image(webp, image_extension("image/webp"));
+  ASSERT_EQ(image.width, 4);
+  ASSERT_EQ(image.height, 4);
+  EXPECT_NEAR(image.pixels[0], 220 / 255.0f, 0.01f);  // the first square red, the next blue
+  EXPECT_NEAR(image.pixels[2 * image.channels + 2], 200 / 255.0f, 0.01f);
+  // A WebP beside a PNG fallback: the fallback, which every reader reads.
+  EXPECT_EQ(load_mesh(with_webp(true))->materials[0].base_texture.mime, "image/png");
 }
 
 TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
