@@ -1,6 +1,8 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 #include "nodes/mesh/fbx_curves.h"
 
+#include "nodes/mesh/mesh.h"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -331,8 +333,7 @@ bool linear_fbx_curve(FbxCurve& c) {
   double size = 1;
   for (float v : c.values) size = std::max(size, std::abs(double(v)));
   const double tolerance = 1e-5 * size;
-  int most = 256;
-  while (most > 1 && n * static_cast<size_t>(most) > (size_t(1) << 20)) most /= 2;
+  const int most = most_steps(n);
   std::vector<int64_t> times;
   std::vector<float> values;
   auto put = [&](int64_t t, double v) {
@@ -382,15 +383,7 @@ bool linear_fbx_curve(FbxCurve& c) {
       }
       return bezier(v0, y1, y2, v1, u);
     };
-    int steps = 1;
-    for (; steps < most; steps *= 2) {
-      double worst = 0;
-      for (int j = 0; j < steps && worst <= tolerance; ++j) {
-        const double a0 = value_at(double(j) / steps), b0 = value_at(double(j + 1) / steps);
-        for (const double f : {0.25, 0.5, 0.75}) worst = std::max(worst, std::abs((1 - f) * a0 + f * b0 - value_at((j + f) / steps)));
-      }
-      if (worst <= tolerance) break;
-    }
+    const int steps = steps_to_follow([&](double s, std::vector<double>& v) { v.assign(1, value_at(s)); }, tolerance, most);
     for (int j = 0; j < steps; ++j) put(t0 + (t1 - t0) * j / steps, value_at(double(j) / steps));
   }
   put(c.times[n - 1], c.values[n - 1]);

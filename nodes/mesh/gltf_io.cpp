@@ -360,7 +360,7 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
     if (unit && norm > 0)
       for (double& x : at) x /= std::sqrt(norm);
   };
-  std::vector<double> a, b, x;
+  std::vector<double> a;
   auto put = [&](double time, const std::vector<double>& v) {
     out_times.push_back(static_cast<float>(time));
     for (double y : v) out_values.push_back(static_cast<float>(y));
@@ -374,22 +374,10 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
     put(times[0], a);
     return;
   }
-  int most = 256;
-  while (most > 1 && keys * static_cast<size_t>(most) > (size_t(1) << 20)) most /= 2;
+  const int most = most_steps(keys);
   for (size_t k = 0; k + 1 < keys; ++k) {
     const double t0 = times[k], t1 = times[k + 1];
-    int steps = 1;
-    for (; steps < most && t1 > t0; steps *= 2) {
-      double worst = 0;
-      for (int i = 0; i < steps && worst <= tolerance; ++i) {
-        curve(k, double(i) / steps, a), curve(k, double(i + 1) / steps, b);
-        for (const double f : {0.25, 0.5, 0.75}) {
-          curve(k, (i + f) / steps, x);
-          for (size_t c = 0; c < width; ++c) worst = std::max(worst, std::abs((1 - f) * a[c] + f * b[c] - x[c]));
-        }
-      }
-      if (worst <= tolerance) break;
-    }
+    const int steps = steps_to_follow([&](double s, std::vector<double>& v) { curve(k, s, v); }, tolerance, t1 > t0 ? most : 1);
     for (int i = 0; i < steps; ++i) curve(k, double(i) / steps, a), put(t0 + (t1 - t0) * i / steps, a);
   }
   if (keys > 1) curve(keys - 2, 1.0, a), put(times[keys - 1], a);

@@ -429,6 +429,12 @@ void compute_normals(Mesh& m) {
   }
 }
 
+int most_steps(size_t keys) {
+  int most = 256;
+  while (most > 1 && keys * static_cast<size_t>(most) > (size_t(1) << 20)) most /= 2;
+  return most;
+}
+
 KeySpan key_span(const std::vector<float>& times, float time, bool step) {
   const auto after = std::upper_bound(times.begin(), times.end(), time);
   if (after == times.begin()) return {0, 0, 0};

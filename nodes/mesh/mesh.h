@@ -3,7 +3,9 @@
 // character facing +Z, so its left is +X. UVs follow glTF (origin top-left).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>
@@ -51,6 +53,32 @@ struct KeySpan {
   float f = 0;
 };
 KeySpan key_span(const std::vector<float>& times, float time, bool step);
+
+// A curve read as linear keys (a glTF cubic spline, an FBX's cubic curve), span by span: how many
+// even steps (1, 2, 4, ... up to `most`) a span needs for the lines between them to stay within
+// `tolerance` of the curve at a quarter, half and three quarters of each step (the midpoint alone
+// would pass an ease in and out, which meets its line there). `at(s, values)` puts the curve's
+// values at s (0 to 1 along the span) into `values`, a std::vector<double>.
+template <class Curve>
+int steps_to_follow(Curve&& at, double tolerance, int most) {
+  std::vector<double> a, b, x;
+  int steps = 1;
+  for (; steps < most; steps *= 2) {
+    double worst = 0;
+    for (int i = 0; i < steps && worst <= tolerance; ++i) {
+      at(double(i) / steps, a), at(double(i + 1) / steps, b);
+      for (const double f : {0.25, 0.5, 0.75}) {
+        at((i + f) / steps, x);
+        for (size_t c = 0; c < x.size(); ++c) worst = std::max(worst, std::abs((1 - f) * a[c] + f * b[c] - x[c]));
+      }
+    }
+    if (worst <= tolerance) break;
+  }
+  return steps;
+}
+// The most steps (steps_to_follow) a span of a curve of `keys` keys may take: 256, fewer where
+// that would give more than a million keys.
+int most_steps(size_t keys);
 
 // One channel of an animation's blend shape weights as a file keys it: at each of its times, a
 // value for each of the shapes it names (`values`: times × shapes, key by key).
