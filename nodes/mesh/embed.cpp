@@ -231,15 +231,6 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  // An extremity a tip took is no other's; nor, for a tip given, one beside it (the other side
-  // of a fingertip the TD put a point on).
-  for (int t : tips)
-    if (tip_vertex[t] >= 0) {
-      const double apart = given.count(names[t]) ? 0.05 * scale : 0;
-      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                      [&](int c) { return c == tip_vertex[t] || glm::length(s.pos[c] - s.pos[tip_vertex[t]]) < apart; }),
-                       candidates.end());
-    }
   if (candidates.size() < side_tips.size())
     throw std::runtime_error(mesh.source + ": found " + std::to_string(candidates.size()) + " extremities for the " +
                              std::to_string(side_tips.size()) + " limbs of anatomy '" + an.name + "'s skeleton; give Segment a joints file");
@@ -251,13 +242,33 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   for (int t : side_tips)
     for (int c : candidates) pairs.push_back({glm::length(s.pos[c] - placed_rest(t)), t, c});
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
-  std::set<int> used;
+  // An extremity has maxima of its own (a foot's toe and heel, a hand's fingers and thumb), and
+  // the tip that takes one takes them all: each candidate within a quarter of the height of it,
+  // over the surface. Else two tips could share one foot (MD2/sydney.md2 stands with her legs
+  // crossed, her feet nearer each other than the rest pose's; both toes were matched to her left
+  // foot's toe and heel). A tip already placed (on the midline, or by the joints file) claims its
+  // extremity so too. A Dijkstra bounded so costs what the extremity covers.
+  std::map<int, int> owner;  // candidate -> the tip whose extremity it is
+  auto claim = [&](int t, int v) {
+    const std::vector<double> near = geodesic(s, {v}, nullptr, 0.25 * scale);
+    for (int c : candidates)
+      if (std::isfinite(near[c])) owner.emplace(c, t);
+    owner[v] = t;
+  };
+  for (int t : tips)
+    if (tip_vertex[t] >= 0) claim(t, tip_vertex[t]);
   for (const auto& p : pairs)
-    if (tip_vertex[p.tip] < 0 && !used.count(p.candidate)) tip_vertex[p.tip] = p.candidate, used.insert(p.candidate);
+    if (tip_vertex[p.tip] < 0 && !owner.count(p.candidate)) tip_vertex[p.tip] = p.candidate, claim(p.tip, p.candidate);
   for (int t : side_tips) {
     int& v = tip_vertex[t];
-    for (int c : candidates)
-      if (!used.count(c) && glm::length(s.pos[c] - s.pos[v]) < 0.15 * scale && from_root[c] > from_root[v] + 0.05 * scale) used.erase(v), v = c, used.insert(c);
+    if (v < 0)
+      throw std::runtime_error(mesh.source + ": found no extremity for joint '" + names[t] + "' of anatomy '" + an.name +
+                               "'s skeleton that another limb did not take; give Segment a joints file");
+    for (int c : candidates) {
+      const auto o = owner.find(c);
+      if ((o == owner.end() || o->second == t) && glm::length(s.pos[c] - s.pos[v]) < 0.15 * scale && from_root[c] > from_root[v] + 0.05 * scale)
+        v = c, owner[c] = t;
+    }
     if (glm::length(s.pos[v] - placed_rest(t)) > 0.6 * scale)
       warnings.push_back("embedding: the extremity taken for joint '" + names[t] + "' is far from where the rest pose puts it; check the picture, or give a joints file");
   }
@@ -271,8 +282,8 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   const EdgeTriangles edge_triangles(s);
   std::vector<glm::dvec3> at(J);
   std::vector<bool> placed(J, false);
-  std::vector<int> limb_roots;
-  for (const int t : tips) {
+  // One limb, from tip t up: places its joints and returns the joint where it meets the others.
+  auto walk = [&](const int t) {
     at[t] = s.pos[tip_vertex[t]];
     placed[t] = true;
     std::vector<int> previous;
@@ -355,8 +366,64 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
       at[j] = from + bone * dir;
       placed[j] = true;
     }
-    limb_roots.push_back(j);
+    return j;
+  };
+  std::vector<int> limb_roots;
+  auto walk_all = [&] {
+    limb_roots.clear();
+    for (const int t : tips) limb_roots.push_back(walk(t));
+  };
+  walk_all();
+  // Limbs come in mirrored pairs, and wherever a pose puts the hands or feet, the pair's roots
+  // (shoulders, hips) stand about mirrored. A pair whose roots do not took the wrong extremity for
+  // one of them: sydney.md2 holds her left hand up by her head, and the end of her ponytail, at
+  // her back, lies nearer where the rest pose puts that hand; walked up from there, her "left
+  // shoulder" is on her neck. Such a pair tries the nearest few extremities no limb took for each
+  // of its two tips, and keeps the one that leaves its roots most nearly mirrored.
+  double midline = mmid.x;  // the central limbs' roots (the head's), else the box's middle
+  {
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < tips.size(); ++i)
+      if (std::abs(rest[tips[i]].x - rmid.x) < 1e-6) sum += at[limb_roots[i]].x, ++n;
+    if (n) midline = sum / n;
   }
+  auto asymmetry = [&](int a, int b) {
+    return glm::length(glm::dvec3(at[a].x + at[b].x - 2 * midline, at[a].y - at[b].y, at[a].z - at[b].z));
+  };
+  const double kAsymmetric = 0.08 * scale;
+  bool changed = false;
+  for (size_t i = 0; i < tips.size(); ++i)
+    for (size_t k = i + 1; k < tips.size(); ++k) {
+      const int a = tips[i], b = tips[k];
+      if (given.count(names[a]) || given.count(names[b]) || std::abs(rest[a].x - rmid.x) < 1e-6 ||
+          glm::length(glm::dvec3(rest[a].x + rest[b].x - 2 * rmid.x, rest[a].y - rest[b].y, rest[a].z - rest[b].z)) > 1e-6)
+        continue;
+      double best = asymmetry(limb_roots[i], limb_roots[k]);
+      if (best <= kAsymmetric) continue;
+      int best_tip = -1, best_vertex = -1;
+      for (const auto& [t, other] : {std::pair{a, k}, std::pair{b, i}}) {
+        std::vector<std::pair<double, int>> free;
+        for (int c : candidates)
+          if (!owner.count(c)) free.emplace_back(glm::length(s.pos[c] - placed_rest(t)), c);
+        std::sort(free.begin(), free.end());
+        const int was = tip_vertex[t];
+        for (size_t f = 0; f < free.size() && f < 3; ++f) {
+          tip_vertex[t] = free[f].second;
+          const double now = asymmetry(walk(t), limb_roots[other]);
+          if (now < best) best = now, best_tip = t, best_vertex = free[f].second;
+        }
+        tip_vertex[t] = was;
+        walk(t);
+      }
+      if (best_tip >= 0 && best <= kAsymmetric) {
+        tip_vertex[best_tip] = best_vertex;
+        for (auto o = owner.begin(); o != owner.end();) o = o->second == best_tip ? owner.erase(o) : std::next(o);
+        claim(best_tip, best_vertex);
+        changed = true;
+      }
+    }
+  if (changed) walk_all();
 
   // 3. The rest: the rest pose scaled and moved per axis onto the limbs' roots.
   glm::dvec3 a(0), b(0);

@@ -157,7 +157,7 @@ size_t bridge_components(Surface& s) {
   return P - 1;
 }
 
-std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous) {
+std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous, double limit) {
   std::vector<double> d(s.pos.size(), std::numeric_limits<double>::infinity());
   if (previous) previous->assign(s.pos.size(), -1);
   using Item = std::pair<double, int>;
@@ -169,7 +169,7 @@ std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, 
     if (dv > d[v]) continue;
     for (int k = s.first[v]; k < s.first[v + 1]; ++k) {
       const double nd = dv + s.length[k];
-      if (nd < d[s.adj[k]]) {
+      if (nd < d[s.adj[k]] && nd <= limit) {
         d[s.adj[k]] = nd, queue.emplace(nd, s.adj[k]);
         if (previous) (*previous)[s.adj[k]] = v;
       }

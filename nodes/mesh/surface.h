@@ -5,6 +5,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <limits>
 #include <vector>
 
 #include "nodes/mesh/mesh.h"
@@ -44,6 +45,9 @@ size_t bridge_components(Surface& s);
 
 // Dijkstra's geodesic distances over the edge graph from `sources` (all at 0); with `previous`,
 // each vertex's predecessor on its shortest path (-1 at a source or where nothing reaches).
-std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous = nullptr);
+// With a `limit`, only vertices within it are reached (the rest stay infinite), so that a
+// neighbourhood costs what it covers.
+std::vector<double> geodesic(const Surface& s, const std::vector<int>& sources, std::vector<int>* previous = nullptr,
+                             double limit = std::numeric_limits<double>::infinity());
 
 }  // namespace scaffold
