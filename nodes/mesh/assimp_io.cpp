@@ -34,6 +34,7 @@
 #include "graph/atomic_file.h"
 #include "graph/serialize.h"
 #include "nodes/mesh/fbx_curves.h"
+#include "nodes/mesh/fbx_records.h"
 #include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::detail {
@@ -971,18 +972,13 @@ FbxAdded fbx_shape_curves(const std::vector<FbxShapeCurves>& curves, const std::
 std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves = {}) {
   static const char kMagic[] = "Kaydara FBX Binary  ";
   if (in.size() < 27 || in.compare(0, 20, kMagic) != 0) throw std::logic_error("Assimp's FBX writer wrote no binary FBX");
-  uint32_t version = 0;
-  std::memcpy(&version, in.data() + 23, 4);
-  const bool wide = version >= 7500;  // 64-bit offsets and counts, and a 25-byte record; else 32 and 13
-  const size_t word = wide ? 8 : 4, header = 3 * word + 1;
+  const FbxRecords records = FbxRecords::of(in);
+  const size_t word = records.word, header = records.header;
   auto read_word = [&](size_t at) -> uint64_t {
     if (at + word > in.size()) throw std::logic_error("Assimp's binary FBX ends inside a node");
-    uint64_t v = 0;
-    std::memcpy(&v, in.data() + at, word);  // little-endian, as the format and this machine are
-    return v;
+    return records.read(in, at);
   };
   std::string out = in.substr(0, 27);
-  auto put_word = [&](size_t at, uint64_t v) { std::memcpy(out.data() + at, &v, word); };
   size_t stacks = 0;  // animation stacks met
   // What the added curves hang on, found as Objects is copied: each stack's layer (Assimp writes
   // a stack's layer right after it), each blend shape channel by its shape's name, and the
@@ -1010,13 +1006,9 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
   };
   // Writes `n` at the end of `out`, ending its children with a record as readers want.
   std::function<void(const FbxNode&)> put = [&](const FbxNode& n) {
-    const size_t start = out.size();
-    out.append(header, '\0').append(n.name).append(n.props);
-    put_word(start + word, n.count), put_word(start + 2 * word, n.props.size());
-    out[start + 3 * word] = static_cast<char>(n.name.size());
+    const size_t start = records.begin(out, n.name, n.count, n.props);
     for (const auto& c : n.children) put(c);
-    if (fbx_ends_children(n.name, n.count, !n.children.empty())) out.append(header, '\0');
-    put_word(start, out.size());
+    records.end(out, start, fbx_ends_children(n.name, n.count, !n.children.empty()));
   };
   // The added objects, at the end of Objects, and their connections, into Connections.
   auto add_objects = [&] {
@@ -1033,13 +1025,11 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     const size_t name = static_cast<unsigned char>(in[at + 3 * word]);
     const size_t children = at + header + name + length;
     if (end > in.size() || children > end) throw std::logic_error("Assimp's binary FBX has a node past its end");
-    const size_t start = out.size();
     const std::string_view node_name = std::string_view(in).substr(at + header, name);
     stacks += node_name == "AnimationStack";
     const int64_t* stop = stacks > 0 && stacks <= stops.size() ? &stops[stacks - 1] : nullptr;
     const std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
-    out.append(in, at, header + name).append(props);
-    put_word(start + 2 * word, props.size());
+    const size_t start = records.begin(out, node_name, properties, props);
     if (parent == "Objects" && !curves.empty()) {
       const Object o = object_of(props, properties);
       next_id = std::max(next_id, o.id);
@@ -1056,8 +1046,7 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
       for (const FbxNode& l : links) put(l);
       any = true;
     }
-    if (fbx_ends_children(node_name, properties, any)) out.append(header, '\0');
-    put_word(start, out.size());
+    records.end(out, start, fbx_ends_children(node_name, properties, any));
     return end;
   };
   size_t at = 27;
@@ -1069,7 +1058,7 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
   static const unsigned char kClosing[16] = {0xf8, 0x5a, 0x8c, 0x6a, 0xde, 0xf5, 0xd9, 0x7e, 0xec, 0xe9, 0x0c, 0xe3, 0x75, 0x8f, 0x29, 0x0b};
   out.append(reinterpret_cast<const char*>(kFooterId), 16).append(4, '\0');
   const size_t pad = 16 - out.size() % 16;
-  out.append(pad, '\0').append(reinterpret_cast<const char*>(&version), 4).append(120, '\0');
+  out.append(pad, '\0').append(in, 23, 4).append(120, '\0');  // the version, as the header has it
   out.append(reinterpret_cast<const char*>(kClosing), 16);
   return out;
 }

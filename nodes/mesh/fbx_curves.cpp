@@ -1,6 +1,7 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 #include "nodes/mesh/fbx_curves.h"
 
+#include "nodes/mesh/fbx_records.h"
 #include "nodes/mesh/mesh.h"
 
 #include <zlib.h>
@@ -25,9 +26,7 @@ constexpr int32_t kConstant = 0x2, kLinear = 0x4, kCubic = 0x8, kConstantNext = 
                   kWeightedNextLeft = 0x02000000;
 const char* const kArrays[] = {"KeyTime", "KeyValueFloat", "KeyAttrFlags", "KeyAttrDataFloat", "KeyAttrRefCount"};
 
-// ---- binary FBX -------------------------------------------------------------------------------
-// Written by hand: no Debian library reads and writes FBX's node records (Assimp reads them into
-// its own scene, and the FBX SDK is not free software).
+// ---- binary FBX (its records: fbx_records.h) ---------------------------------------------------
 
 // An array property's elements as bytes (inflated if the file deflated them), or nullopt.
 std::optional<std::string> array_bytes(std::string_view p, size_t element) {
@@ -52,59 +51,40 @@ std::vector<T> elements_of(const std::string& bytes) {
   return v;
 }
 
-
+// A binary FBX copied record by record, each AnimationCurve under Objects through an edit; any
+// record that does not parse leaves the file to Assimp, as it was.
 class BinaryFbx {
  public:
-  BinaryFbx(const std::string& in, const std::function<bool(FbxCurve&)>& edit) : in_(in), edit_(edit) {
-    uint32_t version = 0;
-    std::memcpy(&version, in.data() + 23, 4);
-    word_ = version >= 7500 ? 8 : 4;  // 64-bit offsets and counts from 7.5 on
-    header_ = 3 * word_ + 1;
-  }
+  BinaryFbx(const std::string& in, const std::function<bool(FbxCurve&)>& edit) : in_(in), edit_(edit), records_(FbxRecords::of(in)) {}
   std::optional<std::string> run() {
     out_ = in_.substr(0, 27);
     size_t at = 27;
-    while (ok_ && at + header_ <= in_.size() && word(at) != 0) at = copy(at, "");
+    while (ok_ && at + records_.header <= in_.size() && word(at) != 0) at = copy(at, "");
     if (!ok_ || !changed_) return std::nullopt;
     return out_ + in_.substr(at);  // the top level's end and the footer, as they were
   }
 
  private:
   uint64_t word(size_t at) {
-    if (at + word_ > in_.size()) return ok_ = false, 0;
-    uint64_t v = 0;
-    std::memcpy(&v, in_.data() + at, word_);  // little-endian, as the format and this machine are
-    return v;
-  }
-  void put_word(size_t at, uint64_t v) { std::memcpy(out_.data() + at, &v, word_); }
-  // Starts a node in `out_`; returns where, for end().
-  size_t begin(std::string_view name, uint64_t count, std::string_view props) {
-    const size_t start = out_.size();
-    out_.append(header_, '\0').append(name).append(props);
-    put_word(start + word_, count), put_word(start + 2 * word_, props.size());
-    out_[start + 3 * word_] = static_cast<char>(name.size());
-    return start;
-  }
-  void end(size_t start, bool ended) {
-    if (ended) out_.append(header_, '\0');
-    put_word(start, out_.size());
+    if (at + records_.word > in_.size()) return ok_ = false, 0;
+    return records_.read(in_, at);
   }
   // Copies the node at `at` into `out_`, its offsets moved to where it now lies; a curve under
   // Objects goes through edit_. Returns where the node ended in `in_`.
   size_t copy(size_t at, std::string_view parent) {
-    const uint64_t stop = word(at), count = word(at + word_), length = word(at + 2 * word_);
-    if (!ok_ || at + header_ > in_.size() || length > in_.size()) return ok_ = false, in_.size();
-    const size_t name_length = static_cast<unsigned char>(in_[at + 3 * word_]), children = at + header_ + name_length + length;
+    const uint64_t stop = word(at), count = word(at + records_.word), length = word(at + 2 * records_.word);
+    if (!ok_ || at + records_.header > in_.size() || length > in_.size()) return ok_ = false, in_.size();
+    const size_t name_length = static_cast<unsigned char>(in_[at + 3 * records_.word]), children = at + records_.header + name_length + length;
     if (stop > in_.size() || children > stop || ++depth_ > 64) return ok_ = false, in_.size();
-    const std::string_view name = std::string_view(in_).substr(at + header_, name_length);
-    const std::string_view props = std::string_view(in_).substr(at + header_ + name_length, length);
+    const std::string_view name = std::string_view(in_).substr(at + records_.header, name_length);
+    const std::string_view props = std::string_view(in_).substr(at + records_.header + name_length, length);
     // The children: where each starts, and whether a null record ends them.
     std::vector<size_t> kids;
     bool ended = false;
     for (size_t next = children; ok_ && next < stop;) {
       if (word(next) == 0) {
         ended = true;
-        next += header_;
+        next += records_.header;
         if (next != stop) ok_ = false;
         break;
       }
@@ -116,23 +96,23 @@ class BinaryFbx {
     if (!ok_) return in_.size();
     std::optional<FbxCurve> curve;
     if (parent == "Objects" && name == "AnimationCurve") curve = edited(props, count, kids);
-    const size_t start = begin(name, count, props);
+    const size_t start = records_.begin(out_, name, count, props);
     for (size_t k : kids) {
-      const size_t n = static_cast<unsigned char>(in_[k + 3 * word_]);
-      const std::string_view kid = std::string_view(in_).substr(k + header_, n);
+      const size_t n = static_cast<unsigned char>(in_[k + 3 * records_.word]);
+      const std::string_view kid = std::string_view(in_).substr(k + records_.header, n);
       const auto which = std::find(std::begin(kArrays), std::end(kArrays), kid);
       if (!curve || which == std::end(kArrays)) {
         copy(k, name);
         continue;
       }
-      const size_t s = begin(kid, 1, *which == kArrays[0]   ? fbx_array_property('l', curve->times)
+      const size_t s = records_.begin(out_, kid, 1, *which == kArrays[0]   ? fbx_array_property('l', curve->times)
                                        : *which == kArrays[1] ? fbx_array_property('f', curve->values)
                                        : *which == kArrays[2] ? fbx_array_property('i', curve->flags)
                                        : *which == kArrays[3] ? fbx_array_property('f', curve->data)
                                                                : fbx_array_property('i', curve->refcount));
-      end(s, false);
+      records_.end(out_, s, false);
     }
-    end(start, ended);
+    records_.end(out_, start, ended);
     --depth_;
     return stop;
   }
@@ -142,9 +122,9 @@ class BinaryFbx {
     if (count >= 1 && props.size() >= 9 && props[0] == 'L') std::memcpy(&c.id, props.data() + 1, 8);
     int found = 0;
     for (size_t k : kids) {
-      const size_t n = static_cast<unsigned char>(in_[k + 3 * word_]);
-      const std::string_view kid = std::string_view(in_).substr(k + header_, n);
-      const std::string_view p = std::string_view(in_).substr(k + header_ + n, word(k + 2 * word_));
+      const size_t n = static_cast<unsigned char>(in_[k + 3 * records_.word]);
+      const std::string_view kid = std::string_view(in_).substr(k + records_.header, n);
+      const std::string_view p = std::string_view(in_).substr(k + records_.header + n, word(k + 2 * records_.word));
       if (p.empty()) continue;
       const char type = p[0];
       const size_t size = type == 'l' || type == 'd' ? 8 : 4;
@@ -169,7 +149,7 @@ class BinaryFbx {
   const std::string& in_;
   const std::function<bool(FbxCurve&)>& edit_;
   std::string out_;
-  size_t word_ = 8, header_ = 25;
+  FbxRecords records_;
   int depth_ = 0;
   bool ok_ = true, changed_ = false;
 };

@@ -31,16 +31,6 @@ struct FbxCurve {
 // reports what is wrong with it, as before).
 std::optional<std::string> edited_fbx_curves(const std::string& bytes, const std::function<bool(FbxCurve&)>& edit);
 
-// A binary FBX record's property: an array of `type` ('l', 'i', 'f', 'd') holding `v`, as its
-// element count, encoding 0 (not deflated), byte length and bytes.
-template <class T>
-std::string fbx_array_property(char type, const std::vector<T>& v) {
-  std::string p(1, type);
-  const uint32_t head[3] = {static_cast<uint32_t>(v.size()), 0, static_cast<uint32_t>(v.size() * sizeof(T))};
-  p.append(reinterpret_cast<const char*>(head), 12).append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  return p;
-}
-
 // A curve's cubic spans (a Maya or Max key's tangents, which Assimp does not read: it plays every
 // curve linearly between its keys) as linear keys that follow them, each span cut into as many
 // even steps (up to 256) as keep the line within a hundred-thousandth of the values' size of the
