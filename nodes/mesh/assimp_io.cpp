@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -788,10 +789,19 @@ namespace {
 // - An animation stack ends at its duration cut down to a whole second, and readers (Assimp's,
 //   engines taking a clip's length) drop the keys after it: its LocalStop and ReferenceStop are put
 //   at its last key.
-// And it adds what Assimp's writer leaves out: the animations of the blend shapes' weights.
+// And it adds what Assimp's writer leaves out: the animations of the blend shapes' weights; and
+// it puts the header's CreationTimeStamp, which Assimp sets to the moment of writing, at a fixed
+// time (kFbxStamp), so that a graph run twice writes the same FBX, as it writes the same glTF.
 // Written by hand because no library on Debian writes FBX but Assimp (Autodesk's SDK is not free
 // software), whose writer is otherwise sound.
 constexpr std::pair<std::string_view, std::string_view> kFbxClasses[] = {{"Blendshapes", "Deformer"}, {"Blendshape", "Geometry"}};
+
+// The CreationTimeStamp's fields, and what SaveMesh puts in them: the time the file's CreationTime
+// already says (Assimp writes 1970-01-01 10:00:00, as Blender does beside the FileId it pairs
+// with). Not the time of writing, nor SOURCE_DATE_EPOCH: the file is a function of the graph's
+// inputs alone, which is what the cache keys it by.
+constexpr std::string_view kFbxStampFields[] = {"Year", "Month", "Day", "Hour", "Minute", "Second", "Millisecond"};
+constexpr std::array<int32_t, 7> kFbxStamp = {1970, 1, 1, 10, 0, 0, 0};
 
 // Where each of a binary FBX node's `count` properties starts in `props`, and (last) where they end.
 std::vector<size_t> property_starts(const std::string& props, uint64_t count) {
@@ -1028,7 +1038,10 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     const std::string_view node_name = std::string_view(in).substr(at + header, name);
     stacks += node_name == "AnimationStack";
     const int64_t* stop = stacks > 0 && stacks <= stops.size() ? &stops[stacks - 1] : nullptr;
-    const std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
+    std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
+    if (parent == "CreationTimeStamp" && grandparent == "FBXHeaderExtension" && props.size() == 5 && props[0] == 'I')
+      for (size_t k = 0; k < kFbxStamp.size(); ++k)
+        if (node_name == kFbxStampFields[k]) std::memcpy(props.data() + 1, &kFbxStamp[k], 4);
     const size_t start = records.begin(out, node_name, properties, props);
     if (parent == "Objects" && !curves.empty()) {
       const Object o = object_of(props, properties);
@@ -1125,6 +1138,16 @@ std::string fbx_ascii(const FbxNode& n, int depth) {
 // each animation stack's `P: "LocalStop", "KTime", "Time", "", 138558474000`, and the blend
 // shapes' weight animations (`curves`), added as in a binary one.
 std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves) {
+  if (const size_t at = text.find("\n\tCreationTimeStamp:  {"); at != std::string::npos) {
+    const size_t block_end = text.find("\n\t}", at);
+    for (size_t k = 0; k < kFbxStamp.size(); ++k) {
+      const std::string key = "\n\t\t" + std::string(kFbxStampFields[k]) + ": ";
+      const size_t p = text.find(key, at);
+      if (p == std::string::npos || p > block_end) continue;
+      const size_t from = p + key.size(), to = text.find('\n', from);
+      text.replace(from, to - from, std::to_string(kFbxStamp[k]));
+    }
+  }
   size_t stack = 0;
   for (size_t at = text.find("\tAnimationStack: "); at != std::string::npos && stack < stops.size(); at = text.find("\tAnimationStack: ", at + 1), ++stack) {
     const size_t block_end = text.find("\n\t}", at);

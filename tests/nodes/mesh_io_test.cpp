@@ -978,6 +978,33 @@ TEST(MeshIO, AnFbxCurvesHeldAndLinearKeysPlayAsKeyed) {
   EXPECT_EQ(linear.values, before.values);
 }
 
+// An FBX is a function of what goes into it, as a .glb is: Assimp stamps its header with the
+// moment of writing, so that two runs of one graph wrote two different files (and the ASCII form,
+// text a TD diffs, differed on every rerun). SaveMesh puts the stamp at the time the header's
+// CreationTime already says.
+TEST(MeshIO, AnFbxIsTheSameFileWhenEverItIsWritten) {
+  auto cube = load_mesh(kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  const std::string binary = encode_mesh(*cube, nullptr, "cube.fbx").bytes;
+  auto field = [&](const std::string& name) {
+    const size_t at = binary.find(std::string(1, char(name.size())) + name + "I");
+    int32_t v = -1;
+    if (at != std::string::npos) std::memcpy(&v, binary.data() + at + 2 + name.size(), 4);
+    return v;
+  };
+  EXPECT_EQ(field("Year"), 1970);
+  EXPECT_EQ(field("Month"), 1);
+  EXPECT_EQ(field("Day"), 1);
+  EXPECT_EQ(field("Hour"), 10);
+  EXPECT_EQ(field("Minute"), 0);
+  EXPECT_EQ(field("Second"), 0);
+  EXPECT_NE(binary.find("1970-01-01 10:00:00:000"), std::string::npos);  // its CreationTime, as Assimp wrote it
+  const std::string ascii = encode_mesh(*cube, nullptr, "cube.fbx", {}, FbxForm::Ascii).bytes;
+  EXPECT_NE(ascii.find("\tCreationTimeStamp:  {\n\t\tVersion: 1000\n\t\tYear: 1970\n\t\tMonth: 1\n\t\tDay: 1\n\t\tHour: 10\n"
+                       "\t\tMinute: 0\n\t\tSecond: 0\n\t\tMillisecond: 0\n\t}"),
+            std::string::npos)
+      << ascii.substr(0, 400);
+}
+
 TEST(MeshIO, ABinaryFbxIsOneBlenderReads) {
   // Debian 12's Assimp writes binary FBX without the records that end a node's children (which
   // Blender refuses: "failed to read nested block sentinel") and names a blend shape's geometry as
