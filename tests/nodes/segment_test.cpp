@@ -433,62 +433,67 @@ TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
   }
 }
 
-// MD2/sydney.md2 holds her left hand up beside her head and stands with her legs crossed. The end
-// of her ponytail, at her back, lies nearer than her hand to where the rest pose puts that hand,
-// and her feet nearer each other than the rest pose's: matched by the rest pose alone, her left
-// arm's parts landed on her chest, and both toes on her left foot (its toe and its heel).
+// MD2/sydney.md2, facing +x, her height, and her raised left hand beside her head (read off the
+// picture).
+struct Sydney {
+  std::shared_ptr<const Mesh> mesh = load_mesh("/usr/share/assimp/models/MD2/sydney.md2", {"+y", "+x"});
+  float height = 0;
+  glm::vec3 hand{8.4f, 26.0f, 2.18f};
+  Sydney() {
+    float lo = 1e30f, hi = -1e30f;
+    for (const auto& p : mesh->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    height = hi - lo;
+  }
+  // The part of her vertex nearest the hand.
+  std::string part_at_hand(const Parts& parts) const {
+    size_t nearest = 0;
+    for (size_t v = 0; v < mesh->vertex_count(); ++v)
+      if (glm::length(mesh->positions[v] - hand) < glm::length(mesh->positions[nearest] - hand)) nearest = v;
+    return parts.names[parts.labels[nearest]];
+  }
+};
+
+// Sydney holds her left hand up beside her head and stands with her legs crossed. The end of her
+// ponytail, at her back, lies nearer than her hand to where the rest pose puts that hand, and her
+// feet nearer each other than the rest pose's: matched by the rest pose alone, her left arm's
+// parts landed on her chest, and both toes on her left foot (its toe and its heel).
 TEST(Embed, APosedCharacterKeepsEachLimbOnItsOwnExtremity) {
-  auto mesh = load_mesh("/usr/share/assimp/models/MD2/sydney.md2", {"+y", "+x"});
+  const Sydney sydney;
   const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
-  float lo = 1e30f, hi = -1e30f;
-  for (const auto& p : mesh->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
-  const float height = hi - lo;
-  const glm::vec3 hand(8.4f, 26.0f, 2.18f);  // beside her head, read off the picture
   std::vector<std::string> warnings;
-  const auto joints = embed_skeleton(*mesh, an, warnings);
-  EXPECT_LT(glm::length(joints.at("hand_tip_l") - hand), 0.06f * height);
+  const auto joints = embed_skeleton(*sydney.mesh, an, warnings);
+  EXPECT_LT(glm::length(joints.at("hand_tip_l") - sydney.hand), 0.06f * sydney.height);
   // The arm goes up from her shoulder, on her left; the shoulders stand mirrored.
   const glm::vec3 shoulder = joints.at("shoulder_l"), other = joints.at("shoulder_r");
   EXPECT_GT(joints.at("wrist_l").y, shoulder.y);
-  EXPECT_GT(shoulder.x - other.x, 0.12f * height);
-  EXPECT_LT(std::abs(shoulder.y - other.y), 0.03f * height);
+  EXPECT_GT(shoulder.x - other.x, 0.12f * sydney.height);
+  EXPECT_LT(std::abs(shoulder.y - other.y), 0.03f * sydney.height);
   // One toe on each foot: the left foot's toe and heel are 0.04 and 0.08 of her height apart, her
   // two feet 0.1.
-  EXPECT_GT(glm::length(joints.at("toe_l") - joints.at("toe_r")), 0.09f * height);
+  EXPECT_GT(glm::length(joints.at("toe_l") - joints.at("toe_r")), 0.09f * sydney.height);
   // And the heat gives the raised hand's vertices to the hand.
-  const Parts parts = segment_by_heat(*mesh, an, joints, warnings);
-  size_t nearest = 0;
-  for (size_t v = 0; v < mesh->vertex_count(); ++v)
-    if (glm::length(mesh->positions[v] - hand) < glm::length(mesh->positions[nearest] - hand)) nearest = v;
-  EXPECT_EQ(parts.names[parts.labels[nearest]], "hand_l");
+  EXPECT_EQ(sydney.part_at_hand(segment_by_heat(*sydney.mesh, an, joints, warnings)), "hand_l");
 }
 
 // One point in a joints file, a limb's tip, is where the whole limb is then embedded from: the
 // wrist and elbow follow the arm up from sydney's hand.
 TEST(Embed, ATipAJointsFileGivesIsWhereItsLimbIsEmbeddedFrom) {
-  auto mesh = load_mesh("/usr/share/assimp/models/MD2/sydney.md2", {"+y", "+x"});
+  const Sydney sydney;
   const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
-  float lo = 1e30f, hi = -1e30f;
-  for (const auto& p : mesh->positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
-  const float height = hi - lo;
-  const glm::vec3 hand(8.4f, 26.0f, 2.18f);  // beside her head, read off the picture
+  const float height = sydney.height;
   std::vector<std::string> warnings;
-  std::map<std::string, glm::vec3> given{{"hand_tip_l", hand}};
-  const auto joints = embed_skeleton(*mesh, an, warnings, given);
-  EXPECT_LT(glm::length(joints.at("hand_tip_l") - hand), 0.02f * height);
+  std::map<std::string, glm::vec3> given{{"hand_tip_l", sydney.hand}};
+  const auto joints = embed_skeleton(*sydney.mesh, an, warnings, given);
+  EXPECT_LT(glm::length(joints.at("hand_tip_l") - sydney.hand), 0.02f * height);
   // The arm folds up from the elbow to the hand, on her left: the wrist near the hand and above
   // the elbow, neither nearer the midline than the shoulder.
   const glm::vec3 shoulder = joints.at("shoulder_l"), elbow = joints.at("elbow_l"), wrist = joints.at("wrist_l");
-  EXPECT_LT(glm::length(wrist - hand), 0.12f * height);
+  EXPECT_LT(glm::length(wrist - sydney.hand), 0.12f * height);
   EXPECT_GT(wrist.y, elbow.y + 0.05f * height);
   for (const glm::vec3& j : {elbow, wrist}) EXPECT_GT(j.x, shoulder.x - 0.02f * height);
   // And the heat gives the hand's vertices to the hand.
   given.merge(std::map<std::string, glm::vec3>(joints));
-  const Parts parts = segment_by_heat(*mesh, an, given, warnings);
-  size_t nearest = 0;
-  for (size_t v = 0; v < mesh->vertex_count(); ++v)
-    if (glm::length(mesh->positions[v] - hand) < glm::length(mesh->positions[nearest] - hand)) nearest = v;
-  EXPECT_EQ(parts.names[parts.labels[nearest]], "hand_l");
+  EXPECT_EQ(sydney.part_at_hand(segment_by_heat(*sydney.mesh, an, given, warnings)), "hand_l");
 }
 
 // A file loaded with the wrong up or forward axis is told, with what to give LoadMesh; the same
