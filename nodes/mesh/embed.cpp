@@ -379,7 +379,8 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
   // one of them: sydney.md2 holds her left hand up by her head, and the end of her ponytail, at
   // her back, lies nearer where the rest pose puts that hand; walked up from there, her "left
   // shoulder" is on her neck. Such a pair tries the nearest few extremities no limb took for each
-  // of its two tips, and keeps the one that leaves its roots most nearly mirrored.
+  // of its two tips, and keeps the one that leaves its roots most nearly mirrored, if that
+  // mirrors them and halves how far they were from it.
   double midline = mmid.x;  // the central limbs' roots (the head's), else the box's middle
   {
     double sum = 0;
@@ -399,8 +400,9 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
       if (given.count(names[a]) || given.count(names[b]) || std::abs(rest[a].x - rmid.x) < 1e-6 ||
           glm::length(glm::dvec3(rest[a].x + rest[b].x - 2 * rmid.x, rest[a].y - rest[b].y, rest[a].z - rest[b].z)) > 1e-6)
         continue;
-      double best = asymmetry(limb_roots[i], limb_roots[k]);
-      if (best <= kAsymmetric) continue;
+      const double found = asymmetry(limb_roots[i], limb_roots[k]);
+      if (found <= kAsymmetric) continue;
+      double best = found;
       int best_tip = -1, best_vertex = -1;
       for (const auto& [t, other] : {std::pair{a, k}, std::pair{b, i}}) {
         std::vector<std::pair<double, int>> free;
@@ -416,7 +418,9 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
         tip_vertex[t] = was;
         walk(t);
       }
-      if (best_tip >= 0 && best <= kAsymmetric) {
+      // Only a clear mend is taken: a pose may hold the roots apart (a dwarf's shoulder raised by
+      // the axe he holds up, a spider's legs spread unevenly), and then nothing mends it.
+      if (best_tip >= 0 && best <= kAsymmetric && best <= 0.5 * found) {
         tip_vertex[best_tip] = best_vertex;
         for (auto o = owner.begin(); o != owner.end();) o = o->second == best_tip ? owner.erase(o) : std::next(o);
         claim(best_tip, best_vertex);
