@@ -15,7 +15,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -800,8 +799,8 @@ constexpr std::pair<std::string_view, std::string_view> kFbxClasses[] = {{"Blend
 // already says (Assimp writes 1970-01-01 10:00:00, as Blender does beside the FileId it pairs
 // with). Not the time of writing, nor SOURCE_DATE_EPOCH: the file is a function of the graph's
 // inputs alone, which is what the cache keys it by.
-constexpr std::string_view kFbxStampFields[] = {"Year", "Month", "Day", "Hour", "Minute", "Second", "Millisecond"};
-constexpr std::array<int32_t, 7> kFbxStamp = {1970, 1, 1, 10, 0, 0, 0};
+constexpr std::pair<std::string_view, int32_t> kFbxStamp[] = {{"Year", 1970}, {"Month", 1},  {"Day", 1},        {"Hour", 10},
+                                                               {"Minute", 0},  {"Second", 0}, {"Millisecond", 0}};
 
 // Where each of a binary FBX node's `count` properties starts in `props`, and (last) where they end.
 std::vector<size_t> property_starts(const std::string& props, uint64_t count) {
@@ -1040,8 +1039,8 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
     const int64_t* stop = stacks > 0 && stacks <= stops.size() ? &stops[stacks - 1] : nullptr;
     std::string props = mended_properties(node_name, grandparent, in.substr(at + header + name, length), properties, stop);
     if (parent == "CreationTimeStamp" && grandparent == "FBXHeaderExtension" && props.size() == 5 && props[0] == 'I')
-      for (size_t k = 0; k < kFbxStamp.size(); ++k)
-        if (node_name == kFbxStampFields[k]) std::memcpy(props.data() + 1, &kFbxStamp[k], 4);
+      for (const auto& [field, value] : kFbxStamp)
+        if (node_name == field) std::memcpy(props.data() + 1, &value, 4);
     const size_t start = records.begin(out, node_name, properties, props);
     if (parent == "Objects" && !curves.empty()) {
       const Object o = object_of(props, properties);
@@ -1140,12 +1139,12 @@ std::string fbx_ascii(const FbxNode& n, int depth) {
 std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops, const std::vector<FbxShapeCurves>& curves) {
   if (const size_t at = text.find("\n\tCreationTimeStamp:  {"); at != std::string::npos) {
     const size_t block_end = text.find("\n\t}", at);
-    for (size_t k = 0; k < kFbxStamp.size(); ++k) {
-      const std::string key = "\n\t\t" + std::string(kFbxStampFields[k]) + ": ";
+    for (const auto& [field, value] : kFbxStamp) {
+      const std::string key = "\n\t\t" + std::string(field) + ": ";
       const size_t p = text.find(key, at);
       if (p == std::string::npos || p > block_end) continue;
       const size_t from = p + key.size(), to = text.find('\n', from);
-      text.replace(from, to - from, std::to_string(kFbxStamp[k]));
+      text.replace(from, to - from, std::to_string(value));
     }
   }
   size_t stack = 0;
