@@ -8,9 +8,9 @@ namespace {
 
 const graph::NodeSchema& hull_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Hull", 1,
+      graph::NodeSchema("Hull", 2,
                         "Project each part's vertices onto the front plane, take their convex hull and resample it, "
-                        "with the part's bone direction (paper 4 b)")
+                        "with the part's anatomical direction on this mesh (paper 4 b)")
           .input("mesh", "Mesh", "the mesh")
           .input("parts", "Parts", "its parts (Segment)")
           .integer("samples", 64, graph::Range{8, 4096}, "points per outline, at equal arc-length steps")

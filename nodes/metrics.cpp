@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& metrics_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Metrics", 1,
+      graph::NodeSchema("Metrics", 2,
                         "Measure a deformation: per part the IoU of its front hull with the drawn outline and its refitted "
                         "vector against the target; flipped triangles, edge stretch and smoothness across part borders; to JSON")
           .input("mesh", "Mesh", "the deformed mesh")

@@ -27,6 +27,20 @@ int Anatomy::root() const {
   return -1;
 }
 
+std::vector<Axis> anatomical_axes(const Anatomy& a) {
+  auto list = [](const std::vector<int>& parts) { return std::vector<uint16_t>(parts.begin(), parts.end()); };
+  std::vector<Axis> out;
+  out.reserve(a.parts.size());
+  for (size_t p = 0; p < a.parts.size(); ++p) {
+    const Part& part = a.parts[p];
+    const std::vector<uint16_t> self{static_cast<uint16_t>(p)};
+    if (!part.axis_from.empty()) out.push_back({list(part.axis_from), list(part.axis_to)});
+    else out.push_back({part.parent >= 0 ? std::vector<uint16_t>{static_cast<uint16_t>(part.parent)} : self,
+                        part.children.empty() ? self : list(part.children)});
+  }
+  return out;
+}
+
 Anatomy parse_anatomy(const std::string& text, const std::string& path) {
   Anatomy a;
   a.path = path;

@@ -3,6 +3,7 @@
 // edits (docs/anatomy.md). A creature is a new file, no code change.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -65,27 +66,33 @@ struct Anatomy {
 Anatomy parse_anatomy(const std::string& text, const std::string& path);
 Anatomy load_anatomy(const std::string& path);
 
-// Each part's anatomical direction from the parts' centres (any dimension): from the centre of
-// the part it hangs from toward the part(s) hanging from it (a leaf: toward itself), or as the
-// part's `axis` line says (the root). The same rule on the mesh and on the sketch keeps a
-// part's axis meaning the same on both. A zero vector where the centres coincide.
+// A part's anatomical direction runs from the mean centre of the parts `from` to that of the
+// parts `to`: from the part it hangs from toward the part(s) hanging from it (a leaf: toward
+// itself), or as the part's `axis` line says (the root).
+struct Axis {
+  std::vector<uint16_t> from, to;
+  bool operator==(const Axis&) const = default;
+};
+std::vector<Axis> anatomical_axes(const Anatomy& a);
+
+// Each part's direction along its axis from the parts' centres (any dimension); a zero vector
+// where the centres coincide. The same rule on the mesh and on the sketch keeps a part's axis
+// meaning the same on both.
 template <class V>
-std::vector<V> anatomical_directions(const Anatomy& a, const std::vector<V>& centre) {
-  auto mean = [&](const std::vector<int>& list) {
+std::vector<V> directions_along(const std::vector<Axis>& axes, const std::vector<V>& centre) {
+  auto mean = [&](const std::vector<uint16_t>& list) {
     V m(0);
-    for (int q : list) m += centre[q];
+    for (uint16_t q : list) m += centre[q];
     return m / double(list.size());
   };
-  std::vector<V> out(a.parts.size(), V(0));
-  for (size_t p = 0; p < a.parts.size(); ++p) {
-    const Part& part = a.parts[p];
-    V from, to;
-    if (!part.axis_from.empty()) from = mean(part.axis_from), to = mean(part.axis_to);
-    else if (part.parent >= 0) from = centre[part.parent], to = part.children.empty() ? centre[p] : mean(part.children);
-    else from = centre[p], to = part.children.empty() ? centre[p] : mean(part.children);
-    out[p] = to - from;
-  }
+  std::vector<V> out;
+  out.reserve(axes.size());
+  for (const Axis& x : axes) out.push_back(mean(x.to) - mean(x.from));
   return out;
+}
+template <class V>
+std::vector<V> anatomical_directions(const Anatomy& a, const std::vector<V>& centre) {
+  return directions_along(anatomical_axes(a), centre);
 }
 
 // A label as users write it ("Upper Arm L", "upper-arm_l") in the form part names take

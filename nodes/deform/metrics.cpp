@@ -48,7 +48,8 @@ Metrics measure(const Mesh& original, const Mesh& deformed, const Parts& parts, 
   if (original.vertex_count() != deformed.vertex_count() || original.triangles != deformed.triangles)
     throw std::runtime_error("the deformed mesh's topology differs from the original's");
   Metrics m;
-  // Per part: the deformed part's hull against the drawn outline and against the target vector.
+  // Per part: the deformed part's hull against the drawn outline and against the target vector,
+  // refitted along its anatomical direction on the deformed mesh (a raised arm along the arm).
   const shape::Outlines hulls = outlines || target ? part_hulls(deformed, parts, 64) : shape::Outlines{};
   double sum = 0;
   int counted = 0;

@@ -224,7 +224,7 @@ Parts segment_by_heat(const Mesh& mesh, const anatomy::Anatomy& an, const std::m
     out.bones.emplace_back(joint_index[bone.from], joint_index[bone.to]);
     out.bone_parts.push_back(bone.part);
   }
-  set_part_directions(out, mesh, an);
+  out.axes = anatomy::anatomical_axes(an);
   return out;
 }
 

@@ -239,7 +239,8 @@ void Parts::serialize(graph::Writer& w) const {
   w.strings(joint_names);
   w.vec(bones);
   w.vec(bone_parts);
-  w.vec(directions);
+  w.u64(axes.size());
+  for (const auto& a : axes) w.vec(a.from), w.vec(a.to);
   write_props(w, props, prop_of);
 }
 
@@ -252,7 +253,17 @@ std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
   p->joint_names = r.strings();
   p->bones = r.vec<glm::ivec2>();
   p->bone_parts = r.vec<int>();
-  p->directions = r.vec<glm::vec3>();
+  const uint64_t axes = r.u64();
+  if (axes != 0 && axes != p->names.size()) throw graph::CorruptData("axes: not one a part");
+  p->axes.resize(axes);
+  for (auto& a : p->axes) {
+    a.from = r.vec<uint16_t>(), a.to = r.vec<uint16_t>();
+    for (const auto* list : {&a.from, &a.to}) {
+      if (list->empty()) throw graph::CorruptData("axes: one runs from or to no part");
+      for (uint16_t q : *list)
+        if (q >= p->names.size()) throw graph::CorruptData("axes: one names a part there is not");
+    }
+  }
   read_props(r, p->names.size(), p->labels.size(), p->props, p->prop_of);
   return p;
 }

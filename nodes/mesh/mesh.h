@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "graph/value.h"
+#include "nodes/anatomy/anatomy.h"
 
 namespace scaffold {
 
@@ -231,9 +232,11 @@ struct Parts : graph::Value {
   std::vector<std::string> joint_names;
   std::vector<glm::ivec2> bones;
   std::vector<int> bone_parts;
-  // Per part, its anatomical direction (the anatomy's rule on the parts' centres), which Hull
-  // gives its outline so that FitVector keeps the part's axis along the body, as on the sketch.
-  std::vector<glm::vec3> directions;
+  // Per part, the parts between whose centres its anatomical direction runs (the anatomy's rule),
+  // which Hull gives its outline so that FitVector keeps the part's axis along the body, as on the
+  // sketch. The rule is kept, not the directions, so that they are found on whichever mesh the
+  // parts label: on a deformed mesh, a raised arm's runs along the raised arm.
+  std::vector<anatomy::Axis> axes;
   // Props (Segment's `props`): pieces a part holds, such as a dwarf's axe. Each is labelled with
   // the part that holds it, is left out of every part's outline, centre and fit, and is moved
   // rigidly by the deformers: turned as its part turns in the front view and carried by the

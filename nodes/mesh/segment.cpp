@@ -9,11 +9,6 @@
 
 namespace scaffold {
 
-void set_part_directions(Parts& parts, const Mesh& mesh, const anatomy::Anatomy& an) {
-  parts.directions.clear();
-  for (const auto& d : anatomy::anatomical_directions(an, part_centres(mesh, parts))) parts.directions.push_back(glm::vec3(d));
-}
-
 Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
   if (!mesh.skin || mesh.skin->joint_count() == 0) throw std::runtime_error(mesh.source + ": the mesh has no skin to segment by");
   const Skin& skin = *mesh.skin;
@@ -65,7 +60,7 @@ Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vecto
     out.joint_names.push_back(skin.joint_names[j]);
     out.joint_positions.push_back(glm::vec3(skin.rest_world[j][3]));
   }
-  set_part_directions(out, mesh, an);
+  out.axes = anatomy::anatomical_axes(an);
   for (size_t j = 0; j < J; ++j)
     if (skin.parents[j] >= 0 && part[skin.parents[j]] >= 0) {
       out.bones.emplace_back(skin.parents[j], static_cast<int>(j));
@@ -82,6 +77,7 @@ shape::Outlines part_hulls(const Mesh& mesh, const Parts& parts, int samples) {
   std::vector<std::vector<glm::dvec2>> pts(P);
   for (size_t v = 0; v < mesh.vertex_count(); ++v)
     if (!parts.on_prop(v)) pts[parts.labels[v]].emplace_back(mesh.positions[v].x, mesh.positions[v].y);
+  const std::vector<glm::dvec3> directions = anatomy::directions_along(parts.axes, part_centres(mesh, parts));
   shape::Outlines out;
   out.space = "mesh";
   for (size_t p = 0; p < P; ++p) {
@@ -93,9 +89,9 @@ shape::Outlines part_hulls(const Mesh& mesh, const Parts& parts, int samples) {
     o.name = parts.names[p];
     o.points = geometry::resample_closed(hull, samples);
     o.origin = mesh.source + " part '" + o.name + "'";
-    // The part's anatomical direction in the front view.
-    if (p < parts.directions.size()) {
-      const glm::dvec2 dir(parts.directions[p].x, parts.directions[p].y);
+    // The part's anatomical direction in the front view, on this mesh.
+    if (p < directions.size()) {
+      const glm::dvec2 dir(directions[p]);
       if (glm::length(dir) > 1e-12) o.direction = glm::normalize(dir);
     }
     out.items.push_back(std::move(o));

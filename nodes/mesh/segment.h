@@ -19,13 +19,11 @@ namespace scaffold {
 // skin or no bone matches.
 Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
-// Sets each part's anatomical direction from the centres of its labelled vertices, by the rule the
-// sketch uses (anatomy::anatomical_directions), so that a part's axis means the same on both.
-void set_part_directions(Parts& parts, const Mesh& mesh, const anatomy::Anatomy& anatomy);
-
 // Each part's front-view outline (paper 4 b): its vertices projected onto XY, their convex hull
 // (CGAL), resampled at `samples` points at equal arc-length steps, with the part's anatomical
-// direction in XY (from Parts: the rule the sketch uses, so both sides agree). Throws std::runtime_error naming a part with fewer than three distinct projected points.
+// direction in XY (Parts' axes on this mesh's part centres: the rule the sketch uses, so both
+// sides agree, and on a deformed mesh the direction its parts now have). Throws
+// std::runtime_error naming a part with fewer than three distinct projected points.
 shape::Outlines part_hulls(const Mesh& mesh, const Parts& parts, int samples);
 
 }  // namespace scaffold

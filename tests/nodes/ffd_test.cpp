@@ -152,6 +152,28 @@ TEST(Metrics, AnUndeformedMeshScoresPerfectly) {
   EXPECT_GT(q.stretch_max, 2.0);
 }
 
+TEST(Metrics, APartTurnedWithItsTargetMatchesIt) {
+  // The whole character turned 80 degrees in the front view, and every target vector with it (as
+  // a sketch of the character lying down would have them): each part lies on its target, so
+  // Metrics must find it there, with its axis along the part, not across it.
+  const Human& h = human();
+  const double a = 80 * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  auto turn = [&](glm::dvec2 p) { return glm::dvec2(c * p.x - s * p.y, s * p.x + c * p.y); };
+  Mesh turned = *h.mesh;
+  for (auto& p : turned.positions) {
+    const glm::dvec2 q = turn({p.x, p.y});
+    p.x = static_cast<float>(q.x), p.y = static_cast<float>(q.y);
+  }
+  shape::ShapeVectors targets = h.vectors;
+  for (auto& [name, v] : targets.items) v.center = turn(v.center), v.rotation += a;
+  const Metrics m = measure(*h.mesh, turned, h.parts, nullptr, &targets);
+  for (const auto& p : m.parts) {
+    EXPECT_LT(p.rotation_error, 2.0) << p.part;
+    EXPECT_LT(p.size_error, 0.02) << p.part;
+    EXPECT_LT(p.center_error, 0.01) << p.part;
+  }
+}
+
 TEST(Metrics, ATriangleBetweenPartsMayTurnWithEither) {
   // A triangle facing +x, turned half round about the view axis: flipped for a part that did not
   // turn, not for one that turned with it. Between two such parts it counts as flipped only if
