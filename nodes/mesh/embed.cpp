@@ -220,14 +220,21 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
     if (tip_vertex[t] >= 0) continue;
     const glm::dvec3 dir = placed_rest(t) - placed_rest(root);
     const bool central = std::abs(rest[t].x - rmid.x) < 1e-6;
-    int best = -1;
-    double bd = -1e300;
-    for (size_t v = 0; v < s.pos.size(); ++v) {
-      if (!on_surface(v) || (central && std::abs(s.pos[v].x - mmid.x) > 0.02 * scale)) continue;
-      if (const double d = glm::dot(s.pos[v] - placed_rest(root), dir); d > bd) bd = d, best = static_cast<int>(v);
-    }
-    if (central && best >= 0) tip_vertex[t] = best;
-    else if (!central) candidates.push_back(best), side_tips.push_back(t);
+    auto farthest = [&](bool on_midline) {
+      int best = -1;
+      double bd = -1e300;
+      for (size_t v = 0; v < s.pos.size(); ++v) {
+        if (!on_surface(v) || (on_midline && std::abs(s.pos[v].x - mmid.x) > 0.02 * scale)) continue;
+        if (const double d = glm::dot(s.pos[v] - placed_rest(root), dir); d > bd) bd = d, best = static_cast<int>(v);
+      }
+      return best;
+    };
+    // A mesh with no vertex on its midline (a few dozen vertices, or nothing like the anatomy)
+    // gives a central tip the farthest vertex in its direction anywhere.
+    int best = central ? farthest(true) : -1;
+    if (best < 0) best = farthest(false);
+    if (central) tip_vertex[t] = best;
+    else candidates.push_back(best), side_tips.push_back(t);
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());

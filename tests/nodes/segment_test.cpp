@@ -419,6 +419,27 @@ TEST(Embed, ScaleDoesNotMatterAndNeitherDoEyesHolesOrSeams) {
   EXPECT_GE(double(same) / n, 0.98);
 }
 
+TEST(Embed, AMeshWithNothingOnItsMidlineStillGetsEveryJointOnIt) {
+  // FBX/huesitos.fbx is two posts and two stubs (no character, 62 positions): no vertex lies on
+  // its midline, where the top of the head is looked for. The head's top is then the mesh's
+  // farthest vertex upward; before, it was no vertex, and the walk up from it read and wrote
+  // before the start of its arrays (a crash, or a heap left corrupt).
+  auto mesh = load_mesh("/usr/share/assimp/models/FBX/huesitos.fbx");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const auto found = embed_skeleton(*mesh, an, warnings);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const float height = hi.y - lo.y, margin = 0.05f * height;
+  EXPECT_EQ(found.size(), an.rest.size());
+  for (const auto& [name, p] : found) {
+    EXPECT_TRUE(glm::all(glm::greaterThanEqual(p, lo - margin)) && glm::all(glm::lessThanEqual(p, hi + margin)))
+        << name << " at " << p.x << " " << p.y << " " << p.z;
+  }
+  ASSERT_TRUE(found.count("head_top"));
+  EXPECT_GT(found.at("head_top").y, hi.y - margin);
+}
+
 TEST(Embed, AJointWithoutARestPositionNamesTheAnatomyFile) {
   auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
   std::string text = graph::read_file(kAnatomy);
