@@ -10,7 +10,7 @@ namespace {
 
 const graph::NodeSchema& render_sketch_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("RenderSketch", 1,
+      graph::NodeSchema("RenderSketch", 2,
                         "Draw outlines (solid) with their fitted shape vectors (dashed, with the axis) and part names, to PNG")
           .input("outlines", "Outlines", "the outlines")
           .optional_input("vectors", "ShapeVectors", "vectors to overlay, matched to outlines by part name")

@@ -18,6 +18,36 @@ namespace {
 constexpr int kCurveSteps = 12;
 constexpr int kEllipseSteps = 96;
 
+// A number as SVG writes it (SVG 1.1's grammar: a sign, digits with or without a point, an
+// exponent) at `p`; `end` just past it, or `p` when no number starts there. strtod alone would
+// also read "nan", "inf" and hexadecimal, which no drawing tool writes and which came out as
+// outlines enclosing no area; and a number too large for a double is none.
+double svg_number(const char* p, const char** end) {
+  const char* q = p;
+  if (*q == '+' || *q == '-') ++q;
+  const char* digits = q;
+  while (std::isdigit(static_cast<unsigned char>(*q))) ++q;
+  if (*q == '.') ++q;
+  while (std::isdigit(static_cast<unsigned char>(*q))) ++q;
+  if (q == digits || (q == digits + 1 && *digits == '.')) {
+    *end = p;
+    return 0;
+  }
+  if (*q == 'e' || *q == 'E') {
+    const char* e = q + 1;
+    if (*e == '+' || *e == '-') ++e;
+    if (std::isdigit(static_cast<unsigned char>(*e))) {
+      while (std::isdigit(static_cast<unsigned char>(*e))) ++e;
+      q = e;
+    }
+  }
+  const std::string text(p, q);
+  const double v = std::strtod(text.c_str(), nullptr);
+  if (!std::isfinite(v)) throw std::invalid_argument("the number " + text + " is too large");
+  *end = q;
+  return v;
+}
+
 class PathLexer {
  public:
   explicit PathLexer(const std::string& d) : d_(d) {}
@@ -45,8 +75,13 @@ class PathLexer {
   double number() {
     skip();
     const char* start = d_.c_str() + pos_;
-    char* end = nullptr;
-    const double v = std::strtod(start, &end);
+    const char* end = nullptr;
+    double v = 0;
+    try {
+      v = svg_number(start, &end);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
     if (end == start) fail("expected a number");
     pos_ += static_cast<size_t>(end - start);
     return v;
@@ -125,8 +160,8 @@ Affine parse_transform(const std::string& t) {
     while (*p) {
       while (*p && (std::isspace(static_cast<unsigned char>(*p)) || *p == ',')) ++p;
       if (!*p) break;
-      char* end = nullptr;
-      const double v = std::strtod(p, &end);
+      const char* end = nullptr;
+      const double v = svg_number(p, &end);
       if (end == p) throw std::invalid_argument("malformed transform '" + t + "'");
       a.push_back(v);
       p = end;
@@ -173,11 +208,26 @@ Affine parse_transform(const std::string& t) {
   return m;
 }
 
-double attr_number(const pugi::xml_node& n, const char* name, double def = 0) {
+// A length attribute in user units: a bare number or px as is, and CSS's absolute units at 96 px
+// to the inch ("10mm" is 37.8). `def` if the attribute is absent; an error naming the attribute
+// if it is no length, or negative where SVG makes that an error (a radius, a width).
+double attr_number(const pugi::xml_node& n, const char* name, double def = 0, bool may_be_negative = true) {
   const pugi::xml_attribute a = n.attribute(name);
   if (!a) return def;
-  // Lengths may carry units ("12px"); in user space a bare number and "px" are the same.
-  return std::strtod(a.value(), nullptr);
+  const char* p = a.value();
+  while (std::isspace(static_cast<unsigned char>(*p))) ++p;
+  const char* end = nullptr;
+  double v = svg_number(p, &end);
+  std::string unit(end);
+  while (!unit.empty() && std::isspace(static_cast<unsigned char>(unit.back()))) unit.pop_back();
+  static const std::pair<const char*, double> kUnits[] = {{"", 1}, {"px", 1}, {"mm", 96 / 25.4}, {"cm", 96 / 2.54},
+                                                           {"in", 96}, {"pt", 96 / 72.0}, {"pc", 16}};
+  const auto u = std::find_if(std::begin(kUnits), std::end(kUnits), [&](const auto& k) { return unit == k.first; });
+  if (end == p || u == std::end(kUnits))
+    throw std::invalid_argument(std::string("attribute ") + name + "=\"" + a.value() + "\" is not a length (a number, or one in px, mm, cm, in, pt or pc)");
+  v *= u->second;
+  if (v < 0 && !may_be_negative) throw std::invalid_argument(std::string("attribute ") + name + "=\"" + a.value() + "\" is negative, which SVG makes an error");
+  return v;
 }
 
 std::vector<Vec2> number_pairs(const std::string& s) {
@@ -186,8 +236,8 @@ std::vector<Vec2> number_pairs(const std::string& s) {
   while (*p) {
     while (*p && (std::isspace(static_cast<unsigned char>(*p)) || *p == ',')) ++p;
     if (!*p) break;
-    char* end = nullptr;
-    const double x = std::strtod(p, &end);
+    const char* end = nullptr;
+    const double x = svg_number(p, &end);
     if (end == p) throw std::invalid_argument("malformed points list");
     v.push_back(x);
     p = end;
@@ -328,8 +378,16 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
     auto nums = number_pairs(vb.value());
     if (nums.size() == 2) out.width = nums[1].x, out.height = nums[1].y;
   } else {
-    out.width = attr_number(root, "width");
-    out.height = attr_number(root, "height");
+    // In user units, when they are lengths ("100%" sizes the page by the window it is shown in).
+    auto length = [&](const char* name) {
+      try {
+        return attr_number(root, name);
+      } catch (const std::invalid_argument&) {
+        return 0.0;
+      }
+    };
+    out.width = length("width");
+    out.height = length("height");
   }
 
   // Walk the tree carrying the composed transform. Definitions, clips, masks and patterns are not
@@ -387,7 +445,11 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       if (!ref) throw std::runtime_error(where + ": refers to " + href + ", which is not in the file");
       if (depth > 16) throw std::runtime_error(where + ": clones of clones nest too deep (one refers to itself?)");
       Affine at = m;
-      at[2] = m * glm::dvec3(attr_number(c, "x"), attr_number(c, "y"), 1);
+      try {
+        at[2] = m * glm::dvec3(attr_number(c, "x"), attr_number(c, "y"), 1);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(where + ": " + e.what());
+      }
       const std::string tag = tag_of(ref);
       const int ref_line = line_of(text, ref.offset_debug());
       const Affine placed = with_transform(ref, at, tag, ref_line);
@@ -413,13 +475,16 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
         } else if (tag == "line") {
           s.subpaths.push_back({{{attr_number(c, "x1"), attr_number(c, "y1")}, {attr_number(c, "x2"), attr_number(c, "y2")}}, false});
         } else if (tag == "circle") {
-          const double r = attr_number(c, "r");
+          const double r = attr_number(c, "r", 0, false);
           s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), r, r), true});
         } else if (tag == "ellipse") {
-          s.subpaths.push_back({ellipse(attr_number(c, "cx"), attr_number(c, "cy"), attr_number(c, "rx"), attr_number(c, "ry")), true});
+          s.subpaths.push_back(
+              {ellipse(attr_number(c, "cx"), attr_number(c, "cy"), attr_number(c, "rx", 0, false), attr_number(c, "ry", 0, false)), true});
         } else if (tag == "rect") {
-          const double x = attr_number(c, "x"), y = attr_number(c, "y"), w = attr_number(c, "width"), h = attr_number(c, "height");
-          double rx = attr_number(c, "rx", -1), ry = attr_number(c, "ry", -1);
+          const double x = attr_number(c, "x"), y = attr_number(c, "y");
+          const double w = attr_number(c, "width", 0, false), h = attr_number(c, "height", 0, false);
+          // An absent rx or ry takes the other's value.
+          double rx = c.attribute("rx") ? attr_number(c, "rx", 0, false) : -1, ry = c.attribute("ry") ? attr_number(c, "ry", 0, false) : -1;
           if (rx < 0) rx = ry;
           if (ry < 0) ry = rx;
           rx = std::clamp(rx, 0.0, w / 2), ry = std::clamp(ry, 0.0, h / 2);

@@ -139,6 +139,42 @@ TEST(Svg, TransformsOnElementsAndGroupsAndEveryShape) {
   }
 }
 
+TEST(Svg, LengthsTakeTheirUnitsAndWhatIsNoNumberNamesItsElement) {
+  // An attribute in mm, pt or in is that many user units at 96 to the inch, as a browser and
+  // Inkscape draw it; px and a bare number are user units.
+  const SvgDocument doc = parse_svg(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 400 400">
+  <circle id="mm" cx="10mm" cy="0" r="1in"/>
+  <rect id="pt" x="0" y="0" width="72pt" height="30px"/>
+</svg>)SVG",
+                                    "u.svg");
+  ASSERT_EQ(doc.shapes.size(), 2u);
+  EXPECT_LT(glm::length(centroid(doc.shapes[0].subpaths[0].points) - Vec2(10 * 96 / 25.4, 0)), 1e-9);
+  EXPECT_NEAR(doc.shapes[0].subpaths[0].points[0].x - 10 * 96 / 25.4, 96, 1e-9);
+  EXPECT_EQ(doc.shapes[1].subpaths[0].points[2], Vec2(96, 30));
+  // What a drawing tool never writes is an error naming the file, the line and the element, not an
+  // outline with no area somewhere later: strtod's "nan", "inf" and hexadecimal, a number too
+  // large for a double, a length that is no number, a negative radius or width.
+  for (const auto& [element, says] : std::vector<std::pair<std::string, std::string>>{
+           {"<path id='p' d='M nan 0 L 10 10 L 0 10 Z'/>", "<path id=\"p\">: expected a number at character"},
+           {"<path id='p' d='M 0 0 L inf 10 L 0 10 Z'/>", "<path id=\"p\">: expected a number"},
+           {"<path id='p' d='M 0x10 0 L 10 10 L 0 10 Z'/>", "<path id=\"p\">: expected a number at character 4"},
+           {"<path id='p' d='M 0 0 L 1e999 10 L 0 10 Z'/>", "<path id=\"p\">: the number 1e999 is too large"},
+           {"<polygon id='q' points='0,0 nan,1 1,1'/>", "<polygon id=\"q\">: malformed points list"},
+           {"<ellipse id='head' cx='1' cy='1' rx='abc' ry='2'/>", "<ellipse id=\"head\">: attribute rx=\"abc\" is not a length"},
+           {"<ellipse id='head' cx='1' cy='1' rx='-22' ry='2'/>", "<ellipse id=\"head\">: attribute rx=\"-22\" is negative"},
+           {"<circle id='c' cx='1' cy='1' r='5%'/>", "<circle id=\"c\">: attribute r=\"5%\" is not a length"},
+           {"<rect id='r' width='-4' height='2'/>", "<rect id=\"r\">: attribute width=\"-4\" is negative"},
+           {"<rect id='r' width='4' height='2' transform='scale(inf)'/>", "bad.svg:2: <rect>: malformed transform"}}) {
+    try {
+      parse_svg("<svg xmlns='http://www.w3.org/2000/svg'>\n" + element + "\n</svg>", "bad.svg");
+      ADD_FAILURE() << element;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.svg:2"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
   // <use>: the element it refers to (in <defs> or drawn), moved by x, y and the clone's transform,
   // with its own transform but not its ancestors'; named by the clone's labels.
