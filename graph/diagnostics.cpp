@@ -2,6 +2,8 @@
 #include "graph/diagnostics.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cctype>
 
 namespace scaffold::graph {
@@ -54,6 +56,12 @@ std::string Diagnostics::format() const {
   std::string s;
   for (const auto& d : items_) s += d.format();
   return s;
+}
+
+bool finite_number(std::string_view w, double& out) {
+  if (!w.empty() && w[0] == '+') w.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
+  return ec == std::errc() && end == w.data() + w.size() && std::isfinite(out);
 }
 
 int edit_distance(const std::string& a, const std::string& b) {

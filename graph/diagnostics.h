@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace scaffold::graph {
@@ -48,6 +49,10 @@ class Diagnostics {
  private:
   std::vector<Diagnostic> items_;
 };
+
+// A finite decimal number that is the whole of `word` (a leading '+' allowed): what the text
+// files scaffold reads mean by a number. Not "nan", "inf" or hexadecimal, which strtod takes too.
+bool finite_number(std::string_view word, double& out);
 
 // Levenshtein distance, for did-you-mean hints.
 int edit_distance(const std::string& a, const std::string& b);

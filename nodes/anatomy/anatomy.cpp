@@ -153,15 +153,8 @@ Anatomy parse_anatomy(const std::string& text, const std::string& path) {
       // rest JOINT X Y Z
       if (l.words.size() != 4) fail(l.line, "expected: rest JOINT X Y Z");
       double v[3];
-      for (int k = 0; k < 3; ++k) {
-        size_t used = 0;
-        try {
-          v[k] = std::stod(l.words[k + 1], &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != l.words[k + 1].size()) fail(l.line, "'" + l.words[k + 1] + "' is not a number (expected: rest JOINT X Y Z)");
-      }
+      for (int k = 0; k < 3; ++k)
+        if (!graph::finite_number(l.words[k + 1], v[k])) fail(l.line, "'" + l.words[k + 1] + "' is not a number (expected: rest JOINT X Y Z)");
       if (const auto it = a.rest.find(l.words[0]); it != a.rest.end())
         fail(l.line, "duplicate rest position for joint '" + l.words[0] + "' (first on line " + std::to_string(it->second.line) + ")");
       a.rest[l.words[0]] = {v[0], v[1], v[2], l.line};

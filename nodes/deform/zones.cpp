@@ -89,9 +89,8 @@ Zones parse_zones(const std::string& text, const std::string& path, const std::v
     fail(at, "unknown part '" + p + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
   };
   auto number = [&](const std::string& w, int at) {
-    char* end = nullptr;
-    const double v = std::strtod(w.c_str(), &end);
-    if (end == w.c_str() || *end) fail(at, "expected a number, found '" + w + "'");
+    double v = 0;
+    if (!graph::finite_number(w, v)) fail(at, "expected a number, found '" + w + "'");
     return v;
   };
   while (std::getline(in, raw)) {

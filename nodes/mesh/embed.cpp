@@ -233,6 +233,8 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
     // gives a central tip the farthest vertex in its direction anywhere.
     int best = central ? farthest(true) : -1;
     if (best < 0) best = farthest(false);
+    if (best < 0)  // no vertex lies any way at all from the root: the rest pose is not finite
+      throw std::runtime_error(mesh.source + ": no vertex lies toward joint '" + names[t] + "' of anatomy '" + an.name + "'s rest pose");
     if (central) tip_vertex[t] = best;
     else candidates.push_back(best), side_tips.push_back(t);
   }

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "graph/diagnostics.h"
+
 namespace scaffold::detail {
 namespace {
 
@@ -48,9 +50,10 @@ void for_lines(std::string_view text, F&& each) {
 // number the word starts with, as a C++ stream reads it (OpenMesh's OBJ reader reads "3.1+e2" as
 // 3.1).
 bool number(std::string_view w, double& out, bool prefix = false) {
+  if (!prefix) return graph::finite_number(w, out);
   if (!w.empty() && w[0] == '+') w.remove_prefix(1);
   const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
-  return ec == std::errc() && (prefix || end == w.data() + w.size()) && std::isfinite(out);
+  return ec == std::errc() && std::isfinite(out);
 }
 
 bool integer(std::string_view w, long long& out, bool prefix = false) {

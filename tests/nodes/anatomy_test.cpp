@@ -45,6 +45,11 @@ TEST(Anatomy, ErrorsCiteFileAndLine) {
   EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 0.5 0\nrest knee 0 0.4 0\n"),
             "c.anatomy:5: duplicate rest position for joint 'knee' (first on line 4)");
   EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 half 0\n"), "c.anatomy:4: 'half' is not a number (expected: rest JOINT X Y Z)");
+  // What strtod also reads is no number here (a NaN rest joint left the embedding no vertex to
+  // start a limb from, and it wrote outside its arrays).
+  for (const char* w : {"nan", "inf", "-inf", "0x1", "1e999", "0.5.5"})
+    EXPECT_EQ(error(std::string("format 1\npart a\nbone hip knee part a\nrest knee 0 ") + w + " 0\n"),
+              std::string("c.anatomy:4: '") + w + "' is not a number (expected: rest JOINT X Y Z)");
   EXPECT_EQ(error("format 1\npart a\nbone hip knee part a\nrest knee 0 0.5\n"), "c.anatomy:4: expected: rest JOINT X Y Z");
 }
 

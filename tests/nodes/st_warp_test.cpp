@@ -592,6 +592,11 @@ TEST(Zones, ErrorsCiteFileAndLine) {
   EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 7.5 0.5 with neck\nzone chest b s 0 1 t 0.2 1 with upper_arm_l\n"),
             "c.zones:3: zone 'b' of part 'chest' overlaps zone 'a' (line 2)");
   EXPECT_EQ(zone_error("format 1\nzone chest a s 0 1 t 0 1\n"), "c.zones:2: a zone needs 'with PART': the part that also pulls on it");
+  // What strtod also reads is no number here: a NaN bound passed every range check, since no
+  // comparison with it holds.
+  for (const char* w : {"nan", "inf", "0x1", "1e999"})
+    EXPECT_EQ(zone_error(std::string("format 1\nzone chest a s 0 ") + w + " t 0 1 with neck\n"),
+              std::string("c.zones:2: expected a number, found '") + w + "'");
   // A byte order mark (Windows Notepad) is not text.
   EXPECT_EQ(zone_error("\xEF\xBB\xBF" "format 1\nzone chest a s 0 1 t 0 1 with neck\n"), "no error");
 }
