@@ -29,7 +29,7 @@ const graph::NodeSchema& ffd_schema() {
               ctx.warn(std::to_string(b->unconverged) + " vertex inversions did not converge and use the nearest grid point");
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
-            deform::finish_deformation(*mesh, *out);
+            deform::finish_deformation(*mesh, *parts, *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -19,10 +19,11 @@ const graph::NodeSchema& skin_baseline_schema() {
           .output("mesh", "Mesh", "the deformed mesh, normals recomputed, the skin's joints, its animations and the blend shapes moved with it")
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
+            auto parts = ctx.input<Parts>("parts");
             auto out = std::make_shared<Mesh>(*mesh);
-            out->positions = deform::skin_baseline(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"),
+            out->positions = deform::skin_baseline(*mesh, *parts, *ctx.input<shape::ShapeVectors>("source"),
                                                    *ctx.input<shape::ShapeVectors>("target"));
-            deform::finish_deformation(*mesh, *out);
+            deform::finish_deformation(*mesh, *parts, *out);
             ctx.set_output("mesh", out);
           });
   return s;

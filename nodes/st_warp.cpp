@@ -57,7 +57,7 @@ const graph::NodeSchema& st_warp_schema() {
             auto out = std::make_shared<Mesh>(*mesh);
             auto outlines = ctx.input<shape::Outlines>("outlines");
             out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt, outlines.get());
-            deform::finish_deformation(*mesh, *out);
+            deform::finish_deformation(*mesh, *ctx.input<Parts>("parts"), *out);
             ctx.set_output("mesh", out);
           });
   return s;

@@ -141,7 +141,17 @@ std::vector<glm::vec3> shaped(const Mesh& mesh, const Animation* animation, floa
   return out;
 }
 
-void finish_deformation(const Mesh& original, Mesh& deformed) {
+void finish_deformation(const Mesh& original, const Parts& parts, Mesh& deformed) {
+  std::vector<size_t> lost(parts.names.size(), 0);
+  for (size_t v = 0; v < deformed.positions.size(); ++v)
+    if (const glm::vec3& p = deformed.positions[v]; !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      ++lost[v < parts.labels.size() ? parts.labels[v] : 0];
+  std::string which;
+  for (size_t p = 0; p < lost.size(); ++p)
+    if (lost[p]) which += (which.empty() ? "" : ", ") + ("'" + parts.names[p] + "' (" + std::to_string(lost[p]) + (lost[p] == 1 ? " vertex)" : " vertices)"));
+  if (!which.empty())
+    throw std::runtime_error("the deformation took part(s) " + which +
+                             " to no finite place: a target vector is out of all proportion (its width, height or centre)");
   compute_normals(deformed);
   follow_with_skin(original, deformed);
   follow_with_morphs(original, deformed);

@@ -23,8 +23,10 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed);
 std::vector<glm::vec3> shaped(const Mesh& mesh, const Animation* animation = nullptr, float time = 0);
 
 // What every deformer does once it has moved the vertices of `deformed` (a copy of `original`):
-// recompute the normals, move the skin's joints (follow_with_skin) and the blend shapes
-// (follow_with_morphs).
-void finish_deformation(const Mesh& original, Mesh& deformed);
+// check that every vertex went to a finite place, recompute the normals, move the skin's joints
+// (follow_with_skin) and the blend shapes (follow_with_morphs). Throws std::runtime_error naming
+// the parts (`parts` label the vertices) whose vertices did not: a target vector out of all
+// proportion (a width of 1e300) would otherwise reach a file as NaN, which no reader takes.
+void finish_deformation(const Mesh& original, const Parts& parts, Mesh& deformed);
 
 }  // namespace scaffold::deform

@@ -23,6 +23,20 @@ nlohmann::ordered_json parse_json_file(const std::string& text, const std::strin
     const size_t colon = what.find(": ", column == std::string::npos ? 0 : column);
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": not valid JSON: " + what);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number too large for a double ("number overflow parsing '1e400'"), which carries no
+    // offset: placed where the number first stands in the text.
+    std::string what = e.what();
+    if (const size_t id = what.find("] "); id != std::string::npos) what = what.substr(id + 2);
+    const size_t q = what.find('\''), r = q == std::string::npos ? q : what.find('\'', q + 1);
+    const size_t at = r == std::string::npos ? std::string::npos : text.find(what.substr(q + 1, r - q - 1));
+    std::string where = path;
+    if (at != std::string::npos) {
+      const size_t start = text.rfind('\n', at);
+      where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + ":" +
+               std::to_string(start == std::string::npos ? at + 1 : at - start);
+    }
+    throw std::runtime_error(where + ": not valid JSON: " + what);
   }
 }
 

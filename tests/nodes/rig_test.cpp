@@ -4,7 +4,9 @@
 // Its blend shapes go with it too.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "nodes/deform/morphs.h"
@@ -52,6 +54,14 @@ TEST(Rig, AnAnimationPlaysOnAScaledCharacterScaled) {
   }
 }
 
+// Every vertex in one part, for finish_deformation's check.
+Parts one_part(const Mesh& m) {
+  Parts p;
+  p.names = {"body"};
+  p.labels.assign(m.vertex_count(), 0);
+  return p;
+}
+
 // human.zae with a blend shape on its head: its face's vertices lifted, each by its own amount.
 Mesh with_brow_shape() {
   Mesh m = *load_mesh("/usr/share/assimp/models/Collada/human.zae");
@@ -69,7 +79,7 @@ TEST(Morphs, AnAffineReshapeMovesEveryBlendShapeAsItMovesTheMesh) {
   const glm::mat3 map = glm::mat3(c, 0, -s, 0, 1, 0, s, 0, c) * glm::mat3(glm::vec3(1.3f, 0, 0), glm::vec3(0, 0.8f, 0), glm::vec3(0, 0, 1.1f));
   Mesh reshaped = original;
   for (auto& p : reshaped.positions) p = map * p + glm::vec3(0.2f, -0.1f, 0.3f);
-  deform::finish_deformation(original, reshaped);
+  deform::finish_deformation(original, one_part(original), reshaped);
   const auto& before = original.morphs[0].positions;
   const auto& after = reshaped.morphs[0].positions;
   size_t moved = 0;
@@ -90,9 +100,29 @@ TEST(Morphs, AnAffineReshapeMovesEveryBlendShapeAsItMovesTheMesh) {
 TEST(Morphs, AnUntouchedMeshKeepsItsBlendShapes) {
   const Mesh original = with_brow_shape();
   Mesh same = original;
-  deform::finish_deformation(original, same);
+  deform::finish_deformation(original, one_part(original), same);
   for (size_t v = 0; v < original.vertex_count(); ++v)
     ASSERT_LT(glm::length(same.morphs[0].positions[v] - original.morphs[0].positions[v]), 1e-6f) << "vertex " << v;
+}
+
+TEST(Morphs, AVertexTakenToNoFinitePlaceIsAnErrorNamingItsPart) {
+  // A target vector out of all proportion (LoadVectors with a width of 1e300) sent the head's
+  // vertices to infinity, and SaveMesh wrote a .glb of NaN that no reader takes.
+  const Mesh original = with_brow_shape();
+  Parts parts;
+  parts.names = {"body", "head"};
+  parts.labels.assign(original.vertex_count(), 0);
+  Mesh lost = original;
+  for (size_t v = 0; v < original.vertex_count(); ++v)
+    if (original.positions[v].y > 1.5f) parts.labels[v] = 1, lost.positions[v].x = std::numeric_limits<float>::infinity();
+  const auto body = std::find(parts.labels.begin(), parts.labels.end(), 0) - parts.labels.begin();
+  lost.positions[body].y = std::numeric_limits<float>::quiet_NaN();  // and one vertex of the body
+  try {
+    deform::finish_deformation(original, parts, lost);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("part(s) 'body' (1 vertex), 'head' (4367 vertices)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Rig, AnAffineReshapeMovesEveryJointAsItMovesTheMesh) {
@@ -184,7 +214,7 @@ TEST(Rig, ARiggedCharactersAnimationComesBackFromTheFbx) {
   test::TempDir dir;
   const auto original = load_mesh(kBcn);
   Mesh reshaped = widened_and_taller(*original);
-  deform::finish_deformation(*original, reshaped);
+  deform::finish_deformation(*original, one_part(*original), reshaped);
   // Keys held until the next (glTF's STEP), which an FBX curve interpolates: held still between them.
   Mesh held = *original;
   for (auto& t : held.animations[0].tracks) t.step = true;

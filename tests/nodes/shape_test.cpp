@@ -301,6 +301,9 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
   EXPECT_EQ(error("{\"format\": 2, \"parts\": {}}"), "v.json: expected \"format\": 1");
   EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {,}}"),
             "v.json:2:12: not valid JSON: syntax error while parsing object key - unexpected ','; expected string literal");
+  // A number too large for a double is placed too (nlohmann gives it no offset).
+  EXPECT_EQ(error("{\"format\": 1,\n \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1e400, \"height\": 1}}}"),
+            "v.json:2:45: not valid JSON: number overflow parsing '1e400'");
   // Hand-edited weights are rescaled to sum to 1.
   auto scaled = vectors_from_json(
       "{\"format\": 1, \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1, \"height\": 1, \"weights\": {\"square\": 1, \"triangle\": 1, \"circle\": 2}}}}",
