@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <numeric>
+#include <tuple>
 
 namespace scaffold::sketch {
 namespace {
@@ -168,7 +169,9 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
     for (int& n : e.node)
       if (n >= 0) n = root(n);
 
-  // Pair the piece ends at each junction by good continuation.
+  // Pair the piece ends at each junction by good continuation: every pairing tried up to this
+  // many ends (10,395 pairings at 12; a crossing of two strokes has 4, of three 6).
+  constexpr size_t kMostEndsPairedExactly = 12;
   struct End {
     int edge, side;  // side 0: the piece's first pixel; 1: its last
     Vec2 dir;        // leaving the junction
@@ -228,28 +231,40 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
       return s;
     };
     std::vector<int> best_pair(k, -1), cur(k, -1);
-    double best = -1e300;
-    std::function<void(double)> search = [&](double acc) {
-      int i = 0;
-      while (i < static_cast<int>(k) && cur[i] != -1) ++i;
-      if (i == static_cast<int>(k)) {
-        if (acc > best) best = acc, best_pair = cur;
-        return;
-      }
-      // Leave i unpaired only when the count is odd.
-      if (k % 2 == 1) {
-        cur[i] = -2;
-        search(acc - 0.5);
-        cur[i] = -1;
-      }
-      for (int j = i + 1; j < static_cast<int>(k); ++j) {
-        if (cur[j] != -1) continue;
-        cur[i] = j, cur[j] = i;
-        search(acc + score(list[i], list[j]));
-        cur[i] = cur[j] = -1;
-      }
-    };
-    search(0);
+    if (k > kMostEndsPairedExactly) {
+      // A tangle of many strokes thinned into one junction (a scribbled-over scan): the pairings
+      // are too many to try ((k - 1)!! of them: 2 million at 16 ends; 654 million at 20 took 19 s,
+      // and a scribble of 24 ran past five minutes). Best pairs first instead.
+      std::vector<std::tuple<double, int, int>> pairs;
+      for (size_t i = 0; i < k; ++i)
+        for (size_t j = i + 1; j < k; ++j) pairs.emplace_back(score(list[i], list[j]), static_cast<int>(i), static_cast<int>(j));
+      std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+      for (const auto& [_, i, j] : pairs)
+        if (best_pair[i] < 0 && best_pair[j] < 0) best_pair[i] = j, best_pair[j] = i;
+    } else {
+      double best = -1e300;
+      std::function<void(double)> search = [&](double acc) {
+        int i = 0;
+        while (i < static_cast<int>(k) && cur[i] != -1) ++i;
+        if (i == static_cast<int>(k)) {
+          if (acc > best) best = acc, best_pair = cur;
+          return;
+        }
+        // Leave i unpaired only when the count is odd.
+        if (k % 2 == 1) {
+          cur[i] = -2;
+          search(acc - 0.5);
+          cur[i] = -1;
+        }
+        for (int j = i + 1; j < static_cast<int>(k); ++j) {
+          if (cur[j] != -1) continue;
+          cur[i] = j, cur[j] = i;
+          search(acc + score(list[i], list[j]));
+          cur[i] = cur[j] = -1;
+        }
+      };
+      search(0);
+    }
     for (size_t i = 0; i < k; ++i)
       if (best_pair[i] >= 0) partner[{list[i].edge, list[i].side}] = {list[best_pair[i]].edge, list[best_pair[i]].side};
   }

@@ -496,6 +496,23 @@ TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   }
 }
 
+TEST(LoadSketch, AScanWhereManyStrokesCrossAtOnePointIsAnswered) {
+  // Fourteen circles drawn through one point: 27 stroke ends meet in one junction there (one
+  // thinned away). Every way of pairing them was tried, some 10^14 (ten circles, 20 ends, took
+  // 19 s), and such a scan never answered: a scribble found by fuzzing ran past five minutes.
+  // Now it answers at once, with the known limit of tracing (sketch-input.md): circles crossing
+  // each other this often leave a stroke that cannot be closed, and the error names where it is.
+  render::Canvas canvas(800, 800, {0, 0}, {100, 100});
+  canvas.fill_rect(0, 0, 800, 800, {1, 1, 1});
+  for (int k = 0; k < 14; ++k) {
+    const double a = M_PI * k / 14;
+    canvas.polyline(ellipse(50 + 25 * std::cos(a), 35 + 25 * std::sin(a), 25, 25, 0), true, {0, 0, 0}, 2);
+  }
+  auto r = load_scan(canvas);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.log.find("scan.png: open stroke near pixel ("), std::string::npos) << r.log;
+}
+
 TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
   // A head resting on a neck, a neck on a chest: strokes that touch without crossing.
   render::Canvas canvas(400, 600, {0, 0}, {60, 90});
