@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cctype>
 
@@ -62,6 +63,12 @@ bool finite_number(std::string_view w, double& out) {
   if (!w.empty() && w[0] == '+') w.remove_prefix(1);
   const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
   return ec == std::errc() && end == w.data() + w.size() && std::isfinite(out);
+}
+
+std::string brief_number(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, std::abs(v) >= 100 && std::abs(v) < 1e15 ? "%.0f" : "%.3g", v);
+  return buf;
 }
 
 int edit_distance(const std::string& a, const std::string& b) {

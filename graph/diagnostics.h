@@ -54,6 +54,10 @@ class Diagnostics {
 // files scaffold reads mean by a number. Not "nan", "inf" or hexadecimal, which strtod takes too.
 bool finite_number(std::string_view word, double& out);
 
+// A measured number for a message: three significant figures, and no exponent from 0.001 up
+// ("1234" for 1234.4, where %.3g writes "1.23e+03").
+std::string brief_number(double v);
+
 // Levenshtein distance, for did-you-mean hints.
 int edit_distance(const std::string& a, const std::string& b);
 // The candidate nearest to `word`, or "" if none is close enough to be a plausible typo.

@@ -3,13 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <map>
 #include <numeric>
 #include <stdexcept>
 #include <tuple>
 
+#include "graph/diagnostics.h"
 #include "nodes/geometry/triangle_tree.h"
 
 namespace scaffold {
@@ -225,9 +225,8 @@ Parts with_props(const Mesh& mesh, const Mesh& body_mesh, const Parts& body, con
     std::sort(prop.grip.begin(), prop.grip.end());
     prop.grip.erase(std::unique(prop.grip.begin(), prop.grip.end()), prop.grip.end());
     if (closest.distance > 0.05 * height) {
-      char far[96];
-      std::snprintf(far, sizeof far, "%.3g (a twentieth of the mesh's height is %.3g)", closest.distance, 0.05 * height);
-      warnings.push_back(mesh.source + ": prop '" + prop.name + "' comes no nearer the body than " + far +
+      warnings.push_back(mesh.source + ": prop '" + prop.name + "' comes no nearer the body than " + graph::brief_number(closest.distance) +
+                         " (a twentieth of the mesh's height is " + graph::brief_number(0.05 * height) + ")" +
                          "; it follows part '" + out.names[prop.part] + "', the nearest, from there");
     }
     out.props.push_back(std::move(prop));

@@ -90,10 +90,8 @@ std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
     }
   const double diag = diagonal(pts);
   if (best > kMaxGap * diag) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the stroke is open and its ends are %.3g apart, too wide a gap to close (at most %.3g, %g%% of its size)",
-                  best, kMaxGap * diag, kMaxGap * 100);
-    throw std::invalid_argument(buf);
+    throw std::invalid_argument("the stroke is open and its ends are " + graph::brief_number(best) + " apart, too wide a gap to close (at most " +
+                                graph::brief_number(kMaxGap * diag) + ", " + graph::brief_number(kMaxGap * 100) + "% of its size)");
   }
   std::vector<Vec2> out(pts.begin() + static_cast<ptrdiff_t>(bi), pts.begin() + static_cast<ptrdiff_t>(bj) + 1);
   if (glm::length(out.front() - out.back()) < 1e-12 * diag) out.pop_back();

@@ -2,6 +2,7 @@
 // The graph file's syntax: what parses, and where syntax errors point.
 #include <gtest/gtest.h>
 
+#include "graph/diagnostics.h"
 #include "graph/parser.h"
 
 namespace scaffold::graph {
@@ -88,6 +89,19 @@ TEST(Parser, AByteOrderMarkIsNotPartOfTheGraph) {
   ASSERT_TRUE(e.has_errors());
   EXPECT_NE(e.format().find("g.graph:1:12: error"), std::string::npos) << e.format();
   EXPECT_NE(e.format().find("\n    format = 1 )\n               ^"), std::string::npos) << e.format();
+}
+
+TEST(TextFiles, ANumberIsAFiniteDecimalAndReadsBackBriefly) {
+  // What the anatomy, zone and mesh files call a number: not what strtod also takes.
+  double v = 0;
+  EXPECT_TRUE(finite_number("+2.5e1", v));
+  EXPECT_EQ(v, 25);
+  for (const char* w : {"nan", "inf", "-infinity", "0x10", "1e999", "1.5m", "", "+"}) EXPECT_FALSE(finite_number(w, v)) << w;
+  // A measured number in a message: no exponent from 0.001 up.
+  EXPECT_EQ(brief_number(1234.4), "1234");
+  EXPECT_EQ(brief_number(28.28), "28.3");
+  EXPECT_EQ(brief_number(20), "20");
+  EXPECT_EQ(brief_number(0.0125), "0.0125");
 }
 
 TEST(Parser, ReferencesCannotGoInLists) {
