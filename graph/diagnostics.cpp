@@ -2,10 +2,10 @@
 #include "graph/diagnostics.h"
 
 #include <algorithm>
-#include <charconv>
-#include <cstdio>
-#include <cmath>
 #include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
 
 namespace scaffold::graph {
 

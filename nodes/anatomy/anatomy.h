@@ -71,7 +71,6 @@ Anatomy load_anatomy(const std::string& path);
 // itself), or as the part's `axis` line says (the root).
 struct Axis {
   std::vector<uint16_t> from, to;
-  bool operator==(const Axis&) const = default;
 };
 std::vector<Axis> anatomical_axes(const Anatomy& a);
 

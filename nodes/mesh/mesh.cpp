@@ -254,7 +254,7 @@ std::shared_ptr<const Parts> Parts::deserialize(graph::Reader& r) {
   p->bones = r.vec<glm::ivec2>();
   p->bone_parts = r.vec<int>();
   const uint64_t axes = r.u64();
-  if (axes != 0 && axes != p->names.size()) throw graph::CorruptData("axes: not one a part");
+  if (axes != 0 && axes != p->names.size()) throw graph::CorruptData("axes: not one for each part");
   p->axes.resize(axes);
   for (auto& a : p->axes) {
     a.from = r.vec<uint16_t>(), a.to = r.vec<uint16_t>();

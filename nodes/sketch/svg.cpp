@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <glm/gtc/matrix_transform.hpp>
@@ -19,9 +20,9 @@ constexpr int kCurveSteps = 12;
 constexpr int kEllipseSteps = 96;
 
 // A number as SVG writes it (SVG 1.1's grammar: a sign, digits with or without a point, an
-// exponent) at `p`; `end` just past it, or `p` when no number starts there. strtod alone would
-// also read "nan", "inf" and hexadecimal, which no drawing tool writes and which came out as
-// outlines enclosing no area; and a number too large for a double is none.
+// exponent) at `p`; `end` just past it, or `p` when no number starts there. strtod would also
+// read "nan", "inf" and hexadecimal, which no drawing tool writes and which came out as outlines
+// enclosing no area; and a number too large for a double is none.
 double svg_number(const char* p, const char** end) {
   const char* q = p;
   if (*q == '+' || *q == '-') ++q;
@@ -41,9 +42,9 @@ double svg_number(const char* p, const char** end) {
       q = e;
     }
   }
-  const std::string text(p, q);
-  const double v = std::strtod(text.c_str(), nullptr);
-  if (!std::isfinite(v)) throw std::invalid_argument("the number " + text + " is too large");
+  double v = 0;
+  const auto [_, ec] = std::from_chars(*p == '+' ? p + 1 : p, q, v);
+  if (ec != std::errc() || !std::isfinite(v)) throw std::invalid_argument("the number " + std::string(p, q) + " is too large");
   *end = q;
   return v;
 }
@@ -483,8 +484,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
         } else if (tag == "rect") {
           const double x = attr_number(c, "x"), y = attr_number(c, "y");
           const double w = attr_number(c, "width", 0, false), h = attr_number(c, "height", 0, false);
-          // An absent rx or ry takes the other's value.
-          double rx = c.attribute("rx") ? attr_number(c, "rx", 0, false) : -1, ry = c.attribute("ry") ? attr_number(c, "ry", 0, false) : -1;
+          double rx = attr_number(c, "rx", -1, false), ry = attr_number(c, "ry", -1, false);  // absent: the other's
           if (rx < 0) rx = ry;
           if (ry < 0) ry = rx;
           rx = std::clamp(rx, 0.0, w / 2), ry = std::clamp(ry, 0.0, h / 2);
