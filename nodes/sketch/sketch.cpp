@@ -119,9 +119,12 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
     std::vector<bool> used(O, false);
     for (int f : fixed)
       if (f >= 0) used[f] = true;
+    // The first few by name: a page of 2,000 shapes made a message of 67,000 characters.
     std::string extra;
+    size_t named = 0;
     for (size_t o = 0; o < O; ++o)
-      if (!used[o]) extra += (extra.empty() ? "" : ", ") + origins[o];
+      if (!used[o] && named++ < 8) extra += (extra.empty() ? "" : ", ") + origins[o];
+    if (named > 8) extra += " and " + std::to_string(named - 8) + " more";
     throw std::runtime_error("the sketch has more outlines than the anatomy '" + a.name + "' has parts: " + std::to_string(free_outlines) +
                              " unlabelled for " + std::to_string(free_parts) + " unnamed parts (" + extra + ")");
   }

@@ -585,6 +585,14 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   const std::string x = failure(extra);
   EXPECT_NE(x.find("more outlines than the anatomy 'humanoid16' has parts"), std::string::npos) << x;
   EXPECT_NE(x.find("<circle id=\"stray\">"), std::string::npos) << x;
+  // A page of many shapes names the first few, not every one.
+  std::string page = "<svg>";
+  for (int k = 0; k < 400; ++k) page += "<circle cx=\"" + std::to_string(k * 10) + "\" cy=\"0\" r=\"3\"/>";
+  const std::string many = failure(page + "</svg>");
+  EXPECT_NE(many.find("400 unlabelled for 16 unnamed parts ("), std::string::npos) << many;
+  EXPECT_NE(many.find("bad.svg:1 <circle>, "), std::string::npos) << many;
+  EXPECT_NE(many.find(" and 392 more)"), std::string::npos) << many;
+  EXPECT_LT(many.size(), 1500u);
 }
 
 TEST(LoadSketch, UnknownAnatomyIsAGraphError) {
