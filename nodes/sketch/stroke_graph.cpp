@@ -230,7 +230,7 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
       }
       return s;
     };
-    std::vector<int> best_pair(k, -1), cur(k, -1);
+    std::vector<int> best_pair(k, -1);
     if (k > kMostEndsPairedExactly) {
       // A tangle of many strokes thinned into one junction (a scribbled-over scan): the pairings
       // are too many to try ((k - 1)!! of them: 2 million at 16 ends; 654 million at 20 took 19 s,
@@ -242,6 +242,7 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
       for (const auto& [_, i, j] : pairs)
         if (best_pair[i] < 0 && best_pair[j] < 0) best_pair[i] = j, best_pair[j] = i;
     } else {
+      std::vector<int> cur(k, -1);
       double best = -1e300;
       std::function<void(double)> search = [&](double acc) {
         int i = 0;

@@ -7,7 +7,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <glm/gtc/matrix_transform.hpp>
 #include <pugixml.hpp>
 
