@@ -133,6 +133,7 @@ add_library(scaffold_nodes OBJECT
   nodes/render.cpp
   nodes/render_sketch.cpp
   nodes/save_mesh.cpp
+  nodes/save_sketch.cpp
   nodes/save_vectors.cpp
   nodes/segment.cpp
   nodes/skin_baseline.cpp

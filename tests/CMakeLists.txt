@@ -12,6 +12,7 @@ add_executable(scaffold_tests
   nodes/mesh_io_test.cpp
   nodes/shape_test.cpp
   nodes/sketch_test.cpp
+  nodes/save_sketch_test.cpp
   nodes/anatomy_test.cpp
   nodes/segment_test.cpp
   nodes/st_warp_test.cpp

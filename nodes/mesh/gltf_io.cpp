@@ -1400,3 +1400,19 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
 }
 
 }  // namespace scaffold::detail
+
+namespace tinygltf {
+// Compiled into Debian's libtinygltf with the rest of its implementation; its header declares it
+// only in the implementation section, which this file does not compile.
+std::string base64_encode(unsigned char const*, unsigned int len);
+}  // namespace tinygltf
+
+namespace scaffold {
+
+std::string data_uri(const std::string& mime, const std::string& bytes) {
+  if (bytes.size() > 0xffffffffu) throw std::length_error("data URI: more than 4 GiB");
+  return "data:" + mime + ";base64," +
+         tinygltf::base64_encode(reinterpret_cast<const unsigned char*>(bytes.data()), static_cast<unsigned int>(bytes.size()));
+}
+
+}  // namespace scaffold

@@ -56,6 +56,10 @@ EncodedMesh encode_mesh(const Mesh& mesh, const Parts* parts, const std::string&
 // Whether encode_mesh writes parts into `path`'s format.
 bool keeps_parts(const std::string& path);
 
+// `bytes` as a data: URI ("data:image/png;base64,..."), base64 by tinygltf's encoder, the one a
+// .gltf's embedded buffers use.
+std::string data_uri(const std::string& mime, const std::string& bytes);
+
 // True for the extensions encode_mesh writes.
 bool can_write_mesh(const std::string& path);
 // Those extensions, lower case: ".glb", ".gltf", ".obj", ".ply", ".fbx", ".stl".

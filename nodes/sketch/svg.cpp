@@ -9,6 +9,10 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <pugixml.hpp>
+#include <set>
+#include <sstream>
+
+#include "nodes/mesh/mesh_io.h"
 
 namespace scaffold::sketch {
 namespace {
@@ -513,6 +517,112 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
   };
   Walker{text, path, root, out}.walk(root, Affine(1));
   return out;
+}
+
+namespace {
+
+// A coordinate for the file: three decimals (a thousandth of a user unit), no trailing zeros.
+std::string coordinate(double v) {
+  char buf[400];  // room for the largest double in fixed form
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 3);
+  std::string t(buf, r.ptr);
+  while (t.back() == '0') t.pop_back();
+  if (t.back() == '.') t.pop_back();
+  return t == "-0" ? "0" : t;
+}
+
+std::string point_text(Vec2 p) { return coordinate(p.x) + "," + coordinate(p.y); }
+
+std::string hex_colour(const std::array<float, 3>& c) {
+  static const char* digits = "0123456789abcdef";
+  std::string out = "#";
+  for (float f : c) {
+    const int v = static_cast<int>(std::lround(std::clamp(f, 0.0f, 1.0f) * 255));
+    out += digits[v >> 4], out += digits[v & 15];
+  }
+  return out;
+}
+
+// An XML id for a name (a letter or underscore first; letters, digits, '_', '-', '.'), one not
+// taken yet.
+std::string xml_id(const std::string& name, std::set<std::string>& taken) {
+  std::string id;
+  for (const char c : name) id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
+  if (id.empty() || !(std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_')) id = "part_" + id;
+  std::string unique = id;
+  for (int k = 2; !taken.insert(unique).second; ++k) unique = id + "_" + std::to_string(k);
+  return unique;
+}
+
+std::string path_data(const SketchOutline& o, double tiny) {
+  std::string d;
+  if (!o.curves.empty()) {
+    d = "M " + point_text(o.curves[0].p0);
+    for (const auto& b : o.curves) {
+      // A segment of no length (the triangle's apex is two of them) would be a node of its own.
+      if (glm::length(b.p1 - b.p0) <= tiny && glm::length(b.m - b.p0) <= tiny) continue;
+      d += " Q " + point_text(b.m) + " " + point_text(b.p1);
+    }
+  } else {
+    for (size_t i = 0; i < o.points.size(); ++i) d += (i == 0 ? "M " : i == 1 ? " L " : " ") + point_text(o.points[i]);
+  }
+  return d + " Z";
+}
+
+}  // namespace
+
+std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 size, const std::optional<SketchBackdrop>& backdrop,
+                             const std::string& note) {
+  pugi::xml_document doc;
+  auto decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  std::string comment = " " + note + " ";
+  for (size_t at; (at = comment.find("--")) != std::string::npos;) comment.replace(at, 2, "- -");  // "--" ends a comment
+  doc.append_child(pugi::node_comment).set_value(comment.c_str());
+  auto svg = doc.append_child("svg");
+  svg.append_attribute("xmlns") = "http://www.w3.org/2000/svg";
+  svg.append_attribute("xmlns:xlink") = "http://www.w3.org/1999/xlink";
+  svg.append_attribute("xmlns:inkscape") = "http://www.inkscape.org/namespaces/inkscape";
+  svg.append_attribute("xmlns:sodipodi") = "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd";
+  svg.append_attribute("version") = "1.1";
+  svg.append_attribute("width") = coordinate(size.x).c_str();
+  svg.append_attribute("height") = coordinate(size.y).c_str();
+  svg.append_attribute("viewBox") = ("0 0 " + coordinate(size.x) + " " + coordinate(size.y)).c_str();
+  std::set<std::string> taken{"character", "sketch"};
+  if (backdrop) {
+    // Locked (sodipodi:insensitive) and faint, so that the outlines are what a click takes.
+    auto layer = svg.append_child("g");
+    layer.append_attribute("id") = "character";
+    layer.append_attribute("inkscape:groupmode") = "layer";
+    layer.append_attribute("inkscape:label") = "Character";
+    layer.append_attribute("sodipodi:insensitive") = "true";
+    layer.append_attribute("style") = "opacity:0.6";
+    auto image = layer.append_child("image");
+    image.append_attribute("x") = coordinate(backdrop->corner.x).c_str();
+    image.append_attribute("y") = coordinate(backdrop->corner.y).c_str();
+    image.append_attribute("width") = coordinate(backdrop->size.x).c_str();
+    image.append_attribute("height") = coordinate(backdrop->size.y).c_str();
+    image.append_attribute("preserveAspectRatio") = "none";
+    image.append_attribute("xlink:href") = data_uri("image/png", backdrop->png).c_str();
+  }
+  auto layer = svg.append_child("g");
+  layer.append_attribute("id") = "sketch";
+  layer.append_attribute("inkscape:groupmode") = "layer";
+  layer.append_attribute("inkscape:label") = "Sketch";
+  const std::string stroke = ";stroke-width:" + coordinate(std::max(size.y / 280, 0.001)) + ";stroke-linejoin:round";
+  const double tiny = 1e-9 * std::max(size.x, size.y);
+  for (const auto& o : outlines) {
+    auto path = layer.append_child("path");
+    path.append_attribute("id") = xml_id(o.name, taken).c_str();
+    path.append_attribute("inkscape:label") = o.name.c_str();
+    path.append_attribute("data-part") = o.name.c_str();
+    path.append_attribute("style") = ("fill:none;stroke:" + hex_colour(o.colour) + stroke).c_str();
+    path.append_attribute("d") = path_data(o, tiny).c_str();
+  }
+  std::ostringstream out;
+  doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+  return out.str();
 }
 
 }  // namespace scaffold::sketch

@@ -3,6 +3,8 @@
 // document's user units with every `transform` on the element and its groups applied.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,5 +41,25 @@ SvgDocument parse_svg(const std::string& text, const std::string& path);
 // Path data ("M 10 10 c 5 0 ..."): every command, absolute and relative, curves flattened.
 // Throws std::invalid_argument with the offending position.
 std::vector<Polyline> parse_path_data(const std::string& d);
+
+// One part's outline for a sketch file, in the document's user units (y down): a polygon, or a
+// closed chain of quadratic Bezier segments (a shape vector's eight, which a drawing tool edits as
+// eight nodes).
+struct SketchOutline {
+  std::string name;
+  std::vector<Vec2> points;
+  std::vector<shape::Bezier> curves;
+  std::array<float, 3> colour{0, 0, 0};
+};
+// A picture drawn beneath the outlines (a PNG), and where it stands in user units.
+struct SketchBackdrop {
+  std::string png;
+  Vec2 corner{0, 0}, size{0, 0};
+};
+// A sketch as Inkscape and LoadSketch read it: a `size` page (user units, the viewBox) with a
+// locked layer holding the backdrop, if any, under a layer of one path per outline, each named by
+// its `id`, `inkscape:label` and `data-part`. `note` goes into a comment at the top.
+std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 size, const std::optional<SketchBackdrop>& backdrop,
+                             const std::string& note);
 
 }  // namespace scaffold::sketch

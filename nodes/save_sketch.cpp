@@ -1,0 +1,129 @@
+// scaffold — nodes. SPDX-License-Identifier: MIT
+// SaveSketch: outlines or shape vectors written as a labelled SVG sketch, over a locked picture of
+// the mesh, so that a TD starts a new sketch from the character's own parts in a drawing tool.
+#include <algorithm>
+
+#include "graph/schema.h"
+#include "nodes/mesh/mesh.h"
+#include "nodes/render/mesh_raster.h"
+#include "nodes/shape/values.h"
+#include "nodes/sketch/svg.h"
+
+namespace scaffold {
+namespace {
+
+using shape::Vec2;
+
+// The colour a part has in Render's pictures (its index among the parts), so that the outlines
+// match the picture beneath them; another outline's, its place in the list.
+render::Color colour_of(const std::string& name, size_t index, const Parts* parts) {
+  if (parts)
+    if (auto it = std::find(parts->names.begin(), parts->names.end(), name); it != parts->names.end())
+      return render::palette(static_cast<size_t>(it - parts->names.begin()));
+  return render::palette(index);
+}
+
+const graph::NodeSchema& save_sketch_schema() {
+  static const graph::NodeSchema s =
+      graph::NodeSchema("SaveSketch", 1,
+                        "Write outlines (Hull) or shape vectors (FitVector) as a labelled SVG sketch over a locked front view of the "
+                        "mesh, to start a new sketch from the character's own parts")
+          .optional_input("outlines", "Outlines", "outlines to write as polygons (Hull: the parts' own front hulls); or give vectors")
+          .optional_input("vectors", "ShapeVectors",
+                          "shape vectors to write as their eight curves (FitVector), which a drawing tool edits as eight nodes each")
+          .optional_input("mesh", "Mesh", "drawn beneath the outlines, front view, in a locked layer")
+          .optional_input("parts", "Parts", "colour the mesh by part, and each outline as its part is coloured")
+          .number("height", 400, graph::Range{1, 1e6},
+                  "the figure's height in the file's user units (outlines in sketch units keep their own)")
+          .integer("size", 1000, graph::Range{64, 8192}, "the picture of the mesh: its height in pixels")
+          .output_file("path", "the .svg to write", {".svg"})
+          .compute([](graph::NodeContext& ctx) {
+            auto outlines = ctx.input<shape::Outlines>("outlines");
+            auto vectors = ctx.input<shape::ShapeVectors>("vectors");
+            auto mesh = ctx.input<Mesh>("mesh");
+            auto parts = ctx.input<Parts>("parts");
+            if (outlines && vectors) throw graph::NodeError("give outlines or vectors, not both");
+            if (!outlines && !vectors)
+              throw graph::NodeError("nothing to write: give outlines (Hull, LoadSketch) or vectors (FitVector, LoadVectors)");
+            if (parts && mesh && parts->labels.size() != mesh->vertex_count()) throw graph::NodeError("parts do not fit the mesh");
+            const bool sketch_units = outlines && outlines->space != "mesh";
+            if (sketch_units && mesh)
+              throw graph::NodeError("outlines are in the sketch's " + outlines->space +
+                                     ", the mesh in mesh space: give outlines fitted onto the mesh (LoadSketch with target_mesh)");
+
+            // The outlines as they are (y up), and the box they and the mesh's front view fill.
+            std::vector<sketch::SketchOutline> out;
+            if (outlines)
+              for (const auto& o : outlines->items) {
+                if (o.points.size() < 3) throw graph::NodeError("outline '" + o.name + "': fewer than three points");
+                out.push_back({o.name, o.points, {}, colour_of(o.name, out.size(), parts.get())});
+              }
+            if (vectors)
+              for (const auto& [name, v] : vectors->items) {
+                shape::Outline8 curves;
+                try {
+                  curves = shape::blend(v.weights);
+                } catch (const std::invalid_argument& e) {
+                  throw graph::NodeError("vector '" + name + "': " + e.what());
+                }
+                // The vector's placement is affine, so each segment's control points map alone.
+                for (auto& b : curves) b = {v.to_world(b.p0), v.to_world(b.m), v.to_world(b.p1)};
+                out.push_back({name, {}, {curves.begin(), curves.end()}, colour_of(name, out.size(), parts.get())});
+              }
+            Vec2 lo(1e300), hi(-1e300);
+            for (const auto& o : out) {
+              for (const auto& p : o.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+              for (const auto& b : o.curves)  // a curve stays within its control points
+                for (const Vec2& p : {b.p0, b.m, b.p1}) lo = glm::min(lo, p), hi = glm::max(hi, p);
+            }
+            if (mesh)
+              for (const auto& p : mesh->positions) lo = glm::min(lo, Vec2(p.x, p.y)), hi = glm::max(hi, Vec2(p.x, p.y));
+            if (!(hi.x >= lo.x) || !std::isfinite(hi.x - lo.x) || !std::isfinite(hi.y - lo.y))
+              throw graph::NodeError("nothing to draw: no outline has a finite point");
+            if (!(hi.y > lo.y)) throw graph::NodeError("the outlines have no height");
+
+            // Into the file: y down, the figure `height` user units tall (or in its own units),
+            // a margin of a twentieth of that around it.
+            const double k = sketch_units ? 1.0 : ctx.number("height") / (hi.y - lo.y);
+            const double margin = 0.05 * k * (hi.y - lo.y);
+            auto to_file = [&](Vec2 p) { return Vec2{(p.x - lo.x) * k + margin, (hi.y - p.y) * k + margin}; };
+            for (auto& o : out) {
+              for (auto& p : o.points) p = to_file(p);
+              for (auto& b : o.curves) b = {to_file(b.p0), to_file(b.m), to_file(b.p1)};
+            }
+            const Vec2 page{k * (hi.x - lo.x) + 2 * margin, k * (hi.y - lo.y) + 2 * margin};
+
+            std::optional<sketch::SketchBackdrop> backdrop;
+            if (mesh) {
+              const int h = static_cast<int>(ctx.integer("size"));
+              const int w = std::clamp(static_cast<int>(std::lround(h * page.x / page.y)), 16, 8192);
+              // The page's box in mesh space, given to the canvas shrunk by the margin it keeps
+              // round what it is shown, so that the picture covers the page.
+              const Vec2 page_lo{lo.x - margin / k, lo.y - margin / k}, page_hi{page_lo.x + page.x / k, page_lo.y + page.y / k};
+              const Vec2 mid = (page_lo + page_hi) / 2.0, half = (page_hi - page_lo) * (0.5 * (1 - 2 * 0.06));
+              render::Canvas canvas(w, h, mid - half, mid + half);
+              // Paler than the outlines drawn over them in the same colours.
+              std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
+              if (parts)
+                for (size_t i = 0; i < colours.size(); ++i)
+                  for (int c = 0; c < 3; ++c) colours[i][c] = 0.55f * render::palette(parts->labels[i])[c] + 0.45f;
+              render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
+              // Where the picture's corners are in mesh space, from the canvas's own map.
+              const Vec2 origin = canvas.to_pixel({0, 0});
+              const double scale = canvas.to_pixel({1, 0}).x - origin.x;
+              const Vec2 top_left{-origin.x / scale, origin.y / scale};
+              backdrop = sketch::SketchBackdrop{canvas.png(), to_file(top_left), Vec2{w, h} * (k / scale)};
+            }
+            const std::string note =
+                "A sketch written by scaffold's SaveSketch: one outline per part, named by its data-part and label. Edit the "
+                "shapes in the Sketch layer, keeping their labels (or delete the labels, and LoadSketch identifies the parts "
+                "from the layout), and load it with LoadSketch. The Character layer is locked: it shows the mesh the outlines "
+                "came from.";
+            ctx.write_output("path", sketch::write_sketch_svg(out, page, backdrop, note));
+          });
+  return s;
+}
+const graph::NodeRegistration kRegistration(save_sketch_schema);
+
+}  // namespace
+}  // namespace scaffold

@@ -1,0 +1,245 @@
+// scaffold — tests. SPDX-License-Identifier: MIT
+// SaveSketch: human.zae's own parts written as a sketch, as a TD starts one, read back by
+// LoadSketch where they were; the picture beneath each outline is its part; and what the node
+// cannot write is said.
+#include <gtest/gtest.h>
+
+#include <pugixml.hpp>
+#include <sstream>
+
+#include "graph/evaluator.h"
+#include "nodes/mesh/mesh.h"
+#include "nodes/render/canvas.h"
+#include "nodes/render/image_plugin.h"
+#include "nodes/shape/values.h"
+#include "nodes/sketch/svg.h"
+#include "test_util.h"
+
+namespace tinygltf {
+std::string base64_decode(std::string const& s);  // compiled into Debian's libtinygltf
+}
+
+namespace scaffold {
+namespace {
+using shape::Outlines;
+using shape::ShapeVectors;
+using shape::Vec2;
+
+const std::string kHuman = "/usr/share/assimp/models/Collada/human.zae";
+const std::string kMeshAndParts = "format = 1\nmesh = LoadMesh(path = \"" + kHuman +
+                                  "\")\n"
+                                  "parts = Segment(mesh = mesh)\n"
+                                  "hulls = Hull(mesh = mesh, parts = parts)\n"
+                                  "source = FitVector(outlines = hulls)\n";
+
+struct GraphRun {
+  graph::RunResult result;
+  std::string log;
+};
+// Runs a graph's text from `dir`, holding the values of `targets` (none: the sinks).
+GraphRun run(const test::TempDir& dir, const std::string& name, const std::string& text, std::vector<std::string> targets = {}) {
+  graph::Diagnostics d;
+  auto g = graph::load_graph(dir.write(name, text), {}, d);
+  if (!g) return {{}, d.format()};
+  graph::Cache cache("", 1 << 30);  // in memory: a run holds the values it computes
+  std::ostringstream log;
+  graph::RunOptions opt;
+  opt.targets = std::move(targets);
+  opt.log = &log;
+  GraphRun r{graph::run_graph(*g, cache, opt), ""};
+  r.log = log.str();
+  return r;
+}
+
+double distance_to_polygon(Vec2 p, const std::vector<Vec2>& poly) {
+  double best = 1e300;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const double u = std::clamp(glm::dot(p - a, b - a) / std::max(glm::dot(b - a, b - a), 1e-300), 0.0, 1.0);
+    best = std::min(best, glm::length(p - (a + u * (b - a))));
+  }
+  return best;
+}
+
+// human.zae segmented, its hulls and their vectors written by SaveSketch, and both files loaded
+// back onto the mesh: once for the suite (the segmentation is most of its time).
+class SaveSketchHuman : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const GraphRun saved = run(*dir_, "save.graph",
+                          kMeshAndParts + "SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = \"hulls.svg\")\n"
+                                          "SaveSketch(vectors = source, mesh = mesh, parts = parts, path = \"vectors.svg\")\n");
+    ASSERT_TRUE(saved.result.ok) << saved.log;
+    loaded_ = new GraphRun(run(*dir_, "load.graph",
+                          kMeshAndParts +
+                              "from_hulls = LoadSketch(path = \"hulls.svg\", target_mesh = mesh, target_parts = parts)\n"
+                              "from_vectors = LoadSketch(path = \"vectors.svg\", target_mesh = mesh, target_parts = parts)\n"
+                              "target = FitVector(outlines = from_vectors)\n"
+                              "hull_target = FitVector(outlines = from_hulls)\n"
+                              "zones = ZoneRules()\n"
+                              "warped = StWarp(mesh = mesh, parts = parts, source = source, target = hull_target, zones = zones,\n"
+                              "                outlines = from_hulls)\n",
+                          {"mesh", "parts", "hulls", "source", "from_hulls", "target", "warped"}));
+    ASSERT_TRUE(loaded_->result.ok) << loaded_->log;
+  }
+  static void TearDownTestSuite() {
+    delete loaded_;
+    delete dir_;
+  }
+  template <class T>
+  static std::shared_ptr<const T> value(const std::string& node) {
+    return std::dynamic_pointer_cast<const T>(loaded_->result.value(node));
+  }
+  static test::TempDir* dir_;
+  static GraphRun* loaded_;
+};
+test::TempDir* SaveSketchHuman::dir_ = nullptr;
+GraphRun* SaveSketchHuman::loaded_ = nullptr;
+
+TEST_F(SaveSketchHuman, TheCharactersOwnPartsLoadBackWhereTheyWere) {
+  auto hulls = value<Outlines>("hulls"), from_hulls = value<Outlines>("from_hulls");
+  auto source = value<ShapeVectors>("source"), target = value<ShapeVectors>("target");
+  ASSERT_TRUE(hulls && from_hulls && source && target);
+  ASSERT_EQ(hulls->items.size(), 16u);
+  ASSERT_EQ(from_hulls->items.size(), 16u);
+  // Each part named by its label, not by the layout: nothing to warn of.
+  EXPECT_EQ(loaded_->log.find("warning"), std::string::npos) << loaded_->log;
+  double lo = 1e300, hi = -1e300;
+  for (const auto& o : hulls->items)
+    for (const auto& p : o.points) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  const double height = hi - lo;
+
+  // The hulls, polygons, come back onto themselves: within a two-hundredth of the height (the
+  // hull's resampling cuts the extreme vertices that place the mesh's side of the fit by a
+  // millimetre or two).
+  for (const auto& h : hulls->items) {
+    const auto* back = from_hulls->find(h.name);
+    ASSERT_TRUE(back) << h.name;
+    double worst = 0;
+    for (const auto& p : back->points) worst = std::max(worst, distance_to_polygon(p, h.points));
+    for (const auto& p : h.points) worst = std::max(worst, distance_to_polygon(p, back->points));
+    EXPECT_LT(worst, 0.005 * height) << h.name;
+  }
+  // Warped onto its own outlines read back, the character stays where it is.
+  auto mesh = value<Mesh>("mesh"), warped = value<Mesh>("warped");
+  ASSERT_TRUE(mesh && warped);
+  double moved = 0;
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) moved = std::max(moved, double(glm::length(warped->positions[v] - mesh->positions[v])));
+  EXPECT_LT(moved, 0.005 * height);
+
+  // The vectors, written as their eight curves, are fitted back to themselves.
+  for (const auto& [name, v] : source->items) {
+    const auto* t = target->find(name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_LT(glm::length(t->center - v.center), 0.005 * height) << name;
+    EXPECT_NEAR(t->width / v.width, 1, 0.01) << name;
+    EXPECT_NEAR(t->height / v.height, 1, 0.01) << name;
+    EXPECT_NEAR(std::remainder(t->rotation - v.rotation, 2 * M_PI), 0, 0.02) << name;
+    EXPECT_NEAR(t->weights.square, v.weights.square, 0.01) << name;
+    EXPECT_NEAR(t->weights.triangle, v.weights.triangle, 0.01) << name;
+  }
+}
+
+TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
+  const std::string text = test::read(dir_->file("vectors.svg"));
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(text.c_str()));
+  const auto svg = doc.child("svg");
+  const auto character = svg.find_child_by_attribute("g", "id", "character");
+  const auto sketch = svg.find_child_by_attribute("g", "id", "sketch");
+  ASSERT_TRUE(character && sketch);
+  EXPECT_STREQ(character.attribute("sodipodi:insensitive").value(), "true");  // Inkscape's lock
+  EXPECT_STREQ(sketch.attribute("inkscape:groupmode").value(), "layer");
+  // Each part's path named three ways, and drawn as eight nodes a drawing tool edits.
+  auto source = value<ShapeVectors>("source");
+  ASSERT_TRUE(source);
+  for (const auto& [name, v] : source->items) {
+    const auto path = sketch.find_child_by_attribute("path", "data-part", name.c_str());
+    ASSERT_TRUE(path) << name;
+    EXPECT_EQ(path.attribute("id").value(), name);
+    EXPECT_EQ(path.attribute("inkscape:label").value(), name);
+    const std::string d = path.attribute("d").value();
+    const auto curves = std::count(d.begin(), d.end(), 'Q');
+    EXPECT_GE(curves, 6) << name << ": " << d;  // a triangle's apex is two segments of no length
+    EXPECT_LE(curves, 8) << name << ": " << d;
+  }
+
+  // The picture: the pixel under each part's outline shows that part's colour, so outlines and
+  // mesh line up (a picture flipped, shifted or scaled would put another part there).
+  const auto image = character.child("image");
+  const std::string href = image.attribute("xlink:href").value();
+  const std::string prefix = "data:image/png;base64,";
+  ASSERT_EQ(href.rfind(prefix, 0), 0u);
+  const render::Image picture = render::decode_image(tinygltf::base64_decode(href.substr(prefix.size())), ".png");
+  ASSERT_GT(picture.width, 0);
+  const Vec2 corner{image.attribute("x").as_double(), image.attribute("y").as_double()};
+  const Vec2 size{image.attribute("width").as_double(), image.attribute("height").as_double()};
+  const auto parts = value<Parts>("parts");
+  ASSERT_TRUE(parts);
+  const sketch::SvgDocument drawn = sketch::parse_svg(text, "vectors.svg");
+  auto chroma = [](const float* c) {
+    const double sum = std::max(double(c[0]) + c[1] + c[2], 1e-9);
+    return glm::dvec3(c[0] / sum, c[1] / sum, c[2] / sum);
+  };
+  int matched = 0;
+  for (const auto& shape : drawn.shapes) {
+    Vec2 centre{0, 0};  // the centre of the part's vector, in the file's units
+    for (const auto& p : shape.subpaths[0].points) centre += p;
+    centre /= double(shape.subpaths[0].points.size());
+    const int px = static_cast<int>((centre.x - corner.x) / size.x * picture.width);
+    const int py = static_cast<int>((centre.y - corner.y) / size.y * picture.height);
+    ASSERT_TRUE(px >= 0 && py >= 0 && px < picture.width && py < picture.height) << shape.data_part;
+    const glm::dvec3 seen = chroma(&picture.pixels[(size_t(py) * picture.width + px) * picture.channels]);
+    size_t nearest = 0;
+    for (size_t k = 0; k < parts->names.size(); ++k) {
+      render::Color pale = render::palette(k), best = render::palette(nearest);
+      for (int c = 0; c < 3; ++c) pale[c] = 0.55f * pale[c] + 0.45f, best[c] = 0.55f * best[c] + 0.45f;
+      if (glm::length(chroma(pale.data()) - seen) < glm::length(chroma(best.data()) - seen)) nearest = k;
+    }
+    matched += parts->names[nearest] == shape.data_part;
+  }
+  EXPECT_EQ(matched, 16) << matched << " of " << drawn.shapes.size();
+}
+
+TEST(SaveSketch, WhatItCannotWriteIsSaid) {
+  test::TempDir dir;
+  const std::string sketch = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/standing_labelled.svg";
+  auto failure = [&](const std::string& body) {
+    const GraphRun r = run(dir, "bad.graph", "format = 1\n" + body);
+    EXPECT_FALSE(r.result.ok) << body;
+    return r.log;
+  };
+  const std::string both = failure("o = LoadSketch(path = \"" + sketch + "\", fit = \"none\")\nv = FitVector(outlines = o)\n"
+                                   "SaveSketch(outlines = o, vectors = v, path = \"out.svg\")\n");
+  EXPECT_NE(both.find("give outlines or vectors, not both"), std::string::npos) << both;
+  EXPECT_NE(both.find("bad.graph:4"), std::string::npos) << both;
+  const std::string none = failure("SaveSketch(path = \"out.svg\")\n");
+  EXPECT_NE(none.find("nothing to write: give outlines (Hull, LoadSketch) or vectors"), std::string::npos) << none;
+  const std::string units = failure("m = LoadMesh(path = \"" + kHuman + "\")\no = LoadSketch(path = \"" + sketch +
+                                    "\", fit = \"none\")\nSaveSketch(outlines = o, mesh = m, path = \"out.svg\")\n");
+  EXPECT_NE(units.find("outlines are in the sketch's user units, the mesh in mesh space"), std::string::npos) << units;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.svg")));
+
+  // Outlines in the sketch's own units keep them: written back, the sketch loads as it was.
+  const GraphRun copied = run(dir, "copy.graph", "format = 1\no = LoadSketch(path = \"" + sketch +
+                                                "\", fit = \"none\")\nSaveSketch(outlines = o, path = \"copy.svg\")\n");
+  ASSERT_TRUE(copied.result.ok) << copied.log;
+  const GraphRun both_loaded = run(dir, "load.graph", "format = 1\na = LoadSketch(path = \"" + sketch + "\", fit = \"none\")\n" +
+                                                      "b = LoadSketch(path = \"copy.svg\", fit = \"none\")\n", {"a", "b"});
+  ASSERT_TRUE(both_loaded.result.ok) << both_loaded.log;
+  auto a = std::dynamic_pointer_cast<const Outlines>(both_loaded.result.value("a"));
+  auto b = std::dynamic_pointer_cast<const Outlines>(both_loaded.result.value("b"));
+  ASSERT_EQ(a->items.size(), b->items.size());
+  for (const auto& o : a->items) {
+    const auto* c = b->find(o.name);
+    ASSERT_TRUE(c) << o.name;
+    ASSERT_EQ(c->points.size(), o.points.size()) << o.name;
+    // Moved onto the page with a margin, not scaled: the same shape, a thousandth of a unit apart.
+    const Vec2 shift = c->points[0] - o.points[0];
+    for (size_t i = 0; i < o.points.size(); ++i) EXPECT_LT(glm::length(c->points[i] - o.points[i] - shift), 2e-3) << o.name;
+  }
+}
+
+}  // namespace
+}  // namespace scaffold
