@@ -21,6 +21,7 @@ add_executable(scaffold_tests
   nodes/props_test.cpp
   e2e/cli_test.cpp
   e2e/blender_test.cpp
+  e2e/inkscape_test.cpp
   test_util.cpp
   bench/bench_meshes.cpp
 )
