@@ -2,7 +2,9 @@
 // SaveSketch: outlines or shape vectors written as a labelled SVG sketch, over a locked picture of
 // the mesh, so that a TD starts a new sketch from the character's own parts in a drawing tool.
 #include <algorithm>
+#include <limits>
 
+#include "graph/diagnostics.h"
 #include "graph/schema.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/mesh_raster.h"
@@ -13,6 +15,7 @@ namespace scaffold {
 namespace {
 
 using shape::Vec2;
+constexpr double kFar = std::numeric_limits<double>::infinity();  // a box's start, beyond any point
 
 // The colour a part has in Render's pictures (its index among the parts), so that the outlines
 // match the picture beneath them; another outline's, its place in the list.
@@ -70,7 +73,7 @@ const graph::NodeSchema& save_sketch_schema() {
                 for (auto& b : curves) b = {v.to_world(b.p0), v.to_world(b.m), v.to_world(b.p1)};
                 out.push_back({name, {}, {curves.begin(), curves.end()}, colour_of(name, out.size(), parts.get())});
               }
-            Vec2 lo(1e300), hi(-1e300);
+            Vec2 lo(kFar), hi(-kFar);
             for (const auto& o : out) {
               for (const auto& p : o.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
               for (const auto& b : o.curves)  // a curve stays within its control points
@@ -87,9 +90,39 @@ const graph::NodeSchema& save_sketch_schema() {
             const double k = sketch_units ? 1.0 : ctx.number("height") / (hi.y - lo.y);
             const double margin = 0.05 * k * (hi.y - lo.y);
             auto to_file = [&](Vec2 p) { return Vec2{(p.x - lo.x) * k + margin, (hi.y - p.y) * k + margin}; };
+            // An outline's box, to tell one the page's scale crushes (into a point or a line), and the part that stretches
+            // the page: the one reaching farthest from the parts' middle (the median of their boxes' middles).
+            auto box = [](const sketch::SketchOutline& o) {
+              std::pair<Vec2, Vec2> ab{Vec2(kFar), Vec2(-kFar)};
+              for (const auto& p : o.points) ab = {glm::min(ab.first, p), glm::max(ab.second, p)};
+              for (const auto& c : o.curves) ab = {glm::min(ab.first, glm::min(c.p0, c.m)), glm::max(ab.second, glm::max(c.p0, c.m))};
+              return ab;
+            };
+            auto extent = [&](const sketch::SketchOutline& o) {  // the box's narrower side
+              const Vec2 d = box(o).second - box(o).first;
+              return std::min(d.x, d.y);
+            };
+            std::vector<double> mx, my;
+            for (const auto& o : out) mx.push_back((box(o).first.x + box(o).second.x) / 2), my.push_back((box(o).first.y + box(o).second.y) / 2);
+            std::nth_element(mx.begin(), mx.begin() + mx.size() / 2, mx.end());
+            std::nth_element(my.begin(), my.begin() + my.size() / 2, my.end());
+            const Vec2 middle{mx[mx.size() / 2], my[my.size() / 2]};
+            auto reach = [&](const sketch::SketchOutline& o) {
+              const auto [a, b] = box(o);
+              return glm::length(glm::max(glm::abs(a - middle), glm::abs(b - middle)));
+            };
+            const sketch::SketchOutline* farthest = &out[0];
+            for (const auto& o : out)
+              if (reach(o) > reach(*farthest)) farthest = &o;
+            const std::string farthest_name = farthest->name;
             for (auto& o : out) {
               for (auto& p : o.points) p = to_file(p);
               for (auto& b : o.curves) b = {to_file(b.p0), to_file(b.m), to_file(b.p1)};
+              // The file keeps a thousandth of a unit: a part drawn smaller would be a point.
+              if (!(extent(o) >= 0.01))
+                throw graph::NodeError("'" + o.name + "' would be drawn " + graph::brief_number(extent(o)) +
+                                       " units across, too small to edit: the parts span " + graph::brief_number((hi - lo).x) + " by " +
+                                       graph::brief_number((hi - lo).y) + ", '" + farthest_name + "' reaching farthest; is it placed or sized far off?");
             }
             const Vec2 page{k * (hi.x - lo.x) + 2 * margin, k * (hi.y - lo.y) + 2 * margin};
 

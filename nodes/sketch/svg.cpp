@@ -554,9 +554,12 @@ std::string xml_id(const std::string& name, std::set<std::string>& taken) {
   return unique;
 }
 
-std::string path_data(const SketchOutline& o, double tiny) {
+std::string path_data(const SketchOutline& o) {
   std::string d;
   if (!o.curves.empty()) {
+    Vec2 lo(o.curves[0].p0), hi(lo);
+    for (const auto& b : o.curves) lo = glm::min(lo, glm::min(b.p0, b.m)), hi = glm::max(hi, glm::max(b.p0, b.m));
+    const double tiny = 1e-9 * glm::length(hi - lo);
     d = "M " + point_text(o.curves[0].p0);
     for (const auto& b : o.curves) {
       // A segment of no length (the triangle's apex is two of them) would be a node of its own.
@@ -611,14 +614,13 @@ std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 si
   layer.append_attribute("inkscape:groupmode") = "layer";
   layer.append_attribute("inkscape:label") = "Sketch";
   const std::string stroke = ";stroke-width:" + coordinate(std::max(size.y / 280, 0.001)) + ";stroke-linejoin:round";
-  const double tiny = 1e-9 * std::max(size.x, size.y);
   for (const auto& o : outlines) {
     auto path = layer.append_child("path");
     path.append_attribute("id") = xml_id(o.name, taken).c_str();
     path.append_attribute("inkscape:label") = o.name.c_str();
     path.append_attribute("data-part") = o.name.c_str();
     path.append_attribute("style") = ("fill:none;stroke:" + hex_colour(o.colour) + stroke).c_str();
-    path.append_attribute("d") = path_data(o, tiny).c_str();
+    path.append_attribute("d") = path_data(o).c_str();
   }
   std::ostringstream out;
   doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);

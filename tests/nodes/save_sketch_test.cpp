@@ -7,6 +7,7 @@
 #include <pugixml.hpp>
 #include <sstream>
 
+#include "graph/diagnostics.h"
 #include "graph/evaluator.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/canvas.h"
@@ -219,6 +220,15 @@ TEST(SaveSketch, WhatItCannotWriteIsSaid) {
   const std::string units = failure("m = LoadMesh(path = \"" + kHuman + "\")\no = LoadSketch(path = \"" + sketch +
                                     "\", fit = \"none\")\nSaveSketch(outlines = o, mesh = m, path = \"out.svg\")\n");
   EXPECT_NE(units.find("outlines are in the sketch's user units, the mesh in mesh space"), std::string::npos) << units;
+  // A part sized far off (a hand-edited vectors file) would crush the others into points.
+  auto part = [](const std::string& name, double x, double width) {
+    return "\"" + name + "\": {\"center\": [" + std::to_string(x) + ", 1], \"width\": " + graph::brief_number(width) +
+           ", \"height\": 0.3, \"rotation\": 0, \"weights\": {\"square\": 0, \"triangle\": 0, \"circle\": 1}}";
+  };
+  dir.write("far.json", "{\"format\": 1, \"parts\": {" + part("head", 0, 0.2) + ", " + part("chest", 0.5, 1e300) + "}}");
+  const std::string far = failure("v = LoadVectors(path = \"far.json\")\nSaveSketch(vectors = v, path = \"out.svg\")\n");
+  EXPECT_NE(far.find("'head' would be drawn 0 units across, too small to edit"), std::string::npos) << far;
+  EXPECT_NE(far.find("'chest' reaching farthest; is it placed or sized far off?"), std::string::npos) << far;
   EXPECT_FALSE(std::filesystem::exists(dir.file("out.svg")));
 
   // Outlines in the sketch's own units keep them: written back, the sketch loads as it was.
