@@ -2,6 +2,7 @@
 // SaveSketch: outlines or shape vectors written as a labelled SVG sketch, over a locked picture of
 // the mesh, so that a TD starts a new sketch from the character's own parts in a drawing tool.
 #include <algorithm>
+#include <functional>
 #include <limits>
 
 #include "graph/diagnostics.h"
@@ -24,6 +25,78 @@ render::Color colour_of(const std::string& name, size_t index, const Parts* part
     if (auto it = std::find(parts->names.begin(), parts->names.end(), name); it != parts->names.end())
       return render::palette(static_cast<size_t>(it - parts->names.begin()));
   return render::palette(index);
+}
+
+// Each outline or vector as a path to write, in its own space (y up).
+std::vector<sketch::SketchOutline> sketch_outlines(const shape::Outlines* outlines, const shape::ShapeVectors* vectors, const Parts* parts) {
+  std::vector<sketch::SketchOutline> out;
+  if (outlines)
+    for (const auto& o : outlines->items) {
+      if (o.points.size() < 3) throw graph::NodeError("outline '" + o.name + "': fewer than three points");
+      out.push_back({o.name, o.points, {}, colour_of(o.name, out.size(), parts)});
+    }
+  if (vectors)
+    for (const auto& [name, v] : vectors->items) {
+      shape::Outline8 curves;
+      try {
+        curves = shape::blend(v.weights);
+      } catch (const std::invalid_argument& e) {
+        throw graph::NodeError("vector '" + name + "': " + e.what());
+      }
+      // The vector's placement is affine, so each segment's control points map alone.
+      for (auto& b : curves) b = {v.to_world(b.p0), v.to_world(b.m), v.to_world(b.p1)};
+      out.push_back({name, {}, {curves.begin(), curves.end()}, colour_of(name, out.size(), parts)});
+    }
+  if (out.empty()) throw graph::NodeError("nothing to write: the " + std::string(outlines ? "outlines" : "vectors") + " are empty");
+  return out;
+}
+
+// An outline's box: its low and high corners.
+std::pair<Vec2, Vec2> box_of(const sketch::SketchOutline& o) {
+  std::pair<Vec2, Vec2> ab{Vec2(kFar), Vec2(-kFar)};
+  for (const auto& p : o.points) ab = {glm::min(ab.first, p), glm::max(ab.second, p)};
+  for (const auto& c : o.curves)  // a curve stays within its control points
+    for (const Vec2& p : {c.p0, c.m, c.p1}) ab = {glm::min(ab.first, p), glm::max(ab.second, p)};
+  return ab;
+}
+
+// The part that stretches the page: the one reaching farthest from the parts' middle (the
+// median of their boxes' middles).
+const std::string& farthest_part(const std::vector<sketch::SketchOutline>& out) {
+  std::vector<double> mx, my;
+  for (const auto& o : out) {
+    const auto [a, b] = box_of(o);
+    mx.push_back((a.x + b.x) / 2), my.push_back((a.y + b.y) / 2);
+  }
+  std::nth_element(mx.begin(), mx.begin() + mx.size() / 2, mx.end());
+  std::nth_element(my.begin(), my.begin() + my.size() / 2, my.end());
+  const Vec2 middle{mx[mx.size() / 2], my[my.size() / 2]};
+  auto reach = [&](const sketch::SketchOutline& o) {
+    const auto [a, b] = box_of(o);
+    return glm::length(glm::max(glm::abs(a - middle), glm::abs(b - middle)));
+  };
+  return std::max_element(out.begin(), out.end(), [&](const auto& x, const auto& y) { return reach(x) < reach(y); })->name;
+}
+
+// The mesh's front view, coloured by part if given, as a picture covering the page whose box in
+// mesh space is [lo, hi]; placed in the file by `to_file`, `k` file units to the mesh's one.
+sketch::SketchBackdrop mesh_backdrop(const Mesh& mesh, const Parts* parts, Vec2 lo, Vec2 hi, int height, double k,
+                                     const std::function<Vec2(Vec2)>& to_file) {
+  const int w = std::clamp(static_cast<int>(std::lround(height * (hi.x - lo.x) / (hi.y - lo.y))), 16, 8192);
+  // Given to the canvas shrunk by the margin it keeps round what it is shown, so that the
+  // picture covers the page.
+  const Vec2 mid = (lo + hi) / 2.0, half = (hi - lo) * (0.5 * (1 - 2 * 0.06));
+  render::Canvas canvas(w, height, mid - half, mid + half);
+  // Paler than the outlines drawn over them in the same colours.
+  std::vector<render::Color> colours(mesh.vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
+  if (parts)
+    for (size_t i = 0; i < colours.size(); ++i)
+      for (int c = 0; c < 3; ++c) colours[i][c] = 0.55f * render::palette(parts->labels[i])[c] + 0.45f;
+  render::draw_mesh(canvas, mesh, colours, render::View::Front, 0);
+  // Where the picture's corner is in mesh space, from the canvas's own map.
+  const Vec2 origin = canvas.to_pixel({0, 0});
+  const double scale = canvas.to_pixel({1, 0}).x - origin.x;
+  return {canvas.png(), to_file(Vec2{-origin.x / scale, origin.y / scale}), Vec2{w, height} * (k / scale)};
 }
 
 const graph::NodeSchema& save_sketch_schema() {
@@ -53,36 +126,17 @@ const graph::NodeSchema& save_sketch_schema() {
             if (sketch_units && mesh)
               throw graph::NodeError("outlines are in the sketch's " + outlines->space +
                                      ", the mesh in mesh space: give outlines fitted onto the mesh (LoadSketch with target_mesh)");
+            std::vector<sketch::SketchOutline> out = sketch_outlines(outlines.get(), vectors.get(), parts.get());
 
-            // The outlines as they are (y up), and the box they and the mesh's front view fill.
-            std::vector<sketch::SketchOutline> out;
-            if (outlines)
-              for (const auto& o : outlines->items) {
-                if (o.points.size() < 3) throw graph::NodeError("outline '" + o.name + "': fewer than three points");
-                out.push_back({o.name, o.points, {}, colour_of(o.name, out.size(), parts.get())});
-              }
-            if (vectors)
-              for (const auto& [name, v] : vectors->items) {
-                shape::Outline8 curves;
-                try {
-                  curves = shape::blend(v.weights);
-                } catch (const std::invalid_argument& e) {
-                  throw graph::NodeError("vector '" + name + "': " + e.what());
-                }
-                // The vector's placement is affine, so each segment's control points map alone.
-                for (auto& b : curves) b = {v.to_world(b.p0), v.to_world(b.m), v.to_world(b.p1)};
-                out.push_back({name, {}, {curves.begin(), curves.end()}, colour_of(name, out.size(), parts.get())});
-              }
+            // The box the outlines and the mesh's front view fill.
             Vec2 lo(kFar), hi(-kFar);
             for (const auto& o : out) {
-              for (const auto& p : o.points) lo = glm::min(lo, p), hi = glm::max(hi, p);
-              for (const auto& b : o.curves)  // a curve stays within its control points
-                for (const Vec2& p : {b.p0, b.m, b.p1}) lo = glm::min(lo, p), hi = glm::max(hi, p);
+              const auto [a, b] = box_of(o);
+              lo = glm::min(lo, a), hi = glm::max(hi, b);
             }
             if (mesh)
               for (const auto& p : mesh->positions) lo = glm::min(lo, Vec2(p.x, p.y)), hi = glm::max(hi, Vec2(p.x, p.y));
-            if (!(hi.x >= lo.x) || !std::isfinite(hi.x - lo.x) || !std::isfinite(hi.y - lo.y))
-              throw graph::NodeError("nothing to draw: no outline has a finite point");
+            if (!std::isfinite(hi.x - lo.x) || !std::isfinite(hi.y - lo.y)) throw graph::NodeError("an outline has no finite place");
             if (!(hi.y > lo.y)) throw graph::NodeError("the outlines have no height");
 
             // Into the file: y down, the figure `height` user units tall (or in its own units),
@@ -90,63 +144,22 @@ const graph::NodeSchema& save_sketch_schema() {
             const double k = sketch_units ? 1.0 : ctx.number("height") / (hi.y - lo.y);
             const double margin = 0.05 * k * (hi.y - lo.y);
             auto to_file = [&](Vec2 p) { return Vec2{(p.x - lo.x) * k + margin, (hi.y - p.y) * k + margin}; };
-            // An outline's box, to tell one the page's scale crushes (into a point or a line), and the part that stretches
-            // the page: the one reaching farthest from the parts' middle (the median of their boxes' middles).
-            auto box = [](const sketch::SketchOutline& o) {
-              std::pair<Vec2, Vec2> ab{Vec2(kFar), Vec2(-kFar)};
-              for (const auto& p : o.points) ab = {glm::min(ab.first, p), glm::max(ab.second, p)};
-              for (const auto& c : o.curves) ab = {glm::min(ab.first, glm::min(c.p0, c.m)), glm::max(ab.second, glm::max(c.p0, c.m))};
-              return ab;
-            };
-            auto extent = [&](const sketch::SketchOutline& o) {  // the box's narrower side
-              const Vec2 d = box(o).second - box(o).first;
-              return std::min(d.x, d.y);
-            };
-            std::vector<double> mx, my;
-            for (const auto& o : out) mx.push_back((box(o).first.x + box(o).second.x) / 2), my.push_back((box(o).first.y + box(o).second.y) / 2);
-            std::nth_element(mx.begin(), mx.begin() + mx.size() / 2, mx.end());
-            std::nth_element(my.begin(), my.begin() + my.size() / 2, my.end());
-            const Vec2 middle{mx[mx.size() / 2], my[my.size() / 2]};
-            auto reach = [&](const sketch::SketchOutline& o) {
-              const auto [a, b] = box(o);
-              return glm::length(glm::max(glm::abs(a - middle), glm::abs(b - middle)));
-            };
-            const sketch::SketchOutline* farthest = &out[0];
-            for (const auto& o : out)
-              if (reach(o) > reach(*farthest)) farthest = &o;
-            const std::string farthest_name = farthest->name;
+            const std::string farthest = farthest_part(out);
             for (auto& o : out) {
               for (auto& p : o.points) p = to_file(p);
               for (auto& b : o.curves) b = {to_file(b.p0), to_file(b.m), to_file(b.p1)};
-              // The file keeps a thousandth of a unit: a part drawn smaller would be a point.
-              if (!(extent(o) >= 0.01))
-                throw graph::NodeError("'" + o.name + "' would be drawn " + graph::brief_number(extent(o)) +
-                                       " units across, too small to edit: the parts span " + graph::brief_number((hi - lo).x) + " by " +
-                                       graph::brief_number((hi - lo).y) + ", '" + farthest_name + "' reaching farthest; is it placed or sized far off?");
+              // The file keeps a thousandth of a unit: a part drawn narrower would be a point or a line.
+              const auto [a, b] = box_of(o);
+              if (const double across = std::min(b.x - a.x, b.y - a.y); !(across >= 0.01))
+                throw graph::NodeError("'" + o.name + "' would be drawn " + graph::brief_number(across) +
+                                       " units across, too small to edit: the parts span " + graph::brief_number(hi.x - lo.x) + " by " +
+                                       graph::brief_number(hi.y - lo.y) + ", '" + farthest + "' reaching farthest; is it placed or sized far off?");
             }
             const Vec2 page{k * (hi.x - lo.x) + 2 * margin, k * (hi.y - lo.y) + 2 * margin};
-
             std::optional<sketch::SketchBackdrop> backdrop;
-            if (mesh) {
-              const int h = static_cast<int>(ctx.integer("size"));
-              const int w = std::clamp(static_cast<int>(std::lround(h * page.x / page.y)), 16, 8192);
-              // The page's box in mesh space, given to the canvas shrunk by the margin it keeps
-              // round what it is shown, so that the picture covers the page.
-              const Vec2 page_lo{lo.x - margin / k, lo.y - margin / k}, page_hi{page_lo.x + page.x / k, page_lo.y + page.y / k};
-              const Vec2 mid = (page_lo + page_hi) / 2.0, half = (page_hi - page_lo) * (0.5 * (1 - 2 * 0.06));
-              render::Canvas canvas(w, h, mid - half, mid + half);
-              // Paler than the outlines drawn over them in the same colours.
-              std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
-              if (parts)
-                for (size_t i = 0; i < colours.size(); ++i)
-                  for (int c = 0; c < 3; ++c) colours[i][c] = 0.55f * render::palette(parts->labels[i])[c] + 0.45f;
-              render::draw_mesh(canvas, *mesh, colours, render::View::Front, 0);
-              // Where the picture's corners are in mesh space, from the canvas's own map.
-              const Vec2 origin = canvas.to_pixel({0, 0});
-              const double scale = canvas.to_pixel({1, 0}).x - origin.x;
-              const Vec2 top_left{-origin.x / scale, origin.y / scale};
-              backdrop = sketch::SketchBackdrop{canvas.png(), to_file(top_left), Vec2{w, h} * (k / scale)};
-            }
+            if (mesh)
+              backdrop = mesh_backdrop(*mesh, parts.get(), lo - Vec2(margin / k), lo - Vec2(margin / k) + page / k,
+                                       static_cast<int>(ctx.integer("size")), k, to_file);
             const std::string note =
                 "A sketch written by scaffold's SaveSketch: one outline per part, named by its data-part and label. Edit the "
                 "shapes in the Sketch layer, keeping their labels (or delete the labels, and LoadSketch identifies the parts "
