@@ -576,52 +576,45 @@ std::string path_data(const SketchOutline& o) {
 
 std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 size, const std::optional<SketchBackdrop>& backdrop,
                              const std::string& note) {
+  auto set = [](pugi::xml_node n, std::initializer_list<std::pair<const char*, std::string>> attributes) {
+    for (const auto& [name, value] : attributes) n.append_attribute(name) = value.c_str();
+    return n;
+  };
   pugi::xml_document doc;
-  auto decl = doc.append_child(pugi::node_declaration);
-  decl.append_attribute("version") = "1.0";
-  decl.append_attribute("encoding") = "UTF-8";
+  set(doc.append_child(pugi::node_declaration), {{"version", "1.0"}, {"encoding", "UTF-8"}});
   std::string comment = " " + note + " ";
   for (size_t at; (at = comment.find("--")) != std::string::npos;) comment.replace(at, 2, "- -");  // "--" ends a comment
   doc.append_child(pugi::node_comment).set_value(comment.c_str());
-  auto svg = doc.append_child("svg");
-  svg.append_attribute("xmlns") = "http://www.w3.org/2000/svg";
-  svg.append_attribute("xmlns:xlink") = "http://www.w3.org/1999/xlink";
-  svg.append_attribute("xmlns:inkscape") = "http://www.inkscape.org/namespaces/inkscape";
-  svg.append_attribute("xmlns:sodipodi") = "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd";
-  svg.append_attribute("version") = "1.1";
-  svg.append_attribute("width") = coordinate(size.x).c_str();
-  svg.append_attribute("height") = coordinate(size.y).c_str();
-  svg.append_attribute("viewBox") = ("0 0 " + coordinate(size.x) + " " + coordinate(size.y)).c_str();
+  auto svg = set(doc.append_child("svg"), {{"xmlns", "http://www.w3.org/2000/svg"},
+                                           {"xmlns:xlink", "http://www.w3.org/1999/xlink"},
+                                           {"xmlns:inkscape", "http://www.inkscape.org/namespaces/inkscape"},
+                                           {"xmlns:sodipodi", "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"},
+                                           {"version", "1.1"},
+                                           {"width", coordinate(size.x)},
+                                           {"height", coordinate(size.y)},
+                                           {"viewBox", "0 0 " + coordinate(size.x) + " " + coordinate(size.y)}});
+  auto layer = [&](const char* id, const char* label) {
+    return set(svg.append_child("g"), {{"id", id}, {"inkscape:groupmode", "layer"}, {"inkscape:label", label}});
+  };
   std::set<std::string> taken{"character", "sketch"};
   if (backdrop) {
     // Locked (sodipodi:insensitive) and faint, so that the outlines are what a click takes.
-    auto layer = svg.append_child("g");
-    layer.append_attribute("id") = "character";
-    layer.append_attribute("inkscape:groupmode") = "layer";
-    layer.append_attribute("inkscape:label") = "Character";
-    layer.append_attribute("sodipodi:insensitive") = "true";
-    layer.append_attribute("style") = "opacity:0.6";
-    auto image = layer.append_child("image");
-    image.append_attribute("x") = coordinate(backdrop->corner.x).c_str();
-    image.append_attribute("y") = coordinate(backdrop->corner.y).c_str();
-    image.append_attribute("width") = coordinate(backdrop->size.x).c_str();
-    image.append_attribute("height") = coordinate(backdrop->size.y).c_str();
-    image.append_attribute("preserveAspectRatio") = "none";
-    image.append_attribute("xlink:href") = data_uri("image/png", backdrop->png).c_str();
+    auto character = set(layer("character", "Character"), {{"sodipodi:insensitive", "true"}, {"style", "opacity:0.6"}});
+    set(character.append_child("image"), {{"x", coordinate(backdrop->corner.x)},
+                                          {"y", coordinate(backdrop->corner.y)},
+                                          {"width", coordinate(backdrop->size.x)},
+                                          {"height", coordinate(backdrop->size.y)},
+                                          {"preserveAspectRatio", "none"},
+                                          {"xlink:href", data_uri("image/png", backdrop->png)}});
   }
-  auto layer = svg.append_child("g");
-  layer.append_attribute("id") = "sketch";
-  layer.append_attribute("inkscape:groupmode") = "layer";
-  layer.append_attribute("inkscape:label") = "Sketch";
+  auto sketch = layer("sketch", "Sketch");
   const std::string stroke = ";stroke-width:" + coordinate(std::max(size.y / 280, 0.001)) + ";stroke-linejoin:round";
-  for (const auto& o : outlines) {
-    auto path = layer.append_child("path");
-    path.append_attribute("id") = xml_id(o.name, taken).c_str();
-    path.append_attribute("inkscape:label") = o.name.c_str();
-    path.append_attribute("data-part") = o.name.c_str();
-    path.append_attribute("style") = ("fill:none;stroke:" + hex_colour(o.colour) + stroke).c_str();
-    path.append_attribute("d") = path_data(o).c_str();
-  }
+  for (const auto& o : outlines)
+    set(sketch.append_child("path"), {{"id", xml_id(o.name, taken)},
+                                      {"inkscape:label", o.name},
+                                      {"data-part", o.name},
+                                      {"style", "fill:none;stroke:" + hex_colour(o.colour) + stroke},
+                                      {"d", path_data(o)}});
   std::ostringstream out;
   doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
   return out.str();
