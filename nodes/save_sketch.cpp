@@ -161,7 +161,7 @@ const graph::NodeSchema& save_sketch_schema() {
               backdrop = mesh_backdrop(*mesh, parts.get(), lo - Vec2(margin / k), lo - Vec2(margin / k) + page / k,
                                        static_cast<int>(ctx.integer("size")), k, to_file);
             const std::string note =
-                "A sketch written by scaffold's SaveSketch: one outline per part, named by its data-part and label. Edit the "
+                "A sketch written by scaffold's SaveSketch: one outline per part, named by its label and id. Edit the "
                 "shapes in the Sketch layer, keeping their labels (or delete the labels, and LoadSketch identifies the parts "
                 "from the layout), and load it with LoadSketch. The Character layer is locked: it shows the mesh the outlines "
                 "came from.";

@@ -612,7 +612,6 @@ std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 si
   for (const auto& o : outlines)
     set(sketch.append_child("path"), {{"id", xml_id(o.name, taken)},
                                       {"inkscape:label", o.name},
-                                      {"data-part", o.name},
                                       {"style", "fill:none;stroke:" + hex_colour(o.colour) + stroke},
                                       {"d", path_data(o)}});
   std::ostringstream out;

@@ -58,7 +58,8 @@ struct SketchBackdrop {
 };
 // A sketch as Inkscape and LoadSketch read it: a `size` page (user units, the viewBox) with a
 // locked layer holding the backdrop, if any, under a layer of one path per outline, each named by
-// its `id`, `inkscape:label` and `data-part`. `note` goes into a comment at the top.
+// its `id` and `inkscape:label` (not `data-part`, which would outrank the label a user renames in
+// Inkscape's Objects panel). `note` goes into a comment at the top.
 std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 size, const std::optional<SketchBackdrop>& backdrop,
                              const std::string& note);
 

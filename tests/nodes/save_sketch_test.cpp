@@ -152,14 +152,15 @@ TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
   ASSERT_TRUE(character && sketch);
   EXPECT_STREQ(character.attribute("sodipodi:insensitive").value(), "true");  // Inkscape's lock
   EXPECT_STREQ(sketch.attribute("inkscape:groupmode").value(), "layer");
-  // Each part's path named three ways, and drawn as eight nodes a drawing tool edits.
+  // Each part's path named by its label and id, and by no data-part, which would outrank a label
+  // renamed in Inkscape; drawn as eight nodes a drawing tool edits.
   auto source = value<ShapeVectors>("source");
   ASSERT_TRUE(source);
   for (const auto& [name, v] : source->items) {
-    const auto path = sketch.find_child_by_attribute("path", "data-part", name.c_str());
+    const auto path = sketch.find_child_by_attribute("path", "inkscape:label", name.c_str());
     ASSERT_TRUE(path) << name;
     EXPECT_EQ(path.attribute("id").value(), name);
-    EXPECT_EQ(path.attribute("inkscape:label").value(), name);
+    EXPECT_FALSE(path.attribute("data-part")) << name;
     const std::string d = path.attribute("d").value();
     const auto curves = std::count(d.begin(), d.end(), 'Q');
     EXPECT_GE(curves, 6) << name << ": " << d;  // a triangle's apex is two segments of no length
@@ -190,7 +191,7 @@ TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
     centre /= double(shape.subpaths[0].points.size());
     const int px = static_cast<int>((centre.x - corner.x) / size.x * picture.width);
     const int py = static_cast<int>((centre.y - corner.y) / size.y * picture.height);
-    ASSERT_TRUE(px >= 0 && py >= 0 && px < picture.width && py < picture.height) << shape.data_part;
+    ASSERT_TRUE(px >= 0 && py >= 0 && px < picture.width && py < picture.height) << shape.label;
     const glm::dvec3 seen = chroma(&picture.pixels[(size_t(py) * picture.width + px) * picture.channels]);
     size_t nearest = 0;
     for (size_t k = 0; k < parts->names.size(); ++k) {
@@ -198,7 +199,7 @@ TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
       for (int c = 0; c < 3; ++c) pale[c] = 0.55f * pale[c] + 0.45f, best[c] = 0.55f * best[c] + 0.45f;
       if (glm::length(chroma(pale.data()) - seen) < glm::length(chroma(best.data()) - seen)) nearest = k;
     }
-    matched += parts->names[nearest] == shape.data_part;
+    matched += parts->names[nearest] == shape.label;
   }
   EXPECT_EQ(matched, 16) << matched << " of " << drawn.shapes.size();
 }
