@@ -90,17 +90,11 @@ const graph::NodeSchema& render_schema() {
             if (parts && parts->labels.size() != mesh->vertex_count()) throw graph::NodeError("parts do not fit the mesh");
             const std::string view = ctx.string("view");
             const bool front = view != "side", side = view != "front";
-            glm::vec3 lo(1e30f), hi(-1e30f);
-            for (const auto& p : mesh->positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-            const double gap = 0.15 * (hi.y - lo.y);
-            // The front view spans x; the side view spans z, shifted to stand right of the front.
-            const double side_offset = front ? hi.x + gap - lo.z : 0;
-            glm::dvec2 wlo(front ? lo.x : side_offset + lo.z, lo.y), whi(side ? side_offset + hi.z : hi.x, hi.y);
-            const double pad = 0.05 * (whi.y - wlo.y);
-            wlo -= glm::dvec2(pad), whi += glm::dvec2(pad);
             const int h = static_cast<int>(ctx.integer("size"));
-            const int w = std::clamp(static_cast<int>(h * (whi.x - wlo.x) / (whi.y - wlo.y)), 64, 8192);
-            render::Canvas canvas(w, h, wlo, whi);
+            render::MeshFrame frame = render::frame_mesh(*mesh, front, side, h);
+            render::Canvas& canvas = frame.canvas;
+            const double side_offset = frame.side_offset, pad = frame.pad;
+            const glm::dvec2 wlo = frame.lo, whi = frame.hi;
             std::vector<render::Color> colours(mesh->vertex_count(), render::Color{0.75f, 0.75f, 0.78f});
             if (parts)
               for (size_t v = 0; v < colours.size(); ++v) {

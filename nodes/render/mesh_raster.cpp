@@ -11,6 +11,19 @@ glm::dvec2 project(View v, glm::vec3 p, double side_offset) {
   return v == View::Front ? glm::dvec2(p.x, p.y) : glm::dvec2(side_offset + p.z, p.y);
 }
 
+MeshFrame frame_mesh(const Mesh& mesh, bool front, bool side, int height) {
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double gap = 0.15 * (hi.y - lo.y);
+  // The front view spans x; the side view spans z, shifted to stand right of the front.
+  const double side_offset = front ? hi.x + gap - lo.z : 0;
+  glm::dvec2 wlo(front ? lo.x : side_offset + lo.z, lo.y), whi(side ? side_offset + hi.z : hi.x, hi.y);
+  const double pad = 0.05 * (whi.y - wlo.y);
+  wlo -= glm::dvec2(pad), whi += glm::dvec2(pad);
+  const int w = std::clamp(static_cast<int>(height * (whi.x - wlo.x) / (whi.y - wlo.y)), 64, 8192);
+  return {Canvas(w, height, wlo, whi), side_offset, wlo, whi, pad};
+}
+
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset) {
   draw_mesh(canvas, mesh, [&](size_t t, double, double, double) { return colours[mesh.triangles[t].x]; }, view, side_offset);
 }

@@ -32,6 +32,17 @@ struct Painted {
 // A triangle's colour at a point of it: (triangle index, the point's barycentric coordinates).
 using Paint = std::function<Painted(size_t triangle, double l0, double l1, double l2)>;
 
+// A canvas framing a mesh's front view, its side view, or both, the side view standing right of
+// the front with a gap of 0.15 of the mesh's height between them; a pad of a twentieth of the
+// height round the two. `height` is the picture's, in pixels; its width follows (64 to 8192).
+struct MeshFrame {
+  Canvas canvas;
+  double side_offset = 0;  // for project() and draw_mesh()
+  glm::dvec2 lo, hi;       // the world box shown, the pad included
+  double pad = 0;
+};
+MeshFrame frame_mesh(const Mesh& mesh, bool front, bool side, int height);
+
 // Draws the triangles flat-shaded in the colours `paint` gives, hidden surfaces removed. A
 // translucent point is blended, after the opaque surfaces are drawn, over what lies behind it,
 // translucent points further back first, so the picture does not depend on the triangles' order.
