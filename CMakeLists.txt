@@ -132,6 +132,7 @@ add_library(scaffold_nodes OBJECT
   nodes/metrics.cpp
   nodes/render.cpp
   nodes/render_sketch.cpp
+  nodes/render_zones.cpp
   nodes/save_mesh.cpp
   nodes/save_sketch.cpp
   nodes/save_vectors.cpp

@@ -13,6 +13,7 @@ add_executable(scaffold_tests
   nodes/shape_test.cpp
   nodes/sketch_test.cpp
   nodes/save_sketch_test.cpp
+  nodes/render_zones_test.cpp
   nodes/anatomy_test.cpp
   nodes/segment_test.cpp
   nodes/st_warp_test.cpp
