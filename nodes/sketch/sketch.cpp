@@ -396,6 +396,12 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     d.origin = origin;
     out.push_back(std::move(d));
   }
+  if (out.empty() && !doc.hidden.empty()) {
+    std::string which = doc.hidden[0];
+    if (doc.hidden.size() > 1) which += " and " + std::to_string(doc.hidden.size() - 1) + " more";
+    throw std::runtime_error(path + ": nothing in the SVG is drawn: " + which + (doc.hidden.size() > 1 ? " are" : " is") +
+                             " hidden (display:none; in Inkscape, a layer or object turned off): show it and save again");
+  }
   if (out.empty()) throw std::runtime_error(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
   return out;
 }

@@ -422,9 +422,16 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
         if (c.type() != pugi::node_element) continue;
         const std::string tag = tag_of(c);
         if (tag == "defs" || tag == "clipPath" || tag == "mask" || tag == "pattern" || tag == "symbol" || tag == "marker" ||
-            tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text" || hidden(c))
+            tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text")
           continue;
         const int line = line_of(text, c.offset_debug());
+        if (hidden(c)) {
+          std::string element = "<" + tag;
+          for (const char* a : {"id", "inkscape:label"})
+            if (c.attribute(a)) element += std::string(" ") + a + "=\"" + c.attribute(a).value() + "\"";
+          out.hidden.push_back(element + "> on line " + std::to_string(line));
+          continue;
+        }
         const Affine m = with_transform(c, up, tag, line);
         if (tag == "g" || tag == "a" || tag == "switch") {
           walk(c, m);

@@ -572,6 +572,10 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   EXPECT_NE(wide.find("too wide a gap to close"), std::string::npos) << wide;
 
   EXPECT_NE(failure("<svg><text>hello</text></svg>").find("the SVG has no shapes"), std::string::npos);
+  // Everything in a layer turned off in Inkscape: said so, not "no shapes".
+  const std::string off = failure("<svg>\n<g id=\"layer1\" inkscape:label=\"Sketch\" style=\"display:none\"><circle r=\"3\"/></g></svg>");
+  EXPECT_NE(off.find("bad.svg: nothing in the SVG is drawn: <g id=\"layer1\" inkscape:label=\"Sketch\"> on line 2 is hidden"),
+            std::string::npos) << off;
   EXPECT_NE(failure("").find("bad.svg: the file is empty"), std::string::npos) << failure("");
   EXPECT_NE(failure("<svg><path d=").find("not valid XML"), std::string::npos);
   // An unreadable file: the run fails naming it.
