@@ -52,7 +52,13 @@ const graph::NodeSchema& load_sketch_schema() {
             auto parts = ctx.input<Parts>("target_parts");
             opt.target_mesh = mesh.get();
             opt.target_parts = parts.get();
-            auto outlines = sketch::build_outlines(std::move(drawn), opt, warnings);
+            std::shared_ptr<shape::Outlines> outlines;
+            try {
+              outlines = sketch::build_outlines(std::move(drawn), opt, warnings);
+            } catch (...) {
+              for (const auto& w : warnings) ctx.warn(w);  // a hidden part, a typo: they may say why it failed
+              throw;
+            }
             for (const auto& w : warnings) ctx.warn(w);
             ctx.set_output("outlines", outlines);
           });

@@ -403,6 +403,7 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
                              " hidden (display:none; in Inkscape, a layer or object turned off): show it and save again");
   }
   if (out.empty()) throw std::runtime_error(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
+  for (const auto& h : doc.hidden) warnings.push_back(path + ": " + h + " is hidden (display:none), so its shapes are not read");
   return out;
 }
 

@@ -267,6 +267,19 @@ int line_of(const std::string& text, ptrdiff_t offset) {
   return line;
 }
 
+// Whether an element is, or holds, a shape LoadSketch would read.
+bool holds_shape(const pugi::xml_node& n) {
+  static const std::set<std::string> shapes{"path", "polygon", "polyline", "rect", "circle", "ellipse", "line", "use"};
+  auto is_shape = [](const pugi::xml_node& e) {
+    const std::string name = e.name();
+    return e.type() == pugi::node_element && shapes.count(name.substr(name.find(':') + 1)) > 0;
+  };
+  if (is_shape(n)) return true;
+  for (pugi::xml_node d = n.first_child(); d; d = d.next_sibling())
+    if (holds_shape(d)) return true;
+  return false;
+}
+
 bool hidden(const pugi::xml_node& n) {
   const std::string display = n.attribute("display").value();
   const std::string style = n.attribute("style").value();
@@ -426,6 +439,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
           continue;
         const int line = line_of(text, c.offset_debug());
         if (hidden(c)) {
+          if (!holds_shape(c)) continue;  // a hidden reference picture says nothing of the sketch
           std::string element = "<" + tag;
           for (const char* a : {"id", "inkscape:label"})
             if (c.attribute(a)) element += std::string(" ") + a + "=\"" + c.attribute(a).value() + "\"";

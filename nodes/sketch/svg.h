@@ -31,8 +31,8 @@ struct SvgShape {
 
 struct SvgDocument {
   std::vector<SvgShape> shapes;
-  // Groups and shapes not drawn for display:none (an Inkscape layer turned off), each as
-  // `<g id="sketch" inkscape:label="Sketch"> on line 7`; what they hold is not in `shapes`.
+  // Groups and shapes not drawn for display:none (an Inkscape layer turned off) that hold a shape,
+  // each as `<g id="sketch" inkscape:label="Sketch"> on line 7`; what they hold is not in `shapes`.
   std::vector<std::string> hidden;
   double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
 };

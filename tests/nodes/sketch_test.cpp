@@ -552,6 +552,15 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   const size_t s = missing.rfind("<path", at), e = missing.find("/>", at) + 2;
   missing.erase(s, e - s);
   EXPECT_NE(failure(missing).find("no outline for part(s) neck"), std::string::npos) << failure(missing);
+  // Or hidden (turned off in Inkscape): the failure says so beside the missing part.
+  std::string neck_off = full;
+  const std::string neck = "inkscape:label=\"Neck\" style=\"";
+  ASSERT_NE(neck_off.find(neck), std::string::npos);
+  neck_off.replace(neck_off.find(neck), neck.size(), neck + "display:none;");
+  const std::string hidden = failure(neck_off);
+  EXPECT_NE(hidden.find("inkscape:label=\"Neck\"> on line "), std::string::npos) << hidden;
+  EXPECT_NE(hidden.find("is hidden (display:none), so its shapes are not read"), std::string::npos) << hidden;
+  EXPECT_NE(hidden.find("no outline for part(s) neck"), std::string::npos) << hidden;
 
   // Two outlines claiming one part.
   std::string twice = full;
