@@ -144,16 +144,29 @@ const graph::NodeSchema& save_sketch_schema() {
             const double k = sketch_units ? 1.0 : ctx.number("height") / (hi.y - lo.y);
             const double margin = 0.05 * k * (hi.y - lo.y);
             auto to_file = [&](Vec2 p) { return Vec2{(p.x - lo.x) * k + margin, (hi.y - p.y) * k + margin}; };
+            // How far across a part is (its box's narrower side), and a typical part (the median).
+            auto across = [](const sketch::SketchOutline& o) {
+              const auto [a, b] = box_of(o);
+              return std::min(b.x - a.x, b.y - a.y);
+            };
+            std::vector<double> sizes;
+            for (const auto& o : out) sizes.push_back(across(o));
+            std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+            const double typical = sizes[sizes.size() / 2];
             const std::string farthest = farthest_part(out);
             for (auto& o : out) {
+              const double own = across(o);
               for (auto& p : o.points) p = to_file(p);
               for (auto& b : o.curves) b = {to_file(b.p0), to_file(b.m), to_file(b.p1)};
               // The file keeps a thousandth of a unit: a part drawn narrower would be a point or a line.
-              const auto [a, b] = box_of(o);
-              if (const double across = std::min(b.x - a.x, b.y - a.y); !(across >= 0.01))
-                throw graph::NodeError("'" + o.name + "' would be drawn " + graph::brief_number(across) +
+              if (const double drawn = across(o); !(drawn >= 0.01)) {
+                if (!(own >= 1e-4 * typical))  // a sliver of its own, whatever the others
+                  throw graph::NodeError("'" + o.name + "' is a sliver, " + graph::brief_number(own) + " across where a part is typically " +
+                                         graph::brief_number(typical) + ": its points lie almost on a line (is the part cut right? Render shows it)");
+                throw graph::NodeError("'" + o.name + "' would be drawn " + graph::brief_number(drawn) +
                                        " units across, too small to edit: the parts span " + graph::brief_number(hi.x - lo.x) + " by " +
                                        graph::brief_number(hi.y - lo.y) + ", '" + farthest + "' reaching farthest; is it placed or sized far off?");
+              }
             }
             const Vec2 page{k * (hi.x - lo.x) + 2 * margin, k * (hi.y - lo.y) + 2 * margin};
             std::optional<sketch::SketchBackdrop> backdrop;

@@ -230,6 +230,12 @@ TEST(SaveSketch, WhatItCannotWriteIsSaid) {
   const std::string far = failure("v = LoadVectors(path = \"far.json\")\nSaveSketch(vectors = v, path = \"out.svg\")\n");
   EXPECT_NE(far.find("'head' would be drawn 0 units across, too small to edit"), std::string::npos) << far;
   EXPECT_NE(far.find("'chest' reaching farthest; is it placed or sized far off?"), std::string::npos) << far;
+  // A part that is itself a sliver (a part cut badly) is said to be one.
+  dir.write("sliver.json", "{\"format\": 1, \"parts\": {" + part("head", 0, 1e-9) + ", " + part("chest", 0.5, 0.4) + ", " +
+                               part("abdomen", 1, 0.4) + "}}");
+  const std::string sliver = failure("v = LoadVectors(path = \"sliver.json\")\nSaveSketch(vectors = v, path = \"out.svg\")\n");
+  EXPECT_NE(sliver.find("'head' is a sliver, 1e-09 across where a part is typically 0.3: its points lie almost on a line"),
+            std::string::npos) << sliver;
   EXPECT_FALSE(std::filesystem::exists(dir.file("out.svg")));
 
   // Outlines in the sketch's own units keep them: written back, the sketch loads as it was.
