@@ -392,6 +392,7 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     d.points = best->points;
     d.closed = best->closed;
     d.labels = {s.data_part, s.label, s.id};
+    d.labels.insert(d.labels.end(), s.group_names.begin(), s.group_names.end());
     d.id = s.id;
     d.origin = origin;
     out.push_back(std::move(d));

@@ -20,7 +20,9 @@ using shape::Vec2;
 struct Drawn {
   std::vector<Vec2> points;  // sketch units, y down
   bool closed = false;       // closed by the file (Z, polygon...); open strokes get their gap closed
-  std::vector<std::string> labels;  // data-part, inkscape:label, id: the first that names a part wins
+  // data-part, inkscape:label, id, then those of a group holding it alone: the first that names a
+  // part wins
+  std::vector<std::string> labels;
   std::string id;            // for anatomy = "none" naming
   std::string origin;        // "sketch.svg:12 <path id="head">", for messages
 };

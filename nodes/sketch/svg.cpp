@@ -267,17 +267,16 @@ int line_of(const std::string& text, ptrdiff_t offset) {
   return line;
 }
 
-// Whether an element is, or holds, a shape LoadSketch would read.
-bool holds_shape(const pugi::xml_node& n) {
+// How many shapes LoadSketch would read an element is or holds (clones counted as shapes),
+// counting no further than `enough`.
+int shapes_in(const pugi::xml_node& n, int enough) {
   static const std::set<std::string> shapes{"path", "polygon", "polyline", "rect", "circle", "ellipse", "line", "use"};
-  auto is_shape = [](const pugi::xml_node& e) {
-    const std::string name = e.name();
-    return e.type() == pugi::node_element && shapes.count(name.substr(name.find(':') + 1)) > 0;
-  };
-  if (is_shape(n)) return true;
-  for (pugi::xml_node d = n.first_child(); d; d = d.next_sibling())
-    if (holds_shape(d)) return true;
-  return false;
+  if (n.type() != pugi::node_element) return 0;
+  const std::string name = n.name();
+  if (shapes.count(name.substr(name.find(':') + 1))) return 1;
+  int count = 0;
+  for (pugi::xml_node d = n.first_child(); d && count < enough; d = d.next_sibling()) count += shapes_in(d, enough - count);
+  return count;
 }
 
 bool hidden(const pugi::xml_node& n) {
@@ -415,6 +414,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
     const pugi::xml_node& root;
     SvgDocument& out;
     int depth = 0;  // of <use> within <use>, against a clone that refers to itself
+    // The nearest group around the walk that holds one shape alone, whose names name it (a
+    // design tool's named layer or group around one outline); none where a group holds more.
+    pugi::xml_node group = pugi::xml_node();
     static std::string tag_of(const pugi::xml_node& c) {
       std::string tag = c.name();
       if (const size_t colon = tag.find(':'); colon != std::string::npos) tag = tag.substr(colon + 1);
@@ -439,7 +441,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
           continue;
         const int line = line_of(text, c.offset_debug());
         if (hidden(c)) {
-          if (!holds_shape(c)) continue;  // a hidden reference picture says nothing of the sketch
+          if (shapes_in(c, 1) == 0) continue;  // a hidden reference picture says nothing of the sketch
           std::string element = "<" + tag;
           for (const char* a : {"id", "inkscape:label"})
             if (c.attribute(a)) element += std::string(" ") + a + "=\"" + c.attribute(a).value() + "\"";
@@ -448,7 +450,10 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
         }
         const Affine m = with_transform(c, up, tag, line);
         if (tag == "g" || tag == "a" || tag == "switch") {
+          const pugi::xml_node outer = group;
+          if (tag == "g") group = shapes_in(c, 2) == 1 ? c : pugi::xml_node();
           walk(c, m);
+          group = outer;
           continue;
         }
         if (tag == "use") {
@@ -491,6 +496,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       s.id = named.attribute("id").value();
       s.label = named.attribute("inkscape:label").value();
       s.data_part = named.attribute("data-part").value();
+      if (group) s.group_names = {group.attribute("data-part").value(), group.attribute("inkscape:label").value(), group.attribute("id").value()};
       s.line = line;
       try {
         if (tag == "path") {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <regex>
 #include <sstream>
 
 #include "graph/atomic_file.h"
@@ -225,6 +226,46 @@ TEST(LoadSketch, LabelsFromIdInkscapeLabelAndDataPartThroughAnInkscapeLayer) {
   EXPECT_LT(glm::length(c.at("head") - Vec2(100, -42)), 0.5);
   EXPECT_GT(c.at("hand_l").x, c.at("hand_r").x);  // `_l` on the viewer's right
   EXPECT_EQ(r.outlines->space, "user units");
+}
+
+TEST(LoadSketch, AShapeAloneInANamedGroupTakesTheGroupsName) {
+  // As Figma and Affinity Designer export named layers, and as a TD groups an outline with
+  // nothing else: each outline of the labelled sketch wrapped in a group carrying its names, the
+  // shape itself named only by a drawing tool's id. The hands' groups swap names, so that the
+  // names, not the layout, must be what names them; the feet share one group, "feet", which
+  // names neither: they are told apart by the layout.
+  TempDir dir;
+  std::istringstream in(test::read(kData + "standing_labelled.svg"));
+  const std::regex names(R"re(\s(id|inkscape:label|data-part)="[^"]*")re");
+  std::string grouped;
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("stroke-width:1.5") == std::string::npos) {
+      grouped += line + "\n";
+      continue;
+    }
+    std::string own;
+    for (std::sregex_iterator it(line.begin(), line.end(), names), end; it != end; ++it) own += it->str();
+    std::string bare = std::regex_replace(line.substr(line.find('<')), names, "");
+    bare.insert(bare.find(' '), " id=\"path90" + std::to_string(++n) + "\"");
+    if (own.find("foot_") != std::string::npos)
+      grouped += (own.find("foot_l") != std::string::npos ? "<g id=\"feet\">" : "") + bare + (own.find("foot_r") != std::string::npos ? "</g>" : "") + "\n";
+    else if (own.find("hand_") != std::string::npos)
+      grouped += "<g id=\"" + std::string(own.find("hand_l") != std::string::npos ? "hand_r" : "hand_l") + "\">" + bare + "</g>\n";
+    else
+      grouped += "<g" + own + ">" + bare + "</g>\n";
+  }
+  ASSERT_EQ(n, 16);
+  auto original = load(kData + "standing_labelled.svg");
+  auto regrouped = load(dir.write("grouped.svg", grouped));
+  ASSERT_TRUE(original.ok && regrouped.ok) << regrouped.log;
+  EXPECT_EQ(regrouped.log.find("warning"), std::string::npos) << regrouped.log;
+  ASSERT_EQ(regrouped.outlines->items.size(), 16u);
+  const auto a = centres(*original.outlines), b = centres(*regrouped.outlines);
+  for (const auto& [name, c] : a) {
+    const std::string swapped = name == "hand_l" ? "hand_r" : name == "hand_r" ? "hand_l" : name;
+    EXPECT_LT(glm::length(b.at(swapped) - c), 1e-9) << name;
+  }
 }
 
 TEST(LoadSketch, IdentifiesUnlabelledPartsOnAStandingFigure) {
