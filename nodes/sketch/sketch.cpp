@@ -380,6 +380,16 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
       warnings.push_back(origin + ": empty shape ignored");
       continue;
     }
+    // A rectangle that is the page (Figma exports a frame's fill so) is its background.
+    if (s.tag == "rect" && doc.width > 0 && doc.height > 0) {
+      Vec2 lo(s.subpaths[0].points[0]), hi(lo);
+      for (const auto& q : s.subpaths[0].points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+      const double tol = 1e-6 * std::max(doc.width, doc.height);
+      if (glm::length(lo - Vec2(doc.x, doc.y)) <= tol && glm::length(hi - Vec2(doc.x + doc.width, doc.y + doc.height)) <= tol) {
+        warnings.push_back(origin + ": covers the whole page; taken for its background, not an outline");
+        continue;
+      }
+    }
     const Polyline* best = nullptr;
     double best_area = -1;
     for (const auto& sp : s.subpaths) {

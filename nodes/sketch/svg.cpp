@@ -392,7 +392,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
   SvgDocument out;
   if (const auto vb = root.attribute("viewBox")) {
     auto nums = number_pairs(vb.value());
-    if (nums.size() == 2) out.width = nums[1].x, out.height = nums[1].y;
+    if (nums.size() == 2) out.x = nums[0].x, out.y = nums[0].y, out.width = nums[1].x, out.height = nums[1].y;
   } else {
     // In user units, when they are lengths ("100%" sizes the page by the window it is shown in).
     auto length = [&](const char* name) {

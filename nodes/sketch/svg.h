@@ -38,6 +38,7 @@ struct SvgDocument {
   // each as `<g id="sketch" inkscape:label="Sketch"> on line 7`; what they hold is not in `shapes`.
   std::vector<std::string> hidden;
   double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
+  double x = 0, y = 0;           // the viewBox's corner
 };
 
 // Parses an SVG file's text. Throws std::runtime_error "path:line: message" for XML errors, bad

@@ -268,6 +268,23 @@ TEST(LoadSketch, AShapeAloneInANamedGroupTakesTheGroupsName) {
   }
 }
 
+TEST(LoadSketch, ARectangleThatIsThePageIsItsBackground) {
+  // Figma exports a frame's fill as a rectangle the size of the page, before the drawing.
+  TempDir dir;
+  std::string page = test::read(kData + "standing_labelled.svg");
+  page.insert(page.find("<sodipodi:namedview"), "<rect width=\"200\" height=\"420\" fill=\"#ffffff\"/>\n  ");
+  auto r = load(dir.write("page.svg", page));
+  ASSERT_TRUE(r.ok) << r.log;
+  EXPECT_EQ(r.outlines->items.size(), 16u);
+  EXPECT_NE(r.log.find("page.svg:6 <rect>: covers the whole page; taken for its background, not an outline"), std::string::npos) << r.log;
+  // One a little smaller is drawn, and is one outline too many.
+  std::string inset = page;
+  inset.replace(inset.find("width=\"200\""), 11, "width=\"199\"");
+  const auto more = load(dir.write("inset.svg", inset));
+  EXPECT_FALSE(more.ok);
+  EXPECT_NE(more.log.find("more outlines than the anatomy"), std::string::npos) << more.log;
+}
+
 TEST(LoadSketch, IdentifiesUnlabelledPartsOnAStandingFigure) {
   auto labelled = load(kData + "standing_labelled.svg");
   auto unlabelled = load(kData + "standing_unlabelled.svg");
