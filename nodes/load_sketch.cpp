@@ -19,7 +19,7 @@ const graph::NodeSchema& load_sketch_schema() {
       graph::NodeSchema("LoadSketch", 2,
                         "Load a scaffold sketch (SVG, or a PNG/JPEG of dark strokes on a light background) as one outline per "
                         "body part, named by label or identified from the layout")
-          .input_file("path", "the .svg, .png or .jpg file")
+          .input_file("path", "the .svg (or Inkscape's compressed .svgz), .png or .jpg file")
           .resource_file("anatomy", "humanoid16", ".anatomy", true,
                          "the anatomy whose parts the outlines are (a shipped name or a file); \"none\": outlines as they are")
           .choice("fit", "height", {"height", "none"},
@@ -38,13 +38,13 @@ const graph::NodeSchema& load_sketch_schema() {
             const std::string ext = graph::lower_extension(path);
             std::vector<sketch::Drawn> drawn;
             sketch::SketchOptions opt;
-            if (ext == ".svg") {
+            if (ext == ".svg" || ext == ".svgz") {
               drawn = sketch::drawn_from_svg(path, warnings);
             } else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
               drawn = sketch::trace_raster(path);
               opt.units = "pixels";
             } else {
-              throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .png or .jpg");
+              throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .svgz, .png or .jpg");
             }
             opt.anatomy = an ? &*an : nullptr;
             opt.fit = ctx.string("fit");

@@ -268,6 +268,24 @@ TEST(LoadSketch, AShapeAloneInANamedGroupTakesTheGroupsName) {
   }
 }
 
+TEST(LoadSketch, ReadsInkscapesCompressedSvg) {
+  // Inkscape's "Compressed Inkscape SVG" is the same file through gzip.
+  TempDir dir;
+  const std::string svgz = dir.file("standing.svgz");
+  const std::string svg = dir.write("standing.svg", test::read(kData + "standing_labelled.svg"));
+  ASSERT_EQ(test::run_command("gzip -S z " + test::quote(svg)).exit_code, 0);  // standing.svg -> standing.svgz
+  auto plain = load(kData + "standing_labelled.svg"), compressed = load(svgz);
+  ASSERT_TRUE(plain.ok && compressed.ok) << compressed.log;
+  ASSERT_EQ(compressed.outlines->items.size(), 16u);
+  const auto a = centres(*plain.outlines), b = centres(*compressed.outlines);
+  for (const auto& [name, c] : a) EXPECT_EQ(b.at(name), c) << name;
+  // Cut short, it says so.
+  const std::string whole = test::read(svgz);
+  const auto cut = load(dir.write("cut.svgz", whole.substr(0, whole.size() / 2)));
+  EXPECT_FALSE(cut.ok);
+  EXPECT_NE(cut.log.find("cut.svgz: not a readable compressed SVG (gzip: "), std::string::npos) << cut.log;
+}
+
 TEST(LoadSketch, ARectangleThatIsThePageIsItsBackground) {
   // Figma exports a frame's fill as a rectangle the size of the page, before the drawing.
   TempDir dir;
