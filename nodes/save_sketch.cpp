@@ -84,8 +84,8 @@ sketch::SketchBackdrop mesh_backdrop(const Mesh& mesh, const Parts* parts, Vec2 
                                      const std::function<Vec2(Vec2)>& to_file) {
   const int w = std::clamp(static_cast<int>(std::lround(height * (hi.x - lo.x) / (hi.y - lo.y))), 16, 8192);
   // Given to the canvas shrunk by the margin it keeps round what it is shown, so that the
-  // picture covers the page.
-  const Vec2 mid = (lo + hi) / 2.0, half = (hi - lo) * (0.5 * (1 - 2 * 0.06));
+  // picture covers the page (where it lies is read back from the canvas below, whatever the margin).
+  const Vec2 mid = (lo + hi) / 2.0, half = (hi - lo) * (0.5 * (1 - 2 * render::Canvas::kMargin));
   render::Canvas canvas(w, height, mid - half, mid + half);
   // Paler than the outlines drawn over them in the same colours.
   std::vector<render::Color> colours(mesh.vertex_count(), render::Color{0.75f, 0.75f, 0.78f});

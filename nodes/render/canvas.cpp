@@ -44,8 +44,7 @@ struct Canvas::Impl {
 Canvas::Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi) : impl_(std::make_unique<Impl>()), w_(width), h_(height) {
   impl_->rgb.assign(static_cast<size_t>(width) * height * 3, 1.0f);
   const glm::dvec2 size = glm::max(hi - lo, glm::dvec2(1e-12));
-  const double margin = 0.06;
-  scale_ = std::min(width * (1 - 2 * margin) / size.x, height * (1 - 2 * margin) / size.y);
+  scale_ = std::min(width * (1 - 2 * kMargin) / size.x, height * (1 - 2 * kMargin) / size.y);
   const glm::dvec2 mid = (lo + hi) / 2.0;
   origin_ = {width / 2.0 - mid.x * scale_, height / 2.0 + mid.y * scale_};
 }

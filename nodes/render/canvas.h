@@ -18,8 +18,10 @@ Color palette(size_t index);
 
 class Canvas {
  public:
-  // A `width` x `height` canvas showing the world box [lo, hi], fitted with a margin, y up.
+  // A `width` x `height` canvas showing the world box [lo, hi], fitted with a margin of kMargin of
+  // the picture on each side, y up.
   Canvas(int width, int height, glm::dvec2 lo, glm::dvec2 hi);
+  static constexpr double kMargin = 0.06;
   ~Canvas();
   Canvas(Canvas&&) noexcept;
   Canvas& operator=(Canvas&&) noexcept;
