@@ -433,7 +433,7 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     d.closed = best->closed;
     d.labels = {s.data_part, s.label, s.id};
     d.labels.insert(d.labels.end(), s.group_names.begin(), s.group_names.end());
-    d.id = s.id;
+    d.id = !s.id.empty() || s.group_names.empty() ? s.id : s.group_names[2];  // no id of its own: its lone group's
     d.origin = origin;
     out.push_back(std::move(d));
   }

@@ -266,6 +266,14 @@ TEST(LoadSketch, AShapeAloneInANamedGroupTakesTheGroupsName) {
     const std::string swapped = name == "hand_l" ? "hand_r" : name == "hand_r" ? "hand_l" : name;
     EXPECT_LT(glm::length(b.at(swapped) - c), 1e-9) << name;
   }
+  // With no anatomy, a shape without an id of its own is named by its lone group's.
+  auto none = load(dir.write("named.svg", "<svg><g id=\"blob\"><circle r=\"3\"/></g><g id=\"pair\"><circle cx=\"9\" r=\"3\"/>"
+                                          "<circle cx=\"19\" r=\"3\"/></g></svg>"),
+                   "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(none.ok) << none.log;
+  ASSERT_EQ(none.outlines->items.size(), 3u);
+  EXPECT_EQ(none.outlines->items[0].name, "blob");
+  EXPECT_EQ(none.outlines->items[1].name, "outline_2");
 }
 
 TEST(LoadSketch, ReadsInkscapesCompressedSvg) {
