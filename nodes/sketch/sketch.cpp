@@ -374,6 +374,29 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
 
 namespace {
 
+// An id as Illustrator writes a name it was given: each character other than a letter, a digit or
+// a space as _xHH_ (hex; "upper_arm_l" is "upper_x5F_arm_x5F_l"), and a name given twice with _N_
+// after it ("hand_l_1_"). The name again; any other id as it is.
+std::string illustrator_name(const std::string& id) {
+  std::string out;
+  for (size_t i = 0; i < id.size(); ++i) {
+    if (i + 4 < id.size() && id.compare(i, 2, "_x") == 0 && id[i + 4] == '_' &&
+        std::isxdigit(static_cast<unsigned char>(id[i + 2])) && std::isxdigit(static_cast<unsigned char>(id[i + 3]))) {
+      out += static_cast<char>(std::stoi(id.substr(i + 2, 2), nullptr, 16));
+      i += 4;
+    } else {
+      out += id[i];
+    }
+  }
+  // A copy's number: _digits_ at the end.
+  if (size_t end = out.size(); end >= 3 && out[end - 1] == '_') {
+    size_t k = end - 1;
+    while (k > 0 && std::isdigit(static_cast<unsigned char>(out[k - 1]))) --k;
+    if (k < end - 1 && k > 1 && out[k - 1] == '_') out.erase(k - 1);
+  }
+  return out;
+}
+
 // A gzip file's content, as Inkscape saves a compressed SVG (.svgz); zlib's inflate, told by its
 // window bits to read the gzip wrapper. Throws naming `path` for a broken stream.
 std::string gunzip(const std::string& bytes, const std::string& path) {
@@ -431,8 +454,9 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     Drawn d;
     d.points = best->points;
     d.closed = best->closed;
-    d.labels = {s.data_part, s.label, s.id};
+    d.labels = {s.data_part, s.label, illustrator_name(s.id)};
     d.labels.insert(d.labels.end(), s.group_names.begin(), s.group_names.end());
+    if (d.labels.size() == 6) d.labels[5] = illustrator_name(d.labels[5]);  // the group's id
     d.id = !s.id.empty() || s.group_names.empty() ? s.id : s.group_names[2];  // no id of its own: its lone group's
     d.origin = origin;
     out.push_back(std::move(d));

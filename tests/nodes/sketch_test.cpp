@@ -294,6 +294,45 @@ TEST(LoadSketch, ReadsInkscapesCompressedSvg) {
   EXPECT_NE(cut.log.find("cut.svgz: not a readable compressed SVG (gzip: "), std::string::npos) << cut.log;
 }
 
+TEST(LoadSketch, ReadsThePartNamesInIllustratorsIds) {
+  // Illustrator writes a layer's name as its id, each character other than a letter, digit or
+  // space as _xHH_ and a name given twice with _N_ after it: the labelled figure's names so, the
+  // hands' swapped so that the names, not the layout, must be what names them.
+  TempDir dir;
+  std::istringstream in(test::read(kData + "standing_labelled.svg"));
+  const std::regex names(R"re(\s(id|inkscape:label|data-part)="([^"]*)")re");
+  std::string illustrated;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("stroke-width:1.5") == std::string::npos) {
+      illustrated += line + "\n";
+      continue;
+    }
+    std::string part;  // the first of its names that is a part's (Inkscape's ids are not)
+    for (std::sregex_iterator it(line.begin(), line.end(), names), end; it != end && part.empty(); ++it) {
+      std::string name = (*it)[2];
+      std::replace(name.begin(), name.end(), ' ', '_');
+      std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (name.rfind("path", 0) != 0 && name.rfind("shape", 0) != 0) part = name;
+    }
+    if (part == "hand_l" || part == "hand_r") part = part == "hand_l" ? "hand_r" : "hand_l";
+    std::string id = std::regex_replace(part, std::regex("_"), "_x5F_") + (part == "foot_r" ? "_1_" : "");
+    std::string bare = std::regex_replace(line, names, "");
+    bare.insert(bare.find('<') + bare.substr(bare.find('<')).find(' '), " id=\"" + id + "\"");
+    illustrated += bare + "\n";
+  }
+  ASSERT_NE(illustrated.find("id=\"upper_x5F_arm_x5F_l\""), std::string::npos) << illustrated;
+  ASSERT_NE(illustrated.find("id=\"foot_x5F_r_1_\""), std::string::npos) << illustrated;
+  auto original = load(kData + "standing_labelled.svg");
+  auto ai = load(dir.write("illustrator.svg", illustrated));
+  ASSERT_TRUE(original.ok && ai.ok) << ai.log;
+  EXPECT_EQ(ai.log.find("warning"), std::string::npos) << ai.log;
+  const auto a = centres(*original.outlines), b = centres(*ai.outlines);
+  for (const auto& [name, c] : a) {
+    const std::string swapped = name == "hand_l" ? "hand_r" : name == "hand_r" ? "hand_l" : name;
+    EXPECT_LT(glm::length(b.at(swapped) - c), 1e-9) << name;
+  }
+}
+
 TEST(LoadSketch, ARectangleThatIsThePageIsItsBackground) {
   // Figma exports a frame's fill as a rectangle the size of the page, before the drawing.
   TempDir dir;
