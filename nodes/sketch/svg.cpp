@@ -279,6 +279,13 @@ int shapes_in(const pugi::xml_node& n, int enough) {
   return count;
 }
 
+// The name a drawing tool shows for an element: Inkscape's label, or Affinity Designer's serif:id
+// (which keeps a layer's name where its id had to be made unique: id="head1" serif:id="head").
+std::string label_of(const pugi::xml_node& n) {
+  if (const auto a = n.attribute("inkscape:label")) return a.value();
+  return n.attribute("serif:id").value();
+}
+
 bool hidden(const pugi::xml_node& n) {
   const std::string display = n.attribute("display").value();
   const std::string style = n.attribute("style").value();
@@ -494,9 +501,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       SvgShape s;
       s.tag = tag;
       s.id = named.attribute("id").value();
-      s.label = named.attribute("inkscape:label").value();
+      s.label = label_of(named);
       s.data_part = named.attribute("data-part").value();
-      if (group) s.group_names = {group.attribute("data-part").value(), group.attribute("inkscape:label").value(), group.attribute("id").value()};
+      if (group) s.group_names = {group.attribute("data-part").value(), label_of(group), group.attribute("id").value()};
       s.line = line;
       try {
         if (tag == "path") {

@@ -22,7 +22,7 @@ struct Polyline {
 
 struct SvgShape {
   std::string tag;                      // path, polygon, polyline, rect, circle, ellipse, line
-  std::string id, label, data_part;     // id, inkscape:label, data-part
+  std::string id, label, data_part;     // id, inkscape:label (or Affinity's serif:id), data-part
   // The data-part, inkscape:label and id of the nearest group holding this shape alone (Figma's
   // and Affinity's named layers, a TD's group around one outline); empty if none.
   std::vector<std::string> group_names;

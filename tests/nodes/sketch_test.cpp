@@ -266,6 +266,14 @@ TEST(LoadSketch, AShapeAloneInANamedGroupTakesTheGroupsName) {
     const std::string swapped = name == "hand_l" ? "hand_r" : name == "hand_r" ? "hand_l" : name;
     EXPECT_LT(glm::length(b.at(swapped) - c), 1e-9) << name;
   }
+  // Affinity Designer: a group made unique as id="neck1" keeps the layer's name in serif:id.
+  std::string affinity = test::read(kData + "standing_labelled.svg");
+  affinity.replace(affinity.find("inkscape:label=\"Neck\""), 21, "serif:id=\"Neck\"");
+  affinity.replace(affinity.find("id=\"path1001\""), 13, "id=\"neck1\"");
+  const auto serif = load(dir.write("affinity.svg", affinity));
+  ASSERT_TRUE(serif.ok) << serif.log;
+  EXPECT_EQ(serif.log.find("warning"), std::string::npos) << serif.log;
+  EXPECT_LT(glm::length(centres(*serif.outlines).at("neck") - a.at("neck")), 1e-9);
   // With no anatomy, a shape without an id of its own is named by its lone group's.
   auto none = load(dir.write("named.svg", "<svg><g id=\"blob\"><circle r=\"3\"/></g><g id=\"pair\"><circle cx=\"9\" r=\"3\"/>"
                                           "<circle cx=\"19\" r=\"3\"/></g></svg>"),
