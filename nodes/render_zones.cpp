@@ -8,6 +8,7 @@
 #include "nodes/deform/st_warp.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/mesh_raster.h"
+#include "nodes/shape/st_space.h"
 #include "nodes/shape/values.h"
 
 namespace scaffold {
@@ -56,7 +57,8 @@ const graph::NodeSchema& render_zones_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("RenderZones", 1,
                         "Draw where zone rules fall on a mesh: each part in its colour, turned toward the colour of the neighbour its "
-                        "zone names as far as that neighbour pulls, with the zones' names and the source cages, to PNG")
+                        "zone names as far as that neighbour pulls, with the zones' names and the source cages (t ticked in the "
+                        "zones' frame), to PNG")
           .input("mesh", "Mesh", "the mesh")
           .input("parts", "Parts", "its parts (Segment)")
           .input("source", "ShapeVectors", "the mesh's part vectors (Hull + FitVector): the cages the zones are read in")
@@ -88,7 +90,21 @@ const graph::NodeSchema& render_zones_schema() {
             if (side) render::draw_mesh(frame.canvas, *mesh, colours, render::View::Side, frame.side_offset);
             if (front) {
               const int thick = std::max(1, h / 500);
-              for (const auto& [name, v] : source->items) frame.canvas.dashed(v.outline(12), true, {0.1f, 0.1f, 0.1f}, thick);
+              const render::Color ink{0.1f, 0.1f, 0.1f};
+              // Each cage dashed, with a tick at every whole t of the frame the zones are written in
+              // (t = 0 at the end the part's axis points to), and t = 0 and 2 numbered, so that a
+              // range in the file can be read off the picture.
+              std::vector<std::pair<glm::dvec2, std::string>> ticks;
+              for (size_t p = 0; p < b.parts.size(); ++p) {
+                const shape::Cage cage(b.source[p], false);
+                frame.canvas.dashed(b.source[p].outline(12), true, ink, thick);
+                for (int k = 0; k < 8; ++k) {
+                  const double t = shape::wrap8(k + b.source_turn[p]);
+                  frame.canvas.line(cage.from_st({0.88, t}), cage.from_st({1.0, t}), ink, thick);
+                  if (k == 0 || k == 2) ticks.emplace_back(cage.from_st({0.72, t}), std::to_string(k));
+                }
+              }
+              frame.canvas.labels(ticks, ink, std::max(8, h / 100));
               frame.canvas.labels(zone_labels(*mesh, b, *zones), {0.05f, 0.05f, 0.05f}, std::max(9, h / 75));
             }
             ctx.write_output("path", frame.canvas.png());
