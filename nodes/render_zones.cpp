@@ -8,7 +8,6 @@
 #include "nodes/deform/st_warp.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/render/mesh_raster.h"
-#include "nodes/shape/st_space.h"
 #include "nodes/shape/values.h"
 
 namespace scaffold {
@@ -96,12 +95,10 @@ const graph::NodeSchema& render_zones_schema() {
               // range in the file can be read off the picture.
               std::vector<std::pair<glm::dvec2, std::string>> ticks;
               for (size_t p = 0; p < b.parts.size(); ++p) {
-                const shape::Cage cage(b.source[p], false);
                 frame.canvas.dashed(b.source[p].outline(12), true, ink, thick);
-                for (int k = 0; k < 8; ++k) {
-                  const double t = shape::wrap8(k + b.source_turn[p]);
-                  frame.canvas.line(cage.from_st({0.88, t}), cage.from_st({1.0, t}), ink, thick);
-                  if (k == 0 || k == 2) ticks.emplace_back(cage.from_st({0.72, t}), std::to_string(k));
+                for (int t = 0; t < 8; ++t) {
+                  frame.canvas.line(deform::source_point(b, p, 0.88, t), deform::source_point(b, p, 1.0, t), ink, thick);
+                  if (t == 0 || t == 2) ticks.emplace_back(deform::source_point(b, p, 0.72, t), std::to_string(t));
                 }
               }
               frame.canvas.labels(ticks, ink, std::max(8, h / 100));

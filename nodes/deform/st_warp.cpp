@@ -253,6 +253,10 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   return b;
 }
 
+glm::dvec2 source_point(const Binding& binding, size_t part, double s, double t) {
+  return Cage(binding.source.at(part), false).from_st({s, wrap8(t + binding.source_turn.at(part))});
+}
+
 int anatomical_turn(const std::string& part, const shape::ShapeVectors& vectors, const Zones& zones) {
   const ShapeVector* v = vectors.find(part);
   if (!v) return 0;

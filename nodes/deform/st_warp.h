@@ -94,6 +94,10 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
 std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& binding, const shape::ShapeVectors& target,
                                      const Zones& zones, const WarpOptions& options, const shape::Outlines* outlines = nullptr);
 
+// Where {s, t} of part `part`'s source cage lies, t read in the anatomical frame the zones are
+// written in (t = 0 at the end the part's axis points to, toward the parts hanging from it).
+glm::dvec2 source_point(const Binding& binding, size_t part, double s, double t);
+
 // 0 or 4: the half turn that brings a cage's t into the anatomical frame the zones are written in,
 // judged from where each zone's neighbour stands in `vectors`.
 int anatomical_turn(const std::string& part, const shape::ShapeVectors& vectors, const Zones& zones);

@@ -81,6 +81,24 @@ TEST(StWarp, IdentityTargetsLeaveTheMeshUnchanged) {
       }
 }
 
+TEST(StWarp, TheZonesFrameStartsAtTheEndEachPartPointsTo) {
+  // t = 0 at the end a part's axis points to, toward the parts hanging from it, and t = 2 on its
+  // +X side when that axis points up: where RenderZones ticks the cages, and how zones are read.
+  const Rig& r = bcn();
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, WarpOptions{});
+  auto part = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(b.parts.begin(), b.parts.end(), name) - b.parts.begin());
+  };
+  const size_t head = part("head"), thigh = part("thigh_l"), forearm = part("forearm_l"), upper = part("upper_arm_l");
+  const glm::dvec2 head_centre = source_point(b, head, 0, 0);
+  EXPECT_GT(source_point(b, head, 1, 0).y, head_centre.y + 0.4 * b.source[head].height);   // the top of the head
+  EXPECT_GT(source_point(b, head, 1, 2).x, head_centre.x + 0.4 * b.source[head].width);    // its left (+X) side
+  EXPECT_LT(source_point(b, thigh, 1, 0).y, source_point(b, thigh, 1, 4).y);               // the knee, below the hip
+  // The forearm's t = 0 is its wrist end: farther from the upper arm than its t = 4.
+  const glm::dvec2 elbow_side = source_point(b, upper, 0, 0);
+  EXPECT_GT(glm::length(source_point(b, forearm, 1, 0) - elbow_side), glm::length(source_point(b, forearm, 1, 4) - elbow_side));
+}
+
 // Outlines drawn exactly as the vectors' own shapes (256 points each).
 shape::Outlines drawn_as(const shape::ShapeVectors& vectors) {
   shape::Outlines out;
