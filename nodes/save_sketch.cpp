@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 
+#include "graph/atomic_file.h"
 #include "graph/diagnostics.h"
 #include "graph/schema.h"
 #include "nodes/mesh/mesh.h"
@@ -112,7 +113,7 @@ const graph::NodeSchema& save_sketch_schema() {
           .number("height", 400, graph::Range{1, 1e6},
                   "the figure's height in the file's user units (outlines in sketch units keep their own)")
           .integer("size", 1000, graph::Range{64, 8192}, "the picture of the mesh: its height in pixels")
-          .output_file("path", "the .svg to write", {".svg"})
+          .output_file("path", "the .svg (or, compressed as Inkscape compresses it, .svgz) to write", {".svg", ".svgz"})
           .compute([](graph::NodeContext& ctx) {
             auto outlines = ctx.input<shape::Outlines>("outlines");
             auto vectors = ctx.input<shape::ShapeVectors>("vectors");
@@ -178,7 +179,8 @@ const graph::NodeSchema& save_sketch_schema() {
                 "shapes in the Sketch layer, keeping their labels (or delete the labels, and LoadSketch identifies the parts "
                 "from the layout), and load it with LoadSketch. The Character layer is locked: it shows the mesh the outlines "
                 "came from.";
-            ctx.write_output("path", sketch::write_sketch_svg(out, page, backdrop, note));
+            const std::string svg = sketch::write_sketch_svg(out, page, backdrop, note);
+            ctx.write_output("path", graph::lower_extension(ctx.output_file("path")) == ".svgz" ? sketch::svg_to_svgz(svg) : svg);
           });
   return s;
 }

@@ -7,7 +7,6 @@
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <zlib.h>
 
 #include "graph/atomic_file.h"
 #include "graph/diagnostics.h"
@@ -397,34 +396,11 @@ std::string illustrator_name(const std::string& id) {
   return out;
 }
 
-// A gzip file's content, as Inkscape saves a compressed SVG (.svgz); zlib's inflate, told by its
-// window bits to read the gzip wrapper. Throws naming `path` for a broken stream.
-std::string gunzip(const std::string& bytes, const std::string& path) {
-  if (bytes.size() > 0xffffffffu) throw std::runtime_error(path + ": a compressed SVG over 4 GiB");
-  z_stream z{};
-  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) throw std::runtime_error(path + ": cannot start reading the compressed SVG");
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-  z.avail_in = static_cast<uInt>(bytes.size());
-  std::string out;
-  int status = Z_OK;
-  char chunk[1 << 16];
-  while (status == Z_OK) {
-    z.next_out = reinterpret_cast<Bytef*>(chunk);
-    z.avail_out = sizeof chunk;
-    status = inflate(&z, Z_NO_FLUSH);
-    out.append(chunk, sizeof chunk - z.avail_out);
-    if (out.size() > (size_t(1) << 30)) status = Z_MEM_ERROR;  // no sketch is a gigabyte of text
-  }
-  inflateEnd(&z);
-  if (status != Z_STREAM_END) throw std::runtime_error(path + ": not a readable compressed SVG (gzip: " + (z.msg ? z.msg : "cut short") + ")");
-  return out;
-}
-
 }  // namespace
 
 std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::string>& warnings) {
   std::string text = graph::read_file(path);
-  if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f && static_cast<unsigned char>(text[1]) == 0x8b) text = gunzip(text, path);
+  if (is_svgz(text)) text = svgz_to_svg(text, path);
   const SvgDocument doc = parse_svg(text, path);
   std::vector<Drawn> out;
   for (const auto& s : doc.shapes) {

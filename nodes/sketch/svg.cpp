@@ -11,6 +11,7 @@
 #include <pugixml.hpp>
 #include <set>
 #include <sstream>
+#include <zlib.h>
 
 #include "nodes/mesh/mesh_io.h"
 
@@ -651,6 +652,50 @@ std::string write_sketch_svg(const std::vector<SketchOutline>& outlines, Vec2 si
   std::ostringstream out;
   doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
   return out.str();
+}
+
+bool is_svgz(const std::string& bytes) {
+  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f && static_cast<unsigned char>(bytes[1]) == 0x8b;
+}
+
+// zlib's inflate and deflate, told by their window bits to read and write the gzip wrapper.
+std::string svgz_to_svg(const std::string& bytes, const std::string& path) {
+  if (bytes.size() > 0xffffffffu) throw std::runtime_error(path + ": a compressed SVG over 4 GiB");
+  z_stream z{};
+  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) throw std::runtime_error(path + ": cannot start reading the compressed SVG");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  z.avail_in = static_cast<uInt>(bytes.size());
+  std::string out;
+  int status = Z_OK;
+  char chunk[1 << 16];
+  while (status == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    status = inflate(&z, Z_NO_FLUSH);
+    out.append(chunk, sizeof chunk - z.avail_out);
+    if (out.size() > (size_t(1) << 30)) status = Z_MEM_ERROR;  // no sketch is a gigabyte of text
+  }
+  inflateEnd(&z);
+  if (status != Z_STREAM_END) throw std::runtime_error(path + ": not a readable compressed SVG (gzip: " + (z.msg ? z.msg : "cut short") + ")");
+  return out;
+}
+
+std::string svg_to_svgz(const std::string& svg) {
+  if (svg.size() > 0xffffffffu) throw std::length_error("a sketch over 4 GiB");
+  z_stream z{};
+  // The gzip header deflate writes has no time and no name unless given one (deflateSetHeader).
+  if (deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("cannot start compressing the SVG");
+  std::string out(deflateBound(&z, static_cast<uLong>(svg.size())) + 32, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(svg.data()));
+  z.avail_in = static_cast<uInt>(svg.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  const int status = deflate(&z, Z_FINISH);
+  out.resize(out.size() - z.avail_out);
+  deflateEnd(&z);
+  if (status != Z_STREAM_END) throw std::runtime_error("compressing the SVG failed");
+  return out;
 }
 
 }  // namespace scaffold::sketch

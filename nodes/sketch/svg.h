@@ -49,6 +49,13 @@ SvgDocument parse_svg(const std::string& text, const std::string& path);
 // Throws std::invalid_argument with the offending position.
 std::vector<Polyline> parse_path_data(const std::string& d);
 
+// Inkscape's compressed SVG (.svgz) is the file through gzip. is_svgz: whether `bytes` start as
+// gzip does; svgz_to_svg: the SVG inside (throws naming `path` for a broken stream);
+// svg_to_svgz: the SVG compressed, with no timestamp, so the same sketch gives the same bytes.
+bool is_svgz(const std::string& bytes);
+std::string svgz_to_svg(const std::string& bytes, const std::string& path);
+std::string svg_to_svgz(const std::string& svg);
+
 // One part's outline for a sketch file, in the document's user units (y down): a polygon, or a
 // closed chain of quadratic Bezier segments (a shape vector's eight, which a drawing tool edits as
 // eight nodes).

@@ -240,8 +240,14 @@ TEST(SaveSketch, WhatItCannotWriteIsSaid) {
 
   // Outlines in the sketch's own units keep them: written back, the sketch loads as it was.
   const GraphRun copied = run(dir, "copy.graph", "format = 1\no = LoadSketch(path = \"" + sketch +
-                                                "\", fit = \"none\")\nSaveSketch(outlines = o, path = \"copy.svg\")\n");
+                                                "\", fit = \"none\")\nSaveSketch(outlines = o, path = \"copy.svg\")\n"
+                                                "SaveSketch(outlines = o, path = \"copy.svgz\")\n");
   ASSERT_TRUE(copied.result.ok) << copied.log;
+  // .svgz: the same file compressed as Inkscape compresses it, with no timestamp in it.
+  const std::string svgz = test::read(dir.file("copy.svgz"));
+  ASSERT_TRUE(sketch::is_svgz(svgz));
+  EXPECT_EQ(sketch::svgz_to_svg(svgz, "copy.svgz"), test::read(dir.file("copy.svg")));
+  EXPECT_EQ(sketch::svg_to_svgz(test::read(dir.file("copy.svg"))), svgz);
   const GraphRun both_loaded = run(dir, "load.graph", "format = 1\na = LoadSketch(path = \"" + sketch + "\", fit = \"none\")\n" +
                                                       "b = LoadSketch(path = \"copy.svg\", fit = \"none\")\n", {"a", "b"});
   ASSERT_TRUE(both_loaded.result.ok) << both_loaded.log;
