@@ -1,7 +1,8 @@
 // scaffold — end-to-end tests. SPDX-License-Identifier: MIT
 // A sketch started from the character (SaveSketch), edited in Inkscape (Debian's 1.2, which
 // .ci/setup installs, run headless with its own actions) and saved there, then read back by
-// LoadSketch: the parts edited come back edited, and the others as they were written.
+// LoadSketch: the parts edited come back edited, and the others as they were written; saved
+// compressed (.svgz), the same.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,6 +50,17 @@ SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = "start.svg")
     return shape::vectors_from_json(test::read(dir.file(svg + ".json")), svg + ".json");
   };
   const auto before = vectors_of("start.svg"), after = vectors_of("edited.svg");
+  // Saved by Inkscape as "Compressed Inkscape SVG", it reads the same.
+  r = test::run_command("inkscape " + quote(dir.file("edited.svg")) + " --export-filename=" + quote(dir.file("edited.svgz")) + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out.substr(0, 2000);
+  const auto compressed = vectors_of("edited.svgz");
+  ASSERT_EQ(compressed->items.size(), after->items.size());
+  for (const auto& [name, v] : after->items) {
+    const auto* c = compressed->find(name);
+    ASSERT_TRUE(c) << name;
+    EXPECT_LT(glm::length(c->center - v.center), 1e-6) << name;
+    EXPECT_NEAR(c->width, v.width, 1e-6) << name;
+  }
   ASSERT_EQ(before->items.size(), 16u);
   ASSERT_EQ(after->items.size(), 16u);
   const double height = 1.66;  // human.zae's, about
