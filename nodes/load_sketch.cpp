@@ -55,8 +55,10 @@ const graph::NodeSchema& load_sketch_schema() {
             std::shared_ptr<shape::Outlines> outlines;
             try {
               outlines = sketch::build_outlines(std::move(drawn), opt, warnings);
-            } catch (...) {
+            } catch (const std::exception& e) {
               for (const auto& w : warnings) ctx.warn(w);  // a hidden part, a typo: they may say why it failed
+              // Every failure names the sketch: those about one element do by its origin already.
+              if (const std::string m = e.what(); m.rfind(path, 0) != 0) throw graph::NodeError(path + ": " + m);
               throw;
             }
             for (const auto& w : warnings) ctx.warn(w);

@@ -682,7 +682,7 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   ASSERT_NE(at, std::string::npos);
   const size_t s = missing.rfind("<path", at), e = missing.find("/>", at) + 2;
   missing.erase(s, e - s);
-  EXPECT_NE(failure(missing).find("no outline for part(s) neck"), std::string::npos) << failure(missing);
+  EXPECT_NE(failure(missing).find("bad.svg: the sketch has no outline for part(s) neck"), std::string::npos) << failure(missing);
   // Or hidden (turned off in Inkscape): the failure says so beside the missing part.
   std::string neck_off = full;
   const std::string neck = "inkscape:label=\"Neck\" style=\"";
