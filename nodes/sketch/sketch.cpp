@@ -431,9 +431,8 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     d.points = best->points;
     d.closed = best->closed;
     d.labels = {s.data_part, s.label, illustrator_name(s.id)};
-    d.labels.insert(d.labels.end(), s.group_names.begin(), s.group_names.end());
-    if (d.labels.size() == 6) d.labels[5] = illustrator_name(d.labels[5]);  // the group's id
-    d.id = !s.id.empty() || s.group_names.empty() ? s.id : s.group_names[2];  // no id of its own: its lone group's
+    if (s.group) d.labels.insert(d.labels.end(), {s.group->data_part, s.group->label, illustrator_name(s.group->id)});
+    d.id = s.id.empty() && s.group ? s.group->id : s.id;  // no id of its own: its lone group's
     d.origin = origin;
     out.push_back(std::move(d));
   }

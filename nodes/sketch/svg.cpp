@@ -504,7 +504,7 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       s.id = named.attribute("id").value();
       s.label = label_of(named);
       s.data_part = named.attribute("data-part").value();
-      if (group) s.group_names = {group.attribute("data-part").value(), label_of(group), group.attribute("id").value()};
+      if (group) s.group = SvgShape::GroupNames{group.attribute("id").value(), label_of(group), group.attribute("data-part").value()};
       s.line = line;
       try {
         if (tag == "path") {

@@ -23,9 +23,12 @@ struct Polyline {
 struct SvgShape {
   std::string tag;                      // path, polygon, polyline, rect, circle, ellipse, line
   std::string id, label, data_part;     // id, inkscape:label (or Affinity's serif:id), data-part
-  // The data-part, inkscape:label and id of the nearest group holding this shape alone (Figma's
-  // and Affinity's named layers, a TD's group around one outline); empty if none.
-  std::vector<std::string> group_names;
+  // The nearest group holding this shape alone (Figma's and Affinity's named layers, a TD's group
+  // around one outline): its names, as the shape's own.
+  struct GroupNames {
+    std::string id, label, data_part;
+  };
+  std::optional<GroupNames> group;
   int line = 0;                         // where the element starts in the file
   std::vector<Polyline> subpaths;
   std::string element() const;          // <path id="head">
