@@ -77,8 +77,9 @@ const Templates& templates(int n, int slices) {
   return *slot;
 }
 
-// Area centroid of a closed polygon (falls back on the vertex mean for a zero-area one).
-Vec2 centroid(std::span<const Vec2> p) {
+}  // namespace
+
+Vec2 polygon_centroid(std::span<const Vec2> p) {
   double a = 0;
   Vec2 c{0, 0};
   for (size_t i = 0; i < p.size(); ++i) {
@@ -94,6 +95,8 @@ Vec2 centroid(std::span<const Vec2> p) {
   }
   return c / (3 * a);
 }
+
+namespace {
 
 // The outline resampled at kRays fixed angles about `c`: the farthest crossing on each ray.
 // One walk over the edges, each visiting only the rays its angular span covers.
@@ -259,7 +262,7 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
   if (std::abs(polygon_area(p)) < 1e-9 * extent * extent) throw std::invalid_argument("outline encloses no area");
 
   // Work about the centroid, which keeps the numbers well scaled at any placement.
-  const Vec2 c = centroid(p);
+  const Vec2 c = polygon_centroid(p);
   for (auto& q : p) q -= c;
   const std::vector<Vec2> rs = resample(p, Vec2{0, 0});
   const std::span<const Vec2> pts = rs.size() >= 8 ? std::span<const Vec2>(rs) : std::span<const Vec2>(p);

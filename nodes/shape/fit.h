@@ -30,6 +30,8 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
 
 // Signed area of a closed polygon (positive counter-clockwise).
 double polygon_area(std::span<const Vec2> p);
+// Area centroid of a closed polygon (the vertex mean for one of no area).
+Vec2 polygon_centroid(std::span<const Vec2> p);
 // True if two edges of the closed polygon cross (touching neighbours do not count).
 bool self_intersects(std::span<const Vec2> p);
 

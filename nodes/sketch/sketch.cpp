@@ -21,17 +21,6 @@ constexpr double kMaxGap = 0.2;
 // The ends of a stroke, where an overshoot or gap is looked for: this fraction of its length.
 constexpr double kEndWindow = 0.25;
 
-Vec2 area_centroid(const std::vector<Vec2>& p) {
-  double a = 0;
-  Vec2 c{0, 0};
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Vec2 u = p[i], v = p[(i + 1) % p.size()];
-    const double k = u.x * v.y - u.y * v.x;
-    a += k, c += (u + v) * k;
-  }
-  return std::abs(a) > 0 ? c / (3 * a) : p.front();
-}
-
 double diagonal(const std::vector<Vec2>& p) {
   Vec2 lo(1e300), hi(-1e300);
   for (const auto& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
@@ -131,7 +120,7 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
 
   std::vector<Vec2> c(O);
   std::vector<double> size(O);
-  for (size_t o = 0; o < O; ++o) c[o] = area_centroid(outlines[o]), size[o] = std::sqrt(std::abs(shape::polygon_area(outlines[o])));
+  for (size_t o = 0; o < O; ++o) c[o] = shape::polygon_centroid(outlines[o]), size[o] = std::sqrt(std::abs(shape::polygon_area(outlines[o])));
   std::vector<std::vector<double>> join(O, std::vector<double>(O, 0));
   for (size_t i = 0; i < O; ++i)
     for (size_t j = i + 1; j < O; ++j) join[i][j] = join[j][i] = gap(outlines[i], outlines[j]) / std::min(size[i], size[j]);
@@ -361,7 +350,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
   }
   // Anatomical directions, in sketch space (y flips when they are emitted).
   std::vector<Vec2> centre(an->parts.size());
-  for (size_t p = 0; p < an->parts.size(); ++p) centre[p] = area_centroid(polys[outline_of_part[p]]);
+  for (size_t p = 0; p < an->parts.size(); ++p) centre[p] = shape::polygon_centroid(polys[outline_of_part[p]]);
   const std::vector<Vec2> dirs = anatomy::anatomical_directions(*an, centre);
   for (size_t p = 0; p < an->parts.size(); ++p) {
     std::optional<Vec2> dir;
