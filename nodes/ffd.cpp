@@ -10,7 +10,7 @@ namespace {
 
 const graph::NodeSchema& ffd_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("FFD", 3,
+      graph::NodeSchema("FFD", 4,
                         "Deform a mesh from source to target lattices (trivariate Bernstein FFD, each vertex inverted into its "
                         "parts' source lattices by Newton's method and blended by the smooth part weights)")
           .input("mesh", "Mesh", "the mesh")
@@ -26,7 +26,7 @@ const graph::NodeSchema& ffd_schema() {
               return std::make_shared<deform::FfdBinding>(deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source")));
             });
             if (b->unconverged)
-              ctx.warn(std::to_string(b->unconverged) + " vertex inversions did not converge and use the nearest grid point");
+              ctx.warn(std::to_string(b->unconverged) + " vertices lie outside their own part's source lattice and follow its nearest point");
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
             deform::finish_deformation(*mesh, *parts, *out);

@@ -142,11 +142,16 @@ bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
   u = q.x + 0.5, v = 0.5 - q.y;
   if (l.frame.reversed) u = 1 - u, v = 1 - v;  // the lattice is laid out turned half round
   const double scale = std::max(l.frame.width, l.frame.height);
+  // The net's domain: the unit square and a quarter around it, where its polynomial is carried
+  // past the lattice a little. A root beyond it is not taken (the polynomial folds back out there,
+  // and whether Newton found such a root would depend on where it started).
+  constexpr double kLo = -0.25, kHi = 1.25;
+  auto inside = [&] { return u >= kLo && u <= kHi && v >= kLo && v <= kHi; };
   auto newton = [&]() {
     for (int it = 0; it < 40; ++it) {
       glm::dvec2 du, dv;
       const glm::dvec2 r = net(l, u, v, &du, &dv) - p;
-      if (glm::length(r) < 1e-12 * scale) return true;
+      if (glm::length(r) < 1e-12 * scale) return inside();
       const double det = du.x * dv.y - du.y * dv.x;
       if (std::abs(det) < 1e-300) return false;
       double su = (r.x * dv.y - r.y * dv.x) / det, sv = (du.x * r.y - du.y * r.x) / det;
@@ -155,20 +160,55 @@ bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
       if (step > 0.25) su *= 0.25 / step, sv *= 0.25 / step;
       u -= su, v -= sv;
     }
-    return glm::length(evaluate_net(l, u, v) - p) < 1e-9 * scale;
+    return inside() && glm::length(evaluate_net(l, u, v) - p) < 1e-9 * scale;
   };
   if (newton()) return true;
-  // Fallback: the nearest point of a grid over the lattice and a little around it, then Newton.
+  // No root in the domain: the point lies outside the net's image there (beyond a part's lattice).
+  // Then the net's nearest point over the domain: the nearest grid point, refined by Gauss-Newton
+  // steps kept in the domain and taken only where they come nearer. (Newton alone, with no root to
+  // find, would end where its last step left it, and a vertex's place in the lattice, and so the
+  // way it moves, would jump with any small change of the lattice.)
   double best = 1e300;
-  double bu = u, bv = v;
   for (int a = 0; a <= 12; ++a)
     for (int b = 0; b <= 12; ++b) {
-      const double uu = -0.25 + 1.5 * a / 12, vv = -0.25 + 1.5 * b / 12;
+      const double uu = kLo + (kHi - kLo) * a / 12, vv = kLo + (kHi - kLo) * b / 12;
       const double d = glm::length(evaluate_net(l, uu, vv) - p);
-      if (d < best) best = d, bu = uu, bv = vv;
+      if (d < best) best = d, u = uu, v = vv;
     }
-  u = bu, v = bv;
-  return newton();
+  auto nearer = [&](double su, double sv) {  // the step (halved as needed) if it comes nearer
+    for (int half = 0; half < 30; ++half, su *= 0.5, sv *= 0.5) {
+      const double nu = std::clamp(u - su, kLo, kHi), nv = std::clamp(v - sv, kLo, kHi);
+      const double d = glm::length(evaluate_net(l, nu, nv) - p);
+      if (d < best) {
+        best = d, u = nu, v = nv;
+        return true;
+      }
+    }
+    return false;
+  };
+  for (int it = 0; it < 100; ++it) {
+    glm::dvec2 du, dv;
+    const glm::dvec2 r = net(l, u, v, &du, &dv) - p;
+    if (glm::length(r) < 1e-12 * scale) break;
+    // |r|^2's gradient J^T r and Gauss-Newton matrix J^T J; a coordinate held at the square's
+    // edge by the gradient stays out of the step.
+    double a11 = glm::dot(du, du), a12 = glm::dot(du, dv), a22 = glm::dot(dv, dv);
+    double g1 = glm::dot(du, r), g2 = glm::dot(dv, r);
+    const bool hold_u = (u <= kLo && g1 > 0) || (u >= kHi && g1 < 0), hold_v = (v <= kLo && g2 > 0) || (v >= kHi && g2 < 0);
+    if (hold_u) g1 = 0, a12 = 0, a11 = 1;
+    if (hold_v) g2 = 0, a12 = 0, a22 = 1;
+    if (g1 == 0 && g2 == 0) break;
+    const double det = a11 * a22 - a12 * a12;
+    bool moved = false;
+    if (det > 1e-12 * a11 * a22) moved = nearer((a22 * g1 - a12 * g2) / det, (a11 * g2 - a12 * g1) / det);
+    if (!moved) {  // steepest descent, its length from the quadratic model
+      const double curv = g1 * g1 * a11 + 2 * g1 * g2 * a12 + g2 * g2 * a22;
+      const double k = curv > 0 ? (g1 * g1 + g2 * g2) / curv : 0.25 / std::max(std::abs(g1), std::abs(g2));
+      moved = nearer(k * g1, k * g2);
+    }
+    if (!moved) break;
+  }
+  return best < 1e-9 * scale;
 }
 
 namespace {

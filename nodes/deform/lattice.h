@@ -64,7 +64,9 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
 // the results blend by the smooth part weights, so that part borders neither tear nor shrink.
 std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const FfdBinding& binding, const Lattices& target);
 
-// The Bezier map of a lattice's front net at (u, v), and its inverse: exposed for tests.
+// The Bezier map of a lattice's front net at (u, v), and its inverse: exposed for tests. The
+// inverse is false for a point outside the net's image, and (u, v) is then the net's nearest point
+// to it over [-0.25, 1.25]^2.
 glm::dvec2 evaluate_net(const Lattice& l, double u, double v);
 bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v);
 

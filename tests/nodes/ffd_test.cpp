@@ -58,6 +58,22 @@ TEST(FFD, NewtonInversionRoundTrips) {
   }
 }
 
+TEST(FFD, APointBeyondTheLatticeTakesItsNearestPoint) {
+  // Beyond a lattice's corner, where the net does not reach: the inversion says so, and gives the
+  // net's nearest point over its domain, as a dense search finds it.
+  shape::ShapeVector v;
+  v.width = 2, v.height = 3, v.rotation = 0.3, v.weights = {0, 0, 1};  // a circle: corners cut in
+  const Lattice l = build_lattice("p", v, 5, 5, 2, 0);
+  for (const glm::dvec2 p : {glm::dvec2(1.4, -1.9), glm::dvec2(-1.6, 1.7), glm::dvec2(0.1, -2.6)}) {
+    double u = 0, w = 0;
+    EXPECT_FALSE(invert_net(l, p, u, w));
+    double best = 1e300;
+    for (int a = 0; a <= 600; ++a)
+      for (int b = 0; b <= 600; ++b) best = std::min(best, glm::length(evaluate_net(l, -0.25 + 1.5 * a / 600, -0.25 + 1.5 * b / 600) - p));
+    EXPECT_NEAR(glm::length(evaluate_net(l, u, w) - p), best, 1e-4) << p.x << ", " << p.y;
+  }
+}
+
 struct Human {
   std::shared_ptr<Mesh> mesh;
   Parts parts;
@@ -108,6 +124,23 @@ TEST(FFD, TranslatedTargetsTranslateTheMesh) {
   const FfdBinding b = bind_ffd(*h.mesh, h.parts, src);
   const auto out = apply_ffd(*h.mesh, h.parts, b, dst);
   for (size_t v = 0; v < out.size(); ++v) ASSERT_LT(glm::length(out[v] - (h.mesh->positions[v] + glm::vec3(0.1f, -0.05f, 0))), 1e-4);
+}
+
+TEST(FFD, ALatticeTurnedAHairMovesNoVertexFar) {
+  // A sketch edit too small to see (one part's source turned a hundredth of a degree) must not
+  // make a vertex jump. Where the chest's hull reaches past its lattice's corners, the inversion
+  // finds no root; it used to end wherever Newton's last step left it, and a vertex there moved
+  // by centimetres between such edits.
+  const Human& h = human();
+  shape::ShapeVectors turned = h.vectors, target = h.vectors;
+  for (auto& [name, v] : target.items) v.width *= 1.3, v.height *= 1.1;
+  for (auto& [name, v] : turned.items)
+    if (name == "chest") v.rotation += 1.7e-4;
+  const auto a = apply_ffd(*h.mesh, h.parts, bind_ffd(*h.mesh, h.parts, lattices(h.vectors)), lattices(target));
+  const auto b = apply_ffd(*h.mesh, h.parts, bind_ffd(*h.mesh, h.parts, lattices(turned)), lattices(target));
+  double worst = 0;
+  for (size_t v = 0; v < a.size(); ++v) worst = std::max<double>(worst, glm::length(a[v] - b[v]));
+  EXPECT_LT(worst, 5e-4);  // metres, on a figure 1.7 m tall (before: 15 mm)
 }
 
 }  // namespace
