@@ -135,6 +135,28 @@ glm::dvec2 evaluate_net(const Lattice& l, double u, double v) {
   return p;
 }
 
+namespace {
+// The net's domain, where invert_net looks: the unit square and a quarter around it, where its
+// polynomial is carried past the lattice a little. A root beyond it is not taken (the polynomial
+// folds back out there, and whether Newton found such a root would depend on where it started).
+constexpr double kLo = -0.25, kHi = 1.25;
+
+}  // namespace
+
+void net_bounds(const Lattice& l, glm::dvec2& lo, glm::dvec2& hi) {
+  // A grid of the net's points over the domain, padded by a twentieth of the lattice: far more
+  // than a low-degree patch (5 x 5 is degree 4) bulges between neighbouring grid points.
+  lo = glm::dvec2(1e300), hi = glm::dvec2(-1e300);
+  constexpr int kSteps = 48;
+  for (int a = 0; a <= kSteps; ++a)
+    for (int b = 0; b <= kSteps; ++b) {
+      const glm::dvec2 q = evaluate_net(l, kLo + (kHi - kLo) * a / kSteps, kLo + (kHi - kLo) * b / kSteps);
+      lo = glm::min(lo, q), hi = glm::max(hi, q);
+    }
+  const double pad = 0.05 * std::max(l.frame.width, l.frame.height);
+  lo -= pad, hi += pad;
+}
+
 bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
   // The lattice is the unit square bent into the blend, so the point's place in the vector's unit
   // frame is a close first guess (row 0 is the top: v grows downward).
@@ -142,10 +164,6 @@ bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v) {
   u = q.x + 0.5, v = 0.5 - q.y;
   if (l.frame.reversed) u = 1 - u, v = 1 - v;  // the lattice is laid out turned half round
   const double scale = std::max(l.frame.width, l.frame.height);
-  // The net's domain: the unit square and a quarter around it, where its polynomial is carried
-  // past the lattice a little. A root beyond it is not taken (the polynomial folds back out there,
-  // and whether Newton found such a root would depend on where it started).
-  constexpr double kLo = -0.25, kHi = 1.25;
   auto inside = [&] { return u >= kLo && u <= kHi && v >= kLo && v <= kHi; };
   auto newton = [&]() {
     for (int it = 0; it < 40; ++it) {
@@ -264,6 +282,9 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
     if (lat[p]->depth > 0) half = lat[p]->depth / 2;
     b.z0[p] = c - std::max(half, 1e-9), b.z1[p] = c + std::max(half, 1e-9);
   }
+  // A neighbour's lattice is only tried on a vertex within reach of its box (see the fade below).
+  std::vector<glm::dvec2> box_lo(P), box_hi(P);
+  for (size_t p = 0; p < P; ++p) net_bounds(*lat[p], box_lo[p], box_hi[p]);
   b.vertices.resize(V);
   for (size_t v = 0; v < V; ++v) {
     if (parts.on_prop(v)) continue;  // placed rigidly after the lattices (place_props)
@@ -274,11 +295,16 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
       if (w < min_weight && p != parts.labels[v]) continue;
       double u = 0, vv = 0;
       const bool own = p == parts.labels[v];
+      const double size = std::max(lat[p]->frame.width, lat[p]->frame.height);
+      if (!own) {  // beyond its box by 2% of it, the lattice's pull has faded to nothing
+        const glm::dvec2 out = glm::max(glm::max(box_lo[p] - xy, xy - box_hi[p]), glm::dvec2(0));
+        if (glm::length(out) >= 0.02 * size) continue;
+      }
       const bool converged = invert_net(*lat[p], xy, u, vv);
       const glm::dvec2 residual = xy - evaluate_net(*lat[p], u, vv);
       // A neighbour's lattice that does not reach the vertex says nothing about it: its pull fades
       // out as the inversion's miss grows past 1% of the lattice (continuously, so no seam).
-      const double miss = glm::length(residual) / std::max(lat[p]->frame.width, lat[p]->frame.height);
+      const double miss = glm::length(residual) / size;
       const double fade = own ? 1.0 : std::clamp(2.0 - miss / 0.01, 0.0, 1.0);
       if (fade <= 0) continue;
       if (own && !converged && miss > 1e-3) ++b.unconverged;

@@ -69,5 +69,8 @@ std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const Ffd
 // to it over [-0.25, 1.25]^2.
 glm::dvec2 evaluate_net(const Lattice& l, double u, double v);
 bool invert_net(const Lattice& l, glm::dvec2 p, double& u, double& v);
+// A box holding the net's image over that domain; bind_ffd tries a neighbour's lattice only on a
+// vertex near it.
+void net_bounds(const Lattice& l, glm::dvec2& lo, glm::dvec2& hi);
 
 }  // namespace scaffold::deform

@@ -74,6 +74,28 @@ TEST(FFD, APointBeyondTheLatticeTakesItsNearestPoint) {
   }
 }
 
+TEST(FFD, ALatticesBoxHoldsItsNetOverTheWholeDomain) {
+  // bind_ffd skips a neighbour's lattice for a vertex well outside this box, so the box must hold
+  // every point the inversion could give, lattices of any divisions and shapes alike.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0, 1), dom(-0.25, 1.25);
+  for (int k = 0; k < 20; ++k) {
+    shape::ShapeVector v;
+    v.center = {u01(rng) * 4 - 2, u01(rng) * 4 - 2};
+    v.width = 0.2 + 2 * u01(rng), v.height = 0.2 + 2 * u01(rng), v.rotation = 6.3 * u01(rng);
+    const double a = u01(rng), b = u01(rng) * (1 - a);
+    v.weights = {a, b, 1 - a - b};
+    const int nx = 2 + k % 7, ny = 2 + (k * 3) % 9;
+    const Lattice l = build_lattice("p", v, nx, ny, 2, 0);
+    glm::dvec2 lo, hi;
+    net_bounds(l, lo, hi);
+    for (int i = 0; i < 2000; ++i) {
+      const glm::dvec2 q = evaluate_net(l, dom(rng), dom(rng));
+      ASSERT_TRUE(q.x >= lo.x && q.y >= lo.y && q.x <= hi.x && q.y <= hi.y) << nx << "x" << ny;
+    }
+  }
+}
+
 struct Human {
   std::shared_ptr<Mesh> mesh;
   Parts parts;
