@@ -204,6 +204,37 @@ TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
   EXPECT_EQ(matched, 16) << matched << " of " << drawn.shapes.size();
 }
 
+TEST(SaveSketch, ACreaturesPartsLoadBackPointingAsTheyDid) {
+  // spider.obj through spider8: each part's axis runs by its anatomy between part centres, on the
+  // mesh its vertices' and on the sketch its outlines'. The cephalothorax's ran from the abdomen
+  // to the head, which lie behind and before it and so nearly on top of each other in a front
+  // view: the two centres set it pointing opposite ways, and an unedited sketch turned the body
+  // end over end (IoU 0.63). It now runs toward the head, which rises clearly above it.
+  test::TempDir dir;
+  const std::string graph = "format = 1\n"
+                            "mesh = LoadMesh(path = \"/usr/share/assimp/models/OBJ/spider.obj\", forward = \"-x\")\n"
+                            "parts = Segment(mesh = mesh, anatomy = \"spider8\")\n"
+                            "hulls = Hull(mesh = mesh, parts = parts)\n"
+                            "source = FitVector(outlines = hulls)\n";
+  const GraphRun saved = run(dir, "save.graph", graph + "SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = \"spider.svg\")\n");
+  ASSERT_TRUE(saved.result.ok) << saved.log;
+  const GraphRun loaded = run(dir, "load.graph",
+                              graph + "drawn = LoadSketch(path = \"spider.svg\", anatomy = \"spider8\", target_mesh = mesh, target_parts = parts)\n"
+                                      "target = FitVector(outlines = drawn)\n",
+                              {"source", "target"});
+  ASSERT_TRUE(loaded.result.ok) << loaded.log;
+  auto source = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("source"));
+  auto target = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("target"));
+  ASSERT_TRUE(source && target);
+  ASSERT_EQ(source->items.size(), 11u);
+  for (const auto& [name, v] : source->items) {
+    const auto* t = target->find(name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_NEAR(std::remainder(t->rotation - v.rotation, 2 * M_PI), 0, 0.02) << name;  // not half a turn
+    EXPECT_NEAR(t->width / v.width, 1, 0.02) << name;
+  }
+}
+
 TEST(SaveSketch, WhatItCannotWriteIsSaid) {
   test::TempDir dir;
   const std::string sketch = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/standing_labelled.svg";
