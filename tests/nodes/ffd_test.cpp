@@ -149,8 +149,8 @@ TEST(FFD, TranslatedTargetsTranslateTheMesh) {
 }
 
 TEST(FFD, ALatticeTurnedAHairMovesNoVertexFar) {
-  // A sketch edit too small to see (one part's source turned a hundredth of a degree) must not
-  // make a vertex jump. Where the chest's hull reaches past its lattice's corners, the inversion
+  // A source fitted a hair differently (one part turned a hundredth of a degree, as a mesh
+  // exported again may give) must not make a vertex jump. Where the chest's hull reaches past its lattice's corners, the inversion
   // finds no root; it used to end wherever Newton's last step left it, and a vertex there moved
   // by centimetres between such edits.
   const Human& h = human();

@@ -1,7 +1,7 @@
 // scaffold — tests. SPDX-License-Identifier: MIT
 // SaveSketch: human.zae's own parts written as a sketch, as a TD starts one, read back by
-// LoadSketch where they were; the picture beneath each outline is its part; and what the node
-// cannot write is said.
+// LoadSketch where they were (and a creature's, pointing as they did); the picture beneath each
+// outline is its part; and what the node cannot write is said.
 #include <gtest/gtest.h>
 
 #include <pugixml.hpp>
