@@ -220,6 +220,37 @@ TEST(Fit, AnatomicalDirectionKeepsTheAxisAlongTheBody) {
   EXPECT_LT(angle_diff(tri.rotation, M_PI, 2 * M_PI), 2 * kDeg);
 }
 
+TEST(Fit, ACircleTakesItsDirectionAndARoundShapeTurnsSmoothlyAsItLengthens) {
+  // A circle drawn with a drawing tool's circle (LoadSketch flattens it to a polygon of 96
+  // points, as `ideal` does here): its own box is at whatever angle its points fall, and said nothing.
+  // It used to win over the direction at some angles, so that a head drawn as a circle was fitted
+  // turned by up to 36 degrees and warped the face over onto a shoulder.
+  FitOptions opt;
+  for (int deg = -180; deg < 180; deg += 10) {
+    opt.direction = Vec2{std::cos(deg * kDeg), std::sin(deg * kDeg)};
+    const ShapeVector v = fit_shape_vector(ideal(Primitive::Circle, 2, 2, 96), opt);
+    EXPECT_LT(angle_diff(v.rotation, std::atan2(-opt.direction->x, opt.direction->y), 2 * M_PI), 0.5 * kDeg) << deg;
+  }
+  // An ellipse lengthening across its chain (40 degrees off its long axis): its axis turns from
+  // the direction toward its own long axis by small steps, never at once (it jumped 37 degrees
+  // where the shape stopped counting as round).
+  opt.direction = Vec2{std::cos(-50 * kDeg), std::sin(-50 * kDeg)};
+  double last = 0;
+  for (int k = 0; k <= 40; ++k) {
+    const double ry = 1 + 0.01 * k;
+    const ShapeVector v = fit_shape_vector(ideal(Primitive::Circle, 2, 2 * ry, 96), opt);
+    if (k == 0) {
+      EXPECT_LT(angle_diff(v.rotation, -140 * kDeg, 2 * M_PI), 0.5 * kDeg);
+    } else {
+      EXPECT_LT(angle_diff(v.rotation, last, 2 * M_PI), 3 * kDeg) << "ry " << ry;
+    }
+    if (k == 40) {
+      EXPECT_LT(angle_diff(v.rotation, M_PI, 2 * M_PI), 1 * kDeg);  // its own long axis, down the chain
+    }
+    last = v.rotation;
+  }
+}
+
 TEST(Fit, DegenerateOutlinesAreRejected) {
   EXPECT_THROW(fit_shape_vector(std::vector<Vec2>{{0, 0}, {1, 1}}), std::invalid_argument);
   EXPECT_THROW(fit_shape_vector(std::vector<Vec2>{{0, 0}, {1, 1}, {2, 2}, {3, 3}}), std::invalid_argument);
