@@ -294,8 +294,8 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
       const Vec2 minor{-major.y, major.x};
       Vec2 own = std::abs(glm::dot(major, *dir)) >= std::abs(glm::dot(minor, *dir)) ? major : minor;
       if (glm::dot(own, *dir) < 0) own = -own;
-      const double round = l1 > 0 ? std::clamp((l2 / l1 - kIsotropic) / (1 - kIsotropic), 0.0, 1.0) : 1.0;
-      const double toward = std::atan2(own.y, own.x) + round * std::remainder(std::atan2(dir->y, dir->x) - std::atan2(own.y, own.x), 2 * M_PI);
+      const double roundness = l1 > 0 ? std::clamp((l2 / l1 - kIsotropic) / (1 - kIsotropic), 0.0, 1.0) : 1.0;
+      const double toward = std::atan2(own.y, own.x) + roundness * std::remainder(std::atan2(dir->y, dir->x) - std::atan2(own.y, own.x), 2 * M_PI);
       fit_along(p, Vec2{std::cos(toward), std::sin(toward)}, tpl, opt.slices, dir, best);
       // But a drawn square leaned a little off the chain (a torso in a lean) keeps its own sides
       // when they fit clearly better (by a fifth, and by more than a round outline's own
