@@ -284,36 +284,32 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
 
   Candidate best;
   if (dir) {
-    Vec2 a;
+    // Of an axis line and its perpendicular, the one nearer the direction, pointing along it: a
+    // part's axis runs along the body even where the part is wider than long.
+    auto along_body = [&](Vec2 axis) {
+      const Vec2 perp{-axis.y, axis.x};
+      Vec2 a = std::abs(glm::dot(axis, *dir)) >= std::abs(glm::dot(perp, *dir)) ? axis : perp;
+      return glm::dot(a, *dir) < 0 ? -a : a;
+    };
+    const Vec2 own = along_body(major);
     if (isotropic) {
       // A round shape's own axes say little: a circle takes the direction itself, and as the
       // shape lengthens its axis turns toward its own principal axis nearer the direction, which
       // a longer shape takes (below), so that the axis turns smoothly as an outline is reshaped.
       // (Taking the direction until the shape is long enough, the axis jumped there by as much
       // as the direction and the shape disagree.)
-      const Vec2 minor{-major.y, major.x};
-      Vec2 own = std::abs(glm::dot(major, *dir)) >= std::abs(glm::dot(minor, *dir)) ? major : minor;
-      if (glm::dot(own, *dir) < 0) own = -own;
       const double roundness = l1 > 0 ? std::clamp((l2 / l1 - kIsotropic) / (1 - kIsotropic), 0.0, 1.0) : 1.0;
       const double toward = std::atan2(own.y, own.x) + roundness * std::remainder(std::atan2(dir->y, dir->x) - std::atan2(own.y, own.x), 2 * M_PI);
       fit_along(p, Vec2{std::cos(toward), std::sin(toward)}, tpl, opt.slices, dir, best);
       // But a drawn square leaned a little off the chain (a torso in a lean) keeps its own sides
       // when they fit clearly better (by a fifth, and by more than a round outline's own
-      // unevenness: a circle drawn as a polygon has a box of its own too, at any angle). Either
-      // way the axis runs along the body: the box side taken is the one nearer the direction.
-      const Vec2 b = min_box_axis(p);
-      Vec2 side = std::abs(glm::dot(b, *dir)) >= std::abs(glm::dot(Vec2{-b.y, b.x}, *dir)) ? b : Vec2{-b.y, b.x};
-      if (glm::dot(side, *dir) < 0) side = -side;
+      // unevenness: a circle drawn as a polygon has a box of its own too, at any angle).
       Candidate boxed;
-      fit_along(p, side, tpl, opt.slices, dir, boxed);
+      fit_along(p, along_body(min_box_axis(p)), tpl, opt.slices, dir, boxed);
       if (boxed.error < 0.8 * best.error - 0.005) best = boxed;
-      a = Vec2{0, 0};
     } else {
-      const Vec2 minor{-major.y, major.x};
-      a = std::abs(glm::dot(major, *dir)) >= std::abs(glm::dot(minor, *dir)) ? major : minor;
-      if (glm::dot(a, *dir) < 0) a = -a;
+      fit_along(p, own, tpl, opt.slices, dir, best);
     }
-    if (!isotropic) fit_along(p, a, tpl, opt.slices, dir, best);
   } else {
     // The paper's rule; an axis pointing up-ish when nothing else decides.
     auto upward = [](Vec2 a) { return a.y > 1e-12 || (std::abs(a.y) <= 1e-12 && a.x < 0) ? a : -a; };
