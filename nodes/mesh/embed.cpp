@@ -55,6 +55,15 @@ std::map<int, double> persistent_maxima(const Surface& s, const std::vector<doub
   return out;
 }
 
+// Whether a loop of perimeter `per` is suddenly larger than those before it, `seen` (half as large
+// again as their median, after four): up a limb, where it meets the body (the armpit, the crotch).
+bool grows_suddenly(const std::vector<double>& seen, double per) {
+  if (seen.size() < 4) return false;
+  std::vector<double> sorted = seen;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  return per > 1.5 * sorted[sorted.size() / 2];
+}
+
 // The edges of the surface (by the index of their entry in the compressed rows, lower end first)
 // and the triangles on each, so that the pieces of a level set can be told apart.
 struct EdgeTriangles {
@@ -323,26 +332,82 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
         glm::dvec3 c;
         double per = 0;
         if (!centre(d, c, &per)) continue;
-        if (d >= 0.5 * rest_length && seen.size() >= 4) {
-          std::vector<double> sorted = seen;
-          std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-          if (per > 1.5 * sorted[sorted.size() / 2]) {
-            // Where the loop jumps says the limb's length to within about a tenth (the crotch
-            // lies below the hip joint, the armpit about level with the shoulder's), so within a
-            // tenth the rest pose is trusted and beyond it the mesh.
-            const double measured = std::clamp(d / rest_length, 0.6, 1.6);
-            k = 1 + std::copysign(std::max(0.0, std::abs(measured - 1) - 0.1), measured - 1);
-            break;
-          }
+        if (d >= 0.5 * rest_length && grows_suddenly(seen, per)) {
+          // Where the loop jumps says the limb's length to within about a tenth (the crotch lies
+          // below the hip joint, the armpit about level with the shoulder's), so within a tenth
+          // the rest pose is trusted and beyond it the mesh.
+          const double measured = std::clamp(d / rest_length, 0.6, 1.6);
+          k = 1 + std::copysign(std::max(0.0, std::abs(measured - 1) - 0.1), measured - 1);
+          break;
         }
         seen.push_back(per);
       }
     }
+    // A joint the limb goes on beyond (the limb's root, where it meets the body, is the last).
+    auto inner = [&](int joint) { return parent[joint] >= 0 && parent[joint] != root && child_count[parent[joint]] == 1; };
+    // Where a limb held bent (a leg stepping back, an arm bent at the elbow) bends. The rest pose's
+    // proportions place such a joint only as well as the character's own match them:
+    // MD2/sydney.md2's right leg steps back, and her shin, a quarter longer than the rest pose's,
+    // put her knee three units (0.06 of her height) below where the leg bends. The bend is the
+    // centre of a loop within 30% of the bone's length from `from` (the joint before), where the
+    // loops' centres run straight from `from` to it and on from it for most of the next bone
+    // (within 0.06 of the bone, root mean square), turning by 30 to 90 degrees, and lie at least
+    // three times as far off the one line from `from` to where they end. Below 30 degrees a limb
+    // is as good as straight; past a right angle (sydney's raised left arm, folded at the elbow)
+    // the loops about the fold cut across both bones, and their centres are no guide. The centres
+    // are followed only up to where the limb meets the body. Returns the loop's level and puts
+    // its centre in `out`; -1 where the limb runs straight.
+    //
+    // Measured: sydney's right knee moves to the bend, her right shin's IoU under StWarp goes from
+    // 0.27-0.42 to 0.97-0.98 on the four sketches; human.zae's elbows come to 0.013 of its height
+    // from the hand-placed ones, from 0.022 (every pipeline's mean part IoU up 0.002-0.011); the
+    // other meshes of assimp-testmodels embed as before.
+    auto bend = [&](const glm::dvec3& from, double bone, double next, double start, glm::dvec3& out) {
+      std::vector<std::pair<double, glm::dvec3>> cs;  // (level, centre), up the limb
+      const double step = bone / 16;
+      std::vector<double> perimeters;
+      for (double d = start + step; d <= levels.highest(); d += step) {
+        glm::dvec3 m;
+        double per = 0;
+        if (!centre(d, m, &per)) continue;
+        if (grows_suddenly(perimeters, per)) break;  // the body: the centres beyond veer toward it
+        perimeters.push_back(per);
+        cs.emplace_back(d, m);
+        if (glm::length(m - from) > 1.4 * bone + next) break;
+      }
+      // The root mean square distance of the centres a..b from the line through p and q.
+      auto off = [&](size_t a, size_t b, const glm::dvec3& p, const glm::dvec3& q) {
+        const glm::dvec3 u = glm::normalize(q - p);
+        double sum = 0;
+        for (size_t i = a; i <= b; ++i) {
+          const glm::dvec3 r = cs[i].second - p;
+          sum += glm::dot(r, r) - glm::dot(r, u) * glm::dot(r, u);
+        }
+        return std::sqrt(sum / double(b - a + 1));
+      };
+      double best = 1e300, best_level = -1;
+      for (size_t i = 1; i < cs.size(); ++i) {
+        const glm::dvec3& knee = cs[i].second;
+        const double r = glm::length(knee - from);
+        if (r < bone / 1.3 || r > 1.3 * bone) continue;
+        size_t m = i + 1;
+        while (m < cs.size() && glm::length(cs[m].second - knee) < 0.8 * next) ++m;
+        if (m >= cs.size()) continue;
+        const double turn = glm::dot(glm::normalize(knee - from), glm::normalize(cs[m].second - knee));  // its cosine
+        if (turn > std::cos(glm::radians(30.0)) || turn < 0) continue;
+        const double e = std::max(off(0, i, from, knee), off(i, m, knee, cs[m].second));
+        if (e < best && e <= 0.06 * bone && off(0, m, from, cs[m].second) >= 3 * e) best = e, best_level = cs[i].first, out = knee;
+      }
+      return best_level;
+    };
     double level = 0;  // about the level of the joint before
+    double shortened = 0;  // what a bend took off the bone before, given back to this one
     int j = t;
-    while (parent[j] >= 0 && parent[j] != root && child_count[parent[j]] == 1) {
-      const double bone = k * scale * glm::length(rest[j] - rest[parent[j]]);
+    while (inner(j)) {
+      const double bone = k * scale * glm::length(rest[j] - rest[parent[j]]) - shortened;
       const glm::dvec3 from = at[j];
+      const double from_level = level;
+      shortened = 0;
       // The first level whose centre lies 0.6 of the bone from the joint before: a clean ring
       // around the limb, short of where it meets the body; the joint is on the line from the
       // joint before through that centre, at the bone's length.
@@ -371,9 +436,22 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
       }
       const glm::dvec3 dir = glm::length(c - from) > 1e-12 ? glm::normalize(c - from) : glm::dvec3(0);
       level = hi + 0.4 * bone;
+      const int before = j;
       j = parent[j];
       at[j] = from + bone * dir;
       placed[j] = true;
+      // Only a joint between two long bones bends so (a knee, an elbow): not one next to the tip
+      // (an ankle's bend is the foot's own shape), nor the limb's root.
+      if (before != t && inner(j)) {
+        const double next = k * scale * glm::length(rest[j] - rest[parent[j]]);
+        glm::dvec3 knee;
+        if (const double at_level = bend(from, bone, next, from_level, knee); at_level >= 0) {
+          // The limb keeps its length: what the bone before gained or lost, the next gives back.
+          shortened = std::clamp(glm::length(knee - from) - bone, -0.5 * next, 0.5 * next);
+          at[j] = knee;
+          level = at_level;
+        }
+      }
     }
     return j;
   };

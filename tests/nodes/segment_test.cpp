@@ -496,6 +496,29 @@ TEST(Embed, APosedCharacterKeepsEachLimbOnItsOwnExtremity) {
   EXPECT_EQ(sydney.part_at_hand(segment_by_heat(*sydney.mesh, an, joints, warnings)), "hand_l");
 }
 
+// Sydney's right leg steps back, bent at the knee, and her shin is a quarter longer than the rest
+// pose's: placed at the rest pose's length from her ankle, her knee sat three units (0.06 of her
+// height) below where the leg bends, and the heat gave all but the ankle's few vertices of her
+// shin to her thigh (her right shin's IoU under StWarp 0.27-0.42). The bend, read off the centres
+// of the loops around her leg: her shin runs up and forward from the ankle to it, her thigh up and
+// back from it.
+TEST(Embed, ALegHeldBentHasItsKneeWhereItBends) {
+  const Sydney sydney;
+  const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
+  std::vector<std::string> warnings;
+  const auto joints = embed_skeleton(*sydney.mesh, an, warnings);
+  const glm::vec3 bend{-2.4f, -4.6f, 3.1f};
+  EXPECT_LT(glm::length(joints.at("knee_r") - bend), 0.03f * sydney.height);  // measured 0.015
+  // The limb keeps its length: her hip stays where the crotch puts it.
+  EXPECT_LT(std::abs(joints.at("hip_r").y - joints.at("hip_l").y), 0.02f * sydney.height);
+  // Her shin is her shin from the ankle up to the knee.
+  const Parts parts = segment_by_heat(*sydney.mesh, an, joints, warnings);
+  float top = -1e30f;
+  for (size_t v = 0; v < sydney.mesh->vertex_count(); ++v)
+    if (parts.names[parts.labels[v]] == "shin_r") top = std::max(top, sydney.mesh->positions[v].y);
+  EXPECT_GT(top, bend.y - 0.06f * sydney.height);
+}
+
 // One point in a joints file, a limb's tip, is where the whole limb is then embedded from: the
 // wrist and elbow follow the arm up from sydney's hand.
 TEST(Embed, ATipAJointsFileGivesIsWhereItsLimbIsEmbeddedFrom) {
