@@ -9,7 +9,7 @@ namespace {
 
 const graph::NodeSchema& fit_vector_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("FitVector", 3, "Fit a circle/triangle/square blend to each closed outline (paper 3.2)")
+      graph::NodeSchema("FitVector", 4, "Fit a circle/triangle/square blend to each closed outline (paper 3.2)")
           .input("outlines", "Outlines", "closed outlines, one per part")
           .number("step", 0.05, graph::Range{0.005, 0.5}, "weight grid step over the simplex")
           .integer("slices", 40, graph::Range{4, 400}, "slices along the medial axis for the fit error")

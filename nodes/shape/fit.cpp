@@ -285,13 +285,21 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
   Candidate best;
   if (dir) {
     // Of an axis line and its perpendicular, the one nearer the direction, pointing along it: a
-    // part's axis runs along the body even where the part is wider than long.
-    auto along_body = [&](Vec2 axis) {
+    // part's axis runs along the body even where the part is wider than long. Given the shape's
+    // long axis (`lengthwise`), the perpendicular is taken only where the direction runs clearly
+    // along it, within 35 degrees: a part whose direction runs diagonally across it keeps its
+    // length, as the thesis's rule does, rather than taking whichever axis a few degrees favour.
+    // (MD2/sydney.md2's folded upper arm lies 44 degrees from its direction on the mesh and 46 on
+    // the sketch SaveSketch makes of it, whose centres are its outlines': read back unedited, the
+    // arm was fitted turned a right angle.)
+    auto along_body = [&](Vec2 axis, bool lengthwise = false) {
       const Vec2 perp{-axis.y, axis.x};
-      Vec2 a = std::abs(glm::dot(axis, *dir)) >= std::abs(glm::dot(perp, *dir)) ? axis : perp;
+      const double across = std::abs(glm::dot(perp, *dir));
+      const bool turn = lengthwise ? across > std::cos(glm::radians(35.0)) : std::abs(glm::dot(axis, *dir)) < across;
+      const Vec2 a = turn ? perp : axis;
       return glm::dot(a, *dir) < 0 ? -a : a;
     };
-    const Vec2 own = along_body(major);
+    const Vec2 own = along_body(major, true);
     if (isotropic) {
       // A round shape's own axes say little: a circle takes the direction itself, and as the
       // shape lengthens its axis turns toward its own principal axis nearer the direction, which

@@ -204,35 +204,53 @@ TEST_F(SaveSketchHuman, EachOutlineIsLabelledOverALockedPictureOfItsPart) {
   EXPECT_EQ(matched, 16) << matched << " of " << drawn.shapes.size();
 }
 
+// A character's parts written by SaveSketch and read back unedited onto it: each part's vector
+// comes back pointing as it did, within `turn` radians (not half a turn, nor a right angle, round),
+// and as wide.
+void expect_parts_load_back(const std::string& mesh, const std::string& anatomy, size_t parts, double turn) {
+  test::TempDir dir;
+  const std::string graph = "format = 1\n"
+                            "mesh = " + mesh + "\n"
+                            "parts = Segment(mesh = mesh, anatomy = \"" + anatomy + "\")\n"
+                            "hulls = Hull(mesh = mesh, parts = parts)\n"
+                            "source = FitVector(outlines = hulls)\n";
+  const GraphRun saved = run(dir, "save.graph", graph + "SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = \"back.svg\")\n");
+  ASSERT_TRUE(saved.result.ok) << saved.log;
+  const GraphRun loaded = run(dir, "load.graph",
+                              graph + "drawn = LoadSketch(path = \"back.svg\", anatomy = \"" + anatomy +
+                                  "\", target_mesh = mesh, target_parts = parts)\n"
+                                  "target = FitVector(outlines = drawn)\n",
+                              {"source", "target"});
+  ASSERT_TRUE(loaded.result.ok) << loaded.log;
+  auto source = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("source"));
+  auto target = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("target"));
+  ASSERT_TRUE(source && target);
+  ASSERT_EQ(source->items.size(), parts);
+  for (const auto& [name, v] : source->items) {
+    const auto* t = target->find(name);
+    ASSERT_TRUE(t) << name;
+    EXPECT_NEAR(std::remainder(t->rotation - v.rotation, 2 * M_PI), 0, turn) << name;
+    EXPECT_NEAR(t->width / v.width, 1, 0.02) << name;
+  }
+}
+
 TEST(SaveSketch, ACreaturesPartsLoadBackPointingAsTheyDid) {
   // spider.obj through spider8: each part's axis runs by its anatomy between part centres, on the
   // mesh its vertices' and on the sketch its outlines'. The cephalothorax's ran from the abdomen
   // to the head, which lie behind and before it and so nearly on top of each other in a front
   // view: the two centres set it pointing opposite ways, and an unedited sketch turned the body
   // end over end (IoU 0.63). It now runs toward the head, which rises clearly above it.
-  test::TempDir dir;
-  const std::string graph = "format = 1\n"
-                            "mesh = LoadMesh(path = \"/usr/share/assimp/models/OBJ/spider.obj\", forward = \"-x\")\n"
-                            "parts = Segment(mesh = mesh, anatomy = \"spider8\")\n"
-                            "hulls = Hull(mesh = mesh, parts = parts)\n"
-                            "source = FitVector(outlines = hulls)\n";
-  const GraphRun saved = run(dir, "save.graph", graph + "SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = \"spider.svg\")\n");
-  ASSERT_TRUE(saved.result.ok) << saved.log;
-  const GraphRun loaded = run(dir, "load.graph",
-                              graph + "drawn = LoadSketch(path = \"spider.svg\", anatomy = \"spider8\", target_mesh = mesh, target_parts = parts)\n"
-                                      "target = FitVector(outlines = drawn)\n",
-                              {"source", "target"});
-  ASSERT_TRUE(loaded.result.ok) << loaded.log;
-  auto source = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("source"));
-  auto target = std::dynamic_pointer_cast<const ShapeVectors>(loaded.result.value("target"));
-  ASSERT_TRUE(source && target);
-  ASSERT_EQ(source->items.size(), 11u);
-  for (const auto& [name, v] : source->items) {
-    const auto* t = target->find(name);
-    ASSERT_TRUE(t) << name;
-    EXPECT_NEAR(std::remainder(t->rotation - v.rotation, 2 * M_PI), 0, 0.02) << name;  // not half a turn
-    EXPECT_NEAR(t->width / v.width, 1, 0.02) << name;
-  }
+  expect_parts_load_back("LoadMesh(path = \"/usr/share/assimp/models/OBJ/spider.obj\", forward = \"-x\")", "spider8", 11, 0.02);
+}
+
+TEST(SaveSketch, APartWhoseDirectionRunsAcrossItLoadsBackAsItWas) {
+  // MD2/sydney.md2's left upper arm, folded, lies 44 degrees from its direction on her mesh and
+  // 46 on the sketch (whose centres are its outlines'): FitVector took the axis nearer the
+  // direction, and read back unedited the arm was fitted turned a right angle (its IoU under
+  // StWarp 0.62). A part's length now wins unless the direction runs clearly across it. (Her
+  // round parts turn by up to 3.4 degrees: a round shape's axis follows its direction, which the
+  // two kinds of centres set a little apart on her 1,000 vertices.)
+  expect_parts_load_back("LoadMesh(path = \"/usr/share/assimp/models/MD2/sydney.md2\", forward = \"+x\")", "humanoid16", 16, 0.1);
 }
 
 TEST(SaveSketch, WhatItCannotWriteIsSaid) {

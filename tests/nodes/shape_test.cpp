@@ -251,6 +251,25 @@ TEST(Fit, ACircleTakesItsDirectionAndARoundShapeTurnsSmoothlyAsItLengthens) {
   }
 }
 
+TEST(Fit, APartWhoseDirectionRunsDiagonallyAcrossItKeepsItsLength) {
+  // A limb 2.8 times as long as it is wide, its direction 44 and then 46 degrees off its length
+  // (sydney's folded upper arm, on her mesh and on the sketch SaveSketch makes of it): both fits
+  // run along its length. Before, the axis nearer the direction won, and the sketch read back
+  // unedited had the arm fitted turned a right angle. A foot wider than tall whose direction runs
+  // within 30 degrees of its short side still takes that side (the test above holds it at 0).
+  const auto limb = place(ideal(Primitive::Circle, 1, 2.8), 0, {0, 0});
+  FitOptions opt;
+  for (double deg : {44.0, 46.0}) {
+    opt.direction = Vec2{std::sin(deg * kDeg), -std::cos(deg * kDeg)};  // off the limb's length, downward
+    const ShapeVector v = fit_shape_vector(limb, opt);
+    EXPECT_NEAR(v.height, 2.8, 0.05) << deg;  // along its length
+    EXPECT_LT(angle_diff(v.rotation, M_PI, 2 * M_PI), 1 * kDeg) << deg;
+  }
+  const auto foot = place(ideal(Primitive::Circle, 2.8, 1), 0, {0, 0});
+  opt.direction = Vec2{std::sin(30 * kDeg), -std::cos(30 * kDeg)};
+  EXPECT_NEAR(fit_shape_vector(foot, opt).height, 1, 0.05);
+}
+
 TEST(Fit, DegenerateOutlinesAreRejected) {
   EXPECT_THROW(fit_shape_vector(std::vector<Vec2>{{0, 0}, {1, 1}}), std::invalid_argument);
   EXPECT_THROW(fit_shape_vector(std::vector<Vec2>{{0, 0}, {1, 1}, {2, 2}, {3, 3}}), std::invalid_argument);
