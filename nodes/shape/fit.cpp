@@ -302,8 +302,8 @@ ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& op
     const Vec2 own = along_body(major, true);
     if (isotropic) {
       // A round shape's own axes say little: a circle takes the direction itself, and as the
-      // shape lengthens its axis turns toward its own principal axis nearer the direction, which
-      // a longer shape takes (below), so that the axis turns smoothly as an outline is reshaped.
+      // shape lengthens its axis turns toward its own axis as a longer shape takes it (`own`,
+      // below), so that the axis turns smoothly as an outline is reshaped.
       // (Taking the direction until the shape is long enough, the axis jumped there by as much
       // as the direction and the shape disagree.)
       const double roundness = l1 > 0 ? std::clamp((l2 / l1 - kIsotropic) / (1 - kIsotropic), 0.0, 1.0) : 1.0;

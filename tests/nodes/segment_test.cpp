@@ -375,7 +375,7 @@ TEST(Embed, FindsTheJointsAPersonPlacedOnHumanZae) {
   }
   const Parts embedded = segment_by_heat(*mesh, an, found, warnings);
   const Parts reference = segment_by_heat(*mesh, an, by_hand, warnings);
-  EXPECT_GE(agreement(embedded, reference), 0.92);  // measured 94.9%
+  EXPECT_GE(agreement(embedded, reference), 0.92);  // measured 95.3%
   expect_parts_where_a_person_puts_them(*mesh, embedded, "human.zae");
 }
 
