@@ -12,7 +12,7 @@ namespace {
 
 const graph::NodeSchema& segment_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Segment", 6,
+      graph::NodeSchema("Segment", 7,
                         "Cut a mesh into the anatomy's body parts: per-vertex labels, smooth weights and the skeleton used "
                         "(paper 4 a). Methods: skin (the mesh's own skin weights through the anatomy's bone-name patterns), "
                         "heat (bone heat from the anatomy's skeleton at the joints file's positions), embed (the skeleton placed "

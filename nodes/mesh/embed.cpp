@@ -358,10 +358,11 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
     // are followed only up to where the limb meets the body. Returns the loop's level and puts
     // its centre in `out`; -1 where the limb runs straight.
     //
-    // Measured: sydney's right knee moves to the bend, her right shin's IoU under StWarp goes from
-    // 0.27-0.42 to 0.97-0.98 on the four sketches; human.zae's elbows come to 0.013 of its height
-    // from the hand-placed ones, from 0.022 (every pipeline's mean part IoU up 0.002-0.011); the
-    // other meshes of assimp-testmodels embed as before.
+    // Measured: sydney's right knee and elbow move to their bends; under StWarp, on the four
+    // sketches, her right shin's IoU goes from 0.27-0.42 to 0.98, her right upper arm's from
+    // 0.45-0.59 to 0.85-0.87, her mean from 0.75-0.77 to 0.81-0.84. human.zae's elbows come to
+    // 0.013 of its height from the hand-placed ones, from 0.022 (every pipeline's mean part IoU up
+    // 0.002-0.011); the other meshes of assimp-testmodels embed as before.
     auto bend = [&](const glm::dvec3& from, double bone, double next, double start, glm::dvec3& out) {
       std::vector<std::pair<double, glm::dvec3>> cs;  // (level, centre), up the limb
       const double step = bone / 16;
@@ -389,7 +390,7 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
       for (size_t i = 1; i < cs.size(); ++i) {
         const glm::dvec3& knee = cs[i].second;
         const double r = glm::length(knee - from);
-        if (r < bone / 1.3 || r > 1.3 * bone) continue;
+        if (r < 0.7 * bone || r > 1.3 * bone) continue;
         size_t m = i + 1;
         while (m < cs.size() && glm::length(cs[m].second - knee) < 0.8 * next) ++m;
         if (m >= cs.size()) continue;
@@ -401,7 +402,7 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
       return best_level;
     };
     double level = 0;  // about the level of the joint before
-    double shortened = 0;  // what a bend took off the bone before, given back to this one
+    double shortened = 0;  // what a bend added to the bone before, taken off this one
     int j = t;
     while (inner(j)) {
       const double bone = k * scale * glm::length(rest[j] - rest[parent[j]]) - shortened;
@@ -446,8 +447,12 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
         const double next = k * scale * glm::length(rest[j] - rest[parent[j]]);
         glm::dvec3 knee;
         if (const double at_level = bend(from, bone, next, from_level, knee); at_level >= 0) {
-          // The limb keeps its length: what the bone before gained or lost, the next gives back.
-          shortened = std::clamp(glm::length(knee - from) - bone, -0.5 * next, 0.5 * next);
+          // A bend never takes the limb's root further than the rest pose's length does: what
+          // the bone before gained the next gives back (a knee above the rest length leaves the
+          // hip where the crotch puts it), but it does not grow by what that bone lost (an elbow
+          // short of the rest length leaves the shoulder at the upper arm's rest length from it:
+          // grown, sydney's hanging right arm took her shoulder up onto her neck).
+          shortened = std::clamp(glm::length(knee - from) - bone, 0.0, 0.5 * next);
           at[j] = knee;
           level = at_level;
         }

@@ -502,7 +502,7 @@ TEST(Embed, APosedCharacterKeepsEachLimbOnItsOwnExtremity) {
 // shin to her thigh (her right shin's IoU under StWarp 0.27-0.42). The bend, read off the centres
 // of the loops around her leg: her shin runs up and forward from the ankle to it, her thigh up and
 // back from it.
-TEST(Embed, ALegHeldBentHasItsKneeWhereItBends) {
+TEST(Embed, ALimbHeldBentHasItsKneeOrElbowWhereItBends) {
   const Sydney sydney;
   const anatomy::Anatomy an = anatomy::load_anatomy(kAnatomy);
   std::vector<std::string> warnings;
@@ -517,6 +517,14 @@ TEST(Embed, ALegHeldBentHasItsKneeWhereItBends) {
   for (size_t v = 0; v < sydney.mesh->vertex_count(); ++v)
     if (parts.names[parts.labels[v]] == "shin_r") top = std::max(top, sydney.mesh->positions[v].y);
   EXPECT_GT(top, bend.y - 0.06f * sydney.height);
+  // Her right arm hangs at her side bent at the elbow, its forearm a quarter shorter than the rest
+  // pose's: with the elbow at the bend, her upper arm is her upper arm (41 vertices; 17 with the
+  // elbow at the rest length from her wrist, the rest going to her chest and forearm), and her
+  // shoulder stays level with the other.
+  size_t upper_arm = 0;
+  for (size_t v = 0; v < sydney.mesh->vertex_count(); ++v) upper_arm += parts.names[parts.labels[v]] == "upper_arm_r";
+  EXPECT_GE(upper_arm, 30u);
+  EXPECT_LT(std::abs(joints.at("shoulder_r").y - joints.at("shoulder_l").y), 0.01f * sydney.height);
 }
 
 // One point in a joints file, a limb's tip, is where the whole limb is then embedded from: the
