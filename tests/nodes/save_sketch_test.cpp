@@ -248,8 +248,8 @@ TEST(SaveSketch, APartWhoseDirectionRunsAcrossItLoadsBackAsItWas) {
   // 46 on the sketch (whose centres are its outlines'): FitVector took the axis nearer the
   // direction, and read back unedited the arm was fitted turned a right angle (its IoU under
   // StWarp 0.62). A part's length now wins unless the direction runs clearly across it. (Her
-  // round parts turn by up to 3.4 degrees: a round shape's axis follows its direction, which the
-  // two kinds of centres set a little apart on her 1,000 vertices.)
+  // rounder parts turn a little, 1.5 degrees at most: a round shape's axis follows its direction,
+  // which the two kinds of centres set a little apart on her 1,000 vertices.)
   expect_parts_load_back("LoadMesh(path = \"/usr/share/assimp/models/MD2/sydney.md2\", forward = \"+x\")", "humanoid16", 16, 0.1);
 }
 
