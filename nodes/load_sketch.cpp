@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadSketch", 2,
+      graph::NodeSchema("LoadSketch", 3,
                         "Load a scaffold sketch (SVG, or a PNG/JPEG of dark strokes on a light background) as one outline per "
                         "body part, named by label or identified from the layout")
           .input_file("path", "the .svg (or Inkscape's compressed .svgz), .png or .jpg file")
@@ -41,7 +41,9 @@ const graph::NodeSchema& load_sketch_schema() {
             if (ext == ".svg" || ext == ".svgz") {
               drawn = sketch::drawn_from_svg(path, warnings);
             } else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
-              drawn = sketch::trace_raster(path);
+              // With an anatomy the drawing holds one shape per part, which guides how the
+              // crossing strokes are followed.
+              drawn = sketch::trace_raster(path, an ? an->parts.size() : 0);
               opt.units = "pixels";
             } else {
               throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .svgz, .png or .jpg");

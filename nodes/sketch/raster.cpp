@@ -144,7 +144,7 @@ std::vector<Vec2> smooth_outline(const std::vector<Vec2>& cycle, const potrace_p
 
 }  // namespace
 
-std::vector<Drawn> trace_raster(const std::string& path) {
+std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   const render::Image image = render::read_image(path);
   const int w = image.width, h = image.height, ch = image.channels;
   const std::vector<float>& px = image.pixels;
@@ -179,7 +179,18 @@ std::vector<Drawn> trace_raster(const std::string& path) {
   }
   const double stroke = ink_edge ? 2.0 * static_cast<double>(ink_px) / static_cast<double>(ink_edge) : 1.0;
 
-  StrokeGraph graph(thin(ink, w, h), w, h, stroke);
+  StrokeGraph graph(thin(ink, w, h), w, h, stroke, shapes);
+  // A stroke that closes through a crossing it passed before is two shapes followed as one: an
+  // error, not an outline (filled, it became its larger lobe, and the other shape was lost
+  // without a word).
+  for (const auto& t : graph.tangled_strokes()) {
+    Vec2 lo(1e300), hi(-1e300);
+    for (const auto& q : t) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    throw std::runtime_error(path + ": the strokes around pixel (" + std::to_string(static_cast<int>((lo.x + hi.x) / 2)) + ", " +
+                             std::to_string(static_cast<int>((lo.y + hi.y) / 2)) +
+                             ") could not be followed apart: one passes a crossing twice. Draw those shapes further apart, or "
+                             "save the sketch as SVG");
+  }
   std::vector<Drawn> out;
   std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
   param->turdsize = 4;

@@ -10,8 +10,9 @@
 
 namespace scaffold::sketch {
 
-// One closed outline per closed stroke, in pixels (y down). Throws std::runtime_error naming the
-// file for an unreadable or empty image, or one with no closed strokes.
-std::vector<Drawn> trace_raster(const std::string& path);
+// One closed outline per closed stroke, in pixels (y down); `shapes`, how many closed shapes the
+// drawing holds when that is known (0: not). Throws std::runtime_error naming the file for an
+// unreadable or empty image, or one with no closed strokes.
+std::vector<Drawn> trace_raster(const std::string& path, size_t shapes = 0);
 
 }  // namespace scaffold::sketch

@@ -19,13 +19,17 @@ std::vector<uint8_t> thin(std::vector<uint8_t> ink, int w, int h);
 class StrokeGraph {
  public:
   // `stroke`: the drawn line's width in pixels, which sets what counts as a spur or a junction.
-  StrokeGraph(const std::vector<uint8_t>& skeleton, int w, int h, double stroke);
-  // Closed strokes as pixel-centre polylines (y down); and the strokes that stay open.
+  // `shapes`: how many closed shapes the drawing holds, when that is known (an anatomy's parts);
+  // 0: not known.
+  StrokeGraph(const std::vector<uint8_t>& skeleton, int w, int h, double stroke, size_t shapes = 0);
+  // Closed strokes as pixel-centre polylines (y down); the strokes that stay open; and those that
+  // close only by passing a junction twice (two shapes followed as one figure of eight).
   const std::vector<std::vector<shape::Vec2>>& strokes() const { return closed_; }
   const std::vector<std::vector<shape::Vec2>>& open_strokes() const { return open_; }
+  const std::vector<std::vector<shape::Vec2>>& tangled_strokes() const { return tangled_; }
 
  private:
-  std::vector<std::vector<shape::Vec2>> closed_, open_;
+  std::vector<std::vector<shape::Vec2>> closed_, open_, tangled_;
 };
 
 }  // namespace scaffold::sketch

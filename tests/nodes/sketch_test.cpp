@@ -10,6 +10,7 @@
 
 #include "graph/atomic_file.h"
 #include "graph/evaluator.h"
+#include "nodes/deform/metrics.h"
 #include "nodes/render/canvas.h"
 #include "nodes/sketch/sketch.h"
 #include "nodes/shape/fit.h"
@@ -632,7 +633,9 @@ TEST(LoadSketch, AScanWhereManyStrokesCrossAtOnePointIsAnswered) {
   // thinned away). Every way of pairing them was tried, some 10^14 (ten circles, 20 ends, took
   // 19 s), and such a scan never answered: a scribble found by fuzzing ran past five minutes.
   // Now it answers at once, with the known limit of tracing (sketch-input.md): circles crossing
-  // each other this often leave a stroke that cannot be closed, and the error names where it is.
+  // each other this often leave strokes that cannot be followed apart, and the error names where
+  // they are. (For a while one circle was followed into another as a figure of eight through
+  // the point, filled into its larger lobe: 13 circles read, and the 14th lost without a word.)
   render::Canvas canvas(800, 800, {0, 0}, {100, 100});
   canvas.fill_rect(0, 0, 800, 800, {1, 1, 1});
   for (int k = 0; k < 14; ++k) {
@@ -641,7 +644,7 @@ TEST(LoadSketch, AScanWhereManyStrokesCrossAtOnePointIsAnswered) {
   }
   auto r = load_scan(canvas);
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.log.find("scan.png: open stroke near pixel ("), std::string::npos) << r.log;
+  EXPECT_TRUE(std::regex_search(r.log, std::regex(R"(scan\.png: (open stroke near|the strokes around) pixel \(\d+, \d+\))"))) << r.log;
 }
 
 TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
@@ -663,6 +666,66 @@ TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
   EXPECT_NEAR(heights[0], 10 * scale, 0.1 * 10 * scale);   // the neck (10 tall, 8 wide)
   EXPECT_NEAR(heights[1], 24 * scale, 0.08 * 24 * scale);  // the head
   EXPECT_NEAR(heights[2], 40 * scale, 0.08 * 40 * scale);  // the chest
+}
+
+// The shipped sketches drawn as scans: each part's outline from the SVG, stroked in black on
+// white `pixels` tall, each part read back from the picture.
+struct ScannedSketch {
+  SketchRun svg, scan;
+  std::map<std::string, double> iou;  // per part, the scanned outline against the SVG's
+};
+ScannedSketch scan_of(const std::string& name, int pixels, int pen) {
+  ScannedSketch r;
+  r.svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/" + name + ".svg");
+  if (!r.svg.ok) return r;
+  Vec2 lo(1e300), hi(-1e300);
+  for (const auto& item : r.svg.outlines->items)
+    for (const auto& q : item.points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const int width = static_cast<int>(pixels * (hi.x - lo.x) / (hi.y - lo.y)) + 1;
+  render::Canvas canvas(width, pixels, lo, hi);
+  canvas.fill_rect(0, 0, width, pixels, {1, 1, 1});
+  for (const auto& item : r.svg.outlines->items) canvas.polyline(item.points, true, {0, 0, 0}, pen);
+  TempDir dir;
+  const std::string png = dir.file(name + ".png");
+  graph::write_file_atomically(png, canvas.png());
+  r.scan = load(png);
+  if (!r.scan.ok) return r;
+  // The scan's outlines are in pixels, y up: back to the SVG's units through the canvas's map.
+  const Vec2 o = canvas.to_pixel({0, 0});
+  const double scale = canvas.to_pixel({1, 0}).x - o.x;
+  std::map<std::string, const std::vector<Vec2>*> drawn;
+  for (const auto& item : r.svg.outlines->items) drawn[item.name] = &item.points;
+  for (const auto& item : r.scan.outlines->items) {
+    std::vector<Vec2> back;
+    for (const auto& q : item.points) back.push_back({(q.x - o.x) / scale, (q.y + o.y) / scale});
+    if (drawn.count(item.name)) r.iou[item.name] = deform::polygon_iou(back, *drawn[item.name]);
+  }
+  return r;
+}
+
+TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
+  // A figure sketched as an artist blocks one in: an arm's outline across the chest's corners and
+  // over the forearm's top, the chest's bottom just above the abdomen's top, a hand over the
+  // wrist, the thighs crossing. Each of the 16 parts is identified from the scan's layout, and
+  // each outline is where the SVG draws it. (Before, strokes through the corners paired with the
+  // wrong strokes there: none of the three sketches read, at any size.)
+  for (const char* name : {"heavy", "heroic", "posed"})
+    for (const auto& [pixels, pen] : {std::pair{1300, 4}, std::pair{2000, 6}}) {
+      const ScannedSketch s = scan_of(name, pixels, pen);
+      ASSERT_TRUE(s.svg.ok) << s.svg.log;
+      ASSERT_TRUE(s.scan.ok) << name << " at " << pixels << " pixels: " << s.scan.log;
+      EXPECT_EQ(s.iou.size(), 16u) << name;
+      double sum = 0;
+      for (const auto& [part, iou] : s.iou) {
+        // Where two outlines run close together and one's corners lie on the other, the stretch
+        // between can go to either: the posed figure's right hand and forearm (0.87-0.88 and
+        // 0.94-0.95), the heavy build's abdomen and chest (0.92 and 0.94-0.95). Every other part
+        // reads at 0.95-0.99.
+        EXPECT_GT(iou, 0.85) << name << " at " << pixels << " pixels: " << part;
+        sum += iou;
+      }
+      EXPECT_GT(sum / double(s.iou.size()), 0.95) << name << " at " << pixels << " pixels";
+    }
 }
 
 // The error for a bad sketch: the run fails and the log names the element and the part.
