@@ -2,7 +2,8 @@
 // A sketch started from the character (SaveSketch), edited in Inkscape (Debian's 1.2, which
 // .ci/setup installs, run headless with its own actions) and saved there, then read back by
 // LoadSketch: the parts edited come back edited, and the others as they were written; saved
-// compressed (.svgz), the same.
+// compressed (.svgz), the same. And a shipped sketch exported by Inkscape as a PNG, as a scan of
+// it would be, reshapes the character as its SVG does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,6 +91,56 @@ SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = "start.svg")
       EXPECT_NEAR(e->height / v.height, 1, 0.005) << name;
       EXPECT_NEAR(turned, 0, 0.3) << name;
     }
+  }
+}
+
+TEST(Inkscape, ASketchExportedAsAPictureReshapesTheCharacterAsItsSvgDoes) {
+  // Inkscape draws the strokes antialiased, as a scanner or a paint program would give them: the
+  // heavy build 1,890 pixels tall, the posed figure 2,250. Every part is identified from the
+  // layout and fitted onto human.zae where the SVG's is, and the warp follows it as closely.
+  test::TempDir dir;
+  const std::string cache = " --cache " + quote(dir.file("cache"));
+  for (const char* name : {"heavy", "posed"}) {
+    const std::string svg = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/" + name + ".svg";
+    const std::string png = dir.file(std::string(name) + ".png");
+    auto r = test::run_command("inkscape " + quote(svg) + " --export-type=png --export-background=white --export-background-opacity=1" +
+                               " --export-width=900 --export-filename=" + quote(png) + " 2>&1");
+    ASSERT_TRUE(r.exit_code == 0 && std::filesystem::exists(png)) << "Inkscape did not run (.ci/setup installs it): " << r.out.substr(0, 2000);
+    auto warp = [&](const std::string& sketch, const std::string& out) {
+      const std::string g = dir.write(out + ".graph", "format = 1\n"
+                                                      "mesh = LoadMesh(path = \"/usr/share/assimp/models/Collada/human.zae\")\n"
+                                                      "parts = Segment(mesh = mesh)\n"
+                                                      "hulls = Hull(mesh = mesh, parts = parts, samples = 64)\n"
+                                                      "source = FitVector(outlines = hulls)\n"
+                                                      "sketch = LoadSketch(path = \"" + sketch + "\", target_mesh = mesh, target_parts = parts)\n"
+                                                      "target = FitVector(outlines = sketch)\n"
+                                                      "zones = ZoneRules()\n"
+                                                      "warped = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones, outlines = sketch)\n"
+                                                      "SaveVectors(vectors = target, path = \"" + out + ".json\")\n"
+                                                      "Metrics(mesh = warped, original = mesh, parts = parts, outlines = sketch, target = target, path = \"" +
+                                                      out + ".metrics.json\")\n");
+      const auto run = test::scaffold("run " + quote(g) + cache);
+      EXPECT_EQ(run.exit_code, 0) << run.err;
+      return std::pair{shape::vectors_from_json(test::read(dir.file(out + ".json")), out + ".json"),
+                       test::read(dir.file(out + ".metrics.json"))};
+    };
+    const auto [drawn, drawn_metrics] = warp(svg, std::string(name) + "_svg");
+    const auto [scanned, scanned_metrics] = warp(png, std::string(name) + "_png");
+    ASSERT_EQ(scanned->items.size(), 16u) << name;
+    const double height = 1.66;  // human.zae's, about
+    for (const auto& [part, v] : drawn->items) {
+      const auto* s = scanned->find(part);
+      ASSERT_TRUE(s) << name << ": " << part;
+      EXPECT_LT(glm::length(s->center - v.center), 0.01 * height) << name << ": " << part;
+      EXPECT_NEAR(s->width / v.width, 1, 0.1) << name << ": " << part;
+      EXPECT_NEAR(s->height / v.height, 1, 0.1) << name << ": " << part;
+    }
+    auto number = [](const std::string& json, const std::string& key) {
+      const size_t at = json.find("\"" + key + "\"");
+      return at == std::string::npos ? -1.0 : std::stod(json.substr(json.find(':', at) + 1));
+    };
+    EXPECT_NEAR(number(scanned_metrics, "mean_iou"), number(drawn_metrics, "mean_iou"), 0.01) << name;
+    EXPECT_EQ(number(scanned_metrics, "flipped_triangles"), 0) << name;
   }
 }
 
