@@ -65,6 +65,75 @@ void divide_out_the_paper(std::vector<float>& lum, int w, int h) {
   }
 }
 
+// How grainy the picture is: the noise's standard deviation, from the median difference between
+// each pixel and the next along its row (paper is most of a sketch, and there the difference is
+// the noise alone; strokes' edges are too few to move the median), and so how many passes of a
+// 3 x 3 blur take it under what one threshold separates cleanly: none under 0.02 (a drawing
+// exported from a drawing program, a clean scan), one under 0.05, else two. Measured on the
+// shipped sketches made grainy at 0.03 to 0.1, lit unevenly: 7 of 12 read, against 4 with no
+// blur (3 with the specks left, drop_specks); blurred harder, lines close together run into one
+// (a shin's bottom on its foot's top).
+// (By hand, as divide_out_the_paper is: a median and a box blur are a few lines.)
+int denoising_passes(const std::vector<float>& lum, int w, int h) {
+  std::vector<float> d;
+  d.reserve(lum.size());
+  for (int y = 0; y < h; y += 2)
+    for (int x = 0; x + 1 < w; ++x) d.push_back(std::abs(lum[static_cast<size_t>(y) * w + x + 1] - lum[static_cast<size_t>(y) * w + x]));
+  if (d.empty()) return 0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  const double sigma = 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+  return sigma < 0.02 ? 0 : sigma < 0.05 ? 1 : 2;
+}
+
+// A 3 x 3 box blur, the edges averaging what they have.
+void box_blur(std::vector<float>& lum, int w, int h) {
+  std::vector<float> out(lum.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double sum = 0;
+      int n = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < w && ny < h) sum += lum[static_cast<size_t>(ny) * w + nx], ++n;
+        }
+      out[static_cast<size_t>(y) * w + x] = static_cast<float>(sum / n);
+    }
+  lum.swap(out);
+}
+
+// Clears the specks of ink that are no drawn stroke: a grainy photo's noise, dust on a scan. Each
+// piece of ink (8-connected) that spans less than a hundredth of the image's diagonal goes: a
+// stroke drawn as a part spans far more (the smallest part of a figure, a hand, some 3% of the
+// image when the figure fills a third of it). Before, each speck thinned to a stroke of its own
+// that could not be closed, and the scan failed naming one of them. (By hand: a flood fill.)
+void drop_specks(std::vector<uint8_t>& ink, int w, int h) {
+  const double least = 0.01 * std::hypot(double(w), double(h));
+  std::vector<uint8_t> seen(ink.size(), 0);
+  std::vector<size_t> piece, stack;
+  for (size_t start = 0; start < ink.size(); ++start) {
+    if (!ink[start] || seen[start]) continue;
+    piece.clear(), stack.assign(1, start), seen[start] = 1;
+    int x0 = w, y0 = h, x1 = -1, y1 = -1;
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      piece.push_back(i);
+      const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const size_t j = static_cast<size_t>(ny) * w + nx;
+          if (ink[j] && !seen[j]) seen[j] = 1, stack.push_back(j);
+        }
+    }
+    if (std::hypot(double(x1 - x0 + 1), double(y1 - y0 + 1)) < least)
+      for (size_t i : piece) ink[i] = 0;
+  }
+}
+
 // Otsu's threshold over a 256-bin histogram of values in [0, 1].
 double otsu(const std::vector<float>& lum) {
   std::vector<double> hist(256, 0);
@@ -159,6 +228,7 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
     lum[i] = std::clamp(l, 0.0f, 1.0f);
   }
   divide_out_the_paper(lum, w, h);
+  for (int i = denoising_passes(lum, w, h); i > 0; --i) box_blur(lum, w, h);
   const double thr = otsu(lum);
   std::vector<uint8_t> ink(lum.size());
   size_t dark = 0;
@@ -168,6 +238,7 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   // No morphological closing: it would fill the sliver of paper beside a point where two strokes
   // touch and merge them. Gaps at a stroke's end are bridged later, on the followed stroke.
 
+  drop_specks(ink, w, h);
   const size_t N = ink.size();
   // Stroke width: ink area over half its boundary (a stroke has two sides).
   size_t ink_px = 0, ink_edge = 0;

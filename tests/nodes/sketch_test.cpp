@@ -4,7 +4,9 @@
 // tall, the raster path, fitting onto a mesh, and a clear error for each bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -669,12 +671,15 @@ TEST(LoadSketch, ReadsARasterScanWithTouchingStrokes) {
 }
 
 // The shipped sketches drawn as scans: each part's outline from the SVG, stroked in black on
-// white `pixels` tall, each part read back from the picture.
+// white `pixels` tall, each part read back from the picture. With `grain`, as a phone's photo of
+// the page: the paper lit from the left (its right edge at 30% of the left's brightness), the
+// ink a dark grey, and noise of that standard deviation on every pixel.
+
 struct ScannedSketch {
   SketchRun svg, scan;
   std::map<std::string, double> iou;  // per part, the scanned outline against the SVG's
 };
-ScannedSketch scan_of(const std::string& name, int pixels, int pen) {
+ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain = 0) {
   ScannedSketch r;
   r.svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/" + name + ".svg");
   if (!r.svg.ok) return r;
@@ -685,6 +690,18 @@ ScannedSketch scan_of(const std::string& name, int pixels, int pen) {
   render::Canvas canvas(width, pixels, lo, hi);
   canvas.fill_rect(0, 0, width, pixels, {1, 1, 1});
   for (const auto& item : r.svg.outlines->items) canvas.polyline(item.points, true, {0, 0, 0}, pen);
+  if (grain > 0) {
+    std::mt19937 random(1);
+    std::normal_distribution<double> noise(0, grain);
+    float* px = canvas.pixels();
+    for (int y = 0; y < pixels; ++y)
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < 3; ++c) {
+          float& v = px[(static_cast<size_t>(y) * width + x) * 3 + c];
+          const double paper = 0.9 * (1 - 0.7 * x / double(width)), ink = 0.15;
+          v = static_cast<float>(std::clamp(ink + (paper - ink) * v + noise(random), 0.0, 1.0));
+        }
+  }
   TempDir dir;
   const std::string png = dir.file(name + ".png");
   graph::write_file_atomically(png, canvas.png());
@@ -726,6 +743,24 @@ TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
       }
       EXPECT_GT(sum / double(s.iou.size()), 0.95) << name << " at " << pixels << " pixels";
     }
+}
+
+TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {
+  // A phone's photo in poor light: noise of 0.04 on every pixel, the page's far side at 30% of
+  // its near side's brightness. Each speck of noise thinned to a stroke of its own that could not
+  // be closed, and the scan failed naming one of them; now a grainy picture is blurred first, as
+  // much as its grain needs (a clean one not at all), and ink too small to be a part is dropped.
+  for (const char* name : {"heavy", "posed"}) {
+    const ScannedSketch s = scan_of(name, 2000, 6, 0.04);
+    ASSERT_TRUE(s.scan.ok) << name << ": " << s.scan.log;
+    EXPECT_EQ(s.iou.size(), 16u) << name;
+    double sum = 0;
+    for (const auto& [part, iou] : s.iou) {
+      EXPECT_GT(iou, 0.85) << name << ": " << part;
+      sum += iou;
+    }
+    EXPECT_GT(sum / double(s.iou.size()), 0.95) << name;
+  }
 }
 
 // The error for a bad sketch: the run fails and the log names the element and the part.
