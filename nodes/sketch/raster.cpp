@@ -13,6 +13,7 @@
 #include <map>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -249,6 +250,14 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
     if ((x > 0 && !ink[i - 1]) || (x + 1 < w && !ink[i + 1]) || (y > 0 && !ink[i - w]) || (y + 1 < h && !ink[i + w])) ++ink_edge;
   }
   const double stroke = ink_edge ? 2.0 * static_cast<double>(ink_px) / static_cast<double>(ink_edge) : 1.0;
+  // Ink that thick is shapes filled in, not outlines: their centrelines would be the shapes'
+  // middles (an outline sketch's strokes are 0.8-1.3% of the picture's shorter side, the shipped
+  // sketches' filled grey 9-10%).
+  if (const double side = std::min(w, h); stroke > 0.04 * side) {
+    char at[80];
+    std::snprintf(at, sizeof at, "%.0f pixels thick (%.0f%% of the picture's shorter side)", stroke, 100 * stroke / side);
+    throw std::runtime_error(path + ": the ink is " + at + ", as where parts are filled in: draw each part as an outline, a dark line on light paper");
+  }
 
   StrokeGraph graph(thin(ink, w, h), w, h, stroke, shapes);
   // A stroke that closes through a crossing it passed before is two shapes followed as one: an

@@ -745,6 +745,17 @@ TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
     }
 }
 
+TEST(LoadSketch, AScanOfFilledShapesSaysSo) {
+  // Parts painted as filled shapes, not outlined: their centrelines would be their middles.
+  render::Canvas canvas(400, 600, {0, 0}, {60, 90});
+  canvas.fill_rect(0, 0, 400, 600, {1, 1, 1});
+  canvas.fill_rect(150, 40, 250, 160, {0.3f, 0.3f, 0.3f});
+  canvas.fill_rect(100, 180, 300, 420, {0.3f, 0.3f, 0.3f});
+  const auto r = load_scan(canvas);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(std::regex_search(r.log, std::regex(R"(scan\.png: the ink is \d+ pixels thick \(\d+% of the picture's shorter side\), as where parts are filled in)"))) << r.log;
+}
+
 TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {
   // A phone's photo in poor light: noise of 0.04 on every pixel, the page's far side at 30% of
   // its near side's brightness. Each speck of noise thinned to a stroke of its own that could not
