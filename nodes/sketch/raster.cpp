@@ -103,13 +103,25 @@ void box_blur(std::vector<float>& lum, int w, int h) {
   lum.swap(out);
 }
 
+// A drawing's stroke width: its ink's area over half its boundary (a stroke has two sides).
+double stroke_width(const std::vector<uint8_t>& ink, int w, int h) {
+  size_t area = 0, edge = 0;
+  for (size_t i = 0; i < ink.size(); ++i) {
+    if (!ink[i]) continue;
+    ++area;
+    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+    if ((x > 0 && !ink[i - 1]) || (x + 1 < w && !ink[i + 1]) || (y > 0 && !ink[i - w]) || (y + 1 < h && !ink[i + w])) ++edge;
+  }
+  return edge ? 2.0 * static_cast<double>(area) / static_cast<double>(edge) : 1.0;
+}
+
 // Clears the specks of ink that are no drawn stroke: a grainy photo's noise, dust on a scan. Each
-// piece of ink (8-connected) that spans less than a hundredth of the image's diagonal goes: a
-// stroke drawn as a part spans far more (the smallest part of a figure, a hand, some 3% of the
-// image when the figure fills a third of it). Before, each speck thinned to a stroke of its own
+// piece of ink (8-connected) that spans less than four stroke widths goes (`stroke`, measured
+// with the specks, which only makes it smaller): the smallest part drawn, a hand, spans far
+// more, however small the figure on the page. Before, each speck thinned to a stroke of its own
 // that could not be closed, and the scan failed naming one of them. (By hand: a flood fill.)
-void drop_specks(std::vector<uint8_t>& ink, int w, int h) {
-  const double least = 0.01 * std::hypot(double(w), double(h));
+void drop_specks(std::vector<uint8_t>& ink, int w, int h, double stroke) {
+  const double least = 4 * stroke;
   std::vector<uint8_t> seen(ink.size(), 0);
   std::vector<size_t> piece, stack;
   for (size_t start = 0; start < ink.size(); ++start) {
@@ -239,17 +251,10 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   // No morphological closing: it would fill the sliver of paper beside a point where two strokes
   // touch and merge them. Gaps at a stroke's end are bridged later, on the followed stroke.
 
-  drop_specks(ink, w, h);
-  const size_t N = ink.size();
-  // Stroke width: ink area over half its boundary (a stroke has two sides).
-  size_t ink_px = 0, ink_edge = 0;
-  for (size_t i = 0; i < N; ++i) {
-    if (!ink[i]) continue;
-    ++ink_px;
-    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
-    if ((x > 0 && !ink[i - 1]) || (x + 1 < w && !ink[i + 1]) || (y > 0 && !ink[i - w]) || (y + 1 < h && !ink[i + w])) ++ink_edge;
-  }
-  const double stroke = ink_edge ? 2.0 * static_cast<double>(ink_px) / static_cast<double>(ink_edge) : 1.0;
+  // Stroke width: ink area over half its boundary (a stroke has two sides); measured again once
+  // the specks are gone, which are all edge.
+  drop_specks(ink, w, h, stroke_width(ink, w, h));
+  const double stroke = stroke_width(ink, w, h);
   // Ink that thick is shapes filled in, not outlines: their centrelines would be the shapes'
   // middles (an outline sketch's strokes are 0.8-1.3% of the picture's shorter side, the shipped
   // sketches' filled grey 9-10%).
