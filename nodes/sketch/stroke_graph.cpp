@@ -1,6 +1,8 @@
 // scaffold — sketch library. SPDX-License-Identifier: MIT
 #include "nodes/sketch/stroke_graph.h"
 
+#include "nodes/geometry/hull.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -430,6 +432,7 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
     std::vector<std::pair<int, bool>> pieces;
     bool closed = false, simple = true;
     bool sliver = false;  // closed, but far thinner than any shape drawn as a part
+    double concave = 0;   // closed: the share of its convex hull's area it leaves out
   };
   // Per piece: its length, and twice the area its pixels sweep about the origin (the shoelace
   // terms), for a closed stroke's area without walking its pixels.
@@ -444,8 +447,20 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   // shapes' nearly parallel lines walked as one stroke (the chest's bottom and the abdomen's top
   // just below it), not for a shape: a decomposition that makes one is worse.
   constexpr double kThinnest = 0.15;
+  // And per piece, the convex hull of its pixels: a closed stroke's hull is the hull of its
+  // pieces' hulls, for how concave it is.
+  std::vector<std::vector<Vec2>> piece_hull(edges.size());
+  size_t hull_points_in_all = 0;
+  for (size_t e = 0; e < edges.size(); ++e) {
+    std::vector<Vec2> pts;
+    for (int p : edges[e].px) pts.push_back(xy(p));
+    piece_hull[e] = geometry::convex_hull(pts);
+    hull_points_in_all += piece_hull[e].size();
+  }
+  std::vector<Vec2> hull_points;
   auto thinness = [&](Walked& w) {
     double sweep = 0, length = 0;
+    hull_points.clear();
     for (size_t i = 0; i < w.pieces.size(); ++i) {
       const auto [e, reverse] = w.pieces[i];
       const auto [f, next_reverse] = w.pieces[(i + 1) % w.pieces.size()];
@@ -454,8 +469,16 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
       const Vec2 last = xy(reverse ? edges[e].px.front() : edges[e].px.back());
       const Vec2 first = xy(next_reverse ? edges[f].px.back() : edges[f].px.front());
       sweep += cross2(last, first), length += glm::length(first - last);
+      hull_points.insert(hull_points.end(), piece_hull[e].begin(), piece_hull[e].end());
     }
     w.sliver = length > 0 && 4 * M_PI * 0.5 * std::abs(sweep) / (length * length) < kThinnest;
+    {
+      const std::vector<Vec2> hull = geometry::convex_hull(hull_points);
+      double hull_area = 0;
+      for (size_t i = 0; i < hull.size(); ++i) hull_area += cross2(hull[i], hull[(i + 1) % hull.size()]);
+      hull_area = 0.5 * std::abs(hull_area);
+      w.concave = hull_area > 0 ? std::max(0.0, 1 - 0.5 * std::abs(sweep) / hull_area) : 0;
+    }
   };
   std::vector<uint8_t> walked(edges.size());
   std::vector<uint32_t> through(J, 0);
@@ -528,13 +551,18 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   // alone cannot tell which line goes on. So the junctions' pairings are chosen together: fewest
   // strokes that are open, pass a junction twice or are slivers; then as many good strokes as
   // the drawing has shapes, when that is known (else as many as can be); then fewest open; then
-  // least turning. (Two shapes crossing twice are also two good strokes when both crossings turn
-  // corners: their union's outline and their overlap's, which the count of shapes tells apart
-  // where the turning does not.) From each junction's best, the junctions on troubled strokes
+  // least turning and least concavity. (Two shapes crossing twice are also two good strokes when
+  // both crossings turn corners: their union's outline and their overlap's, which the count of
+  // shapes tells apart where the turning does not.) From each junction's best, the junctions on troubled strokes
   // try their other pairings, one junction at a time and then two a piece joins, taking the
   // change that does best while one does better; then every junction not at its best tries its
   // other pairings the same way, so that a change made on the way is undone where another does
   // as well at less turning.
+  // A part is an affine blend of circle, triangle and square, all convex: a stroke that leaves
+  // out a twentieth of its convex hull costs as much as a right-angle turn. (Where a forearm's
+  // bottom corners lie on the hand's outline, the turns at the two corners cost alike both ways,
+  // and the forearm took the hand's top, bulging into it, for its bottom: the hand at IoU 0.87.)
+  constexpr double kConcave = 25;
   std::vector<Walked> strokes;
   struct Score {
     int bad = 0, open = 0;  // strokes open, passing a junction twice, or slivers; and those open
@@ -558,6 +586,8 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
     }
     sc.miss = shapes ? std::abs(good - static_cast<long>(shapes)) : -good;
     for (size_t j = 0; j < J; ++j) sc.cost += options[j][choice[j]].cost;
+    for (const auto& w : strokes)
+      if (w.closed && w.simple && !w.sliver) sc.cost += kConcave * w.concave;
     return sc;
   };
   Score best = score();
@@ -566,7 +596,8 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   // ellipses scribbled over each other took 135 million (109,000 choices of 1,231 pieces, two
   // seconds; eighty ellipses, twelve seconds). Past it, what was best so far stands.
   constexpr double kMostWalked = 3e7;
-  const long most_tries = std::max(1000L, static_cast<long>(kMostWalked / static_cast<double>(std::max<size_t>(1, edges.size()))));
+  const long most_tries =
+      std::max(1000L, static_cast<long>(kMostWalked / static_cast<double>(std::max<size_t>(1, edges.size() + hull_points_in_all))));
   long tries = 0;
   auto try_choice = [&] {
     if (++tries > most_tries) {

@@ -734,14 +734,13 @@ TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
       EXPECT_EQ(s.iou.size(), 16u) << name;
       double sum = 0;
       for (const auto& [part, iou] : s.iou) {
-        // Where two outlines run close together and one's corners lie on the other, the stretch
-        // between can go to either: the posed figure's right hand and forearm (0.87-0.88 and
-        // 0.94-0.95), the heavy build's abdomen and chest (0.92 and 0.94-0.95). Every other part
-        // reads at 0.95-0.99.
-        EXPECT_GT(iou, 0.85) << name << " at " << pixels << " pixels: " << part;
+        // Where two parts' sides run on from each other and their lines across lie close, the
+        // lines can go to either: the heavy build's chest and abdomen (0.945 and 0.92). Every
+        // other part reads at 0.96-0.99.
+        EXPECT_GT(iou, 0.9) << name << " at " << pixels << " pixels: " << part;
         sum += iou;
       }
-      EXPECT_GT(sum / double(s.iou.size()), 0.95) << name << " at " << pixels << " pixels";
+      EXPECT_GT(sum / double(s.iou.size()), 0.96) << name << " at " << pixels << " pixels";
     }
 }
 
