@@ -11,13 +11,12 @@
 #include "graph/atomic_file.h"
 #include "graph/diagnostics.h"
 #include "nodes/shape/fit.h"
+#include "nodes/sketch/stroke_graph.h"
 #include "nodes/sketch/svg.h"
 
 namespace scaffold::sketch {
 namespace {
 
-// A gap at a stroke's end is closed when it is under this fraction of the outline's diagonal.
-constexpr double kMaxGap = 0.2;
 // The ends of a stroke, where an overshoot or gap is looked for: this fraction of its length.
 constexpr double kEndWindow = 0.25;
 
@@ -78,9 +77,9 @@ std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
       if (d < best - 1e-12 * total) best = d, bi = i, bj = j;
     }
   const double diag = diagonal(pts);
-  if (best > kMaxGap * diag) {
+  if (best > kMostGap * diag) {
     throw std::invalid_argument("the stroke is open and its ends are " + graph::brief_number(best) + " apart, too wide a gap to close (at most " +
-                                graph::brief_number(kMaxGap * diag) + ", " + graph::brief_number(kMaxGap * 100) + "% of its size)");
+                                graph::brief_number(kMostGap * diag) + ", " + graph::brief_number(kMostGap * 100) + "% of its size)");
   }
   std::vector<Vec2> out(pts.begin() + static_cast<ptrdiff_t>(bi), pts.begin() + static_cast<ptrdiff_t>(bj) + 1);
   if (glm::length(out.front() - out.back()) < 1e-12 * diag) out.pop_back();

@@ -223,6 +223,72 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
     for (int& n : e.node)
       if (n >= 0) n = root(n);
 
+  // Gaps a hand left: two pieces' free ends near each other (ten strokes' widths at most), each
+  // pointing toward the other within some 70 degrees (at a corner left open, their lines meet just
+  // beyond both), are one line, bridged straight across. Closest and straightest pairs first, each
+  // piece bridged once a pass, passes while one bridges. A piece's own two ends are not:
+  // close_stroke closes that gap, on the walked stroke. (Left apart, a shape broken in two places
+  // was walked as two open strokes, each closed by close_stroke across a piece of its neighbour.)
+  for (bool bridging = true; bridging;) {
+    bridging = false;
+    struct Free {
+      int edge, side;
+      Vec2 at, dir;  // the end pixel, and the direction the piece leaves it in (outward)
+    };
+    std::vector<Free> free_ends;
+    const int lever = std::max(3, static_cast<int>(std::lround(4 * stroke)));
+    for (size_t ei = 0; ei < edges.size(); ++ei) {
+      const Edge& e = edges[ei];
+      if (!e.alive || static_cast<double>(e.px.size()) < spur) continue;
+      const int n = static_cast<int>(e.px.size());
+      for (int side = 0; side < 2; ++side) {
+        if (e.node[side] >= 0) continue;
+        const Vec2 at = xy(side == 0 ? e.px.front() : e.px.back());
+        const Vec2 back = xy(side == 0 ? e.px[std::min(lever, n - 1)] : e.px[n - 1 - std::min(lever, n - 1)]);
+        if (glm::length(at - back) < 1e-9) continue;
+        free_ends.push_back({static_cast<int>(ei), side, at, glm::normalize(at - back)});
+      }
+    }
+    const double reach_across = 10 * stroke + 4;
+    std::vector<std::tuple<double, size_t, size_t>> bridges;
+    for (size_t a = 0; a < free_ends.size(); ++a)
+      for (size_t b = a + 1; b < free_ends.size(); ++b) {
+        const Free &fa = free_ends[a], &fb = free_ends[b];
+        if (fa.edge == fb.edge) continue;
+        const Vec2 g = fb.at - fa.at;
+        const double d = glm::length(g);
+        if (d > reach_across || d < 1e-9) continue;
+        const double ca = glm::dot(fa.dir, g) / d, cb = -glm::dot(fb.dir, g) / d;
+        if (ca < 0.3 || cb < 0.3) continue;
+        bridges.emplace_back(d * (3 - ca - cb), a, b);
+      }
+    std::sort(bridges.begin(), bridges.end());
+    std::vector<uint8_t> bridged(free_ends.size(), 0), changed(edges.size(), 0);
+    for (const auto& [score, a, b] : bridges) {
+      const Free &fa = free_ends[a], &fb = free_ends[b];
+      if (bridged[a] || bridged[b] || changed[fa.edge] || changed[fb.edge]) continue;
+      bridged[a] = bridged[b] = 1, changed[fa.edge] = changed[fb.edge] = 1;
+      // a's pixels toward its free end, the line across, b's from its free end on.
+      Edge joined;
+      std::vector<int> pa = edges[fa.edge].px, pb = edges[fb.edge].px;
+      if (fa.side == 0) std::reverse(pa.begin(), pa.end());
+      if (fb.side == 1) std::reverse(pb.begin(), pb.end());
+      joined.node[0] = edges[fa.edge].node[1 - fa.side];
+      joined.node[1] = edges[fb.edge].node[1 - fb.side];
+      joined.px = pa;
+      const int steps = static_cast<int>(std::ceil(glm::length(fb.at - fa.at)));
+      for (int k = 1; k < steps; ++k) {
+        const Vec2 q = fa.at + (fb.at - fa.at) * (double(k) / steps);
+        const int x = std::clamp(static_cast<int>(q.x), 0, w - 1), y = std::clamp(static_cast<int>(q.y), 0, h - 1);
+        if (y * w + x != joined.px.back()) joined.px.push_back(y * w + x);
+      }
+      joined.px.insert(joined.px.end(), pb.begin(), pb.end());
+      edges[fa.edge].alive = edges[fb.edge].alive = false;
+      edges.push_back(std::move(joined));
+      bridging = true;
+    }
+  }
+
   // The piece ends at each junction, each leaving it in a direction. Junctions of more ends than
   // this (many strokes through one point) are paired differently, below.
   constexpr size_t kMostEndsPairedExactly = 12;  // 10,395 pairings at 12
@@ -431,17 +497,23 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   struct Walked {
     std::vector<std::pair<int, bool>> pieces;
     bool closed = false, simple = true;
-    bool sliver = false;  // closed, but far thinner than any shape drawn as a part
-    double concave = 0;   // closed: the share of its convex hull's area it leaves out
+    bool closable = false;  // open, but its ends as close as a hand-drawn stroke's that closes
+    bool sliver = false;    // closed (or closable), but far thinner than any shape drawn as a part
+    double concave = 0;     // closed (or closable): the share of its convex hull's area it leaves out
+    // A shape: closed, or closable, passing no junction twice, and no sliver.
+    bool good() const { return (closed || closable) && simple && !sliver; }
   };
   // Per piece: its length, and twice the area its pixels sweep about the origin (the shoelace
   // terms), for a closed stroke's area without walking its pixels.
   std::vector<double> piece_length(edges.size(), 0), piece_sweep(edges.size(), 0);
-  for (size_t e = 0; e < edges.size(); ++e)
+  std::vector<Vec2> piece_lo(edges.size(), Vec2(1e300)), piece_hi(edges.size(), Vec2(-1e300));
+  for (size_t e = 0; e < edges.size(); ++e) {
     for (size_t i = 1; i < edges[e].px.size(); ++i) {
       const Vec2 a = xy(edges[e].px[i - 1]), b = xy(edges[e].px[i]);
       piece_length[e] += glm::length(b - a), piece_sweep[e] += cross2(a, b);
     }
+    for (int p : edges[e].px) piece_lo[e] = glm::min(piece_lo[e], xy(p)), piece_hi[e] = glm::max(piece_hi[e], xy(p));
+  }
   // A closed stroke thinner than this (4 pi area over perimeter squared: 1 for a circle, 0.5 for
   // a rectangle four times as long as wide, 0.14 at twenty) is taken for the sliver between two
   // shapes' nearly parallel lines walked as one stroke (the chest's bottom and the abdomen's top
@@ -540,7 +612,17 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
         }
         w.pieces.insert(w.pieces.begin(), front.rbegin(), front.rend());
       }
-      if (w.closed) thinness(w);
+      if (!w.closed && w.simple) {
+        // Drawn by hand, a stroke may stop short of where it began: it is a shape if build_outlines
+        // would close it (close_stroke: the gap under kMostGap of its box's diagonal).
+        Vec2 lo(1e300), hi(-1e300);
+        for (const auto& [piece, reverse] : w.pieces) lo = glm::min(lo, piece_lo[piece]), hi = glm::max(hi, piece_hi[piece]);
+        const auto [e0, r0] = w.pieces.front();
+        const auto [e1, r1] = w.pieces.back();
+        const Vec2 first = xy(r0 ? edges[e0].px.back() : edges[e0].px.front()), last = xy(r1 ? edges[e1].px.front() : edges[e1].px.back());
+        w.closable = glm::length(last - first) <= kMostGap * glm::length(hi - lo);
+      }
+      if (w.closed || w.closable) thinness(w);
       out.push_back(std::move(w));
     }
   };
@@ -563,6 +645,8 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   // bottom corners lie on the hand's outline, the turns at the two corners cost alike both ways,
   // and the forearm took the hand's top, bulging into it, for its bottom: the hand at IoU 0.87.)
   constexpr double kConcave = 25;
+  // A stroke left open across a gap costs a little, so that a way through that closes it wins.
+  constexpr double kGap = 0.5;
   std::vector<Walked> strokes;
   struct Score {
     int bad = 0, open = 0;  // strokes open, passing a junction twice, or slivers; and those open
@@ -581,13 +665,13 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
     Score sc;
     long good = 0;
     for (const auto& w : strokes) {
-      const bool ok = w.closed && w.simple && !w.sliver;
-      sc.bad += !ok, sc.open += !w.closed, good += ok;
+      const bool ok = w.good();
+      sc.bad += !ok, sc.open += !w.closed && !w.closable, good += ok;
     }
     sc.miss = shapes ? std::abs(good - static_cast<long>(shapes)) : -good;
     for (size_t j = 0; j < J; ++j) sc.cost += options[j][choice[j]].cost;
     for (const auto& w : strokes)
-      if (w.closed && w.simple && !w.sliver) sc.cost += kConcave * w.concave;
+      if (w.good()) sc.cost += kConcave * w.concave + (w.closable ? kGap : 0.0);
     return sc;
   };
   Score best = score();
@@ -611,7 +695,7 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   auto troubled = [&] {
     std::vector<uint8_t> on(J, 0);
     for (const auto& w : strokes) {
-      if (w.closed && w.simple && !w.sliver) continue;
+      if (w.good()) continue;
       for (const auto& [piece, reverse] : w.pieces)
         for (int n : edges[piece].node)
           if (n >= 0)

@@ -16,6 +16,10 @@ namespace scaffold::sketch {
 // Zhang-Suen thinning of a binary image (1 = ink) to one-pixel-wide centrelines.
 std::vector<uint8_t> thin(std::vector<uint8_t> ink, int w, int h);
 
+// A hand-drawn stroke that stops short of where it began is closed when the gap between its ends
+// is under this share of its box's diagonal (close_stroke, sketch.h).
+constexpr double kMostGap = 0.2;
+
 class StrokeGraph {
  public:
   // `stroke`: the drawn line's width in pixels, which sets what counts as a spur or a junction.

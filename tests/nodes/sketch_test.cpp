@@ -605,6 +605,33 @@ TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   }
 }
 
+TEST(LoadSketch, AGapLeftWhereTwoShapesOverlapIsBridged) {
+  // An arm drawn across the chest in two strokes that do not quite meet, once inside the chest and
+  // once outside it, each gap a few strokes' widths wide: the pieces' ends face each other across
+  // each gap, so the arm is one shape.
+  render::Canvas canvas(500, 500, {0, 0}, {100, 100});
+  canvas.fill_rect(0, 0, 500, 500, {1, 1, 1});
+  const render::Color pen{0.1f, 0.1f, 0.1f};
+  const auto chest = ellipse(40, 45, 22, 30, 0), arm = ellipse(60, 52, 8, 28, 0.5), head = ellipse(40, 88, 9, 9, 0);
+  canvas.polyline(chest, true, pen, 3);
+  canvas.polyline(head, true, pen, 3);
+  std::vector<Vec2> one(arm.begin() + 1, arm.begin() + 34), two(arm.begin() + 37, arm.end());
+  canvas.polyline(one, false, pen, 3);
+  canvas.polyline(two, false, pen, 3);
+  auto r = load_scan(canvas);
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.outlines->items.size(), 3u);
+  // Each shape drawn is one outline read (in pixels, y up), not a piece of the chest joined to a
+  // piece of the arm, as build_outlines closed them across the gaps before.
+  for (const auto* shape : {&chest, &arm, &head}) {
+    std::vector<Vec2> drawn;
+    for (const auto& q : *shape) drawn.push_back({canvas.to_pixel(q).x, -canvas.to_pixel(q).y});
+    double best = 0;
+    for (const auto& item : r.outlines->items) best = std::max(best, deform::polygon_iou(item.points, drawn));
+    EXPECT_GT(best, 0.9);
+  }
+}
+
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   // A phone's photo of a sketch: the page lit from the left, its right edge at 30% of the left's
   // brightness, so that the paper there is darker than the ink is on the left. Every shape comes
