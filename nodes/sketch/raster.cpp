@@ -249,10 +249,10 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   if (dark == 0 || dark == lum.size()) throw std::runtime_error(path + ": the image has no strokes (it is one flat tone)");
 
   // No morphological closing: it would fill the sliver of paper beside a point where two strokes
-  // touch and merge them. Gaps at a stroke's end are bridged later, on the followed stroke.
+  // touch and merge them. Gaps are bridged later: between two strokes' ends in the stroke graph,
+  // and between a stroke's own ends on the followed stroke.
 
-  // Stroke width: ink area over half its boundary (a stroke has two sides); measured again once
-  // the specks are gone, which are all edge.
+  // The stroke width, measured again once the specks are gone (they are all edge).
   drop_specks(ink, w, h, stroke_width(ink, w, h));
   const double stroke = stroke_width(ink, w, h);
   // Ink that thick is shapes filled in, not outlines: their centrelines would be the shapes'
@@ -268,9 +268,9 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   // A stroke that closes through a crossing it passed before is two shapes followed as one: an
   // error, not an outline (filled, it became its larger lobe, and the other shape was lost
   // without a word).
-  for (const auto& t : graph.tangled_strokes()) {
+  if (!graph.tangled_strokes().empty()) {
     Vec2 lo(1e300), hi(-1e300);
-    for (const auto& q : t) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    for (const auto& q : graph.tangled_strokes().front()) lo = glm::min(lo, q), hi = glm::max(hi, q);
     throw std::runtime_error(path + ": the strokes around pixel (" + std::to_string(static_cast<int>((lo.x + hi.x) / 2)) + ", " +
                              std::to_string(static_cast<int>((lo.y + hi.y) / 2)) +
                              ") could not be followed apart: one passes a crossing twice. Draw those shapes further apart, or "
