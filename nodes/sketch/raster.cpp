@@ -297,6 +297,8 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
     Drawn d;
     d.points = open;
     d.closed = false;  // build_outlines closes a small gap, or names the stroke that stays open
+    d.advice = ". In a scan, a stroke stays open where a gap is too wide, or where shapes cross or meet within a few strokes' "
+               "widths of each other and cannot be followed apart: join or part the lines there, or save the sketch as SVG";
     Vec2 lo(1e300);
     for (const auto& q : open) lo = glm::min(lo, q);
     d.origin = path + ": open stroke near pixel (" + std::to_string(static_cast<int>(lo.x)) + ", " + std::to_string(static_cast<int>(lo.y)) + ")";

@@ -230,7 +230,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     try {
       pts = d.closed ? d.points : close_stroke(d.points);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(who + ": " + e.what());
+      throw std::runtime_error(who + ": " + e.what() + d.advice);
     }
     std::vector<Vec2> clean;
     for (const auto& q : pts)
@@ -239,7 +239,8 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     const double diag = clean.size() >= 2 ? diagonal(clean) : 0;
     if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
       throw std::runtime_error(who + ": the outline encloses no area");
-    if (shape::self_intersects(clean)) throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape");
+    if (shape::self_intersects(clean))
+      throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" + d.advice);
     polys.push_back(std::move(clean));
     part_of.push_back(part);
   }

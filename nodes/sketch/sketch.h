@@ -25,6 +25,7 @@ struct Drawn {
   std::vector<std::string> labels;
   std::string id;            // for anatomy = "none" naming
   std::string origin;        // "sketch.svg:12 <path id="head">", for messages
+  std::string advice;        // added to an error about this shape's outline: what to do about it
 };
 
 struct SketchOptions {
