@@ -1,12 +1,17 @@
 // scaffold — benchmarks. SPDX-License-Identifier: MIT
 // FitVector's speed: outlines of 200 points fitted per second on one core at step 0.05.
-// Target: at least 2,000 per second (issue: shape vectors).
+// Target: at least 2,000 per second (issue: shape vectors). And how long a scan takes to read.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
+#include "graph/atomic_file.h"
+#include "nodes/render/canvas.h"
 #include "nodes/shape/fit.h"
+#include "nodes/sketch/raster.h"
+#include "nodes/sketch/sketch.h"
 
 namespace {
 using scaffold::shape::Vec2;
@@ -44,3 +49,25 @@ void BM_FitVector_200Points(benchmark::State& state) {
 BENCHMARK(BM_FitVector_200Points);
 
 }  // namespace
+
+// Reading a scan (LoadSketch's raster path): graphs/sketches/heavy.svg drawn as a scan would show
+// it, black strokes on white, `range(0)` pixels tall, then traced (thinning, the stroke graph and
+// the search for the way through its junctions, potrace), with the anatomy's 16 parts to find.
+void BM_TraceScan_Heavy(benchmark::State& state) {
+  const int pixels = static_cast<int>(state.range(0));
+  std::vector<std::string> warnings;
+  auto drawn = scaffold::sketch::drawn_from_svg(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg", warnings);
+  Vec2 lo(1e300), hi(-1e300);
+  for (auto& d : drawn)
+    for (auto& q : d.points) q.y = -q.y, lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const int width = static_cast<int>(pixels * (hi.x - lo.x) / (hi.y - lo.y)) + 1;
+  scaffold::render::Canvas canvas(width, pixels, lo, hi);
+  canvas.fill_rect(0, 0, width, pixels, {1, 1, 1});
+  for (const auto& d : drawn) canvas.polyline(d.points, true, {0, 0, 0}, std::max(2, pixels / 300));
+  const std::string png = (std::filesystem::temp_directory_path() / ("scaffold_bench_scan_" + std::to_string(pixels) + ".png")).string();
+  scaffold::graph::write_file_atomically(png, canvas.png());
+  for (auto _ : state) benchmark::DoNotOptimize(scaffold::sketch::trace_raster(png, 16));
+  std::filesystem::remove(png);
+  state.counters["pixels"] = static_cast<double>(width) * pixels;
+}
+BENCHMARK(BM_TraceScan_Heavy)->Arg(1300)->Arg(3000)->Unit(benchmark::kMillisecond);
