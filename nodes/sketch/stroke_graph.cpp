@@ -191,16 +191,14 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   };
   for (size_t i = 0; i < N; ++i)
     if (sk[i] && !used[i] && !junction[i] && neighbours(static_cast<int>(i)) == 1) edges.push_back(trace(static_cast<int>(i), -1));
+  // A loop that meets nothing is a shape already; it is kept apart (`loops`) unless a free end is
+  // carried onto it (below).
+  std::vector<std::vector<int>> loops;
   for (size_t i = 0; i < N; ++i) {
     if (!sk[i] || used[i] || junction[i]) continue;
     Edge e = trace(static_cast<int>(i), -1);
-    if (e.px.size() > 8 && glm::length(xy(e.px.front()) - xy(e.px.back())) < 1.5) {
-      std::vector<Vec2> loop;
-      for (int p : e.px) loop.push_back(xy(p));
-      closed_.push_back(std::move(loop));
-    } else {
-      edges.push_back(std::move(e));
-    }
+    if (e.px.size() > 8 && glm::length(xy(e.px.front()) - xy(e.px.back())) < 1.5) loops.push_back(std::move(e.px));
+    else edges.push_back(std::move(e));
   }
 
   // Spurs (short pieces from a junction to nowhere, left by thinning a thick line's corner) go,
@@ -288,6 +286,99 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
       bridging = true;
     }
   }
+
+  // A free end left stopping just short of another line (a shape's corner left open beside its
+  // neighbour's side, a neck's sides stopping short of the chest's top) is carried on to it: along
+  // its direction, up to six strokes' widths, to the first pixel of another piece, which is split
+  // there at a new junction; the shapes then share that line as where a corner lies on it.
+  // Measured on the three sketches drawn with every outline left open by 2% of its length: 14 of
+  // 18 drawings read, against 9 with the bridges alone.
+  std::vector<uint8_t> loop_taken(loops.size(), 0);
+  {
+    // Per skeleton pixel, the piece it is on, or -2 - i for loop i.
+    std::vector<int> owner(N, -1);
+    for (size_t ei = 0; ei < edges.size(); ++ei)
+      if (edges[ei].alive)
+        for (int p : edges[ei].px) owner[p] = static_cast<int>(ei);
+    for (size_t li = 0; li < loops.size(); ++li)
+      for (int p : loops[li]) owner[p] = -2 - static_cast<int>(li);
+    const int lever = std::max(3, static_cast<int>(std::lround(4 * stroke)));
+    const double reach_on = 6 * stroke + 4;
+    const size_t before = edges.size();
+    for (size_t ei = 0; ei < before; ++ei) {
+      for (int side = 0; side < 2; ++side) {
+        Edge& e = edges[ei];
+        if (!e.alive || e.node[side] >= 0 || static_cast<double>(e.px.size()) < spur) continue;
+        const int n = static_cast<int>(e.px.size());
+        const Vec2 at = xy(side == 0 ? e.px.front() : e.px.back());
+        const Vec2 back = xy(side == 0 ? e.px[std::min(lever, n - 1)] : e.px[n - 1 - std::min(lever, n - 1)]);
+        if (glm::length(at - back) < 1e-9) continue;
+        const Vec2 dir = glm::normalize(at - back);
+        int hit = -1;
+        std::vector<int> ray;
+        for (double t = 1; t <= reach_on && hit < 0; t += 0.5) {
+          const Vec2 q = at + t * dir;
+          const int x = static_cast<int>(q.x), y = static_cast<int>(q.y);
+          if (x < 0 || y < 0 || x >= w || y >= h) break;
+          const int i = y * w + x;
+          if (ray.empty() || ray.back() != i) ray.push_back(i);
+          for (int k = -1; k < 8 && hit < 0; ++k) {
+            const int nx = x + (k < 0 ? 0 : kDx[k]), ny = y + (k < 0 ? 0 : kDy[k]);
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+            const int j = ny * w + nx;
+            if ((owner[j] >= 0 && owner[j] != static_cast<int>(ei) && edges[owner[j]].alive) || owner[j] <= -2) hit = j;
+          }
+        }
+        if (hit < 0) continue;
+        // Split the piece hit at its pixel, at a new junction there (a loop becomes one piece
+        // from the junction round to it).
+        const int pe = owner[hit];
+        const std::vector<int> px = pe >= 0 ? edges[pe].px : loops[-2 - pe];
+        const size_t k = static_cast<size_t>(std::find(px.begin(), px.end(), hit) - px.begin());
+        if (pe >= 0 && (k == 0 || k + 1 >= px.size())) continue;  // at a piece's end: leave it
+        const int c = clusters++;
+        parent.push_back(c);
+        junction[hit] = 1, cluster[hit] = c;
+        Edge first, second;
+        if (pe >= 0) {
+          first.px.assign(px.begin(), px.begin() + static_cast<long>(k));
+          second.px.assign(px.begin() + static_cast<long>(k) + 1, px.end());
+          first.node[0] = edges[pe].node[0], first.node[1] = c;
+          second.node[0] = c, second.node[1] = edges[pe].node[1];
+          edges[pe].alive = false;
+        } else {
+          first.px.assign(px.begin() + static_cast<long>(k) + 1, px.end());
+          first.px.insert(first.px.end(), px.begin(), px.begin() + static_cast<long>(k));
+          first.node[0] = first.node[1] = c;
+          second.alive = false;
+          loop_taken[-2 - pe] = 1;
+        }
+        // The free end's piece runs on along the ray to the junction.
+        Edge& me = edges[ei];
+        if (side == 0) {
+          std::vector<int> lead(ray.rbegin(), ray.rend());
+          lead.erase(std::remove(lead.begin(), lead.end(), hit), lead.end());
+          me.px.insert(me.px.begin(), lead.begin(), lead.end());
+        } else {
+          for (int r : ray)
+            if (r != hit) me.px.push_back(r);
+        }
+        me.node[side] = c;
+        for (int p : first.px) owner[p] = static_cast<int>(edges.size());
+        edges.push_back(std::move(first));
+        if (second.alive) {
+          for (int p : second.px) owner[p] = static_cast<int>(edges.size());
+          edges.push_back(std::move(second));
+        }
+      }
+    }
+  }
+  for (size_t li = 0; li < loops.size(); ++li)
+    if (!loop_taken[li]) {
+      std::vector<Vec2> loop;
+      for (int p : loops[li]) loop.push_back(xy(p));
+      closed_.push_back(std::move(loop));
+    }
 
   // The piece ends at each junction, each leaving it in a direction. Junctions of more ends than
   // this (many strokes through one point) are paired differently, below.

@@ -632,6 +632,29 @@ TEST(LoadSketch, AGapLeftWhereTwoShapesOverlapIsBridged) {
   }
 }
 
+TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
+  // A neck drawn as three sides on the chest's top line, as one draws a part that sits on
+  // another, but its two sides stopping a little short of that line: the neck is still the three
+  // sides and the stretch of the chest's line between them.
+  render::Canvas canvas(400, 600, {0, 0}, {60, 90});
+  canvas.fill_rect(0, 0, 400, 600, {1, 1, 1});
+  const render::Color pen{0, 0, 0};
+  const std::vector<Vec2> chest{{10, 10}, {50, 10}, {50, 50}, {10, 50}};
+  canvas.polyline(chest, true, pen, 3);
+  canvas.polyline({{24, 51.5}, {24, 64}, {36, 64}, {36, 51.5}}, false, pen, 3);
+  const std::vector<Vec2> neck{{24, 50}, {24, 64}, {36, 64}, {36, 50}};
+  auto r = load_scan(canvas);
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.outlines->items.size(), 2u);
+  for (const auto* shape : {&chest, &neck}) {
+    std::vector<Vec2> drawn;
+    for (const auto& q : *shape) drawn.push_back({canvas.to_pixel(q).x, -canvas.to_pixel(q).y});
+    double best = 0;
+    for (const auto& item : r.outlines->items) best = std::max(best, deform::polygon_iou(item.points, drawn));
+    EXPECT_GT(best, 0.9);
+  }
+}
+
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   // A phone's photo of a sketch: the page lit from the left, its right edge at 30% of the left's
   // brightness, so that the paper there is darker than the ink is on the left. Every shape comes
