@@ -605,6 +605,16 @@ TEST(LoadSketch, ReadsARasterScanWithCrossingStrokesAndAGap) {
   }
 }
 
+// How well a shape drawn on `canvas` (world units) was read from it: the best IoU of any outline
+// read (pixels, y up) with it.
+double best_iou(const Outlines& read, const render::Canvas& canvas, const std::vector<Vec2>& shape) {
+  std::vector<Vec2> drawn;
+  for (const auto& q : shape) drawn.push_back({canvas.to_pixel(q).x, -canvas.to_pixel(q).y});
+  double best = 0;
+  for (const auto& item : read.items) best = std::max(best, deform::polygon_iou(item.points, drawn));
+  return best;
+}
+
 TEST(LoadSketch, AGapLeftWhereTwoShapesOverlapIsBridged) {
   // An arm drawn across the chest in two strokes that do not quite meet, once inside the chest and
   // once outside it, each gap a few strokes' widths wide: the pieces' ends face each other across
@@ -621,15 +631,9 @@ TEST(LoadSketch, AGapLeftWhereTwoShapesOverlapIsBridged) {
   auto r = load_scan(canvas);
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.outlines->items.size(), 3u);
-  // Each shape drawn is one outline read (in pixels, y up), not a piece of the chest joined to a
-  // piece of the arm, as build_outlines closed them across the gaps before.
-  for (const auto* shape : {&chest, &arm, &head}) {
-    std::vector<Vec2> drawn;
-    for (const auto& q : *shape) drawn.push_back({canvas.to_pixel(q).x, -canvas.to_pixel(q).y});
-    double best = 0;
-    for (const auto& item : r.outlines->items) best = std::max(best, deform::polygon_iou(item.points, drawn));
-    EXPECT_GT(best, 0.9);
-  }
+  // Each shape drawn is one outline read, not a piece of the chest joined to a piece of the arm,
+  // as build_outlines closed them across the gaps before.
+  for (const auto* shape : {&chest, &arm, &head}) EXPECT_GT(best_iou(*r.outlines, canvas, *shape), 0.9);
 }
 
 TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
@@ -646,13 +650,7 @@ TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
   auto r = load_scan(canvas);
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.outlines->items.size(), 2u);
-  for (const auto* shape : {&chest, &neck}) {
-    std::vector<Vec2> drawn;
-    for (const auto& q : *shape) drawn.push_back({canvas.to_pixel(q).x, -canvas.to_pixel(q).y});
-    double best = 0;
-    for (const auto& item : r.outlines->items) best = std::max(best, deform::polygon_iou(item.points, drawn));
-    EXPECT_GT(best, 0.9);
-  }
+  for (const auto* shape : {&chest, &neck}) EXPECT_GT(best_iou(*r.outlines, canvas, *shape), 0.9);
 }
 
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
