@@ -326,7 +326,8 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
             const int nx = x + (k < 0 ? 0 : kDx[k]), ny = y + (k < 0 ? 0 : kDy[k]);
             if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
             const int j = ny * w + nx;
-            if ((owner[j] >= 0 && owner[j] != static_cast<int>(ei) && edges[owner[j]].alive) || owner[j] <= -2) hit = j;
+            if ((owner[j] >= 0 && owner[j] != static_cast<int>(ei) && edges[owner[j]].alive) || (owner[j] <= -2 && !loop_taken[-2 - owner[j]]))
+              hit = j;
           }
         }
         if (hit < 0) continue;
