@@ -227,26 +227,29 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   // piece bridged once a pass, passes while one bridges. A piece's own two ends are not:
   // close_stroke closes that gap, on the walked stroke. (Left apart, a shape broken in two places
   // was walked as two open strokes, each closed by close_stroke across a piece of its neighbour.)
+  struct Free {
+    int edge, side;
+    Vec2 at, dir;  // the end pixel, and the direction the piece leaves it in (outward)
+  };
+  // A piece's end with no junction, as the bridges and the carrying on below see it: none for a
+  // spur, a piece at a junction there, or one too short to point anywhere.
+  const int lever = std::max(3, static_cast<int>(std::lround(4 * stroke)));
+  auto free_end = [&](size_t ei, int side, Free& f) {
+    const Edge& e = edges[ei];
+    if (!e.alive || e.node[side] >= 0 || static_cast<double>(e.px.size()) < spur) return false;
+    const int n = static_cast<int>(e.px.size());
+    const Vec2 at = xy(side == 0 ? e.px.front() : e.px.back());
+    const Vec2 back = xy(side == 0 ? e.px[std::min(lever, n - 1)] : e.px[n - 1 - std::min(lever, n - 1)]);
+    if (glm::length(at - back) < 1e-9) return false;
+    f = {static_cast<int>(ei), side, at, glm::normalize(at - back)};
+    return true;
+  };
   for (bool bridging = true; bridging;) {
     bridging = false;
-    struct Free {
-      int edge, side;
-      Vec2 at, dir;  // the end pixel, and the direction the piece leaves it in (outward)
-    };
     std::vector<Free> free_ends;
-    const int lever = std::max(3, static_cast<int>(std::lround(4 * stroke)));
-    for (size_t ei = 0; ei < edges.size(); ++ei) {
-      const Edge& e = edges[ei];
-      if (!e.alive || static_cast<double>(e.px.size()) < spur) continue;
-      const int n = static_cast<int>(e.px.size());
-      for (int side = 0; side < 2; ++side) {
-        if (e.node[side] >= 0) continue;
-        const Vec2 at = xy(side == 0 ? e.px.front() : e.px.back());
-        const Vec2 back = xy(side == 0 ? e.px[std::min(lever, n - 1)] : e.px[n - 1 - std::min(lever, n - 1)]);
-        if (glm::length(at - back) < 1e-9) continue;
-        free_ends.push_back({static_cast<int>(ei), side, at, glm::normalize(at - back)});
-      }
-    }
+    for (size_t ei = 0; ei < edges.size(); ++ei)
+      for (int side = 0; side < 2; ++side)
+        if (Free f; free_end(ei, side, f)) free_ends.push_back(f);
     const double reach_across = 10 * stroke + 4;
     std::vector<std::tuple<double, size_t, size_t>> bridges;
     for (size_t a = 0; a < free_ends.size(); ++a)
@@ -302,18 +305,13 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
         for (int p : edges[ei].px) owner[p] = static_cast<int>(ei);
     for (size_t li = 0; li < loops.size(); ++li)
       for (int p : loops[li]) owner[p] = -2 - static_cast<int>(li);
-    const int lever = std::max(3, static_cast<int>(std::lround(4 * stroke)));
     const double reach_on = 6 * stroke + 4;
     const size_t before = edges.size();
     for (size_t ei = 0; ei < before; ++ei) {
       for (int side = 0; side < 2; ++side) {
-        Edge& e = edges[ei];
-        if (!e.alive || e.node[side] >= 0 || static_cast<double>(e.px.size()) < spur) continue;
-        const int n = static_cast<int>(e.px.size());
-        const Vec2 at = xy(side == 0 ? e.px.front() : e.px.back());
-        const Vec2 back = xy(side == 0 ? e.px[std::min(lever, n - 1)] : e.px[n - 1 - std::min(lever, n - 1)]);
-        if (glm::length(at - back) < 1e-9) continue;
-        const Vec2 dir = glm::normalize(at - back);
+        Free f;
+        if (!free_end(ei, side, f)) continue;
+        const Vec2 at = f.at, dir = f.dir;
         int hit = -1;
         std::vector<int> ray;
         for (double t = 1; t <= reach_on && hit < 0; t += 0.5) {
