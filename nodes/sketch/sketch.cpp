@@ -426,13 +426,16 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     out.push_back(std::move(d));
   }
   if (out.empty() && !doc.hidden.empty()) {
-    std::string which = doc.hidden[0];
+    std::string which = doc.hidden[0].element;
     if (doc.hidden.size() > 1) which += " and " + std::to_string(doc.hidden.size() - 1) + " more";
-    throw std::runtime_error(path + ": nothing in the SVG is drawn: " + which + (doc.hidden.size() > 1 ? " are" : " is") +
-                             " hidden (display:none; in Inkscape, a layer or object turned off): show it and save again");
+    throw std::runtime_error(path + ": nothing in the SVG is drawn: " + which + (doc.hidden.size() > 1 ? " are" : " is") + " hidden (" +
+                             doc.hidden[0].why + "; in Inkscape or Illustrator, a layer or object turned off): show it and save again");
   }
   if (out.empty()) throw std::runtime_error(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
-  for (const auto& h : doc.hidden) warnings.push_back(path + ": " + h + " is hidden (display:none), so its shapes are not read");
+  for (const auto& h : doc.hidden) warnings.push_back(path + ": " + h.element + " is hidden (" + h.why + "), so its shapes are not read");
+  for (const auto& r : doc.unread_rules)
+    warnings.push_back(path + ":" + std::to_string(r.line) + ": the <style> rule `" + r.selector +
+                       "` sets display or visibility, but scaffold reads only selectors of tags, .classes and #ids, so what it hides is read as drawn");
   return out;
 }
 

@@ -8,6 +8,9 @@
 #include <charconv>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <iterator>
+#include <tuple>
+#include <map>
 #include <pugixml.hpp>
 #include <set>
 #include <sstream>
@@ -287,11 +290,180 @@ std::string label_of(const pugi::xml_node& n) {
   return n.attribute("serif:id").value();
 }
 
-bool hidden(const pugi::xml_node& n) {
-  const std::string display = n.attribute("display").value();
-  const std::string style = n.attribute("style").value();
-  return display == "none" || style.find("display:none") != std::string::npos || style.find("display: none") != std::string::npos;
+// One CSS declaration block ("fill:none; display : none !important"): each property, lower-cased,
+// with its value trimmed and whether it is !important. The last of a property wins, as in CSS.
+struct Declaration {
+  std::string value;
+  bool important = false;
+};
+std::map<std::string, Declaration> declarations(const std::string& block) {
+  std::map<std::string, Declaration> out;
+  auto trim = [](std::string t) {
+    const size_t a = t.find_first_not_of(" \t\r\n"), b = t.find_last_not_of(" \t\r\n");
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  std::istringstream in(block);
+  for (std::string item; std::getline(in, item, ';');) {
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = trim(item.substr(0, colon)), value = trim(item.substr(colon + 1));
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    Declaration d;
+    if (const size_t bang = value.find('!'); bang != std::string::npos) {
+      d.important = trim(value.substr(bang + 1)) == "important";
+      value = trim(value.substr(0, bang));
+    }
+    std::transform(value.begin(), value.end(), value.begin(), [](unsigned char c) { return std::tolower(c); });
+    d.value = value;
+    out[name] = d;
+  }
+  return out;
 }
+
+// What a document's <style> sheets say about whether an element is drawn: its `display` and
+// `visibility`, the only properties that decide it (scaffold does not paint, so fill and stroke do
+// not matter). Illustrator's "Save As SVG" writes a hidden layer as `<g class="st1">` with
+// `.st1{display:none;}` in a <style>. No CSS library is packaged for C++ on Debian 12, and drawing
+// tools write simple selectors, so this reads those (tag, .class, #id, compounds and lists of them)
+// and reports the rules it cannot match rather than guessing.
+class StyleSheet {
+ public:
+  StyleSheet(const pugi::xml_node& root, const std::string& text) {
+    for (const pugi::xpath_node& style : root.select_nodes("//*[local-name()='style']")) {
+      for (pugi::xml_node t = style.node().first_child(); t; t = t.next_sibling())
+        if (t.type() == pugi::node_pcdata || t.type() == pugi::node_cdata) read(t.value(), line_of(text, t.offset_debug()));
+    }
+  }
+  // The element's value of `property` ("display", "visibility") by the cascade: !important rules,
+  // then its style attribute, then the most specific (and of those the last) rule that matches,
+  // then its presentation attribute; empty where none sets it. `why` says where it came from.
+  std::string value(const pugi::xml_node& n, const std::string& tag, const std::string& property, std::string& why) const {
+    const auto inline_style = declarations(n.attribute("style").value());
+    const auto in_place = inline_style.find(property);
+    const Rule* best = nullptr;
+    for (const Rule& r : rules_)
+      if (r.property == property && matches(r, n, tag) &&
+          (!best || std::tie(r.important, r.specificity, r.order) > std::tie(best->important, best->specificity, best->order)))
+        best = &r;
+    std::string v;
+    if (in_place != inline_style.end() && (in_place->second.important || !(best && best->important))) {
+      v = in_place->second.value;
+      why = property + ":" + v;
+    } else if (best) {
+      v = best->value;
+      why = property + ":" + v + " by the <style> rule `" + best->selector + "` on line " + std::to_string(best->line);
+    } else {
+      v = n.attribute(property.c_str()).value();
+      std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return std::tolower(c); });
+      why = property + "=\"" + v + "\"";
+    }
+    return v;
+  }
+  const std::vector<SvgDocument::UnreadRule>& unread() const { return unread_; }
+
+ private:
+  struct Rule {
+    std::string selector, tag, id;  // tag empty or "*" for any
+    std::vector<std::string> classes;
+    std::string property, value;
+    bool important = false;
+    int specificity = 0, line = 0;
+    size_t order = 0;
+  };
+  std::vector<Rule> rules_;
+  std::vector<SvgDocument::UnreadRule> unread_;
+
+  static bool matches(const Rule& r, const pugi::xml_node& n, const std::string& tag) {
+    if (!r.tag.empty() && r.tag != "*" && r.tag != tag) return false;
+    if (!r.id.empty() && r.id != n.attribute("id").value()) return false;
+    if (r.classes.empty()) return true;
+    std::istringstream in(n.attribute("class").value());
+    std::set<std::string> has{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+    return std::all_of(r.classes.begin(), r.classes.end(), [&](const std::string& c) { return has.count(c) > 0; });
+  }
+  // A compound selector of the kinds drawing tools write (`.st1`, `#Layer_2`, `g.hidden`, `*`);
+  // false for anything else (descendants, children, attributes, pseudo-classes).
+  static bool parse_selector(const std::string& sel, Rule& r) {
+    auto ident = [&](size_t& i) {
+      const size_t start = i;
+      while (i < sel.size() && (std::isalnum(static_cast<unsigned char>(sel[i])) || sel[i] == '-' || sel[i] == '_' ||
+                                static_cast<unsigned char>(sel[i]) >= 0x80))
+        ++i;
+      return sel.substr(start, i - start);
+    };
+    size_t i = 0;
+    if (i < sel.size() && sel[i] == '*') r.tag = "*", ++i;
+    else r.tag = ident(i);
+    r.specificity = r.tag.empty() || r.tag == "*" ? 0 : 1;
+    while (i < sel.size()) {
+      const char kind = sel[i++];
+      const std::string name = ident(i);
+      if (name.empty() || (kind != '.' && kind != '#')) return false;
+      if (kind == '.') r.classes.push_back(name), r.specificity += 10;
+      else if (r.id.empty()) r.id = name, r.specificity += 100;
+      else return false;
+    }
+    return !sel.empty();
+  }
+  void read(std::string css, int first_line) {
+    // Comments out, their newlines kept, so that lines still count.
+    for (size_t a; (a = css.find("/*")) != std::string::npos;) {
+      const size_t b = css.find("*/", a + 2);
+      const size_t end = b == std::string::npos ? css.size() : b + 2;
+      for (size_t k = a; k < end; ++k)
+        if (css[k] != '\n') css[k] = ' ';
+    }
+    auto line_at = [&](size_t at) { return first_line + static_cast<int>(std::count(css.begin(), css.begin() + at, '\n')); };
+    auto sets_drawing = [](std::string block) {
+      std::transform(block.begin(), block.end(), block.begin(), [](unsigned char c) { return std::tolower(c); });
+      return block.find("display") != std::string::npos || block.find("visibility") != std::string::npos;
+    };
+    size_t i = 0;
+    while (i < css.size()) {
+      const size_t open = css.find('{', i);
+      if (open == std::string::npos) break;
+      const size_t start = css.find_first_not_of(" \t\r\n", i);
+      std::string head = css.substr(start, open - start);
+      head.erase(head.find_last_not_of(" \t\r\n") + 1);
+      // An at-rule's block (@media, @supports) nests rules: matched as a whole and not read.
+      if (!head.empty() && head[0] == '@') {
+        int level = 0;
+        size_t k = open;
+        for (; k < css.size(); ++k) {
+          level += css[k] == '{' ? 1 : css[k] == '}' ? -1 : 0;
+          if (level == 0) break;
+        }
+        if (sets_drawing(css.substr(open, k - open))) unread_.push_back({line_at(start), head});
+        i = k + 1;
+        continue;
+      }
+      const size_t close = css.find('}', open);
+      const std::string block = css.substr(open + 1, (close == std::string::npos ? css.size() : close) - open - 1);
+      i = close == std::string::npos ? css.size() : close + 1;
+      if (!sets_drawing(block)) continue;
+      const auto decls = declarations(block);
+      std::istringstream selectors(head);
+      for (std::string sel; std::getline(selectors, sel, ',');) {
+        sel.erase(0, sel.find_first_not_of(" \t\r\n"));
+        sel.erase(sel.find_last_not_of(" \t\r\n") + 1);
+        Rule r;
+        r.selector = sel;
+        r.line = line_at(start);
+        if (!parse_selector(sel, r)) {
+          unread_.push_back({r.line, sel});
+          continue;
+        }
+        for (const char* property : {"display", "visibility"})
+          if (const auto d = decls.find(property); d != decls.end()) {
+            Rule one = r;
+            one.property = property, one.value = d->second.value, one.important = d->second.important;
+            one.order = rules_.size();
+            rules_.push_back(one);
+          }
+      }
+    }
+  }
+};
 
 }  // namespace
 
@@ -421,7 +593,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
     const std::string& path;
     const pugi::xml_node& root;
     SvgDocument& out;
+    const StyleSheet& styles;
     int depth = 0;  // of <use> within <use>, against a clone that refers to itself
+    bool invisible = false;  // visibility:hidden inherited from the groups around the walk
     // The nearest group around the walk that holds one shape alone, whose names name it (a
     // design tool's named layer or group around one outline); none where a group holds more.
     pugi::xml_node group = pugi::xml_node();
@@ -448,13 +622,26 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
             tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text")
           continue;
         const int line = line_of(text, c.offset_debug());
-        if (hidden(c)) {
-          if (shapes_in(c, 1) == 0) continue;  // a hidden reference picture says nothing of the sketch
-          std::string element = "<" + tag;
-          for (const char* a : {"id", "inkscape:label"})
-            if (c.attribute(a)) element += std::string(" ") + a + "=\"" + c.attribute(a).value() + "\"";
-          out.hidden.push_back(element + "> on line " + std::to_string(line));
-          continue;
+        // Not drawn, with all it holds: display:none. Not drawn unless a part of it says
+        // visibility:visible again: visibility:hidden (inherited, as SVG has it).
+        std::string why, why_visibility;
+        const bool none = styles.value(c, tag, "display", why) == "none";
+        const std::string visibility = styles.value(c, tag, "visibility", why_visibility);
+        if (!none) why = why_visibility;
+        const bool was_invisible = invisible;
+        if (visibility == "hidden" || visibility == "collapse") invisible = true;
+        else if (visibility == "visible") invisible = false;
+        if (none || (invisible && !was_invisible)) {
+          if (shapes_in(c, 1) > 0) {  // a hidden reference picture says nothing of the sketch
+            std::string element = "<" + tag;
+            for (const char* a : {"id", "inkscape:label", "class"})
+              if (c.attribute(a)) element += std::string(" ") + a + "=\"" + c.attribute(a).value() + "\"";
+            out.hidden.push_back({element + "> on line " + std::to_string(line), why});
+          }
+          if (none) {
+            invisible = was_invisible;
+            continue;
+          }
         }
         const Affine m = with_transform(c, up, tag, line);
         if (tag == "g" || tag == "a" || tag == "switch") {
@@ -462,13 +649,11 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
           if (tag == "g") group = shapes_in(c, 2) == 1 ? c : pugi::xml_node();
           walk(c, m);
           group = outer;
-          continue;
+        } else if (!invisible) {
+          if (tag == "use") use(c, m, line);
+          else shape(c, tag, m, c, line);
         }
-        if (tag == "use") {
-          use(c, m, line);
-          continue;
-        }
-        shape(c, tag, m, c, line);
+        invisible = was_invisible;
       }
     }
     // A clone (Inkscape's Edit > Clone, Illustrator's symbols): the element it refers to, drawn
@@ -550,7 +735,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       out.shapes.push_back(std::move(s));
     }
   };
-  Walker{text, path, root, out}.walk(root, Affine(1));
+  const StyleSheet styles(root, text);
+  out.unread_rules = styles.unread();
+  Walker{text, path, root, out, styles}.walk(root, Affine(1));
   return out;
 }
 

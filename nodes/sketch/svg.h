@@ -37,9 +37,21 @@ struct SvgShape {
 
 struct SvgDocument {
   std::vector<SvgShape> shapes;
-  // Groups and shapes not drawn for display:none (an Inkscape layer turned off) that hold a shape,
-  // each as `<g id="sketch" inkscape:label="Sketch"> on line 7`; what they hold is not in `shapes`.
-  std::vector<std::string> hidden;
+  // Groups and shapes not drawn (display:none, as an Inkscape layer turned off; visibility:hidden;
+  // either set in place or by the file's <style> sheet, as Illustrator hides a layer) that hold a
+  // shape; what they hold is not in `shapes`.
+  struct Hidden {
+    std::string element;  // <g id="sketch" inkscape:label="Sketch"> on line 7
+    std::string why;      // display:none, or display:none by the <style> rule `.st1` on line 4
+  };
+  std::vector<Hidden> hidden;
+  // <style> rules that would hide or show elements but whose selectors scaffold does not match
+  // (it reads tag, .class and #id, compounds and lists of them), for a warning.
+  struct UnreadRule {
+    int line = 0;
+    std::string selector;  // g > .st1, or an at-rule's head (@media print)
+  };
+  std::vector<UnreadRule> unread_rules;
   double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
   double x = 0, y = 0;           // the viewBox's corner
 };

@@ -143,6 +143,49 @@ TEST(Svg, TransformsOnElementsAndGroupsAndEveryShape) {
   }
 }
 
+TEST(Svg, WhatTheStyleSheetHidesIsNotDrawn) {
+  // Illustrator's "Save As SVG" hides a layer by a class in a <style>; a TD's reference drawing
+  // kept in a hidden layer must not be read as outlines.
+  const std::string svg = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
+<style type="text/css"><![CDATA[
+  .st0{fill:none;stroke:#000000;stroke-miterlimit:10;}
+  .st1{display:none;}
+  .st2{display:inline;}
+  /* .st0{display:none} is a comment */
+  #Ref2 { visibility : hidden }
+  g.off, .gone { DISPLAY: none }
+  .st3{display:none !important}
+  g > .st4 {display:none}
+  @media print { .st0 { display: none } }
+]]></style>
+<g id="Reference" class="st1"><ellipse class="st2" cx="10" cy="10" rx="5" ry="5"/></g>
+<g id="Ref2"><circle id="shown" visibility="visible" cx="10" cy="10" r="3"/><circle id="unseen" r="3"/></g>
+<rect id="a" class="st0" width="3" height="3"/>
+<g class="off"><rect width="3" height="3"/></g>
+<rect id="inline" class="st1 st0" style="display:inline" width="3" height="3"/>
+<rect id="important" class="st3" style="display:inline" width="3" height="3"/>
+<g><rect id="child" class="st4" width="3" height="3"/></g>
+</svg>)SVG";
+  const SvgDocument doc = parse_svg(svg, "t.svg");
+  std::vector<std::string> drawn;
+  for (const auto& shape : doc.shapes) drawn.push_back(shape.id);
+  // The style attribute beats a rule, an !important rule beats it; a rule it cannot match is
+  // left alone and reported.
+  EXPECT_EQ(drawn, (std::vector<std::string>{"shown", "a", "inline", "child"}));
+  ASSERT_EQ(doc.hidden.size(), 4u);
+  EXPECT_EQ(doc.hidden[0].element, "<g id=\"Reference\" class=\"st1\"> on line 13");
+  EXPECT_EQ(doc.hidden[0].why, "display:none by the <style> rule `.st1` on line 4");
+  EXPECT_EQ(doc.hidden[1].element, "<g id=\"Ref2\"> on line 14");
+  EXPECT_EQ(doc.hidden[1].why, "visibility:hidden by the <style> rule `#Ref2` on line 7");
+  EXPECT_EQ(doc.hidden[2].why, "display:none by the <style> rule `g.off` on line 8");
+  EXPECT_EQ(doc.hidden[3].element, "<rect id=\"important\" class=\"st3\"> on line 18");
+  ASSERT_EQ(doc.unread_rules.size(), 2u);
+  EXPECT_EQ(doc.unread_rules[0].line, 10);
+  EXPECT_EQ(doc.unread_rules[0].selector, "g > .st4");
+  EXPECT_EQ(doc.unread_rules[1].line, 11);
+  EXPECT_EQ(doc.unread_rules[1].selector, "@media print");
+}
+
 TEST(Svg, LengthsTakeTheirUnitsAndWhatIsNoNumberNamesItsElement) {
   // An attribute in mm, pt or in is that many user units at 96 to the inch, as a browser and
   // Inkscape draw it; px and a bare number are user units.
@@ -822,6 +865,35 @@ TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {
 }
 
 // The error for a bad sketch: the run fails and the log names the element and the part.
+TEST(LoadSketch, AReferenceLayerHiddenAsIllustratorHidesItIsNotRead) {
+  // A shipped sketch saved as Illustrator saves it, with the character traced over kept in a
+  // layer hidden by a class in the file's <style>: the 16 parts read as from the sketch alone,
+  // and a warning says what was left out and why. (It was read as outlines: "more outlines than
+  // the anatomy has parts".)
+  std::string svg = test::read(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heroic.svg");
+  const size_t root_end = svg.find('>', svg.find("<svg")) + 1;
+  svg.insert(root_end, "\n<style type=\"text/css\">.st0{fill:none;stroke:#000000;}.st1{display:none;}\n"
+                       ".st2{display:inline;}\ng.ref > ellipse { display: none }</style>");
+  svg.insert(svg.rfind("</svg>"), "<g id=\"Trace\" class=\"st1\"><g class=\"st2\"><ellipse cx=\"100\" cy=\"200\" rx=\"30\" ry=\"60\"/>"
+                                  "<rect x=\"10\" y=\"10\" width=\"20\" height=\"30\"/></g></g>\n");
+  TempDir dir;
+  const SketchRun hidden = load(dir.write("illustrator.svg", svg));
+  const SketchRun plain = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heroic.svg");
+  ASSERT_TRUE(hidden.ok) << hidden.log;
+  ASSERT_TRUE(plain.ok) << plain.log;
+  ASSERT_EQ(hidden.outlines->items.size(), 16u);
+  for (size_t i = 0; i < 16; ++i) {
+    EXPECT_EQ(hidden.outlines->items[i].name, plain.outlines->items[i].name);
+    EXPECT_EQ(hidden.outlines->items[i].points, plain.outlines->items[i].points) << plain.outlines->items[i].name;
+  }
+  EXPECT_NE(hidden.log.find("<g id=\"Trace\" class=\"st1\"> on line "), std::string::npos) << hidden.log;
+  EXPECT_NE(hidden.log.find("is hidden (display:none by the <style> rule `.st1` on line 6), so its shapes are not read"),
+            std::string::npos) << hidden.log;
+  // A rule it cannot match is named with its line, not silently taken as hiding nothing.
+  EXPECT_NE(hidden.log.find("illustrator.svg:8: the <style> rule `g.ref > ellipse` sets display or visibility"), std::string::npos)
+      << hidden.log;
+}
+
 std::string failure(const std::string& svg_body, const std::string& args = "fit = \"none\"") {
   TempDir dir;
   const std::string svg = dir.write("bad.svg", svg_body);
