@@ -446,6 +446,7 @@ class StyleSheet {
       for (std::string sel; std::getline(selectors, sel, ',');) {
         sel.erase(0, sel.find_first_not_of(" \t\r\n"));
         sel.erase(sel.find_last_not_of(" \t\r\n") + 1);
+        if (sel.empty()) continue;
         Rule r;
         r.selector = sel;
         r.line = line_at(start);
