@@ -770,7 +770,7 @@ struct ScannedSketch {
   SketchRun svg, scan;
   std::map<std::string, double> iou;  // per part, the scanned outline against the SVG's
 };
-ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain = 0) {
+ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain = 0, bool squared_paper = false) {
   ScannedSketch r;
   r.svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/" + name + ".svg");
   if (!r.svg.ok) return r;
@@ -780,6 +780,11 @@ ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain
   const int width = static_cast<int>(pixels * (hi.x - lo.x) / (hi.y - lo.y)) + 1;
   render::Canvas canvas(width, pixels, lo, hi);
   canvas.fill_rect(0, 0, width, pixels, {1, 1, 1});
+  if (squared_paper)  // a pale blue grid every 10 units (2 cm on a figure drawn on A4)
+    for (double u = 10 * std::floor(std::min(lo.x, lo.y) / 10); u < std::max(hi.x, hi.y); u += 10) {
+      canvas.line({u, lo.y}, {u, hi.y}, {0.66f, 0.78f, 0.91f});
+      canvas.line({lo.x, u}, {hi.x, u}, {0.66f, 0.78f, 0.91f});
+    }
   for (const auto& item : r.svg.outlines->items) canvas.polyline(item.points, true, {0, 0, 0}, pen);
   if (grain > 0) {
     std::mt19937 random(1);
@@ -809,6 +814,17 @@ ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain
     if (drawn.count(item.name)) r.iou[item.name] = deform::polygon_iou(back, *drawn[item.name]);
   }
   return r;
+}
+
+TEST(LoadSketch, AScanOnSquaredPaperReadsAsOnWhite) {
+  // A sketch drawn on graph paper: the pale grid crosses every outline, and is not ink.
+  for (const char* name : {"heroic", "posed"}) {
+    const ScannedSketch s = scan_of(name, 1300, 4, 0, true);
+    ASSERT_TRUE(s.svg.ok) << s.svg.log;
+    ASSERT_TRUE(s.scan.ok) << name << ": " << s.scan.log;
+    EXPECT_EQ(s.iou.size(), 16u) << name;
+    for (const auto& [part, iou] : s.iou) EXPECT_GT(iou, 0.9) << name << ": " << part;
+  }
 }
 
 TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
