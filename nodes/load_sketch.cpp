@@ -1,5 +1,5 @@
 // scaffold — nodes. SPDX-License-Identifier: MIT
-// LoadSketch: a front-view scaffold sketch (SVG, or a PNG/JPEG scan) into named part outlines,
+// LoadSketch: a front-view scaffold sketch (SVG, or a scan or photo) into named part outlines,
 // in mesh space when fitted onto a target mesh.
 #include <algorithm>
 #include <filesystem>
@@ -17,9 +17,9 @@ namespace {
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("LoadSketch", 8,
-                        "Load a scaffold sketch (SVG, or a PNG/JPEG of dark strokes on a light background) as one outline per "
+                        "Load a scaffold sketch (SVG, or a picture of dark strokes on a light background: a scan, a photo) as one outline per "
                         "body part, named by label or identified from the layout")
-          .input_file("path", "the .svg (or Inkscape's compressed .svgz), .png or .jpg file")
+          .input_file("path", "the .svg (or Inkscape's compressed .svgz), or a picture: .png, .jpg, .tif, .webp, .heic, .bmp, ...")
           .resource_file("anatomy", "humanoid16", ".anatomy", true,
                          "the anatomy whose parts the outlines are (a shipped name or a file); \"none\": outlines as they are")
           .choice("fit", "height", {"height", "none"},
@@ -40,13 +40,14 @@ const graph::NodeSchema& load_sketch_schema() {
             sketch::SketchOptions opt;
             if (ext == ".svg" || ext == ".svgz") {
               drawn = sketch::drawn_from_svg(path, warnings);
-            } else if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") {
+            } else if (sketch::is_raster_sketch(ext)) {
               // With an anatomy the drawing holds one shape per part, which guides how the
               // crossing strokes are followed.
               drawn = sketch::trace_raster(path, an ? an->parts.size() : 0);
               opt.units = "pixels";
             } else {
-              throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .svgz, .png or .jpg");
+              throw graph::NodeError(path + ": unsupported sketch format '" + ext + "'; use .svg, .svgz, or a picture: " +
+                                     sketch::kRasterSketchFormats);
             }
             opt.anatomy = an ? &*an : nullptr;
             opt.fit = ctx.string("fit");

@@ -23,6 +23,14 @@ char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height,
   const OIIO::ImageSpec spec = in->spec();
   *width = spec.width, *height = spec.height, *channels = spec.nchannels, *alpha = spec.alpha_channel;
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return error("the image is empty");
+  // A reader may give an alpha channel past the last one (OpenImageIO 2.4's GIF reader says 4 of
+  // RGBA's 0-3), which would read the next pixel's red as this one's alpha: take the channel
+  // named as alpha, or none.
+  if (*alpha < 0 || *alpha >= spec.nchannels) {
+    *alpha = -1;
+    for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
+      if (spec.channelnames[c] == "A" || spec.channelnames[c] == "a" || spec.channelnames[c] == "Alpha") *alpha = c;
+  }
   const size_t n = static_cast<size_t>(spec.width) * spec.height * spec.nchannels;
   *pixels = static_cast<float*>(std::malloc(n * sizeof(float)));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, *pixels)) {

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 #include "nodes/render/image_plugin.h"
@@ -225,6 +226,14 @@ std::vector<Vec2> smooth_outline(const std::vector<Vec2>& cycle, const potrace_p
 }
 
 }  // namespace
+
+const char* const kRasterSketchFormats = ".png, .jpg, .tif, .webp, .heic, .avif, .bmp, .tga, .gif or .pnm";
+
+bool is_raster_sketch(const std::string& e) {
+  static const std::set<std::string> formats{".png", ".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".webp", ".heic", ".heif", ".avif",
+                                             ".bmp", ".tga", ".gif", ".pbm", ".pgm", ".ppm", ".pnm"};
+  return formats.count(e) > 0;
+}
 
 std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   const render::Image image = render::read_image(path);

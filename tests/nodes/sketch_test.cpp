@@ -696,6 +696,50 @@ TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
   for (const auto* shape : {&chest, &neck}) EXPECT_GT(best_iou(*r.outlines, canvas, *shape), 0.9);
 }
 
+TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
+  // One drawing (tests/data/scans/make_scans.sh): a circle, a square and a triangle, saved as an
+  // office scanner saves (1-bit Group 4 TIFF, 1 for ink; CMYK TIFF), as a phone does (HEIC), and
+  // as WebP and GIF. Each reads as the PNG does. (Only .png and .jpg were accepted; and the GIF
+  // reader's alpha channel, one past the last, read each pixel's alpha from the next pixel.)
+  auto read = [](const std::string& file) {
+    const SketchRun r = load(kData + "scans/" + file, "anatomy = \"none\", fit = \"none\"");
+    std::vector<ShapeVector> v;
+    EXPECT_TRUE(r.ok) << file << ": " << r.log;
+    if (r.ok)
+      for (const auto& item : r.vectors->items) v.push_back(item.vector);
+    std::sort(v.begin(), v.end(), [](const ShapeVector& a, const ShapeVector& b) { return a.center.x < b.center.x; });
+    return v;
+  };
+  // The PNG, against the drawing (pixels, y up): the circle of 64 across its stroke's middle about
+  // (50, 80), the square of 60 about (130, 80), the triangle beside them.
+  const std::vector<ShapeVector> png = read("three.png");
+  ASSERT_EQ(png.size(), 3u);
+  EXPECT_LT(glm::length(png[0].center - Vec2(50, -80)), 1.5);
+  EXPECT_NEAR(png[0].width, 64, 1.5);
+  EXPECT_GE(png[0].weights.circle, 0.9);
+  EXPECT_LT(glm::length(png[1].center - Vec2(130, -80)), 1.5);
+  EXPECT_NEAR(png[1].width, 60, 1.5);
+  EXPECT_GE(png[1].weights.square, 0.9);
+  EXPECT_GE(png[2].weights.triangle, 0.85);
+  for (const char* file : {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif"}) {
+    const std::vector<ShapeVector> v = read(file);
+    ASSERT_EQ(v.size(), 3u) << file;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(glm::length(v[i].center - png[i].center), 1.0) << file << " shape " << i;
+      EXPECT_NEAR(v[i].width, png[i].width, 0.03 * png[i].height) << file << " shape " << i;
+      EXPECT_NEAR(v[i].height, png[i].height, 0.03 * png[i].height) << file << " shape " << i;
+      EXPECT_NEAR(v[i].weights.circle, png[i].weights.circle, 0.1) << file << " shape " << i;
+      EXPECT_NEAR(v[i].weights.square, png[i].weights.square, 0.1) << file << " shape " << i;
+    }
+  }
+  // A format no reader takes names what is.
+  TempDir dir;
+  const SketchRun pdf = load(dir.write("scan.pdf", "%PDF-1.4\n"), "anatomy = \"none\", fit = \"none\"");
+  EXPECT_FALSE(pdf.ok);
+  EXPECT_NE(pdf.log.find("scan.pdf: unsupported sketch format '.pdf'; use .svg, .svgz, or a picture: .png, .jpg, .tif"), std::string::npos)
+      << pdf.log;
+}
+
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
   // A phone's photo of a sketch: the page lit from the left, its right edge at 30% of the left's
   // brightness, so that the paper there is darker than the ink is on the left. Every shape comes
