@@ -36,6 +36,7 @@
 #include "nodes/mesh/fbx_curves.h"
 #include "nodes/mesh/fbx_records.h"
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/render/image_plugin.h"
 
 namespace scaffold::detail {
 namespace {
@@ -50,19 +51,29 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
                      m[1][3], m[2][3], m[3][3]);
 }
 
-// A texture a material names, as its PNG or JPEG bytes: embedded in the file (a Collada .zae's,
-// an FBX's) or in a file beside it. Nothing for one in another format, or whose file is missing.
+// A texture a material names, as its file's bytes: embedded in the file (a Collada .zae's, an
+// FBX's) or in a file beside it; nothing for one whose file is missing. One in a format glTF does
+// not hold (an MD2's .bmp) load_mesh converts; texels stored raw (an HL1 model's skins) are
+// written as PNG here.
 Texture texture_of(const aiScene* scene, const aiString& file, const std::string& model_path, std::vector<std::string>* side_files) {
   Texture out;
   // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
   if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
   if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
-    if (t->mHeight == 0) out.bytes.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
+    if (t->mHeight == 0) {
+      out.bytes.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
+    } else {
+      std::vector<float> rgba(static_cast<size_t>(t->mWidth) * t->mHeight * 4);
+      for (size_t i = 0; i < static_cast<size_t>(t->mWidth) * t->mHeight; ++i) {
+        const aiTexel& x = t->pcData[i];
+        rgba[4 * i] = x.r / 255.0f, rgba[4 * i + 1] = x.g / 255.0f, rgba[4 * i + 2] = x.b / 255.0f, rgba[4 * i + 3] = x.a / 255.0f;
+      }
+      out.bytes = render::encode_png(rgba, static_cast<int>(t->mWidth), static_cast<int>(t->mHeight), 4);
+    }
   } else {
     out.bytes = texture_beside(model_path, file.C_Str(), side_files);
   }
   out.mime = image_mime(out.bytes);
-  if (out.mime.empty()) out.bytes.clear();
   return out;
 }
 
@@ -620,10 +631,18 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
     graph::Writer w;
     try {
       std::vector<std::string> side, kept;
-      const Mesh m = read_assimp(path, side_files ? &side : nullptr, &kept);
+      Mesh m = read_assimp(path, side_files ? &side : nullptr, &kept);
+      // Textures in a format glTF does not hold go beside the mesh, which must be valid to pass,
+      // and load_mesh converts them in the parent (OpenImageIO's plugin is not opened after a fork).
+      std::vector<std::string> raw;
+      for (auto& material : m.materials)
+        for (Texture* t : material.maps()) {
+          raw.push_back(t->mime.empty() ? t->bytes : std::string());
+          if (t->mime.empty()) t->bytes.clear();
+        }
       w.u32(1);
       m.serialize(w);
-      w.strings(side), w.strings(kept);
+      w.strings(side), w.strings(kept), w.strings(raw);
     } catch (const std::exception& e) {
       w = graph::Writer();
       w.u32(0);
@@ -687,7 +706,11 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   graph::Reader r(bytes);
   if (r.u32() == 0) throw std::runtime_error(r.str());
   Mesh m = *Mesh::deserialize(r);
-  const std::vector<std::string> side = r.strings(), kept = r.strings();
+  const std::vector<std::string> side = r.strings(), kept = r.strings(), raw = r.strings();
+  size_t k = 0;
+  for (auto& material : m.materials)
+    for (Texture* t : material.maps())
+      if (k < raw.size() && !raw[k++].empty()) t->bytes = raw[k - 1];
   if (side_files) side_files->insert(side_files->end(), side.begin(), side.end());
   if (not_kept) not_kept->insert(not_kept->end(), kept.begin(), kept.end());
   return m;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graph/atomic_file.h"
+#include "nodes/render/image_plugin.h"
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -58,8 +59,35 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
 }
 
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
-  std::string bytes = file_beside(mesh_path, std::move(relative), looked_at);
-  return image_mime(bytes).empty() ? "" : bytes;
+  return file_beside(mesh_path, std::move(relative), looked_at);
+}
+
+std::string texture_as_png(const std::string& bytes) {
+  auto starts = [&](std::string_view magic) { return bytes.compare(0, magic.size(), magic) == 0; };
+  const char* format = starts("BM")                                    ? ".bmp"
+                       : starts("DDS ")                                ? ".dds"
+                       : starts(std::string_view("II*\0", 4)) || starts(std::string_view("MM\0*", 4)) ? ".tif"
+                       : starts("GIF8")                                ? ".gif"
+                       : starts("8BPS")                                ? ".psd"
+                       : starts("#?RADIANCE") || starts("#?RGBE")      ? ".hdr"
+                       : starts("\x76\x2f\x31\x01")                    ? ".exr"
+                                                                       : ".tga";
+  const render::Image image = render::decode_image(bytes, format);
+  // Grey, grey and alpha, RGB, RGBA (and more: the first three and the alpha) as RGB or RGBA.
+  const int ch = image.channels, alpha = image.alpha;
+  const size_t n = static_cast<size_t>(image.width) * image.height;
+  bool translucent = false;
+  if (alpha >= 0)
+    for (size_t i = 0; i < n && !translucent; ++i) translucent = image.pixels[i * ch + alpha] < 1;
+  const int out_ch = translucent ? 4 : 3;
+  std::vector<float> out(n * out_ch);
+  for (size_t i = 0; i < n; ++i) {
+    const float* p = &image.pixels[i * ch];
+    const int colours = (alpha >= 0 ? ch - 1 : ch) >= 3 ? 3 : 1;
+    for (int c = 0; c < 3; ++c) out[i * out_ch + c] = p[colours == 3 ? c : 0];
+    if (translucent) out[i * out_ch + 3] = p[alpha];
+  }
+  return render::encode_png(out, image.width, image.height, out_ch);
 }
 
 float Material::emissive_strength() const {

@@ -112,7 +112,8 @@ struct Skin {
   size_t joint_count() const { return joint_names.size(); }
 };
 
-// A texture as its file holds it: PNG or JPEG bytes, undecoded, and how its UVs are placed on
+// A texture as its file holds it: PNG, JPEG or WebP bytes, undecoded (LoadMesh converts another
+// format to PNG), and how its UVs are placed on
 // the image (glTF's KHR_texture_transform: a tiling detail map, an atlas's cell): a texel is
 // looked up at offset + rotate(rotation) * (scale * uv), as that extension gives it.
 struct Texture {
@@ -171,8 +172,14 @@ void note_side_file(std::vector<std::string>& side_files, const std::string& fil
 // backslashes allowed); "" if it is missing. `looked_at`, if given, gets the file's path, found or
 // not (a cache watches it).
 std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
-// The same for a texture: its PNG or JPEG bytes; "" if it is missing or in another format.
+// The same for a texture; "" if it is missing. Its bytes may be in a format glTF does not hold
+// (image_mime ""), which load_mesh converts (texture_as_png).
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
+// A texture's bytes in a format glTF does not hold (a game's .tga, a .bmp, a .tif, a .gif),
+// as PNG: decoded by OpenImageIO, by the bytes' own signature (Targa, which has none, where no
+// other matches), its alpha kept where it has one. The same bytes give the same PNG. Throws
+// std::runtime_error where no reader takes them.
+std::string texture_as_png(const std::string& bytes);
 
 // A blend shape (glTF's morph target, FBX's blend shape channel): a face's smile, a blink, a
 // corrective shape. Per vertex, how far it moves at full weight.

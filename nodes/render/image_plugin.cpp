@@ -13,6 +13,18 @@
 
 namespace {
 char* error(const std::string& s) { return strdup(s.c_str()); }
+
+// Colours as the file stores them, not multiplied by their alpha (OpenImageIO's default for PNG
+// and Targa): a texture's translucent texels keep their colour through a PNG written from them,
+// and the renderer and a sketch's paper blend by alpha themselves.
+const OIIO::ImageSpec& as_stored() {
+  static const OIIO::ImageSpec config = [] {
+    OIIO::ImageSpec c;
+    c.attribute("oiio:UnassociatedAlpha", 1);
+    return c;
+  }();
+  return config;
+}
 }  // namespace
 
 extern "C" {
@@ -44,7 +56,7 @@ char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height,
 }  // namespace
 
 char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha) {
-  auto in = OIIO::ImageInput::open(path);
+  auto in = OIIO::ImageInput::open(path, &as_stored());
   if (!in) return error(OIIO::geterror());
   return read_opened(in.get(), pixels, width, height, channels, alpha);
 }
@@ -52,7 +64,12 @@ char* scaffold_image_read(const char* path, float** pixels, int* width, int* hei
 char* scaffold_image_decode(const void* bytes, size_t size, const char* extension, float** pixels, int* width, int* height, int* channels,
                             int* alpha) {
   OIIO::Filesystem::IOMemReader memory(bytes, size);
-  auto in = OIIO::ImageInput::open(std::string("image") + extension, nullptr, &memory);
+  // The bytes go to the reader through its configuration: OpenImageIO 2.4 passes the proxy given
+  // beside a configuration to no reader.
+  OIIO::ImageSpec config = as_stored();
+  OIIO::Filesystem::IOProxy* proxy = &memory;
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto in = OIIO::ImageInput::open(std::string("image") + extension, &config, &memory);
   if (!in) return error(OIIO::geterror());
   return read_opened(in.get(), pixels, width, height, channels, alpha);
 }

@@ -23,9 +23,9 @@ Image read_image(const std::string& path);
 // Decodes an image file's bytes in memory (a material's PNG or JPEG texture); `extension` (".png",
 // ".jpg") names the format. Throws std::runtime_error.
 Image decode_image(const std::string& bytes, const std::string& extension);
-// Encodes RGB float pixels (0..1, row 0 at the top) as PNG bytes; no timestamp, so the same pixels
-// give the same bytes.
-std::string encode_png(const std::vector<float>& rgb, int width, int height);
+// Encodes RGB (or, with `channels` 4, RGBA) float pixels (0..1, row 0 at the top) as PNG bytes;
+// no timestamp, so the same pixels give the same bytes.
+std::string encode_png(const std::vector<float>& rgb, int width, int height, int channels = 3);
 // The width in pixels of `text` at `size`.
 int text_width(const std::string& text, int size, const std::string& font);
 // Draws text centred at (x, y) (its baseline y) into RGB float pixels.

@@ -17,8 +17,9 @@
 
 namespace scaffold::render {
 
-std::string encode_png(const std::vector<float>& rgb, int width, int height) {
-  if (width <= 0 || height <= 0 || rgb.size() < static_cast<size_t>(width) * height * 3) throw std::runtime_error("encode_png: no pixels");
+std::string encode_png(const std::vector<float>& rgb, int width, int height, int channels) {
+  if (channels != 3 && channels != 4) throw std::runtime_error("encode_png: 3 or 4 channels, not " + std::to_string(channels));
+  if (width <= 0 || height <= 0 || rgb.size() < static_cast<size_t>(width) * height * channels) throw std::runtime_error("encode_png: no pixels");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
@@ -26,7 +27,7 @@ std::string encode_png(const std::vector<float>& rgb, int width, int height) {
     throw std::runtime_error("encode_png: out of memory");
   }
   std::string out;
-  std::vector<png_byte> row(static_cast<size_t>(width) * 3);
+  std::vector<png_byte> row(static_cast<size_t>(width) * channels);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     throw std::runtime_error("encode_png: libpng failed");
@@ -34,7 +35,7 @@ std::string encode_png(const std::vector<float>& rgb, int width, int height) {
   png_set_write_fn(
       png, &out, [](png_structp p, png_bytep data, png_size_t n) { static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n); },
       nullptr);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, channels == 4 ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // Pictures are for looking at, not archiving: one filter and a quicker compression (the
   // defaults, every filter tried on every row at zlib's level 6, took 12 ms more of the 88 ms a
@@ -43,9 +44,9 @@ std::string encode_png(const std::vector<float>& rgb, int width, int height) {
   png_set_compression_level(png, 3);
   png_write_info(png, info);  // no time chunk: the same pixels give the same bytes
   for (int y = 0; y < height; ++y) {
-    const float* src = rgb.data() + static_cast<size_t>(y) * width * 3;
+    const float* src = rgb.data() + static_cast<size_t>(y) * width * channels;
     // Rounded half up, as std::lround rounds these non-negative values, without its call.
-    for (int i = 0; i < width * 3; ++i) row[i] = static_cast<png_byte>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+    for (int i = 0; i < width * channels; ++i) row[i] = static_cast<png_byte>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
     png_write_row(png, row.data());
   }
   png_write_end(png, nullptr);

@@ -581,6 +581,73 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   EXPECT_EQ(validator_errors(mixed), 0);
 }
 
+TEST(MeshIO, ATargaOrBmpTextureIsKeptAsPng) {
+  // Game assets name .tga and .bmp textures, which glTF does not hold: they are read and kept as
+  // PNG, their alpha too, so that they go into the .glb and beside an OBJ. (They were left out
+  // without a word.) Debian's duck.dae names duckCM.tga, its only texture.
+  TempDir dir;
+  std::vector<std::string> not_kept;
+  const auto duck = load_mesh(kModels + "Collada/duck.dae", {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+  ASSERT_EQ(duck->materials.size(), 1u);
+  const Texture& skin = duck->materials[0].base_texture;
+  ASSERT_EQ(skin.mime, "image/png");
+  const render::Image png = render::decode_image(skin.bytes, ".png");
+  const render::Image tga = render::decode_image(test::read(kModels + "Collada/duckCM.tga"), ".tga");
+  ASSERT_EQ(png.width, 512);
+  ASSERT_EQ(png.height, 512);
+  ASSERT_EQ(png.channels, 3);  // its alpha is all opaque: none
+  ASSERT_EQ(tga.width * tga.height * tga.channels, png.width * png.height * png.channels);
+  float worst = 0;
+  for (size_t i = 0; i < png.pixels.size(); ++i) worst = std::max(worst, std::abs(png.pixels[i] - tga.pixels[i]));
+  EXPECT_LT(worst, 0.5f / 255);  // the same 8-bit texels
+  save(*duck, dir.file("duck.glb"));
+  EXPECT_EQ(validator_errors(dir.file("duck.glb")), 0);
+  EXPECT_EQ(load_mesh(dir.file("duck.glb"))->materials[0].base_texture.bytes, skin.bytes);
+
+  // An OBJ whose .mtl names a 2 x 1 Targa with alpha (a red texel opaque, a blue one half clear)
+  // and a texture no reader takes: the first kept as RGBA PNG, the second left out and said.
+  std::string targa(18, '\0');
+  targa[2] = 2, targa[12] = 2, targa[14] = 1, targa[16] = 32, targa[17] = 8 | 0x20;  // true colour, 2 x 1, 32 bits, top left
+  targa += std::string("\x00\x00\xff\xff\xff\x00\x00\x80", 8);                          // BGRA: red, blue at half
+  dir.write("skin.tga", targa);
+  // A 2 x 1 Windows bitmap, 24 bits: green, then white (rows bottom up, padded to 4 bytes).
+  std::string bmp = "BM";
+  auto u32 = [](uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; };
+  bmp += u32(14 + 40 + 8) + u32(0) + u32(14 + 40) + u32(40) + u32(2) + u32(1) + std::string("\x01\x00\x18\x00", 4) + u32(0) + u32(8) +
+         u32(2835) + u32(2835) + u32(0) + u32(0);
+  bmp += std::string("\x00\xff\x00\xff\xff\xff\x00\x00", 8);
+  dir.write("paint.bmp", bmp);
+  dir.write("cloth.pcx", "not a picture of any kind");
+  dir.write("quad.mtl", "newmtl skin\nmap_Kd skin.tga\nnewmtl cloth\nmap_Kd cloth.pcx\nnewmtl paint\nmap_Kd paint.bmp\n");
+  dir.write("quad.obj",
+            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+            "usemtl skin\nf 1/1 2/2 3/3\nusemtl cloth\nf 1/1 3/3 4/4\nusemtl paint\nf 2/1 5/2 3/3\n");
+  not_kept.clear();
+  const auto quad = load_mesh(dir.file("quad.obj"), {}, nullptr, &not_kept);
+  const Texture *with_alpha = nullptr, *painted = nullptr;
+  std::string textured;
+  for (const auto& m : quad->materials) {
+    if (m.name == "skin.tga") with_alpha = &m.base_texture, textured = m.name;
+    if (m.name == "paint.bmp") painted = &m.base_texture;
+  }
+  ASSERT_NE(with_alpha, nullptr);
+  ASSERT_NE(painted, nullptr);
+  EXPECT_EQ(painted->mime, "image/png");
+  const render::Image rgb = render::decode_image(painted->bytes, ".png");
+  ASSERT_EQ(rgb.channels, 3);
+  EXPECT_EQ(rgb.pixels, (std::vector<float>{0, 1, 0, 1, 1, 1}));
+  EXPECT_EQ(with_alpha->mime, "image/png");
+  const render::Image rgba = render::decode_image(with_alpha->bytes, ".png");
+  ASSERT_EQ(rgba.channels, 4);
+  EXPECT_EQ(rgba.pixels, (std::vector<float>{1, 0, 0, 1, 0, 0, 1, 128 / 255.0f}));
+  ASSERT_EQ(not_kept.size(), 1u);
+  EXPECT_NE(not_kept[0].find("a texture of material"), std::string::npos) << not_kept[0];
+  EXPECT_NE(not_kept[0].find("in a format no reader takes"), std::string::npos) << not_kept[0];
+  save(*quad, dir.file("again.obj"));
+  EXPECT_EQ(test::read(dir.file("again_skin.png")), with_alpha->bytes) << textured;  // named for its material, "skin.tga"
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
