@@ -175,7 +175,7 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
 // The same for a texture; "" if it is missing. Its bytes may be in a format glTF does not hold
 // (image_mime ""), which load_mesh converts (texture_as_png).
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
-// A texture's bytes in a format glTF does not hold (a game's .tga, a .bmp, a .tif, a .gif),
+// A texture's bytes in a format glTF does not hold (a game's .tga or .dds, a .bmp, a .tif, a .gif),
 // as PNG: decoded by OpenImageIO, by the bytes' own signature (Targa, which has none, where no
 // other matches), its alpha kept where it has one. The same bytes give the same PNG. Throws
 // std::runtime_error where no reader takes them.

@@ -72,8 +72,27 @@ Image read_image(const std::string& path) {
 Image decode_image(const std::string& bytes, const std::string& extension) {
   Image img;
   float* px = nullptr;
-  check(plugin().decode(bytes.data(), bytes.size(), extension.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha),
-        "cannot decode the " + extension + " image: ");
+  char* failed = plugin().decode(bytes.data(), bytes.size(), extension.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha);
+  if (failed) {
+    // Some of OpenImageIO 2.4's readers read only from a file (its DDS reader hits the end of
+    // the bytes it is given in memory): through a temporary file, then.
+    std::error_code ec;
+    std::string where = (std::filesystem::temp_directory_path(ec) / ("scaffold-image-XXXXXX" + extension)).string();
+    const int fd = ::mkstemps(where.data(), static_cast<int>(extension.size()));
+    bool read = false;
+    if (fd >= 0) {
+      const bool written = ::write(fd, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+      ::close(fd);
+      if (written) {
+        char* again = plugin().read(where.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha);
+        read = !again;
+        plugin().free(again);
+      }
+      std::filesystem::remove(where, ec);
+    }
+    if (!read) check(failed, "cannot decode the " + extension + " image: ");
+    plugin().free(failed);
+  }
   img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
   plugin().free(px);
   return img;

@@ -581,7 +581,7 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
   EXPECT_EQ(validator_errors(mixed), 0);
 }
 
-TEST(MeshIO, ATargaOrBmpTextureIsKeptAsPng) {
+TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   // Game assets name .tga and .bmp textures, which glTF does not hold: they are read and kept as
   // PNG, their alpha too, so that they go into the .glb and beside an OBJ. (They were left out
   // without a word.) Debian's duck.dae names duckCM.tga, its only texture.
@@ -618,25 +618,36 @@ TEST(MeshIO, ATargaOrBmpTextureIsKeptAsPng) {
          u32(2835) + u32(2835) + u32(0) + u32(0);
   bmp += std::string("\x00\xff\x00\xff\xff\xff\x00\x00", 8);
   dir.write("paint.bmp", bmp);
+  // A 2 x 1 DirectDraw surface, uncompressed 32-bit: grey, then yellow.
+  std::string dds = "DDS " + u32(124) + u32(0x100F) + u32(1) + u32(2) + u32(8) + u32(0) + u32(0) + std::string(44, '\0');
+  dds += u32(32) + u32(0x41) + u32(0) + u32(32) + u32(0x00ff0000) + u32(0x0000ff00) + u32(0x000000ff) + u32(0xff000000);
+  dds += u32(0x1000) + u32(0) + u32(0) + u32(0) + u32(0) + std::string("\x80\x80\x80\xff\x00\xff\xff\xff", 8);
+  dir.write("metal.dds", dds);
   dir.write("cloth.pcx", "not a picture of any kind");
-  dir.write("quad.mtl", "newmtl skin\nmap_Kd skin.tga\nnewmtl cloth\nmap_Kd cloth.pcx\nnewmtl paint\nmap_Kd paint.bmp\n");
+  dir.write("quad.mtl",
+            "newmtl skin\nmap_Kd skin.tga\nnewmtl cloth\nmap_Kd cloth.pcx\nnewmtl paint\nmap_Kd paint.bmp\nnewmtl metal\nmap_Kd metal.dds\n");
   dir.write("quad.obj",
-            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-            "usemtl skin\nf 1/1 2/2 3/3\nusemtl cloth\nf 1/1 3/3 4/4\nusemtl paint\nf 2/1 5/2 3/3\n");
+            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+            "usemtl skin\nf 1/1 2/2 3/3\nusemtl cloth\nf 1/1 3/3 4/4\nusemtl paint\nf 2/1 5/2 3/3\nusemtl metal\nf 5/1 6/2 3/3\n");
   not_kept.clear();
   const auto quad = load_mesh(dir.file("quad.obj"), {}, nullptr, &not_kept);
-  const Texture *with_alpha = nullptr, *painted = nullptr;
+  const Texture *with_alpha = nullptr, *painted = nullptr, *metal = nullptr;
   std::string textured;
   for (const auto& m : quad->materials) {
     if (m.name == "skin.tga") with_alpha = &m.base_texture, textured = m.name;
     if (m.name == "paint.bmp") painted = &m.base_texture;
+    if (m.name == "metal.dds") metal = &m.base_texture;
   }
   ASSERT_NE(with_alpha, nullptr);
   ASSERT_NE(painted, nullptr);
+  ASSERT_NE(metal, nullptr);
   EXPECT_EQ(painted->mime, "image/png");
   const render::Image rgb = render::decode_image(painted->bytes, ".png");
   ASSERT_EQ(rgb.channels, 3);
   EXPECT_EQ(rgb.pixels, (std::vector<float>{0, 1, 0, 1, 1, 1}));
+  ASSERT_EQ(metal->mime, "image/png");  // OpenImageIO reads a DDS only from a file: through a temporary one
+  const render::Image grey_yellow = render::decode_image(metal->bytes, ".png");
+  EXPECT_EQ(grey_yellow.pixels, (std::vector<float>{128 / 255.0f, 128 / 255.0f, 128 / 255.0f, 1, 1, 0}));
   EXPECT_EQ(with_alpha->mime, "image/png");
   const render::Image rgba = render::decode_image(with_alpha->bytes, ".png");
   ASSERT_EQ(rgba.channels, 4);
