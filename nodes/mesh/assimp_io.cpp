@@ -55,7 +55,8 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
 // FBX's) or in a file beside it; nothing for one whose file is missing. One in a format glTF does
 // not hold (an MD2's .bmp) load_mesh converts; texels stored raw (an HL1 model's skins) are
 // written as PNG here.
-Texture texture_of(const aiScene* scene, const aiString& file, const std::string& model_path, std::vector<std::string>* side_files) {
+Texture texture_of(const aiScene* scene, const aiString& file, const std::string& model_path, std::vector<std::string>* side_files,
+                   std::vector<std::string>& dropped) {
   Texture out;
   // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
   if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
@@ -72,6 +73,7 @@ Texture texture_of(const aiScene* scene, const aiString& file, const std::string
     }
   } else {
     out.bytes = texture_beside(model_path, file.C_Str(), side_files);
+    if (out.bytes.empty()) dropped.push_back("the texture '" + std::string(file.C_Str()) + "', which is not beside the mesh");
   }
   out.mime = image_mime(out.bytes);
   return out;
@@ -80,7 +82,8 @@ Texture texture_of(const aiScene* scene, const aiString& file, const std::string
 // A material as glTF holds it: the colour (the base colour where the file has one, else the
 // diffuse colour and opacity), the colour texture and the normal map. A texture left out
 // (texture_of) keeps the UVs, so it can be put back by hand.
-Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path, std::vector<std::string>* side_files) {
+Material material_of(const aiScene* scene, const aiMaterial* m, const std::string& model_path, std::vector<std::string>* side_files,
+                     std::vector<std::string>& dropped) {
   Material out;
   aiString name;
   if (m->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
@@ -102,7 +105,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     return source;
   };
   if (m->GetTexture(aiTextureType_NORMALS, 0, &file) == AI_SUCCESS && uv_set(aiTextureType_NORMALS) <= 1) {
-    out.normal = texture_of(scene, file, model_path, side_files);
+    out.normal = texture_of(scene, file, model_path, side_files, dropped);
     out.normal.uv_set = uv_set(aiTextureType_NORMALS);
   }
   aiTextureType colour_type = aiTextureType_BASE_COLOR;
@@ -111,7 +114,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   // A textured material with no colour of its own (IQM's read as black): the texture alone.
   if (glm::vec3(out.base_color) == glm::vec3(0)) out.base_color = glm::vec4(1);
   if (uv_set(colour_type) > 1) return out;
-  out.base_texture = texture_of(scene, file, model_path, side_files);
+  out.base_texture = texture_of(scene, file, model_path, side_files, dropped);
   out.base_texture.uv_set = uv_set(colour_type);
   return out;
 }
@@ -445,7 +448,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     if (cm > 0 && std::isfinite(cm)) out.metres_per_unit = cm / 100;
   }
   std::vector<std::string> dropped;
-  for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files));
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files, dropped));
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -369,6 +370,44 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
     else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2 && number(w[1], x[0]))
       m->colour.a = static_cast<float>(std::clamp(w[0] == "d" ? x[0] : 1 - x[0], 0.0, 1.0));
   });
+  return out;
+}
+
+MtlMap mtl_map(std::string_view argument) {
+  // How many words each option takes (the MTL specification); -o, -s and -t take one to three
+  // numbers, as many as follow.
+  static const std::map<std::string_view, int> takes{{"-blendu", 1}, {"-blendv", 1}, {"-bm", 1},      {"-boost", 1},
+                                                     {"-cc", 1},     {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},
+                                                     {"-texres", 1}, {"-type", 1},   {"-o", 3},       {"-s", 3},
+                                                     {"-t", 3}};
+  MtlMap out;
+  size_t at = 0;
+  auto next_word = [&](bool take) {
+    const size_t a = argument.find_first_not_of(" \t\r", at);
+    if (a == std::string_view::npos) return std::string_view();
+    const size_t b = std::min(argument.find_first_of(" \t\r", a), argument.size());
+    if (take) at = b;
+    return argument.substr(a, b - a);
+  };
+  for (std::string_view w = next_word(false); !w.empty() && w[0] == '-' && takes.count(w); w = next_word(false)) {
+    next_word(true);
+    const int count = takes.at(w);
+    std::vector<double> numbers;
+    for (int k = 0; k < count; ++k) {
+      double x = 0;
+      if (count == 3 && !number(next_word(false), x)) break;  // -o, -s, -t: as many numbers as follow
+      next_word(true);
+      if (count == 3) numbers.push_back(x);
+    }
+    // v (and w) default to 0 for -o and 1 for -s.
+    if (w == "-o" && !numbers.empty()) out.offset = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 0);
+    if (w == "-s" && !numbers.empty()) out.scale = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 1);
+  }
+  const size_t a = argument.find_first_not_of(" \t\r", at);
+  if (a != std::string_view::npos) {
+    out.file = std::string(argument.substr(a));
+    out.file.erase(out.file.find_last_not_of(" \t\r") + 1);
+  }
   return out;
 }
 

@@ -50,4 +50,14 @@ struct MtlMaterial {
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 
+// A .mtl texture statement's argument (what follows `map_Kd`): its options, then the file name,
+// which may hold spaces. `-o` and `-s` (each one to three numbers) place the texture on its
+// texture coordinates, OBJ's (u, v) looking up (o + s * (u, v)); the other options (-bm 1,
+// -clamp on, -mm 0 1, ...) are read past.
+struct MtlMap {
+  std::string file;
+  glm::vec2 offset{0}, scale{1};
+};
+MtlMap mtl_map(std::string_view argument);
+
 }  // namespace scaffold::detail

@@ -59,7 +59,14 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
 }
 
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
-  return file_beside(mesh_path, std::move(relative), looked_at);
+  std::replace(relative.begin(), relative.end(), '\\', '/');
+  std::string bytes = file_beside(mesh_path, relative, looked_at);
+  // Named by a path on the machine that made it (C:\Users\art\hero\skin.png, /home/art/skin.png)
+  // or in a folder the mesh has left: the file of that name beside the mesh, where Blender's
+  // importers look too.
+  const std::string name = std::filesystem::path(relative).filename().string();
+  if (bytes.empty() && !name.empty() && name != relative) bytes = file_beside(mesh_path, name, looked_at);
+  return bytes;
 }
 
 std::string texture_as_png(const std::string& bytes) {

@@ -172,8 +172,9 @@ void note_side_file(std::vector<std::string>& side_files, const std::string& fil
 // backslashes allowed); "" if it is missing. `looked_at`, if given, gets the file's path, found or
 // not (a cache watches it).
 std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
-// The same for a texture; "" if it is missing. Its bytes may be in a format glTF does not hold
-// (image_mime ""), which load_mesh converts (texture_as_png).
+// The same for a texture; "" if it is missing. Named by a path that is not there (the absolute
+// path of the machine that made it), the file of its name beside the mesh. Its bytes may be in a
+// format glTF does not hold (image_mime ""), which load_mesh converts (texture_as_png).
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 // A texture's bytes in a format glTF does not hold (a game's .tga or .dds, a .bmp, a .tif, a .gif),
 // as PNG: decoded by OpenImageIO, by the bytes' own signature (Targa, which has none, where no

@@ -93,7 +93,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   Mesh m;
   std::vector<std::string> dropped;
   if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path, side_files, &dropped);
-  else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path, side_files);
+  else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path, side_files, &dropped);
   else m = detail::load_assimp(path, side_files, &dropped);
   // A texture in a format glTF does not hold (a game's .tga, an MD2's .bmp): as PNG, so that it
   // goes into every file SaveMesh writes and Render draws it. One that no reader takes is left out,

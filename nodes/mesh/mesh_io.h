@@ -74,7 +74,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = n
 // `name`: the mesh's and its node's (UTF-8).
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name);
 Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files = nullptr, std::vector<std::string>* not_kept = nullptr);
-Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files = nullptr);
+Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files = nullptr, std::vector<std::string>* not_kept = nullptr);
 // Assimp exporter format ids: "obj", "plyb", "fbxa", "stlb"; an OBJ's .mtl and an OBJ's or FBX's
 // textures are named after `stem`.
 EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const Parts* parts = nullptr, const std::string& stem = "mesh");

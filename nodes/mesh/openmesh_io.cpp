@@ -53,7 +53,7 @@ std::map<std::string, MtlMaterial> material_libraries(const std::string& path, c
 
 }  // namespace
 
-Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files) {
+Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files, std::vector<std::string>* not_kept) {
   const std::string bytes = graph::read_file(path);
   const std::string ext = graph::lower_extension(path);
   check_mesh_file(path, bytes, ext);
@@ -116,12 +116,20 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     if (texture <= 0 || file == texture_files.end()) return -1;
     auto [it, fresh] = material_of.emplace(texture, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
-      std::string name = file->second;
+      // OpenMesh keeps what follows map_Kd whole: its options (-s 2 2 1, -bm 1), then the file.
+      const MtlMap map = mtl_map(file->second);
+      std::string name = map.file;
       std::replace(name.begin(), name.end(), '\\', '/');
       Material m;
       m.name = std::filesystem::path(name).filename().string();
-      m.base_texture.bytes = texture_beside(path, file->second, side_files);
+      m.base_texture.bytes = texture_beside(path, map.file, side_files);
       m.base_texture.mime = image_mime(m.base_texture.bytes);
+      // OBJ's v points up and scaffold's down: (u, v) looks up (o + s * (u, v)) in OBJ's frame,
+      // so in scaffold's the offset's v is 1 - s_v - o_v.
+      m.base_texture.scale = map.scale;
+      m.base_texture.offset = glm::vec2(map.offset.x, 1 - map.scale.y - map.offset.y);
+      if (m.base_texture.bytes.empty() && not_kept)
+        not_kept->push_back("the texture '" + map.file + "' (map_Kd), which is not beside the mesh");
       out.materials.push_back(std::move(m));
     }
     return it->second;

@@ -659,6 +659,47 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   EXPECT_EQ(test::read(dir.file("again_skin.png")), with_alpha->bytes) << textured;  // named for its material, "skin.tga"
 }
 
+TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
+  // What exporters write after map_Kd: options before the file (Blender's `-s` for a scaled
+  // mapping, `-bm` on bump maps), the file named by the path it had on the artist's machine, or
+  // not there at all. (The options were read as part of the file name, and the texture was lost,
+  // as was one named by a Windows path, without a word.)
+  TempDir dir;
+  const std::string png = render::encode_png({1, 0, 0, 0, 0, 1}, 2, 1);
+  dir.write("skin.png", png);
+  dir.write("cloth map.png", png);
+  dir.write("quad.mtl",
+            "newmtl skin\nmap_Kd -blendu on -s 2 4 1 -o 0.25 0.5 -mm 0 1 -bm 1.0 C:\\Users\\art\\hero\\skin.png\n"
+            "newmtl cloth\nmap_Kd cloth map.png\nnewmtl lost\nmap_Kd -clamp on lost.png\n");
+  dir.write("quad.obj",
+            "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+            "usemtl skin\nf 1/1 2/2 3/3\nusemtl cloth\nf 1/1 3/3 4/4\nusemtl lost\nf 2/1 5/2 3/3\n");
+  std::vector<std::string> not_kept;
+  const auto m = load_mesh(dir.file("quad.obj"), {}, nullptr, &not_kept);
+  std::map<std::string, const Texture*> by_name;
+  for (const auto& material : m->materials) by_name[material.name] = &material.base_texture;
+  ASSERT_EQ(by_name.size(), 3u);
+  ASSERT_TRUE(by_name.count("skin.png") && by_name.count("cloth map.png") && by_name.count("lost.png"));
+  EXPECT_EQ(by_name["skin.png"]->bytes, png);
+  EXPECT_EQ(by_name["cloth map.png"]->bytes, png);
+  EXPECT_TRUE(by_name["lost.png"]->bytes.empty());
+  // OBJ's (u, v) looks up (0.25 + 2u, 0.5 + 4v), v up: in scaffold's frame, v down, the offset's v
+  // is 1 - 4 - 0.5.
+  EXPECT_EQ(by_name["skin.png"]->scale, glm::vec2(2, 4));
+  EXPECT_EQ(by_name["skin.png"]->offset, glm::vec2(0.25f, -3.5f));
+  const glm::vec2 obj_uv(0.1f, 0.2f), looked_up(0.25f + 2 * obj_uv.x, 0.5f + 4 * obj_uv.y);
+  EXPECT_LT(glm::length(by_name["skin.png"]->place({obj_uv.x, 1 - obj_uv.y}) - glm::vec2(looked_up.x, 1 - looked_up.y)), 1e-6f);
+  EXPECT_FALSE(by_name["cloth map.png"]->transformed());
+  ASSERT_EQ(not_kept.size(), 1u);
+  EXPECT_EQ(not_kept[0], "the texture 'lost.png' (map_Kd), which is not beside the mesh");
+  // The same through Assimp's readers: Debian's spider.fbx names its textures by the folder they
+  // had when it was made, D:\projects\assimp_int\test\models\OBJ\, and LoadMesh says so.
+  not_kept.clear();
+  load_mesh(kModels + "FBX/spider.fbx", {}, nullptr, &not_kept);
+  ASSERT_FALSE(not_kept.empty());
+  EXPECT_EQ(not_kept[0].rfind("the texture 'D:\\projects\\assimp_int\\test\\models\\OBJ\\", 0), 0u) << not_kept[0];
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
