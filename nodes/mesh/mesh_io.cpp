@@ -99,7 +99,17 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   // goes into every file SaveMesh writes and Render draws it. One that no reader takes is left out,
   // its UVs kept, so that it can be put back by hand.
   for (auto& material : m.materials)
-    for (Texture* t : material.maps())
+    for (Texture* t : material.maps()) {
+      // A texture on a second set of texture coordinates the mesh does not have, where it has
+      // one: that one. Assimp gives a Collada texture the set number the file names
+      // (kwxport_test_vcolors.dae's only set is "set 1"), not the mesh's own channel.
+      if (t->uv_set == 1 && m.uvs1.empty() && !m.uvs.empty()) t->uv_set = 0;
+      // One on texture coordinates the mesh does not have at all colours nothing, and a glTF that
+      // binds it is invalid.
+      if (!t->bytes.empty() && (t->uv_set == 0 ? m.uvs.empty() : m.uvs1.empty())) {
+        t->bytes.clear(), t->mime.clear();
+        dropped.push_back("a texture of material '" + as_utf8(material.name) + "', on texture coordinates the mesh does not have");
+      }
       if (!t->bytes.empty() && t->mime.empty()) {
         try {
           t->bytes = texture_as_png(t->bytes);
@@ -109,6 +119,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
           dropped.push_back("a texture of material '" + as_utf8(material.name) + "', in a format no reader takes (" + e.what() + ")");
         }
       }
+    }
   if (not_kept)
     for (auto& what : dropped)
       if (std::find(not_kept->begin(), not_kept->end(), what) == not_kept->end()) not_kept->push_back(std::move(what));

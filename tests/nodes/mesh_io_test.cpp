@@ -605,6 +605,18 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   EXPECT_EQ(validator_errors(dir.file("duck.glb")), 0);
   EXPECT_EQ(load_mesh(dir.file("duck.glb"))->materials[0].base_texture.bytes, skin.bytes);
 
+  // kwxport_test_vcolors.dae's three Targa textures are on its only set of texture coordinates,
+  // which the file calls set 1 and Assimp gives as the second: they go on the set there is, and
+  // the .glb is valid (it bound them to a TEXCOORD_1 it did not have).
+  const auto boxes = load_mesh(kModels + "Collada/kwxport_test_vcolors.dae");
+  ASSERT_EQ(boxes->materials.size(), 3u);
+  for (const auto& m : boxes->materials) {
+    EXPECT_EQ(m.base_texture.mime, "image/png") << m.name;
+    EXPECT_EQ(m.base_texture.uv_set, 0) << m.name;
+  }
+  save(*boxes, dir.file("boxes.glb"));
+  EXPECT_EQ(validator_errors(dir.file("boxes.glb")), 0);
+
   // An OBJ whose .mtl names a 2 x 1 Targa with alpha (a red texel opaque, a blue one half clear)
   // and a texture no reader takes: the first kept as RGBA PNG, the second left out and said.
   std::string targa(18, '\0');
