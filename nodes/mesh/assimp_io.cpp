@@ -710,10 +710,12 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
   if (r.u32() == 0) throw std::runtime_error(r.str());
   Mesh m = *Mesh::deserialize(r);
   const std::vector<std::string> side = r.strings(), kept = r.strings(), raw = r.strings();
-  size_t k = 0;
+  size_t k = 0;  // the textures the child set beside the mesh, in the same order
   for (auto& material : m.materials)
-    for (Texture* t : material.maps())
-      if (k < raw.size() && !raw[k++].empty()) t->bytes = raw[k - 1];
+    for (Texture* t : material.maps()) {
+      if (k < raw.size() && !raw[k].empty()) t->bytes = raw[k];
+      ++k;
+    }
   if (side_files) side_files->insert(side_files->end(), side.begin(), side.end());
   if (not_kept) not_kept->insert(not_kept->end(), kept.begin(), kept.end());
   return m;

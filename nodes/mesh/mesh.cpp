@@ -71,17 +71,16 @@ std::string texture_beside(const std::string& mesh_path, std::string relative, s
 
 std::string texture_as_png(const std::string& bytes) {
   auto starts = [&](std::string_view magic) { return bytes.compare(0, magic.size(), magic) == 0; };
-  const char* format = starts("BM")                                    ? ".bmp"
-                       : starts("DDS ")                                ? ".dds"
+  const char* format = starts("BM")                                                               ? ".bmp"
+                       : starts("DDS ")                                                           ? ".dds"
                        : starts(std::string_view("II*\0", 4)) || starts(std::string_view("MM\0*", 4)) ? ".tif"
-                       : starts("GIF8")                                ? ".gif"
-                       : starts("8BPS")                                ? ".psd"
-                       : starts("#?RADIANCE") || starts("#?RGBE")      ? ".hdr"
-                       : starts("\x76\x2f\x31\x01")                    ? ".exr"
-                                                                       : ".tga";
+                       : starts("GIF8")                                                           ? ".gif"
+                       : starts("8BPS")                                                           ? ".psd"
+                                                                                                  : ".tga";
   const render::Image image = render::decode_image(bytes, format);
   // Grey, grey and alpha, RGB, RGBA (and more: the first three and the alpha) as RGB or RGBA.
   const int ch = image.channels, alpha = image.alpha;
+  const bool grey = (alpha >= 0 ? ch - 1 : ch) < 3;
   const size_t n = static_cast<size_t>(image.width) * image.height;
   bool translucent = false;
   if (alpha >= 0)
@@ -90,8 +89,7 @@ std::string texture_as_png(const std::string& bytes) {
   std::vector<float> out(n * out_ch);
   for (size_t i = 0; i < n; ++i) {
     const float* p = &image.pixels[i * ch];
-    const int colours = (alpha >= 0 ? ch - 1 : ch) >= 3 ? 3 : 1;
-    for (int c = 0; c < 3; ++c) out[i * out_ch + c] = p[colours == 3 ? c : 0];
+    for (int c = 0; c < 3; ++c) out[i * out_ch + c] = p[grey ? 0 : c];
     if (translucent) out[i * out_ch + 3] = p[alpha];
   }
   return render::encode_png(out, image.width, image.height, out_ch);

@@ -95,9 +95,6 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path, side_files, &dropped);
   else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path, side_files, &dropped);
   else m = detail::load_assimp(path, side_files, &dropped);
-  // A texture in a format glTF does not hold (a game's .tga, an MD2's .bmp): as PNG, so that it
-  // goes into every file SaveMesh writes and Render draws it. One that no reader takes is left out,
-  // its UVs kept, so that it can be put back by hand.
   for (auto& material : m.materials)
     for (Texture* t : material.maps()) {
       // A texture on a second set of texture coordinates the mesh does not have, where it has
@@ -110,6 +107,9 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
         t->bytes.clear(), t->mime.clear();
         dropped.push_back("a texture of material '" + as_utf8(material.name) + "', on texture coordinates the mesh does not have");
       }
+      // One in a format glTF does not hold (a game's .tga, a .bmp): as PNG, so that it goes into
+      // every file SaveMesh writes and Render draws it. One that no reader takes is left out, its
+      // UVs kept, so that it can be put back by hand.
       if (!t->bytes.empty() && t->mime.empty()) {
         try {
           t->bytes = texture_as_png(t->bytes);
