@@ -43,10 +43,15 @@ const graph::NodeSchema& save_mesh_schema() {
             }
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
-            if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
-                  return m.base_texture.transformed() || m.normal.transformed();
+            // An OBJ keeps a texture's offset and scale (the .mtl's -o and -s), not its rotation.
+            if ((ext == ".obj" || ext == ".fbx") && std::any_of(mesh->materials.begin(), mesh->materials.end(), [&](const Material& m) {
+                  for (const Texture* t : {&m.base_texture, &m.normal})
+                    if (t->transformed() && (ext == ".fbx" || t->rotation != 0)) return true;
+                  return false;
                 }))
-              ctx.warn(path + ": textures placed by a transform (KHR_texture_transform) are written without it; .glb and .gltf keep it");
+              ctx.warn(path + ": textures placed by a transform (KHR_texture_transform) are written without it" +
+                       (ext == ".obj" ? std::string(" where it turns them (an OBJ keeps an offset and a scale)") : std::string()) +
+                       "; .glb and .gltf keep it");
             if (ext != ".glb" && ext != ".gltf") {
               std::set<std::string> extensions;
               for (const auto& m : mesh->materials)

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -744,7 +745,7 @@ struct FileMaterials {
   std::vector<aiMaterial*> materials;
   std::vector<std::pair<std::string, std::string>> textures;  // file name, bytes
 };
-FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool with_default) {
+FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool with_default, bool obj) {
   FileMaterials out;
   std::set<std::string> names;
   std::map<std::string, std::string> file_of;  // image bytes -> its file
@@ -779,13 +780,21 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
       }
       return aiString(it->second);
     };
+    // An OBJ's texture placed on its UVs (a tiling detail map): the .mtl's -o and -s before the
+    // file, which Assimp writes as the name it is given. OBJ's v points up (mtl_map).
+    auto placed = [&](const Texture& t, aiString file) {
+      if (!obj || !t.transformed() || t.rotation != 0) return file;
+      char options[160];
+      std::snprintf(options, sizeof options, "-o %.9g %.9g -s %.9g %.9g ", t.offset.x, 1 - t.scale.y - t.offset.y, t.scale.x, t.scale.y);
+      return aiString(options + std::string(file.C_Str()));
+    };
     if (!m.base_texture.bytes.empty()) {
-      const aiString file = file_for(m.base_texture.bytes, m.base_texture.mime, "");
+      const aiString file = placed(m.base_texture, file_for(m.base_texture.bytes, m.base_texture.mime, ""));
       a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
       a->AddProperty(&m.base_texture.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_DIFFUSE, 0));
     }
     if (!m.normal.bytes.empty()) {
-      const aiString file = file_for(m.normal.bytes, m.normal.mime, "_normal");
+      const aiString file = placed(m.normal, file_for(m.normal.bytes, m.normal.mime, "_normal"));
       a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
       a->AddProperty(&m.normal.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_NORMALS, 0));
     }
@@ -1299,7 +1308,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   const bool unassigned = materials && std::any_of(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), [&](int32_t k) {
                             return k < 0 || static_cast<size_t>(k) >= mesh.materials.size();
                           });
-  FileMaterials mats = materials ? file_materials(mesh, file_stem, unassigned) : FileMaterials{{new aiMaterial()}, {}};
+  FileMaterials mats = materials ? file_materials(mesh, file_stem, unassigned, obj) : FileMaterials{{new aiMaterial()}, {}};
   scene->mNumMaterials = static_cast<unsigned>(mats.materials.size());
   scene->mMaterials = new aiMaterial*[mats.materials.size()];
   std::copy(mats.materials.begin(), mats.materials.end(), scene->mMaterials);

@@ -704,6 +704,19 @@ TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
   EXPECT_FALSE(by_name["cloth map.png"]->transformed());
   ASSERT_EQ(not_kept.size(), 1u);
   EXPECT_EQ(not_kept[0], "the texture 'lost.png' (map_Kd), which is not beside the mesh");
+  // Written to an OBJ, the placement goes into the .mtl as -o and -s, and reads back the same.
+  save(*m, dir.file("again.obj"));
+  const std::string mtl = test::read(dir.file("again.mtl"));
+  EXPECT_NE(mtl.find("map_Kd -o 0.25 0.5 -s 2 4 again_skin.png"), std::string::npos) << mtl;
+  bool found = false;
+  const auto again = load_mesh(dir.file("again.obj"));
+  for (const auto& material : again->materials)
+    if (material.base_texture.bytes == png && material.base_texture.transformed()) {
+      found = true;
+      EXPECT_EQ(material.base_texture.scale, glm::vec2(2, 4));
+      EXPECT_EQ(material.base_texture.offset, glm::vec2(0.25f, -3.5f));
+    }
+  EXPECT_TRUE(found) << mtl;
   // The same through Assimp's readers: Debian's spider.fbx names its textures by the folder they
   // had when it was made, D:\projects\assimp_int\test\models\OBJ\, and LoadMesh says so.
   not_kept.clear();
