@@ -58,7 +58,25 @@ char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height,
 char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha) {
   auto in = OIIO::ImageInput::open(path, &as_stored());
   if (!in) return error(OIIO::geterror());
-  return read_opened(in.get(), pixels, width, height, channels, alpha);
+  // A phone stores a photo as its sensor saw it, with the way to turn it upright in its EXIF
+  // Orientation (6: turn it a quarter clockwise), which every viewer applies: so is it here.
+  const int orientation = in->spec().get_int_attribute("Orientation", 1);
+  if (char* failed = read_opened(in.get(), pixels, width, height, channels, alpha)) return failed;
+  if (orientation < 2 || orientation > 8) return nullptr;
+  OIIO::ImageSpec as_read(*width, *height, *channels, OIIO::TypeDesc::FLOAT);
+  as_read.attribute("Orientation", orientation);
+  const OIIO::ImageBuf stored(as_read, *pixels);
+  const OIIO::ImageBuf upright = OIIO::ImageBufAlgo::reorient(stored);
+  if (upright.has_error()) return error(upright.geterror());
+  const OIIO::ImageSpec& spec = upright.spec();
+  float* turned = static_cast<float*>(std::malloc(static_cast<size_t>(spec.width) * spec.height * spec.nchannels * sizeof(float)));
+  if (!upright.get_pixels(upright.roi(), OIIO::TypeDesc::FLOAT, turned)) {
+    std::free(turned);
+    return error("cannot turn the image upright: " + upright.geterror());
+  }
+  std::free(*pixels);
+  *pixels = turned, *width = spec.width, *height = spec.height;
+  return nullptr;
 }
 
 char* scaffold_image_decode(const void* bytes, size_t size, const char* extension, float** pixels, int* width, int* height, int* channels,

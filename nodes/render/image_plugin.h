@@ -18,7 +18,8 @@ struct Image {
   std::vector<float> pixels;                            // row-major from the top, channels interleaved
 };
 
-// Reads any image OpenImageIO reads (through the plugin). Throws std::runtime_error naming the path.
+// Reads any image OpenImageIO reads (through the plugin), turned upright as its EXIF orientation
+// says (a phone's photo). Throws std::runtime_error naming the path.
 Image read_image(const std::string& path);
 // Decodes an image file's bytes in memory (a material's PNG or JPEG texture); `extension` (".png",
 // ".jpg") names the format. Throws std::runtime_error.

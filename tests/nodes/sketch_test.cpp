@@ -699,8 +699,10 @@ TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
 TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // One drawing (tests/data/scans/make_scans.sh): a circle, a square and a triangle, saved as an
   // office scanner saves (1-bit Group 4 TIFF, 1 for ink; CMYK TIFF), as a phone does (HEIC), and
-  // as WebP and GIF. Each reads as the PNG does. (Only .png and .jpg were accepted; and the GIF
-  // reader's alpha channel, one past the last, read each pixel's alpha from the next pixel.)
+  // as WebP and GIF, and as a phone's JPEG, stored a quarter turn off with the EXIF orientation
+  // that turns it upright. Each reads as the PNG does. (Only .png and .jpg were accepted; the GIF
+  // reader's alpha channel, one past the last, read each pixel's alpha from the next pixel; and
+  // the phone's photo was read on its side.)
   auto read = [](const std::string& file) {
     const SketchRun r = load(kData + "scans/" + file, "anatomy = \"none\", fit = \"none\"");
     std::vector<ShapeVector> v;
@@ -721,7 +723,7 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   EXPECT_NEAR(png[1].width, 60, 1.5);
   EXPECT_GE(png[1].weights.square, 0.9);
   EXPECT_GE(png[2].weights.triangle, 0.85);
-  for (const char* file : {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif"}) {
+  for (const char* file : {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg"}) {
     const std::vector<ShapeVector> v = read(file);
     ASSERT_EQ(v.size(), 3u) << file;
     for (int i = 0; i < 3; ++i) {

@@ -39,3 +39,6 @@ oiiotool three.png --attrib tiff:ColorSpace CMYK --compression lzw -o three_cmyk
 oiiotool three.png -o three.gif
 oiiotool three.png -o three.webp
 oiiotool three.png -o three.heic
+# A phone's photo: the pixels as the sensor held them (a quarter turn anticlockwise) and EXIF
+# Orientation 6, which says to turn them a quarter clockwise to show them.
+oiiotool three.png --rotate270 --orientation 6 -o three_exif6.jpg
