@@ -423,6 +423,14 @@ class StyleSheet {
       const size_t open = css.find('{', i);
       if (open == std::string::npos) break;
       const size_t start = css.find_first_not_of(" \t\r\n", i);
+      // An at-rule that is a statement (@import url(x.css);, @charset "utf-8";) ends at its ';'.
+      if (css[start] == '@') {
+        const size_t semicolon = css.find(';', start);
+        if (semicolon < open) {
+          i = semicolon + 1;
+          continue;
+        }
+      }
       std::string head = css.substr(start, open - start);
       head.erase(head.find_last_not_of(" \t\r\n") + 1);
       // An at-rule's block (@media, @supports) nests rules: matched as a whole and not read.

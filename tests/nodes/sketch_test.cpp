@@ -149,7 +149,7 @@ TEST(Svg, WhatTheStyleSheetHidesIsNotDrawn) {
   const std::string svg = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
 <style type="text/css"><![CDATA[
   .st0{fill:none;stroke:#000000;stroke-miterlimit:10;}
-  .st1{display:none;}
+  @import url(more.css); .st1{display:none;}
   .st2{display:inline;}
   /* .st0{display:none} is a comment */
   #Ref2 { visibility : hidden }
