@@ -758,6 +758,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::map<std::string, int> dropped_from_materials;
   Mesh out;
   out.materials = materials_of(model, images, dropped_from_materials);
+  // An image file a .gltf names that is not there: tinygltf reads past it with a warning.
+  for (size_t i = 0; i < model.images.size(); ++i)
+    if (const std::string& uri = model.images[i].uri; !uri.empty() && uri.rfind("data:", 0) != 0 && !images.count(static_cast<int>(i)))
+      dropped.push_back("the image '" + uri + "', which is not beside the mesh");
   // Told as not kept: every extension used but those scaffold reads and those the materials that
   // have them all keep.
   std::set<std::string> kept_on_materials;

@@ -723,6 +723,13 @@ TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
   load_mesh(kModels + "FBX/spider.fbx", {}, nullptr, &not_kept);
   ASSERT_FALSE(not_kept.empty());
   EXPECT_EQ(not_kept[0].rfind("the texture 'D:\\projects\\assimp_int\\test\\models\\OBJ\\", 0), 0u) << not_kept[0];
+  // And a .gltf copied without its image.
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  dir.write("box.gltf", test::read(box + "BoxTextured.gltf"));
+  dir.write("BoxTextured0.bin", test::read(box + "BoxTextured0.bin"));
+  not_kept.clear();
+  EXPECT_TRUE(load_mesh(dir.file("box.gltf"), {}, nullptr, &not_kept)->materials[0].base_texture.bytes.empty());
+  EXPECT_EQ(not_kept, std::vector<std::string>{"the image 'CesiumLogoFlat.png', which is not beside the mesh"});
 }
 
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
