@@ -249,8 +249,19 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
     if (alpha >= 0) l = p[alpha] * l + (1 - p[alpha]);
     lum[i] = std::clamp(l, 0.0f, 1.0f);
   }
-  divide_out_the_paper(lum, w, h);
-  for (int i = denoising_passes(lum, w, h); i > 0; --i) box_blur(lum, w, h);
+  // The grain is judged where the paper is lit evenly (dark paper shows the same grain as
+  // stronger against its ink), and blurred away before the paper's own brightness is found: that
+  // is the brightest of each block, which grain lifts by some three times its spread, and by more
+  // against dark paper than light, so that the dark side of a grainy photo read as ink.
+  std::vector<float> even = lum;
+  divide_out_the_paper(even, w, h);
+  const int passes = denoising_passes(even, w, h);
+  if (passes == 0) {
+    lum.swap(even);
+  } else {
+    for (int i = passes; i > 0; --i) box_blur(lum, w, h);
+    divide_out_the_paper(lum, w, h);
+  }
   const double thr = otsu(lum);
   std::vector<uint8_t> ink(lum.size());
   size_t dark = 0;

@@ -913,17 +913,21 @@ TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {
   // its near side's brightness. Each speck of noise thinned to a stroke of its own that could not
   // be closed, and the scan failed naming one of them; now a grainy picture is blurred first, as
   // much as its grain needs (a clean one not at all), and ink too small to be a part is dropped.
-  for (const char* name : {"heavy", "posed"}) {
-    const ScannedSketch s = scan_of(name, 2000, 6, 0.04);
-    ASSERT_TRUE(s.scan.ok) << name << ": " << s.scan.log;
-    EXPECT_EQ(s.iou.size(), 16u) << name;
-    double sum = 0;
-    for (const auto& [part, iou] : s.iou) {
-      EXPECT_GT(iou, 0.85) << name << ": " << part;
-      sum += iou;
+  // With twice the noise, the grain is blurred away before the paper's brightness is found (the
+  // brightest of each block, which grain lifts, and by more against the dark side, which then
+  // read as ink: heavy.svg's strokes "could not be followed apart" there).
+  for (const double grain : {0.04, 0.08})
+    for (const char* name : {"heavy", "posed"}) {
+      const ScannedSketch s = scan_of(name, 2000, 6, grain);
+      ASSERT_TRUE(s.scan.ok) << name << " with noise " << grain << ": " << s.scan.log;
+      EXPECT_EQ(s.iou.size(), 16u) << name;
+      double sum = 0;
+      for (const auto& [part, iou] : s.iou) {
+        EXPECT_GT(iou, 0.85) << name << " with noise " << grain << ": " << part;
+        sum += iou;
+      }
+      EXPECT_GT(sum / double(s.iou.size()), 0.95) << name << " with noise " << grain;
     }
-    EXPECT_GT(sum / double(s.iou.size()), 0.95) << name;
-  }
 }
 
 // The error for a bad sketch: the run fails and the log names the element and the part.
