@@ -116,7 +116,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
           t->mime = "image/png";
         } catch (const std::exception& e) {
           t->bytes.clear();
-          dropped.push_back("a texture of material '" + as_utf8(material.name) + "', in a format no reader takes (" + e.what() + ")");
+          dropped.push_back("a texture of material '" + as_utf8(material.name) + "', which no reader could read (" + e.what() + ")");
         }
       }
     }

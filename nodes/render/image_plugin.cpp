@@ -5,6 +5,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -43,8 +44,14 @@ char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height,
     for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c)
       if (spec.channelnames[c] == "A" || spec.channelnames[c] == "a" || spec.channelnames[c] == "Alpha") *alpha = c;
   }
+  // A damaged header can claim billions of pixels (a DDS fuzzed to 2 x 1.7 billion): said, not
+  // allocated. 2^28 pixels is a 16K x 16K texture, or a scan at 1,200 dpi of a page twice A3.
+  if (static_cast<double>(spec.width) * spec.height * std::max(1, spec.depth) > double(1 << 28))
+    return error("the image says it is " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                 " pixels, more than can be read (at most 268 million; is the file damaged?)");
   const size_t n = static_cast<size_t>(spec.width) * spec.height * spec.nchannels;
   *pixels = static_cast<float*>(std::malloc(n * sizeof(float)));
+  if (!*pixels) return error("not enough memory for its " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels");
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, *pixels)) {
     std::free(*pixels);
     *pixels = nullptr;

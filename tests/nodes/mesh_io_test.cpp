@@ -666,9 +666,20 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   EXPECT_EQ(rgba.pixels, (std::vector<float>{1, 0, 0, 1, 0, 0, 1, 128 / 255.0f}));
   ASSERT_EQ(not_kept.size(), 1u);
   EXPECT_NE(not_kept[0].find("a texture of material"), std::string::npos) << not_kept[0];
-  EXPECT_NE(not_kept[0].find("in a format no reader takes"), std::string::npos) << not_kept[0];
+  EXPECT_NE(not_kept[0].find("which no reader could read"), std::string::npos) << not_kept[0];
   save(*quad, dir.file("again.obj"));
   EXPECT_EQ(test::read(dir.file("again_skin.png")), with_alpha->bytes) << textured;  // named for its material, "skin.tga"
+
+  // A damaged header that claims 2 x 1.7 billion pixels (found by fuzzing: the allocation failed
+  // and the read wrote through a null pointer) is a texture left out, and said.
+  std::string huge = dds.substr(0, 12) + u32(0x68000001) + dds.substr(16);
+  dir.write("huge.dds", huge);
+  dir.write("huge.mtl", "newmtl huge\nmap_Kd huge.dds\n");
+  dir.write("huge.obj", "mtllib huge.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl huge\nf 1/1 2/2 3/3\n");
+  not_kept.clear();
+  EXPECT_TRUE(load_mesh(dir.file("huge.obj"), {}, nullptr, &not_kept)->materials[0].base_texture.bytes.empty());
+  ASSERT_EQ(not_kept.size(), 1u);
+  EXPECT_NE(not_kept[0].find("a texture of material 'huge.dds', which no reader could read"), std::string::npos) << not_kept[0];
 }
 
 TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
