@@ -369,6 +369,9 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
       m->coloured = true, m->colour = glm::vec4(x[0], x[1], x[2], m->colour.a);
     else if ((w[0] == "d" || w[0] == "Tr") && w.size() >= 2 && number(w[1], x[0]))
       m->colour.a = static_cast<float>(std::clamp(w[0] == "d" ? x[0] : 1 - x[0], 0.0, 1.0));
+    // Blender writes a normal map as map_Bump (scaffold as map_bump and bump), PBR exporters as norm.
+    else if ((w[0] == "map_Bump" || w[0] == "map_bump" || w[0] == "bump" || w[0] == "norm") && w.size() >= 2 && m->normal_map.empty())
+      m->normal_map = name_of(w);
   });
   return out;
 }
@@ -395,13 +398,15 @@ MtlMap mtl_map(std::string_view argument) {
     std::vector<double> numbers;
     for (int k = 0; k < count; ++k) {
       double x = 0;
-      if (count == 3 && !number(next_word(false), x)) break;  // -o, -s, -t: as many numbers as follow
+      const bool numeric = number(next_word(false), x);
+      if (count == 3 && !numeric) break;  // -o, -s, -t: as many numbers as follow
       next_word(true);
-      if (count == 3) numbers.push_back(x);
+      if (numeric) numbers.push_back(x);
     }
     // v (and w) default to 0 for -o and 1 for -s.
     if (w == "-o" && !numbers.empty()) out.offset = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 0);
     if (w == "-s" && !numbers.empty()) out.scale = glm::vec2(numbers[0], numbers.size() > 1 ? numbers[1] : 1);
+    if (w == "-bm" && !numbers.empty()) out.bump = static_cast<float>(numbers[0]);
   }
   const size_t a = argument.find_first_not_of(" \t\r", at);
   if (a != std::string_view::npos) {

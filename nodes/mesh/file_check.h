@@ -43,10 +43,12 @@ struct ObjTriangles {
 ObjTriangles obj_triangles(std::string_view text);
 
 // A .mtl's materials by name: the colour (Kd, and d or 1 - Tr as its alpha; a material with no Kd
-// has none). Its textures are OpenMesh's to read.
+// has none) and the normal map's statement (what follows map_Bump, bump or norm: mtl_map reads
+// it). The colour texture is OpenMesh's to read.
 struct MtlMaterial {
   bool coloured = false;
   glm::vec4 colour{1.0f};
+  std::string normal_map;
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 
@@ -57,6 +59,7 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 struct MtlMap {
   std::string file;
   glm::vec2 offset{0}, scale{1};
+  float bump = 1;  // -bm: a bump or normal map's strength
 };
 MtlMap mtl_map(std::string_view argument);
 

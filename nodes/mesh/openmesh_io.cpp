@@ -8,11 +8,14 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "graph/atomic_file.h"
 #include "nodes/mesh/file_check.h"
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/render/image_plugin.h"
 
 namespace scaffold::detail {
 namespace {
@@ -49,6 +52,23 @@ std::map<std::string, MtlMaterial> material_libraries(const std::string& path, c
   std::map<std::string, MtlMaterial> out;
   for (const std::string& name : obj.libraries) out.merge(mtl_materials(file_beside(path, name, side_files)));
   return out;
+}
+
+// Whether a picture is grey throughout (a bump map's heights), not a normal map's colours; false
+// for one that cannot be read (load_mesh says so).
+bool grey_picture(const std::string& bytes) {
+  const std::string mime = image_mime(bytes);
+  render::Image image;
+  try {
+    image = mime.empty() ? render::decode_image(texture_as_png(bytes), ".png") : render::decode_image(bytes, image_extension(mime));
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (image.channels < 3) return true;
+  for (size_t i = 0; i + 2 < image.pixels.size(); i += image.channels)
+    if (std::abs(image.pixels[i] - image.pixels[i + 1]) > 2 / 255.0f || std::abs(image.pixels[i] - image.pixels[i + 2]) > 2 / 255.0f)
+      return false;
+  return true;
 }
 
 }  // namespace
@@ -109,6 +129,19 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   std::map<int, std::string> texture_files;
   OpenMesh::MPropHandleT<std::map<int, std::string>> mapping;
   if (obj && om.get_property_handle(mapping, "TextureMapping")) texture_files = om.property(mapping);
+  // A texture statement of the .mtl (what follows map_Kd or map_Bump: options, then the file).
+  auto map_texture = [&](const std::string& statement, const char* keyword) {
+    const MtlMap map = mtl_map(statement);
+    Texture t;
+    t.bytes = texture_beside(path, map.file, side_files);
+    t.mime = image_mime(t.bytes);
+    // OBJ's v points up and scaffold's down: (u, v) looks up (o + s * (u, v)) in OBJ's frame,
+    // so in scaffold's the offset's v is 1 - s_v - o_v.
+    t.scale = map.scale;
+    t.offset = glm::vec2(map.offset.x, 1 - map.scale.y - map.offset.y);
+    if (t.bytes.empty() && not_kept) not_kept->push_back("the texture '" + map.file + "' (" + keyword + "), which is not beside the mesh");
+    return std::make_pair(t, map);
+  };
   std::map<int, int32_t> material_of;  // texture index -> material
   auto textured_material = [&](OMesh::FaceHandle f) -> int32_t {
     const int texture = obj ? om.texture_index(f) : 0;
@@ -117,19 +150,12 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     auto [it, fresh] = material_of.emplace(texture, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       // OpenMesh keeps what follows map_Kd whole: its options (-s 2 2 1, -bm 1), then the file.
-      const MtlMap map = mtl_map(file->second);
+      Material m;
+      MtlMap map;
+      std::tie(m.base_texture, map) = map_texture(file->second, "map_Kd");
       std::string name = map.file;
       std::replace(name.begin(), name.end(), '\\', '/');
-      Material m;
       m.name = std::filesystem::path(name).filename().string();
-      m.base_texture.bytes = texture_beside(path, map.file, side_files);
-      m.base_texture.mime = image_mime(m.base_texture.bytes);
-      // OBJ's v points up and scaffold's down: (u, v) looks up (o + s * (u, v)) in OBJ's frame,
-      // so in scaffold's the offset's v is 1 - s_v - o_v.
-      m.base_texture.scale = map.scale;
-      m.base_texture.offset = glm::vec2(map.offset.x, 1 - map.scale.y - map.offset.y);
-      if (m.base_texture.bytes.empty() && not_kept)
-        not_kept->push_back("the texture '" + map.file + "' (map_Kd), which is not beside the mesh");
       out.materials.push_back(std::move(m));
     }
     return it->second;
@@ -179,6 +205,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     }
     return at->second;
   };
+  std::set<int32_t> normal_tried;  // materials whose normal map was looked for
   for (auto f : om.faces()) {
     std::vector<uint32_t> ids;
     for (auto h : om.fh_range(f)) {
@@ -191,7 +218,24 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
       ids.push_back(emit(v, uv));
     }
-    if (ids.size() == 3) out.triangles.emplace_back(ids[0], ids[1], ids[2]), out.triangle_materials.push_back(face_material(f));
+    if (ids.size() != 3) continue;
+    out.triangles.emplace_back(ids[0], ids[1], ids[2]);
+    out.triangle_materials.push_back(face_material(f));
+    // Its material's normal map, which OpenMesh does not read: from the .mtl material its
+    // `usemtl` names, once per material. A grey bump map is a height map, which glTF has no
+    // place for (Blender reads map_Bump as a normal map; so does scaffold, and writes it so).
+    const int32_t mat = out.triangle_materials.back();
+    if (mat < 0 || file_triangle[f.idx()] < 0 || !normal_tried.insert(mat).second) continue;
+    const int32_t used = file_triangles.material[file_triangle[f.idx()]];
+    const auto it = used < 0 ? library.end() : library.find(file_triangles.materials[used]);
+    if (it == library.end() || it->second.normal_map.empty()) continue;
+    auto [normal, map] = map_texture(it->second.normal_map, "map_Bump");
+    if (!normal.bytes.empty() && grey_picture(normal.bytes)) {
+      if (not_kept) not_kept->push_back("the bump map '" + map.file + "', a height map (grey), which glTF has no place for");
+      continue;
+    }
+    out.materials[mat].normal = std::move(normal);
+    out.materials[mat].normal_scale = map.bump;
   }
   if (out.materials.empty()) out.triangle_materials.clear();
   if (!face_uv && !vertex_uv) out.uvs.clear();

@@ -553,6 +553,50 @@ TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
   EXPECT_NE(mtl.find("map_bump coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
   EXPECT_EQ(test::read(dir.file("coat_BaseNorm_Base_normal.png")), test::read(folder + "RibsNormal.png"));
   EXPECT_EQ(test::read(dir.file("coat_CoatNorm_Coating_normal.jpg")), test::read(folder + "PlasticWrap_normals.jpg"));
+  // The OBJ reads back with its normal maps (they were dropped: only map_Kd was read), each on
+  // the material whose usemtl its faces have.
+  const auto from_obj = load_mesh(obj);
+  std::set<std::string> normals_back, normals_in;
+  for (const auto& material : from_obj->materials)
+    if (!material.normal.bytes.empty()) normals_back.insert(material.normal.bytes);
+  for (const auto& material : m->materials)
+    if (!material.normal.bytes.empty()) normals_in.insert(material.normal.bytes);
+  EXPECT_FALSE(normals_back.empty());
+  EXPECT_EQ(normals_back, normals_in);
+}
+
+TEST(MeshIO, AnObjsBumpMapIsItsNormalMapAndAHeightMapIsSaid) {
+  // Blender writes a normal map as `map_Bump -bm 1.5 file`: the material's normal map, its
+  // strength the normal scale. A grey bump map is heights, which glTF has no place for: said.
+  TempDir dir;
+  dir.write("base.png", render::encode_png({1, 0.5f, 0.2f}, 1, 1));
+  dir.write("normal.png", render::encode_png({0.5f, 0.5f, 1, 0.6f, 0.4f, 1}, 2, 1));
+  dir.write("height.png", render::encode_png({0.2f, 0.2f, 0.2f, 0.7f, 0.7f, 0.7f}, 2, 1));
+  dir.write("q.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd base.png\nmap_Bump -bm 1.5 normal.png\n"
+                     "newmtl rock\nKd 0.5 0.5 0.5\nbump height.png\n");
+  dir.write("q.obj", "mtllib q.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                     "usemtl skin\nf 1/1 2/2 3/3\nusemtl rock\nf 1/1 3/3 4/4\n");
+  std::vector<std::string> not_kept;
+  const auto m = load_mesh(dir.file("q.obj"), {}, nullptr, &not_kept);
+  const Material* skin = nullptr;
+  for (const auto& material : m->materials)
+    if (!material.base_texture.bytes.empty()) skin = &material;
+  ASSERT_NE(skin, nullptr);
+  EXPECT_EQ(skin->normal.bytes, test::read(dir.file("normal.png")));
+  EXPECT_EQ(skin->normal.mime, "image/png");
+  EXPECT_FLOAT_EQ(skin->normal_scale, 1.5f);
+  ASSERT_EQ(not_kept.size(), 1u);
+  EXPECT_EQ(not_kept[0], "the bump map 'height.png', a height map (grey), which glTF has no place for");
+  // Into a .glb as its normalTexture, with its scale.
+  save(*m, dir.file("q.glb"));
+  const nlohmann::json j = glb_json(dir.file("q.glb"));
+  bool found = false;
+  for (const auto& material : j["materials"])
+    if (material.contains("normalTexture")) {
+      found = true;
+      EXPECT_FLOAT_EQ(material["normalTexture"]["scale"].get<float>(), 1.5f);
+    }
+  EXPECT_TRUE(found) << j["materials"].dump();
 }
 
 TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
