@@ -74,11 +74,13 @@ char* scaffold_image_read(const char* path, float** pixels, int* width, int* hei
   as_read.attribute("Orientation", orientation);
   const OIIO::ImageBuf stored(as_read, *pixels);
   const OIIO::ImageBuf upright = OIIO::ImageBufAlgo::reorient(stored);
-  if (upright.has_error()) return error(upright.geterror());
   const OIIO::ImageSpec& spec = upright.spec();
-  float* turned = static_cast<float*>(std::malloc(static_cast<size_t>(spec.width) * spec.height * spec.nchannels * sizeof(float)));
-  if (!upright.get_pixels(upright.roi(), OIIO::TypeDesc::FLOAT, turned)) {
+  float* turned = upright.has_error() ? nullptr
+                                      : static_cast<float*>(std::malloc(static_cast<size_t>(spec.width) * spec.height * spec.nchannels * sizeof(float)));
+  if (!turned || !upright.get_pixels(upright.roi(), OIIO::TypeDesc::FLOAT, turned)) {
     std::free(turned);
+    std::free(*pixels);
+    *pixels = nullptr;
     return error("cannot turn the image upright: " + upright.geterror());
   }
   std::free(*pixels);
