@@ -781,12 +781,17 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
       return aiString(it->second);
     };
     // An OBJ's texture placed on its UVs (a tiling detail map): the .mtl's -o and -s before the
-    // file, which Assimp writes as the name it is given. OBJ's v points up (mtl_map).
-    auto placed = [&](const Texture& t, aiString file) {
-      if (!obj || !t.transformed() || t.rotation != 0) return file;
-      char options[160];
-      std::snprintf(options, sizeof options, "-o %.9g %.9g -s %.9g %.9g ", t.offset.x, 1 - t.scale.y - t.offset.y, t.scale.x, t.scale.y);
-      return aiString(options + std::string(file.C_Str()));
+    // file, which Assimp writes as the name it is given. OBJ's v points up (mtl_map). A normal
+    // map's strength goes as -bm, always: Blender 3.4 reads a bump map without it as of strength 0.
+    auto placed = [&](const Texture& t, aiString file, float bump = -1) {
+      if (!obj) return file;
+      std::string options;
+      char option[160];
+      if (bump >= 0) std::snprintf(option, sizeof option, "-bm %.9g ", bump), options += option;
+      if (t.transformed() && t.rotation == 0)
+        std::snprintf(option, sizeof option, "-o %.9g %.9g -s %.9g %.9g ", t.offset.x, 1 - t.scale.y - t.offset.y, t.scale.x, t.scale.y),
+            options += option;
+      return aiString(options + file.C_Str());
     };
     if (!m.base_texture.bytes.empty()) {
       const aiString file = placed(m.base_texture, file_for(m.base_texture.bytes, m.base_texture.mime, ""));
@@ -794,7 +799,7 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
       a->AddProperty(&m.base_texture.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_DIFFUSE, 0));
     }
     if (!m.normal.bytes.empty()) {
-      const aiString file = placed(m.normal, file_for(m.normal.bytes, m.normal.mime, "_normal"));
+      const aiString file = placed(m.normal, file_for(m.normal.bytes, m.normal.mime, "_normal"), m.normal_scale);
       a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
       a->AddProperty(&m.normal.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_NORMALS, 0));
     }

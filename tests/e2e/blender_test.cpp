@@ -14,6 +14,7 @@
 
 #include "nodes/deform/rig.h"
 #include "nodes/mesh/mesh_io.h"
+#include "nodes/render/image_plugin.h"
 #include "test_util.h"
 
 namespace scaffold {
@@ -270,6 +271,48 @@ TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
     EXPECT_LT(apart.bones, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
     EXPECT_LT(apart.extent, 1e-3) << "metres, the farthest the mesh's extent is from scaffold's";
   }
+}
+
+TEST(Blender, AnObjsNormalMapAndTexturePlacementGoThroughBlenderAndBack) {
+  // A TD's OBJ: a tiled colour texture (map_Kd -s 2 4 1 -o 0.25 0.5) and a normal map
+  // (map_Bump -bm 1.5). Written by SaveMesh, Blender's importer reads them as its mapping node and
+  // Normal Map node; exported by Blender, LoadMesh reads them back as they went in.
+  test::TempDir dir;
+  const std::string colour = render::encode_png({1, 0, 0, 0, 0, 1}, 2, 1), normal = render::encode_png({0.5f, 0.5f, 1, 0.6f, 0.4f, 1}, 2, 1);
+  dir.write("skin.png", colour);
+  dir.write("skin_n.png", normal);
+  dir.write("quad.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd -s 2 4 1 -o 0.25 0.5 skin.png\nmap_Bump -bm 1.5 skin_n.png\n");
+  dir.write("quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                        "usemtl skin\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+  const auto m = load_mesh(dir.file("quad.obj"));
+  const std::string ours = dir.file("ours.obj"), json = dir.file("blender.json"), theirs = dir.file("theirs.obj");
+  const EncodedMesh e = encode_mesh(*m, nullptr, ours);
+  for (const auto& [name, bytes] : e.beside) dir.write(name, bytes);
+  dir.write("ours.obj", e.bytes);
+  const auto r = test::run_command("blender -b --factory-startup --python " + quote(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/e2e/blender_obj.py") +
+                                   " -- " + quote(ours) + " " + quote(json) + " " + quote(theirs));
+  ASSERT_TRUE(std::filesystem::exists(json) && std::filesystem::exists(theirs)) << "Blender did not run (.ci/setup installs it): " << r.err.substr(0, 2000);
+  bool mapped = false;
+  const nlohmann::json read = nlohmann::json::parse(test::read(json));
+  for (const auto& [name, material] : read["materials"].items()) {
+    if (material["mapping"].is_null()) continue;
+    mapped = true;
+    EXPECT_NEAR(material["mapping"]["location"][0].get<double>(), 0.25, 1e-6) << name;
+    EXPECT_NEAR(material["mapping"]["location"][1].get<double>(), 0.5, 1e-6) << name;
+    EXPECT_NEAR(material["mapping"]["scale"][0].get<double>(), 2, 1e-6) << name;
+    EXPECT_NEAR(material["mapping"]["scale"][1].get<double>(), 4, 1e-6) << name;
+    EXPECT_NEAR(material["normal_strength"].get<double>(), 1.5, 1e-6) << name;
+  }
+  EXPECT_TRUE(mapped) << test::read(json);
+  const auto back = load_mesh(theirs);
+  const Material* skin = nullptr;
+  for (const auto& material : back->materials)
+    if (material.base_texture.bytes == colour) skin = &material;
+  ASSERT_NE(skin, nullptr) << test::read(dir.file("theirs.mtl"));
+  EXPECT_EQ(skin->base_texture.scale, glm::vec2(2, 4));
+  EXPECT_EQ(skin->base_texture.offset, glm::vec2(0.25f, -3.5f));
+  EXPECT_EQ(skin->normal.bytes, normal);
+  EXPECT_FLOAT_EQ(skin->normal_scale, 1.5f);
 }
 
 }  // namespace

@@ -550,7 +550,8 @@ TEST(MeshIO, ANormalMapGoesIntoAnFbxAndBesideAnObj) {
   EXPECT_EQ(sorted(back->component_names), sorted(m->component_names));
   const std::string mtl = test::read(dir.file("coat.mtl"));
   EXPECT_NE(mtl.find("newmtl BaseNorm_Base\n"), std::string::npos) << mtl;
-  EXPECT_NE(mtl.find("map_bump coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
+  // With its strength, which Blender reads as 0 where -bm is missing.
+  EXPECT_NE(mtl.find("map_bump -bm 1 coat_BaseNorm_Base_normal.png\n"), std::string::npos) << mtl;
   EXPECT_EQ(test::read(dir.file("coat_BaseNorm_Base_normal.png")), test::read(folder + "RibsNormal.png"));
   EXPECT_EQ(test::read(dir.file("coat_CoatNorm_Coating_normal.jpg")), test::read(folder + "PlasticWrap_normals.jpg"));
   // The OBJ reads back with its normal maps (they were dropped: only map_Kd was read), each on
