@@ -862,14 +862,27 @@ ScannedSketch scan_of(const std::string& name, int pixels, int pen, double grain
   return r;
 }
 
+// Every part of a scan read at IoU more than `least` with its SVG outline, and their mean more
+// than `mean`.
+void expect_parts_read(const ScannedSketch& s, double least, double mean, const std::string& what) {
+  EXPECT_EQ(s.iou.size(), 16u) << what;
+  double sum = 0;
+  for (const auto& [part, iou] : s.iou) {
+    EXPECT_GT(iou, least) << what << ": " << part;
+    sum += iou;
+  }
+  if (!s.iou.empty()) {
+    EXPECT_GT(sum / double(s.iou.size()), mean) << what;
+  }
+}
+
 TEST(LoadSketch, AScanOnSquaredPaperReadsAsOnWhite) {
   // A sketch drawn on graph paper: the pale grid crosses every outline, and is not ink.
   for (const char* name : {"heroic", "posed"}) {
     const ScannedSketch s = scan_of(name, 1300, 4, 0, true);
     ASSERT_TRUE(s.svg.ok) << s.svg.log;
     ASSERT_TRUE(s.scan.ok) << name << ": " << s.scan.log;
-    EXPECT_EQ(s.iou.size(), 16u) << name;
-    for (const auto& [part, iou] : s.iou) EXPECT_GT(iou, 0.9) << name << ": " << part;
+    expect_parts_read(s, 0.9, 0, name);
   }
 }
 
@@ -884,16 +897,10 @@ TEST(LoadSketch, AScanOfAShippedSketchReadsAsItsSvg) {
       const ScannedSketch s = scan_of(name, pixels, pen);
       ASSERT_TRUE(s.svg.ok) << s.svg.log;
       ASSERT_TRUE(s.scan.ok) << name << " at " << pixels << " pixels: " << s.scan.log;
-      EXPECT_EQ(s.iou.size(), 16u) << name;
-      double sum = 0;
-      for (const auto& [part, iou] : s.iou) {
-        // Where two parts' sides run on from each other and their lines across lie close, the
-        // lines can go to either: the heavy build's chest and abdomen (0.945 and 0.92). Every
-        // other part reads at 0.96-0.99.
-        EXPECT_GT(iou, 0.9) << name << " at " << pixels << " pixels: " << part;
-        sum += iou;
-      }
-      EXPECT_GT(sum / double(s.iou.size()), 0.96) << name << " at " << pixels << " pixels";
+      // Where two parts' sides run on from each other and their lines across lie close, the
+      // lines can go to either: the heavy build's chest and abdomen (0.945 and 0.92). Every other
+      // part reads at 0.96-0.99.
+      expect_parts_read(s, 0.9, 0.96, std::string(name) + " at " + std::to_string(pixels) + " pixels");
     }
 }
 
@@ -920,13 +927,7 @@ TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {
     for (const char* name : {"heavy", "posed"}) {
       const ScannedSketch s = scan_of(name, 2000, 6, grain);
       ASSERT_TRUE(s.scan.ok) << name << " with noise " << grain << ": " << s.scan.log;
-      EXPECT_EQ(s.iou.size(), 16u) << name;
-      double sum = 0;
-      for (const auto& [part, iou] : s.iou) {
-        EXPECT_GT(iou, 0.85) << name << " with noise " << grain << ": " << part;
-        sum += iou;
-      }
-      EXPECT_GT(sum / double(s.iou.size()), 0.95) << name << " with noise " << grain;
+      expect_parts_read(s, 0.85, 0.95, std::string(name) + " with noise " + std::to_string(grain));
     }
 }
 
