@@ -624,12 +624,20 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       return up;
     }
     void walk(const pugi::xml_node& n, const Affine& up) {
+      // A <switch> draws only its first child whose conditions hold (SVG 1.1, 5.8.2): Illustrator
+      // writes a foreignObject of its own extension, then the drawing. No extension is supported
+      // here, and a child's systemLanguage is taken to hold.
+      const bool one_child = tag_of(n) == "switch";
+      bool chosen = false;
       for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
         if (c.type() != pugi::node_element) continue;
+        if (chosen) break;
         const std::string tag = tag_of(c);
         if (tag == "defs" || tag == "clipPath" || tag == "mask" || tag == "pattern" || tag == "symbol" || tag == "marker" ||
             tag == "metadata" || tag == "title" || tag == "desc" || tag == "style" || tag == "text")
           continue;
+        if (one_child && c.attribute("requiredExtensions")) continue;
+        chosen = one_child;
         const int line = line_of(text, c.offset_debug());
         // Not drawn, with all it holds: display:none. Not drawn unless a part of it says
         // visibility:visible again: visibility:hidden (inherited, as SVG has it).

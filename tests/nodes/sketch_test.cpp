@@ -186,6 +186,21 @@ TEST(Svg, WhatTheStyleSheetHidesIsNotDrawn) {
   EXPECT_EQ(doc.unread_rules[1].selector, "@media print");
 }
 
+TEST(Svg, ASwitchDrawsOnlyItsFirstChildThatApplies) {
+  // Illustrator's "Preserve Illustrator Editing Capabilities": a foreignObject of its own
+  // extension, then the drawing. And a switch of two alternatives: the first is drawn, not both.
+  const SvgDocument doc = parse_svg(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+<switch>
+  <foreignObject requiredExtensions="http://ns.adobe.com/AdobeIllustrator/10.0/" width="1" height="1"><rect id="ai" width="1" height="1"/></foreignObject>
+  <g><circle id="head" r="5"/><rect id="chest" width="3" height="3"/></g>
+</switch>
+<switch><title>alternatives</title><g systemLanguage="en"><circle id="first" r="5"/></g><g><circle id="second" r="5"/></g></switch>
+</svg>)SVG", "t.svg");
+  std::vector<std::string> drawn;
+  for (const auto& shape : doc.shapes) drawn.push_back(shape.id);
+  EXPECT_EQ(drawn, (std::vector<std::string>{"head", "chest", "first"}));
+}
+
 TEST(Svg, LengthsTakeTheirUnitsAndWhatIsNoNumberNamesItsElement) {
   // An attribute in mm, pt or in is that many user units at 96 to the inch, as a browser and
   // Inkscape draw it; px and a bare number are user units.
