@@ -431,6 +431,10 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     throw std::runtime_error(path + ": nothing in the SVG is drawn: " + which + (doc.hidden.size() > 1 ? " are" : " is") + " hidden (" +
                              doc.hidden[0].why + "; in Inkscape or Illustrator, a layer or object turned off): show it and save again");
   }
+  if (out.empty() && !doc.pictures.empty())
+    throw std::runtime_error(path + ": the SVG has no shapes, only a picture (" + doc.pictures[0] +
+                             "): draw the outlines over it (Inkscape's Path > Trace Bitmap traces one), or load the picture itself as the "
+                             "sketch");
   if (out.empty()) throw std::runtime_error(path + ": the SVG has no shapes (path, polygon, polyline, rect, circle or ellipse)");
   for (const auto& h : doc.hidden) warnings.push_back(path + ": " + h.element + " is hidden (" + h.why + "), so its shapes are not read");
   for (const auto& r : doc.unread_rules)

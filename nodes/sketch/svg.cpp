@@ -742,7 +742,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
           }
           s.subpaths.push_back(p);
         } else {
-          return;  // image, foreignObject...: not outlines
+          // image, foreignObject...: not outlines. A picture is noted, for a sketch that is one.
+          if (tag == "image") out.pictures.push_back(s.describe());
+          return;
         }
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(path + ":" + std::to_string(line) + ": " + s.element() + ": " + e.what());

@@ -52,6 +52,8 @@ struct SvgDocument {
     std::string selector;  // g > .st1, or an at-rule's head (@media print)
   };
   std::vector<UnreadRule> unread_rules;
+  // The pictures drawn (<image>, a scan placed in the page), as `<image id="scan"> on line 5`.
+  std::vector<std::string> pictures;
   double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
   double x = 0, y = 0;           // the viewBox's corner
 };

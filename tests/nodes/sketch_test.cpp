@@ -1022,6 +1022,10 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   EXPECT_NE(wide.find("too wide a gap to close"), std::string::npos) << wide;
 
   EXPECT_NE(failure("<svg><text>hello</text></svg>").find("the SVG has no shapes"), std::string::npos);
+  // A scan placed in an SVG and saved, with nothing drawn over it: said so, with what to do.
+  const std::string picture = failure("<svg>\n<image id=\"scan\" href=\"scan.png\" width=\"100\" height=\"200\"/></svg>");
+  EXPECT_NE(picture.find("bad.svg: the SVG has no shapes, only a picture (<image id=\"scan\"> on line 2): draw the outlines over it"),
+            std::string::npos) << picture;
   // Everything in a layer turned off in Inkscape: said so, not "no shapes".
   const std::string off = failure("<svg>\n<g id=\"layer1\" inkscape:label=\"Sketch\" style=\"display:none\"><circle r=\"3\"/></g></svg>");
   EXPECT_NE(off.find("bad.svg: nothing in the SVG is drawn: <g id=\"layer1\" inkscape:label=\"Sketch\"> on line 2 is hidden"),
