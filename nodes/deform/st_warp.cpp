@@ -205,6 +205,15 @@ FoldTopology read_topology(graph::Reader& r) {
   return f;
 }
 
+// depth = "follow": z scaled about part p's centre by `ratio`, for a vertex that part pulls. Beyond
+// the part's own depth a neighbour's vertex moves as the part's furthest vertex does, not further:
+// scaled about a centre far from it, a calf pulled by a long boot's foot would be thrown back by
+// the foot's scale times the whole distance (a wedge behind the leg, seen from the side).
+inline double followed_depth(const Binding& b, size_t p, double ratio, double z) {
+  const double c = b.depth_centre[p];
+  return z + (ratio - 1) * (std::clamp(z, b.depth_lo[p], b.depth_hi[p]) - c);
+}
+
 }  // namespace
 
 const bool kRegistered = graph::register_value_type_of<Binding>("StWarp's per-vertex binding to the source cages (cached between sketch edits)");
@@ -217,6 +226,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.vec(source_turn);
   w.vec(depth_centre);
   w.vec(depth_is_girth);
+  w.vec(depth_lo), w.vec(depth_hi);
   w.vec(labels);
   write_topology(w, folds);
   w.vec(outline);
@@ -235,6 +245,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->source_turn = r.vec<int>();
   b->depth_centre = r.vec<double>();
   b->depth_is_girth = r.vec<uint8_t>();
+  b->depth_lo = r.vec<double>(), b->depth_hi = r.vec<double>();
   b->labels = r.vec<uint16_t>();
   b->folds = read_topology(r);
   b->outline = r.vec<uint8_t>();
@@ -310,6 +321,8 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
         depth = z[z.size() * 95 / 100] - z[z.size() * 5 / 100];
       }
       b.depth_is_girth.push_back(depth <= 1.5 * b.source[p].width ? 1 : 0);
+      b.depth_lo.push_back(z.empty() ? b.depth_centre[p] : z.front());
+      b.depth_hi.push_back(z.empty() ? b.depth_centre[p] : z.back());
     }
   }
   b.labels = parts.labels;
@@ -401,7 +414,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
                                      const WarpOptions& opt, const shape::Outlines* outlines) {
   const size_t P = b.parts.size();
   if (b.first.size() != mesh.vertex_count() + 1 || b.first.back() != b.influences.size() || b.source.size() != P ||
-      b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.labels.size() != mesh.vertex_count())
+      b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.depth_lo.size() != P || b.depth_hi.size() != P || b.labels.size() != mesh.vertex_count())
     throw std::runtime_error("the warp's binding does not fit the mesh");
   // Each influence's parts are in range: bind_st_warp makes them so, and deserialize checks a
   // binding read back (a pass over them here was a fifteenth of the mapping's time).
@@ -445,14 +458,14 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
       // The part's cage maps the vertex by its {s,t} into its target cage...
       const double t1 = wrap8(in.t + turn[in.part]);
       const Vec2 p1 = cages[in.part].from_st({in.s * (reach[in.part].empty() ? in.reach : reach_at(reach[in.part], t1)), t1});
-      const double z1 = opt.follow_depth ? b.depth_centre[in.part] + (src.z - b.depth_centre[in.part]) * ratio[in.part] : src.z;
+      const double z1 = opt.follow_depth ? followed_depth(b, in.part, ratio[in.part], src.z) : src.z;
       glm::dvec3 q(p1.x, p1.y, z1);
       if (in.other >= 0 && in.pull > 0) {
         // ...and the neighbour its zone names, blended by Eqn 3: weights 1 / s (a cage's pull
         // fades with distance from its centre).
         const double t2 = wrap8(in.t2 + turn[in.other]);
         const Vec2 p2 = cages[in.other].from_st({in.s2 * (reach[in.other].empty() ? in.reach2 : reach_at(reach[in.other], t2)), t2});
-        const double z2 = opt.follow_depth ? b.depth_centre[in.other] + (src.z - b.depth_centre[in.other]) * ratio[in.other] : src.z;
+        const double z2 = opt.follow_depth ? followed_depth(b, in.other, ratio[in.other], src.z) : src.z;
         const double k = neighbour_share(in, fade[in.part * P + in.other]);
         q = (1 - k) * q + k * glm::dvec3(p2.x, p2.y, z2);
       }

@@ -65,6 +65,9 @@ struct Binding : graph::Value {
   std::vector<shape::ShapeVector> source;
   std::vector<int> source_turn;        // 0 or 4: how far the source cage's t is from the anatomical frame
   std::vector<double> depth_centre;    // per part, the mean z of its vertices
+  // Per part, the least and greatest z of its vertices: beyond them a part's depth scale moves
+  // a neighbour's vertices by what it moves its own furthest ones, rather than further.
+  std::vector<double> depth_lo, depth_hi;
   // Per part, whether its depth is a girth that follows its breadth (an arm, the chest) or a
   // length the front view does not show (a foot, deeper than broad), which depth = "follow"
   // leaves alone.

@@ -223,6 +223,40 @@ TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
   }
 }
 
+TEST(StWarp, ABootDrawnWiderMovesTheCalfInDepthNoFurtherThanTheBootItself) {
+  // mrfixit's boots: a foot about as deep as it is broad, so depth = "follow" scales its depth with
+  // its drawn width, about its centre well ahead of the calf. The calf's vertices that the foot's
+  // zone pulls lie behind the whole foot; scaled about that centre they were thrown back by the
+  // scale times the whole distance, a wedge behind the leg seen from the side.
+  const auto mesh = load_mesh("/usr/share/assimp/models/IQM/mrfixit.iqm", LoadOptions{"+y", "+x"});
+  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings, names;
+  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+  for (const auto& p : an.parts) names.push_back(p.name);
+  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
+  WarpOptions opt{true, 0.1};
+  opt.unfold = Unfold::None;
+  const Binding b = bind_st_warp(*mesh, parts, source, zones, opt);
+  shape::ShapeVectors target = source;
+  for (auto& v : target.items)
+    if (v.name == "foot_l" || v.name == "foot_r") v.vector.width *= 1.5;
+  const auto out = apply_st_warp(*mesh, b, target, zones, opt);
+  for (const char* side : {"_l", "_r"}) {
+    const auto index = [&](const std::string& name) { return std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin(); };
+    const auto foot = index(std::string("foot") + side), shin = index(std::string("shin") + side);
+    ASSERT_TRUE(b.depth_is_girth[foot]) << side;
+    double boot = 0, calf = 0;
+    for (size_t v = 0; v < out.size(); ++v) {
+      const double dz = std::abs(out[v].z - mesh->positions[v].z);
+      if (parts.labels[v] == foot) boot = std::max(boot, dz);
+      if (parts.labels[v] == shin) calf = std::max(calf, dz);
+    }
+    EXPECT_GT(boot, 0.1) << side;  // the boot did deepen (mrfixit is some 9 units tall)
+    EXPECT_LE(calf, boot + 1e-6) << side;
+  }
+}
+
 TEST(StWarp, APartWhoseTargetIsItsSourceStaysPutAwayFromItsZones) {
   const Rig& r = bcn();
   WarpOptions opt{true, 0.1};
