@@ -2,12 +2,15 @@
 #include "nodes/deform/st_warp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <queue>
 #include <span>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 
 #include "nodes/deform/props.h"
 #include "nodes/geometry/hull.h"
@@ -205,14 +208,60 @@ FoldTopology read_topology(graph::Reader& r) {
   return f;
 }
 
-// depth = "follow": z scaled about part p's centre by `ratio`, for a vertex that part pulls. Beyond
-// the part's own depth a neighbour's vertex moves as the part's furthest vertex does, not further:
-// scaled about a centre far from it, a calf pulled by a long boot's foot would be thrown back by
-// the foot's scale times the whole distance (a wedge behind the leg, seen from the side).
-inline double followed_depth(const Binding& b, size_t p, double ratio, double z) {
-  const double c = b.depth_centre[p];
-  return z + (ratio - 1) * (std::clamp(z, b.depth_lo[p], b.depth_hi[p]) - c);
-}
+// A part's midline in depth, for depth = "follow": the line through the middles of its vertices'
+// z (halfway between the 5th and 95th percentiles) in slices along the part's source axis, fitted
+// by least squares, each slice weighed by its vertices. The part's depth scale scales z about it,
+// so a forearm that reaches forward from the elbow, as human.zae's A-pose does, gets thicker or
+// thinner from the side and still reaches as far: scaled about the part's centre, its wrist would
+// move forward or back with the scale. (A midline through each slice's own middle, not a line,
+// followed the slices' noise: the mean change of dihedral angle across part borders rose by up
+// to 1.3 degrees on the four sketches; the line's is within 0.3 of the part's centre's.)
+class Midline {
+ public:
+  Midline(const ShapeVector& axis, const std::vector<glm::vec3>& points) : axis_(axis) {
+    constexpr int kSlices = 12;
+    std::array<std::vector<float>, kSlices> slices;
+    lo_ = hi_ = points.empty() ? 0 : points.front().z;
+    for (const glm::vec3& q : points) {
+      slices[std::clamp(static_cast<int>(along({q.x, q.y}) * kSlices), 0, kSlices - 1)].push_back(q.z);
+      lo_ = std::min<double>(lo_, q.z), hi_ = std::max<double>(hi_, q.z);
+    }
+    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (int k = 0; k < kSlices; ++k) {
+      auto& z = slices[k];
+      if (z.size() < 4) continue;  // too few to say where the slice's middle is
+      std::sort(z.begin(), z.end());
+      const Eigen::Vector2d row(1, (k + 0.5) / kSlices);
+      const double w = static_cast<double>(z.size());
+      normal += w * row * row.transpose();
+      rhs += w * row * 0.5 * (z[z.size() * 5 / 100] + z[z.size() * 95 / 100]);
+    }
+    line_ = Eigen::Vector2d(0.5 * (lo_ + hi_), 0);
+    if (std::abs(normal.determinant()) > 1e-12 * normal(0, 0) * normal(0, 0)) line_ = normal.ldlt().solve(rhs);
+    else if (normal(0, 0) > 0) line_ = Eigen::Vector2d(rhs(0) / normal(0, 0), 0);  // one slice: level
+    std::vector<double> across;
+    for (const glm::vec3& q : points) across.push_back(q.z - at(along({q.x, q.y})));
+    std::sort(across.begin(), across.end());
+    if (!across.empty()) depth_ = across[across.size() * 95 / 100] - across[across.size() * 5 / 100];
+  }
+  // z's offset from the midline where (x, y) lies along the part (beyond its ends, the midline
+  // stays level). Beyond the part's own depth, a neighbour's vertex has the offset of the part's
+  // furthest vertex on its side, so that the part's scale moves it no further than that vertex: a
+  // calf behind a long boot's foot, which the foot's ankle zone pulls, is not thrown back by the
+  // foot's scale times the distance.
+  double offset(Vec2 xy, double z) const { return std::clamp(z, lo_, hi_) - at(along(xy)); }
+  // The part's depth across its midline (between the 5th and 95th percentiles): its girth in z,
+  // however far it reaches forward or back along its length.
+  double depth() const { return depth_; }
+
+ private:
+  double along(Vec2 xy) const { return axis_.to_unit(xy).y + 0.5; }  // 0..1 along the part
+  double at(double u) const { return line_(0) + line_(1) * std::clamp(u, 0.0, 1.0); }
+  ShapeVector axis_;
+  Eigen::Vector2d line_;  // the midline's z at 0 along the part, and its rise to 1
+  double lo_ = 0, hi_ = 0, depth_ = 0;
+};
 
 }  // namespace
 
@@ -224,9 +273,7 @@ void Binding::serialize(graph::Writer& w) const {
   w.strings(parts);
   w.vec(source);
   w.vec(source_turn);
-  w.vec(depth_centre);
   w.vec(depth_is_girth);
-  w.vec(depth_lo), w.vec(depth_hi);
   w.vec(labels);
   write_topology(w, folds);
   w.vec(outline);
@@ -243,9 +290,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->parts = r.strings();
   b->source = r.vec<ShapeVector>();
   b->source_turn = r.vec<int>();
-  b->depth_centre = r.vec<double>();
   b->depth_is_girth = r.vec<uint8_t>();
-  b->depth_lo = r.vec<double>(), b->depth_hi = r.vec<double>();
   b->labels = r.vec<uint16_t>();
   b->folds = read_topology(r);
   b->outline = r.vec<uint8_t>();
@@ -307,22 +352,18 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     cages.emplace_back(*v);
     b.source_turn.push_back(anatomical_turn(parts.names[p], source, zones));
   }
-  for (const auto& c : part_centres(mesh, parts)) b.depth_centre.push_back(c.z);
+  std::vector<Midline> midlines;
   {
-    // A part's depth: the spread of its vertices' z between the 5th and 95th percentiles.
-    std::vector<std::vector<float>> zs(P);
+    // A part's depth across its midline is a length, not a girth, where it is half as much again
+    // as the part's breadth in the front view: a foot pointing at the viewer. (Its depth measured
+    // straight along z made human.zae's forearms, which reach forward, lengths too, and an arm
+    // drawn fat was fat from the front only.)
+    std::vector<std::vector<glm::vec3>> at(P);
     for (size_t v = 0; v < mesh.vertex_count(); ++v)
-      if (!parts.on_prop(v)) zs[parts.labels[v]].push_back(mesh.positions[v].z);
+      if (!parts.on_prop(v)) at[parts.labels[v]].push_back(mesh.positions[v]);
     for (size_t p = 0; p < P; ++p) {
-      auto& z = zs[p];
-      double depth = 0;
-      if (!z.empty()) {
-        std::sort(z.begin(), z.end());
-        depth = z[z.size() * 95 / 100] - z[z.size() * 5 / 100];
-      }
-      b.depth_is_girth.push_back(depth <= 1.5 * b.source[p].width ? 1 : 0);
-      b.depth_lo.push_back(z.empty() ? b.depth_centre[p] : z.front());
-      b.depth_hi.push_back(z.empty() ? b.depth_centre[p] : z.back());
+      midlines.emplace_back(b.source[p], at[p]);
+      b.depth_is_girth.push_back(midlines[p].depth() <= 1.5 * b.source[p].width ? 1 : 0);
     }
   }
   b.labels = parts.labels;
@@ -383,6 +424,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
       st.s /= in.reach;
       in.s = static_cast<float>(st.s);
       in.t = static_cast<float>(wrap8(st.t - b.source_turn[q]));
+      in.dz = static_cast<float>(midlines[q].offset(p, mesh.positions[v].z));
       // Inside the cage, the zones; outside it, the extended zones (paper 6.2). Zones of one cage
       // do not overlap, so the strongest one is the only one away from its borders.
       const bool outside = st.s > 1;
@@ -401,6 +443,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
         st2.s /= in.reach2;
         in.s2 = static_cast<float>(st2.s);
         in.t2 = static_cast<float>(wrap8(st2.t - b.source_turn[in.other]));
+        in.dz2 = static_cast<float>(midlines[in.other].offset(p, mesh.positions[v].z));
       }
       b.influences.push_back(in);
     }
@@ -414,7 +457,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
                                      const WarpOptions& opt, const shape::Outlines* outlines) {
   const size_t P = b.parts.size();
   if (b.first.size() != mesh.vertex_count() + 1 || b.first.back() != b.influences.size() || b.source.size() != P ||
-      b.source_turn.size() != P || b.depth_centre.size() != P || b.depth_is_girth.size() != P || b.depth_lo.size() != P || b.depth_hi.size() != P || b.labels.size() != mesh.vertex_count())
+      b.source_turn.size() != P || b.depth_is_girth.size() != P || b.labels.size() != mesh.vertex_count())
     throw std::runtime_error("the warp's binding does not fit the mesh");
   // Each influence's parts are in range: bind_st_warp makes them so, and deserialize checks a
   // binding read back (a pass over them here was a fifteenth of the mapping's time).
@@ -426,7 +469,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
     if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
     cages.emplace_back(*v, false);
     turn[p] = anatomical_turn(b.parts[p], target, zones);
-    ratio[p] = b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
+    ratio[p] = opt.follow_depth && b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;
     // The part's turn from source to target, in its anatomical frame.
     part_turn[p] = std::remainder(v->rotation + M_PI * turn[p] / 4 - (b.source[p].rotation + M_PI * b.source_turn[p] / 4), 2 * M_PI);
   }
@@ -458,14 +501,14 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
       // The part's cage maps the vertex by its {s,t} into its target cage...
       const double t1 = wrap8(in.t + turn[in.part]);
       const Vec2 p1 = cages[in.part].from_st({in.s * (reach[in.part].empty() ? in.reach : reach_at(reach[in.part], t1)), t1});
-      const double z1 = opt.follow_depth ? followed_depth(b, in.part, ratio[in.part], src.z) : src.z;
+      const double z1 = src.z + (ratio[in.part] - 1) * in.dz;
       glm::dvec3 q(p1.x, p1.y, z1);
       if (in.other >= 0 && in.pull > 0) {
         // ...and the neighbour its zone names, blended by Eqn 3: weights 1 / s (a cage's pull
         // fades with distance from its centre).
         const double t2 = wrap8(in.t2 + turn[in.other]);
         const Vec2 p2 = cages[in.other].from_st({in.s2 * (reach[in.other].empty() ? in.reach2 : reach_at(reach[in.other], t2)), t2});
-        const double z2 = opt.follow_depth ? followed_depth(b, in.other, ratio[in.other], src.z) : src.z;
+        const double z2 = src.z + (ratio[in.other] - 1) * in.dz2;
         const double k = neighbour_share(in, fade[in.part * P + in.other]);
         q = (1 - k) * q + k * glm::dvec3(p2.x, p2.y, z2);
       }

@@ -58,19 +58,19 @@ struct Binding : graph::Value {
     // s is measured against the part's outline (WarpOptions::s_from_outline): s times reach is s
     // in the cage, where its outline stands along the vertex's ray; reach2, the neighbour's.
     float reach = 1, reach2 = 1;
+    // depth = "follow": z's offset from the part's midline in depth where the vertex lies along
+    // it (deform/st_warp.cpp, `Midline`), which the part's depth scale scales; dz2, the
+    // neighbour's.
+    float dz = 0, dz2 = 0;
   };
   std::vector<uint32_t> first;         // vertex v's influences: [first[v], first[v + 1])
   std::vector<Influence> influences;
   std::vector<std::string> parts;      // Parts' names, the cages' order
   std::vector<shape::ShapeVector> source;
   std::vector<int> source_turn;        // 0 or 4: how far the source cage's t is from the anatomical frame
-  std::vector<double> depth_centre;    // per part, the mean z of its vertices
-  // Per part, the least and greatest z of its vertices: beyond them a part's depth scale moves
-  // a neighbour's vertices by what it moves its own furthest ones, rather than further.
-  std::vector<double> depth_lo, depth_hi;
   // Per part, whether its depth is a girth that follows its breadth (an arm, the chest) or a
-  // length the front view does not show (a foot, deeper than broad), which depth = "follow"
-  // leaves alone.
+  // length the front view does not show (a foot, deeper than it is broad or long), which
+  // depth = "follow" leaves alone.
   std::vector<uint8_t> depth_is_girth;
   std::vector<uint16_t> labels;        // Segment's, for the folds' repair
   FoldTopology folds;

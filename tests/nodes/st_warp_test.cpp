@@ -257,6 +257,47 @@ TEST(StWarp, ABootDrawnWiderMovesTheCalfInDepthNoFurtherThanTheBootItself) {
   }
 }
 
+TEST(StWarp, AForearmThatReachesForwardDrawnFatIsFatFromTheSideAndReachesAsFar) {
+  // human.zae's A-pose forearms reach forward from the elbow, so their depth is partly their
+  // length. Drawn twice as broad, each is twice as thick from the side, about its own midline: its
+  // wrist stays where it was in depth rather than moving forward with the scale.
+  const auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings, names;
+  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+  for (const auto& p : an.parts) names.push_back(p.name);
+  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
+  WarpOptions opt{true, 0.1};
+  opt.unfold = Unfold::None;
+  const Binding b = bind_st_warp(*mesh, parts, source, zones, opt);
+  shape::ShapeVectors target = source;
+  for (auto& v : target.items)
+    if (v.name == "forearm_l" || v.name == "forearm_r") v.vector.width *= 2;
+  const auto out = apply_st_warp(*mesh, b, target, zones, opt);
+  for (const char* side : {"_l", "_r"}) {
+    const auto index = [&](const std::string& name) { return std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin(); };
+    const auto forearm = index(std::string("forearm") + side);
+    ASSERT_TRUE(b.depth_is_girth[forearm]) << side;
+    // The wrist: the tenth of the forearm's vertices nearest its hand.
+    const shape::Vec2 hand = source.find(std::string("hand") + side)->center;
+    std::vector<std::pair<double, size_t>> by_distance;
+    for (size_t v = 0; v < mesh->vertex_count(); ++v)
+      if (parts.labels[v] == forearm) by_distance.emplace_back(glm::length(shape::Vec2(mesh->positions[v].x, mesh->positions[v].y) - hand), v);
+    std::sort(by_distance.begin(), by_distance.end());
+    by_distance.resize(by_distance.size() / 10);
+    auto depth = [&](const std::vector<glm::vec3>& at) {
+      double lo = 1e9, hi = -1e9;
+      for (const auto& [d, v] : by_distance) lo = std::min<double>(lo, at[v].z), hi = std::max<double>(hi, at[v].z);
+      return std::pair(hi - lo, 0.5 * (lo + hi));
+    };
+    const auto [thick_before, middle_before] = depth(mesh->positions);
+    const auto [thick_after, middle_after] = depth(out);
+    EXPECT_GT(thick_after, 1.6 * thick_before) << side;              // thicker from the side
+    EXPECT_LT(std::abs(middle_after - middle_before), 0.01) << side;  // within 1 cm of where it reached
+  }
+}
+
 TEST(StWarp, APartWhoseTargetIsItsSourceStaysPutAwayFromItsZones) {
   const Rig& r = bcn();
   WarpOptions opt{true, 0.1};
