@@ -21,7 +21,7 @@ const graph::NodeSchema& st_warp_schema() {
                           "the outlines the target vectors were fitted to, in mesh space (LoadSketch with a target mesh): each "
                           "part's own front outline then lands on its drawn one")
           .choice("depth", "follow", {"follow", "keep"},
-                  "follow: scale z about each part's centre by target/source width (not a foot's length); keep: leave z alone, as the "
+                  "follow: scale each part's depth about its midline by target/source width (not a foot's length); keep: leave z alone, as the "
                   "paper did")
           .number("feather", 0.1, graph::Range{0, 1}, "zone borders blend over this much s and t; 0 is the paper's hard rule")
           .number("border", 0, graph::Range{0, 0.5},
