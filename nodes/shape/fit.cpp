@@ -234,15 +234,19 @@ double polygon_area(std::span<const Vec2> p) {
   return a / 2;
 }
 
+std::optional<Vec2> segment_crossing(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  auto orient = [](Vec2 p, Vec2 q, Vec2 r) { return cross(q - p, r - p); };
+  const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+  if (!(((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))) return std::nullopt;
+  return c + (d - c) * (d1 / (d1 - d2));
+}
+
 bool self_intersects(std::span<const Vec2> p) {
   const size_t n = p.size();
-  auto orient = [](Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); };
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-      const Vec2 a = p[i], b = p[(i + 1) % n], c = p[j], d = p[(j + 1) % n];
-      const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
-      if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+      if (segment_crossing(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return true;
     }
   return false;
 }

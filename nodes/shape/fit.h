@@ -34,5 +34,8 @@ double polygon_area(std::span<const Vec2> p);
 Vec2 polygon_centroid(std::span<const Vec2> p);
 // True if two edges of the closed polygon cross (touching neighbours do not count).
 bool self_intersects(std::span<const Vec2> p);
+// Where segments ab and cd cross each other properly (each's ends strictly on either side of the
+// other), or nothing.
+std::optional<Vec2> segment_crossing(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 
 }  // namespace scaffold::shape

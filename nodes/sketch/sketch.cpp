@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -66,8 +67,22 @@ std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
   size_t head = 0, tail = n - 1;
   while (head + 1 < n && len[head + 1] <= kEndWindow * total) ++head;
   while (tail > 0 && len[tail - 1] >= (1 - kEndWindow) * total) --tail;
-  // The closest pair between the stroke's two ends: the ends themselves across a gap, or the
-  // crossing of an overshoot, which is then trimmed away.
+  // An overshoot: the stroke's end runs on past its start and crosses it. Trimmed at the
+  // crossing that keeps the smallest loop, so that no other crossing of the two ends is left in
+  // it (a pen's end retracing the start, a little off it, crosses it back and forth).
+  std::optional<std::pair<size_t, size_t>> inner;
+  Vec2 at{0, 0};
+  for (size_t i = 0; i <= head && i + 1 < n; ++i)
+    for (size_t j = std::max(tail, i + 2); j + 1 < n; ++j)
+      if (const auto x = shape::segment_crossing(pts[i], pts[i + 1], pts[j], pts[j + 1]); x && (!inner || j - i < inner->second - inner->first))
+        inner = {i, j}, at = *x;
+  if (inner) {
+    std::vector<Vec2> out{at};
+    out.insert(out.end(), pts.begin() + static_cast<ptrdiff_t>(inner->first + 1), pts.begin() + static_cast<ptrdiff_t>(inner->second + 1));
+    return out;
+  }
+  // Else the closest pair between the stroke's two ends: the ends themselves across a gap, or
+  // where an overshoot that does not cross its start comes nearest it.
   double best = 1e300;
   size_t bi = 0, bj = n - 1;
   for (size_t i = 0; i <= head; ++i)

@@ -603,6 +603,52 @@ TEST(LoadSketch, HandDrawnStrokesWithGapsAndOvershootsAreClosed) {
   }
 }
 
+TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) {
+  // heavy.svg redrawn as Blender's Grease Pencil draws and exports strokes (File > Export >
+  // Grease Pencil as SVG, "Normalize" thickness: each stroke an unnamed polyline of its sampled
+  // points): each part one stroke of 90 points, wobbling by a sixth of their spacing, closed by
+  // hand, its end running on 1 to 4 points past its start and so weaving across it. (Before, such
+  // a stroke was closed at its ends' nearest points, and a part or two "crosses itself".) Every
+  // part is identified from the layout, and each fitted vector is where heavy.svg's is.
+  const auto svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg", "fit = \"none\"");
+  ASSERT_TRUE(svg.ok) << svg.log;
+  std::mt19937 random(1);
+  std::string doc = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Generator: Blender, SVG Export for Grease Pencil - v1.0 -->\n"
+                    "<svg version=\"1.0\" x=\"0px\" y=\"0px\" xmlns=\"http://www.w3.org/2000/svg\" width=\"200px\" height=\"420px\" viewBox=\"0 0 200 420\">\n"
+                    "<g id=\"blender_frame_1\"><g id=\"blender_object_GPencil\"><!--Layer: Sketch--><g id=\"Sketch\">\n";
+  for (const auto& item : svg.outlines->items) {
+    std::vector<Vec2> ring = item.points;  // y up: back to the SVG's y down
+    for (auto& q : ring) q.y = -q.y;
+    ring.push_back(ring.front());
+    std::vector<double> along{0};
+    for (size_t i = 1; i < ring.size(); ++i) along.push_back(along.back() + glm::length(ring[i] - ring[i - 1]));
+    std::vector<Vec2> pen;
+    for (int k = 0; k < 90; ++k) {
+      const double d = along.back() * k / 90;
+      const size_t j = std::upper_bound(along.begin(), along.end(), d) - along.begin() - 1;
+      pen.push_back(ring[j] + (ring[j + 1] - ring[j]) * ((d - along[j]) / std::max(along[j + 1] - along[j], 1e-12)));
+    }
+    const int past = std::uniform_int_distribution<int>(1, 4)(random);
+    for (int k = 0; k < past; ++k) pen.push_back(pen[static_cast<size_t>(k)]);
+    std::normal_distribution<double> wobble(0, along.back() / 90 / 6);
+    doc += "<polyline stroke=\"#000000\" stroke-opacity=\"1\" fill=\"none\" stroke-linecap=\"round\" stroke-width=\"30\" points=\"";
+    for (const auto& q : pen) doc += std::to_string(q.x + wobble(random)) + "," + std::to_string(q.y + wobble(random)) + " ";
+    doc += "\" />\n";
+  }
+  doc += "</g></g></g>\n</svg>\n";
+  TempDir dir;
+  const auto gp = load(dir.write("gp.svg", doc), "fit = \"none\"");
+  ASSERT_TRUE(gp.ok) << gp.log;
+  ASSERT_EQ(gp.vectors->items.size(), 16u);
+  for (const auto& [name, drawn] : svg.vectors->items) {
+    const ShapeVector* v = gp.vectors->find(name);
+    ASSERT_TRUE(v) << name;
+    EXPECT_LT(glm::length(v->center - drawn.center), 0.01 * 420) << name;
+    EXPECT_NEAR(v->width, drawn.width, 0.1 * drawn.width) << name;  // as a scan must (sketch-input.md)
+    EXPECT_NEAR(v->height, drawn.height, 0.1 * drawn.height) << name;
+  }
+}
+
 std::vector<glm::dvec2> ellipse(double cx, double cy, double rx, double ry, double rot) {
   std::vector<glm::dvec2> p;
   for (int i = 0; i < 72; ++i) {
