@@ -406,6 +406,16 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
   std::string text = graph::read_file(path);
   if (is_svgz(text)) text = svgz_to_svg(text, path);
   const SvgDocument doc = parse_svg(text, path);
+  // Blender's Grease Pencil exporter writes each stroke as its line only with "Normalize"
+  // thickness; without it, as a filled shape of the stroke's edges, which is no outline (a
+  // stroke's two sides and its ends, crossing where the stroke's ends overlap).
+  if (doc.grease_pencil)
+    for (const auto& s : doc.shapes)
+      if (s.filled_unstroked)
+        throw std::runtime_error(path + ":" + std::to_string(s.line) + " " + s.element() +
+                                 ": Blender's Grease Pencil exported this stroke as a filled shape, its edges, not its line: export "
+                                 "again with File > Export > Grease Pencil as SVG and \"Normalize\" thickness on, which writes each "
+                                 "stroke as its line");
   std::vector<Drawn> out;
   for (const auto& s : doc.shapes) {
     const std::string origin = path + ":" + std::to_string(s.line) + " " + s.element();

@@ -579,6 +579,9 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
   pugi::xml_node root = doc.child("svg");
   if (!root) throw std::runtime_error(path + ": not an SVG file (no <svg> root element)");
   SvgDocument out;
+  // Blender writes "<!-- Generator: Blender, SVG Export for Grease Pencil - v1.0 -->" first.
+  out.grease_pencil = text.substr(0, std::min<size_t>(text.size(), root.offset_debug() > 0 ? static_cast<size_t>(root.offset_debug()) : 0))
+                          .find("SVG Export for Grease Pencil") != std::string::npos;
   if (const auto vb = root.attribute("viewBox")) {
     auto nums = number_pairs(vb.value());
     if (nums.size() == 2) out.x = nums[0].x, out.y = nums[0].y, out.width = nums[1].x, out.height = nums[1].y;
@@ -708,6 +711,8 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       s.data_part = named.attribute("data-part").value();
       if (group) s.group = SvgShape::GroupNames{group.attribute("id").value(), label_of(group), group.attribute("data-part").value()};
       s.line = line;
+      const std::string fill = c.attribute("fill").value();
+      s.filled_unstroked = std::string(c.attribute("stroke").value()) == "none" && !fill.empty() && fill != "none";
       try {
         if (tag == "path") {
           s.subpaths = parse_path_data(c.attribute("d").value());

@@ -31,6 +31,7 @@ struct SvgShape {
   std::optional<GroupNames> group;
   int line = 0;                         // where the element starts in the file
   std::vector<Polyline> subpaths;
+  bool filled_unstroked = false;        // its own fill and stroke="none" attributes: a shape painted, not a line
   std::string element() const;          // <path id="head">
   std::string describe() const;         // <path id="head"> on line 12
 };
@@ -54,6 +55,8 @@ struct SvgDocument {
   std::vector<UnreadRule> unread_rules;
   // The pictures drawn (<image>, a scan placed in the page), as `<image id="scan"> on line 5`.
   std::vector<std::string> pictures;
+  // Written by Blender's Grease Pencil exporter (its "Generator" comment before the root).
+  bool grease_pencil = false;
   double width = 0, height = 0;  // the viewBox (or width/height) in user units, if given
   double x = 0, y = 0;           // the viewBox's corner
 };

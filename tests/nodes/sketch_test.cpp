@@ -649,6 +649,22 @@ TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) 
   }
 }
 
+TEST(LoadSketch, AGreasePencilExportOfStrokesAsFilledShapesSaysHowToExportTheirLines) {
+  // Without "Normalize", Blender's exporter writes a stroke as a filled shape of its edges (two
+  // sides and two ends, crossing where the stroke's ends overlap): no outline, however read.
+  TempDir dir;
+  const std::string svg = dir.write(
+      "gp.svg",
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- Generator: Blender, SVG Export for Grease Pencil - v1.0 -->\n"
+      "<svg version=\"1.0\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 23 40\">\n<g id=\"blender_frame_1\"><g id=\"Sketch\">\n"
+      "<path fill-opacity=\"1\" fill=\"#000000\" stroke=\"none\" d=\"M10,10L14,10L14,14L10,14L10.2,10.2L13.8,10.2L13.8,13.8L10.2,13.8z\"/>\n"
+      "</g></g>\n</svg>\n");
+  const auto r = load(svg, "anatomy = \"none\", fit = \"none\"");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.log.find("gp.svg:5 <path>: Blender's Grease Pencil exported this stroke as a filled shape"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("\"Normalize\" thickness on"), std::string::npos) << r.log;
+}
+
 std::vector<glm::dvec2> ellipse(double cx, double cy, double rx, double ry, double rot) {
   std::vector<glm::dvec2> p;
   for (int i = 0; i < 72; ++i) {
