@@ -223,28 +223,45 @@ TEST(StWarp, MovedOrScaledTargetsMoveTheMeshTheSameWay) {
   }
 }
 
+// One of Debian's meshes, embedded and warped (depth = "follow", no fold repair) with the named
+// parts drawn `scale` times as broad and the rest as they are.
+struct Widened {
+  std::shared_ptr<Mesh> mesh;
+  Parts parts;
+  shape::ShapeVectors source;
+  Binding binding;
+  std::vector<glm::vec3> out;
+  Widened(const std::string& model, const LoadOptions& axes, const std::vector<std::string>& widened, double scale) {
+    mesh = load_mesh("/usr/share/assimp/models/" + model, axes);
+    const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+    std::vector<std::string> warnings, names;
+    parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
+    for (const auto& p : an.parts) names.push_back(p.name);
+    const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+    source = bench::part_vectors(*mesh, parts);
+    WarpOptions opt{true, 0.1};
+    opt.unfold = Unfold::None;
+    binding = bind_st_warp(*mesh, parts, source, zones, opt);
+    shape::ShapeVectors target = source;
+    for (auto& v : target.items)
+      if (std::count(widened.begin(), widened.end(), v.name)) v.vector.width *= scale;
+    out = apply_st_warp(*mesh, binding, target, zones, opt);
+  }
+  size_t part(const std::string& name) const { return std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin(); }
+};
+
 TEST(StWarp, ABootDrawnWiderMovesTheCalfInDepthNoFurtherThanTheBootItself) {
   // mrfixit's boots: a foot about as deep as it is broad, so depth = "follow" scales its depth with
   // its drawn width, about its centre well ahead of the calf. The calf's vertices that the foot's
   // zone pulls lie behind the whole foot; scaled about that centre they were thrown back by the
   // scale times the whole distance, a wedge behind the leg seen from the side.
-  const auto mesh = load_mesh("/usr/share/assimp/models/IQM/mrfixit.iqm", LoadOptions{"+y", "+x"});
-  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
-  std::vector<std::string> warnings, names;
-  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
-  for (const auto& p : an.parts) names.push_back(p.name);
-  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
-  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
-  WarpOptions opt{true, 0.1};
-  opt.unfold = Unfold::None;
-  const Binding b = bind_st_warp(*mesh, parts, source, zones, opt);
-  shape::ShapeVectors target = source;
-  for (auto& v : target.items)
-    if (v.name == "foot_l" || v.name == "foot_r") v.vector.width *= 1.5;
-  const auto out = apply_st_warp(*mesh, b, target, zones, opt);
+  const Widened w("IQM/mrfixit.iqm", {"+y", "+x"}, {"foot_l", "foot_r"}, 1.5);
+  const auto& mesh = w.mesh;
+  const auto& parts = w.parts;
+  const auto& out = w.out;
+  const Binding& b = w.binding;
   for (const char* side : {"_l", "_r"}) {
-    const auto index = [&](const std::string& name) { return std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin(); };
-    const auto foot = index(std::string("foot") + side), shin = index(std::string("shin") + side);
+    const auto foot = w.part(std::string("foot") + side), shin = w.part(std::string("shin") + side);
     ASSERT_TRUE(b.depth_is_girth[foot]) << side;
     double boot = 0, calf = 0;
     for (size_t v = 0; v < out.size(); ++v) {
@@ -261,23 +278,14 @@ TEST(StWarp, AForearmThatReachesForwardDrawnFatIsFatFromTheSideAndReachesAsFar) 
   // human.zae's A-pose forearms reach forward from the elbow, so their depth is partly their
   // length. Drawn twice as broad, each is twice as thick from the side, about its own midline: its
   // wrist stays where it was in depth rather than moving forward with the scale.
-  const auto mesh = load_mesh("/usr/share/assimp/models/Collada/human.zae");
-  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
-  std::vector<std::string> warnings, names;
-  const Parts parts = segment_by_heat(*mesh, an, embed_skeleton(*mesh, an, warnings), warnings);
-  for (const auto& p : an.parts) names.push_back(p.name);
-  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
-  const shape::ShapeVectors source = bench::part_vectors(*mesh, parts);
-  WarpOptions opt{true, 0.1};
-  opt.unfold = Unfold::None;
-  const Binding b = bind_st_warp(*mesh, parts, source, zones, opt);
-  shape::ShapeVectors target = source;
-  for (auto& v : target.items)
-    if (v.name == "forearm_l" || v.name == "forearm_r") v.vector.width *= 2;
-  const auto out = apply_st_warp(*mesh, b, target, zones, opt);
+  const Widened w("Collada/human.zae", {}, {"forearm_l", "forearm_r"}, 2);
+  const auto& mesh = w.mesh;
+  const auto& parts = w.parts;
+  const auto& source = w.source;
+  const auto& out = w.out;
+  const Binding& b = w.binding;
   for (const char* side : {"_l", "_r"}) {
-    const auto index = [&](const std::string& name) { return std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin(); };
-    const auto forearm = index(std::string("forearm") + side);
+    const auto forearm = w.part(std::string("forearm") + side);
     ASSERT_TRUE(b.depth_is_girth[forearm]) << side;
     // The wrist: the tenth of the forearm's vertices nearest its hand.
     const shape::Vec2 hand = source.find(std::string("hand") + side)->center;
