@@ -214,8 +214,8 @@ FoldTopology read_topology(graph::Reader& r) {
 // so a forearm that reaches forward from the elbow, as human.zae's A-pose does, gets thicker or
 // thinner from the side and still reaches as far: scaled about the part's centre, its wrist would
 // move forward or back with the scale. (A midline through each slice's own middle, not a line,
-// followed the slices' noise: the mean change of dihedral angle across part borders rose by up
-// to 1.3 degrees on the four sketches; the line's is within 0.3 of the part's centre's.)
+// followed the slices' noise: on human.zae's posed sketch the mean change of dihedral angle
+// across part borders rose by 1.3 degrees over the part's centre's; the line's, by 0.2.)
 class Midline {
  public:
   Midline(const ShapeVector& axis, const std::vector<glm::vec3>& points) : axis_(axis) {

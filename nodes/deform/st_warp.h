@@ -69,8 +69,8 @@ struct Binding : graph::Value {
   std::vector<shape::ShapeVector> source;
   std::vector<int> source_turn;        // 0 or 4: how far the source cage's t is from the anatomical frame
   // Per part, whether its depth is a girth that follows its breadth (an arm, the chest) or a
-  // length the front view does not show (a foot, deeper than it is broad or long), which
-  // depth = "follow" leaves alone.
+  // length the front view does not show (a foot pointing at the viewer, deeper across its
+  // midline than 1.5 times its breadth), which depth = "follow" leaves alone.
   std::vector<uint8_t> depth_is_girth;
   std::vector<uint16_t> labels;        // Segment's, for the folds' repair
   FoldTopology folds;
