@@ -56,6 +56,31 @@ double gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
   return best;
 }
 
+// Cuts out the small loops a pen's tremor makes where a stroke doubles back over itself for a
+// point or two, each at its crossing: a loop enclosing under 1% of the outline's area. A larger
+// one (two shapes drawn as one stroke) stays, for the outline to be refused as crossing itself.
+void cut_small_loops(std::vector<Vec2>& ring) {
+  const double whole = std::abs(shape::polygon_area(ring));
+  for (bool cut = true; cut && ring.size() > 3;) {
+    cut = false;
+    const size_t n = ring.size();
+    for (size_t i = 0; i < n && !cut; ++i)
+      for (size_t j = i + 2; j < n && !cut; ++j) {
+        if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
+        const auto x = shape::segment_crossing(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]);
+        if (!x) continue;
+        // The loop from the crossing through ring[i + 1 .. j], and the rest through the start.
+        std::vector<Vec2> loop{*x};
+        loop.insert(loop.end(), ring.begin() + static_cast<ptrdiff_t>(i + 1), ring.begin() + static_cast<ptrdiff_t>(j + 1));
+        std::vector<Vec2> rest(ring.begin(), ring.begin() + static_cast<ptrdiff_t>(i + 1));
+        rest.push_back(*x);
+        rest.insert(rest.end(), ring.begin() + static_cast<ptrdiff_t>(j + 1), ring.end());
+        if (std::abs(shape::polygon_area(loop)) < 0.01 * whole) ring.swap(rest), cut = true;
+        else if (std::abs(shape::polygon_area(rest)) < 0.01 * whole) ring.swap(loop), cut = true;
+      }
+  }
+}
+
 }  // namespace
 
 std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
@@ -254,6 +279,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     const double diag = clean.size() >= 2 ? diagonal(clean) : 0;
     if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
       throw std::runtime_error(who + ": the outline encloses no area");
+    cut_small_loops(clean);
     if (shape::self_intersects(clean))
       throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" + d.advice);
     polys.push_back(std::move(clean));

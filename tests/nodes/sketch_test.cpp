@@ -592,10 +592,20 @@ TEST(LoadSketch, HandDrawnStrokesWithGapsAndOvershootsAreClosed) {
     const double a = 2 * M_PI * i / 36;
     over += " L " + std::to_string(250 + 50 * std::cos(a)) + " " + std::to_string(50 + 50 * std::sin(a));
   }
-  const std::string svg = dir.write("s.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path id=\"gap\" d=\"" + gap + "\"/><path id=\"over\" d=\"" + over + "\"/></svg>");
+  // And one closed, where the pen's tremor doubled back for a moment: two points a step apart
+  // drawn in the wrong order, a loop the size of a step (before, "the outline crosses itself").
+  std::string tremor = "M 550 50";
+  for (int i = 1; i < 36; ++i) {
+    const int k = i == 10 ? 11 : i == 11 ? 10 : i;
+    const double a = 2 * M_PI * k / 36;
+    tremor += " L " + std::to_string(500 + 50 * std::cos(a)) + " " + std::to_string(50 + 50 * std::sin(a));
+  }
+  tremor += " Z";
+  const std::string svg = dir.write("s.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path id=\"gap\" d=\"" + gap + "\"/><path id=\"over\" d=\"" + over +
+                                                 "\"/><path id=\"tremor\" d=\"" + tremor + "\"/></svg>");
   auto r = load(svg, "anatomy = \"none\", fit = \"none\"");
   ASSERT_TRUE(r.ok) << r.log;
-  for (const auto* v : {r.vectors->find("gap"), r.vectors->find("over")}) {
+  for (const auto* v : {r.vectors->find("gap"), r.vectors->find("over"), r.vectors->find("tremor")}) {
     ASSERT_TRUE(v);
     EXPECT_GE(v->weights.circle, 0.9);
     EXPECT_NEAR(v->width, 100, 3);
