@@ -2,6 +2,7 @@
 #include "nodes/sketch/sketch.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <map>
@@ -79,6 +80,119 @@ void cut_small_loops(std::vector<Vec2>& ring) {
         else if (std::abs(shape::polygon_area(rest)) < 0.01 * whole) ring.swap(loop), cut = true;
       }
   }
+}
+
+// Strokes drawn end to end as one outline (a part drawn in two or more strokes, the pen lifted
+// partway round, as a tablet draws). Open strokes are joined where an end of one lies less than
+// half as far from an end of another as each stroke's own two ends lie from each other, and
+// within a fifth of the larger stroke's size (the gap one stroke may close across by itself),
+// nearest pairs first, a chain never to itself. A chain is kept if close_stroke closes it, and
+// tighter than any of its strokes closes by itself (the gap left is where the pen was lifted, not
+// the rest of a shape); else its joins were of neighbouring parts' strokes that happen to end
+// near each other: they are not made, and the strokes joined again without them.
+std::vector<Drawn> join_strokes(std::vector<Drawn> drawn) {
+  std::vector<size_t> open;
+  for (size_t i = 0; i < drawn.size(); ++i)
+    if (!drawn[i].closed && drawn[i].points.size() >= 2) open.push_back(i);
+  if (open.size() < 2) return drawn;
+  auto end_point = [&](size_t k, bool last) { return last ? drawn[k].points.back() : drawn[k].points.front(); };
+  auto own_gap = [&](size_t k) { return glm::length(end_point(k, false) - end_point(k, true)); };
+  struct Join {
+    double d;
+    size_t a, b;        // strokes
+    bool a_end, b_end;  // which of each one's ends: its last point, or its first
+  };
+  std::vector<Join> joins;
+  for (size_t x = 0; x < open.size(); ++x)
+    for (size_t y = x + 1; y < open.size(); ++y)
+      for (bool ea : {false, true})
+        for (bool eb : {false, true}) {
+          const size_t a = open[x], b = open[y];
+          const double d = glm::length(end_point(a, ea) - end_point(b, eb));
+          if (d <= kMostGap * std::max(diagonal(drawn[a].points), diagonal(drawn[b].points)) && d < 0.5 * own_gap(a) && d < 0.5 * own_gap(b))
+            joins.push_back({d, a, b, ea, eb});
+        }
+  if (joins.empty()) return drawn;
+  std::sort(joins.begin(), joins.end(), [](const Join& p, const Join& q) { return p.d < q.d; });
+  // A chain: its strokes in order, each with whether it runs reversed.
+  using Chain = std::vector<std::pair<size_t, bool>>;
+  auto points_of = [&](const Chain& c) {
+    std::vector<Vec2> pts;
+    for (const auto& [k, reversed] : c) {
+      const auto& q = drawn[k].points;
+      if (reversed) pts.insert(pts.end(), q.rbegin(), q.rend());
+      else pts.insert(pts.end(), q.begin(), q.end());
+    }
+    return pts;
+  };
+  auto closes = [&](const Chain& c) {
+    double own = 1e300;
+    for (const auto& e : c) own = std::min(own, own_gap(e.first));
+    const std::vector<Vec2> pts = points_of(c);
+    if (!(glm::length(pts.front() - pts.back()) < 0.5 * own)) return false;
+    try {
+      (void)close_stroke(pts);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  std::vector<uint8_t> forbidden(joins.size(), 0);
+  std::vector<Chain> chains;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    std::vector<Chain> chain(drawn.size());
+    std::vector<std::vector<size_t>> made(drawn.size());  // per chain, the joins that made it
+    std::vector<size_t> head(drawn.size());
+    for (size_t i : open) chain[i] = {{i, false}}, head[i] = i;
+    std::vector<std::array<bool, 2>> used(drawn.size(), {false, false});
+    for (size_t j = 0; j < joins.size(); ++j) {
+      const Join& p = joins[j];
+      if (forbidden[j] || used[p.a][p.a_end] || used[p.b][p.b_end] || head[p.a] == head[p.b]) continue;
+      used[p.a][p.a_end] = used[p.b][p.b_end] = true;
+      // A free end of a stroke is an end of its chain: the last where the chain's last stroke
+      // runs out through it. Chain a is turned to end there and chain b to start there.
+      const size_t ca = head[p.a], cb = head[p.b];
+      auto at_last = [&](size_t c, size_t k, bool e) { return chain[c].back().first == k && e == !chain[c].back().second; };
+      auto turn = [](Chain& c) {
+        std::reverse(c.begin(), c.end());
+        for (auto& e : c) e.second = !e.second;
+      };
+      if (!at_last(ca, p.a, p.a_end)) turn(chain[ca]);
+      if (at_last(cb, p.b, p.b_end)) turn(chain[cb]);
+      chain[ca].insert(chain[ca].end(), chain[cb].begin(), chain[cb].end());
+      made[ca].insert(made[ca].end(), made[cb].begin(), made[cb].end());
+      made[ca].push_back(j);
+      chain[cb].clear(), made[cb].clear();
+      for (const auto& e : chain[ca]) head[e.first] = ca;
+    }
+    bool again = false;
+    chains.clear();
+    for (size_t i : open) {
+      if (chain[i].size() < 2) continue;
+      if (closes(chain[i])) chains.push_back(chain[i]);
+      else
+        for (size_t j : made[i]) forbidden[j] = 1, again = true;
+    }
+    if (!again) break;
+  }
+  std::vector<uint8_t> joined(drawn.size(), 0);
+  std::vector<Drawn> out;
+  for (const Chain& c : chains) {
+    Drawn d;
+    d.points = points_of(c);
+    for (const auto& [k, reversed] : c) {
+      joined[k] = 1;
+      d.labels.insert(d.labels.end(), drawn[k].labels.begin(), drawn[k].labels.end());
+      if (d.id.empty()) d.id = drawn[k].id;
+      if (d.advice.empty()) d.advice = drawn[k].advice;
+      d.origin += (d.origin.empty() ? "" : &k == &c.back().first ? " and " : ", ") + drawn[k].origin;
+    }
+    d.origin += " (drawn end to end)";
+    out.push_back(std::move(d));
+  }
+  for (size_t i = 0; i < drawn.size(); ++i)
+    if (!joined[i]) out.push_back(std::move(drawn[i]));
+  return out;
 }
 
 }  // namespace
@@ -236,6 +350,7 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
 
 std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const SketchOptions& opt, std::vector<std::string>& warnings) {
   if (drawn.empty()) throw std::runtime_error("the sketch has no shapes");
+  drawn = join_strokes(std::move(drawn));
   const anatomy::Anatomy* an = opt.anatomy;
   // Close, check and name every stroke.
   std::vector<std::vector<Vec2>> polys;

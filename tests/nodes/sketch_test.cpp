@@ -659,6 +659,49 @@ TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) 
   }
 }
 
+TEST(LoadSketch, APartDrawnInSeveralStrokesEndToEndIsOneOutline) {
+  // heavy.svg with every part drawn as a tablet draws, the pen lifted partway round: two or three
+  // strokes each, some drawn the other way round, their ends a little apart or overlapping by a
+  // point, none named. Parts touch and overlap, so strokes of neighbouring parts end near each
+  // other too. Each part is one outline again, where heavy.svg draws it. (Before: "the stroke is
+  // open and its ends are ... apart".)
+  const auto svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg", "fit = \"none\"");
+  ASSERT_TRUE(svg.ok) << svg.log;
+  std::mt19937 random(3);
+  std::string doc = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 200 420\">\n";
+  for (const auto& item : svg.outlines->items) {
+    std::vector<Vec2> ring;
+    for (int k = 0; k < 120; ++k) {  // 120 points evenly round, from a point anywhere on it
+      const double at = (k + 0.37) / 120.0 * static_cast<double>(item.points.size());
+      const size_t j = static_cast<size_t>(at);
+      const Vec2 a = item.points[j % item.points.size()], b = item.points[(j + 1) % item.points.size()];
+      ring.push_back(a + (b - a) * (at - static_cast<double>(j)));
+    }
+    std::rotate(ring.begin(), ring.begin() + std::uniform_int_distribution<int>(0, 119)(random), ring.end());
+    const int strokes = std::uniform_int_distribution<int>(2, 3)(random);
+    for (int s = 0; s < strokes; ++s) {
+      const int from = s * 120 / strokes, to = std::min(120, (s + 1) * 120 / strokes + std::uniform_int_distribution<int>(-1, 1)(random));
+      std::vector<Vec2> stroke(ring.begin() + from, ring.begin() + std::max(from + 3, to));
+      if (std::uniform_int_distribution<int>(0, 1)(random)) std::reverse(stroke.begin(), stroke.end());
+      doc += "<polyline fill=\"none\" stroke=\"#000\" points=\"";
+      for (const auto& q : stroke) doc += std::to_string(q.x) + "," + std::to_string(-q.y) + " ";
+      doc += "\"/>\n";
+    }
+  }
+  doc += "</svg>\n";
+  TempDir dir;
+  const auto split = load(dir.write("split.svg", doc), "fit = \"none\"");
+  ASSERT_TRUE(split.ok) << split.log;
+  ASSERT_EQ(split.vectors->items.size(), 16u);
+  for (const auto& [name, drawn] : svg.vectors->items) {
+    const ShapeVector* v = split.vectors->find(name);
+    ASSERT_TRUE(v) << name;
+    EXPECT_LT(glm::length(v->center - drawn.center), 0.01 * 420) << name;
+    EXPECT_NEAR(v->width, drawn.width, 0.1 * drawn.width) << name;
+    EXPECT_NEAR(v->height, drawn.height, 0.1 * drawn.height) << name;
+  }
+}
+
 TEST(LoadSketch, AGreasePencilExportOfStrokesAsFilledShapesSaysHowToExportTheirLines) {
   // Without "Normalize", Blender's exporter writes a stroke as a filled shape of its edges (two
   // sides and two ends, crossing where the stroke's ends overlap): no outline, however read.
