@@ -613,6 +613,23 @@ TEST(LoadSketch, HandDrawnStrokesWithGapsAndOvershootsAreClosed) {
   }
 }
 
+// A hand-drawn SVG of heavy.svg's parts (`redrawn`, unnamed) read: all 16 parts identified from
+// the layout, each fitted vector where the SVG's is, within 1% of the figure's height and a
+// tenth of its size (as a scan must, sketch-input.md).
+void expect_reads_as(const SketchRun& svg, const std::string& redrawn) {
+  TempDir dir;
+  const auto r = load(dir.write("redrawn.svg", redrawn), "fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  ASSERT_EQ(r.vectors->items.size(), 16u);
+  for (const auto& [name, drawn] : svg.vectors->items) {
+    const ShapeVector* v = r.vectors->find(name);
+    ASSERT_TRUE(v) << name;
+    EXPECT_LT(glm::length(v->center - drawn.center), 0.01 * 420) << name;
+    EXPECT_NEAR(v->width, drawn.width, 0.1 * drawn.width) << name;
+    EXPECT_NEAR(v->height, drawn.height, 0.1 * drawn.height) << name;
+  }
+}
+
 TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) {
   // heavy.svg redrawn as Blender's Grease Pencil draws and exports strokes (File > Export >
   // Grease Pencil as SVG, "Normalize" thickness: each stroke an unnamed polyline of its sampled
@@ -646,17 +663,7 @@ TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) 
     doc += "\" />\n";
   }
   doc += "</g></g></g>\n</svg>\n";
-  TempDir dir;
-  const auto gp = load(dir.write("gp.svg", doc), "fit = \"none\"");
-  ASSERT_TRUE(gp.ok) << gp.log;
-  ASSERT_EQ(gp.vectors->items.size(), 16u);
-  for (const auto& [name, drawn] : svg.vectors->items) {
-    const ShapeVector* v = gp.vectors->find(name);
-    ASSERT_TRUE(v) << name;
-    EXPECT_LT(glm::length(v->center - drawn.center), 0.01 * 420) << name;
-    EXPECT_NEAR(v->width, drawn.width, 0.1 * drawn.width) << name;  // as a scan must (sketch-input.md)
-    EXPECT_NEAR(v->height, drawn.height, 0.1 * drawn.height) << name;
-  }
+  expect_reads_as(svg, doc);
 }
 
 TEST(LoadSketch, APartDrawnInSeveralStrokesEndToEndIsOneOutline) {
@@ -689,17 +696,7 @@ TEST(LoadSketch, APartDrawnInSeveralStrokesEndToEndIsOneOutline) {
     }
   }
   doc += "</svg>\n";
-  TempDir dir;
-  const auto split = load(dir.write("split.svg", doc), "fit = \"none\"");
-  ASSERT_TRUE(split.ok) << split.log;
-  ASSERT_EQ(split.vectors->items.size(), 16u);
-  for (const auto& [name, drawn] : svg.vectors->items) {
-    const ShapeVector* v = split.vectors->find(name);
-    ASSERT_TRUE(v) << name;
-    EXPECT_LT(glm::length(v->center - drawn.center), 0.01 * 420) << name;
-    EXPECT_NEAR(v->width, drawn.width, 0.1 * drawn.width) << name;
-    EXPECT_NEAR(v->height, drawn.height, 0.1 * drawn.height) << name;
-  }
+  expect_reads_as(svg, doc);
 }
 
 TEST(LoadSketch, AGreasePencilExportOfStrokesAsFilledShapesSaysHowToExportTheirLines) {
