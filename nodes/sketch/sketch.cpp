@@ -175,23 +175,34 @@ std::vector<Drawn> join_strokes(std::vector<Drawn> drawn) {
     }
     if (!again) break;
   }
-  std::vector<uint8_t> joined(drawn.size(), 0);
+  // Each chain takes the place of its first stroke in the document (outline_N counts in
+  // document order); its other strokes' places go.
+  std::vector<int> chain_at(drawn.size(), -1);  // per stroke, its chain; -2 if not its first
+  for (size_t c = 0; c < chains.size(); ++c) {
+    size_t first = drawn.size();
+    for (const auto& e : chains[c]) first = std::min(first, e.first), chain_at[e.first] = -2;
+    chain_at[first] = static_cast<int>(c);
+  }
   std::vector<Drawn> out;
-  for (const Chain& c : chains) {
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    if (chain_at[i] == -1) {
+      out.push_back(std::move(drawn[i]));
+      continue;
+    }
+    if (chain_at[i] < 0) continue;
+    const Chain& c = chains[static_cast<size_t>(chain_at[i])];
     Drawn d;
     d.points = points_of(c);
-    for (const auto& [k, reversed] : c) {
-      joined[k] = 1;
-      d.labels.insert(d.labels.end(), drawn[k].labels.begin(), drawn[k].labels.end());
-      if (d.id.empty()) d.id = drawn[k].id;
-      if (d.advice.empty()) d.advice = drawn[k].advice;
-      d.origin += (d.origin.empty() ? "" : &k == &c.back().first ? " and " : ", ") + drawn[k].origin;
+    for (size_t e = 0; e < c.size(); ++e) {
+      const Drawn& k = drawn[c[e].first];
+      d.labels.insert(d.labels.end(), k.labels.begin(), k.labels.end());
+      if (d.id.empty()) d.id = k.id;
+      if (d.advice.empty()) d.advice = k.advice;
+      d.origin += (e == 0 ? "" : e + 1 == c.size() ? " and " : ", ") + k.origin;
     }
     d.origin += " (drawn end to end)";
     out.push_back(std::move(d));
   }
-  for (size_t i = 0; i < drawn.size(); ++i)
-    if (!joined[i]) out.push_back(std::move(drawn[i]));
   return out;
 }
 
