@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadSketch", 11,
+      graph::NodeSchema("LoadSketch", 12,
                         "Load a scaffold sketch (SVG, or a picture of dark strokes on a light background: a scan, a photo) as one outline per "
                         "body part, named by label or identified from the layout")
           .input_file("path", "the .svg (or Inkscape's compressed .svgz), or a picture: .png, .jpg, .tif, .webp, .heic, .bmp, ...")
