@@ -60,26 +60,36 @@ double gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
 // Cuts out the small loops a pen's tremor makes where a stroke doubles back over itself for a
 // point or two, each at its crossing: a loop enclosing under 1% of the outline's area. A larger
 // one (two shapes drawn as one stroke) stays, for the outline to be refused as crossing itself.
+// A tremor's loop is local, so each edge is tested against those within a twentieth of the
+// outline's points after it (a 5,000-point outline with a loop every few points, restarted after
+// each cut over every pair, took 9 s), once from the outline's start and once from halfway
+// round, for a loop through the start.
 void cut_small_loops(std::vector<Vec2>& ring) {
   const double whole = std::abs(shape::polygon_area(ring));
-  for (bool cut = true; cut && ring.size() > 3;) {
-    cut = false;
-    const size_t n = ring.size();
-    for (size_t i = 0; i < n && !cut; ++i)
-      for (size_t j = i + 2; j < n && !cut; ++j) {
+  auto pass = [&](std::vector<Vec2>& r) {
+    bool any = false;
+    for (size_t i = 0; i + 2 < r.size();) {
+      const size_t n = r.size(), reach = std::min(n - 1, i + n / 20 + 8);
+      bool cut = false;
+      for (size_t j = i + 2; j <= reach && !cut; ++j) {
         if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-        const auto x = shape::segment_crossing(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]);
+        const auto x = shape::segment_crossing(r[i], r[i + 1], r[j], r[(j + 1) % n]);
         if (!x) continue;
-        // The loop from the crossing through ring[i + 1 .. j], and the rest through the start.
-        std::vector<Vec2> loop{*x};
-        loop.insert(loop.end(), ring.begin() + static_cast<ptrdiff_t>(i + 1), ring.begin() + static_cast<ptrdiff_t>(j + 1));
-        std::vector<Vec2> rest(ring.begin(), ring.begin() + static_cast<ptrdiff_t>(i + 1));
-        rest.push_back(*x);
-        rest.insert(rest.end(), ring.begin() + static_cast<ptrdiff_t>(j + 1), ring.end());
-        if (std::abs(shape::polygon_area(loop)) < 0.01 * whole) ring.swap(rest), cut = true;
-        else if (std::abs(shape::polygon_area(rest)) < 0.01 * whole) ring.swap(loop), cut = true;
+        std::vector<Vec2> loop{*x};  // from the crossing through r[i + 1 .. j]
+        loop.insert(loop.end(), r.begin() + static_cast<ptrdiff_t>(i + 1), r.begin() + static_cast<ptrdiff_t>(j + 1));
+        if (std::abs(shape::polygon_area(loop)) >= 0.01 * whole) continue;
+        r.erase(r.begin() + static_cast<ptrdiff_t>(i + 1), r.begin() + static_cast<ptrdiff_t>(j + 1));
+        r.insert(r.begin() + static_cast<ptrdiff_t>(i + 1), *x);
+        cut = any = true;
       }
-  }
+      if (!cut) ++i;  // else test edge i, now ending at the crossing, again
+    }
+    return any;
+  };
+  pass(ring);
+  std::vector<Vec2> turned(ring);
+  std::rotate(turned.begin(), turned.begin() + static_cast<ptrdiff_t>(turned.size() / 2), turned.end());
+  if (pass(turned)) ring.swap(turned);
 }
 
 // Strokes drawn end to end as one outline (a part drawn in two or more strokes, the pen lifted
