@@ -699,6 +699,28 @@ TEST(LoadSketch, APartDrawnInSeveralStrokesEndToEndIsOneOutline) {
   expect_reads_as(svg, doc);
 }
 
+TEST(LoadSketch, AnOutlineThatIsABrushStrokesEdgesIsSaid) {
+  // Inkscape's calligraphy tool saves a stroke as a filled shape of its edges: a head drawn so,
+  // left a little open, is a thin crescent, out along one side of the stroke and back along the
+  // other. It is read as drawn, with a warning saying what it is; a plain ellipse says nothing.
+  std::string ribbon = "M";
+  for (int i = 0; i <= 40; ++i) {
+    const double a = 0.2 + (2 * M_PI - 0.4) * i / 40;
+    ribbon += " " + std::to_string(100 + 50 * std::cos(a)) + "," + std::to_string(100 + 60 * std::sin(a));
+  }
+  for (int i = 40; i >= 0; --i) {
+    const double a = 0.2 + (2 * M_PI - 0.4) * i / 40;
+    ribbon += " " + std::to_string(100 + 47 * std::cos(a)) + "," + std::to_string(100 + 57 * std::sin(a));
+  }
+  TempDir dir;
+  const auto r = load(dir.write("brush.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path id=\"head\" style=\"fill:#000;stroke:none\" d=\"" +
+                                                 ribbon + " Z\"/><ellipse id=\"other\" cx=\"300\" cy=\"100\" rx=\"20\" ry=\"40\"/></svg>"),
+                      "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(r.ok) << r.log;
+  EXPECT_NE(r.log.find("brush.svg:1 <path id=\"head\">: the outline is a thin ribbon"), std::string::npos) << r.log;
+  EXPECT_EQ(r.log.find("<ellipse id=\"other\">"), std::string::npos) << r.log;
+}
+
 TEST(LoadSketch, AGreasePencilExportOfStrokesAsFilledShapesSaysHowToExportTheirLines) {
   // Without "Normalize", Blender's exporter writes a stroke as a filled shape of its edges (two
   // sides and two ends, crossing where the stroke's ends overlap): no outline, however read.
