@@ -416,14 +416,19 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
       throw std::runtime_error(who + ": the outline encloses no area");
     cut_small_loops(clean);
-    if (shape::self_intersects(clean))
-      throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" + d.advice);
     // A brush's or calligraphy pen's stroke is saved as a filled shape of its edges (Inkscape's
     // calligraphy tool, Illustrator's blob brush): an outline that thin is its edges, not a part
     // (the shipped sketches' thinnest part is 17% of its size across, on average).
     double perimeter = 0;
     for (size_t k = 0; k < clean.size(); ++k) perimeter += glm::length(clean[(k + 1) % clean.size()] - clean[k]);
-    if (const double across = 2 * std::abs(shape::polygon_area(clean)) / perimeter; across < 0.04 * diag)
+    const double across = 2 * std::abs(shape::polygon_area(clean)) / perimeter;
+    if (shape::self_intersects(clean))
+      throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" +
+                               (across < 0.04 * diag ? " (it is a thin ribbon, as a brush or calligraphy stroke is saved: its edges, not its "
+                                                       "line; draw the part with a pen, pencil or shape tool)"
+                                                     : "") +
+                               d.advice);
+    if (across < 0.04 * diag)
       warnings.push_back(who + ": the outline is a thin ribbon (" + graph::brief_number(100 * across / diag) +
                          "% of its size across, on average), as a brush or calligraphy stroke is saved: its edges, not its line. "
                          "It is read as drawn; if it is a line, draw the part with a pen, pencil or shape tool");

@@ -719,6 +719,18 @@ TEST(LoadSketch, AnOutlineThatIsABrushStrokesEdgesIsSaid) {
   ASSERT_TRUE(r.ok) << r.log;
   EXPECT_NE(r.log.find("brush.svg:1 <path id=\"head\">: the outline is a thin ribbon"), std::string::npos) << r.log;
   EXPECT_EQ(r.log.find("<ellipse id=\"other\">"), std::string::npos) << r.log;
+  // Drawn on past its start, the ribbon crosses itself where its ends overlap: refused, saying so.
+  std::string round = "M";
+  for (int side : {0, 1})
+    for (int k = 0; k <= 40; ++k) {
+      const int i = side ? 40 - k : k;
+      const double a = (2 * M_PI + 0.6) * i / 40, rx = side ? 47 : 50, ry = side ? 57 : 60;
+      round += " " + std::to_string(100 + rx * std::cos(a)) + "," + std::to_string(100 + ry * std::sin(a));
+    }
+  const auto over = load(dir.write("round.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path id=\"head\" d=\"" + round + " Z\"/></svg>"),
+                         "anatomy = \"none\", fit = \"none\"");
+  ASSERT_FALSE(over.ok);
+  EXPECT_NE(over.log.find("crosses itself; draw each part as one simple closed shape (it is a thin ribbon"), std::string::npos) << over.log;
 }
 
 TEST(LoadSketch, AGreasePencilExportOfStrokesAsFilledShapesSaysHowToExportTheirLines) {
