@@ -92,6 +92,29 @@ void cut_small_loops(std::vector<Vec2>& ring) {
   if (pass(turned)) ring.swap(turned);
 }
 
+// How far across an outline is: the median, over points round it, of the distance to the
+// nearest part of the outline a quarter of its points or more away along it. A brush's or
+// calligraphy pen's stroke is saved as a filled shape of its edges (Inkscape's calligraphy tool,
+// Illustrator's blob brush), out along one side of the stroke and back along the other, so that
+// is across the stroke; for a part's outline, across the part (on the shipped sketches, at least
+// 0.22 of its size: the posed figure's raised upper arm).
+double ribbon_width(const std::vector<Vec2>& ring) {
+  const size_t n = ring.size(), apart = std::max<size_t>(2, n / 4), step = std::max<size_t>(1, n / 100);
+  std::vector<double> nearest;
+  for (size_t i = 0; i < n; i += step) {
+    double best = 1e300;
+    for (size_t k = 0; k < n; ++k) {
+      const size_t gap = std::min((k + n - i) % n, (i + n - k) % n);
+      if (gap < apart || (k + 1) % n == i) continue;
+      best = std::min(best, seg_dist(ring[i], ring[k], ring[(k + 1) % n]));
+    }
+    if (best < 1e300) nearest.push_back(best);
+  }
+  if (nearest.empty()) return 1e300;
+  std::nth_element(nearest.begin(), nearest.begin() + static_cast<ptrdiff_t>(nearest.size() / 2), nearest.end());
+  return nearest[nearest.size() / 2];
+}
+
 // Strokes drawn end to end as one outline (a part drawn in two or more strokes, the pen lifted
 // partway round, as a tablet draws). Open strokes are joined where an end of one lies less than
 // half as far from an end of another as each stroke's own two ends lie from each other, and
@@ -416,22 +439,18 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
       throw std::runtime_error(who + ": the outline encloses no area");
     cut_small_loops(clean);
-    // A brush's or calligraphy pen's stroke is saved as a filled shape of its edges (Inkscape's
-    // calligraphy tool, Illustrator's blob brush): an outline that thin is its edges, not a part
-    // (the shipped sketches' thinnest part is 17% of its size across, on average).
-    double perimeter = 0;
-    for (size_t k = 0; k < clean.size(); ++k) perimeter += glm::length(clean[(k + 1) % clean.size()] - clean[k]);
-    const double across = 2 * std::abs(shape::polygon_area(clean)) / perimeter;
+    const double across = ribbon_width(clean);
+    const bool ribbon = across < 0.04 * diag;
     if (shape::self_intersects(clean))
       throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" +
-                               (across < 0.04 * diag ? " (it is a thin ribbon, as a brush or calligraphy stroke is saved: its edges, not its "
-                                                       "line; draw the part with a pen, pencil or shape tool)"
-                                                     : "") +
+                               (ribbon ? " (it is a thin ribbon, as a brush or calligraphy stroke is saved: its edges, not its line; draw the "
+                                         "part with a pen, pencil or shape tool)"
+                                       : "") +
                                d.advice);
-    if (across < 0.04 * diag)
+    if (ribbon)
       warnings.push_back(who + ": the outline is a thin ribbon (" + graph::brief_number(100 * across / diag) +
-                         "% of its size across, on average), as a brush or calligraphy stroke is saved: its edges, not its line. "
-                         "It is read as drawn; if it is a line, draw the part with a pen, pencil or shape tool");
+                         "% of its size across), as a brush or calligraphy stroke is saved: its edges, not its line. It is read as "
+                         "drawn; if it is a line, draw the part with a pen, pencil or shape tool");
     polys.push_back(std::move(clean));
     part_of.push_back(part);
   }
