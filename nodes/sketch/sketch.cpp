@@ -438,10 +438,12 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     const double diag = clean.size() >= 2 ? diagonal(clean) : 0;
     if (clean.size() < 3 || std::abs(shape::polygon_area(clean)) <= 1e-9 * diag * diag)
       throw std::runtime_error(who + ": the outline encloses no area");
-    cut_small_loops(clean);
+    // Only an outline that crosses itself has loops to cut, and is looked at again.
+    const bool crossed = shape::self_intersects(clean);
+    if (crossed) cut_small_loops(clean);
     const double across = ribbon_width(clean);
     const bool ribbon = across < 0.04 * diag;
-    if (shape::self_intersects(clean))
+    if (crossed && shape::self_intersects(clean))
       throw std::runtime_error(who + ": the outline crosses itself; draw each part as one simple closed shape" +
                                (ribbon ? " (it is a thin ribbon, as a brush or calligraphy stroke is saved: its edges, not its line; draw the "
                                          "part with a pen, pencil or shape tool)"
