@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -56,34 +57,60 @@ glm::vec3 normal(const glm::vec3* positions, glm::uvec3 t) {
 
 // The flip test, with each part's turn as its cosine and sine. It runs on every triangle after a
 // warp and after a carry, and on the triangles around the folds at every round, so it reads
-// through raw pointers (`deformed` is changed in place, never resized, while a test lives).
+// through raw pointers (`deformed` is changed in place, never resized, while a test lives), and
+// the rest normals are always at hand (FoldTopology's, or made here), which keeps a branch and
+// its registers out of the scans.
 struct FlipTest {
   const glm::uvec3* triangles;
-  const glm::vec3* positions;              // at rest
-  const glm::vec3* rest_normal = nullptr;  // per triangle, if known (FoldTopology)
+  const glm::vec3* rest_normal;  // per triangle, not normalised
   const glm::vec3* deformed;
   const uint16_t* labels;
-  std::vector<double> cs, sn;
+  std::vector<glm::dvec2> turn;      // per part: its turn's cosine and sine
+  std::vector<glm::vec3> own_normals;  // when not given
   FlipTest(const Mesh& o, const std::vector<glm::vec3>& d, const std::vector<uint16_t>& l, const std::vector<double>& turns,
            const std::vector<glm::vec3>* normals = nullptr)
-      : triangles(o.triangles.data()), positions(o.positions.data()), deformed(d.data()), labels(l.data()) {
-    if (normals && normals->size() == o.triangles.size()) rest_normal = normals->data();
-    for (double t : turns) cs.push_back(std::cos(t)), sn.push_back(std::sin(t));
+      : triangles(o.triangles.data()), deformed(d.data()), labels(l.data()) {
+    if (!normals || normals->size() != o.triangles.size()) {
+      own_normals.resize(o.triangles.size());
+      for (size_t i = 0; i < own_normals.size(); ++i) own_normals[i] = normal(o.positions.data(), o.triangles[i]);
+      normals = &own_normals;
+    }
+    rest_normal = normals->data();
+    for (double t : turns) turn.emplace_back(std::cos(t), std::sin(t));
+  }
+  FlipTest(const FlipTest&) = delete;
+  // The dot product of the new normal `n1` with the rest normal `n0` turned by part p's turn.
+  [[gnu::always_inline]] double dot(int p, glm::vec3 n0, glm::vec3 n1) const {
+    const glm::dvec2 r = turn[p];
+    const double rx = r.x * n0.x - r.y * n0.y, ry = r.y * n0.x + r.x * n0.y;
+    return rx * n1.x + ry * n1.y + double(n0.z) * n1.z;
   }
   // Flipped under the turn of every part its vertices belong to: a triangle between an arm that
-  // turned and a chest that did not may turn with either.
-  bool operator()(uint32_t i) const {
+  // turned and a chest that did not may turn with either. Flipped under a turn: the normal turned
+  // more than a right angle from the rest normal turned so.
+  [[gnu::always_inline]] bool operator()(uint32_t i) const {
     const glm::uvec3 t = triangles[i];
     const glm::vec3 a1 = deformed[t.x];
-    const glm::vec3 n0 = rest_normal ? rest_normal[i] : normal(positions, t);
+    const glm::vec3 n0 = rest_normal[i];
     const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
-    // Whether the normal turned more than a right angle from the rest normal turned by part p's turn.
-    auto back = [&](int p) {
-      const double rx = cs[p] * n0.x - sn[p] * n0.y, ry = sn[p] * n0.x + cs[p] * n0.y;
-      return !(rx * n1.x + ry * n1.y + double(n0.z) * n1.z >= 0);
-    };
     const int p0 = labels[t.x], p1 = labels[t.y], p2 = labels[t.z];
-    return back(p0) && (p1 == p0 || back(p1)) && (p2 == p0 || p2 == p1 || back(p2));
+    return !(dot(p0, n0, n1) >= 0) && (p1 == p0 || !(dot(p1, n0, n1) >= 0)) && (p2 == p0 || p2 == p1 || !(dot(p2, n0, n1) >= 0));
+  }
+  // The same test, and whether its outcome could change were the part's turn to change by up to
+  // `k` radians: turning the rest normal about z by d moves its dot product with the new normal by
+  // at most |d| times the two normals' lengths in xy, so the outcome holds while the dot product
+  // is further from 0 than that. A triangle in more than one part is always `near`.
+  [[gnu::always_inline]] bool operator()(uint32_t i, double k, uint8_t& near) const {
+    const glm::uvec3 t = triangles[i];
+    const glm::vec3 a1 = deformed[t.x];
+    const glm::vec3 n0 = rest_normal[i];
+    const glm::vec3 n1 = glm::cross(deformed[t.y] - a1, deformed[t.z] - a1);
+    const int p0 = labels[t.x], p1 = labels[t.y], p2 = labels[t.z];
+    const double d0 = dot(p0, n0, n1);
+    // (The lengths in float: the margin need not be exact, as rejudge allows for.)
+    const float xy0 = n0.x * n0.x + n0.y * n0.y, xy1 = n1.x * n1.x + n1.y * n1.y;
+    near = (d0 * d0 <= k * k * double(xy0 * xy1)) | (p1 != p0) | (p2 != p0);
+    return !(d0 >= 0) && (p1 == p0 || !(dot(p1, n0, n1) >= 0)) && (p2 == p0 || p2 == p1 || !(dot(p2, n0, n1) >= 0));
   }
 };
 
@@ -96,6 +123,32 @@ std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
   for (uint32_t i = 0; i < triangles; ++i) {
     buffer[n] = i;
     n += is_flipped(i);
+  }
+  return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
+}
+
+// scan(), each triangle's `near` written as well (FlipTest's second test).
+std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles, double k, uint8_t* near) {
+  const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
+  size_t n = 0;
+  for (uint32_t i = 0; i < triangles; ++i) {
+    buffer[n] = i;
+    n += is_flipped(i, k, near[i]);
+  }
+  return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
+}
+
+// scan(), but testing only the triangles with a vertex `moved`; any other is flipped as it was,
+// where `was[i] == stamp`. With `near` (per triangle), FlipTest's second test, writing it.
+std::vector<uint32_t> rescan(const FlipTest& is_flipped, const glm::uvec3* tris, size_t triangles, const uint8_t* moved,
+                             const uint32_t* was, uint32_t stamp, double k, uint8_t* near) {
+  const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
+  size_t n = 0;
+  for (uint32_t i = 0; i < triangles; ++i) {
+    const glm::uvec3 t = tris[i];
+    buffer[n] = i;
+    if (moved[t.x] | moved[t.y] | moved[t.z]) n += near ? is_flipped(i, k, near[i]) : is_flipped(i);
+    else n += was[i] == stamp;
   }
   return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
 }
@@ -418,6 +471,10 @@ struct Folding {
   std::vector<double> turns;
   std::vector<uint8_t> pinned;
   std::vector<uint32_t> folds;
+  // For the folds judged again by new turns (rejudge): per triangle, whether its outcome could
+  // change with a turn of up to kNearTurn (FlipTest), as it was last tested, by the first judge or
+  // after a repair moved it. Empty for a coarse copy's, and once it no longer holds.
+  std::vector<uint8_t> near;
   // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
   // it found them, clearing only what it touched (allocating and clearing them for every repair
   // was a fifth of the later repairs' time on the heavy sketch at 104K vertices: 2.6 -> 2.0 ms).
@@ -428,6 +485,7 @@ struct Folding {
     std::vector<int> slot, vertex_slot;          // per triangle, per mesh vertex; -1: none
     std::vector<uint32_t> term_at, term_end, bounds_at;  // per welded vertex; UINT32_MAX: none
     std::vector<uint8_t> moved;                  // per welded vertex
+    std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
     std::vector<uint32_t> slotted, vertex_slotted, termed, bounded, movers;  // what was set, to clear
   } scratch;
 };
@@ -439,12 +497,64 @@ void judge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels
   g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
 }
 
+// How far the parts may turn between the first judge and the next for a triangle tested by the
+// first to keep its outcome without being tested again, unless moved or near (rejudge).
+constexpr double kNearTurn = 0.1;
+
+// `rejudgeable`: noting what rejudge needs.
 Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
-                const std::vector<glm::vec3>& warped) {
+                const std::vector<glm::vec3>& warped, bool rejudgeable = false) {
   Folding g;
   g.pinned = still_vertices(original, f, warped);
-  judge(g, original, labels, part_count, f, warped);
+  if (!rejudgeable) {
+    judge(g, original, labels, part_count, f, warped);
+    return g;
+  }
+  g.turns = part_turns(original, warped, labels, part_count);
+  g.near.resize(original.triangles.size());
+  g.folds = scan(FlipTest(original, warped, labels, g.turns, &f.rest_normal), original.triangles.size(), kNearTurn, g.near.data());
   return g;
+}
+
+// judge() after a repair: the parts' new turns, and the folds they judge. Where no part turned
+// by kNearTurn or more since `folding`, only the triangles near the test's threshold are tested
+// again; the others keep their outcome, which `g.folds` holds (the same folds as testing every
+// triangle finds).
+void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
+             const std::vector<glm::vec3>& deformed) {
+  std::vector<double> turns = part_turns(original, deformed, labels, part_count);
+  double most = 0;
+  for (size_t p = 0; p < turns.size() && g.near.size() == original.triangles.size(); ++p)
+    most = std::max(most, std::abs(std::remainder(turns[p] - g.turns[p], 2 * M_PI)));
+  if (g.near.size() != original.triangles.size() || !(most < 0.9 * kNearTurn)) {
+    g.turns = std::move(turns);
+    g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
+    return;
+  }
+  g.turns = std::move(turns);
+  const FlipTest is_flipped(original, deformed, labels, g.turns, &f.rest_normal);
+  const uint8_t* near = g.near.data();
+  const size_t T = original.triangles.size();
+  // The near triangles (a hundredth of them or so) found eight flags at a time, in order, and
+  // those flipped now merged with the folds that were not near, in order: as a test of every
+  // triangle in turn would list them.
+  std::vector<uint32_t> flipped_near, kept;
+  size_t i = 0;
+  for (; i + 8 <= T; i += 8) {
+    uint64_t eight;
+    std::memcpy(&eight, near + i, 8);
+    if (eight & 0x0101010101010101ull)
+      for (size_t j = i; j < i + 8; ++j)
+        if (near[j] && is_flipped(static_cast<uint32_t>(j))) flipped_near.push_back(static_cast<uint32_t>(j));
+  }
+  for (; i < T; ++i)
+    if (near[i] && is_flipped(static_cast<uint32_t>(i))) flipped_near.push_back(static_cast<uint32_t>(i));
+  for (uint32_t k : g.folds)
+    if (!near[k]) kept.push_back(k);
+  std::sort(kept.begin(), kept.end());
+  g.folds.resize(kept.size() + flipped_near.size());
+  std::merge(kept.begin(), kept.end(), flipped_near.begin(), flipped_near.end(), g.folds.begin());
+  g.near.clear();  // for this judge only
 }
 
 // relax_folds, in at most `rounds` rounds, from `g.folds`, which it updates.
@@ -489,21 +599,30 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     }
   };
   std::vector<uint32_t> region, frontier, next_ring, next;
+  uint8_t* near = g.near.size() == T ? g.near.data() : nullptr;  // kept as the triangles are tested again
   uint32_t round_id = z.round;
   const Clear clear{z, round_id};
   // The folds after moving `region`: its triangles and the folds before, looked at again (or,
-  // when that is most of the mesh, every triangle, which is quicker).
+  // when that is most of the mesh, every triangle in order, only those with a vertex in `region`
+  // tested again and the rest as they were, which gives what testing every one gives: after the
+  // mild edit's carry at 104K vertices, 19,000 of the 101,000 welded vertices have moved, and this
+  // takes 0.5 ms against 0.7 for testing every triangle).
   auto refold = [&] {
     next.clear();
     size_t around = folds.size();
     for (uint32_t w : region) around += f.tri_first[w + 1] - f.tri_first[w];
     if (around > T / 2) {
-      next = scan(is_flipped, T);
+      std::vector<uint8_t>& moved_at = z.vertex_moved;
+      moved_at.assign(original.vertex_count(), 0);
+      for (uint32_t w : region)
+        for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) moved_at[f.at[j]] = 1;
+      for (uint32_t i : folds) seen[i] = round_id;
+      next = rescan(is_flipped, original.triangles.data(), T, moved_at.data(), seen.data(), round_id, kNearTurn, near);
     } else {
       auto recheck = [&](uint32_t i) {
         if (seen[i] == round_id) return;
         seen[i] = round_id;
-        if (is_flipped(i)) next.push_back(i);
+        if (near ? is_flipped(i, kNearTurn, near[i]) : is_flipped(i)) next.push_back(i);
       };
       for (uint32_t w : region)
         for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
@@ -780,6 +899,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     for (const auto& [v, p] : saved) deformed[v] = p;
     for (const auto& [v, p] : carried) deformed[v] = p;
     folds = folds_before;
+    g.near.clear();  // no longer as the triangles were last tested
     return before;
   }
   return folds.size();
@@ -797,13 +917,13 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // start from the folds the last one left, so they cost little (0.2-1.5 ms each at 104K), and up
   // to seven are run (with three, the cartoon sketch kept a fold at 104K vertices).
   if (how == Unfold::None) return 0;
-  Folding g = folding(original, labels, part_count, f, deformed);
+  Folding g = folding(original, labels, part_count, f, deformed, true);
   const bool anchored = how == Unfold::Outline && outline.size() == f.vertex_of.size() && f.vertex_of.size() < kAnchoredBelow;
   size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds, g, anchored);
   // The first repair moves the most (through a coarse copy, much of the mesh), and so the parts'
   // turns, which the folds are judged by: they are taken again after it, and the folds found again.
   if (left > 0) {
-    judge(g, original, labels, part_count, f, deformed);
+    rejudge(g, original, labels, part_count, f, deformed);
     left = g.folds.size();
   }
   for (int again = 1; again < kRepairs && left > 0; ++again) {
