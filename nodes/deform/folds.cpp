@@ -6,6 +6,7 @@
 #include "nodes/geometry/decimate.h"
 #include "nodes/mesh/surface.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -244,6 +245,16 @@ CoarseCopy copy_of(const Mesh& mesh, const std::vector<uint16_t>& labels, const 
   return c;
 }
 
+// An orthonormal frame of normal `n` and the direction of `e` across it (a zero first column
+// where `e` is along `n`).
+glm::mat3 frame_basis(glm::vec3 n, glm::vec3 e) {
+  n = glm::normalize(n);
+  e -= glm::dot(e, n) * n;
+  const float l = glm::length(e);
+  e = l > 0 ? e / l : glm::vec3(0);
+  return glm::mat3(e, glm::cross(n, e), n);
+}
+
 }  // namespace
 
 void CoarseCopy::index() {
@@ -260,6 +271,23 @@ void CoarseCopy::index() {
   for (const auto& t : rest.triangles)
     for (int k = 0; k < 3; ++k) length += glm::length(rest.positions[t[k]] - rest.positions[t[(k + 1) % 3]]);
   edge = rest.triangles.empty() ? 0.0f : static_cast<float>(length / (3.0 * double(rest.triangles.size())));
+  const size_t K = vertex.size();
+  rest_area.assign(K, 0), rest_frame_inverse.assign(K, glm::mat3(1));
+  for (size_t k = 0; k < K && topology.weld.size() == K; ++k) {
+    const int cw = topology.weld[k];
+    glm::vec3 n0(0);
+    for (uint32_t j = topology.tri_first[cw]; j < topology.tri_first[cw + 1]; ++j) {
+      const glm::uvec3 t = rest.triangles[topology.tri_of[j]];
+      n0 += glm::cross(rest.positions[t.y] - rest.positions[t.x], rest.positions[t.z] - rest.positions[t.x]);
+    }
+    const int first = topology.nb_first[cw];
+    if (first >= topology.nb_first[cw + 1] || !(glm::length(n0) > 0)) continue;
+    const uint32_t u = static_cast<uint32_t>(topology.vertex_of[topology.nb[first]]);
+    const glm::mat3 from = frame_basis(n0, rest.positions[u] - rest.positions[k]);
+    if (!(glm::length(from[0]) > 0)) continue;
+    rest_area[k] = glm::length(n0);
+    rest_frame_inverse[k] = glm::transpose(from);
+  }
 }
 
 bool CoarseCopy::consistent(size_t welded) const {
@@ -361,7 +389,13 @@ const DrawnBound* drawing_at(const FoldTopology& f, const std::vector<uint16_t>&
 glm::vec3 within_drawings(const FoldTopology& f, const std::vector<uint16_t>& labels, const std::vector<DrawnBound>& drawn, uint32_t w,
                           glm::vec3 x, const std::vector<glm::vec3>& warped) {
   for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j)
-    if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) x = within(*d, x, beyond(*d, warped[f.at[j]]));
+    if (const DrawnBound* d = drawing_at(f, labels, drawn, w, j)) {
+      // Inside the drawing's least reach, `x` is within it however far out the warp put the
+      // vertex (a third of the carried vertices at 104K, which so skip beyond()'s lookup).
+      const double dx = x.x - d->centre.x, dy = x.y - d->centre.y;
+      if (dx * dx + dy * dy <= d->inner * d->inner) continue;
+      x = within(*d, x, beyond(*d, warped[f.at[j]]));
+    }
   return x;
 }
 
@@ -399,29 +433,23 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
   // its normal and its edge to one neighbour, at rest and after the repair.
   std::vector<int> frame_of(on.size(), -1);
   std::vector<glm::mat3> frames;
+  // (The frames at rest come with the copy: CoarseCopy::index.)
   auto frame = [&](uint32_t k) -> glm::mat3 {
     if (frame_of[k] < 0) {
-      const int cw = c.topology.weld[k];
-      glm::vec3 n0(0), n1(0);
-      for (uint32_t j = c.topology.tri_first[cw]; j < c.topology.tri_first[cw + 1]; ++j) {
-        const glm::uvec3 t = c.rest.triangles[c.topology.tri_of[j]];
-        n0 += glm::cross(c.rest.positions[t.y] - c.rest.positions[t.x], c.rest.positions[t.z] - c.rest.positions[t.x]);
-        n1 += glm::cross(on[t.y] - on[t.x], on[t.z] - on[t.x]);
-      }
       glm::mat3 turn(1);
-      const int first = c.topology.nb_first[cw];
-      if (first < c.topology.nb_first[cw + 1] && glm::length(n0) > 0 && glm::length(n1) > 0) {
-        const uint32_t u = static_cast<uint32_t>(c.topology.vertex_of[c.topology.nb[first]]);
-        auto basis = [](glm::vec3 n, glm::vec3 e) {
-          n = glm::normalize(n);
-          e -= glm::dot(e, n) * n;
-          const float l = glm::length(e);
-          e = l > 0 ? e / l : glm::vec3(0);
-          return glm::mat3(e, glm::cross(n, e), n);
-        };
-        const glm::mat3 from = basis(n0, c.rest.positions[u] - c.rest.positions[k]), to = basis(n1, on[u] - on[k]);
-        const float scale = std::clamp(std::sqrt(glm::length(n1) / glm::length(n0)), 0.5f, 2.0f);
-        if (glm::length(from[0]) > 0 && glm::length(to[0]) > 0) turn = scale * to * glm::transpose(from);
+      if (c.rest_area[k] > 0) {
+        const int cw = c.topology.weld[k];
+        glm::vec3 n1(0);
+        for (uint32_t j = c.topology.tri_first[cw]; j < c.topology.tri_first[cw + 1]; ++j) {
+          const glm::uvec3 t = c.rest.triangles[c.topology.tri_of[j]];
+          n1 += glm::cross(on[t.y] - on[t.x], on[t.z] - on[t.x]);
+        }
+        if (glm::length(n1) > 0) {
+          const uint32_t u = static_cast<uint32_t>(c.topology.vertex_of[c.topology.nb[c.topology.nb_first[cw]]]);
+          const glm::mat3 to = frame_basis(n1, on[u] - on[k]);
+          const float scale = std::clamp(std::sqrt(glm::length(n1) / c.rest_area[k]), 0.5f, 2.0f);
+          if (glm::length(to[0]) > 0) turn = scale * to * c.rest_frame_inverse[k];
+        }
       }
       frame_of[k] = static_cast<int>(frames.size());
       frames.push_back(turn);
@@ -455,11 +483,28 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
 
 // What the warp left where it was (a part whose target is its source): per welded vertex.
 std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f, const std::vector<glm::vec3>& warped) {
+  // The box: the positions four at a time as columns of twelve, which Eigen reduces a column at a
+  // time with vector instructions (glm's min over each position is not), then each coordinate's
+  // three rows folded. With the squared lengths below, 0.26 -> 0.20 ms at 104K vertices.
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const auto& p : original.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const size_t V = original.positions.size(), four = V / 4;
+  if (four > 0) {
+    const Eigen::Map<const Eigen::Array<float, 12, Eigen::Dynamic>> block(&original.positions[0].x, 12, Eigen::Index(four));
+    const Eigen::Array<float, 12, 1> least = block.rowwise().minCoeff(), most = block.rowwise().maxCoeff();
+    for (int r = 0; r < 12; ++r) lo[r % 3] = std::min(lo[r % 3], least[r]), hi[r % 3] = std::max(hi[r % 3], most[r]);
+  }
+  for (size_t v = 4 * four; v < V; ++v) lo = glm::min(lo, original.positions[v]), hi = glm::max(hi, original.positions[v]);
   const double still = 1e-6 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
+  // |d| < still, as glm::length(d) < still decides it but without the square root: the squared
+  // lengths whose float square root is under `still` are those under `bar` (the root is monotonic).
+  float bar = static_cast<float>(still * still);
+  while (std::sqrt(bar) < still) bar = std::nextafter(bar, std::numeric_limits<float>::infinity());
+  while (bar > 0 && !(std::sqrt(std::nextafter(bar, 0.0f)) < still)) bar = std::nextafter(bar, 0.0f);
   std::vector<uint8_t> out(f.vertex_of.size());
-  for (size_t w = 0; w < out.size(); ++w) out[w] = glm::length(warped[f.vertex_of[w]] - original.positions[f.vertex_of[w]]) < still;
+  for (size_t w = 0; w < out.size(); ++w) {
+    const glm::vec3 d = warped[f.vertex_of[w]] - original.positions[f.vertex_of[w]];
+    out[w] = glm::dot(d, d) < bar;
+  }
   return out;
 }
 
@@ -486,6 +531,7 @@ struct Folding {
     std::vector<uint32_t> term_at, term_end, bounds_at;  // per welded vertex; UINT32_MAX: none
     std::vector<uint8_t> moved;                  // per welded vertex
     std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
+    std::vector<glm::vec3> guide;                // the positions a repair began from
     std::vector<uint32_t> slotted, vertex_slotted, termed, bounded, movers;  // what was set, to clear
   } scratch;
 };
@@ -651,7 +697,8 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
   // first round frees its outline vertices.
   const int kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
-  const std::vector<glm::vec3> guide = deformed;  // the warp, whose edges the repair keeps where it can
+  z.guide.assign(deformed.begin(), deformed.end());  // into the memory the last repair used
+  const std::vector<glm::vec3>& guide = z.guide;  // the warp, whose edges the repair keeps where it can
   // Vertices whose x and y are held: with Unfold::Outline, the parts' outlines, until a fold
   // there persists.
   std::vector<uint8_t> hold = how == Unfold::Outline && outline.size() == W ? outline : std::vector<uint8_t>(W, 0);

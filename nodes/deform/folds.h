@@ -108,6 +108,11 @@ struct CoarseCopy {
   std::vector<uint32_t> hosted_first, hosted;
   std::vector<glm::vec3> hosted_bary;
   float edge = 0;
+  // Per coarse vertex, its frame at rest for carrying the repair down: the length of the sum of
+  // its triangles' normals (0 where it has no frame: no neighbour, or a degenerate one) and the
+  // frame's inverse (of that normal and its edge to its first neighbour).
+  std::vector<float> rest_area;
+  std::vector<glm::mat3> rest_frame_inverse;
   bool empty() const { return vertex.empty(); }
   void index();
   // Whether the copy is whole: its sizes agree and its indices are in range (a copy read from the
