@@ -517,8 +517,11 @@ struct Folding {
   std::vector<uint8_t> pinned;
   std::vector<uint32_t> folds;
   // For the folds judged again by new turns (rejudge): per triangle, whether its outcome could
-  // change with a turn of up to kNearTurn (FlipTest), as it was last tested, by the first judge or
-  // after a repair moved it. Empty for a coarse copy's, and once it no longer holds.
+  // change with a turn of up to kNearTurn (FlipTest), as it was last tested: by the first judge,
+  // or after a carry moved it; a triangle the rounds tested again is near, unmeasured (they test
+  // the same triangles round after round, and measuring each time cost more than testing them
+  // again once: at 15.6K vertices, with no carry, the edit was 3% slower). Empty for a coarse
+  // copy's, and once it no longer holds.
   std::vector<uint8_t> near;
   // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
   // it found them, clearing only what it touched (allocating and clearing them for every repair
@@ -668,7 +671,8 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
       auto recheck = [&](uint32_t i) {
         if (seen[i] == round_id) return;
         seen[i] = round_id;
-        if (near ? is_flipped(i, kNearTurn, near[i]) : is_flipped(i)) next.push_back(i);
+        if (near) near[i] = 1;
+        if (is_flipped(i)) next.push_back(i);
       };
       for (uint32_t w : region)
         for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) recheck(f.tri_of[k]);
