@@ -115,43 +115,39 @@ struct FlipTest {
   }
 };
 
-// The flipped triangles under `is_flipped`, in order.
-std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
-  // Without a branch on the outcome, which no predictor can guess, into a buffer left
-  // uninitialised (every slot up to the count is written before it is read).
+// The triangles, of the first `triangles`, for which `flipped(i)` holds, in order: without a
+// branch on the outcome, which no predictor can guess, into a buffer left uninitialised (every
+// slot up to the count is written before it is read).
+template <class Flipped>
+std::vector<uint32_t> collect(size_t triangles, Flipped flipped) {
   const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
   size_t n = 0;
   for (uint32_t i = 0; i < triangles; ++i) {
     buffer[n] = i;
-    n += is_flipped(i);
+    n += flipped(i);
   }
   return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
 }
 
+// The flipped triangles under `is_flipped`, in order.
+std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles) {
+  return collect(triangles, [&](uint32_t i) { return is_flipped(i); });
+}
+
 // scan(), each triangle's `near` written as well (FlipTest's second test).
 std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles, double k, uint8_t* near) {
-  const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
-  size_t n = 0;
-  for (uint32_t i = 0; i < triangles; ++i) {
-    buffer[n] = i;
-    n += is_flipped(i, k, near[i]);
-  }
-  return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
+  return collect(triangles, [&](uint32_t i) { return is_flipped(i, k, near[i]); });
 }
 
 // scan(), but testing only the triangles with a vertex `moved`; any other is flipped as it was,
 // where `was[i] == stamp`. With `near` (per triangle), FlipTest's second test, writing it.
 std::vector<uint32_t> rescan(const FlipTest& is_flipped, const glm::uvec3* tris, size_t triangles, const uint8_t* moved,
                              const uint32_t* was, uint32_t stamp, double k, uint8_t* near) {
-  const std::unique_ptr<uint32_t[]> buffer(new uint32_t[triangles + 1]);
-  size_t n = 0;
-  for (uint32_t i = 0; i < triangles; ++i) {
+  return collect(triangles, [&](uint32_t i) {
     const glm::uvec3 t = tris[i];
-    buffer[n] = i;
-    if (moved[t.x] | moved[t.y] | moved[t.z]) n += near ? is_flipped(i, k, near[i]) : is_flipped(i);
-    else n += was[i] == stamp;
-  }
-  return std::vector<uint32_t>(buffer.get(), buffer.get() + n);
+    if (moved[t.x] | moved[t.y] | moved[t.z]) return near ? is_flipped(i, k, near[i]) : is_flipped(i);
+    return was[i] == stamp;
+  });
 }
 }  // namespace
 
