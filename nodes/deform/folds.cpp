@@ -527,7 +527,7 @@ struct Folding {
     uint32_t round = 0;
     std::vector<uint32_t> stamp, seen;           // per welded vertex, per triangle: the round that last marked it
     std::vector<int> slot, vertex_slot;          // per triangle, per mesh vertex; -1: none
-    std::vector<uint32_t> term_at, term_end, bounds_at;  // per welded vertex; UINT32_MAX: none
+    std::vector<uint32_t> term_at, term_end, bounds_at, term_of;  // per welded vertex; UINT32_MAX: none
     std::vector<uint8_t> moved;                  // per welded vertex
     std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
     std::vector<glm::vec3> guide;                // the positions a repair began from
@@ -620,6 +620,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     z = Folding::Scratch();
     z.stamp.assign(W, 0), z.seen.assign(T, 0), z.slot.assign(T, -1), z.vertex_slot.assign(original.vertex_count(), -1);
     z.term_at.assign(W, UINT32_MAX), z.term_end.assign(W, 0), z.bounds_at.assign(W, UINT32_MAX), z.moved.assign(W, 0);
+    z.term_of.assign(W, UINT32_MAX);
   }
   std::vector<uint32_t>& stamp = z.stamp;
   std::vector<uint32_t>& seen = z.seen;
@@ -765,7 +766,12 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   };
   std::vector<Term> terms;                                    // every vertex's, in runs
   std::vector<std::pair<uint32_t, uint32_t>> term_span;       // per region vertex, its run
+  // The welded vertices whose terms this vertex has so far (term_weld), and each one's term
+  // (term_of, UINT32_MAX elsewhere: set and cleared for each vertex), so that an edge's second
+  // triangle finds its term at once (searching the vertex's terms in turn took a sixth of the
+  // terms' time on the coarse copy at 104K, whose vertices have more neighbours).
   std::vector<uint32_t> term_weld;
+  std::vector<uint32_t>& term_of = z.term_of;
   auto terms_of = [&](uint32_t w) {
     const size_t start = terms.size();
     for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) {
@@ -790,9 +796,9 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         // An edge's two triangles give one term: their weights add, their target edges average.
         const float weight = static_cast<float>(1 / l2);
         const uint32_t uw = static_cast<uint32_t>(f.weld[u]);
-        size_t j = start;
-        while (j < terms.size() && term_weld[j - start] != uw) ++j;
+        const size_t j = term_of[uw] != UINT32_MAX ? term_of[uw] : terms.size();
         if (j == terms.size()) {
+          term_of[uw] = static_cast<uint32_t>(terms.size());
           terms.push_back({u, weight, glm::vec3(e)});
           term_weld.push_back(uw);
         } else {
@@ -802,6 +808,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         }
       }
     }
+    for (uint32_t uw : term_weld) term_of[uw] = UINT32_MAX;
     term_weld.clear();
     term_at[w] = static_cast<uint32_t>(start), term_end[w] = static_cast<uint32_t>(terms.size());
     z.termed.push_back(w);
