@@ -177,14 +177,15 @@ DrawnBound drawn_bound(Vec2 c, std::span<const Vec2> outline) {
   return d;
 }
 
-// Inline, and x's floor taken as its integer part (x >= 0): this runs per vertex per sketch edit.
+// Inline, x's floor taken as its integer part (x >= 0), and the ray and the next chosen by
+// selects, not divisions (x is under kRays but for rounding): this runs per vertex per sketch edit.
 inline double reach_at(const std::vector<float>& reach, double t) {
   if (reach.empty()) return 1;
   const double x = wrap8(t) / 8 * kRays;
   const int whole = static_cast<int>(x);
-  const int i = whole % kRays;
+  const int i = whole < kRays ? whole : whole - kRays, next = i + 1 < kRays ? i + 1 : 0;
   const double f = x - whole;
-  return (1 - f) * reach[i] + f * reach[(i + 1) % kRays];
+  return (1 - f) * reach[i] + f * reach[next];
 }
 
 void write_topology(graph::Writer& w, const FoldTopology& f) {
