@@ -126,7 +126,12 @@ std::vector<double> ray_reach(Vec2 c, const std::vector<Vec2>& dirs, std::span<c
   };
   for (size_t i = 0; i < outline.size(); ++i) {
     const Vec2 a = outline[i], e = outline[(i + 1) % outline.size()] - a, w = a - c;
-    double lo = DrawnBound::around(w), span = std::remainder(DrawnBound::around(w + e) - lo, 4.0);
+    // The edge's span of directions, signed: std::remainder(d, 4) for d in [-4, 4], which is d less
+    // or plus 4 beyond 2 (exact, as both are within a factor of two of 4); libm's remainder took
+    // a third of this function's time.
+    double lo = DrawnBound::around(w);
+    const double d = DrawnBound::around(w + e) - lo;
+    double span = d > 2 ? d - 4 : d < -2 ? d + 4 : d;
     if (span < 0) lo += span, span = -span;
     lo = lo - 1e-9, span += 2e-9;
     if (lo < 0) lo += 4;
