@@ -16,27 +16,39 @@
 
 namespace scaffold::deform {
 
-std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
-                               size_t P) {
-  // Vertices come in runs of one part: each sum is held in registers along a run and stored when
-  // the part changes (the same additions in the same order as summing into the part's slot, without
-  // a store and reload of the slot at every vertex, which was most of the time).
-  const size_t V = original.vertex_count();
-  std::vector<glm::dvec3> c0(P, glm::dvec3(0)), c1(P, glm::dvec3(0));
-  std::vector<size_t> n(P, 0);
+namespace {
+// Each part's vertex count and the mean of its vertices' x and y in `positions`. Vertices come in
+// runs of one part: each sum is held in registers along a run and stored when the part changes
+// (the same additions in the same order as summing into the part's slot, without a store and
+// reload of the slot at every vertex, which was most of the time).
+struct Centres {
+  std::vector<glm::dvec2> mean;
+  std::vector<size_t> count;
+};
+Centres centres(const std::vector<glm::vec3>& positions, const std::vector<uint16_t>& labels, size_t P) {
+  Centres c{std::vector<glm::dvec2>(P, glm::dvec2(0)), std::vector<size_t>(P, 0)};
+  const size_t V = positions.size();
   for (size_t v = 0; v < V;) {
     const uint16_t p = labels[v];
-    glm::dvec3 a = c0[p], b = c1[p];
-    size_t k = n[p];
-    for (; v < V && labels[v] == p; ++v) a += glm::dvec3(original.positions[v]), b += glm::dvec3(deformed[v]), ++k;
-    c0[p] = a, c1[p] = b, n[p] = k;
+    glm::dvec2 a = c.mean[p];
+    size_t k = c.count[p];
+    for (; v < V && labels[v] == p; ++v) a += glm::dvec2(positions[v]), ++k;
+    c.mean[p] = a, c.count[p] = k;
   }
   for (size_t p = 0; p < P; ++p)
-    if (n[p]) c0[p] /= double(n[p]), c1[p] /= double(n[p]);
+    if (c.count[p]) c.mean[p] /= double(c.count[p]);
+  return c;
+}
+
+// part_turns, with the parts' centres at rest given (`rest`, of original.positions).
+std::vector<double> turns_from(const Mesh& original, const Centres& rest, const std::vector<glm::vec3>& deformed,
+                               const std::vector<uint16_t>& labels, size_t P) {
+  const size_t V = original.vertex_count();
+  const Centres now = centres(deformed, labels, P);
   std::vector<double> dot(P, 0), cross(P, 0), turn(P, 0);
   for (size_t v = 0; v < V;) {
     const uint16_t p = labels[v];
-    const glm::dvec2 m0(c0[p]), m1(c1[p]);
+    const glm::dvec2 m0 = rest.mean[p], m1 = now.mean[p];
     double d = dot[p], c = cross[p];
     for (; v < V && labels[v] == p; ++v) {
       const glm::dvec2 a = glm::dvec2(original.positions[v]) - m0, b = glm::dvec2(deformed[v]) - m1;
@@ -47,6 +59,12 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
   }
   for (size_t p = 0; p < P; ++p) turn[p] = std::atan2(cross[p], dot[p]);
   return turn;
+}
+}  // namespace
+
+std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
+                               size_t P) {
+  return turns_from(original, centres(original.positions, labels, P), deformed, labels, P);
 }
 
 namespace {
@@ -519,6 +537,7 @@ struct Folding {
   // again once: at 15.6K vertices, with no carry, the edit was 3% slower). Empty for a coarse
   // copy's, and once it no longer holds.
   std::vector<uint8_t> near;
+  Centres rest;  // the parts' centres at rest, found by the first judge for rejudge
   // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
   // it found them, clearing only what it touched (allocating and clearing them for every repair
   // was a fifth of the later repairs' time on the heavy sketch at 104K vertices: 2.6 -> 2.0 ms).
@@ -555,7 +574,8 @@ Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_
     judge(g, original, labels, part_count, f, warped);
     return g;
   }
-  g.turns = part_turns(original, warped, labels, part_count);
+  g.rest = centres(original.positions, labels, part_count);
+  g.turns = turns_from(original, g.rest, warped, labels, part_count);
   g.near.resize(original.triangles.size());
   g.folds = scan(FlipTest(original, warped, labels, g.turns, &f.rest_normal), original.triangles.size(), kNearTurn, g.near.data());
   return g;
@@ -567,7 +587,8 @@ Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_
 // triangle finds).
 void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
              const std::vector<glm::vec3>& deformed) {
-  std::vector<double> turns = part_turns(original, deformed, labels, part_count);
+  if (g.rest.mean.size() != part_count) g.rest = centres(original.positions, labels, part_count);
+  std::vector<double> turns = turns_from(original, g.rest, deformed, labels, part_count);
   double most = 0;
   for (size_t p = 0; p < turns.size() && g.near.size() == original.triangles.size(); ++p)
     most = std::max(most, std::abs(std::remainder(turns[p] - g.turns[p], 2 * M_PI)));
