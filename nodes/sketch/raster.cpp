@@ -10,10 +10,11 @@
 #include <potracelib.h>
 
 #include <algorithm>
-#include <map>
+#include <array>
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -148,6 +149,24 @@ void drop_specks(std::vector<uint8_t>& ink, int w, int h, double stroke) {
   }
 }
 
+// Whether the strokes in `lum` (in [0, 1]) are lighter than their canvas. The canvas is most of
+// the picture, so its tone is about the median; the strokes lie to one side of it, and what lies
+// to each side beyond the median (summed) is the strokes' side: uneven light and grain spread the
+// canvas about equally both ways. (By the median alone, a photo in poor light, its paper at 0.4
+// and its ink at 0.1, read as a dark canvas.)
+bool light_strokes(const std::vector<float>& lum) {
+  if (lum.empty()) return false;
+  std::array<size_t, 256> bins{};
+  for (float l : lum) ++bins[std::min(255, std::max(0, static_cast<int>(l * 256)))];
+  size_t below = 0;
+  int b = 0;
+  while (b < 255 && 2 * (below + bins[b]) < lum.size()) below += bins[b++];
+  const double median = (b + 0.5) / 256;
+  double darker = 0, lighter = 0;
+  for (float l : lum) (l < median ? darker : lighter) += std::abs(l - median);
+  return lighter > darker;
+}
+
 // Otsu's threshold over a 256-bin histogram of values in [0, 1].
 double otsu(const std::vector<float>& lum) {
   std::vector<double> hist(256, 0);
@@ -240,15 +259,33 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   const int w = image.width, h = image.height, ch = image.channels;
   const std::vector<float>& px = image.pixels;
 
-  // Luminance, with transparency read as white paper.
+  // Luminance, with transparency read as paper: white behind dark strokes, and black behind light
+  // ones where the picture is mostly transparent (white strokes on a clear layer, as a paint
+  // program in dark mode exports them), which the dark canvas's rule below then reads.
   std::vector<float> lum(static_cast<size_t>(w) * h);
   const int alpha = image.alpha;
+  auto luminance = [&](const float* p) { return ch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0]; };
+  float behind = 1;
+  if (alpha >= 0) {
+    size_t clear = 0;
+    double opacity = 0, lit = 0;
+    for (size_t i = 0; i < lum.size(); ++i) {
+      const float* p = &px[i * ch];
+      clear += p[alpha] < 0.5f;
+      opacity += p[alpha], lit += p[alpha] * luminance(p);
+    }
+    if (2 * clear > lum.size() && opacity > 0 && lit > 0.5 * opacity) behind = 0;
+  }
   for (size_t i = 0; i < lum.size(); ++i) {
     const float* p = &px[i * ch];
-    float l = ch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
-    if (alpha >= 0) l = p[alpha] * l + (1 - p[alpha]);
+    float l = luminance(p);
+    if (alpha >= 0) l = p[alpha] * l + (1 - p[alpha]) * behind;
     lum[i] = std::clamp(l, 0.0f, 1.0f);
   }
+  // Light strokes on a dark canvas (a chalkboard, a drawing program's dark theme) are read as the
+  // picture's negative, dark strokes on light paper, which the rest expects.
+  if (light_strokes(lum))
+    for (float& l : lum) l = 1 - l;
   // The grain is judged where the paper is lit evenly (dark paper shows the same grain as
   // stronger against its ink), and blurred away before the paper's own brightness is found: that
   // is the brightest of each block, which grain lifts by some three times its spread, and by more
@@ -281,7 +318,7 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   if (const double side = std::min(w, h); stroke > 0.04 * side) {
     char at[80];
     std::snprintf(at, sizeof at, "%.0f pixels thick (%.0f%% of the picture's shorter side)", stroke, 100 * stroke / side);
-    throw std::runtime_error(path + ": the ink is " + at + ", as where parts are filled in: draw each part as an outline, a dark line on light paper");
+    throw std::runtime_error(path + ": the ink is " + at + ", as where parts are filled in: draw each part as an outline");
   }
 
   StrokeGraph graph(thin(ink, w, h), w, h, stroke, shapes);

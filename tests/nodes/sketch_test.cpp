@@ -861,9 +861,11 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // One drawing (tests/data/scans/make_scans.sh): a circle, a square and a triangle, saved as an
   // office scanner saves (1-bit Group 4 TIFF, 1 for ink; CMYK TIFF), as a phone does (HEIC), and
   // as WebP and GIF, and as a phone's JPEG, stored a quarter turn off with the EXIF orientation
-  // that turns it upright. Each reads as the PNG does. (Only .png and .jpg were accepted; the GIF
-  // reader's alpha channel, one past the last, read each pixel's alpha from the next pixel; and
-  // the phone's photo was read on its side.)
+  // that turns it upright; and as a drawing program in its dark theme saves it, light strokes on a
+  // dark canvas, or white strokes alone on a clear layer. Each reads as the PNG does. (Only .png
+  // and .jpg were accepted; the GIF reader's alpha channel, one past the last, read each pixel's
+  // alpha from the next pixel; the phone's photo was read on its side; and the dark canvas read as
+  // ink filling the picture, the clear layer as blank paper.)
   auto read = [](const std::string& file) {
     const SketchRun r = load(kData + "scans/" + file, "anatomy = \"none\", fit = \"none\"");
     std::vector<ShapeVector> v;
@@ -884,7 +886,8 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   EXPECT_NEAR(png[1].width, 60, 1.5);
   EXPECT_GE(png[1].weights.square, 0.9);
   EXPECT_GE(png[2].weights.triangle, 0.85);
-  for (const char* file : {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg"}) {
+  for (const char* file :
+       {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg", "three_dark.png", "three_clear.png"}) {
     const std::vector<ShapeVector> v = read(file);
     ASSERT_EQ(v.size(), 3u) << file;
     for (int i = 0; i < 3; ++i) {
@@ -1074,6 +1077,27 @@ TEST(LoadSketch, AScanOfFilledShapesSaysSo) {
   const auto r = load_scan(canvas);
   EXPECT_FALSE(r.ok);
   EXPECT_TRUE(std::regex_search(r.log, std::regex(R"(scan\.png: the ink is \d+ pixels thick \(\d+% of the picture's shorter side\), as where parts are filled in)"))) << r.log;
+}
+
+TEST(LoadSketch, ReadsLightStrokesOnADarkCanvasAndADimPhotosDarkStrokes) {
+  // Chalk on a blackboard, or a drawing program's dark theme: light strokes on a dark canvas read
+  // as dark strokes on paper do (they read as ink filling the picture). A photo in poor light, its
+  // paper darker than mid-grey and its ink darker still, is still dark strokes on paper.
+  const auto chest = ellipse(40, 45, 22, 30, 0), arm = ellipse(66, 52, 8, 28, 0.5), head = ellipse(40, 88, 9, 9, 0),
+             hand = ellipse(88, 14, 7, 9, 0);
+  for (const auto& [canvas_tone, pen_tone] : {std::pair{0.12f, 0.92f}, std::pair{0.38f, 0.08f}}) {
+    render::Canvas canvas(500, 500, {0, 0}, {100, 100});
+    canvas.fill_rect(0, 0, 500, 500, {canvas_tone, canvas_tone, canvas_tone});
+    for (const auto* shape : {&chest, &arm, &head, &hand}) canvas.polyline(*shape, true, {pen_tone, pen_tone, pen_tone}, 3);
+    auto r = load_scan(canvas);
+    ASSERT_TRUE(r.ok) << "canvas " << canvas_tone << ", pen " << pen_tone << ": " << r.log;
+    ASSERT_EQ(r.vectors->items.size(), 4u) << "canvas " << canvas_tone;
+    for (const auto* shape : {&chest, &arm, &head, &hand}) {
+      const Traced t = traced(*r.vectors, canvas, *shape);
+      ASSERT_TRUE(t.found) << "canvas " << canvas_tone << ": nothing near " << t.at.x << ", " << t.at.y;
+      EXPECT_NEAR(t.found->height, t.drawn.height, 0.06 * t.drawn.height) << "canvas " << canvas_tone;
+    }
+  }
 }
 
 TEST(LoadSketch, AGrainyPhotoOfAShippedSketchReads) {

@@ -42,3 +42,7 @@ oiiotool three.png -o three.heic
 # A phone's photo: the pixels as the sensor held them (a quarter turn anticlockwise) and EXIF
 # Orientation 6, which says to turn them a quarter clockwise to show them.
 oiiotool three.png --rotate270 --orientation 6 -o three_exif6.jpg
+# Light strokes on a dark canvas (a drawing program's dark theme), and white strokes on a clear
+# layer, as such a program exports a layer alone.
+oiiotool three.png --invert -o three_dark.png
+oiiotool three.png --invert --ch "R=1.0,G=1.0,B=1.0,A=R" -o three_clear.png
