@@ -150,9 +150,11 @@ void drop_specks(std::vector<uint8_t>& ink, int w, int h, double stroke) {
 }
 
 // Whether the strokes in `lum` (in [0, 1]) are lighter than their canvas. The canvas is most of
-// the picture, so its tone is about the median; the strokes lie to one side of it, and what lies
-// to each side beyond the median (summed) is the strokes' side: uneven light and grain spread the
-// canvas about equally both ways. (By the median alone, a photo in poor light, its paper at 0.4
+// the picture, so its tone is about the median; the strokes lie far to one side of it, and the
+// side with the larger sum of squared distances from the median is theirs: uneven light and grain
+// spread the canvas about equally both ways, and a pale fill or a grid lies near the paper's tone,
+// so that where fills cover most of the picture, the paper around them, though the lighter side,
+// counts for less than the strokes. (By the median alone, a photo in poor light, its paper at 0.4
 // and its ink at 0.1, read as a dark canvas.)
 bool light_strokes(const std::vector<float>& lum) {
   if (lum.empty()) return false;
@@ -163,7 +165,7 @@ bool light_strokes(const std::vector<float>& lum) {
   while (b < 255 && 2 * (below + bins[b]) < lum.size()) below += bins[b++];
   const double median = (b + 0.5) / 256;
   double darker = 0, lighter = 0;
-  for (float l : lum) (l < median ? darker : lighter) += std::abs(l - median);
+  for (float l : lum) (l < median ? darker : lighter) += (l - median) * (l - median);
   return lighter > darker;
 }
 

@@ -1082,12 +1082,19 @@ TEST(LoadSketch, AScanOfFilledShapesSaysSo) {
 TEST(LoadSketch, ReadsLightStrokesOnADarkCanvasAndADimPhotosDarkStrokes) {
   // Chalk on a blackboard, or a drawing program's dark theme: light strokes on a dark canvas read
   // as dark strokes on paper do (they read as ink filling the picture). A photo in poor light, its
-  // paper darker than mid-grey and its ink darker still, is still dark strokes on paper.
+  // paper darker than mid-grey and its ink darker still, is still dark strokes on paper; and so is
+  // a sketch on white paper over a pale fill that covers most of it, where the paper is the
+  // lighter side of the picture's median tone (the fill's).
   const auto chest = ellipse(40, 45, 22, 30, 0), arm = ellipse(66, 52, 8, 28, 0.5), head = ellipse(40, 88, 9, 9, 0),
              hand = ellipse(88, 14, 7, 9, 0);
-  for (const auto& [canvas_tone, pen_tone] : {std::pair{0.12f, 0.92f}, std::pair{0.38f, 0.08f}}) {
+  struct Case {
+    float canvas_tone, pen_tone;
+    bool pale_fill;
+  };
+  for (const auto& [canvas_tone, pen_tone, pale_fill] : {Case{0.12f, 0.92f, false}, Case{0.38f, 0.08f, false}, Case{1, 0.1f, true}}) {
     render::Canvas canvas(500, 500, {0, 0}, {100, 100});
     canvas.fill_rect(0, 0, 500, 500, {canvas_tone, canvas_tone, canvas_tone});
+    if (pale_fill) canvas.fill_rect(20, 20, 440, 440, {0.85f, 0.85f, 0.85f});
     for (const auto* shape : {&chest, &arm, &head, &hand}) canvas.polyline(*shape, true, {pen_tone, pen_tone, pen_tone}, 3);
     auto r = load_scan(canvas);
     ASSERT_TRUE(r.ok) << "canvas " << canvas_tone << ", pen " << pen_tone << ": " << r.log;
