@@ -19,6 +19,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "graph/atomic_file.h"
 #include "nodes/render/image_plugin.h"
 #include "nodes/sketch/stroke_graph.h"
 #include "nodes/shape/fit.h"
@@ -248,11 +249,11 @@ std::vector<Vec2> smooth_outline(const std::vector<Vec2>& cycle, const potrace_p
 
 }  // namespace
 
-const char* const kRasterSketchFormats = ".png, .jpg, .tif, .webp, .heic, .avif, .bmp, .tga, .gif or .pnm";
+const char* const kRasterSketchFormats = ".png, .jpg, .tif, .psd, .webp, .heic, .avif, .bmp, .tga, .gif or .pnm";
 
 bool is_raster_sketch(const std::string& e) {
   static const std::set<std::string> formats{".png", ".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".webp", ".heic", ".heif", ".avif",
-                                             ".bmp", ".tga", ".gif", ".pbm", ".pgm", ".ppm", ".pnm"};
+                                             ".bmp", ".tga", ".gif", ".pbm", ".pgm", ".ppm", ".pnm", ".psd"};
   return formats.count(e) > 0;
 }
 
@@ -305,7 +306,15 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   std::vector<uint8_t> ink(lum.size());
   size_t dark = 0;
   for (size_t i = 0; i < lum.size(); ++i) dark += (ink[i] = lum[i] < thr);
-  if (dark == 0 || dark == lum.size()) throw std::runtime_error(path + ": the image has no strokes (it is one flat tone)");
+  if (dark == 0 || dark == lum.size()) {
+    // What is read of a Photoshop file is the picture of its layers together that it holds beside
+    // them, which Photoshop writes in full only with "Maximize Compatibility" on.
+    const std::string psd = graph::lower_extension(path) != ".psd"
+                                ? ""
+                                : "; a Photoshop file is read by its picture of all its layers together, which Photoshop writes only when "
+                                  "saving with Maximize Compatibility: save it so, or export a PNG";
+    throw std::runtime_error(path + ": the image has no strokes (it is one flat tone)" + psd);
+  }
 
   // No morphological closing: it would fill the sliver of paper beside a point where two strokes
   // touch and merge them. Gaps are bridged later: between two strokes' ends in the stroke graph,

@@ -861,8 +861,9 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // One drawing (tests/data/scans/make_scans.sh): a circle, a square and a triangle, saved as an
   // office scanner saves (1-bit Group 4 TIFF, 1 for ink; CMYK TIFF), as a phone does (HEIC), and
   // as WebP and GIF, and as a phone's JPEG, stored a quarter turn off with the EXIF orientation
-  // that turns it upright; and as a drawing program in its dark theme saves it, light strokes on a
-  // dark canvas, or white strokes alone on a clear layer. Each reads as the PNG does. (Only .png
+  // that turns it upright; as a drawing program in its dark theme saves it, light strokes on a
+  // dark canvas, or white strokes alone on a clear layer; and as Photoshop saves it (.psd, its
+  // layers' picture together, PackBits-compressed). Each reads as the PNG does. (Only .png
   // and .jpg were accepted; the GIF reader's alpha channel, one past the last, read each pixel's
   // alpha from the next pixel; the phone's photo was read on its side; and the dark canvas read as
   // ink filling the picture, the clear layer as blank paper.)
@@ -887,7 +888,8 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   EXPECT_GE(png[1].weights.square, 0.9);
   EXPECT_GE(png[2].weights.triangle, 0.85);
   for (const char* file :
-       {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg", "three_dark.png", "three_clear.png"}) {
+       {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg", "three_dark.png", "three_clear.png",
+        "three.psd"}) {
     const std::vector<ShapeVector> v = read(file);
     ASSERT_EQ(v.size(), 3u) << file;
     for (int i = 0; i < 3; ++i) {
@@ -904,6 +906,20 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   EXPECT_FALSE(pdf.ok);
   EXPECT_NE(pdf.log.find("scan.pdf: unsupported sketch format '.pdf'; use .svg, .svgz, or a picture: .png, .jpg, .tif"), std::string::npos)
       << pdf.log;
+  // A Photoshop file whose picture of its layers together is blank, as Photoshop leaves it without
+  // Maximize Compatibility, says how to save it (8 x 8, RGB, uncompressed, white).
+  std::string psd = "8BPS";
+  auto be = [&](uint32_t v, int bytes) {
+    for (int k = bytes - 1; k >= 0; --k) psd += static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  be(1, 2), psd += std::string(6, '\0'), be(3, 2), be(8, 4), be(8, 4), be(8, 2), be(3, 2), be(0, 4), be(0, 4), be(0, 4), be(0, 2);
+  psd += std::string(3 * 64, '\xff');
+  const SketchRun blank = load(dir.write("sketch.psd", psd), "anatomy = \"none\", fit = \"none\"");
+  EXPECT_FALSE(blank.ok);
+  EXPECT_NE(blank.log.find("sketch.psd: the image has no strokes (it is one flat tone); a Photoshop file is read by its picture of all its "
+                           "layers together, which Photoshop writes only when saving with Maximize Compatibility: save it so, or export a PNG"),
+            std::string::npos)
+      << blank.log;
 }
 
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {

@@ -46,3 +46,33 @@ oiiotool three.png --rotate270 --orientation 6 -o three_exif6.jpg
 # layer, as such a program exports a layer alone.
 oiiotool three.png --invert -o three_dark.png
 oiiotool three.png --invert --ch "R=1.0,G=1.0,B=1.0,A=R" -o three_clear.png
+# A Photoshop file as Photoshop saves one with Maximize Compatibility, reduced to what is read of
+# it: the picture of its layers together (8-bit RGB, no layers), each row PackBits-compressed, as
+# Photoshop compresses it.
+python3 - <<'PY'
+import struct, zlib
+png = open('three.png', 'rb').read()
+pos, idat = 8, b''
+while pos < len(png):
+    n, = struct.unpack('>I', png[pos:pos + 4])
+    kind, body = png[pos + 4:pos + 8], png[pos + 8:pos + 8 + n]
+    if kind == b'IHDR': W, H = struct.unpack('>II', body[:8])
+    if kind == b'IDAT': idat += body
+    pos += 12 + n
+rows = zlib.decompress(idat)
+def packbits(row):
+    out, i = b'', 0
+    while i < len(row):
+        run = 1
+        while i + run < len(row) and run < 128 and row[i + run] == row[i]: run += 1
+        if run > 1:
+            out += bytes([257 - run, row[i]]); i += run; continue
+        j = i
+        while j < len(row) and j - i < 128 and (j + 1 >= len(row) or row[j + 1] != row[j]): j += 1
+        j = max(j, i + 1)
+        out += bytes([j - i - 1]) + row[i:j]; i = j
+    return out
+packed = [packbits(bytes(rows[y * (1 + 3 * W) + 1 + 3 * x] for x in range(W))) for y in range(H)] * 3
+open('three.psd', 'wb').write(b'8BPS' + struct.pack('>H6xHIIHH', 1, 3, H, W, 8, 3) + struct.pack('>IIIH', 0, 0, 0, 1) +
+                              b''.join(struct.pack('>H', len(r)) for r in packed) + b''.join(packed))
+PY
