@@ -17,8 +17,8 @@ namespace {
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
       graph::NodeSchema("LoadSketch", 12,
-                        "Load a scaffold sketch (SVG, or a picture of dark strokes on a light background: a scan, a photo) as one outline per "
-                        "body part, named by label or identified from the layout")
+                        "Load a scaffold sketch (SVG, or a picture of its strokes, dark on light paper or light on a dark canvas: a scan, a "
+                        "photo) as one outline per body part, named by label or identified from the layout")
           .input_file("path", "the .svg (or Inkscape's compressed .svgz), or a picture: .png, .jpg, .tif, .psd, .webp, .heic, .bmp, ...")
           .resource_file("anatomy", "humanoid16", ".anatomy", true,
                          "the anatomy whose parts the outlines are (a shipped name or a file); \"none\": outlines as they are")
