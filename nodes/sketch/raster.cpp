@@ -253,7 +253,7 @@ const char* const kRasterSketchFormats = ".png, .jpg, .tif, .psd, .webp, .heic, 
 
 bool is_raster_sketch(const std::string& e) {
   static const std::set<std::string> formats{".png", ".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".webp", ".heic", ".heif", ".avif",
-                                             ".bmp", ".tga", ".gif", ".pbm", ".pgm", ".ppm", ".pnm", ".psd"};
+                                             ".bmp", ".tga", ".gif", ".pbm", ".pgm", ".ppm", ".pnm", ".psd", ".psb"};
   return formats.count(e) > 0;
 }
 
@@ -309,7 +309,8 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   if (dark == 0 || dark == lum.size()) {
     // What is read of a Photoshop file is the picture of its layers together that it holds beside
     // them, which Photoshop writes in full only with "Maximize Compatibility" on.
-    const std::string psd = graph::lower_extension(path) != ".psd"
+    const std::string ext = graph::lower_extension(path);
+    const std::string psd = ext != ".psd" && ext != ".psb"
                                 ? ""
                                 : "; a Photoshop file is read by its picture of all its layers together, which Photoshop writes only when "
                                   "saving with Maximize Compatibility: save it so, or export a PNG";

@@ -862,8 +862,9 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // office scanner saves (1-bit Group 4 TIFF, 1 for ink; CMYK TIFF), as a phone does (HEIC), and
   // as WebP and GIF, and as a phone's JPEG, stored a quarter turn off with the EXIF orientation
   // that turns it upright; as a drawing program in its dark theme saves it, light strokes on a
-  // dark canvas, or white strokes alone on a clear layer; and as Photoshop saves it (.psd, its
-  // layers' picture together, PackBits-compressed). Each reads as the PNG does. (Only .png
+  // dark canvas, or white strokes alone on a clear layer; and as Photoshop saves it (.psd, and
+  // .psb for large documents: its layers' picture together, PackBits-compressed). Each reads as the
+  // PNG does. (Only .png
   // and .jpg were accepted; the GIF reader's alpha channel, one past the last, read each pixel's
   // alpha from the next pixel; the phone's photo was read on its side; and the dark canvas read as
   // ink filling the picture, the clear layer as blank paper.)
@@ -889,7 +890,7 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   EXPECT_GE(png[2].weights.triangle, 0.85);
   for (const char* file :
        {"three_g4.tif", "three_cmyk.tif", "three.heic", "three.webp", "three.gif", "three_exif6.jpg", "three_dark.png", "three_clear.png",
-        "three.psd"}) {
+        "three.psd", "three.psb"}) {
     const std::vector<ShapeVector> v = read(file);
     ASSERT_EQ(v.size(), 3u) << file;
     for (int i = 0; i < 3; ++i) {

@@ -48,7 +48,7 @@ oiiotool three.png --invert -o three_dark.png
 oiiotool three.png --invert --ch "R=1.0,G=1.0,B=1.0,A=R" -o three_clear.png
 # A Photoshop file as Photoshop saves one with Maximize Compatibility, reduced to what is read of
 # it: the picture of its layers together (8-bit RGB, no layers), each row PackBits-compressed, as
-# Photoshop compresses it.
+# Photoshop compresses it; and the same as a large document.
 python3 - <<'PY'
 import struct, zlib
 png = open('three.png', 'rb').read()
@@ -75,4 +75,8 @@ def packbits(row):
 packed = [packbits(bytes(rows[y * (1 + 3 * W) + 1 + 3 * x] for x in range(W))) for y in range(H)] * 3
 open('three.psd', 'wb').write(b'8BPS' + struct.pack('>H6xHIIHH', 1, 3, H, W, 8, 3) + struct.pack('>IIIH', 0, 0, 0, 1) +
                               b''.join(struct.pack('>H', len(r)) for r in packed) + b''.join(packed))
+# The large document format (.psb): version 2, the layers' section length in 8 bytes and each
+# row's in 4.
+open('three.psb', 'wb').write(b'8BPS' + struct.pack('>H6xHIIHH', 2, 3, H, W, 8, 3) + struct.pack('>IIQH', 0, 0, 0, 1) +
+                              b''.join(struct.pack('>I', len(r)) for r in packed) + b''.join(packed))
 PY
