@@ -267,23 +267,17 @@ std::vector<Drawn> trace_raster(const std::string& path, size_t shapes) {
   // program in dark mode exports them), which the dark canvas's rule below then reads.
   std::vector<float> lum(static_cast<size_t>(w) * h);
   const int alpha = image.alpha;
-  auto luminance = [&](const float* p) { return ch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0]; };
-  float behind = 1;
-  if (alpha >= 0) {
-    size_t clear = 0;
-    double opacity = 0, lit = 0;
-    for (size_t i = 0; i < lum.size(); ++i) {
-      const float* p = &px[i * ch];
-      clear += p[alpha] < 0.5f;
-      opacity += p[alpha], lit += p[alpha] * luminance(p);
-    }
-    if (2 * clear > lum.size() && opacity > 0 && lit > 0.5 * opacity) behind = 0;
-  }
+  size_t clear = 0;
+  double opacity = 0, lit = 0;
   for (size_t i = 0; i < lum.size(); ++i) {
     const float* p = &px[i * ch];
-    float l = luminance(p);
-    if (alpha >= 0) l = p[alpha] * l + (1 - p[alpha]) * behind;
-    lum[i] = std::clamp(l, 0.0f, 1.0f);
+    lum[i] = ch >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
+    if (alpha >= 0) clear += p[alpha] < 0.5f, opacity += p[alpha], lit += p[alpha] * lum[i];
+  }
+  const float behind = alpha >= 0 && 2 * clear > lum.size() && opacity > 0 && lit > 0.5 * opacity ? 0.0f : 1.0f;
+  for (size_t i = 0; i < lum.size(); ++i) {
+    const float a = alpha >= 0 ? px[i * ch + alpha] : 1.0f;
+    lum[i] = std::clamp(a * lum[i] + (1 - a) * behind, 0.0f, 1.0f);
   }
   // Light strokes on a dark canvas (a chalkboard, a drawing program's dark theme) are read as the
   // picture's negative, dark strokes on light paper, which the rest expects.

@@ -864,10 +864,9 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // that turns it upright; as a drawing program in its dark theme saves it, light strokes on a
   // dark canvas, or white strokes alone on a clear layer; and as Photoshop saves it (.psd, and
   // .psb for large documents: its layers' picture together, PackBits-compressed). Each reads as the
-  // PNG does. (Only .png
-  // and .jpg were accepted; the GIF reader's alpha channel, one past the last, read each pixel's
-  // alpha from the next pixel; the phone's photo was read on its side; and the dark canvas read as
-  // ink filling the picture, the clear layer as blank paper.)
+  // PNG does. (Only .png and .jpg were accepted; the GIF reader's alpha channel, one past the last,
+  // read each pixel's alpha from the next pixel; the phone's photo was read on its side; and the
+  // dark canvas read as ink filling the picture, the clear layer as blank paper.)
   auto read = [](const std::string& file) {
     const SketchRun r = load(kData + "scans/" + file, "anatomy = \"none\", fit = \"none\"");
     std::vector<ShapeVector> v;
