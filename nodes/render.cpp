@@ -110,6 +110,10 @@ const graph::NodeSchema& render_schema() {
                 auto& own = images.emplace_back();
                 for (auto [texture, image, what] : {std::tuple(&m.base_texture, &own.base, "colour"), std::tuple(&m.emissive, &own.emissive, "emissive")}) {
                   if (texture->bytes.empty()) continue;
+                  if (texture->mime == "image/ktx2") {  // Basis Universal texels: no transcoder here
+                    ctx.warn("material '" + m.name + "': its " + what + " texture is KTX2 (Basis Universal), which Render does not decode; drawn without it");
+                    continue;
+                  }
                   try {
                     *image = render::decode_image(texture->bytes, image_extension(texture->mime));
                   } catch (const std::exception& e) {

@@ -60,6 +60,19 @@ const graph::NodeSchema& save_mesh_schema() {
               for (const auto& e : extensions) names += (names.empty() ? "" : ", ") + e;
               if (!names.empty()) ctx.warn(path + ": glTF material extensions are not written to this format (" + names + "); .glb and .gltf keep them");
             }
+            if (ext == ".obj" || ext == ".fbx") {
+              std::string names;
+              size_t count = 0;
+              for (const auto& m : mesh->materials)
+                for (const Texture* t : {&m.base_texture, &m.normal})  // what these formats write of a material
+                  if (!t->bytes.empty() && !read_beside_obj_and_fbx(t->mime)) {
+                    names += (count++ ? ", '" : "'") + m.name + "'";
+                    break;
+                  }
+              if (count)
+                ctx.warn(path + ": material" + (count == 1 ? " " + names + " has a KTX2 texture, which is" : "s " + names + " have KTX2 textures, which are") +
+                         " not written (no OBJ or FBX reader reads KTX2); .glb and .gltf keep " + (count == 1 ? "it" : "them"));
+            }
             if (!mesh->uvs1.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": a second set of texture coordinates is not written to this format; .glb, .gltf and .fbx keep it");
             if (ext == ".fbx" && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {

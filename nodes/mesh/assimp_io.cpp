@@ -793,12 +793,13 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
             options += option;
       return aiString(options + file.C_Str());
     };
-    if (!m.base_texture.bytes.empty()) {
+    // (A KTX2 texture is left out: SaveMesh says so.)
+    if (!m.base_texture.bytes.empty() && read_beside_obj_and_fbx(m.base_texture.mime)) {
       const aiString file = placed(m.base_texture, file_for(m.base_texture.bytes, m.base_texture.mime, ""));
       a->AddProperty(&file, AI_MATKEY_TEXTURE_DIFFUSE(0));
       a->AddProperty(&m.base_texture.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_DIFFUSE, 0));
     }
-    if (!m.normal.bytes.empty()) {
+    if (!m.normal.bytes.empty() && read_beside_obj_and_fbx(m.normal.mime)) {
       const aiString file = placed(m.normal, file_for(m.normal.bytes, m.normal.mime, "_normal"), m.normal_scale);
       a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
       a->AddProperty(&m.normal.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_NORMALS, 0));

@@ -153,6 +153,12 @@ bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::stri
   return true;
 }
 
+// The glTF extension through which a texture of `mime` (image_mime's) names its image, or null for
+// one glTF itself holds (PNG, JPEG).
+const char* texture_extension(const std::string& mime) {
+  return mime == "image/webp" ? "EXT_texture_webp" : mime == "image/ktx2" ? "KHR_texture_basisu" : nullptr;
+}
+
 // A texture a glTF material names, as its image's bytes, on the first or second set of texture
 // coordinates. None for an image in another format (through an extension), nor for a texture on a
 // third set: scaffold keeps two.
@@ -174,17 +180,18 @@ Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string
   }
   if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord < 0 || tex_coord > 1) return Texture{};
   out.uv_set = tex_coord;
-  // The texture's own image (PNG or JPEG), else its EXT_texture_webp image: a file with both keeps
-  // its fallback, which every reader reads.
+  // The texture's own image (PNG or JPEG), else its EXT_texture_webp image, else its
+  // KHR_texture_basisu one (KTX2): a file with a fallback keeps it, which every reader reads.
   auto image = [&](int source) -> const std::string* {
     auto it = images.find(source);
     return source < 0 || source >= static_cast<int>(model.images.size()) || it == images.end() || image_mime(it->second).empty() ? nullptr
                                                                                                                                 : &it->second;
   };
   const std::string* bytes = image(model.textures[index].source);
-  if (auto it = model.textures[index].extensions.find("EXT_texture_webp"); !bytes && it != model.textures[index].extensions.end() &&
-                                                                             it->second.IsObject() && it->second.Get("source").IsInt())
-    bytes = image(it->second.Get("source").GetNumberAsInt());
+  for (const char* extension : {"EXT_texture_webp", "KHR_texture_basisu"})
+    if (auto it = model.textures[index].extensions.find(extension);
+        !bytes && it != model.textures[index].extensions.end() && it->second.IsObject() && it->second.Get("source").IsInt())
+      bytes = image(it->second.Get("source").GetNumberAsInt());
   if (!bytes) return out;
   out.mime = image_mime(*bytes);
   out.bytes = *bytes;
@@ -768,7 +775,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const auto& m : out.materials) {
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
     for (const Texture* t : m.maps())
-      if (t->mime == "image/webp") kept_on_materials.insert("EXT_texture_webp");
+      if (const char* extension = texture_extension(t->mime)) kept_on_materials.insert(extension);
   }
   for (const std::string& e : model.extensionsUsed)
     if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" &&
@@ -1045,11 +1052,11 @@ int add_texture(const std::string& bytes, const std::string& mime, tinygltf::Mod
     image.mimeType = mime;
     model.images.push_back(image);
     tinygltf::Texture texture;
-    if (mime == "image/webp") {  // through EXT_texture_webp, with no fallback: a reader needs it
+    if (const char* extension = texture_extension(mime)) {  // with no fallback: a reader needs it
       tinygltf::Value::Object source{{"source", tinygltf::Value(static_cast<int>(model.images.size()) - 1)}};
-      texture.extensions["EXT_texture_webp"] = tinygltf::Value(source);
+      texture.extensions[extension] = tinygltf::Value(source);
       for (auto* list : {&model.extensionsUsed, &model.extensionsRequired})
-        if (std::find(list->begin(), list->end(), "EXT_texture_webp") == list->end()) list->push_back("EXT_texture_webp");
+        if (std::find(list->begin(), list->end(), extension) == list->end()) list->push_back(extension);
     } else {
       texture.source = static_cast<int>(model.images.size()) - 1;
     }

@@ -37,10 +37,13 @@ std::string image_mime(const std::string& bytes) {
       static_cast<unsigned char>(bytes[2]) == 0xFF)
     return "image/jpeg";
   if (bytes.size() >= 12 && bytes.compare(0, 4, "RIFF") == 0 && bytes.compare(8, 4, "WEBP") == 0) return "image/webp";
+  if (bytes.size() >= 12 && bytes.compare(0, 12, "\xABKTX 20\xBB\r\n\x1A\n") == 0) return "image/ktx2";
   return "";
 }
 
-std::string image_extension(const std::string& mime) { return mime == "image/png" ? ".png" : mime == "image/webp" ? ".webp" : ".jpg"; }
+std::string image_extension(const std::string& mime) {
+  return mime == "image/png" ? ".png" : mime == "image/webp" ? ".webp" : mime == "image/ktx2" ? ".ktx2" : ".jpg";
+}
 
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path) {
   const auto absolute = [](const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
@@ -449,8 +452,8 @@ void validate_mesh(const Mesh& m) {
   }
   for (const auto& mat : m.materials) {
     for (const Texture* t : mat.maps()) {
-      if (!t->bytes.empty() && t->mime != "image/png" && t->mime != "image/jpeg" && t->mime != "image/webp")
-        fail("material '" + mat.name + "' has a texture that is neither PNG, JPEG nor WebP");
+      if (!t->bytes.empty() && t->mime != "image/png" && t->mime != "image/jpeg" && t->mime != "image/webp" && t->mime != "image/ktx2")
+        fail("material '" + mat.name + "' has a texture that is neither PNG, JPEG, WebP nor KTX2");
       if (t->uv_set != 0 && t->uv_set != 1) fail("material '" + mat.name + "' has a texture on a set of texture coordinates it does not keep");
     }
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")

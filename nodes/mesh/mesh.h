@@ -112,13 +112,13 @@ struct Skin {
   size_t joint_count() const { return joint_names.size(); }
 };
 
-// A texture as its file holds it: PNG, JPEG or WebP bytes, undecoded (LoadMesh converts another
+// A texture as its file holds it: PNG, JPEG, WebP or KTX2 bytes, undecoded (LoadMesh converts another
 // format to PNG), and how its UVs are placed on
 // the image (glTF's KHR_texture_transform: a tiling detail map, an atlas's cell): a texel is
 // looked up at offset + rotate(rotation) * (scale * uv), as that extension gives it.
 struct Texture {
   std::string bytes;  // empty: none
-  std::string mime;   // "image/png" or "image/jpeg"
+  std::string mime;   // "image/png", "image/jpeg", "image/webp" or "image/ktx2" (image_mime's)
   glm::vec2 offset{0}, scale{1};
   float rotation = 0;  // radians
   int uv_set = 0;      // the texture coordinates it is looked up with: 0 (Mesh::uvs) or 1 (uvs1), glTF's texCoord
@@ -159,12 +159,15 @@ struct Material {
   bool operator==(const Material&) const = default;
 };
 
-// "image/png", "image/jpeg" or "image/webp", by the bytes' own signature; "" for anything else
-// (glTF holds PNG and JPEG, and WebP through EXT_texture_webp, which glTF-Transform and engines'
-// pipelines write).
+// "image/png", "image/jpeg", "image/webp" or "image/ktx2", by the bytes' own signature; "" for
+// anything else (glTF holds PNG and JPEG, WebP through EXT_texture_webp and KTX2 through
+// KHR_texture_basisu, which glTF-Transform, gltfpack and engines' pipelines write).
 std::string image_mime(const std::string& bytes);
-// The file extension for an image of `mime` (image_mime's): ".png", ".jpg" or ".webp".
+// The file extension for an image of `mime` (image_mime's): ".png", ".jpg", ".webp" or ".ktx2".
 std::string image_extension(const std::string& mime);
+// Whether the readers of OBJ and FBX (Blender, Maya, engines' importers) read an image of `mime`
+// beside the file: not KTX2, whose Basis Universal texels only glTF's readers transcode.
+inline bool read_beside_obj_and_fbx(const std::string& mime) { return mime != "image/ktx2"; }
 // Adds a file a mesh load read or looked for to `side_files` (load_mesh's), absolute, once each,
 // unless it is the mesh file `mesh_path` itself.
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path = "");

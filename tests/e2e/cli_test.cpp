@@ -330,6 +330,31 @@ TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
   EXPECT_EQ(r.err.find(g + ":3:1: warning: SaveMesh"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, AKtx2TextureIsKeptForGltfAndSaidOfWhereItCannotGo) {
+  // A character shipped with KTX2 textures (KHR_texture_basisu) loads without a word, goes into a
+  // .glb as it came, and where it cannot go, an OBJ, or a picture (no Basis transcoder here), the
+  // line that writes it says so.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"" SCAFFOLD_SOURCE_DIR "/tests/data/ktx2_quad.glb\")\n"
+                              "SaveMesh(mesh = mesh, path = \"quad.glb\")\n"
+                              "SaveMesh(mesh = mesh, path = \"quad.obj\")\n"
+                              "Render(mesh = mesh, colour = \"material\", path = \"quad.png\", size = 100)\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find(g + ":2:1: warning"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(g + ":3:1: warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(g + ":4:1: warning: SaveMesh 'SaveMesh@4': " + dir.file("quad.obj") +
+                       ": material 'skin' has a KTX2 texture, which is not written (no OBJ or FBX reader reads KTX2); .glb and .gltf keep it"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(g + ":5:1: warning: Render 'Render@5': material 'skin': its colour texture is KTX2 (Basis Universal), which Render "
+                           "does not decode; drawn without it"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(read(dir.file("quad.glb")).find(read(std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/checker.ktx2")), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir.file("quad.png")));
+}
+
 TEST_F(Cli, RenderRefusesAnOriginalThatIsAnotherMesh) {
   // The fold outlines compare a mesh with the one it was deformed from; given another, the picture
   // is not written and the error says which node and input.

@@ -32,15 +32,18 @@ using test::TempDir;
 
 const std::string kModels = "/usr/share/assimp/models/";
 
-// Runs the Khronos glTF validator; returns its error count (and prints its messages on failure).
-int validator_errors(const std::string& path) {
+// Runs the Khronos glTF validator; returns its error count (and prints its messages on failure: any
+// error, or a warning other than those `allowed`).
+int validator_errors(const std::string& path, const std::set<std::string>& allowed = {}) {
   auto r = test::run_command("node " + test::quote(SCAFFOLD_VALIDATOR) + " " + test::quote(path));
   if (r.out.empty()) {
     ADD_FAILURE() << "validator did not run: " << r.err;
     return -1;
   }
   auto j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
-  if (j["errors"].get<int>() != 0 || j["warnings"].get<int>() != 0) ADD_FAILURE() << r.out;
+  bool unexpected = j["errors"].get<int>() != 0;
+  for (const auto& message : j["messages"]) unexpected |= message.get<std::string>().rfind("warning ", 0) == 0 && !allowed.count(message.get<std::string>());
+  if (unexpected) ADD_FAILURE() << r.out;
   return j["errors"].get<int>();
 }
 
@@ -837,6 +840,49 @@ TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   EXPECT_NEAR(image.pixels[2 * image.channels + 2], 200 / 255.0f, 0.01f);
   // A WebP beside a PNG fallback: the fallback, which every reader reads.
   EXPECT_EQ(load_mesh(with_webp(true))->materials[0].base_texture.mime, "image/png");
+}
+
+TEST(MeshIO, AKtx2TextureGoesThroughTheGlbAndIsLeftOutOfAnObj) {
+  // A game's shipped characters have their textures in KTX2 (Basis Universal, KHR_texture_basisu),
+  // as gltfpack -tc and glTF-Transform write them: tests/data/ktx2_quad.glb (make_ktx2.py), its
+  // one texture KTX2 with no fallback. Read, written to a .glb with the extension required, and
+  // read back, the same bytes; the validator, which does not know the extension, passes it but for
+  // not recognising the image. An OBJ leaves it out (no OBJ reader reads KTX2): no file beside it,
+  // no map in the .mtl. With a PNG fallback beside it, the fallback is what is kept.
+  TempDir dir;
+  const std::string data = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/";
+  const std::string ktx2 = test::read(data + "checker.ktx2");
+  std::vector<std::string> not_kept;
+  const auto m = load_mesh(data + "ktx2_quad.glb", {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_texture.mime, "image/ktx2");
+  EXPECT_EQ(m->materials[0].base_texture.bytes, ktx2);
+  save(*m, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb"), {"warning VALUE_NOT_IN_LIST: Invalid value 'image/ktx2'. Valid values are ('image/jpeg', "
+                                                     "'image/png'). (/images/0/mimeType)",
+                                                     "warning IMAGE_UNRECOGNIZED_FORMAT: Image format not recognized. (/images/0)"}),
+            0);
+  const Glb again = read_glb(dir.file("again.glb"));
+  EXPECT_EQ(again.json["extensionsRequired"], nlohmann::json::array({"KHR_texture_basisu"}));
+  EXPECT_FALSE(again.json["textures"][0].contains("source"));
+  EXPECT_EQ(again.json["images"][again.json["textures"][0]["extensions"]["KHR_texture_basisu"]["source"].get<int>()]["mimeType"], "image/ktx2");
+  EXPECT_EQ(load_mesh(dir.file("again.glb"))->materials[0].base_texture.bytes, ktx2);
+  save(*m, dir.file("quad.obj"));
+  EXPECT_FALSE(fs::exists(dir.file("quad_skin.ktx2")));
+  EXPECT_EQ(test::read(dir.file("quad.mtl")).find("map_Kd"), std::string::npos) << test::read(dir.file("quad.mtl"));
+  EXPECT_TRUE(load_mesh(dir.file("quad.obj"))->materials[0].base_texture.bytes.empty());
+  // With a PNG fallback (the texture's own source) beside the KTX2: the fallback.
+  Glb both = read_glb(data + "ktx2_quad.glb");
+  const std::string png = render::encode_png(std::vector<float>(4 * 4 * 3, 0.5f), 4, 4, 3);
+  both.bin.append((4 - both.bin.size() % 4) % 4, '\0');
+  both.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", both.bin.size()}, {"byteLength", png.size()}});
+  both.bin += png;
+  both.json["images"].push_back({{"bufferView", both.json["bufferViews"].size() - 1}, {"mimeType", "image/png"}});
+  both.json["textures"][0]["source"] = 1;
+  both.json.erase("extensionsRequired");
+  write_glb(both, dir.file("both.glb"));
+  EXPECT_EQ(load_mesh(dir.file("both.glb"))->materials[0].base_texture.bytes, png);
 }
 
 TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
