@@ -234,24 +234,13 @@ tinygltf::Value to_value(const nlohmann::json& j) {
   }
   return tinygltf::Value();
 }
-// Whether an extension's value names a texture (a textureInfo, {"index": ...}, anywhere in it).
-bool names_texture(const tinygltf::Value& v) {
-  if (v.IsObject()) {
-    if (v.Has("index")) return true;
-    for (const std::string& key : v.Keys())
-      if (names_texture(v.Get(key))) return true;
-  }
-  if (v.IsArray())
-    for (size_t i = 0; i < v.ArrayLen(); ++i)
-      if (names_texture(v.Get(static_cast<int>(i)))) return true;
-  return false;
-}
-
 // The glTF's materials as scaffold keeps them: the metallic-roughness model's factors and
-// textures, the normal, occlusion and emissive textures, alpha mode and sidedness, and the
-// extensions that name no texture, as they are. An extension that names one (a clear coat's
-// texture, sheen's) is not kept: `dropped` counts the materials it was dropped from.
-std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images, std::map<std::string, int>& dropped) {
+// textures, the normal, occlusion and emissive textures, alpha mode and sidedness, and their other
+// extensions as they are, with the textures those name (a clear coat's, sheen's). An extension
+// naming a texture that is not kept (texture_of's) is not kept: `dropped` counts the materials it
+// was dropped from. `coat_normals`: the materials whose clear coat's normal map is not kept (below).
+std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<int, std::string>& images, std::map<std::string, int>& dropped,
+                                   std::vector<std::string>& coat_normals) {
   std::vector<Material> out;
   for (const auto& g : model.materials) {
     Material m;
@@ -271,8 +260,32 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
     m.alpha_cutoff = static_cast<float>(g.alphaCutoff);
     m.double_sided = g.doubleSided;
     for (const auto& [name, value] : g.extensions) {
-      if (names_texture(value)) ++dropped[name];
-      else m.gltf_extensions[name] = to_json(value).dump();
+      nlohmann::json j = to_json(value);
+      // A clear coat's normal map on a material with no normal map of its own needs the file's
+      // tangents, which scaffold does not keep (a reader generates them, but only for a normal-mapped
+      // material): written without them, the file would be invalid. It is left out, and said.
+      if (name == "KHR_materials_clearcoat" && g.normalTexture.index < 0 && j.is_object() && j.contains("clearcoatNormalTexture")) {
+        j.erase("clearcoatNormalTexture");
+        coat_normals.push_back(g.name);
+      }
+      std::vector<Texture> textures;
+      bool whole = true;
+      for_each_texture_reference(j, [&](nlohmann::json& info) {
+        tinygltf::ExtensionMap placed;  // the reference's own KHR_texture_transform, which texture_of reads
+        if (info.contains("extensions") && info["extensions"].is_object())
+          for (const auto& [key, item] : info["extensions"].items()) placed[key] = to_value(item);
+        const int tex_coord = info.contains("texCoord") && info["texCoord"].is_number_integer() ? info["texCoord"].get<int>() : 0;
+        Texture t = texture_of(model, images, info["index"].get<int>(), tex_coord, placed);
+        whole &= !t.bytes.empty();
+        info["index"] = m.extension_textures.size() + textures.size();
+        textures.push_back(std::move(t));
+      });
+      if (!whole) {
+        ++dropped[name];
+        continue;
+      }
+      m.gltf_extensions[name] = j.dump();
+      for (Texture& t : textures) m.extension_textures.push_back(std::move(t));
     }
     out.push_back(std::move(m));
   }
@@ -764,7 +777,11 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::vector<std::string> dropped;
   std::map<std::string, int> dropped_from_materials;
   Mesh out;
-  out.materials = materials_of(model, images, dropped_from_materials);
+  std::vector<std::string> coat_normals;
+  out.materials = materials_of(model, images, dropped_from_materials, coat_normals);
+  for (const std::string& name : coat_normals)
+    dropped.push_back("the clear coat's normal map of material '" + name +
+                      "', which has no normal map of its own (its coat's needs the file's tangents, which are not kept)");
   // An image file a .gltf names that is not there: tinygltf reads past it with a warning.
   for (size_t i = 0; i < model.images.size(); ++i)
     if (const std::string& uri = model.images[i].uri; !uri.empty() && uri.rfind("data:", 0) != 0 && !images.count(static_cast<int>(i)))
@@ -774,15 +791,17 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::set<std::string> kept_on_materials;
   for (const auto& m : out.materials) {
     for (const auto& [name, json] : m.gltf_extensions) kept_on_materials.insert(name);
-    for (const Texture* t : m.maps())
+    for (const Texture* t : m.textures())
       if (const char* extension = texture_extension(t->mime)) kept_on_materials.insert(extension);
   }
   for (const std::string& e : model.extensionsUsed)
     if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" &&
         e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
-      dropped.push_back("extension " + e + (dropped_from_materials.count(e) ? " on " + std::to_string(dropped_from_materials[e]) + " material" +
-                                                                                   (dropped_from_materials[e] == 1 ? "" : "s") + ", where it names textures"
-                                                                             : ""));
+      dropped.push_back("extension " + e +
+                        (dropped_from_materials.count(e)
+                             ? " on " + std::to_string(dropped_from_materials[e]) + " material" + (dropped_from_materials[e] == 1 ? "" : "s") +
+                                   ", where it names a texture not kept (in a format glTF does not hold, or on a third set of texture coordinates)"
+                             : ""));
   // World transforms of every node, from each scene root (all scenes' roots if none is default).
   std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1));
   std::vector<int> parent(model.nodes.size(), -1);
@@ -1102,7 +1121,28 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   if (!m.occlusion.bytes.empty()) g.occlusionTexture.strength = m.occlusion_strength;
   use(m.emissive, g.emissiveTexture);
   for (const auto& [name, json] : m.gltf_extensions) {  // kept as they came, from a glTF
-    g.extensions[name] = to_value(nlohmann::json::parse(json, nullptr, false));
+    nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+    // Each texture it names, written with the others, and named by its index in this file. One a
+    // load left out (on texture coordinates the mesh does not have) is left out here too, its
+    // reference with it.
+    bool left_out = false;
+    for_each_texture_reference(j, [&](nlohmann::json& info) {
+      const auto k = info["index"].get<int64_t>();
+      if (k < 0 || static_cast<uint64_t>(k) >= m.extension_textures.size() || m.extension_textures[k].bytes.empty()) {
+        info = nullptr, left_out = true;
+        return;
+      }
+      const Texture& t = m.extension_textures[k];
+      info["index"] = add_texture(t.bytes, t.mime, model, b, textures);
+      // Its set of texture coordinates as the load found it (a set 1 the mesh lacks read as 0).
+      if (t.uv_set == 1 || (info.contains("texCoord") && info["texCoord"] != 0)) info["texCoord"] = t.uv_set;
+      if (info.contains("extensions") && info["extensions"].contains("KHR_texture_transform") &&
+          std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_texture_transform") == model.extensionsUsed.end())
+        model.extensionsUsed.push_back("KHR_texture_transform");
+    });
+    if (left_out && j.is_object())
+      for (auto it = j.begin(); it != j.end();) it = it->is_null() ? j.erase(it) : std::next(it);
+    g.extensions[name] = to_value(j);
     if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) == model.extensionsUsed.end())
       model.extensionsUsed.push_back(name);
   }

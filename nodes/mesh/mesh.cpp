@@ -107,6 +107,38 @@ float Material::emissive_strength() const {
   return std::isfinite(v) && v >= 0 ? static_cast<float>(v) : 1.0f;
 }
 
+void for_each_texture_reference(nlohmann::json& j, const std::function<void(nlohmann::json& info)>& each) {
+  if (j.is_object() && j.contains("index") && j["index"].is_number_integer()) return each(j);
+  if (j.is_object() || j.is_array())
+    for (auto& item : j) for_each_texture_reference(item, each);
+}
+
+std::vector<const Texture*> Material::textures() const {
+  const auto own = maps();
+  std::vector<const Texture*> out(own.begin(), own.end());
+  for (const Texture& t : extension_textures) out.push_back(&t);
+  return out;
+}
+std::vector<Texture*> Material::textures() {
+  const auto own = maps();
+  std::vector<Texture*> out(own.begin(), own.end());
+  for (Texture& t : extension_textures) out.push_back(&t);
+  return out;
+}
+
+namespace {
+void write_texture(graph::Writer& w, const Texture& t) {
+  w.str(t.bytes), w.str(t.mime), w.vec(std::vector<float>{t.offset.x, t.offset.y, t.scale.x, t.scale.y, t.rotation, float(t.uv_set)});
+}
+void read_texture(graph::Reader& r, Texture& t) {
+  t.bytes = r.str(), t.mime = r.str();
+  const auto placed = r.vec<float>();
+  if (placed.size() != 6 || (placed[5] != 0 && placed[5] != 1)) throw std::runtime_error("a texture's transform is corrupt");
+  t.offset = glm::vec2(placed[0], placed[1]), t.scale = glm::vec2(placed[2], placed[3]), t.rotation = placed[4];
+  t.uv_set = static_cast<int>(placed[5]);
+}
+}  // namespace
+
 void Mesh::serialize(graph::Writer& w) const {
   w.vec(positions);
   w.vec(normals);
@@ -132,12 +164,13 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(std::vector<glm::vec4>{m.base_color});
     w.vec(std::vector<float>{m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor.r, m.emissive_factor.g,
                              m.emissive_factor.b, m.alpha_cutoff});
-    for (const Texture* t : m.maps())
-      w.str(t->bytes), w.str(t->mime), w.vec(std::vector<float>{t->offset.x, t->offset.y, t->scale.x, t->scale.y, t->rotation, float(t->uv_set)});
+    for (const Texture* t : m.maps()) write_texture(w, *t);
     w.str(m.alpha_mode);
     w.u32(m.double_sided ? 1 : 0);
     w.u64(m.gltf_extensions.size());
     for (const auto& [name, json] : m.gltf_extensions) w.str(name), w.str(json);
+    w.u64(m.extension_textures.size());
+    for (const Texture& t : m.extension_textures) write_texture(w, t);
   }
   w.vec(triangle_materials);
   w.u32(static_cast<uint32_t>(morphs.size()));
@@ -195,13 +228,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     if (f.size() != 8) throw std::runtime_error("a material's factors are corrupt");
     mat.metallic = f[0], mat.roughness = f[1], mat.normal_scale = f[2], mat.occlusion_strength = f[3];
     mat.emissive_factor = glm::vec3(f[4], f[5], f[6]), mat.alpha_cutoff = f[7];
-    for (Texture* t : mat.maps()) {
-      t->bytes = r.str(), t->mime = r.str();
-      const auto placed = r.vec<float>();
-      if (placed.size() != 6 || (placed[5] != 0 && placed[5] != 1)) throw std::runtime_error("a texture's transform is corrupt");
-      t->offset = glm::vec2(placed[0], placed[1]), t->scale = glm::vec2(placed[2], placed[3]), t->rotation = placed[4];
-      t->uv_set = static_cast<int>(placed[5]);
-    }
+    for (Texture* t : mat.maps()) read_texture(r, *t);
     mat.alpha_mode = r.str();
     mat.double_sided = r.u32() != 0;
     const uint64_t extensions = r.u64();
@@ -209,6 +236,8 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
       std::string name = r.str();
       mat.gltf_extensions[std::move(name)] = r.str();
     }
+    const uint64_t textures = r.u64();
+    for (uint64_t k = 0; k < textures; ++k) read_texture(r, mat.extension_textures.emplace_back());  // each read checks what is left
     m->materials.push_back(std::move(mat));
   }
   m->triangle_materials = r.vec<int32_t>();
@@ -451,10 +480,19 @@ void validate_mesh(const Mesh& m) {
       fail("blend shape '" + t.name + "' has a non-finite offset or weight");
   }
   for (const auto& mat : m.materials) {
-    for (const Texture* t : mat.maps()) {
+    for (const Texture* t : mat.textures()) {
       if (!t->bytes.empty() && t->mime != "image/png" && t->mime != "image/jpeg" && t->mime != "image/webp" && t->mime != "image/ktx2")
         fail("material '" + mat.name + "' has a texture that is neither PNG, JPEG, WebP nor KTX2");
       if (t->uv_set != 0 && t->uv_set != 1) fail("material '" + mat.name + "' has a texture on a set of texture coordinates it does not keep");
+    }
+    for (const auto& [name, json] : mat.gltf_extensions) {
+      nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+      if (j.is_discarded()) fail("material '" + mat.name + "' has its extension " + name + " as text that is not JSON");
+      for_each_texture_reference(j, [&](nlohmann::json& info) {
+        const auto index = info["index"].get<int64_t>();
+        if (index < 0 || static_cast<uint64_t>(index) >= mat.extension_textures.size())
+          fail("material '" + mat.name + "' has its extension " + name + " name a texture it does not have");
+      });
     }
     if (mat.alpha_mode != "OPAQUE" && mat.alpha_mode != "MASK" && mat.alpha_mode != "BLEND")
       fail("material '" + mat.name + "' has alpha mode '" + mat.alpha_mode + "'");

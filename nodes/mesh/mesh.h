@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_precision.hpp>
 #include <optional>
@@ -145,19 +147,29 @@ struct Material {
   std::string alpha_mode = "OPAQUE";  // glTF's: "OPAQUE", "MASK" or "BLEND" (other formats: BLEND if translucent)
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
-  // A glTF material's extensions that name no texture (KHR_materials_ior, _specular,
-  // _emissive_strength, a clear coat's factors), by name, each as its JSON: scaffold does not read
-  // them, but keeps them for a glTF file, so that a material comes out as it went in. (One that
-  // names a texture is not kept, and LoadMesh says so.)
+  // A glTF material's other extensions (KHR_materials_clearcoat, _sheen, _specular, _ior,
+  // _emissive_strength, ...), by name, each as its JSON: scaffold does not read them, but keeps
+  // them for a glTF file, so that a material comes out as it went in. The textures they name are
+  // `extension_textures`: in this JSON, each texture's "index" is its place there, not the file's.
+  // (An extension naming a texture that is not kept, as in a format scaffold does not hold or on a
+  // third set of texture coordinates, is not kept, and LoadMesh says so.)
   std::map<std::string, std::string> gltf_extensions;
+  std::vector<Texture> extension_textures;
   // The glow's strength (KHR_materials_emissive_strength's emissiveStrength, which multiplies
   // emissive_factor beyond 1), or 1 where the material has none.
   float emissive_strength() const;
   // Every texture, in a fixed order (for the cache and the checks).
   std::array<const Texture*, 5> maps() const { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
   std::array<Texture*, 5> maps() { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
+  // maps(), then extension_textures.
+  std::vector<const Texture*> textures() const;
+  std::vector<Texture*> textures();
   bool operator==(const Material&) const = default;
 };
+
+// Each texture reference in a glTF extension's JSON (a textureInfo: an object with an integer
+// "index", anywhere in it), in document order, for `each` to read or change.
+void for_each_texture_reference(nlohmann::json& extension, const std::function<void(nlohmann::json& info)>& each);
 
 // "image/png", "image/jpeg", "image/webp" or "image/ktx2", by the bytes' own signature; "" for
 // anything else (glTF holds PNG and JPEG, WebP through EXT_texture_webp and KTX2 through

@@ -96,7 +96,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   else if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl") m = detail::load_openmesh(path, side_files, &dropped);
   else m = detail::load_assimp(path, side_files, &dropped);
   for (auto& material : m.materials)
-    for (Texture* t : material.maps()) {
+    for (Texture* t : material.textures()) {
       // A texture on a second set of texture coordinates the mesh does not have, where it has
       // one: that one. Assimp gives a Collada texture the set number the file names
       // (kwxport_test_vcolors.dae's only set is "set 1"), not the mesh's own channel.

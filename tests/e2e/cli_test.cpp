@@ -307,27 +307,36 @@ TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
 }
 
 TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
-  // A TD whose glTF's materials have a clear coat learns it at the line that loads it, and again
-  // on a rerun from the cache.
+  // A TD whose FBX animates a node that is not one of its skin's joints, or whose glTF has a
+  // material scaffold does not keep whole, learns it at the line that loads it, and again on a
+  // rerun from the cache.
   const std::string g = graph("format = 1\n"
-                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf\")\n"
-                              "SaveMesh(mesh = mesh, path = \"coat.glb\")\n"
-                              "SaveMesh(mesh = mesh, path = \"coat.fbx\")\n");
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/FBX/animation_with_skeleton.fbx\")\n"
+                              "coat = LoadMesh(path = \"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf\")\n"
+                              "SaveMesh(mesh = mesh, path = \"walk.glb\")\n"
+                              "SaveMesh(mesh = coat, path = \"coat.glb\")\n"
+                              "SaveMesh(mesh = coat, path = \"coat.fbx\")\n");
   for (int run = 0; run < 2; ++run) {
     auto r = scaffold("run " + quote(g) + " " + cache());
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf: not kept: "
-                             "extension KHR_materials_clearcoat on 4 materials, where it names textures"),
+    EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/FBX/animation_with_skeleton.fbx: not kept: "
+                             "animation 'Armature|ArmatureAction': 1 channel of nodes that are not the skin's joints"),
+              std::string::npos)
+        << "run " << run << ": " << r.err;
+    // A clear coat's textures are kept, but for a coat's normal map on a material with none of its
+    // own (MeshIO.WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid).
+    EXPECT_NE(r.err.find(g + ":3:1: warning: LoadMesh 'coat': /usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf: not kept: "
+                             "the clear coat's normal map of material 'CoatNorm_Coated'"),
               std::string::npos)
         << "run " << run << ": " << r.err;
   }
-  // The clear coats of factors alone, which the .glb keeps, an FBX cannot hold: said at its line.
+  // The clear coats, which the .glb keeps, an FBX cannot hold: said at its line.
   auto r = scaffold("run " + quote(g) + " " + cache() + " --no-cache");
-  EXPECT_NE(r.err.find(g + ":4:1: warning: SaveMesh 'SaveMesh@4': " + dir.file("coat.fbx") +
+  EXPECT_NE(r.err.find(g + ":6:1: warning: SaveMesh 'SaveMesh@6': " + dir.file("coat.fbx") +
                        ": glTF material extensions are not written to this format (KHR_materials_clearcoat); .glb and .gltf keep them"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(r.err.find(g + ":3:1: warning: SaveMesh"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(g + ":5:1: warning: SaveMesh"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, AKtx2TextureIsKeptForGltfAndSaidOfWhereItCannotGo) {

@@ -466,9 +466,9 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
   for (const auto& message : report["messages"])
     EXPECT_NE(message.get<std::string>().find("MESH_PRIMITIVE_GENERATED_TANGENT_SPACE"), std::string::npos) << message;
   // Each image once, though several materials share it (RibsNormal.png is five materials' normal
-  // map); the clear coat's own textures, an extension, are not kept.
-  EXPECT_EQ(glb_json(glb)["images"].size(), 5u);
-  // A clear coat of factors alone goes through as it came, and one that names textures not at all.
+  // map, and a clear coat's).
+  EXPECT_EQ(glb_json(glb)["images"].size(), 6u);
+  // A clear coat goes through as it came, with the textures it names (AClearCoatsTexturesGoThrough...).
   const auto materials = glb_json(glb)["materials"];
   auto written = [&](const std::string& name) {
     for (const auto& mat : materials)
@@ -476,7 +476,8 @@ TEST(MeshIO, AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha) {
     return nlohmann::json();
   };
   EXPECT_EQ(written("Simple_Coated"), nlohmann::json::parse(R"({"KHR_materials_clearcoat": {"clearcoatFactor": 1, "clearcoatRoughnessFactor": 0.03}})"));
-  EXPECT_EQ(written("Partial_Coated"), nlohmann::json::object());
+  EXPECT_EQ(written("Partial_Coated")["KHR_materials_clearcoat"]["clearcoatFactor"], 1);
+  EXPECT_TRUE(written("Partial_Coated")["KHR_materials_clearcoat"].contains("clearcoatTexture"));
   EXPECT_EQ(written("Simple_Base"), nlohmann::json::object());
   const auto used = glb_json(glb)["extensionsUsed"];
   EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_clearcoat"), used.end()) << used;
@@ -1851,8 +1852,11 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
     load_mesh(kModels + file, {}, nullptr, &out);
     return out;
   };
+  // A clear coat's textures are kept, but for a coat's normal map on a material with none of its
+  // own, which would need the tangents scaffold does not keep.
   EXPECT_EQ(not_kept("glTF2/ClearCoat-glTF/ClearCoatTest.gltf"),
-            std::vector<std::string>{"extension KHR_materials_clearcoat on 4 materials, where it names textures"});
+            std::vector<std::string>{"the clear coat's normal map of material 'CoatNorm_Coated', which has no normal map of its own (its "
+                                     "coat's needs the file's tangents, which are not kept)"});
   EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
   // The armature object's channel (its bone Bone.001, weighted to no vertex, is a joint: it moves
   // the bones below it).
@@ -1861,6 +1865,62 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each: nothing lost.
   for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"})
     EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
+}
+
+TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
+  // A material extension that names textures (KHR_materials_clearcoat here; sheen, specular and
+  // transmission alike) is kept with them: Khronos's clear coat test, each coated material's
+  // textures written into the .glb with it and named there, and read back the same bytes (the
+  // validator's account of the .glb: AGltfMaterialKeepsItsNormalMapMetalGlowAndAlpha). A texture
+  // the extension names on a third set of texture coordinates, which scaffold does not keep, drops
+  // the extension, and the load says so.
+  TempDir dir;
+  const std::string folder = kModels + "glTF2/ClearCoat-glTF/";
+  const auto m = load_mesh(folder + "ClearCoatTest.gltf");
+  std::map<std::string, const Material*> by_name;
+  for (const auto& material : m->materials) by_name[material.name] = &material;
+  ASSERT_TRUE(by_name.count("Partial_Coated") && by_name.count("CoatNorm_Coated"));
+  const Material& partial = *by_name["Partial_Coated"];
+  ASSERT_EQ(partial.extension_textures.size(), 1u);
+  EXPECT_EQ(partial.extension_textures[0].bytes, test::read(folder + "PartialCoating.png"));
+  EXPECT_EQ(nlohmann::json::parse(partial.gltf_extensions.at("KHR_materials_clearcoat"))["clearcoatTexture"]["index"], 0);
+  save(*m, dir.file("coat.glb"));
+  const Glb g = read_glb(dir.file("coat.glb"));
+  auto image_of = [&](const nlohmann::json& info) {
+    const auto& view = g.json["bufferViews"][g.json["images"][g.json["textures"][info["index"].get<int>()]["source"].get<int>()]["bufferView"].get<int>()];
+    return g.bin.substr(view.value("byteOffset", size_t(0)), view["byteLength"].get<size_t>());
+  };
+  int coats = 0;
+  for (const auto& material : g.json["materials"]) {
+    const auto& coat = material.value("extensions", nlohmann::json::object()).value("KHR_materials_clearcoat", nlohmann::json::object());
+    for (const auto& [name, key, file] : {std::tuple{"Partial_Coated", "clearcoatTexture", "PartialCoating.png"},
+                                          {"RoughVariations_Coated", "clearcoatRoughnessTexture", "RoughnessStripes.png"},
+                                          {"SharedNorm_Coated", "clearcoatNormalTexture", "RibsNormal.png"}})
+      if (material["name"] == name) {
+        ++coats;
+        EXPECT_EQ(image_of(coat[key]), test::read(folder + file)) << name;
+      }
+  }
+  EXPECT_EQ(coats, 3);
+  const auto again = load_mesh(dir.file("coat.glb"));
+  ASSERT_EQ(again->materials.size(), m->materials.size());
+  for (size_t i = 0; i < m->materials.size(); ++i) {
+    EXPECT_EQ(again->materials[i].gltf_extensions, m->materials[i].gltf_extensions) << m->materials[i].name;
+    EXPECT_EQ(again->materials[i].extension_textures, m->materials[i].extension_textures) << m->materials[i].name;
+  }
+  // The coat's texture on TEXCOORD_2: the extension is not kept, and the load says so.
+  nlohmann::json j = nlohmann::json::parse(test::read(folder + "ClearCoatTest.gltf"));
+  for (auto& material : j["materials"])
+    if (material["name"] == "Partial_Coated") material["extensions"]["KHR_materials_clearcoat"]["clearcoatTexture"]["texCoord"] = 2;
+  dir.write("third.gltf", j.dump());
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().extension() != ".gltf") fs::copy_file(entry.path(), dir.file(entry.path().filename().string()));
+  std::vector<std::string> not_kept;
+  for (const auto& material : load_mesh(dir.file("third.gltf"), {}, nullptr, &not_kept)->materials)
+    if (material.name == "Partial_Coated") EXPECT_FALSE(material.gltf_extensions.count("KHR_materials_clearcoat"));
+  EXPECT_NE(std::find(not_kept.begin(), not_kept.end(), "extension KHR_materials_clearcoat on 1 material, where it names a texture not kept (in a "
+                                                        "format glTF does not hold, or on a third set of texture coordinates)"),
+            not_kept.end());
 }
 
 TEST(MeshIO, AGltfAccessorOfTheWrongTypeIsRefusedNotReadPast) {
