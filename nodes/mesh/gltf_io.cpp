@@ -842,6 +842,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     return std::string();
   };
 
+  bool beyond_four = false;  // a vertex had more than four skin weights, of which it keeps four
   for (int n : order) {
     const auto& node = model.nodes[n];
     if (node.mesh < 0) continue;
@@ -880,12 +881,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       // Segment's to make.
       for (const auto& [attribute, accessor] : prim.attributes)
         if (attribute != "POSITION" && attribute != "NORMAL" && attribute != "TEXCOORD_0" && attribute != "TEXCOORD_1" && attribute != "COLOR_0" &&
-            attribute != "JOINTS_0" && attribute != "WEIGHTS_0" && attribute != "TANGENT" && attribute != "_PART")
-          dropped.push_back(attribute == "TEXCOORD_2"  ? "a third set of texture coordinates (TEXCOORD_2)"
-                            : attribute == "COLOR_1"   ? "a second set of vertex colours (COLOR_1)"
-                            : attribute == "JOINTS_1"  ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
-                            : attribute == "WEIGHTS_1" ? "skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1)"
-                                                       : "vertex attribute " + attribute);
+            attribute.rfind("JOINTS_", 0) != 0 && attribute.rfind("WEIGHTS_", 0) != 0 && attribute != "TANGENT" && attribute != "_PART")
+          dropped.push_back(attribute == "TEXCOORD_2" ? "a third set of texture coordinates (TEXCOORD_2)"
+                            : attribute == "COLOR_1"  ? "a second set of vertex colours (COLOR_1)"
+                                                      : "vertex attribute " + attribute);
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw std::runtime_error(path + ": a primitive has no POSITION");
       AccessorReader pos(model, pos_it->second, path, "POSITION", 3);
@@ -896,7 +895,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         for (const auto& [what, accessor] : prim.targets[k]) shared["target " + std::to_string(k) + " " + what] = accessor;
       auto [range, fresh_range] = vertex_ranges.emplace(std::make_pair(n, shared), out.positions.size());
       const size_t base = range->second, count = pos.count();
-      std::unique_ptr<AccessorReader> nrm, uv, uv1, col, jts, wts;
+      std::unique_ptr<AccessorReader> nrm, uv, uv1, col;
+      std::vector<std::unique_ptr<AccessorReader>> jts, wts;  // JOINTS_0, JOINTS_1, ... and their WEIGHTS_
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) nrm = std::make_unique<AccessorReader>(model, it->second, path, "NORMAL", 3);
       if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) uv = std::make_unique<AccessorReader>(model, it->second, path, "TEXCOORD_0", 2);
       if (auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end()) {
@@ -908,12 +908,20 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         if (col->components() != 3 && col->components() != 4) throw std::runtime_error(path + ": COLOR_0 is neither VEC3 nor VEC4");
         any_colour = true;
       }
-      if (gskin) {
-        if (auto it = prim.attributes.find("JOINTS_0"); it != prim.attributes.end()) jts = std::make_unique<AccessorReader>(model, it->second, path, "JOINTS_0", 4);
-        if (auto it = prim.attributes.find("WEIGHTS_0"); it != prim.attributes.end()) wts = std::make_unique<AccessorReader>(model, it->second, path, "WEIGHTS_0", 4);
+      // Every set of skin weights (a rig of eight influences a vertex has two, JOINTS_1 and
+      // WEIGHTS_1 beside the first), of which each vertex keeps its four strongest.
+      for (int set = 0; gskin; ++set) {
+        const std::string joints = "JOINTS_" + std::to_string(set), weights = "WEIGHTS_" + std::to_string(set);
+        auto j = prim.attributes.find(joints), w = prim.attributes.find(weights);
+        if (j == prim.attributes.end() || w == prim.attributes.end()) break;
+        jts.push_back(std::make_unique<AccessorReader>(model, j->second, path, joints.c_str(), 4));
+        wts.push_back(std::make_unique<AccessorReader>(model, w->second, path, weights.c_str(), 4));
       }
-      for (auto* r : {nrm.get(), uv.get(), uv1.get(), col.get(), jts.get(), wts.get()})
+      for (auto* r : {nrm.get(), uv.get(), uv1.get(), col.get()})
         if (r && r->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
+      for (size_t set = 0; set < jts.size(); ++set)
+        if (jts[set]->count() != count || wts[set]->count() != count) throw std::runtime_error(path + ": vertex attributes disagree in length");
+      std::vector<std::pair<float, size_t>> influences;  // a vertex's (weight, joint of the glTF skin)
       std::vector<glm::mat4> placed;  // per vertex, its matrix, for its blend shapes' offsets
       for (size_t i = 0; fresh_range && i < count; ++i) {
         glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
@@ -921,14 +929,26 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         glm::mat4 m = world[n];
         glm::u16vec4 jv(0);
         glm::vec4 wv(0);
-        if (jts && wts) {
+        if (!jts.empty()) {
+          influences.clear();
+          for (size_t set = 0; set < jts.size(); ++set)
+            for (int k = 0; k < 4; ++k) {
+              const float w = static_cast<float>(wts[set]->get(i, k));
+              const auto lj = static_cast<size_t>(jts[set]->get(i, k));
+              if (!(w > 0)) continue;
+              if (lj >= skin_mats.size()) throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
+              influences.emplace_back(w, lj);
+            }
+          // The four strongest, in the order the file gives them where it gives four or fewer.
+          if (influences.size() > 4) {
+            std::stable_sort(influences.begin(), influences.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+            influences.resize(4);
+            beyond_four = true;
+          }
           m = glm::mat4(0);
           float total = 0;
-          for (int k = 0; k < 4; ++k) {
-            const float w = static_cast<float>(wts->get(i, k));
-            const auto lj = static_cast<size_t>(jts->get(i, k));
-            if (w <= 0) continue;
-            if (lj >= skin_mats.size()) throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
+          for (size_t k = 0; k < influences.size(); ++k) {
+            const auto [w, lj] = influences[k];
             m += w * skin_mats[lj];
             total += w;
             jv[k] = static_cast<uint16_t>(local_to_joint[lj]);
@@ -978,6 +998,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       }
     }
   }
+  if (beyond_four)
+    dropped.push_back("skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four strongest, their sum made one again");
   if (any_skin) {
     for (auto [node, joint] : joint_of_node)
       for (int p = parent[node]; p >= 0; p = parent[p])

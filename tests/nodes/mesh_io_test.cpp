@@ -130,6 +130,82 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
     EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[j][3])), 1e-4) << m->skin->joint_names[j];
 }
 
+TEST(MeshIO, AGltfRigOfEightInfluencesKeepsEachVertexsFourStrongest) {
+  // A game rig of more than four influences a vertex (JOINTS_1 and WEIGHTS_1 beside the first set,
+  // as engines' exporters write them): BCN_Epileptic's .glb with each vertex's own weights moved
+  // into the second set and, where none of them is under 0.01, four weak ones (0.0001 each, on
+  // other joints) in the first. Each vertex keeps its four strongest, whichever set holds them,
+  // their sum one again: its own joints at their weights (within what the weak ones that fill its
+  // free slots take), not the first set's, and the load says what it left out.
+  TempDir dir;
+  const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  save(*m, dir.file("bcn.glb"));
+  Glb g = read_glb(dir.file("bcn.glb"));
+  auto add = [&](const std::string& bytes, int component, const char* type, size_t count) {
+    g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+    g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", g.bin.size()}, {"byteLength", bytes.size()}});
+    g.bin += bytes;
+    g.json["accessors"].push_back({{"bufferView", g.json["bufferViews"].size() - 1}, {"componentType", component}, {"count", count}, {"type", type}});
+    return g.json["accessors"].size() - 1;
+  };
+  auto data = [&](int accessor) {
+    const auto& a = g.json["accessors"][accessor];
+    const auto& view = g.json["bufferViews"][a["bufferView"].get<int>()];
+    return g.bin.substr(view.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0)), view["byteLength"].get<size_t>());
+  };
+  size_t eights = 0;  // vertices given eight influences
+  for (auto& mesh : g.json["meshes"])
+    for (auto& prim : mesh["primitives"]) {
+      auto& at = prim["attributes"];
+      ASSERT_EQ(g.json["accessors"][at["JOINTS_0"].get<int>()]["componentType"], 5123);  // scaffold writes them unsigned short
+      ASSERT_EQ(g.json["accessors"][at["WEIGHTS_0"].get<int>()]["componentType"], 5126);
+      const size_t count = g.json["accessors"][at["WEIGHTS_0"].get<int>()]["count"];
+      const std::string joints = data(at["JOINTS_0"]), weights = data(at["WEIGHTS_0"]);
+      std::vector<float> strong(4 * count), weak(4 * count, 0.0f);
+      std::memcpy(strong.data(), weights.data(), 16 * count);
+      for (size_t v = 0; v < count; ++v)
+        if (std::all_of(&strong[4 * v], &strong[4 * v] + 4, [](float w) { return w == 0 || w > 0.01f; }))
+          std::fill(&weak[4 * v], &weak[4 * v] + 4, 1e-4f), ++eights;
+      std::vector<uint16_t> own(4 * count), other(4 * count);
+      std::memcpy(own.data(), joints.data(), 8 * count);
+      for (size_t v = 0; v < count; ++v)
+        for (int k = 0; k < 4; ++k) {  // four joints none of the vertex's own
+          uint16_t j = static_cast<uint16_t>(k);
+          while (std::find(&own[4 * v], &own[4 * v] + 4, j) != &own[4 * v] + 4 ||
+                 std::find(&other[4 * v], &other[4 * v] + k, j) != &other[4 * v] + k)
+            ++j;
+          other[4 * v + k] = j;
+        }
+      auto bytes = [](const auto& values) { return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(values[0])); };
+      at["JOINTS_1"] = add(joints, 5123, "VEC4", count);
+      at["WEIGHTS_1"] = add(bytes(strong), 5126, "VEC4", count);
+      at["JOINTS_0"] = add(bytes(other), 5123, "VEC4", count);
+      at["WEIGHTS_0"] = add(bytes(weak), 5126, "VEC4", count);
+    }
+  ASSERT_GT(eights, 100u);
+  write_glb(g, dir.file("eight.glb"));
+  std::vector<std::string> not_kept;
+  const auto eight = load_mesh(dir.file("eight.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four "
+                                               "strongest, their sum made one again"});
+  const auto back = load_mesh(dir.file("bcn.glb"));
+  ASSERT_TRUE(eight->skin && back->skin);
+  ASSERT_EQ(eight->vertex_count(), back->vertex_count());
+  double worst_w = 0, worst_pos = 0;
+  for (size_t v = 0; v < back->vertex_count(); ++v) {
+    worst_pos = std::max<double>(worst_pos, glm::length(eight->positions[v] - back->positions[v]));
+    for (int k = 0; k < 4; ++k) {
+      if (back->skin->weights[v][k] <= 0) continue;
+      float got = 0;
+      for (int q = 0; q < 4; ++q)
+        if (eight->skin->joints[v][q] == back->skin->joints[v][k]) got += eight->skin->weights[v][q];
+      worst_w = std::max<double>(worst_w, std::abs(got - back->skin->weights[v][k]));
+    }
+  }
+  EXPECT_LT(worst_w, 5e-4);
+  EXPECT_LT(worst_pos, 1e-3);
+}
+
 TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   // The artist's animation of BCN_Epileptic.X (3.3 s on its 54 joints) is read, written to the .glb
   // (validator clean) and read back with the same keys; read in other axes, it plays turned with
