@@ -1993,7 +1993,9 @@ TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
     if (entry.path().extension() != ".gltf") fs::copy_file(entry.path(), dir.file(entry.path().filename().string()));
   std::vector<std::string> not_kept;
   for (const auto& material : load_mesh(dir.file("third.gltf"), {}, nullptr, &not_kept)->materials)
-    if (material.name == "Partial_Coated") EXPECT_FALSE(material.gltf_extensions.count("KHR_materials_clearcoat"));
+    if (material.name == "Partial_Coated") {
+      EXPECT_FALSE(material.gltf_extensions.count("KHR_materials_clearcoat"));
+    }
   EXPECT_NE(std::find(not_kept.begin(), not_kept.end(), "extension KHR_materials_clearcoat on 1 material, where it names a texture not kept (in a "
                                                         "format glTF does not hold, or on a third set of texture coordinates)"),
             not_kept.end());
