@@ -287,6 +287,7 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
       m.gltf_extensions[name] = j.dump();
       for (Texture& t : textures) m.extension_textures.push_back(std::move(t));
     }
+    if (g.extras.Type() != tinygltf::NULL_TYPE) m.gltf_extras = to_json(g.extras).dump();
     out.push_back(std::move(m));
   }
   return out;
@@ -782,6 +783,20 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const std::string& name : coat_normals)
     dropped.push_back("the clear coat's normal map of material '" + name +
                       "', which has no normal map of its own (its coat's needs the file's tangents, which are not kept)");
+  // Custom properties (extras) of the nodes and meshes, which a Mesh has no place for (a material's
+  // are kept; a mesh's blend shape names are read).
+  size_t node_extras = 0, mesh_extras = 0;
+  for (const auto& node : model.nodes) node_extras += node.extras.Type() != tinygltf::NULL_TYPE;
+  for (const auto& mesh : model.meshes)
+    if (mesh.extras.Type() != tinygltf::NULL_TYPE) {
+      nlohmann::json j = to_json(mesh.extras);
+      if (j.is_object()) j.erase("targetNames"), j.erase("parts");  // scaffold's own, read or made again
+      mesh_extras += !(j.is_object() && j.empty());
+    }
+  const std::string nodes = std::to_string(node_extras) + (node_extras == 1 ? " node" : " nodes"),
+                    meshes = std::to_string(mesh_extras) + (mesh_extras == 1 ? " mesh" : " meshes");
+  if (node_extras || mesh_extras)
+    dropped.push_back("custom properties (glTF extras) of " + (node_extras && mesh_extras ? nodes + " and " + meshes : node_extras ? nodes : meshes));
   // An image file a .gltf names that is not there: tinygltf reads past it with a warning.
   for (size_t i = 0; i < model.images.size(); ++i)
     if (const std::string& uri = model.images[i].uri; !uri.empty() && uri.rfind("data:", 0) != 0 && !images.count(static_cast<int>(i)))
@@ -1168,6 +1183,7 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
     if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) == model.extensionsUsed.end())
       model.extensionsUsed.push_back(name);
   }
+  if (!m.gltf_extras.empty()) g.extras = to_value(nlohmann::json::parse(m.gltf_extras, nullptr, false));
   return g;
 }
 

@@ -171,6 +171,7 @@ void Mesh::serialize(graph::Writer& w) const {
     for (const auto& [name, json] : m.gltf_extensions) w.str(name), w.str(json);
     w.u64(m.extension_textures.size());
     for (const Texture& t : m.extension_textures) write_texture(w, t);
+    w.str(m.gltf_extras);
   }
   w.vec(triangle_materials);
   w.u32(static_cast<uint32_t>(morphs.size()));
@@ -238,6 +239,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     }
     const uint64_t textures = r.u64();
     for (uint64_t k = 0; k < textures; ++k) read_texture(r, mat.extension_textures.emplace_back());  // each read checks what is left
+    mat.gltf_extras = r.str();
     m->materials.push_back(std::move(mat));
   }
   m->triangle_materials = r.vec<int32_t>();
@@ -485,6 +487,8 @@ void validate_mesh(const Mesh& m) {
         fail("material '" + mat.name + "' has a texture that is neither PNG, JPEG, WebP nor KTX2");
       if (t->uv_set != 0 && t->uv_set != 1) fail("material '" + mat.name + "' has a texture on a set of texture coordinates it does not keep");
     }
+    if (!mat.gltf_extras.empty() && nlohmann::json::parse(mat.gltf_extras, nullptr, false).is_discarded())
+      fail("material '" + mat.name + "' has extras that are not JSON");
     for (const auto& [name, json] : mat.gltf_extensions) {
       nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
       if (j.is_discarded()) fail("material '" + mat.name + "' has its extension " + name + " as text that is not JSON");

@@ -155,6 +155,9 @@ struct Material {
   // third set of texture coordinates, is not kept, and LoadMesh says so.)
   std::map<std::string, std::string> gltf_extensions;
   std::vector<Texture> extension_textures;
+  // A glTF material's `extras` (its custom properties, as Blender writes them), as JSON; empty:
+  // none. Kept for a glTF file, unread.
+  std::string gltf_extras;
   // The glow's strength (KHR_materials_emissive_strength's emissiveStrength, which multiplies
   // emissive_factor beyond 1), or 1 where the material has none.
   float emissive_strength() const;

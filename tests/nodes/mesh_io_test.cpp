@@ -962,6 +962,31 @@ TEST(MeshIO, AKtx2TextureGoesThroughTheGlbAndIsLeftOutOfAnObj) {
   EXPECT_EQ(load_mesh(dir.file("both.glb"))->materials[0].base_texture.bytes, png);
 }
 
+TEST(MeshIO, AMaterialsCustomPropertiesGoThroughTheGlbAndANodesAreSaid) {
+  // Custom properties, as Blender exports them (glTF's `extras`): a material's are kept, through the
+  // cache and into the .glb; a node's and a mesh's, which a Mesh has no place for, are said.
+  TempDir dir;
+  save(*load_mesh(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"), dir.file("box.glb"));
+  Glb g = read_glb(dir.file("box.glb"));
+  const nlohmann::json extras = {{"surface", "painted metal"}, {"lod", 2}};
+  g.json["materials"][0]["extras"] = extras;
+  g.json["nodes"][0]["extras"] = {{"collider", true}};
+  g.json["meshes"][0]["extras"] = {{"exported_from", "max"}};
+  write_glb(g, dir.file("custom.glb"));
+  std::vector<std::string> not_kept;
+  const auto m = load_mesh(dir.file("custom.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"custom properties (glTF extras) of 1 node and 1 mesh"});
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(nlohmann::json::parse(m->materials[0].gltf_extras), extras);
+  EXPECT_EQ(test::through_cache(*m)->materials, m->materials);
+  save(*m, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
+  EXPECT_EQ(glb_json(dir.file("again.glb"))["materials"][0]["extras"], extras);
+  not_kept.clear();
+  load_mesh(dir.file("again.glb"), {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+}
+
 TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
   // A game character's painted masks and tints are its vertex colours: read from a Collada file,
   // and written to and read back from every format that holds them, in glTF's linear light, as
