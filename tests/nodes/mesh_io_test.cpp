@@ -2017,7 +2017,8 @@ TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
   for (const auto& entry : fs::directory_iterator(folder))
     if (entry.path().extension() != ".gltf") fs::copy_file(entry.path(), dir.file(entry.path().filename().string()));
   std::vector<std::string> not_kept;
-  for (const auto& material : load_mesh(dir.file("third.gltf"), {}, nullptr, &not_kept)->materials)
+  const auto third = load_mesh(dir.file("third.gltf"), {}, nullptr, &not_kept);
+  for (const auto& material : third->materials)
     if (material.name == "Partial_Coated") {
       EXPECT_FALSE(material.gltf_extensions.count("KHR_materials_clearcoat"));
     }
