@@ -783,20 +783,13 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const std::string& name : coat_normals)
     dropped.push_back("the clear coat's normal map of material '" + name +
                       "', which has no normal map of its own (its coat's needs the file's tangents, which are not kept)");
-  // Custom properties (extras) of the nodes and meshes, which a Mesh has no place for (a material's
-  // are kept; a mesh's blend shape names are read).
-  size_t node_extras = 0, mesh_extras = 0;
-  for (const auto& node : model.nodes) node_extras += node.extras.Type() != tinygltf::NULL_TYPE;
-  for (const auto& mesh : model.meshes)
-    if (mesh.extras.Type() != tinygltf::NULL_TYPE) {
-      nlohmann::json j = to_json(mesh.extras);
-      if (j.is_object()) j.erase("targetNames"), j.erase("parts");  // scaffold's own, read or made again
-      mesh_extras += !(j.is_object() && j.empty());
-    }
-  const std::string nodes = std::to_string(node_extras) + (node_extras == 1 ? " node" : " nodes"),
-                    meshes = std::to_string(mesh_extras) + (mesh_extras == 1 ? " mesh" : " meshes");
-  if (node_extras || mesh_extras)
-    dropped.push_back("custom properties (glTF extras) of " + (node_extras && mesh_extras ? nodes + " and " + meshes : node_extras ? nodes : meshes));
+  // Custom properties (extras) of nodes that are no object of the mesh (its joints, empties),
+  // which a Mesh has no place for; an object's are kept with it (below), a material's with it.
+  size_t other_extras = 0;
+  for (const auto& node : model.nodes) other_extras += node.extras.Type() != tinygltf::NULL_TYPE && node.mesh < 0;
+  if (other_extras)
+    dropped.push_back("custom properties (glTF extras) of " + std::to_string(other_extras) +
+                      (other_extras == 1 ? " node that holds" : " nodes that hold") + " no mesh (a joint, an empty)");
   // An image file a .gltf names that is not there: tinygltf reads past it with a warning.
   for (size_t i = 0; i < model.images.size(); ++i)
     if (const std::string& uri = model.images[i].uri; !uri.empty() && uri.rfind("data:", 0) != 0 && !images.count(static_cast<int>(i)))
@@ -857,6 +850,14 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     return std::string();
   };
 
+  // An object's custom properties as JSON, scaffold's own keys aside (a mesh's blend shape names,
+  // read as such, and its part list, Segment's to make again); "" for none.
+  auto object_extras = [](const tinygltf::Value& extras) {
+    if (extras.Type() == tinygltf::NULL_TYPE) return std::string();
+    nlohmann::json j = to_json(extras);
+    if (j.is_object()) j.erase("targetNames"), j.erase("parts");
+    return j.is_object() && j.empty() ? std::string() : j.dump();
+  };
   bool beyond_four = false;  // a vertex had more than four skin weights, of which it keeps four
   for (int n : order) {
     const auto& node = model.nodes[n];
@@ -1009,10 +1010,13 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       if (fresh_range && !prim.targets.empty()) shapes_of_node[n] = read_targets(model, node.mesh, prim, path, placed, base, out.morphs);
       if (fresh_range) {
         out.component_names.push_back(object_name(n));
+        out.component_extras.push_back({object_extras(node.extras), object_extras(model.meshes[node.mesh].extras)});
         ++component;
       }
     }
   }
+  if (std::all_of(out.component_extras.begin(), out.component_extras.end(), [](const auto& e) { return e.node.empty() && e.mesh.empty(); }))
+    out.component_extras.clear();
   if (beyond_four)
     dropped.push_back("skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four strongest, their sum made one again");
   if (any_skin) {
@@ -1432,10 +1436,18 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
       gmesh.weights = target_weights;
       weighed.emplace_back(first_object + g, shapes);
     }
+    // The object's own custom properties, as it came, with scaffold's beside them.
+    const Mesh::ComponentExtras* extras = o.component < mesh.component_extras.size() ? &mesh.component_extras[o.component] : nullptr;
+    tinygltf::Value own;
+    if (extras && !extras->mesh.empty()) own = to_value(nlohmann::json::parse(extras->mesh, nullptr, false));
+    if (own.IsObject())
+      for (const std::string& key : own.Keys()) mesh_extras.emplace(key, own.Get(key));  // scaffold's keys stay its own
     if (!mesh_extras.empty()) gmesh.extras = tinygltf::Value(mesh_extras);
+    else if (own.Type() != tinygltf::NULL_TYPE) gmesh.extras = own;  // not an object: as it came
     model.meshes.push_back(gmesh);
     tinygltf::Node& node = model.nodes[first_object + g];
     node.name = o.name;
+    if (extras && !extras->node.empty()) node.extras = to_value(nlohmann::json::parse(extras->node, nullptr, false));
     node.mesh = g;
     if (skinned) node.skin = 0;
     for (uint32_t v : vs) local[v] = UINT32_MAX;

@@ -148,6 +148,8 @@ void Mesh::serialize(graph::Writer& w) const {
   w.vec(triangles);
   w.vec(components);
   w.strings(component_names);
+  w.u64(component_extras.size());
+  for (const auto& e : component_extras) w.str(e.node), w.str(e.mesh);
   w.str(source);
   w.vec(std::vector<double>{metres_per_unit});
   w.u32(skin ? 1 : 0);
@@ -205,6 +207,11 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   m->triangles = r.vec<glm::uvec3>();
   m->components = r.vec<uint32_t>();
   m->component_names = r.strings();
+  const uint64_t extras = r.u64();
+  for (uint64_t k = 0; k < extras; ++k) {  // each read checks what is left
+    std::string node = r.str();
+    m->component_extras.push_back({std::move(node), r.str()});
+  }
   m->source = r.str();
   const std::vector<double> unit = r.vec<double>();
   if (unit.size() != 1 || !(unit[0] > 0) || !std::isfinite(unit[0])) throw graph::CorruptData("Mesh: its unit is not a length");
@@ -375,7 +382,7 @@ std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unname
     const uint32_t c = mesh.components[v];
     const std::string& name = c < mesh.component_names.size() && !mesh.component_names[c].empty() ? mesh.component_names[c] : unnamed;
     const auto [it, fresh] = index.try_emplace(name, static_cast<uint32_t>(out.size()));
-    if (fresh) out.push_back({name, {}, {}});
+    if (fresh) out.push_back({name, {}, {}, c});
     object_of[v] = it->second;
   }
   for (uint32_t i = 0; i < mesh.triangles.size(); ++i) out[object_of[mesh.triangles[i].x]].triangles.push_back(i);
@@ -434,6 +441,11 @@ void validate_mesh(const Mesh& m) {
   if (!m.component_names.empty())
     for (uint32_t c : m.components)
       if (c >= m.component_names.size()) fail("a component has no name");
+  if (!m.component_extras.empty() && m.component_extras.size() != m.component_names.size())
+    fail("the components' custom properties do not match the components");
+  for (const auto& e : m.component_extras)
+    for (const std::string* json : {&e.node, &e.mesh})
+      if (!json->empty() && nlohmann::json::parse(*json, nullptr, false).is_discarded()) fail("a component's custom properties are not JSON");
   if (m.skin) {
     const Skin& s = *m.skin;
     const size_t j = s.joint_names.size();

@@ -226,6 +226,14 @@ struct Mesh : graph::Value {
   // Per component, the name of the file's node it came from (as a DCC names its objects), or
   // its mesh's where the node has none; empty where the format names none (OBJ, PLY).
   std::vector<std::string> component_names;
+  // Per component, the glTF `extras` (custom properties, as Blender exports an object's and its
+  // mesh data's) of its node and of its mesh, as JSON, "" where there are none (a mesh's blend
+  // shape names and part list are scaffold's own, read as such); empty where no component has any.
+  struct ComponentExtras {
+    std::string node, mesh;
+    bool operator==(const ComponentExtras&) const = default;
+  };
+  std::vector<ComponentExtras> component_extras;
   std::optional<Skin> skin;
   std::string source;                 // the file it was loaded from, for messages
   // How many metres one unit of the positions is, as the file said: an FBX's UnitScaleFactor over
@@ -300,6 +308,7 @@ std::vector<glm::dvec3> part_centres(const Mesh& mesh, const Parts& parts, std::
 struct MeshObject {
   std::string name;
   std::vector<uint32_t> triangles, vertices;
+  uint32_t component = 0;  // the first of the mesh's components that are this object
 };
 std::vector<MeshObject> mesh_objects(const Mesh& mesh, const std::string& unnamed);
 

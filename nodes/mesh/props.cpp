@@ -87,6 +87,7 @@ Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::
   take(mesh.normals, out.normals);
   take(mesh.components, out.components);
   out.component_names = mesh.component_names;
+  out.component_extras = mesh.component_extras;
   if (mesh.skin) {
     out.skin = mesh.skin;
     out.skin->joints.clear(), out.skin->weights.clear();

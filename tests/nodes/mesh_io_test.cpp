@@ -962,9 +962,10 @@ TEST(MeshIO, AKtx2TextureGoesThroughTheGlbAndIsLeftOutOfAnObj) {
   EXPECT_EQ(load_mesh(dir.file("both.glb"))->materials[0].base_texture.bytes, png);
 }
 
-TEST(MeshIO, AMaterialsCustomPropertiesGoThroughTheGlbAndANodesAreSaid) {
-  // Custom properties, as Blender exports them (glTF's `extras`): a material's are kept, through the
-  // cache and into the .glb; a node's and a mesh's, which a Mesh has no place for, are said.
+TEST(MeshIO, CustomPropertiesGoThroughTheGlbWithTheirObjectsAndMaterials) {
+  // Custom properties, as Blender exports them (glTF's `extras`): an object's node's and mesh's and
+  // a material's are kept, through the cache and into the .glb (the mesh's beside scaffold's own
+  // part list); a joint's, which a Mesh has no place for, are said.
   TempDir dir;
   save(*load_mesh(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"), dir.file("box.glb"));
   Glb g = read_glb(dir.file("box.glb"));
@@ -975,16 +976,40 @@ TEST(MeshIO, AMaterialsCustomPropertiesGoThroughTheGlbAndANodesAreSaid) {
   write_glb(g, dir.file("custom.glb"));
   std::vector<std::string> not_kept;
   const auto m = load_mesh(dir.file("custom.glb"), {}, nullptr, &not_kept);
-  EXPECT_EQ(not_kept, std::vector<std::string>{"custom properties (glTF extras) of 1 node and 1 mesh"});
+  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
   ASSERT_EQ(m->materials.size(), 1u);
   EXPECT_EQ(nlohmann::json::parse(m->materials[0].gltf_extras), extras);
-  EXPECT_EQ(test::through_cache(*m)->materials, m->materials);
-  save(*m, dir.file("again.glb"));
+  ASSERT_EQ(m->component_extras.size(), 1u);
+  EXPECT_EQ(nlohmann::json::parse(m->component_extras[0].node), nlohmann::json({{"collider", true}}));
+  EXPECT_EQ(nlohmann::json::parse(m->component_extras[0].mesh), nlohmann::json({{"exported_from", "max"}}));
+  const auto cached = test::through_cache(*m);
+  EXPECT_EQ(cached->materials, m->materials);
+  EXPECT_EQ(cached->component_extras, m->component_extras);
+  Parts parts;
+  parts.names = {"body"};
+  parts.labels.assign(m->vertex_count(), 0);
+  save(*m, dir.file("again.glb"), &parts);
   EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
-  EXPECT_EQ(glb_json(dir.file("again.glb"))["materials"][0]["extras"], extras);
+  const auto j = glb_json(dir.file("again.glb"));
+  EXPECT_EQ(j["materials"][0]["extras"], extras);
+  EXPECT_EQ(j["nodes"][0]["extras"], nlohmann::json({{"collider", true}}));
+  EXPECT_EQ(j["meshes"][0]["extras"], nlohmann::json({{"exported_from", "max"}, {"parts", {"body"}}}));
   not_kept.clear();
-  load_mesh(dir.file("again.glb"), {}, nullptr, &not_kept);
+  const auto again = load_mesh(dir.file("again.glb"), {}, nullptr, &not_kept);
   EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+  EXPECT_EQ(again->component_extras, m->component_extras);
+  // A joint's custom properties have no place: said.
+  save(*load_mesh(kModels + "X/BCN_Epileptic.X"), dir.file("bcn.glb"));
+  Glb bcn = read_glb(dir.file("bcn.glb"));
+  for (auto& node : bcn.json["nodes"])
+    if (!node.contains("mesh")) {
+      node["extras"] = {{"twist", 0.5}};
+      break;
+    }
+  write_glb(bcn, dir.file("bone.glb"));
+  not_kept.clear();
+  load_mesh(dir.file("bone.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"custom properties (glTF extras) of 1 node that holds no mesh (a joint, an empty)"});
 }
 
 TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
