@@ -247,6 +247,7 @@ void Cache::store(const std::string& key, const std::string& preimage, const std
   std::string bytes = file.take() + body.bytes();
   try {
     write_file_atomically(entry_path(key), bytes);
+    stored_since_walk_ += bytes.size();
   } catch (const std::exception& e) {
     if (problem) *problem = e.what();
   }
@@ -306,12 +307,28 @@ std::string Cache::file_hash(const std::string& path) {
   return hash;
 }
 
+void Cache::trim_if_due() {
+  if (!on_disk()) return;
+  // The walk over every entry costs a stat each: at the 12,000 entries of a few weeks' use, some
+  // 50 ms, more than a sketch edit's whole rerun in `--watch`. So it is done at most once a minute
+  // by all processes sharing the cache (the `trimmed` stamp's time), unless this process stored a
+  // twentieth of the limit since its own last walk: the cache exceeds its limit by at most what a
+  // minute of small runs stores.
+  const fs::path stamp = fs::path(dir_) / "trimmed";
+  std::error_code ec;
+  const auto last = fs::last_write_time(stamp, ec);
+  if (!ec && stored_since_walk_ < limit_ / 20 && fs::file_time_type::clock::now() - last < std::chrono::seconds(60)) return;
+  trim();
+  std::ofstream(stamp, std::ios::trunc).flush();  // its time is what counts; a failure only means the next run walks
+}
+
 void Cache::trim() {
   if (!on_disk()) return;
+  stored_since_walk_ = 0;
   struct Item {
     fs::path path;
     uint64_t size;
-    fs::file_time_type time;
+    int64_t time;  // modified, in ns since the epoch: the last use
   };
   std::vector<Item> items;
   uint64_t total = 0;
@@ -319,8 +336,10 @@ void Cache::trim() {
   for (auto it = fs::recursive_directory_iterator(fs::path(dir_) / "entries", ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (!it->is_regular_file(ec)) continue;
-    const uint64_t size = it->file_size(ec);
-    items.push_back({it->path(), size, it->last_write_time(ec)});
+    struct stat st;  // one stat for both the size and the time (file_size and last_write_time each make one)
+    if (::stat(it->path().c_str(), &st) != 0) continue;
+    const uint64_t size = static_cast<uint64_t>(st.st_size);
+    items.push_back({it->path(), size, int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec});
     total += size;
   }
   if (total <= limit_) return;

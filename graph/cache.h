@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -80,6 +81,9 @@ class Cache {
 
   // Evicts least-recently-used entries until the cache is under its limit.
   void trim();
+  // trim(), unless a process sharing the cache walked it in the last minute and this one has
+  // stored under a twentieth of the limit since its own last walk (cache.cpp): what a run calls.
+  void trim_if_due();
   CacheStats stats();
   void clean();
 
@@ -101,6 +105,7 @@ class Cache {
   // Called with mu_ held.
   const MemEntry* held(const std::string& key, const std::string& preimage);
   std::map<std::string, std::string> file_hashes_;  // this run's
+  std::atomic<uint64_t> stored_since_walk_{0};      // bytes this process stored since its last trim()
 };
 
 }  // namespace scaffold::graph

@@ -629,7 +629,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   cv_task.notify_all();
   for (auto& w : workers) w.join();
   if (opt.progress && opt.log) *opt.log << "\r\033[K" << std::flush;
-  if (total_compute > 0) cache.trim();  // only a run that stored something can have grown the cache
+  if (total_compute > 0) cache.trim_if_due();  // only a run that stored something can have grown the cache
   if (unstored) {
     result.cache_problem = store_problem;
     if (opt.log)

@@ -248,5 +248,37 @@ TEST_F(CacheTest, EvictsLeastRecentlyUsedPastTheLimit) {
   EXPECT_TRUE(cache.probe(graph::hash_hex(pre9), pre9).hit);
 }
 
+TEST_F(CacheTest, ARunWalksTheCacheToTrimItAtMostOnceAMinuteUnlessItStoredMuch) {
+  // The walk over every entry costs a stat each, so a run (trim_if_due) skips it where a process
+  // sharing the cache walked it in the last minute, unless it has itself stored a twentieth of the
+  // limit since: the cache may exceed its limit by what a minute of small runs stores, no more.
+  const std::string folder = dir.file("gated");
+  auto value = std::make_shared<Number>(1);
+  std::vector<graph::CachedOutput> outs{{"out", value}};
+  auto store = [&](graph::Cache& c, const std::string& name) {
+    const std::string pre = name + std::string(300, 'x');
+    c.store(graph::hash_hex(pre), pre, outs, {});
+  };
+  {
+    graph::Cache big(folder, 1ull << 30);  // another process, with room to spare, which walks
+    for (int i = 0; i < 10; ++i) store(big, "entry " + std::to_string(i));
+    big.trim_if_due();
+  }
+  graph::Cache small(folder, 3000);
+  const uint64_t all = small.stats().bytes;
+  ASSERT_GT(all, 3000u);
+  small.trim_if_due();  // walked a moment ago by the other, and nothing stored here: no walk
+  EXPECT_EQ(small.stats().bytes, all);
+  const fs::path stamp = fs::path(folder) / "v1" / "trimmed";
+  ASSERT_TRUE(fs::exists(stamp));
+  fs::last_write_time(stamp, fs::file_time_type::clock::now() - std::chrono::minutes(2));
+  small.trim_if_due();  // a minute has gone: it walks
+  EXPECT_LE(small.stats().bytes, 3000u);
+  for (int i = 10; i < 20; ++i) store(small, "entry " + std::to_string(i));  // more than 150 bytes stored here
+  EXPECT_GT(small.stats().bytes, 3000u);
+  small.trim_if_due();  // just walked, but it stored much since: it walks
+  EXPECT_LE(small.stats().bytes, 3000u);
+}
+
 }  // namespace
 }  // namespace scaffold::test
