@@ -310,14 +310,14 @@ std::string Cache::file_hash(const std::string& path) {
 void Cache::trim_if_due() {
   if (!on_disk()) return;
   // The walk over every entry costs a stat each: at the 12,000 entries of a few weeks' use, some
-  // 50 ms, more than a sketch edit's whole rerun in `--watch`. So it is done at most once a minute
+  // 40 ms, more than a sketch edit's whole rerun in `--watch`. So it is done at most once a minute
   // by all processes sharing the cache (the `trimmed` stamp's time), unless this process stored a
   // twentieth of the limit since its own last walk: the cache exceeds its limit by at most what a
   // minute of small runs stores.
   const fs::path stamp = fs::path(dir_) / "trimmed";
   std::error_code ec;
-  const auto last = fs::last_write_time(stamp, ec);
-  if (!ec && stored_since_walk_ < limit_ / 20 && fs::file_time_type::clock::now() - last < std::chrono::seconds(60)) return;
+  const auto age = fs::file_time_type::clock::now() - fs::last_write_time(stamp, ec);  // (a stamp from the future does not count)
+  if (!ec && stored_since_walk_ < limit_ / 20 && age >= age.zero() && age < std::chrono::seconds(60)) return;
   trim();
   std::ofstream(stamp, std::ios::trunc).flush();  // its time is what counts; a failure only means the next run walks
 }
