@@ -417,7 +417,13 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
               }
               if (now != h) {
                 intact = false;
-                reason[v] = "output " + path + (now.empty() ? " is missing" : " was changed by someone else");
+                // Written over by this node's own last run, with other inputs (a sketch edited and
+                // then put back), the inputs are the news; otherwise someone else wrote it.
+                const auto last = now.empty() ? std::nullopt : cache.previous_preimage(g.path + "\n" + node.name);
+                if (last && *last != preimages[v])
+                  reason[v] = explain_change(last, preimages[v]) + " (output " + path + " holds the last run's result)";
+                else
+                  reason[v] = "output " + path + (now.empty() ? " is missing" : " was changed by someone else");
               }
             }
       if (!outs) reason[v] = problem;

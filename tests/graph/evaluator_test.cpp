@@ -102,6 +102,22 @@ TEST_F(EvaluatorTest, SinkRewritesAMissingOrAlteredOutput) {
   EXPECT_NE(r.log.find("was changed by someone else"), std::string::npos) << r.log;
 }
 
+// A sketch edited and put back: the sink's cached result is for these inputs, but its file holds
+// the edit's. The log says what changed, not that someone else wrote the file.
+TEST_F(EvaluatorTest, SinkBackToEarlierInputsSaysWhatChanged) {
+  write_graph("format = 1\na = TestNum(value = 1)\nTestWrite(x = a, path = \"a.txt\")\n");
+  run();
+  write_graph("format = 1\na = TestNum(value = 2)\nTestWrite(x = a, path = \"a.txt\")\n");
+  run();
+  EXPECT_EQ(read(dir.file("a.txt")), "2.000000\n");
+  write_graph("format = 1\na = TestNum(value = 1)\nTestWrite(x = a, path = \"a.txt\")\n");
+  auto r = run();
+  EXPECT_EQ(read(dir.file("a.txt")), "1.000000\n");
+  EXPECT_EQ(r.log.find("someone else"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("input x changed (output "), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("a.txt holds the last run's result)"), std::string::npos) << r.log;
+}
+
 TEST_F(EvaluatorTest, ValuesAreSharedNotCopied) {
   write_graph("format = 1\nn = TestNum()\nw = TestWarn(x = n)\n");
   auto r = run({"w"}, 1, false);
