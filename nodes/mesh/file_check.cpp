@@ -372,6 +372,8 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
     // Blender writes a normal map as map_Bump (scaffold as map_bump and bump), PBR exporters as norm.
     else if ((w[0] == "map_Bump" || w[0] == "map_bump" || w[0] == "bump" || w[0] == "norm") && w.size() >= 2 && m->normal_map.empty())
       m->normal_map = name_of(w);
+    else if (w[0] == "map_Kd" && w.size() >= 2 && m->colour_map.empty())
+      m->colour_map = name_of(w);
   });
   return out;
 }

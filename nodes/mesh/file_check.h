@@ -43,12 +43,13 @@ struct ObjTriangles {
 ObjTriangles obj_triangles(std::string_view text);
 
 // A .mtl's materials by name: the colour (Kd, and d or 1 - Tr as its alpha; a material with no Kd
-// has none) and the normal map's statement (what follows map_Bump, bump or norm: mtl_map reads
-// it). The colour texture is OpenMesh's to read.
+// has none), the normal map's statement (what follows map_Bump, bump or norm: mtl_map reads it)
+// and the colour texture's (map_Kd), which OpenMesh reads where it finds the .mtl.
 struct MtlMaterial {
   bool coloured = false;
   glm::vec4 colour{1.0f};
   std::string normal_map;
+  std::string colour_map;  // what follows its first map_Kd (OpenMesh reads it too; see load_openmesh)
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 

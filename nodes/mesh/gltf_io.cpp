@@ -294,19 +294,38 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
 }
 
 // tinygltf's own file access, noting every file a .gltf's buffers and images name (besides the
-// file itself), found or not.
+// file itself), found or not; a file not there as named is looked for ignoring case, as for the
+// other formats (file_beside).
 struct Noting {
   std::string main;
   std::vector<std::string>* side_files;
-  void note(const std::string& file) const { note_side_file(*side_files, file, main); }
+  std::map<std::string, std::string> found;  // a file as named -> as the disk spells it
+  void note(const std::string& file) const {
+    if (side_files) note_side_file(*side_files, file, main);
+  }
+  // `file` as the disk spells it, "" if it is not there.
+  std::string on_disk(const std::string& file) {
+    if (tinygltf::FileExists(file, nullptr)) return file;
+    if (auto it = found.find(file); it != found.end()) return it->second;
+    const std::filesystem::path folder = std::filesystem::path(main).parent_path();
+    const std::string prefix = folder.string() + "/";
+    std::string spelled;
+    if (!folder.empty() && file.rfind(prefix, 0) == 0)
+      if (const auto at = on_disk_ignoring_case(folder, file.substr(prefix.size())); !at.empty()) spelled = at.string();
+    if (!spelled.empty()) note(spelled);
+    return found[file] = spelled;
+  }
 };
 bool noting_exists(const std::string& file, void* user) {
-  static_cast<const Noting*>(user)->note(file);
-  return tinygltf::FileExists(file, nullptr);
+  auto* noting = static_cast<Noting*>(user);
+  noting->note(file);
+  return !noting->on_disk(file).empty();
 }
 bool noting_read(std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
-  static_cast<const Noting*>(user)->note(file);
-  return tinygltf::ReadWholeFile(out, err, file, nullptr);
+  auto* noting = static_cast<Noting*>(user);
+  noting->note(file);
+  const std::string spelled = noting->on_disk(file);
+  return tinygltf::ReadWholeFile(out, err, spelled.empty() ? file : spelled, nullptr);
 }
 
 // A primitive's morph targets, into the mesh's blend shapes by name (a glTF mesh names its targets
@@ -728,9 +747,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::string err, warn;
   std::map<int, std::string> images;
   loader.SetImageLoader(keep_image_bytes, &images);
-  Noting noting{path, side_files};
-  if (side_files)
-    loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
+  Noting noting{path, side_files, {}};
+  loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");
   // glTF 1.0 (a .glb of container version 1, a .gltf whose asset says "1.x"), which tinygltf does
   // not read (it finds nothing in such a .gltf, and refuses such a .glb), is Assimp's to read.

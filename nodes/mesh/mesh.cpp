@@ -2,6 +2,7 @@
 #include "nodes/mesh/mesh.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -52,13 +53,46 @@ void note_side_file(std::vector<std::string>& side_files, const std::string& fil
     side_files.push_back(at);
 }
 
+namespace {
+bool same_ignoring_case(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](unsigned char x, unsigned char y) {
+           return std::tolower(x) == std::tolower(y);
+         });
+}
+
+}  // namespace
+
+std::filesystem::path on_disk_ignoring_case(std::filesystem::path folder, const std::filesystem::path& relative) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::path& part : relative) {
+    const std::string name = part.string();
+    if (name.empty() || name == "." || name == ".." || fs::exists(folder / part, ec)) {
+      folder /= part;
+      continue;
+    }
+    std::string found;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string entry = it->path().filename().string();
+      if (same_ignoring_case(entry, name) && (found.empty() || entry < found)) found = entry;
+    }
+    if (found.empty()) return {};
+    folder /= found;
+  }
+  return folder;
+}
+
 std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {
   std::replace(relative.begin(), relative.end(), '\\', '/');  // ".\\tex.jpg"
-  const std::filesystem::path at = std::filesystem::path(mesh_path).parent_path() / relative;
+  const std::filesystem::path folder = std::filesystem::path(mesh_path).parent_path(), at = folder / relative;
   if (looked_at) note_side_file(*looked_at, at.string());
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(at, ec)) return "";
-  return graph::read_file(at.lexically_normal().string());
+  if (std::filesystem::is_regular_file(at, ec)) return graph::read_file(at.lexically_normal().string());
+  if (std::filesystem::path(relative).is_absolute()) return "";
+  const std::filesystem::path found = on_disk_ignoring_case(folder, relative);
+  if (found.empty() || !std::filesystem::is_regular_file(found, ec)) return "";
+  if (looked_at) note_side_file(*looked_at, found.string());  // the cache watches the file read, too
+  return graph::read_file(found.lexically_normal().string());
 }
 
 std::string texture_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at) {

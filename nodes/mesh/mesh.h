@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -186,9 +187,17 @@ inline bool read_beside_obj_and_fbx(const std::string& mime) { return mime != "i
 // Adds a file a mesh load read or looked for to `side_files` (load_mesh's), absolute, once each,
 // unless it is the mesh file `mesh_path` itself.
 void note_side_file(std::vector<std::string>& side_files, const std::string& file, const std::string& mesh_path = "");
+// `relative` under `folder` as the disk spells it: each part of the path that is not there as
+// written is matched against its folder's entries ignoring (ASCII) case; empty if some part
+// matches none. A character made on Windows, where names are read so, names
+// "Textures\\Skin.PNG" where, copied to Linux, its folder holds textures/skin.png; Blender's
+// importers find it the same way (bpy_extras.image_utils.load_image, ncase_cmp). Of entries that
+// differ only in case, the first in order.
+std::filesystem::path on_disk_ignoring_case(std::filesystem::path folder, const std::filesystem::path& relative);
 // The bytes of a file a mesh file names (`relative` to the mesh's folder; Windows exporters'
-// backslashes allowed); "" if it is missing. `looked_at`, if given, gets the file's path, found or
-// not (a cache watches it).
+// backslashes allowed, and its case where the exact name is not there, on_disk_ignoring_case);
+// "" if it is missing. `looked_at`, if given, gets the file's path, found or not (a cache watches
+// it), and the file read under another case.
 std::string file_beside(const std::string& mesh_path, std::string relative, std::vector<std::string>* looked_at = nullptr);
 // The same for a texture; "" if it is missing. Named by a path that is not there (the absolute
 // path of the machine that made it), the file of its name beside the mesh. Its bytes may be in a

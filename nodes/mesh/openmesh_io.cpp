@@ -47,10 +47,15 @@ struct QuietOpenMesh {
 };
 
 // The materials of the libraries an OBJ names (`mtllib a.mtl b.mtl`), beside it; each library
-// goes into `side_files`, found or not.
-std::map<std::string, MtlMaterial> material_libraries(const std::string& path, const ObjTriangles& obj, std::vector<std::string>* side_files) {
+// goes into `side_files`, found or not, and one not found into `not_kept`.
+std::map<std::string, MtlMaterial> material_libraries(const std::string& path, const ObjTriangles& obj, std::vector<std::string>* side_files,
+                                                      std::vector<std::string>* not_kept) {
   std::map<std::string, MtlMaterial> out;
-  for (const std::string& name : obj.libraries) out.merge(mtl_materials(file_beside(path, name, side_files)));
+  for (const std::string& name : obj.libraries) {
+    const std::string text = file_beside(path, name, side_files);
+    if (text.empty() && not_kept) not_kept->push_back("the materials of '" + name + "', which is not beside the mesh");
+    out.merge(mtl_materials(text));
+  }
   return out;
 }
 
@@ -79,7 +84,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   check_mesh_file(path, bytes, ext);
   const bool obj = ext == ".obj";
   const ObjTriangles file_triangles = obj ? obj_triangles(bytes) : ObjTriangles{};
-  const std::map<std::string, MtlMaterial> library = material_libraries(path, file_triangles, side_files);
+  const std::map<std::string, MtlMaterial> library = material_libraries(path, file_triangles, side_files, not_kept);
   QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();
@@ -194,7 +199,23 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     if (used < 0) return -1;
     const std::string& name = file_triangles.materials[used];
     const auto it = library.find(name);
-    if (it == library.end() || !it->second.coloured) return -1;
+    if (it == library.end()) return -1;
+    // A texture OpenMesh did not map: its .mtl is named in another case than the disk spells it,
+    // which OpenMesh does not look for (file_beside does).
+    if (!it->second.colour_map.empty()) {
+      auto [at, fresh] = coloured.emplace(name, static_cast<int32_t>(out.materials.size()));
+      if (fresh) {
+        Material m;
+        MtlMap map;
+        std::tie(m.base_texture, map) = map_texture(it->second.colour_map, "map_Kd");
+        std::string file = map.file;
+        std::replace(file.begin(), file.end(), '\\', '/');
+        m.name = std::filesystem::path(file).filename().string();
+        out.materials.push_back(std::move(m));
+      }
+      return at->second;
+    }
+    if (!it->second.coloured) return -1;
     auto [at, fresh] = coloured.emplace(name, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       Material m;

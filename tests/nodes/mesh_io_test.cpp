@@ -868,6 +868,57 @@ TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
   EXPECT_EQ(not_kept, std::vector<std::string>{"the image 'CesiumLogoFlat.png', which is not beside the mesh"});
 }
 
+TEST(MeshIO, AFileNamedInAnotherCaseIsFoundAsWindowsWouldFindIt) {
+  // A character made on Windows names its files as Windows reads them, ignoring case; copied to
+  // Linux, its folder spells them otherwise. Each is found, as Blender's importers find it, and
+  // the cache watches the file read.
+  TempDir dir;
+  const std::string png = render::encode_png({1, 0, 0, 0, 0, 1}, 2, 1);
+  fs::create_directories(dir.file("textures"));
+  dir.write("textures/skin.png", png);
+  dir.write("Quad.MTL", "newmtl skin\nmap_Kd Textures\\Skin.PNG\n");
+  dir.write("quad.obj", "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl skin\nf 1/1 2/2 3/3\n");
+  std::vector<std::string> side, not_kept;
+  auto m = load_mesh(dir.file("quad.obj"), {}, &side, &not_kept);
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_texture.bytes, png);
+  EXPECT_TRUE(not_kept.empty()) << not_kept[0];
+  auto watched = [&](const std::string& file) {
+    return std::find(side.begin(), side.end(), fs::absolute(dir.file(file)).lexically_normal().string()) != side.end();
+  };
+  EXPECT_TRUE(watched("Quad.MTL") && watched("textures/skin.png"));
+  // A library not there in any case is said to be missing (it was dropped without a word).
+  fs::remove(dir.file("Quad.MTL"));
+  not_kept.clear();
+  EXPECT_TRUE(load_mesh(dir.file("quad.obj"), {}, nullptr, &not_kept)->materials.empty());
+  EXPECT_EQ(not_kept, std::vector<std::string>{"the materials of 'quad.mtl', which is not beside the mesh"});
+  // The same through Assimp's readers: a Collada file naming its image in another case.
+  const std::string dae = test::read(kModels + "Collada/duck.dae");
+  ASSERT_NE(dae.find("duckCM.tga"), std::string::npos);
+  dir.write("duck.dae", dae);
+  dir.write("DUCKCM.TGA", test::read(kModels + "Collada/duckCM.tga"));
+  not_kept.clear();
+  m = load_mesh(dir.file("duck.dae"), {}, nullptr, &not_kept);
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_FALSE(m->materials[0].base_texture.bytes.empty());
+  for (const auto& what : not_kept) EXPECT_EQ(what.find("not beside"), std::string::npos) << what;
+  // And a .gltf whose buffer and image are spelled otherwise on the disk.
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  dir.write("box.gltf", test::read(box + "BoxTextured.gltf"));
+  dir.write("boxtextured0.BIN", test::read(box + "BoxTextured0.bin"));
+  dir.write("cesiumlogoflat.png", test::read(box + "CesiumLogoFlat.png"));
+  not_kept.clear(), side.clear();
+  m = load_mesh(dir.file("box.gltf"), {}, &side, &not_kept);
+  EXPECT_EQ(m->materials[0].base_texture.bytes, test::read(box + "CesiumLogoFlat.png"));
+  EXPECT_TRUE(not_kept.empty()) << not_kept[0];
+  EXPECT_TRUE(watched("cesiumlogoflat.png") && watched("boxtextured0.BIN"));
+  // A name that matches nothing in any case is still missing.
+  fs::remove(dir.file("cesiumlogoflat.png"));
+  not_kept.clear();
+  EXPECT_TRUE(load_mesh(dir.file("box.gltf"), {}, nullptr, &not_kept)->materials[0].base_texture.bytes.empty());
+  EXPECT_EQ(not_kept, std::vector<std::string>{"the image 'CesiumLogoFlat.png', which is not beside the mesh"});
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
