@@ -154,6 +154,22 @@ std::string animation_name(const aiScene* scene, unsigned a) {
   return name.length ? name.C_Str() : "animation_" + std::to_string(a);
 }
 
+// Whether every key of a channel holds its first key's value (to a millionth of its size).
+bool holds_still(const aiNodeAnim* ch) {
+  auto same = [](const auto* keys, unsigned n, auto distance) {
+    for (unsigned k = 1; k < n; ++k)
+      if (!(distance(keys[k].mValue, keys[0].mValue) <= 1e-6)) return false;
+    return true;
+  };
+  auto vectors = [](const aiVector3D& a, const aiVector3D& b) { return (a - b).Length() / std::max(1.0f, b.Length()); };
+  // q and -q are one turn.
+  auto turns = [](const aiQuaternion& a, const aiQuaternion& b) {
+    return 1.0 - std::abs(double(a.w) * b.w + double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z);
+  };
+  return same(ch->mPositionKeys, ch->mNumPositionKeys, vectors) && same(ch->mRotationKeys, ch->mNumRotationKeys, turns) &&
+         same(ch->mScalingKeys, ch->mNumScalingKeys, vectors);
+}
+
 // The file's animations of the skin's joints (a channel of another node is not kept), relative to
 // each joint's parent joint (rebase_track), and of its blend shapes' weights (Assimp's morph
 // channels, an FBX's DeformPercent curves: `shape_of` gives each (mesh, anim mesh)'s blend shape),
@@ -176,8 +192,9 @@ std::vector<Animation> read_animations(const aiScene* scene, const std::map<cons
       const aiNodeAnim* ch = src->mChannels[c];
       const auto it = by_name.find(ch->mNodeName.C_Str());
       if (it == by_name.end()) {
-        // One that holds a node still (a key each, as .X files give every node) loses nothing.
-        passed_over += ch->mNumPositionKeys > 1 || ch->mNumRotationKeys > 1 || ch->mNumScalingKeys > 1;
+        // One that holds a node still loses nothing: a key each, as .X files give every node, or
+        // keys that all hold one value, as Blender's FBX exporter keys an armature's object.
+        passed_over += !holds_still(ch);
         continue;
       }
       const auto [node, joint] = it->second;
@@ -569,6 +586,25 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
         }
         between.push_back(p);
       }
+    }
+    // So is a node above the topmost joints that an animation moves, and every node between:
+    // a game rig's root bone, weighted to no vertex, which carries the character's travel (the
+    // run cycle's bounce of X/Testwuson.X's Root, above its two spine chains). Its keys were
+    // dropped, and the character ran in place.
+    std::set<std::string> animated;
+    for (unsigned a = 0; a < scene->mNumAnimations; ++a)
+      for (unsigned c = 0; c < scene->mAnimations[a]->mNumChannels; ++c)
+        if (!holds_still(scene->mAnimations[a]->mChannels[c])) animated.insert(scene->mAnimations[a]->mChannels[c]->mNodeName.C_Str());
+    for (const auto& [node, joint] : std::map<const aiNode*, int>(joint_of)) {
+      between.clear();
+      size_t moved = 0;  // how many of the ancestors, nearest first, up to the highest animated
+      for (const aiNode* p = node->mParent; p && !joint_of.count(p); p = p->mParent) {
+        between.push_back(p);
+        if (animated.count(p->mName.C_Str())) moved = between.size();
+      }
+      for (size_t k = 0; k < moved; ++k)
+        if (joint_of.emplace(between[k], static_cast<int>(skin.joint_names.size())).second)
+          skin.joint_names.push_back(between[k]->mName.C_Str()), skin.rest_world.push_back(world[between[k]]), skin.parents.push_back(-1);
     }
     for (auto [node, joint] : joint_of)
       for (const aiNode* p = node->mParent; p; p = p->mParent)

@@ -307,11 +307,11 @@ TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
 }
 
 TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
-  // A TD whose FBX animates a node that is not one of its skin's joints, or whose glTF has a
-  // material scaffold does not keep whole, learns it at the line that loads it, and again on a
-  // rerun from the cache.
+  // A TD whose file animates nodes but has no skin to carry them, or whose glTF has a material
+  // scaffold does not keep whole, learns it at the line that loads it, and again on a rerun from
+  // the cache.
   const std::string g = graph("format = 1\n"
-                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/FBX/animation_with_skeleton.fbx\")\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/Collada/anims_with_full_rotations_between_keys.DAE\")\n"
                               "coat = LoadMesh(path = \"/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf\")\n"
                               "SaveMesh(mesh = mesh, path = \"walk.glb\")\n"
                               "SaveMesh(mesh = coat, path = \"coat.glb\")\n"
@@ -319,8 +319,8 @@ TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
   for (int run = 0; run < 2; ++run) {
     auto r = scaffold("run " + quote(g) + " " + cache());
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/FBX/animation_with_skeleton.fbx: not kept: "
-                             "animation 'Armature|ArmatureAction': 1 channel of nodes that are not the skin's joints"),
+    EXPECT_NE(r.err.find(g + ":2:1: warning: LoadMesh 'mesh': /usr/share/assimp/models/Collada/anims_with_full_rotations_between_keys.DAE: "
+                             "not kept: animation 'animation' of nodes (the mesh has no skin)"),
               std::string::npos)
         << "run " << run << ": " << r.err;
     // A clear coat's textures are kept, but for a coat's normal map on a material with none of its

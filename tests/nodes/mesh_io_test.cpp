@@ -264,6 +264,68 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
   }
 }
 
+TEST(MeshIO, AnAnimatedRootAboveTheJointsIsAJointAndCarriesTheCharacter) {
+  // A game rig's root bone, weighted to no vertex, carries the character's travel: Testwuson.X's
+  // Root, above its two spine chains, bobs up and down through the run cycle. Its keys were
+  // dropped (and said to be), and the bison ran without its bounce. Now it is the joint both
+  // chains hang from; the whole body rises and falls with it, in the .glb too.
+  TempDir dir;
+  auto m = load_mesh(kModels + "X/Testwuson.X");
+  ASSERT_TRUE(m->skin);
+  const Skin& skin = *m->skin;
+  auto joint = [&](const std::string& name) {
+    const auto it = std::find(skin.joint_names.begin(), skin.joint_names.end(), name);
+    return it == skin.joint_names.end() ? -1 : static_cast<int>(it - skin.joint_names.begin());
+  };
+  const int root = joint("Root");
+  ASSERT_GE(root, 0);
+  EXPECT_EQ(skin.parents[root], -1);
+  EXPECT_EQ(skin.parents[joint("Spine_Back01")], root);
+  EXPECT_EQ(skin.parents[joint("Spine_Front01")], root);
+  const auto run_at = std::find_if(m->animations.begin(), m->animations.end(), [](const Animation& a) { return a.name == "Wuson_Run"; });
+  ASSERT_NE(run_at, m->animations.end());
+  const Animation& run = *run_at;
+  const auto track = std::find_if(run.tracks.begin(), run.tracks.end(), [&](const JointTrack& t) { return int(t.joint) == root; });
+  ASSERT_NE(track, run.tracks.end());
+  EXPECT_EQ(track->translations.size(), 30u);
+  // Between two moments the root turns not (one rotation key), so every vertex moves by as much
+  // as the root does at least: the body's mean moves with it, and it moves.
+  auto mean = [](const std::vector<glm::vec3>& p) {
+    glm::dvec3 sum(0);
+    for (const auto& q : p) sum += glm::dvec3(q);
+    return sum / double(p.size());
+  };
+  const float t0 = track->translation_times[0], t1 = track->translation_times[6];
+  const auto pose0 = deform::pose_at(skin, run, t0), pose1 = deform::pose_at(skin, run, t1);
+  const glm::dvec3 root_moved = glm::dvec3(pose1[root][3] - pose0[root][3]);
+  ASSERT_GT(glm::length(root_moved), 0.005);
+  EXPECT_EQ(glm::dmat3(pose1[root]), glm::dmat3(pose0[root]));
+  // The legs and the tail swing about it too, so the mean follows it only roughly; the rest of
+  // the body (the head, the spine) more closely.
+  const glm::dvec3 body_moved = mean(deform::skinned(*m, pose1)) - mean(deform::skinned(*m, pose0));
+  EXPECT_GT(glm::dot(body_moved, root_moved), 0.5 * glm::dot(root_moved, root_moved)) << root_moved.y << " " << body_moved.y;
+  // Written to a .glb (validator clean) and to an FBX and read back, it plays the same.
+  save(*m, dir.file("wuson.glb"));
+  EXPECT_EQ(validator_errors(dir.file("wuson.glb")), 0);
+  save(*m, dir.file("wuson.fbx"));
+  for (const char* file : {"wuson.glb", "wuson.fbx"}) {
+    const auto back = load_mesh(dir.file(file));
+    ASSERT_TRUE(back->skin) << file;
+    const auto again = std::find_if(back->animations.begin(), back->animations.end(), [](const Animation& a) { return a.name == "Wuson_Run"; });
+    ASSERT_NE(again, back->animations.end()) << file;
+    // Each joint, by name (an FBX holds a mesh per material, so its vertices come back in another
+    // order), where it was at each moment.
+    for (float time : {t0, t1, 0.7f}) {
+      const auto a = deform::pose_at(skin, run, time), b = deform::pose_at(*back->skin, *again, time);
+      for (size_t j = 0; j < back->skin->joint_count(); ++j) {
+        const int was = joint(back->skin->joint_names[j]);
+        ASSERT_GE(was, 0) << file << ": " << back->skin->joint_names[j];
+        ASSERT_LT(glm::length(glm::vec3(a[was][3]) - glm::vec3(b[j][3])), 1e-4f) << file << " at " << time << " s, " << skin.joint_names[was];
+      }
+    }
+  }
+}
+
 TEST(MeshIO, AGltfCubicSplinePlaysAsItsCurve) {
   // An exporter's cubic spline (glTF's CUBICSPLINE: a tangent either side of each key) plays along
   // its curve, not along straight lines through its keys: BCN_Epileptic's .glb with every joint's
@@ -2035,12 +2097,15 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
             std::vector<std::string>{"the clear coat's normal map of material 'CoatNorm_Coated', which has no normal map of its own (its "
                                      "coat's needs the file's tangents, which are not kept)"});
   EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
-  // The armature object's channel (its bone Bone.001, weighted to no vertex, is a joint: it moves
-  // the bones below it).
-  EXPECT_EQ(not_kept("FBX/animation_with_skeleton.fbx"),
-            std::vector<std::string>{"animation 'Armature|ArmatureAction': 1 channel of nodes that are not the skin's joints"});
-  // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each: nothing lost.
-  for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"})
+  // An animation of nodes, where the mesh has no skin to carry it.
+  EXPECT_EQ(not_kept("Collada/anims_with_full_rotations_between_keys.DAE"),
+            std::vector<std::string>{"animation 'animation' of nodes (the mesh has no skin)"});
+  // BCN_Epileptic.X's animation holds three nodes that are not joints still, a key each, and
+  // Blender's FBX exporter keys the armature's object with two keys of one value: nothing lost
+  // (the armature's channel was said to be, where it held the object where it stood). Testwuson.X
+  // moves its root, above its joints, which becomes a joint (AnAnimatedRootAboveTheJoints...).
+  for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf",
+                           "FBX/animation_with_skeleton.fbx", "FBX/huesitos.fbx", "X/Testwuson.X"})
     EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
 }
 
