@@ -423,6 +423,33 @@ void linear_from_cubic(const std::vector<float>& times, const std::vector<float>
   if (keys > 1) curve(keys - 2, 1.0, a), put(times[keys - 1], a);
 }
 
+// Whether an animation channel holds its node still: every key one value (to a millionth of its
+// size), a cubic spline's tangents all zero; a channel that cannot be read moves (read_animations
+// says why).
+bool holds_still(const tinygltf::Model& model, const tinygltf::Animation& ga, const tinygltf::AnimationChannel& ch) {
+  if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) return true;  // passed over, nothing lost
+  try {
+    const tinygltf::AnimationSampler& sampler = ga.samplers[ch.sampler];
+    const AccessorReader values(model, sampler.output, "", "");
+    const bool cubic = sampler.interpolation == "CUBICSPLINE";
+    const int n = values.components();
+    const size_t count = values.count();
+    const size_t first = cubic ? 1 : 0, per = cubic ? 3 : 1;
+    if (count <= first) return true;
+    double size = 0;
+    for (int c = 0; c < n; ++c) size = std::max(size, std::abs(values.get(first, c)));
+    const double within = 1e-6 * std::max(1.0, size);
+    for (size_t e = 0; e < count; ++e)
+      for (int c = 0; c < n; ++c) {
+        const bool tangent = cubic && e % per != 1;
+        if (std::abs(values.get(e, c) - (tangent ? 0.0 : values.get(first, c))) > within) return false;
+      }
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // The glTF's animations: each channel of a skin's joint the keys of one property of its track
 // (relative to its parent joint, rebase_track), and each `weights` channel of a node whose mesh
 // has morph targets the weights of its blend shapes (`shapes_of_node`: per target, its blend
@@ -450,7 +477,7 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const std::
       const bool moves = joint != joint_of_node.end() && (ch.target_path == "translation" || ch.target_path == "rotation" || ch.target_path == "scale");
       const bool weighs = shaped != shapes_of_node.end() && ch.target_path == "weights";
       if (!moves && !weighs) {
-        ++passed_over;
+        passed_over += !holds_still(model, ga, ch);
         continue;
       }
       const tinygltf::AnimationSampler& sampler = ga.samplers[ch.sampler];
@@ -1038,6 +1065,31 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   if (beyond_four)
     dropped.push_back("skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four strongest, their sum made one again");
   if (any_skin) {
+    // A node above a joint, or between two, that an animation moves is a joint too, and so is
+    // every node between it and the joint: it moves the joints below it (a game rig's root, above
+    // the skin's joints, carrying the character's travel; an armature's object keyed by Blender).
+    std::set<int> animated;
+    for (const auto& ga : model.animations)
+      for (const auto& ch : ga.channels)
+        if (ch.target_path != "weights" && ch.target_node >= 0 && ch.target_node < static_cast<int>(model.nodes.size()) &&
+            !holds_still(model, ga, ch))
+          animated.insert(ch.target_node);
+    std::vector<int> above;
+    for (const auto& [node, joint] : std::map<int, int>(joint_of_node)) {
+      above.clear();
+      size_t moved = 0;
+      for (int p = parent[node]; p >= 0 && !joint_of_node.count(p); p = parent[p]) {
+        above.push_back(p);
+        if (animated.count(p)) moved = above.size();
+      }
+      for (size_t k = 0; k < moved; ++k)
+        if (joint_of_node.emplace(above[k], static_cast<int>(skin.joint_names.size())).second) {
+          const int n = above[k];
+          skin.joint_names.push_back(model.nodes[n].name.empty() ? "joint_" + std::to_string(n) : model.nodes[n].name);
+          skin.rest_world.push_back(world[n]);
+          skin.parents.push_back(-1);
+        }
+    }
     for (auto [node, joint] : joint_of_node)
       for (int p = parent[node]; p >= 0; p = parent[p])
         if (auto it = joint_of_node.find(p); it != joint_of_node.end()) {

@@ -326,6 +326,82 @@ TEST(MeshIO, AnAnimatedRootAboveTheJointsIsAJointAndCarriesTheCharacter) {
   }
 }
 
+TEST(MeshIO, AGltfNodeAnimatedAboveTheSkinsJointsIsAJoint) {
+  // A glTF's skin need not list the node its skeleton hangs from, and an exporter keys a rig's
+  // travel there (Blender's armature object): BCN_Epileptic's .glb with its skeleton hung from a
+  // new node "Mover" that an animation carries half a unit up in a second. Mover becomes the
+  // joint the skeleton's root hangs from, and the whole body rises with it. A node that is no
+  // joint's nor any mesh's, keyed to hold still, loses nothing; keyed to move, it is said.
+  TempDir dir;
+  const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
+  save(*m, dir.file("bcn.glb"));
+  Glb g = read_glb(dir.file("bcn.glb"));
+  auto& nodes = g.json["nodes"];
+  std::set<int> joints;
+  for (const auto& j : g.json["skins"][0]["joints"]) joints.insert(j.get<int>());
+  // The node scaffold writes above the joints ("skeleton") gets Mover between it and them.
+  auto& roots = g.json["scenes"][0]["nodes"];
+  int skeleton = -1;
+  for (const auto& r : roots)
+    if (nodes[r.get<int>()].contains("children") && joints.count(nodes[r.get<int>()]["children"][0].get<int>())) skeleton = r.get<int>();
+  ASSERT_GE(skeleton, 0);
+  const int mover = static_cast<int>(nodes.size()), prop = mover + 1;
+  nodes.push_back({{"name", "Mover"}, {"children", nodes[skeleton]["children"]}});
+  nodes.push_back({{"name", "Prop"}});
+  nodes[skeleton]["children"] = {mover};
+  roots.push_back(prop);
+  auto append = [&](const std::vector<float>& data, size_t count, const char* type) {
+    const size_t offset = g.bin.size();
+    g.bin.append(reinterpret_cast<const char*>(data.data()), 4 * data.size());
+    g.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 4 * data.size()}});
+    nlohmann::json a = {{"bufferView", g.json["bufferViews"].size() - 1}, {"componentType", 5126}, {"count", count}, {"type", type}};
+    if (std::string(type) == "SCALAR") a["min"] = {data.front()}, a["max"] = {data.back()};
+    g.json["accessors"].push_back(a);
+    return g.json["accessors"].size() - 1;
+  };
+  const size_t times = append({0, 1}, 2, "SCALAR");
+  const size_t up = append({0, 0, 0, 0, 0.5f, 0}, 2, "VEC3"), still = append({1, 2, 3, 1, 2, 3}, 2, "VEC3");
+  auto travel = [&](int prop_keys) {
+    nlohmann::json anim = {{"name", "Travel"}, {"samplers", nlohmann::json::array()}, {"channels", nlohmann::json::array()}};
+    anim["samplers"].push_back({{"input", times}, {"output", up}});
+    anim["samplers"].push_back({{"input", times}, {"output", prop_keys}});
+    anim["channels"].push_back({{"sampler", 0}, {"target", {{"node", mover}, {"path", "translation"}}}});
+    anim["channels"].push_back({{"sampler", 1}, {"target", {{"node", prop}, {"path", "translation"}}}});
+    return anim;
+  };
+  g.json["animations"] = nlohmann::json::array({travel(static_cast<int>(still))});
+  write_glb(g, dir.file("mover.glb"));
+  std::vector<std::string> not_kept;
+  const auto moved = load_mesh(dir.file("mover.glb"), {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept[0];
+  ASSERT_TRUE(moved->skin);
+  const Skin& skin = *moved->skin;
+  const auto at = std::find(skin.joint_names.begin(), skin.joint_names.end(), "Mover");
+  ASSERT_NE(at, skin.joint_names.end());
+  const int j = static_cast<int>(at - skin.joint_names.begin());
+  EXPECT_EQ(skin.parents[j], -1);
+  EXPECT_EQ(std::count(skin.parents.begin(), skin.parents.end(), -1), 1) << "the skeleton's root hangs from it";
+  ASSERT_EQ(moved->animations.size(), 1u);
+  const auto a = deform::skinned(*moved, deform::pose_at(skin, moved->animations[0], 0));
+  const auto b = deform::skinned(*moved, deform::pose_at(skin, moved->animations[0], 1));
+  for (size_t v = 0; v < a.size(); ++v) {
+    ASSERT_LT(glm::length(a[v] - moved->positions[v]), 1e-3f) << v;
+    ASSERT_LT(glm::length(b[v] - a[v] - glm::vec3(0, 0.5f, 0)), 1e-3f) << v;
+  }
+  // Written again (validator clean), it plays the same.
+  save(*moved, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
+  const auto again = load_mesh(dir.file("again.glb"));
+  const auto c = deform::skinned(*again, deform::pose_at(*again->skin, again->animations[0], 1));
+  for (size_t v = 0; v < b.size(); ++v) ASSERT_LT(glm::length(c[v] - b[v]), 1e-4f) << v;
+  // The prop keyed to move: not kept, and said.
+  g.json["animations"] = nlohmann::json::array({travel(static_cast<int>(up))});
+  write_glb(g, dir.file("prop.glb"));
+  not_kept.clear();
+  load_mesh(dir.file("prop.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"animation 'Travel': 1 channel of nodes that are neither the skin's joints nor meshes with morph targets"});
+}
+
 TEST(MeshIO, AGltfCubicSplinePlaysAsItsCurve) {
   // An exporter's cubic spline (glTF's CUBICSPLINE: a tangent either side of each key) plays along
   // its curve, not along straight lines through its keys: BCN_Epileptic's .glb with every joint's
