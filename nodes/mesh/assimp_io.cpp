@@ -59,8 +59,9 @@ aiMatrix4x4 to_assimp(const glm::mat4& m) {
 Texture texture_of(const aiScene* scene, const aiString& file, const std::string& model_path, std::vector<std::string>* side_files,
                    std::vector<std::string>& dropped) {
   Texture out;
-  // Assimp's name for a texture a file lacks (an MD2 without a skin): no file to look for.
-  if (std::string_view(file.C_Str()).starts_with("$texture_dummy")) return out;
+  // Assimp's name for a texture a file lacks (an MD2 without a skin), or none at all (an MD5
+  // shader of no image): no file to look for.
+  if (std::string_view(file.C_Str()).starts_with("$texture_dummy") || file.length == 0) return out;
   if (const aiTexture* t = scene->GetEmbeddedTexture(file.C_Str())) {
     if (t->mHeight == 0) {
       out.bytes.assign(reinterpret_cast<const char*>(t->pcData), t->mWidth);  // compressed: the file's bytes
@@ -94,6 +95,12 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   } else if (m->Get(AI_MATKEY_COLOR_DIFFUSE, colour) == AI_SUCCESS) {
     float opacity = 1;
     m->Get(AI_MATKEY_OPACITY, opacity);
+    // A Collada material of no opacity at all is opaque: 3ds Max's exporters write a
+    // <transparency> of 0 for a material with none, which COLLADA's A_ONE rule makes invisible,
+    // and Blender's importer reads as opaque (Debian's Collada/earthCylindrical.DAE, a globe that
+    // came out as nothing).
+    const std::string ext = graph::lower_extension(model_path);
+    if (!(opacity > 0) && (ext == ".dae" || ext == ".zae")) opacity = 1;
     out.base_color = glm::vec4(colour.r, colour.g, colour.b, std::clamp(opacity, 0.0f, 1.0f));
   }
   if (out.base_color.a < 1) out.alpha_mode = "BLEND";  // glTF's way to show a translucent colour

@@ -88,7 +88,11 @@ std::string file_beside(const std::string& mesh_path, std::string relative, std:
   if (looked_at) note_side_file(*looked_at, at.string());
   std::error_code ec;
   if (std::filesystem::is_regular_file(at, ec)) return graph::read_file(at.lexically_normal().string());
-  if (std::filesystem::path(relative).is_absolute()) return "";
+  // A path from the root of a Windows drive ("\\..\\LWO\\earth.jpg", as Debian's
+  // Collada/earthCylindrical.DAE names its texture), which is not there from this machine's root,
+  // is looked for from the mesh's folder.
+  if (!relative.empty() && relative[0] == '/') relative.erase(0, relative.find_first_not_of('/'));
+  if (relative.empty() || std::filesystem::path(relative).is_absolute()) return "";
   const std::filesystem::path found = on_disk_ignoring_case(folder, relative);
   if (found.empty() || !std::filesystem::is_regular_file(found, ec)) return "";
   if (looked_at) note_side_file(*looked_at, found.string());  // the cache watches the file read, too

@@ -1040,6 +1040,17 @@ TEST(MeshIO, AFileNamedInAnotherCaseIsFoundAsWindowsWouldFindIt) {
   ASSERT_EQ(m->materials.size(), 1u);
   EXPECT_FALSE(m->materials[0].base_texture.bytes.empty());
   for (const auto& what : not_kept) EXPECT_EQ(what.find("not beside"), std::string::npos) << what;
+  // Debian's Collada/earthCylindrical.DAE names its texture from the root of a Windows drive and
+  // in another case, \\..\\LWO\\LWO2\\MappingModes\\EarthCylindric.jpg: it is found from the
+  // mesh's folder. Its material's transparency of 0, as 3ds Max writes one with none, is opaque,
+  // as Blender reads it (the globe came out invisible).
+  not_kept.clear();
+  m = load_mesh(kModels + "Collada/earthCylindrical.DAE", {}, nullptr, &not_kept);
+  EXPECT_TRUE(not_kept.empty()) << not_kept[0];
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->materials[0].base_texture.bytes, test::read(kModels + "LWO/LWO2/MappingModes/earthCylindric.jpg"));
+  EXPECT_EQ(m->materials[0].base_color.a, 1.0f);
+  EXPECT_EQ(m->materials[0].alpha_mode, "OPAQUE");
   // And a .gltf whose buffer and image are spelled otherwise on the disk.
   const std::string box = kModels + "glTF2/BoxTextured-glTF/";
   dir.write("box.gltf", test::read(box + "BoxTextured.gltf"));
