@@ -426,7 +426,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                         aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
+                         aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords;
   const aiScene* scene = importer.ReadFile(path, flags);
   if (!scene || !scene->mRootNode) {
     std::string hint;
@@ -622,6 +622,13 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
+  // Every vertex's colour transparent black is no painting: Assimp reads some .blend files' colour
+  // layers so (BLEND/BlenderDefault_250.blend, whose layer Blender reads as white), and a viewer
+  // multiplying the material by it shows nothing but black.
+  if (any_colour && std::all_of(out.colors.begin(), out.colors.end(), [](const glm::vec4& c) { return c == glm::vec4(0); })) {
+    out.colors.clear();
+    dropped.push_back("vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), which would hide the surface");
+  }
   if (!any_uv1) out.uvs1.clear();
   static const Skin no_skin;
   out.animations = read_animations(scene, joint_of, world, out.skin ? *out.skin : no_skin, shape_of, out.morphs, dropped);

@@ -1068,6 +1068,22 @@ TEST(MeshIO, AFileNamedInAnotherCaseIsFoundAsWindowsWouldFindIt) {
   EXPECT_EQ(not_kept, std::vector<std::string>{"the image 'CesiumLogoFlat.png', which is not beside the mesh"});
 }
 
+TEST(MeshIO, ATextureProjectedOntoTheSurfaceGetsItsUVs) {
+  // LightWave and 3ds Max map a texture by projection (planar, cylindrical, spherical), with no
+  // UVs in the file: Debian's LWO/LWO2/MappingModes globes came out black, every vertex at UV
+  // (0, 0), one dark texel. Assimp's projection now gives them UVs, as those programs show them.
+  for (const char* name : {"earth_cylindrical_y.lwo", "earth_planar_z.lwo", "earth_spherical_x.lwo"}) {
+    const auto m = load_mesh(kModels + "LWO/LWO2/MappingModes/" + name);
+    ASSERT_EQ(m->uvs.size(), m->vertex_count()) << name;
+    glm::vec2 low(1e9f), high(-1e9f);
+    for (const auto& uv : m->uvs) low = glm::min(low, uv), high = glm::max(high, uv);
+    EXPECT_GT(high.x - low.x, 0.5f) << name;
+    EXPECT_GT(high.y - low.y, 0.5f) << name;
+    ASSERT_FALSE(m->materials.empty());
+    EXPECT_FALSE(m->materials[0].base_texture.bytes.empty()) << name;
+  }
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
@@ -2184,6 +2200,12 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
             std::vector<std::string>{"the clear coat's normal map of material 'CoatNorm_Coated', which has no normal map of its own (its "
                                      "coat's needs the file's tangents, which are not kept)"});
   EXPECT_EQ(not_kept("glTF2/textureTransform/TextureTransformTest.gltf"), std::vector<std::string>{}) << "KHR_texture_transform is kept";
+  // A colour layer Assimp reads as transparent black throughout (Blender reads it as white): left
+  // out, for a viewer would show the cube black.
+  EXPECT_EQ(not_kept("BLEND/BlenderDefault_250.blend"),
+            std::vector<std::string>{"vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), "
+                                     "which would hide the surface"});
+  EXPECT_TRUE(load_mesh(kModels + "BLEND/BlenderDefault_250.blend")->colors.empty());
   // An animation of nodes, where the mesh has no skin to carry it.
   EXPECT_EQ(not_kept("Collada/anims_with_full_rotations_between_keys.DAE"),
             std::vector<std::string>{"animation 'animation' of nodes (the mesh has no skin)"});
