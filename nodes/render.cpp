@@ -61,7 +61,7 @@ std::shared_ptr<const Mesh> posed(const std::shared_ptr<const Mesh>& mesh, const
 
 const graph::NodeSchema& render_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Render", 7,
+      graph::NodeSchema("Render", 8,
                         "Draw a mesh's front and side views, coloured by part, with hulls, fitted vectors and the skeleton "
                         "overlaid on the front view, to PNG")
           .input("mesh", "Mesh", "the mesh")
@@ -74,7 +74,8 @@ const graph::NodeSchema& render_schema() {
           .choice("view", "front+side", {"front", "side", "front+side"}, "which views")
           .choice("colour", "parts", {"parts", "material"},
                   "what the surface shows: the parts' colours (grey without parts), or the mesh's own materials, their colours and "
-                  "textures, times its vertex colours, and their glow, as a viewer would show it unlit")
+                  "textures, times its vertex colours, and their glow, as a viewer would show it unlit, its silhouette "
+                  "outlined in grey (a white material shows on the white paper)")
           .integer("size", 800, graph::Range{64, 8192}, "the picture's height in pixels")
           .boolean("skeleton", true, "draw the parts' skeleton, Segment's (off for a deformed mesh: a deformer moves a skinned mesh's rig, drawn by rig, not this)")
           .boolean("rig", false, "draw a skinned mesh's own rig, its joints joined to their parents (deformers move it with the mesh)")
@@ -123,9 +124,14 @@ const graph::NodeSchema& render_schema() {
               }
               paint = render::material_paint(*mesh, images);
             }
-            if (front) render::draw_mesh(canvas, *mesh, paint, render::View::Front, side_offset);
-            if (side) render::draw_mesh(canvas, *mesh, paint, render::View::Side, side_offset);
+            // A material as light as the paper (a clay model's white, unlit) is outlined, so that
+            // it shows; the parts' colours need no outline.
+            const bool own_look = ctx.string("colour") == "material";
+            std::vector<uint8_t> covered;
+            if (front) render::draw_mesh(canvas, *mesh, paint, render::View::Front, side_offset, own_look ? &covered : nullptr);
+            if (side) render::draw_mesh(canvas, *mesh, paint, render::View::Side, side_offset, own_look ? &covered : nullptr);
             const int thick = std::max(1, h / 500);
+            if (own_look) render::outline_covered(canvas, covered, {0.55f, 0.55f, 0.58f}, thick);
             const render::Color ink{0.05f, 0.05f, 0.05f};
             if (front && hulls)
               for (const auto& o : hulls->items) canvas.polyline(o.points, true, ink, thick);

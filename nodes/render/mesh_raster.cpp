@@ -82,8 +82,9 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
   };
 }
 
-void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset) {
+void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset, std::vector<uint8_t>* covered) {
   const int w = canvas.width(), h = canvas.height();
+  if (covered) covered->resize(static_cast<size_t>(w) * h, 0);
   // The z-buffer is per view, so that the two views never hide each other.
   std::vector<float> zbuf(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
   float* px = canvas.pixels();
@@ -128,6 +129,7 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, 
         const size_t at = static_cast<size_t>(y) * w + x;
         const Painted p = paint(i, l0, l1, l2);
         if (!(p.alpha > 0)) continue;  // a hole: what is behind shows
+        if (covered) (*covered)[at] = 1;
         Color col;
         for (int k = 0; k < 3; ++k) col[k] = p.colour[k] * shade;
         if (p.alpha < 1) {
@@ -145,6 +147,24 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, 
     if (f.depth <= zbuf[f.pixel]) continue;
     for (int k = 0; k < 3; ++k) px[f.pixel * 3 + k] = f.colour[k] * f.alpha + px[f.pixel * 3 + k] * (1 - f.alpha);
   }
+}
+
+void outline_covered(Canvas& canvas, const std::vector<uint8_t>& covered, Color c, int thickness) {
+  const int w = canvas.width(), h = canvas.height();
+  if (covered.size() != static_cast<size_t>(w) * h) return;
+  float* px = canvas.pixels();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (covered[static_cast<size_t>(y) * w + x]) continue;
+      bool near = false;  // a covered pixel within `thickness` (a square)
+      for (int dy = -thickness; dy <= thickness && !near; ++dy)
+        for (int dx = -thickness; dx <= thickness && !near; ++dx) {
+          const int u = x + dx, v = y + dy;
+          near = u >= 0 && v >= 0 && u < w && v < h && covered[static_cast<size_t>(v) * w + u];
+        }
+      if (near)
+        for (int k = 0; k < 3; ++k) px[(static_cast<size_t>(y) * w + x) * 3 + k] = c[k];
+    }
 }
 
 }  // namespace scaffold::render

@@ -4,6 +4,7 @@
 // Debian library renders offscreen without a GPU or a window.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -46,7 +47,12 @@ MeshFrame frame_mesh(const Mesh& mesh, bool front, bool side, int height);
 // Draws the triangles flat-shaded in the colours `paint` gives, hidden surfaces removed. A
 // translucent point is blended, after the opaque surfaces are drawn, over what lies behind it,
 // translucent points further back first, so the picture does not depend on the triangles' order.
-void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset);
+// `covered`, if given (the canvas's size), gets 1 at each pixel a surface was drawn on.
+void draw_mesh(Canvas& canvas, const Mesh& mesh, const Paint& paint, View view, double side_offset,
+               std::vector<uint8_t>* covered = nullptr);
+// Draws a line `thickness` pixels wide in `c` round the pixels `covered` marks, outside them: so
+// that a surface as light as the background (a white material, unlit) still shows its shape.
+void outline_covered(Canvas& canvas, const std::vector<uint8_t>& covered, Color c, int thickness);
 // Each triangle in the colour of its first vertex's entry in `colours` (one per vertex).
 void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colours, View view, double side_offset);
 

@@ -289,6 +289,28 @@ TEST_F(Cli, APaintedCharacterKeepsItsVertexColoursAndBlendShapesThroughTheWarp) 
   EXPECT_GT(redness(true), redness(false) + 0.2);
 }
 
+TEST_F(Cli, AWhiteMaterialShowsItsShapeOnThePicture) {
+  // A clay model's white material, drawn unlit as a viewer shows it, is as white as the paper:
+  // Debian's OBJ/cube_usemtl.obj (Kd 1 1 1) came out as a blank picture. It is outlined.
+  const std::string g = graph("format = 1\n"
+                              "mesh = LoadMesh(path = \"/usr/share/assimp/models/OBJ/cube_usemtl.obj\")\n"
+                              "Render(mesh = mesh, colour = \"material\", view = \"front\", path = \"white.png\", size = 200)\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const render::Image picture = render::read_image(dir.file("white.png"));
+  size_t ink = 0, white = 0;
+  for (int i = 0; i < picture.width * picture.height; ++i) {
+    const float* q = &picture.pixels[static_cast<size_t>(i) * picture.channels];
+    const float sum = q[0] + q[1] + q[2];
+    ink += sum < 2.4f, white += sum > 2.99f;
+  }
+  // The cube's front face is a square about 180 pixels across (the picture less its margins):
+  // its outline some 4 x 180 pixels, the rest white.
+  EXPECT_GT(ink, 400u);
+  EXPECT_LT(ink, 2000u);
+  EXPECT_GT(white, static_cast<size_t>(picture.width * picture.height) / 2);
+}
+
 TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
   // A TD checks an animation on the reshaped character by its picture at a moment of it; a name
   // the mesh has no animation of is an error that lists the ones it has, and nothing is written.
