@@ -14,12 +14,20 @@ glm::dvec2 project(View v, glm::vec3 p, double side_offset) {
 MeshFrame frame_mesh(const Mesh& mesh, bool front, bool side, int height) {
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  const double gap = 0.15 * (hi.y - lo.y);
+  // Gaps and pads in proportion to the height, or to a quarter of the breadth or depth for a
+  // mesh that lies flat (a floor, a card): with no height at all it was drawn on a picture 8,192
+  // pixels wide, as a line.
+  double tall = std::max<double>(hi.y - lo.y, 0.25 * std::max(hi.x - lo.x, hi.z - lo.z));
+  if (!(tall > 0)) tall = 1;
+  const double gap = 0.15 * tall;
   // The front view spans x; the side view spans z, shifted to stand right of the front.
   const double side_offset = front ? hi.x + gap - lo.z : 0;
   glm::dvec2 wlo(front ? lo.x : side_offset + lo.z, lo.y), whi(side ? side_offset + hi.z : hi.x, hi.y);
-  const double pad = 0.05 * (whi.y - wlo.y);
+  const double pad = 0.05 * tall;
   wlo -= glm::dvec2(pad), whi += glm::dvec2(pad);
+  // At most four times as wide as it is tall: a flat mesh's views about their middle.
+  if (const double least = (whi.x - wlo.x) / 4, mid = (wlo.y + whi.y) / 2; whi.y - wlo.y < least)
+    wlo.y = mid - least / 2, whi.y = mid + least / 2;
   const int w = std::clamp(static_cast<int>(height * (whi.x - wlo.x) / (whi.y - wlo.y)), 64, 8192);
   return {Canvas(w, height, wlo, whi), side_offset, wlo, whi, pad};
 }

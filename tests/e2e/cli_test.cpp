@@ -311,6 +311,29 @@ TEST_F(Cli, AWhiteMaterialShowsItsShapeOnThePicture) {
   EXPECT_GT(white, static_cast<size_t>(picture.width * picture.height) / 2);
 }
 
+TEST_F(Cli, AFlatMeshIsDrawnOnAPictureOfSensibleSize) {
+  // A mesh with no height (a floor tile lying flat, a card) was framed by its height alone, and
+  // drawn on a picture 8,192 pixels wide; tilted a little, it shows.
+  dir.write("tile.obj", "v 0 0 0\nv 2 0 0\nv 2 0.05 1\nv 0 0.05 1\nf 1 2 3\nf 1 3 4\n");
+  dir.write("floor.obj", "v 0 0 0\nv 2 0 0\nv 2 0 1\nv 0 0 1\nf 1 2 3\nf 1 3 4\n");
+  const std::string g = graph("format = 1\n"
+                              "tile = LoadMesh(path = \"tile.obj\")\n"
+                              "floor = LoadMesh(path = \"floor.obj\")\n"
+                              "Render(mesh = tile, path = \"tile.png\", size = 200)\n"
+                              "Render(mesh = floor, path = \"floor.png\", size = 200)\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* file : {"tile.png", "floor.png"}) {
+    const render::Image picture = render::read_image(dir.file(file));
+    EXPECT_EQ(picture.height, 200) << file;
+    EXPECT_LE(picture.width, 800) << file;
+  }
+  const render::Image tile = render::read_image(dir.file("tile.png"));
+  size_t drawn = 0;
+  for (int i = 0; i < tile.width * tile.height; ++i) drawn += tile.pixels[static_cast<size_t>(i) * tile.channels] < 0.95f;
+  EXPECT_GT(drawn, 1000u) << "the tilted tile's views";
+}
+
 TEST_F(Cli, RenderPosesASkinnedMeshAtAMomentOfItsAnimation) {
   // A TD checks an animation on the reshaped character by its picture at a moment of it; a name
   // the mesh has no animation of is an error that lists the ones it has, and nothing is written.
