@@ -223,8 +223,11 @@ std::vector<glm::vec3> skinned(const Mesh& mesh, const std::vector<glm::mat4>& j
   for (size_t v = 0; v < out.size(); ++v) {
     glm::mat4 m(0);
     float total = 0;
+    const float share = s.four_share(v);  // the four strongest's of all eight
     for (int k = 0; k < 4; ++k)
-      if (s.weights[v][k] > 0) m += s.weights[v][k] * move[s.joints[v][k]], total += s.weights[v][k];
+      if (s.weights[v][k] > 0) m += share * s.weights[v][k] * move[s.joints[v][k]], total += share * s.weights[v][k];
+    for (int k = 0; s.eight() && k < 4; ++k)
+      if (s.more_weights[v][k] > 0) m += s.more_weights[v][k] * move[s.more_joints[v][k]], total += s.more_weights[v][k];
     if (total > 0) out[v] = glm::vec3((m / total) * glm::vec4(mesh.positions[v], 1));
   }
   return out;

@@ -25,7 +25,8 @@ void follow_with_skin(const Mesh& original, Mesh& deformed);
 
 // The joints' world frames at `time` (seconds) of `animation` (keys interpolated linearly,
 // rotations along the shortest arc; before the first key and after the last, held), and the
-// mesh's vertices skinned by them (linear blend skinning from the rest frames).
+// mesh's vertices skinned by them (linear blend skinning from the rest frames, by all of each
+// vertex's influences, up to eight).
 std::vector<glm::mat4> pose_at(const Skin& skin, const Animation& animation, float time);
 std::vector<glm::vec3> skinned(const Mesh& mesh, const std::vector<glm::mat4>& joint_world);
 

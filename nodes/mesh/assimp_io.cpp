@@ -424,7 +424,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   Assimp::Importer importer;
   if (side_files || linear) importer.SetIOHandler(new NotingIO(path, side_files, linear ? &*linear : nullptr));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
+  importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 8);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                          aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords;
   const aiScene* scene = importer.ReadFile(path, flags);
@@ -477,7 +477,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   Skin skin;
   std::map<const aiNode*, int> joint_of;
   uint32_t component = 0;
-  bool any_bones = false, any_colour = false, any_uv1 = false;
+  bool any_bones = false, any_colour = false, any_uv1 = false, any_more = false;
   std::map<std::pair<const aiMesh*, unsigned>, int> shape_of;  // (mesh, its anim mesh) -> blend shape
 
   for (const auto& [node, node_world] : mesh_nodes) {
@@ -529,14 +529,24 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
         out.colors.push_back(srgb_to_linear(glm::vec4(c.r, c.g, c.b, c.a)));
         any_colour = any_colour || m->mColors[0];
         out.components.push_back(component);
-        glm::u16vec4 j(0);
-        glm::vec4 w(0);
-        // LimitBoneWeights has kept at most four; renormalise them.
-        for (size_t i = 0; i < bind[v].size() && i < 4; ++i) j[i] = static_cast<uint16_t>(bind[v][i].first), w[i] = bind[v][i].second;
+        glm::u16vec4 j(0), mj(0);
+        glm::vec4 w(0), mw(0);
+        // LimitBoneWeights has kept at most eight: the four strongest, their sum made one, and
+        // the rest as their shares of all (Skin::more_weights).
+        std::stable_sort(bind[v].begin(), bind[v].end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+        float all = 0;
+        for (size_t i = 0; i < bind[v].size() && i < 8; ++i) {
+          (i < 4 ? j[i] : mj[i - 4]) = static_cast<uint16_t>(bind[v][i].first);
+          (i < 4 ? w[i] : mw[i - 4]) = bind[v][i].second;
+          all += bind[v][i].second;
+        }
         const float sum = w.x + w.y + w.z + w.w;
-        if (sum > 0) w /= sum;
+        if (sum > 0) w /= sum, mw /= all;
+        any_more = any_more || bind[v].size() > 4;
         skin.joints.push_back(j);
         skin.weights.push_back(w);
+        skin.more_joints.push_back(mj);
+        skin.more_weights.push_back(mw);
       }
       // Blend shapes (an FBX's, a Collada morph's): Assimp holds each as the vertices' places and
       // normals at full weight; by name, across the file's meshes.
@@ -619,6 +629,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
           skin.parents[joint] = it->second;
           break;
         }
+    if (!any_more) skin.more_joints.clear(), skin.more_weights.clear();
     out.skin = std::move(skin);
   }
   if (!any_colour) out.colors.clear();
@@ -1540,8 +1551,12 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     std::vector<std::vector<aiVertexWeight>> weights(s.joint_count());
     for (unsigned k = 0; k < used_of[g].size(); ++k) {
       const unsigned v = used_of[g][k];
+      const float share = s.four_share(v);  // of the eight, for a rig of eight influences
       for (int q = 0; q < 4; ++q)
-        if (s.weights[v][q] > 0 && s.joints[v][q] < s.joint_count()) weights[s.joints[v][q]].emplace_back(k, s.weights[v][q]);
+        if (s.weights[v][q] > 0 && s.joints[v][q] < s.joint_count()) weights[s.joints[v][q]].emplace_back(k, s.weights[v][q] * share);
+      for (int q = 0; s.eight() && q < 4; ++q)
+        if (s.more_weights[v][q] > 0 && s.more_joints[v][q] < s.joint_count())
+          weights[s.more_joints[v][q]].emplace_back(k, s.more_weights[v][q]);
     }
     m->mNumBones = static_cast<unsigned>(s.joint_count());
     m->mBones = new aiBone*[m->mNumBones];

@@ -7,6 +7,7 @@
 #include <meshoptimizer.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
@@ -903,7 +904,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     if (j.is_object()) j.erase("targetNames"), j.erase("parts");
     return j.is_object() && j.empty() ? std::string() : j.dump();
   };
-  bool beyond_four = false;  // a vertex had more than four skin weights, of which it keeps four
+  bool any_more = false;      // a vertex had more than four skin weights
+  bool beyond_eight = false;  // one had more than eight, of which it keeps eight
   for (int n : order) {
     const auto& node = model.nodes[n];
     if (node.mesh < 0) continue;
@@ -970,7 +972,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         any_colour = true;
       }
       // Every set of skin weights (a rig of eight influences a vertex has two, JOINTS_1 and
-      // WEIGHTS_1 beside the first), of which each vertex keeps its four strongest.
+      // WEIGHTS_1 beside the first), of which each vertex keeps its eight strongest.
       for (int set = 0; gskin; ++set) {
         const std::string joints = "JOINTS_" + std::to_string(set), weights = "WEIGHTS_" + std::to_string(set);
         auto j = prim.attributes.find(joints), w = prim.attributes.find(weights);
@@ -988,8 +990,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         glm::vec4 p(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2), 1);
         glm::vec4 nv = nrm ? glm::vec4(nrm->get(i, 0), nrm->get(i, 1), nrm->get(i, 2), 0) : glm::vec4(0);
         glm::mat4 m = world[n];
-        glm::u16vec4 jv(0);
-        glm::vec4 wv(0);
+        glm::u16vec4 jv(0), mj(0);
+        glm::vec4 wv(0), mw(0);
         if (!jts.empty()) {
           influences.clear();
           for (size_t set = 0; set < jts.size(); ++set)
@@ -1000,23 +1002,25 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
               if (lj >= skin_mats.size()) throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
               influences.emplace_back(w, lj);
             }
-          // The four strongest, in the order the file gives them where it gives four or fewer.
+          // The eight strongest, the four strongest first, in the order the file gives them where
+          // it gives four or fewer.
           if (influences.size() > 4) {
             std::stable_sort(influences.begin(), influences.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-            influences.resize(4);
-            beyond_four = true;
+            if (influences.size() > 8) influences.resize(8), beyond_eight = true;
+            any_more = true;
           }
           m = glm::mat4(0);
-          float total = 0;
+          float total = 0, four = 0;
           for (size_t k = 0; k < influences.size(); ++k) {
             const auto [w, lj] = influences[k];
             m += w * skin_mats[lj];
             total += w;
-            jv[k] = static_cast<uint16_t>(local_to_joint[lj]);
-            wv[k] = w;
+            (k < 4 ? jv[k] : mj[k - 4]) = static_cast<uint16_t>(local_to_joint[lj]);
+            (k < 4 ? wv[k] : mw[k - 4]) = w;
+            if (k < 4) four += w;
           }
-          if (total <= 0) m = world[n], wv = glm::vec4(0);
-          else m /= total, wv /= total;
+          if (total <= 0) m = world[n], wv = glm::vec4(0), mw = glm::vec4(0);
+          else m /= total, wv /= four, mw /= total;
         }
         out.positions.push_back(glm::vec3(m * p));
         if (!prim.targets.empty()) placed.push_back(m);
@@ -1029,6 +1033,8 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
         out.components.push_back(component);
         skin.joints.push_back(jv);
         skin.weights.push_back(wv);
+        skin.more_joints.push_back(mj);
+        skin.more_weights.push_back(mw);
       }
       {
         std::optional<AccessorReader> idx;
@@ -1062,8 +1068,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   }
   if (std::all_of(out.component_extras.begin(), out.component_extras.end(), [](const auto& e) { return e.node.empty() && e.mesh.empty(); }))
     out.component_extras.clear();
-  if (beyond_four)
-    dropped.push_back("skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four strongest, their sum made one again");
+  if (beyond_eight)
+    dropped.push_back("skin weights beyond eight a vertex (JOINTS_2, WEIGHTS_2 and on): each vertex keeps its eight strongest, their sum made one again");
+  if (!any_more) skin.more_joints.clear(), skin.more_weights.clear();
   if (any_skin) {
     // A node above a joint, or between two, that an animation moves is a joint too, and so is
     // every node between it and the joint: it moves the joints below it (a game rig's root, above
@@ -1382,8 +1389,8 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
       for (auto& x : v) x /= joint_scale;
     return v;
   };
-  std::vector<glm::u16vec4> joints;
-  std::vector<glm::vec4> weights;
+  std::vector<glm::u16vec4> joints, joints1;  // JOINTS_0, and JOINTS_1 for a rig of eight influences
+  std::vector<glm::vec4> weights, weights1;
   if (skinned) {
     const Skin& s = *mesh.skin;
     // glTF requires weights that sum to 1 and no joint named twice with a weight; a vertex the
@@ -1391,26 +1398,37 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     int first_root = 0;
     for (size_t j = 0; j < s.joint_count(); ++j)
       if (s.parents[j] < 0) { first_root = static_cast<int>(j); break; }
+    const bool eight = s.eight();
     joints.resize(s.joints.size());
     weights.resize(s.weights.size());
+    if (eight) joints1.resize(s.joints.size()), weights1.resize(s.weights.size());
+    std::array<uint16_t, 8> j;
+    std::array<float, 8> w;
     for (size_t v = 0; v < s.joints.size(); ++v) {
-      glm::u16vec4 j(0);
-      glm::vec4 w(0);
       int k = 0;
-      for (int i = 0; i < 4; ++i) {
-        if (s.weights[v][i] <= 0) continue;
+      auto add = [&](uint16_t joint, float weight) {
+        if (!(weight > 0)) return;
         int found = -1;
-        for (int q = 0; q < k; ++q) if (j[q] == s.joints[v][i]) found = q;
-        if (found >= 0) w[found] += s.weights[v][i];
-        else j[k] = s.joints[v][i], w[k] = s.weights[v][i], ++k;
-      }
-      const float total = w.x + w.y + w.z + w.w;
-      if (total <= 0) j = glm::u16vec4(first_root, 0, 0, 0), w = glm::vec4(1, 0, 0, 0);
-      else w /= total;
+        for (int q = 0; q < k; ++q) if (j[q] == joint) found = q;
+        if (found >= 0) w[found] += weight;
+        else j[k] = joint, w[k] = weight, ++k;
+      };
+      const float share = s.four_share(v);
+      for (int i = 0; i < 4; ++i) add(s.joints[v][i], s.weights[v][i] * share);
+      if (eight)
+        for (int i = 0; i < 4; ++i) add(s.more_joints[v][i], s.more_weights[v][i]);
+      float total = 0;
+      for (int q = 0; q < k; ++q) total += w[q];
+      if (total <= 0) j[0] = static_cast<uint16_t>(first_root), w[0] = 1, k = 1, total = 1;
+      for (int q = k; q < 8; ++q) j[q] = 0, w[q] = 0;
+      for (int q = 0; q < 8; ++q) w[q] /= total;
       // Renormalise in float so the sum is as close to 1 as float allows.
-      w.x = 1.0f - (w.y + w.z + w.w);
-      joints[v] = j;
-      weights[v] = w;
+      float rest = 0;
+      for (int q = 1; q < 8; ++q) rest += w[q];
+      w[0] = 1.0f - rest;
+      joints[v] = glm::u16vec4(j[0], j[1], j[2], j[3]);
+      weights[v] = glm::vec4(w[0], w[1], w[2], w[3]);
+      if (eight) joints1[v] = glm::u16vec4(j[4], j[5], j[6], j[7]), weights1[v] = glm::vec4(w[4], w[5], w[6], w[7]);
     }
   }
 
@@ -1485,6 +1503,10 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
     if (skinned) {
       prim.attributes["JOINTS_0"] = b.add(picked(joints, vs), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
       prim.attributes["WEIGHTS_0"] = b.add(picked(weights, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+      if (!joints1.empty()) {
+        prim.attributes["JOINTS_1"] = b.add(picked(joints1, vs), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+        prim.attributes["WEIGHTS_1"] = b.add(picked(weights1, vs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+      }
     }
     // One primitive per material, the vertex attributes shared: each has its own triangles.
     std::map<int, std::vector<uint32_t>> by_material;  // material (-1: none) -> indices

@@ -197,6 +197,8 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(skin->rest_world);
     w.vec(skin->joints);
     w.vec(skin->weights);
+    w.vec(skin->more_joints);
+    w.vec(skin->more_weights);
   }
   w.u32(static_cast<uint32_t>(materials.size()));
   for (const auto& m : materials) {
@@ -261,6 +263,8 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     s.rest_world = r.vec<glm::mat4>();
     s.joints = r.vec<glm::u16vec4>();
     s.weights = r.vec<glm::vec4>();
+    s.more_joints = r.vec<glm::u16vec4>();
+    s.more_weights = r.vec<glm::vec4>();
     m->skin = std::move(s);
   }
   const uint32_t materials = r.u32();
@@ -489,11 +493,20 @@ void validate_mesh(const Mesh& m) {
     const size_t j = s.joint_names.size();
     if (s.parents.size() != j || s.rest_world.size() != j) fail("skin joint arrays disagree");
     if (s.joints.size() != n || s.weights.size() != n) fail("skin weights do not match the vertices");
+    if (s.more_joints.size() != s.more_weights.size() || (s.eight() && s.more_weights.size() != n))
+      fail("skin weights beyond four do not match the vertices");
     for (size_t i = 0; i < j; ++i)
       if (s.parents[i] >= static_cast<int>(j) || s.parents[i] == static_cast<int>(i)) fail("skin joint " + s.joint_names[i] + " has a bad parent");
     for (size_t v = 0; v < n; ++v)
       for (int k = 0; k < 4; ++k)
-        if (s.weights[v][k] > 0 && s.joints[v][k] >= j) fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
+        if ((s.weights[v][k] > 0 && s.joints[v][k] >= j) || (s.eight() && s.more_weights[v][k] > 0 && s.more_joints[v][k] >= j))
+          fail("vertex " + std::to_string(v) + " is bound to a joint that does not exist");
+    if (s.eight())
+      for (size_t v = 0; v < n; ++v) {
+        const float more = s.more_weights[v].x + s.more_weights[v].y + s.more_weights[v].z + s.more_weights[v].w;
+        if (!(more >= 0 && more < 1) || glm::any(glm::lessThan(s.more_weights[v], glm::vec4(0))))
+          fail("vertex " + std::to_string(v) + " has skin weights beyond four that are not shares of its whole");
+      }
 
   }
   if (!m.triangle_materials.empty() && m.triangle_materials.size() != m.triangles.size()) fail("triangle materials do not match the triangles");

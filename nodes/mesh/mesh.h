@@ -109,10 +109,22 @@ struct Skin {
   std::vector<std::string> joint_names;
   std::vector<int> parents;          // -1 for a root
   std::vector<glm::mat4> rest_world; // joint-to-mesh-space at rest
-  // Per vertex: up to four joints and weights summing to 1 (glTF's JOINTS_0/WEIGHTS_0).
+  // Per vertex: up to four joints and weights summing to 1 (glTF's JOINTS_0/WEIGHTS_0): its
+  // strongest, which is what the nodes that read a skin read.
   std::vector<glm::u16vec4> joints;
   std::vector<glm::vec4> weights;
+  // A rig of up to eight influences a vertex (glTF's JOINTS_1/WEIGHTS_1, an FBX's fifth to
+  // eighth bones): per vertex its fifth to eighth strongest, each weight its share of all eight,
+  // so that the four above weigh 1 minus their sum between them (more_share). Empty where no
+  // vertex has more than four. Kept so that a character goes out as finely skinned as it came in.
+  std::vector<glm::u16vec4> more_joints;
+  std::vector<glm::vec4> more_weights;
   size_t joint_count() const { return joint_names.size(); }
+  bool eight() const { return !more_weights.empty(); }
+  // What vertex v's four strongest weigh of all eight: 1 less its more_weights.
+  float four_share(size_t v) const {
+    return eight() ? 1.0f - (more_weights[v].x + more_weights[v].y + more_weights[v].z + more_weights[v].w) : 1.0f;
+  }
 };
 
 // A texture as its file holds it: PNG, JPEG, WebP or KTX2 bytes, undecoded (LoadMesh converts another

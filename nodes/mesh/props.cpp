@@ -90,9 +90,11 @@ Mesh without_props(const Mesh& mesh, const std::vector<uint16_t>& on_prop, std::
   out.component_extras = mesh.component_extras;
   if (mesh.skin) {
     out.skin = mesh.skin;
-    out.skin->joints.clear(), out.skin->weights.clear();
+    out.skin->joints.clear(), out.skin->weights.clear(), out.skin->more_joints.clear(), out.skin->more_weights.clear();
     take(mesh.skin->joints, out.skin->joints);
     take(mesh.skin->weights, out.skin->weights);
+    take(mesh.skin->more_joints, out.skin->more_joints);
+    take(mesh.skin->more_weights, out.skin->more_weights);
   }
   for (const auto& t : mesh.triangles)
     if (index[t.x] >= 0 && index[t.y] >= 0 && index[t.z] >= 0)

@@ -23,7 +23,9 @@ Mesh subdivide(const Mesh& m, const std::vector<bool>* only = nullptr) {
   out.components = m.components;
   std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
   if (m.skin) out.skin = m.skin;
-  // A midpoint's skin: the two ends' weights averaged, the four largest kept.
+  // A midpoint's skin: the two ends' weights averaged, the four largest kept (and each vertex's
+  // four strongest alone, of a rig of eight influences).
+  if (out.skin) out.skin->more_joints.clear(), out.skin->more_weights.clear();
   auto blend = [&](uint32_t a, uint32_t b) {
     std::map<uint16_t, float> sum;
     for (uint32_t e : {a, b})

@@ -130,13 +130,14 @@ TEST(MeshIO, SkinnedBCNEpilepticSurvivesGlbRoundTrip) {
     EXPECT_LT(glm::length(glm::vec3(back->skin->rest_world[j][3] - m->skin->rest_world[j][3])), 1e-4) << m->skin->joint_names[j];
 }
 
-TEST(MeshIO, AGltfRigOfEightInfluencesKeepsEachVertexsFourStrongest) {
+TEST(MeshIO, AGltfRigOfEightInfluencesGoesThroughWhole) {
   // A game rig of more than four influences a vertex (JOINTS_1 and WEIGHTS_1 beside the first set,
   // as engines' exporters write them): BCN_Epileptic's .glb with each vertex's own weights moved
   // into the second set and, where none of them is under 0.01, four weak ones (0.0001 each, on
-  // other joints) in the first. Each vertex keeps its four strongest, whichever set holds them,
-  // their sum one again: its own joints at their weights (within what the weak ones that fill its
-  // free slots take), not the first set's, and the load says what it left out.
+  // other joints) in the first. Each vertex's four strongest, whichever set holds them, are the
+  // ones the nodes read, their sum one: its own joints at their weights, not the first set's. All
+  // eight are kept, and written again as two sets (validator clean) that read back the same; a
+  // third set is more than a vertex keeps, and the load says so.
   TempDir dir;
   const auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
   save(*m, dir.file("bcn.glb"));
@@ -186,8 +187,7 @@ TEST(MeshIO, AGltfRigOfEightInfluencesKeepsEachVertexsFourStrongest) {
   write_glb(g, dir.file("eight.glb"));
   std::vector<std::string> not_kept;
   const auto eight = load_mesh(dir.file("eight.glb"), {}, nullptr, &not_kept);
-  EXPECT_EQ(not_kept, std::vector<std::string>{"skin weights beyond four a vertex (JOINTS_1, WEIGHTS_1): each vertex keeps its four "
-                                               "strongest, their sum made one again"});
+  EXPECT_TRUE(not_kept.empty()) << not_kept[0];
   const auto back = load_mesh(dir.file("bcn.glb"));
   ASSERT_TRUE(eight->skin && back->skin);
   ASSERT_EQ(eight->vertex_count(), back->vertex_count());
@@ -204,6 +204,55 @@ TEST(MeshIO, AGltfRigOfEightInfluencesKeepsEachVertexsFourStrongest) {
   }
   EXPECT_LT(worst_w, 5e-4);
   EXPECT_LT(worst_pos, 1e-3);
+  // Each vertex's eight influences, each its share of all of them.
+  auto all_eight = [](const Skin& s, size_t v) {
+    std::map<int, float> out;
+    for (int k = 0; k < 4; ++k) {
+      if (s.weights[v][k] > 0) out[s.joints[v][k]] += s.weights[v][k] * s.four_share(v);
+      if (s.eight() && s.more_weights[v][k] > 0) out[s.more_joints[v][k]] += s.more_weights[v][k];
+    }
+    return out;
+  };
+  ASSERT_TRUE(eight->skin->eight());
+  size_t whole = 0;  // vertices given eight whose eight are all kept: own joints and four weak ones
+  for (size_t v = 0; v < eight->vertex_count(); ++v) {
+    const auto got = all_eight(*eight->skin, v);
+    size_t weak = 0;
+    for (auto [joint, w] : got) weak += std::abs(w - 1e-4f / (1 + 4e-4f)) < 1e-6f;
+    whole += weak == 4;
+  }
+  EXPECT_EQ(whole, eights);
+  // Written again: two sets, read back the same, and posed the same by all eight.
+  save(*eight, dir.file("again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("again.glb")), 0);
+  EXPECT_TRUE(glb_json(dir.file("again.glb"))["meshes"][0]["primitives"][0]["attributes"].contains("WEIGHTS_1"));
+  const auto again = load_mesh(dir.file("again.glb"));
+  ASSERT_TRUE(again->skin && again->skin->eight());
+  for (size_t v = 0; v < eight->vertex_count(); ++v) {
+    const auto want = all_eight(*eight->skin, v), got = all_eight(*again->skin, v);
+    ASSERT_EQ(got.size(), want.size()) << v;
+    for (auto [joint, w] : want) ASSERT_NEAR(got.count(joint) ? got.at(joint) : -1, w, 1e-6f) << v;
+  }
+  ASSERT_FALSE(eight->animations.empty());
+  const auto pose = deform::pose_at(*eight->skin, eight->animations[0], 1.2f);
+  const auto a = deform::skinned(*eight, pose), b = deform::skinned(*again, deform::pose_at(*again->skin, again->animations[0], 1.2f));
+  for (size_t v = 0; v < a.size(); ++v) ASSERT_LT(glm::length(a[v] - b[v]), 1e-4f) << v;
+  // And through an FBX, by name: Assimp reads back each vertex's eight as bones' weights.
+  save(*eight, dir.file("eight.fbx"));
+  const auto fbx = load_mesh(dir.file("eight.fbx"));
+  ASSERT_TRUE(fbx->skin);
+  EXPECT_TRUE(fbx->skin->eight());
+  // A third set: a vertex keeps its eight strongest, and the load says what it left out.
+  for (auto& mesh : g.json["meshes"])
+    for (auto& prim : mesh["primitives"]) {
+      auto& at = prim["attributes"];
+      at["JOINTS_2"] = at["JOINTS_0"], at["WEIGHTS_2"] = at["WEIGHTS_0"];
+    }
+  write_glb(g, dir.file("twelve.glb"));
+  not_kept.clear();
+  load_mesh(dir.file("twelve.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"skin weights beyond eight a vertex (JOINTS_2, WEIGHTS_2 and on): each vertex keeps its "
+                                               "eight strongest, their sum made one again"});
 }
 
 TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
