@@ -59,9 +59,9 @@ const graph::NodeSchema& save_mesh_schema() {
               std::string names;
               for (const auto& e : extensions) names += (names.empty() ? "" : ", ") + e;
               if (!names.empty()) ctx.warn(path + ": glTF material extensions are not written to this format (" + names + "); .glb and .gltf keep them");
-              if (!mesh->component_extras.empty() ||
+              if (!mesh->component_extras.empty() || (mesh->skin && !mesh->skin->joint_extras.empty()) ||
                   std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) { return !m.gltf_extras.empty(); }))
-                ctx.warn(path + ": custom properties (glTF extras) of objects and materials are not written to this format; .glb and .gltf keep them");
+                ctx.warn(path + ": custom properties (glTF extras) of objects, joints and materials are not written to this format; .glb and .gltf keep them");
             }
             if (ext == ".obj" || ext == ".fbx") {
               std::string names;

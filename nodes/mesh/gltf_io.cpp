@@ -829,13 +829,12 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const std::string& name : coat_normals)
     dropped.push_back("the clear coat's normal map of material '" + name +
                       "', which has no normal map of its own (its coat's needs the file's tangents, which are not kept)");
-  // Custom properties (extras) of nodes that are no object of the mesh (its joints, empties),
-  // which a Mesh has no place for; an object's are kept with it (below), a material's with it.
-  size_t other_extras = 0;
-  for (const auto& node : model.nodes) other_extras += node.extras.Type() != tinygltf::NULL_TYPE && node.mesh < 0;
-  if (other_extras)
-    dropped.push_back("custom properties (glTF extras) of " + std::to_string(other_extras) +
-                      (other_extras == 1 ? " node that holds" : " nodes that hold") + " no mesh (a joint, an empty)");
+  // Custom properties (extras) of nodes that are neither objects of the mesh nor joints of its
+  // skin (empties), which a Mesh has no place for; an object's are kept with it (below), a
+  // joint's with the skin, a material's with it. (Told once the joints are known, below.)
+  std::vector<int> extras_of_others;
+  for (size_t k = 0; k < model.nodes.size(); ++k)
+    if (model.nodes[k].extras.Type() != tinygltf::NULL_TYPE && model.nodes[k].mesh < 0) extras_of_others.push_back(static_cast<int>(k));
   // An image file a .gltf names that is not there: tinygltf reads past it with a warning.
   for (size_t i = 0; i < model.images.size(); ++i)
     if (const std::string& uri = model.images[i].uri; !uri.empty() && uri.rfind("data:", 0) != 0 && !images.count(static_cast<int>(i)))
@@ -1103,8 +1102,16 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
           skin.parents[joint] = it->second;
           break;
         }
+    skin.joint_extras.assign(skin.joint_count(), "");
+    for (auto [node, joint] : joint_of_node)
+      if (model.nodes[node].extras.Type() != tinygltf::NULL_TYPE) skin.joint_extras[joint] = to_json(model.nodes[node].extras).dump();
+    if (std::all_of(skin.joint_extras.begin(), skin.joint_extras.end(), [](const std::string& e) { return e.empty(); })) skin.joint_extras.clear();
     out.skin = std::move(skin);
   }
+  const size_t other_extras = std::count_if(extras_of_others.begin(), extras_of_others.end(), [&](int k) { return !joint_of_node.count(k); });
+  if (other_extras)
+    dropped.push_back("custom properties (glTF extras) of " + std::to_string(other_extras) +
+                      (other_extras == 1 ? " node that holds no mesh and is no joint (an empty)" : " nodes that hold no mesh and are no joint (empties)"));
   static const Skin no_skin;
   out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs, dropped);
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());
@@ -1561,6 +1568,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
       jn.name = s.joint_names[j];
       const glm::mat4 parent_world = s.parents[j] >= 0 ? rest[s.parents[j]] : glm::mat4(1);
       set_trs(jn, glm::inverse(parent_world) * rest[j]);
+      if (j < s.joint_extras.size() && !s.joint_extras[j].empty()) jn.extras = to_value(nlohmann::json::parse(s.joint_extras[j], nullptr, false));
       gskin.joints.push_back(joint_base + static_cast<int>(j));
       model.nodes.push_back(jn);
     }

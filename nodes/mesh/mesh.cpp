@@ -199,6 +199,7 @@ void Mesh::serialize(graph::Writer& w) const {
     w.vec(skin->weights);
     w.vec(skin->more_joints);
     w.vec(skin->more_weights);
+    w.strings(skin->joint_extras);
   }
   w.u32(static_cast<uint32_t>(materials.size()));
   for (const auto& m : materials) {
@@ -265,6 +266,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
     s.weights = r.vec<glm::vec4>();
     s.more_joints = r.vec<glm::u16vec4>();
     s.more_weights = r.vec<glm::vec4>();
+    s.joint_extras = r.strings();
     m->skin = std::move(s);
   }
   const uint32_t materials = r.u32();
@@ -492,6 +494,9 @@ void validate_mesh(const Mesh& m) {
     const Skin& s = *m.skin;
     const size_t j = s.joint_names.size();
     if (s.parents.size() != j || s.rest_world.size() != j) fail("skin joint arrays disagree");
+    if (!s.joint_extras.empty() && s.joint_extras.size() != j) fail("the joints' custom properties do not match the joints");
+    for (const std::string& json : s.joint_extras)
+      if (!json.empty() && nlohmann::json::parse(json, nullptr, false).is_discarded()) fail("a joint's custom properties are not JSON");
     if (s.joints.size() != n || s.weights.size() != n) fail("skin weights do not match the vertices");
     if (s.more_joints.size() != s.more_weights.size() || (s.eight() && s.more_weights.size() != n))
       fail("skin weights beyond four do not match the vertices");

@@ -119,6 +119,10 @@ struct Skin {
   // vertex has more than four. Kept so that a character goes out as finely skinned as it came in.
   std::vector<glm::u16vec4> more_joints;
   std::vector<glm::vec4> more_weights;
+  // Per joint, its custom properties (glTF extras: a bone's, as Blender exports them, which a
+  // game's pipeline reads: a physics shape, a socket's name), as JSON; "" for none; empty when no
+  // joint has any. Read and written by the glTF reader and writer alone, never looked into.
+  std::vector<std::string> joint_extras;
   size_t joint_count() const { return joint_names.size(); }
   bool eight() const { return !more_weights.empty(); }
   // What vertex v's four strongest weigh of all eight: 1 less its more_weights.

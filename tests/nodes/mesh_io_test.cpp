@@ -1228,9 +1228,9 @@ TEST(MeshIO, AKtx2TextureGoesThroughTheGlbAndIsLeftOutOfAnObj) {
 }
 
 TEST(MeshIO, CustomPropertiesGoThroughTheGlbWithTheirObjectsAndMaterials) {
-  // Custom properties, as Blender exports them (glTF's `extras`): an object's node's and mesh's and
-  // a material's are kept, through the cache and into the .glb (the mesh's beside scaffold's own
-  // part list); a joint's, which a Mesh has no place for, are said.
+  // Custom properties, as Blender exports them (glTF's `extras`): an object's node's and mesh's, a
+  // material's and a joint's are kept, through the cache and into the .glb (the mesh's beside
+  // scaffold's own part list); an empty's, which a Mesh has no place for, are said.
   TempDir dir;
   save(*load_mesh(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"), dir.file("box.glb"));
   Glb g = read_glb(dir.file("box.glb"));
@@ -1263,18 +1263,39 @@ TEST(MeshIO, CustomPropertiesGoThroughTheGlbWithTheirObjectsAndMaterials) {
   const auto again = load_mesh(dir.file("again.glb"), {}, nullptr, &not_kept);
   EXPECT_TRUE(not_kept.empty()) << not_kept.front();
   EXPECT_EQ(again->component_extras, m->component_extras);
-  // A joint's custom properties have no place: said.
+  // A joint's (a bone's, as Blender exports its custom properties; a game reads a socket's name or
+  // a physics shape there) are kept with the skin and written back on the joint's node. The node
+  // scaffold writes above the joints is an empty: its custom properties are said.
   save(*load_mesh(kModels + "X/BCN_Epileptic.X"), dir.file("bcn.glb"));
   Glb bcn = read_glb(dir.file("bcn.glb"));
+  const int bone = bcn.json["skins"][0]["joints"][5];
+  const std::string bone_name = bcn.json["nodes"][bone]["name"];
+  bcn.json["nodes"][bone]["extras"] = {{"socket", "hand_prop"}, {"twist", 0.5}};
   for (auto& node : bcn.json["nodes"])
-    if (!node.contains("mesh")) {
-      node["extras"] = {{"twist", 0.5}};
-      break;
-    }
+    if (node.value("name", "") == "skeleton") node["extras"] = {{"exporter", "scaffold"}};
   write_glb(bcn, dir.file("bone.glb"));
   not_kept.clear();
-  load_mesh(dir.file("bone.glb"), {}, nullptr, &not_kept);
-  EXPECT_EQ(not_kept, std::vector<std::string>{"custom properties (glTF extras) of 1 node that holds no mesh (a joint, an empty)"});
+  const auto rigged = load_mesh(dir.file("bone.glb"), {}, nullptr, &not_kept);
+  EXPECT_EQ(not_kept, std::vector<std::string>{"custom properties (glTF extras) of 1 node that holds no mesh and is no joint (an empty)"});
+  ASSERT_TRUE(rigged->skin);
+  const Skin& skin = *rigged->skin;
+  ASSERT_EQ(skin.joint_extras.size(), skin.joint_count());
+  const size_t at = std::find(skin.joint_names.begin(), skin.joint_names.end(), bone_name) - skin.joint_names.begin();
+  ASSERT_LT(at, skin.joint_count());
+  EXPECT_EQ(nlohmann::json::parse(skin.joint_extras[at]), nlohmann::json({{"socket", "hand_prop"}, {"twist", 0.5}}));
+  EXPECT_EQ(std::count(skin.joint_extras.begin(), skin.joint_extras.end(), ""), static_cast<long>(skin.joint_count() - 1));
+  EXPECT_EQ(test::through_cache(*rigged)->skin->joint_extras, skin.joint_extras);
+  save(*rigged, dir.file("bone_again.glb"));
+  EXPECT_EQ(validator_errors(dir.file("bone_again.glb")), 0);
+  const auto written = glb_json(dir.file("bone_again.glb"));
+  size_t with = 0;
+  for (const auto& node : written["nodes"])
+    if (node.contains("extras")) {
+      ++with;
+      EXPECT_EQ(node["name"], bone_name);
+      EXPECT_EQ(node["extras"], nlohmann::json({{"socket", "hand_prop"}, {"twist", 0.5}}));
+    }
+  EXPECT_EQ(with, 1u);
 }
 
 TEST(MeshIO, VertexColoursGoThroughEveryFormatThatHoldsThem) {
