@@ -242,6 +242,27 @@ TEST(MeshIO, AGltfRigOfEightInfluencesGoesThroughWhole) {
   const auto fbx = load_mesh(dir.file("eight.fbx"));
   ASSERT_TRUE(fbx->skin);
   EXPECT_TRUE(fbx->skin->eight());
+  // Debian's FBX/animation_with_skeleton.fbx binds 2,883 of its 4,224 corners to five or six
+  // bones (1,515 of its vertices, those at one place joined): they keep them all, through a .glb
+  // too.
+  const auto chain = load_mesh(kModels + "FBX/animation_with_skeleton.fbx");
+  ASSERT_TRUE(chain->skin && chain->skin->eight());
+  auto beyond_four = [](const Mesh& m) {
+    size_t n = 0;
+    for (const auto& w : m.skin->more_weights) n += w.x > 0;
+    return n;
+  };
+  EXPECT_EQ(beyond_four(*chain), 1515u);
+  save(*chain, dir.file("chain.glb"));
+  EXPECT_EQ(validator_errors(dir.file("chain.glb")), 0);
+  const auto chain_back = load_mesh(dir.file("chain.glb"));
+  ASSERT_TRUE(chain_back->skin);
+  EXPECT_EQ(beyond_four(*chain_back), 1515u);
+  for (size_t v = 0; v < chain->vertex_count(); ++v) {
+    const auto want = all_eight(*chain->skin, v), got = all_eight(*chain_back->skin, v);
+    ASSERT_EQ(got.size(), want.size()) << v;
+    for (auto [joint, w] : want) ASSERT_NEAR(got.count(joint) ? got.at(joint) : -1, w, 1e-6f) << v;
+  }
   // A third set: a vertex keeps its eight strongest, and the load says what it left out.
   for (auto& mesh : g.json["meshes"])
     for (auto& prim : mesh["primitives"]) {
