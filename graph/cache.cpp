@@ -18,12 +18,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "graph/atomic_file.h"
+#include "graph/diagnostics.h"
 
 namespace scaffold::graph {
 namespace fs = std::filesystem;
@@ -271,6 +275,31 @@ void Cache::remember_preimage(const std::string& slot, const std::string& preima
   }
 }
 
+namespace {
+// Why a file a graph names cannot be read, for its message: "no such file" and, where the folder
+// holds a file of a name close to it (a typo, another case, another extension), that name.
+std::string missing_file(const std::string& path) {
+  const int err = errno;
+  if (err != ENOENT) return std::string("cannot open: ") + std::strerror(err);
+  const fs::path p(path);
+  std::error_code ec;
+  if (!fs::is_directory(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec))
+    return "no such file (its folder " + p.parent_path().string() + " is not there either)";
+  std::vector<std::string> names;
+  for (fs::directory_iterator it(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec)) names.push_back(it->path().filename().string());
+  std::sort(names.begin(), names.end());
+  const std::string want = p.filename().string();
+  std::string near;
+  for (const std::string& n : names)  // another case first: a file made on Windows
+    if (near.empty() && n.size() == want.size() &&
+        std::equal(n.begin(), n.end(), want.begin(), [](char a, char b) { return std::tolower(a) == std::tolower(b); }))
+      near = n;
+  if (near.empty()) near = nearest(want, names);
+  return near.empty() ? "no such file" : "no such file; did you mean '" + near + "'?";
+}
+}  // namespace
+
 std::string Cache::file_hash(const std::string& path) {
   {
     std::lock_guard lock(mu_);
@@ -278,7 +307,7 @@ std::string Cache::file_hash(const std::string& path) {
     if (it != file_hashes_.end()) return it->second;
   }
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": cannot open");
+  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": " + missing_file(path));
   const std::string index = on_disk() ? (fs::path(dir_) / "files" / hash_hex(path)).string() : "";
   const std::string stamp = std::to_string(st.st_size) + " " + std::to_string(mtime_ns(st)) + " ";
   std::string hash;

@@ -87,7 +87,19 @@ TEST_F(Cli, NodeFailureExitsOneAndNamesTheNodeAndLine) {
   auto r = scaffold("run " + quote(g) + " " + cache());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find(g + ":3:1: error: LoadMesh 'mesh' failed: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("nope.obj: cannot open"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nope.obj: no such file\n"), std::string::npos) << r.err;
+  // A typo, or another case than the disk's (a graph written on Windows): the near name; a folder
+  // that is not there, said.
+  dir.write("hero_skin.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  dir.write("Villain.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string typo = graph("format = 1\na = LoadMesh(path = \"hero_skn.obj\")\nb = LoadMesh(path = \"villain.obj\")\n"
+                                 "c = LoadMesh(path = \"meshes/x.obj\")\nSaveMesh(mesh = a, path = \"a.glb\")\n"
+                                 "SaveMesh(mesh = b, path = \"b.glb\")\nSaveMesh(mesh = c, path = \"c.glb\")\n");
+  r = scaffold("run " + quote(typo) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("hero_skn.obj: no such file; did you mean 'hero_skin.obj'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("villain.obj: no such file; did you mean 'Villain.obj'?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("meshes/x.obj: no such file (its folder " + dir.file("meshes") + " is not there either)"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {

@@ -1427,7 +1427,7 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   // An unreadable file: the run fails naming it.
   auto missing_file = load("/nonexistent/sketch.svg");
   EXPECT_FALSE(missing_file.ok);
-  EXPECT_NE(missing_file.log.find("/nonexistent/sketch.svg: cannot open"), std::string::npos) << missing_file.log;
+  EXPECT_NE(missing_file.log.find("/nonexistent/sketch.svg: no such file"), std::string::npos) << missing_file.log;
   EXPECT_NE(failure("<html/>").find("not an SVG file"), std::string::npos);
   // More outlines than parts, each named.
   std::string extra = full;
