@@ -2,7 +2,7 @@
 # Run inside Blender (`blender -b --factory-startup --python blender_import.py -- FILE OUT.json
 # [SECONDS...]`): imports FILE (.fbx, .glb or .gltf) with Blender's own importer and writes what a TD would look at
 # in Blender as JSON: each mesh object's vertices, vertex groups (and how each vertex's weights
-# sum), shape keys (and how many vertices each moves), materials and images; the armature's bones;
+# sum, and the most groups a vertex is in), shape keys (and how many vertices each moves), materials and images; the armature's bones;
 # how far the armature moves the mesh at rest; and, at each of SECONDS into the first action, each
 # bone's head in the world, each shape key's value and the evaluated meshes' extent. Blender is Z up; its FBX importer
 # starts an action at frame 1, its glTF importer at frame 0.
@@ -63,8 +63,10 @@ for o in meshes:
         for k in me.shape_keys.key_blocks[1:]:
             moved = sum(1 for a, b in zip(k.data, basis.data) if (a.co - b.co).length > 1e-6)
             keys.append({"name": k.name, "moved": moved})
+    influences = max((sum(1 for g in v.groups if g.weight > 0) for v in me.vertices), default=0)
     objects.append({"name": o.name, "vertices": len(me.vertices), "groups": len(o.vertex_groups),
                     "weight_sum": [min(sums), max(sums)] if sums and o.vertex_groups else [],
+                    "influences": influences,
                     "shape_keys": keys, "materials": len([m for m in me.materials if m])})
 result["objects"] = objects
 result["empties"] = [o.name for o in bpy.data.objects if o.type == "EMPTY"]

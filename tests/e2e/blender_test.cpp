@@ -270,6 +270,11 @@ TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
     const Apart apart = blender_apart(*mesh, ours, times);
     EXPECT_LT(apart.bones, 1e-3) << "metres, the farthest a bone is from where scaffold puts its joint";
     EXPECT_LT(apart.extent, 1e-3) << "metres, the farthest the mesh's extent is from scaffold's";
+    // Its vertices bound to five or six bones are so in Blender too (the .glb's second set of
+    // joints and weights read), and skinned by them as scaffold skins them (the extent above).
+    int most = 0;
+    for (const auto& o : ours["objects"]) most = std::max(most, o.value("influences", 0));
+    EXPECT_EQ(most, 6);
   }
 }
 
