@@ -59,6 +59,11 @@ const graph::NodeSchema& save_mesh_schema() {
               std::string names;
               for (const auto& e : extensions) names += (names.empty() ? "" : ", ") + e;
               if (!names.empty()) ctx.warn(path + ": glTF material extensions are not written to this format (" + names + "); .glb and .gltf keep them");
+              if (std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
+                    const auto t = m.textures();
+                    return std::any_of(t.begin(), t.end(), [](const Texture* x) { return !x->bytes.empty() && !x->sampled_by_default(); });
+                  }))
+                ctx.warn(path + ": textures' sampling (nearest filtering, clamped or mirrored wrapping) is not written to this format; .glb and .gltf keep it");
               if (!mesh->component_extras.empty() || (mesh->skin && !mesh->skin->joint_extras.empty()) ||
                   std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) { return !m.gltf_extras.empty(); }))
                 ctx.warn(path + ": custom properties (glTF extras) of objects, joints and materials are not written to this format; .glb and .gltf keep them");

@@ -112,9 +112,18 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     m->Get(AI_MATKEY_UVWSRC(type, 0), source);
     return source;
   };
+  // How it wraps: clamped or mirrored (an FBX's, a Collada sampler's), as glTF's sampler says it.
+  auto wrap = [&](aiTextureType type, Texture& t) {
+    auto mode = [](int m) { return m == aiTextureMapMode_Clamp ? 33071 : m == aiTextureMapMode_Mirror ? 33648 : 0; };
+    int u = aiTextureMapMode_Wrap, v = aiTextureMapMode_Wrap;
+    m->Get(AI_MATKEY_MAPPINGMODE_U(type, 0), u);
+    m->Get(AI_MATKEY_MAPPINGMODE_V(type, 0), v);
+    t.wrap_s = mode(u), t.wrap_t = mode(v);
+  };
   if (m->GetTexture(aiTextureType_NORMALS, 0, &file) == AI_SUCCESS && uv_set(aiTextureType_NORMALS) <= 1) {
     out.normal = texture_of(scene, file, model_path, side_files, dropped);
     out.normal.uv_set = uv_set(aiTextureType_NORMALS);
+    wrap(aiTextureType_NORMALS, out.normal);
   }
   aiTextureType colour_type = aiTextureType_BASE_COLOR;
   if (m->GetTexture(colour_type, 0, &file) != AI_SUCCESS && m->GetTexture(colour_type = aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
@@ -124,6 +133,7 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
   if (uv_set(colour_type) > 1) return out;
   out.base_texture = texture_of(scene, file, model_path, side_files, dropped);
   out.base_texture.uv_set = uv_set(colour_type);
+  wrap(colour_type, out.base_texture);
   return out;
 }
 

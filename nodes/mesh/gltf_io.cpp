@@ -181,6 +181,15 @@ Texture texture_of(const tinygltf::Model& model, const std::map<int, std::string
   }
   if (index < 0 || index >= static_cast<int>(model.textures.size()) || tex_coord < 0 || tex_coord > 1) return Texture{};
   out.uv_set = tex_coord;
+  // Its sampler's filters and wrapping, REPEAT (the default) as none said.
+  if (const int s = model.textures[index].sampler; s >= 0 && s < static_cast<int>(model.samplers.size())) {
+    const tinygltf::Sampler& sampler = model.samplers[s];
+    auto known = [](int v, std::initializer_list<int> of) { return std::find(of.begin(), of.end(), v) != of.end() ? v : 0; };
+    out.mag_filter = known(sampler.magFilter, {9728, 9729});
+    out.min_filter = known(sampler.minFilter, {9728, 9729, 9984, 9985, 9986, 9987});
+    out.wrap_s = known(sampler.wrapS, {33071, 33648});
+    out.wrap_t = known(sampler.wrapT, {33071, 33648});
+  }
   // The texture's own image (PNG or JPEG), else its EXT_texture_webp image, else its
   // KHR_texture_basisu one (KTX2): a file with a fallback keeps it, which every reader reads.
   auto image = [&](int source) -> const std::string* {
@@ -1185,34 +1194,57 @@ class GltfBuilder {
   tinygltf::Model& m_;
 };
 
-// A texture for a material: the image embedded in the buffer, once however many materials use it
-// (`done`: each image's texture, by its bytes).
-int add_texture(const std::string& bytes, const std::string& mime, tinygltf::Model& model, GltfBuilder& b,
-                std::map<std::string_view, int>& done) {
-  auto [it, fresh] = done.emplace(bytes, -1);
-  if (fresh) {
+// What a file's textures are written as so far: each image, by its bytes, embedded once however
+// many materials use it; each texture, by its image and sampler; each sampler, by its settings.
+struct TextureTable {
+  std::map<std::string_view, int> images;
+  std::map<std::array<int, 4>, int> samplers;
+  std::map<std::pair<int, int>, int> textures;
+};
+
+// A texture for a material: its image, its sampler where it is not sampled by default, and the
+// glTF texture of the two.
+int add_texture(const Texture& t, tinygltf::Model& model, GltfBuilder& b, TextureTable& done) {
+  auto [image_at, fresh_image] = done.images.emplace(t.bytes, static_cast<int>(model.images.size()));
+  if (fresh_image) {
     tinygltf::Image image;
-    image.bufferView = b.add_bytes(bytes);
-    image.mimeType = mime;
+    image.bufferView = b.add_bytes(t.bytes);
+    image.mimeType = t.mime;
     model.images.push_back(image);
+  }
+  int sampler = -1;
+  if (!t.sampled_by_default()) {
+    auto [at, fresh] = done.samplers.emplace(std::array<int, 4>{t.mag_filter, t.min_filter, t.wrap_s, t.wrap_t}, static_cast<int>(model.samplers.size()));
+    if (fresh) {
+      tinygltf::Sampler s;  // 0: unsaid (the filters the reader's, the wrapping REPEAT)
+      s.magFilter = t.mag_filter ? t.mag_filter : -1;
+      s.minFilter = t.min_filter ? t.min_filter : -1;
+      s.wrapS = t.wrap_s ? t.wrap_s : 10497;
+      s.wrapT = t.wrap_t ? t.wrap_t : 10497;
+      model.samplers.push_back(s);
+    }
+    sampler = at->second;
+  }
+  auto [it, fresh] = done.textures.emplace(std::make_pair(image_at->second, sampler), static_cast<int>(model.textures.size()));
+  if (fresh) {
     tinygltf::Texture texture;
-    if (const char* extension = texture_extension(mime)) {  // with no fallback: a reader needs it
-      tinygltf::Value::Object source{{"source", tinygltf::Value(static_cast<int>(model.images.size()) - 1)}};
+    texture.sampler = sampler;
+    if (const char* extension = texture_extension(t.mime)) {  // with no fallback: a reader needs it
+      tinygltf::Value::Object source{{"source", tinygltf::Value(image_at->second)}};
       texture.extensions[extension] = tinygltf::Value(source);
       for (auto* list : {&model.extensionsUsed, &model.extensionsRequired})
         if (std::find(list->begin(), list->end(), extension) == list->end()) list->push_back(extension);
     } else {
-      texture.source = static_cast<int>(model.images.size()) - 1;
+      texture.source = image_at->second;
     }
     model.textures.push_back(texture);
-    it->second = static_cast<int>(model.textures.size()) - 1;
   }
   return it->second;
 }
 
 // A material written, as materials_of reads it. One from another format is not metallic (glTF's
 // default is fully metallic; what comes from a diffuse colour is not) and fully rough.
-tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, GltfBuilder& b, std::map<std::string_view, int>& textures) {
+tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, GltfBuilder& b, TextureTable& textures) {
   tinygltf::Material g;
   g.name = m.name;
   auto& pbr = g.pbrMetallicRoughness;
@@ -1226,7 +1258,7 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
   // A texture's index, and its placement (KHR_texture_transform) if it has one.
   auto use = [&](const Texture& t, auto& info) {
     if (t.bytes.empty()) return;
-    info.index = add_texture(t.bytes, t.mime, model, b, textures);
+    info.index = add_texture(t, model, b, textures);
     info.texCoord = t.uv_set;
     tinygltf::ExtensionMap& extensions = info.extensions;
     if (!t.transformed()) return;
@@ -1258,7 +1290,7 @@ tinygltf::Material gltf_material(const Material& m, tinygltf::Model& model, Gltf
         return;
       }
       const Texture& t = m.extension_textures[k];
-      info["index"] = add_texture(t.bytes, t.mime, model, b, textures);
+      info["index"] = add_texture(t, model, b, textures);
       // Its set of texture coordinates as the load found it (a set 1 the mesh lacks read as 0).
       if (t.uv_set == 1 || (info.contains("texCoord") && info["texCoord"] != 0)) info["texCoord"] = t.uv_set;
       if (info.contains("extensions") && info["extensions"].contains("KHR_texture_transform") &&
@@ -1463,7 +1495,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   std::vector<std::pair<int, std::vector<uint32_t>>> weighed;  // per node with blend shapes, which
   // The materials the triangles use, in the mesh's order, whichever object uses them first.
   std::map<int, int> written;                // our material -> the glTF's
-  std::map<std::string_view, int> textures;  // an image's bytes -> its texture
+  TextureTable textures;
   for (int32_t k : mesh.triangle_materials)
     if (k >= 0) written.emplace(k, -1);
   for (auto& [k, at] : written) at = static_cast<int>(model.materials.size()), model.materials.push_back(gltf_material(mesh.materials[k], model, b, textures));

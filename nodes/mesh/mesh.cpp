@@ -167,6 +167,7 @@ std::vector<Texture*> Material::textures() {
 namespace {
 void write_texture(graph::Writer& w, const Texture& t) {
   w.str(t.bytes), w.str(t.mime), w.vec(std::vector<float>{t.offset.x, t.offset.y, t.scale.x, t.scale.y, t.rotation, float(t.uv_set)});
+  w.vec(std::vector<int32_t>{t.mag_filter, t.min_filter, t.wrap_s, t.wrap_t});
 }
 void read_texture(graph::Reader& r, Texture& t) {
   t.bytes = r.str(), t.mime = r.str();
@@ -174,6 +175,9 @@ void read_texture(graph::Reader& r, Texture& t) {
   if (placed.size() != 6 || (placed[5] != 0 && placed[5] != 1)) throw std::runtime_error("a texture's transform is corrupt");
   t.offset = glm::vec2(placed[0], placed[1]), t.scale = glm::vec2(placed[2], placed[3]), t.rotation = placed[4];
   t.uv_set = static_cast<int>(placed[5]);
+  const auto sampled = r.vec<int32_t>();
+  if (sampled.size() != 4) throw std::runtime_error("a texture's sampling is corrupt");
+  t.mag_filter = sampled[0], t.min_filter = sampled[1], t.wrap_s = sampled[2], t.wrap_t = sampled[3];
 }
 }  // namespace
 

@@ -141,7 +141,13 @@ struct Texture {
   glm::vec2 offset{0}, scale{1};
   float rotation = 0;  // radians
   int uv_set = 0;      // the texture coordinates it is looked up with: 0 (Mesh::uvs) or 1 (uvs1), glTF's texCoord
+  // How it is sampled, as glTF's sampler holds it: magFilter, minFilter (9728 NEAREST, 9729
+  // LINEAR, and the mipmapped minifications), wrapS, wrapT (33071 CLAMP_TO_EDGE, 33648
+  // MIRRORED_REPEAT); 0 where the file says nothing (filtering the reader's choice, wrapping
+  // REPEAT). A pixel-art texture's NEAREST, an atlas's or a decal's CLAMP_TO_EDGE.
+  int mag_filter = 0, min_filter = 0, wrap_s = 0, wrap_t = 0;
   bool transformed() const { return offset != glm::vec2(0) || scale != glm::vec2(1) || rotation != 0; }
+  bool sampled_by_default() const { return mag_filter == 0 && min_filter == 0 && wrap_s == 0 && wrap_t == 0; }
   // The UV at which a point with `uv` (of its set) looks up this texture.
   glm::vec2 place(glm::vec2 uv) const;
   bool operator==(const Texture&) const = default;

@@ -37,11 +37,19 @@ void draw_mesh(Canvas& canvas, const Mesh& mesh, const std::vector<Color>& colou
 }
 
 namespace {
-// An image's texel at a UV (from the top left, glTF's; nearest, wrapping, as glTF's default
-// sampler repeats) in linear light, as RGBA (sRGB-encoded, as an image holds its colours).
-glm::vec4 texel(const Image& image, glm::dvec2 uv) {
-  const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * image.width), 0, image.width - 1);
-  const int y = std::clamp(static_cast<int>((uv.y - std::floor(uv.y)) * image.height), 0, image.height - 1);
+// Where a UV coordinate lands in [0, 1] as a texture wraps it (Texture::wrap_s): repeating
+// (glTF's default), clamped to the edge, or mirrored at each whole.
+double wrapped(double u, int wrap) {
+  if (wrap == 33071) return std::clamp(u, 0.0, 1.0);
+  const double whole = std::floor(u), f = u - whole;
+  return wrap == 33648 && std::fmod(std::abs(whole), 2.0) == 1.0 ? 1 - f : f;
+}
+
+// An image's texel at a UV (from the top left, glTF's; nearest, wrapping as the texture says) in
+// linear light, as RGBA (sRGB-encoded, as an image holds its colours).
+glm::vec4 texel(const Image& image, glm::dvec2 uv, const Texture& t) {
+  const int x = std::clamp(static_cast<int>(wrapped(uv.x, t.wrap_s) * image.width), 0, image.width - 1);
+  const int y = std::clamp(static_cast<int>(wrapped(uv.y, t.wrap_t) * image.height), 0, image.height - 1);
   const float* p = &image.pixels[(static_cast<size_t>(y) * image.width + x) * image.channels];
   const bool grey = image.channels < 3;  // one channel, or grey and alpha
   return srgb_to_linear(glm::vec4(p[0], p[grey ? 0 : 1], p[grey ? 0 : 2], image.alpha >= 0 ? p[image.alpha] : 1));
@@ -70,11 +78,11 @@ Paint material_paint(const Mesh& mesh, const std::vector<MaterialImages>& images
     // Each texture at the point's UV in its set, as the texture places it (KHR_texture_transform).
     auto placed = [&](const Texture& t) { return glm::dvec2(t.place(glm::vec2(uv(t)))); };
     if (has_material && has(mesh.materials[m].base_texture) && !own->base.pixels.empty())
-      c *= texel(own->base, placed(mesh.materials[m].base_texture));
+      c *= texel(own->base, placed(mesh.materials[m].base_texture), mesh.materials[m].base_texture);
     // A glow that a texture shapes (a label's letters) glows only where the texture says.
     if (has_material && !mesh.materials[m].emissive.bytes.empty())
       glow = has(mesh.materials[m].emissive) && !own->emissive.pixels.empty()
-                 ? glow * glm::vec3(texel(own->emissive, placed(mesh.materials[m].emissive)))
+                 ? glow * glm::vec3(texel(own->emissive, placed(mesh.materials[m].emissive), mesh.materials[m].emissive))
                  : glm::vec3(0);
     if (coloured)
       c *= glm::vec4(static_cast<float>(l0) * mesh.colors[tri.x] + static_cast<float>(l1) * mesh.colors[tri.y] +

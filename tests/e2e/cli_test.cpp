@@ -396,6 +396,22 @@ TEST_F(Cli, LoadMeshSaysWhatOfTheFileItDoesNotKeep) {
   EXPECT_EQ(r.err.find(g + ":5:1: warning: SaveMesh"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, ATexturesSamplingIsSaidWhereAFormatCannotHoldIt) {
+  // Khronos's textured box mirrors and clamps its texture: a .glb keeps that without a word; an OBJ
+  // cannot, and the line that writes it says so.
+  const std::string g = graph("format = 1\n"
+                              "box = LoadMesh(path = \"/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf\")\n"
+                              "SaveMesh(mesh = box, path = \"box.glb\")\n"
+                              "SaveMesh(mesh = box, path = \"box.obj\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find(":3:1: warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(g + ":4:1: warning: SaveMesh 'SaveMesh@4': " + dir.file("box.obj") +
+                       ": textures' sampling (nearest filtering, clamped or mirrored wrapping) is not written to this format; .glb and .gltf keep it"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Cli, AKtx2TextureIsKeptForGltfAndSaidOfWhereItCannotGo) {
   // A character shipped with KTX2 textures (KHR_texture_basisu) loads without a word, goes into a
   // .glb as it came, and where it cannot go, an OBJ, or a picture (no Basis transcoder here), the

@@ -1154,6 +1154,56 @@ TEST(MeshIO, ATextureProjectedOntoTheSurfaceGetsItsUVs) {
   }
 }
 
+TEST(MeshIO, ATexturesSamplingGoesThroughTheGlb) {
+  // How a texture is sampled (glTF's sampler: a pixel-art texture's NEAREST, an atlas's
+  // CLAMP_TO_EDGE) was dropped, and every texture came out repeating and filtered as the reader
+  // chose. Khronos's textured box mirrors its texture across and clamps it up and down; it goes
+  // through the cache and the .glb as it came (validator clean); a texture sampled by default
+  // writes no sampler.
+  TempDir dir;
+  const auto box = load_mesh(kModels + "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+  ASSERT_EQ(box->materials.size(), 1u);
+  const Texture& t = box->materials[0].base_texture;
+  EXPECT_EQ(std::vector<int>({t.mag_filter, t.min_filter, t.wrap_s, t.wrap_t}), std::vector<int>({9729, 9986, 33648, 33071}));
+  EXPECT_EQ(test::through_cache(*box)->materials, box->materials);
+  save(*box, dir.file("box.glb"));
+  EXPECT_EQ(validator_errors(dir.file("box.glb")), 0);
+  const auto j = glb_json(dir.file("box.glb"));
+  ASSERT_EQ(j["samplers"].size(), 1u);
+  EXPECT_EQ(j["samplers"][0], nlohmann::json({{"magFilter", 9729}, {"minFilter", 9986}, {"wrapS", 33648}, {"wrapT", 33071}}));
+  EXPECT_EQ(j["textures"][0]["sampler"], 0);
+  EXPECT_EQ(load_mesh(dir.file("box.glb"))->materials, box->materials);
+  // The same image sampled two ways: one image, two textures.
+  Mesh two = *box;
+  two.materials.push_back(two.materials[0]);
+  two.materials[1].name = "repeating";
+  Texture& plain = two.materials[1].base_texture;
+  plain.mag_filter = plain.min_filter = plain.wrap_s = plain.wrap_t = 0;
+  for (size_t k = 0; k < two.triangle_materials.size(); k += 2) two.triangle_materials[k] = 1;
+  save(two, dir.file("two.glb"));
+  EXPECT_EQ(validator_errors(dir.file("two.glb")), 0);
+  const auto j2 = glb_json(dir.file("two.glb"));
+  EXPECT_EQ(j2["images"].size(), 1u);
+  ASSERT_EQ(j2["textures"].size(), 2u);
+  EXPECT_EQ(j2["samplers"].size(), 1u);
+  EXPECT_EQ(j2["textures"][0].contains("sampler") + j2["textures"][1].contains("sampler"), 1);
+  // Through Assimp's readers: Debian's Collada duck with its texture clamped across and mirrored
+  // up and down, as Maya's and 3ds Max's Collada exporters write it.
+  std::string dae = test::read(kModels + "Collada/duck.dae");
+  const std::string texture = "<texture texture=\"file2-sampler\" texcoord=\"TEX0\"/>";
+  ASSERT_NE(dae.find(texture), std::string::npos);
+  dae.replace(dae.find(texture), texture.size(),
+              "<texture texture=\"file2-sampler\" texcoord=\"TEX0\"><extra><technique profile=\"MAYA\"><wrapU>0</wrapU>"
+              "<mirrorV>1</mirrorV></technique></extra></texture>");
+  dir.write("duck.dae", dae);
+  dir.write("duckCM.tga", test::read(kModels + "Collada/duckCM.tga"));
+  const auto duck = load_mesh(dir.file("duck.dae"));
+  ASSERT_EQ(duck->materials.size(), 1u);
+  EXPECT_EQ(duck->materials[0].base_texture.wrap_s, 33071);
+  EXPECT_EQ(duck->materials[0].base_texture.wrap_t, 33648);
+  EXPECT_EQ(load_mesh(kModels + "Collada/duck.dae")->materials[0].base_texture.wrap_s, 0) << "repeating, as the file says nothing";
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a

@@ -694,6 +694,33 @@ TEST(Render, MaterialColourShowsTheTextureWhereTheUVsPutIt) {
   EXPECT_EQ(colour(2.8, 0.2), glm::vec3(0.75f, 0.75f, 0.78f));
 }
 
+TEST(Render, ATextureWrapsAsItsSamplerSays) {
+  // A square whose UVs run from 0 to 2 across it, over a texture red on the left half and blue on
+  // the right: repeating (glTF's default), its right half shows the texture again (red, then
+  // blue); clamped to the edge, the texture's last column (blue) throughout; mirrored, the
+  // texture backwards (blue, then red).
+  std::vector<float> rgb = {1, 0, 0, 0, 0, 1};  // 2 x 1 pixels: red, blue
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.uvs = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Material mat;
+  mat.base_texture.bytes = render::encode_png(rgb, 2, 1), mat.base_texture.mime = "image/png";
+  m.triangle_materials = {0, 0};
+  const std::vector<render::MaterialImages> textures = {{render::decode_image(mat.base_texture.bytes, ".png"), {}}};
+  auto seen = [&](int wrap, double x) {
+    m.materials = {mat};
+    m.materials[0].base_texture.wrap_s = wrap;
+    render::Canvas canvas(40, 10, {0, 0}, {1, 1});
+    render::draw_mesh(canvas, m, render::material_paint(m, textures), render::View::Front, 0);
+    const glm::vec3 c = pixel_at(canvas, x, 0.5);
+    return c.r > 0.5f ? 'r' : c.b > 0.5f ? 'b' : '?';
+  };
+  EXPECT_EQ(std::string({seen(0, 0.6), seen(0, 0.9)}), "rb") << "repeating";
+  EXPECT_EQ(std::string({seen(33071, 0.6), seen(33071, 0.9)}), "bb") << "clamped";
+  EXPECT_EQ(std::string({seen(33648, 0.6), seen(33648, 0.9)}), "br") << "mirrored";
+}
+
 TEST(Render, MaterialColourIsTimesTheVertexColours) {
   // A painted mesh: its vertices' colours, interpolated, times its material's; one with vertex
   // colours and no material shows them alone.
