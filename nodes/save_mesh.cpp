@@ -41,6 +41,8 @@ const graph::NodeSchema& save_mesh_schema() {
               ctx.warn(path + ": the mesh's unit is " + unit.str() + " m (its file's), which this format cannot say; a reader that takes "
                        "metres shows it " + (mesh->metres_per_unit < 1 ? "larger" : "smaller") + " than it is (.glb, .gltf and .fbx say it)");
             }
+            if (!mesh->copyright.empty() && (ext == ".fbx" || ext == ".ply" || ext == ".stl"))
+              ctx.warn(path + ": the file's copyright notice is not written to this format; .glb, .gltf and .obj keep it");
             if (!mesh->colors.empty() && ext == ".stl")
               ctx.warn(path + ": STL holds no vertex colours; .glb, .gltf, .fbx, .obj and .ply keep them");
             // An OBJ keeps a texture's offset and scale (the .mtl's -o and -s), not its rotation.

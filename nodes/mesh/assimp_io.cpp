@@ -1,6 +1,7 @@
 // scaffold — mesh library. SPDX-License-Identifier: MIT
 // Everything Assimp reads (FBX, Collada .dae/.zae, .X, .blend, IQM, MD2, 3DS, ...), keeping the
 // skeleton and its weights. The one translation unit that includes Assimp.
+#include <assimp/commonMetaData.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -481,6 +482,13 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     double d = 0;
     const double cm = scene->mMetaData->Get("UnitScaleFactor", f) ? double(f) : scene->mMetaData->Get("UnitScaleFactor", d) ? d : 0;
     if (cm > 0 && std::isfinite(cm)) out.metres_per_unit = cm / 100;
+    aiString notice;
+    if (scene->mMetaData->Get(AI_METADATA_SOURCE_COPYRIGHT, notice)) {
+      std::string text = notice.C_Str();
+      text.erase(0, text.find_first_not_of(" \t\r\n"));
+      text.erase(text.find_last_not_of(" \t\r\n") + 1);
+      out.copyright = text;
+    }
   }
   std::vector<std::string> dropped;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(material_of(scene, scene->mMaterials[i], path, side_files, dropped));
@@ -1664,6 +1672,18 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       from = end + 1;
     }
     out.bytes = std::move(merged);
+  }
+  // An OBJ keeps the copyright notice as comments at its top.
+  if (obj && !mesh.copyright.empty()) {
+    std::string notice;
+    for (size_t from = 0; from <= mesh.copyright.size();) {
+      const size_t end = std::min(mesh.copyright.find('\n', from), mesh.copyright.size());
+      std::string line = mesh.copyright.substr(from, end - from);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      notice += line.empty() ? "#\n" : "# " + line + "\n";
+      from = end + 1;
+    }
+    out.bytes = notice + out.bytes;
   }
   for (auto& texture : mats.textures) out.beside.push_back(std::move(texture));
   return out;

@@ -885,6 +885,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   if (std::find(placed.begin(), placed.end(), false) != placed.end()) throw std::runtime_error(path + ": node hierarchy has a cycle");
 
   out.source = path;
+  out.copyright = model.asset.copyright;
   std::map<int, int> joint_of_node;  // glTF node -> our joint
   Skin skin;
   bool any_skin = false, any_colour = false, any_uv1 = false;
@@ -1402,6 +1403,7 @@ std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const 
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "scaffold " SCAFFOLD_VERSION;
+  model.asset.copyright = mesh.copyright;
   GltfBuilder b(model);
   const size_t n = mesh.vertex_count();
   if (parts && parts->labels.size() != n)

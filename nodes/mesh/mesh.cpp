@@ -194,6 +194,7 @@ void Mesh::serialize(graph::Writer& w) const {
   for (const auto& e : component_extras) w.str(e.node), w.str(e.mesh);
   w.str(source);
   w.vec(std::vector<double>{metres_per_unit});
+  w.str(copyright);
   w.u32(skin ? 1 : 0);
   if (skin) {
     w.strings(skin->joint_names);
@@ -261,6 +262,7 @@ std::shared_ptr<const Mesh> Mesh::deserialize(graph::Reader& r) {
   const std::vector<double> unit = r.vec<double>();
   if (unit.size() != 1 || !(unit[0] > 0) || !std::isfinite(unit[0])) throw graph::CorruptData("Mesh: its unit is not a length");
   m->metres_per_unit = unit[0];
+  m->copyright = r.str();
   if (r.u32()) {
     Skin s;
     s.joint_names = r.strings();

@@ -273,6 +273,9 @@ struct Mesh : graph::Value {
   // .glb's scale on its root node), so that a character keeps its size in the application reading
   // it; the positions stay in the file's units.
   double metres_per_unit = 1;
+  // The file's copyright and licence notice (glTF's asset.copyright; a Collada file's, an FBX's,
+  // as Assimp reads it), which a licensed character must keep; "" for none.
+  std::string copyright;
   std::vector<Material> materials;
   std::vector<int32_t> triangle_materials;  // per triangle, its material or -1 (none); empty: none at all
   std::vector<MorphTarget> morphs;          // blend shapes, in the file's order

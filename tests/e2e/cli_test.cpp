@@ -412,6 +412,23 @@ TEST_F(Cli, ATexturesSamplingIsSaidWhereAFormatCannotHoldIt) {
       << r.err;
 }
 
+TEST_F(Cli, ACopyrightNoticeIsSaidWhereAFormatCannotHoldIt) {
+  // The Collada duck's licence notice goes into a .glb and an OBJ without a word; an FBX cannot
+  // hold it, and the line that writes one says so.
+  const std::string g = graph("format = 1\n"
+                              "duck = LoadMesh(path = \"/usr/share/assimp/models/Collada/duck.dae\")\n"
+                              "SaveMesh(mesh = duck, path = \"duck.glb\")\n"
+                              "SaveMesh(mesh = duck, path = \"duck.obj\")\n"
+                              "SaveMesh(mesh = duck, path = \"duck.fbx\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("copyright"), r.err.rfind("copyright")) << "said once: " << r.err;
+  EXPECT_NE(r.err.find(g + ":5:1: warning: SaveMesh 'SaveMesh@5': " + dir.file("duck.fbx") +
+                       ": the file's copyright notice is not written to this format; .glb, .gltf and .obj keep it"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Cli, AKtx2TextureIsKeptForGltfAndSaidOfWhereItCannotGo) {
   // A character shipped with KTX2 textures (KHR_texture_basisu) loads without a word, goes into a
   // .glb as it came, and where it cannot go, an OBJ, or a picture (no Basis transcoder here), the

@@ -1204,6 +1204,27 @@ TEST(MeshIO, ATexturesSamplingGoesThroughTheGlb) {
   EXPECT_EQ(load_mesh(kModels + "Collada/duck.dae")->materials[0].base_texture.wrap_s, 0) << "repeating, as the file says nothing";
 }
 
+TEST(MeshIO, AFilesCopyrightNoticeGoesWithTheMesh) {
+  // A licensed character carries its notice: Debian's Collada duck, "Copyright 2006 Sony Computer
+  // Entertainment Inc. Licensed under the SCEA Shared Source License...". It was dropped; now it
+  // goes through the cache into a .glb's asset.copyright (validator clean, and read back) and to
+  // the top of an OBJ as comments.
+  TempDir dir;
+  const auto duck = load_mesh(kModels + "Collada/duck.dae");
+  EXPECT_EQ(duck->copyright.rfind("Copyright 2006 Sony Computer Entertainment Inc.\nLicensed under the SCEA Shared Source License", 0), 0u)
+      << duck->copyright;
+  EXPECT_EQ(test::through_cache(*duck)->copyright, duck->copyright);
+  save(*duck, dir.file("duck.glb"));
+  EXPECT_EQ(validator_errors(dir.file("duck.glb")), 0);
+  EXPECT_EQ(glb_json(dir.file("duck.glb"))["asset"]["copyright"], duck->copyright);
+  EXPECT_EQ(load_mesh(dir.file("duck.glb"))->copyright, duck->copyright);
+  save(*duck, dir.file("duck.obj"));
+  const std::string obj = test::read(dir.file("duck.obj"));
+  EXPECT_EQ(obj.rfind("# Copyright 2006 Sony Computer Entertainment Inc.\n# Licensed under the SCEA Shared Source License", 0), 0u) << obj.substr(0, 300);
+  EXPECT_EQ(load_mesh(dir.file("duck.obj"))->triangles.size(), duck->triangles.size()) << "the comments read past";
+  EXPECT_TRUE(load_mesh(kModels + "Collada/human.zae")->copyright.empty());
+}
+
 TEST(MeshIO, AWebPTextureGoesThroughTheGlbAndBesideAnObj) {
   // glTF-Transform and engines' pipelines write a character's textures as WebP (EXT_texture_webp):
   // the textured box with its image a WebP (tests/data/checker.webp, 4 x 4), read, written to a
