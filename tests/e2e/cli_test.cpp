@@ -49,6 +49,15 @@ class Cli : public ::testing::Test {
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir.file(unwritten)));
   }
+  // Runs `g`, which succeeds, and returns what it said; the unnamed SaveMesh at `line` said of
+  // `file` (in the test's folder) that it cannot hold `what`.
+  std::string expect_save_says(const std::string& g, int line, const std::string& file, const std::string& what) {
+    auto r = scaffold("run " + quote(g) + " " + cache());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::string at = std::to_string(line);
+    EXPECT_NE(r.err.find(g + ":" + at + ":1: warning: SaveMesh 'SaveMesh@" + at + "': " + dir.file(file) + ": " + what), std::string::npos) << r.err;
+    return r.err;
+  }
   std::string convert_graph(const std::string& out = "out/human.glb") {
     return graph("format = 1\n# convert\nmesh = LoadMesh(path = \"" + kHuman + "\")\nSaveMesh(mesh = mesh, path = \"" + out + "\")\n");
   }
@@ -403,13 +412,9 @@ TEST_F(Cli, ATexturesSamplingIsSaidWhereAFormatCannotHoldIt) {
                               "box = LoadMesh(path = \"/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf\")\n"
                               "SaveMesh(mesh = box, path = \"box.glb\")\n"
                               "SaveMesh(mesh = box, path = \"box.obj\")\n");
-  auto r = scaffold("run " + quote(g) + " " + cache());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.err.find(":3:1: warning"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(g + ":4:1: warning: SaveMesh 'SaveMesh@4': " + dir.file("box.obj") +
-                       ": textures' sampling (nearest filtering, clamped or mirrored wrapping) is not written to this format; .glb and .gltf keep it"),
-            std::string::npos)
-      << r.err;
+  const std::string said = expect_save_says(
+      g, 4, "box.obj", "textures' sampling (nearest filtering, clamped or mirrored wrapping) is not written to this format; .glb and .gltf keep it");
+  EXPECT_EQ(said.find(":3:1: warning"), std::string::npos) << said;
 }
 
 TEST_F(Cli, ACopyrightNoticeIsSaidWhereAFormatCannotHoldIt) {
@@ -420,13 +425,9 @@ TEST_F(Cli, ACopyrightNoticeIsSaidWhereAFormatCannotHoldIt) {
                               "SaveMesh(mesh = duck, path = \"duck.glb\")\n"
                               "SaveMesh(mesh = duck, path = \"duck.obj\")\n"
                               "SaveMesh(mesh = duck, path = \"duck.fbx\")\n");
-  auto r = scaffold("run " + quote(g) + " " + cache());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.err.find("copyright"), r.err.rfind("copyright")) << "said once: " << r.err;
-  EXPECT_NE(r.err.find(g + ":5:1: warning: SaveMesh 'SaveMesh@5': " + dir.file("duck.fbx") +
-                       ": the file's copyright notice is not written to this format; .glb, .gltf and .obj keep it"),
-            std::string::npos)
-      << r.err;
+  const std::string said =
+      expect_save_says(g, 5, "duck.fbx", "the file's copyright notice is not written to this format; .glb, .gltf and .obj keep it");
+  EXPECT_EQ(said.find("copyright"), said.rfind("copyright")) << "said once: " << said;
 }
 
 TEST_F(Cli, AKtx2TextureIsKeptForGltfAndSaidOfWhereItCannotGo) {
