@@ -278,8 +278,7 @@ void Cache::remember_preimage(const std::string& slot, const std::string& preima
 namespace {
 // Why a file a graph names cannot be read, for its message: "no such file" and, where the folder
 // holds a file of a name close to it (a typo, another case, another extension), that name.
-std::string missing_file(const std::string& path) {
-  const int err = errno;
+std::string missing_file(const std::string& path, int err) {
   if (err != ENOENT) return std::string("cannot open: ") + std::strerror(err);
   const fs::path p(path);
   std::error_code ec;
@@ -307,7 +306,10 @@ std::string Cache::file_hash(const std::string& path) {
     if (it != file_hashes_.end()) return it->second;
   }
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": " + missing_file(path));
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    throw std::runtime_error(path + ": " + missing_file(path, err));
+  }
   const std::string index = on_disk() ? (fs::path(dir_) / "files" / hash_hex(path)).string() : "";
   const std::string stamp = std::to_string(st.st_size) + " " + std::to_string(mtime_ns(st)) + " ";
   std::string hash;

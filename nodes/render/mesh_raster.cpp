@@ -169,18 +169,27 @@ void outline_covered(Canvas& canvas, const std::vector<uint8_t>& covered, Color 
   const int w = canvas.width(), h = canvas.height();
   if (covered.size() != static_cast<size_t>(w) * h) return;
   float* px = canvas.pixels();
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (covered[static_cast<size_t>(y) * w + x]) continue;
-      bool near = false;  // a covered pixel within `thickness` (a square)
-      for (int dy = -thickness; dy <= thickness && !near; ++dy)
-        for (int dx = -thickness; dx <= thickness && !near; ++dx) {
-          const int u = x + dx, v = y + dy;
-          near = u >= 0 && v >= 0 && u < w && v < h && covered[static_cast<size_t>(v) * w + u];
-        }
-      if (near)
-        for (int k = 0; k < 3; ++k) px[(static_cast<size_t>(y) * w + x) * 3 + k] = c[k];
+  // The covered pixels grown by `thickness` each way (a square), a row then a column at a time:
+  // how many covered pixels lie within reach, kept as a window slides.
+  auto grow = [&](const std::vector<uint8_t>& in, bool rows) {
+    std::vector<uint8_t> out(in.size(), 0);
+    const int lines = rows ? h : w, length = rows ? w : h;
+    auto at = [&](int line, int i) { return rows ? static_cast<size_t>(line) * w + i : static_cast<size_t>(i) * w + line; };
+    for (int line = 0; line < lines; ++line) {
+      int count = 0;
+      for (int i = 0; i < std::min(thickness, length); ++i) count += in[at(line, i)] != 0;
+      for (int i = 0; i < length; ++i) {
+        if (i + thickness < length) count += in[at(line, i + thickness)] != 0;
+        if (i - thickness - 1 >= 0) count -= in[at(line, i - thickness - 1)] != 0;
+        out[at(line, i)] = count > 0;
+      }
     }
+    return out;
+  };
+  const std::vector<uint8_t> near = grow(grow(covered, true), false);
+  for (size_t i = 0; i < near.size(); ++i)
+    if (near[i] && !covered[i])
+      for (int k = 0; k < 3; ++k) px[i * 3 + k] = c[k];
 }
 
 }  // namespace scaffold::render
