@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -280,20 +279,17 @@ namespace {
 // holds a file of a name close to it (a typo, another case, another extension), that name.
 std::string missing_file(const std::string& path, int err) {
   if (err != ENOENT) return std::string("cannot open: ") + std::strerror(err);
-  const fs::path p(path);
+  const fs::path p(path), folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec))
-    return "no such file (its folder " + p.parent_path().string() + " is not there either)";
+  if (!fs::is_directory(folder, ec)) return "no such file (its folder " + p.parent_path().string() + " is not there either)";
   std::vector<std::string> names;
-  for (fs::directory_iterator it(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec), end; !ec && it != end; it.increment(ec))
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
     if (it->is_regular_file(ec)) names.push_back(it->path().filename().string());
   std::sort(names.begin(), names.end());
   const std::string want = p.filename().string();
   std::string near;
   for (const std::string& n : names)  // another case first: a file made on Windows
-    if (near.empty() && n.size() == want.size() &&
-        std::equal(n.begin(), n.end(), want.begin(), [](char a, char b) { return std::tolower(a) == std::tolower(b); }))
-      near = n;
+    if (near.empty() && same_ignoring_case(n, want)) near = n;
   if (near.empty()) near = nearest(want, names);
   return near.empty() ? "no such file" : "no such file; did you mean '" + near + "'?";
 }

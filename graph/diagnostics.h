@@ -58,6 +58,9 @@ bool finite_number(std::string_view word, double& out);
 // ("1234" for 1234.4, where %.3g writes "1.23e+03").
 std::string brief_number(double v);
 
+// Whether two names are one but for (ASCII) case, as Windows reads file names.
+bool same_ignoring_case(std::string_view a, std::string_view b);
+
 // Levenshtein distance, for did-you-mean hints.
 int edit_distance(const std::string& a, const std::string& b);
 // The candidate nearest to `word`, or "" if none is close enough to be a plausible typo.

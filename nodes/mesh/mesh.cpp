@@ -2,12 +2,12 @@
 #include "nodes/mesh/mesh.h"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "graph/atomic_file.h"
+#include "graph/diagnostics.h"
 #include "nodes/render/image_plugin.h"
 
 #include <glm/gtc/quaternion.hpp>
@@ -53,15 +53,6 @@ void note_side_file(std::vector<std::string>& side_files, const std::string& fil
     side_files.push_back(at);
 }
 
-namespace {
-bool same_ignoring_case(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](unsigned char x, unsigned char y) {
-           return std::tolower(x) == std::tolower(y);
-         });
-}
-
-}  // namespace
-
 std::filesystem::path on_disk_ignoring_case(std::filesystem::path folder, const std::filesystem::path& relative) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -74,7 +65,7 @@ std::filesystem::path on_disk_ignoring_case(std::filesystem::path folder, const 
     std::string found;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string entry = it->path().filename().string();
-      if (same_ignoring_case(entry, name) && (found.empty() || entry < found)) found = entry;
+      if (graph::same_ignoring_case(entry, name) && (found.empty() || entry < found)) found = entry;
     }
     if (found.empty()) return {};
     folder /= found;
