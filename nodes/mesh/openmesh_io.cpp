@@ -147,24 +147,6 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     if (t.bytes.empty() && not_kept) not_kept->push_back("the texture '" + map.file + "' (" + keyword + "), which is not beside the mesh");
     return std::make_pair(t, map);
   };
-  std::map<int, int32_t> material_of;  // texture index -> material
-  auto textured_material = [&](OMesh::FaceHandle f) -> int32_t {
-    const int texture = obj ? om.texture_index(f) : 0;
-    const auto file = texture_files.find(texture);
-    if (texture <= 0 || file == texture_files.end()) return -1;
-    auto [it, fresh] = material_of.emplace(texture, static_cast<int32_t>(out.materials.size()));
-    if (fresh) {
-      // OpenMesh keeps what follows map_Kd whole: its options (-s 2 2 1, -bm 1), then the file.
-      Material m;
-      MtlMap map;
-      std::tie(m.base_texture, map) = map_texture(file->second, "map_Kd");
-      std::string name = map.file;
-      std::replace(name.begin(), name.end(), '\\', '/');
-      m.name = std::filesystem::path(name).filename().string();
-      out.materials.push_back(std::move(m));
-    }
-    return it->second;
-  };
   // Its plain colours (Kd and d), which OpenMesh leaves uninitialised on a face with no material:
   // by the file's own `usemtl` lines (obj_triangles), each face matched to its file triangle.
   // OpenMesh adds the faces in the file's order, one it cannot join to its neighbours (a
@@ -192,34 +174,41 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       file_triangle[f.idx()] = static_cast<int32_t>(next++);
     }
   }
-  std::map<std::string, int32_t> coloured;  // usemtl name -> material
+  // Each material once: by its `usemtl` name where the face's file triangle is known, so that it
+  // keeps the name the file gives it (an engine binds its shaders by it) and two materials on one
+  // texture stay two; else by OpenMesh's texture index, named by its texture's file.
+  std::map<std::string, int32_t> material_at;
+  auto textured = [&](const std::string& key, const std::string& statement, const std::string* name) -> int32_t {
+    auto [at, fresh] = material_at.emplace(key, static_cast<int32_t>(out.materials.size()));
+    if (fresh) {
+      // OpenMesh keeps what follows map_Kd whole: its options (-s 2 2 1, -bm 1), then the file.
+      Material m;
+      MtlMap map;
+      std::tie(m.base_texture, map) = map_texture(statement, "map_Kd");
+      std::string file = map.file;
+      std::replace(file.begin(), file.end(), '\\', '/');
+      m.name = name ? *name : std::filesystem::path(file).filename().string();
+      out.materials.push_back(std::move(m));
+    }
+    return at->second;
+  };
   auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
-    if (const int32_t m = textured_material(f); m >= 0 || file_triangle[f.idx()] < 0) return m;
-    const int32_t used = file_triangles.material[file_triangle[f.idx()]];
-    if (used < 0) return -1;
-    const std::string& name = file_triangles.materials[used];
-    const auto it = library.find(name);
+    const int32_t used = file_triangle[f.idx()] < 0 ? -1 : file_triangles.material[file_triangle[f.idx()]];
+    const std::string* name = used < 0 ? nullptr : &file_triangles.materials[used];
+    const int texture = obj ? om.texture_index(f) : 0;
+    if (const auto file = texture_files.find(texture); texture > 0 && file != texture_files.end())
+      return textured(name ? "usemtl " + *name : "texture " + std::to_string(texture), file->second, name);
+    if (!name) return -1;
+    const auto it = library.find(*name);
     if (it == library.end()) return -1;
     // A texture OpenMesh did not map: its .mtl is named in another case than the disk spells it,
     // which OpenMesh does not look for (file_beside does).
-    if (!it->second.colour_map.empty()) {
-      auto [at, fresh] = coloured.emplace(name, static_cast<int32_t>(out.materials.size()));
-      if (fresh) {
-        Material m;
-        MtlMap map;
-        std::tie(m.base_texture, map) = map_texture(it->second.colour_map, "map_Kd");
-        std::string file = map.file;
-        std::replace(file.begin(), file.end(), '\\', '/');
-        m.name = std::filesystem::path(file).filename().string();
-        out.materials.push_back(std::move(m));
-      }
-      return at->second;
-    }
+    if (!it->second.colour_map.empty()) return textured("usemtl " + *name, it->second.colour_map, name);
     if (!it->second.coloured) return -1;
-    auto [at, fresh] = coloured.emplace(name, static_cast<int32_t>(out.materials.size()));
+    auto [at, fresh] = material_at.emplace("usemtl " + *name, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       Material m;
-      m.name = name;
+      m.name = *name;
       m.base_color = it->second.colour;
       if (m.base_color.a < 1) m.alpha_mode = "BLEND";
       out.materials.push_back(std::move(m));

@@ -899,10 +899,16 @@ TEST(MeshIO, TexturesBesideTheMeshFileAreEmbedded) {
     EXPECT_EQ(mat.base_texture.bytes, test::read(kModels + "IQM/" + mat.name)) << mat.name;
     EXPECT_EQ(mat.base_color, glm::vec4(1)) << mat.name;
   }
-  // OBJ: the .mtl's colour textures (map_Kd, here written ".\\SpiderTex.jpg"), one material each.
+  // OBJ: the .mtl's colour textures (map_Kd, here written ".\\SpiderTex.jpg"), on the materials
+  // that name them.
   auto spider = load_mesh(kModels + "OBJ/spider.obj");
   ASSERT_EQ(spider->materials.size(), 4u);
-  for (const auto& mat : spider->materials) EXPECT_EQ(mat.base_texture.bytes, test::read(kModels + "OBJ/" + mat.name)) << mat.name;
+  const std::map<std::string, std::string> spider_texture{
+      {"HLeibTex", "SpiderTex.jpg"}, {"Skin", "wal67ar_small.jpg"}, {"BeinTex", "drkwood2.jpg"}, {"Augentex", "engineflare1.jpg"}};
+  for (const auto& mat : spider->materials) {
+    ASSERT_TRUE(spider_texture.count(mat.name)) << mat.name;
+    EXPECT_EQ(mat.base_texture.bytes, test::read(kModels + "OBJ/" + spider_texture.at(mat.name))) << mat.name;
+  }
   EXPECT_EQ(std::count(spider->triangle_materials.begin(), spider->triangle_materials.end(), -1), 0);
   const std::string spider_glb = dir.file("spider.glb");
   save(*spider, spider_glb);
@@ -979,9 +985,9 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   const Texture *with_alpha = nullptr, *painted = nullptr, *metal = nullptr;
   std::string textured;
   for (const auto& m : quad->materials) {
-    if (m.name == "skin.tga") with_alpha = &m.base_texture, textured = m.name;
-    if (m.name == "paint.bmp") painted = &m.base_texture;
-    if (m.name == "metal.dds") metal = &m.base_texture;
+    if (m.name == "skin") with_alpha = &m.base_texture, textured = m.name;
+    if (m.name == "paint") painted = &m.base_texture;
+    if (m.name == "metal") metal = &m.base_texture;
   }
   ASSERT_NE(with_alpha, nullptr);
   ASSERT_NE(painted, nullptr);
@@ -1001,7 +1007,7 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   EXPECT_NE(not_kept[0].find("a texture of material"), std::string::npos) << not_kept[0];
   EXPECT_NE(not_kept[0].find("which no reader could read"), std::string::npos) << not_kept[0];
   save(*quad, dir.file("again.obj"));
-  EXPECT_EQ(test::read(dir.file("again_skin.png")), with_alpha->bytes) << textured;  // named for its material, "skin.tga"
+  EXPECT_EQ(test::read(dir.file("again_skin.png")), with_alpha->bytes) << textured;  // named for its material
 
   // A damaged header that claims 2 x 1.7 billion pixels (found by fuzzing: the allocation failed
   // and the read wrote through a null pointer) is a texture left out, and said.
@@ -1012,7 +1018,7 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   not_kept.clear();
   EXPECT_TRUE(load_mesh(dir.file("huge.obj"), {}, nullptr, &not_kept)->materials[0].base_texture.bytes.empty());
   ASSERT_EQ(not_kept.size(), 1u);
-  EXPECT_NE(not_kept[0].find("a texture of material 'huge.dds', which no reader could read"), std::string::npos) << not_kept[0];
+  EXPECT_NE(not_kept[0].find("a texture of material 'huge', which no reader could read"), std::string::npos) << not_kept[0];
 }
 
 TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
@@ -1035,17 +1041,17 @@ TEST(MeshIO, AnObjsTextureOptionsAndPathsFromAnotherMachineAreRead) {
   std::map<std::string, const Texture*> by_name;
   for (const auto& material : m->materials) by_name[material.name] = &material.base_texture;
   ASSERT_EQ(by_name.size(), 3u);
-  ASSERT_TRUE(by_name.count("skin.png") && by_name.count("cloth map.png") && by_name.count("lost.png"));
-  EXPECT_EQ(by_name["skin.png"]->bytes, png);
-  EXPECT_EQ(by_name["cloth map.png"]->bytes, png);
-  EXPECT_TRUE(by_name["lost.png"]->bytes.empty());
+  ASSERT_TRUE(by_name.count("skin") && by_name.count("cloth") && by_name.count("lost"));
+  EXPECT_EQ(by_name["skin"]->bytes, png);
+  EXPECT_EQ(by_name["cloth"]->bytes, png);
+  EXPECT_TRUE(by_name["lost"]->bytes.empty());
   // OBJ's (u, v) looks up (0.25 + 2u, 0.5 + 4v), v up: in scaffold's frame, v down, the offset's v
   // is 1 - 4 - 0.5.
-  EXPECT_EQ(by_name["skin.png"]->scale, glm::vec2(2, 4));
-  EXPECT_EQ(by_name["skin.png"]->offset, glm::vec2(0.25f, -3.5f));
+  EXPECT_EQ(by_name["skin"]->scale, glm::vec2(2, 4));
+  EXPECT_EQ(by_name["skin"]->offset, glm::vec2(0.25f, -3.5f));
   const glm::vec2 obj_uv(0.1f, 0.2f), looked_up(0.25f + 2 * obj_uv.x, 0.5f + 4 * obj_uv.y);
-  EXPECT_LT(glm::length(by_name["skin.png"]->place({obj_uv.x, 1 - obj_uv.y}) - glm::vec2(looked_up.x, 1 - looked_up.y)), 1e-6f);
-  EXPECT_FALSE(by_name["cloth map.png"]->transformed());
+  EXPECT_LT(glm::length(by_name["skin"]->place({obj_uv.x, 1 - obj_uv.y}) - glm::vec2(looked_up.x, 1 - looked_up.y)), 1e-6f);
+  EXPECT_FALSE(by_name["cloth"]->transformed());
   ASSERT_EQ(not_kept.size(), 1u);
   EXPECT_EQ(not_kept[0], "the texture 'lost.png' (map_Kd), which is not beside the mesh");
   // Written to an OBJ, the placement goes into the .mtl as -o and -s, and reads back the same.
@@ -2539,6 +2545,36 @@ TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   const auto regr = load_mesh(kModels + "OBJ/regr01.obj");
   EXPECT_NE(std::find_if(regr->materials.begin(), regr->materials.end(), [](const Material& mat) { return mat.name == "Terraind\xc3\xa6k"; }),
             regr->materials.end());
+}
+
+TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
+  // An engine binds its shaders by material name: Debian's spider.obj's textured materials are
+  // named as its .mtl names them (they were named by their texture files, `SpiderTex.jpg`), each
+  // on the faces its `usemtl` gives it.
+  const auto spider = load_mesh(kModels + "OBJ/spider.obj");
+  std::vector<std::string> names;
+  for (const auto& mat : spider->materials) names.push_back(mat.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"HLeibTex", "Skin", "BeinTex", "Augentex"}));
+  EXPECT_EQ(spider->materials[0].base_texture.bytes, test::read(kModels + "OBJ/SpiderTex.jpg"));
+  // Two materials on one texture stay two, and a name goes through an OBJ and a .glb.
+  TempDir dir;
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "skin";
+  dir.write("skin.png", png);
+  dir.write("a.mtl", "newmtl skin\nmap_Kd skin.png\nnewmtl skin_wet\nNs 90\nmap_Kd skin.png\n");
+  const std::string obj = dir.write("a.obj", "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                             "usemtl skin\nf 1/1 2/2 3/3\nusemtl skin_wet\nf 2/2 4/4 3/3\n");
+  const auto m = load_mesh(obj);
+  ASSERT_EQ(m->materials.size(), 2u);
+  EXPECT_EQ(m->materials[0].name, "skin");
+  EXPECT_EQ(m->materials[1].name, "skin_wet");
+  EXPECT_EQ(m->materials[1].base_texture.bytes, png);
+  EXPECT_EQ(m->triangle_materials, (std::vector<int32_t>{0, 1}));
+  save(*m, dir.file("saved.obj"));
+  const auto back = load_mesh(dir.file("saved.obj"));
+  ASSERT_EQ(back->materials.size(), 2u);
+  EXPECT_EQ(back->materials[1].name, "skin_wet");
+  save(*back, dir.file("saved.glb"));
+  EXPECT_EQ(glb_json(dir.file("saved.glb"))["materials"][1]["name"], "skin_wet");
 }
 
 TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
