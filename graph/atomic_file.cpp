@@ -44,17 +44,21 @@ static bool same_content(const std::string& path, const std::string& bytes) {
   }
 }
 
-WriteResult write_file_atomically(const std::string& path, const std::string& bytes) {
-  if (same_content(path, bytes)) return WriteResult::Unchanged;
+namespace {
+// A unique name beside `path`, in its folder, so that rename() is atomic (same file system).
+std::string beside_name(const std::string& path, const char* what) {
+  static std::atomic<unsigned> counter{0};
+  std::random_device rd;
+  return path + what + std::to_string(::getpid()) + "." + std::to_string(counter++) + "." + std::to_string(rd() % 100000);
+}
+
+// Writes `bytes` to a new temporary file beside `path` (its folder made if missing) and returns
+// its name; throws naming `path`, leaving no temporary file.
+std::string write_temporary(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-
-  // A unique temporary name in the same folder, so that rename() is atomic (same file system).
-  static std::atomic<unsigned> counter{0};
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(counter++) + "." + std::to_string(rd() % 100000);
+  const std::string tmp = beside_name(path, ".tmp.");
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   size_t done = 0;
@@ -70,15 +74,66 @@ WriteResult write_file_atomically(const std::string& path, const std::string& by
     done += static_cast<size_t>(n);
   }
   if (::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string err = std::strerror(errno);
     ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": cannot replace: " + err);
+    throw std::runtime_error(path + ": write failed: " + err);
   }
-  return WriteResult::Written;
+  return tmp;
+}
+}  // namespace
+
+WriteResult write_file_atomically(const std::string& path, const std::string& bytes) {
+  return write_files_atomically({{path, bytes}}).front();
+}
+
+std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<WriteResult> result(files.size(), WriteResult::Unchanged);
+  // Every changed file to its temporary first: a full disk or a folder that cannot be written
+  // stops the set before any target is touched.
+  struct Staged {
+    size_t index;
+    std::string tmp, kept;  // kept: a hard link to the target as it was, while the set goes in
+    bool existed = false;
+  };
+  std::vector<Staged> staged;
+  auto discard = [&](size_t from) {
+    for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp.c_str());
+  };
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (same_content(files[i].first, files[i].second)) continue;
+    try {
+      staged.push_back({i, write_temporary(files[i].first, files[i].second), "", false});
+    } catch (...) {
+      discard(0);
+      throw;
+    }
+  }
+  // Then the renames, each target kept under a second name until the last is in, so that a
+  // rename that fails can put back the ones before it (a target that was not there is removed).
+  for (size_t k = 0; k < staged.size(); ++k) {
+    const std::string& path = files[staged[k].index].first;
+    if (staged.size() > 1 && ::access(path.c_str(), F_OK) == 0) {
+      staged[k].existed = true;
+      staged[k].kept = beside_name(path, ".old.");
+      if (::link(path.c_str(), staged[k].kept.c_str()) != 0) staged[k].kept.clear();  // no hard links here: no undo for it
+    }
+    if (::rename(staged[k].tmp.c_str(), path.c_str()) != 0) {
+      const std::string err = std::strerror(errno);
+      discard(k);
+      if (!staged[k].kept.empty()) ::unlink(staged[k].kept.c_str());
+      for (size_t j = 0; j < k; ++j) {
+        const std::string& done = files[staged[j].index].first;
+        if (!staged[j].kept.empty()) ::rename(staged[j].kept.c_str(), done.c_str());
+        else if (!staged[j].existed) ::unlink(done.c_str());
+      }
+      throw std::runtime_error(path + ": cannot replace: " + err);
+    }
+  }
+  for (const Staged& s : staged) {
+    if (!s.kept.empty()) ::unlink(s.kept.c_str());
+    result[s.index] = WriteResult::Written;
+  }
+  return result;
 }
 
 std::string lower_extension(const std::string& path) {

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace scaffold::graph {
 
@@ -13,6 +15,14 @@ enum class WriteResult { Written, Unchanged };
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
 // holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Writes files that belong together (a .gltf and its .bin; an .obj, its .mtl and its textures) as
+// one: each to a temporary file beside its target first, then each renamed over its target in the
+// order given. A file that cannot be written leaves every target as it was; a rename that fails
+// puts back what the renames before it replaced. So the set is never half old, half new, and a
+// reader never finds a file naming another not yet there (give the named files first). Files that
+// already hold their bytes are not touched. Throws std::runtime_error naming the path that failed.
+std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 // Reads a whole file; throws std::runtime_error naming the path if it cannot.
 std::string read_file(const std::string& path);

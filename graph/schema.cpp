@@ -230,18 +230,18 @@ std::string NodeContext::output_file(const std::string& name) const { return par
 
 void NodeContext::set_output(const std::string& name, ValuePtr value) { put_output(name, std::move(value)); }
 
-void NodeContext::write_output(const std::string& param, const std::string& bytes) {
+void NodeContext::write_output(const std::string& param, const std::string& bytes,
+                               const std::vector<std::pair<std::string, std::string>>& beside) {
   const std::string path = output_file(param);
-  write_file_atomically(path, bytes);
-  record_written(path, hash_hex(bytes));
-}
-
-void NodeContext::write_beside(const std::string& param, const std::string& name, const std::string& bytes) {
-  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
-    throw std::logic_error("write_beside: '" + name + "' is not a file name");
-  const std::string path = (std::filesystem::path(output_file(param)).parent_path() / name).string();
-  write_file_atomically(path, bytes);
-  record_written(path, hash_hex(bytes));
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [name, content] : beside) {
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
+      throw std::logic_error("write_output: '" + name + "' is not a file name");
+    files.emplace_back((std::filesystem::path(path).parent_path() / name).string(), content);
+  }
+  files.emplace_back(path, bytes);
+  write_files_atomically(files);
+  for (const auto& [file, content] : files) record_written(file, hash_hex(content));
 }
 
 }  // namespace scaffold::graph

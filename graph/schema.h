@@ -167,13 +167,13 @@ class NodeContext {
 
   void set_output(const std::string& name, ValuePtr value);
   // Writes the bytes to an OutputFile parameter's path atomically; leaves the file untouched
-  // (same mtime) when it already holds these bytes.
-  void write_output(const std::string& param, const std::string& bytes);
-  // Writes a file that goes with an OutputFile parameter's (an OBJ's .mtl and textures) into the
-  // same folder, as `name` (a file name, no folder), in the same way; a cached run checks that it
-  // is still there as written, like the output itself. Write these before the output, so that
-  // the output never names a file not yet written.
-  void write_beside(const std::string& param, const std::string& name, const std::string& bytes);
+  // (same mtime) when it already holds these bytes. `beside`: files that go with it (an OBJ's
+  // .mtl and textures, a .gltf's .bin), each (a file name, no folder; its bytes), into the same
+  // folder; the output and these are written as one (write_files_atomically: all or none, these
+  // first, so that the output never names a file not yet there), and a cached run checks that
+  // each is still there as written, like the output itself.
+  void write_output(const std::string& param, const std::string& bytes,
+                    const std::vector<std::pair<std::string, std::string>>& beside = {});
   // A file the node read, or looked for and did not find, beyond those its parameters name (a
   // texture beside a mesh): a later run recomputes the node when it changes, appears or vanishes,
   // and `scaffold deps` and `--watch` list it. For node types declared reads_more_files().

@@ -97,8 +97,7 @@ const graph::NodeSchema& save_mesh_schema() {
             // file not yet written.
             const EncodedMesh encoded = encode_mesh(*mesh, parts.get(), path, FileAxes{ctx.string("up"), ctx.string("forward")},
                                                     ctx.string("fbx") == "ascii" ? FbxForm::Ascii : FbxForm::Binary);
-            for (const auto& [name, bytes] : encoded.beside) ctx.write_beside("path", name, bytes);
-            ctx.write_output("path", encoded.bytes);
+            ctx.write_output("path", encoded.bytes, encoded.beside);
           });
   return s;
 }

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(scaffold_tests
   graph/parser_test.cpp
   graph/checker_test.cpp
+  graph/atomic_file_test.cpp
   graph/cache_test.cpp
   graph/evaluator_test.cpp
   graph/edit_test.cpp

@@ -187,6 +187,42 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
 }
 
+TEST_F(Cli, AnObjItsMtlAndItsTexturesAreReplacedTogetherOrNotAtAll) {
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8);
+  dir.write("skin.png", png + "first");
+  dir.write("a.mtl", "newmtl skin\nmap_Kd skin.png\n");
+  dir.write("a.obj", "mtllib a.mtl\nv 0 0 0\nv 4 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\n");
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"a.obj\")\nSaveMesh(mesh = mesh, path = \"out/a.obj\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string mtl = read(dir.file("out/a.mtl"));
+  ASSERT_EQ(read(dir.file("out/a_skin.png")), png + "first");
+  // The texture and the material's name change, and the OBJ cannot be replaced (a folder stands
+  // where it was): the run fails naming it, and the .mtl and the texture beside it are as the last
+  // run left them, not new ones beside an old OBJ.
+  dir.write("skin.png", png + "second");
+  dir.write("a.mtl", "newmtl hide\nmap_Kd skin.png\n");
+  dir.write("a.obj", "mtllib a.mtl\nv 0 0 0\nv 4 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl hide\nf 1/1 2/2 3/3\n");
+  fs::remove(dir.file("out/a.obj"));
+  dir.write("out/a.obj/keep", "a folder");
+  auto failed = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(failed.exit_code, 1);
+  EXPECT_NE(failed.err.find(dir.file("out/a.obj") + ": cannot replace"), std::string::npos) << failed.err;
+  EXPECT_EQ(read(dir.file("out/a.mtl")), mtl);
+  EXPECT_EQ(read(dir.file("out/a_skin.png")), png + "first");
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir.file("out"))) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.mtl", "a.obj", "a_skin.png"}));
+  // With the folder gone, the three are written, the texture under its material's new name.
+  fs::remove_all(dir.file("out/a.obj"));
+  auto fixed = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_EQ(read(dir.file("out/a_hide.png")), png + "second");
+  EXPECT_NE(read(dir.file("out/a.mtl")).find("newmtl hide\n"), std::string::npos) << read(dir.file("out/a.mtl"));
+  EXPECT_NE(read(dir.file("out/a.obj")).find("usemtl hide"), std::string::npos);
+}
+
 TEST_F(Cli, SaveMeshWritesAnObjInTheAxesLoadMeshReadItIn) {
   // mrfixit faces +x in its file: read so, reshaped, and written back so, it stands where it stood.
   const std::string g = fixit_graph("SaveMesh(mesh = mesh, path = \"out/fixit.obj\", forward = \"+x\")\n"
