@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 16,
+      graph::NodeSchema("SaveMesh", 17,
                         "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (binary or ASCII: skin, animations, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")

@@ -816,6 +816,15 @@ std::string obj_word(const std::string& name, const std::string& otherwise) {
   return out.empty() ? otherwise : out;
 }
 
+// A material's name as part of a file name, on any system a TD copies the files to: what Linux,
+// macOS or Windows cannot hold in a file name (a `/` of a glTF's "Body/Skin", a Maya namespace's
+// `:`) as `_`.
+std::string file_word(std::string name) {
+  for (char& c : name)
+    if (std::strchr("/\\:*?\"<>|", c) || std::iscntrl(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
 // An OBJ's or FBX's materials, and the texture files that go beside it: per material of the mesh
 // its name there (each once), colour, opacity, texture file (`stem`_name.png or .jpg; one file
 // for materials that share an image's bytes) and normal map (`stem`_name_normal.png, an OBJ's
@@ -847,7 +856,7 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
     auto file_for = [&](const std::string& bytes, const std::string& mime, const std::string& what) {
       auto [it, fresh] = file_of.emplace(bytes, "");
       if (fresh) {
-        std::string base = name.C_Str();
+        std::string base = file_word(name.C_Str());
         const size_t dot = base.rfind('.');
         if (dot != std::string::npos && dot > 0) {
           std::string ext = base.substr(dot);

@@ -2602,6 +2602,26 @@ TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
   EXPECT_NE(e.bytes.find("\nmtllib hero_one.mtl\n"), std::string::npos);
   for (const char* use : {"usemtl my_skin\n", "usemtl my_skin_2\n", "usemtl material_2\n", "usemtl default\n"})
     EXPECT_NE(e.bytes.find(use), std::string::npos) << use;
+  // A material named with what no file name may hold (a glTF's "Body/Skin", a Maya namespace's
+  // "hero:eyes") keeps its name in the .mtl and gives its texture file a name every system
+  // takes, for the OBJ and the FBX alike (a `/` had failed the save).
+  Mesh slashed = m;
+  slashed.materials = {material("Body/Skin", glm::vec4(1), png, "image/png"),
+                       material("hero:eyes", glm::vec4(1), png + "2", "image/png")};
+  slashed.triangle_materials = {0, 1, 1, -1};
+  for (const char* file : {"hero.obj", "hero.fbx"}) {
+    const EncodedMesh named = encode_mesh(slashed, nullptr, file);
+    std::vector<std::string> files;
+    for (const auto& [name, bytes] : named.beside) files.push_back(name);
+    const std::string obj = std::string(file) == "hero.obj" ? "hero.mtl" : "";
+    std::vector<std::string> expected{"hero_Body_Skin.png", "hero_hero_eyes.png"};
+    if (!obj.empty()) expected.insert(expected.begin(), obj);
+    EXPECT_EQ(files, expected) << file;
+    if (!obj.empty()) {
+      EXPECT_NE(named.beside[0].second.find("newmtl Body/Skin\nKd 1 1 1\nillum 1\nmap_Kd hero_Body_Skin.png\n"), std::string::npos)
+          << named.beside[0].second;
+    }
+  }
   // A mesh without materials is one file, as before.
   Mesh plain = m;
   plain.materials.clear(), plain.triangle_materials.clear();
