@@ -109,10 +109,49 @@ std::shared_ptr<const ReadFiles> recorded_reads(Cache& cache, const std::string&
   return nullptr;
 }
 
+// The files the sinks of one run write, so that no two nodes write one file: each sink's output
+// paths are its own from the start (whether it runs now or is cached), and each file a sink writes
+// beside its output (an OBJ's texture, named after its material) is its own once written. Two
+// sinks may write one file with the same bytes (an OBJ and an FBX of one name share textures).
+class OutputClaims {
+ public:
+  explicit OutputClaims(const ResolvedGraph& g) : g_(g) {
+    for (size_t v = 0; v < g.nodes.size(); ++v)
+      if (g.nodes[v].schema)
+        for (const auto& p : g.nodes[v].schema->params())
+          if (p.kind == ParamKind::OutputFile)
+            if (const auto it = g.nodes[v].params.find(p.name); it != g.nodes[v].params.end() && !it->second.text.empty())
+              declared_.emplace(it->second.text, static_cast<int>(v));
+  }
+  // Throws naming the other node and its line if another node writes one of `files` (path, hash).
+  void claim(int v, const std::vector<std::pair<std::string, std::string>>& files) {
+    std::lock_guard lock(mu_);
+    for (const auto& [path, hash] : files) {
+      if (const auto d = declared_.find(path); d != declared_.end() && d->second != v) throw clash(path, d->second, "the output of");
+      if (const auto c = written_.find(path); c != written_.end() && c->second.first != v && c->second.second != hash)
+        throw clash(path, c->second.first, "written, with other bytes, by");
+    }
+    for (const auto& [path, hash] : files) written_.try_emplace(path, v, hash);
+  }
+
+ private:
+  std::runtime_error clash(const std::string& path, int other, const std::string& how) const {
+    const ResolvedNode& o = g_.nodes[other];
+    return std::runtime_error(path + " is also " + how + " " + o.schema->name() + " '" + o.name + "' (" + g_.path + ":" +
+                              std::to_string(o.loc.line) + "): give one of them another name");
+  }
+  const ResolvedGraph& g_;
+  std::map<std::string, int> declared_;
+  std::map<std::string, std::pair<int, std::string>> written_;
+  std::mutex mu_;
+};
+
 class EvalContext : public NodeContext {
  public:
-  EvalContext(const ResolvedNode& node, std::map<std::string, ValuePtr> inputs, std::map<std::string, std::string> input_keys, Cache& cache)
-      : node_(node), inputs_(std::move(inputs)), input_keys_(std::move(input_keys)), cache_(cache) {}
+  EvalContext(const ResolvedNode& node, int index, std::map<std::string, ValuePtr> inputs, std::map<std::string, std::string> input_keys,
+              Cache& cache, OutputClaims& claims)
+      : node_(node), index_(index), inputs_(std::move(inputs)), input_keys_(std::move(input_keys)), cache_(cache), claims_(claims) {}
+  void claim_files(const std::vector<std::pair<std::string, std::string>>& files) override { claims_.claim(index_, files); }
   void warn(const std::string& message) override { warnings.push_back(message); }
   std::map<std::string, ValuePtr> outputs;
   std::vector<std::pair<std::string, std::string>> written;
@@ -170,9 +209,11 @@ class EvalContext : public NodeContext {
 
  private:
   const ResolvedNode& node_;
+  int index_;
   std::map<std::string, ValuePtr> inputs_;
   std::map<std::string, std::string> input_keys_;
   Cache& cache_;
+  OutputClaims& claims_;
 };
 
 // One preimage line per fact, sorted within each kind so that argument order does not matter.
@@ -383,6 +424,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
   else
     for (const auto& t : opt.targets) targets.insert(g.find(t));
 
+  OutputClaims claims(g);
   // Phase 1: keys, upstream first.
   NodeKeys k = node_keys(g, order, cache);
   std::vector<std::string>&keys = k.keys, &preimages = k.preimages, &file_problems = k.file_problems,
@@ -493,7 +535,7 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     std::map<std::string, std::string> in_keys;
     for (const auto& [name, b] : node.inputs) ins[name] = values[b.node].at(b.port), in_keys[name] = keys[b.node] + " " + b.port;
     show_progress("running " + node.name + " (" + node.schema->name() + ")");
-    auto ctx = std::make_shared<EvalContext>(node, std::move(ins), std::move(in_keys), cache);
+    auto ctx = std::make_shared<EvalContext>(node, v, std::move(ins), std::move(in_keys), cache, claims);
     auto error = std::make_shared<std::string>();
     auto ms = std::make_shared<double>(0);
     post(

@@ -240,8 +240,11 @@ void NodeContext::write_output(const std::string& param, const std::string& byte
     files.emplace_back((std::filesystem::path(path).parent_path() / name).string(), content);
   }
   files.emplace_back(path, bytes);
+  std::vector<std::pair<std::string, std::string>> hashed;
+  for (const auto& [file, content] : files) hashed.emplace_back(file, hash_hex(content));
+  claim_files(hashed);
   write_files_atomically(files);
-  for (const auto& [file, content] : files) record_written(file, hash_hex(content));
+  for (const auto& [file, hash] : hashed) record_written(file, hash);
 }
 
 }  // namespace scaffold::graph

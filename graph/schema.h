@@ -174,6 +174,10 @@ class NodeContext {
   // each is still there as written, like the output itself.
   void write_output(const std::string& param, const std::string& bytes,
                     const std::vector<std::pair<std::string, std::string>>& beside = {});
+  // Called by write_output with every file it is about to write and its bytes' hash, before any is
+  // touched: throws if another node of the run writes one of them (the evaluator's check that two
+  // sinks do not write one file, a texture beside an OBJ named as another sink's picture).
+  virtual void claim_files(const std::vector<std::pair<std::string, std::string>>& files) { (void)files; }
   // A file the node read, or looked for and did not find, beyond those its parameters name (a
   // texture beside a mesh): a later run recomputes the node when it changes, appears or vanishes,
   // and `scaffold deps` and `--watch` list it. For node types declared reads_more_files().

@@ -223,6 +223,40 @@ TEST_F(Cli, AnObjItsMtlAndItsTexturesAreReplacedTogetherOrNotAtAll) {
   EXPECT_NE(read(dir.file("out/a.obj")).find("usemtl hide"), std::string::npos);
 }
 
+TEST_F(Cli, NoTwoNodesWriteOneFile) {
+  // A texture beside an OBJ is named after the OBJ and its material, which the graph does not
+  // show: one that is another sink's picture, or another mesh's texture of that name, is refused
+  // with the other node's line, not written over it.
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8);
+  dir.write("skin.png", png + "one");
+  dir.write("other.png", png + "two");
+  dir.write("a.mtl", "newmtl skin\nmap_Kd skin.png\n");
+  dir.write("b.mtl", "newmtl skin\nmap_Kd other.png\n");
+  const std::string tri = "v 0 0 0\nv 4 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\n";
+  dir.write("a.obj", "mtllib a.mtl\n" + tri);
+  dir.write("b.obj", "mtllib b.mtl\n" + tri);
+  const std::string head = "format = 1\na = LoadMesh(path = \"a.obj\")\nb = LoadMesh(path = \"b.obj\")\n";
+  // An OBJ and an FBX of one mesh share its texture file: that is allowed.
+  auto shared = scaffold("run " + quote(graph(head + "SaveMesh(mesh = a, path = \"s/a.obj\")\nSaveMesh(mesh = a, path = \"s/a.fbx\")\n")) +
+                         " " + cache());
+  ASSERT_EQ(shared.exit_code, 0) << shared.err;
+  EXPECT_EQ(read(dir.file("s/a_skin.png")), png + "one");
+  // A picture where the texture would go.
+  const std::string pictured = graph(head + "SaveMesh(mesh = a, path = \"p/a.obj\")\nRender(mesh = a, path = \"p/a_skin.png\")\n");
+  auto r = scaffold("run " + quote(pictured) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(pictured + ":4:1: error: SaveMesh 'SaveMesh@4' failed: " + dir.file("p/a_skin.png") +
+                       " is also the output of Render 'Render@5' (" + pictured + ":5): give one of them another name"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("p/a.obj")));
+  // Two meshes' textures of one name, in either order.
+  const std::string two = graph(head + "SaveMesh(mesh = a, path = \"t/a.obj\")\nSaveMesh(mesh = b, path = \"t/a.fbx\")\n");
+  auto both = scaffold("run " + quote(two) + " " + cache());
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_NE(both.err.find(dir.file("t/a_skin.png") + " is also written, with other bytes, by SaveMesh 'SaveMesh@"), std::string::npos)
+      << both.err;
+}
+
 TEST_F(Cli, SaveMeshWritesAnObjInTheAxesLoadMeshReadItIn) {
   // mrfixit faces +x in its file: read so, reshaped, and written back so, it stands where it stood.
   const std::string g = fixit_graph("SaveMesh(mesh = mesh, path = \"out/fixit.obj\", forward = \"+x\")\n"
