@@ -144,12 +144,17 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
   namespace fs = std::filesystem;
   c.keep_values_between_runs();
   struct sigaction sa {};
-  sa.sa_handler = [](int) {
+  sa.sa_handler = [](int sig) {
     static const char say[] = "\nscaffold: stopping when this run ends (Ctrl-C again stops now)\n";
+    if (g_stop) {  // the second: stop now, with no write's temporary file left behind
+      g::remove_temporaries();
+      ::signal(sig, SIG_DFL);
+      ::raise(sig);
+      return;
+    }
     g_stop = 1;
     if (g_running) (void)!::write(2, say, sizeof say - 1);  // write(2) is safe in a signal handler; iostreams are not
   };
-  sa.sa_flags = SA_RESETHAND;  // the second one is not caught
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
@@ -221,6 +226,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   reserve_heap_in_huge_pages();
+  g::remove_temporaries_on_signal();  // a Ctrl-C (make's, say) leaves no write's temporary file (`run --watch` has its own)
   CLI::App app{"scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch, through text graph files"};
   app.set_version_flag("--version", std::string("scaffold ") + SCAFFOLD_VERSION);
   app.require_subcommand(1);

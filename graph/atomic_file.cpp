@@ -2,6 +2,7 @@
 #include "graph/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -45,6 +47,43 @@ static bool same_content(const std::string& path, const std::string& bytes) {
 }
 
 namespace {
+// The temporary files of writes in progress, for remove_temporaries(), which may run in a signal
+// handler: fixed slots of pointers a handler can read without a lock (more writes at once than
+// slots only go unregistered).
+constexpr int kSlots = 64;
+std::atomic<const char*> in_flight[kSlots];
+
+// A temporary file, registered for remove_temporaries() as long as this lives (held by pointer,
+// so that its name stays where the slot points).
+class InFlight {
+ public:
+  explicit InFlight(std::string path) : path_(std::move(path)) {
+    for (int k = 0; k < kSlots; ++k) {
+      const char* none = nullptr;
+      if (in_flight[k].compare_exchange_strong(none, path_.c_str())) {
+        slot_ = k;
+        return;
+      }
+    }
+  }
+  ~InFlight() {
+    if (slot_ >= 0) in_flight[slot_].store(nullptr);
+  }
+  InFlight(const InFlight&) = delete;
+  InFlight& operator=(const InFlight&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int slot_ = -1;
+};
+
+extern "C" void remove_temporaries_and_reraise(int sig) {
+  remove_temporaries();
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 // A unique name beside `path`, in its folder, so that rename() is atomic (same file system).
 std::string beside_name(const std::string& path, const char* what) {
   static std::atomic<unsigned> counter{0};
@@ -53,12 +92,13 @@ std::string beside_name(const std::string& path, const char* what) {
 }
 
 // Writes `bytes` to a new temporary file beside `path` (its folder made if missing) and returns
-// its name; throws naming `path`, leaving no temporary file.
-std::string write_temporary(const std::string& path, const std::string& bytes) {
+// it; throws naming `path`, leaving no temporary file.
+std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  const std::string tmp = beside_name(path, ".tmp.");
+  auto flight = std::make_unique<InFlight>(beside_name(path, ".tmp."));
+  const std::string& tmp = flight->path();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   size_t done = 0;
@@ -78,9 +118,21 @@ std::string write_temporary(const std::string& path, const std::string& bytes) {
     ::unlink(tmp.c_str());
     throw std::runtime_error(path + ": write failed: " + err);
   }
-  return tmp;
+  return flight;
 }
 }  // namespace
+
+void remove_temporaries() noexcept {
+  for (auto& slot : in_flight)
+    if (const char* path = slot.load()) ::unlink(path);
+}
+
+void remove_temporaries_on_signal() {
+  struct sigaction sa {};
+  sa.sa_handler = remove_temporaries_and_reraise;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
 
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes) {
   return write_files_atomically({{path, bytes}}).front();
@@ -92,17 +144,17 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
   // stops the set before any target is touched.
   struct Staged {
     size_t index;
-    std::string tmp, kept;  // kept: a hard link to the target as it was, while the set goes in
+    std::unique_ptr<InFlight> tmp, kept;  // kept: a hard link to the target as it was, while the set goes in
     bool existed = false;
   };
   std::vector<Staged> staged;
   auto discard = [&](size_t from) {
-    for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp.c_str());
+    for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp->path().c_str());
   };
   for (size_t i = 0; i < files.size(); ++i) {
     if (same_content(files[i].first, files[i].second)) continue;
     try {
-      staged.push_back({i, write_temporary(files[i].first, files[i].second), "", false});
+      staged.push_back({i, write_temporary(files[i].first, files[i].second), nullptr, false});
     } catch (...) {
       discard(0);
       throw;
@@ -114,23 +166,23 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
     const std::string& path = files[staged[k].index].first;
     if (staged.size() > 1 && ::access(path.c_str(), F_OK) == 0) {
       staged[k].existed = true;
-      staged[k].kept = beside_name(path, ".old.");
-      if (::link(path.c_str(), staged[k].kept.c_str()) != 0) staged[k].kept.clear();  // no hard links here: no undo for it
+      staged[k].kept = std::make_unique<InFlight>(beside_name(path, ".old."));
+      if (::link(path.c_str(), staged[k].kept->path().c_str()) != 0) staged[k].kept.reset();  // no hard links here: no undo for it
     }
-    if (::rename(staged[k].tmp.c_str(), path.c_str()) != 0) {
+    if (::rename(staged[k].tmp->path().c_str(), path.c_str()) != 0) {
       const std::string err = std::strerror(errno);
       discard(k);
-      if (!staged[k].kept.empty()) ::unlink(staged[k].kept.c_str());
+      if (staged[k].kept) ::unlink(staged[k].kept->path().c_str());
       for (size_t j = 0; j < k; ++j) {
         const std::string& done = files[staged[j].index].first;
-        if (!staged[j].kept.empty()) ::rename(staged[j].kept.c_str(), done.c_str());
+        if (staged[j].kept) ::rename(staged[j].kept->path().c_str(), done.c_str());
         else if (!staged[j].existed) ::unlink(done.c_str());
       }
       throw std::runtime_error(path + ": cannot replace: " + err);
     }
   }
   for (const Staged& s : staged) {
-    if (!s.kept.empty()) ::unlink(s.kept.c_str());
+    if (s.kept) ::unlink(s.kept->path().c_str());
     result[s.index] = WriteResult::Written;
   }
   return result;

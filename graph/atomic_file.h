@@ -24,6 +24,14 @@ WriteResult write_file_atomically(const std::string& path, const std::string& by
 // already hold their bytes are not touched. Throws std::runtime_error naming the path that failed.
 std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
+// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporary files writes in
+// progress have made (a build system's Ctrl-C would leave `hero.glb.tmp.<pid>...` beside the
+// outputs), then end the process as the signal would have. For commands that do not catch these
+// signals themselves.
+void remove_temporaries_on_signal();
+// Removes the temporary files of writes in progress; safe to call from a signal handler.
+void remove_temporaries() noexcept;
+
 // Reads a whole file; throws std::runtime_error naming the path if it cannot.
 std::string read_file(const std::string& path);
 

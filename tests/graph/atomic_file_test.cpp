@@ -3,6 +3,10 @@
 // OBJ, its .mtl and textures) are replaced together or not at all.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "graph/atomic_file.h"
@@ -65,6 +69,35 @@ TEST(AtomicFiles, ARenameThatFailsPutsBackTheFilesReplacedBeforeIt) {
   EXPECT_EQ(read_file(dir.file("hero.mtl")), "old mtl");
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"hero.mtl", "hero.obj"}));
   EXPECT_EQ(names_in(dir.file("hero.obj")), (std::vector<std::string>{"inside"}));
+}
+
+TEST(AtomicFiles, ACtrlCDuringAWriteLeavesNoTemporaryFile) {
+  // A build system's Ctrl-C while scaffold writes a big .glb: the process ends as Ctrl-C ends it,
+  // and neither the file nor a temporary `big.glb.tmp....` is left in the folder.
+  TempDir dir;
+  const std::string target = dir.file("big.glb");
+  const std::string bytes(size_t(96) << 20, 'x');  // long enough a write to be caught in it
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    graph::remove_temporaries_on_signal();
+    try {
+      graph::write_file_atomically(target, bytes);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  bool writing = false;
+  for (int i = 0; i < 50000 && !writing; ++i) {
+    for (const auto& name : names_in(dir.path())) writing |= name.find("big.glb.tmp.") == 0;
+    if (!writing) ::usleep(100);
+  }
+  ::kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(writing) << "the write was not seen";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "the write ended before the signal: " << status;
+  EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{});
 }
 
 }  // namespace
