@@ -53,7 +53,7 @@ std::shared_ptr<const Mesh> posed(const std::shared_ptr<const Mesh>& mesh, const
       out->positions = deform::skinned(*out, joints);
       out->skin->rest_world = joints;
     }
-    compute_normals(*out);
+    compute_normals(*out, normal_classes(*mesh));
     return out;
   }
   throw graph::NodeError("animation: the mesh has no animation '" + name + "'" + (known.empty() ? " (it has none)" : "; it has " + known));

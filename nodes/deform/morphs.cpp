@@ -10,7 +10,7 @@
 
 namespace scaffold::deform {
 
-void follow_with_morphs(const Mesh& original, Mesh& deformed) {
+void follow_with_morphs(const Mesh& original, Mesh& deformed, const NormalClasses* classes) {
   if (deformed.morphs.empty()) return;
   const size_t n = original.positions.size();
   // Copies of a vertex along a UV or material seam move their offsets alike, or the shape would
@@ -96,13 +96,20 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed) {
     for (int k = 0; k < 3; ++k) tri_of[tri_fill[deformed.triangles[f][k]]++] = f;
   // A vertex's normal as compute_normals makes it (area-weighted), of the deformed surface with
   // `offsets` added, or without.
+  // With `classes`, over the triangles of every vertex of its class, as compute_normals sums them.
+  const bool classed = classes && classes->of.size() == n;
   auto normal_at = [&](uint32_t v, const std::vector<glm::vec3>* offsets) {
     glm::vec3 sum(0);
-    for (uint32_t i = tri_start[v]; i < tri_start[v + 1]; ++i) {
-      const glm::uvec3 t = deformed.triangles[tri_of[i]];
-      auto q = [&](uint32_t u) { return offsets ? deformed.positions[u] + (*offsets)[u] : deformed.positions[u]; };
-      sum += glm::cross(q(t.y) - q(t.x), q(t.z) - q(t.x));
-    }
+    auto add = [&](uint32_t w) {
+      for (uint32_t i = tri_start[w]; i < tri_start[w + 1]; ++i) {
+        const glm::uvec3 t = deformed.triangles[tri_of[i]];
+        auto q = [&](uint32_t u) { return offsets ? deformed.positions[u] + (*offsets)[u] : deformed.positions[u]; };
+        sum += glm::cross(q(t.y) - q(t.x), q(t.z) - q(t.x));
+      }
+    };
+    if (!classed) add(v);
+    else
+      for (uint32_t k = classes->first[classes->of[v]]; k < classes->first[classes->of[v] + 1]; ++k) add(classes->members[k]);
     const float len = glm::length(sum);
     return len > 0 && std::isfinite(len) ? sum / len : glm::vec3(0, 1, 0);
   };
@@ -121,6 +128,10 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed) {
       for (uint32_t i = tri_start[v]; i < tri_start[v + 1]; ++i)
         for (uint32_t c : {deformed.triangles[tri_of[i]].x, deformed.triangles[tri_of[i]].y, deformed.triangles[tri_of[i]].z})
           if (stamp[c] != s) stamp[c] = static_cast<uint32_t>(s), corners.push_back(c);
+    if (classed)  // a copy whose class-mate's triangles move has its normal moved too
+      for (size_t i = 0, end = corners.size(); i < end; ++i)
+        for (uint32_t k = classes->first[classes->of[corners[i]]]; k < classes->first[classes->of[corners[i]] + 1]; ++k)
+          if (const uint32_t m = classes->members[k]; stamp[m] != s) stamp[m] = static_cast<uint32_t>(s), corners.push_back(m);
     for (uint32_t c : corners) t.normals[c] = normal_at(c, &t.positions) - normal_at(c, nullptr);
   }
 }
@@ -152,9 +163,10 @@ void finish_deformation(const Mesh& original, const Parts& parts, Mesh& deformed
   if (!which.empty())
     throw std::runtime_error("the deformation took part(s) " + which +
                              " to no finite place: a target vector is out of all proportion (its width, height or centre)");
-  compute_normals(deformed);
+  const NormalClasses classes = normal_classes(original);
+  compute_normals(deformed, classes);
   follow_with_skin(original, deformed);
-  follow_with_morphs(original, deformed);
+  follow_with_morphs(original, deformed, &classes);
 }
 
 }  // namespace scaffold::deform

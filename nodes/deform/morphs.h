@@ -14,8 +14,9 @@ namespace scaffold::deform {
 // at one place (along a UV seam) share it. A deformation that is one affine map everywhere moves
 // every offset on a curved surface exactly as it moves the mesh. A blend shape with normal offsets
 // gets them anew: the normals of the deformed mesh with its offsets added, against those without.
-// Nothing happens to a mesh without blend shapes.
-void follow_with_morphs(const Mesh& original, Mesh& deformed);
+// Nothing happens to a mesh without blend shapes. With `classes` (normal_classes of `original`),
+// the normals are those compute_normals makes with them: smooth across the seams.
+void follow_with_morphs(const Mesh& original, Mesh& deformed, const NormalClasses* classes = nullptr);
 
 // The mesh's vertices with its blend shapes applied at their weights at `time` (seconds) of
 // `animation` (keys interpolated linearly; before the first key and after the last, held), or at

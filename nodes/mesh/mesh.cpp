@@ -2,6 +2,7 @@
 #include "nodes/mesh/mesh.h"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -580,6 +581,75 @@ void compute_normals(Mesh& m) {
   for (auto& n : m.normals) {
     const float len = glm::length(n);
     n = len > 0 && std::isfinite(len) ? n / len : glm::vec3(0, 1, 0);
+  }
+}
+
+NormalClasses normal_classes(const Mesh& m) {
+  const size_t n = m.positions.size();
+  // The vertices at each place, by their coordinates' bits, -0 as 0, in a table of open
+  // addressing (a sort of 100K vertices took 9 ms, a node-based hash map 6.7: as much as the rest
+  // of a sketch edit's normals).
+  auto bits = [](float f) {
+    f += 0.0f;
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+  };
+  size_t size = 16;
+  while (size < 2 * n) size *= 2;
+  std::vector<uint32_t> slot(size, UINT32_MAX);  // a vertex at the slot's place, or none
+  std::vector<uint32_t> place(n), count;
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t x = bits(m.positions[v].x), y = bits(m.positions[v].y), z = bits(m.positions[v].z);
+    size_t h = ((size_t(x) * 0x9E3779B97F4A7C15ull) ^ (size_t(y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(z) * 0x165667B19E3779F9ull)) >> 20;
+    for (;; ++h) {
+      uint32_t& u = slot[h & (size - 1)];
+      if (u == UINT32_MAX) {
+        u = v, place[v] = static_cast<uint32_t>(count.size()), count.push_back(1);
+        break;
+      }
+      if (bits(m.positions[u].x) == x && bits(m.positions[u].y) == y && bits(m.positions[u].z) == z) {
+        place[v] = place[u], ++count[place[u]];
+        break;
+      }
+    }
+  }
+  std::vector<uint32_t> start(count.size() + 1, 0), at(n);
+  for (size_t k = 0; k < count.size(); ++k) start[k + 1] = start[k] + count[k];
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (uint32_t v = 0; v < n; ++v) at[fill[place[v]]++] = v;
+  const bool normals = m.normals.size() == n;
+  // Copies agree within a degree or so: a file's normals at a seam are the same vector written twice.
+  constexpr float kAgree = 0.9998f;
+  NormalClasses c;
+  c.of.assign(n, UINT32_MAX);
+  c.first.push_back(0);
+  c.members.reserve(n);
+  for (size_t k = 0; k < count.size(); ++k)
+    for (uint32_t a = start[k]; a < start[k + 1]; ++a) {
+      if (c.of[at[a]] != UINT32_MAX) continue;
+      const uint32_t id = static_cast<uint32_t>(c.first.size() - 1);
+      for (uint32_t b = a; b < start[k + 1]; ++b)
+        if (c.of[at[b]] == UINT32_MAX && (!normals || glm::dot(m.normals[at[a]], m.normals[at[b]]) >= kAgree))
+          c.of[at[b]] = id, c.members.push_back(at[b]);
+      c.first.push_back(static_cast<uint32_t>(c.members.size()));
+    }
+  return c;
+}
+
+void compute_normals(Mesh& m, const NormalClasses& c) {
+  if (c.of.size() != m.positions.size()) return compute_normals(m);
+  std::vector<glm::vec3> sum(c.first.size() - 1, glm::vec3(0));
+  for (const auto& t : m.triangles) {
+    const glm::vec3 a = m.positions[t.x], b = m.positions[t.y], d = m.positions[t.z];
+    const glm::vec3 n = glm::cross(b - a, d - a);  // length = twice the area: area weighting
+    sum[c.of[t.x]] += n, sum[c.of[t.y]] += n, sum[c.of[t.z]] += n;
+  }
+  m.normals.resize(m.positions.size());
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::vec3 n = sum[c.of[v]];
+    const float len = glm::length(n);
+    m.normals[v] = len > 0 && std::isfinite(len) ? n / len : glm::vec3(0, 1, 0);
   }
 }
 

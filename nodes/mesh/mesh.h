@@ -363,6 +363,22 @@ void validate_mesh(const Mesh& mesh);
 // Recomputes area-weighted vertex normals; a vertex on no face gets +Y.
 void compute_normals(Mesh& mesh);
 
+// The vertices that share one normal: copies of a vertex at one position (a UV seam's, a
+// material border's, which the file splits so that each copy has its own UVs) whose normals in
+// `mesh` agree, as a DCC shades a surface smooth across its seams; copies whose normals differ
+// (a hard edge) each keep their own. A vertex no other shares is a class of its own. Without
+// normals, every copy at a position is of one class.
+struct NormalClasses {
+  std::vector<uint32_t> of;              // per vertex, its class
+  std::vector<uint32_t> first, members;  // per class, its vertices: members[first[c] .. first[c + 1])
+};
+NormalClasses normal_classes(const Mesh& mesh);
+// Area-weighted normals, each the sum over its class's vertices' triangles (`classes` of the
+// mesh as it was before a deformation moved it): a deformed surface stays smooth across its seams
+// where it was, where per copy each side of a seam would take its own side's triangles alone (on
+// the heavy sketch's human.zae, copies 25 degrees apart at the median, up to 160).
+void compute_normals(Mesh& mesh, const NormalClasses& classes);
+
 // A vertex colour as the formats other than glTF hold it (sRGB-encoded, as painted; Blender's
 // FBX, PLY and OBJ colours) as glTF's linear one, and back; alpha is linear in both. Out of 0 to 1,
 // or NaN, clamped first (NaN as 1).

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
@@ -92,9 +93,64 @@ TEST(Morphs, AnAffineReshapeMovesEveryBlendShapeAsItMovesTheMesh) {
   // The normal offsets are the reshaped face's, lifted against not.
   Mesh lifted = reshaped;
   for (size_t v = 0; v < lifted.vertex_count(); ++v) lifted.positions[v] += after[v];
-  compute_normals(lifted);
+  compute_normals(lifted, normal_classes(original));
   for (size_t v = 0; v < lifted.vertex_count(); ++v)
     ASSERT_LT(glm::length(reshaped.normals[v] + reshaped.morphs[0].normals[v] - lifted.normals[v]), 1e-5f) << "vertex " << v;
+}
+
+// The copies of each vertex at one place: runs of vertices sharing a position.
+std::vector<std::vector<uint32_t>> copies(const Mesh& m) {
+  std::map<std::tuple<float, float, float>, std::vector<uint32_t>> at;
+  for (uint32_t v = 0; v < m.vertex_count(); ++v) at[{m.positions[v].x, m.positions[v].y, m.positions[v].z}].push_back(v);
+  std::vector<std::vector<uint32_t>> out;
+  for (auto& [p, vs] : at)
+    if (vs.size() > 1) out.push_back(vs);
+  return out;
+}
+
+TEST(Normals, AReshapedSurfaceStaysSmoothAcrossItsSeams) {
+  // human.zae's vertices are split where its UVs and materials are (1,132 places), each copy with
+  // the same normal: shaded smooth across. Bent and stretched, its copies still share one normal,
+  // the surface's around them, where each copy's own triangles alone put them up to 160 degrees
+  // apart, and an engine showed every UV seam as a crease.
+  const auto original = load_mesh("/usr/share/assimp/models/Collada/human.zae");
+  const auto seams = copies(*original);
+  ASSERT_GT(seams.size(), 1000u);
+  Mesh bent = *original;
+  for (auto& p : bent.positions) p = glm::vec3(p.x * (1 + 0.4f * p.y), p.y + 0.3f * p.x * p.x, p.z * (1.5f - 0.3f * p.y));
+  deform::finish_deformation(*original, one_part(*original), bent);
+  Mesh apart = bent;
+  compute_normals(apart);
+  float worst = 1, worst_apart = 1;
+  for (const auto& vs : seams)
+    for (uint32_t v : vs) {
+      worst = std::min(worst, glm::dot(bent.normals[v], bent.normals[vs[0]]));
+      worst_apart = std::min(worst_apart, glm::dot(apart.normals[v], apart.normals[vs[0]]));
+    }
+  EXPECT_GT(worst, 0.99999f);
+  EXPECT_LT(worst_apart, std::cos(glm::radians(20.0f)));  // what the copies' own triangles give
+}
+
+TEST(Normals, AReshapedHardEdgeStaysHard) {
+  // A box with a copy of each corner per face, each with its face's normal (a hard-surface prop):
+  // sheared, each copy takes its own face's new normal.
+  Mesh box;
+  const glm::vec3 n[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const glm::vec3& f : n) {
+    const glm::vec3 u = glm::abs(f.x) > 0 ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), w = glm::cross(f, u);
+    const uint32_t base = static_cast<uint32_t>(box.positions.size());
+    for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+      box.positions.push_back(f + c.x * u + c.y * w), box.normals.push_back(f);
+    box.triangles.emplace_back(base, base + 1, base + 2);
+    box.triangles.emplace_back(base, base + 2, base + 3);
+  }
+  Mesh sheared = box;
+  for (auto& p : sheared.positions) p = glm::vec3(p.x + 0.5f * p.y, p.y, p.z);
+  deform::finish_deformation(box, one_part(box), sheared);
+  for (const auto& t : sheared.triangles) {
+    const glm::vec3 face = glm::normalize(glm::cross(sheared.positions[t.y] - sheared.positions[t.x], sheared.positions[t.z] - sheared.positions[t.x]));
+    for (uint32_t v : {t.x, t.y, t.z}) EXPECT_GT(glm::dot(sheared.normals[v], face), 0.99999f) << "vertex " << v;
+  }
 }
 
 TEST(Morphs, AnUntouchedMeshKeepsItsBlendShapes) {
