@@ -2547,6 +2547,28 @@ TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
             regr->materials.end());
 }
 
+TEST(MeshIO, AFileWithoutNormalsIsSmoothAcrossItsUvSeams) {
+  // A roof of two faces, folded along its ridge, with no normals in the file and the ridge a UV
+  // seam (each face's corners on their own texels): the copies of each ridge vertex share one
+  // normal, between the two faces', where each had taken its own face's alone.
+  TempDir dir;
+  const std::string obj = dir.write("roof.obj", "v 0 0 0\nv 0 0 1\nv 1 1 0\nv 1 1 1\nv 2 0 0\nv 2 0 1\n"
+                                                "vt 0 0\nvt 0 1\nvt 0.4 0\nvt 0.4 1\nvt 0.6 0\nvt 0.6 1\nvt 1 0\nvt 1 1\n"
+                                                "f 1/1 2/2 4/4 3/3\nf 3/5 4/6 6/8 5/7\n");
+  const auto m = load_mesh(obj);
+  std::map<float, std::vector<glm::vec3>> ridge;  // by z
+  for (size_t v = 0; v < m->vertex_count(); ++v)
+    if (m->positions[v].x == 1) ridge[m->positions[v].z].push_back(m->normals[v]);
+  ASSERT_EQ(ridge.size(), 2u);
+  for (const auto& [z, normals] : ridge) {
+    ASSERT_GE(normals.size(), 2u) << z;  // split for the UVs
+    for (const glm::vec3& n : normals) {
+      EXPECT_GT(glm::dot(n, normals[0]), 0.99999f) << z;
+      EXPECT_GT(n.y, 0.9f) << z;  // between the faces' (+-0.71, 0.71)
+    }
+  }
+}
+
 TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
   // An engine binds its shaders by material name: Debian's spider.obj's textured materials are
   // named as its .mtl names them (they were named by their texture files, `SpiderTex.jpg`), each
