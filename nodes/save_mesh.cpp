@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 17,
+      graph::NodeSchema("SaveMesh", 18,
                         "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (binary or ASCII: skin, animations, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
@@ -83,6 +83,12 @@ const graph::NodeSchema& save_mesh_schema() {
                 ctx.warn(path + ": material" + (count == 1 ? " " + names + " has a KTX2 texture, which is" : "s " + names + " have KTX2 textures, which are") +
                          " not written (no OBJ or FBX reader reads KTX2); .glb and .gltf keep " + (count == 1 ? "it" : "them"));
             }
+            // The file's objects (a body, its eyes, a sword), each a node of a .glb, an object of an
+            // FBX and an `o` of an OBJ, but for an OBJ whose groups are the parts.
+            if (const size_t objects = mesh_objects(*mesh, "").size(); objects >= 2 && (ext == ".ply" || ext == ".stl" || (ext == ".obj" && parts)))
+              ctx.warn(path + ": the mesh's " + std::to_string(objects) + " objects are written as one" +
+                       (ext == ".obj" ? std::string(", its groups the parts (without parts, an OBJ keeps each as an object)")
+                                      : std::string("; .glb, .gltf, .fbx and .obj keep them apart")));
             if (!mesh->uvs1.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": a second set of texture coordinates is not written to this format; .glb, .gltf and .fbx keep it");
             if (ext == ".fbx" && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {

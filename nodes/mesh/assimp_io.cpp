@@ -1431,9 +1431,10 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     std::iota(groups[0].second.begin(), groups[0].second.end(), 0u);
   }
   // An FBX keeps the file's objects apart, each its own node named as it was (a body and the axe
-  // it holds, for an engine to attach and detach), when the mesh came with named pieces.
+  // it holds, for an engine to attach and detach), when the mesh came with named pieces; so does
+  // an OBJ without parts, each object an `o` (below), as Blender writes and reads them.
   std::vector<std::string> objects;  // per group, its object's name, where kept
-  if (fbx && groups.size() == 1) {
+  if ((fbx || obj) && groups.size() == 1) {
     std::vector<MeshObject> by = mesh_objects(mesh, object);
     if (!by.empty()) {
       groups.clear();
@@ -1681,6 +1682,20 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       from = end + 1;
     }
     out.bytes = std::move(merged);
+  }
+  // The exporter starts each object's meshes with a `g` of its name: an OBJ's objects are `o`.
+  if (obj && !objects.empty()) {
+    std::string renamed;
+    renamed.reserve(out.bytes.size());
+    for (size_t from = 0; from < out.bytes.size();) {
+      const size_t end = std::min(out.bytes.find('\n', from), out.bytes.size());
+      const std::string_view line(out.bytes.data() + from, end - from);
+      if (line.rfind("g ", 0) == 0) renamed.append("o ").append(line.substr(2));
+      else renamed.append(line);
+      if (end < out.bytes.size()) renamed += '\n';
+      from = end + 1;
+    }
+    out.bytes = std::move(renamed);
   }
   // An OBJ keeps the copyright notice as comments at its top.
   if (obj && !mesh.copyright.empty()) {

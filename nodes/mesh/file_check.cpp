@@ -319,8 +319,8 @@ std::string name_of(const std::vector<std::string_view>& w) {
 
 ObjTriangles obj_triangles(std::string_view text) {
   ObjTriangles out;
-  std::map<std::string, int32_t, std::less<>> index;
-  int32_t current = -1;
+  std::map<std::string, int32_t, std::less<>> index, object_index;
+  int32_t current = -1, object = -1;
   long long seen = 0;  // vertices so far, for negative indices
   std::vector<uint32_t> polygon;
   for_lines(text, [&](size_t, std::string_view line) {
@@ -332,6 +332,11 @@ ObjTriangles obj_triangles(std::string_view text) {
       auto [it, fresh] = index.emplace(name_of(w), static_cast<int32_t>(out.materials.size()));
       if (fresh) out.materials.push_back(it->first);
       current = it->second;
+    }
+    if (w[0] == "o" && w.size() > 1) {
+      auto [it, fresh] = object_index.emplace(name_of(w), static_cast<int32_t>(out.objects.size()));
+      if (fresh) out.objects.push_back(it->first);
+      object = it->second;
     }
     if (w[0] != "f") return;
     polygon.clear();
@@ -348,6 +353,7 @@ ObjTriangles obj_triangles(std::string_view text) {
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
       out.corners.push_back(t);
       out.material.push_back(current);
+      out.object.push_back(object);
     }
   });
   return out;

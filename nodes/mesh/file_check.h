@@ -39,6 +39,8 @@ struct ObjTriangles {
   size_t vertices = 0;                          // the file's `v` lines
   size_t coloured_vertices = 0;                 // of them, those with a colour (`v x y z r g b`)
   std::vector<std::string> libraries;           // the .mtl files `mtllib` names
+  std::vector<std::string> objects;             // the names `o` gave, each once
+  std::vector<int32_t> object;                  // per triangle, into `objects`; -1: before any `o`
 };
 ObjTriangles obj_triangles(std::string_view text);
 

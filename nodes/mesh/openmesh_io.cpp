@@ -109,10 +109,12 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // uninitialised: STL has none.
   const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor) && ext != ".stl" &&
                            (!obj || file_triangles.coloured_vertices == file_triangles.vertices);
-  // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs.
-  std::map<std::pair<int, std::pair<float, float>>, uint32_t> split;
-  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv) -> uint32_t {
-    auto key = std::make_pair(v.idx(), std::make_pair(uv[0], uv[1]));
+  // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs;
+  // and one the faces of two objects (`o`) share, one copy per object, as Blender's importer
+  // splits it: `object`, the component (0: before any `o`; else the object's, plus one).
+  std::map<std::tuple<int, float, float, uint32_t>, uint32_t> split;
+  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv, uint32_t object) -> uint32_t {
+    auto key = std::make_tuple(v.idx(), uv[0], uv[1], object);
     auto [it, fresh] = split.emplace(key, static_cast<uint32_t>(out.positions.size()));
     if (fresh) {
       const auto& p = om.point(v);
@@ -125,7 +127,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
         const auto& c = om.color(v);
         out.colors.push_back(srgb_to_linear(glm::vec4(c[0], c[1], c[2], c[3])));
       }
-      out.components.push_back(0);
+      out.components.push_back(object);
     }
     return it->second;
   };
@@ -216,7 +218,16 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     return at->second;
   };
   std::set<int32_t> normal_tried;  // materials whose normal map was looked for
+  // The file's objects (`o`), each its own component, named so (a body, its eyes, the sword it
+  // holds), as the writers keep them apart and as Segment's props find them; `g` groups, which
+  // Blender's importer too leaves together by default, are not objects.
+  const bool objects = !file_triangles.objects.empty() && (file_triangle.empty() || file_triangle.front() >= 0);
+  if (objects) {
+    out.component_names.push_back("");  // the faces before any `o`
+    out.component_names.insert(out.component_names.end(), file_triangles.objects.begin(), file_triangles.objects.end());
+  }
   for (auto f : om.faces()) {
+    const uint32_t object = objects ? static_cast<uint32_t>(file_triangles.object[file_triangle[f.idx()]] + 1) : 0;
     std::vector<uint32_t> ids;
     for (auto h : om.fh_range(f)) {
       const auto v = om.to_vertex_handle(h);
@@ -226,7 +237,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       // A face without texture coordinates in a file where others have them: OpenMesh leaves
       // its corners' unset (regr01.obj's read as NaN, which no glTF may hold).
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
-      ids.push_back(emit(v, uv));
+      ids.push_back(emit(v, uv, object));
     }
     if (ids.size() != 3) continue;
     out.triangles.emplace_back(ids[0], ids[1], ids[2]);

@@ -127,7 +127,10 @@ TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   EXPECT_EQ(r.err.find("bcn.fbx: 1 animation"), std::string::npos) << "BCN's animation of its joints goes into the FBX: " << r.err;
   EXPECT_EQ(r.err.find("cube.fbx: 1 animation"), std::string::npos) << "a binary FBX keeps the face's keys: " << r.err;
   EXPECT_EQ(r.err.find("cube.ascii.fbx"), std::string::npos) << "an ASCII FBX keeps them too: " << r.err;
-  EXPECT_EQ(r.err.find("bcn.obj"), std::string::npos) << r.err;
+  // The OBJ's groups are the parts, so its three objects (torso, head, legs) are one, and said.
+  EXPECT_NE(r.err.find("bcn.obj: the mesh's 3 objects are written as one, its groups the parts (without parts, an OBJ keeps each as an "
+                       "object)"),
+            std::string::npos) << r.err;
   const std::string obj = read(dir.file("out/bcn.obj"));
   for (const char* part : {"\ng head\n", "\ng forearm_l\n", "\ng foot_r\n"}) EXPECT_NE(obj.find(part), std::string::npos) << part;
   // --strict makes the lost parts fail the run.

@@ -698,8 +698,17 @@ TEST(MeshIO, HumanZaeLoadsBothMeshesAndRoundTrips) {
   EXPECT_EQ(human["nodes"][1]["name"], "human-baseObject");
   EXPECT_EQ(human["meshes"][1]["name"], "human-highpolyeyesObject");
   EXPECT_EQ(load_mesh(dir.file("human.glb"))->component_names, m->component_names);
+  // An OBJ keeps them as its objects (`o`), as Blender writes and reads them, and reads back so.
   save(*m, dir.file("hero one.obj"));
-  EXPECT_NE(test::read(dir.file("hero one.obj")).find("\ng hero_one\n"), std::string::npos);
+  const std::string obj = test::read(dir.file("hero one.obj"));
+  EXPECT_NE(obj.find("\no human-baseObject\n"), std::string::npos);
+  EXPECT_NE(obj.find("\no human-highpolyeyesObject\n"), std::string::npos);
+  const auto objects = load_mesh(dir.file("hero one.obj"));
+  EXPECT_EQ(objects->component_names, (std::vector<std::string>{"", "human-baseObject", "human-highpolyeyesObject"}));
+  std::vector<size_t> by_object(3, 0), by_original(2, 0);
+  for (const auto& t : objects->triangles) ++by_object[objects->components[t.x]];
+  for (const auto& t : m->triangles) ++by_original[m->components[t.x]];
+  EXPECT_EQ(by_object, (std::vector<size_t>{0, by_original[0], by_original[1]}));
   // The cache keeps the materials too.
   const auto cached = test::through_cache(*m);
   EXPECT_EQ(cached->materials, m->materials);
