@@ -1667,9 +1667,12 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     if (at == std::string::npos || !blob->next) throw std::logic_error("Assimp's OBJ exporter wrote no material library");
     out.bytes.replace(at, blob_name.size(), "mtllib " + mtl);
     out.beside.emplace_back(mtl, std::string(static_cast<const char*>(blob->next->data), blob->next->size));
-    // A part's faces of each material are a mesh of their own, which the exporter starts with the
-    // part's `g` again; one `g` per part, its materials' `usemtl` within it, is how OBJ files
-    // usually split a group by material, and what importers splitting by group expect.
+  }
+  // A part's (or object's) faces of each material are a mesh of their own, which the exporter starts
+  // with the part's `g` again; one `g` per part, its materials' `usemtl` within it, is how OBJ files
+  // usually split a group by material, and what importers splitting by group expect. The exporter
+  // starts an object's meshes with a `g` of its name too: an OBJ's objects are `o`.
+  if (obj) {
     std::string merged;
     merged.reserve(out.bytes.size());
     std::string group;
@@ -1677,25 +1680,15 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
       const size_t end = std::min(out.bytes.find('\n', from), out.bytes.size());
       const std::string_view line(out.bytes.data() + from, end - from);
       const bool is_group = line.rfind("g ", 0) == 0;
-      if (!is_group || line != group) merged.append(line).append(end < out.bytes.size() ? "\n" : "");
+      if (!is_group || line != group) {
+        if (is_group && !objects.empty()) merged.append("o ").append(line.substr(2));
+        else merged.append(line);
+        if (end < out.bytes.size()) merged += '\n';
+      }
       if (is_group) group = line;
       from = end + 1;
     }
     out.bytes = std::move(merged);
-  }
-  // The exporter starts each object's meshes with a `g` of its name: an OBJ's objects are `o`.
-  if (obj && !objects.empty()) {
-    std::string renamed;
-    renamed.reserve(out.bytes.size());
-    for (size_t from = 0; from < out.bytes.size();) {
-      const size_t end = std::min(out.bytes.find('\n', from), out.bytes.size());
-      const std::string_view line(out.bytes.data() + from, end - from);
-      if (line.rfind("g ", 0) == 0) renamed.append("o ").append(line.substr(2));
-      else renamed.append(line);
-      if (end < out.bytes.size()) renamed += '\n';
-      from = end + 1;
-    }
-    out.bytes = std::move(renamed);
   }
   // An OBJ keeps the copyright notice as comments at its top.
   if (obj && !mesh.copyright.empty()) {
