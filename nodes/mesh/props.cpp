@@ -43,7 +43,8 @@ std::vector<uint16_t> prop_vertices(const Mesh& mesh, const std::vector<std::str
           else it->second += counts[i];
         }
         std::string out;
-        for (const auto& [name, count] : named) out += (out.empty() ? "'" : ", '") + name + "' (" + std::to_string(count) + " triangles)";
+        for (const auto& [name, count] : named)
+          out += (out.empty() ? "'" : ", '") + name + "' (" + std::to_string(count) + (count == 1 ? " triangle)" : " triangles)");
         return out;
       };
       const std::string materials = list(mesh.materials, of_material, [](const Material& m) { return m.name; });

@@ -105,6 +105,21 @@ TEST(Props, AreChosenByTheirMeshsNameToo) {
             "cannot be a prop");
 }
 
+TEST(Props, AreChosenByAnObjsObjectNames) {
+  // An OBJ from Blender names its objects (`o Sword`): a prop is chosen by that name as by an FBX's.
+  // A body with a box held beside its hand, each its own object.
+  test::TempDir dir;
+  const std::string obj = dir.write("hero.obj", "o Body\nv 0 0 0\nv 1 0 0\nv 0 2 0\nv 1 2 0\nf 1 2 4 3\n"
+                                                "o Sword\nv 1.2 1 0\nv 1.3 1 0\nv 1.2 1.5 0\nf 5 6 7\n");
+  const auto mesh = load_mesh(obj);
+  ASSERT_EQ(mesh->component_names, (std::vector<std::string>{"", "Body", "Sword"}));
+  const std::vector<uint16_t> sword = prop_vertices(*mesh, {"Sword"});
+  for (size_t v = 0; v < mesh->vertex_count(); ++v) EXPECT_EQ(sword[v], mesh->positions[v].x > 1.1f ? 1 : 0) << v;
+  EXPECT_NE(error_of([&] { prop_vertices(*mesh, {"Swrd"}); }).find("its meshes are 'Body' (2 triangles), 'Sword' (1 triangle)"),
+            std::string::npos)
+      << error_of([&] { prop_vertices(*mesh, {"Swrd"}); });
+}
+
 // A motion of the body in the front view: turned by `angle` about z, moved by `by`.
 glm::vec3 moved(glm::vec3 p, double angle, glm::vec3 by) {
   const double c = std::cos(angle), s = std::sin(angle);
