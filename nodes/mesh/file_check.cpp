@@ -323,10 +323,16 @@ ObjTriangles obj_triangles(std::string_view text) {
   int32_t current = -1, object = -1;
   long long seen = 0;  // vertices so far, for negative indices
   std::vector<uint32_t> polygon;
+  std::vector<int32_t> polygon_normals;
   for_lines(text, [&](size_t, std::string_view line) {
     const auto w = words(line);
     if (w.empty()) return;
     if (w[0] == "v") ++seen, ++out.vertices, out.coloured_vertices += w.size() >= 7;
+    if (w[0] == "vn") {
+      double x[3] = {0, 0, 0};
+      if (w.size() < 4 || !number(w[1], x[0]) || !number(w[2], x[1]) || !number(w[3], x[2])) x[0] = x[1] = x[2] = 0;
+      out.normals.emplace_back(x[0], x[1], x[2]);
+    }
     if (w[0] == "mtllib") out.libraries.insert(out.libraries.end(), w.begin() + 1, w.end());
     if (w[0] == "usemtl" && w.size() > 1) {
       auto [it, fresh] = index.emplace(name_of(w), static_cast<int32_t>(out.materials.size()));
@@ -340,6 +346,7 @@ ObjTriangles obj_triangles(std::string_view text) {
     }
     if (w[0] != "f") return;
     polygon.clear();
+    polygon_normals.clear();
     for (size_t k = 1; k < w.size(); ++k) {
       const std::string_view corner = w[k], at = corner.substr(0, corner.find('/'));
       long long i;
@@ -347,6 +354,16 @@ ObjTriangles obj_triangles(std::string_view text) {
       if (corner.find('/') == std::string_view::npos && !integer(corner, i, true)) continue;
       if (!integer(at, i, true)) continue;
       polygon.push_back(static_cast<uint32_t>((i < 0 ? seen + i + 1 : i) - 1));
+      // Its normal: the third of v/vt/vn or v//vn, counted back from the last `vn` when negative.
+      int32_t normal = -1;
+      if (const size_t second = corner.find('/', corner.find('/') + 1); corner.find('/') != std::string_view::npos && second != std::string_view::npos) {
+        long long j;
+        if (integer(corner.substr(second + 1), j, true)) {
+          const long long index = j < 0 ? static_cast<long long>(out.normals.size()) + j : j - 1;
+          if (index >= 0 && index < static_cast<long long>(out.normals.size())) normal = static_cast<int32_t>(index);
+        }
+      }
+      polygon_normals.push_back(normal);
     }
     for (size_t k = 2; k < polygon.size(); ++k) {
       const std::array<uint32_t, 3> t = {polygon[0], polygon[k - 1], polygon[k]};
@@ -354,6 +371,7 @@ ObjTriangles obj_triangles(std::string_view text) {
       out.corners.push_back(t);
       out.material.push_back(current);
       out.object.push_back(object);
+      out.corner_normals.push_back({polygon_normals[0], polygon_normals[k - 1], polygon_normals[k]});
     }
   });
   return out;

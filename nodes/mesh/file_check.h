@@ -41,6 +41,8 @@ struct ObjTriangles {
   std::vector<std::string> libraries;           // the .mtl files `mtllib` names
   std::vector<std::string> objects;             // the names `o` gave, each once
   std::vector<int32_t> object;                  // per triangle, into `objects`; -1: before any `o`
+  std::vector<glm::vec3> normals;               // the `vn` lines (a malformed one as (0, 0, 0))
+  std::vector<std::array<int32_t, 3>> corner_normals;  // per triangle, each corner's `vn` (0-based; -1: none)
 };
 ObjTriangles obj_triangles(std::string_view text);
 

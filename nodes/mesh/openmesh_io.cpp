@@ -112,15 +112,18 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs;
   // and one the faces of two objects (`o`) share, one copy per object, as Blender's importer
   // splits it: `object`, the component (0: before any `o`; else the object's, plus one).
-  std::map<std::tuple<int, float, float, uint32_t>, uint32_t> split;
-  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv, uint32_t object) -> uint32_t {
-    auto key = std::make_tuple(v.idx(), uv[0], uv[1], object);
+  // And one whose corners name different normals (`normal`, the file's `vn`; -1: OpenMesh's): by
+  // the normal itself, since many exporters write a `vn` per corner, equal along smooth faces.
+  std::map<std::tuple<int, float, float, uint32_t, std::array<float, 3>>, uint32_t> split;
+  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv, uint32_t object, int32_t normal) -> uint32_t {
+    const glm::vec3 nv = normal >= 0 ? file_triangles.normals[normal] : glm::vec3(0);
+    auto key = std::make_tuple(v.idx(), uv[0], uv[1], object, std::array<float, 3>{nv.x, nv.y, nv.z});
     auto [it, fresh] = split.emplace(key, static_cast<uint32_t>(out.positions.size()));
     if (fresh) {
       const auto& p = om.point(v);
       out.positions.emplace_back(p[0], p[1], p[2]);
       const auto& n = om.normal(v);
-      out.normals.emplace_back(has_normals ? glm::vec3(n[0], n[1], n[2]) : glm::vec3(0));
+      out.normals.emplace_back(normal >= 0 ? file_triangles.normals[normal] : has_normals ? glm::vec3(n[0], n[1], n[2]) : glm::vec3(0));
       // OBJ's v axis points up; glTF's (and scaffold's) points down.
       out.uvs.emplace_back(uv[0], 1.0f - uv[1]);
       if (has_colours) {
@@ -155,7 +158,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // non-manifold edge) on copies of its vertices, and leaves some out (in a polygon that visits a
   // vertex twice): a face is the next file triangle whose corners are where its own are. If one
   // matches none, no face is trusted.
+  // With it, which of the file triangle's corners is the face's first (`file_turn`): the face's
+  // k-th corner is the file's (turn + k) % 3.
   std::vector<int32_t> file_triangle(om.n_faces(), -1);
+  std::vector<uint8_t> file_turn(om.n_faces(), 0);
   if (obj && file_triangles.vertices <= om.n_vertices()) {
     auto at = [&](uint32_t file_vertex) { return om.point(OMesh::VertexHandle(static_cast<int>(file_vertex))); };
     size_t next = 0;
@@ -163,19 +169,26 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       std::array<OpenMesh::Vec3f, 3> p;
       int k = 0;
       for (auto u : om.fv_range(f)) p[std::min(k++, 2)] = om.point(u);
-      auto matches = [&](const std::array<uint32_t, 3>& c) {
+      auto turn = [&](const std::array<uint32_t, 3>& c) {
         for (int r = 0; r < 3; ++r)
-          if (p[0] == at(c[r]) && p[1] == at(c[(r + 1) % 3]) && p[2] == at(c[(r + 2) % 3])) return true;
-        return false;
+          if (p[0] == at(c[r]) && p[1] == at(c[(r + 1) % 3]) && p[2] == at(c[(r + 2) % 3])) return r;
+        return -1;
       };
-      while (next < file_triangles.corners.size() && !matches(file_triangles.corners[next])) ++next;
+      int r = -1;
+      while (next < file_triangles.corners.size() && (r = turn(file_triangles.corners[next])) < 0) ++next;
       if (k != 3 || next == file_triangles.corners.size()) {
         file_triangle.assign(om.n_faces(), -1);
         break;
       }
+      file_turn[f.idx()] = static_cast<uint8_t>(r);
       file_triangle[f.idx()] = static_cast<int32_t>(next++);
     }
   }
+  // An OBJ's normals per corner (`f v/vt/vn`), which OpenMesh keeps one per vertex: a vertex
+  // whose corners have different ones (a hard edge) is split, one copy per normal, as glTF needs,
+  // each with its own. (OpenMesh gave every corner one of them, and the faces on the other side
+  // of the edge were lit as if turned.)
+  const bool corner_normals = has_normals && !file_triangles.normals.empty() && !file_triangle.empty() && file_triangle.front() >= 0;
   // Each material once: by its `usemtl` name where the face's file triangle is known, so that it
   // keeps the name the file gives it (an engine binds its shaders by it) and two materials on one
   // texture stay two; else by OpenMesh's texture index, named by its texture's file.
@@ -229,6 +242,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   for (auto f : om.faces()) {
     const uint32_t object = objects ? static_cast<uint32_t>(file_triangles.object[file_triangle[f.idx()]] + 1) : 0;
     std::vector<uint32_t> ids;
+    int corner = 0;
     for (auto h : om.fh_range(f)) {
       const auto v = om.to_vertex_handle(h);
       OpenMesh::Vec2f uv(0, 0);
@@ -237,7 +251,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       // A face without texture coordinates in a file where others have them: OpenMesh leaves
       // its corners' unset (regr01.obj's read as NaN, which no glTF may hold).
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
-      ids.push_back(emit(v, uv, object));
+      const int32_t normal =
+          corner_normals && corner < 3 ? file_triangles.corner_normals[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3] : -1;
+      ++corner;
+      ids.push_back(emit(v, uv, object, normal));
     }
     if (ids.size() != 3) continue;
     out.triangles.emplace_back(ids[0], ids[1], ids[2]);

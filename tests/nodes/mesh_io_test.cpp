@@ -2578,6 +2578,31 @@ TEST(MeshIO, AFileWithoutNormalsIsSmoothAcrossItsUvSeams) {
   }
 }
 
+TEST(MeshIO, AnObjsNormalsArePerCornerAndItsHardEdgesStayHard) {
+  // Two faces of a box meeting at a hard edge, their corners on the edge sharing `v`s but each face
+  // naming its own `vn` (as Blender writes sharp edges): each corner keeps the normal its face
+  // names (OpenMesh kept one per vertex, and the front face's edge was lit as the side). And a
+  // face whose corners name three normals has each where the file puts it, whichever corner
+  // OpenMesh starts the face from.
+  TempDir dir;
+  const std::string box = dir.write("box.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 -1\nv 1 1 -1\nvn 0 0 1\nvn 1 0 0\n"
+                                               "f 1//1 2//1 3//1 4//1\nf 2//2 5//2 6//2 3//2\n");
+  const auto m = load_mesh(box);
+  ASSERT_EQ(m->vertex_count(), 8u);  // the edge's two vertices, once per face
+  for (size_t i = 0; i < m->triangles.size(); ++i) {
+    const glm::vec3 want = i < 2 ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
+    for (uint32_t v : {m->triangles[i].x, m->triangles[i].y, m->triangles[i].z}) EXPECT_EQ(m->normals[v], want) << "triangle " << i;
+  }
+  const std::string fan = dir.write("fan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0.6 0 0.8\nvn 0 0.6 0.8\nf 3//3 1//1 2//2\n");
+  const auto f = load_mesh(fan);
+  ASSERT_EQ(f->vertex_count(), 3u);
+  for (size_t v = 0; v < 3; ++v) {
+    const glm::vec3 p = f->positions[v];
+    const glm::vec3 want = p.x == 1 ? glm::vec3(0.6f, 0, 0.8f) : p.y == 1 ? glm::vec3(0, 0.6f, 0.8f) : glm::vec3(0, 0, 1);
+    EXPECT_LT(glm::length(f->normals[v] - want), 1e-6f) << v;
+  }
+}
+
 TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
   // An engine binds its shaders by material name: Debian's spider.obj's textured materials are
   // named as its .mtl names them (they were named by their texture files, `SpiderTex.jpg`), each
