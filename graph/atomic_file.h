@@ -16,8 +16,8 @@ enum class WriteResult { Written, Unchanged };
 // holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
 
-// Writes files that belong together (a .gltf and its .bin; an .obj, its .mtl and its textures) as
-// one: each to a temporary file beside its target first, then each renamed over its target in the
+// Writes files that belong together (an .obj, its .mtl and its textures; an FBX and its textures)
+// as one: each to a temporary file beside its target first, then each renamed over its target in the
 // order given. A file that cannot be written leaves every target as it was; a rename that fails
 // puts back what the renames before it replaced. So the set is never half old, half new, and a
 // reader never finds a file naming another not yet there (give the named files first). Files that

@@ -168,7 +168,7 @@ class NodeContext {
   void set_output(const std::string& name, ValuePtr value);
   // Writes the bytes to an OutputFile parameter's path atomically; leaves the file untouched
   // (same mtime) when it already holds these bytes. `beside`: files that go with it (an OBJ's
-  // .mtl and textures, a .gltf's .bin), each (a file name, no folder; its bytes), into the same
+  // .mtl and textures, an FBX's textures), each (a file name, no folder; its bytes), into the same
   // folder; the output and these are written as one (write_files_atomically: all or none, these
   // first, so that the output never names a file not yet there), and a cached run checks that
   // each is still there as written, like the output itself.
