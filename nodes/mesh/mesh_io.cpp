@@ -140,12 +140,8 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
     for (auto& t : m.morphs)
       if (unit && v < t.normals.size()) t.normals[v] /= l;
   }
-  // A file without normals (or with some missing) gets them smooth, across its UV seams too: the
-  // copies of a vertex there share one (they had each taken their own side's triangles).
-  if (m.normals.empty() || std::any_of(m.normals.begin(), m.normals.end(), [](const glm::vec3& n) { return n == glm::vec3(0); })) {
-    m.normals.clear();
-    compute_normals(m, normal_classes(m));
-  }
+  if (m.normals.empty() || std::any_of(m.normals.begin(), m.normals.end(), [](const glm::vec3& n) { return n == glm::vec3(0); }))
+    compute_normals(m);
   return std::make_shared<Mesh>(std::move(m));
 }
 

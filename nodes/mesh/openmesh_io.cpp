@@ -103,19 +103,25 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   out.source = path;
   const bool face_uv = opt.check(OpenMesh::IO::Options::FaceTexCoord);
   const bool vertex_uv = opt.check(OpenMesh::IO::Options::VertexTexCoord);
-  const bool has_normals = opt.check(OpenMesh::IO::Options::VertexNormal);
+  // (OpenMesh says it read an OBJ's normals where the file has none, and leaves them unset.)
+  const bool has_normals = opt.check(OpenMesh::IO::Options::VertexNormal) && (!obj || !file_triangles.normals.empty());
   // OpenMesh leaves the colour of an OBJ vertex without one uninitialised: an OBJ's colours are
   // kept only if every vertex has one. Its STL reader says it read colours, and leaves them
   // uninitialised: STL has none.
   const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor) && ext != ".stl" &&
                            (!obj || file_triangles.coloured_vertices == file_triangles.vertices);
+  // Without normals in the file, each of its vertices' own (area-weighted, as compute_normals
+  // makes them; below, once the faces are matched to the file's), so that the copies of a vertex
+  // along a UV seam share one: each had taken its own side's faces alone, and the seam showed as a
+  // crease. Vertices the file itself holds twice (an STL's corners) keep their own, their facets'.
+  std::vector<glm::vec3> unsplit_normals;
   // A vertex whose faces give it different UVs (a seam) is split, one copy per UV, as glTF needs;
   // and one the faces of two objects (`o`) share, one copy per object, as Blender's importer
   // splits it: `object`, the component (0: before any `o`; else the object's, plus one).
   // And one whose corners name different normals (`normal`, the file's `vn`; -1: OpenMesh's): by
   // the normal itself, since many exporters write a `vn` per corner, equal along smooth faces.
   std::map<std::tuple<int, float, float, uint32_t, std::array<float, 3>>, uint32_t> split;
-  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv, uint32_t object, int32_t normal) -> uint32_t {
+  auto emit = [&](OMesh::VertexHandle v, OpenMesh::Vec2f uv, uint32_t object, int32_t normal, int file_vertex) -> uint32_t {
     const glm::vec3 nv = normal >= 0 ? file_triangles.normals[normal] : glm::vec3(0);
     auto key = std::make_tuple(v.idx(), uv[0], uv[1], object, std::array<float, 3>{nv.x, nv.y, nv.z});
     auto [it, fresh] = split.emplace(key, static_cast<uint32_t>(out.positions.size()));
@@ -123,7 +129,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       const auto& p = om.point(v);
       out.positions.emplace_back(p[0], p[1], p[2]);
       const auto& n = om.normal(v);
-      out.normals.emplace_back(normal >= 0 ? file_triangles.normals[normal] : has_normals ? glm::vec3(n[0], n[1], n[2]) : glm::vec3(0));
+      out.normals.emplace_back(normal >= 0                ? file_triangles.normals[normal]
+                               : has_normals               ? glm::vec3(n[0], n[1], n[2])
+                               : !unsplit_normals.empty() ? unsplit_normals[file_vertex]
+                                                           : glm::vec3(0));
       // OBJ's v axis points up; glTF's (and scaffold's) points down.
       out.uvs.emplace_back(uv[0], 1.0f - uv[1]);
       if (has_colours) {
@@ -189,6 +198,29 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // each with its own. (OpenMesh gave every corner one of them, and the faces on the other side
   // of the edge were lit as if turned.)
   const bool corner_normals = has_normals && !file_triangles.normals.empty() && !file_triangle.empty() && file_triangle.front() >= 0;
+  // Each corner's vertex as the file numbers it, where its faces are matched (an OBJ's), else as
+  // OpenMesh does; and, without normals in the file, each such vertex's normal.
+  const bool matched = !file_triangle.empty() && file_triangle.front() >= 0;
+  auto file_vertex_at = [&](OMesh::FaceHandle f, int corner, OMesh::VertexHandle v) {
+    return matched ? static_cast<int>(file_triangles.corners[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3]) : v.idx();
+  };
+  if (!has_normals) {
+    unsplit_normals.assign(om.n_vertices(), glm::vec3(0));
+    for (auto f : om.faces()) {
+      std::array<int, 3> at{};
+      std::array<glm::vec3, 3> p;
+      int k = 0;
+      for (auto u : om.fv_range(f)) {
+        if (k < 3) at[k] = file_vertex_at(f, k, u), p[k] = glm::vec3(om.point(u)[0], om.point(u)[1], om.point(u)[2]);
+        ++k;
+      }
+      if (k != 3) continue;
+      const glm::vec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+      for (int c : at)
+        if (c >= 0 && static_cast<size_t>(c) < unsplit_normals.size()) unsplit_normals[c] += n;
+    }
+    for (auto& n : unsplit_normals) n = glm::length(n) > 0 ? glm::normalize(n) : glm::vec3(0, 1, 0);  // as compute_normals
+  }
   // Each material once: by its `usemtl` name where the face's file triangle is known, so that it
   // keeps the name the file gives it (an engine binds its shaders by it) and two materials on one
   // texture stay two; else by OpenMesh's texture index, named by its texture's file.
@@ -253,8 +285,9 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
       const int32_t normal =
           corner_normals && corner < 3 ? file_triangles.corner_normals[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3] : -1;
+      const int file_vertex = file_vertex_at(f, std::min(corner, 2), v);
       ++corner;
-      ids.push_back(emit(v, uv, object, normal));
+      ids.push_back(emit(v, uv, object, normal, file_vertex));
     }
     if (ids.size() != 3) continue;
     out.triangles.emplace_back(ids[0], ids[1], ids[2]);
@@ -277,7 +310,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   }
   if (out.materials.empty()) out.triangle_materials.clear();
   if (!face_uv && !vertex_uv) out.uvs.clear();
-  if (!has_normals) out.normals.clear();
+  if (!has_normals && unsplit_normals.empty()) out.normals.clear();
   if (out.triangles.empty()) throw std::runtime_error(path + ": the file holds no faces");
   const std::string complaints = quiet.errors.str();
   (void)complaints;  // OpenMesh skips faces it cannot add (non-manifold); the mesh is still usable
