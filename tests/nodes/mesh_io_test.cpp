@@ -14,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <set>
 #include <tuple>
 
@@ -2601,6 +2602,41 @@ TEST(MeshIO, AnObjsNormalsArePerCornerAndItsHardEdgesStayHard) {
     const glm::vec3 want = p.x == 1 ? glm::vec3(0.6f, 0, 0.8f) : p.y == 1 ? glm::vec3(0, 0.6f, 0.8f) : glm::vec3(0, 0, 1);
     EXPECT_LT(glm::length(f->normals[v] - want), 1e-6f) << v;
   }
+}
+
+TEST(MeshIO, DebiansWusonObjHasTheNormalsItsFacesName) {
+  // WusonOBJ.obj names a normal per corner (`f 1/1/1`), numbered apart from its vertices: each
+  // vertex gets the one its faces name, where OpenMesh had given some 240 of them another's.
+  const std::string path = kModels + "OBJ/WusonOBJ.obj";
+  std::vector<glm::vec3> v, vn;
+  std::map<uint32_t, uint32_t> normal_of;  // file vertex -> the vn its corners name
+  std::istringstream in(test::read(path));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream w(line);
+    std::string key;
+    w >> key;
+    glm::vec3 p;
+    if (key == "v" && (w >> p.x >> p.y >> p.z)) v.push_back(p);
+    if (key == "vn" && (w >> p.x >> p.y >> p.z)) vn.push_back(glm::normalize(p));
+    if (key == "f")
+      for (std::string corner; w >> corner;) {
+        const size_t a = corner.find('/'), b = corner.rfind('/');
+        normal_of[std::stoul(corner.substr(0, a)) - 1] = std::stoul(corner.substr(b + 1)) - 1;
+      }
+  }
+  std::map<std::tuple<float, float, float>, int> held;  // positions and how many vertices hold them
+  for (const auto& p : v) ++held[{p.x, p.y, p.z}];
+  std::map<std::tuple<float, float, float>, glm::vec3> want;
+  for (const auto& [i, n] : normal_of)
+    if (held[{v[i].x, v[i].y, v[i].z}] == 1) want[{v[i].x, v[i].y, v[i].z}] = vn[n];
+  const auto m = load_mesh(path);
+  size_t checked = 0;
+  for (size_t k = 0; k < m->vertex_count(); ++k)
+    if (const auto it = want.find({m->positions[k].x, m->positions[k].y, m->positions[k].z}); it != want.end()) {
+      ++checked;
+      EXPECT_GT(glm::dot(m->normals[k], it->second), 0.9999f) << "vertex " << k;
+    }
+  EXPECT_GT(checked, 2000u);
 }
 
 TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
