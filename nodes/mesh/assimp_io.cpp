@@ -126,6 +126,15 @@ Material material_of(const aiScene* scene, const aiMaterial* m, const std::strin
     out.normal.uv_set = uv_set(aiTextureType_NORMALS);
     wrap(aiTextureType_NORMALS, out.normal);
   }
+  // Its glow (a glowing eye's, a screen's): the emissive colour, and its texture, which alone is
+  // the glow where the colour is black.
+  if (aiColor3D glow(0, 0, 0); m->Get(AI_MATKEY_COLOR_EMISSIVE, glow) == AI_SUCCESS) out.set_glow(glm::vec3(glow.r, glow.g, glow.b));
+  if (m->GetTexture(aiTextureType_EMISSIVE, 0, &file) == AI_SUCCESS && uv_set(aiTextureType_EMISSIVE) <= 1) {
+    out.emissive = texture_of(scene, file, model_path, side_files, dropped);
+    out.emissive.uv_set = uv_set(aiTextureType_EMISSIVE);
+    wrap(aiTextureType_EMISSIVE, out.emissive);
+    if (!out.emissive.bytes.empty() && out.emissive_factor == glm::vec3(0)) out.emissive_factor = glm::vec3(1);
+  }
   aiTextureType colour_type = aiTextureType_BASE_COLOR;
   if (m->GetTexture(colour_type, 0, &file) != AI_SUCCESS && m->GetTexture(colour_type = aiTextureType_DIFFUSE, 0, &file) != AI_SUCCESS)
     return out;
@@ -832,6 +841,9 @@ std::string file_word(std::string name) {
 struct FileMaterials {
   std::vector<aiMaterial*> materials;
   std::vector<std::pair<std::string, std::string>> textures;  // file name, bytes
+  // Statements for an OBJ's .mtl that Debian 12's Assimp does not write (a glow's `map_Ke`), by
+  // the material's name there.
+  std::map<std::string, std::vector<std::string>> mtl_lines;
 };
 FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool with_default, bool obj) {
   FileMaterials out;
@@ -891,6 +903,19 @@ FileMaterials file_materials(const Mesh& mesh, const std::string& stem, bool wit
       const aiString file = placed(m.normal, file_for(m.normal.bytes, m.normal.mime, "_normal"), m.normal_scale);
       a->AddProperty(&file, AI_MATKEY_TEXTURE_NORMALS(0));
       a->AddProperty(&m.normal.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_NORMALS, 0));
+    }
+    // Its glow: the colour at its full brightness (an .mtl's Ke and an FBX's emissive colour go
+    // beyond 1), and its texture (`stem`_name_glow.png).
+    if (m.emissive_factor != glm::vec3(0)) {
+      const glm::vec3 g = m.emissive_factor * m.emissive_strength();
+      const aiColor3D glow(g.r, g.g, g.b);
+      a->AddProperty(&glow, 1, AI_MATKEY_COLOR_EMISSIVE);
+    }
+    if (!m.emissive.bytes.empty() && read_beside_obj_and_fbx(m.emissive.mime)) {
+      const aiString file = placed(m.emissive, file_for(m.emissive.bytes, m.emissive.mime, "_glow"));
+      a->AddProperty(&file, AI_MATKEY_TEXTURE_EMISSIVE(0));
+      a->AddProperty(&m.emissive.uv_set, 1, AI_MATKEY_UVWSRC(aiTextureType_EMISSIVE, 0));
+      if (obj) out.mtl_lines[name.C_Str()].push_back("map_Ke " + std::string(file.C_Str()));
     }
     out.materials.push_back(a);
   }
@@ -1402,7 +1427,7 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
   const bool unassigned = materials && std::any_of(mesh.triangle_materials.begin(), mesh.triangle_materials.end(), [&](int32_t k) {
                             return k < 0 || static_cast<size_t>(k) >= mesh.materials.size();
                           });
-  FileMaterials mats = materials ? file_materials(mesh, file_stem, unassigned, obj) : FileMaterials{{new aiMaterial()}, {}};
+  FileMaterials mats = materials ? file_materials(mesh, file_stem, unassigned, obj) : FileMaterials{{new aiMaterial()}, {}, {}};
   scene->mNumMaterials = static_cast<unsigned>(mats.materials.size());
   scene->mMaterials = new aiMaterial*[mats.materials.size()];
   std::copy(mats.materials.begin(), mats.materials.end(), scene->mMaterials);
@@ -1666,7 +1691,33 @@ EncodedMesh write_assimp(const Mesh& mesh, const std::string& format_id, const P
     const size_t at = out.bytes.find(blob_name);
     if (at == std::string::npos || !blob->next) throw std::logic_error("Assimp's OBJ exporter wrote no material library");
     out.bytes.replace(at, blob_name.size(), "mtllib " + mtl);
-    out.beside.emplace_back(mtl, std::string(static_cast<const char*>(blob->next->data), blob->next->size));
+    std::string library(static_cast<const char*>(blob->next->data), blob->next->size);
+    // Each material's statements the exporter does not write, at the end of its block.
+    if (!mats.mtl_lines.empty()) {
+      std::string with;
+      const std::vector<std::string>* pending = nullptr;
+      auto flush = [&] {
+        if (pending)
+          for (const auto& l : *pending) with += l + "\n";
+        pending = nullptr;
+      };
+      for (size_t from = 0; from < library.size();) {
+        const size_t end = std::min(library.find('\n', from), library.size());
+        const std::string_view line(library.data() + from, end - from);
+        if (line.rfind("newmtl ", 0) == 0) {
+          flush();
+          const auto it = mats.mtl_lines.find(std::string(line.substr(7)));
+          if (it != mats.mtl_lines.end()) pending = &it->second;
+        }
+        if (line.empty()) flush();
+        with.append(line);
+        if (end < library.size()) with += '\n';
+        from = end + 1;
+      }
+      flush();
+      library = std::move(with);
+    }
+    out.beside.emplace_back(mtl, std::move(library));
   }
   // A part's (or object's) faces of each material are a mesh of their own, which the exporter starts
   // with the part's `g` again; one `g` per part, its materials' `usemtl` within it, is how OBJ files

@@ -398,6 +398,10 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
       m->normal_map = name_of(w);
     else if (w[0] == "map_Kd" && w.size() >= 2 && m->colour_map.empty())
       m->colour_map = name_of(w);
+    else if (w[0] == "Ke" && w.size() >= 4 && number(w[1], x[0]) && number(w[2], x[1]) && number(w[3], x[2]))
+      m->glow = glm::vec3(x[0], x[1], x[2]);
+    else if (w[0] == "map_Ke" && w.size() >= 2 && m->glow_map.empty())
+      m->glow_map = name_of(w);
   });
   return out;
 }

@@ -54,6 +54,8 @@ struct MtlMaterial {
   glm::vec4 colour{1.0f};
   std::string normal_map;
   std::string colour_map;  // what follows its first map_Kd (OpenMesh reads it too; see load_openmesh)
+  glm::vec3 glow{0};       // Ke, the emissive colour (beyond 1 for a bright one)
+  std::string glow_map;    // what follows map_Ke
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 

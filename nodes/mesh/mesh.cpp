@@ -137,6 +137,17 @@ float Material::emissive_strength() const {
   return std::isfinite(v) && v >= 0 ? static_cast<float>(v) : 1.0f;
 }
 
+void Material::set_glow(glm::vec3 colour) {
+  colour = glm::max(colour, glm::vec3(0));
+  const float brightest = std::max({colour.r, colour.g, colour.b});
+  if (!(brightest > 1) || !std::isfinite(brightest)) {
+    emissive_factor = std::isfinite(brightest) ? colour : glm::vec3(0);
+    return;
+  }
+  emissive_factor = colour / brightest;
+  gltf_extensions["KHR_materials_emissive_strength"] = nlohmann::json{{"emissiveStrength", brightest}}.dump();
+}
+
 void for_each_texture_reference(nlohmann::json& j, const std::function<void(nlohmann::json& info)>& each) {
   if (j.is_object() && j.contains("index") && j["index"].is_number_integer()) return each(j);
   if (j.is_object() || j.is_array())

@@ -161,8 +161,8 @@ struct Material {
   Texture base_texture;        // its colour, times base_color
   // The rest of glTF's metallic-roughness material, kept from a glTF file for a glTF file (a
   // game character's normal map, its metal and roughness, its glow, its cut-out hair); the normal
-  // map also from and for FBX and OBJ. A material from another format is not metallic and fully
-  // rough.
+  // map and the glow (emissive colour and texture) also from and for FBX and OBJ. A material from
+  // another format is not metallic and fully rough.
   float metallic = 0, roughness = 1;
   Texture metallic_roughness, normal, occlusion, emissive;
   float normal_scale = 1, occlusion_strength = 1;
@@ -184,6 +184,9 @@ struct Material {
   // The glow's strength (KHR_materials_emissive_strength's emissiveStrength, which multiplies
   // emissive_factor beyond 1), or 1 where the material has none.
   float emissive_strength() const;
+  // Sets the glow from a colour of any brightness (an FBX's or an .mtl's): the factor glTF holds,
+  // brightest channel at most 1, and the rest as KHR_materials_emissive_strength.
+  void set_glow(glm::vec3 colour);
   // Every texture, in a fixed order (for the cache and the checks).
   std::array<const Texture*, 5> maps() const { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }
   std::array<Texture*, 5> maps() { return {&base_texture, &metallic_roughness, &normal, &occlusion, &emissive}; }

@@ -225,6 +225,16 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // keeps the name the file gives it (an engine binds its shaders by it) and two materials on one
   // texture stay two; else by OpenMesh's texture index, named by its texture's file.
   std::map<std::string, int32_t> material_at;
+  // A material's glow, from the .mtl entry of its name: Ke, and map_Ke, which alone is the glow
+  // where Ke is black or missing.
+  auto glow = [&](Material& m, const std::string* name) {
+    const auto it = name ? library.find(*name) : library.end();
+    if (it == library.end()) return;
+    m.set_glow(it->second.glow);
+    if (it->second.glow_map.empty()) return;
+    m.emissive = map_texture(it->second.glow_map, "map_Ke").first;
+    if (!m.emissive.bytes.empty() && m.emissive_factor == glm::vec3(0)) m.emissive_factor = glm::vec3(1);
+  };
   auto textured = [&](const std::string& key, const std::string& statement, const std::string* name) -> int32_t {
     auto [at, fresh] = material_at.emplace(key, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
@@ -235,6 +245,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       std::string file = map.file;
       std::replace(file.begin(), file.end(), '\\', '/');
       m.name = name ? *name : std::filesystem::path(file).filename().string();
+      glow(m, name);
       out.materials.push_back(std::move(m));
     }
     return at->second;
@@ -251,13 +262,14 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     // A texture OpenMesh did not map: its .mtl is named in another case than the disk spells it,
     // which OpenMesh does not look for (file_beside does).
     if (!it->second.colour_map.empty()) return textured("usemtl " + *name, it->second.colour_map, name);
-    if (!it->second.coloured) return -1;
+    if (!it->second.coloured && it->second.glow == glm::vec3(0) && it->second.glow_map.empty()) return -1;
     auto [at, fresh] = material_at.emplace("usemtl " + *name, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       Material m;
       m.name = *name;
       m.base_color = it->second.colour;
       if (m.base_color.a < 1) m.alpha_mode = "BLEND";
+      glow(m, name);
       out.materials.push_back(std::move(m));
     }
     return at->second;

@@ -2722,6 +2722,44 @@ TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
   EXPECT_EQ(p.bytes.find("mtllib"), std::string::npos);
 }
 
+TEST(MeshIO, AGlowGoesIntoAnObjAndAnFbxAndComesBack) {
+  // A material that glows (a character's eyes, a screen): its emissive colour, here brighter than
+  // 1 as an .mtl's Ke may be, and its glow texture, through an OBJ and back; through an FBX, the
+  // texture (Debian 12's Assimp writes the colour where no reader looks, and SaveMesh says so).
+  TempDir dir;
+  Mesh m;
+  for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) m.positions.push_back(p);
+  m.triangles.emplace_back(0, 1, 2);
+  m.uvs.assign(3, glm::vec2(0.5f));
+  const std::string png = render::encode_png({1, 0.5f, 0}, 1, 1);
+  m.materials = {material("eyes", glm::vec4(1))};
+  m.materials[0].set_glow(glm::vec3(2, 1, 0.5f));
+  m.materials[0].emissive.bytes = png, m.materials[0].emissive.mime = "image/png";
+  m.triangle_materials = {0};
+  EXPECT_EQ(m.materials[0].emissive_factor, glm::vec3(1, 0.5f, 0.25f));
+  EXPECT_EQ(m.materials[0].emissive_strength(), 2.0f);
+  for (const char* file : {"glow.obj", "glow.fbx"}) {
+    save(m, dir.file(file));
+    const auto back = load_mesh(dir.file(file));
+    ASSERT_EQ(back->materials.size(), 1u) << file;
+    EXPECT_EQ(back->materials[0].emissive.bytes, png) << file;
+    const glm::vec3 got = back->materials[0].emissive_factor * back->materials[0].emissive_strength();
+    if (std::string(file) == "glow.obj") {
+      EXPECT_LT(glm::length(got - glm::vec3(2, 1, 0.5f)), 1e-5f) << got.x << " " << got.y << " " << got.z;
+    }
+  }
+  const std::string mtl = test::read(dir.file("glow.mtl"));
+  EXPECT_NE(mtl.find("Ke 2 1 0.5\n"), std::string::npos) << mtl;
+  EXPECT_NE(mtl.find("map_Ke glow_eyes_glow.png\n"), std::string::npos) << mtl;
+  // An .mtl's glow alone, without a colour: Blender's Ke and map_Ke.
+  dir.write("lamp.mtl", "newmtl bulb\nKe 0.9 0.8 0.1\n");
+  const std::string lamp = dir.write("lamp.obj", "mtllib lamp.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bulb\nf 1 2 3\n");
+  const auto bulb = load_mesh(lamp);
+  ASSERT_EQ(bulb->materials.size(), 1u);
+  EXPECT_EQ(bulb->materials[0].emissive_factor, glm::vec3(0.9f, 0.8f, 0.1f));
+  EXPECT_EQ(test::read(dir.file("glow_eyes_glow.png")), png);
+}
+
 TEST(MeshIO, PartsAreWrittenAsThePartAttribute) {
   TempDir dir;
   auto m = load_mesh(kModels + "X/BCN_Epileptic.X");
