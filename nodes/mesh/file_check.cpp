@@ -324,6 +324,7 @@ ObjTriangles obj_triangles(std::string_view text) {
   long long seen = 0;  // vertices so far, for negative indices
   std::vector<uint32_t> polygon;
   std::vector<int32_t> polygon_normals;
+  std::vector<bool> polygon_textured;
   for_lines(text, [&](size_t, std::string_view line) {
     const auto w = words(line);
     if (w.empty()) return;
@@ -347,6 +348,7 @@ ObjTriangles obj_triangles(std::string_view text) {
     if (w[0] != "f") return;
     polygon.clear();
     polygon_normals.clear();
+    polygon_textured.clear();
     for (size_t k = 1; k < w.size(); ++k) {
       const std::string_view corner = w[k], at = corner.substr(0, corner.find('/'));
       long long i;
@@ -364,6 +366,9 @@ ObjTriangles obj_triangles(std::string_view text) {
         }
       }
       polygon_normals.push_back(normal);
+      // Its texture coordinates: a second field, v/vt or v/vt/vn, not v//vn.
+      const size_t slash = corner.find('/');
+      polygon_textured.push_back(slash != std::string_view::npos && slash + 1 < corner.size() && corner[slash + 1] != '/');
     }
     for (size_t k = 2; k < polygon.size(); ++k) {
       const std::array<uint32_t, 3> t = {polygon[0], polygon[k - 1], polygon[k]};
@@ -372,6 +377,7 @@ ObjTriangles obj_triangles(std::string_view text) {
       out.material.push_back(current);
       out.object.push_back(object);
       out.corner_normals.push_back({polygon_normals[0], polygon_normals[k - 1], polygon_normals[k]});
+      out.corner_textured.push_back({polygon_textured[0], polygon_textured[k - 1], polygon_textured[k]});
     }
   });
   return out;

@@ -43,6 +43,7 @@ struct ObjTriangles {
   std::vector<int32_t> object;                  // per triangle, into `objects`; -1: before any `o`
   std::vector<glm::vec3> normals;               // the `vn` lines (a malformed one as (0, 0, 0))
   std::vector<std::array<int32_t, 3>> corner_normals;  // per triangle, each corner's `vn` (0-based; -1: none)
+  std::vector<std::array<bool, 3>> corner_textured;    // per triangle, whether each corner names a `vt`
 };
 ObjTriangles obj_triangles(std::string_view text);
 

@@ -101,8 +101,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   }
   Mesh out;
   out.source = path;
-  const bool face_uv = opt.check(OpenMesh::IO::Options::FaceTexCoord);
-  const bool vertex_uv = opt.check(OpenMesh::IO::Options::VertexTexCoord);
+  // (OpenMesh says it read an STL's texture coordinates, which STL has none of, and leaves them
+  // uninitialised: every run wrote other UVs, and other bytes.)
+  const bool face_uv = opt.check(OpenMesh::IO::Options::FaceTexCoord) && ext != ".stl";
+  const bool vertex_uv = opt.check(OpenMesh::IO::Options::VertexTexCoord) && ext != ".stl";
   // (OpenMesh says it read an OBJ's normals where the file has none, and leaves them unset.)
   const bool has_normals = opt.check(OpenMesh::IO::Options::VertexNormal) && (!obj || !file_triangles.normals.empty());
   // OpenMesh leaves the colour of an OBJ vertex without one uninitialised: an OBJ's colours are
@@ -293,8 +295,11 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       if (face_uv) uv = om.texcoord2D(h);
       else if (vertex_uv) uv = om.texcoord2D(v);
       // A face without texture coordinates in a file where others have them: OpenMesh leaves
-      // its corners' unset (regr01.obj's read as NaN, which no glTF may hold).
+      // its corners' unset (regr01.obj's read as NaN, which no glTF may hold, or as whatever the
+      // memory held: each run wrote other bytes). Such a corner is at (0, 0).
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
+      if (matched && corner < 3 && !file_triangles.corner_textured[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3])
+        uv = OpenMesh::Vec2f(0, 0);
       const int32_t normal =
           corner_normals && corner < 3 ? file_triangles.corner_normals[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3] : -1;
       const int file_vertex = file_vertex_at(f, std::min(corner, 2), v);

@@ -2639,6 +2639,23 @@ TEST(MeshIO, DebiansWusonObjHasTheNormalsItsFacesName) {
   EXPECT_GT(checked, 2000u);
 }
 
+TEST(MeshIO, AnStlHasNoTextureCoordinatesAndAnObjFaceWithoutThemIsAtTheirOrigin) {
+  // OpenMesh says it read an STL's texture coordinates and leaves them uninitialised: each run
+  // wrote other UVs into the .glb, other bytes every time.
+  const auto stl = load_mesh(kModels + "STL/Spider_binary.stl");
+  EXPECT_TRUE(stl->uvs.empty());
+  TempDir dir;
+  save(*stl, dir.file("spider.glb"));
+  EXPECT_FALSE(glb_json(dir.file("spider.glb"))["meshes"][0]["primitives"][0]["attributes"].contains("TEXCOORD_0"));
+  // An OBJ face naming no `vt` beside faces that do: its corners are at (0, 0) of the texture
+  // (scaffold's v down: (0, 1)), whatever OpenMesh left there.
+  const std::string obj = dir.write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0.5 0.5\nvt 0.75 0.5\nvt 0.5 0.75\n"
+                                                 "f 1/1 2/2 3/3\nf 2 4 3\n");
+  const auto m = load_mesh(obj);
+  ASSERT_EQ(m->triangles.size(), 2u);
+  for (uint32_t v : {m->triangles[1].x, m->triangles[1].y, m->triangles[1].z}) EXPECT_EQ(m->uvs[v], glm::vec2(0, 1)) << v;
+}
+
 TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
   // An engine binds its shaders by material name: Debian's spider.obj's textured materials are
   // named as its .mtl names them (they were named by their texture files, `SpiderTex.jpg`), each
