@@ -14,15 +14,9 @@ void follow_with_morphs(const Mesh& original, Mesh& deformed, const NormalClasse
   if (deformed.morphs.empty()) return;
   const size_t n = original.positions.size();
   // Copies of a vertex along a UV or material seam move their offsets alike, or the shape would
-  // open the seam: the fit is made once per place (vertices sorted by place, each run one place).
-  std::vector<std::pair<std::array<float, 3>, uint32_t>> order(n);
-  for (uint32_t v = 0; v < n; ++v) order[v] = {{original.positions[v].x, original.positions[v].y, original.positions[v].z}, v};
-  std::sort(order.begin(), order.end());
-  std::vector<uint32_t> welded(n), first;
-  for (size_t k = 0; k < n; ++k) {
-    if (k == 0 || order[k].first != order[k - 1].first) first.push_back(order[k].second);
-    welded[order[k].second] = static_cast<uint32_t>(first.size() - 1);
-  }
+  // open the seam: the fit is made once per place.
+  const Places at_place = places(original.positions);
+  const std::vector<uint32_t>&welded = at_place.of, &first = at_place.first;
   const size_t w = first.size();
   // Only the places a shape moves need the map: a face's shapes move a face.
   std::vector<uint8_t> needed(w, 0);

@@ -595,13 +595,12 @@ void compute_normals(Mesh& m) {
   }
 }
 
-NormalClasses normal_classes(const Mesh& m) {
-  const size_t n = m.positions.size();
-  // The vertices at each place, by their coordinates' bits, -0 as 0, in a table of open
-  // addressing (a sort of 100K vertices took 9 ms, a node-based hash map 6.7: as much as the rest
-  // of a sketch edit's normals).
+Places places(const std::vector<glm::vec3>& positions) {
+  // By the coordinates' bits, in a table of open addressing (a sort of 100K vertices took 9 ms, a
+  // node-based hash map 6.7: as much as the rest of a sketch edit's normals).
+  const size_t n = positions.size();
   auto bits = [](float f) {
-    f += 0.0f;
+    f += 0.0f;  // -0 as 0
     uint32_t b;
     std::memcpy(&b, &f, sizeof b);
     return b;
@@ -609,22 +608,31 @@ NormalClasses normal_classes(const Mesh& m) {
   size_t size = 16;
   while (size < 2 * n) size *= 2;
   std::vector<uint32_t> slot(size, UINT32_MAX);  // a vertex at the slot's place, or none
-  std::vector<uint32_t> place(n), count;
+  Places out;
+  out.of.resize(n);
   for (uint32_t v = 0; v < n; ++v) {
-    const uint32_t x = bits(m.positions[v].x), y = bits(m.positions[v].y), z = bits(m.positions[v].z);
-    size_t h = ((size_t(x) * 0x9E3779B97F4A7C15ull) ^ (size_t(y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(z) * 0x165667B19E3779F9ull)) >> 20;
-    for (;; ++h) {
+    const uint32_t x = bits(positions[v].x), y = bits(positions[v].y), z = bits(positions[v].z);
+    for (size_t h = ((size_t(x) * 0x9E3779B97F4A7C15ull) ^ (size_t(y) * 0xC2B2AE3D27D4EB4Full) ^ (size_t(z) * 0x165667B19E3779F9ull)) >> 20;; ++h) {
       uint32_t& u = slot[h & (size - 1)];
       if (u == UINT32_MAX) {
-        u = v, place[v] = static_cast<uint32_t>(count.size()), count.push_back(1);
+        u = v, out.of[v] = static_cast<uint32_t>(out.first.size()), out.first.push_back(v);
         break;
       }
-      if (bits(m.positions[u].x) == x && bits(m.positions[u].y) == y && bits(m.positions[u].z) == z) {
-        place[v] = place[u], ++count[place[u]];
+      if (bits(positions[u].x) == x && bits(positions[u].y) == y && bits(positions[u].z) == z) {
+        out.of[v] = out.of[u];
         break;
       }
     }
   }
+  return out;
+}
+
+NormalClasses normal_classes(const Mesh& m) {
+  const size_t n = m.positions.size();
+  const Places at_place = places(m.positions);
+  const std::vector<uint32_t>& place = at_place.of;
+  std::vector<uint32_t> count(at_place.first.size(), 0);
+  for (uint32_t p : place) ++count[p];
   std::vector<uint32_t> start(count.size() + 1, 0), at(n);
   for (size_t k = 0; k < count.size(); ++k) start[k + 1] = start[k] + count[k];
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);

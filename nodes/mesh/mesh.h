@@ -366,6 +366,14 @@ void validate_mesh(const Mesh& mesh);
 // Recomputes area-weighted vertex normals; a vertex on no face gets +Y.
 void compute_normals(Mesh& mesh);
 
+// The vertices at each place (positions exactly equal, -0 as 0: the copies a file makes of a vertex
+// along its UV or material seams): per vertex its place, and per place its first vertex, places
+// numbered in the order their first vertices come.
+struct Places {
+  std::vector<uint32_t> of, first;
+};
+Places places(const std::vector<glm::vec3>& positions);
+
 // The vertices that share one normal: copies of a vertex at one position (a UV seam's, a
 // material border's, which the file splits so that each copy has its own UVs) whose normals in
 // `mesh` agree, as a DCC shades a surface smooth across its seams; copies whose normals differ
