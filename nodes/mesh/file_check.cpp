@@ -408,6 +408,8 @@ std::map<std::string, MtlMaterial> mtl_materials(std::string_view text) {
       m->glow = glm::vec3(x[0], x[1], x[2]);
     else if (w[0] == "map_Ke" && w.size() >= 2 && m->glow_map.empty())
       m->glow_map = name_of(w);
+    else if (w[0] == "map_d" && w.size() >= 2 && m->opacity_map.empty())
+      m->opacity_map = name_of(w);
   });
   return out;
 }

@@ -57,6 +57,7 @@ struct MtlMaterial {
   std::string colour_map;  // what follows its first map_Kd (OpenMesh reads it too; see load_openmesh)
   glm::vec3 glow{0};       // Ke, the emissive colour (beyond 1 for a bright one)
   std::string glow_map;    // what follows map_Ke
+  std::string opacity_map;  // what follows map_d (not kept: said)
 };
 std::map<std::string, MtlMaterial> mtl_materials(std::string_view text);
 

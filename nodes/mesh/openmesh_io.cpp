@@ -232,6 +232,10 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   auto glow = [&](Material& m, const std::string* name) {
     const auto it = name ? library.find(*name) : library.end();
     if (it == library.end()) return;
+    // An opacity map (a hair card's map_d), which glTF holds only as the colour texture's alpha.
+    if (!it->second.opacity_map.empty() && not_kept)
+      not_kept->push_back("the opacity map '" + mtl_map(it->second.opacity_map).file + "' (map_d) of material '" + *name +
+                          "': glTF holds opacity in the colour texture's alpha; put it there");
     m.set_glow(it->second.glow);
     if (it->second.glow_map.empty()) return;
     m.emissive = map_texture(it->second.glow_map, "map_Ke").first;

@@ -2768,6 +2768,13 @@ TEST(MeshIO, AGlowGoesIntoAnObjAndAnFbxAndComesBack) {
   const std::string mtl = test::read(dir.file("glow.mtl"));
   EXPECT_NE(mtl.find("Ke 2 1 0.5\n"), std::string::npos) << mtl;
   EXPECT_NE(mtl.find("map_Ke glow_eyes_glow.png\n"), std::string::npos) << mtl;
+  // An opacity map (a hair card's map_d) is not kept, and said.
+  dir.write("hair.mtl", "newmtl hair\nKd 0.3 0.2 0.1\nmap_d -clamp on hair_alpha.png\n");
+  const std::string hair = dir.write("hair.obj", "mtllib hair.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl hair\nf 1 2 3\n");
+  std::vector<std::string> not_kept;
+  load_mesh(hair, {}, nullptr, &not_kept);
+  ASSERT_EQ(not_kept.size(), 1u);
+  EXPECT_EQ(not_kept[0], "the opacity map 'hair_alpha.png' (map_d) of material 'hair': glTF holds opacity in the colour texture's alpha; put it there");
   // An .mtl's glow alone, without a colour: Blender's Ke and map_Ke.
   dir.write("lamp.mtl", "newmtl bulb\nKe 0.9 0.8 0.1\n");
   const std::string lamp = dir.write("lamp.obj", "mtllib lamp.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bulb\nf 1 2 3\n");
