@@ -131,10 +131,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       const auto& p = om.point(v);
       out.positions.emplace_back(p[0], p[1], p[2]);
       const auto& n = om.normal(v);
-      out.normals.emplace_back(normal >= 0                ? file_triangles.normals[normal]
-                               : has_normals               ? glm::vec3(n[0], n[1], n[2])
-                               : !unsplit_normals.empty() ? unsplit_normals[file_vertex]
-                                                           : glm::vec3(0));
+      out.normals.emplace_back(normal >= 0 ? file_triangles.normals[normal] : has_normals ? glm::vec3(n[0], n[1], n[2]) : unsplit_normals[file_vertex]);
       // OBJ's v axis points up; glTF's (and scaffold's) points down.
       out.uvs.emplace_back(uv[0], 1.0f - uv[1]);
       if (has_colours) {
@@ -195,16 +192,18 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       file_triangle[f.idx()] = static_cast<int32_t>(next++);
     }
   }
+  const bool matched = !file_triangle.empty() && file_triangle.front() >= 0;
+  // The face's k-th corner's place in its file triangle, where matched.
+  auto file_corner = [&](OMesh::FaceHandle f, int k) { return (file_turn[f.idx()] + k) % 3; };
   // An OBJ's normals per corner (`f v/vt/vn`), which OpenMesh keeps one per vertex: a vertex
   // whose corners have different ones (a hard edge) is split, one copy per normal, as glTF needs,
   // each with its own. (OpenMesh gave every corner one of them, and the faces on the other side
   // of the edge were lit as if turned.)
-  const bool corner_normals = has_normals && !file_triangles.normals.empty() && !file_triangle.empty() && file_triangle.front() >= 0;
+  const bool corner_normals = has_normals && !file_triangles.normals.empty() && matched;
   // Each corner's vertex as the file numbers it, where its faces are matched (an OBJ's), else as
   // OpenMesh does; and, without normals in the file, each such vertex's normal.
-  const bool matched = !file_triangle.empty() && file_triangle.front() >= 0;
   auto file_vertex_at = [&](OMesh::FaceHandle f, int corner, OMesh::VertexHandle v) {
-    return matched ? static_cast<int>(file_triangles.corners[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3]) : v.idx();
+    return matched ? static_cast<int>(file_triangles.corners[file_triangle[f.idx()]][file_corner(f, corner)]) : v.idx();
   };
   if (!has_normals) {
     unsplit_normals.assign(om.n_vertices(), glm::vec3(0));
@@ -225,11 +224,12 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   }
   // Each material once: by its `usemtl` name where the face's file triangle is known, so that it
   // keeps the name the file gives it (an engine binds its shaders by it) and two materials on one
-  // texture stay two; else by OpenMesh's texture index, named by its texture's file.
-  std::map<std::string, int32_t> material_at;
-  // A material's glow, from the .mtl entry of its name: Ke, and map_Ke, which alone is the glow
-  // where Ke is black or missing.
-  auto glow = [&](Material& m, const std::string* name) {
+  // texture stay two; else by OpenMesh's texture index, named by its texture's file. Keyed
+  // (0, usemtl index) or (1, texture index).
+  std::map<std::pair<int, int>, int32_t> material_at;
+  // What a material takes from the .mtl entry of its name beyond its colour and texture: its glow,
+  // Ke, and map_Ke, which alone is the glow where Ke is black or missing; and its opacity map said.
+  auto from_library = [&](Material& m, const std::string* name) {
     const auto it = name ? library.find(*name) : library.end();
     if (it == library.end()) return;
     // An opacity map (a hair card's map_d), which glTF holds only as the colour texture's alpha.
@@ -241,7 +241,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     m.emissive = map_texture(it->second.glow_map, "map_Ke").first;
     if (!m.emissive.bytes.empty() && m.emissive_factor == glm::vec3(0)) m.emissive_factor = glm::vec3(1);
   };
-  auto textured = [&](const std::string& key, const std::string& statement, const std::string* name) -> int32_t {
+  auto textured = [&](std::pair<int, int> key, const std::string& statement, const std::string* name) -> int32_t {
     auto [at, fresh] = material_at.emplace(key, static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       // OpenMesh keeps what follows map_Kd whole: its options (-s 2 2 1, -bm 1), then the file.
@@ -251,7 +251,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       std::string file = map.file;
       std::replace(file.begin(), file.end(), '\\', '/');
       m.name = name ? *name : std::filesystem::path(file).filename().string();
-      glow(m, name);
+      from_library(m, name);
       out.materials.push_back(std::move(m));
     }
     return at->second;
@@ -261,21 +261,21 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
     const std::string* name = used < 0 ? nullptr : &file_triangles.materials[used];
     const int texture = obj ? om.texture_index(f) : 0;
     if (const auto file = texture_files.find(texture); texture > 0 && file != texture_files.end())
-      return textured(name ? "usemtl " + *name : "texture " + std::to_string(texture), file->second, name);
+      return textured(name ? std::pair(0, used) : std::pair(1, texture), file->second, name);
     if (!name) return -1;
     const auto it = library.find(*name);
     if (it == library.end()) return -1;
     // A texture OpenMesh did not map: its .mtl is named in another case than the disk spells it,
     // which OpenMesh does not look for (file_beside does).
-    if (!it->second.colour_map.empty()) return textured("usemtl " + *name, it->second.colour_map, name);
+    if (!it->second.colour_map.empty()) return textured({0, used}, it->second.colour_map, name);
     if (!it->second.coloured && it->second.glow == glm::vec3(0) && it->second.glow_map.empty()) return -1;
-    auto [at, fresh] = material_at.emplace("usemtl " + *name, static_cast<int32_t>(out.materials.size()));
+    auto [at, fresh] = material_at.emplace(std::pair(0, used), static_cast<int32_t>(out.materials.size()));
     if (fresh) {
       Material m;
       m.name = *name;
       m.base_color = it->second.colour;
       if (m.base_color.a < 1) m.alpha_mode = "BLEND";
-      glow(m, name);
+      from_library(m, name);
       out.materials.push_back(std::move(m));
     }
     return at->second;
@@ -284,7 +284,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   // The file's objects (`o`), each its own component, named so (a body, its eyes, the sword it
   // holds), as the writers keep them apart and as Segment's props find them; `g` groups, which
   // Blender's importer too leaves together by default, are not objects.
-  const bool objects = !file_triangles.objects.empty() && (file_triangle.empty() || file_triangle.front() >= 0);
+  const bool objects = !file_triangles.objects.empty() && matched;
   if (objects) {
     out.component_names.push_back("");  // the faces before any `o`
     out.component_names.insert(out.component_names.end(), file_triangles.objects.begin(), file_triangles.objects.end());
@@ -302,10 +302,8 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
       // its corners' unset (regr01.obj's read as NaN, which no glTF may hold, or as whatever the
       // memory held: each run wrote other bytes). Such a corner is at (0, 0).
       if (!std::isfinite(uv[0]) || !std::isfinite(uv[1])) uv = OpenMesh::Vec2f(0, 0);
-      if (matched && corner < 3 && !file_triangles.corner_textured[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3])
-        uv = OpenMesh::Vec2f(0, 0);
-      const int32_t normal =
-          corner_normals && corner < 3 ? file_triangles.corner_normals[file_triangle[f.idx()]][(file_turn[f.idx()] + corner) % 3] : -1;
+      if (matched && corner < 3 && !file_triangles.corner_textured[file_triangle[f.idx()]][file_corner(f, corner)]) uv = OpenMesh::Vec2f(0, 0);
+      const int32_t normal = corner_normals && corner < 3 ? file_triangles.corner_normals[file_triangle[f.idx()]][file_corner(f, corner)] : -1;
       const int file_vertex = file_vertex_at(f, std::min(corner, 2), v);
       ++corner;
       ids.push_back(emit(v, uv, object, normal, file_vertex));
@@ -331,7 +329,6 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   }
   if (out.materials.empty()) out.triangle_materials.clear();
   if (!face_uv && !vertex_uv) out.uvs.clear();
-  if (!has_normals && unsplit_normals.empty()) out.normals.clear();
   if (out.triangles.empty()) throw std::runtime_error(path + ": the file holds no faces");
   const std::string complaints = quiet.errors.str();
   (void)complaints;  // OpenMesh skips faces it cannot add (non-manifold); the mesh is still usable
