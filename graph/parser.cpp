@@ -167,6 +167,7 @@ class Lexer {
 struct SyntaxError {
   Loc loc;
   std::string message;
+  bool resume_here = false;  // the current token begins the next statement: parse on from it
 };
 
 class Parser {
@@ -187,7 +188,10 @@ class Parser {
           throw SyntaxError{tok_.loc, "expected the end of the line, found " + what(tok_)};
       } catch (const SyntaxError& e) {
         diags_.error(src_, e.loc, e.message);
-        recover();
+        if (e.resume_here)
+          lex_.reset_depth();
+        else
+          recover();
       }
     }
     return ast;
@@ -226,6 +230,7 @@ class Parser {
  private:
   Token take() {
     Token t = tok_;
+    last_ = t.loc;
     tok_ = lex_.next();
     if (tok_.kind == Tok::Bad) throw SyntaxError{tok_.loc, tok_.text.size() > 1 ? tok_.text : "unexpected character '" + tok_.text + "'"};
     return t;
@@ -307,7 +312,18 @@ class Parser {
         take();
         continue;
       }
-      if (tok_.kind != Tok::RParen) throw SyntaxError{tok_.loc, "expected ',' or ')', found " + what(tok_)};
+      if (tok_.kind == Tok::RParen) break;
+      // Inside a call the lines run on, so a ')' left out shows only where the next statement
+      // begins, or at the file's end: point after the last argument, at the call left open.
+      if (tok_.kind == Tok::End || tok_.loc.line > last_.line) {
+        Loc after = last_;
+        after.offset += static_cast<size_t>(last_.length);
+        after.col += last_.length;
+        after.length = 1;
+        const std::string found = tok_.kind == Tok::End ? "the file ends" : "line " + std::to_string(tok_.loc.line) + " begins with " + what(tok_);
+        throw SyntaxError{after, type.text + "( on line " + std::to_string(type.loc.line) + " is not closed: expected ',' or ')' after this argument, but " + found, tok_.kind == Tok::Ident};
+      }
+      throw SyntaxError{tok_.loc, "expected ',' or ')', found " + what(tok_)};
     }
     c.close_paren = tok_.loc.offset;
     take();
@@ -373,6 +389,7 @@ class Parser {
   Diagnostics& diags_;
   Lexer lex_;
   Token tok_;
+  Loc last_;  // the last token taken
 };
 
 }  // namespace

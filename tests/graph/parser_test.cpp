@@ -70,6 +70,29 @@ TEST(Parser, SyntaxErrorsPointAtTheCulpritAndAllAreReported) {
   EXPECT_NE(text.find("    b = Bar(y 3)\n              ^"), std::string::npos) << text;
 }
 
+// A ')' left out shows only where the next statement begins, since a call's lines run on: the
+// error points after the last argument of the call left open, and the next statement still parses.
+TEST(Parser, ACallLeftOpenIsNamedAndTheNextStatementStillParses) {
+  Diagnostics d;
+  GraphAst ast = parse(
+      "format = 1\n"
+      "a = Foo(x = 1,\n"
+      "        y = \"p.png\"\n"
+      "b = Bar(z = a)\n"
+      "c = Baz(w = 2",
+      d);
+  ASSERT_EQ(d.items().size(), 2u) << d.format();
+  EXPECT_EQ(d.items()[0].loc.line, 3);
+  EXPECT_EQ(d.items()[0].loc.col, 20);  // just after "p.png"
+  EXPECT_NE(d.items()[0].message.find("Foo( on line 2 is not closed"), std::string::npos) << d.items()[0].message;
+  EXPECT_NE(d.items()[0].message.find("line 4 begins with"), std::string::npos) << d.items()[0].message;
+  EXPECT_EQ(d.items()[1].loc.line, 5);
+  EXPECT_NE(d.items()[1].message.find("Baz( on line 5 is not closed"), std::string::npos) << d.items()[1].message;
+  EXPECT_NE(d.items()[1].message.find("the file ends"), std::string::npos) << d.items()[1].message;
+  ASSERT_EQ(ast.statements.size(), 1u);
+  EXPECT_EQ(ast.statements[0].name, "b");
+}
+
 TEST(Parser, VersionLineMustComeFirstAndOnce) {
   Diagnostics d;
   parse("a = Foo()\nformat = 1\n", d);
