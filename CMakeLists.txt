@@ -14,6 +14,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+include(GNUInstallDirs)
+# Where an installed scaffold (`cmake --install`) keeps its plugins and shipped data, from its
+# bin folder: found relative to the executable, so that the installed tree can move.
+file(RELATIVE_PATH SCAFFOLD_INSTALLED_PLUGINS "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/scaffold")
+file(RELATIVE_PATH SCAFFOLD_INSTALLED_DATA "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/scaffold/anatomy")
+
 option(SCAFFOLD_TESTS "Build the tests" ON)
 option(SCAFFOLD_BENCH "Build the benchmarks" ON)
 
@@ -63,7 +69,7 @@ add_library(scaffold_graph STATIC
 )
 target_include_directories(scaffold_graph PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(scaffold_graph PUBLIC SCAFFOLD_VERSION="${PROJECT_VERSION}"
-  PRIVATE SCAFFOLD_DATA_DIR="${CMAKE_SOURCE_DIR}/nodes/anatomy")
+  PRIVATE SCAFFOLD_DATA_DIR="${CMAKE_SOURCE_DIR}/nodes/anatomy" SCAFFOLD_INSTALLED_DATA="${SCAFFOLD_INSTALLED_DATA}")
 target_link_libraries(scaffold_graph PUBLIC Threads::Threads PRIVATE PkgConfig::XXHASH zstd::libzstd_shared)
 
 # Geometry shared by the nodes. Heavy headers (tinygltf, Assimp, OpenMesh) each stay behind one .cpp.
@@ -128,7 +134,8 @@ target_compile_definitions(scaffold_geometry PRIVATE SCAFFOLD_PLUGIN_DIR="${CMAK
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/nodes/render/image_plugin.h)
 file(SHA256 ${CMAKE_SOURCE_DIR}/nodes/render/image_plugin.h SCAFFOLD_IMAGE_PLUGIN_HASH)
 target_compile_definitions(scaffold_image PRIVATE SCAFFOLD_IMAGE_PLUGIN_HASH="${SCAFFOLD_IMAGE_PLUGIN_HASH}")
-set_source_files_properties(nodes/render/image_loader.cpp PROPERTIES COMPILE_DEFINITIONS SCAFFOLD_IMAGE_PLUGIN_HASH="${SCAFFOLD_IMAGE_PLUGIN_HASH}")
+set_source_files_properties(nodes/render/image_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SCAFFOLD_IMAGE_PLUGIN_HASH=\"${SCAFFOLD_IMAGE_PLUGIN_HASH}\";SCAFFOLD_INSTALLED_PLUGINS=\"${SCAFFOLD_INSTALLED_PLUGINS}\"")
 # PDF sketches (nodes/sketch/pdf_page.h): qpdf, with GnuTLS and the eight libraries under it, is
 # loaded only when a PDF is read.
 add_library(scaffold_pdf MODULE nodes/sketch/pdf_plugin.cpp)
@@ -169,6 +176,16 @@ target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 add_executable(scaffold editor_cli/main.cpp)
 target_link_libraries(scaffold PRIVATE scaffold_nodes CLI11::CLI11)
 add_dependencies(scaffold scaffold_image scaffold_pdf)
+
+# `cmake --install build --prefix /studio/tools/scaffold`: the executable, its two plugins, the
+# shipped anatomy and zone files, the example graphs with their sketches, and the documentation.
+install(TARGETS scaffold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS scaffold_image scaffold_pdf LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/scaffold)
+install(DIRECTORY nodes/anatomy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scaffold/anatomy
+  FILES_MATCHING PATTERN "*.anatomy" PATTERN "*.zones")
+install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scaffold/graphs PATTERN out EXCLUDE)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(SCAFFOLD_TESTS)
   enable_testing()

@@ -157,7 +157,19 @@ NodeSchema& NodeSchema::resource_file(std::string name, std::string def, std::st
 
 std::string data_dir() {
   if (const char* d = std::getenv("SCAFFOLD_DATA"); d && *d) return d;
-  return SCAFFOLD_DATA_DIR;
+  // An installed scaffold finds its data from where it is (bin/../share/scaffold/anatomy), so
+  // that it needs no source tree; a built one, in the source tree it was built from.
+  static const std::string found = [] {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      const fs::path installed = (exe.parent_path() / SCAFFOLD_INSTALLED_DATA).lexically_normal();
+      if (fs::is_directory(installed, ec)) return installed.string();
+    }
+    return std::string(SCAFFOLD_DATA_DIR);
+  }();
+  return found;
 }
 
 NodeSchema& NodeSchema::compute(ComputeFn fn) {

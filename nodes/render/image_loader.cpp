@@ -18,7 +18,11 @@ void* open_plugin(const std::string& file, std::string& failure, std::string* wh
   if (const char* d = std::getenv("SCAFFOLD_PLUGIN_DIR"); d && *d) places.emplace_back(d);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) places.push_back(exe.parent_path()), places.push_back(exe.parent_path().parent_path());
+  if (!ec) {
+    places.push_back(exe.parent_path());
+    places.push_back(exe.parent_path().parent_path());
+    places.push_back((exe.parent_path() / SCAFFOLD_INSTALLED_PLUGINS).lexically_normal());  // cmake --install's
+  }
   places.emplace_back(SCAFFOLD_PLUGIN_DIR);
   std::string tried;
   for (const auto& dir : places) {

@@ -19,7 +19,8 @@ struct Image {
 };
 
 // Finds and opens one of scaffold's plugins (`file`, as libscaffold_image.so), built beside the
-// executable: in $SCAFFOLD_PLUGIN_DIR, beside the executable or one folder up, or where it was
+// executable: in $SCAFFOLD_PLUGIN_DIR, beside the executable or one folder up, in an installed
+// tree's lib/scaffold (from bin/, as `cmake --install` lays it out), or where it was
 // built. Returns the handle (and, in `where`, the file it opened), or nullptr with `failure`
 // saying where it looked.
 void* open_plugin(const std::string& file, std::string& failure, std::string* where = nullptr);

@@ -688,6 +688,36 @@ TEST_F(Cli, DepsListsReadsAndWritesAndWritesADepfile) {
   EXPECT_EQ(variant.out.find("human.glb"), std::string::npos) << variant.out;
 }
 
+// `cmake --install` lays out a scaffold a studio can put on a shared drive and move: the installed
+// executable finds its plugins and the shipped anatomy from where it is, not in the source tree
+// or build folder it came from, and the example graphs come with their sketches.
+TEST_F(Cli, AnInstalledScaffoldFindsItsDataAndPluginsWhereverItIsMoved) {
+  const std::string build = fs::path(SCAFFOLD_BIN).parent_path().string();
+  auto install = run_command("cmake --install " + quote(build) + " --prefix " + quote(dir.file("staging")));
+  ASSERT_EQ(install.exit_code, 0) << install.out << install.err;
+  fs::rename(dir.file("staging"), dir.file("tools"));
+  const std::string tools = dir.file("tools");
+  for (const char* f : {"graphs/stwarp.graph", "graphs/sketches/heavy.svg", "anatomy/humanoid16.zones"})
+    EXPECT_TRUE(fs::exists(tools + "/share/scaffold/" + f)) << f;
+  EXPECT_FALSE(fs::exists(tools + "/share/scaffold/graphs/out"));
+  EXPECT_TRUE(fs::exists(tools + "/share/doc/scaffold/cli.md"));
+
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\n"
+                              "parts = Segment(mesh = mesh, anatomy = \"humanoid16\")\n"
+                              "hulls = Hull(mesh = mesh, parts = parts)\n"
+                              "SaveSketch(outlines = hulls, mesh = mesh, parts = parts, path = \"out/start.pdf\")\n");
+  const std::string installed = "env -u CI -u SCAFFOLD_DATA -u SCAFFOLD_PLUGIN_DIR " + quote(tools + "/bin/scaffold");
+  auto deps = run_command(installed + " deps " + quote(g));
+  ASSERT_EQ(deps.exit_code, 0) << deps.err;
+  EXPECT_NE(deps.out.find("read  " + tools + "/share/scaffold/anatomy/humanoid16.anatomy"), std::string::npos) << deps.out;
+  // A PDF is written by the PDF plugin: the installed one is the one opened (glibc says which).
+  auto r = run_command("LD_DEBUG=files " + installed + " run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("out/start.pdf")));
+  EXPECT_NE(r.err.find("opening file=" + tools + "/lib/scaffold/libscaffold_pdf.so"), std::string::npos)
+      << r.err.substr(0, 4000);
+}
+
 TEST_F(Cli, ShowPrintsAGraphThatChecksAgain) {
   const std::string g = convert_graph();
   auto r = scaffold("show " + quote(g));
