@@ -668,6 +668,16 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     dropped.push_back("vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), which would hide the surface");
   }
   if (!any_uv1) out.uvs1.clear();
+  // A scene's cameras and lights (a Collada shot's, an FBX's from Maya) have no place in a Mesh.
+  auto scene_objects = [&](auto* const* objects, unsigned count, const std::string& kind) {
+    if (!count) return;
+    std::string names;
+    for (unsigned i = 0; i < count; ++i)
+      if (objects[i]->mName.length) names += (names.empty() ? "" : ", ") + ("'" + std::string(objects[i]->mName.C_Str()) + "'");
+    dropped.push_back(std::to_string(count) + " " + kind + (count == 1 ? "" : "s") + (names.empty() ? "" : " (" + names + ")"));
+  };
+  scene_objects(scene->mCameras, scene->mNumCameras, "camera");
+  scene_objects(scene->mLights, scene->mNumLights, "light");
   static const Skin no_skin;
   out.animations = read_animations(scene, joint_of, world, out.skin ? *out.skin : no_skin, shape_of, out.morphs, dropped);
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());

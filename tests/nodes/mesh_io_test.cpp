@@ -937,7 +937,7 @@ TEST(MeshIO, ATargaBmpOrDdsTextureIsKeptAsPng) {
   TempDir dir;
   std::vector<std::string> not_kept;
   const auto duck = load_mesh(kModels + "Collada/duck.dae", {}, nullptr, &not_kept);
-  EXPECT_TRUE(not_kept.empty()) << not_kept.front();
+  EXPECT_EQ(not_kept, (std::vector<std::string>{"1 camera ('camera1')", "1 light ('directionalLight1')"})) << "the texture is kept";
   ASSERT_EQ(duck->materials.size(), 1u);
   const Texture& skin = duck->materials[0].base_texture;
   ASSERT_EQ(skin.mime, "image/png");
@@ -1972,7 +1972,7 @@ TEST(MeshIO, DracoCompressedGeometryIsDecoded) {
   // naming the file, never read past.
   std::vector<std::string> not_kept;
   const auto packed = load_mesh(kModels + "glTF2/draco/2CylinderEngine.gltf", {}, nullptr, &not_kept);
-  EXPECT_EQ(not_kept, std::vector<std::string>{}) << "the extension is read, not passed over";
+  EXPECT_EQ(not_kept, std::vector<std::string>{"1 camera"}) << "the extension is read, not passed over";
   const auto plain = load_mesh(kModels + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
   EXPECT_EQ(packed->component_names, plain->component_names);
   // As many triangles as the file's accessors declare: Draco's encoder dropped degenerate ones
@@ -2381,8 +2381,9 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   // A colour layer Assimp reads as transparent black throughout (Blender reads it as white): left
   // out, for a viewer would show the cube black.
   EXPECT_EQ(not_kept("BLEND/BlenderDefault_250.blend"),
-            std::vector<std::string>{"vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), "
-                                     "which would hide the surface"});
+            (std::vector<std::string>{"vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), "
+                                      "which would hide the surface",
+                                      "1 camera ('Camera')", "1 light ('Lamp')"}));
   EXPECT_TRUE(load_mesh(kModels + "BLEND/BlenderDefault_250.blend")->colors.empty());
   // An animation of nodes, where the mesh has no skin to carry it.
   EXPECT_EQ(not_kept("Collada/anims_with_full_rotations_between_keys.DAE"),
@@ -2392,8 +2393,29 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   // (the armature's channel was said to be, where it held the object where it stood). Testwuson.X
   // moves its root, above its joints, which becomes a joint (AnAnimatedRootAboveTheJoints...).
   for (const char* kept : {"Collada/human.zae", "X/BCN_Epileptic.X", "IQM/mrfixit.iqm", "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf",
-                           "FBX/animation_with_skeleton.fbx", "FBX/huesitos.fbx", "X/Testwuson.X"})
+                           "X/Testwuson.X"})
     EXPECT_EQ(not_kept(kept), std::vector<std::string>{}) << kept;
+  // A scene's cameras and lights, which a mesh file written by scaffold does not hold: Blender's
+  // FBX exporter writes its default scene's two unless told to leave them out.
+  for (const char* blender : {"FBX/animation_with_skeleton.fbx", "FBX/huesitos.fbx"})
+    EXPECT_EQ(not_kept(blender).size(), 2u) << blender;
+  EXPECT_EQ(not_kept("FBX/huesitos.fbx"), (std::vector<std::string>{"1 camera ('Camera')", "1 light ('Lamp')"}));
+  EXPECT_EQ(not_kept("Collada/lights.dae"), std::vector<std::string>{"5 lights ('Lamp', 'Sun', 'Spot', 'Hemi', 'Area')"});
+  EXPECT_EQ(not_kept("Collada/cameras.dae"), std::vector<std::string>{"3 cameras ('Camera', 'Camera_002', 'Camera_003')"});
+  EXPECT_EQ(not_kept("glTF2/cameras/Cameras.gltf"), std::vector<std::string>{"2 cameras"});
+  // A glTF's lights are an extension's (KHR_lights_punctual), told as lights.
+  TempDir dir;
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
+  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  gltf["extensionsUsed"] = {"KHR_lights_punctual"};
+  gltf["extensions"]["KHR_lights_punctual"]["lights"] = {{{"name", "Key"}, {"type", "directional"}}, {{"type", "point"}}};
+  gltf["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  gltf["scenes"][0]["nodes"].push_back(gltf["nodes"].size() - 1);
+  const std::string lit = dir.write("lit.gltf", gltf.dump());
+  std::vector<std::string> lights;
+  load_mesh(lit, {}, nullptr, &lights);
+  EXPECT_EQ(lights, std::vector<std::string>{"2 lights ('Key') (extension KHR_lights_punctual)"});
 }
 
 TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
