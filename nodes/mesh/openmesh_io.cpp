@@ -8,6 +8,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -85,7 +86,6 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   const bool obj = ext == ".obj";
   const ObjTriangles file_triangles = obj ? obj_triangles(bytes) : ObjTriangles{};
   const std::map<std::string, MtlMaterial> library = material_libraries(path, file_triangles, side_files, not_kept);
-  QuietOpenMesh quiet;
   OMesh om;
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
@@ -94,10 +94,18 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   if (obj) om.request_face_texture_index();  // the .mtl's map_Kd, per face
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexTexCoord |
                               OpenMesh::IO::Options::FaceTexCoord | OpenMesh::IO::Options::VertexColor;
-  if (!OpenMesh::IO::read_mesh(om, path, opt)) {
-    std::string why = quiet.errors.str();
-    while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
-    throw std::runtime_error(path + ": cannot read" + (why.empty() ? "" : ": " + why));
+  {
+    // OpenMesh's readers are one object each for the whole process, which keep what they read
+    // (the OBJ reader its last .mtl's materials) and report through one global stream: one read
+    // at a time, as LoadMesh nodes run in parallel.
+    static std::mutex one_read;
+    std::lock_guard<std::mutex> reading(one_read);
+    QuietOpenMesh quiet;
+    if (!OpenMesh::IO::read_mesh(om, path, opt)) {
+      std::string why = quiet.errors.str();
+      while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+      throw std::runtime_error(path + ": cannot read" + (why.empty() ? "" : ": " + why));
+    }
   }
   Mesh out;
   out.source = path;
@@ -147,6 +155,13 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   std::map<int, std::string> texture_files;
   OpenMesh::MPropHandleT<std::map<int, std::string>> mapping;
   if (obj && om.get_property_handle(mapping, "TextureMapping")) texture_files = om.property(mapping);
+  // OpenMesh's reader keeps the last .mtl it read, of whatever file: where it found none for this
+  // one, its texture indices are another file's. They are used only where the faces are not
+  // matched to the file's triangles (whose `usemtl` names this file's own materials) and the one
+  // library named is where OpenMesh opens it.
+  const bool openmesh_read_library =
+      file_triangles.libraries.size() == 1 &&
+      std::filesystem::is_regular_file(std::filesystem::path(path).parent_path() / file_triangles.libraries[0]);
   // A texture statement of the .mtl (what follows map_Kd or map_Bump: options, then the file).
   auto map_texture = [&](const std::string& statement, const char* keyword) {
     const MtlMap map = mtl_map(statement);
@@ -259,7 +274,7 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   auto face_material = [&](OMesh::FaceHandle f) -> int32_t {
     const int32_t used = file_triangle[f.idx()] < 0 ? -1 : file_triangles.material[file_triangle[f.idx()]];
     const std::string* name = used < 0 ? nullptr : &file_triangles.materials[used];
-    const int texture = obj ? om.texture_index(f) : 0;
+    const int texture = obj && !name && openmesh_read_library ? om.texture_index(f) : 0;
     if (const auto file = texture_files.find(texture); texture > 0 && file != texture_files.end())
       return textured(name ? std::pair(0, used) : std::pair(1, texture), file->second, name);
     if (!name) return -1;
@@ -330,8 +345,6 @@ Mesh load_openmesh(const std::string& path, std::vector<std::string>* side_files
   if (out.materials.empty()) out.triangle_materials.clear();
   if (!face_uv && !vertex_uv) out.uvs.clear();
   if (out.triangles.empty()) throw std::runtime_error(path + ": the file holds no faces");
-  const std::string complaints = quiet.errors.str();
-  (void)complaints;  // OpenMesh skips faces it cannot add (non-manifold); the mesh is still usable
   return out;
 }
 

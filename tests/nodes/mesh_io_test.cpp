@@ -5,6 +5,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
+#include <thread>
+#include <atomic>
 
 #include <algorithm>
 #include <bit>
@@ -2676,6 +2678,39 @@ TEST(MeshIO, AnStlHasNoTextureCoordinatesAndAnObjFaceWithoutThemIsAtTheirOrigin)
   const auto m = load_mesh(obj);
   ASSERT_EQ(m->triangles.size(), 2u);
   for (uint32_t v : {m->triangles[1].x, m->triangles[1].y, m->triangles[1].z}) EXPECT_EQ(m->uvs[v], glm::vec2(0, 1)) << v;
+}
+
+// OpenMesh's OBJ reader is one for the whole process and keeps the last .mtl it read: an OBJ read
+// after another, whose own .mtl is missing or spelled in another case, had taken the textures of
+// the first's materials of the same names (a second LoadMesh of a graph, a --watch rerun).
+TEST(MeshIO, AnObjReadAfterAnotherHasOnlyItsOwnMaterials) {
+  TempDir first, second;
+  first.write("skin.png", render::encode_png({1, 0, 0}, 1, 1));
+  first.write("a.mtl", "newmtl skin\nmap_Kd skin.png\n");
+  const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl skin\nf 1/1 2/2 3/3\n";
+  first.write("a.obj", "mtllib a.mtl\n" + quad);
+  ASSERT_FALSE(load_mesh(first.file("a.obj"))->materials.at(0).base_texture.bytes.empty());
+  second.write("b.obj", "mtllib b.mtl\n" + quad);
+  std::vector<std::string> not_kept;
+  EXPECT_TRUE(load_mesh(second.file("b.obj"), {}, nullptr, &not_kept)->materials.empty());
+  EXPECT_EQ(not_kept, std::vector<std::string>{"the materials of 'b.mtl', which is not beside the mesh"});
+  // Its library in another case (found by scaffold, not by OpenMesh): its own texture.
+  const std::string blue = render::encode_png({0, 0, 1}, 1, 1);
+  second.write("blue.png", blue);
+  second.write("B.MTL", "newmtl skin\nmap_Kd blue.png\n");
+  const auto own = load_mesh(second.file("b.obj"));
+  ASSERT_EQ(own->materials.size(), 1u);
+  EXPECT_EQ(own->materials[0].base_texture.bytes, blue);
+  // And several at once, as LoadMesh nodes run under -j: each its own.
+  std::vector<std::thread> readers;
+  std::atomic<int> right{0};
+  for (int i = 0; i < 8; ++i)
+    readers.emplace_back([&, i] {
+      const auto m = load_mesh(i % 2 ? first.file("a.obj") : second.file("b.obj"));
+      right += m->materials.size() == 1 && m->materials[0].base_texture.bytes == (i % 2 ? test::read(first.file("skin.png")) : blue);
+    });
+  for (auto& t : readers) t.join();
+  EXPECT_EQ(right, 8);
 }
 
 TEST(MeshIO, AnObjsTexturedMaterialsKeepTheirNames) {
