@@ -8,7 +8,7 @@ namespace {
 
 const graph::NodeSchema& load_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadMesh", 30,
+      graph::NodeSchema("LoadMesh", 31,
                         "Load a mesh (glTF, OBJ, PLY, OFF, STL, FBX, Collada, .X, .blend, IQM, MD2, ...) "
                         "into +Y-up, +Z-facing space, skinned meshes at their rest pose")
           .input_file("path", "the mesh file")
