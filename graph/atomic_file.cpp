@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +93,33 @@ std::string beside_name(const std::string& path, const char* what) {
   return path + what + std::to_string(::getpid()) + "." + std::to_string(counter++) + "." + std::to_string(rd() % 100000);
 }
 
+// Removes what a write to `path` that never finished left beside it: the temporaries and kept
+// copies (`hero.glb.tmp.<pid>...`, `.old.<pid>...`) of a process killed where no handler runs
+// (kill -9, a crash, a power cut). One is stale when its process is gone and it has not been
+// written for a minute (a process of that number on another machine sharing the folder would
+// have renamed it long since), or when it is a day old, whoever made it.
+void remove_stale_beside(const fs::path& target) {
+  const std::string name = target.filename().string();
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const auto now = fs::file_time_type::clock::now();
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    if (entry.size() <= name.size() + 5 || entry.compare(0, name.size(), name) != 0) continue;
+    const std::string rest = entry.substr(name.size());
+    if (rest.rfind(".tmp.", 0) != 0 && rest.rfind(".old.", 0) != 0) continue;
+    const std::string pid_text = rest.substr(5, rest.find('.', 5) - 5);
+    if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), [](unsigned char c) { return std::isdigit(c); })) continue;
+    std::error_code tec;
+    const auto written = fs::last_write_time(it->path(), tec);
+    if (tec) continue;
+    const auto age = now - written;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    const bool gone = pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    if ((gone && age > std::chrono::minutes(1)) || age > std::chrono::hours(24)) fs::remove(it->path(), tec);
+  }
+}
+
 // Writes `bytes` to a new temporary file beside `path` (its folder made if missing) and returns
 // it; throws naming `path`, leaving no temporary file.
 std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& bytes) {
@@ -152,6 +181,7 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
     for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp->path().c_str());
   };
   for (size_t i = 0; i < files.size(); ++i) {
+    remove_stale_beside(files[i].first);
     if (same_content(files[i].first, files[i].second)) continue;
     try {
       staged.push_back({i, write_temporary(files[i].first, files[i].second), nullptr, false});

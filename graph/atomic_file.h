@@ -14,6 +14,8 @@ enum class WriteResult { Written, Unchanged };
 
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
 // holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
+// A write also removes the temporaries beside `path` that a killed process left (`kill -9`, a
+// crash): those of a process gone for a minute, and any a day old.
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
 
 // Writes files that belong together (an .obj, its .mtl and its textures; an FBX and its textures)

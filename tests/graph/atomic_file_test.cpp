@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "graph/atomic_file.h"
@@ -98,6 +99,35 @@ TEST(AtomicFiles, ACtrlCDuringAWriteLeavesNoTemporaryFile) {
   ASSERT_TRUE(writing) << "the write was not seen";
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "the write ended before the signal: " << status;
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{});
+}
+
+// A `kill -9` (or a crash, a power cut) leaves a write's temporary where no handler could remove
+// it: the next write beside it removes it once its process is gone, and a day-old one whoever made
+// it, but not another live process's write in progress, nor a file merely named alike.
+TEST(AtomicFiles, AKilledWritesTemporaryIsRemovedByTheNextWrite) {
+  TempDir dir;
+  const pid_t killed = ::fork();
+  ASSERT_GE(killed, 0);
+  if (killed == 0) ::kill(::getpid(), SIGKILL);  // a process that is gone, for its number
+  int status = 0;
+  ASSERT_EQ(::waitpid(killed, &status, 0), killed);
+  const std::string gone = std::to_string(killed), live = std::to_string(::getppid());
+  auto leave = [&](const std::string& name, std::chrono::minutes age) {
+    dir.write(name, "half a file");
+    fs::last_write_time(dir.file(name), fs::file_time_type::clock::now() - age);
+  };
+  leave("hero.glb.tmp." + gone + ".0.42", std::chrono::minutes(2));   // its writer killed: removed
+  leave("hero.glb.old." + gone + ".1.7", std::chrono::minutes(2));    // a kept copy of a set's write: removed
+  leave("hero.glb.tmp." + gone + ".2.9", std::chrono::minutes(0));    // just written: another machine's, perhaps
+  leave("hero.glb.tmp." + live + ".0.1", std::chrono::minutes(30));   // a live process's
+  leave("hero.glb.tmp." + live + ".0.2", std::chrono::minutes(25 * 60));  // a day old: removed
+  leave("hero.glb.tmp.notes", std::chrono::minutes(120));             // not a temporary's name
+  leave("other.glb.tmp." + gone + ".0.3", std::chrono::minutes(2));   // another output's: left to its own writes
+  graph::write_file_atomically(dir.file("hero.glb"), "the whole file");
+  std::vector<std::string> expected = {"hero.glb", "hero.glb.tmp." + gone + ".2.9", "hero.glb.tmp." + live + ".0.1", "hero.glb.tmp.notes",
+                                       "other.glb.tmp." + gone + ".0.3"};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(names_in(dir.path()), expected);
 }
 
 }  // namespace
