@@ -303,6 +303,44 @@ std::vector<Material> materials_of(const tinygltf::Model& model, const std::map<
   return out;
 }
 
+// The textures a material names that the file does not hold: a texture index past the file's
+// textures, or a texture with no image, or an image index past its images (a broken exporter's, a
+// hand edit's), which every reader reads as untextured. A missing image file is said where the
+// images are read.
+std::vector<std::string> broken_texture_references(const tinygltf::Model& model) {
+  std::vector<std::string> out;
+  const int textures = static_cast<int>(model.textures.size()), images = static_cast<int>(model.images.size());
+  auto count = [](int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };
+  for (const auto& g : model.materials) {
+    const auto& pbr = g.pbrMetallicRoughness;
+    const std::pair<const char*, int> slots[] = {{"base colour", pbr.baseColorTexture.index},
+                                                 {"metallic-roughness", pbr.metallicRoughnessTexture.index},
+                                                 {"normal", g.normalTexture.index},
+                                                 {"occlusion", g.occlusionTexture.index},
+                                                 {"emissive", g.emissiveTexture.index}};
+    for (const auto& [slot, index] : slots) {
+      if (index < 0) continue;
+      const std::string which = std::string("the ") + slot + " texture of material '" + g.name + "'";
+      if (index >= textures) {
+        out.push_back(which + ": it names texture " + std::to_string(index) + ", and the file holds " + count(textures, "texture"));
+        continue;
+      }
+      const tinygltf::Texture& t = model.textures[index];
+      std::vector<int> sources;
+      if (t.source >= 0) sources.push_back(t.source);
+      for (const char* extension : {"EXT_texture_webp", "KHR_texture_basisu"})
+        if (auto it = t.extensions.find(extension); it != t.extensions.end() && it->second.IsObject() && it->second.Get("source").IsInt())
+          sources.push_back(it->second.Get("source").GetNumberAsInt());
+      if (sources.empty())
+        out.push_back(which + ": its texture " + std::to_string(index) + " names no image");
+      else if (std::none_of(sources.begin(), sources.end(), [&](int i) { return i >= 0 && i < images; }))
+        out.push_back(which + ": its texture " + std::to_string(index) + " names image " + std::to_string(sources.front()) +
+                      ", and the file holds " + count(images, "image"));
+    }
+  }
+  return out;
+}
+
 // tinygltf's own file access, noting every file a .gltf's buffers and images name (besides the
 // file itself), found or not; a file not there as named is looked for ignoring case, as for the
 // other formats (file_beside).
@@ -846,6 +884,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   Mesh out;
   std::vector<std::string> coat_normals;
   out.materials = materials_of(model, images, dropped_from_materials, coat_normals);
+  dropped = broken_texture_references(model);
   for (const std::string& name : coat_normals)
     dropped.push_back("the clear coat's normal map of material '" + name +
                       "', which has no normal map of its own (its coat's needs the file's tangents, which are not kept)");

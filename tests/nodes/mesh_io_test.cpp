@@ -2420,6 +2420,34 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   EXPECT_EQ(lights, std::vector<std::string>{"2 lights ('Key') (extension KHR_lights_punctual)"});
 }
 
+// A material naming a texture its file does not hold (an index past the file's textures, a
+// texture with no image or one past its images: a broken exporter's, a hand edit's) is read as
+// untextured, as every reader reads it, and said: it had been left untextured without a word.
+TEST(MeshIO, AMaterialsTextureTheFileDoesNotHoldIsSaid) {
+  TempDir dir;
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
+  const nlohmann::json good = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  auto said = [&](const std::function<void(nlohmann::json&)>& damage) {
+    nlohmann::json gltf = good;
+    damage(gltf);
+    std::vector<std::string> not_kept;
+    const auto m = load_mesh(dir.write("box.gltf", gltf.dump()), {}, nullptr, &not_kept);
+    EXPECT_TRUE(m->materials.at(0).base_texture.bytes.empty());
+    return not_kept;
+  };
+  EXPECT_EQ(said([](nlohmann::json& g) { g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 5; }),
+            std::vector<std::string>{"the base colour texture of material 'Texture': it names texture 5, and the file holds 1 texture"});
+  EXPECT_EQ(said([](nlohmann::json& g) { g["textures"][0].erase("source"); }),
+            std::vector<std::string>{"the base colour texture of material 'Texture': its texture 0 names no image"});
+  EXPECT_EQ(said([](nlohmann::json& g) { g["textures"][0]["source"] = 3; }),
+            std::vector<std::string>{"the base colour texture of material 'Texture': its texture 0 names image 3, and the file holds 1 image"});
+  // The file as it is: its texture, and nothing said.
+  std::vector<std::string> not_kept;
+  EXPECT_FALSE(load_mesh(dir.write("box.gltf", good.dump()), {}, nullptr, &not_kept)->materials.at(0).base_texture.bytes.empty());
+  EXPECT_EQ(not_kept, std::vector<std::string>{});
+}
+
 TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
   // A material extension that names textures (KHR_materials_clearcoat here; sheen, specular and
   // transmission alike) is kept with them: Khronos's clear coat test, each coated material's
