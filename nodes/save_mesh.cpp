@@ -16,7 +16,7 @@ namespace {
 
 const graph::NodeSchema& save_mesh_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("SaveMesh", 19,
+      graph::NodeSchema("SaveMesh", 20,
                         "Write a mesh to .glb/.gltf (normals, UVs, vertex colours, skin, animations, materials, blend shapes, `_PART`), .obj (with its .mtl and textures), .fbx (binary or ASCII: skin, animations, blend shapes, textures beside it), .ply or .stl, atomically")
           .input("mesh", "Mesh", "the mesh to write")
           .optional_input("parts", "Parts", "body parts: glTF's `_PART` vertex attribute, or an OBJ group per part")
@@ -91,14 +91,6 @@ const graph::NodeSchema& save_mesh_schema() {
               ctx.warn(path + ": the mesh's " + std::to_string(objects) + " objects are written as one" +
                        (ext == ".obj" ? std::string(", its groups the parts (without parts, an OBJ keeps each as an object)")
                                       : std::string("; .glb, .gltf, .fbx and .obj keep them apart")));
-            // Debian 12's Assimp writes an FBX material's glow as the old `Emissive`, where its own
-            // reader and Blender's look for `EmissiveColor`; the glow's texture goes through (and a
-            // reader takes it alone for the glow).
-            if (ext == ".fbx" && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {
-                  return m.emissive_factor != glm::vec3(0) && m.emissive_factor * m.emissive_strength() != glm::vec3(m.emissive.bytes.empty() ? 0 : 1);
-                }))
-              ctx.warn(path + ": a material's glow colour (emissive) is written where FBX readers do not look (Debian 12's Assimp "
-                       "writes it as the old 'Emissive'; a glow texture goes through); .glb, .gltf and .obj keep it");
             if (!mesh->uvs1.empty() && (ext == ".obj" || ext == ".ply" || ext == ".stl"))
               ctx.warn(path + ": a second set of texture coordinates is not written to this format; .glb, .gltf and .fbx keep it");
             if (ext == ".fbx" && std::any_of(mesh->materials.begin(), mesh->materials.end(), [](const Material& m) {

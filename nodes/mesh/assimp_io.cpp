@@ -1089,6 +1089,16 @@ FbxNode fbx_p(const std::string& name, const std::string& type, const std::strin
   return p;
 }
 
+// A material's glow where FBX readers look for it (Assimp's own, Blender's, engines'), from the old
+// `Emissive` Assimp 5.2 writes: `EmissiveColor` and `EmissiveFactor`, the colour brought within 1
+// and the factor taking the rest (a glow brighter than 1, as an .mtl's Ke or a glTF's strength
+// gives one, is Blender's Emission strength).
+std::vector<FbxNode> fbx_glow(double r, double g, double b) {
+  const double factor = std::max({1.0, r, g, b});
+  return {fbx_p("EmissiveColor", "Color", "", "A").D(r / factor).D(g / factor).D(b / factor),
+          fbx_p("EmissiveFactor", "Number", "", "A").D(factor)};
+}
+
 // What adds `curves` to a file, as objects and their connections: a stack and layer where the
 // file has no stack of the animation's name (`layer_of`: each stack's layer, by the stack's name),
 // then per blend shape channel (`channels`: each shape's channel ids, by its name) a curve node and
@@ -1225,6 +1235,16 @@ std::string mended_fbx(const std::string& in, const std::vector<int64_t>& stops,
       any = true;
     }
     records.end(out, start, fbx_ends_children(node_name, properties, any));
+    if (node_name == "P" && parent == "Properties70" && grandparent == "Material" && properties == 7) {
+      const std::vector<size_t> p = property_starts(props, properties);
+      auto number = [&](size_t k) {
+        double v = 0;
+        if (props[p[k]] == 'D') std::memcpy(&v, props.data() + p[k] + 1, 8);
+        return v;
+      };
+      if (props[p[0]] == 'S' && props.compare(p[0] + 5, p[1] - p[0] - 5, "Emissive") == 0)
+        for (const FbxNode& glow : fbx_glow(number(4), number(5), number(6))) put(glow);
+    }
     return end;
   };
   size_t at = 27;
@@ -1322,6 +1342,18 @@ std::string mended_ascii_fbx(std::string text, const std::vector<int64_t>& stops
       const size_t from = p + key.size(), to = text.find('\n', from);
       text.replace(from, to - from, std::to_string(stops[stack]));
     }
+  }
+  // A material's glow (fbx_glow), after its `P: "Emissive", "Vector3D", "Vector", "", r, g, b`.
+  const std::string emissive = "P: \"Emissive\", \"Vector3D\", \"Vector\", \"\", ";
+  for (size_t at = text.find(emissive); at != std::string::npos; at = text.find(emissive, at + 1)) {
+    const size_t line = text.rfind('\n', at) + 1, line_end = text.find('\n', at);
+    double rgb[3] = {0, 0, 0};
+    std::istringstream values(text.substr(at + emissive.size(), line_end - at - emissive.size()));
+    char comma = 0;
+    values >> rgb[0] >> comma >> rgb[1] >> comma >> rgb[2];
+    std::string glow;
+    for (const FbxNode& p : fbx_glow(rgb[0], rgb[1], rgb[2])) glow += fbx_ascii(p, static_cast<int>(at - line));
+    text.insert(line_end + 1, glow);
   }
   for (const auto& [from, to] : kFbxClasses)
     for (const std::string node : {"Geometry: ", "Deformer: "}) {

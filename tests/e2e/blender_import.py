@@ -69,6 +69,14 @@ for o in meshes:
                     "influences": influences,
                     "shape_keys": keys, "materials": len([m for m in me.materials if m])})
 result["objects"] = objects
+# Each material's glow as Blender's Principled BSDF holds it: its emission colour and strength.
+glows = {}
+for m in bpy.data.materials:
+    bsdf = m.node_tree.nodes.get("Principled BSDF") if m.node_tree else None
+    if bsdf and "Emission" in bsdf.inputs:
+        strength = bsdf.inputs["Emission Strength"].default_value if "Emission Strength" in bsdf.inputs else 1.0
+        glows[m.name] = list(bsdf.inputs["Emission"].default_value)[:3] + [strength]
+result["glows"] = glows
 result["empties"] = [o.name for o in bpy.data.objects if o.type == "EMPTY"]
 result["extent"] = extent(rest)
 if armatures:  # the rest pose, as the armature deforms the mesh in it

@@ -278,6 +278,29 @@ TEST(Blender, AnFbxAnimationIsReadAsBlenderPlaysIt) {
   }
 }
 
+// A material's glow (a character's eyes), brighter than 1 as an .mtl's Ke or a glTF's strength may
+// make it, is in Blender what it was: Debian 12's Assimp writes an FBX's glow as the old
+// `Emissive`, which Blender's importer does not read, and SaveMesh adds the `EmissiveColor` and
+// `EmissiveFactor` it reads.
+TEST(Blender, AnFbxMaterialsGlowIsBlendersEmission) {
+  test::TempDir dir;
+  Mesh m;
+  for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) m.positions.push_back(p);
+  m.triangles.emplace_back(0, 1, 2);
+  Material eyes;
+  eyes.name = "eyes";
+  eyes.set_glow(glm::vec3(2, 1, 0.5f));
+  m.materials = {eyes};
+  m.triangle_materials = {0};
+  const std::string fbx = dir.file("eyes.fbx");
+  dir.write("eyes.fbx", encode_mesh(m, nullptr, fbx).bytes);
+  const nlohmann::json b = blender_reads(fbx);
+  ASSERT_TRUE(b.contains("glows") && b["glows"].contains("eyes")) << b.dump().substr(0, 2000);
+  const auto& glow = b["glows"]["eyes"];
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(glow[k].get<double>(), (std::vector<double>{1, 0.5, 0.25})[k], 1e-4) << glow.dump();
+  EXPECT_NEAR(glow[3].get<double>(), 2, 1e-4) << glow.dump();
+}
+
 TEST(Blender, AnObjsNormalMapAndTexturePlacementGoThroughBlenderAndBack) {
   // A TD's OBJ: a tiled colour texture (map_Kd -s 2 4 1 -o 0.25 0.5) and a normal map
   // (map_Bump -bm 1.5). Written by SaveMesh, Blender's importer reads them as its mapping node and

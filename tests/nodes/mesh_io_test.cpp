@@ -86,8 +86,8 @@ Material material(const std::string& name, glm::vec4 colour, const std::string& 
 }
 
 // Writes the mesh and what goes beside it (an OBJ's .mtl and textures), as SaveMesh does.
-void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr) {
-  const EncodedMesh e = encode_mesh(m, parts, path);
+void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr, FbxForm fbx = FbxForm::Binary) {
+  const EncodedMesh e = encode_mesh(m, parts, path, {}, fbx);
   for (const auto& [name, bytes] : e.beside) std::ofstream(std::filesystem::path(path).parent_path() / name, std::ios::binary) << bytes;
   std::ofstream(path, std::ios::binary) << e.bytes;
 }
@@ -2826,8 +2826,9 @@ TEST(MeshIO, AnObjsMaterialsGoIntoItsMtlEachNameOnceAndEachImageOnce) {
 
 TEST(MeshIO, AGlowGoesIntoAnObjAndAnFbxAndComesBack) {
   // A material that glows (a character's eyes, a screen): its emissive colour, here brighter than
-  // 1 as an .mtl's Ke may be, and its glow texture, through an OBJ and back; through an FBX, the
-  // texture (Debian 12's Assimp writes the colour where no reader looks, and SaveMesh says so).
+  // 1 as an .mtl's Ke may be, and its glow texture, through an OBJ, a binary and an ASCII FBX and
+  // back. (Debian 12's Assimp writes an FBX's colour as the old `Emissive`, where its own reader
+  // and Blender's do not look: SaveMesh adds `EmissiveColor` and `EmissiveFactor`.)
   TempDir dir;
   Mesh m;
   for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) m.positions.push_back(p);
@@ -2840,16 +2841,17 @@ TEST(MeshIO, AGlowGoesIntoAnObjAndAnFbxAndComesBack) {
   m.triangle_materials = {0};
   EXPECT_EQ(m.materials[0].emissive_factor, glm::vec3(1, 0.5f, 0.25f));
   EXPECT_EQ(m.materials[0].emissive_strength(), 2.0f);
-  for (const char* file : {"glow.obj", "glow.fbx"}) {
-    save(m, dir.file(file));
+  for (const char* file : {"glow.obj", "glow.fbx", "glow_ascii.fbx"}) {
+    save(m, dir.file(file), nullptr, std::string(file) == "glow_ascii.fbx" ? FbxForm::Ascii : FbxForm::Binary);
     const auto back = load_mesh(dir.file(file));
     ASSERT_EQ(back->materials.size(), 1u) << file;
     EXPECT_EQ(back->materials[0].emissive.bytes, png) << file;
     const glm::vec3 got = back->materials[0].emissive_factor * back->materials[0].emissive_strength();
-    if (std::string(file) == "glow.obj") {
-      EXPECT_LT(glm::length(got - glm::vec3(2, 1, 0.5f)), 1e-5f) << got.x << " " << got.y << " " << got.z;
-    }
+    EXPECT_LT(glm::length(got - glm::vec3(2, 1, 0.5f)), 1e-5f) << file << ": " << got.x << " " << got.y << " " << got.z;
   }
+  const std::string ascii = test::read(dir.file("glow_ascii.fbx"));
+  EXPECT_NE(ascii.find("P: \"EmissiveColor\", \"Color\", \"\", \"A\", 1, 0.5, 0.25\n"), std::string::npos) << ascii;
+  EXPECT_NE(ascii.find("P: \"EmissiveFactor\", \"Number\", \"\", \"A\", 2\n"), std::string::npos);
   const std::string mtl = test::read(dir.file("glow.mtl"));
   EXPECT_NE(mtl.find("Ke 2 1 0.5\n"), std::string::npos) << mtl;
   EXPECT_NE(mtl.find("map_Ke glow_eyes_glow.png\n"), std::string::npos) << mtl;
