@@ -538,8 +538,12 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
           bind[vw.mVertexId].emplace_back(jt->second, vw.mWeight);
         }
       }
+      // A vertex placed by a mirroring matrix (a negative scale: a left shoe made from the right
+      // one), whose triangles then wind the other way (mirrored_winding).
+      std::vector<uint8_t> mirrored(m->mNumVertices, 0);
       for (unsigned v = 0; v < m->mNumVertices; ++v) {
         const glm::mat4 mat = total[v] > 0 ? mats[v] / total[v] : node_world;
+        mirrored[v] = glm::determinant(glm::mat3(mat)) < 0;
         const aiVector3D& p = m->mVertices[v];
         out.positions.push_back(glm::vec3(mat * glm::vec4(p.x, p.y, p.z, 1)));
         if (m->mNormals) {
@@ -607,7 +611,7 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
         glm::uvec3 t(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
         if (t.x >= m->mNumVertices || t.y >= m->mNumVertices || t.z >= m->mNumVertices)
           throw std::runtime_error(path + ": index out of range in mesh '" + std::string(m->mName.C_Str()) + "'");
-        out.triangles.push_back(t + glm::uvec3(base));
+        out.triangles.push_back(mirrored_winding(t, mirrored[t.x]) + glm::uvec3(base));
       }
       out.triangle_materials.resize(out.triangles.size(), m->mMaterialIndex < out.materials.size() ? static_cast<int32_t>(m->mMaterialIndex) : -1);
       out.component_names.push_back(node->mName.length ? node->mName.C_Str() : m->mName.C_Str());

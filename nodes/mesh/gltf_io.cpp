@@ -942,6 +942,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   std::map<int, std::vector<int>> shapes_of_node;  // a node whose mesh has morph targets -> each one's blend shape
   uint32_t component = 0;
   std::map<std::pair<int, std::map<std::string, int>>, size_t> vertex_ranges;  // (node, attributes) -> first vertex
+  std::vector<uint8_t> mirrored;  // per vertex, whether the matrix that placed it mirrors (mirrored_winding)
   // An object's name: its node's, or its mesh's, or where both are unnamed, the nearest named node
   // above it that is no joint (gltfpack -kn keeps a DCC's named objects as nodes, each over an
   // unnamed node of its mesh).
@@ -1082,6 +1083,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
           else m /= total, wv /= four, mw /= total;
         }
         out.positions.push_back(glm::vec3(m * p));
+        mirrored.push_back(glm::determinant(glm::mat3(m)) < 0);
         if (!prim.targets.empty()) placed.push_back(m);
         out.normals.push_back(glm::vec3(glm::transpose(glm::inverse(m)) * nv));
         out.uvs.push_back(uv ? glm::vec2(uv->get(i, 0), uv->get(i, 1)) : glm::vec2(0));
@@ -1110,10 +1112,13 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
           for (size_t i = 0; i + 2 < corners; ++i) {
             const glm::uvec3 t = fan ? glm::uvec3(corner(i + 1), corner(i + 2), corner(0))
                                      : glm::uvec3(corner(i), corner(i + 1 + i % 2), corner(i + 2 - i % 2));
-            if (t.x != t.y && t.y != t.z && t.x != t.z) out.triangles.push_back(t + glm::uvec3(base));
+            if (t.x != t.y && t.y != t.z && t.x != t.z) out.triangles.push_back(mirrored_winding(t, mirrored[base + t.x]) + glm::uvec3(base));
           }
         } else {
-          for (size_t i = 0; i + 2 < corners; i += 3) out.triangles.push_back(glm::uvec3(corner(i), corner(i + 1), corner(i + 2)) + glm::uvec3(base));
+          for (size_t i = 0; i + 2 < corners; i += 3) {
+            const glm::uvec3 t(corner(i), corner(i + 1), corner(i + 2));
+            out.triangles.push_back(mirrored_winding(t, mirrored[base + t.x]) + glm::uvec3(base));
+          }
         }
       }
       out.triangle_materials.resize(out.triangles.size(), prim.material >= 0 && prim.material < static_cast<int>(out.materials.size()) ? prim.material : -1);

@@ -397,4 +397,10 @@ glm::vec4 srgb_to_linear(glm::vec4 c);
 glm::vec4 linear_to_srgb(glm::vec4 c);
 glm::vec4 clamp_colour(glm::vec4 c);
 
+// A triangle of a file placed by a matrix that mirrors (its determinant negative: a node scaled
+// -1 on an axis, a left shoe made from the right one) winds the other way once placed, and faces
+// inward; glTF says so of a node's transform, and FBX and Collada files are made the same way.
+// Its corners in the order that faces out again, where `mirrored`.
+inline glm::uvec3 mirrored_winding(glm::uvec3 t, bool mirrored) { return mirrored ? glm::uvec3(t.x, t.z, t.y) : t; }
+
 }  // namespace scaffold

@@ -2448,6 +2448,41 @@ TEST(MeshIO, AMaterialsTextureTheFileDoesNotHoldIsSaid) {
   EXPECT_EQ(not_kept, std::vector<std::string>{});
 }
 
+// An object placed by a mirroring transform (a node scaled -1 on an axis: a left shoe made from
+// the right one) winds its triangles the other way once placed: each is turned to face out
+// again, as glTF says and DCCs draw it. They had faced inward, against their own normals, and
+// every normal made again after a deformation (from the triangles) pointed into the body.
+TEST(MeshIO, AMirroredObjectsTrianglesFaceOut) {
+  auto facing_their_normals = [](const Mesh& m) {
+    size_t agree = 0;
+    for (const glm::uvec3& t : m.triangles) {
+      const glm::vec3 g = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
+      agree += glm::dot(g, m.normals[t.x] + m.normals[t.y] + m.normals[t.z]) > 0;
+    }
+    return agree;
+  };
+  // Debian's FBX of cubes, two of them mirrored.
+  const auto cubes = load_mesh(kModels + "FBX/cubes_with_mirroring_and_pivot.fbx");
+  EXPECT_EQ(facing_their_normals(*cubes), cubes->triangles.size());
+  // A glTF box and its mirror image beside it.
+  TempDir dir;
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
+  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  gltf["nodes"].push_back({{"mesh", 0}, {"translation", {3, 0, 0}}, {"scale", {-1, 1, 1}}, {"name", "mirrored"}});
+  gltf["scenes"][0]["nodes"].push_back(gltf["nodes"].size() - 1);
+  const auto pair = load_mesh(dir.write("pair.gltf", gltf.dump()));
+  ASSERT_EQ(pair->triangles.size(), 24u);
+  EXPECT_EQ(facing_their_normals(*pair), 24u);
+  // Out from each box's centre, too, and so the normals made from the triangles.
+  Mesh remade = *pair;
+  compute_normals(remade, normal_classes(remade));
+  for (size_t v = 0; v < remade.positions.size(); ++v) {
+    const glm::vec3 centre(remade.positions[v].x > 1.5f ? 3 : 0, 0, 0);
+    EXPECT_GT(glm::dot(remade.normals[v], remade.positions[v] - centre), 0) << v;
+  }
+}
+
 TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
   // A material extension that names textures (KHR_materials_clearcoat here; sheen, specular and
   // transmission alike) is kept with them: Khronos's clear coat test, each coated material's
