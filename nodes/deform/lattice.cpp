@@ -56,6 +56,12 @@ glm::dvec2 net(const Lattice& l, double u, double v, glm::dvec2* du, glm::dvec2*
 }
 }  // namespace
 
+std::vector<std::string> Lattices::names() const {
+  std::vector<std::string> out;
+  for (const Lattice& l : items) out.push_back(l.part);
+  return out;
+}
+
 const Lattice* Lattices::find(const std::string& part) const {
   for (const auto& l : items)
     if (l.part == part) return &l;
@@ -268,7 +274,8 @@ FfdBinding bind_ffd(const Mesh& mesh, const Parts& parts, const Lattices& source
   if (parts.labels.size() != V || parts.weights.size() != V * P) throw std::runtime_error("parts do not fit the mesh");
   std::vector<const Lattice*> lat(P);
   for (size_t p = 0; p < P; ++p)
-    if (!(lat[p] = source.find(parts.names[p]))) throw std::runtime_error("part '" + parts.names[p] + "' has no source lattice");
+    if (!(lat[p] = source.find(parts.names[p])))
+      throw std::runtime_error(shape::missing_part_message(parts.names[p], "source lattice", source.names(), parts.names));
   FfdBinding b;
   // Depth: the part's z extent with a margin, unless the lattice gives one (paper 5 d).
   b.z0.assign(P, 1e300), b.z1.assign(P, -1e300);
@@ -326,7 +333,8 @@ std::vector<glm::vec3> apply_ffd(const Mesh& mesh, const Parts& parts, const Ffd
       if (in.part >= P) throw std::runtime_error("the FFD binding does not fit the mesh");
   std::vector<const Lattice*> lat(P);
   for (size_t p = 0; p < P; ++p)
-    if (!(lat[p] = target.find(parts.names[p]))) throw std::runtime_error("part '" + parts.names[p] + "' has no target lattice");
+    if (!(lat[p] = target.find(parts.names[p])))
+      throw std::runtime_error(shape::missing_part_message(parts.names[p], "target lattice", target.names(), parts.names));
   std::vector<glm::vec3> out(mesh.vertex_count());
   for (size_t v = 0; v < out.size(); ++v) {
     glm::dvec3 acc(0);

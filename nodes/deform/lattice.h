@@ -25,6 +25,7 @@ struct Lattices : graph::Value {
   static constexpr std::string_view kTypeName = "Lattices";
   std::vector<Lattice> items;
   const Lattice* find(const std::string& part) const;
+  std::vector<std::string> names() const;  // the parts, in order
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& w) const override;
   static std::shared_ptr<const Lattices> deserialize(graph::Reader& r);

@@ -15,7 +15,8 @@ std::vector<glm::vec3> skin_baseline(const Mesh& mesh, const Parts& parts, const
   for (size_t p = 0; p < P; ++p) {
     const auto* s = source.find(parts.names[p]);
     const auto* t = target.find(parts.names[p]);
-    if (!s || !t) throw std::runtime_error("part '" + parts.names[p] + "' has no " + (s ? "target" : "source") + " vector");
+    if (!s || !t)
+      throw std::runtime_error(shape::missing_part_message(parts.names[p], s ? "target vector" : "source vector", (s ? target : source).names(), parts.names));
     src[p] = *s, dst[p] = *t;
     // A part fitted the other way round in one of the two is turned end over end to match.
     if (s->reversed != t->reversed) dst[p].rotation += M_PI;

@@ -353,7 +353,7 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   std::vector<Cage> cages;
   for (size_t p = 0; p < P; ++p) {
     const ShapeVector* v = source.find(parts.names[p]);
-    if (!v) throw std::runtime_error("part '" + parts.names[p] + "' has no source vector");
+    if (!v) throw std::runtime_error(shape::missing_part_message(parts.names[p], "source vector", source.names(), parts.names));
     b.source.push_back(*v);
     cages.emplace_back(*v);
     b.source_turn.push_back(anatomical_turn(parts.names[p], source, zones));
@@ -472,7 +472,7 @@ std::vector<glm::vec3> apply_st_warp(const Mesh& mesh, const Binding& b, const s
   std::vector<double> ratio(P), part_turn(P);
   for (size_t p = 0; p < P; ++p) {
     const ShapeVector* v = target.find(b.parts[p]);
-    if (!v) throw std::runtime_error("part '" + b.parts[p] + "' has no target vector");
+    if (!v) throw std::runtime_error(shape::missing_part_message(b.parts[p], "target vector", target.names(), b.parts));
     cages.emplace_back(*v, false);
     turn[p] = anatomical_turn(b.parts[p], target, zones);
     ratio[p] = opt.follow_depth && b.depth_is_girth[p] ? v->width / b.source[p].width : 1.0;

@@ -50,10 +50,27 @@ std::shared_ptr<const Outlines> Outlines::deserialize(graph::Reader& r) {
   return v;
 }
 
+std::vector<std::string> ShapeVectors::names() const {
+  std::vector<std::string> out;
+  for (const auto& v : items) out.push_back(v.name);
+  return out;
+}
+
 const ShapeVector* ShapeVectors::find(const std::string& name) const {
   for (const auto& v : items)
     if (v.name == name) return &v.vector;
   return nullptr;
+}
+
+std::string missing_part_message(const std::string& part, const std::string& what, const std::vector<std::string>& named,
+                                 const std::vector<std::string>& parts) {
+  std::vector<std::string> strangers;
+  for (const std::string& n : named)
+    if (std::find(parts.begin(), parts.end(), n) == parts.end()) strangers.push_back(n);
+  const std::string near = graph::nearest(part, strangers);
+  const std::string whose = what.substr(0, what.find(' '));  // "target" of "target vector"
+  return "part '" + part + "' has no " + what +
+         (near.empty() ? "" : "; the " + whose + " has one for '" + near + "', which is no part of the mesh: did you mean '" + part + "'?");
 }
 
 void ShapeVectors::serialize(graph::Writer& w) const {

@@ -39,10 +39,18 @@ struct ShapeVectors : graph::Value {
   static constexpr std::string_view kTypeName = "ShapeVectors";
   std::vector<NamedVector> items;
   const ShapeVector* find(const std::string& name) const;
+  std::vector<std::string> names() const;  // the parts, in order
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& w) const override;
   static std::shared_ptr<const ShapeVectors> deserialize(graph::Reader& r);
 };
+
+// The error for a part of the mesh that `named` (the parts a value holds vectors or lattices for)
+// lacks: "part 'abdomen' has no target vector", and, where `named` holds a name that is no part
+// of the mesh near it (a hand-edited vectors file's typo), "; the target has one for 'abdomn',
+// which is no part of the mesh: did you mean 'abdomen'?".
+std::string missing_part_message(const std::string& part, const std::string& what, const std::vector<std::string>& named,
+                                 const std::vector<std::string>& parts);
 
 // The vectors JSON users edit by hand:
 // {"format": 1, "parts": {"head": {"center": [x, y], "width": w, "height": h, "rotation": r,

@@ -111,6 +111,28 @@ TEST_F(Cli, NodeFailureExitsOneAndNamesTheNodeAndLine) {
   EXPECT_NE(r.err.find("meshes/x.obj: no such file (its folder " + dir.file("meshes") + " is not there either)"), std::string::npos) << r.err;
 }
 
+// A hand-edited vectors file with a part's name misspelt: the deformers name the part that has no
+// vector and the file's name for it that is no part ("abdomn"), as a did-you-mean.
+TEST_F(Cli, AVectorsFilesMisspeltPartIsNamedWithThePartItLacks) {
+  const std::string src = std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/";
+  std::string vectors = read(src + "vectors/raised_arm.json");
+  ASSERT_NE(vectors.find("\"abdomen\""), std::string::npos);
+  vectors.replace(vectors.find("\"abdomen\""), 9, "\"abdomn\"");
+  dir.write("typo.json", vectors);
+  const std::string g = graph("format = 1\nmesh = LoadMesh(path = \"" + kHuman + "\")\nparts = Segment(mesh = mesh, anatomy = \"humanoid16\")\n"
+                              "hulls = Hull(mesh = mesh, parts = parts)\nsource = FitVector(outlines = hulls)\n"
+                              "target = LoadVectors(path = \"typo.json\")\nzones = ZoneRules(path = \"humanoid16\", anatomy = \"humanoid16\")\n"
+                              "posed = StWarp(mesh = mesh, parts = parts, source = source, target = target, zones = zones)\n"
+                              "base = SkinBaseline(mesh = mesh, parts = parts, source = source, target = target)\n"
+                              "SaveMesh(mesh = posed, path = \"out/posed.glb\")\nSaveMesh(mesh = base, path = \"out/base.glb\")\n");
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  EXPECT_EQ(r.exit_code, 1);
+  const std::string said = "part 'abdomen' has no target vector; the target has one for 'abdomn', which is no part of the mesh: did you mean 'abdomen'?";
+  EXPECT_NE(r.err.find(g + ":8:1: error: StWarp 'posed' failed: " + said), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(g + ":9:1: error: SkinBaseline 'base' failed: " + said), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("out/posed.glb")));
+}
+
 TEST_F(Cli, PartsGoIntoObjGroupsAndAFormatThatCannotHoldThemSaysSo) {
   const std::string g = graph("format = 1\n"
                               "mesh = LoadMesh(path = \"/usr/share/assimp/models/X/BCN_Epileptic.X\")\n"
