@@ -712,12 +712,42 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       }
       const std::string tag = tag_of(ref);
       const int ref_line = line_of(text, ref.offset_debug());
-      const Affine placed = with_transform(ref, at, tag, ref_line);
+      Affine placed = with_transform(ref, at, tag, ref_line);
+      if (tag == "symbol") placed = placed * symbol_viewport(c, ref, where);
       ++depth;
       if (tag == "g" || tag == "symbol" || tag == "a" || tag == "switch") walk(ref, placed);
       else if (tag == "use") use(ref, placed, ref_line);
       else shape(ref, tag, placed, c, line);
       --depth;
+    }
+    // A symbol with a viewBox, as Illustrator writes its symbols and Inkscape's symbol libraries
+    // hold them, drawn by a clone into the clone's width and height (else the symbol's own, else
+    // the page's): its viewBox fitted to that box as its preserveAspectRatio says (by default the
+    // whole of it, centred, its aspect kept: SVG's "xMidYMid meet"). Identity without a viewBox.
+    Affine symbol_viewport(const pugi::xml_node& clone, const pugi::xml_node& symbol, const std::string& where) const {
+      const auto box = number_pairs(symbol.attribute("viewBox").value());
+      if (box.size() != 2 || !(box[1].x > 0) || !(box[1].y > 0)) return Affine(1);
+      double w = 0, h = 0;
+      try {
+        w = attr_number(clone, "width", attr_number(symbol, "width", out.width), false);
+        h = attr_number(clone, "height", attr_number(symbol, "height", out.height), false);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(where + ": " + e.what());
+      }
+      double sx = w / box[1].x, sy = h / box[1].y;
+      std::istringstream aspect(symbol.attribute("preserveAspectRatio").value());
+      std::string align = "xMidYMid", fit = "meet";
+      aspect >> align >> fit;
+      if (align != "none") sx = sy = fit == "slice" ? std::max(sx, sy) : std::min(sx, sy);
+      auto offset = [&](const char* min, const char* max, double room) {
+        return align.find(min) != std::string::npos ? 0.0 : align.find(max) != std::string::npos ? room : room / 2;
+      };
+      const double dx = align == "none" ? 0 : offset("xMin", "xMax", w - sx * box[1].x);
+      const double dy = align == "none" ? 0 : offset("YMin", "YMax", h - sy * box[1].y);
+      Affine v(1);
+      v[0][0] = sx, v[1][1] = sy;
+      v[2] = glm::dvec3(dx - sx * box[0].x, dy - sy * box[0].y, 1);
+      return v;
     }
     // One element's outline(s), with the labels of `named` (the element, or the clone of it).
     void shape(const pugi::xml_node& c, const std::string& tag, const Affine& m, const pugi::xml_node& named, int line) {

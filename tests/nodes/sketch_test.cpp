@@ -296,6 +296,35 @@ TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
   EXPECT_THROW(parse_svg("<svg><use id='a' href='#b'/><use id='b' href='#a'/></svg>", "loop.svg"), std::runtime_error);
 }
 
+// A symbol with a viewBox, as Illustrator exports its symbols (`<symbol viewBox>` drawn by `<use
+// width height>`) and Inkscape's symbol libraries hold them: drawn into the clone's box as the
+// symbol's preserveAspectRatio fits it. It had been drawn at the viewBox's own size, here a head
+// more than twice as wide as the one drawn, which took the whole sketch's fit with it.
+TEST(Svg, ASymbolIsDrawnIntoItsClonesBox) {
+  auto box_of = [](const std::string& aspect, const std::string& size) {
+    const std::string svg = R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
+  <defs><symbol id="s" viewBox="-50 -50 100 100")" + aspect + R"(><circle cx="0" cy="0" r="50"/></symbol></defs>
+  <use id="head" href="#s" x="10" y="20")" + size + R"(/>
+</svg>)";
+    const SvgDocument doc = parse_svg(svg, "t.svg");
+    EXPECT_EQ(doc.shapes.size(), 1u);
+    glm::dvec2 lo(1e9), hi(-1e9);
+    for (const Vec2& p : doc.shapes.at(0).subpaths.at(0).points) lo = glm::min(lo, glm::dvec2(p)), hi = glm::max(hi, glm::dvec2(p));
+    return std::pair(lo, hi);
+  };
+  auto near = [](std::pair<glm::dvec2, glm::dvec2> got, glm::dvec2 lo, glm::dvec2 hi) {
+    return glm::length(got.first - lo) < 1e-6 && glm::length(got.second - hi) < 1e-6;
+  };
+  // Its whole, centred, its aspect kept (SVG's default, xMidYMid meet): a circle 40 across.
+  EXPECT_TRUE(near(box_of("", " width='40' height='60'"), {10, 30}, {50, 70}));
+  // Stretched to the box.
+  EXPECT_TRUE(near(box_of(" preserveAspectRatio='none'", " width='40' height='60'"), {10, 20}, {50, 80}));
+  // Covering the box from its top left: a circle 60 across.
+  EXPECT_TRUE(near(box_of(" preserveAspectRatio='xMinYMin slice'", " width='40' height='60'"), {10, 20}, {70, 80}));
+  // No box on the clone: the page's (200 by 100), the symbol's whole within it.
+  EXPECT_TRUE(near(box_of("", ""), {60, 20}, {160, 120}));
+}
+
 TEST(LoadSketch, AHandClonedAndMirroredIsTheOtherHand) {
   // Inkscape: Edit > Clone, then flip: the right hand a mirrored clone of the left.
   std::string text = test::read(kData + "standing_labelled.svg");
