@@ -680,8 +680,18 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
             continue;
           }
         }
-        const Affine m = with_transform(c, up, tag, line);
-        if (tag == "g" || tag == "a" || tag == "switch") {
+        Affine m = with_transform(c, up, tag, line);
+        if (tag == "svg") {
+          // A viewport of its own (a drawing pasted whole into another, as some web tools write
+          // one): at its x and y, its viewBox fitted to its width and height as a symbol's is.
+          const std::string where = path + ":" + std::to_string(line) + ": <svg>";
+          try {
+            m = m * Affine(glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(attr_number(c, "x"), attr_number(c, "y"), 1));
+          } catch (const std::invalid_argument& e) {
+            throw std::runtime_error(where + ": " + e.what());
+          }
+          walk(c, m * symbol_viewport(c, c, where));
+        } else if (tag == "g" || tag == "a" || tag == "switch") {
           const pugi::xml_node outer = group;
           if (tag == "g") group = shapes_in(c, 2) == 1 ? c : pugi::xml_node();
           walk(c, m);
@@ -724,13 +734,25 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
     // hold them, drawn by a clone into the clone's width and height (else the symbol's own, else
     // the page's): its viewBox fitted to that box as its preserveAspectRatio says (by default the
     // whole of it, centred, its aspect kept: SVG's "xMidYMid meet"). Identity without a viewBox.
+    // A nested <svg> is its own clone and symbol.
     Affine symbol_viewport(const pugi::xml_node& clone, const pugi::xml_node& symbol, const std::string& where) const {
       const auto box = number_pairs(symbol.attribute("viewBox").value());
       if (box.size() != 2 || !(box[1].x > 0) || !(box[1].y > 0)) return Affine(1);
       double w = 0, h = 0;
+      // A length, or a percentage of the page's (width="100%", as a nested <svg> often has it).
+      auto length = [](const pugi::xml_node& n, const char* name, double otherwise, double page) {
+        const std::string v = n.attribute(name).value();
+        if (!v.empty() && v.back() == '%') {
+          const char* end = nullptr;
+          const double percent = svg_number(v.c_str(), &end);
+          if (end != v.c_str() + v.size() - 1 || percent < 0) throw std::invalid_argument(std::string("attribute ") + name + "=\"" + v + "\" is not a length");
+          return page * percent / 100;
+        }
+        return attr_number(n, name, otherwise, false);
+      };
       try {
-        w = attr_number(clone, "width", attr_number(symbol, "width", out.width), false);
-        h = attr_number(clone, "height", attr_number(symbol, "height", out.height), false);
+        w = length(clone, "width", length(symbol, "width", out.width, out.width), out.width);
+        h = length(clone, "height", length(symbol, "height", out.height, out.height), out.height);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(where + ": " + e.what());
       }

@@ -300,7 +300,7 @@ TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
 // width height>`) and Inkscape's symbol libraries hold them: drawn into the clone's box as the
 // symbol's preserveAspectRatio fits it. It had been drawn at the viewBox's own size, here a head
 // more than twice as wide as the one drawn, which took the whole sketch's fit with it.
-TEST(Svg, ASymbolIsDrawnIntoItsClonesBox) {
+TEST(Svg, ASymbolAndANestedSvgAreDrawnIntoTheirBoxes) {
   auto box_of = [](const std::string& aspect, const std::string& size) {
     const std::string svg = R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
   <defs><symbol id="s" viewBox="-50 -50 100 100")" + aspect + R"(><circle cx="0" cy="0" r="50"/></symbol></defs>
@@ -323,6 +323,17 @@ TEST(Svg, ASymbolIsDrawnIntoItsClonesBox) {
   EXPECT_TRUE(near(box_of(" preserveAspectRatio='xMinYMin slice'", " width='40' height='60'"), {10, 20}, {70, 80}));
   // No box on the clone: the page's (200 by 100), the symbol's whole within it.
   EXPECT_TRUE(near(box_of("", ""), {60, 20}, {160, 120}));
+  // A nested <svg>, a viewport of its own at its x and y: its viewBox fitted the same way, its
+  // size a length or a share of the page's. (Its shapes had not been read at all.)
+  for (const char* size : {"width='40' height='60'", "width='20%' height='60%'"}) {
+    const SvgDocument doc = parse_svg(std::string(R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 200 100">
+  <svg x="10" y="20" )") + size + R"( viewBox="-50 -50 100 100"><circle id="head" cx="0" cy="0" r="50"/></svg>
+</svg>)", "t.svg");
+    ASSERT_EQ(doc.shapes.size(), 1u) << size;
+    glm::dvec2 lo(1e9), hi(-1e9);
+    for (const Vec2& p : doc.shapes[0].subpaths.at(0).points) lo = glm::min(lo, glm::dvec2(p)), hi = glm::max(hi, glm::dvec2(p));
+    EXPECT_TRUE(near({lo, hi}, {10, 30}, {50, 70})) << size << ": " << lo.x << " " << lo.y << " " << hi.x << " " << hi.y;
+  }
 }
 
 TEST(LoadSketch, AHandClonedAndMirroredIsTheOtherHand) {
