@@ -964,11 +964,42 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     if (j.is_object()) j.erase("targetNames"), j.erase("parts");
     return j.is_object() && j.empty() ? std::string() : j.dump();
   };
+  // The objects of the file's scene (its default, else its first), which is what viewers show:
+  // Blender 3.4's exporter writes every scene of a .blend. A scene that reaches no mesh (an
+  // exporter's empty one) shows nothing, and then every object is read, as before scenes were.
+  std::vector<uint8_t> shown(model.nodes.size(), 1);
+  if (!model.scenes.empty()) {
+    const int chosen = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+    std::vector<uint8_t> reached(model.nodes.size(), 0);
+    std::function<void(int)> reach = [&](int n) {
+      if (n < 0 || n >= static_cast<int>(model.nodes.size()) || reached[n]) return;
+      reached[n] = 1;
+      for (int c : model.nodes[n].children) reach(c);
+    };
+    for (int root : model.scenes[chosen].nodes) reach(root);
+    std::vector<std::string> elsewhere;
+    bool any_shown = false;
+    for (size_t n = 0; n < model.nodes.size(); ++n) {
+      if (model.nodes[n].mesh < 0) continue;
+      if (reached[n]) any_shown = true;
+      else elsewhere.push_back(model.nodes[n].name);
+    }
+    if (any_shown && !elsewhere.empty()) {
+      shown = reached;
+      std::string names;
+      for (size_t k = 0; k < elsewhere.size() && k < 4; ++k)
+        if (!elsewhere[k].empty()) names += (names.empty() ? " (" : ", ") + ("'" + elsewhere[k] + "'");
+      if (!names.empty()) names += elsewhere.size() > 4 ? ", ...)" : ")";
+      const std::string scene = model.scenes[chosen].name.empty() ? std::to_string(chosen) : "'" + model.scenes[chosen].name + "'";
+      dropped.push_back(std::to_string(elsewhere.size()) + (elsewhere.size() == 1 ? " object" : " objects") + names +
+                        " outside the file's scene " + scene + " (in another scene, or in none), which viewers do not show");
+    }
+  }
   bool any_more = false;      // a vertex had more than four skin weights
   bool beyond_eight = false;  // one had more than eight, of which it keeps eight
   for (int n : order) {
     const auto& node = model.nodes[n];
-    if (node.mesh < 0) continue;
+    if (node.mesh < 0 || !shown[n]) continue;
     if (node.mesh >= static_cast<int>(model.meshes.size())) throw std::runtime_error(path + ": node refers to a missing mesh");
     const tinygltf::Skin* gskin = node.skin >= 0 && node.skin < static_cast<int>(model.skins.size()) ? &model.skins[node.skin] : nullptr;
     std::vector<glm::mat4> skin_mats;  // joint world * inverse bind

@@ -2483,6 +2483,39 @@ TEST(MeshIO, AMirroredObjectsTrianglesFaceOut) {
   }
 }
 
+// A glTF of several scenes (Blender 3.4's exporter writes every scene of a .blend): the objects
+// of its scene, as viewers show it, and those of the others said not kept; they had all been
+// merged into one character. A scene that reaches no object shows nothing: all are read then.
+TEST(MeshIO, AGltfsObjectsAreThoseOfItsScene) {
+  TempDir dir;
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
+  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  gltf["nodes"].push_back({{"mesh", 0}, {"translation", {3, 0, 0}}, {"name", "Turntable box"}});
+  gltf["scenes"].push_back({{"name", "Turntable"}, {"nodes", {gltf["nodes"].size() - 1}}});
+  auto read = [&](const nlohmann::json& g, std::vector<std::string>& not_kept) {
+    not_kept.clear();
+    return load_mesh(dir.write("scenes.gltf", g.dump()), {}, nullptr, &not_kept);
+  };
+  std::vector<std::string> not_kept;
+  for (const int chosen : {0, 1}) {
+    gltf["scene"] = chosen;
+    const auto m = read(gltf, not_kept);
+    ASSERT_EQ(m->triangles.size(), 12u) << chosen;
+    float x = 0;
+    for (const glm::vec3& p : m->positions) x += p.x / m->positions.size();
+    EXPECT_NEAR(x, chosen ? 3 : 0, 1e-4) << chosen;
+    EXPECT_EQ(not_kept, std::vector<std::string>{chosen ? "1 object outside the file's scene 'Turntable' (in another scene, or in none), which viewers do not show"
+                                                        : "1 object ('Turntable box') outside the file's scene 0 (in another scene, or in none), which viewers do not show"});
+  }
+  gltf.erase("scene");  // none named: the first, as viewers take it
+  EXPECT_EQ(read(gltf, not_kept)->triangles.size(), 12u);
+  gltf["scenes"][0]["nodes"] = nlohmann::json::array();  // a scene of nothing: every object
+  gltf["scene"] = 0;
+  EXPECT_EQ(read(gltf, not_kept)->triangles.size(), 24u);
+  EXPECT_EQ(not_kept, std::vector<std::string>{});
+}
+
 TEST(MeshIO, AClearCoatsTexturesGoThroughTheGlbWithTheMaterial) {
   // A material extension that names textures (KHR_materials_clearcoat here; sheen, specular and
   // transmission alike) is kept with them: Khronos's clear coat test, each coated material's
