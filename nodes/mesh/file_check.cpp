@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <vector>
@@ -50,11 +51,13 @@ void for_lines(std::string_view text, F&& each) {
 // A finite number, the whole word (a leading '+' allowed, as C's strtod does); with `prefix`, the
 // number the word starts with, as a C++ stream reads it (OpenMesh's OBJ reader reads "3.1+e2" as
 // 3.1).
+// Within a float's range too, which is what a mesh holds: 1e39 is infinite there, and OpenMesh
+// left such a vertex's faces out, so that the file "held no faces".
 bool number(std::string_view w, double& out, bool prefix = false) {
-  if (!prefix) return graph::finite_number(w, out);
+  if (!prefix) return graph::finite_number(w, out) && std::abs(out) <= std::numeric_limits<float>::max();
   if (!w.empty() && w[0] == '+') w.remove_prefix(1);
   const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), out);
-  return ec == std::errc() && std::isfinite(out);
+  return ec == std::errc() && std::isfinite(out) && std::abs(out) <= std::numeric_limits<float>::max();
 }
 
 bool integer(std::string_view w, long long& out, bool prefix = false) {
@@ -80,7 +83,7 @@ void check_obj(const std::string& path, std::string_view text) {
     // that for the next read, which fails, so only the last may have more.
     for (size_t k = 1; k <= need; ++k) {
       double x;
-      if (!number(w[k], x, k == need)) fail(path, n, std::string(what) + ": " + quoted(w[k]) + " is not a finite number");
+      if (!number(w[k], x, k == need)) fail(path, n, std::string(what) + ": " + quoted(w[k]) + " is not a finite number (within a float's range, 3.4e38)");
     }
     vertices += w[0] == "v";
   });
@@ -142,7 +145,7 @@ void check_off(const std::string& path, std::string_view text) {
   for (long long v = 0; v < vertices; ++v) {
     if (!next(w)) fail(path, n, "the file ends after " + std::to_string(v) + " of its " + std::to_string(vertices) + " vertices");
     double x;
-    if (w.size() < 3 || !number(w[0], x) || !number(w[1], x) || !number(w[2], x)) fail(path, n, "a vertex needs three finite numbers");
+    if (w.size() < 3 || !number(w[0], x) || !number(w[1], x) || !number(w[2], x)) fail(path, n, "a vertex needs three finite numbers (within a float's range, 3.4e38)");
   }
   for (long long f = 0; f < faces; ++f) {
     if (!next(w)) fail(path, n, "the file ends after " + std::to_string(f) + " of its " + std::to_string(faces) + " faces");

@@ -3150,6 +3150,9 @@ TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
   EXPECT_EQ(test::error_of([&] { load_mesh(utf16); }), utf16 + ": the file is UTF-16 text; save it as UTF-8 or ASCII");
   expect_error("inf.obj", "v 0 0 0\nv 1e3081.0 0 0\nv 0 1 0\nf 1 2 3\n", "2: a vertex ('v'): '1e3081.0' is not a finite number");
   expect_error("more.obj", "v 0 0 0\nv 1 0 0\nv 0 1.5+e2 0\nf 1 2 3\n", "3: a vertex ('v'): '1.5+e2' is not a finite number");
+  // Finite as a double, infinite as the float a mesh holds: OpenMesh left the face out, and the
+  // file was said to hold no faces.
+  expect_error("far.obj", "v 0 0 0\nv 1 0 0\nv 1e39 1 0\nf 1 2 3\n", "3: a vertex ('v'): '1e39' is not a finite number (within a float's range");
   expect_error("cut.off", "OFF\n8\n", "2: expected the vertex and face counts");
   expect_error("few.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n", "4: the file ends after 2 of its 4 vertices");
   expect_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "6: face index '7' is not a vertex (the file has 3)");
