@@ -314,14 +314,21 @@ class Parser {
       }
       if (tok_.kind == Tok::RParen) break;
       // Inside a call the lines run on, so a ')' left out shows only where the next statement
-      // begins, or at the file's end: point after the last argument, at the call left open.
+      // begins (a name at the start of a line), or at the file's end: point after the last
+      // argument, at the call left open, and parse on from that statement. An indented line is
+      // more of the call, after a ',' left out.
       if (tok_.kind == Tok::End || tok_.loc.line > last_.line) {
         Loc after = last_;
         after.offset += static_cast<size_t>(last_.length);
         after.col += last_.length;
         after.length = 1;
+        const bool next_statement = tok_.kind == Tok::Ident && tok_.loc.col == 1;
+        if (tok_.kind != Tok::End && !next_statement)
+          throw SyntaxError{after, "expected ',' after this argument (or ')' to close " + type.text + "( from line " + std::to_string(type.loc.line) +
+                                       "), but line " + std::to_string(tok_.loc.line) + " goes on with " + what(tok_)};
         const std::string found = tok_.kind == Tok::End ? "the file ends" : "line " + std::to_string(tok_.loc.line) + " begins with " + what(tok_);
-        throw SyntaxError{after, type.text + "( on line " + std::to_string(type.loc.line) + " is not closed: expected ',' or ')' after this argument, but " + found, tok_.kind == Tok::Ident};
+        throw SyntaxError{after, type.text + "( on line " + std::to_string(type.loc.line) + " is not closed: expected ',' or ')' after this argument, but " + found,
+                          next_statement};
       }
       throw SyntaxError{tok_.loc, "expected ',' or ')', found " + what(tok_)};
     }

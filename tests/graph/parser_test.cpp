@@ -91,6 +91,13 @@ TEST(Parser, ACallLeftOpenIsNamedAndTheNextStatementStillParses) {
   EXPECT_NE(d.items()[1].message.find("the file ends"), std::string::npos) << d.items()[1].message;
   ASSERT_EQ(ast.statements.size(), 1u);
   EXPECT_EQ(ast.statements[0].name, "b");
+  // An indented line is more of the call: a ',' left out, said once.
+  Diagnostics comma;
+  parse("format = 1\na = Foo(x = 1\n        y = 2)\nb = Bar(z = a)\n", comma);
+  ASSERT_EQ(comma.items().size(), 1u) << comma.format();
+  EXPECT_EQ(comma.items()[0].loc.line, 2);
+  EXPECT_NE(comma.items()[0].message.find("expected ',' after this argument (or ')' to close Foo( from line 2), but line 3 goes on with 'y'"),
+            std::string::npos) << comma.items()[0].message;
 }
 
 TEST(Parser, VersionLineMustComeFirstAndOnce) {
