@@ -74,7 +74,12 @@ void turn(Mesh& m, const glm::mat3& c) {
 
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward) {
   const glm::vec3 u = axis(up, "up"), f = axis(forward, "forward");
-  if (std::abs(glm::dot(u, f)) > 0.5f) throw std::invalid_argument("up '" + up + "' and forward '" + forward + "' are parallel");
+  if (std::abs(glm::dot(u, f)) > 0.5f) {
+    // forward's default (+z) with a Z-up file: say what such files face.
+    const std::string hint = u.z != 0 ? "; a Z-up file faces along y, Blender's and 3ds Max's -y: give forward = \"-y\" (or \"+y\")"
+                                      : "; give a forward across up";
+    throw std::invalid_argument("up '" + up + "' and forward '" + forward + "' are parallel" + hint);
+  }
   // The character's left is up x forward; it maps to +X, up to +Y and forward to +Z. Rows of the
   // matrix are those three file-space directions (glm is column-major, hence the transpose).
   const glm::vec3 l = glm::cross(u, f);

@@ -3038,6 +3038,13 @@ TEST(MeshIO, AxisConversionMapsUpAndForward) {
   EXPECT_NEAR(glm::determinant(c), 1.0f, 1e-6f);  // a rotation: no mirror
   EXPECT_THROW(axis_conversion("+y", "-y"), std::invalid_argument);
   EXPECT_THROW(axis_conversion("up", "+z"), std::invalid_argument);
+  // A Z-up file given its up alone meets forward's default, +z: what such files face is said.
+  try {
+    axis_conversion("+z", "+z");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "up '+z' and forward '+z' are parallel; a Z-up file faces along y, Blender's and 3ds Max's -y: give forward = \"-y\" (or \"+y\")");
+  }
 
   TempDir dir;
   const std::string obj = dir.write("z.obj", "v 0 0 0\nv 1 0 0\nv 0 0 2\nf 1 2 3\n");
