@@ -95,6 +95,21 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   if (fs::file_size(path, ec) == 0) throw std::runtime_error(path + ": the file is empty");
 
   const std::string ext = lower_extension(path);
+  // A DCC's own scene, or a file that goes with a mesh, which no reader here (nor Assimp) reads:
+  // say what it is and what to give instead, where Assimp says only that it has no reader.
+  static const std::pair<const char*, const char*> kNotMeshes[] = {
+      {".ma", "a Maya scene, which only Maya reads"},          {".mb", "a Maya scene, which only Maya reads"},
+      {".max", "a 3ds Max scene, which only 3ds Max reads"},   {".c4d", "a Cinema 4D scene, which only Cinema 4D reads"},
+      {".hip", "a Houdini scene, which only Houdini reads"},   {".hipnc", "a Houdini scene, which only Houdini reads"},
+      {".usd", "a USD stage, which Debian 12's Assimp does not read"}, {".usda", "a USD stage, which Debian 12's Assimp does not read"},
+      {".usdc", "a USD stage, which Debian 12's Assimp does not read"}, {".usdz", "a USD stage, which Debian 12's Assimp does not read"},
+      {".abc", "an Alembic cache, which Assimp does not read"}, {".ztl", "a ZBrush tool, which only ZBrush reads"},
+      {".zpr", "a ZBrush project, which only ZBrush reads"},   {".spp", "a Substance Painter project, which only Painter reads"}};
+  for (const auto& [e, what] : kNotMeshes)
+    if (ext == e)
+      throw std::runtime_error(path + ": " + what + ": export the character from it as glTF (.glb), FBX or OBJ, and load that");
+  if (ext == ".mtl") throw std::runtime_error(path + ": an OBJ's material library, not a mesh: load the .obj that names it");
+  if (ext == ".bin") throw std::runtime_error(path + ": a .gltf's buffer, not a mesh on its own: load the .gltf that names it");
   Mesh m;
   std::vector<std::string> dropped;
   if (ext == ".gltf" || ext == ".glb") m = detail::load_gltf(path, side_files, &dropped);

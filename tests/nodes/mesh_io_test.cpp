@@ -3106,6 +3106,11 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
   expect_error(dir.write("empty.obj", ""), "empty");
   expect_error(dir.file("missing.glb"), "no such file");
   expect_error(dir.write("junk.glb", "this is not a glb file at all"), "not a readable glTF");
+  // A DCC's own scene, or what goes beside a mesh: what it is, and what to give instead (Assimp
+  // had said only that it has no reader for it).
+  expect_error(dir.write("hero.ma", "//Maya ASCII 2023 scene\n"), "hero.ma: a Maya scene, which only Maya reads: export the character from it as glTF (.glb), FBX or OBJ");
+  expect_error(dir.write("hero.usdz", "PK"), "a USD stage, which Debian 12's Assimp does not read");
+  expect_error(dir.write("hero.mtl", "newmtl skin\n"), "hero.mtl: an OBJ's material library, not a mesh: load the .obj that names it");
   // A tiny glTF: three vertices and one triangle, in a side buffer.
   auto tiny_gltf = [&](const std::string& name, float x0, uint16_t i2) {
     const float pos[9] = {x0, 0, 0, 1, 0, 0, 0, 1, 0};
