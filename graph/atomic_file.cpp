@@ -14,8 +14,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,33 +95,6 @@ std::string beside_name(const std::string& path, const char* what) {
   return path + what + std::to_string(::getpid()) + "." + std::to_string(counter++) + "." + std::to_string(rd() % 100000);
 }
 
-// Removes what a write to `path` that never finished left beside it: the temporaries and kept
-// copies (`hero.glb.tmp.<pid>...`, `.old.<pid>...`) of a process killed where no handler runs
-// (kill -9, a crash, a power cut). One is stale when its process is gone and it has not been
-// written for a minute (a process of that number on another machine sharing the folder would
-// have renamed it long since), or when it is a day old, whoever made it.
-void remove_stale_beside(const fs::path& target) {
-  const std::string name = target.filename().string();
-  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const auto now = fs::file_time_type::clock::now();
-  std::error_code ec;
-  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string entry = it->path().filename().string();
-    if (entry.size() <= name.size() + 5 || entry.compare(0, name.size(), name) != 0) continue;
-    const std::string rest = entry.substr(name.size());
-    if (rest.rfind(".tmp.", 0) != 0 && rest.rfind(".old.", 0) != 0) continue;
-    const std::string pid_text = rest.substr(5, rest.find('.', 5) - 5);
-    if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), [](unsigned char c) { return std::isdigit(c); })) continue;
-    std::error_code tec;
-    const auto written = fs::last_write_time(it->path(), tec);
-    if (tec) continue;
-    const auto age = now - written;
-    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    const bool gone = pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-    if ((gone && age > std::chrono::minutes(1)) || age > std::chrono::hours(24)) fs::remove(it->path(), tec);
-  }
-}
-
 // Writes `bytes` to a new temporary file beside `path` (its folder made if missing) and returns
 // it; throws naming `path`, leaving no temporary file.
 std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& bytes) {
@@ -151,6 +126,36 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
 }
 }  // namespace
 
+void remove_stale_temporaries(const std::vector<std::string>& paths) {
+  // Each folder read once, for the names of the targets in it.
+  std::map<fs::path, std::set<std::string>> names_in;
+  for (const std::string& path : paths) {
+    const fs::path target(path);
+    names_in[target.has_parent_path() ? target.parent_path() : fs::path(".")].insert(target.filename().string());
+  }
+  const auto now = fs::file_time_type::clock::now();
+  for (const auto& [folder, names] : names_in) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      // `name.tmp.<pid>.<n>.<r>` or `name.old.<pid>...`, as beside_name makes them.
+      const std::string entry = it->path().filename().string();
+      size_t mark = std::string::npos;
+      for (const char* kind : {".tmp.", ".old."})
+        if (const size_t at = entry.rfind(kind); at != std::string::npos && at > 0 && (mark == std::string::npos || at > mark)) mark = at;
+      if (mark == std::string::npos || !names.count(entry.substr(0, mark))) continue;
+      const std::string pid_text = entry.substr(mark + 5, entry.find('.', mark + 5) - mark - 5);
+      if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), [](unsigned char c) { return std::isdigit(c); })) continue;
+      std::error_code tec;
+      const auto written = fs::last_write_time(it->path(), tec);
+      if (tec) continue;
+      const auto age = now - written;
+      const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+      const bool gone = pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+      if ((gone && age > std::chrono::minutes(1)) || age > std::chrono::hours(24)) fs::remove(it->path(), tec);
+    }
+  }
+}
+
 void remove_temporaries() noexcept {
   for (auto& slot : in_flight)
     if (const char* path = slot.load()) ::unlink(path);
@@ -181,7 +186,6 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
     for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp->path().c_str());
   };
   for (size_t i = 0; i < files.size(); ++i) {
-    remove_stale_beside(files[i].first);
     if (same_content(files[i].first, files[i].second)) continue;
     try {
       staged.push_back({i, write_temporary(files[i].first, files[i].second), nullptr, false});

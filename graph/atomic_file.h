@@ -14,9 +14,14 @@ enum class WriteResult { Written, Unchanged };
 
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
 // holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
-// A write also removes the temporaries beside `path` that a killed process left (`kill -9`, a
-// crash): those of a process gone for a minute, and any a day old.
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Removes the temporaries and kept copies beside `paths` (`hero.glb.tmp.<pid>...`) that a write
+// killed where no handler runs left (kill -9, a crash, a power cut): those of a process gone for a
+// minute (a process of that number on another machine sharing the folder would have renamed its
+// own long since), and any a day old, whoever made it. Sinks call it before they write; the cache
+// does not, since its folders hold thousands of entries and it trims its own.
+void remove_stale_temporaries(const std::vector<std::string>& paths);
 
 // Writes files that belong together (an .obj, its .mtl and its textures; an FBX and its textures)
 // as one: each to a temporary file beside its target first, then each renamed over its target in the

@@ -255,6 +255,9 @@ void NodeContext::write_output(const std::string& param, const std::string& byte
   std::vector<std::pair<std::string, std::string>> hashed;
   for (const auto& [file, content] : files) hashed.emplace_back(file, hash_hex(content));
   claim_files(hashed);
+  std::vector<std::string> targets;
+  for (const auto& [file, content] : files) targets.push_back(file);
+  remove_stale_temporaries(targets);
   write_files_atomically(files);
   for (const auto& [file, hash] : hashed) record_written(file, hash);
 }

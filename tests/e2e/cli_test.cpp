@@ -63,6 +63,22 @@ class Cli : public ::testing::Test {
   }
 };
 
+// What a `kill -9` left beside an output (a temporary of a process now gone) is removed by the
+// next run's write of that output.
+TEST_F(Cli, AKilledRunsTemporaryGoesWithTheNextRun) {
+  const std::string g = convert_graph();
+  const pid_t gone = ::fork();
+  ASSERT_GE(gone, 0);
+  if (gone == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  const std::string stale = dir.write("out/human.glb.tmp." + std::to_string(gone) + ".0.17", "half a file");
+  fs::last_write_time(stale, fs::file_time_type::clock::now() - std::chrono::minutes(5));
+  auto r = scaffold("run " + quote(g) + " " + cache());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("out/human.glb")));
+  EXPECT_FALSE(fs::exists(stale));
+}
+
 TEST_F(Cli, RunsTheConvertGraphAndRerunsFromTheCache) {
   const std::string g = convert_graph();
   auto r = scaffold("run " + quote(g) + " " + cache());

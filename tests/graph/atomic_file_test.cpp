@@ -102,8 +102,8 @@ TEST(AtomicFiles, ACtrlCDuringAWriteLeavesNoTemporaryFile) {
 }
 
 // A `kill -9` (or a crash, a power cut) leaves a write's temporary where no handler could remove
-// it: the next write beside it removes it once its process is gone, and a day-old one whoever made
-// it, but not another live process's write in progress, nor a file merely named alike.
+// it: a sink's next write of that file removes it once its process is gone, and a day-old one
+// whoever made it, but not another live process's write in progress, nor a file merely named alike.
 TEST(AtomicFiles, AKilledWritesTemporaryIsRemovedByTheNextWrite) {
   TempDir dir;
   const pid_t killed = ::fork();
@@ -123,6 +123,7 @@ TEST(AtomicFiles, AKilledWritesTemporaryIsRemovedByTheNextWrite) {
   leave("hero.glb.tmp." + live + ".0.2", std::chrono::minutes(25 * 60));  // a day old: removed
   leave("hero.glb.tmp.notes", std::chrono::minutes(120));             // not a temporary's name
   leave("other.glb.tmp." + gone + ".0.3", std::chrono::minutes(2));   // another output's: left to its own writes
+  graph::remove_stale_temporaries({dir.file("hero.glb")});
   graph::write_file_atomically(dir.file("hero.glb"), "the whole file");
   std::vector<std::string> expected = {"hero.glb", "hero.glb.tmp." + gone + ".2.9", "hero.glb.tmp." + live + ".0.1", "hero.glb.tmp.notes",
                                        "other.glb.tmp." + gone + ".0.3"};
