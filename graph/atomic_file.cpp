@@ -126,6 +126,32 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
 }
 }  // namespace
 
+namespace {
+// Where a temporary's or kept copy's suffix begins in its file name (`name.tmp.<pid>.<n>.<r>`,
+// `name.old.<pid>...`, as beside_name makes them), or npos.
+size_t suffix_at(const std::string& file_name) {
+  size_t mark = std::string::npos;
+  for (const char* kind : {".tmp.", ".old."})
+    if (const size_t at = file_name.rfind(kind); at != std::string::npos && at > 0 && (mark == std::string::npos || at > mark)) mark = at;
+  return mark;
+}
+}  // namespace
+
+bool stale_temporary(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  const size_t mark = suffix_at(name);
+  if (mark == std::string::npos) return false;
+  const std::string pid_text = name.substr(mark + 5, name.find('.', mark + 5) - mark - 5);
+  if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), [](unsigned char c) { return std::isdigit(c); })) return false;
+  std::error_code ec;
+  const auto written = fs::last_write_time(path, ec);
+  if (ec) return false;
+  const auto age = fs::file_time_type::clock::now() - written;
+  const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+  const bool gone = pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+  return (gone && age > std::chrono::minutes(1)) || age > std::chrono::hours(24);
+}
+
 void remove_stale_temporaries(const std::vector<std::string>& paths) {
   // Each folder read once, for the names of the targets in it.
   std::map<fs::path, std::set<std::string>> names_in;
@@ -133,25 +159,14 @@ void remove_stale_temporaries(const std::vector<std::string>& paths) {
     const fs::path target(path);
     names_in[target.has_parent_path() ? target.parent_path() : fs::path(".")].insert(target.filename().string());
   }
-  const auto now = fs::file_time_type::clock::now();
   for (const auto& [folder, names] : names_in) {
     std::error_code ec;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-      // `name.tmp.<pid>.<n>.<r>` or `name.old.<pid>...`, as beside_name makes them.
       const std::string entry = it->path().filename().string();
-      size_t mark = std::string::npos;
-      for (const char* kind : {".tmp.", ".old."})
-        if (const size_t at = entry.rfind(kind); at != std::string::npos && at > 0 && (mark == std::string::npos || at > mark)) mark = at;
-      if (mark == std::string::npos || !names.count(entry.substr(0, mark))) continue;
-      const std::string pid_text = entry.substr(mark + 5, entry.find('.', mark + 5) - mark - 5);
-      if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), [](unsigned char c) { return std::isdigit(c); })) continue;
-      std::error_code tec;
-      const auto written = fs::last_write_time(it->path(), tec);
-      if (tec) continue;
-      const auto age = now - written;
-      const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-      const bool gone = pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-      if ((gone && age > std::chrono::minutes(1)) || age > std::chrono::hours(24)) fs::remove(it->path(), tec);
+      const size_t mark = suffix_at(entry);
+      if (mark == std::string::npos || !names.count(entry.substr(0, mark)) || !stale_temporary(it->path().string())) continue;
+      std::error_code rec;
+      fs::remove(it->path(), rec);
     }
   }
 }

@@ -20,8 +20,10 @@ WriteResult write_file_atomically(const std::string& path, const std::string& by
 // killed where no handler runs left (kill -9, a crash, a power cut): those of a process gone for a
 // minute (a process of that number on another machine sharing the folder would have renamed its
 // own long since), and any a day old, whoever made it. Sinks call it before they write; the cache
-// does not, since its folders hold thousands of entries and it trims its own.
+// does not, since its folders hold thousands of entries: it removes its own as it trims.
 void remove_stale_temporaries(const std::vector<std::string>& paths);
+// Whether `path` is such a temporary or kept copy, stale by that rule.
+bool stale_temporary(const std::string& path);
 
 // Writes files that belong together (an .obj, its .mtl and its textures; an FBX and its textures)
 // as one: each to a temporary file beside its target first, then each renamed over its target in the

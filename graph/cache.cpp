@@ -360,9 +360,20 @@ void Cache::trim() {
   std::vector<Item> items;
   uint64_t total = 0;
   std::error_code ec;
+  // What a process killed while it stored left (kill -9: `<key>.tmp.<pid>...`), once stale
+  // (stale_temporary), in the entries and beside them.
+  auto left_by_a_kill = [](const fs::path& p) {
+    if (p.filename().string().find(".tmp.") == std::string::npos || !stale_temporary(p.string())) return false;
+    std::error_code rec;
+    fs::remove(p, rec);
+    return true;
+  };
+  for (const char* beside : {"explain", "files"})
+    for (fs::directory_iterator it(fs::path(dir_) / beside, ec), end; !ec && it != end; it.increment(ec)) left_by_a_kill(it->path());
+  ec.clear();
   for (auto it = fs::recursive_directory_iterator(fs::path(dir_) / "entries", ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (!it->is_regular_file(ec)) continue;
+    if (!it->is_regular_file(ec) || left_by_a_kill(it->path())) continue;
     struct stat st;  // one stat for both the size and the time (file_size and last_write_time each make one)
     if (::stat(it->path().c_str(), &st) != 0) continue;
     const uint64_t size = static_cast<uint64_t>(st.st_size);

@@ -2,6 +2,8 @@
 // The disk cache: hits, misses and invalidation; corrupt, truncated and foreign entries are
 // dropped and recomputed, never trusted; eviction of the least recently used.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -246,6 +248,29 @@ TEST_F(CacheTest, EvictsLeastRecentlyUsedPastTheLimit) {
   EXPECT_LE(cache.stats().bytes, 3000u);
   EXPECT_FALSE(cache.probe(graph::hash_hex(pre0), pre0).hit);
   EXPECT_TRUE(cache.probe(graph::hash_hex(pre9), pre9).hit);
+}
+
+// A store killed part way (kill -9) leaves its temporary in the cache, which no entry's name
+// reaches: the trim's walk removes it once its process is gone, the cache under its limit or not.
+TEST_F(CacheTest, ATrimRemovesWhatAKilledStoreLeft) {
+  graph::Cache cache(dir.file("killed"), 1 << 20);
+  const std::string pre = "an entry";
+  cache.store(graph::hash_hex(pre), pre, {{"out", std::make_shared<Number>(1)}}, {});
+  const pid_t gone = ::fork();
+  ASSERT_GE(gone, 0);
+  if (gone == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(gone, nullptr, 0), gone);
+  std::vector<std::string> left;
+  for (const char* where : {"/v1/entries/00/", "/v1/explain/"}) {
+    const std::string file = dir.file("killed") + where + "0123abcd.tmp." + std::to_string(gone) + ".0.5";
+    fs::create_directories(fs::path(file).parent_path());
+    std::ofstream(file) << "half an entry";
+    fs::last_write_time(file, fs::file_time_type::clock::now() - std::chrono::minutes(5));
+    left.push_back(file);
+  }
+  cache.trim();
+  for (const auto& file : left) EXPECT_FALSE(fs::exists(file)) << file;
+  EXPECT_TRUE(cache.probe(graph::hash_hex(pre), pre).hit);
 }
 
 TEST_F(CacheTest, ARunWalksTheCacheToTrimItAtMostOnceAMinuteUnlessItStoredMuch) {
