@@ -443,7 +443,6 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   }
   Assimp::Importer importer;
   if (side_files || linear) importer.SetIOHandler(new NotingIO(path, side_files, linear ? &*linear : nullptr));
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 8);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                          aiProcess_LimitBoneWeights | aiProcess_FlipUVs | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords;
@@ -506,11 +505,16 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   uint32_t component = 0;
   bool any_bones = false, any_colour = false, any_uv1 = false, any_more = false;
   std::map<std::pair<const aiMesh*, unsigned>, int> shape_of;  // (mesh, its anim mesh) -> blend shape
+  size_t lone_points_and_lines = 0;
 
   for (const auto& [node, node_world] : mesh_nodes) {
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
-      if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+      // Points and lines (SortByPType puts them in meshes of their own) carry no surface: said.
+      if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+        lone_points_and_lines += m->mNumFaces;
+        continue;
+      }
       if (m->mTextureCoords[2]) dropped.push_back("a third set of texture coordinates");
       if (m->mColors[1]) dropped.push_back("a second set of vertex colours");
       const size_t base = out.positions.size();
@@ -672,6 +676,11 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     dropped.push_back("vertex colours, every one of them transparent black (as Assimp reads some files' colour layers), which would hide the surface");
   }
   if (!any_uv1) out.uvs1.clear();
+  // "157 points and lines (...), which carry no surface"; "a point or line ..., which carries".
+  const std::string points_and_lines = lone_points_and_lines == 1 ? "a point or line, which carries no surface"
+                                                                  : std::to_string(lone_points_and_lines) + " points and lines, which carry no surface";
+  if (lone_points_and_lines && !out.positions.empty())
+    dropped.push_back(points_and_lines + " (edges or vertices without a face: a curve, a guide)");
   // A scene's cameras and lights (a Collada shot's, an FBX's from Maya) have no place in a Mesh.
   auto scene_objects = [&](auto* const* objects, unsigned count, const std::string& kind) {
     if (!count) return;
@@ -690,7 +699,9 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     if (!t.normals.empty()) t.normals.resize(out.positions.size(), glm::vec3(0));
   }
   // Missing (zero) normals are recomputed by load_mesh, for every format alike.
-  if (out.positions.empty()) throw std::runtime_error(path + ": the file holds no triangle meshes");
+  if (out.positions.empty())
+    throw std::runtime_error(path + ": the file holds no triangle meshes" +
+                             (lone_points_and_lines ? ", only " + points_and_lines : std::string()));
   return out;
 }
 

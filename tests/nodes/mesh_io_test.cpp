@@ -2405,6 +2405,11 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
   EXPECT_EQ(not_kept("Collada/lights.dae"), std::vector<std::string>{"5 lights ('Lamp', 'Sun', 'Spot', 'Hemi', 'Area')"});
   EXPECT_EQ(not_kept("Collada/cameras.dae"), std::vector<std::string>{"3 cameras ('Camera', 'Camera_002', 'Camera_003')"});
   EXPECT_EQ(not_kept("glTF2/cameras/Cameras.gltf"), std::vector<std::string>{"2 cameras"});
+  // Points and lines, which Assimp's reader had been told to drop without a word.
+  EXPECT_EQ(not_kept("DXF/issue_2229.dxf"),
+            std::vector<std::string>{"157 points and lines, which carry no surface (edges or vertices without a face: a curve, a guide)"});
+  EXPECT_EQ(test::error_of([] { load_mesh(kModels + "AC/openLine.ac"); }),
+            kModels + "AC/openLine.ac: the file holds no triangle meshes, only 4 points and lines, which carry no surface");
   // A glTF's lights are an extension's (KHR_lights_punctual), told as lights.
   TempDir dir;
   const std::string box = kModels + "glTF2/BoxTextured-glTF/";
