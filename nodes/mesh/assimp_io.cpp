@@ -683,11 +683,9 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
     dropped.push_back(points_and_lines + " (edges or vertices without a face: a curve, a guide)");
   // A scene's cameras and lights (a Collada shot's, an FBX's from Maya) have no place in a Mesh.
   auto scene_objects = [&](auto* const* objects, unsigned count, const std::string& kind) {
-    if (!count) return;
-    std::string names;
-    for (unsigned i = 0; i < count; ++i)
-      if (objects[i]->mName.length) names += (names.empty() ? "" : ", ") + ("'" + std::string(objects[i]->mName.C_Str()) + "'");
-    dropped.push_back(std::to_string(count) + " " + kind + (count == 1 ? "" : "s") + (names.empty() ? "" : " (" + names + ")"));
+    std::vector<std::string> names;
+    for (unsigned i = 0; i < count; ++i) names.push_back(objects[i]->mName.C_Str());
+    if (count) dropped.push_back(counted_names(count, kind, names));
   };
   scene_objects(scene->mCameras, scene->mNumCameras, "camera");
   scene_objects(scene->mLights, scene->mNumLights, "light");

@@ -817,13 +817,12 @@ void decode_meshopt(tinygltf::Model& model, const std::string& path) {
 }  // namespace
 
 namespace {
-// "2 cameras ('Front', 'Side')": what of a scene beside its meshes a LoadMesh warning names.
+// The names of a glTF's cameras or lights, for counted_names.
 template <class Named>
-std::string scene_objects(const std::vector<Named>& objects, const std::string& kind) {
-  std::string names;
-  for (const auto& o : objects)
-    if (!o.name.empty()) names += (names.empty() ? "" : ", ") + ("'" + o.name + "'");
-  return std::to_string(objects.size()) + " " + kind + (objects.size() == 1 ? "" : "s") + (names.empty() ? "" : " (" + names + ")");
+std::vector<std::string> names_of(const std::vector<Named>& objects) {
+  std::vector<std::string> out;
+  for (const auto& o : objects) out.push_back(o.name);
+  return out;
 }
 }  // namespace
 
@@ -909,7 +908,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   for (const std::string& e : model.extensionsUsed)
     if (e != "KHR_mesh_quantization" && e != "KHR_texture_transform" && e != "KHR_draco_mesh_compression" &&
         e != "EXT_meshopt_compression" && e != "KHR_meshopt_compression" && (!kept_on_materials.count(e) || dropped_from_materials.count(e)))
-      dropped.push_back(e == "KHR_lights_punctual" && !model.lights.empty() ? scene_objects(model.lights, "light") + " (extension " + e + ")" : "extension " + e +
+      dropped.push_back(e == "KHR_lights_punctual" && !model.lights.empty() ? counted_names(model.lights.size(), "light", names_of(model.lights)) + " (extension " + e + ")" : "extension " + e +
                         (dropped_from_materials.count(e)
                              ? " on " + std::to_string(dropped_from_materials[e]) + " material" + (dropped_from_materials[e] == 1 ? "" : "s") +
                                    ", where it names a texture not kept (in a format glTF does not hold, or on a third set of texture coordinates)"
@@ -986,13 +985,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     }
     if (any_shown && !elsewhere.empty()) {
       shown = reached;
-      std::string names;
-      for (size_t k = 0; k < elsewhere.size() && k < 4; ++k)
-        if (!elsewhere[k].empty()) names += (names.empty() ? " (" : ", ") + ("'" + elsewhere[k] + "'");
-      if (!names.empty()) names += elsewhere.size() > 4 ? ", ...)" : ")";
       const std::string scene = model.scenes[chosen].name.empty() ? std::to_string(chosen) : "'" + model.scenes[chosen].name + "'";
-      dropped.push_back(std::to_string(elsewhere.size()) + (elsewhere.size() == 1 ? " object" : " objects") + names +
-                        " outside the file's scene " + scene + " (in another scene, or in none), which viewers do not show");
+      dropped.push_back(counted_names(elsewhere.size(), "object", elsewhere, 4) + " outside the file's scene " + scene +
+                        " (in another scene, or in none), which viewers do not show");
     }
   }
   bool any_more = false;      // a vertex had more than four skin weights
@@ -1208,7 +1203,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   if (other_extras)
     dropped.push_back("custom properties (glTF extras) of " + std::to_string(other_extras) +
                       (other_extras == 1 ? " node that holds no mesh and is no joint (an empty)" : " nodes that hold no mesh and are no joint (empties)"));
-  if (!model.cameras.empty()) dropped.push_back(scene_objects(model.cameras, "camera"));
+  if (!model.cameras.empty()) dropped.push_back(counted_names(model.cameras.size(), "camera", names_of(model.cameras)));
   static const Skin no_skin;
   out.animations = read_animations(model, joint_of_node, parent, world, path, out.skin ? *out.skin : no_skin, shapes_of_node, out.morphs, dropped);
   if (not_kept) not_kept->insert(not_kept->end(), dropped.begin(), dropped.end());

@@ -72,6 +72,22 @@ void turn(Mesh& m, const glm::mat3& c) {
 }
 }  // namespace
 
+namespace detail {
+std::string counted_names(size_t count, const std::string& kind, const std::vector<std::string>& names, size_t at_most) {
+  std::string list;
+  size_t listed = 0;
+  for (const std::string& n : names) {
+    if (n.empty()) continue;
+    if (listed++ == at_most) {
+      list += ", ...";
+      break;
+    }
+    list += (list.empty() ? "" : ", ") + ("'" + n + "'");
+  }
+  return std::to_string(count) + " " + kind + (count == 1 ? "" : "s") + (list.empty() ? "" : " (" + list + ")");
+}
+}  // namespace detail
+
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward) {
   const glm::vec3 u = axis(up, "up"), f = axis(forward, "forward");
   if (std::abs(glm::dot(u, f)) > 0.5f) {

@@ -6,6 +6,7 @@
 // transforms applied, and a skinned mesh placed where its skeleton puts it at rest.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -70,6 +71,9 @@ const std::vector<std::string>& mesh_extensions_written();
 glm::mat3 axis_conversion(const std::string& up, const std::string& forward);
 
 namespace detail {
+// "2 cameras ('Front', 'Side')", "1 object ('Sword')": how many things of a kind a file held, and
+// their names (the unnamed left out; past `at_most` of them, "..."), for a LoadMesh warning.
+std::string counted_names(size_t count, const std::string& kind, const std::vector<std::string>& names, size_t at_most = SIZE_MAX);
 Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files = nullptr, std::vector<std::string>* not_kept = nullptr);
 // `name`: the mesh's and its node's (UTF-8).
 std::string write_gltf(const Mesh& mesh, const Parts* parts, bool binary, const std::string& name);

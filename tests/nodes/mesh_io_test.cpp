@@ -85,6 +85,14 @@ Material material(const std::string& name, glm::vec4 colour, const std::string& 
   return m;
 }
 
+// Debian's textured glTF box, its buffer and image copied into `dir`, as JSON for a test to alter
+// and write beside them.
+nlohmann::json box_gltf(const TempDir& dir) {
+  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
+  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
+  return nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+}
+
 // Writes the mesh and what goes beside it (an OBJ's .mtl and textures), as SaveMesh does.
 void save(const Mesh& m, const std::string& path, const Parts* parts = nullptr, FbxForm fbx = FbxForm::Binary) {
   const EncodedMesh e = encode_mesh(m, parts, path, {}, fbx);
@@ -2412,9 +2420,7 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
             kModels + "AC/openLine.ac: the file holds no triangle meshes, only 4 points and lines, which carry no surface");
   // A glTF's lights are an extension's (KHR_lights_punctual), told as lights.
   TempDir dir;
-  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
-  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
-  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  nlohmann::json gltf = box_gltf(dir);
   gltf["extensionsUsed"] = {"KHR_lights_punctual"};
   gltf["extensions"]["KHR_lights_punctual"]["lights"] = {{{"name", "Key"}, {"type", "directional"}}, {{"type", "point"}}};
   gltf["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
@@ -2430,9 +2436,7 @@ TEST(MeshIO, WhatAFileHoldsThatScaffoldDoesNotKeepIsSaid) {
 // untextured, as every reader reads it, and said: it had been left untextured without a word.
 TEST(MeshIO, AMaterialsTextureTheFileDoesNotHoldIsSaid) {
   TempDir dir;
-  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
-  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
-  const nlohmann::json good = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  const nlohmann::json good = box_gltf(dir);
   auto said = [&](const std::function<void(nlohmann::json&)>& damage) {
     nlohmann::json gltf = good;
     damage(gltf);
@@ -2471,9 +2475,7 @@ TEST(MeshIO, AMirroredObjectsTrianglesFaceOut) {
   EXPECT_EQ(facing_their_normals(*cubes), cubes->triangles.size());
   // A glTF box and its mirror image beside it.
   TempDir dir;
-  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
-  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
-  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  nlohmann::json gltf = box_gltf(dir);
   gltf["nodes"].push_back({{"mesh", 0}, {"translation", {3, 0, 0}}, {"scale", {-1, 1, 1}}, {"name", "mirrored"}});
   gltf["scenes"][0]["nodes"].push_back(gltf["nodes"].size() - 1);
   const auto pair = load_mesh(dir.write("pair.gltf", gltf.dump()));
@@ -2493,9 +2495,7 @@ TEST(MeshIO, AMirroredObjectsTrianglesFaceOut) {
 // merged into one character. A scene that reaches no object shows nothing: all are read then.
 TEST(MeshIO, AGltfsObjectsAreThoseOfItsScene) {
   TempDir dir;
-  const std::string box = kModels + "glTF2/BoxTextured-glTF/";
-  for (const char* f : {"BoxTextured0.bin", "CesiumLogoFlat.png"}) fs::copy_file(box + f, dir.file(f));
-  nlohmann::json gltf = nlohmann::json::parse(test::read(box + "BoxTextured.gltf"));
+  nlohmann::json gltf = box_gltf(dir);
   gltf["nodes"].push_back({{"mesh", 0}, {"translation", {3, 0, 0}}, {"name", "Turntable box"}});
   gltf["scenes"].push_back({{"name", "Turntable"}, {"nodes", {gltf["nodes"].size() - 1}}});
   auto read = [&](const nlohmann::json& g, std::vector<std::string>& not_kept) {
