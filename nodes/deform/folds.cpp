@@ -349,7 +349,7 @@ constexpr int kCoarseRounds = 8;
 // 1,200 took 16.5 and 13).
 constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
-constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 8;
+constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 12;
 // With Unfold::Outline, an outline vertex a fold has released still pulls toward where the warp put
 // it, on its drawing, with the weight of all its edges together, in the first repair of a mesh of
 // fewer welded vertices than this (where StWarp gives it no coarse copy): the rest shapes the
@@ -530,6 +530,7 @@ struct Folding {
   std::vector<double> turns;
   std::vector<uint8_t> pinned;
   std::vector<uint32_t> folds;
+  bool undone = false;  // the last repair made things worse, and was undone: all is as it was before it
   // For the folds judged again by new turns (rejudge): per triangle, whether its outcome could
   // change with a turn of up to kNearTurn (FlipTest), as it was last tested: by the first judge,
   // or after a carry moved it; a triangle the rounds tested again is near, unmeasured (they test
@@ -627,6 +628,7 @@ void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labe
 size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
               const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed, Unfold how,
               const SharesOf& shares_of, const CoarseCopy* coarse, int rounds, Folding& g, bool anchored = false) {
+  g.undone = false;
   if (how == Unfold::None) return 0;
   const std::vector<double>& turns = g.turns;
   const std::vector<uint8_t>& pinned = g.pinned;
@@ -971,6 +973,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   }
   // A repair that made things worse is undone.
   if (folds.size() > before) {
+    g.undone = true;
     for (const auto& [v, p] : saved) deformed[v] = p;
     for (const auto& [v, p] : carried) deformed[v] = p;
     folds = folds_before;
@@ -985,12 +988,19 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
                    const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed,
                    Unfold how, const SharesOf& shares_of, const CoarseCopy* coarse) {
   // A repair that leaves folds runs again from where it ended, its rings and reshaped triangles
-  // starting afresh around the few folds left, while that leaves fewer. The first stops early: its
+  // starting afresh around the few folds left, until none is left or one makes things worse (it
+  // is undone, and all being as it was, the next would do the same). One that leaves as many
+  // folds as it found has still moved them, and the next may take them. Stopping there left, on
+  // the mild edit and the heavy, heroic, cartoon and posed sketches, 1, 5, 1, 0 and 0 folds at 60K
+  // vertices, 0, 2, 2, 2 and 31 at 104K and 0, 2, 0, 3 and 23 at 235K; going on leaves none at
+  // 60K, 0, 0, 0, 2 and 14 at 104K and 0, 0, 0, 3 and 23 at 235K, for 2 ms at most (the posed
+  // sketch at 104K). The first stops early: its
   // last rounds crawl over folds that a fresh repair takes quickly (measured at 104K vertices on
   // four sketches: 257 folds left after one repair of 40 rounds, 14 after four, 17 after a first
   // of 12 rounds and three of 40, in three quarters of the time). The repairs after the first
   // start from the folds the last one left, so they cost little (0.2-1.5 ms each at 104K), and up
-  // to seven are run (with three, the cartoon sketch kept a fold at 104K vertices).
+  // to eleven are run (with three, the cartoon sketch kept a fold at 104K vertices; with seven,
+  // the heavy sketch kept 2 there).
   if (how == Unfold::None) return 0;
   Folding g = folding(original, labels, part_count, f, deformed, true);
   const bool anchored = how == Unfold::Outline && outline.size() == f.vertex_of.size() && f.vertex_of.size() < kAnchoredBelow;
@@ -1002,9 +1012,8 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     left = g.folds.size();
   }
   for (int again = 1; again < kRepairs && left > 0; ++again) {
-    const size_t now = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds, g);
-    if (now >= left) break;
-    left = now;
+    left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds, g);
+    if (g.undone) break;  // all is as it was, so another repair would do the same
   }
   return left;
 }

@@ -146,8 +146,8 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // and 1,000 folds or more, the folds are repaired on the copy first and each welded vertex moves
 // as the copy moved beneath it (an outline vertex, with Unfold::Outline, in depth only); then the
 // folds that are left are repaired on the mesh itself.
-// A repair that leaves folds runs again from where it ended, while that leaves fewer (eight
-// repairs at most); the parts' turns the flip test follows are taken from the warp, and again
+// A repair that leaves folds runs again from where it ended, until none is left or one is undone
+// (twelve repairs at most); the parts' turns the flip test follows are taken from the warp, and again
 // after the first repair. Returns how many triangles are still flipped.
 //
 // Written by hand: the repair runs at every sketch edit, so it must touch only the folds'

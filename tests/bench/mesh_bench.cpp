@@ -10,6 +10,7 @@
 
 #include "graph/atomic_file.h"
 #include "nodes/deform/lattice.h"
+#include "nodes/deform/metrics.h"
 #include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/deform/st_warp.h"
@@ -136,6 +137,27 @@ void BM_StWarpApply_Sketch(benchmark::State& state) {
   state.counters["peak_MiB"] = peak_mib();
 }
 BENCHMARK(BM_StWarpApply_Sketch)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// What the figures above buy: each of graphs/sketches' four sketches fitted onto the mesh, StWarp
+// as shipped, and Metrics on the result (the folds left and the parts' IoU against their drawings,
+// deformation.md's table "On finer meshes"). The time is one edit's, as above.
+void BM_StWarpSketch_Quality(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const char* const names[] = {"heavy", "heroic", "cartoon", "posed"};
+  const std::string name = names[state.range(1)];
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  const bench::Sketch s = name == "heavy" ? heavy(level) : bench::sketch_on(name, m, w.parts, humanoid());
+  Mesh out = m;
+  for (auto _ : state) out.positions = deform::apply_st_warp(m, w.binding, s.vectors, w.zones, {}, s.outlines.get());
+  const deform::Metrics q = deform::measure(m, out, w.parts, s.outlines.get(), &s.vectors);
+  state.SetLabel(name);
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+  state.counters["folds_left"] = static_cast<double>(q.flipped_triangles);
+  state.counters["mean_iou"] = q.mean_iou;
+  state.counters["min_iou"] = q.min_iou;
+}
+BENCHMARK(BM_StWarpSketch_Quality)->ArgsProduct({{0, 1, 3, 2}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // The same edit without the fold repair (unfold = "none"): the mapping alone, drawn outlines'
 // reach included.

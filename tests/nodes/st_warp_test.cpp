@@ -585,10 +585,11 @@ TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
   EXPECT_FALSE(geometry::TriangleTree(points, {}).nearest({0, 0, 0}).triangle >= 0);
 }
 
-TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
+TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   // human.zae subdivided to 60K vertices and warped to the heavy sketch: the warp folds some
   // 1,300 triangles, in bands many edges wide, which the repair takes first on the binding's
-  // coarse copy.
+  // coarse copy. The last five went only in a later repair after one that left as many as it
+  // found (the repairs had stopped there).
   const Mesh& m = bench::human(1);
   const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
   std::vector<std::string> warnings;
@@ -610,7 +611,7 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesAtMostAFewFolds) {
   out.positions = apply_st_warp(m, binding, heavy.vectors, zones, opt, heavy.outlines.get());
   const Metrics repaired = measure(m, out, parts, heavy.outlines.get(), &heavy.vectors);
   EXPECT_GT(folded.flipped_triangles, 1000u);
-  EXPECT_LE(repaired.flipped_triangles, 5u) << "of " << folded.flipped_triangles;
+  EXPECT_EQ(repaired.flipped_triangles, 0u) << "of " << folded.flipped_triangles;
   // 0.875 and 0.740 as shipped; 0.850 and 0.680 when a vertex could go anywhere inside its
   // part's drawing or no further from the drawing's centre than the warp put it (near the end of
   // a shin, out sideways), and 0.838 when what followed the copy could leave its part's drawing.
