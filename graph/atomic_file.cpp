@@ -100,7 +100,13 @@ std::string beside_name(const std::string& path, const char* what) {
 std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
+    // Said as what it is: the open below would say only "No such file or directory".
+    const fs::path folder = target.parent_path();
+    if (fs::exists(folder, ec)) throw std::runtime_error(path + ": cannot write: " + folder.string() + " is a file, not a folder");
+    fs::create_directories(folder, ec);
+    if (ec) throw std::runtime_error(path + ": cannot write: its folder " + folder.string() + " cannot be made: " + ec.message());
+  }
   auto flight = std::make_unique<InFlight>(beside_name(path, ".tmp."));
   const std::string& tmp = flight->path();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

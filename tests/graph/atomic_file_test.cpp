@@ -49,11 +49,28 @@ TEST(AtomicFiles, AFileThatCannotBeWrittenLeavesEveryFileOfTheSetAsItWas) {
     write_files_atomically({{dir.file("hero.mtl"), "new mtl"}, {dir.file("hero.obj"), "new obj"}, {dir.file("blocked/hero.png"), "png"}});
     FAIL() << "the set was written";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("blocked/hero.png: cannot write"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("blocked/hero.png: cannot write: " + dir.file("blocked") + " is a file, not a folder"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(read_file(dir.file("hero.mtl")), "old mtl");
   EXPECT_EQ(read_file(dir.file("hero.obj")), "old obj");
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"blocked", "hero.mtl", "hero.obj"}));
+}
+
+TEST(AtomicFiles, AFolderThatCannotBeMadeIsSaidToBe) {
+  // The open of the temporary had said only "No such file or directory" (a graph run from a
+  // read-only folder, whose out/ could not be made, said so of every output).
+  TempDir dir;
+  dir.write("blocked", "a file where a folder on the way would go");
+  try {
+    write_files_atomically({{dir.file("blocked/out/hero.png"), "png"}});
+    FAIL() << "the file was written";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("hero.png: cannot write: its folder " + dir.file("blocked/out") + " cannot be made: "), std::string::npos) << what;
+    EXPECT_EQ(what.find("No such file"), std::string::npos) << what;
+  }
+  EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"blocked"}));
 }
 
 TEST(AtomicFiles, ARenameThatFailsPutsBackTheFilesReplacedBeforeIt) {
