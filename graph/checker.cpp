@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -108,6 +109,15 @@ std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& grap
       v.text = shipped.lexically_normal().string();
       return "";
     }
+  }
+  // A leading ~ is the home folder, as a shell reads it where the path is typed: a path copied
+  // from a terminal means that, not a folder named "~" beside the graph.
+  if (v.text == "~" || v.text.rfind("~/", 0) == 0) {
+    const char* home = std::getenv("HOME");
+    if (!home || !*home) return "'" + v.text + "' begins with ~, the home folder, but $HOME is not set: give the whole path";
+    v.text = std::string(home) + v.text.substr(1);
+  } else if (v.text[0] == '~') {
+    return "'" + v.text + "': a path may begin with ~/ (your home folder), but not with ~name; give the whole path";
   }
   fs::path path(v.text);
   if (path.is_relative()) path = fs::path(graph_dir) / path;

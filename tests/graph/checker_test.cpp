@@ -2,6 +2,7 @@
 // Each class of graph error: its file, line, column, message and hint; all reported at once.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "graph/checker.h"
@@ -139,6 +140,23 @@ TEST(Checker, AGraphInTheCurrentFolderGetsAbsolutePathsToo) {
   auto g = check_graph(parse_graph(SourceFile{"g.graph", "format = 1\nTestWrite(x = n, path = \"out/x.txt\")\nn = TestNum()\n"}, d), {}, d);
   ASSERT_TRUE(g) << d.format();
   EXPECT_EQ(g->nodes[g->sinks[0]].params.at("path").text, (std::filesystem::current_path() / "out/x.txt").string());
+}
+
+TEST(Checker, APathBeginningWithATildeIsInTheHomeFolder) {
+  // As a shell reads a path typed there: "~/chars/x.txt" had been a folder named "~" beside the
+  // graph, and the file "not there".
+  const char* home = std::getenv("HOME");
+  ASSERT_TRUE(home && *home);
+  auto c = check("format = 1\nTestWrite(x = n, path = \"~/out/x.txt\")\nn = TestNum()\n");
+  ASSERT_TRUE(c.graph) << c.diags.format();
+  EXPECT_EQ(c.graph->nodes[c.graph->sinks[0]].params.at("path").text, (std::filesystem::path(home) / "out/x.txt").lexically_normal().string());
+  // --set too: a shell leaves the ~ of `--set w.path=~/x` as it is.
+  auto s = check("format = 1\nw = TestWrite(x = n, path = \"out/x.txt\")\nn = TestNum()\n", {"w.path=\"~/y.txt\""});
+  ASSERT_TRUE(s.graph) << s.diags.format();
+  EXPECT_EQ(s.graph->nodes[s.graph->find("w")].params.at("path").text, (std::filesystem::path(home) / "y.txt").lexically_normal().string());
+  // Another user's home (~name) is not looked up: said, not taken for a folder beside the graph.
+  auto other = check("format = 1\nTestWrite(x = n, path = \"~alice/x.txt\")\nn = TestNum()\n");
+  expect_error(other, "a path may begin with ~/ (your home folder), but not with ~name", 2, 25);
 }
 
 TEST(Checker, TwoNodesWritingOneFileAreRefused) {
