@@ -240,6 +240,22 @@ double attr_number(const pugi::xml_node& n, const char* name, double def = 0, bo
   return v;
 }
 
+// A viewBox's x, y and its width, height as two pairs; none for an empty one. Anything but four
+// numbers, or a width or height that is not above 0, is an error (std::invalid_argument).
+std::vector<Vec2> number_pairs(const std::string& s);
+std::vector<Vec2> view_box(const std::string& s) {
+  std::vector<Vec2> box;
+  try {
+    box = number_pairs(s);
+  } catch (const std::invalid_argument&) {
+  }
+  const bool blank = std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c) || c == ','; });
+  if (blank) return {};
+  if (box.size() != 2) throw std::invalid_argument("viewBox=\"" + s + "\" is not four numbers (its x, y, width and height)");
+  if (!(box[1].x > 0) || !(box[1].y > 0)) throw std::invalid_argument("viewBox=\"" + s + "\" has a width or height that is not above 0");
+  return box;
+}
+
 std::vector<Vec2> number_pairs(const std::string& s) {
   std::vector<double> v;
   const char* p = s.c_str();
@@ -599,9 +615,14 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
   // Blender writes "<!-- Generator: Blender, SVG Export for Grease Pencil - v1.0 -->" first.
   out.grease_pencil = text.substr(0, std::min<size_t>(text.size(), root.offset_debug() > 0 ? static_cast<size_t>(root.offset_debug()) : 0))
                           .find("SVG Export for Grease Pencil") != std::string::npos;
-  if (const auto vb = root.attribute("viewBox")) {
-    auto nums = number_pairs(vb.value());
-    if (nums.size() == 2) out.x = nums[0].x, out.y = nums[0].y, out.width = nums[1].x, out.height = nums[1].y;
+  std::vector<Vec2> box;
+  try {
+    box = view_box(root.attribute("viewBox").value());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ":" + std::to_string(line_of(text, root.offset_debug())) + ": <svg>: " + e.what());
+  }
+  if (box.size() == 2) {
+    out.x = box[0].x, out.y = box[0].y, out.width = box[1].x, out.height = box[1].y;
   } else {
     // In user units, when they are lengths ("100%" sizes the page by the window it is shown in).
     auto length = [&](const char* name) {
@@ -736,8 +757,13 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
     // whole of it, centred, its aspect kept: SVG's "xMidYMid meet"). Identity without a viewBox.
     // A nested <svg> is its own clone and symbol.
     Affine symbol_viewport(const pugi::xml_node& clone, const pugi::xml_node& symbol, const std::string& where) const {
-      const auto box = number_pairs(symbol.attribute("viewBox").value());
-      if (box.size() != 2 || !(box[1].x > 0) || !(box[1].y > 0)) return Affine(1);
+      std::vector<Vec2> box;
+      try {
+        box = view_box(symbol.attribute("viewBox").value());
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(where + ": " + (symbol == clone ? "" : "its <symbol> on line " + std::to_string(line_of(text, symbol.offset_debug())) + ": ") + e.what());
+      }
+      if (box.empty()) return Affine(1);
       double w = 0, h = 0;
       // A length, or a percentage of the page's (width="100%", as a nested <svg> often has it).
       auto length = [](const pugi::xml_node& n, const char* name, double otherwise, double page) {

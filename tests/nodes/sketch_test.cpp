@@ -267,6 +267,31 @@ TEST(Svg, LengthsTakeTheirUnitsAndWhatIsNoNumberNamesItsElement) {
   }
 }
 
+TEST(Svg, AViewBoxThatIsNotFourNumbersNamesItsElement) {
+  // A viewBox had been read as a points list: its error, "malformed points list", named neither
+  // the file nor the element nor the viewBox (found by fuzzing LoadSketch), and three numbers or
+  // a zero width were let through.
+  for (const auto& [svg, says] : std::vector<std::pair<std::string, std::string>>{
+           {"<svg xmlns='http://www.w3.org/2000/svg'\n viewBox='0 0 x 420'>\n<circle r='1'/></svg>",
+            "bad.svg:1: <svg>: viewBox=\"0 0 x 420\" is not four numbers (its x, y, width and height)"},
+           {"<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 200'>\n<circle r='1'/></svg>", "bad.svg:1: <svg>: viewBox=\"0 0 200\" is not four"},
+           {"<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 0 420'>\n<circle r='1'/></svg>",
+            "bad.svg:1: <svg>: viewBox=\"0 0 0 420\" has a width or height that is not above 0"},
+           {"<svg xmlns='http://www.w3.org/2000/svg'>\n<defs><symbol id='s' viewBox='0 0 1'><circle r='1'/></symbol></defs>\n<use id='u' href='#s'/></svg>",
+            "bad.svg:3: <use id=\"u\">: its <symbol> on line 2: viewBox=\"0 0 1\" is not four numbers"},
+           {"<svg xmlns='http://www.w3.org/2000/svg'>\n<svg viewBox='1 2 3 -4'><circle r='1'/></svg></svg>",
+            "bad.svg:2: <svg>: viewBox=\"1 2 3 -4\" has a width or height"}}) {
+    try {
+      parse_svg(svg, "bad.svg");
+      ADD_FAILURE() << svg;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
+  // An empty one is none (the page is then its width and height).
+  EXPECT_EQ(parse_svg("<svg xmlns='http://www.w3.org/2000/svg' viewBox=' ' width='10' height='20'><circle r='1'/></svg>", "ok.svg").height, 20);
+}
+
 TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
   // <use>: the element it refers to (in <defs> or drawn), moved by x, y and the clone's transform,
   // with its own transform but not its ancestors'; named by the clone's labels.
