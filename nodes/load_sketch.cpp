@@ -17,7 +17,7 @@ namespace {
 
 const graph::NodeSchema& load_sketch_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadSketch", 14,
+      graph::NodeSchema("LoadSketch", 15,
                         "Load a scaffold sketch (SVG or PDF, or a picture of its strokes, dark on light paper or light on a dark canvas: a "
                         "scan, a photo) as one outline per body part, named by label or identified from the layout")
           .input_file("path", "the .svg (or Inkscape's compressed .svgz), a .pdf or Illustrator .ai (a page: its paths, or a "

@@ -472,6 +472,32 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     std::vector<std::string> origins;
     for (const auto& d : drawn) origins.push_back(d.origin);
     outline_of_part = identify_parts(*an, polys, fixed, origins);
+    // Limbs labelled for the viewer's sides ("left" on the viewer's left) are drawn across the
+    // body from where the mesh has them: the warp pulls each arm and leg through the chest and
+    // the other leg (found drawing heavy.svg so: 87 folds, and nothing said why). A pose can take
+    // a limb or two across; most of them across is the labels.
+    std::vector<std::string> across;
+    size_t sided = 0;
+    for (size_t i = 0; i < polys.size(); ++i) {
+      const int p = part_of[i];
+      if (p < 0 || an->parts[p].side == anatomy::Side::Center) continue;
+      int spine = an->parts[p].parent;
+      while (spine >= 0 && an->parts[spine].side != anatomy::Side::Center) spine = an->parts[spine].parent;
+      if (spine < 0 || outline_of_part[spine] < 0) continue;
+      ++sided;
+      // A front view shows the character's left on the viewer's right: larger x.
+      const double dx = shape::polygon_centroid(polys[i]).x - shape::polygon_centroid(polys[outline_of_part[spine]]).x;
+      if ((an->parts[p].side == anatomy::Side::Left && dx < 0) || (an->parts[p].side == anatomy::Side::Right && dx > 0))
+        across.push_back(an->parts[p].name);
+    }
+    if (across.size() >= 4 && 4 * across.size() >= 3 * sided) {
+      std::string names;
+      for (size_t k = 0; k < across.size(); ++k) names += (k ? (k + 1 == across.size() ? " and " : ", ") : "") + across[k];
+      throw std::runtime_error("the parts labelled " + names + " are each on the other side of the body from where the anatomy '" +
+                               an->name + "' has them: its left side is the character's left, which a front view shows on the viewer's " +
+                               "right, and these labels follow the viewer's. Swap each left part's label for the right one's and right " +
+                               "for left, or leave the limbs unlabelled (the layout then names them)");
+    }
   }
 
   // Sketch space to mesh space.

@@ -544,6 +544,39 @@ TEST(LoadSketch, LabelledAndUnlabelledOutlinesMix) {
   for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1.0) << name;
 }
 
+// standing_labelled.svg with the labels of the given limbs (an arm: "Upper Arm", "forearm",
+// "hand"; a leg: "Thigh", "shin", "foot") swapped between the sides.
+std::string with_sides_swapped(const std::vector<std::string>& limbs) {
+  std::string text = test::read(kData + "standing_labelled.svg");
+  auto swap = [&](const std::string& l, const std::string& r) {
+    const size_t a = text.find(l), b = text.find(r);
+    if (a == std::string::npos || b == std::string::npos) ADD_FAILURE() << l << " / " << r;
+    else text.replace(a, l.size(), "@@"), text.replace(text.find(r), r.size(), l), text.replace(text.find("@@"), 2, r);
+  };
+  for (const std::string& limb : limbs) {
+    const bool titled = std::isupper(static_cast<unsigned char>(limb[0]));
+    swap("\"" + limb + (titled ? " L\"" : "_l\""), "\"" + limb + (titled ? " R\"" : "_r\""));
+  }
+  return text;
+}
+
+TEST(LoadSketch, LimbsLabelledForTheViewersSidesAreSaidToBe) {
+  // Every limb labelled left on the viewer's left: the warp had pulled each arm and leg through
+  // the body to the other side (heavy.svg so labelled: 87 folds on human.zae, and no word why).
+  TempDir dir;
+  auto mirrored = load(dir.write("mirrored.svg", with_sides_swapped({"Upper Arm", "forearm", "hand", "Thigh", "shin", "foot"})));
+  EXPECT_FALSE(mirrored.ok);
+  EXPECT_NE(mirrored.log.find("mirrored.svg: the parts labelled upper_arm_r, forearm_r, hand_r, thigh_r, shin_r, foot_r, upper_arm_l, "
+                              "forearm_l, hand_l, thigh_l, shin_l and foot_l are each on the other side of the body"),
+            std::string::npos)
+      << mirrored.log;
+  EXPECT_NE(mirrored.log.find("which a front view shows on the viewer's right"), std::string::npos) << mirrored.log;
+  // One limb across, as a pose may put it (here both arms, each drawn on the other's side), is
+  // taken as labelled.
+  auto crossed = load(dir.write("crossed.svg", with_sides_swapped({"Upper Arm", "forearm", "hand"})));
+  EXPECT_TRUE(crossed.ok) << crossed.log;
+}
+
 TEST(LoadSketch, ALabelATypoAwayFromAPartIsSaidAndTheLayoutDecides) {
   std::string text = test::read(kData + "standing_labelled.svg");
   text.replace(text.find("id=\"head\""), 9, "id=\"haed\"");
