@@ -12,7 +12,7 @@ namespace {
 
 const graph::NodeSchema& segment_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("Segment", 7,
+      graph::NodeSchema("Segment", 8,
                         "Cut a mesh into the anatomy's body parts: per-vertex labels, smooth weights and the skeleton used "
                         "(paper 4 a). Methods: skin (the mesh's own skin weights through the anatomy's bone-name patterns), "
                         "heat (bone heat from the anatomy's skeleton at the joints file's positions), embed (the skeleton placed "
@@ -40,7 +40,9 @@ const graph::NodeSchema& segment_schema() {
               check_orientation(mesh, an, warnings);
               if (method == "skin") {
                 if (!mesh.skin) throw graph::NodeError(mesh.source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");
-                return segment_from_skin(mesh, an, warnings);
+                Parts skinned = segment_from_skin(mesh, an, warnings);
+                check_sides(mesh, skinned, an, warnings);
+                return skinned;
               }
               const std::string path = ctx.input_file("joints");
               std::map<std::string, glm::vec3> joints;

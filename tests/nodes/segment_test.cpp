@@ -125,6 +125,32 @@ TEST(Segment, SkinMethodOnBCNEpilepticPutsEveryPartWhereItBelongs) {
   EXPECT_EQ(parts.bones.size(), parts.bone_parts.size());
 }
 
+TEST(Segment, ASkinnedMeshThatFacesAwayIsSaidToBeSeenFromBehind) {
+  // BCN_Epileptic read as facing -z: its bones put its left limbs at -x, as a front view of a
+  // character seen from behind shows them, and a sketch then pulled each limb through the body
+  // (its chest torn, 34 folds on the posed sketch), with no word why.
+  const anatomy::Anatomy a = anatomy::load_anatomy(kAnatomy);
+  for (const char* forward : {"+z", "-z"}) {
+    FileAxes axes;
+    axes.forward = forward;
+    auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X", axes);
+    std::vector<std::string> warnings;
+    const Parts parts = segment_from_skin(*mesh, a, warnings);
+    check_sides(*mesh, parts, a, warnings);
+    if (std::string(forward) == "+z") {
+      EXPECT_TRUE(warnings.empty()) << warnings[0];
+    } else {
+      ASSERT_EQ(warnings.size(), 1u);
+      EXPECT_NE(warnings[0].find("BCN_Epileptic.X: its parts upper_arm_l, forearm_l, hand_l, upper_arm_r, forearm_r, hand_r, thigh_l, "
+                                 "shin_l, foot_l, thigh_r, shin_r and foot_r, named by its bones, are each on the other side of the body"),
+                std::string::npos)
+          << warnings[0];
+      EXPECT_NE(warnings[0].find("it faces away from +z"), std::string::npos) << warnings[0];
+      EXPECT_NE(warnings[0].find("Give LoadMesh the axis it faces"), std::string::npos) << warnings[0];
+    }
+  }
+}
+
 TEST(Segment, UnmatchedBonesAreReportedByName) {
   auto mesh = load_mesh("/usr/share/assimp/models/X/BCN_Epileptic.X");
   anatomy::Anatomy a = anatomy::load_anatomy(kAnatomy);
