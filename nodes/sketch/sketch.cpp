@@ -241,6 +241,22 @@ std::vector<Drawn> join_strokes(std::vector<Drawn> drawn) {
 
 }  // namespace
 
+namespace {
+bool straight_line(const std::vector<Vec2>& pts) {
+  if (pts.size() < 2) return false;
+  // Along the two points furthest apart (from the first, then from that one), every point within
+  // a fiftieth of their distance of the line through them.
+  auto furthest = [&](Vec2 from) {
+    return *std::max_element(pts.begin(), pts.end(), [&](Vec2 a, Vec2 b) { return glm::length(a - from) < glm::length(b - from); });
+  };
+  const Vec2 a = furthest(pts.front()), b = furthest(a);
+  const double length = glm::length(b - a);
+  if (!(length > 0)) return false;
+  const Vec2 along = (b - a) / length;
+  return std::all_of(pts.begin(), pts.end(), [&](Vec2 p) { return std::abs(along.x * (p - a).y - along.y * (p - a).x) <= 0.02 * length; });
+}
+}  // namespace
+
 std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
   const size_t n = pts.size();
   if (n < 3) throw std::invalid_argument("the stroke has fewer than three points");
@@ -395,6 +411,16 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
 std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const SketchOptions& opt, std::vector<std::string>& warnings) {
   if (drawn.empty()) throw std::runtime_error("the sketch has no shapes");
   drawn = join_strokes(std::move(drawn));
+  // A straight line left open (a ground line, a centre line, a mark at each head's height, as
+  // figure drawings are measured) encloses nothing and is no part's outline: left out, and said.
+  // A part drawn in straight strokes end to end was joined into one outline above. (It had been
+  // an error: "the stroke has fewer than three points", or a gap too wide to close.)
+  std::erase_if(drawn, [&](const Drawn& d) {
+    if (d.closed || !straight_line(d.points)) return false;
+    warnings.push_back(d.origin + ": a straight line, not an outline (a guide?), is left out");
+    return true;
+  });
+  if (drawn.empty()) throw std::runtime_error("the sketch has only straight lines, no outline of a part");
   const anatomy::Anatomy* an = opt.anatomy;
   // Close, check and name every stroke.
   std::vector<std::vector<Vec2>> polys;

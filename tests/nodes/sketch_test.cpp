@@ -794,6 +794,39 @@ TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) 
   expect_reads_as(svg, doc);
 }
 
+TEST(LoadSketch, StraightGuideLinesAreLeftOutAndSaid) {
+  // A ground line, a dashed centre line and a mark at a head's height, as a figure drawing is
+  // measured: each had stopped the sketch ("the stroke has fewer than three points", or a gap
+  // too wide to close). The chest drawn as four straight strokes end to end is still an outline.
+  TempDir dir;
+  std::string text = test::read(kData + "standing_labelled.svg");
+  const auto plain = load(dir.write("plain.svg", text));
+  ASSERT_TRUE(plain.ok) << plain.log;
+  const size_t end = text.rfind("</svg>");
+  text.insert(end, "<line id='ground' x1='0' y1='500' x2='300' y2='500' stroke='#888'/>\n"
+                   "<path id='centre' d='M 112,0 V 520' stroke='#f00' stroke-dasharray='4'/>\n"
+                   "<polyline id='head_height' points='0,60 40,60.5 80,60' stroke='#888'/>\n");
+  const auto guided = load(dir.write("guided.svg", text));
+  ASSERT_TRUE(guided.ok) << guided.log;
+  for (const char* guide : {"<line id=\"ground\">", "<path id=\"centre\">", "<polyline id=\"head_height\">"})
+    EXPECT_NE(guided.log.find(std::string(guide) + ": a straight line, not an outline (a guide?), is left out"), std::string::npos)
+        << guide << "\n" << guided.log;
+  const auto a = centres(*plain.outlines), b = centres(*guided.outlines);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1e-9) << name;
+  // Only straight lines: said so.
+  const auto only = load(dir.write("only.svg", "<svg xmlns='http://www.w3.org/2000/svg'><line x1='0' y1='0' x2='9' y2='0'/></svg>"));
+  EXPECT_FALSE(only.ok);
+  EXPECT_NE(only.log.find("the sketch has only straight lines, no outline of a part"), std::string::npos) << only.log;
+  // A box drawn as four straight strokes end to end is one outline, not four guides.
+  const auto box = load(dir.write("box.svg", "<svg xmlns='http://www.w3.org/2000/svg'><path d='M 0,0 H 10'/><path d='M 10,0 V 20'/>"
+                                             "<path d='M 10,20 H 0'/><path d='M 0,20 V 0'/></svg>"),
+                        "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(box.ok) << box.log;
+  ASSERT_EQ(box.outlines->items.size(), 1u);
+  EXPECT_EQ(box.log.find("straight line"), std::string::npos) << box.log;
+}
+
 TEST(LoadSketch, APartDrawnInSeveralStrokesEndToEndIsOneOutline) {
   // heavy.svg with every part drawn as a tablet draws, the pen lifted partway round: two or three
   // strokes each, some drawn the other way round, their ends a little apart or overlapping by a
