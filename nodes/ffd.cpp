@@ -10,7 +10,7 @@ namespace {
 
 const graph::NodeSchema& ffd_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("FFD", 4,
+      graph::NodeSchema("FFD", 5,
                         "Deform a mesh from source to target lattices (trivariate Bernstein FFD, each vertex inverted into its "
                         "parts' source lattices by Newton's method and blended by the smooth part weights)")
           .input("mesh", "Mesh", "the mesh")
@@ -21,14 +21,25 @@ const graph::NodeSchema& ffd_schema() {
           .compute([](graph::NodeContext& ctx) {
             auto mesh = ctx.input<Mesh>("mesh");
             auto parts = ctx.input<Parts>("parts");
+            // A vertex's place in its source lattice is read in the target's: a net of other
+            // divisions takes it elsewhere (source 5 x 5, target 4 x 5: 274 folds on human.zae with
+            // the heavy sketch, and its parts misshapen, with no word why).
+            const auto source = ctx.input<deform::Lattices>("source");
+            const auto target = ctx.input<deform::Lattices>("target");
+            for (const auto& from : source->items)
+              if (const deform::Lattice* to = target->find(from.part); to && (to->nx != from.nx || to->ny != from.ny))
+                throw graph::NodeError("part '" + from.part + "': its target lattice is " + std::to_string(to->nx) + " x " +
+                                       std::to_string(to->ny) + " control points across and along, its source lattice " +
+                                       std::to_string(from.nx) + " x " + std::to_string(from.ny) +
+                                       ": build both with the same divisions (BuildLattice's divisions)");
             // The inversion reads neither the target nor anything a sketch edit changes: cached.
             const auto b = ctx.memo<deform::FfdBinding>("binding", {"mesh", "parts", "source"}, {}, [&] {
-              return std::make_shared<deform::FfdBinding>(deform::bind_ffd(*mesh, *parts, *ctx.input<deform::Lattices>("source")));
+              return std::make_shared<deform::FfdBinding>(deform::bind_ffd(*mesh, *parts, *source));
             });
             if (b->unconverged)
               ctx.warn(std::to_string(b->unconverged) + " vertices lie outside their own part's source lattice and follow its nearest point");
             auto out = std::make_shared<Mesh>(*mesh);
-            out->positions = deform::apply_ffd(*mesh, *parts, *b, *ctx.input<deform::Lattices>("target"));
+            out->positions = deform::apply_ffd(*mesh, *parts, *b, *target);
             deform::finish_deformation(*mesh, *parts, *out);
             ctx.set_output("mesh", out);
           });

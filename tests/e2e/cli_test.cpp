@@ -992,6 +992,15 @@ TEST_F(Cli, ExampleGraphsRunEndToEnd) {
     EXPECT_NE(edited.err.find(cached), std::string::npos) << cached << "\n" << edited.err;
   EXPECT_NE(edited.err.find("sketch: file path content changed"), std::string::npos) << edited.err;
   EXPECT_NE(edited.err.find("warped: input outlines changed, input target changed; binding cached"), std::string::npos) << edited.err;
+
+  // Lattices of other divisions for the source and the target: said, naming the part, where FFD
+  // had read each vertex's place in the source's net in the target's (274 folds, no word why).
+  auto unlike = scaffold("run " + quote(dir.file("lattice.graph")) + " " + cache() + " --set " + quote("to.divisions=[4, 5, 2]"));
+  EXPECT_NE(unlike.exit_code, 0);
+  EXPECT_NE(unlike.err.find("FFD 'warped' failed: part 'abdomen': its target lattice is 4 x 5 control points across and along, its source "
+                            "lattice 5 x 5: build both with the same divisions"),
+            std::string::npos)
+      << unlike.err;
 }
 
 TEST_F(Cli, AStalePluginIsRefusedNotRead) {
