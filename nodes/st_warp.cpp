@@ -9,7 +9,7 @@ namespace {
 
 const graph::NodeSchema& st_warp_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("StWarp", 13,
+      graph::NodeSchema("StWarp", 14,
                         "Warp a mesh from its parts' source vectors to target vectors through each part's {s,t} space, "
                         "neighbours pulling by zone rules and blending by 1/s (paper 6.1, Eqn 3)")
           .input("mesh", "Mesh", "the mesh")
@@ -54,6 +54,14 @@ const graph::NodeSchema& st_warp_schema() {
               return std::make_shared<deform::Binding>(
                   deform::bind_st_warp(*mesh, *ctx.input<Parts>("parts"), *ctx.input<shape::ShapeVectors>("source"), *zones, opt));
             });
+            if (!b->unfit.empty()) {
+              std::string list;
+              for (size_t k = 0; k < b->unfit.size() && k < 4; ++k) list += (k ? "; " : "") + b->unfit[k];
+              if (b->unfit.size() > 4) list += "; and " + std::to_string(b->unfit.size() - 4) + " more";
+              ctx.warn("the source vectors miss " + std::to_string(b->unfit.size()) + " of the mesh's parts: " + list +
+                       ". `source` should be the mesh's own vectors (FitVector of its Hull) and `target` the sketch's: were they "
+                       "swapped, or the sketch's given for both?");
+            }
             auto out = std::make_shared<Mesh>(*mesh);
             auto outlines = ctx.input<shape::Outlines>("outlines");
             out->positions = deform::apply_st_warp(*mesh, *b, *ctx.input<shape::ShapeVectors>("target"), *zones, opt, outlines.get());

@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "graph/diagnostics.h"
 #include "nodes/deform/props.h"
 #include "nodes/geometry/hull.h"
 #include "nodes/mesh/surface.h"
@@ -287,6 +288,7 @@ void Binding::serialize(graph::Writer& w) const {
   write_topology(w, coarse.topology);
   w.vec(coarse.outline), w.vec(coarse.host), w.vec(coarse.bary);
   write_props(w, props, prop_of);
+  w.strings(unfit);
 }
 
 std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
@@ -305,6 +307,7 @@ std::shared_ptr<const Binding> Binding::deserialize(graph::Reader& r) {
   b->coarse.topology = read_topology(r);
   b->coarse.outline = r.vec<uint8_t>(), b->coarse.host = r.vec<int>(), b->coarse.bary = r.vec<glm::vec3>();
   read_props(r, b->parts.size(), b->labels.size(), b->props, b->prop_of);
+  b->unfit = r.strings();
   for (const auto& in : b->influences)
     if (in.part >= b->parts.size() || in.other >= static_cast<int>(b->parts.size()))
       throw graph::CorruptData("StWarpBinding: an influence names a part it does not have");
@@ -391,6 +394,23 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
   if (opt.s_from_outline)
     for (size_t p = 0; p < P; ++p)
       if (hulls[p].size() >= 3) reach[p] = outline_reach(cages[p], hulls[p]);
+  // The source vectors are the mesh's own, fitted to these outlines: each outline lies about on
+  // its vector's (on Debian's meshes a tenth of the directions reach under 0.7 of it at worst, a
+  // tenth over 1.15). A sketch's vectors given as the source miss them by far, and the warp
+  // then pulls every part out of shape (the heavy sketch's as source on human.zae: the upper
+  // arms reaching 0.08, the shins 2.9, the hands' centres outside them).
+  for (size_t p = 0; p < P; ++p) {
+    if (hulls[p].size() < 3) continue;
+    std::vector<Vec2> rays(kRays);
+    for (int k = 0; k < kRays; ++k) rays[k] = cages[p].from_st({1, 8.0 * k / kRays}) - cages[p].vector().center;
+    std::vector<double> r = ray_reach(cages[p].vector().center, rays, hulls[p]);
+    const bool outside = std::any_of(r.begin(), r.end(), [](double x) { return !(x > 0); });
+    std::sort(r.begin(), r.end());
+    const double low = r[r.size() / 10], high = r[r.size() * 9 / 10];
+    if (outside) b.unfit.push_back(b.parts[p] + " (its vector's centre outside its outline)");
+    else if (low < 0.5 || high > 1.5)
+      b.unfit.push_back(b.parts[p] + " (its outline reaching " + graph::brief_number(low) + " to " + graph::brief_number(high) + " of its vector's)");
+  }
   std::vector<std::vector<const Zone*>> zones_of(P);
   for (const auto& z : zones.zones) zones_of[index[z.part]].push_back(&z);
 

@@ -80,6 +80,10 @@ struct Binding : graph::Value {
   // vertices have no influences.
   std::vector<Parts::Prop> props;
   std::vector<uint16_t> prop_of;
+  // The parts whose source vector misses their front outline on the mesh, each with how (its
+  // outline's reach from the vector's centre, as a share of the vector's own, where the mesh's
+  // own vectors reach 0.7 to 1.15 of it): a sketch's vectors given as the source, most likely.
+  std::vector<std::string> unfit;
 
   std::string_view type_name() const override { return kTypeName; }
   void serialize(graph::Writer& out) const override;

@@ -585,6 +585,27 @@ TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
   EXPECT_FALSE(geometry::TriangleTree(points, {}).nearest({0, 0, 0}).triangle >= 0);
 }
 
+TEST(StWarp, SourceVectorsThatMissTheMeshsPartsAreNamed) {
+  // The sketch's vectors given as the source (source and target swapped in a graph): the warp
+  // pulled every part out of shape, and only Metrics' count of folds hinted at it.
+  const Mesh& m = bench::human(0);
+  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings;
+  const Parts parts = segment_by_heat(m, an, embed_skeleton(m, an, warnings), warnings);
+  const shape::ShapeVectors own = bench::part_vectors(m, parts);
+  const bench::Sketch heavy = bench::sketch_on("heavy", m, parts, an);
+  std::vector<std::string> names;
+  for (const auto& p : an.parts) names.push_back(p.name);
+  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  EXPECT_TRUE(bind_st_warp(m, parts, own, zones, {}).unfit.empty()) << bind_st_warp(m, parts, own, zones, {}).unfit[0];
+  const Binding swapped = bind_st_warp(m, parts, heavy.vectors, zones, {});
+  EXPECT_GE(swapped.unfit.size(), 8u);
+  std::string all;
+  for (const auto& u : swapped.unfit) all += u + "\n";
+  EXPECT_NE(all.find("upper_arm_l (its outline reaching 0.0"), std::string::npos) << all;
+  EXPECT_NE(all.find("hand_l (its vector's centre outside its outline)"), std::string::npos) << all;
+}
+
 TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   // human.zae subdivided to 60K vertices and warped to the heavy sketch: the warp folds some
   // 1,300 triangles, in bands many edges wide, which the repair takes first on the binding's
