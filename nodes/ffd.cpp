@@ -36,8 +36,15 @@ const graph::NodeSchema& ffd_schema() {
             const auto b = ctx.memo<deform::FfdBinding>("binding", {"mesh", "parts", "source"}, {}, [&] {
               return std::make_shared<deform::FfdBinding>(deform::bind_ffd(*mesh, *parts, *source));
             });
+            // Built from the mesh's own vectors, a part's lattice holds nearly all of its vertices
+            // (human.zae: all but 29 of 15,593); built from the sketch's (source and target
+            // swapped), 5,832 lie outside.
             if (b->unconverged)
-              ctx.warn(std::to_string(b->unconverged) + " vertices lie outside their own part's source lattice and follow its nearest point");
+              ctx.warn(std::to_string(b->unconverged) + " vertices lie outside their own part's source lattice and follow its nearest point" +
+                       (b->unconverged > mesh->vertex_count() / 20
+                            ? std::string(": a twentieth of the mesh or more, so the source lattices are not the mesh's own: `source` should "
+                                          "be BuildLattice of the mesh's own vectors (FitVector of its Hull), `target` of the sketch's")
+                            : std::string()));
             auto out = std::make_shared<Mesh>(*mesh);
             out->positions = deform::apply_ffd(*mesh, *parts, *b, *target);
             deform::finish_deformation(*mesh, *parts, *out);

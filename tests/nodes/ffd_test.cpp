@@ -138,6 +138,17 @@ TEST(FFD, IdentityTargetsLeaveTheMeshUnchanged) {
   EXPECT_LT(b.unconverged, h.mesh->vertex_count() / 50);
 }
 
+TEST(FFD, SourceLatticesThatAreNotTheMeshsOwnLeaveMuchOfItOutside) {
+  // What FFD's warning tells apart (a twentieth of the vertices outside their own lattice: the
+  // source is not the mesh's own, as when source and target are swapped): the mesh's own vectors
+  // leave under a fiftieth outside (above), vectors each moved sideways by half their width, as a
+  // sketch's may sit, over a twentieth.
+  const Human& h = human();
+  shape::ShapeVectors moved = h.vectors;
+  for (auto& [n, v] : moved.items) v.center.x += 0.5 * v.width;
+  EXPECT_GT(bind_ffd(*h.mesh, h.parts, lattices(moved)).unconverged, h.mesh->vertex_count() / 20);
+}
+
 TEST(FFD, TranslatedTargetsTranslateTheMesh) {
   const Human& h = human();
   shape::ShapeVectors moved = h.vectors;
