@@ -585,20 +585,36 @@ TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
   EXPECT_FALSE(geometry::TriangleTree(points, {}).nearest({0, 0, 0}).triangle >= 0);
 }
 
+// A mesh as the shipped stwarp graph sets it up: humanoid16's parts by the embedding, its own
+// vectors, the heavy sketch fitted onto it, and the shipped zones.
+struct HeavySetUp {
+  anatomy::Anatomy anatomy;
+  Parts parts;
+  shape::ShapeVectors source;
+  bench::Sketch heavy;
+  Zones zones;
+};
+HeavySetUp heavy_set_up(const Mesh& m) {
+  HeavySetUp h;
+  h.anatomy = anatomy::load_anatomy(kData + "humanoid16.anatomy");
+  std::vector<std::string> warnings;
+  h.parts = segment_by_heat(m, h.anatomy, embed_skeleton(m, h.anatomy, warnings), warnings);
+  h.source = bench::part_vectors(m, h.parts);
+  h.heavy = bench::sketch_on("heavy", m, h.parts, h.anatomy);
+  std::vector<std::string> names;
+  for (const auto& p : h.anatomy.parts) names.push_back(p.name);
+  h.zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  return h;
+}
+
 TEST(StWarp, SourceVectorsThatMissTheMeshsPartsAreNamed) {
   // The sketch's vectors given as the source (source and target swapped in a graph): the warp
   // pulled every part out of shape, and only Metrics' count of folds hinted at it.
   const Mesh& m = bench::human(0);
-  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
-  std::vector<std::string> warnings;
-  const Parts parts = segment_by_heat(m, an, embed_skeleton(m, an, warnings), warnings);
-  const shape::ShapeVectors own = bench::part_vectors(m, parts);
-  const bench::Sketch heavy = bench::sketch_on("heavy", m, parts, an);
-  std::vector<std::string> names;
-  for (const auto& p : an.parts) names.push_back(p.name);
-  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
-  EXPECT_TRUE(bind_st_warp(m, parts, own, zones, {}).unfit.empty()) << bind_st_warp(m, parts, own, zones, {}).unfit[0];
-  const Binding swapped = bind_st_warp(m, parts, heavy.vectors, zones, {});
+  const HeavySetUp h = heavy_set_up(m);
+  const Binding own = bind_st_warp(m, h.parts, h.source, h.zones, {});
+  EXPECT_TRUE(own.unfit.empty()) << own.unfit[0];
+  const Binding swapped = bind_st_warp(m, h.parts, h.heavy.vectors, h.zones, {});
   EXPECT_GE(swapped.unfit.size(), 8u);
   std::string all;
   for (const auto& u : swapped.unfit) all += u + "\n";
@@ -612,14 +628,11 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   // coarse copy. The last five went only in a later repair after one that left as many as it
   // found (the repairs had stopped there).
   const Mesh& m = bench::human(1);
-  const anatomy::Anatomy an = anatomy::load_anatomy(kData + "humanoid16.anatomy");
-  std::vector<std::string> warnings;
-  const Parts parts = segment_by_heat(m, an, embed_skeleton(m, an, warnings), warnings);
-  const shape::ShapeVectors source = bench::part_vectors(m, parts);
-  const bench::Sketch heavy = bench::sketch_on("heavy", m, parts, an);
-  std::vector<std::string> names;
-  for (const auto& p : an.parts) names.push_back(p.name);
-  const Zones zones = parse_zones(graph::read_file(kData + "humanoid16.zones"), "humanoid16.zones", names);
+  const HeavySetUp h = heavy_set_up(m);
+  const Parts& parts = h.parts;
+  const shape::ShapeVectors& source = h.source;
+  const bench::Sketch& heavy = h.heavy;
+  const Zones& zones = h.zones;
   WarpOptions opt;
   const Binding binding = bind_st_warp(m, parts, source, zones, opt);
   ASSERT_FALSE(binding.coarse.empty()) << "a 60K-vertex mesh gets a coarse copy";
