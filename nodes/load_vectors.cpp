@@ -9,7 +9,7 @@ namespace {
 
 const graph::NodeSchema& load_vectors_schema() {
   static const graph::NodeSchema s =
-      graph::NodeSchema("LoadVectors", 1, "Read shape vectors from JSON (format 1), e.g. hand-edited targets")
+      graph::NodeSchema("LoadVectors", 2, "Read shape vectors from JSON (format 1), e.g. hand-edited targets")
           .input_file("path", "the .json file")
           .output("vectors", "ShapeVectors", "the vectors, weights rescaled to sum to 1")
           .compute([](graph::NodeContext& ctx) {

@@ -139,7 +139,7 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
                                    "'" + in + (near.empty() ? "" : "; did you mean '" + near + "'?"));
         }
     };
-    known_keys(p, {"center", "width", "height", "rotation", "weights", "error", "reversed"}, "");
+    known_keys(p, {"center", "width", "height", "rotation", "rotation_deg", "weights", "error", "reversed"}, "");
     if (p.contains("weights")) known_keys(p["weights"], {"square", "triangle", "circle"}, " in 'weights'");
     auto number = [&](const nlohmann::ordered_json& j, const char* key) -> double {
       if (!j.contains(key)) bad(std::string("'") + key + "' is missing");
@@ -157,7 +157,14 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
     s.width = number(p, "width");
     s.height = number(p, "height");
     if (!(s.width > 0) || !(s.height > 0)) bad("width and height must be positive");
-    s.rotation = p.contains("rotation") ? number(p, "rotation") : 0;
+    // Radians, as SaveVectors writes them; a hand edit may think in degrees: "rotation_deg" takes
+    // degrees, and a rotation of more than a whole turn, which no fit writes, is refused rather
+    // than spun round (45 read as radians is 2.6 turns, and ends 58 degrees round).
+    if (p.contains("rotation") && p.contains("rotation_deg")) bad("give 'rotation' (radians) or 'rotation_deg' (degrees), not both");
+    s.rotation = p.contains("rotation") ? number(p, "rotation") : p.contains("rotation_deg") ? number(p, "rotation_deg") * M_PI / 180 : 0;
+    if (p.contains("rotation") && std::abs(s.rotation) > 2 * M_PI)
+      bad("'rotation' " + graph::brief_number(s.rotation) + " is more than a whole turn: it is in radians (" + graph::brief_number(s.rotation) +
+          " degrees would be " + graph::brief_number(s.rotation * M_PI / 180) + "); for degrees, write \"rotation_deg\"");
     if (!p.contains("weights") || !p["weights"].is_object()) bad("'weights' must be {\"square\": a, \"triangle\": b, \"circle\": c}");
     const auto& w = p["weights"];
     s.weights = {number(w, "square"), number(w, "triangle"), number(w, "circle")};

@@ -359,6 +359,19 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
       "{\"format\": 1, \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1, \"height\": 1, \"weights\": {\"square\": 1, \"triangle\": 1, \"circle\": 2}}}}",
       "v.json");
   EXPECT_DOUBLE_EQ(scaled->items[0].vector.weights.circle, 0.5);
+  // A turn typed in degrees: "rotation" is radians, and one of more than a whole turn, which no
+  // fit writes, is refused (45 had turned the arm 2.6 times round, to 58 degrees); "rotation_deg"
+  // takes degrees.
+  EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1, \"rotation\": 45,\n   \"weights\": {\"square\": 1, \"triangle\": 0, \"circle\": 0}}}}"),
+            "v.json:5: part 'arm': 'rotation' 45 is more than a whole turn: it is in radians (45 degrees would be 0.785); for degrees, "
+            "write \"rotation_deg\"");
+  auto degrees = vectors_from_json(arm + "   \"width\": 1, \"height\": 1, \"rotation_deg\": 45,\n   \"weights\": {\"square\": 1, \"triangle\": 0, "
+                                         "\"circle\": 0}}}}",
+                                   "v.json");
+  EXPECT_NEAR(degrees->items[1].vector.rotation, M_PI / 4, 1e-12);
+  EXPECT_EQ(error(arm + "   \"width\": 1, \"height\": 1, \"rotation\": 1, \"rotation_deg\": 45,\n   \"weights\": {\"square\": 1, \"triangle\": 0, "
+                        "\"circle\": 0}}}}"),
+            "v.json:5: part 'arm': give 'rotation' (radians) or 'rotation_deg' (degrees), not both");
 }
 
 }  // namespace
