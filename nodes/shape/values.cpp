@@ -162,6 +162,7 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
     // than spun round (45 read as radians is 2.6 turns, and ends 58 degrees round).
     if (p.contains("rotation") && p.contains("rotation_deg")) bad("give 'rotation' (radians) or 'rotation_deg' (degrees), not both");
     s.rotation = p.contains("rotation") ? number(p, "rotation") : p.contains("rotation_deg") ? number(p, "rotation_deg") * M_PI / 180 : 0;
+    if (p.contains("rotation_deg") && std::abs(s.rotation) > 2 * M_PI) bad("'rotation_deg' is more than a whole turn (360)");
     if (p.contains("rotation") && std::abs(s.rotation) > 2 * M_PI)
       bad("'rotation' " + graph::brief_number(s.rotation) + " is more than a whole turn: it is in radians (" + graph::brief_number(s.rotation) +
           " degrees would be " + graph::brief_number(s.rotation * M_PI / 180) + "); for degrees, write \"rotation_deg\"");
