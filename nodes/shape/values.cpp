@@ -172,8 +172,10 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
     if (s.weights.square < 0 || s.weights.triangle < 0 || s.weights.circle < 0) bad("weights cannot be negative");
     const double sum = s.weights.sum();
     if (!(sum > 0)) bad("weights sum to zero");
-    // Hand-edited weights rarely sum to exactly 1: scale them, as a user would mean.
-    s.weights = {s.weights.square / sum, s.weights.triangle / sum, s.weights.circle / sum};
+    // Hand-edited weights rarely sum to exactly 1: scale them, as a user would mean. Weights so
+    // scaled, written and read again sum to 1 within a rounding, and are kept as they are, so
+    // that a file read and written again does not change in its last digits (found by fuzzing).
+    if (std::abs(sum - 1) > 1e-12) s.weights = {s.weights.square / sum, s.weights.triangle / sum, s.weights.circle / sum};
     s.error = p.contains("error") ? number(p, "error") : 0;
     if (p.contains("reversed")) {
       if (!p["reversed"].is_boolean()) bad("'reversed' must be true or false");

@@ -359,6 +359,14 @@ TEST(VectorsJson, RoundTripsAndNamesThePartInErrors) {
       "{\"format\": 1, \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1, \"height\": 1, \"weights\": {\"square\": 1, \"triangle\": 1, \"circle\": 2}}}}",
       "v.json");
   EXPECT_DOUBLE_EQ(scaled->items[0].vector.weights.circle, 0.5);
+  // Rescaled weights, written and read again, are kept as they are: a file read and saved again
+  // does not change in its last digits, which a review would see (they had been rescaled again:
+  // 0.15789473684210525 became ...528).
+  auto odd = vectors_from_json(
+      "{\"format\": 1, \"parts\": {\"a\": {\"center\": [0, 0], \"width\": 1, \"height\": 1, \"weights\": {\"square\": 0.3, \"triangle\": 1, \"circle\": 0.6}}}}",
+      "v.json");
+  const std::string once = vectors_to_json(*odd);
+  EXPECT_EQ(vectors_to_json(*vectors_from_json(once, "v.json")), once);
   // A turn typed in degrees: "rotation" is radians, and one of more than a whole turn, which no
   // fit writes, is refused (45 had turned the arm 2.6 times round, to 58 degrees); "rotation_deg"
   // takes degrees.
