@@ -446,7 +446,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
         const std::string near = graph::nearest(norm, names);
         if (k > 0 && near.empty()) continue;  // an id or label far from every part's name is no label
         warnings.push_back(d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
-                           (near.empty() ? "" : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
+                           (near.empty() ? "." : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
         break;
       }
     }

@@ -587,6 +587,13 @@ TEST(LoadSketch, ALabelATypoAwayFromAPartIsSaidAndTheLayoutDecides) {
   EXPECT_NE(typo.log.find("<ellipse id=\"haed\">: 'haed' names no part of"), std::string::npos) << typo.log;
   EXPECT_NE(typo.log.find("did you mean 'head'? It is identified from the layout instead"), std::string::npos) << typo.log;
   EXPECT_LT(glm::length(centres(*typo.outlines).at("head") - centres(*labelled.outlines).at("head")), 1.0);
+  // A data-part far from every part's name is said too, as a sentence of its own.
+  std::string wing = test::read(kData + "standing_labelled.svg");
+  wing.replace(wing.find("data-part=\"chest\""), 17, "data-part=\"wing\"");
+  auto winged = load(dir.write("wing.svg", wing));
+  ASSERT_TRUE(winged.ok) << winged.log;
+  EXPECT_NE(winged.log.find("<path id=\"shape2\">: 'wing' names no part of "), std::string::npos) << winged.log;
+  EXPECT_NE(winged.log.find("humanoid16.anatomy. It is identified from the layout instead"), std::string::npos) << winged.log;
   // Ids far from every part's name (Inkscape's "path2000") are not labels, and say nothing.
   auto unlabelled = load(kData + "standing_unlabelled.svg");
   ASSERT_TRUE(unlabelled.ok) << unlabelled.log;
