@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include <limits>
+
 #include "nodes/geometry/triangle_tree.h"
 #include "nodes/shape/json_file.h"
 
@@ -27,7 +29,10 @@ std::map<std::string, glm::vec3> load_joints(const std::string& text, const std:
   if (cursor == std::string::npos) cursor = 0;
   for (const auto& [name, v] : doc["joints"].items()) {
     const int line = shape::json_key_line(text, name, cursor);
-    auto valid = [](const nlohmann::ordered_json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
+    // Within a float's range too: a typo's 1e300 had become an infinite joint.
+    auto valid = [](const nlohmann::ordered_json& x) {
+      return x.is_number() && std::isfinite(x.get<double>()) && std::abs(x.get<double>()) <= std::numeric_limits<float>::max();
+    };
     if (!v.is_array() || v.size() != 3 || !valid(v[0]) || !valid(v[1]) || !valid(v[2]))
       throw std::runtime_error(path + (line ? ":" + std::to_string(line) : "") + ": joint '" + name + "' must be [x, y, z]");
     out[name] = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());

@@ -284,6 +284,7 @@ TEST(Heat, AJointsFileWithAMistakeNamesItsLine) {
   EXPECT_EQ(error("{\"format\": 1, \"joints\": {\n  \"neck\": [0, 1.5, 0],\n  \"hip\": [0, 1, t]}}"),
             "j.json:3:18: not valid JSON: syntax error while parsing value - invalid literal; last read: '1, t]'");
   EXPECT_EQ(error("{\"format\": 1, \"joints\": {\n  \"neck\": [0, 1.5, 0],\n  \"hip\": [0, 1]}}"), "j.json:3: joint 'hip' must be [x, y, z]");
+  EXPECT_EQ(error("{\"format\": 1, \"joints\": {\n  \"hip\": [0, 1e300, 0]}}"), "j.json:2: joint 'hip' must be [x, y, z]");
   EXPECT_EQ(error("{\"format\": 1, \"joints\": {\"neck\": [0, 1.5, 0]}}"), "no error");
 }
 
