@@ -70,7 +70,10 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
       if (p.kind == ParamKind::InputFile && !p.optional_file && v.text.empty()) return "a file path cannot be empty";
       return "";
     case ParamKind::NumberList:
-      if (v.kind != Literal::Kind::List) return "type mismatch: expected list of numbers, found " + v.describe();
+      if (v.kind != Literal::Kind::List)
+        return "type mismatch: expected list of numbers, found " + v.describe() +
+               // As a shell passes `--set to.divisions=5,5,2`: a list is written in brackets.
+               (v.kind == Literal::Kind::String && v.text.find(',') != std::string::npos ? "; write a list in brackets: [" + v.text + "]" : "");
       for (const auto& item : v.items) {
         if (item.kind != Literal::Kind::Number) return "type mismatch: expected list of numbers, found " + item.describe() + " in the list";
         if (std::string r = in_range(item.number); !r.empty()) return r;

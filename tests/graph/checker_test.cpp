@@ -246,6 +246,11 @@ TEST(Checker, OverridesReplaceParametersAndAreChecked) {
     typed |= d.file == "--set" && d.message.find("expected number, found string") != std::string::npos;
   }
   EXPECT_TRUE(named && typed) << bad.diags.format();
+  // A list given as a shell passes it (`--set s.divisions=1,2`) is shown how to write it.
+  auto bare = check("format = 1\ns = TestAdd(a = n)\nn = TestNum()\n", {"s.divisions=1,2"});
+  EXPECT_FALSE(bare.graph);
+  EXPECT_NE(bare.diags.format().find("expected list of numbers, found string \"1,2\"; write a list in brackets: [1,2]"), std::string::npos)
+      << bare.diags.format();
 }
 
 TEST(Checker, AnOverrideNamesABareSinkByTypeAndLine) {
