@@ -425,6 +425,7 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
   // Close, check and name every stroke.
   std::vector<std::vector<Vec2>> polys;
   std::vector<int> part_of;  // per outline: the labelled part, or -1
+  std::vector<std::pair<std::string, std::string>> unmatched;  // labels that name no part: the warning, the label
   for (size_t i = 0; i < drawn.size(); ++i) {
     Drawn& d = drawn[i];
     int part = -1;
@@ -445,8 +446,9 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
         if (norm.empty()) continue;
         const std::string near = graph::nearest(norm, names);
         if (k > 0 && near.empty()) continue;  // an id or label far from every part's name is no label
-        warnings.push_back(d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
-                           (near.empty() ? "." : "; did you mean '" + near + "'?") + " It is identified from the layout instead");
+        unmatched.push_back({d.origin + ": '" + d.labels[k] + "' names no part of " + an->path +
+                                 (near.empty() ? "." : "; did you mean '" + near + "'?") + " It is identified from the layout instead",
+                             d.labels[k]});
         break;
       }
     }
@@ -483,6 +485,16 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     part_of.push_back(part);
   }
 
+  // Three or more labels that name no part are a sketch labelled for another anatomy (heavy.svg
+  // read with spider8 said so of each of its twelve labels in turn): said once.
+  if (unmatched.size() >= 3) {
+    std::string list;
+    for (size_t k = 0; k < unmatched.size(); ++k) list += (k ? ", '" : "'") + unmatched[k].second + "'";
+    warnings.push_back(std::to_string(unmatched.size()) + " labels name no part of " + an->path + " (" + list +
+                       "): is the sketch labelled for another anatomy? Its outlines are identified from the layout instead");
+  } else {
+    for (const auto& [warning, label] : unmatched) warnings.push_back(warning);
+  }
   auto out = std::make_shared<shape::Outlines>();
   std::vector<int> outline_of_part;
   if (an) {

@@ -594,6 +594,14 @@ TEST(LoadSketch, ALabelATypoAwayFromAPartIsSaidAndTheLayoutDecides) {
   ASSERT_TRUE(winged.ok) << winged.log;
   EXPECT_NE(winged.log.find("<path id=\"shape2\">: 'wing' names no part of "), std::string::npos) << winged.log;
   EXPECT_NE(winged.log.find("humanoid16.anatomy. It is identified from the layout instead"), std::string::npos) << winged.log;
+  // Labels for another anatomy (heavy's, read with spider8's) are said once, not one by one.
+  auto spider = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg", "anatomy = \"spider8\", fit = \"none\"");
+  EXPECT_NE(spider.log.find("5 labels name no part of "), std::string::npos) << spider.log;
+  EXPECT_NE(spider.log.find("spider8.anatomy ('chest', 'forearm_l', 'shin_l', 'forearm_r', 'shin_r'): is the sketch labelled for another "
+                            "anatomy?"),
+            std::string::npos)
+      << spider.log;
+  EXPECT_EQ(spider.log.find("'chest' names no part"), std::string::npos) << spider.log;
   // Ids far from every part's name (Inkscape's "path2000") are not labels, and say nothing.
   auto unlabelled = load(kData + "standing_unlabelled.svg");
   ASSERT_TRUE(unlabelled.ok) << unlabelled.log;
