@@ -694,6 +694,40 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
         continue;
       }
     }
+    // Shapes joined into one path (Inkscape's Path > Combine, Ctrl+K, which takes the last one's
+    // id): closed subpaths apart from each other, none within another, are each an outline of
+    // their own, identified from the layout (heavy.svg so combined had lost fifteen of its
+    // sixteen parts, "only the largest is used"). Ones far smaller than the largest (a stray
+    // loop, under a hundredth of its area), open ones, and shapes with one within another (a
+    // hole, a detail) keep the largest alone, as before.
+    if (s.subpaths.size() > 1) {
+      // (An open subpath counts by the area its points enclose: a polyline made a path ends where
+      // it began without closing, as heavy.svg's abdomen does.)
+      double largest = 0;
+      for (const auto& sp : s.subpaths)
+        if (sp.points.size() >= 3) largest = std::max(largest, std::abs(shape::polygon_area(sp.points)));
+      std::vector<const Polyline*> apart;
+      for (const auto& sp : s.subpaths)
+        if (sp.points.size() >= 3 && std::abs(shape::polygon_area(sp.points)) >= 0.01 * largest) apart.push_back(&sp);
+      bool nested = false;
+      for (const Polyline* a : apart)
+        for (const Polyline* b : apart)
+          if (a != b && std::all_of(a->points.begin(), a->points.end(), [&](Vec2 q) { return inside(q, b->points); })) nested = true;
+      if (apart.size() >= 2 && !nested) {
+        warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths, as Inkscape's Path > Combine joins shapes: " +
+                           "each of the " + std::to_string(apart.size()) + " apart from the others is read as an outline of its own, "
+                           "identified from the layout" + (apart.size() < s.subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));
+        for (size_t k = 0; k < apart.size(); ++k) {
+          Drawn d;
+          d.points = apart[k]->points;
+          d.closed = apart[k]->closed;
+          d.id = (s.id.empty() ? std::string("path") : s.id) + "_" + std::to_string(k + 1);
+          d.origin = origin + " (its subpath " + std::to_string(k + 1) + " of " + std::to_string(apart.size()) + ")";
+          out.push_back(std::move(d));
+        }
+        continue;
+      }
+    }
     const Polyline& best = outline_subpath(s.subpaths);
     if (s.subpaths.size() > 1)
       warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths; only the largest is used");

@@ -809,6 +809,38 @@ TEST(LoadSketch, AGreasePencilSketchClosedByHandReadsAsTheSketchItWasDrawnFrom) 
   expect_reads_as(svg, doc);
 }
 
+TEST(LoadSketch, ShapesCombinedIntoOnePathAreEachAnOutline) {
+  // Inkscape's Path > Combine (Ctrl+K) joins every selected shape into one path, which takes the
+  // last one's id: heavy.svg so combined had read as its largest part alone, and failed for the
+  // fifteen others. Each subpath apart from the others is now an outline, named by the layout.
+  const auto svg = load(std::string(SCAFFOLD_SOURCE_DIR) + "/graphs/sketches/heavy.svg", "fit = \"none\"");
+  ASSERT_TRUE(svg.ok) << svg.log;
+  std::string d;
+  for (const auto& item : svg.outlines->items) {
+    for (size_t k = 0; k < item.points.size(); ++k)
+      d += (k ? " L " : " M ") + std::to_string(item.points[k].x) + "," + std::to_string(-item.points[k].y);
+    d += " Z";
+  }
+  TempDir dir;
+  const auto combined = load(dir.write("combined.svg", "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 200 420'>\n<path id='foot_r' d='" + d +
+                                                          "' fill='none' stroke='#000'/>\n</svg>\n"));
+  ASSERT_TRUE(combined.ok) << combined.log;
+  EXPECT_NE(combined.log.find("<path id=\"foot_r\">: has 16 subpaths, as Inkscape's Path > Combine joins shapes: each of the 16 apart from "
+                              "the others is read as an outline of its own"),
+            std::string::npos)
+      << combined.log;
+  const auto a = centres(*svg.outlines), b = centres(*combined.outlines);
+  ASSERT_EQ(b.size(), 16u);
+  for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1e-3) << name;
+  // A shape with a hole, or with a stray loop far smaller than itself, is the one shape still.
+  const auto ring = load(dir.write("ring.svg", "<svg xmlns='http://www.w3.org/2000/svg'><path id='o' d='M 0,0 H 10 V 10 H 0 Z M 3,3 H 7 V 7 H 3 Z "
+                                               "M 20,20 h 0.5 v 0.5 h -0.5 Z'/></svg>"),
+                         "anatomy = \"none\", fit = \"none\"");
+  ASSERT_TRUE(ring.ok) << ring.log;
+  EXPECT_EQ(ring.outlines->items.size(), 1u);
+  EXPECT_NE(ring.log.find("has 3 subpaths; only the largest is used"), std::string::npos) << ring.log;
+}
+
 TEST(LoadSketch, StraightGuideLinesAreLeftOutAndSaid) {
   // A ground line, a dashed centre line and a mark at a head's height, as a figure drawing is
   // measured: each had stopped the sketch ("the stroke has fewer than three points", or a gap
