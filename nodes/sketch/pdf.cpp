@@ -174,6 +174,21 @@ PdfSketch read_pdf_sketch(const std::string& path, int number, std::vector<std::
       warnings.push_back(origin + ": covers the whole page; taken for its background, not an outline");
       continue;
     }
+    // Shapes joined into one path (a compound path; Inkscape's Path > Combine, exported): each an
+    // outline of its own, identified from the layout, as in an SVG.
+    if (const std::vector<const Polyline*> apart = combined_shapes(subpaths); !apart.empty()) {
+      warnings.push_back(origin + ": has " + std::to_string(subpaths.size()) + " subpaths, shapes joined into one path: each of the " +
+                         std::to_string(apart.size()) + " apart from the others is read as an outline of its own, identified from the layout" +
+                         (apart.size() < subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));
+      for (size_t k = 0; k < apart.size(); ++k) {
+        Drawn d;
+        d.points = apart[k]->points;
+        d.closed = apart[k]->closed;
+        d.origin = origin + " (its subpath " + std::to_string(k + 1) + " of " + std::to_string(apart.size()) + ")";
+        out.drawn.push_back(std::move(d));
+      }
+      continue;
+    }
     const Polyline& best = outline_subpath(subpaths);
     const bool again = std::any_of(out.drawn.begin(), out.drawn.end(), [&](const Drawn& d) {
       if (d.points.size() != best.points.size()) return false;

@@ -35,14 +35,7 @@ double seg_dist(Vec2 p, Vec2 a, Vec2 b) {
   return glm::length(p - (a + t * ab));
 }
 
-bool inside(Vec2 p, const std::vector<Vec2>& poly) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
-        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-      in = !in;
-  return in;
-}
+bool inside(Vec2 p, const std::vector<Vec2>& poly) { return inside_polygon(p, poly); }
 
 // Distance between two outlines; 0 when they touch or overlap.
 double gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
@@ -694,26 +687,12 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
         continue;
       }
     }
-    // Shapes joined into one path (Inkscape's Path > Combine, Ctrl+K, which takes the last one's
-    // id): closed subpaths apart from each other, none within another, are each an outline of
-    // their own, identified from the layout (heavy.svg so combined had lost fifteen of its
-    // sixteen parts, "only the largest is used"). Ones far smaller than the largest (a stray
-    // loop, under a hundredth of its area), open ones, and shapes with one within another (a
-    // hole, a detail) keep the largest alone, as before.
-    if (s.subpaths.size() > 1) {
-      // (An open subpath counts by the area its points enclose: a polyline made a path ends where
-      // it began without closing, as heavy.svg's abdomen does.)
-      double largest = 0;
-      for (const auto& sp : s.subpaths)
-        if (sp.points.size() >= 3) largest = std::max(largest, std::abs(shape::polygon_area(sp.points)));
-      std::vector<const Polyline*> apart;
-      for (const auto& sp : s.subpaths)
-        if (sp.points.size() >= 3 && std::abs(shape::polygon_area(sp.points)) >= 0.01 * largest) apart.push_back(&sp);
-      bool nested = false;
-      for (const Polyline* a : apart)
-        for (const Polyline* b : apart)
-          if (a != b && std::all_of(a->points.begin(), a->points.end(), [&](Vec2 q) { return inside(q, b->points); })) nested = true;
-      if (apart.size() >= 2 && !nested) {
+    // Shapes joined into one path (Inkscape's Path > Combine): each an outline of its own,
+    // identified from the layout (heavy.svg so combined had lost fifteen of its sixteen parts,
+    // "only the largest is used").
+    {
+      const std::vector<const Polyline*> apart = combined_shapes(s.subpaths);
+      if (!apart.empty()) {
         warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths, as Inkscape's Path > Combine joins shapes: " +
                            "each of the " + std::to_string(apart.size()) + " apart from the others is read as an outline of its own, "
                            "identified from the layout" + (apart.size() < s.subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));

@@ -509,6 +509,29 @@ const Polyline& outline_subpath(const std::vector<Polyline>& subpaths) {
   return *best;
 }
 
+bool inside_polygon(Vec2 p, const std::vector<Vec2>& poly) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+std::vector<const Polyline*> combined_shapes(const std::vector<Polyline>& subpaths) {
+  if (subpaths.size() < 2) return {};
+  double largest = 0;
+  for (const auto& sp : subpaths)
+    if (sp.points.size() >= 3) largest = std::max(largest, std::abs(shape::polygon_area(sp.points)));
+  std::vector<const Polyline*> apart;
+  for (const auto& sp : subpaths)
+    if (sp.points.size() >= 3 && std::abs(shape::polygon_area(sp.points)) >= 0.01 * largest) apart.push_back(&sp);
+  for (const Polyline* a : apart)
+    for (const Polyline* b : apart)
+      if (a != b && std::all_of(a->points.begin(), a->points.end(), [&](Vec2 q) { return inside_polygon(q, b->points); })) return {};
+  return apart.size() >= 2 ? apart : std::vector<const Polyline*>{};
+}
+
 void append_cubic(std::vector<Vec2>& points, Vec2 from, Vec2 c1, Vec2 c2, Vec2 to) {
   for (int i = 1; i <= kCurveSteps; ++i) {
     const double u = double(i) / kCurveSteps, a = 1 - u;

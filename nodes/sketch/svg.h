@@ -24,6 +24,17 @@ struct Polyline {
 // largest. Throws std::invalid_argument for none.
 const Polyline& outline_subpath(const std::vector<Polyline>& subpaths);
 
+// Whether `p` lies inside the closed polygon (even-odd).
+bool inside_polygon(Vec2 p, const std::vector<Vec2>& polygon);
+
+// Shapes joined into one path (Inkscape's Path > Combine, Ctrl+K, which gives the path the last
+// shape's id; a PDF's compound path): the subpaths to read each as an outline of its own, those
+// apart from each other, none within another, at least two. Subpaths under a hundredth of the
+// largest's area (a stray loop) are left out; an open one counts by the area its points enclose
+// (a polyline made a path ends where it began without closing). Empty for one shape: a shape
+// with a hole or a detail within it, or with one subpath of a size.
+std::vector<const Polyline*> combined_shapes(const std::vector<Polyline>& subpaths);
+
 struct SvgShape {
   std::string tag;                      // path, polygon, polyline, rect, circle, ellipse, line
   std::string id, label, data_part;     // id, inkscape:label (or Affinity's serif:id), data-part

@@ -832,6 +832,15 @@ TEST(LoadSketch, ShapesCombinedIntoOnePathAreEachAnOutline) {
   const auto a = centres(*svg.outlines), b = centres(*combined.outlines);
   ASSERT_EQ(b.size(), 16u);
   for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1e-3) << name;
+  // The same exported as a PDF by Inkscape: one path of sixteen subpaths there too.
+  ASSERT_EQ(test::run_command("inkscape " + test::quote(dir.file("combined.svg")) + " --export-type=pdf --export-filename=" +
+                              test::quote(dir.file("combined.pdf")) + " 2>&1")
+                .exit_code,
+            0);
+  const auto pdf = load(dir.file("combined.pdf"), "fit = \"height\"");
+  ASSERT_TRUE(pdf.ok) << pdf.log;
+  EXPECT_NE(pdf.log.find("has 16 subpaths, shapes joined into one path"), std::string::npos) << pdf.log;
+  EXPECT_EQ(pdf.outlines->items.size(), 16u);
   // A shape with a hole, or with a stray loop far smaller than itself, is the one shape still.
   const auto ring = load(dir.write("ring.svg", "<svg xmlns='http://www.w3.org/2000/svg'><path id='o' d='M 0,0 H 10 V 10 H 0 Z M 3,3 H 7 V 7 H 3 Z "
                                                "M 20,20 h 0.5 v 0.5 h -0.5 Z'/></svg>"),
