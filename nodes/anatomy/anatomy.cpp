@@ -4,6 +4,7 @@
 #include "nodes/anatomy/anatomy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <regex>
 #include <cctype>
 #include <set>
@@ -25,6 +26,33 @@ int Anatomy::root() const {
   for (size_t i = 0; i < parts.size(); ++i)
     if (parts[i].parent < 0) return static_cast<int>(i);
   return -1;
+}
+
+int Anatomy::spine_of(int part) const {
+  int q = parts[part].parent;
+  while (q >= 0 && parts[q].side != Side::Center) q = parts[q].parent;
+  return q;
+}
+
+std::vector<std::string> limbs_across(const Anatomy& a, const std::vector<double>& x, const std::vector<bool>& counted) {
+  std::vector<std::string> across;
+  size_t sided = 0;
+  for (size_t p = 0; p < a.parts.size() && p < x.size(); ++p) {
+    if (a.parts[p].side == Side::Center || std::isnan(x[p]) || (!counted.empty() && !counted[p])) continue;
+    const int spine = a.spine_of(static_cast<int>(p));
+    if (spine < 0 || std::isnan(x[spine])) continue;
+    ++sided;
+    const double dx = x[p] - x[spine];
+    if ((a.parts[p].side == Side::Left && dx < 0) || (a.parts[p].side == Side::Right && dx > 0)) across.push_back(a.parts[p].name);
+  }
+  if (across.size() < 4 || 4 * across.size() < 3 * sided) return {};
+  return across;
+}
+
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (size_t k = 0; k < names.size(); ++k) out += (k ? (k + 1 == names.size() ? " and " : ", ") : "") + names[k];
+  return out;
 }
 
 std::vector<Axis> anatomical_axes(const Anatomy& a) {

@@ -57,6 +57,9 @@ struct Anatomy {
   std::vector<BonePattern> bones;
   int find(const std::string& part) const;
   int root() const;
+  // The nearest centre part `part` hangs from (the spine part a limb's side is judged against);
+  // -1 if none.
+  int spine_of(int part) const;
   // The part a rig's bone drives, by the first pattern that matches it; -1 if none does.
   int part_of_bone(const std::string& bone_name) const;
 };
@@ -73,6 +76,17 @@ struct Axis {
   std::vector<uint16_t> from, to;
 };
 std::vector<Axis> anatomical_axes(const Anatomy& a);
+
+// The sided parts that lie across the body, when most do: by each part's x in a front view
+// (`x[p]`, NaN where a part is not there; the character's left is at larger x), those whose x is
+// on the other side of their spine part's from their side, if they are four or more and three
+// quarters of the sided parts counted (`counted[p]`; every sided part there, if empty). Else
+// none: a pose takes a limb or two across, and most of them across is the file's sides, not the
+// pose (labels for the viewer's sides; a mesh that faces away).
+std::vector<std::string> limbs_across(const Anatomy& a, const std::vector<double>& x, const std::vector<bool>& counted = {});
+
+// "a, b and c".
+std::string listed(const std::vector<std::string>& names);
 
 // Each part's direction along its axis from the parts' centres (any dimension); a zero vector
 // where the centres coincide. The same rule on the mesh and on the sketch keeps a part's axis

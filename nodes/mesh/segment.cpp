@@ -2,6 +2,7 @@
 #include "nodes/mesh/segment.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -75,23 +76,10 @@ void check_sides(const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& a
   std::vector<double> x(P, 0);
   std::vector<size_t> count(P, 0);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) x[parts.labels[v]] += mesh.positions[v].x, ++count[parts.labels[v]];
-  for (size_t p = 0; p < P; ++p)
-    if (count[p]) x[p] /= double(count[p]);
-  std::vector<std::string> across;
-  size_t sided = 0;
-  for (size_t p = 0; p < P; ++p) {
-    if (an.parts[p].side == anatomy::Side::Center || !count[p]) continue;
-    int spine = an.parts[p].parent;
-    while (spine >= 0 && an.parts[spine].side != anatomy::Side::Center) spine = an.parts[spine].parent;
-    if (spine < 0 || !count[spine]) continue;
-    ++sided;
-    const double dx = x[p] - x[spine];  // the character's left is at +x when it faces +z
-    if ((an.parts[p].side == anatomy::Side::Left && dx < 0) || (an.parts[p].side == anatomy::Side::Right && dx > 0)) across.push_back(an.parts[p].name);
-  }
-  if (across.size() < 4 || 4 * across.size() < 3 * sided) return;
-  std::string names;
-  for (size_t k = 0; k < across.size(); ++k) names += (k ? (k + 1 == across.size() ? " and " : ", ") : "") + across[k];
-  warnings.push_back(mesh.source + ": its parts " + names + ", named by its bones, are each on the other side of the body from where anatomy '" +
+  for (size_t p = 0; p < P; ++p) x[p] = count[p] ? x[p] / double(count[p]) : std::nan("");  // the character's left at +x, facing +z
+  const std::vector<std::string> across = anatomy::limbs_across(an, x);
+  if (across.empty()) return;
+  warnings.push_back(mesh.source + ": its parts " + anatomy::listed(across) + ", named by its bones, are each on the other side of the body from where anatomy '" +
                      an.name + "' has them, as a character seen from behind: it faces away from +z, and a sketch (a front view) would pull "
                      "each limb through the body. Give LoadMesh the axis it faces (forward = \"-z\" for a file whose character faces -z) "
                      "and check the before picture");

@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -176,17 +177,8 @@ PdfSketch read_pdf_sketch(const std::string& path, int number, std::vector<std::
     }
     // Shapes joined into one path (a compound path; Inkscape's Path > Combine, exported): each an
     // outline of its own, identified from the layout, as in an SVG.
-    if (const std::vector<const Polyline*> apart = combined_shapes(subpaths); !apart.empty()) {
-      warnings.push_back(origin + ": has " + std::to_string(subpaths.size()) + " subpaths, shapes joined into one path: each of the " +
-                         std::to_string(apart.size()) + " apart from the others is read as an outline of its own, identified from the layout" +
-                         (apart.size() < subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));
-      for (size_t k = 0; k < apart.size(); ++k) {
-        Drawn d;
-        d.points = apart[k]->points;
-        d.closed = apart[k]->closed;
-        d.origin = origin + " (its subpath " + std::to_string(k + 1) + " of " + std::to_string(apart.size()) + ")";
-        out.drawn.push_back(std::move(d));
-      }
+    if (std::vector<Drawn> apart = combined_outlines(subpaths, origin, "shapes joined into one path", "", warnings); !apart.empty()) {
+      std::move(apart.begin(), apart.end(), std::back_inserter(out.drawn));
       continue;
     }
     const Polyline& best = outline_subpath(subpaths);

@@ -2,6 +2,7 @@
 #include "nodes/sketch/sketch.h"
 
 #include <algorithm>
+#include <iterator>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -35,11 +36,9 @@ double seg_dist(Vec2 p, Vec2 a, Vec2 b) {
   return glm::length(p - (a + t * ab));
 }
 
-bool inside(Vec2 p, const std::vector<Vec2>& poly) { return inside_polygon(p, poly); }
-
 // Distance between two outlines; 0 when they touch or overlap.
 double gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-  if (inside(a[0], b) || inside(b[0], a)) return 0;
+  if (inside_polygon(a[0], b) || inside_polygon(b[0], a)) return 0;
   double best = 1e300;
   for (int pass = 0; pass < 2; ++pass) {
     const auto& p = pass ? b : a;
@@ -250,6 +249,25 @@ bool straight_line(const std::vector<Vec2>& pts) {
 }
 }  // namespace
 
+std::vector<Drawn> combined_outlines(const std::vector<Polyline>& subpaths, const std::string& origin, const std::string& how,
+                                     const std::string& id, std::vector<std::string>& warnings) {
+  const std::vector<const Polyline*> apart = combined_shapes(subpaths);
+  if (apart.empty()) return {};
+  warnings.push_back(origin + ": has " + std::to_string(subpaths.size()) + " subpaths, " + how + ": each of the " + std::to_string(apart.size()) +
+                     " apart from the others is read as an outline of its own, identified from the layout" +
+                     (apart.size() < subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));
+  std::vector<Drawn> out;
+  for (size_t k = 0; k < apart.size(); ++k) {
+    Drawn d;
+    d.points = apart[k]->points;
+    d.closed = apart[k]->closed;
+    if (!id.empty()) d.id = id + "_" + std::to_string(k + 1);
+    d.origin = origin + " (its subpath " + std::to_string(k + 1) + " of " + std::to_string(apart.size()) + ")";
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
 std::vector<Vec2> close_stroke(const std::vector<Vec2>& pts) {
   const size_t n = pts.size();
   if (n < 3) throw std::invalid_argument("the stroke has fewer than three points");
@@ -336,11 +354,6 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
   std::vector<int> order{a.root()};
   for (size_t k = 0; k < order.size(); ++k)
     for (int ch : a.parts[order[k]].children) order.push_back(ch);
-  auto spine_of = [&](int p) {
-    int q = a.parts[p].parent;
-    while (q >= 0 && a.parts[q].side != anatomy::Side::Center) q = a.parts[q].parent;
-    return q;
-  };
 
   // Cost of putting part p on outline o, given the parts placed so far.
   auto cost = [&](const std::vector<int>& at, int p, int o) {
@@ -353,7 +366,7 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
       if (part.stand == anatomy::Stand::Below && c[o].y < c[po].y) k += 1;
     }
     if (part.side != anatomy::Side::Center) {
-      const int s = spine_of(p);
+      const int s = a.spine_of(p);
       if (s >= 0) {
         // A front view shows the character's left on the viewer's right: larger x.
         const double dx = (c[o].x - c[at[s]].x) / size[at[s]];
@@ -507,24 +520,14 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
     // body from where the mesh has them: the warp pulls each arm and leg through the chest and
     // the other leg (found drawing heavy.svg so: 87 folds, and nothing said why). A pose can take
     // a limb or two across; most of them across is the labels.
-    std::vector<std::string> across;
-    size_t sided = 0;
-    for (size_t i = 0; i < polys.size(); ++i) {
-      const int p = part_of[i];
-      if (p < 0 || an->parts[p].side == anatomy::Side::Center) continue;
-      int spine = an->parts[p].parent;
-      while (spine >= 0 && an->parts[spine].side != anatomy::Side::Center) spine = an->parts[spine].parent;
-      if (spine < 0 || outline_of_part[spine] < 0) continue;
-      ++sided;
-      // A front view shows the character's left on the viewer's right: larger x.
-      const double dx = shape::polygon_centroid(polys[i]).x - shape::polygon_centroid(polys[outline_of_part[spine]]).x;
-      if ((an->parts[p].side == anatomy::Side::Left && dx < 0) || (an->parts[p].side == anatomy::Side::Right && dx > 0))
-        across.push_back(an->parts[p].name);
-    }
-    if (across.size() >= 4 && 4 * across.size() >= 3 * sided) {
-      std::string names;
-      for (size_t k = 0; k < across.size(); ++k) names += (k ? (k + 1 == across.size() ? " and " : ", ") : "") + across[k];
-      throw std::runtime_error("the parts labelled " + names + " are each on the other side of the body from where the anatomy '" +
+    std::vector<double> x(an->parts.size(), std::nan(""));
+    std::vector<bool> labelled(an->parts.size(), false);
+    for (size_t p = 0; p < an->parts.size(); ++p)
+      if (outline_of_part[p] >= 0) x[p] = shape::polygon_centroid(polys[outline_of_part[p]]).x;  // SVG x: the viewer's right
+    for (int p : part_of)
+      if (p >= 0) labelled[p] = true;
+    if (const std::vector<std::string> across = anatomy::limbs_across(*an, x, labelled); !across.empty()) {
+      throw std::runtime_error("the parts labelled " + anatomy::listed(across) + " are each on the other side of the body from where the anatomy '" +
                                an->name + "' has them: its left side is the character's left, which a front view shows on the viewer's " +
                                "right, and these labels follow the viewer's. Swap each left part's label for the right one's and right " +
                                "for left, or leave the limbs unlabelled (the layout then names them)");
@@ -690,22 +693,11 @@ std::vector<Drawn> drawn_from_svg(const std::string& path, std::vector<std::stri
     // Shapes joined into one path (Inkscape's Path > Combine): each an outline of its own,
     // identified from the layout (heavy.svg so combined had lost fifteen of its sixteen parts,
     // "only the largest is used").
-    {
-      const std::vector<const Polyline*> apart = combined_shapes(s.subpaths);
-      if (!apart.empty()) {
-        warnings.push_back(origin + ": has " + std::to_string(s.subpaths.size()) + " subpaths, as Inkscape's Path > Combine joins shapes: " +
-                           "each of the " + std::to_string(apart.size()) + " apart from the others is read as an outline of its own, "
-                           "identified from the layout" + (apart.size() < s.subpaths.size() ? " (the rest, too small to be parts, are left out)" : ""));
-        for (size_t k = 0; k < apart.size(); ++k) {
-          Drawn d;
-          d.points = apart[k]->points;
-          d.closed = apart[k]->closed;
-          d.id = (s.id.empty() ? std::string("path") : s.id) + "_" + std::to_string(k + 1);
-          d.origin = origin + " (its subpath " + std::to_string(k + 1) + " of " + std::to_string(apart.size()) + ")";
-          out.push_back(std::move(d));
-        }
-        continue;
-      }
+    if (std::vector<Drawn> apart = combined_outlines(s.subpaths, origin, "as Inkscape's Path > Combine joins shapes",
+                                                     s.id.empty() ? "path" : s.id, warnings);
+        !apart.empty()) {
+      std::move(apart.begin(), apart.end(), std::back_inserter(out));
+      continue;
     }
     const Polyline& best = outline_subpath(s.subpaths);
     if (s.subpaths.size() > 1)

@@ -11,6 +11,7 @@
 #include "nodes/anatomy/anatomy.h"
 #include "nodes/mesh/mesh.h"
 #include "nodes/shape/values.h"
+#include "nodes/sketch/svg.h"
 
 namespace scaffold::sketch {
 
@@ -50,6 +51,12 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
 // Closes a hand-drawn stroke: trims an overshoot past its start, or bridges a small gap. Throws
 // std::invalid_argument when the ends are too far apart.
 std::vector<Vec2> close_stroke(const std::vector<Vec2>& points);
+
+// A shape's subpaths as outlines of their own where they are shapes joined into one path
+// (combined_shapes), each from `origin` ("... (its subpath k of n)") and named `id`_k if `id` is
+// given, with a warning that says so and `how` they came to be one; none for one shape.
+std::vector<Drawn> combined_outlines(const std::vector<Polyline>& subpaths, const std::string& origin, const std::string& how,
+                                     const std::string& id, std::vector<std::string>& warnings);
 
 // Assigns unlabelled outlines to the anatomy's parts from the drawn layout: parts that hang
 // together touch, limbs sit on their side of the body (`_l` on the viewer's right), and

@@ -566,8 +566,9 @@ TEST(LoadSketch, LimbsLabelledForTheViewersSidesAreSaidToBe) {
   TempDir dir;
   auto mirrored = load(dir.write("mirrored.svg", with_sides_swapped({"Upper Arm", "forearm", "hand", "Thigh", "shin", "foot"})));
   EXPECT_FALSE(mirrored.ok);
-  EXPECT_NE(mirrored.log.find("mirrored.svg: the parts labelled upper_arm_r, forearm_r, hand_r, thigh_r, shin_r, foot_r, upper_arm_l, "
-                              "forearm_l, hand_l, thigh_l, shin_l and foot_l are each on the other side of the body"),
+  // Named in the anatomy's order, whatever the document's.
+  EXPECT_NE(mirrored.log.find("mirrored.svg: the parts labelled upper_arm_l, forearm_l, hand_l, upper_arm_r, forearm_r, hand_r, thigh_l, "
+                              "shin_l, foot_l, thigh_r, shin_r and foot_r are each on the other side of the body"),
             std::string::npos)
       << mirrored.log;
   EXPECT_NE(mirrored.log.find("which a front view shows on the viewer's right"), std::string::npos) << mirrored.log;
