@@ -389,7 +389,8 @@ Binding bind_st_warp(const Mesh& mesh, const Parts& parts, const shape::ShapeVec
     for (size_t p = 0; p < P; ++p) hulls[p] = geometry::convex_hull(xy[p]);
   }
   if (opt.unfold == Unfold::Outline) b.outline = outline_vertices(mesh, parts.labels, b.folds, hulls);
-  if (opt.unfold != Unfold::None) b.coarse = coarse_copy(mesh, surface, parts.labels, b.folds, b.outline, opt.coarse_vertices);
+  if (const size_t W = b.folds.vertex_of.size(); opt.unfold != Unfold::None && W >= opt.coarse_from)
+    b.coarse = coarse_copy(mesh, surface, parts.labels, b.folds, b.outline, std::min(opt.coarse_vertices, W / 3));
   std::vector<std::vector<float>> reach(P);
   if (opt.s_from_outline)
     for (size_t p = 0; p < P; ++p)

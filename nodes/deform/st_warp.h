@@ -24,9 +24,13 @@ struct WarpOptions {
   // part's cage and its zone's neighbour), which can tear where the own part changes.
   double border = 0;
   Unfold unfold = Unfold::Outline;  // repair the folds the warp makes (folds.h)
-  // A mesh with at least three times this many welded vertices has its folds repaired on a coarse
-  // copy of about this many first (folds.h, CoarseCopy); 0: never.
-  size_t coarse_vertices = 8000;
+  // A mesh of at least `coarse_from` welded vertices has its folds repaired first on a coarse copy
+  // (folds.h, CoarseCopy) of about `coarse_vertices`, or a third of its welded vertices if that is
+  // fewer; coarse_vertices = 0: never. (12,000 rather than 8,000 since the copy keeps its vertices
+  // where the surface bends, geometry/decimate.h: measured on the four sketches at 60K, 104K and
+  // 235K vertices, 0.88-0.92 of the time, and 23 folds left in all against 64.)
+  size_t coarse_from = 24000;
+  size_t coarse_vertices = 12000;
   // Measure each vertex's s against its part's own front outline (the convex hull of its
   // vertices), for the zones, Eqn 3's weights and, given the drawn outlines, for landing the
   // part's outline on its drawn one; false: against the source vector's shape, as the thesis

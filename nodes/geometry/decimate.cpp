@@ -8,7 +8,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 namespace scaffold::geometry {
@@ -46,7 +46,14 @@ Decimated decimate(const std::vector<glm::dvec3>& positions, const std::vector<g
   for (size_t i = 0; i < at.size(); ++i) origins.origin[at[i]] = static_cast<int>(i);
   // A triangle mesh has about three edges per vertex.
   SMS::Count_stop_predicate<SurfaceMesh> stop(3 * target);
-  SMS::edge_collapse(mesh, stop, CGAL::parameters::get_cost(SMS::Edge_length_cost<SurfaceMesh>()).get_placement(KeepAnEnd()).visitor(origins));
+  // The collapse that least changes the surface first (Lindstrom and Turk's cost: the volume it
+  // sweeps and the boundary it moves), so that the copy keeps its vertices where the surface
+  // bends, a hand's fingers and a foot's heel, and spends few on a flat back. With the shortest
+  // edge first, the copy's vertices were spread evenly: at 8,000 of them a hand was a mitten,
+  // and a fine mesh's vertex there that followed the copy's repair (folds.h, CoarseCopy) folded
+  // where the copy had none; the heavy sketch's edit at 104K vertices was left with 1,769 folds
+  // after the carry, against 733 so, and took 34 ms, against 22.
+  SMS::edge_collapse(mesh, stop, CGAL::parameters::get_cost(SMS::LindstromTurk_cost<SurfaceMesh>()).get_placement(KeepAnEnd()).visitor(origins));
   Decimated out;
   std::vector<std::pair<int, VertexIndex>> remaining;
   for (VertexIndex v : mesh.vertices())

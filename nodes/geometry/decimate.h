@@ -13,9 +13,10 @@ struct Decimated {
   std::vector<glm::uvec3> triangles;   // between them, as indices into `kept`
 };
 
-// Collapses edges of the triangles (indices into `positions`), shortest first, until about
-// `target` vertices remain. A triangle CGAL cannot take (one that would make an edge
-// non-manifold) is left out of the copy; vertices on no triangle are dropped.
+// Collapses edges of the triangles (indices into `positions`), the one that least changes the
+// surface first (Lindstrom-Turk), until about `target` vertices remain. A triangle CGAL cannot
+// take (one that would make an edge non-manifold) is left out of the copy; vertices on no
+// triangle are dropped.
 Decimated decimate(const std::vector<glm::dvec3>& positions, const std::vector<glm::uvec3>& triangles, size_t target);
 
 }  // namespace scaffold::geometry

@@ -20,6 +20,8 @@
 #include "tests/bench/bench_meshes.h"
 #include "test_util.h"
 
+#include <map>
+
 namespace scaffold::deform {
 namespace {
 
@@ -539,6 +541,7 @@ TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
   // warps exactly as the one computed did.
   const Rig& r = bcn();
   WarpOptions opt;
+  opt.coarse_from = 0;
   opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
   const Binding bound = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
   ASSERT_FALSE(bound.coarse.empty());
@@ -651,6 +654,28 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   // a shin, out sideways), and 0.838 when what followed the copy could leave its part's drawing.
   EXPECT_GT(repaired.mean_iou, 0.865);
   EXPECT_GT(repaired.min_iou, 0.72);
+}
+
+TEST(FoldRepair, AFineMeshsCoarseCopyKeepsItsVerticesWhereTheSurfaceBends) {
+  // The fine mesh's vertices follow the copy's repair from the copy's surface; where the copy had
+  // made a hand a mitten, those over the fingers folded as they followed it (the heavy sketch at
+  // 104K vertices: 1,769 folds left by the carry, 733 with the copy kept where the surface bends).
+  // Spread evenly, each part's share of the copy's vertices was about its share of the surface.
+  const Mesh& m = bench::human(1);
+  const HeavySetUp h = heavy_set_up(m);
+  const Binding b = bind_st_warp(m, h.parts, h.source, h.zones, {});
+  ASSERT_FALSE(b.coarse.empty());
+  std::map<std::string, double> area, kept;
+  double total = 0;
+  for (const auto& t : m.triangles) {
+    const double a = 0.5 * glm::length(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
+    area[h.parts.names[h.parts.labels[t.x]]] += a, total += a;
+  }
+  for (uint16_t l : b.coarse.labels) kept[h.parts.names[l]] += 1.0 / double(b.coarse.labels.size());
+  for (const char* part : {"hand_l", "hand_r", "foot_l", "foot_r", "head"})
+    EXPECT_GT(kept[part], 2 * area[part] / total) << part << ": " << kept[part] << " of the copy's vertices, " << area[part] / total << " of the surface";
+  for (const char* part : {"chest", "thigh_l", "thigh_r"})
+    EXPECT_LT(kept[part], area[part] / total) << part;
 }
 
 TEST(StWarp, AThinArmDrawnThickKeepsFillingItsDrawingThroughTheFoldRepair) {
