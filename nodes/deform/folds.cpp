@@ -350,6 +350,14 @@ constexpr int kCoarseRounds = 8;
 constexpr size_t kCoarseFrom = 1000;
 // Rounds in the first repair and in each after it, and repairs at most (relax_folds).
 constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 12;
+// Rounds on the mesh after the coarse copy's repair is carried down to it: the folds the carry
+// leaves are small and scattered, and the rounds, which reshape the triangles around them toward
+// their rest shapes, fold as many nearby as they unfold (at 104K vertices on the heavy sketch,
+// 575 folds after the carry, 555 to 665 over 7 rounds, 10 ms), while the look at each fold's
+// vertices that ends a repair takes most of them; the later repairs take what is left. Measured
+// on the four sketches at 60K, 104K and 235K vertices: 3 rounds against 12, 0.73-0.8 of the time
+// and, in all, 23 folds left against 51.
+constexpr int kRoundsAfterCarry = 3;
 // With Unfold::Outline, an outline vertex a fold has released still pulls toward where the warp put
 // it, on its drawing, with the weight of all its edges together, in the first repair of a mesh of
 // fewer welded vertices than this (where StWarp gives it no coarse copy): the rest shapes the
@@ -715,6 +723,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     ++round_id;
     refold();
     if (folds.empty()) return 0;
+    rounds = std::min(rounds, kRoundsAfterCarry);
   }
   // Measured on four sketches: each round is a few Gauss-Seidel sweeps over the folds and rings
   // around them, which widen as a fold persists; a fold still there after kRingFrom rounds has its
