@@ -30,7 +30,7 @@ const graph::NodeSchema& st_warp_schema() {
           .choice("unfold", "outline", {"outline", "all", "none"},
                   "repair the folds the warp makes, reshaping flipped triangles and their neighbourhood: outline holds every part's "
                   "front-view outline in place (moving it in depth only) unless a fold persists there; all moves it too; none is "
-                  "the paper's method. A mesh of 24,000 welded vertices or more is repaired on an 8,000-vertex copy of itself first")
+                  "the paper's method. A mesh of 24,000 welded vertices or more is repaired on a 12,000-vertex copy of itself first")
           .choice("measure", "outline", {"outline", "vector"},
                   "what a vertex's s is measured against: its part's own front outline (the hull of its vertices), so that with "
                   "`outlines` the part's outline lands on its drawn one; vector: the source vector's shape, as the paper did")
