@@ -656,6 +656,22 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   EXPECT_GT(repaired.min_iou, 0.72);
 }
 
+TEST(FoldRepair, ABindingsCoarseCopyIsMadeForAFineMeshAndIsAtMostAThirdOfIt) {
+  // A mesh of fewer welded vertices than `coarse_from` gets no copy (its folds are repaired on
+  // itself); one just over gets a copy of a third of its vertices, not of `coarse_vertices`,
+  // which would be too near its own size to take its folds' bands in fewer rounds.
+  const Rig& r = bcn();
+  const size_t W = fold_topology(*r.mesh).vertex_of.size();
+  WarpOptions opt;
+  EXPECT_TRUE(bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt).coarse.empty()) << W << " welded vertices";
+  opt.coarse_from = W;
+  opt.coarse_vertices = W;
+  const Binding b = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  EXPECT_NEAR(double(b.coarse.vertex.size()), W / 3.0, 0.1 * W / 3.0);
+  opt.coarse_from = W + 1;
+  EXPECT_TRUE(bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt).coarse.empty());
+}
+
 TEST(FoldRepair, AFineMeshsCoarseCopyKeepsItsVerticesWhereTheSurfaceBends) {
   // The fine mesh's vertices follow the copy's repair from the copy's surface; where the copy had
   // made a hand a mitten, those over the fingers folded as they followed it (the heavy sketch at
