@@ -360,16 +360,15 @@ constexpr int kFirstRounds = 12, kRounds = 40, kRepairs = 12;
 constexpr int kRoundsAfterCarry = 3;
 // With Unfold::Outline, an outline vertex a fold has released still pulls toward where the warp put
 // it, on its drawing, with the weight of all its edges together, in the first repair of a mesh of
-// fewer welded vertices than this (where StWarp gives it no coarse copy): the rest shapes the
-// repair aims for would otherwise pull a part drawn much wider than the mesh's back toward its
-// rest width (BLEND/HUMAN.blend, arms hugging the body, on the heroic sketch: upper arms 0.88 IoU
+// fewer welded vertices than kFineMeshVertices (where StWarp gives it no coarse copy): the rest
+// shapes the repair aims for would otherwise pull a part drawn much wider than the mesh's back
+// toward its rest width (BLEND/HUMAN.blend, arms hugging the body, on the heroic sketch: upper arms 0.88 IoU
 // after the warp, 0.59 after the repair; 0.70 so). Measured on human.zae, HUMAN.blend, mrfixit.iqm
 // and BCN_Epileptic.X with the four sketches: mean part IoU up 0.005-0.02, the lowest part up to
 // 0.14, and no more folds left but on HUMAN.blend's posed sketch (12 against 9). Not on finer
 // meshes: there a fold is a band many edges wide, and an edge held to its drawing keeps folds the
 // free repair clears (at 60K and 104K vertices, 1-19 left on one sketch or another, where there
 // were 0-4).
-constexpr size_t kAnchoredBelow = 24000;
 
 // How far beyond a part's drawing `d` the warp put a vertex (at `warped`), along the direction
 // from the drawing's centre; 0 inside.
@@ -1012,7 +1011,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // the heavy sketch kept 2 there).
   if (how == Unfold::None) return 0;
   Folding g = folding(original, labels, part_count, f, deformed, true);
-  const bool anchored = how == Unfold::Outline && outline.size() == f.vertex_of.size() && f.vertex_of.size() < kAnchoredBelow;
+  const bool anchored = how == Unfold::Outline && outline.size() == f.vertex_of.size() && f.vertex_of.size() < kFineMeshVertices;
   size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds, g, anchored);
   // The first repair moves the most (through a coarse copy, much of the mesh), and so the parts'
   // turns, which the folds are judged by: they are taken again after it, and the folds found again.

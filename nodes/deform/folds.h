@@ -54,6 +54,11 @@ enum class Unfold {
   All,      // move outline vertices too
 };
 
+// From this many welded vertices on, a mesh counts as fine: a warp's folds on it are bands many
+// edges wide. StWarp gives such a mesh a coarse copy (WarpOptions::coarse_from), and the repair
+// no longer pulls a released outline vertex toward its drawing (relax_folds).
+constexpr size_t kFineMeshVertices = 24000;
+
 // A part's drawn outline in the front view, as its distance from `centre` at kAngles directions,
 // direction(4 k / kAngles) for k = 0.. (empty: no drawing). The fold repair moves no vertex out of
 // its part's drawing.
@@ -138,8 +143,8 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // neighbours' mean, halfway there, where the warp put it) and keeps the one with fewest of its
 // triangles flipped. Vertices away from folds do not move, nor do vertices the warp left where
 // they were (a part whose target is its source); with Unfold::Outline the `outline` vertices keep
-// their x and y until a fold on them persists (on a mesh of fewer than 24,000 welded vertices,
-// one released still pulls toward where the warp put it, in the first repair). No vertex moves
+// their x and y until a fold on them persists (on a mesh of fewer than kFineMeshVertices welded
+// vertices, one released still pulls toward where the warp put it, in the first repair). No vertex moves
 // out of its part's `drawn` outline (one the warp put outside moves no further beyond it, along
 // the direction from the drawing's centre, than the warp put it), so that a repair near a wide
 // neighbour's drawing does not widen the part. A repair that ends with more folds than it began with is undone. With a `coarse` copy

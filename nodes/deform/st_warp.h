@@ -29,7 +29,7 @@ struct WarpOptions {
   // fewer; coarse_vertices = 0: never. (12,000 rather than 8,000 since the copy keeps its vertices
   // where the surface bends, geometry/decimate.h: measured on the four sketches at 60K, 104K and
   // 235K vertices, 0.88-0.92 of the time, and 23 folds left in all against 64.)
-  size_t coarse_from = 24000;
+  size_t coarse_from = kFineMeshVertices;
   size_t coarse_vertices = 12000;
   // Measure each vertex's s against its part's own front outline (the convex hull of its
   // vertices), for the zones, Eqn 3's weights and, given the drawn outlines, for landing the
