@@ -477,7 +477,13 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
     }
     return frames[frame_of[k]];
   };
+  // Room for every vertex over the hosts at once (grown as it went, the copying was a twentieth
+  // of the carry's time at 104K vertices).
+  size_t over = 0;
+  for (uint32_t h : hosts) over += c.hosted_first[h + 1] - c.hosted_first[h];
   std::vector<uint32_t> region;
+  region.reserve(over);
+  carried.reserve(carried.size() + over * original.vertex_count() / std::max<size_t>(1, f.vertex_of.size()) + 16);
   for (uint32_t h : hosts) {
     const glm::uvec3 t = c.rest.triangles[h];
     const glm::mat3 turn[3] = {frame(t.x), frame(t.y), frame(t.z)};
@@ -557,7 +563,12 @@ struct Folding {
     std::vector<uint32_t> term_at, term_end, bounds_at, term_of;  // per welded vertex; UINT32_MAX: none
     std::vector<uint8_t> moved;                  // per welded vertex
     std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
-    std::vector<glm::vec3> guide;                // the positions a repair began from
+    // The positions a repair began from, and the mesh vertices written since they were taken
+    // (`written`, while `guided`): each repair after the first brings only those up to date, as
+    // copying every position was a fifth of a later repair's time at 104K vertices.
+    std::vector<glm::vec3> guide;
+    std::vector<uint32_t> written;
+    bool guided = false;
     std::vector<uint32_t> slotted, vertex_slotted, termed, bounded, movers;  // what was set, to clear
   } scratch;
 };
@@ -719,6 +730,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
            nullptr, kCoarseRounds, coarse_folding);
     region = carry_down(original, labels, f, c, on, how == Unfold::Outline && outline.size() == W ? &outline : nullptr, drawn, deformed,
                         carried);
+    for (const auto& moved_by_carry : carried) z.written.push_back(moved_by_carry.first);
     ++round_id;
     refold();
     if (folds.empty()) return 0;
@@ -729,7 +741,12 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
   // first round frees its outline vertices.
   const int kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
-  z.guide.assign(deformed.begin(), deformed.end());  // into the memory the last repair used
+  if (z.guided && z.guide.size() == deformed.size())
+    for (uint32_t v : z.written) z.guide[v] = deformed[v];
+  else
+    z.guide.assign(deformed.begin(), deformed.end());  // into the memory the last repair used
+  z.guided = true;
+  z.written.clear();
   const std::vector<glm::vec3>& guide = z.guide;  // the warp, whose edges the repair keeps where it can
   // Vertices whose x and y are held: with Unfold::Outline, the parts' outlines, until a fold
   // there persists.
@@ -967,6 +984,8 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         if (k < best) best = k, keep = x;
       }
       put(keep);
+      if (!moved[w])  // put() wrote every mesh vertex at w, which may not all have been at `now`
+        for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) z.written.push_back(f.at[j]);
       if (keep != now) {
         improved = true;
         if (!moved[w]) {
@@ -979,6 +998,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     refold();
     if (!improved) break;
   }
+  for (const auto& moved_by_repair : saved) z.written.push_back(moved_by_repair.first);
   // A repair that made things worse is undone.
   if (folds.size() > before) {
     g.undone = true;
