@@ -477,8 +477,8 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
     }
     return frames[frame_of[k]];
   };
-  // Room for every vertex over the hosts at once (grown as it went, the copying was a twentieth
-  // of the carry's time at 104K vertices).
+  // Room for every vertex over the hosts at once, rather than copying the lists each time they
+  // grow (some 20,000 mesh vertices on heavy.svg's edit at 104K).
   size_t over = 0;
   for (uint32_t h : hosts) over += c.hosted_first[h + 1] - c.hosted_first[h];
   std::vector<uint32_t> region;
@@ -564,8 +564,9 @@ struct Folding {
     std::vector<uint8_t> moved;                  // per welded vertex
     std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
     // The positions a repair began from, and the mesh vertices written since they were taken
-    // (`written`, while `guided`): each repair after the first brings only those up to date, as
-    // copying every position was a fifth of a later repair's time at 104K vertices.
+    // (`written`, while `guided`): each repair after the first brings only those up to date
+    // (copying every position, 1.2 MB at 104K vertices, took 0.2-0.3 ms of heavy.svg's edit there,
+    // over its five later repairs).
     std::vector<glm::vec3> guide;
     std::vector<uint32_t> written;
     bool guided = false;
