@@ -3,12 +3,14 @@
 // triangles (each triangle split into four at its edge midpoints; the subdivision is not timed).
 // Reported: time per call on one core, and the process's peak resident memory after each case.
 #include <benchmark/benchmark.h>
+#include <cstdio>
 
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "graph/atomic_file.h"
+#include "graph/serialize.h"
 #include "nodes/deform/lattice.h"
 #include "nodes/deform/metrics.h"
 #include "nodes/deform/morphs.h"
@@ -140,7 +142,9 @@ BENCHMARK(BM_StWarpApply_Sketch)->Arg(0)->Arg(1)->Arg(3)->Arg(2)->Unit(benchmark
 
 // What the figures above buy: each of graphs/sketches' four sketches fitted onto the mesh, StWarp
 // as shipped, and Metrics on the result (the folds left and the parts' IoU against their drawings,
-// deformation.md's table "On finer meshes"). The time is one edit's, as above.
+// deformation.md's table "On finer meshes"). The time is one edit's, as above. The label ends
+// with a hash of the warped positions, so that a change meant to keep the output bit for bit can
+// be checked to.
 void BM_StWarpSketch_Quality(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
   const char* const names[] = {"heavy", "heroic", "cartoon", "posed"};
@@ -151,7 +155,11 @@ void BM_StWarpSketch_Quality(benchmark::State& state) {
   Mesh out = m;
   for (auto _ : state) out.positions = deform::apply_st_warp(m, w.binding, s.vectors, w.zones, {}, s.outlines.get());
   const deform::Metrics q = deform::measure(m, out, w.parts, s.outlines.get(), &s.vectors);
-  state.SetLabel(name);
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx",
+                static_cast<unsigned long long>(graph::hash64(std::string_view(reinterpret_cast<const char*>(out.positions.data()),
+                                                                                out.positions.size() * sizeof(glm::vec3)))));
+  state.SetLabel(name + " positions " + hash);
   state.counters["vertices"] = static_cast<double>(m.vertex_count());
   state.counters["folds_left"] = static_cast<double>(q.flipped_triangles);
   state.counters["mean_iou"] = q.mean_iou;
