@@ -3,8 +3,8 @@
 // triangles (each triangle split into four at its edge midpoints; the subdivision is not timed).
 // Reported: time per call on one core, and the process's peak resident memory after each case.
 #include <benchmark/benchmark.h>
-#include <cstdio>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
