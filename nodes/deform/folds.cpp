@@ -563,13 +563,12 @@ struct Folding {
     std::vector<uint32_t> term_at, term_end, bounds_at, term_of;  // per welded vertex; UINT32_MAX: none
     std::vector<uint8_t> moved;                  // per welded vertex
     std::vector<uint8_t> vertex_moved;           // per mesh vertex, set and used by one look at the folds
-    // The positions a repair began from, and the mesh vertices written since they were taken
-    // (`written`, while `guided`): each repair after the first brings only those up to date
-    // (copying every position, 1.2 MB at 104K vertices, took 0.2-0.3 ms of heavy.svg's edit there,
-    // over its five later repairs).
+    // The positions a repair began from (empty until the first repair takes them all), and the
+    // mesh vertices written since they were taken: each repair after the first brings only those
+    // up to date (copying every position, 1.2 MB at 104K vertices, took 0.2-0.3 ms of heavy.svg's
+    // edit there, over its five later repairs).
     std::vector<glm::vec3> guide;
     std::vector<uint32_t> written;
-    bool guided = false;
     std::vector<uint32_t> slotted, vertex_slotted, termed, bounded, movers;  // what was set, to clear
   } scratch;
 };
@@ -742,11 +741,10 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // neighbouring triangles reshaped too, and with Unfold::Outline a fold still there after the
   // first round frees its outline vertices.
   const int kSweeps = 4, kRingFrom = 4, kUnlockFrom = 1, kMaxRings = 6, kStall = 4, kRingEvery = 2;
-  if (z.guided && z.guide.size() == deformed.size())
+  if (z.guide.size() == deformed.size())
     for (uint32_t v : z.written) z.guide[v] = deformed[v];
   else
     z.guide.assign(deformed.begin(), deformed.end());  // into the memory the last repair used
-  z.guided = true;
   z.written.clear();
   const std::vector<glm::vec3>& guide = z.guide;  // the warp, whose edges the repair keeps where it can
   // Vertices whose x and y are held: with Unfold::Outline, the parts' outlines, until a fold
