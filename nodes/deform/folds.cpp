@@ -158,12 +158,18 @@ std::vector<uint32_t> scan(const FlipTest& is_flipped, size_t triangles, double 
 }
 
 // scan(), but testing only the triangles with a vertex `moved`; any other is flipped as it was,
-// where `was[i] == stamp`. With `near` (per triangle), FlipTest's second test, writing it.
+// where `was[i] == stamp`. With `near` (per triangle), FlipTest's second test, writing it; or,
+// unless `measure`, near set.
 std::vector<uint32_t> rescan(const FlipTest& is_flipped, const glm::uvec3* tris, size_t triangles, const uint8_t* moved,
-                             const uint32_t* was, uint32_t stamp, double k, uint8_t* near) {
+                             const uint32_t* was, uint32_t stamp, double k, uint8_t* near, bool measure) {
   return collect(triangles, [&](uint32_t i) {
     const glm::uvec3 t = tris[i];
-    if (moved[t.x] | moved[t.y] | moved[t.z]) return near ? is_flipped(i, k, near[i]) : is_flipped(i);
+    if (moved[t.x] | moved[t.y] | moved[t.z]) {
+      if (!near) return is_flipped(i);
+      if (measure) return is_flipped(i, k, near[i]);
+      near[i] = 1;
+      return is_flipped(i);
+    }
     return was[i] == stamp;
   });
 }
@@ -545,12 +551,14 @@ struct Folding {
   std::vector<uint32_t> folds;
   bool undone = false;  // the last repair made things worse, and was undone: all is as it was before it
   // For the folds judged again by new turns (rejudge): per triangle, whether its outcome could
-  // change with a turn of up to kNearTurn (FlipTest), as it was last tested: by the first judge,
-  // or after a carry moved it; a triangle the rounds tested again is near, unmeasured (they test
-  // the same triangles round after round, and measuring each time cost more than testing them
-  // again once: at 15.6K vertices, with no carry, the edit was 3% slower). Empty for a coarse
-  // copy's, and once it no longer holds.
+  // change with a turn of up to kNearTurn (FlipTest) from `near_turns`, as it was last tested: by
+  // the first judge, or after a carry moved it; a triangle tested again by the rounds, by a
+  // repair's look at its folds or under other turns, and one a repair's undo moved back, is near,
+  // unmeasured (the rounds test the same triangles round after round, and measuring each time cost
+  // more than testing them again once: at 15.6K vertices, with no carry, the edit was 3% slower).
+  // Empty for a coarse copy's.
   std::vector<uint8_t> near;
+  std::vector<double> near_turns;
   Centres rest;  // the parts' centres at rest, found by the first judge for rejudge
   // A repair's per-vertex and per-triangle marks, kept for the next repair: each leaves them as
   // it found them, clearing only what it touched (allocating and clearing them for every repair
@@ -597,22 +605,25 @@ Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_
   g.turns = turns_from(original, g.rest, warped, labels, part_count);
   g.near.resize(original.triangles.size());
   g.folds = scan(FlipTest(original, warped, labels, g.turns, &f.rest_normal), original.triangles.size(), kNearTurn, g.near.data());
+  g.near_turns = g.turns;
   return g;
 }
 
 // judge() after a repair: the parts' new turns, and the folds they judge. Where no part turned
-// by kNearTurn or more since `folding`, only the triangles near the test's threshold are tested
-// again; the others keep their outcome, which `g.folds` holds (the same folds as testing every
-// triangle finds).
+// by kNearTurn or more from the turns the triangles were measured by, only the triangles near the
+// test's threshold are tested again; the others keep their outcome, which `g.folds` holds (the
+// same folds as testing every triangle finds).
 void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
              const std::vector<glm::vec3>& deformed) {
   if (g.rest.mean.size() != part_count) g.rest = centres(original.positions, labels, part_count);
   std::vector<double> turns = turns_from(original, g.rest, deformed, labels, part_count);
   double most = 0;
-  for (size_t p = 0; p < turns.size() && g.near.size() == original.triangles.size(); ++p)
-    most = std::max(most, std::abs(std::remainder(turns[p] - g.turns[p], 2 * M_PI)));
-  if (g.near.size() != original.triangles.size() || !(most < 0.9 * kNearTurn)) {
+  const bool measured = g.near.size() == original.triangles.size() && g.near_turns.size() == turns.size();
+  for (size_t p = 0; p < turns.size() && measured; ++p)
+    most = std::max(most, std::abs(std::remainder(turns[p] - g.near_turns[p], 2 * M_PI)));
+  if (!measured || !(most < 0.9 * kNearTurn)) {
     g.turns = std::move(turns);
+    g.near.clear();
     g.folds = scan(FlipTest(original, deformed, labels, g.turns, &f.rest_normal), original.triangles.size());
     return;
   }
@@ -639,7 +650,6 @@ void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labe
   std::sort(kept.begin(), kept.end());
   g.folds.resize(kept.size() + flipped_near.size());
   std::merge(kept.begin(), kept.end(), flipped_near.begin(), flipped_near.end(), g.folds.begin());
-  g.near.clear();  // for this judge only
 }
 
 // relax_folds, in at most `rounds` rounds, from `g.folds`, which it updates.
@@ -687,6 +697,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   };
   std::vector<uint32_t> region, frontier, next_ring, next;
   uint8_t* near = g.near.size() == T ? g.near.data() : nullptr;  // kept as the triangles are tested again
+  const bool measure_near = near && g.near_turns == turns;
   uint32_t round_id = z.round;
   const Clear clear{z, round_id};
   // The folds after moving `region`: its triangles and the folds before, looked at again (or,
@@ -704,7 +715,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
       for (uint32_t w : region)
         for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) moved_at[f.at[j]] = 1;
       for (uint32_t i : folds) seen[i] = round_id;
-      next = rescan(is_flipped, original.triangles.data(), T, moved_at.data(), seen.data(), round_id, kNearTurn, near);
+      next = rescan(is_flipped, original.triangles.data(), T, moved_at.data(), seen.data(), round_id, kNearTurn, near, measure_near);
     } else {
       auto recheck = [&](uint32_t i) {
         if (seen[i] == round_id) return;
@@ -1004,10 +1015,82 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     for (const auto& [v, p] : saved) deformed[v] = p;
     for (const auto& [v, p] : carried) deformed[v] = p;
     folds = folds_before;
-    g.near.clear();  // no longer as the triangles were last tested
+    if (near)  // what moved back is no longer as it was last tested
+      for (const auto* list : {&saved, &carried})
+        for (const auto& moved_back : *list)
+          for (uint32_t k = f.tri_first[f.weld[moved_back.first]]; k < f.tri_first[f.weld[moved_back.first] + 1]; ++k) near[f.tri_of[k]] = 1;
     return before;
   }
   return folds.size();
+}
+
+// Passes of the last look at the folds left (settle_in_depth), at most.
+constexpr int kDepthPasses = 8;
+
+// The last look at the folds the repairs left, judged by the parts' final turns: each vertex of
+// a fold tries places in depth alone, and keeps the one that leaves fewest of its own triangles
+// flipped. Its x and y are kept, so the front view stays as the repairs left it: each part's
+// outline, its drawing's bound and the parts' turns (which are taken in the front view) with it.
+// The places: its neighbours' mean depth, halfway there, and a quarter to four of its mean edge
+// lengths nearer or further. Up to kDepthPasses passes, while a vertex finds a better place.
+// (Measured on the four sketches at 15.6K, 60K, 104K and 235K vertices, with the judge by the
+// final turns before it: the folds left fall from 23 to 12, where the rounds and the look at each
+// fold's vertices had stalled; the judge alone finds the cartoon's one fold left at 60K, which
+// this then takes.)
+void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, const FoldTopology& f,
+                     std::vector<glm::vec3>& deformed) {
+  const FlipTest is_flipped(original, deformed, labels, g.turns, &f.rest_normal);
+  auto flipped_around = [&](uint32_t w) {
+    int n = 0;
+    for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) n += is_flipped(f.tri_of[k]);
+    return n;
+  };
+  std::vector<uint8_t> in_region(f.vertex_of.size(), 0);
+  std::vector<uint32_t> region, moved, tested;
+  for (int pass = 0; pass < kDepthPasses && !g.folds.empty(); ++pass) {
+    region.clear(), moved.clear();
+    for (uint32_t i : g.folds)
+      for (uint32_t v : {original.triangles[i].x, original.triangles[i].y, original.triangles[i].z})
+        if (!in_region[f.weld[v]] && !g.pinned[f.weld[v]]) in_region[f.weld[v]] = 1, region.push_back(f.weld[v]);
+    for (uint32_t w : region) {
+      in_region[w] = 0;
+      const int n = f.nb_first[w + 1] - f.nb_first[w];
+      int best = flipped_around(w);
+      if (best == 0 || n == 0) continue;
+      const glm::vec3 now = deformed[f.vertex_of[w]];
+      float mean_z = 0, edge = 0;
+      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) {
+        const glm::vec3 q = deformed[f.vertex_of[f.nb[j]]];
+        mean_z += q.z, edge += glm::length(q - now);
+      }
+      mean_z /= float(n), edge /= float(n);
+      auto put = [&](float z) {
+        for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]].z = z;
+      };
+      float keep = now.z;
+      const float k[] = {0.25f, -0.25f, 0.5f, -0.5f, 1, -1, 2, -2, 4, -4};
+      auto consider = [&](float z) {
+        put(z);
+        const int flipped = flipped_around(w);
+        if (flipped < best) best = flipped, keep = z;
+      };
+      consider(mean_z);
+      consider(0.5f * (now.z + mean_z));
+      for (float c : k) consider(now.z + c * edge);
+      put(keep);
+      if (keep != now.z) moved.push_back(w);
+    }
+    if (moved.empty()) break;
+    // The folds again: those there were, and the triangles around what moved.
+    tested = g.folds;
+    for (uint32_t w : moved)
+      for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) tested.push_back(f.tri_of[k]);
+    std::sort(tested.begin(), tested.end());
+    tested.erase(std::unique(tested.begin(), tested.end()), tested.end());
+    g.folds.clear();
+    for (uint32_t i : tested)
+      if (is_flipped(i)) g.folds.push_back(i);
+  }
 }
 }  // namespace
 
@@ -1030,6 +1113,7 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
   // the heavy sketch kept 2 there).
   if (how == Unfold::None) return 0;
   Folding g = folding(original, labels, part_count, f, deformed, true);
+  if (g.folds.empty()) return 0;  // nothing to repair, and nothing moves
   const bool anchored = how == Unfold::Outline && outline.size() == f.vertex_of.size() && f.vertex_of.size() < kFineMeshVertices;
   size_t left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kFirstRounds, g, anchored);
   // The first repair moves the most (through a coarse copy, much of the mesh), and so the parts'
@@ -1042,7 +1126,12 @@ size_t relax_folds(const Mesh& original, const std::vector<uint16_t>& labels, si
     left = repair(original, labels, part_count, f, outline, drawn, deformed, how, shares_of, coarse, kRounds, g);
     if (g.undone) break;  // all is as it was, so another repair would do the same
   }
-  return left;
+  // The folds left, as Metrics counts them: judged by the parts' turns where the repairs left
+  // them (the repairs after the first judge by the turns after it, and may leave a fold those do
+  // not see), and settled in depth.
+  rejudge(g, original, labels, part_count, f, deformed);
+  settle_in_depth(g, original, labels, f, deformed);
+  return g.folds.size();
 }
 
 }  // namespace scaffold::deform

@@ -654,6 +654,12 @@ TEST(StWarp, OnAFineMeshTheFoldRepairLeavesNoFold) {
   // a shin, out sideways), and 0.838 when what followed the copy could leave its part's drawing.
   EXPECT_GT(repaired.mean_iou, 0.865);
   EXPECT_GT(repaired.min_iou, 0.72);
+  // The cartoon sketch on the same binding: its last fold was one the later repairs did not see
+  // (they judge by the parts' turns after the first), left for Metrics to count. The folds are
+  // judged last by the turns where the repairs left the parts, and it goes in depth alone.
+  const bench::Sketch cartoon = bench::sketch_on("cartoon", m, parts, h.anatomy);
+  out.positions = apply_st_warp(m, binding, cartoon.vectors, zones, opt, cartoon.outlines.get());
+  EXPECT_EQ(measure(m, out, parts, cartoon.outlines.get(), &cartoon.vectors).flipped_triangles, 0u);
 }
 
 TEST(FoldRepair, ABindingsCoarseCopyIsMadeForAFineMeshAndIsAtMostAThirdOfIt) {
