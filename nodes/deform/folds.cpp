@@ -652,6 +652,13 @@ void rejudge(Folding& g, const Mesh& original, const std::vector<uint16_t>& labe
   std::merge(kept.begin(), kept.end(), flipped_near.begin(), flipped_near.end(), g.folds.begin());
 }
 
+// How many of welded vertex w's triangles are flipped: what a look at a fold's vertices lowers.
+int flipped_around(const FlipTest& is_flipped, const FoldTopology& f, uint32_t w) {
+  int n = 0;
+  for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) n += is_flipped(f.tri_of[k]);
+  return n;
+}
+
 // relax_folds, in at most `rounds` rounds, from `g.folds`, which it updates.
 size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
               const std::vector<uint8_t>& outline, const std::vector<DrawnBound>& drawn, std::vector<glm::vec3>& deformed, Unfold how,
@@ -962,11 +969,6 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // Last, a local search at each vertex of a fold that is left: the vertex tries the mean of its
   // neighbours, halfway there, and where the warp put it, and takes whichever leaves fewest of
   // its own triangles flipped (the sweeps settle on a compromise a single vertex can leave).
-  auto flipped_around = [&](uint32_t w) {
-    int n = 0;
-    for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) n += is_flipped(f.tri_of[k]);
-    return n;
-  };
   for (int pass = 0; pass < 8 && !folds.empty(); ++pass) {
     ++round_id;
     region.clear();
@@ -975,7 +977,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         if (stamp[f.weld[v]] != round_id && !pinned[f.weld[v]]) stamp[f.weld[v]] = round_id, region.push_back(f.weld[v]);
     bool improved = false;
     for (uint32_t w : region) {
-      int best = flipped_around(w);
+      int best = flipped_around(is_flipped, f, w);
       if (best == 0) continue;
       const glm::vec3 now = deformed[f.vertex_of[w]];
       glm::vec3 mean(0);
@@ -990,7 +992,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
       for (const glm::vec3 c : {mean, 0.5f * (now + mean), guide[f.vertex_of[w]]}) {
         const glm::vec3 x = constrain(w, c);
         put(x);
-        const int k = flipped_around(w);
+        const int k = flipped_around(is_flipped, f, w);
         if (k < best) best = k, keep = x;
       }
       put(keep);
@@ -1017,8 +1019,10 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
     folds = folds_before;
     if (near)  // what moved back is no longer as it was last tested
       for (const auto* list : {&saved, &carried})
-        for (const auto& moved_back : *list)
-          for (uint32_t k = f.tri_first[f.weld[moved_back.first]]; k < f.tri_first[f.weld[moved_back.first] + 1]; ++k) near[f.tri_of[k]] = 1;
+        for (const auto& moved_back : *list) {
+          const int w = f.weld[moved_back.first];
+          for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) near[f.tri_of[k]] = 1;
+        }
     return before;
   }
   return folds.size();
@@ -1040,11 +1044,6 @@ constexpr int kDepthPasses = 8;
 void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, const FoldTopology& f,
                      std::vector<glm::vec3>& deformed) {
   const FlipTest is_flipped(original, deformed, labels, g.turns, &f.rest_normal);
-  auto flipped_around = [&](uint32_t w) {
-    int n = 0;
-    for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) n += is_flipped(f.tri_of[k]);
-    return n;
-  };
   std::vector<uint8_t> in_region(f.vertex_of.size(), 0);
   std::vector<uint32_t> region, moved, tested;
   for (int pass = 0; pass < kDepthPasses && !g.folds.empty(); ++pass) {
@@ -1055,7 +1054,7 @@ void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_
     for (uint32_t w : region) {
       in_region[w] = 0;
       const int n = f.nb_first[w + 1] - f.nb_first[w];
-      int best = flipped_around(w);
+      int best = flipped_around(is_flipped, f, w);
       if (best == 0 || n == 0) continue;
       const glm::vec3 now = deformed[f.vertex_of[w]];
       float mean_z = 0, edge = 0;
@@ -1068,15 +1067,15 @@ void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_
         for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]].z = z;
       };
       float keep = now.z;
-      const float k[] = {0.25f, -0.25f, 0.5f, -0.5f, 1, -1, 2, -2, 4, -4};
+      const float steps[] = {0.25f, -0.25f, 0.5f, -0.5f, 1, -1, 2, -2, 4, -4};  // in mean edges
       auto consider = [&](float z) {
         put(z);
-        const int flipped = flipped_around(w);
+        const int flipped = flipped_around(is_flipped, f, w);
         if (flipped < best) best = flipped, keep = z;
       };
       consider(mean_z);
       consider(0.5f * (now.z + mean_z));
-      for (float c : k) consider(now.z + c * edge);
+      for (float step : steps) consider(now.z + step * edge);
       put(keep);
       if (keep != now.z) moved.push_back(w);
     }
