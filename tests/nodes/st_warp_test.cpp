@@ -495,6 +495,27 @@ TEST(StWarp, TheFoldRepairKeepsEachPartWithinItsDrawing) {
                          << " put them, by up to " << worst;
 }
 
+TEST(FoldRepair, TheFoldsItReportsLeftAreTheOnesMetricsCounts) {
+  // The repair's own count of the folds it leaves is what Metrics counts on its result, judged by
+  // the parts' turns where the repair left them, and not by the turns its later repairs judged by
+  // (judged so, it reported none left on all five of these, where Metrics counted 2 to 12, 28 in
+  // all; 5 are left now). Neighbours drawn so far apart in size that folds are left.
+  const Rig& r = bcn();
+  const FoldTopology topo = fold_topology(*r.mesh);
+  auto count = [&](const std::vector<glm::vec3>& p) {
+    return flipped_triangles(*r.mesh, p, r.parts.labels, part_turns(*r.mesh, p, r.parts.labels, r.parts.names.size())).size();
+  };
+  const std::pair<double, double> sizes[] = {{0.2, 4.0}, {0.15, 6.0}, {0.1, 8.0}, {2.5, 0.3}, {5.0, 0.2}};
+  for (const auto& [small, big] : sizes) {
+    WarpOptions opt{true, 0.1, 0, Unfold::None};
+    std::vector<glm::vec3> p =
+        apply_st_warp(*r.mesh, bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt), alternating(r.source, small, big), r.zones, opt);
+    const size_t before = count(p);
+    const size_t left = relax_folds(*r.mesh, r.parts.labels, r.parts.names.size(), topo, {}, {}, p, Unfold::All);
+    EXPECT_EQ(left, count(p)) << small << ", " << big << ": of " << before;
+  }
+}
+
 TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
   const Rig& r = bcn();
   const FoldTopology topo = fold_topology(*r.mesh);
