@@ -1028,24 +1028,42 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   return folds.size();
 }
 
-// Passes of the last look at the folds left (settle_in_depth), at most.
+// Passes of the last look at the folds left (settle_in_depth), at most, and how far in depth it
+// may move a vertex from where the repairs left it: so many of the vertex's mean edge lengths at
+// rest, and no more than this share of the mesh's diagonal at rest (5.5 mm on a human 1.8 m tall).
 constexpr int kDepthPasses = 8;
+constexpr float kDepthReach = 2, kDepthReachOfSize = 0.003f;
 
 // The last look at the folds the repairs left, judged by the parts' final turns: each vertex of
 // a fold tries places in depth alone, and keeps the one that leaves fewest of its own triangles
 // flipped. Its x and y are kept, so the front view stays as the repairs left it: each part's
 // outline, its drawing's bound and the parts' turns (which are taken in the front view) with it.
-// The places: its neighbours' mean depth, halfway there, and a quarter to four of its mean edge
-// lengths nearer or further. Up to kDepthPasses passes, while a vertex finds a better place.
-// (Measured on the four sketches at 15.6K, 60K, 104K and 235K vertices, with the judge by the
-// final turns before it: the folds left fall from 23 to 12, where the rounds and the look at each
-// fold's vertices had stalled; the judge alone finds the cartoon's one fold left at 60K, which
-// this then takes.)
+// The places: its neighbours' mean depth, halfway there, and a quarter to two of its mean edge
+// lengths at rest nearer or further than where the repairs left it, never further from there than
+// kDepthReach of them or kDepthReachOfSize of the mesh. Up to kDepthPasses passes, while a vertex
+// finds a better place. Measured on the four sketches at 15.6K, 60K, 104K and 235K vertices, with
+// the judge by the final turns before it: the folds left fall from 23 to 11, where the rounds and
+// the look at each fold's vertices had stalled (the judge alone finds the cartoon's one fold left
+// at 60K, which this then takes), no vertex moving more than 4.5 mm. Bounded otherwise, it moved
+// too far for the folds it took: with steps from where a vertex is now, in its edges as they are
+// now, the steps ran away over the passes (on the 1.39M-vertex mesh, whose neck keeps hundreds
+// of folds, each step lengthened the neighbours' edges and so their next steps, and a sheet at
+// the neck reached 14 cm out in depth); bounded by the edges where the repairs left them, which
+// are long at that neck, 3.7 cm; by the rest edges alone, 0.45 of HUMAN.blend's 14 units of
+// diagonal, whose arms' long thin triangles then reached out behind the shoulder. As shipped,
+// HUMAN.blend's posed sketch keeps 7 folds rather than 12, moved 0.035 at most.
 void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_t>& labels, const FoldTopology& f,
                      std::vector<glm::vec3>& deformed) {
+  if (g.folds.empty()) return;
   const FlipTest is_flipped(original, deformed, labels, g.turns, &f.rest_normal);
   std::vector<uint8_t> in_region(f.vertex_of.size(), 0);
   std::vector<uint32_t> region, moved, tested;
+  // Per welded vertex once looked at: its depth where the repairs left it, and its mean edge
+  // length at rest.
+  std::vector<float> z_left(f.vertex_of.size(), 0), edge_rest(f.vertex_of.size(), -1);
+  glm::vec3 lo = original.positions.front(), hi = lo;
+  for (const glm::vec3& p : original.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const float most = kDepthReachOfSize * glm::length(hi - lo);
   for (int pass = 0; pass < kDepthPasses && !g.folds.empty(); ++pass) {
     region.clear(), moved.clear();
     for (uint32_t i : g.folds)
@@ -1057,25 +1075,29 @@ void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_
       int best = flipped_around(is_flipped, f, w);
       if (best == 0 || n == 0) continue;
       const glm::vec3 now = deformed[f.vertex_of[w]];
-      float mean_z = 0, edge = 0;
-      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) {
-        const glm::vec3 q = deformed[f.vertex_of[f.nb[j]]];
-        mean_z += q.z, edge += glm::length(q - now);
+      if (edge_rest[w] < 0) {
+        const glm::vec3 at = original.positions[f.vertex_of[w]];
+        float edge = 0;
+        for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) edge += glm::length(original.positions[f.vertex_of[f.nb[j]]] - at);
+        z_left[w] = now.z, edge_rest[w] = edge / float(n);
       }
-      mean_z /= float(n), edge /= float(n);
+      const float z0 = z_left[w], reach = std::min(kDepthReach * edge_rest[w], most);
+      float mean_z = 0;
+      for (int j = f.nb_first[w]; j < f.nb_first[w + 1]; ++j) mean_z += deformed[f.vertex_of[f.nb[j]]].z;
+      mean_z /= float(n);
       auto put = [&](float z) {
         for (uint32_t j = f.at_first[w]; j < f.at_first[w + 1]; ++j) deformed[f.at[j]].z = z;
       };
       float keep = now.z;
-      const float steps[] = {0.25f, -0.25f, 0.5f, -0.5f, 1, -1, 2, -2, 4, -4};  // in mean edges
+      const float steps[] = {0.25f, -0.25f, 0.5f, -0.5f, 1, -1, 2, -2};  // in mean edges
       auto consider = [&](float z) {
-        put(z);
+        put(std::clamp(z, z0 - reach, z0 + reach));
         const int flipped = flipped_around(is_flipped, f, w);
-        if (flipped < best) best = flipped, keep = z;
+        if (flipped < best) best = flipped, keep = deformed[f.vertex_of[w]].z;
       };
       consider(mean_z);
       consider(0.5f * (now.z + mean_z));
-      for (float step : steps) consider(now.z + step * edge);
+      for (float step : steps) consider(z0 + step * edge_rest[w]);
       put(keep);
       if (keep != now.z) moved.push_back(w);
     }

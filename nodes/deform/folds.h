@@ -155,8 +155,9 @@ using SharesOf = std::function<void(uint32_t vertex, std::vector<std::pair<uint1
 // (twelve repairs at most); the parts' turns the flip test follows are taken from the warp, and again
 // after the first repair. Last, the folds are judged by the parts' turns where the repairs left
 // them, as Metrics judges them, and each vertex of a fold left tries places in depth alone (its x
-// and y kept, so that the front view does not change). Returns how many triangles are still
-// flipped, as flipped_triangles counts them with part_turns of the result.
+// and y kept, so that the front view does not change; no further than two of its edges at rest
+// or 0.3% of the mesh's diagonal). Returns how many triangles are still flipped, as
+// flipped_triangles counts them with part_turns of the result.
 //
 // Written by hand: the repair runs at every sketch edit, so it must touch only the folds'
 // neighbourhoods; a sparse solver over the same energy (Eigen's LDLT, tried) took 200-400 ms at

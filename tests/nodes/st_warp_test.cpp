@@ -499,7 +499,7 @@ TEST(FoldRepair, TheFoldsItReportsLeftAreTheOnesMetricsCounts) {
   // The repair's own count of the folds it leaves is what Metrics counts on its result, judged by
   // the parts' turns where the repair left them, and not by the turns its later repairs judged by
   // (judged so, it reported none left on all five of these, where Metrics counted 2 to 12, 28 in
-  // all; 5 are left now). Neighbours drawn so far apart in size that folds are left.
+  // all; 21 are left now). Neighbours drawn so far apart in size that folds are left.
   const Rig& r = bcn();
   const FoldTopology topo = fold_topology(*r.mesh);
   auto count = [&](const std::vector<glm::vec3>& p) {
