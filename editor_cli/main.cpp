@@ -351,6 +351,16 @@ int main(int argc, char** argv) {
         std::cerr << diags.format() << graph_path << ": not edited, it does not parse\n";
         return kUsage;
       }
+      // The edits are checked first as `run --set` checks them, so that an error points at what
+      // the user typed (`mesh.pa th=3`: no such parameter), not at an edited text they never saw.
+      {
+        g::Diagnostics first;
+        g::check_graph(ast, overrides, first);
+        if (first.has_errors()) {
+          std::cerr << first.format() << graph_path << ": not edited\n";
+          return kUsage;
+        }
+      }
       const std::string text = g::apply_edits(ast, overrides, diags);
       // The edited file must still check before it replaces the old one.
       g::SourceFile edited{graph_path, text};

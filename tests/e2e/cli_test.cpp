@@ -697,6 +697,15 @@ TEST_F(Cli, SetEditsTheFileKeepingComments) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("is not one of"), std::string::npos) << bad.err;
   EXPECT_EQ(read(g), before);
+  // A mistyped parameter is named as typed, at the --set it came from, and nothing else is
+  // blamed: no parse error in an edited text the user never saw, no error on a later line.
+  auto typo = scaffold("set " + quote(g) + " " + quote("mesh.pa th=b.obj"));
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("--set:1:6: error: LoadMesh 'mesh': parameter 'pa th' does not exist; did you mean 'path'?"), std::string::npos)
+      << typo.err;
+  EXPECT_EQ(typo.err.find("expected '='"), std::string::npos) << typo.err;
+  EXPECT_EQ(typo.err.find("unknown name"), std::string::npos) << typo.err;
+  EXPECT_EQ(read(g), before);
 }
 
 TEST_F(Cli, RunSetOverridesOneParameter) {
