@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -95,10 +96,12 @@ std::string beside_name(const std::string& path, const char* what) {
   return path + what + std::to_string(::getpid()) + "." + std::to_string(counter++) + "." + std::to_string(rd() % 100000);
 }
 
-// Writes `bytes` to a new temporary file beside `path` (its folder made if missing) and returns
-// it; throws naming `path`, leaving no temporary file.
-std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& bytes) {
-  const fs::path target(path);
+// Writes `bytes` to a new temporary file beside `target` (its folder made if missing), with the
+// permissions of the file there if there is one (a file made private stays private, a script
+// stays executable), and returns it; throws naming `path`, the name the user gave, leaving no
+// temporary file.
+std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& target_path, const std::string& bytes) {
+  const fs::path target(target_path);
   std::error_code ec;
   if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
     // Said as what it is: the open below would say only "No such file or directory".
@@ -107,10 +110,12 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
     fs::create_directories(folder, ec);
     if (ec) throw std::runtime_error(path + ": cannot write: its folder " + folder.string() + " cannot be made: " + ec.message());
   }
-  auto flight = std::make_unique<InFlight>(beside_name(path, ".tmp."));
+  auto flight = std::make_unique<InFlight>(beside_name(target_path, ".tmp."));
   const std::string& tmp = flight->path();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  struct stat was {};
+  if (::stat(target_path.c_str(), &was) == 0 && S_ISREG(was.st_mode)) (void)::fchmod(fd, was.st_mode & 07777);
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -131,6 +136,18 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
   return flight;
 }
 }  // namespace
+
+std::string written_path(const std::string& path) {
+  std::string at = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(at, ec)) || ec) return at;
+    const fs::path to = fs::read_symlink(at, ec);
+    if (ec) return at;
+    at = to.is_absolute() ? to.string() : (fs::path(at).parent_path() / to).string();
+  }
+  throw std::runtime_error(path + ": cannot write: too many levels of symbolic links");
+}
 
 namespace {
 // Where a temporary's or kept copy's suffix begins in its file name (`name.tmp.<pid>.<n>.<r>`,
@@ -162,7 +179,13 @@ void remove_stale_temporaries(const std::vector<std::string>& paths) {
   // Each folder read once, for the names of the targets in it.
   std::map<fs::path, std::set<std::string>> names_in;
   for (const std::string& path : paths) {
-    const fs::path target(path);
+    std::string at;
+    try {
+      at = written_path(path);
+    } catch (const std::runtime_error&) {
+      continue;  // a loop of links: its write will say so
+    }
+    const fs::path target(at);
     names_in[target.has_parent_path() ? target.parent_path() : fs::path(".")].insert(target.filename().string());
   }
   for (const auto& [folder, names] : names_in) {
@@ -203,13 +226,16 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
     bool existed = false;
   };
   std::vector<Staged> staged;
+  // Each target through any symbolic link at its path, so that the link stays (written_path).
+  std::vector<std::string> targets;
+  for (const auto& [path, bytes] : files) targets.push_back(written_path(path));
   auto discard = [&](size_t from) {
     for (size_t k = from; k < staged.size(); ++k) ::unlink(staged[k].tmp->path().c_str());
   };
   for (size_t i = 0; i < files.size(); ++i) {
     if (same_content(files[i].first, files[i].second)) continue;
     try {
-      staged.push_back({i, write_temporary(files[i].first, files[i].second), nullptr, false});
+      staged.push_back({i, write_temporary(files[i].first, targets[i], files[i].second), nullptr, false});
     } catch (...) {
       discard(0);
       throw;
@@ -218,7 +244,8 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
   // Then the renames, each target kept under a second name until the last is in, so that a
   // rename that fails can put back the ones before it (a target that was not there is removed).
   for (size_t k = 0; k < staged.size(); ++k) {
-    const std::string& path = files[staged[k].index].first;
+    const std::string& named = files[staged[k].index].first;
+    const std::string& path = targets[staged[k].index];
     if (staged.size() > 1 && ::access(path.c_str(), F_OK) == 0) {
       staged[k].existed = true;
       staged[k].kept = std::make_unique<InFlight>(beside_name(path, ".old."));
@@ -229,11 +256,11 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
       discard(k);
       if (staged[k].kept) ::unlink(staged[k].kept->path().c_str());
       for (size_t j = 0; j < k; ++j) {
-        const std::string& done = files[staged[j].index].first;
+        const std::string& done = targets[staged[j].index];
         if (staged[j].kept) ::rename(staged[j].kept->path().c_str(), done.c_str());
         else if (!staged[j].existed) ::unlink(done.c_str());
       }
-      throw std::runtime_error(path + ": cannot replace: " + err);
+      throw std::runtime_error(named + ": cannot replace: " + err);
     }
   }
   for (const Staged& s : staged) {

@@ -13,8 +13,16 @@ namespace scaffold::graph {
 enum class WriteResult { Written, Unchanged };
 
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
-// holds exactly these bytes it is not touched. Throws std::runtime_error naming the path.
+// holds exactly these bytes it is not touched. A file replaced keeps its permissions, and a
+// symbolic link at `path` stays: the file it points to is written (written_path), as an editor
+// writes through a link, so that an output linked into a game's asset folder lands there. Throws
+// std::runtime_error naming the path.
 WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Where a write to `path` lands: the file a symbolic link there points to, through any chain of
+// links (that of a link to nothing is made); `path` itself if it is no link. Throws
+// std::runtime_error naming `path` for a loop of links.
+std::string written_path(const std::string& path);
 
 // Removes the temporaries and kept copies beside `paths` (`hero.glb.tmp.<pid>...`) that a write
 // killed where no handler runs left (kill -9, a crash, a power cut): those of a process gone for a

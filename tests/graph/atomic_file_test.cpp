@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -118,6 +119,54 @@ TEST(AtomicFiles, ACtrlCDuringAWriteLeavesNoTemporaryFile) {
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{});
 }
 
+// An output linked elsewhere (out/hero.glb a link into a game's asset folder, a graph in a
+// project linked from a shared repository) is written where the link points, and stays a link:
+// a write that replaced the link left the asset as it was and the link gone. Relative links,
+// chains of links and a link to nothing yet are followed; a loop of links is an error naming
+// the path.
+TEST(AtomicFiles, AWriteThroughASymbolicLinkWritesItsTargetAndKeepsTheLink) {
+  TempDir dir;
+  dir.write("assets/hero.glb", "old");
+  fs::create_directories(dir.file("out"));
+  fs::create_symlink("../assets/hero.glb", dir.file("out/hero.glb"));
+  fs::create_symlink("hero.glb", dir.file("out/alias.glb"));  // a link to the link
+  fs::create_symlink(dir.file("assets/new.glb"), dir.file("out/new.glb"));  // to nothing yet
+  graph::write_file_atomically(dir.file("out/alias.glb"), "new");
+  graph::write_files_atomically({{dir.file("out/new.glb"), "made"}, {dir.file("out/hero.glb"), "newer"}});
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir.file("out/hero.glb"))));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir.file("out/alias.glb"))));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir.file("out/new.glb"))));
+  EXPECT_EQ(read_file(dir.file("assets/hero.glb")), "newer");
+  EXPECT_EQ(read_file(dir.file("assets/new.glb")), "made");
+  EXPECT_EQ(names_in(dir.file("assets")), (std::vector<std::string>{"hero.glb", "new.glb"}));
+  EXPECT_EQ(names_in(dir.file("out")), (std::vector<std::string>{"alias.glb", "hero.glb", "new.glb"}));
+  fs::create_symlink("loop_b.glb", dir.file("out/loop_a.glb"));
+  fs::create_symlink("loop_a.glb", dir.file("out/loop_b.glb"));
+  try {
+    graph::write_file_atomically(dir.file("out/loop_a.glb"), "x");
+    FAIL() << "a loop of links was written";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("out/loop_a.glb") + ": cannot write: too many levels of symbolic links");
+  }
+}
+
+// A file replaced keeps its permissions: one the user made private is not left readable by all,
+// and an executable one stays executable. A new file gets the usual ones.
+TEST(AtomicFiles, AReplacedFileKeepsItsPermissions) {
+  TempDir dir;
+  dir.write("private.json", "old");
+  dir.write("run.sh", "old");
+  fs::permissions(dir.file("private.json"), fs::perms::owner_read | fs::perms::owner_write);
+  fs::permissions(dir.file("run.sh"), fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  graph::write_files_atomically({{dir.file("private.json"), "new"}, {dir.file("run.sh"), "new"}, {dir.file("fresh.json"), "new"}});
+  EXPECT_EQ(fs::status(dir.file("private.json")).permissions(), fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(fs::status(dir.file("run.sh")).permissions(), fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  EXPECT_EQ(static_cast<mode_t>(fs::status(dir.file("fresh.json")).permissions()), 0644 & ~mask);
+  EXPECT_EQ(read_file(dir.file("private.json")), "new");
+}
+
 // A `kill -9` (or a crash, a power cut) leaves a write's temporary where no handler could remove
 // it: a sink's next write of that file removes it once its process is gone, and a day-old one
 // whoever made it, but not another live process's write in progress, nor a file merely named alike.
@@ -146,6 +195,12 @@ TEST(AtomicFiles, AKilledWritesTemporaryIsRemovedByTheNextWrite) {
                                        "other.glb.tmp." + gone + ".0.3"};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(names_in(dir.path()), expected);
+  // A write through a link leaves its temporaries beside the link's target: they are looked for there.
+  dir.write("assets/hero.glb", "old");
+  leave("assets/hero.glb.tmp." + gone + ".0.5", std::chrono::minutes(2));
+  fs::create_symlink(dir.file("assets/hero.glb"), dir.file("linked.glb"));
+  graph::remove_stale_temporaries({dir.file("linked.glb")});
+  EXPECT_EQ(names_in(dir.file("assets")), std::vector<std::string>{"hero.glb"});
 }
 
 }  // namespace
