@@ -110,12 +110,19 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
     fs::create_directories(folder, ec);
     if (ec) throw std::runtime_error(path + ": cannot write: its folder " + folder.string() + " cannot be made: " + ec.message());
   }
+  // A read-only file is not replaced, though the rename could (it needs only the folder to be
+  // writable): a studio's version control (Perforce) keeps files read-only until they are opened
+  // for edit, and an output replaced behind its back would be lost at the next sync, unsaid. As
+  // DCC tools do, the write fails instead; as root too, so judged by the file's mode as well.
+  struct stat was {};
+  const bool exists = ::stat(target_path.c_str(), &was) == 0 && S_ISREG(was.st_mode);
+  if (exists && ((was.st_mode & 0222) == 0 || ::access(target_path.c_str(), W_OK) != 0))
+    throw std::runtime_error(path + ": cannot write: the file is read-only (open it for edit in version control, or make it writable)");
   auto flight = std::make_unique<InFlight>(beside_name(target_path, ".tmp."));
   const std::string& tmp = flight->path();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  struct stat was {};
-  if (::stat(target_path.c_str(), &was) == 0 && S_ISREG(was.st_mode)) (void)::fchmod(fd, was.st_mode & 07777);
+  if (exists) (void)::fchmod(fd, was.st_mode & 07777);
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);

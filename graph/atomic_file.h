@@ -13,7 +13,8 @@ namespace scaffold::graph {
 enum class WriteResult { Written, Unchanged };
 
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
-// holds exactly these bytes it is not touched. A file replaced keeps its permissions, and a
+// holds exactly these bytes it is not touched; a read-only file that does not is not replaced
+// (an error, as below). A file replaced keeps its permissions, and a
 // symbolic link at `path` stays: the file it points to is written (written_path), as an editor
 // writes through a link, so that an output linked into a game's asset folder lands there. Throws
 // std::runtime_error naming the path.

@@ -167,6 +167,27 @@ TEST(AtomicFiles, AReplacedFileKeepsItsPermissions) {
   EXPECT_EQ(read_file(dir.file("private.json")), "new");
 }
 
+// A read-only file (Perforce keeps a file so until it is opened for edit) is not replaced: the
+// set it belongs to fails before any file is touched, naming it, and leaves no temporary. One
+// that already holds the bytes is left alone without a word, so a cached rerun still passes.
+TEST(AtomicFiles, AReadOnlyFileIsNotReplaced) {
+  TempDir dir;
+  dir.write("hero.obj", "old obj");
+  dir.write("hero.mtl", "checked in");
+  fs::permissions(dir.file("hero.mtl"), fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  try {
+    write_files_atomically({{dir.file("hero.obj"), "new obj"}, {dir.file("hero.mtl"), "new mtl"}});
+    FAIL() << "a read-only file was replaced";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir.file("hero.mtl") + ": cannot write: the file is read-only (open it for edit in version control, or make it writable)");
+  }
+  EXPECT_EQ(read_file(dir.file("hero.obj")), "old obj");
+  EXPECT_EQ(read_file(dir.file("hero.mtl")), "checked in");
+  EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"hero.mtl", "hero.obj"}));
+  EXPECT_EQ(graph::write_file_atomically(dir.file("hero.mtl"), "checked in"), WriteResult::Unchanged);
+}
+
 // A `kill -9` (or a crash, a power cut) leaves a write's temporary where no handler could remove
 // it: a sink's next write of that file removes it once its process is gone, and a day-old one
 // whoever made it, but not another live process's write in progress, nor a file merely named alike.
