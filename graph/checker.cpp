@@ -2,6 +2,7 @@
 #include "graph/checker.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -88,10 +89,42 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
   return "";
 }
 
+// Replaces each $NAME and ${NAME} in `text` by the environment variable's value, as a shell
+// would (a studio's project roots: `$PROJECT/assets/hero.fbx`); a $ followed by anything else
+// stays as it is. Returns the name of the first variable that is not set (or is empty), or "".
+std::string expand_variables(std::string& text) {
+  if (text.find('$') == std::string::npos) return "";
+  auto name_char = [](char c, bool first) { return c == '_' || std::isalpha(static_cast<unsigned char>(c)) || (!first && std::isdigit(static_cast<unsigned char>(c))); };
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    if (text[i] != '$' || i + 1 == text.size()) {
+      out += text[i++];
+      continue;
+    }
+    const bool braced = text[i + 1] == '{';
+    const size_t from = i + (braced ? 2 : 1);
+    size_t end = from;
+    while (end < text.size() && name_char(text[end], end == from)) ++end;
+    if (end == from || (braced && (end == text.size() || text[end] != '}'))) {
+      out += text[i++];
+      continue;
+    }
+    const std::string name = text.substr(from, end - from);
+    const char* value = std::getenv(name.c_str());
+    if (!value || !*value) return name;
+    out += value;
+    i = end + (braced ? 1 : 0);
+  }
+  text = out;
+  return "";
+}
+
 // Makes a file parameter absolute: relative paths against the graph's folder, bare names of
 // shipped data files against the data folder. Returns an error message, or "".
 std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir) {
   if ((p.kind != ParamKind::InputFile && p.kind != ParamKind::OutputFile) || v.text.empty()) return "";
+  if (std::string unset = expand_variables(v.text); !unset.empty())
+    return "'" + v.text + "' names the environment variable $" + unset + ", which is not set: set it, or give the whole path";
   if (!p.resource_ext.empty()) {
     if (p.allow_none && v.text == "none") return "";
     const bool bare = v.text.find('/') == std::string::npos && v.text.find('.') == std::string::npos;

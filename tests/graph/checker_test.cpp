@@ -159,6 +159,31 @@ TEST(Checker, APathBeginningWithATildeIsInTheHomeFolder) {
   expect_error(other, "a path may begin with ~/ (your home folder), but not with ~name", 2, 25);
 }
 
+TEST(Checker, APathNamesEnvironmentVariablesAsAShellReadsThem) {
+  // A studio's project roots: `$PROJECT/assets/hero.fbx` had been a folder named "$PROJECT"
+  // beside the graph, and the file "not there". ${NAME} too, and a $ before anything but a name
+  // stays a $.
+  ::setenv("SCAFFOLD_TEST_ROOT", "/studio/show", 1);
+  ::setenv("SCAFFOLD_TEST_EMPTY", "", 1);
+  ::unsetenv("SCAFFOLD_TEST_UNSET");
+  auto c = check("format = 1\nTestWrite(x = n, path = \"$SCAFFOLD_TEST_ROOT/out/${SCAFFOLD_TEST_ROOT}_x$.txt\")\nn = TestNum()\n");
+  ASSERT_TRUE(c.graph) << c.diags.format();
+  EXPECT_EQ(c.graph->nodes[c.graph->sinks[0]].params.at("path").text, "/studio/show/out/studio/show_x$.txt");
+  // Relative once expanded: against the graph's folder, as any relative path.
+  ::setenv("SCAFFOLD_TEST_ROOT", "shots/010", 1);
+  auto relative = check("format = 1\nw = TestWrite(x = n, path = \"x.txt\")\nn = TestNum()\n", {"w.path=${SCAFFOLD_TEST_ROOT}/y.txt"});
+  ASSERT_TRUE(relative.graph) << relative.diags.format();
+  EXPECT_EQ(relative.graph->nodes[relative.graph->find("w")].params.at("path").text,
+            (std::filesystem::current_path() / "dir/shots/010/y.txt").lexically_normal().string());
+  // One not set, or set to nothing, is an error at the path, naming it: not a folder "$NAME".
+  auto unset = check("format = 1\nTestWrite(x = n, path = \"$SCAFFOLD_TEST_UNSET/x.txt\")\nn = TestNum()\n");
+  expect_error(unset, "'$SCAFFOLD_TEST_UNSET/x.txt' names the environment variable $SCAFFOLD_TEST_UNSET, which is not set", 2, 25);
+  auto empty = check("format = 1\nTestWrite(x = n, path = \"${SCAFFOLD_TEST_EMPTY}/x.txt\")\nn = TestNum()\n");
+  expect_error(empty, "names the environment variable $SCAFFOLD_TEST_EMPTY, which is not set", 2, 25);
+  ::unsetenv("SCAFFOLD_TEST_ROOT");
+  ::unsetenv("SCAFFOLD_TEST_EMPTY");
+}
+
 TEST(Checker, TwoNodesWritingOneFileAreRefused) {
   // However the path is spelled; the second writer is pointed at, the first named.
   auto c = check("format = 1\nn = TestNum()\nTestWrite(x = n, path = \"out/x.txt\")\nTestWrite(x = n, path = \"out/../out/./x.txt\")\n");
