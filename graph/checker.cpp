@@ -90,8 +90,8 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
 }
 
 // Replaces each $NAME and ${NAME} in `text` by the environment variable's value, as a shell
-// would (a studio's project roots: `$PROJECT/assets/hero.fbx`); a $ followed by anything else
-// stays as it is. Returns the name of the first variable that is not set (or is empty), or "".
+// would (a studio's project roots: `$PROJECT/assets/hero.fbx`); $$ is a $, and a $ followed by
+// anything else stays as it is. Returns the name of the first variable that is not set (or is empty), or "".
 std::string expand_variables(std::string& text) {
   if (text.find('$') == std::string::npos) return "";
   auto name_char = [](char c, bool first) { return c == '_' || std::isalpha(static_cast<unsigned char>(c)) || (!first && std::isdigit(static_cast<unsigned char>(c))); };
@@ -99,6 +99,11 @@ std::string expand_variables(std::string& text) {
   for (size_t i = 0; i < text.size();) {
     if (text[i] != '$' || i + 1 == text.size()) {
       out += text[i++];
+      continue;
+    }
+    if (text[i + 1] == '$') {  // $$: a $ itself
+      out += '$';
+      i += 2;
       continue;
     }
     const bool braced = text[i + 1] == '{';

@@ -65,7 +65,10 @@ std::string show_graph(const ResolvedGraph& g) {
     for (const auto& p : n.schema->params()) {
       const Literal& v = n.params.at(p.name);
       if (p.optional_file && v.text.empty()) continue;
-      out << (first ? "" : ", ") << p.name << " = " << v.canonical();
+      std::string text = v.canonical();
+      if (p.kind == ParamKind::InputFile || p.kind == ParamKind::OutputFile)  // read again, a $ would name a variable
+        for (size_t at = text.find('$'); at != std::string::npos; at = text.find('$', at + 2)) text.insert(at, 1, '$');
+      out << (first ? "" : ", ") << p.name << " = " << text;
       first = false;
     }
     out << ")\n";

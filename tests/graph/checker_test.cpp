@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "graph/checker.h"
+#include "graph/describe.h"
 
 namespace scaffold::graph {
 namespace {
@@ -169,6 +170,13 @@ TEST(Checker, APathNamesEnvironmentVariablesAsAShellReadsThem) {
   auto c = check("format = 1\nTestWrite(x = n, path = \"$SCAFFOLD_TEST_ROOT/out/${SCAFFOLD_TEST_ROOT}_x$.txt\")\nn = TestNum()\n");
   ASSERT_TRUE(c.graph) << c.diags.format();
   EXPECT_EQ(c.graph->nodes[c.graph->sinks[0]].params.at("path").text, "/studio/show/out/studio/show_x$.txt");
+  // $$ is a $ itself, and `scaffold show` writes a $ of a path so, so that its output reads back
+  // as the same graph.
+  auto dollar = check("format = 1\nTestWrite(x = n, path = \"/a/$$SCAFFOLD_TEST_ROOT.txt\")\nn = TestNum()\n");
+  ASSERT_TRUE(dollar.graph) << dollar.diags.format();
+  EXPECT_EQ(dollar.graph->nodes[dollar.graph->sinks[0]].params.at("path").text, "/a/$SCAFFOLD_TEST_ROOT.txt");
+  const std::string shown = show_graph(*dollar.graph);
+  EXPECT_NE(shown.find("path = \"/a/$$SCAFFOLD_TEST_ROOT.txt\""), std::string::npos) << shown;
   // Relative once expanded: against the graph's folder, as any relative path.
   ::setenv("SCAFFOLD_TEST_ROOT", "shots/010", 1);
   auto relative = check("format = 1\nw = TestWrite(x = n, path = \"x.txt\")\nn = TestNum()\n", {"w.path=${SCAFFOLD_TEST_ROOT}/y.txt"});
