@@ -124,6 +124,18 @@ std::string expand_variables(std::string& text) {
   return "";
 }
 
+// The file `path` names, to tell two paths of one file apart: through a symbolic link at it, as
+// writes go (written_path), and any in its folders; the path itself where that cannot be found.
+std::string file_key(const std::string& path) {
+  try {
+    std::error_code ec;
+    const fs::path file = fs::weakly_canonical(written_path(path), ec);
+    return ec ? path : file.string();
+  } catch (const std::runtime_error&) {
+    return path;  // a loop of links: its read or write says so
+  }
+}
+
 // Makes a file parameter absolute: relative paths against the graph's folder, bare names of
 // shipped data files against the data folder. Returns an error message, or "".
 std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir) {
@@ -279,9 +291,12 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
     int node;
     const SourceFile* src;
     Loc loc;
+    std::string path;  // as resolved, for messages
   };
-  std::map<std::string, std::vector<Site>> writers;  // output path -> the nodes that write it
-  std::map<std::string, int> readers;                // input path -> the first node that reads it
+  // By the file a path names (file_key), so that two paths of one file, through a symbolic link,
+  // are one.
+  std::map<std::string, std::vector<Site>> writers;               // output file -> the nodes that write it
+  std::map<std::string, std::pair<int, std::string>> readers;     // input file -> the first node that reads it, and its path
   for (size_t i = 0; i < g.nodes.size(); ++i) {
     ResolvedNode& n = g.nodes[i];
     if (!n.schema) continue;
@@ -365,9 +380,9 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
           diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
           continue;
         }
-        if (p->kind == ParamKind::OutputFile) writers[v.text].push_back({static_cast<int>(i), a.src, a.value.loc});
+        if (p->kind == ParamKind::OutputFile) writers[file_key(v.text)].push_back({static_cast<int>(i), a.src, a.value.loc, v.text});
         if (p->kind == ParamKind::InputFile && !v.text.empty() && !(p->allow_none && v.text == "none"))
-          readers.emplace(v.text, static_cast<int>(i));
+          readers.emplace(file_key(v.text), std::make_pair(static_cast<int>(i), v.text));
         n.params[a.key] = v;
         n.arg_locs[a.key] = a.value.loc;
       } else {
@@ -386,7 +401,8 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
       Literal v = *p.default_value;
       if (std::string err = resolve_path(p, v, g.dir); !err.empty())
         diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": parameter '" + p.name + "' (default): " + err);
-      if (p.kind == ParamKind::InputFile && !v.text.empty() && !(p.allow_none && v.text == "none")) readers.emplace(v.text, static_cast<int>(i));
+      if (p.kind == ParamKind::InputFile && !v.text.empty() && !(p.allow_none && v.text == "none"))
+        readers.emplace(file_key(v.text), std::make_pair(static_cast<int>(i), v.text));
       n.params[p.name] = v;
     }
   }
@@ -395,18 +411,22 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
   // find the other's bytes there and write it again.
   // Nor a file it reads: it would overwrite its own input (a character's only mesh, say), and
   // each run would start from the last one's output.
-  for (const auto& [path, sites] : writers)
-    if (auto r = readers.find(path); r != readers.end())
+  // A path that names the file through a link says the other's path too.
+  auto as = [](const std::string& path, const std::string& other) { return other == path ? std::string() : " as " + other; };
+  for (const auto& [file, sites] : writers)
+    if (auto r = readers.find(file); r != readers.end()) {
+      const auto& [reader, read_as] = r->second;
       diags.error(*sites[0].src, sites[0].loc,
-                  node_label(g.nodes[sites[0].node]) + ": " + path + " is read by '" + g.nodes[r->second].name + "' (line " +
-                      std::to_string(g.nodes[r->second].loc.line) + ")",
+                  node_label(g.nodes[sites[0].node]) + ": " + sites[0].path + " is read by '" + g.nodes[reader].name + "' (line " +
+                      std::to_string(g.nodes[reader].loc.line) + ")" + as(sites[0].path, read_as),
                   "a graph does not write over the files it reads; write another file, or connect the nodes");
-  for (const auto& [path, sites] : writers)
+    }
+  for (const auto& [file, sites] : writers)
     for (size_t k = 1; k < sites.size(); ++k) {
       const Site& first = sites[0];
       diags.error(*sites[k].src, sites[k].loc,
-                  node_label(g.nodes[sites[k].node]) + ": " + path + " is also written by '" + g.nodes[first.node].name + "' (line " +
-                      std::to_string(g.nodes[first.node].loc.line) + ")",
+                  node_label(g.nodes[sites[k].node]) + ": " + sites[k].path + " is also written by '" + g.nodes[first.node].name + "' (line " +
+                      std::to_string(g.nodes[first.node].loc.line) + ")" + as(sites[k].path, first.path),
                   "each output file is written by one node");
     }
 

@@ -7,6 +7,7 @@
 
 #include "graph/checker.h"
 #include "graph/describe.h"
+#include "tests/test_util.h"
 
 namespace scaffold::graph {
 namespace {
@@ -209,6 +210,18 @@ TEST(Checker, ANodeWritingAFileTheGraphReadsIsRefused) {
   auto c = check("format = 1\nr = TestRead(path = \"in.txt\")\nTestWrite(x = r, path = \"./in.txt\")\n");
   EXPECT_FALSE(c.graph);
   expect_error(c, "in.txt is read by 'r' (line 2)", 3, 25, "does not write over the files it reads");
+  // Nor through a symbolic link, which a write now goes through (out/in.txt linked to the input),
+  // nor two writers of one file by a link: each named as written, with the other's path.
+  test::TempDir dir;
+  dir.write("in.txt", "the only copy");
+  std::filesystem::create_directories(dir.file("out"));
+  std::filesystem::create_symlink("../in.txt", dir.file("out/in.txt"));
+  std::filesystem::create_symlink(dir.file("out/y.txt"), dir.file("out/alias.txt"));
+  auto linked = check("format = 1\nr = TestRead(path = \"" + dir.file("in.txt") + "\")\nTestWrite(x = r, path = \"" + dir.file("out/in.txt") +
+                      "\")\nTestWrite(x = r, path = \"" + dir.file("out/y.txt") + "\")\nTestWrite(x = r, path = \"" + dir.file("out/alias.txt") + "\")\n");
+  EXPECT_FALSE(linked.graph);
+  expect_error(linked, dir.file("out/in.txt") + " is read by 'r' (line 2) as " + dir.file("in.txt"), 3, 25);
+  expect_error(linked, dir.file("out/alias.txt") + " is also written by 'TestWrite@4' (line 4) as " + dir.file("out/y.txt"), 5, 25);
 }
 
 TEST(Checker, ANamedNodeNothingUsesIsWarnedAbout) {
