@@ -100,7 +100,7 @@ std::string beside_name(const std::string& path, const char* what) {
 // permissions of the file there if there is one (a file made private stays private, a script
 // stays executable), and returns it; throws naming `path`, the name the user gave, leaving no
 // temporary file.
-std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& target_path, const std::string& bytes) {
+std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::string& target_path, const std::string& bytes, ReadOnly read_only) {
   const fs::path target(target_path);
   std::error_code ec;
   if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
@@ -116,7 +116,7 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
   // DCC tools do, the write fails instead; as root too, so judged by the file's mode as well.
   struct stat was {};
   const bool exists = ::stat(target_path.c_str(), &was) == 0 && S_ISREG(was.st_mode);
-  if (exists && ((was.st_mode & 0222) == 0 || ::access(target_path.c_str(), W_OK) != 0))
+  if (exists && read_only == ReadOnly::Refuse && ((was.st_mode & 0222) == 0 || ::access(target_path.c_str(), W_OK) != 0))
     throw std::runtime_error(path + ": cannot write: the file is read-only (open it for edit in version control, or make it writable)");
   auto flight = std::make_unique<InFlight>(beside_name(target_path, ".tmp."));
   const std::string& tmp = flight->path();
@@ -219,11 +219,11 @@ void remove_temporaries_on_signal() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
 }
 
-WriteResult write_file_atomically(const std::string& path, const std::string& bytes) {
-  return write_files_atomically({{path, bytes}}).front();
+WriteResult write_file_atomically(const std::string& path, const std::string& bytes, ReadOnly read_only) {
+  return write_files_atomically({{path, bytes}}, read_only).front();
 }
 
-std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files, ReadOnly read_only) {
   std::vector<WriteResult> result(files.size(), WriteResult::Unchanged);
   // Every changed file to its temporary first: a full disk or a folder that cannot be written
   // stops the set before any target is touched.
@@ -242,7 +242,7 @@ std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std:
   for (size_t i = 0; i < files.size(); ++i) {
     if (same_content(files[i].first, files[i].second)) continue;
     try {
-      staged.push_back({i, write_temporary(files[i].first, targets[i], files[i].second), nullptr, false});
+      staged.push_back({i, write_temporary(files[i].first, targets[i], files[i].second, read_only), nullptr, false});
     } catch (...) {
       discard(0);
       throw;

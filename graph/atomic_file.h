@@ -12,13 +12,17 @@ namespace scaffold::graph {
 
 enum class WriteResult { Written, Unchanged };
 
+// Whether a read-only file at a path written is refused (a user's output, a graph file: below)
+// or replaced (the cache's own files, whoever of a team sharing the cache wrote them).
+enum class ReadOnly { Refuse, Replace };
+
 // Writes `bytes` to `path` by temp file + rename, creating parent folders. If `path` already
 // holds exactly these bytes it is not touched; a read-only file that does not is not replaced
 // (an error, as below). A file replaced keeps its permissions, and a
 // symbolic link at `path` stays: the file it points to is written (written_path), as an editor
 // writes through a link, so that an output linked into a game's asset folder lands there. Throws
 // std::runtime_error naming the path.
-WriteResult write_file_atomically(const std::string& path, const std::string& bytes);
+WriteResult write_file_atomically(const std::string& path, const std::string& bytes, ReadOnly read_only = ReadOnly::Refuse);
 
 // Where a write to `path` lands: the file a symbolic link there points to, through any chain of
 // links (that of a link to nothing is made); `path` itself if it is no link. Throws
@@ -40,7 +44,8 @@ bool stale_temporary(const std::string& path);
 // puts back what the renames before it replaced. So the set is never half old, half new, and a
 // reader never finds a file naming another not yet there (give the named files first). Files that
 // already hold their bytes are not touched. Throws std::runtime_error naming the path that failed.
-std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
+std::vector<WriteResult> write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files,
+                                               ReadOnly read_only = ReadOnly::Refuse);
 
 // Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporary files writes in
 // progress have made (a build system's Ctrl-C would leave `hero.glb.tmp.<pid>...` beside the

@@ -249,7 +249,7 @@ void Cache::store(const std::string& key, const std::string& preimage, const std
   file.u64(kFixedHeader + body.bytes().size());
   std::string bytes = file.take() + body.bytes();
   try {
-    write_file_atomically(entry_path(key), bytes);
+    write_file_atomically(entry_path(key), bytes, ReadOnly::Replace);  // another user's entry, in a cache a team shares
     stored_since_walk_ += bytes.size();
   } catch (const std::exception& e) {
     if (problem) *problem = e.what();
@@ -268,7 +268,7 @@ std::optional<std::string> Cache::previous_preimage(const std::string& slot) {
 void Cache::remember_preimage(const std::string& slot, const std::string& preimage) {
   if (!on_disk()) return;
   try {
-    write_file_atomically((fs::path(dir_) / "explain" / hash_hex(slot)).string(), preimage);
+    write_file_atomically((fs::path(dir_) / "explain" / hash_hex(slot)).string(), preimage, ReadOnly::Replace);
   } catch (const std::exception&) {
     // --explain loses its memory for this node; the results are unaffected.
   }
@@ -324,7 +324,7 @@ std::string Cache::file_hash(const std::string& path) {
     const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
     if (!index.empty() && now_ns - mtime_ns(st) > 2'000'000'000LL) {
       try {
-        write_file_atomically(index, stamp + hash);
+        write_file_atomically(index, stamp + hash, ReadOnly::Replace);
       } catch (const std::exception&) {
       }
     }

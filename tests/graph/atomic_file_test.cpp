@@ -186,6 +186,9 @@ TEST(AtomicFiles, AReadOnlyFileIsNotReplaced) {
   EXPECT_EQ(read_file(dir.file("hero.mtl")), "checked in");
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"hero.mtl", "hero.obj"}));
   EXPECT_EQ(graph::write_file_atomically(dir.file("hero.mtl"), "checked in"), WriteResult::Unchanged);
+  // The cache's own files are replaced, whoever of a team sharing the cache wrote them.
+  EXPECT_EQ(graph::write_file_atomically(dir.file("hero.mtl"), "an entry", graph::ReadOnly::Replace), WriteResult::Written);
+  EXPECT_EQ(read_file(dir.file("hero.mtl")), "an entry");
 }
 
 // A `kill -9` (or a crash, a power cut) leaves a write's temporary where no handler could remove
