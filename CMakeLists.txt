@@ -22,6 +22,7 @@ file(RELATIVE_PATH SCAFFOLD_INSTALLED_DATA "${CMAKE_INSTALL_FULL_BINDIR}" "${CMA
 
 option(SCAFFOLD_TESTS "Build the tests" ON)
 option(SCAFFOLD_BENCH "Build the benchmarks" ON)
+option(SCAFFOLD_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/README.md)" OFF)
 
 # OpenMesh and Eigen before CGAL: CGAL prepends its own Find modules, which shadow theirs
 # (../shared/BUILD-NOTES.md).
@@ -187,6 +188,9 @@ install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scaffold/graphs P
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
+if(SCAFFOLD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(SCAFFOLD_TESTS)
   enable_testing()
   add_subdirectory(tests)
