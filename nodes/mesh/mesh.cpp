@@ -566,8 +566,9 @@ void validate_mesh(const Mesh& m) {
     }
     if (!mat.gltf_extras.empty() && nlohmann::json::parse(mat.gltf_extras, nullptr, false).is_discarded())
       fail("material '" + mat.name + "' has extras that are not JSON");
-    for (const auto& [name, json] : mat.gltf_extensions) {
-      nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+    for (const auto& extension : mat.gltf_extensions) {
+      const std::string& name = extension.first;  // not a structured binding: clang 14 cannot capture one
+      nlohmann::json j = nlohmann::json::parse(extension.second, nullptr, false);
       if (j.is_discarded()) fail("material '" + mat.name + "' has its extension " + name + " as text that is not JSON");
       for_each_texture_reference(j, [&](nlohmann::json& info) {
         const auto index = info["index"].get<int64_t>();

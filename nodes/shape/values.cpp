@@ -119,7 +119,9 @@ std::shared_ptr<ShapeVectors> vectors_from_json(const std::string& text, const s
   if (!doc.contains("format") || doc["format"] != 1) fail("expected \"format\": 1");
   if (!doc.contains("parts") || !doc["parts"].is_object()) fail("expected \"parts\": {...}");
   auto out = std::make_shared<ShapeVectors>();
-  for (const auto& [name, p] : doc["parts"].items()) {
+  for (const auto& item : doc["parts"].items()) {
+    const std::string& name = item.key();  // not a structured binding: clang 14 cannot capture one
+    const auto& p = item.value();
     size_t part_at = cursor;
     const int line = line_of(name, part_at);
     if (line) cursor = part_at + 1;

@@ -436,7 +436,9 @@ StrokeGraph::StrokeGraph(const std::vector<uint8_t>& sk, int w, int h, double st
   std::vector<int> junctions;                     // the junctions with two ends or more, in order
   std::vector<const std::vector<End>*> ends_of;   // per junction above
   std::vector<std::vector<Pairing>> options;      // per junction above, best first
-  for (auto& [c, list] : ends) {
+  for (auto& junction : ends) {
+    const auto& c = junction.first;
+    auto& list = junction.second;  // not a structured binding: clang 14 cannot capture one
     const size_t k = list.size();
     if (k < 2) continue;
     if (k > kMostEndsPairedExactly)
