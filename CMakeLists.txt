@@ -23,6 +23,15 @@ file(RELATIVE_PATH SCAFFOLD_INSTALLED_DATA "${CMAKE_INSTALL_FULL_BINDIR}" "${CMA
 option(SCAFFOLD_TESTS "Build the tests" ON)
 option(SCAFFOLD_BENCH "Build the benchmarks" ON)
 option(SCAFFOLD_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/README.md)" OFF)
+if(SCAFFOLD_FUZZ)
+  # Everything built here is instrumented for libFuzzer's coverage and the sanitizers: a build
+  # folder of its own, for the targets in tests/fuzz.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SCAFFOLD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # OpenMesh and Eigen before CGAL: CGAL prepends its own Find modules, which shadow theirs
 # (../shared/BUILD-NOTES.md).
