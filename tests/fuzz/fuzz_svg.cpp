@@ -37,9 +37,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     options.anatomy = &humanoid;
     (void)sketch::build_outlines(drawn, options, warnings);
   } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    for (const char* library : {"std::", "::", "_M_", "basic_string", "vector::"})
-      if (what.find(library) != std::string::npos) {
+    // What the message says beside what it quotes of the file (an element `<path id="...">`, a
+    // label '...'), which may hold anything.
+    std::string said;
+    char closing = 0;
+    for (char c : std::string(e.what())) {
+      if (closing) {
+        if (c == closing) closing = 0;
+      } else if (c == '<' || c == '\'' || c == '"') {
+        closing = c == '<' ? '>' : c;
+      } else {
+        said += c;
+      }
+    }
+    for (const char* library : {"std::", "::_", "_M_", "__n", "basic_string", "vector::", "map::at", "bad_alloc", "stoi", "stod"})
+      if (said.find(library) != std::string::npos) {
         std::fprintf(stderr, "a library's message, not the user's: %s\n", e.what());
         std::abort();
       }
