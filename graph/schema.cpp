@@ -245,11 +245,14 @@ void NodeContext::set_output(const std::string& name, ValuePtr value) { put_outp
 void NodeContext::write_output(const std::string& param, const std::string& bytes,
                                const std::vector<std::pair<std::string, std::string>>& beside) {
   const std::string path = output_file(param);
+  // Beside the file the output is: where a link at its path points (out/hero.obj linked into a
+  // game's assets), so that the .mtl and textures it names by file name are found beside it there.
+  const std::filesystem::path folder = beside.empty() ? std::filesystem::path() : std::filesystem::path(written_path(path)).parent_path();
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto& [name, content] : beside) {
     if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
       throw std::logic_error("write_output: '" + name + "' is not a file name");
-    files.emplace_back((std::filesystem::path(path).parent_path() / name).string(), content);
+    files.emplace_back((folder / name).string(), content);
   }
   files.emplace_back(path, bytes);
   std::vector<std::pair<std::string, std::string>> hashed;

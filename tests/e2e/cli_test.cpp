@@ -226,6 +226,20 @@ TEST_F(Cli, AnObjOrFbxGoesWithItsTexturesAndARerunPutsBackOneDeleted) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("fixit_Head.jpg is missing"), std::string::npos) << again.err;
   EXPECT_EQ(read(dir.file("out/fixit_Head.jpg")), read(models + "Head.jpg"));
+  // An OBJ whose path is a link into a game's assets is written there, and the .mtl and the
+  // textures it names by file name go beside it there, not beside the link.
+  fs::create_directories(dir.file("game/assets"));
+  fs::create_directories(dir.file("linked"));
+  fs::create_symlink(dir.file("game/assets/fixit.obj"), dir.file("linked/fixit.obj"));
+  const std::string lg = fixit_graph("SaveMesh(mesh = mesh, path = \"linked/fixit.obj\")\n");
+  auto linked = scaffold("run " + quote(lg) + " " + cache());
+  ASSERT_EQ(linked.exit_code, 0) << linked.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir.file("linked/fixit.obj"))));
+  EXPECT_EQ(read(dir.file("game/assets/fixit.obj")), read(dir.file("out/fixit.obj")));
+  for (const char* f : {"fixit.mtl", "fixit_Body.jpg", "fixit_Head.jpg"}) {
+    EXPECT_TRUE(fs::exists(dir.file(std::string("game/assets/") + f))) << f;
+    EXPECT_FALSE(fs::exists(dir.file(std::string("linked/") + f))) << f;
+  }
 }
 
 TEST_F(Cli, AnObjItsMtlAndItsTexturesAreReplacedTogetherOrNotAtAll) {
