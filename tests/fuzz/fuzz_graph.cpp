@@ -18,6 +18,10 @@
 namespace {
 using namespace scaffold::graph;
 
+// Node types of its own, not the unit tests' (tests/graph/test_nodes.cpp): those have no boolean,
+// no shipped-resource file and no optional file among their parameters, and bring the test
+// helpers, GoogleTest with them, into the fuzzer.
+
 const NodeSchema& source() {
   static const NodeSchema s = NodeSchema("Src", 1, "a source")
                                   .number("value", 1.0, Range{-1e9, 1e9}, "a number")
