@@ -91,10 +91,14 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
 
 // Replaces each $NAME and ${NAME} in `text` by the environment variable's value, as a shell
 // would (a studio's project roots: `$PROJECT/assets/hero.fbx`); $$ is a $, and a $ followed by
-// anything else stays as it is. Returns the name of the first variable that is not set (or is empty), or "".
+// anything else stays as it is. Returns the name of the first variable that is not set (or is
+// empty), or "".
 std::string expand_variables(std::string& text) {
   if (text.find('$') == std::string::npos) return "";
-  auto name_char = [](char c, bool first) { return c == '_' || std::isalpha(static_cast<unsigned char>(c)) || (!first && std::isdigit(static_cast<unsigned char>(c))); };
+  auto name_char = [](char c, bool first) {
+    const auto u = static_cast<unsigned char>(c);
+    return c == '_' || std::isalpha(u) || (!first && std::isdigit(u));
+  };
   std::string out;
   for (size_t i = 0; i < text.size();) {
     if (text[i] != '$' || i + 1 == text.size()) {
