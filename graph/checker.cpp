@@ -140,6 +140,20 @@ std::string file_key(const std::string& path) {
   }
 }
 
+// A relative path given with --set is taken from the graph's folder, as in the graph file; one
+// typed at a shell (a loop over `sketches/*.svg`) may mean the current folder. Where the file is
+// not where it is taken from but is in the current folder, says so (the run would fail at the
+// node, with "no such file" alone); "" otherwise.
+std::string only_in_current_folder(const std::string& typed, const std::string& resolved) {
+  if (typed.empty() || typed.find('$') != std::string::npos || typed[0] == '~' || !fs::path(typed).is_relative()) return "";
+  std::error_code ec;
+  if (fs::exists(resolved, ec)) return "";
+  const fs::path here = fs::absolute(typed, ec).lexically_normal();
+  if (ec || !fs::exists(here, ec) || here == fs::path(resolved)) return "";
+  return "'" + typed + "' is taken from the graph's folder, as a path in the graph is, and there is no " + resolved +
+         "; the file is in the current folder: give its whole path, " + here.string();
+}
+
 // Makes a file parameter absolute: relative paths against the graph's folder, bare names of
 // shipped data files against the data folder. Returns an error message, or "".
 std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir) {
@@ -383,6 +397,12 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
         if (std::string err = resolve_path(*p, v, g.dir); !err.empty()) {
           diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
           continue;
+        }
+        if (&asrc != &src && p->kind == ParamKind::InputFile) {
+          if (std::string err = only_in_current_folder(a.value.literal.text, v.text); !err.empty()) {
+            diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
+            continue;
+          }
         }
         if (p->kind == ParamKind::OutputFile) writers[file_key(v.text)].push_back({static_cast<int>(i), a.src, a.value.loc, v.text});
         if (p->kind == ParamKind::InputFile && !v.text.empty() && !(p->allow_none && v.text == "none"))

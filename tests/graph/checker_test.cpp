@@ -11,6 +11,7 @@
 
 namespace scaffold::graph {
 namespace {
+namespace fs = std::filesystem;
 
 struct Checked {
   std::optional<ResolvedGraph> graph;
@@ -191,6 +192,35 @@ TEST(Checker, APathNamesEnvironmentVariablesAsAShellReadsThem) {
   expect_error(empty, "names the environment variable $SCAFFOLD_TEST_EMPTY, which is not set", 2, 25);
   ::unsetenv("SCAFFOLD_TEST_ROOT");
   ::unsetenv("SCAFFOLD_TEST_EMPTY");
+}
+
+TEST(Checker, ASetPathOnlyInTheCurrentFolderIsSaidToBe) {
+  // A shell loop over sketches/*.svg gives --set paths from the current folder, where the graph
+  // takes them from its own: said at the --set, with the whole path to give, not left to fail at
+  // the node with "no such file".
+  test::TempDir dir;
+  dir.write("graphs/g.graph", "");
+  dir.write("sketches/heavy.svg", "<svg/>");
+  dir.write("graphs/here.txt", "beside the graph");
+  const fs::path was = fs::current_path();
+  fs::current_path(dir.path());
+  Diagnostics d;
+  std::vector<Override> overrides;
+  for (const char* set : {"r.path=sketches/heavy.svg", "beside.path=here.txt", "gone.path=nowhere.txt"})
+    if (auto o = parse_override(set, d)) overrides.push_back(*o);
+  const std::string text = "format = 1\nr = TestRead(path = \"x.txt\")\nbeside = TestRead(path = \"y.txt\")\ngone = TestRead(path = \"z.txt\")\n"
+                           "TestWrite(x = r, path = \"o1.txt\")\nTestWrite(x = beside, path = \"o2.txt\")\nTestWrite(x = gone, path = \"o3.txt\")\n";
+  auto g = check_graph(parse_graph(SourceFile{dir.file("graphs/g.graph"), text}, d), overrides, d);
+  fs::current_path(was);
+  EXPECT_FALSE(g);
+  const std::string all = d.format();
+  EXPECT_NE(all.find("--set:1:8: error: TestRead 'r': parameter 'path': 'sketches/heavy.svg' is taken from the graph's folder, as a path "
+                     "in the graph is, and there is no " + dir.file("graphs/sketches/heavy.svg") +
+                     "; the file is in the current folder: give its whole path, " + dir.file("sketches/heavy.svg")),
+            std::string::npos)
+      << all;
+  // One beside the graph, or nowhere at all, is as it was: no word at the check.
+  EXPECT_EQ(d.items().size(), 1u) << all;
 }
 
 TEST(Checker, TwoNodesWritingOneFileAreRefused) {
