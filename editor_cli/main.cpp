@@ -355,7 +355,7 @@ int main(int argc, char** argv) {
       // the user typed (`mesh.pa th=3`: no such parameter), not at an edited text they never saw.
       {
         g::Diagnostics first;
-        g::check_graph(ast, overrides, first);
+        g::check_graph(ast, overrides, first, {}, g::Variables::MayBeUnset);
         if (first.has_errors()) {
           std::cerr << first.format() << graph_path << ": not edited\n";
           return kUsage;
@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
       const std::string text = g::apply_edits(ast, overrides, diags);
       // The edited file must still check before it replaces the old one.
       g::SourceFile edited{graph_path, text};
-      if (!diags.has_errors()) g::check_graph(g::parse_graph(edited, diags), {}, diags);
+      if (!diags.has_errors()) g::check_graph(g::parse_graph(edited, diags), {}, diags, {}, g::Variables::MayBeUnset);
       if (diags.has_errors()) {
         std::cerr << diags.format() << graph_path << ": not edited\n";
         return kUsage;

@@ -156,9 +156,9 @@ std::string only_in_current_folder(const std::string& typed, const std::string& 
 
 // Makes a file parameter absolute: relative paths against the graph's folder, bare names of
 // shipped data files against the data folder. Returns an error message, or "".
-std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir) {
+std::string resolve_path(const ParamDecl& p, Literal& v, const std::string& graph_dir, Variables variables) {
   if ((p.kind != ParamKind::InputFile && p.kind != ParamKind::OutputFile) || v.text.empty()) return "";
-  if (std::string unset = expand_variables(v.text); !unset.empty())
+  if (std::string unset = expand_variables(v.text); !unset.empty() && variables == Variables::MustBeSet)
     return "'" + v.text + "' names the environment variable $" + unset + ", which is not set: set it, or give the whole path";
   if (!p.resource_ext.empty()) {
     if (p.allow_none && v.text == "none") return "";
@@ -223,7 +223,7 @@ std::optional<Override> parse_override(const std::string& text, Diagnostics& dia
 }
 
 std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<Override>& overrides,
-                                         Diagnostics& diags, const std::vector<std::string>& targets) {
+                                         Diagnostics& diags, const std::vector<std::string>& targets, Variables variables) {
   const SourceFile& src = ast.src;
   ResolvedGraph g;
   g.path = src.path;
@@ -394,7 +394,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
         Literal v = a.value.literal;
         if (p->kind == ParamKind::Integer) v.is_integer = true;
         if (p->kind == ParamKind::Number) v.is_integer = false;
-        if (std::string err = resolve_path(*p, v, g.dir); !err.empty()) {
+        if (std::string err = resolve_path(*p, v, g.dir, variables); !err.empty()) {
           diags.error(asrc, a.value.loc, node_label(n) + ": parameter '" + a.key + "': " + err);
           continue;
         }
@@ -423,7 +423,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
         continue;
       }
       Literal v = *p.default_value;
-      if (std::string err = resolve_path(p, v, g.dir); !err.empty())
+      if (std::string err = resolve_path(p, v, g.dir, variables); !err.empty())
         diags.error(src, stmts[i]->call.type_loc, node_label(n) + ": parameter '" + p.name + "' (default): " + err);
       if (p.kind == ParamKind::InputFile && !v.text.empty() && !(p.allow_none && v.text == "none"))
         readers.emplace(file_key(v.text), std::make_pair(static_cast<int>(i), v.text));

@@ -56,8 +56,12 @@ std::optional<Override> parse_override(const std::string& text, Diagnostics& dia
 
 // `targets`: the nodes a run is asked for by name (none: its sinks). A named node that is not a
 // sink, that nothing uses and that is not a target is warned about: it will not run.
+// `Variables::MayBeUnset`: a path naming an environment variable that is not set is not an error
+// (its $NAME is left as it is), for `scaffold set`, which edits a graph to run where it is set.
+enum class Variables { MustBeSet, MayBeUnset };
 std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<Override>& overrides,
-                                         Diagnostics& diags, const std::vector<std::string>& targets = {});
+                                         Diagnostics& diags, const std::vector<std::string>& targets = {},
+                                         Variables variables = Variables::MustBeSet);
 
 // Reads, parses and checks a graph file. An unreadable file is reported as a diagnostic.
 std::optional<ResolvedGraph> load_graph(const std::string& path, const std::vector<Override>& overrides,

@@ -720,6 +720,15 @@ TEST_F(Cli, SetEditsTheFileKeepingComments) {
   EXPECT_EQ(typo.err.find("expected '='"), std::string::npos) << typo.err;
   EXPECT_EQ(typo.err.find("unknown name"), std::string::npos) << typo.err;
   EXPECT_EQ(read(g), before);
+  // A path naming a variable this shell has not set is written as typed, for the farm that sets
+  // it; checking or running the graph here says the variable is not set.
+  ::unsetenv("SCAFFOLD_TEST_FARM");
+  auto farm = scaffold("set " + quote(g) + " " + quote("mesh.path=$SCAFFOLD_TEST_FARM/hero.obj"));
+  ASSERT_EQ(farm.exit_code, 0) << farm.err;
+  EXPECT_NE(read(g).find("LoadMesh(path = \"$SCAFFOLD_TEST_FARM/hero.obj\", up = \"+z\")"), std::string::npos) << read(g);
+  auto here = scaffold("check " + quote(g));
+  EXPECT_EQ(here.exit_code, 2);
+  EXPECT_NE(here.err.find("names the environment variable $SCAFFOLD_TEST_FARM, which is not set"), std::string::npos) << here.err;
 }
 
 TEST_F(Cli, RunSetOverridesOneParameter) {
