@@ -337,7 +337,10 @@ class Parser {
     return c;
   }
 
-  Expr expr() {
+  // `depth`: the lists this value is inside. No parameter takes a list of lists, and a file of
+  // 200,000 '[' overflowed the stack, so nesting stops with an error at kMostNestedLists.
+  static constexpr int kMostNestedLists = 16;
+  Expr expr(int depth = 0) {
     Expr e;
     e.loc = tok_.loc;
     switch (tok_.kind) {
@@ -352,10 +355,12 @@ class Parser {
         return e;
       }
       case Tok::LBracket: {
+        if (depth == kMostNestedLists)
+          throw SyntaxError{tok_.loc, "lists nested " + std::to_string(kMostNestedLists + 1) + " deep: a list holds numbers, strings and booleans"};
         take();
         std::vector<Literal> items;
         while (tok_.kind != Tok::RBracket) {
-          Expr item = expr();
+          Expr item = expr(depth + 1);
           if (item.kind == Expr::Kind::Ref)
             throw SyntaxError{item.loc, "a list holds numbers, strings and booleans, not a reference to '" + item.ref_name + "'"};
           items.push_back(item.literal);
