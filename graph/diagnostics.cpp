@@ -30,12 +30,24 @@ std::string Diagnostic::format() const {
   if (!hint.empty()) s += "; " + hint;
   s += "\n";
   if (loc.line > 0 && !quoted.empty()) {
-    s += "    " + quoted + "\n    ";
+    // A long line (a graph written on one line by a script, a file that is no graph) is quoted
+    // around the culprit only, marked where it is cut.
+    constexpr int kWidth = 160, kBefore = 60;
+    std::string line = quoted;
+    int col = loc.col, length = loc.length;
+    if (static_cast<int>(line.size()) > kWidth) {
+      const int from = std::clamp(col - 1 - kBefore, 0, static_cast<int>(line.size()) - kWidth);
+      const bool cut_after = from + kWidth < static_cast<int>(line.size());
+      line = (from > 0 ? "..." : "") + line.substr(static_cast<size_t>(from), kWidth) + (cut_after ? "..." : "");
+      col += (from > 0 ? 3 : 0) - from;
+      length = std::min(length, kWidth + (from > 0 ? 3 : 0) - (col - 1));
+    }
+    s += "    " + line + "\n    ";
     // Keep tabs so the caret lines up under tab-indented text.
-    for (int i = 1; i < loc.col && i - 1 < static_cast<int>(quoted.size()); ++i)
-      s += quoted[i - 1] == '\t' ? '\t' : ' ';
+    for (int i = 1; i < col && i - 1 < static_cast<int>(line.size()); ++i)
+      s += line[i - 1] == '\t' ? '\t' : ' ';
     s += "^";
-    for (int i = 1; i < loc.length; ++i) s += "~";
+    for (int i = 1; i < length; ++i) s += "~";
     s += "\n";
   }
   return s;

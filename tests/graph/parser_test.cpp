@@ -141,6 +141,27 @@ TEST(Parser, ReferencesCannotGoInLists) {
   EXPECT_NE(d.format().find("not a reference to 'm'"), std::string::npos) << d.format();
 }
 
+TEST(Parser, ListsNestedTooDeepAreAnErrorNotACrash) {
+  // A file of 200,000 '[' overflowed the stack (found by fuzzing the graph engine). No parameter
+  // takes a list of lists; 16 deep still parses (the check then says what the parameter takes).
+  Diagnostics d;
+  parse("format = 1\na = Foo(x = " + std::string(200000, '[') + ")\nb = Foo(y = 2)\n", d);
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_NE(d.format().find("g.graph:2:29: error: lists nested 17 deep: a list holds numbers, strings and booleans"), std::string::npos)
+      << d.format().substr(0, 400);
+  // The line of 200,000 characters is quoted around the culprit, cut where it goes on, the caret
+  // still under it.
+  EXPECT_NE(d.format().find("\n    a = Foo(x = " + std::string(148, '[') + "...\n    " + std::string(28, ' ') + "^\n"), std::string::npos)
+      << d.format().substr(0, 400);
+  EXPECT_LT(d.format().size(), 600u);
+  Diagnostics set;
+  EXPECT_FALSE(parse_value(SourceFile{"--set", std::string(100000, '[')}, set));
+  EXPECT_TRUE(set.has_errors());
+  Diagnostics ok;
+  parse("format = 1\na = Foo(x = " + std::string(16, '[') + "1" + std::string(16, ']') + ")\n", ok);
+  EXPECT_FALSE(ok.has_errors()) << ok.format();
+}
+
 TEST(Parser, ParseValueTakesBareWordsAsStrings) {
   Diagnostics d;
   auto v = parse_value(SourceFile{"--set", "out/a.glb"}, d);
