@@ -291,13 +291,19 @@ int line_of(const std::string& text, ptrdiff_t offset) {
 
 // How many shapes LoadSketch would read an element is or holds (clones counted as shapes),
 // counting no further than `enough`.
-int shapes_in(const pugi::xml_node& n, int enough) {
+// Elements nested deeper than this within the <svg> are refused (walk): a drawing tool nests a few
+// groups, and a file of 200,000 nested <g> overflowed the stack.
+constexpr int kMostNested = 256;
+
+// (No deeper than kMostNested below `n`: walk refuses what lies deeper, except in what it does
+// not draw, where a shape that deep goes uncounted.)
+int shapes_in(const pugi::xml_node& n, int enough, int depth = 0) {
   static const std::set<std::string> shapes{"path", "polygon", "polyline", "rect", "circle", "ellipse", "line", "use"};
-  if (n.type() != pugi::node_element) return 0;
+  if (n.type() != pugi::node_element || depth > kMostNested) return 0;
   const std::string name = n.name();
   if (shapes.count(name.substr(name.find(':') + 1))) return 1;
   int count = 0;
-  for (pugi::xml_node d = n.first_child(); d && count < enough; d = d.next_sibling()) count += shapes_in(d, enough - count);
+  for (pugi::xml_node d = n.first_child(); d && count < enough; d = d.next_sibling()) count += shapes_in(d, enough - count, depth + 1);
   return count;
 }
 
@@ -687,7 +693,15 @@ SvgDocument parse_svg(const std::string& text, const std::string& path) {
       }
       return up;
     }
+    int nesting = 0;  // of the element walk is in
     void walk(const pugi::xml_node& n, const Affine& up) {
+      if (++nesting > kMostNested)
+        throw std::runtime_error(path + ":" + std::to_string(line_of(text, n.offset_debug())) + ": <" + tag_of(n) + ">: elements nested more than " +
+                                 std::to_string(kMostNested) + " deep; a sketch needs a few groups at most");
+      struct Out {
+        int& nesting;
+        ~Out() { --nesting; }
+      } out_of{nesting};
       // A <switch> draws only its first child whose conditions hold (SVG 1.1, 5.8.2): Illustrator
       // writes a foreignObject of its own extension, then the drawing. No extension is supported
       // here, and a child's systemLanguage is taken to hold.

@@ -292,6 +292,29 @@ TEST(Svg, AViewBoxThatIsNotFourNumbersNamesItsElement) {
   EXPECT_EQ(parse_svg("<svg xmlns='http://www.w3.org/2000/svg' viewBox=' ' width='10' height='20'><circle r='1'/></svg>", "ok.svg").height, 20);
 }
 
+TEST(Svg, ElementsNestedTooDeepAreAnErrorNotACrash) {
+  // 200,000 nested <g> overflowed the stack (and counting each group's shapes took time in the
+  // square of the depth). Refused at the 257th, naming the file, the line and the element; as
+  // deep as that, within a hidden group, is left unread. 256 deep still reads.
+  auto nested = [](int depth, const std::string& outer) {
+    std::string svg = "<svg xmlns='http://www.w3.org/2000/svg'>\n" + outer;
+    for (int i = 0; i < depth; ++i) svg += "<g>";
+    svg += "\n<circle id='head' r='1'/>";
+    for (int i = 0; i < depth; ++i) svg += "</g>";
+    return svg + (outer.empty() ? "" : "</g>") + "<circle id='neck' cx='3' r='1'/></svg>";
+  };
+  try {
+    parse_svg(nested(200000, ""), "deep.svg");
+    ADD_FAILURE() << "200,000 nested groups read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "deep.svg:2: <g>: elements nested more than 256 deep; a sketch needs a few groups at most");
+  }
+  EXPECT_EQ(parse_svg(nested(255, ""), "ok.svg").shapes.size(), 2u);
+  const SvgDocument hidden = parse_svg(nested(200000, "<g style='display:none'>"), "hidden.svg");
+  ASSERT_EQ(hidden.shapes.size(), 1u);
+  EXPECT_EQ(hidden.shapes[0].id, "neck");
+}
+
 TEST(Svg, ClonesDrawWhatTheyReferToNamedByTheirOwnLabels) {
   // <use>: the element it refers to (in <defs> or drawn), moved by x, y and the clone's transform,
   // with its own transform but not its ancestors'; named by the clone's labels.
