@@ -454,6 +454,36 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
                   "each output file is written by one node");
     }
 
+  // How deep the graph is: the longest chain of nodes each using the one before. Evaluation
+  // walks it recursively, and a chain of 30,000 overflowed the stack; a graph deeper than
+  // kMostDeep is refused at the node where it passes that depth. Found without recursion (the
+  // walk for cycles below recurses too), over the nodes that no cycle holds or follows.
+  constexpr int kMostDeep = 4096;
+  {
+    const size_t N = g.nodes.size();
+    std::vector<int> waiting(N, 0), depth(N, 1), ready;
+    std::vector<std::vector<int>> users(N);
+    for (size_t v = 0; v < N; ++v)
+      for (const auto& [_, b] : g.nodes[v].inputs) ++waiting[v], users[b.node].push_back(static_cast<int>(v));
+    for (size_t v = 0; v < N; ++v)
+      if (!waiting[v]) ready.push_back(static_cast<int>(v));
+    while (!ready.empty()) {
+      const int v = ready.back();
+      ready.pop_back();
+      if (depth[v] > kMostDeep) {
+        diags.error(src, g.nodes[v].loc,
+                    node_label(g.nodes[v]) + ": the graph is more than " + std::to_string(kMostDeep) +
+                        " nodes deep here (each using the one before), deeper than scaffold evaluates",
+                    "split it into graphs that hand files on");
+        return std::nullopt;  // the walks below would overflow as evaluation does
+      }
+      for (int u : users[v]) {
+        depth[u] = std::max(depth[u], depth[v] + 1);
+        if (--waiting[u] == 0) ready.push_back(u);
+      }
+    }
+  }
+
   // Cycles: a depth-first walk over input edges; a back edge closes a cycle.
   std::vector<int> color(g.nodes.size(), 0);
   std::vector<int> stack;

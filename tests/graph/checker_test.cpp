@@ -223,6 +223,22 @@ TEST(Checker, ASetPathOnlyInTheCurrentFolderIsSaidToBe) {
   EXPECT_EQ(d.items().size(), 1u) << all;
 }
 
+TEST(Checker, AGraphTooDeepToEvaluateIsRefusedAtTheNodeThatPassesTheDepth) {
+  // A chain of 30,000 nodes, each using the one before, overflowed the stack when it ran.
+  auto chain = [](int n) {
+    std::string text = "format = 1\nn0 = TestNum()\n";
+    for (int i = 1; i < n; ++i) text += "n" + std::to_string(i) + " = TestAdd(a = n" + std::to_string(i - 1) + ")\n";
+    return text + "TestWrite(x = n" + std::to_string(n - 1) + ", path = \"out/x.txt\")\n";
+  };
+  auto deep = check(chain(30000));
+  EXPECT_FALSE(deep.graph);
+  expect_error(deep, "TestAdd 'n4096': the graph is more than 4096 nodes deep here (each using the one before)", 4098, 1,
+               "split it into graphs that hand files on");
+  EXPECT_EQ(deep.diags.items().size(), 1u);
+  auto ok = check(chain(4095));  // and the sink after it: 4096 deep
+  EXPECT_TRUE(ok.graph) << ok.diags.format().substr(0, 300);
+}
+
 TEST(Checker, TwoNodesWritingOneFileAreRefused) {
   // However the path is spelled; the second writer is pointed at, the first named.
   auto c = check("format = 1\nn = TestNum()\nTestWrite(x = n, path = \"out/x.txt\")\nTestWrite(x = n, path = \"out/../out/./x.txt\")\n");
