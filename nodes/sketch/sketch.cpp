@@ -421,11 +421,23 @@ std::shared_ptr<shape::Outlines> build_outlines(std::vector<Drawn> drawn, const 
   // figure drawings are measured) encloses nothing and is no part's outline: left out, and said.
   // A part drawn in straight strokes end to end was joined into one outline above. (It had been
   // an error: "the stroke has fewer than three points", or a gap too wide to close.)
+  // Past a few, one warning for all (a Grease Pencil sketch with thousands of stray strokes gave
+  // a line each).
+  constexpr size_t kGuidesNamed = 3;
+  std::vector<std::string> guides;
   std::erase_if(drawn, [&](const Drawn& d) {
     if (d.closed || !straight_line(d.points)) return false;
-    warnings.push_back(d.origin + ": a straight line, not an outline (a guide?), is left out");
+    guides.push_back(d.origin);
     return true;
   });
+  if (guides.size() <= kGuidesNamed) {
+    for (const std::string& g : guides) warnings.push_back(g + ": a straight line, not an outline (a guide?), is left out");
+  } else {
+    std::string named;
+    for (size_t k = 0; k < kGuidesNamed; ++k) named += (k ? ", " : "") + guides[k];
+    warnings.push_back(std::to_string(guides.size()) + " straight lines, not outlines (guides? stray strokes?), are left out: " + named +
+                       " and " + std::to_string(guides.size() - kGuidesNamed) + " more");
+  }
   if (drawn.empty()) throw std::runtime_error("the sketch has only straight lines, no outline of a part");
   const anatomy::Anatomy* an = opt.anatomy;
   // Close, check and name every stroke.

@@ -894,6 +894,20 @@ TEST(LoadSketch, StraightGuideLinesAreLeftOutAndSaid) {
   const auto a = centres(*plain.outlines), b = centres(*guided.outlines);
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [name, at] : a) EXPECT_LT(glm::length(b.at(name) - at), 1e-9) << name;
+  // Many of them (a Grease Pencil sketch's stray strokes): one warning, naming the first three.
+  std::string strays;
+  for (int k = 0; k < 500; ++k) {  // short upright strokes in rows below the figure, none near another's ends
+    const std::string x = std::to_string(8 * (k % 50)), y = std::to_string(600 + 40 * (k / 50));
+    strays += "<line id='stray" + std::to_string(k) + "' x1='" + x + "' y1='" + y + "' x2='" + x + "' y2='" + std::to_string(603 + 40 * (k / 50)) +
+              "' stroke='#888'/>\n";
+  }
+  text.insert(text.rfind("</svg>"), strays);
+  const auto stray = load(dir.write("stray.svg", text));
+  ASSERT_TRUE(stray.ok) << stray.log.substr(0, 600);
+  EXPECT_NE(stray.log.find("503 straight lines, not outlines (guides? stray strokes?), are left out: "), std::string::npos)
+      << stray.log.substr(0, 600);
+  EXPECT_NE(stray.log.find(" and 500 more"), std::string::npos) << stray.log.substr(0, 600);
+  EXPECT_EQ(stray.log.find("a straight line, not an outline"), std::string::npos) << stray.log.substr(0, 600);
   // Only straight lines: said so.
   const auto only = load(dir.write("only.svg", "<svg xmlns='http://www.w3.org/2000/svg'><line x1='0' y1='0' x2='9' y2='0'/></svg>"));
   EXPECT_FALSE(only.ok);
