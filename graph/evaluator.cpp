@@ -698,8 +698,14 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
     if (r.status == NodeReport::Status::Skipped) result.ok = false;
     if (!r.warnings.empty()) result.warned = true;
     if (opt.log) {
-      for (const auto& w : r.warnings)
-        *opt.log << where(g, node) << ": warning: " << node.schema->name() << " '" << node.name << "': " << w << "\n";
+      // A node's first kWarningsShown warnings, then how many more: a file with thousands of
+      // flaws of one kind is not a screenful for each (the first ones, mended, tell the rest).
+      constexpr size_t kWarningsShown = 20;
+      for (size_t k = 0; k < r.warnings.size() && k < kWarningsShown; ++k)
+        *opt.log << where(g, node) << ": warning: " << node.schema->name() << " '" << node.name << "': " << r.warnings[k] << "\n";
+      if (r.warnings.size() > kWarningsShown)
+        *opt.log << where(g, node) << ": warning: " << node.schema->name() << " '" << node.name << "': and " << r.warnings.size() - kWarningsShown
+                 << " more warnings\n";
       if (r.status == NodeReport::Status::Failed)
         *opt.log << where(g, node) << ": error: " << node.schema->name() << " '" << node.name << "' failed: " << r.reason << "\n"
                  << "    " << g.src.line(node.loc.line) << "\n";

@@ -134,6 +134,13 @@ TEST_F(EvaluatorTest, WarningsAreReportedAndStrictFails) {
   auto again = run({"w"});
   EXPECT_TRUE(again.result.warned);
   EXPECT_EQ(computed("TestWarn"), 1);
+  // A node with many warnings shows its first 20 and how many more, not a screenful each.
+  write_graph("format = 1\nn = TestNum()\nw = TestWarn(x = n, count = 1000)\n");
+  auto many = run({"w"});
+  EXPECT_TRUE(many.result.warned);
+  EXPECT_NE(many.log.find("TestWarn 'w': degenerate thing 20\n"), std::string::npos) << many.log.substr(0, 300);
+  EXPECT_EQ(many.log.find("degenerate thing 21"), std::string::npos);
+  EXPECT_NE(many.log.find("g.graph:3:1: warning: TestWarn 'w': and 980 more warnings\n"), std::string::npos) << many.log.substr(0, 300);
 }
 
 TEST_F(EvaluatorTest, KeyIgnoresArgumentOrderButNotValues) {

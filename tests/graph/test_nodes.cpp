@@ -92,10 +92,12 @@ const NodeSchema& fail_schema() {
 const NodeSchema& warn_schema() {
   static const NodeSchema s = NodeSchema("TestWarn", 1, "passes x through with a warning")
                                   .input("x", "Number", "in")
+                                  .integer("count", 1, Range{1, 1000}, "how many warnings")
                                   .output("out", "Number", "x")
                                   .compute([](NodeContext& ctx) {
                                     count_computed("TestWarn");
                                     ctx.warn("a degenerate thing");
+                                    for (long long k = 2; k <= ctx.integer("count"); ++k) ctx.warn("degenerate thing " + std::to_string(k));
                                     ctx.set_output("out", ctx.input<Number>("x"));
                                   });
   return s;
