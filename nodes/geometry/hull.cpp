@@ -2,6 +2,7 @@
 #include "nodes/geometry/hull.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/convex_hull_2.h>
 
 #include <iterator>
@@ -20,6 +21,19 @@ std::vector<glm::dvec2> convex_hull(std::span<const glm::dvec2> points) {
   hull.reserve(out.size());
   for (const auto& p : out) hull.emplace_back(p.x(), p.y());
   return hull;
+}
+
+void edges_that_may_meet(std::span<const glm::dvec2> polygon, const std::function<void(size_t, size_t)>& visit) {
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, size_t>;  // closed boxes: touching ones meet
+  const size_t n = polygon.size();
+  std::vector<Box> boxes;
+  boxes.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec2 a = polygon[i], b = polygon[(i + 1) % n];
+    boxes.emplace_back(CGAL::Bbox_2(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)), i);
+  }
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(),
+                                [&](const Box& a, const Box& b) { visit(std::min(a.info(), b.info()), std::max(a.info(), b.info())); });
 }
 
 std::vector<glm::dvec2> resample_closed(std::span<const glm::dvec2> poly, int n) {

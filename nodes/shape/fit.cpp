@@ -6,6 +6,8 @@
 // variance that has no maximum.
 #include "nodes/shape/fit.h"
 
+#include "nodes/geometry/hull.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -243,12 +245,13 @@ std::optional<Vec2> segment_crossing(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 
 bool self_intersects(std::span<const Vec2> p) {
   const size_t n = p.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-      if (segment_crossing(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) return true;
-    }
-  return false;
+  bool crossed = false;
+  // Only edges whose boxes meet can cross: the same answer as testing every pair.
+  geometry::edges_that_may_meet(p, [&](size_t i, size_t j) {
+    if (crossed || j == i + 1 || (i == 0 && j == n - 1)) return;  // neighbours (through the closing edge too) touch
+    if (segment_crossing(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) crossed = true;
+  });
+  return crossed;
 }
 
 ShapeVector fit_shape_vector(std::span<const Vec2> outline, const FitOptions& opt) {
