@@ -144,6 +144,9 @@ std::unique_ptr<InFlight> write_temporary(const std::string& path, const std::st
 }
 }  // namespace
 
+// By hand, a link at a time: fs::canonical fails on a link to nothing yet (an output's first
+// write), and fs::weakly_canonical leaves such a link unresolved; the folders above need no
+// resolving, since the kernel follows their links when the temporary is made and renamed.
 std::string written_path(const std::string& path) {
   std::string at = path;
   for (int hops = 0; hops < 40; ++hops) {

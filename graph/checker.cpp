@@ -92,7 +92,8 @@ std::string check_literal(const ParamDecl& p, const Literal& v) {
 // Replaces each $NAME and ${NAME} in `text` by the environment variable's value, as a shell
 // would (a studio's project roots: `$PROJECT/assets/hero.fbx`); $$ is a $, and a $ followed by
 // anything else stays as it is. Returns the name of the first variable that is not set (or is
-// empty), or "".
+// empty), or "". By hand: POSIX wordexp() also splits words at spaces (a path with a space
+// becomes two), globs and reads ~user, and only its flags keep it from running commands.
 std::string expand_variables(std::string& text) {
   if (text.find('$') == std::string::npos) return "";
   auto name_char = [](char c, bool first) {
