@@ -152,6 +152,10 @@ add_library(scaffold_pdf MODULE nodes/sketch/pdf_plugin.cpp)
 target_include_directories(scaffold_pdf PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(scaffold_pdf PRIVATE PkgConfig::QPDF glm::glm)
 target_compile_definitions(scaffold_pdf PRIVATE POINTERHOLDER_TRANSITION=4)  # qpdf 11: std::shared_ptr throughout
+# C++17: qpdf 11's JSON.hh holds a vector of its own incomplete class, which clang (14, with
+# libstdc++ 12) rejects in C++20, where vector's members are constexpr. The plugin uses nothing
+# of C++20, and libstdc++'s types are laid out alike in both, so pdf_page.h's pass as they are.
+set_target_properties(scaffold_pdf PROPERTIES CXX_STANDARD 17)
 # The plugin and scaffold pass pdf_page.h's types as they are: each is built knowing the header's
 # hash, and scaffold refuses a plugin built from another (a stale one left beside a new build).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/nodes/sketch/pdf_page.h)
