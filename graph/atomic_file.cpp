@@ -159,6 +159,16 @@ std::string written_path(const std::string& path) {
   throw std::runtime_error(path + ": cannot write: too many levels of symbolic links");
 }
 
+std::string file_key(const std::string& path) {
+  try {
+    std::error_code ec;
+    const fs::path file = fs::weakly_canonical(written_path(path), ec);
+    return ec ? path : file.string();
+  } catch (const std::runtime_error&) {
+    return path;
+  }
+}
+
 namespace {
 // Where a temporary's or kept copy's suffix begins in its file name (`name.tmp.<pid>.<n>.<r>`,
 // `name.old.<pid>...`, as beside_name makes them), or npos.

@@ -29,6 +29,12 @@ WriteResult write_file_atomically(const std::string& path, const std::string& by
 // std::runtime_error naming `path` for a loop of links.
 std::string written_path(const std::string& path);
 
+// The file `path` names, to tell two paths of one file apart (an output and an input, or two
+// sinks' files): through any symbolic link at it, as writes go (written_path), and any in its
+// folders; the path itself where that cannot be found (a loop of links, which its read or write
+// reports).
+std::string file_key(const std::string& path);
+
 // Removes the temporaries and kept copies beside `paths` (`hero.glb.tmp.<pid>...`) that a write
 // killed where no handler runs left (kill -9, a crash, a power cut): those of a process gone for a
 // minute (a process of that number on another machine sharing the folder would have renamed its

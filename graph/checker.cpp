@@ -129,18 +129,6 @@ std::string expand_variables(std::string& text) {
   return "";
 }
 
-// The file `path` names, to tell two paths of one file apart: through a symbolic link at it, as
-// writes go (written_path), and any in its folders; the path itself where that cannot be found.
-std::string file_key(const std::string& path) {
-  try {
-    std::error_code ec;
-    const fs::path file = fs::weakly_canonical(written_path(path), ec);
-    return ec ? path : file.string();
-  } catch (const std::runtime_error&) {
-    return path;  // a loop of links: its read or write says so
-  }
-}
-
 // A relative path given with --set is taken from the graph's folder, as in the graph file; one
 // typed at a shell (a loop over `sketches/*.svg`) may mean the current folder. Where the file is
 // not where it is taken from but is in the current folder, says so (the run would fail at the

@@ -14,6 +14,8 @@
 
 #include <sys/stat.h>
 
+#include "graph/atomic_file.h"
+
 namespace scaffold::graph {
 
 namespace {
@@ -121,28 +123,37 @@ class OutputClaims {
         for (const auto& p : g.nodes[v].schema->params())
           if (p.kind == ParamKind::OutputFile)
             if (const auto it = g.nodes[v].params.find(p.name); it != g.nodes[v].params.end() && !it->second.text.empty())
-              declared_.emplace(it->second.text, static_cast<int>(v));
+              declared_.try_emplace(file_key(it->second.text), Claim{static_cast<int>(v), it->second.text, ""});
   }
   // Throws naming the other node and its line if another node writes one of `files` (path, hash).
+  // Files are told apart by the file each path names (file_key), so that a texture written
+  // through a linked folder meets the output it would overwrite.
   void claim(int v, const std::vector<std::pair<std::string, std::string>>& files) {
+    std::vector<std::string> keys;
+    for (const auto& f : files) keys.push_back(file_key(f.first));
     std::lock_guard lock(mu_);
-    for (const auto& [path, hash] : files) {
-      if (const auto d = declared_.find(path); d != declared_.end() && d->second != v) throw clash(path, d->second, "the output of");
-      if (const auto c = written_.find(path); c != written_.end() && c->second.first != v && c->second.second != hash)
-        throw clash(path, c->second.first, "written, with other bytes, by");
+    for (size_t k = 0; k < files.size(); ++k) {
+      const auto& [path, hash] = files[k];
+      if (const auto d = declared_.find(keys[k]); d != declared_.end() && d->second.node != v) throw clash(path, d->second, "the output of");
+      if (const auto c = written_.find(keys[k]); c != written_.end() && c->second.node != v && c->second.hash != hash)
+        throw clash(path, c->second, "written, with other bytes, by");
     }
-    for (const auto& [path, hash] : files) written_.try_emplace(path, v, hash);
+    for (size_t k = 0; k < files.size(); ++k) written_.try_emplace(keys[k], Claim{v, files[k].first, files[k].second});
   }
 
  private:
-  std::runtime_error clash(const std::string& path, int other, const std::string& how) const {
-    const ResolvedNode& o = g_.nodes[other];
+  struct Claim {
+    int node;
+    std::string path, hash;  // as the node names the file; what it writes there (declared: "")
+  };
+  std::runtime_error clash(const std::string& path, const Claim& other, const std::string& how) const {
+    const ResolvedNode& o = g_.nodes[other.node];
+    const std::string as = other.path == path ? "" : " as " + other.path;
     return std::runtime_error(path + " is also " + how + " " + o.schema->name() + " '" + o.name + "' (" + g_.path + ":" +
-                              std::to_string(o.loc.line) + "): give one of them another name");
+                              std::to_string(o.loc.line) + ")" + as + ": give one of them another name");
   }
   const ResolvedGraph& g_;
-  std::map<std::string, int> declared_;
-  std::map<std::string, std::pair<int, std::string>> written_;
+  std::map<std::string, Claim> declared_, written_;  // by file_key
   std::mutex mu_;
 };
 

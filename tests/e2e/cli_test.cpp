@@ -310,6 +310,18 @@ TEST_F(Cli, NoTwoNodesWriteOneFile) {
   EXPECT_EQ(both.exit_code, 1);
   EXPECT_NE(both.err.find(dir.file("t/a_skin.png") + " is also written, with other bytes, by SaveMesh 'SaveMesh@"), std::string::npos)
       << both.err;
+  // The same through a linked folder: the picture in `pics`, the OBJ in `assets`, a link to it,
+  // so that the texture would land on the picture.
+  fs::create_directories(dir.file("pics"));
+  fs::create_directory_symlink("pics", dir.file("assets"));
+  const std::string linked = graph(head + "SaveMesh(mesh = a, path = \"assets/a.obj\")\nRender(mesh = a, path = \"pics/a_skin.png\")\n");
+  auto l = scaffold("run " + quote(linked) + " " + cache());
+  EXPECT_EQ(l.exit_code, 1);
+  EXPECT_NE(l.err.find(dir.file("assets/a_skin.png") + " is also the output of Render 'Render@5' (" + linked + ":5) as " +
+                       dir.file("pics/a_skin.png") + ": give one of them another name"),
+            std::string::npos)
+      << l.err;
+  EXPECT_FALSE(fs::exists(dir.file("pics/a.obj")));
 }
 
 TEST_F(Cli, SaveMeshWritesAnObjInTheAxesLoadMeshReadItIn) {
