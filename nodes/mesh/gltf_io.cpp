@@ -926,7 +926,12 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
     placed[n] = true;
     world[n] = up * node_local(model.nodes[n]);
     order.push_back(n);
-    for (int c : model.nodes[n].children) walk(c, world[n], depth + 1);
+    for (int c : model.nodes[n].children) {
+      if (c < 0 || c >= static_cast<int>(model.nodes.size()))
+        throw std::runtime_error(path + ": node " + std::to_string(n) + " has child " + std::to_string(c) + ", which is not a node (the file has " +
+                                 std::to_string(model.nodes.size()) + ")");
+      walk(c, world[n], depth + 1);
+    }
   };
   for (size_t i = 0; i < model.nodes.size(); ++i)
     if (parent[i] < 0) walk(static_cast<int>(i), glm::mat4(1), 0);

@@ -2231,6 +2231,22 @@ TEST(MeshIO, Gltf1IsReadThroughAssimpOrRefusedSayingWhatToDo) {
   EXPECT_EQ(test::error_of([&] { load_mesh(cycle); }), cycle + ": node hierarchy has a cycle");
 }
 
+TEST(MeshIO, AGltfNodesChildThatIsNoNodeIsAnError) {
+  // Found by fuzzing (tests/fuzz/fuzz_gltf.cpp): tinygltf does not check a node's children, and
+  // one past the end of the nodes was read as a node.
+  TempDir dir;
+  const auto box = load_mesh(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  Glb g = read_glb(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  ASSERT_EQ(g.json["nodes"].size(), 2u);
+  g.json["nodes"][0]["children"] = {1, 7};
+  const std::string stray = dir.file("stray.glb");
+  write_glb(g, stray);
+  EXPECT_EQ(test::error_of([&] { load_mesh(stray); }), stray + ": node 0 has child 7, which is not a node (the file has 2)");
+  g.json["nodes"][0]["children"] = {1};
+  write_glb(g, stray);
+  EXPECT_EQ(load_mesh(stray)->triangles.size(), box->triangles.size());
+}
+
 TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   // Maya and Mixamo write FBX in centimetres, glTF is in metres: a character read from one and
   // written to the other keeps its size in the application that reads it. Its positions stay in
