@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "graph/atomic_file.h"
@@ -547,6 +548,17 @@ void validate_mesh(const Mesh& m) {
     for (const auto& t : a.tracks)
       if (!all_finite(t.translations) || !all_finite(t.rotations) || !all_finite(t.scales))
         fail("animation '" + a.name + "' has a key that is not a finite number (joint " + std::to_string(t.joint) + ")");
+    // A rotation key is a unit quaternion, which readers and writers normalise: one of length
+    // near 0 is no turn, and normalising it in float gives NaN (found by fuzzing the glTF reader:
+    // a key of length 1e-45 was read, and its .glb written with a NaN that did not read back).
+    for (const auto& t : a.tracks)
+      for (size_t k = 0; k < t.rotations.size(); ++k)
+        if (const double length = glm::length(glm::dvec4(t.rotations[k])); !(length >= 1e-6 && length <= 1e6)) {
+          std::ostringstream said;
+          said << length;
+          fail("animation '" + a.name + "' has a rotation key of length " + said.str() + ", which is no turn (joint " + std::to_string(t.joint) +
+               ", key " + std::to_string(k) + "; a rotation key is a unit quaternion)");
+        }
     if (!std::all_of(a.weights.values.begin(), a.weights.values.end(), [](float w) { return std::isfinite(w); }))
       fail("animation '" + a.name + "' has a blend shape weight that is not a finite number");
     if (!keys_ok(a.weights.times, a.weights.times.size()) || a.weights.values.size() != a.weights.times.size() * m.morphs.size())

@@ -335,6 +335,21 @@ TEST(MeshIO, BCNEpilepticsAnimationGoesIntoTheGlbAndTurnsWithTheAxes) {
     EXPECT_NE(std::string(e.what()).find(dir.file("broken.glb") + ": animation 'Epileptisch' has a key that is not a finite number"), std::string::npos)
         << e.what();
   }
+  // Nor is a rotation key of almost no length, which no normalising turns into a rotation (found
+  // by fuzzing: read, its .glb was written with a NaN key).
+  Glb tiny = read_glb(glb);
+  nlohmann::json channel;
+  for (const auto& c : tiny.json["animations"][0]["channels"])
+    if (channel.is_null() && c["target"]["path"] == "rotation") channel = c;
+  ASSERT_FALSE(channel.is_null());
+  const auto& output = tiny.json["accessors"][tiny.json["animations"][0]["samplers"][channel["sampler"].get<int>()]["output"].get<int>()];
+  const size_t at = tiny.json["bufferViews"][output["bufferView"].get<int>()].value("byteOffset", 0) + output.value("byteOffset", 0);
+  const float no_turn[4] = {0, 0, 0, 1e-45f};
+  std::memcpy(tiny.bin.data() + at, no_turn, sizeof no_turn);
+  write_glb(tiny, dir.file("tiny.glb"));
+  const std::string refused = test::error_of([&] { load_mesh(dir.file("tiny.glb")); });
+  EXPECT_EQ(refused.rfind(dir.file("tiny.glb") + ": animation 'Epileptisch' has a rotation key of length 1.4013e-45, which is no turn (joint ", 0), 0u)
+      << refused;
   // Read Z-up, each moment of it is the same pose turned: the file's +y is scaffold's -z.
   auto turned = load_mesh(kModels + "X/BCN_Epileptic.X", LoadOptions{"+z", "-y"});
   const glm::mat3 c = axis_conversion("+z", "-y");
