@@ -146,11 +146,32 @@ class AccessorReader {
   std::vector<double> dense_;  // a sparse accessor's elements
 };
 
+// What tinygltf's image callback keeps into, and the model being read.
+struct KeptImages {
+  std::map<int, std::string> bytes;  // per image
+  const tinygltf::Model* model = nullptr;
+};
+
 // tinygltf's image callback: keeps each image's bytes as they are in the file (PNG or JPEG),
-// undecoded, for the materials (they are written back as they came).
-bool keep_image_bytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
-                      void* kept) {
-  if (index >= 0 && bytes && size > 0) (*static_cast<std::map<int, std::string>*>(kept))[index].assign(reinterpret_cast<const char*>(bytes), size);
+// undecoded, for the materials (they are written back as they came). tinygltf 2.5 checks an
+// image's buffer view and buffer indices but not that the view lies within its buffer, and hands
+// over the bytes from its offset for its length: checked here, against the buffers already read
+// (found by fuzzing: a view past its buffer was read beyond it).
+bool keep_image_bytes(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int, const unsigned char* bytes, int size,
+                      void* user) {
+  auto& kept = *static_cast<KeptImages*>(user);
+  if (image && image->bufferView >= 0 && kept.model) {
+    const tinygltf::Model& m = *kept.model;
+    const auto& view = m.bufferViews.at(static_cast<size_t>(image->bufferView));
+    const size_t buffer = m.buffers.at(static_cast<size_t>(view.buffer)).data.size();
+    if (view.byteOffset > buffer || view.byteLength > buffer - view.byteOffset) {
+      if (err)
+        *err += "image " + std::to_string(index) + "'s buffer view " + std::to_string(image->bufferView) + " reaches past its buffer (" +
+                std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) + " bytes of " + std::to_string(buffer) + ")";
+      return false;
+    }
+  }
+  if (index >= 0 && bytes && size > 0) kept.bytes[index].assign(reinterpret_cast<const char*>(bytes), size);
   return true;
 }
 
@@ -830,8 +851,10 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
-  std::map<int, std::string> images;
-  loader.SetImageLoader(keep_image_bytes, &images);
+  KeptImages kept;
+  kept.model = &model;
+  std::map<int, std::string>& images = kept.bytes;
+  loader.SetImageLoader(keep_image_bytes, &kept);
   Noting noting{path, side_files, {}};
   loader.SetFsCallbacks({noting_exists, tinygltf::ExpandFilePath, noting_read, tinygltf::WriteWholeFile, &noting});
   const bool binary = path.size() >= 4 && (path.substr(path.size() - 4) == ".glb" || path.substr(path.size() - 4) == ".GLB");

@@ -2262,6 +2262,20 @@ TEST(MeshIO, AGltfNodesChildThatIsNoNodeIsAnError) {
   EXPECT_EQ(load_mesh(stray)->triangles.size(), box->triangles.size());
 }
 
+TEST(MeshIO, AGltfImageWhoseViewReachesPastItsBufferIsAnError) {
+  // Found by fuzzing: tinygltf hands an image's bytes over from its view's offset for the view's
+  // length without checking that the buffer holds them, and they were read beyond it.
+  TempDir dir;
+  Glb g = read_glb(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  const int view = g.json["images"][0]["bufferView"].get<int>();
+  g.json["bufferViews"][view]["byteLength"] = g.json["bufferViews"][view]["byteLength"].get<size_t>() + 5000;
+  const std::string past = dir.file("past.glb");
+  write_glb(g, past);
+  const std::string error = test::error_of([&] { load_mesh(past); });
+  EXPECT_EQ(error.rfind(past + ": not a readable glTF file: image 0's buffer view 3 reaches past its buffer (840 + 7433 bytes of 3276)", 0), 0u)
+      << error;
+}
+
 TEST(MeshIO, ACharacterKeepsItsSizeFromFormatToFormat) {
   // Maya and Mixamo write FBX in centimetres, glTF is in metres: a character read from one and
   // written to the other keeps its size in the application that reads it. Its positions stay in
