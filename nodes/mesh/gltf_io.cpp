@@ -1111,10 +1111,11 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
           for (size_t set = 0; set < jts.size(); ++set)
             for (int k = 0; k < 4; ++k) {
               const float w = static_cast<float>(wts[set]->get(i, k));
-              const auto lj = static_cast<size_t>(jts[set]->get(i, k));
+              const double joint = jts[set]->get(i, k);  // checked before it is cast: a negative one would be undefined
               if (!(w > 0)) continue;
-              if (lj >= skin_mats.size()) throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
-              influences.emplace_back(w, lj);
+              if (!(joint >= 0 && joint < static_cast<double>(skin_mats.size())))
+                throw std::runtime_error(path + ": vertex " + std::to_string(i) + " is bound to a joint that does not exist");
+              influences.emplace_back(w, static_cast<size_t>(joint));
             }
           // The eight strongest, the four strongest first, in the order the file gives them where
           // it gives four or fewer.
@@ -1153,7 +1154,15 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* side_files, st
       }
       {
         std::optional<AccessorReader> idx;
-        if (prim.indices >= 0) idx.emplace(model, prim.indices, path, "indices", 1);
+        if (prim.indices >= 0) {
+          idx.emplace(model, prim.indices, path, "indices", 1);
+          // As the specification has them: unsigned integers (a signed byte's -128, cast to an
+          // index, was undefined; found by fuzzing).
+          const int type = model.accessors[prim.indices].componentType;
+          if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+              type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            throw std::runtime_error(path + ": mesh '" + model.meshes[node.mesh].name + "' has indices that are not unsigned integers");
+        }
         const size_t corners = idx ? idx->count() : count;
         auto corner = [&](size_t i) -> uint32_t {
           const uint32_t v = idx ? static_cast<uint32_t>(idx->get(i, 0)) : static_cast<uint32_t>(i);

@@ -2643,6 +2643,26 @@ TEST(MeshIO, AGltfAccessorOfTheWrongTypeIsRefusedNotReadPast) {
     EXPECT_NE(std::string(e.what()).find("cube.gltf"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("POSITION has 2 components an element, not 3"), std::string::npos) << e.what();
   }
+  // Indices of signed bytes, which the specification does not allow: refused (a -128 was cast to
+  // an index; found by fuzzing).
+  Glb g = read_glb(kModels + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+  const int indices = g.json["meshes"][0]["primitives"][0]["indices"].get<int>();
+  g.json["accessors"][indices]["componentType"] = 5120;  // BYTE
+  write_glb(g, dir.file("signed.glb"));
+  EXPECT_EQ(test::error_of([&] { load_mesh(dir.file("signed.glb")); }),
+            dir.file("signed.glb") + ": mesh '" + g.json["meshes"][0].value("name", "") + "' has indices that are not unsigned integers");
+  // So for a vertex's joint: one of -1, in signed bytes, is no joint (it was cast to one).
+  const auto skinned = load_mesh(kModels + "glTF2/simple_skin/simple_skin.gltf");
+  ASSERT_TRUE(skinned->skin);
+  save(*skinned, dir.file("skin.glb"));
+  Glb s = read_glb(dir.file("skin.glb"));
+  nlohmann::json& joints = s.json["accessors"][s.json["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].get<int>()];
+  ASSERT_GT(skinned->skin->weights[0][0], 0.0f);
+  joints["componentType"] = 5120;  // BYTE
+  s.bin[s.json["bufferViews"][joints["bufferView"].get<int>()].value("byteOffset", size_t(0)) + joints.value("byteOffset", size_t(0))] = '\xff';
+  write_glb(s, dir.file("no_joint.glb"));
+  EXPECT_EQ(test::error_of([&] { load_mesh(dir.file("no_joint.glb")); }),
+            dir.file("no_joint.glb") + ": vertex 0 is bound to a joint that does not exist");
 }
 
 TEST(MeshIO, ATexturesPlacementOnItsImageIsKeptThroughTheGlb) {
