@@ -515,7 +515,9 @@ std::vector<uint32_t> carry_down(const Mesh& original, const std::vector<uint16_
 }
 
 // What the warp left where it was (a part whose target is its source): per welded vertex.
-std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f, const std::vector<glm::vec3>& warped) {
+// `lo`, `hi`: the mesh's box at rest, found on the way (settle_in_depth bounds its steps by it).
+std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f, const std::vector<glm::vec3>& warped, glm::vec3& box_lo,
+                                    glm::vec3& box_hi) {
   // The box: the positions four at a time as columns of twelve, which Eigen reduces a column at a
   // time with vector instructions (glm's min over each position is not), then each coordinate's
   // three rows folded. With the squared lengths below, 0.26 -> 0.20 ms at 104K vertices.
@@ -527,6 +529,7 @@ std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f,
     for (int r = 0; r < 12; ++r) lo[r % 3] = std::min(lo[r % 3], least[r]), hi[r % 3] = std::max(hi[r % 3], most[r]);
   }
   for (size_t v = 4 * four; v < V; ++v) lo = glm::min(lo, original.positions[v]), hi = glm::max(hi, original.positions[v]);
+  box_lo = lo, box_hi = hi;
   const double still = 1e-6 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
   // |d| < still, as glm::length(d) < still decides it but without the square root: the squared
   // lengths whose float square root is under `still` are those under `bar` (the root is monotonic).
@@ -548,6 +551,7 @@ std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f,
 struct Folding {
   std::vector<double> turns;
   std::vector<uint8_t> pinned;
+  glm::vec3 rest_lo{0}, rest_hi{0};  // the mesh's box at rest
   std::vector<uint32_t> folds;
   bool undone = false;  // the last repair made things worse, and was undone: all is as it was before it
   // For the folds judged again by new turns (rejudge): per triangle, whether its outcome could
@@ -596,7 +600,7 @@ constexpr double kNearTurn = 0.1;
 Folding folding(const Mesh& original, const std::vector<uint16_t>& labels, size_t part_count, const FoldTopology& f,
                 const std::vector<glm::vec3>& warped, bool rejudgeable = false) {
   Folding g;
-  g.pinned = still_vertices(original, f, warped);
+  g.pinned = still_vertices(original, f, warped, g.rest_lo, g.rest_hi);
   if (!rejudgeable) {
     judge(g, original, labels, part_count, f, warped);
     return g;
@@ -1061,9 +1065,7 @@ void settle_in_depth(Folding& g, const Mesh& original, const std::vector<uint16_
   // Per welded vertex once looked at: its depth where the repairs left it, and its mean edge
   // length at rest.
   std::vector<float> z_left(f.vertex_of.size(), 0), edge_rest(f.vertex_of.size(), -1);
-  glm::vec3 lo = original.positions.front(), hi = lo;
-  for (const glm::vec3& p : original.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  const float most = kDepthReachOfSize * glm::length(hi - lo);
+  const float most = kDepthReachOfSize * glm::length(g.rest_hi - g.rest_lo);
   for (int pass = 0; pass < kDepthPasses && !g.folds.empty(); ++pass) {
     region.clear(), moved.clear();
     for (uint32_t i : g.folds)
