@@ -33,17 +33,24 @@ using OMesh = OpenMesh::TriMesh_ArrayKernelT<Traits>;
 
 // OpenMesh reports to its own streams (the OBJ writer even announces every file it writes); keep
 // that out of the user's output and turn what its reader complains about into our error text.
+// The streams are OpenMesh's globals, turned once to a buffer of ours, and each read (one at a
+// time) takes what was written since it began: its disconnect() does not free what connect()
+// made, so connecting at every read leaked (found by fuzzing, under LeakSanitizer).
 struct QuietOpenMesh {
-  std::ostringstream errors;
-  QuietOpenMesh() {
-    omlog().disable();
-    omout().disable();
-    omerr().disconnect(std::cerr);
-    omerr().connect(errors);
-  }
-  ~QuietOpenMesh() {
-    omerr().disconnect(errors);
-    omerr().connect(std::cerr);
+  std::ostringstream& errors = buffer();
+  QuietOpenMesh() { errors.str(""), errors.clear(); }
+
+ private:
+  static std::ostringstream& buffer() {
+    static std::ostringstream kept;
+    static const bool turned = [] {
+      omlog().disable();
+      omout().disable();
+      omerr().disconnect(std::cerr);
+      return omerr().connect(kept);
+    }();
+    (void)turned;
+    return kept;
   }
 };
 

@@ -1,0 +1,72 @@
+// scaffold — fuzzing. SPDX-License-Identifier: MIT
+// LoadMesh's readers that run in scaffold's own process (load_mesh): glTF (tinygltf parses the
+// file, and scaffold's own code then reads its accessors, skin, morph targets, animations,
+// materials and images into a Mesh, so every index, offset and count in the file is scaffold's to
+// check), and OBJ, PLY, OFF and STL (scaffold's checks of the file, then OpenMesh, then scaffold's
+// reading of what OpenMesh gives). The formats Assimp reads are read in a child process, and are
+// not here. The first byte picks the format (its remainder by 6: .glb, .gltf, .obj, .ply, .off,
+// .stl); the rest is the file, written to a folder of this process's own (the readers read from
+// a path, and a .gltf's buffers and images, an OBJ's .mtl, beside it). What must hold: the file is
+// read, or the error is a std::runtime_error beginning with its path; and a mesh read is written
+// as a .glb that reads back with as many vertices and triangles. Sanitizers catch the rest.
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "nodes/mesh/mesh_io.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path& folder() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("scaffold-fuzz-mesh-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+void put(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  std::fprintf(stderr, "%s\n", what.c_str());
+  std::abort();
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace scaffold;
+  if (size < 1) return 0;
+  static const char* const kExtensions[] = {".glb", ".gltf", ".obj", ".ply", ".off", ".stl"};
+  const std::string path = (folder() / (std::string("m") + kExtensions[data[0] % 6])).string();
+  put(path, std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+  std::shared_ptr<Mesh> mesh;
+  try {
+    mesh = load_mesh(path);
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()).rfind(path, 0) != 0) fail("an error that does not name the file: " + std::string(e.what()));
+    return 0;
+  }
+  // What was read is written, and reads back.
+  const std::string again = (folder() / "again.glb").string();
+  try {
+    put(again, encode_mesh(*mesh, nullptr, again).bytes);
+    const auto back = load_mesh(again);
+    if (back->vertex_count() != mesh->vertex_count() || back->triangles.size() != mesh->triangles.size())
+      fail("read back with " + std::to_string(back->vertex_count()) + " vertices and " + std::to_string(back->triangles.size()) +
+           " triangles, written with " + std::to_string(mesh->vertex_count()) + " and " + std::to_string(mesh->triangles.size()));
+  } catch (const std::runtime_error& e) {
+    fail("a mesh read could not be written and read back: " + std::string(e.what()));
+  }
+  return 0;
+}
