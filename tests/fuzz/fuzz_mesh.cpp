@@ -44,6 +44,11 @@ void put(const std::string& path, const std::string& bytes) {
 }
 }  // namespace
 
+// OpenMesh's omerr() makes 16 bytes at its first call that nothing points to (inside its own
+// library, once a process); LeakSanitizer reports every leak at once whenever an input leaves
+// memory behind, so this one would be reported with every such input.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOpenMeshCore.so\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace scaffold;
   if (size < 1) return 0;
