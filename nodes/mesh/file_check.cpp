@@ -23,17 +23,27 @@ namespace {
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
 // The whitespace-separated words of a line, up to a '#' comment.
-std::vector<std::string_view> words(std::string_view line) {
+// `comments`: a word that begins with '#' ends the line. OpenMesh's OBJ reader skips a line that
+// begins with one, but reads on past one in a face (`f 1 2 3 # 4` is a quad to it), so a face's
+// corners are taken without (face_words).
+std::vector<std::string_view> words(std::string_view line, bool comments = true) {
   std::vector<std::string_view> out;
   size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && is_space(line[i])) ++i;
-    if (i >= line.size() || line[i] == '#') break;
+    if (i >= line.size() || (comments && line[i] == '#')) break;
     const size_t start = i;
     while (i < line.size() && !is_space(line[i])) ++i;
     out.push_back(line.substr(start, i - start));
   }
   return out;
+}
+
+// An OBJ line's words as OpenMesh reads them: a face's all of them, '#' or not.
+std::vector<std::string_view> face_words(std::string_view line) {
+  std::vector<std::string_view> w = words(line);
+  if (!w.empty() && w[0] == "f") w = words(line, false);
+  return w;
 }
 
 // Calls `each(line_number, line)` for every line of `text`.
@@ -91,7 +101,7 @@ void check_obj(const std::string& path, std::string_view text) {
   // itself (it passes over one out of range, as before).
   long long seen = 0;  // vertices so far
   for_lines(text, [&](size_t n, std::string_view line) {
-    const auto w = words(line);
+    const auto w = face_words(line);
     if (w.empty()) return;
     if (w[0] == "v") ++seen;
     if (w[0] != "f") return;
@@ -329,7 +339,7 @@ ObjTriangles obj_triangles(std::string_view text) {
   std::vector<int32_t> polygon_normals;
   std::vector<bool> polygon_textured;
   for_lines(text, [&](size_t, std::string_view line) {
-    const auto w = words(line);
+    const auto w = face_words(line);
     if (w.empty()) return;
     if (w[0] == "v") ++seen, ++out.vertices, out.coloured_vertices += w.size() >= 7;
     if (w[0] == "vn") {

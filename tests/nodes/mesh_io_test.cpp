@@ -3208,6 +3208,20 @@ TEST(MeshIO, BadFilesGiveClearErrorsNamingTheFile) {
                "(it is from Blender 4.2; Assimp reads .blend files from Blender 2.79 and older: export .glb or .fbx from Blender instead)");
 }
 
+TEST(MeshIO, AnObjFacesWordsAfterAHashAreItsCornersAsOpenMeshReadsThem) {
+  // `f 1 2 3 # 4` is a quad to OpenMesh, which reads on past the '#': scaffold's own reading of
+  // the faces (their materials and normals) takes it so too, and the mesh has two triangles, each
+  // in the material named.
+  TempDir dir;
+  dir.write("q.mtl", "newmtl red\nKd 1 0 0\n");
+  const auto m = load_mesh(dir.write("q.obj", "mtllib q.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nusemtl red\nf 1 2 3 # 4\n"));
+  ASSERT_EQ(m->triangles.size(), 2u);
+  ASSERT_EQ(m->triangle_materials.size(), 2u);
+  ASSERT_EQ(m->materials.size(), 1u);
+  EXPECT_EQ(m->triangle_materials[0], 0);
+  EXPECT_EQ(m->triangle_materials[1], 0);
+}
+
 TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
   // Each of these crashed OpenMesh's reader (heap corruption, a segfault) or hung it, before the
   // check in file_check.h; found by fuzzing LoadMesh and cut down to the lines that mattered.
@@ -3226,6 +3240,9 @@ TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
   expect_error("huge.obj", cube_v + "vn 0 0 1\nf 2//1 89999999999999999999//1 4//1\n", "6: face corner '89999999999999999999//1'");
   expect_error("dot.obj", cube_v + "vn 1 0 0\nf .27//1 3//1 4//1\n", "6: face corner '.27//1': '.27' is not an index");
   expect_error("back.obj", "v 0 0 0\nf -1 -2 -3\nv 1 0 0\nv 0 1 0\n", "2: face corner '-2': vertex -2 is not in the file (it has 1 vertex by then)");
+  // OpenMesh reads on past a '#' in a face (the corner '#1//1' as vertex 0: heap corruption), so
+  // the check does too.
+  expect_error("hash.obj", cube_v + "vn 0 0 1\nf #1//1 2//1 3//1\n", "6: face corner '#1//1': '#1' is not an index");
   expect_error("short.obj", cube_v + "v 1 2\nf 1 2 3\n", "5: a vertex ('v') needs three numbers");
   // Assimp's UTF-16 OBJ, which OpenMesh reads as no faces: said what it is.
   const std::string utf16 = kModels + "OBJ/box_UTF16BE.obj";
