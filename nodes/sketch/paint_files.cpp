@@ -20,6 +20,12 @@ bool member(const Archive& zip, const std::string& path, const char* name, std::
   unz_file_info64 info{};
   if (unzGetCurrentFileInfo64(zip.get(), &info, nullptr, 0, nullptr, 0, nullptr, 0) != UNZ_OK || unzOpenCurrentFile(zip.get()) != UNZ_OK)
     throw std::runtime_error(path + ": the archive is damaged (its " + name + " cannot be read); export a PNG");
+  // The size the archive gives is checked before room is made for it: a damaged one (or a zip
+  // bomb's) of gigabytes would be allocated, and filled, first. A document's picture is a PNG.
+  constexpr uint64_t kMostBytes = uint64_t(1) << 30;
+  if (info.uncompressed_size > kMostBytes)
+    throw std::runtime_error(path + ": the archive is damaged (its " + name + " says it holds " + std::to_string(info.uncompressed_size) +
+                             " bytes, more than the 1 GiB a picture of a sketch could); export a PNG");
   bytes.resize(info.uncompressed_size);
   size_t got = 0;
   while (got < bytes.size()) {

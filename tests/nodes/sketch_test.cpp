@@ -1280,6 +1280,21 @@ TEST(LoadSketch, AKritaDocumentWithoutItsMergedPictureOrDamagedSaysSo) {
   EXPECT_FALSE(damaged.ok);
   EXPECT_NE(damaged.log.find("damaged.kra: the archive is damaged (its mergedimage.png fails its checksum); export a PNG"), std::string::npos)
       << damaged.log;
+  // One whose picture says it holds 4 GB (in its local header and the central directory, as a zip
+  // bomb's would): refused before room is made for it.
+  std::string bomb = test::read(kData + "scans/three.kra");
+  for (const auto& [signature, name_at, size_at] : {std::tuple{std::string("PK\x03\x04", 4), 30, 22}, std::tuple{std::string("PK\x01\x02", 4), 46, 24}}) {
+    size_t at = bomb.find(signature);
+    while (at != std::string::npos && bomb.compare(at + name_at, 15, "mergedimage.png") != 0) at = bomb.find(signature, at + 4);
+    ASSERT_NE(at, std::string::npos);
+    bomb.replace(at + size_at, 4, std::string("\xf0\xff\xff\xff", 4));
+  }
+  const SketchRun huge = load(dir.write("huge.kra", bomb), "anatomy = \"none\", fit = \"none\"");
+  EXPECT_FALSE(huge.ok);
+  EXPECT_NE(huge.log.find("huge.kra: the archive is damaged (its mergedimage.png says it holds 4294967280 bytes, more than the 1 GiB a "
+                          "picture of a sketch could); export a PNG"),
+            std::string::npos)
+      << huge.log;
   const SketchRun other = load(dir.write("other.kra", test::read(kData + "scans/three.ora")), "anatomy = \"none\", fit = \"none\"");
   EXPECT_FALSE(other.ok);
   EXPECT_NE(other.log.find("other.kra: not a Krita document (its mimetype is 'image/openraster', not 'application/x-krita')"), std::string::npos)
