@@ -6,8 +6,11 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 
 #include "nodes/render/image_plugin.h"
@@ -25,6 +28,64 @@ const OIIO::ImageSpec& as_stored() {
     return c;
   }();
   return config;
+}
+
+// The reader for a file: the format its first bytes say, where they are a common format's
+// signature (so that a PNG saved as .jpg still reads), else the one its extension names.
+// Chosen here because OpenImageIO, given a file the reader for its extension refuses, tries every
+// reader it has in turn, and some abort the process on what they are given (found by fuzzing: a
+// damaged .psd reached the RLA reader, which failed an assertion).
+std::string format_of(const unsigned char* b, size_t n, const std::string& name) {
+  auto starts = [&](const char* magic, size_t at = 0) {
+    const size_t len = std::strlen(magic);
+    return n >= at + len && std::memcmp(b + at, magic, len) == 0;
+  };
+  if (starts("\x89PNG")) return "png";
+  if (n >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff) return "jpeg";
+  if (n >= 4 && ((b[0] == 'I' && b[1] == 'I' && b[2] == '*' && b[3] == 0) || (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == '*')))
+    return "tiff";
+  if (starts("GIF8")) return "gif";
+  if (starts("8BPS")) return "psd";
+  if (starts("RIFF") && starts("WEBP", 8)) return "webp";
+  if (starts("ftyp", 4)) return "heif";
+  if (starts("BM")) return "bmp";
+  const size_t dot = name.rfind('.');
+  std::string extension = dot == std::string::npos ? "" : name.substr(dot + 1);
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+
+// Opens `path` with that reader alone; `proxy`, where the bytes are in memory. Null with
+// OpenImageIO's error (OIIO::geterror()) or the reader's (`why`) when it cannot.
+std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const unsigned char* head, size_t n, std::string& why,
+                                             OIIO::Filesystem::IOProxy* proxy = nullptr, const OIIO::ImageSpec* with = nullptr) {
+  const std::string format = format_of(head, n, path);
+  const OIIO::ImageSpec& config = with ? *with : as_stored();
+  auto in = format.empty() ? nullptr : OIIO::ImageInput::create(format, false, &config, proxy);
+  if (!in) {
+    why = "not an image format that is read" + (format.empty() ? std::string() : " ('" + format + "')");
+    OIIO::geterror();  // cleared: said here
+    return nullptr;
+  }
+  if (proxy) in->set_ioproxy(proxy);
+  OIIO::ImageSpec spec;
+  if (!in->open(path, spec, config)) {
+    // Its lines as one ("Read error: hit end of file", "failed to open ...").
+    for (const char c : in->geterror()) why += c == '\n' ? "; " : std::string(1, c);
+    while (why.size() >= 2 && why.compare(why.size() - 2, 2, "; ") == 0) why.resize(why.size() - 2);
+    if (why.empty()) why = "the " + format + " reader cannot read it";
+    return nullptr;
+  }
+  return in;
+}
+
+// A file's first bytes, for format_of.
+size_t head_of(const char* path, unsigned char (&head)[16]) {
+  FILE* f = std::fopen(path, "rb");
+  if (!f) return 0;
+  const size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  return n;
 }
 }  // namespace
 
@@ -91,8 +152,10 @@ char* upright(int orientation, float** pixels, int* width, int* height, int chan
 const char* scaffold_image_layout() { return SCAFFOLD_IMAGE_PLUGIN_HASH; }
 
 char* scaffold_image_read(const char* path, float** pixels, int* width, int* height, int* channels, int* alpha) {
-  auto in = OIIO::ImageInput::open(path, &as_stored());
-  if (!in) return error(OIIO::geterror());
+  unsigned char head[16];
+  std::string why;
+  auto in = open_input(path, head, head_of(path, head), why);
+  if (!in) return error(why);
   const int orientation = in->spec().get_int_attribute("Orientation", 1);
   if (char* failed = read_opened(in.get(), pixels, width, height, channels, alpha)) return failed;
   return upright(orientation, pixels, width, height, *channels);
@@ -100,8 +163,10 @@ char* scaffold_image_read(const char* path, float** pixels, int* width, int* hei
 
 char* scaffold_image_read_subimage(const char* path, int subimage, int turn, float** pixels, int* width, int* height, int* channels,
                                    int* alpha, int* x, int* y) {
-  auto in = OIIO::ImageInput::open(path, &as_stored());
-  if (!in) return error(OIIO::geterror());
+  unsigned char head[16];
+  std::string why;
+  auto in = open_input(path, head, head_of(path, head), why);
+  if (!in) return error(why);
   OIIO::ImageSpec spec;
   if (!in->seek_subimage(subimage, 0, spec)) return error("it has no subimage " + std::to_string(subimage));
   *x = spec.x, *y = spec.y;
@@ -116,8 +181,10 @@ char* scaffold_image_read_subimage(const char* path, int subimage, int turn, flo
 }
 
 char* scaffold_image_count(const char* path, int* subimages) {
-  auto in = OIIO::ImageInput::open(path, &as_stored());
-  if (!in) return error(OIIO::geterror());
+  unsigned char head[16];
+  std::string why;
+  auto in = open_input(path, head, head_of(path, head), why);
+  if (!in) return error(why);
   OIIO::ImageSpec spec;
   *subimages = 1;
   while (in->seek_subimage(*subimages, 0, spec)) ++*subimages;
@@ -132,8 +199,9 @@ char* scaffold_image_decode(const void* bytes, size_t size, const char* extensio
   OIIO::ImageSpec config = as_stored();
   OIIO::Filesystem::IOProxy* proxy = &memory;
   config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  auto in = OIIO::ImageInput::open(std::string("image") + extension, &config, &memory);
-  if (!in) return error(OIIO::geterror());
+  std::string why;
+  auto in = open_input(std::string("image") + extension, static_cast<const unsigned char*>(bytes), size, why, &memory, &config);
+  if (!in) return error(why);
   return read_opened(in.get(), pixels, width, height, channels, alpha);
 }
 

@@ -1125,6 +1125,9 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // next pixel; the phone's photo was read on its side; and the dark canvas read as ink filling
   // the picture, the clear layer as blank paper.)
   auto read = [](const std::string& file) { return vectors_left_to_right(kData + "scans/" + file).first; };
+  auto read_copy = [](TempDir& dir, const std::string& file, const std::string& as) {
+    return vectors_left_to_right(dir.write(as, test::read(kData + "scans/" + file))).first;
+  };
   // The PNG, against the drawing (pixels, y up): the circle of 64 across its stroke's middle about
   // (50, 80), the square of 60 about (130, 80), the triangle beside them.
   const std::vector<ShapeVector> png = read("three.png");
@@ -1159,6 +1162,14 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   const SketchRun blank = load(dir.write("sketch.psd", psd), "anatomy = \"none\", fit = \"none\"");
   EXPECT_FALSE(blank.ok);
   EXPECT_NE(blank.log.find("sketch.psd: the image has no strokes (it is one flat tone)"), std::string::npos) << blank.log;
+  // A picture saved under another format's extension (a PNG as .jpg) reads by its bytes.
+  expect_same_shapes(read_copy(dir, "three.png", "mislabelled.jpg"), png, 1e-9, 1e-9, 1e-9, "mislabelled.jpg");
+  // A damaged Photoshop file that its reader refuses is an error naming it: OpenImageIO then tried
+  // every reader it has on it, and its RLA reader aborted the process (found by fuzzing).
+  const SketchRun probed = load(kData + "scans/three_probed.psd", "anatomy = \"none\", fit = \"none\"");
+  EXPECT_FALSE(probed.ok);
+  EXPECT_NE(probed.log.find("three_probed.psd: cannot read the image: Read error: hit end of file; failed to open"), std::string::npos)
+      << probed.log;
 }
 
 TEST(LoadSketch, ReadsAPdfsPathsAsAnSvgsShapes) {

@@ -2,7 +2,10 @@
 # Makes the scan fixtures: one drawing (a circle, a square and a triangle in 3-pixel strokes,
 # 240 x 160) in the formats scanners, phones and paint programs save. Run here; needs python3,
 # tiffcp (libtiff-tools), oiiotool (openimageio-tools) and inkscape. The files are committed; this
-# says how they were made. fixtures.py holds the pieces the python steps share.
+# says how they were made. fixtures.py holds the pieces the python steps share. One is not made
+# here: three_probed.psd, a damaged Photoshop file found by fuzzing (tests/fuzz/fuzz_picture.cpp)
+# and cut down by libFuzzer's -minimize_crash, on which OpenImageIO tried its RLA reader, which
+# aborted.
 set -e
 export PYTHONDONTWRITEBYTECODE=1  # fixtures.py is imported; leave no cache beside it
 python3 - <<'PY'
