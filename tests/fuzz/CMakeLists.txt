@@ -8,7 +8,7 @@
 add_library(scaffold_fuzz_text STATIC ${CMAKE_SOURCE_DIR}/nodes/anatomy/anatomy.cpp ${CMAKE_SOURCE_DIR}/nodes/deform/zones.cpp)
 target_link_libraries(scaffold_fuzz_text PUBLIC scaffold_graph)
 
-foreach(target fuzz_graph fuzz_anatomy fuzz_zones fuzz_svg fuzz_mesh_text fuzz_mesh)
+foreach(target fuzz_graph fuzz_anatomy fuzz_zones fuzz_svg fuzz_mesh_text fuzz_mesh fuzz_picture)
   add_executable(${target} ${target}.cpp)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
@@ -18,4 +18,6 @@ target_link_libraries(fuzz_zones PRIVATE scaffold_fuzz_text)
 target_link_libraries(fuzz_svg PRIVATE scaffold_geometry)
 target_link_libraries(fuzz_mesh_text PRIVATE scaffold_geometry)
 target_link_libraries(fuzz_mesh PRIVATE scaffold_geometry)
+target_link_libraries(fuzz_picture PRIVATE scaffold_geometry)
+add_dependencies(fuzz_picture scaffold_image)  # the plugin it reads pictures through
 target_compile_definitions(fuzz_svg PRIVATE SCAFFOLD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,44 @@
+// scaffold — fuzzing. SPDX-License-Identifier: MIT
+// A scanned or painted sketch, read and traced as LoadSketch traces it (trace_raster): scaffold's
+// own readers of Photoshop layer records and of Krita and OpenRaster archives, the pictures
+// OpenImageIO reads through the image plugin (not instrumented: it is found blind), and the
+// tracing of whatever picture comes out. The first byte picks the format (its remainder by 9:
+// .png, .jpg, .tif, .psd, .psb, .kra, .ora, .bmp, .gif); the rest is the file, written to a folder
+// of this process's own. What must hold: the picture is traced, or the error is a
+// std::runtime_error beginning with its path. Sanitizers catch the rest.
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "nodes/sketch/raster.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  namespace fs = std::filesystem;
+  static const fs::path folder = [] {
+    fs::path d = fs::temp_directory_path() / ("scaffold-fuzz-picture-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  if (size < 1) return 0;
+  static const char* const kExtensions[] = {".png", ".jpg", ".tif", ".psd", ".psb", ".kra", ".ora", ".bmp", ".gif"};
+  const std::string path = (folder / (std::string("s") + kExtensions[data[0] % 9])).string();
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+  }
+  try {
+    (void)scaffold::sketch::trace_raster(path);
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()).rfind(path, 0) != 0) {
+      std::fprintf(stderr, "an error that does not name the file: %s\n", e.what());
+      std::abort();
+    }
+  }
+  return 0;
+}
