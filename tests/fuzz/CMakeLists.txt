@@ -1,6 +1,7 @@
 # libFuzzer targets for what scaffold reads itself, before or beside the libraries: graph files
 # (with --set edits and `scaffold set`), anatomy and zone files, SVG sketches, its own readers of
-# mesh files' text, and the mesh readers that run in its own process (glTF, OBJ, PLY, OFF, STL).
+# mesh files' text, the mesh readers that run in its own process (glTF, OBJ, PLY, OFF, STL), and
+# scanned and painted sketches.
 # Built only with -DSCAFFOLD_FUZZ=ON and clang, which instruments the whole build
 # (CMakeLists.txt); README.md here says how to run them. Not part of CI.
 
