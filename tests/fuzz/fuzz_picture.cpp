@@ -2,10 +2,12 @@
 // A scanned or painted sketch, read and traced as LoadSketch traces it (trace_raster): scaffold's
 // own readers of Photoshop layer records and of Krita and OpenRaster archives, the pictures
 // OpenImageIO reads through the image plugin (not instrumented: it is found blind), and the
-// tracing of whatever picture comes out. The first byte picks the format (its remainder by 9:
-// .png, .jpg, .tif, .psd, .psb, .kra, .ora, .bmp, .gif); the rest is the file, written to a folder
-// of this process's own. What must hold: the picture is traced, or the error is a
-// std::runtime_error beginning with its path. Sanitizers catch the rest.
+// tracing of whatever picture comes out; and a PDF sketch, its paths read through the PDF plugin
+// (scaffold's reading of the page's content, over qpdf, which is not instrumented), or its scan
+// traced. The first byte picks the format (its remainder by 10: .png, .jpg, .tif, .psd, .psb,
+// .kra, .ora, .bmp, .gif, .pdf); the rest is the file, written to a folder of this process's own.
+// What must hold: the sketch is read, or the error is a std::runtime_error beginning with its
+// path. Sanitizers catch the rest.
 #include <unistd.h>
 
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "nodes/sketch/pdf.h"
 #include "nodes/sketch/raster.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -26,14 +29,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return d;
   }();
   if (size < 1) return 0;
-  static const char* const kExtensions[] = {".png", ".jpg", ".tif", ".psd", ".psb", ".kra", ".ora", ".bmp", ".gif"};
-  const std::string path = (folder / (std::string("s") + kExtensions[data[0] % 9])).string();
+  static const char* const kExtensions[] = {".png", ".jpg", ".tif", ".psd", ".psb", ".kra", ".ora", ".bmp", ".gif", ".pdf"};
+  const int format = data[0] % 10;
+  const std::string path = (folder / (std::string("s") + kExtensions[format])).string();
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
   try {
-    (void)scaffold::sketch::trace_raster(path);
+    if (format == 9) {
+      std::vector<std::string> warnings;
+      const scaffold::sketch::PdfSketch pdf = scaffold::sketch::read_pdf_sketch(path, 1, warnings);
+      if (pdf.scan) (void)scaffold::sketch::trace_image(*pdf.scan, path);
+    } else {
+      (void)scaffold::sketch::trace_raster(path);
+    }
   } catch (const std::runtime_error& e) {
     if (std::string(e.what()).rfind(path, 0) != 0) {
       std::fprintf(stderr, "an error that does not name the file: %s\n", e.what());
