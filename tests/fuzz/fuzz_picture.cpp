@@ -21,6 +21,10 @@
 #include "nodes/sketch/pdf.h"
 #include "nodes/sketch/raster.h"
 
+// OpenImageIO 2.4 keeps an error's text for each reader that failed (ImageInput::geterror) and
+// does not free it with the reader: a few bytes a damaged picture, in its own library.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOpenImageIO.so\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace fs = std::filesystem;
   static const fs::path folder = [] {
