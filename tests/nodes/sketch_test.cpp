@@ -96,6 +96,13 @@ void expect_same_shapes(const std::vector<ShapeVector>& v, const std::vector<Sha
   }
 }
 
+// That `sketch` (read with `args`) does not load, and the log says `message`.
+void expect_refused(const std::string& sketch, const std::string& message, const std::string& args = "anatomy = \"none\", fit = \"none\"") {
+  const SketchRun r = load(sketch, args);
+  EXPECT_FALSE(r.ok) << sketch;
+  EXPECT_NE(r.log.find(message), std::string::npos) << r.log;
+}
+
 // A drawn canvas as a scan: written to a PNG and loaded with no anatomy and no fitting.
 SketchRun load_scan(const render::Canvas& canvas) {
   TempDir dir;
@@ -1159,17 +1166,12 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   };
   be(1, 2), psd += std::string(6, '\0'), be(3, 2), be(8, 4), be(8, 4), be(8, 2), be(3, 2), be(0, 4), be(0, 4), be(0, 4), be(0, 2);
   psd += std::string(3 * 64, '\xff');
-  const SketchRun blank = load(dir.write("sketch.psd", psd), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(blank.ok);
-  EXPECT_NE(blank.log.find("sketch.psd: the image has no strokes (it is one flat tone)"), std::string::npos) << blank.log;
+  expect_refused(dir.write("sketch.psd", psd), "sketch.psd: the image has no strokes (it is one flat tone)");
   // A picture saved under another format's extension (a PNG as .jpg) reads by its bytes.
   expect_same_shapes(read_copy(dir, "three.png", "mislabelled.jpg"), png, 1e-9, 1e-9, 1e-9, "mislabelled.jpg");
   // A damaged Photoshop file that its reader refuses is an error naming it: OpenImageIO then tried
   // every reader it has on it, and its RLA reader aborted the process (found by fuzzing).
-  const SketchRun probed = load(kData + "scans/three_probed.psd", "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(probed.ok);
-  EXPECT_NE(probed.log.find("three_probed.psd: cannot read the image: Read error: hit end of file; failed to open"), std::string::npos)
-      << probed.log;
+  expect_refused(kData + "scans/three_probed.psd", "three_probed.psd: cannot read the image: Read error: hit end of file; failed to open");
 }
 
 TEST(LoadSketch, ReadsAPdfsPathsAsAnSvgsShapes) {
@@ -1276,21 +1278,16 @@ TEST(LoadSketch, AKritaDocumentWithoutItsMergedPictureOrDamagedSaysSo) {
   // A Krita document is read by its mergedimage.png (the format test above); one without it, and
   // one whose picture's bytes are damaged (a byte of three.kra's stored picture changed: its
   // checksum fails), are errors naming the file, not blank paper or a picture read in part.
-  const SketchRun unmerged = load(kData + "scans/three_unmerged.kra", "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(unmerged.ok);
-  EXPECT_NE(unmerged.log.find("three_unmerged.kra: the Krita document holds no picture of its layers together (mergedimage.png): save it "
-                              "again from Krita, or export a PNG"),
-            std::string::npos)
-      << unmerged.log;
+  expect_refused(kData + "scans/three_unmerged.kra",
+                 "three_unmerged.kra: the Krita document holds no picture of its layers together (mergedimage.png): save it again from "
+                 "Krita, or export a PNG");
   std::string kra = test::read(kData + "scans/three.kra");
   const size_t idat = kra.find("IDAT");
   ASSERT_NE(idat, std::string::npos);
   kra[idat + 40] = static_cast<char>(kra[idat + 40] ^ 0x5a);
   TempDir dir;
-  const SketchRun damaged = load(dir.write("damaged.kra", kra), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(damaged.ok);
-  EXPECT_NE(damaged.log.find("damaged.kra: the archive is damaged (its mergedimage.png fails its checksum); export a PNG"), std::string::npos)
-      << damaged.log;
+  expect_refused(dir.write("damaged.kra", kra),
+                 "damaged.kra: the archive is damaged (its mergedimage.png fails its checksum); export a PNG");
   // One whose picture says it holds 4 GB (in its local header and the central directory, as a zip
   // bomb's would): refused before room is made for it.
   std::string bomb = test::read(kData + "scans/three.kra");
@@ -1300,16 +1297,11 @@ TEST(LoadSketch, AKritaDocumentWithoutItsMergedPictureOrDamagedSaysSo) {
     ASSERT_NE(at, std::string::npos);
     bomb.replace(at + size_at, 4, std::string("\xf0\xff\xff\xff", 4));
   }
-  const SketchRun huge = load(dir.write("huge.kra", bomb), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(huge.ok);
-  EXPECT_NE(huge.log.find("huge.kra: the archive is damaged (its mergedimage.png says it holds 4294967280 bytes, more than the 1 GiB a "
-                          "picture of a sketch could); export a PNG"),
-            std::string::npos)
-      << huge.log;
-  const SketchRun other = load(dir.write("other.kra", test::read(kData + "scans/three.ora")), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(other.ok);
-  EXPECT_NE(other.log.find("other.kra: not a Krita document (its mimetype is 'image/openraster', not 'application/x-krita')"), std::string::npos)
-      << other.log;
+  expect_refused(dir.write("huge.kra", bomb),
+                 "huge.kra: the archive is damaged (its mergedimage.png says it holds 4294967280 bytes, more than the 1 GiB a picture of a "
+                 "sketch could); export a PNG");
+  expect_refused(dir.write("other.kra", test::read(kData + "scans/three.ora")),
+                 "other.kra: not a Krita document (its mimetype is 'image/openraster', not 'application/x-krita')");
 }
 
 TEST(LoadSketch, ReadsAPhotoshopFileFromItsLayersWhereItHasNoPictureOfThemTogether) {
@@ -1353,12 +1345,9 @@ TEST(LoadSketch, ReadsAPhotoshopFileFromItsLayersWhereItHasNoPictureOfThemTogeth
   TempDir dir;
   std::string overlay = whole;
   overlay.replace(overlay.find("8BIMmul "), 8, "8BIMover");
-  const SketchRun over = load(dir.write("overlay.psd", overlay), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(over.ok);
-  EXPECT_NE(over.log.find("overlay.psd: layer \"paper tint\" blends in the mode Overlay, which is not read (Normal, Multiply, Screen, "
-                          "Darken and Lighten are); the file has no picture"),
-            std::string::npos)
-      << over.log;
+  expect_refused(dir.write("overlay.psd", overlay),
+                 "overlay.psd: layer \"paper tint\" blends in the mode Overlay, which is not read (Normal, Multiply, Screen, Darken and "
+                 "Lighten are); the file has no picture");
   // Some versions of Photoshop mark a group's bounds as "lsdk", not "lsct": the same file so marked
   // reads the same, its hidden group still hidden.
   std::string lsdk = whole;
@@ -1366,10 +1355,8 @@ TEST(LoadSketch, ReadsAPhotoshopFileFromItsLayersWhereItHasNoPictureOfThemTogeth
   const auto [nested, nested_log] = vectors_left_to_right(dir.write("lsdk.psd", lsdk));
   EXPECT_EQ(nested.size(), 3u) << nested_log;
   // Cut short among its layer records, it is named as damaged, not read as blank or in part.
-  const SketchRun cut = load(dir.write("cut.psd", whole.substr(0, 400)), "anatomy = \"none\", fit = \"none\"");
-  EXPECT_FALSE(cut.ok);
-  EXPECT_NE(cut.log.find("cut.psd: the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG"), std::string::npos)
-      << cut.log;
+  expect_refused(dir.write("cut.psd", whole.substr(0, 400)),
+                 "cut.psd: the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG");
 }
 
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
