@@ -104,6 +104,14 @@ Document read_document(const std::string& path) {
   const int version = static_cast<int>(in.number(2));  // 1: .psd, 2: .psb, whose lengths are wider
   in.skip(8);                                          // reserved; the channel count
   d.height = static_cast<int>(in.number(4)), d.width = static_cast<int>(in.number(4));
+  // Adobe's limits: 30,000 pixels a side in a .psd, 300,000 in a .psb. A damaged header beyond
+  // them is said here, before OpenImageIO makes room for its picture (found by fuzzing: a 12 KB
+  // file said 240 x 852,128, and 3.3 GB were taken and 11 s spent before the read failed).
+  const int most = version == 2 ? 300000 : 30000;
+  if (d.width < 1 || d.height < 1 || d.width > most || d.height > most)
+    throw std::runtime_error(path + ": the Photoshop document says it is " + std::to_string(d.width) + " x " + std::to_string(d.height) +
+                             " pixels, beyond what a " + (version == 2 ? ".psb" : ".psd") + " holds (" + (version == 2 ? "300,000" : "30,000") +
+                             " a side); is the file damaged?");
   in.skip(4);                 // depth, colour mode
   in.skip(in.number(4));      // colour mode data
   const uint64_t resources = in.number(4), resources_end = in.at() + resources;

@@ -1357,6 +1357,13 @@ TEST(LoadSketch, ReadsAPhotoshopFileFromItsLayersWhereItHasNoPictureOfThemTogeth
   // Cut short among its layer records, it is named as damaged, not read as blank or in part.
   expect_refused(dir.write("cut.psd", whole.substr(0, 400)),
                  "cut.psd: the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG");
+  // Its header saying more rows than a .psd holds: refused before room is made for them (found
+  // by fuzzing: 3.3 GB and 11 s for a file of 12 KB).
+  std::string tall = whole;
+  tall.replace(14, 4, std::string("\x00\x0d\x00\xa0", 4));  // 852,128 rows
+  expect_refused(dir.write("tall.psd", tall),
+                 "tall.psd: the Photoshop document says it is 240 x 852128 pixels, beyond what a .psd holds (30,000 a side); is the file "
+                 "damaged?");
 }
 
 TEST(LoadSketch, ReadsAPhotoWithAShadowAcrossThePage) {
