@@ -27,15 +27,27 @@ glm::vec3 axis(const std::string& name, const char* which) {
 }
 
 // A name as UTF-8, which glTF's JSON requires: as it is if it is UTF-8 already, else read as
-// Latin-1, as files from older tools often are (regr01.obj's "Terraind\xe6k").
+// Latin-1, as files from older tools often are (regr01.obj's "Terraind\xe6k"). UTF-8 as RFC 3629
+// has it, and as the JSON writer checks it: no overlong form, no surrogate, nothing past U+10FFFF
+// (a name that passed a looser test stopped the .glb's writer; found by fuzzing).
 std::string as_utf8(const std::string& name) {
+  auto in = [](unsigned char c, unsigned lo, unsigned hi) { return c >= lo && c <= hi; };
   bool valid = true;
   for (size_t i = 0; i < name.size() && valid;) {
-    const unsigned char c = name[i];
-    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    valid = n > 0 && i + n <= name.size();
-    for (size_t k = 1; valid && k < n; ++k) valid = (static_cast<unsigned char>(name[i + k]) >> 6) == 0x2;
-    i += n ? n : 1;
+    const auto at = [&](size_t k) { return i + k < name.size() ? static_cast<unsigned char>(name[i + k]) : 0; };
+    const unsigned char c = at(0);
+    size_t n = 0;
+    if (c < 0x80) n = 1;
+    else if (in(c, 0xC2, 0xDF)) n = in(at(1), 0x80, 0xBF) ? 2 : 0;
+    else if (in(c, 0xE0, 0xEF)) {
+      const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+      n = in(at(1), lo, hi) && in(at(2), 0x80, 0xBF) ? 3 : 0;
+    } else if (in(c, 0xF0, 0xF4)) {
+      const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+      n = in(at(1), lo, hi) && in(at(2), 0x80, 0xBF) && in(at(3), 0x80, 0xBF) ? 4 : 0;
+    }
+    valid = n > 0;
+    i += n;
   }
   if (valid) return name;
   std::string out;
@@ -162,7 +174,12 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, const LoadOptions& opti
   m.source = path;
 
   if (c != glm::mat3(1)) turn(m, c);
+  // Every name a writer puts into a glTF's JSON, as UTF-8.
   for (auto& material : m.materials) material.name = as_utf8(material.name);
+  for (auto& object : m.component_names) object = as_utf8(object);
+  for (auto& shape : m.morphs) shape.name = as_utf8(shape.name);
+  for (auto& animation : m.animations) animation.name = as_utf8(animation.name);
+  m.copyright = as_utf8(m.copyright);
   for (auto& colour : m.colors) colour = clamp_colour(colour);  // a glTF's floats may stray out of 0 to 1
   if (m.skin)
     for (auto& joint : m.skin->joint_names) joint = as_utf8(joint);

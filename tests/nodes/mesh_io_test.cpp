@@ -2745,6 +2745,16 @@ TEST(MeshIO, AnObjsPlainColoursAreItsMaterialsFaceByFace) {
   const auto regr = load_mesh(kModels + "OBJ/regr01.obj");
   EXPECT_NE(std::find_if(regr->materials.begin(), regr->materials.end(), [](const Material& mat) { return mat.name == "Terraind\xc3\xa6k"; }),
             regr->materials.end());
+  // So is an object's name, which names its node in a .glb (the .glb's writer stopped at the
+  // Latin-1 one: "invalid UTF-8 byte"); and one a looser test of UTF-8 took for it, a lead byte
+  // past U+10FFFF (found by fuzzing).
+  const std::string two = dir.write("two.obj", "o K\xf6rper\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no Kopf\xf7\x80\x80\x80\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n");
+  const auto objects = load_mesh(two);
+  save(*objects, dir.file("two.glb"));
+  const auto glb = load_mesh(dir.file("two.glb"));
+  for (const auto* names : {&objects->component_names, &glb->component_names})
+    for (const char* name : {"K\xc3\xb6rper", "Kopf\xc3\xb7\xc2\x80\xc2\x80\xc2\x80"})
+      EXPECT_NE(std::find(names->begin(), names->end(), name), names->end()) << name;
 }
 
 TEST(MeshIO, AFileWithoutNormalsIsSmoothAcrossItsUvSeams) {
