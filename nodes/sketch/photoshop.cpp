@@ -26,6 +26,13 @@ class Reader {
   Reader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
     if (!in_) throw std::runtime_error(path + ": cannot open the file");
   }
+  uint64_t size() {
+    const auto here = in_.tellg();
+    in_.seekg(0, std::ios::end);
+    const auto end = in_.tellg();
+    in_.seekg(here);
+    return static_cast<uint64_t>(end);
+  }
   uint64_t number(int bytes) {
     unsigned char b[8];
     if (!in_.read(reinterpret_cast<char*>(b), bytes)) damaged();
@@ -78,6 +85,7 @@ struct Document {
   bool composite = true;  // resource 1057's "has real merged data"; true where it is not said
   bool large = false;     // a .psb: row lengths in 4 bytes
   int width = 0, height = 0;
+  uint64_t bytes = 0;     // the file's size
   std::vector<Record> layers;  // from the bottom; layer i is OpenImageIO's subimage i + 1
 };
 
@@ -100,6 +108,7 @@ std::string utf8(Reader& in, uint64_t units) {
 Document read_document(const std::string& path) {
   Reader in(path);
   Document d;
+  d.bytes = in.size();
   if (in.text(4) != "8BPS") throw std::runtime_error(path + ": not a Photoshop file (it does not begin with 8BPS)");
   const int version = static_cast<int>(in.number(2));  // 1: .psd, 2: .psb, whose lengths are wider
   in.skip(8);                                          // reserved; the channel count
@@ -386,6 +395,17 @@ render::Image read_photoshop(const std::string& path) {
   if (d.width <= 0 || d.height <= 0 || static_cast<double>(d.width) * d.height > double(1 << 28))
     throw std::runtime_error(path + ": the Photoshop document says it is " + std::to_string(d.width) + " x " + std::to_string(d.height) +
                              " pixels, more than can be composited (at most 268 million; is the file damaged?)");
+  // Each layer within Adobe's limits and its pixels within the file, before any is read: a damaged
+  // record (a box of negative or millions of pixels) made OpenImageIO take gigabytes and many
+  // seconds before it failed (found by fuzzing: a 24 KB file, 6.4 GB and 18 s).
+  const int64_t most = d.large ? 300000 : 30000;
+  for (const Record& r : d.layers) {
+    const int64_t w = int64_t(r.right) - r.left, h = int64_t(r.bottom) - r.top;
+    uint64_t stored = 0;
+    for (const auto& channel : r.channels) stored += channel.second;
+    if (w < 0 || h < 0 || w > most || h > most || r.data > d.bytes || stored > d.bytes - r.data)
+      throw std::runtime_error(path + ": the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG");
+  }
   Canvas canvas(d.width, d.height);
   Compositor compositor(path, d);
   compositor.paint(0, d.layers.size(), canvas, true);

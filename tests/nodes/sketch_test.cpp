@@ -1357,6 +1357,16 @@ TEST(LoadSketch, ReadsAPhotoshopFileFromItsLayersWhereItHasNoPictureOfThemTogeth
   // Cut short among its layer records, it is named as damaged, not read as blank or in part.
   expect_refused(dir.write("cut.psd", whole.substr(0, 400)),
                  "cut.psd: the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG");
+  // A layer record whose box is upside down, and one whose pixels are said to reach past the end
+  // of the file: refused before any layer is read (found by fuzzing: 6.4 GB and 18 s for a file
+  // of 24 KB). The first record is at byte 104, its box (top, left, bottom, right) first.
+  for (const auto& [name, at, bytes] : {std::tuple{"upside_down.psd", size_t(104 + 8), std::string("\xff\xff\xff\x00", 4)},
+                                        std::tuple{"past_end.psd", size_t(104 + 16 + 2 + 2), std::string("\x7f\x00\x00\x00", 4)}}) {
+    std::string damaged = whole;
+    damaged.replace(at, 4, bytes);
+    expect_refused(dir.write(name, damaged),
+                   std::string(name) + ": the Photoshop file is cut short or damaged (its layers cannot be read); export a PNG");
+  }
   // Its header saying more rows than a .psd holds: refused before room is made for them (found
   // by fuzzing: 3.3 GB and 11 s for a file of 12 KB).
   std::string tall = whole;
