@@ -55,8 +55,8 @@ std::string format_of(const unsigned char* b, size_t n, const std::string& name)
   return extension;
 }
 
-// Opens `path` with that reader alone; `proxy`, where the bytes are in memory. Null with
-// OpenImageIO's error (OIIO::geterror()) or the reader's (`why`) when it cannot.
+// Opens `path` with that reader alone (`head`: its first `n` bytes; `proxy`, where the bytes are in
+// memory). Null where it cannot, with `why` saying so: the reader's own error.
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const unsigned char* head, size_t n, std::string& why,
                                              OIIO::Filesystem::IOProxy* proxy = nullptr, const OIIO::ImageSpec* with = nullptr) {
   const std::string format = format_of(head, n, path);

@@ -81,6 +81,10 @@ struct Record {
   uint64_t data = 0;                               // where its channels' data begins in the file
 };
 
+// Adobe's limit on a document's or a layer's side, in pixels: 30,000 in a .psd, 300,000 in a
+// .psb. Beyond it a header or a layer record is damaged.
+int64_t most_a_side(bool large) { return large ? 300000 : 30000; }
+
 struct Document {
   bool composite = true;  // resource 1057's "has real merged data"; true where it is not said
   bool large = false;     // a .psb: row lengths in 4 bytes
@@ -113,10 +117,10 @@ Document read_document(const std::string& path) {
   const int version = static_cast<int>(in.number(2));  // 1: .psd, 2: .psb, whose lengths are wider
   in.skip(8);                                          // reserved; the channel count
   d.height = static_cast<int>(in.number(4)), d.width = static_cast<int>(in.number(4));
-  // Adobe's limits: 30,000 pixels a side in a .psd, 300,000 in a .psb. A damaged header beyond
-  // them is said here, before OpenImageIO makes room for its picture (found by fuzzing: a 12 KB
-  // file said 240 x 852,128, and 3.3 GB were taken and 11 s spent before the read failed).
-  const int most = version == 2 ? 300000 : 30000;
+  // A damaged header beyond Adobe's limits is said here, before OpenImageIO makes room for its
+  // picture (found by fuzzing: a 12 KB file said 240 x 852,128, and 3.3 GB were taken and 11 s
+  // spent before the read failed).
+  const int64_t most = most_a_side(version == 2);
   if (d.width < 1 || d.height < 1 || d.width > most || d.height > most)
     throw std::runtime_error(path + ": the Photoshop document says it is " + std::to_string(d.width) + " x " + std::to_string(d.height) +
                              " pixels, beyond what a " + (version == 2 ? ".psb" : ".psd") + " holds (" + (version == 2 ? "300,000" : "30,000") +
@@ -398,7 +402,7 @@ render::Image read_photoshop(const std::string& path) {
   // Each layer within Adobe's limits and its pixels within the file, before any is read: a damaged
   // record (a box of negative or millions of pixels) made OpenImageIO take gigabytes and many
   // seconds before it failed (found by fuzzing: a 24 KB file, 6.4 GB and 18 s).
-  const int64_t most = d.large ? 300000 : 30000;
+  const int64_t most = most_a_side(d.large);
   for (const Record& r : d.layers) {
     const int64_t w = int64_t(r.right) - r.left, h = int64_t(r.bottom) - r.top;
     uint64_t stored = 0;
