@@ -9,35 +9,16 @@
 // a path, and a .gltf's buffers and images, an OBJ's .mtl, beside it). What must hold: the file is
 // read, or the error is a std::runtime_error beginning with its path; and a mesh read is written
 // as a .glb that reads back with as many vertices and triangles. Sanitizers catch the rest.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "nodes/mesh/mesh_io.h"
+#include "tests/fuzz/scratch_file.h"
 
 namespace {
-namespace fs = std::filesystem;
-
-const fs::path& folder() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("scaffold-fuzz-mesh-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-void put(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "%s\n", what.c_str());
   std::abort();
@@ -53,8 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace scaffold;
   if (size < 1) return 0;
   static const char* const kExtensions[] = {".glb", ".gltf", ".obj", ".ply", ".off", ".stl"};
-  const std::string path = (folder() / (std::string("m") + kExtensions[data[0] % 6])).string();
-  put(path, std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+  const std::string path =
+      fuzz::scratch_file("fuzz-mesh", std::string("m") + kExtensions[data[0] % 6], std::string(reinterpret_cast<const char*>(data + 1), size - 1));
   std::shared_ptr<Mesh> mesh;
   try {
     mesh = load_mesh(path);
@@ -63,9 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   // What was read is written, and reads back.
-  const std::string again = (folder() / "again.glb").string();
   try {
-    put(again, encode_mesh(*mesh, nullptr, again).bytes);
+    const std::string again = fuzz::scratch_file("fuzz-mesh", "again.glb", encode_mesh(*mesh, nullptr, "again.glb").bytes);
     const auto back = load_mesh(again);
     if (back->vertex_count() != mesh->vertex_count() || back->triangles.size() != mesh->triangles.size())
       fail("read back with " + std::to_string(back->vertex_count()) + " vertices and " + std::to_string(back->triangles.size()) +

@@ -8,38 +8,27 @@
 // .kra, .ora, .bmp, .gif, .pdf); the rest is the file, written to a folder of this process's own.
 // What must hold: the sketch is read, or the error is a std::runtime_error beginning with its
 // path. Sanitizers catch the rest.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "nodes/sketch/pdf.h"
 #include "nodes/sketch/raster.h"
+#include "tests/fuzz/scratch_file.h"
 
 // OpenImageIO 2.4 keeps an error's text for each reader that failed (ImageInput::geterror) and
 // does not free it with the reader: a few bytes a damaged picture, in its own library.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libOpenImageIO.so\n"; }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  namespace fs = std::filesystem;
-  static const fs::path folder = [] {
-    fs::path d = fs::temp_directory_path() / ("scaffold-fuzz-picture-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
   if (size < 1) return 0;
   static const char* const kExtensions[] = {".png", ".jpg", ".tif", ".psd", ".psb", ".kra", ".ora", ".bmp", ".gif", ".pdf"};
   const int format = data[0] % 10;
-  const std::string path = (folder / (std::string("s") + kExtensions[format])).string();
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-  }
+  const std::string path = scaffold::fuzz::scratch_file("fuzz-picture", std::string("s") + kExtensions[format],
+                                                        std::string(reinterpret_cast<const char*>(data + 1), size - 1));
   try {
     if (format == 9) {
       std::vector<std::string> warnings;
