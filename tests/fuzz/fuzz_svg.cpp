@@ -38,12 +38,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)sketch::build_outlines(drawn, options, warnings);
   } catch (const std::runtime_error& e) {
     // What the message says beside what it quotes of the file (an element `<path id="...">`, a
-    // label '...'), which may hold anything.
+    // label '...'), which may hold anything: a `>` too, inside an attribute's quotes.
     std::string said;
     char closing = 0;
+    bool in_value = false;  // inside an element's attribute value
     for (char c : std::string(e.what())) {
-      if (closing) {
-        if (c == closing) closing = 0;
+      if (closing == '>' && c == '"') {
+        in_value = !in_value;
+      } else if (closing) {
+        if (c == closing && !in_value) closing = 0;
       } else if (c == '<' || c == '\'' || c == '"') {
         closing = c == '<' ? '>' : c;
       } else {
