@@ -71,6 +71,7 @@ add_library(scaffold_graph STATIC
   graph/diagnostics.cpp
   graph/edit.cpp
   graph/evaluator.cpp
+  graph/heap.cpp
   graph/watch.cpp
   graph/checker.cpp
   graph/parser.cpp

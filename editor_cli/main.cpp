@@ -1,9 +1,7 @@
 // scaffold — command line. SPDX-License-Identifier: MIT
 // The `scaffold` executable: a thin main over graph/ (the engine) and nodes/ (the node types).
 // Exit status: 0 success, 1 a node failed, 2 a usage or graph error.
-#include <malloc.h>
 #include <signal.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +19,7 @@
 #include "graph/describe.h"
 #include "graph/edit.h"
 #include "graph/evaluator.h"
+#include "graph/heap.h"
 #include "graph/watch.h"
 
 namespace g = scaffold::graph;
@@ -58,30 +57,6 @@ std::optional<g::ResolvedGraph> load(const std::string& path, const std::vector<
 }
 
 uint64_t cache_limit_bytes(double mib) { return static_cast<uint64_t>(mib * 1024 * 1024); }
-
-// Every page a run touches for the first time costs a fault, and on the reference machine (a
-// virtual machine) a 4 KiB fault costs some 10 us: a sketch-edit rerun at 100K vertices touches
-// some 90 MB and spent over half its 0.4 s faulting (22,000 faults). So the heap is grown once, by
-// more than a run needs, and that range asked for transparent huge pages (2 MiB a fault), then
-// freed: with the trim threshold above it, malloc keeps it and carves every later block from it,
-// all threads from the one arena. The rerun then takes some 1,000 faults and 0.22 s. Where the
-// kernel gives no huge pages, or the reservation fails, nothing changes. The reservation is
-// address space, not memory, but a kernel that accounts strictly (vm.overcommit_memory = 2)
-// counts it: it is kept to a sixteenth of the machine's memory, 768 MiB at most.
-void reserve_heap_in_huge_pages() {
-  mallopt(M_ARENA_MAX, 1);
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  const size_t memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
-  const size_t reserve = std::min(size_t(768) << 20, memory / 16);  // under M_TRIM_THRESHOLD, so it is not given back
-  if (reserve < (size_t(16) << 20)) return;
-  char* p = static_cast<char*>(std::malloc(reserve));
-  if (!p) return;
-  const uintptr_t huge = uintptr_t(2) << 20, at = reinterpret_cast<uintptr_t>(p);
-  const uintptr_t lo = (at + huge - 1) & ~(huge - 1), hi = (at + reserve) & ~(huge - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-  std::free(p);
-}
-
 
 struct RunArgs {
   const std::string& graph_path;
@@ -220,12 +195,7 @@ int watch_graph(const RunArgs& a, g::Cache& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Big blocks (meshes, bindings read back from the cache) come from the heap and stay there when
-  // freed, so that the next one reuses memory already paged in: on the reference machine a fresh
-  // page costs enough that a sketch-edit rerun at 100K vertices spent some 50 ms faulting them in.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  reserve_heap_in_huge_pages();
+  g::keep_heap_in_huge_pages();  // meshes and bindings paged in once (graph/heap.h)
   g::remove_temporaries_on_signal();  // a Ctrl-C (make's, say) leaves no write's temporary file (`run --watch` has its own)
   CLI::App app{"scaffold: reshape a 3D character mesh to follow a 2D scaffold sketch, through text graph files"};
   app.set_version_flag("--version", std::string("scaffold ") + SCAFFOLD_VERSION);
