@@ -67,6 +67,7 @@ set_target_properties(potrace PROPERTIES IMPORTED_LOCATION ${POTRACE_LIBRARY} IN
 add_library(scaffold_graph STATIC
   graph/atomic_file.cpp
   graph/cache.cpp
+  graph/child.cpp
   graph/describe.cpp
   graph/diagnostics.cpp
   graph/edit.cpp

@@ -34,6 +34,7 @@
 #include <stdexcept>
 
 #include "graph/atomic_file.h"
+#include "graph/child.h"
 #include "graph/serialize.h"
 #include "nodes/mesh/fbx_curves.h"
 #include "nodes/mesh/fbx_records.h"
@@ -703,16 +704,6 @@ Mesh read_assimp(const std::string& path, std::vector<std::string>* side_files, 
   return out;
 }
 
-// Writes all of `bytes` to `fd`; false if it could not.
-bool write_all(int fd, const std::string& bytes) {
-  for (size_t at = 0; at < bytes.size();) {
-    const ssize_t n = ::write(fd, bytes.data() + at, bytes.size() - at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    at += static_cast<size_t>(n);
-  }
-  return true;
-}
 }  // namespace
 
 // Assimp's readers abort the process on some damaged files (an assertion: a glTF 1.0 primitive
@@ -763,61 +754,26 @@ Mesh load_assimp(const std::string& path, std::vector<std::string>* side_files, 
       w.u32(0);
       w.str(e.what());
     }
-    ::_exit(write_all(out[1], w.bytes()) ? 0 : 3);
+    ::_exit(graph::write_all(out[1], w.bytes().data(), w.bytes().size()) ? 0 : 3);
   }
   ::close(out[1]), ::close(err[1]);
   std::error_code ec;
-  const double megabytes = static_cast<double>(std::filesystem::file_size(path, ec)) / (1 << 20);
-  double seconds = 60 + 2 * (ec ? 0 : megabytes);
-  if (const char* given = std::getenv("SCAFFOLD_READ_TIMEOUT")) {  // a build system's own limit
-    char* end = nullptr;
-    const double v = std::strtod(given, &end);
-    if (end != given && v > 0 && std::isfinite(v)) seconds = v;
-  }
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  const double seconds = graph::read_timeout_seconds(ec ? 0 : static_cast<size_t>(size));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds));
   std::string bytes, said;  // the child's mesh, and what it printed
-  bool late = false;
-  const int from[2] = {out[0], err[0]};
-  bool open[2] = {true, true};
-  while (open[0] || open[1]) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      late = true;
-      break;
-    }
-    pollfd fds[2] = {{open[0] ? from[0] : -1, POLLIN, 0}, {open[1] ? from[1] : -1, POLLIN, 0}};
-    const int ready = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left, INT_MAX)));
-    if (ready < 0 && errno != EINTR) break;
-    for (int k = 0; k < 2 && ready > 0; ++k) {
-      if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      char buffer[1 << 16];
-      const ssize_t n = ::read(from[k], buffer, sizeof buffer);
-      if (n <= 0) {
-        if (n == 0 || errno != EINTR) open[k] = false;
-      } else if (k == 0) {
-        bytes.append(buffer, static_cast<size_t>(n));
-      } else {  // what it says, its last 64 KiB
-        if (said.size() > (1 << 16)) said.erase(0, said.size() - (1 << 16));
-        said.append(buffer, static_cast<size_t>(n));
-      }
-    }
-  }
-  if (late || open[0] || open[1]) ::kill(child, SIGKILL);  // too slow, or the pipes failed: it is not waited for
+  const graph::ChildRead got = graph::read_to_end(out[0], err[0], bytes, said, deadline);
+  if (got == graph::ChildRead::Late) ::kill(child, SIGKILL);  // too slow: it is not waited for
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
   ::close(out[0]), ::close(err[0]);
-  // What Assimp said last, for the message (an assertion names its file and line).
-  std::string last = said.substr(0, said.find_last_not_of("\n") + 1);
-  last = last.substr(last.find_last_of('\n') + 1);
-  if (last.size() > 300) last = last.substr(0, 300);
-  if (late)
+  if (got == graph::ChildRead::Late)
     throw std::runtime_error(path + ": Assimp did not finish reading it in " + std::to_string(static_cast<int>(std::ceil(seconds))) +
                              " s, and was stopped (a damaged file can make its readers loop; SCAFFOLD_READ_TIMEOUT sets the limit)");
   if (WIFSIGNALED(status) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(path + ": Assimp crashed reading it" +
-                             (WIFSIGNALED(status) ? std::string(" (") + ::strsignal(WTERMSIG(status)) + ")" : std::string()) +
-                             (last.empty() ? std::string() : ": " + last) + "; the file is damaged, or Assimp cannot read this kind of it");
+    throw std::runtime_error(path + ": Assimp crashed reading it" + graph::how_it_ended(status, said) +
+                             "; the file is damaged, or Assimp cannot read this kind of it");
   graph::Reader r(bytes);
   if (r.u32() == 0) throw std::runtime_error(r.str());
   Mesh m = *Mesh::deserialize(r);
