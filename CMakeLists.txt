@@ -146,8 +146,17 @@ target_compile_definitions(scaffold_geometry PRIVATE SCAFFOLD_PLUGIN_DIR="${CMAK
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/nodes/render/image_plugin.h)
 file(SHA256 ${CMAKE_SOURCE_DIR}/nodes/render/image_plugin.h SCAFFOLD_IMAGE_PLUGIN_HASH)
 target_compile_definitions(scaffold_image PRIVATE SCAFFOLD_IMAGE_PLUGIN_HASH="${SCAFFOLD_IMAGE_PLUGIN_HASH}")
-set_source_files_properties(nodes/render/image_loader.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SCAFFOLD_IMAGE_PLUGIN_HASH=\"${SCAFFOLD_IMAGE_PLUGIN_HASH}\";SCAFFOLD_INSTALLED_PLUGINS=\"${SCAFFOLD_INSTALLED_PLUGINS}\"")
+# The picture reader (nodes/render/image_reader.h): OpenImageIO's readers in a process of their own,
+# started by scaffold; the two refuse each other if built from another image_reader.h.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/nodes/render/image_reader.h)
+file(SHA256 ${CMAKE_SOURCE_DIR}/nodes/render/image_reader.h SCAFFOLD_IMAGE_READER_HASH)
+set_source_files_properties(nodes/render/image_loader.cpp nodes/render/image_reader_main.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SCAFFOLD_IMAGE_PLUGIN_HASH=\"${SCAFFOLD_IMAGE_PLUGIN_HASH}\";SCAFFOLD_INSTALLED_PLUGINS=\"${SCAFFOLD_INSTALLED_PLUGINS}\";SCAFFOLD_IMAGE_READER_HASH=\"${SCAFFOLD_IMAGE_READER_HASH}\"")
+add_executable(scaffold_image_reader nodes/render/image_reader_main.cpp nodes/render/image_loader.cpp)
+target_include_directories(scaffold_image_reader PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(scaffold_image_reader PRIVATE SCAFFOLD_PLUGIN_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(scaffold_image_reader PRIVATE scaffold_graph Threads::Threads ${CMAKE_DL_LIBS})
+set_target_properties(scaffold_image_reader PROPERTIES OUTPUT_NAME scaffold-image-reader RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # PDF sketches (nodes/sketch/pdf_page.h): qpdf, with GnuTLS and the eight libraries under it, is
 # loaded only when a PDF is read.
 add_library(scaffold_pdf MODULE nodes/sketch/pdf_plugin.cpp)
@@ -191,12 +200,13 @@ target_link_libraries(scaffold_nodes PUBLIC scaffold_geometry)
 
 add_executable(scaffold editor_cli/main.cpp)
 target_link_libraries(scaffold PRIVATE scaffold_nodes CLI11::CLI11)
-add_dependencies(scaffold scaffold_image scaffold_pdf)
+add_dependencies(scaffold scaffold_image scaffold_image_reader scaffold_pdf)
 
-# `cmake --install build --prefix /studio/tools/scaffold`: the executable, its two plugins, the
+# `cmake --install build --prefix /studio/tools/scaffold`: the executable, its two plugins and its picture reader, the
 # shipped anatomy and zone files, the example graphs with their sketches, and the documentation.
 install(TARGETS scaffold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS scaffold_image scaffold_pdf LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/scaffold)
+install(TARGETS scaffold_image_reader RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/scaffold)
 install(DIRECTORY nodes/anatomy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scaffold/anatomy
   FILES_MATCHING PATTERN "*.anatomy" PATTERN "*.zones")
 install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scaffold/graphs PATTERN out EXCLUDE)

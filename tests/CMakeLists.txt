@@ -32,6 +32,8 @@ target_link_libraries(scaffold_tests PRIVATE scaffold_nodes GTest::gtest GTest::
 target_compile_definitions(scaffold_tests PRIVATE
   SCAFFOLD_BIN="$<TARGET_FILE:scaffold>"
   SCAFFOLD_STALE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/stale_plugin"
+  SCAFFOLD_IMAGE_READER="$<TARGET_FILE:scaffold_image_reader>"
+  SCAFFOLD_IMAGE_READER_HASH="${SCAFFOLD_IMAGE_READER_HASH}"
   SCAFFOLD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SCAFFOLD_VALIDATOR="${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator/validate.js")
 add_dependencies(scaffold_tests scaffold scaffold_pdf_stale scaffold_image_stale)

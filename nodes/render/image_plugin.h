@@ -2,9 +2,10 @@
 // Images. Reading goes through OpenImageIO (any format a TD's scanned or painted sketch comes in),
 // behind a plugin loaded on first use: linked into the executable, OpenImageIO pulls in OpenCV,
 // ffmpeg, GDAL, OpenVDB and DCMTK, some 260 shared libraries and half a second at every start of
-// `scaffold`. The plugin (libscaffold_image.so) is built beside the executable. Writing PNG and
-// drawing text, which every run that renders a picture does, use libpng and FreeType directly
-// (png_text.cpp), so a rerun that only writes pictures never loads the plugin.
+// `scaffold`. The plugin (libscaffold_image.so) is built beside the executable, and opened by the
+// picture reader, a process of its own (image_reader.h), which the functions below ask. Writing
+// PNG and drawing text, which every run that renders a picture does, use libpng and FreeType
+// directly (png_text.cpp), so a rerun that only writes pictures never loads the plugin.
 #pragma once
 
 #include <cstddef>

@@ -798,6 +798,22 @@ TEST_F(Cli, AnInstalledScaffoldFindsItsDataAndPluginsWhereverItIsMoved) {
   EXPECT_TRUE(fs::exists(dir.file("out/start.pdf")));
   EXPECT_NE(r.err.find("opening file=" + tools + "/lib/scaffold/libscaffold_pdf.so"), std::string::npos)
       << r.err.substr(0, 4000);
+  // A picture is read by the installed picture reader, which opens the installed image plugin.
+  const std::string scan = graph("format = 1\ns = LoadSketch(path = \"" + std::string(SCAFFOLD_SOURCE_DIR) +
+                                     "/tests/data/scans/three.png\", anatomy = \"none\", fit = \"none\")\nv = FitVector(outlines = s)\n"
+                                     "SaveVectors(vectors = v, path = \"out/scan.json\")\n",
+                                 "scan.graph");
+  // (glibc's account of each process goes to a file of its own: the reader's standard error is
+  // scaffold's to read.)
+  fs::create_directories(dir.file("ld"));
+  auto scanned = run_command("LD_DEBUG=files LD_DEBUG_OUTPUT=" + quote(dir.file("ld/process")) + " " + installed + " run " + quote(scan) +
+                          " " + cache());
+  ASSERT_EQ(scanned.exit_code, 0) << scanned.err;
+  EXPECT_TRUE(fs::exists(dir.file("out/scan.json")));
+  std::string loaded;
+  for (const auto& e : fs::directory_iterator(dir.file("ld"))) loaded += read(e.path().string());
+  EXPECT_NE(loaded.find("needed by " + tools + "/lib/scaffold/scaffold-image-reader"), std::string::npos) << loaded.substr(0, 4000);
+  EXPECT_NE(loaded.find("opening file=" + tools + "/lib/scaffold/libscaffold_image.so"), std::string::npos) << loaded.substr(0, 4000);
 }
 
 TEST_F(Cli, ShowPrintsAGraphThatChecksAgain) {
@@ -1079,6 +1095,77 @@ TEST_F(Cli, AStalePluginIsRefusedNotRead) {
   refused(sketch_graph("three.png", "png.json"),
           "the image plugin " + stale + "/libscaffold_image.so is from another build of scaffold: rebuild it, or remove that stale copy",
           "png.json");
+}
+
+// OpenImageIO's readers run in a process of their own (nodes/render/image_reader.h): a picture on
+// which one crashes or loops ends its node with an error naming the file, not the run, and the
+// run's next picture is read by a reader started again. The readers here are stand-ins, found
+// first through SCAFFOLD_PLUGIN_DIR, that greet scaffold as a reader of this build does and then
+// fall over, hang, or hand over to the real one.
+TEST_F(Cli, APictureThatCrashesOrHangsItsReaderIsAnErrorNamingIt) {
+  const std::string scans = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/scans/";
+  const std::string hash = SCAFFOLD_IMAGE_READER_HASH;
+  ASSERT_EQ(hash.size(), 64u);  // its length, below, as the eight bytes of a uint64_t (0100 octal)
+  const std::string hello = "printf '\\100\\0\\0\\0\\0\\0\\0\\0%s' " + hash + " >&0\n";
+  // A stand-in reader in a folder of its own, whose script follows the greeting.
+  auto reader = [&](const std::string& name, const std::string& script) {
+    fs::create_directories(dir.file(name));
+    const std::string exe = dir.write(name + "/scaffold-image-reader", "#!/bin/sh\n" + script);
+    fs::permissions(exe, fs::perms::owner_all);
+    return dir.file(name);
+  };
+  const std::string falls = "head -c 32 <&0 >/dev/null\necho 'reader: about to fall over' >&2\nkill -SEGV $$\n";
+  // Two sketches read in one run, each written to its own vectors.
+  const std::string g = graph("format = 1\n"
+                              "a = LoadSketch(path = \"" + scans + "three.png\", anatomy = \"none\", fit = \"none\")\n"
+                              "va = FitVector(outlines = a)\nSaveVectors(vectors = va, path = \"a.json\")\n"
+                              "b = LoadSketch(path = \"" + scans + "three_dark.png\", anatomy = \"none\", fit = \"none\")\n"
+                              "vb = FitVector(outlines = b)\nSaveVectors(vectors = vb, path = \"b.json\")\n");
+  auto run = [&](const std::string& plugins, const std::string& env = "") {
+    fs::remove(dir.file("a.json")), fs::remove(dir.file("b.json"));
+    return run_command("env -u CI SCAFFOLD_PLUGIN_DIR=" + quote(plugins) + " " + env + " " + SCAFFOLD_BIN + " run --no-cache " + quote(g));
+  };
+
+  // Each picture crashes its reader: each node fails, naming its file, what the signal was and
+  // the reader's last words.
+  auto crashed = run(reader("crashing", hello + falls));
+  EXPECT_EQ(crashed.exit_code, 1);
+  for (const char* f : {"three.png", "three_dark.png"})
+    EXPECT_NE(crashed.err.find(scans + f + ": OpenImageIO crashed reading it (Segmentation fault): reader: about to fall over; the picture "
+                                           "is damaged, or OpenImageIO cannot read this kind of it"),
+              std::string::npos)
+        << crashed.err;
+  EXPECT_FALSE(fs::exists(dir.file("a.json")) || fs::exists(dir.file("b.json")));
+
+  // The first picture crashes it and the second is read by the real reader, started again.
+  const std::string once = reader("once", "if [ ! -e \"$(dirname \"$0\")/fell\" ]; then\n  : > \"$(dirname \"$0\")/fell\"\n  " + hello +
+                                              falls + "fi\nexec " + quote(SCAFFOLD_IMAGE_READER) + " \"$@\"\n");
+  auto recovered = run(once);
+  EXPECT_EQ(recovered.exit_code, 1);
+  EXPECT_NE(recovered.err.find("1 node failed"), std::string::npos) << recovered.err;
+  EXPECT_NE(fs::exists(dir.file("a.json")), fs::exists(dir.file("b.json"))) << recovered.err;
+
+  // A reader that never answers is stopped after SCAFFOLD_READ_TIMEOUT.
+  auto late = run(reader("hanging", hello + "exec sleep 30\n"), "SCAFFOLD_READ_TIMEOUT=1");
+  EXPECT_EQ(late.exit_code, 1);
+  EXPECT_NE(late.err.find(scans + "three.png: OpenImageIO did not finish reading it in 1 s, and was stopped (a damaged file can make "
+                                  "its readers loop; SCAFFOLD_READ_TIMEOUT sets the limit)"),
+            std::string::npos)
+      << late.err;
+
+  // One from another build is refused, not misread.
+  const std::string stale = reader("stale", "printf '\\015\\0\\0\\0\\0\\0\\0\\0another build' >&0\nexec sleep 30\n");
+  auto refused = run(stale);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("the picture reader " + stale + "/scaffold-image-reader is from another build of scaffold: rebuild it, or "
+                             "remove that stale copy"),
+            std::string::npos)
+      << refused.err;
+
+  // With this build's reader both read.
+  auto ok = scaffold("run --no-cache " + quote(g));
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(dir.file("a.json")) && fs::exists(dir.file("b.json")));
 }
 
 TEST(Docs, NodesMarkdownIsGeneratedFromTheSchemas) {

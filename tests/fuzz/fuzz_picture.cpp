@@ -7,7 +7,7 @@
 // traced. The first byte picks the format (its remainder by 10: .png, .jpg, .tif, .psd, .psb,
 // .kra, .ora, .bmp, .gif, .pdf); the rest is the file, written to a folder of this process's own.
 // What must hold: the sketch is read, or the error is a std::runtime_error beginning with its
-// path. Sanitizers catch the rest.
+// path, and not one saying that the picture reader crashed or hung. Sanitizers catch the rest.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -38,8 +38,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       (void)scaffold::sketch::trace_raster(path);
     }
   } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).rfind(path, 0) != 0) {
-      std::fprintf(stderr, "an error that does not name the file: %s\n", e.what());
+    const std::string what = e.what();
+    if (what.rfind(path, 0) != 0) {
+      std::fprintf(stderr, "an error that does not name the file: %s\n", what.c_str());
+      std::abort();
+    }
+    // Where the picture reader is built beside the target, OpenImageIO runs in it, and a crash
+    // or a loop there comes back as an error: still a finding.
+    if (what.find(": OpenImageIO crashed reading it") != std::string::npos || what.find(": OpenImageIO did not finish") != std::string::npos) {
+      std::fprintf(stderr, "%s\n", what.c_str());
       std::abort();
     }
   }

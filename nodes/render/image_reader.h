@@ -1,0 +1,50 @@
+// scaffold — render library. SPDX-License-Identifier: MIT
+// The picture reader: OpenImageIO's readers, through the image plugin, in a process of their own
+// (scaffold-image-reader, built beside the plugin), so that a picture that makes one of them crash
+// or loop is an error naming the file, as a mesh that does so to Assimp is (LoadMesh), and not the
+// end of the run. One reader serves a whole run, started on first use (it opens the plugin, a
+// fifth of a second), and started again after a picture that ended it. Where it is not found or
+// cannot be started, pictures are read in scaffold's own process, as before it existed.
+//
+// image_plugin.h's read_image, read_subimage, count_subimages and decode_image go through it; what
+// they do is here as `in_process`, which the reader itself runs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nodes/render/image_plugin.h"
+
+namespace scaffold::render {
+
+// The reader's executable, beside the plugin.
+inline constexpr const char* kImageReader = "scaffold-image-reader";
+
+// What scaffold asks the reader, on its standard input (a socket): this, then `name_size` bytes
+// (a path, or for Decode the image's bytes), then `extension_size` bytes.
+struct ImageRequest {
+  enum Op : int32_t { Read = 1, ReadSubimage = 2, Count = 3, Decode = 4 };
+  int32_t op = 0, index = 0, upright = 0, unused = 0;
+  uint64_t name_size = 0, extension_size = 0;
+};
+// And its answer, on the same socket: this, then `error_size` bytes (the error read_image and the
+// others throw) or `pixel_count` floats.
+struct ImageReply {
+  int32_t ok = 0, width = 0, height = 0, channels = 0, alpha = -1, x = 0, y = 0, count = 0;
+  uint64_t error_size = 0, pixel_count = 0;
+};
+// The reader's first words: this header's hash (its build's SCAFFOLD_IMAGE_READER_HASH) as a
+// uint64_t length and its bytes, so that a reader from another build is refused, not misread.
+
+namespace in_process {
+Image read_image(const std::string& path);
+Image read_subimage(const std::string& path, int index, int* x, int* y, bool upright);
+int count_subimages(const std::string& path);
+Image decode_image(const std::string& bytes, const std::string& extension);
+}  // namespace in_process
+
+// Where scaffold's plugins and the reader are looked for, in turn (open_plugin).
+std::vector<std::string> plugin_places();
+
+}  // namespace scaffold::render
