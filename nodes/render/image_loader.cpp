@@ -171,10 +171,18 @@ class Reader {
     const graph::Deadline deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds));
     said_.clear();
     ImageReply a;
+    auto send = [&] {
+      return graph::write_all(socket_, &q, sizeof q) && graph::write_all(socket_, name.data(), name.size()) &&
+             graph::write_all(socket_, extension.data(), extension.size());
+    };
+    bool sent = send();
+    if (!sent) {  // it ended between requests (killed, say): a new one is asked, not blamed on this picture
+      stop(true);
+      if (!start()) return false;
+      sent = send();
+    }
     graph::ChildRead got = graph::ChildRead::Closed;
-    if (graph::write_all(socket_, &q, sizeof q) && graph::write_all(socket_, name.data(), name.size()) &&
-        graph::write_all(socket_, extension.data(), extension.size()))
-      got = graph::read_exactly(socket_, err_, reinterpret_cast<char*>(&a), sizeof a, said_, deadline);
+    if (sent) got = graph::read_exactly(socket_, err_, reinterpret_cast<char*>(&a), sizeof a, said_, deadline);
     std::string error;
     if (got == graph::ChildRead::Done && !a.ok) {
       error.resize(std::min<uint64_t>(a.error_size, 1 << 20));

@@ -4,7 +4,15 @@
 // tall, the raster path, fitting onto a mesh, and a clear error for each bad input.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
 #include <cmath>
 #include <random>
 #include <tuple>
@@ -15,6 +23,7 @@
 #include "graph/evaluator.h"
 #include "nodes/deform/metrics.h"
 #include "nodes/render/canvas.h"
+#include "nodes/render/image_plugin.h"
 #include "nodes/sketch/pdf.h"
 #include "nodes/sketch/photoshop.h"
 #include "nodes/sketch/sketch.h"
@@ -1117,6 +1126,44 @@ TEST(LoadSketch, AShapeStoppingShortOfItsNeighboursLineIsCarriedOnToIt) {
   ASSERT_TRUE(r.ok) << r.log;
   ASSERT_EQ(r.outlines->items.size(), 2u);
   for (const auto* shape : {&chest, &neck}) EXPECT_GT(best_iou(*r.outlines, canvas, *shape), 0.9);
+}
+
+// The picture reader (nodes/render/image_reader.h) serves every picture a process reads; one that
+// has ended between two pictures (killed, say) is started again for the next, which reads, rather
+// than the next being reported as the picture that crashed it.
+TEST(PictureReader, AReaderEndedBetweenPicturesIsStartedAgain) {
+  const std::string scan = std::string(SCAFFOLD_SOURCE_DIR) + "/tests/data/scans/three.png";
+  const render::Image first = render::read_image(scan);
+  ASSERT_GT(first.width, 0);
+  // This process's reader: its child whose name is the reader's (as /proc gives it, cut to 15).
+  auto readers = [] {
+    std::vector<pid_t> out;
+    for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+      std::ifstream stat(e.path() / "stat");
+      std::string line;
+      if (!std::getline(stat, line)) continue;
+      const size_t open = line.find('('), close = line.rfind(')');
+      if (open == std::string::npos || close == std::string::npos) continue;
+      std::istringstream rest(line.substr(close + 2));
+      char state = 0;
+      pid_t parent = 0;
+      rest >> state >> parent;
+      if (parent == ::getpid() && state != 'Z' && line.substr(open + 1, close - open - 1) == "scaffold-image-")
+        out.push_back(static_cast<pid_t>(std::stol(line)));
+    }
+    return out;
+  };
+  const std::vector<pid_t> running = readers();
+  ASSERT_EQ(running.size(), 1u);
+  ASSERT_EQ(::kill(running[0], SIGKILL), 0);
+  // Waited for until all its threads have ended, but left for the reader's owner to reap.
+  siginfo_t ended{};
+  ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(running[0]), &ended, WEXITED | WNOWAIT), 0);
+  const render::Image again = render::read_image(scan);
+  EXPECT_EQ(again.width, first.width);
+  EXPECT_EQ(again.pixels, first.pixels);
+  EXPECT_EQ(readers().size(), 1u);  // a new one
+  EXPECT_NE(readers(), running);
 }
 
 TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
