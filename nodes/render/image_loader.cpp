@@ -184,30 +184,32 @@ class Reader {
     graph::ChildRead got = graph::ChildRead::Closed;
     if (sent) got = graph::read_exactly(socket_, err_, reinterpret_cast<char*>(&a), sizeof a, said_, deadline);
     std::string error;
-    if (got == graph::ChildRead::Done && !a.ok) {
-      error.resize(std::min<uint64_t>(a.error_size, 1 << 20));
+    // An answer no reader of this build gives (an error of over a MiB; pixels that are not the
+    // picture's: a layer with no pixels has none, whatever its size) is taken as a crash.
+    const bool whole = a.ok ? a.width >= 0 && a.height >= 0 && a.channels >= 0 &&
+                                  (a.pixel_count == 0 || a.pixel_count == static_cast<uint64_t>(a.width) * static_cast<uint64_t>(a.height) *
+                                                                             static_cast<uint64_t>(a.channels))
+                            : a.error_size <= (1 << 20);
+    if (got == graph::ChildRead::Done && !whole) {
+      got = graph::ChildRead::Closed;
+    } else if (got == graph::ChildRead::Done && !a.ok) {
+      error.resize(a.error_size);
       got = graph::read_exactly(socket_, err_, error.data(), error.size(), said_, deadline);
     } else if (got == graph::ChildRead::Done) {
-      // (A layer with no pixels has none, whatever its size.)
-      if (a.width < 0 || a.height < 0 || a.channels < 0 ||
-          (a.pixel_count != 0 &&
-           a.pixel_count != static_cast<uint64_t>(a.width) * static_cast<uint64_t>(a.height) * static_cast<uint64_t>(a.channels)))
-        got = graph::ChildRead::Closed;  // not what a reader of this build says: stopped as if it had crashed
-      else {
-        img.width = a.width, img.height = a.height, img.channels = a.channels, img.alpha = a.alpha;
-        img.pixels.resize(a.pixel_count);
-        got = graph::read_exactly(socket_, err_, reinterpret_cast<char*>(img.pixels.data()), a.pixel_count * sizeof(float), said_, deadline);
-      }
+      img.width = a.width, img.height = a.height, img.channels = a.channels, img.alpha = a.alpha;
+      img.pixels.resize(a.pixel_count);
+      got = graph::read_exactly(socket_, err_, reinterpret_cast<char*>(img.pixels.data()), a.pixel_count * sizeof(float), said_, deadline);
     }
     if (got != graph::ChildRead::Done) {
       const int status = stop(got == graph::ChildRead::Late);
-      const std::string reading = q.op == ImageRequest::Decode ? "decoding " + what : what + ": OpenImageIO ";
+      // "scan.png: OpenImageIO crashed reading it", "OpenImageIO crashed decoding a .tga image".
+      const bool decoding = q.op == ImageRequest::Decode;
+      const std::string who = decoding ? "OpenImageIO " : what + ": OpenImageIO ", doing = decoding ? "decoding " + what : "reading it";
       if (got == graph::ChildRead::Late)
-        throw std::runtime_error((q.op == ImageRequest::Decode ? "OpenImageIO did not finish " + reading : reading + "did not finish reading it") +
-                                 " in " + std::to_string(static_cast<int>(std::ceil(seconds))) +
+        throw std::runtime_error(who + "did not finish " + doing + " in " + std::to_string(static_cast<int>(std::ceil(seconds))) +
                                  " s, and was stopped (a damaged file can make its readers loop; SCAFFOLD_READ_TIMEOUT sets the limit)");
-      throw std::runtime_error((q.op == ImageRequest::Decode ? "OpenImageIO crashed " + reading : reading + "crashed reading it") +
-                               graph::how_it_ended(status, said_) + "; the picture is damaged, or OpenImageIO cannot read this kind of it");
+      throw std::runtime_error(who + "crashed " + doing + graph::how_it_ended(status, said_) +
+                               "; the picture is damaged, or OpenImageIO cannot read this kind of it");
     }
     if (!a.ok) throw std::runtime_error(error);
     if (x) *x = a.x;
