@@ -18,6 +18,35 @@
 namespace {
 char* error(const std::string& s) { return strdup(s.c_str()); }
 
+// What OpenImageIO says, as one line: its lines joined by "; ", a line it repeats said once with
+// how many times, and no more than a few hundred characters of it in all. (Its Photoshop reader,
+// given a damaged layer record, said "Read error: hit end of file" 130,000 times: 3.6 MB of it
+// ended up in scaffold's error message.)
+std::string one_line(const std::string& text) {
+  std::string out, last;
+  size_t times = 0;
+  auto flush = [&] {
+    if (times == 0) return;
+    out += (out.empty() ? "" : "; ") + last + (times > 1 ? " (" + std::to_string(times) + " times)" : "");
+  };
+  for (size_t at = 0; at <= text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
+    if (line.empty()) continue;
+    if (times > 0 && line == last) {
+      ++times;
+      continue;
+    }
+    flush();
+    last = line, times = 1;
+    if (out.size() > 400) break;
+  }
+  flush();
+  if (out.size() > 500) out = out.substr(0, 480) + "...";
+  return out;
+}
+
 // Colours as the file stores them, not multiplied by their alpha (OpenImageIO's default for PNG
 // and Targa): a texture's translucent texels keep their colour through a PNG written from them,
 // and the renderer and a sketch's paper blend by alpha themselves.
@@ -70,9 +99,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const unsi
   if (proxy) in->set_ioproxy(proxy);
   OIIO::ImageSpec spec;
   if (!in->open(path, spec, config)) {
-    // Its lines as one ("Read error: hit end of file", "failed to open ...").
-    for (const char c : in->geterror()) why += c == '\n' ? "; " : std::string(1, c);
-    while (why.size() >= 2 && why.compare(why.size() - 2, 2, "; ") == 0) why.resize(why.size() - 2);
+    why = one_line(in->geterror());  // "Read error: hit end of file; failed to open ..."
     if (why.empty()) why = "the " + format + " reader cannot read it";
     return nullptr;
   }
@@ -116,7 +143,7 @@ char* read_opened(OIIO::ImageInput* in, float** pixels, int* width, int* height,
   if (!in->read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, *pixels)) {
     std::free(*pixels);
     *pixels = nullptr;
-    return error(in->geterror());
+    return error(one_line(in->geterror()));
   }
   in->close();
   return nullptr;
@@ -141,7 +168,7 @@ char* upright(int orientation, float** pixels, int* width, int* height, int chan
     std::free(turned);
     std::free(*pixels);
     *pixels = nullptr;
-    return error("cannot turn the image upright: " + shown.geterror());
+    return error("cannot turn the image upright: " + one_line(shown.geterror()));
   }
   std::free(*pixels);
   *pixels = turned, *width = spec.width, *height = spec.height;

@@ -1219,6 +1219,14 @@ TEST(LoadSketch, AScanReadsInTheFormatsScannersAndPhonesSave) {
   // A damaged Photoshop file that its reader refuses is an error naming it: OpenImageIO then tried
   // every reader it has on it, and its RLA reader aborted the process (found by fuzzing).
   expect_refused(kData + "scans/three_probed.psd", "three_probed.psd: cannot read the image: Read error: hit end of file; failed to open");
+  // One whose reader says the same line a hundred thousand times says it once, with how many
+  // (found by fuzzing: the message was 3.6 MB).
+  const SketchRun repeated = load(kData + "scans/three_repeated.psd", "anatomy = \"none\", fit = \"none\"");
+  EXPECT_FALSE(repeated.ok);
+  EXPECT_NE(repeated.log.find("three_repeated.psd: cannot read its subimage 1: Read error: hit end of file (113928 times); failed to open"),
+            std::string::npos)
+      << repeated.log.substr(0, 2000);
+  EXPECT_LT(repeated.log.size(), 2000u);
 }
 
 TEST(LoadSketch, ReadsAPdfsPathsAsAnSvgsShapes) {

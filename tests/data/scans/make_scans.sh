@@ -5,7 +5,8 @@
 # says how they were made. fixtures.py holds the pieces the python steps share. One is not made
 # here: three_probed.psd, a damaged Photoshop file found by fuzzing (tests/fuzz/fuzz_picture.cpp)
 # and cut down by libFuzzer's -minimize_crash, on which OpenImageIO tried its RLA reader, which
-# aborted.
+# aborted; and three_repeated.psd, found so too, whose damaged layer record makes OpenImageIO's
+# reader say "Read error: hit end of file" 113,928 times.
 set -e
 export PYTHONDONTWRITEBYTECODE=1  # fixtures.py is imported; leave no cache beside it
 python3 - <<'PY'
