@@ -250,9 +250,14 @@ void check_ply(const std::string& path, std::string_view bytes) {
     if (e.name == "vertex") vertices = e.count;
   // Every item takes at least a byte (two in text): a count beyond that is not in the file.
   const size_t body = bytes.size() - std::min(at, bytes.size());
+  // One with no property has items of no bytes, but so many of them OpenMesh's reader takes
+  // minutes over (found by fuzzing: "element face 24444444444" before a misspelled property).
   for (const auto& e : elements)
-    if (!e.properties.empty() && static_cast<unsigned long long>(e.count) > body)
-      fail(path, e.line, "element '" + e.name + "' claims " + std::to_string(e.count) + " items, more than the file holds");
+    if (static_cast<unsigned long long>(e.count) > body)
+      fail(path, e.line,
+           "element '" + e.name + "' claims " + std::to_string(e.count) +
+               (e.properties.empty() ? " items but has no property line to say what they hold (is a 'property' misspelled?)"
+                                     : " items, more than the file holds"));
   if (format == 0) {
     size_t start = std::min(at, bytes.size());
     std::vector<std::string_view> w;

@@ -3269,6 +3269,9 @@ TEST(MeshIO, BrokenObjOffAndPlyFilesAreRefusedWithTheirLineNotCrashedOn) {
   expect_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty Float x\nend_header\n", "4: unknown property type 'Float'");
   expect_error("claims.ply", ply_head + "element face 99999999\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n",
                "7: element 'face' claims 99999999 items");
+  // With its property misspelled, OpenMesh took minutes over its empty items (found by fuzzing).
+  expect_error("misspelled.ply", ply_head + "element face 24444444444\nprkperty list uchar int vertex_indices\nend_header\n0 0 0\n",
+               "7: element 'face' claims 24444444444 items but has no property line to say what they hold (is a 'property' misspelled?)");
   expect_error("face.ply", ply_head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n",
                "13: face 0: '5' is not a vertex (the file has 3)");
   std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
