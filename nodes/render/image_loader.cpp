@@ -99,23 +99,36 @@ void check(char* err, const std::string& what) {
 
 namespace in_process {
 
-Image read_image(const std::string& path) {
+Picture::Picture() : pixels(nullptr, [](float*) {}) {}
+
+Image Picture::image() const {
   Image img;
-  float* px = nullptr;
-  check(plugin().read(path.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha), path + ": cannot read the image: ");
-  img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
-  plugin().free(px);
+  img.width = width, img.height = height, img.channels = channels, img.alpha = alpha;
+  if (pixels) img.pixels.assign(pixels.get(), pixels.get() + count());
   return img;
 }
 
-Image read_subimage(const std::string& path, int index, int* x, int* y, bool upright) {
-  Image img;
+namespace {
+// Takes the plugin's pixels, to be freed by it.
+void hold(Picture& p, float* px) { p.pixels = std::unique_ptr<float, void (*)(float*)>(px, [](float* q) { plugin().free(q); }); }
+}  // namespace
+
+Picture read(const std::string& path) {
+  Picture p;
   float* px = nullptr;
-  check(plugin().read_subimage(path.c_str(), index, upright ? 1 : 0, &px, &img.width, &img.height, &img.channels, &img.alpha, x, y),
-        path + ": cannot read its subimage " + std::to_string(index) + ": ");
-  if (px) img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
-  plugin().free(px);
-  return img;
+  char* failed = plugin().read(path.c_str(), &px, &p.width, &p.height, &p.channels, &p.alpha);
+  hold(p, px);
+  check(failed, path + ": cannot read the image: ");
+  return p;
+}
+
+Picture read_subimage(const std::string& path, int index, bool upright) {
+  Picture p;
+  float* px = nullptr;
+  char* failed = plugin().read_subimage(path.c_str(), index, upright ? 1 : 0, &px, &p.width, &p.height, &p.channels, &p.alpha, &p.x, &p.y);
+  hold(p, px);
+  check(failed, path + ": cannot read its subimage " + std::to_string(index) + ": ");
+  return p;
 }
 
 int count_subimages(const std::string& path) {
@@ -124,10 +137,11 @@ int count_subimages(const std::string& path) {
   return n;
 }
 
-Image decode_image(const std::string& bytes, const std::string& extension) {
-  Image img;
+Picture decode(const std::string& bytes, const std::string& extension) {
+  Picture p;
   float* px = nullptr;
-  char* failed = plugin().decode(bytes.data(), bytes.size(), extension.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha);
+  char* failed = plugin().decode(bytes.data(), bytes.size(), extension.c_str(), &px, &p.width, &p.height, &p.channels, &p.alpha);
+  hold(p, px);
   if (failed) {
     // Some of OpenImageIO 2.4's readers read only from a file (its DDS reader hits the end of
     // the bytes it is given in memory): through a temporary file, then.
@@ -139,7 +153,9 @@ Image decode_image(const std::string& bytes, const std::string& extension) {
       const bool written = ::write(fd, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
       ::close(fd);
       if (written) {
-        char* again = plugin().read(where.c_str(), &px, &img.width, &img.height, &img.channels, &img.alpha);
+        px = nullptr;
+        char* again = plugin().read(where.c_str(), &px, &p.width, &p.height, &p.channels, &p.alpha);
+        hold(p, px);
         read = !again;
         plugin().free(again);
       }
@@ -148,9 +164,7 @@ Image decode_image(const std::string& bytes, const std::string& extension) {
     if (!read) check(failed, "cannot decode the " + extension + " image: ");
     plugin().free(failed);
   }
-  img.pixels.assign(px, px + static_cast<size_t>(img.width) * img.height * img.channels);
-  plugin().free(px);
-  return img;
+  return p;
 }
 
 }  // namespace in_process
@@ -307,7 +321,7 @@ Image read_image(const std::string& path) {
   ImageRequest q;
   q.op = ImageRequest::Read;
   Image img;
-  if (!reader().ask(q, path, "", path, img, nullptr, nullptr, nullptr)) return in_process::read_image(path);
+  if (!reader().ask(q, path, "", path, img, nullptr, nullptr, nullptr)) return in_process::read(path).image();
   return img;
 }
 
@@ -315,7 +329,12 @@ Image read_subimage(const std::string& path, int index, int* x, int* y, bool upr
   ImageRequest q;
   q.op = ImageRequest::ReadSubimage, q.index = index, q.upright = upright ? 1 : 0;
   Image img;
-  if (!reader().ask(q, path, "", path, img, x, y, nullptr)) return in_process::read_subimage(path, index, x, y, upright);
+  if (!reader().ask(q, path, "", path, img, x, y, nullptr)) {
+    const in_process::Picture p = in_process::read_subimage(path, index, upright);
+    if (x) *x = p.x;
+    if (y) *y = p.y;
+    return p.image();
+  }
   return img;
 }
 
@@ -333,7 +352,7 @@ Image decode_image(const std::string& bytes, const std::string& extension) {
   q.op = ImageRequest::Decode;
   Image img;
   if (!reader().ask(q, bytes, extension, "a " + extension + " image", img, nullptr, nullptr, nullptr))
-    return in_process::decode_image(bytes, extension);
+    return in_process::decode(bytes, extension).image();
   return img;
 }
 

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,10 +39,20 @@ struct ImageReply {
 // uint64_t length and its bytes, so that a reader from another build is refused, not misread.
 
 namespace in_process {
-Image read_image(const std::string& path);
-Image read_subimage(const std::string& path, int index, int* x, int* y, bool upright);
+// A picture as the plugin gives it, its pixels in the plugin's own memory (freed with it), so that
+// the reader sends them on without a copy: a sketch of 1,400 x 2,940 pixels is 66 MB of floats,
+// and every fresh page costs (graph/heap.h).
+struct Picture {
+  int width = 0, height = 0, channels = 0, alpha = -1, x = 0, y = 0;  // x, y: a subimage's place
+  std::unique_ptr<float, void (*)(float*)> pixels;                     // null: none (a layer with no pixels)
+  Picture();
+  size_t count() const { return pixels ? static_cast<size_t>(width) * height * channels : 0; }
+  Image image() const;  // a copy, as read_image gives it
+};
+Picture read(const std::string& path);
+Picture read_subimage(const std::string& path, int index, bool upright);
 int count_subimages(const std::string& path);
-Image decode_image(const std::string& bytes, const std::string& extension);
+Picture decode(const std::string& bytes, const std::string& extension);
 }  // namespace in_process
 
 // Where scaffold's plugins and the reader are looked for, in turn (open_plugin).

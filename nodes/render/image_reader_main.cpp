@@ -62,14 +62,14 @@ int main(int argc, char** argv) {
     std::string name(q.name_size, '\0'), extension(q.extension_size, '\0');
     if (!read_all(fd, name.data(), name.size()) || !read_all(fd, extension.data(), extension.size())) return 0;
     ImageReply a;
-    Image img;
+    in_process::Picture img;
     std::string error;
     try {
       switch (q.op) {
-        case ImageRequest::Read: img = in_process::read_image(name); break;
-        case ImageRequest::ReadSubimage: img = in_process::read_subimage(name, q.index, &a.x, &a.y, q.upright != 0); break;
+        case ImageRequest::Read: img = in_process::read(name); break;
+        case ImageRequest::ReadSubimage: img = in_process::read_subimage(name, q.index, q.upright != 0); break;
         case ImageRequest::Count: a.count = in_process::count_subimages(name); break;
-        case ImageRequest::Decode: img = in_process::decode_image(name, extension); break;
+        case ImageRequest::Decode: img = in_process::decode(name, extension); break;
         default: error = "the picture reader was asked for what it does not do (" + std::to_string(q.op) + ")";
       }
     } catch (const std::exception& e) {
@@ -80,9 +80,9 @@ int main(int argc, char** argv) {
       a.error_size = error.size();
       sent = answer(fd, a, error.data(), error.size());
     } else {
-      a.ok = 1, a.width = img.width, a.height = img.height, a.channels = img.channels, a.alpha = img.alpha;
-      a.pixel_count = img.pixels.size();
-      sent = answer(fd, a, img.pixels.data(), img.pixels.size() * sizeof(float));
+      a.ok = 1, a.width = img.width, a.height = img.height, a.channels = img.channels, a.alpha = img.alpha, a.x = img.x, a.y = img.y;
+      a.pixel_count = img.count();
+      sent = answer(fd, a, img.pixels.get(), img.count() * sizeof(float));
     }
     if (!sent) return 3;
   }
