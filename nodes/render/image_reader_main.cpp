@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
         default: error = "the picture reader was asked for what it does not do (" + std::to_string(q.op) + ")";
       }
     } catch (const std::exception& e) {
-      error = e.what();
+      error = *e.what() ? e.what() : "the picture cannot be read";  // never empty: empty is no error
     }
     bool sent;
     if (!error.empty()) {
