@@ -28,7 +28,7 @@ add_executable(scaffold_tests
   bench/bench_meshes.cpp
 )
 target_include_directories(scaffold_tests PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scaffold_tests PRIVATE scaffold_nodes GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(scaffold_tests PRIVATE scaffold_nodes ZLIB::ZLIB GTest::gtest GTest::gmock GTest::gtest_main)
 target_compile_definitions(scaffold_tests PRIVATE
   SCAFFOLD_BIN="$<TARGET_FILE:scaffold>"
   SCAFFOLD_STALE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/stale_plugin"

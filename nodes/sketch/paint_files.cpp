@@ -56,7 +56,11 @@ render::Image read_paint_document(const std::string& path) {
   if (!member(zip, path, "mergedimage.png", png))
     throw std::runtime_error(path + ": the " + program + " document holds no picture of its layers together (mergedimage.png): save it "
                                     "again from " + (krita ? "Krita" : "its program") + ", or export a PNG");
-  return render::decode_image(png, ".png");
+  try {
+    return render::decode_image(png, ".png");
+  } catch (const std::runtime_error& e) {  // its checksum held, but not its PNG
+    throw std::runtime_error(path + ": its mergedimage.png: " + e.what() + "; export a PNG");
+  }
 }
 
 }  // namespace scaffold::sketch

@@ -32,6 +32,8 @@
 #include "nodes/sketch/svg.h"
 #include "test_util.h"
 
+#include <zlib.h>
+
 namespace scaffold::sketch {
 namespace {
 using shape::Outlines;
@@ -1343,6 +1345,23 @@ TEST(LoadSketch, AKritaDocumentWithoutItsMergedPictureOrDamagedSaysSo) {
   TempDir dir;
   expect_refused(dir.write("damaged.kra", kra),
                  "damaged.kra: the archive is damaged (its mergedimage.png fails its checksum); export a PNG");
+  // Damaged so, with the archive's checksums made to match (the member is stored, not deflated):
+  // the PNG itself fails, and the error still names the document.
+  {
+    auto member_at = [&](const std::string& signature, size_t name_at) {
+      size_t at = kra.find(signature);
+      while (at != std::string::npos && kra.compare(at + name_at, 15, "mergedimage.png") != 0) at = kra.find(signature, at + 4);
+      return at;
+    };
+    const size_t local = member_at(std::string("PK\x03\x04", 4), 30), central = member_at(std::string("PK\x01\x02", 4), 46);
+    ASSERT_NE(local, std::string::npos);
+    ASSERT_NE(central, std::string::npos);
+    auto u16 = [&](size_t i) { return size_t(uint8_t(kra[i])) | size_t(uint8_t(kra[i + 1])) << 8; };
+    const size_t data = local + 30 + u16(local + 26) + u16(local + 28), size = u16(local + 18) | u16(local + 20) << 16;
+    const uLong crc = ::crc32(0, reinterpret_cast<const Bytef*>(kra.data() + data), static_cast<uInt>(size));
+    for (size_t k = 0; k < 4; ++k) kra[local + 14 + k] = kra[central + 16 + k] = static_cast<char>((crc >> (8 * k)) & 0xff);
+    expect_refused(dir.write("undecodable.kra", kra), "undecodable.kra: its mergedimage.png: cannot decode the .png image: ");
+  }
   // One whose picture says it holds 4 GB (in its local header and the central directory, as a zip
   // bomb's would): refused before room is made for it.
   std::string bomb = test::read(kData + "scans/three.kra");
