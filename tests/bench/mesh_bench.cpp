@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "nodes/deform/morphs.h"
 #include "nodes/deform/rig.h"
 #include "nodes/deform/st_warp.h"
+#include "nodes/shape/fit.h"
 #include "nodes/shape/st_space.h"
 #include "nodes/mesh/embed.h"
 #include "nodes/mesh/heat.h"
@@ -166,6 +168,56 @@ void BM_StWarpSketch_Quality(benchmark::State& state) {
   state.counters["min_iou"] = q.min_iou;
 }
 BENCHMARK(BM_StWarpSketch_Quality)->ArgsProduct({{0, 1, 3, 2}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// How local an edit of one part is (deformation.md, "On finer meshes"): one of the four sketches
+// warped, then warped again with one part's drawn outline a fifth larger about its centre (its
+// vector fitted again, as FitVector would), and how far each part's vertices moved between the
+// two, in shares of the mesh's diagonal at rest. The label lists every part moved by more than
+// 0.01%: the largest move, and how many of its vertices moved by more than 1%. An edit moves its
+// own part and those that meet it; a part far from it that moves is the fold repair's doing.
+void BM_EditLocality(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const char* const sketches[] = {"heavy", "heroic", "cartoon", "posed"};
+  const char* const edited[] = {"thigh_l", "head", "forearm_l"};
+  const std::string part = edited[state.range(2)];
+  const Mesh& m = human(level);
+  const Warp& w = warp(level);
+  const bench::Sketch s = bench::sketch_on(sketches[state.range(1)], m, w.parts, humanoid());
+  bench::Sketch e{std::make_shared<shape::Outlines>(*s.outlines), s.vectors};
+  for (auto& o : e.outlines->items) {
+    if (o.name != part) continue;
+    glm::dvec2 centre(0);
+    for (const auto& p : o.points) centre += p;
+    centre /= static_cast<double>(o.points.size());
+    for (auto& p : o.points) p = centre + 1.2 * (p - centre);
+    shape::FitOptions fit;
+    fit.direction = o.direction;
+    for (auto& v : e.vectors.items)
+      if (v.name == part) v.vector = shape::fit_shape_vector(o.points, fit);
+  }
+  std::vector<glm::vec3> before, after;
+  for (auto _ : state) {
+    before = deform::apply_st_warp(m, w.binding, s.vectors, w.zones, {}, s.outlines.get());
+    after = deform::apply_st_warp(m, w.binding, e.vectors, w.zones, {}, e.outlines.get());
+  }
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double diagonal = glm::length(hi - lo);
+  std::map<std::string, std::pair<double, int>> moved;  // per part: the largest move, and how many moved by over 1%
+  for (size_t v = 0; v < m.vertex_count(); ++v) {
+    const double d = glm::length(after[v] - before[v]) / diagonal;
+    auto& [most, over] = moved[w.parts.names[w.parts.labels[v]]];
+    most = std::max(most, d);
+    over += d > 0.01;
+  }
+  std::string label = std::string(sketches[state.range(1)]) + ", " + part + " a fifth larger:";
+  char entry[96];
+  for (const auto& [name, by] : moved)
+    if (by.first > 1e-4) std::snprintf(entry, sizeof entry, " %s %.2f%% (%d)", name.c_str(), 100 * by.first, by.second), label += entry;
+  state.SetLabel(label);
+  state.counters["vertices"] = static_cast<double>(m.vertex_count());
+}
+BENCHMARK(BM_EditLocality)->ArgsProduct({{0, 1, 3}, {0, 1, 2, 3}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The same edit without the fold repair (unfold = "none"): the mapping alone, drawn outlines'
 // reach included.
