@@ -37,13 +37,15 @@ const graph::NodeSchema& segment_schema() {
             std::vector<std::string> warnings;
             // With props, the body is cut without them, and they are given to it after.
             auto parts = std::make_shared<Parts>(segment_around_props(*whole, ctx.string_list("props"), warnings, [&](const Mesh& mesh) {
-              check_orientation(mesh, an, warnings);
+              // Told one thing wrong with its axes, the user is not told another that follows from it.
+              const bool told = check_orientation(mesh, an, warnings);
               if (method == "skin") {
                 if (!mesh.skin) throw graph::NodeError(mesh.source + ": the mesh has no skin; use method = \"embed\" (or \"heat\" with a joints file)");
                 Parts skinned = segment_from_skin(mesh, an, warnings);
-                check_sides(mesh, skinned, an, warnings);
+                if (!told && !check_sides(mesh, skinned, an, warnings)) check_facing(mesh, an, warnings);
                 return skinned;
               }
+              if (!told) check_facing(mesh, an, warnings);
               const std::string path = ctx.input_file("joints");
               std::map<std::string, glm::vec3> joints;
               if (!path.empty()) joints = load_joints(graph::read_file(path), path);

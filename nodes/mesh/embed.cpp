@@ -606,9 +606,9 @@ glm::dvec3 vertex_spread(const Mesh& mesh) {
   for (const auto& p : mesh.positions) squares += (glm::dvec3(p) - mean) * (glm::dvec3(p) - mean);
   return glm::sqrt(squares / double(mesh.positions.size()));
 }
-}  // namespace
 
-void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+// check_orientation's checks: the first that finds the mesh otherwise than the rest pose warns.
+void check_axes(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
   if (an.rest.empty() || mesh.positions.empty()) return;
   glm::dvec3 rlo(1e300), rhi(-1e300), mlo(1e300), mhi(-1e300);
   for (const auto& [name, r] : an.rest) rlo = glm::min(rlo, glm::dvec3(r.x, r.y, r.z)), rhi = glm::max(rhi, glm::dvec3(r.x, r.y, r.z));
@@ -687,6 +687,97 @@ void check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector
                        ": it may face along x in its file. Give LoadMesh forward = \"+x\" or \"-x\" (the way the character faces) and "
                        "check the before picture");
   }
+}
+}  // namespace
+
+bool check_orientation(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+  const size_t told = warnings.size();
+  check_axes(mesh, an, warnings);
+  return warnings.size() > told;
+}
+
+void check_facing(const Mesh& mesh, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+  if (an.rest.empty() || mesh.positions.empty()) return;
+  double rlo = 1e300, rhi = -1e300;
+  for (const auto& [name, r] : an.rest) rlo = std::min(rlo, r.y), rhi = std::max(rhi, r.y);
+  std::set<std::string> from;
+  for (const auto& b : an.skeleton) from.insert(b.from);
+  // (scaffold's own test of a mesh against its anatomy, as check_orientation's: no library knows
+  // which way a creature's feet point.) The rest pose's tips near the ground whose bones point
+  // mostly along z (a humanoid's toes, forward of the ankles): each side's, with the height of the
+  // joint it leaves from.
+  struct Tip {
+    double side;     // the tip's x: which side of the mesh it stands on
+    double ahead;    // +1: the tip lies forward of its joint, -1: behind it
+    double joint;    // the joint's height, as a share of the rest pose's
+    std::string part;
+  };
+  std::vector<Tip> tips;
+  for (const auto& b : an.skeleton) {
+    const auto at = an.rest.find(b.from), to = an.rest.find(b.to);
+    if (from.count(b.to) || at == an.rest.end() || to == an.rest.end() || rhi <= rlo) continue;
+    const glm::dvec3 d(to->second.x - at->second.x, to->second.y - at->second.y, to->second.z - at->second.z);
+    const double joint = (at->second.y - rlo) / (rhi - rlo);
+    if ((to->second.y - rlo) / (rhi - rlo) > 0.1 || std::abs(d.z) < 0.7 * glm::length(d) || to->second.x == 0 || joint <= 0) continue;
+    tips.push_back({to->second.x, d.z > 0 ? 1.0 : -1.0, joint, an.parts[b.part].name});
+  }
+  if (tips.empty()) return;
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  const double height = hi.y - lo.y, middle = 0.5 * (lo.x + hi.x);
+  if (height <= 0) return;
+  // On each tip's side of the mesh, how far the surface below the joint's height reaches along z
+  // past the surface above it (from twice to three times that height: the limb over the joint),
+  // each by its area's mean depth. A foot's sole lies ahead of the shin over it on a figure
+  // facing +z (measured on Debian's test meshes: 0.011-0.064 of the height on each side, facing
+  // the viewer; the same with the other sign facing away; HUMAN.blend's feet, which point down,
+  // 0.006 either way).
+  struct Depth {
+    double below = 0, below_z = 0, above = 0, above_z = 0;  // areas, and their sums of z
+  };
+  std::vector<Depth> depth(tips.size());
+  const double highest = 3 * std::max_element(tips.begin(), tips.end(), [](const Tip& a, const Tip& b) { return a.joint < b.joint; })->joint;
+  for (const auto& t : mesh.triangles) {
+    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+    const glm::dvec3 centre = (a + b + c) / 3.0;
+    const double up = (centre.y - lo.y) / height;
+    if (up >= highest) continue;
+    const double area = glm::length(glm::cross(b - a, c - a));
+    for (size_t k = 0; k < tips.size(); ++k) {
+      if ((centre.x - middle) * tips[k].side <= 0) continue;
+      if (up < tips[k].joint) depth[k].below += area, depth[k].below_z += area * centre.z;
+      else if (up > 2 * tips[k].joint && up < 3 * tips[k].joint) depth[k].above += area, depth[k].above_z += area * centre.z;
+    }
+  }
+  std::vector<double> reach;
+  for (size_t k = 0; k < tips.size(); ++k) {
+    const Depth& d = depth[k];
+    if (d.below <= 0 || d.above <= 0) return;
+    reach.push_back(tips[k].ahead * (d.below_z / d.below - d.above_z / d.above) / height);
+  }
+  // Every tip behind, by a fiftieth of the height on average: a pose may set one foot back
+  // (sydney's right, 0.011 ahead), and feet that point down tell nothing.
+  double mean = 0;
+  for (double r : reach) {
+    if (r >= 0) return;
+    mean += r / double(reach.size());
+  }
+  if (mean > -0.02) return;
+  std::vector<std::string> parts;
+  bool forward = true;  // every tip ahead of its joint at rest, as a humanoid's toes
+  for (const Tip& tip : tips) {
+    if (std::find(parts.begin(), parts.end(), tip.part) == parts.end()) parts.push_back(tip.part);
+    forward = forward && tip.ahead > 0;
+  }
+  const bool one = parts.size() == 1;
+  const std::string how = forward ? std::string(one ? " reaches" : " reach") + " back (-z) from what stands over " + (one ? "it" : "them") +
+                                        ", where anatomy '" + an.name + "' has " + (one ? "it" : "them") + " reach forward (+z)"
+                                  : std::string(one ? " reaches" : " reach") + " the other way along z from what stands over " +
+                                        (one ? "it" : "them") + " than anatomy '" + an.name + "' has " + (one ? "it" : "them") + " reach";
+  warnings.push_back(mesh.source + ": the mesh's " + anatomy::listed(parts) + how +
+                     ": it may face away from +z, as a character seen from behind, and a sketch (a front view) would then reshape its "
+                     "back. Give LoadMesh the axis it faces (forward with the other sign: \"-z\" for a file whose character faces -z) "
+                     "and check the before picture");
 }
 
 }  // namespace scaffold

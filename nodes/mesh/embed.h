@@ -39,7 +39,16 @@ std::map<std::string, glm::vec3> embed_skeleton(const Mesh& mesh, const anatomy:
 // top and bottom the other way up (two pieces at the top and one at the bottom, for a humanoid),
 // or is deeper than broad where the rest pose is broader than deep (or the other way round), as a
 // file with another up or forward axis loads; with what to give LoadMesh. Nothing when the anatomy
-// has no rest positions.
-void check_orientation(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+// has no rest positions. Returns whether it warned.
+bool check_orientation(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+
+// Whether a mesh that stands as the rest pose does faces +Z or away from it, which its box cannot
+// tell: the rest pose's tips near the ground that point along z (a humanoid's toes, ahead of its
+// ankles) against where the mesh's surface at that height lies along z from the surface over it
+// (a foot's sole ahead of its shin). A warning appended where every one lies the other way, with
+// what to give LoadMesh; nothing where the anatomy has no such tips (spider8), or the feet point
+// down. For a mesh cut by the embedding or a joints file: a skinned one's bones tell it surer
+// (check_sides).
+void check_facing(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
 }  // namespace scaffold

@@ -70,19 +70,20 @@ Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& an, std::vecto
   return out;
 }
 
-void check_sides(const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
+bool check_sides(const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& an, std::vector<std::string>& warnings) {
   const size_t P = an.parts.size();
-  if (parts.labels.size() != mesh.vertex_count() || parts.names.size() != P) return;
+  if (parts.labels.size() != mesh.vertex_count() || parts.names.size() != P) return false;
   std::vector<double> x(P, 0);
   std::vector<size_t> count(P, 0);
   for (size_t v = 0; v < mesh.vertex_count(); ++v) x[parts.labels[v]] += mesh.positions[v].x, ++count[parts.labels[v]];
   for (size_t p = 0; p < P; ++p) x[p] = count[p] ? x[p] / double(count[p]) : std::nan("");  // the character's left at +x, facing +z
   const std::vector<std::string> across = anatomy::limbs_across(an, x);
-  if (across.empty()) return;
+  if (across.empty()) return false;
   warnings.push_back(mesh.source + ": its parts " + anatomy::listed(across) + ", named by its bones, are each on the other side of the body from where anatomy '" +
                      an.name + "' has them, as a character seen from behind: it faces away from +z, and a sketch (a front view) would pull "
                      "each limb through the body. Give LoadMesh the axis it faces (forward = \"-z\" for a file whose character faces -z) "
                      "and check the before picture");
+  return true;
 }
 
 shape::Outlines part_hulls(const Mesh& mesh, const Parts& parts, int samples) {

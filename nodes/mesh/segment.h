@@ -22,8 +22,9 @@ Parts segment_from_skin(const Mesh& mesh, const anatomy::Anatomy& anatomy, std::
 // Warns when `parts`, named by a skin's bones, have most of their sided parts on the other side of
 // the body from the anatomy's (its left at -x, where a character facing +z has it at +x): the
 // mesh faces away from +z in its file. (Placed by the embedding, or by a joints file's positions,
-// the sides follow the mesh, and this cannot tell.)
-void check_sides(const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
+// the sides follow the mesh, and this cannot tell; check_facing looks at its feet.) Returns
+// whether it warned.
+bool check_sides(const Mesh& mesh, const Parts& parts, const anatomy::Anatomy& anatomy, std::vector<std::string>& warnings);
 
 // Each part's front-view outline (paper 4 b): its vertices projected onto XY, their convex hull
 // (CGAL), resampled at `samples` points at equal arc-length steps, with the part's anatomical

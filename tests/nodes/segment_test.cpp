@@ -615,6 +615,42 @@ TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
   EXPECT_EQ(warned("OBJ/spider.obj", {"+y", "-x"}, spider), "");
 }
 
+// A mesh read facing away from +z has the box of one facing +z: its feet, which reach back from
+// its shins, tell it, with what to give LoadMesh. Read the right way round, none of Debian's
+// characters is told it, and neither are meshes whose feet tell nothing: HUMAN.blend's point
+// down, and spider8's legs splay sideways.
+TEST(Orientation, AMeshThatFacesAwayIsToldByItsFeet) {
+  const anatomy::Anatomy human = anatomy::load_anatomy(kAnatomy);
+  const anatomy::Anatomy spider = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/spider8.anatomy");
+  const std::string models = "/usr/share/assimp/models/";
+  auto facing = [&](const std::string& file, const LoadOptions& options, const anatomy::Anatomy& an) {
+    std::vector<std::string> warnings;
+    check_facing(*load_mesh(models + file, options), an, warnings);
+    return warnings.empty() ? std::string() : warnings.front();
+  };
+  for (const auto& [file, options] : std::vector<std::pair<std::string, LoadOptions>>{{"Collada/human.zae", {"+y", "-z"}},
+                                                                                     {"X/BCN_Epileptic.X", {"+y", "-z"}},
+                                                                                     {"IQM/mrfixit.iqm", {"+y", "-x"}},
+                                                                                     {"MD2/sydney.md2", {"+y", "-x"}},
+                                                                                     {"COB/dwarf.cob", {"+z", "-y"}}}) {
+    const std::string away = facing(file, options, human);
+    EXPECT_NE(away.find(models + file + ": the mesh's foot_l and foot_r reach back (-z) from what stands over them, where anatomy "
+                                        "'humanoid16' has them reach forward (+z): it may face away from +z"),
+              std::string::npos)
+        << file << ": " << away;
+    EXPECT_NE(away.find("Give LoadMesh the axis it faces (forward with the other sign"), std::string::npos) << away;
+  }
+  for (const auto& [file, options] : std::vector<std::pair<std::string, LoadOptions>>{{"Collada/human.zae", {}},
+                                                                                     {"X/BCN_Epileptic.X", {}},
+                                                                                     {"IQM/mrfixit.iqm", {"+y", "+x"}},
+                                                                                     {"MD2/sydney.md2", {"+y", "+x"}},  // one foot set back
+                                                                                     {"COB/dwarf.cob", {"+z", "+y"}},
+                                                                                     {"BLEND/HUMAN.blend", {"+z", "-y"}},
+                                                                                     {"BLEND/HUMAN.blend", {"+z", "+y"}}})
+    EXPECT_EQ(facing(file, options, human), "") << file << " forward " << options.forward;
+  for (const char* forward : {"-x", "+x"}) EXPECT_EQ(facing("OBJ/spider.obj", {"+y", forward}, spider), "") << forward;
+}
+
 }  // namespace
 }  // namespace scaffold
 
