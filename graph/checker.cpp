@@ -287,6 +287,7 @@ std::optional<ResolvedGraph> check_graph(const GraphAst& ast, const std::vector<
                   did_you_mean(o.node, labels));
       continue;
     }
+    g.nodes[idx].overridden.push_back(o.src.text);
     bool replaced = false;
     for (auto& gv : given[idx])
       if (gv.key == o.param) gv.value = o.value, gv.src = &o.src, replaced = true;

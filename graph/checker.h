@@ -28,6 +28,7 @@ struct ResolvedNode {
   std::map<std::string, Literal> params;         // all declared parameters
   std::map<std::string, InputBinding> inputs;    // the connected inputs
   std::map<std::string, Loc> arg_locs;           // where each given argument's value stands
+  std::vector<std::string> overridden;           // the run's `--set` texts for this node, in order
   bool sink = false;
 };
 

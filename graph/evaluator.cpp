@@ -717,9 +717,13 @@ RunResult run_graph(const ResolvedGraph& g, Cache& cache, const RunOptions& opt)
       if (r.warnings.size() > kWarningsShown)
         *opt.log << where(g, node) << ": warning: " << node.schema->name() << " '" << node.name << "': and " << r.warnings.size() - kWarningsShown
                  << " more warnings\n";
-      if (r.status == NodeReport::Status::Failed)
+      if (r.status == NodeReport::Status::Failed) {
         *opt.log << where(g, node) << ": error: " << node.schema->name() << " '" << node.name << "' failed: " << r.reason << "\n"
                  << "    " << g.src.line(node.loc.line) << "\n";
+        // The line is the file's; what the run changed of it is said, so that a batch variant's
+        // failure in a build log names the variant (`--set sketch.path=b.svg`), not only the file.
+        for (const std::string& set : node.overridden) *opt.log << "    (this run: --set " << set << ")\n";
+      }
     }
     if (state[v] == State::Ready) result.values[node.name] = values[v];
   }

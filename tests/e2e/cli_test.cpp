@@ -750,6 +750,14 @@ TEST_F(Cli, RunSetOverridesOneParameter) {
   EXPECT_TRUE(fs::exists(dir.file("variant.glb")));
   expect_valid_gltf(dir.file("variant.glb"));
   EXPECT_FALSE(fs::exists(dir.file("x.glb")));
+  // A variant that fails shows the file's line, which is not what ran, and the override, which is.
+  auto bad = scaffold("run " + quote(g) + " " + cache() + " --set mesh.path=nope.obj --set out.path=variant2.glb");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find(g + ":2:1: error: LoadMesh 'mesh' failed: " + dir.file("nope.obj") + ": no such file\n    mesh = LoadMesh(path = \"" +
+                         kHuman + "\")\n    (this run: --set mesh.path=nope.obj)\n"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(bad.err.find("--set out.path"), std::string::npos) << bad.err;  // that node did not fail
 }
 
 TEST_F(Cli, DepsListsReadsAndWritesAndWritesADepfile) {
