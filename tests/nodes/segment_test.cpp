@@ -575,6 +575,14 @@ TEST(Embed, ATipAJointsFileGivesIsWhereItsLimbIsEmbeddedFrom) {
   EXPECT_EQ(sydney.part_at_hand(segment_by_heat(*sydney.mesh, an, given, warnings)), "hand_l");
 }
 
+// The first warning `check` gives Debian's test mesh `file` read with `options`, or "".
+template <class Check>
+std::string first_warning(Check check, const std::string& file, const LoadOptions& options, const anatomy::Anatomy& an) {
+  std::vector<std::string> warnings;
+  check(*load_mesh("/usr/share/assimp/models/" + file, options), an, warnings);
+  return warnings.empty() ? std::string() : warnings.front();
+}
+
 // A file loaded with the wrong up or forward axis is told, with what to give LoadMesh; the same
 // files with the right axes, and the meshes that need none, are not.
 TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
@@ -582,9 +590,7 @@ TEST(Orientation, AMeshLoadedOnItsBackOrSideOnIsToldWhatToGiveLoadMesh) {
   const anatomy::Anatomy spider = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/spider8.anatomy");
   const std::string models = "/usr/share/assimp/models/";
   auto warned = [&](const std::string& file, const LoadOptions& options, const anatomy::Anatomy& an) {
-    std::vector<std::string> warnings;
-    check_orientation(*load_mesh(models + file, options), an, warnings);
-    return warnings.empty() ? std::string() : warnings.front();
+    return first_warning(check_orientation, file, options, an);
   };
   const std::string lying = warned("BLEND/HUMAN.blend", {}, human);
   EXPECT_NE(lying.find(models + "BLEND/HUMAN.blend: the mesh is 6.8 times as long along z as it is tall along y"), std::string::npos) << lying;
@@ -624,9 +630,7 @@ TEST(Orientation, AMeshThatFacesAwayIsToldByItsFeet) {
   const anatomy::Anatomy spider = anatomy::load_anatomy(std::string(SCAFFOLD_SOURCE_DIR) + "/nodes/anatomy/spider8.anatomy");
   const std::string models = "/usr/share/assimp/models/";
   auto facing = [&](const std::string& file, const LoadOptions& options, const anatomy::Anatomy& an) {
-    std::vector<std::string> warnings;
-    check_facing(*load_mesh(models + file, options), an, warnings);
-    return warnings.empty() ? std::string() : warnings.front();
+    return first_warning(check_facing, file, options, an);
   };
   for (const auto& [file, options] : std::vector<std::pair<std::string, LoadOptions>>{{"Collada/human.zae", {"+y", "-z"}},
                                                                                      {"X/BCN_Epileptic.X", {"+y", "-z"}},
