@@ -321,12 +321,16 @@ std::vector<int> identify_parts(const anatomy::Anatomy& a, const std::vector<std
     else ++free_parts;
   }
   if (free_outlines < free_parts) {
-    std::string names;
+    std::vector<std::string> names;
     for (size_t p = 0; p < P; ++p)
-      if (fixed[p] < 0) names += (names.empty() ? "" : ", ") + a.parts[p].name;
-    if (free_outlines == 0) throw std::runtime_error("the sketch has no outline for part(s) " + names);
-    throw std::runtime_error("the sketch has " + std::to_string(free_outlines) + " unlabelled outline(s) for the " +
-                             std::to_string(free_parts) + " parts still unnamed (" + names + "); label them or draw the missing ones");
+      if (fixed[p] < 0) names.push_back(a.parts[p].name);
+    const bool one = names.size() == 1;
+    if (free_outlines == 0)
+      throw std::runtime_error("the sketch has no outline for the part" + std::string(one ? " " : "s ") + anatomy::listed(names) +
+                               ": anatomy '" + a.name + "' takes one closed outline for each of its parts; draw " + (one ? "it" : "them"));
+    throw std::runtime_error("the sketch has " + std::to_string(free_outlines) + " unlabelled outline" + (free_outlines == 1 ? "" : "s") +
+                             " for the " + std::to_string(free_parts) + " parts still unnamed (" + anatomy::listed(names) +
+                             "); label them or draw the missing ones");
   }
   if (free_outlines > free_parts) {
     std::vector<bool> used(O, false);

@@ -1713,7 +1713,7 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   ASSERT_NE(at, std::string::npos);
   const size_t s = missing.rfind("<path", at), e = missing.find("/>", at) + 2;
   missing.erase(s, e - s);
-  EXPECT_NE(failure(missing).find("bad.svg: the sketch has no outline for part(s) neck"), std::string::npos) << failure(missing);
+  EXPECT_NE(failure(missing).find("bad.svg: the sketch has no outline for the part neck: anatomy 'humanoid16' takes one closed outline for each of its parts; draw it"), std::string::npos) << failure(missing);
   // Or hidden (turned off in Inkscape): the failure says so beside the missing part.
   std::string neck_off = full;
   const std::string neck = "inkscape:label=\"Neck\" style=\"";
@@ -1722,7 +1722,7 @@ TEST(LoadSketch, BadInputsNameTheElementAndThePart) {
   const std::string hidden = failure(neck_off);
   EXPECT_NE(hidden.find("inkscape:label=\"Neck\"> on line "), std::string::npos) << hidden;
   EXPECT_NE(hidden.find("is hidden (display:none), so its shapes are not read"), std::string::npos) << hidden;
-  EXPECT_NE(hidden.find("no outline for part(s) neck"), std::string::npos) << hidden;
+  EXPECT_NE(hidden.find("no outline for the part neck"), std::string::npos) << hidden;
 
   // Two outlines claiming one part.
   std::string twice = full;
