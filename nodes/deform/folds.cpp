@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <memory>
 #include <numeric>
 
@@ -544,6 +545,42 @@ std::vector<uint8_t> still_vertices(const Mesh& original, const FoldTopology& f,
   return out;
 }
 
+}  // namespace
+
+// The memo FoldTopology::terms holds (repair's static_terms): per welded vertex, its run of terms,
+// each an edge's other end and, per triangle on the edge, that triangle's share of its term.
+struct TermMemo {
+  struct Term {
+    uint32_t u, first, count;  // the edge's other end (a mesh vertex), and its shares
+  };
+  struct Share {
+    uint32_t triangle, a, u;  // the triangle, and the edge's mesh vertices in it (a at the vertex)
+    float weight;             // 1 / |rest edge|^2
+  };
+  std::mutex mutex;  // held by the repair that uses it
+  // The mesh it was found on (its first position and triangle): another, and it starts again.
+  const glm::vec3* positions = nullptr;
+  const glm::uvec3* triangles = nullptr;
+  std::vector<uint32_t> at, end;  // per welded vertex, its run in `terms`; at = UINT32_MAX: not found yet
+  std::vector<Term> terms;
+  std::vector<Share> shares;
+  std::vector<std::vector<Share>> scratch;  // a vertex's shares by edge, while it is found
+};
+
+std::shared_ptr<TermMemo> new_term_memo() { return std::make_shared<TermMemo>(); }
+
+namespace {
+
+// The memo `m` of `f`, ready for a repair of `original`, the mesh `f` was made from.
+TermMemo& ready(TermMemo& m, const FoldTopology& f, const Mesh& original) {
+  const size_t W = f.vertex_of.size();
+  if (m.positions != original.positions.data() || m.triangles != original.triangles.data() || m.at.size() != W) {
+    m.positions = original.positions.data(), m.triangles = original.triangles.data();
+    m.at.assign(W, UINT32_MAX), m.end.assign(W, 0), m.terms.clear(), m.shares.clear();
+  }
+  return m;
+}
+
 // What a fold repair is given by relax_folds: each part's turn (part_turns), which the flip test
 // and the reshaped triangles follow; the vertices the warp left where they were, which stay
 // there; and the flipped triangles, which each repair updates as it goes, so that the next one
@@ -841,8 +878,20 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // terms' time on the coarse copy at 104K, whose vertices have more neighbours).
   std::vector<uint32_t> term_weld;
   std::vector<uint32_t>& term_of = z.term_of;
-  auto terms_of = [&](uint32_t w) {
-    const size_t start = terms.size();
+  // Each vertex's terms as the mesh alone sets them, kept in the topology's memo (TermMemo): the
+  // other end of each of its edges and, per triangle on that edge, the triangle, the edge's two
+  // mesh vertices and its weight, in the order the terms were first found in (so that each
+  // repair sums them as before). Finding them was most of a vertex's terms' cost: with them kept
+  // from edit to edit, heavy.svg's edit at 104K vertices went from 13.8-14.5 to 13.1-13.5 ms and
+  // the mild edit's from 8.1 to 7.7-7.8, the output the same bit for bit.
+  const std::shared_ptr<TermMemo> kept = f.terms ? f.terms : new_term_memo();  // none: this repair's own
+  const std::lock_guard<std::mutex> hold_memo(kept->mutex);
+  TermMemo& memo = ready(*kept, f, original);
+  auto static_terms = [&](uint32_t w) {
+    memo.at[w] = static_cast<uint32_t>(memo.terms.size());
+    const size_t first = memo.terms.size();
+    std::vector<std::vector<TermMemo::Share>>& runs = memo.scratch;
+    size_t used = 0;
     for (uint32_t k = f.tri_first[w]; k < f.tri_first[w + 1]; ++k) {
       const uint32_t i = f.tri_of[k];
       const glm::uvec3 t = original.triangles[i];
@@ -855,30 +904,54 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
         const glm::dvec3 rest = glm::dvec3(original.positions[a]) - glm::dvec3(original.positions[u]);
         const double l2 = glm::dot(rest, rest);
         if (l2 <= 0) continue;
-        glm::dvec3 e;
-        if (slot[i] >= 0) {
-          const glm::dvec2 r = turn_of[slot[i]];
-          e = scale_of[slot[i]] * glm::dvec3(r.x * rest.x - r.y * rest.y, r.y * rest.x + r.x * rest.y, rest.z);
-        } else {
-          e = glm::dvec3(guide[a]) - glm::dvec3(guide[u]);
-        }
         // An edge's two triangles give one term: their weights add, their target edges average.
-        const float weight = static_cast<float>(1 / l2);
         const uint32_t uw = static_cast<uint32_t>(f.weld[u]);
-        const size_t j = term_of[uw] != UINT32_MAX ? term_of[uw] : terms.size();
-        if (j == terms.size()) {
-          term_of[uw] = static_cast<uint32_t>(terms.size());
-          terms.push_back({u, weight, glm::vec3(e)});
+        size_t j = term_of[uw];
+        if (j == UINT32_MAX) {
+          j = used++;
+          term_of[uw] = static_cast<uint32_t>(j);
           term_weld.push_back(uw);
-        } else {
-          Term& t = terms[j];
-          t.edge = (t.weight * t.edge + weight * glm::vec3(e)) / (t.weight + weight);
-          t.weight += weight;
+          if (runs.size() < used) runs.emplace_back();
+          runs[j].clear();
+          memo.terms.push_back({u, 0, 0});
         }
+        runs[j].push_back({i, a, u, static_cast<float>(1 / l2)});
       }
     }
     for (uint32_t uw : term_weld) term_of[uw] = UINT32_MAX;
     term_weld.clear();
+    for (size_t j = 0; j < used; ++j) {
+      TermMemo::Term& st = memo.terms[first + j];
+      st.first = static_cast<uint32_t>(memo.shares.size()), st.count = static_cast<uint32_t>(runs[j].size());
+      memo.shares.insert(memo.shares.end(), runs[j].begin(), runs[j].end());
+    }
+    memo.end[w] = static_cast<uint32_t>(memo.terms.size());
+  };
+  auto terms_of = [&](uint32_t w) {
+    if (memo.at[w] == UINT32_MAX) static_terms(w);
+    const size_t start = terms.size();
+    for (uint32_t k = memo.at[w]; k < memo.end[w]; ++k) {
+      const TermMemo::Term& st = memo.terms[k];
+      Term t{st.u, 0, glm::vec3(0)};
+      for (uint32_t c = st.first; c < st.first + st.count; ++c) {
+        const TermMemo::Share& q = memo.shares[c];
+        glm::dvec3 e;
+        if (slot[q.triangle] >= 0) {
+          const glm::dvec3 rest = glm::dvec3(original.positions[q.a]) - glm::dvec3(original.positions[q.u]);
+          const glm::dvec2 r = turn_of[slot[q.triangle]];
+          e = scale_of[slot[q.triangle]] * glm::dvec3(r.x * rest.x - r.y * rest.y, r.y * rest.x + r.x * rest.y, rest.z);
+        } else {
+          e = glm::dvec3(guide[q.a]) - glm::dvec3(guide[q.u]);
+        }
+        if (c == st.first) {
+          t.weight = q.weight, t.edge = glm::vec3(e);
+        } else {
+          t.edge = (t.weight * t.edge + q.weight * glm::vec3(e)) / (t.weight + q.weight);
+          t.weight += q.weight;
+        }
+      }
+      terms.push_back(t);
+    }
     term_at[w] = static_cast<uint32_t>(start), term_end[w] = static_cast<uint32_t>(terms.size());
     z.termed.push_back(w);
   };

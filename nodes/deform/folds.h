@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -29,6 +30,8 @@ std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<
 // What repairing folds needs of a mesh, computed once with a warp's binding: vertices at one
 // position welded (so that a seam cannot open), and each welded vertex's triangles (the mesh's)
 // and neighbours.
+struct TermMemo;
+std::shared_ptr<TermMemo> new_term_memo();
 struct FoldTopology {
   std::vector<int> weld;          // per mesh vertex, its welded vertex
   std::vector<int> vertex_of;     // per welded vertex, one mesh vertex at it
@@ -36,6 +39,11 @@ struct FoldTopology {
   std::vector<uint32_t> tri_first, tri_of;      // welded vertex -> the triangles on it
   std::vector<int> nb_first, nb;                // welded vertex -> its welded neighbours
   std::vector<glm::vec3> rest_normal;           // per triangle, its normal at rest (not normalised)
+  // What of each welded vertex's terms in the repair's energy depends on the mesh alone (its
+  // edges' other ends, their triangles and weights: relax_folds), found for a vertex when a repair
+  // first reaches it and kept for the repairs of the next edits. Not part of the topology's value:
+  // never written to the cache, and shared by copies of it, which each repair locks.
+  std::shared_ptr<TermMemo> terms = new_term_memo();
 };
 FoldTopology fold_topology(const Mesh& mesh);
 FoldTopology fold_topology(const Mesh& mesh, const Surface& surface);  // make_surface(mesh)'s
