@@ -557,7 +557,7 @@ struct TermMemo {
     uint32_t triangle, a, u;  // the triangle, and the edge's mesh vertices in it (a at the vertex)
     float weight;             // 1 / |rest edge|^2
   };
-  std::mutex mutex;  // held by the repair that uses it
+  std::mutex mutex;  // held by the repair that uses it; another makes its own meanwhile
   // The mesh it was found on (its first position and triangle): another, and it starts again.
   const glm::vec3* positions = nullptr;
   const glm::uvec3* triangles = nullptr;
@@ -884,8 +884,13 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // repair sums them as before). Finding them was most of a vertex's terms' cost: with them kept
   // from edit to edit, heavy.svg's edit at 104K vertices went from 13.8-14.5 to 13.1-13.5 ms and
   // the mild edit's from 8.1 to 7.7-7.8, the output the same bit for bit.
-  const std::shared_ptr<TermMemo> kept = f.terms ? f.terms : new_term_memo();  // none: this repair's own
-  const std::lock_guard<std::mutex> hold_memo(kept->mutex);
+  // A memo another repair is using (a second StWarp node on the same binding, in another thread)
+  // is not waited for: this repair finds its terms in a memo of its own, as it would the first
+  // time, with the same outcome.
+  std::shared_ptr<TermMemo> kept = f.terms;
+  std::unique_lock<std::mutex> hold_memo;
+  if (kept) hold_memo = std::unique_lock<std::mutex>(kept->mutex, std::try_to_lock);
+  if (!hold_memo.owns_lock()) kept = new_term_memo();
   TermMemo& memo = ready(*kept, f, original);
   auto static_terms = [&](uint32_t w) {
     memo.at[w] = static_cast<uint32_t>(memo.terms.size());

@@ -42,7 +42,8 @@ struct FoldTopology {
   // What of each welded vertex's terms in the repair's energy depends on the mesh alone (its
   // edges' other ends, their triangles and weights: relax_folds), found for a vertex when a repair
   // first reaches it and kept for the repairs of the next edits. Not part of the topology's value:
-  // never written to the cache, and shared by copies of it, which each repair locks.
+  // never written to the cache, and shared by copies of it; a repair holds it while it runs (one
+  // that finds it held makes its own).
   std::shared_ptr<TermMemo> terms = new_term_memo();
 };
 FoldTopology fold_topology(const Mesh& mesh);

@@ -21,6 +21,7 @@
 #include "test_util.h"
 
 #include <map>
+#include <thread>
 
 namespace scaffold::deform {
 namespace {
@@ -592,6 +593,36 @@ TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
   stray.serialize(sw);
   graph::Reader sin(sw.bytes());
   EXPECT_THROW(Binding::deserialize(sin), graph::CorruptData);
+}
+
+// The repair keeps what of its terms the mesh alone sets from one edit to the next, in the
+// binding (FoldTopology::terms): an edit after others warps exactly as the same edit on a binding
+// fresh from the cache, and so do two edits at once on one binding (the second finds the memo
+// held and makes its own). On BCN_Epileptic with a coarse copy, whose repair keeps its own.
+TEST(FoldRepair, AnEditAfterOthersWarpsAsOnAFreshBinding) {
+  const Rig& r = bcn();
+  WarpOptions opt;
+  opt.coarse_from = 0;
+  opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
+  const Binding used = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
+  ASSERT_FALSE(used.coarse.empty());
+  graph::Writer w;
+  used.serialize(w);
+  const std::vector<shape::ShapeVectors> edits = {alternating(r.source, 0.6, 1.6), alternating(r.source, 1.5, 0.7),
+                                                   alternating(r.source, 0.8, 1.3)};
+  std::vector<std::vector<glm::vec3>> warm;
+  for (const auto& target : edits) warm.push_back(apply_st_warp(*r.mesh, used, target, r.zones, opt));
+  for (size_t k = 0; k < edits.size(); ++k) {
+    graph::Reader in(w.bytes());
+    const auto fresh = Binding::deserialize(in);
+    EXPECT_EQ(apply_st_warp(*r.mesh, *fresh, edits[k], r.zones, opt), warm[k]) << "edit " << k;
+  }
+  std::vector<glm::vec3> a, b;
+  std::thread other([&] { a = apply_st_warp(*r.mesh, used, edits[0], r.zones, opt); });
+  b = apply_st_warp(*r.mesh, used, edits[1], r.zones, opt);
+  other.join();
+  EXPECT_EQ(a, warm[0]);
+  EXPECT_EQ(b, warm[1]);
 }
 
 TEST(FoldRepair, ATriangleTreeFindsTheNearestPointsTriangleAndCoordinates) {
