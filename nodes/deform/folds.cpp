@@ -41,18 +41,22 @@ Centres centres(const std::vector<glm::vec3>& positions, const std::vector<uint1
   return c;
 }
 
-// part_turns, with the parts' centres at rest given (`rest`, of original.positions).
+// part_turns, with the parts' centres at rest given (`rest`, of original.positions). The sums
+// are over each rest offset from its part's centre against the deformed position itself: the
+// rest offsets sum to nothing, so the deformed centre would take nothing away, and finding it was
+// a pass over every vertex at each of the edit's four judgements (on heavy.svg at 104K vertices,
+// 0.3 ms of the edit; the warped positions the same bit for bit on the four sketches at the four
+// sizes, and the folds judged the same).
 std::vector<double> turns_from(const Mesh& original, const Centres& rest, const std::vector<glm::vec3>& deformed,
                                const std::vector<uint16_t>& labels, size_t P) {
   const size_t V = original.vertex_count();
-  const Centres now = centres(deformed, labels, P);
   std::vector<double> dot(P, 0), cross(P, 0), turn(P, 0);
   for (size_t v = 0; v < V;) {
     const uint16_t p = labels[v];
-    const glm::dvec2 m0 = rest.mean[p], m1 = now.mean[p];
+    const glm::dvec2 m0 = rest.mean[p];
     double d = dot[p], c = cross[p];
     for (; v < V && labels[v] == p; ++v) {
-      const glm::dvec2 a = glm::dvec2(original.positions[v]) - m0, b = glm::dvec2(deformed[v]) - m1;
+      const glm::dvec2 a = glm::dvec2(original.positions[v]) - m0, b = glm::dvec2(deformed[v]);
       d += a.x * b.x + a.y * b.y;
       c += a.x * b.y - a.y * b.x;
     }
