@@ -887,7 +887,7 @@ size_t repair(const Mesh& original, const std::vector<uint16_t>& labels, size_t 
   // mesh vertices and its weight, in the order the terms were first found in (so that each
   // repair sums them as before). Finding them was most of a vertex's terms' cost: with them kept
   // from edit to edit, heavy.svg's edit at 104K vertices went from 13.8-14.5 to 13.1-13.5 ms and
-  // the mild edit's from 8.1 to 7.7-7.8, the output the same bit for bit.
+  // the mild edit's from 8.1 to 7.7-7.8 (performance.md), the output the same bit for bit.
   // A memo another repair is using (a second StWarp node on the same binding, in another thread)
   // is not waited for: this repair finds its terms in a memo of its own, as it would the first
   // time, with the same outcome.
