@@ -558,13 +558,19 @@ TEST(FoldRepair, ACoarseCopyKeepsItsVerticesWhereTheyWereAndLocatesEveryOther) {
   EXPECT_LT(far, W / 100) << far << " of " << W << " vertices lie more than two coarse edges from the copy";
 }
 
+// Options that give the small BCN_Epileptic a coarse copy, of a sixth of its welded vertices.
+WarpOptions with_coarse_copy(const Rig& r) {
+  WarpOptions opt;
+  opt.coarse_from = 0;
+  opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
+  return opt;
+}
+
 TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
   // The warp's binding is cached between sketch edits: read back, it holds the same coarse copy and
   // warps exactly as the one computed did.
   const Rig& r = bcn();
-  WarpOptions opt;
-  opt.coarse_from = 0;
-  opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
+  const WarpOptions opt = with_coarse_copy(r);
   const Binding bound = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
   ASSERT_FALSE(bound.coarse.empty());
   graph::Writer w;
@@ -601,9 +607,7 @@ TEST(FoldRepair, ABindingWithItsCoarseCopyComesBackFromTheCacheAsItWas) {
 // held and makes its own). On BCN_Epileptic with a coarse copy, whose repair keeps its own.
 TEST(FoldRepair, AnEditAfterOthersWarpsAsOnAFreshBinding) {
   const Rig& r = bcn();
-  WarpOptions opt;
-  opt.coarse_from = 0;
-  opt.coarse_vertices = fold_topology(*r.mesh).vertex_of.size() / 6;
+  const WarpOptions opt = with_coarse_copy(r);
   const Binding used = bind_st_warp(*r.mesh, r.parts, r.source, r.zones, opt);
   ASSERT_FALSE(used.coarse.empty());
   graph::Writer w;
