@@ -27,11 +27,12 @@ std::vector<double> part_turns(const Mesh& original, const std::vector<glm::vec3
 std::vector<uint32_t> flipped_triangles(const Mesh& original, const std::vector<glm::vec3>& deformed, const std::vector<uint16_t>& labels,
                                         const std::vector<double>& turns);
 
+struct TermMemo;  // folds.cpp
+std::shared_ptr<TermMemo> new_term_memo();
+
 // What repairing folds needs of a mesh, computed once with a warp's binding: vertices at one
 // position welded (so that a seam cannot open), and each welded vertex's triangles (the mesh's)
 // and neighbours.
-struct TermMemo;
-std::shared_ptr<TermMemo> new_term_memo();
 struct FoldTopology {
   std::vector<int> weld;          // per mesh vertex, its welded vertex
   std::vector<int> vertex_of;     // per welded vertex, one mesh vertex at it
